@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package that flowsculpt's build, tests and programs use.
+# Idempotent: re-running it only checks that everything is present.
+set -euo pipefail
+
+PACKAGES=(
+  # toolchain
+  build-essential cmake ninja-build pkg-config git
+  # core libraries
+  nlohmann-json3-dev libcli11-dev libstb-dev libglm-dev
+  # offscreen OpenGL through EGL on Mesa (llvmpipe when there is no GPU)
+  libegl-dev libgl-dev libgles-dev libepoxy-dev libegl-mesa0 libgl1-mesa-dri libgbm1
+  # video encoding (H.264 through libavcodec/libx264) and ffprobe for the tests
+  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev ffmpeg
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,2 @@
+add_library(flowsculpt_render STATIC gl_context_egl.cpp splat_renderer.cpp)
+target_link_libraries(flowsculpt_render PUBLIC flowsculpt_core PRIVATE PkgConfig::EPOXY PkgConfig::EGL)

@@ -1,0 +1,2 @@
+add_library(flowsculpt_sph2d STATIC solver.cpp scene.cpp analysis.cpp)
+target_link_libraries(flowsculpt_sph2d PUBLIC flowsculpt_core)

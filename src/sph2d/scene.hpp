@@ -1,0 +1,75 @@
+#pragma once
+/// The engine-side description of a 2D liquid scene (seed 000 §4–§5), in SI units. Plain data:
+/// io/scene_json.hpp parses and validates it from files; tests and benches build it in code.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/math.hpp"
+
+namespace flowsculpt::sph2d {
+
+using core::Box2;
+using core::Rgba8;
+using core::Vec2;
+
+/// Which pressure solver a scene uses.
+enum class PressureSolver {
+  kWcsph,  ///< weakly compressible SPH with the Tait equation (seed 000 §4, the paper's method)
+};
+
+/// A rectangle of fluid, filled on the particle lattice.
+struct FluidBlock {
+  Box2 box;              ///< [m], inside the container
+  Rgba8 color{40, 110, 200, 255};
+};
+
+/// A polygon of fluid (any simple or self-intersecting outline; winding-number inside).
+struct FluidPolygon {
+  std::vector<Vec2> points;  ///< >= 3 vertices [m]
+  Rgba8 color{40, 110, 200, 255};
+};
+
+/// A static solid polygon that the fluid flows around.
+struct Obstacle {
+  std::vector<Vec2> points;  ///< >= 3 vertices [m]
+};
+
+/// Horizontal colour stripes over the fluid (seed 000 §5: makes mixing visible). When enabled,
+/// overrides block colours: particle colour = colors[floor((y - container.lo.y) / width) % n].
+struct Stripes {
+  bool enabled = false;
+  float width = 0.05f;  ///< stripe height [m], > 0
+  std::vector<Rgba8> colors;
+};
+
+/// Physical parameters. Viscosity is live: Solver::params() may change it between steps.
+struct Physics {
+  float rest_density = 1000.0f;  ///< ρ0 [kg/m³], water = 1000
+  Vec2 gravity{0.0f, -9.81f};    ///< g [m/s²]
+  float viscosity = 1.0e-6f;     ///< kinematic viscosity ν [m²/s], water = 1e-6, 0..1
+  /// Largest speed the user's tools are expected to impose [m/s] (0: gravity alone sets it).
+  /// Together with the fluid height it sets the speed of sound; the user never tunes c itself.
+  float expected_speed = 0.0f;
+  /// Artificial viscosity α (Monaghan) for WCSPH stability, 0..1; adds ν_art = α h c / 8.
+  float artificial_viscosity = 0.02f;
+  PressureSolver solver = PressureSolver::kWcsph;
+};
+
+struct SceneDesc {
+  std::string name;
+  Box2 container{{0, 0}, {1, 1}};  ///< the closed box the fluid lives in [m]
+  float spacing = 0.01f;           ///< initial particle spacing dx [m]
+  Physics physics;
+  std::vector<FluidBlock> blocks;
+  std::vector<FluidPolygon> polygons;
+  std::vector<Obstacle> obstacles;
+  Stripes stripes;
+};
+
+/// Checks the values an engine needs (positive spacing, fluid inside the container, ...).
+/// Returns an error naming the field, e.g. "blocks[1].box: outside the container".
+core::Status validate(const SceneDesc& scene);
+
+}  // namespace flowsculpt::sph2d

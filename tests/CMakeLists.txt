@@ -1,0 +1,17 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Every tests/test_*.cpp is its own test program, linked against all libraries.
+file(GLOB FLOWSCULPT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${FLOWSCULPT_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE flowsculpt_io flowsculpt_render flowsculpt_sph2d
+                        flowsculpt_core GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    FLOWSCULPT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    FLOWSCULPT_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data"
+    FLOWSCULPT_CLI="$<TARGET_FILE:flowsculpt>")
+  add_dependencies(${name} flowsculpt)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()
