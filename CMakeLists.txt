@@ -14,14 +14,13 @@ option(FLOWSCULPT_TESTS "Build the tests" ON)
 
 # Floating point is settled once, here: no fast-math, no contraction into FMA. Together with
 # fixed-order reductions this makes runs bit-identical across thread counts and ISA clones.
-add_compile_options(-ffp-contract=off -fno-fast-math -fno-math-errno -Wall -Wextra -Wpedantic)
+add_compile_options(-ffp-contract=off -fno-fast-math -fno-math-errno -Wall -Wextra -Wpedantic -Wno-psabi)
 if(FLOWSCULPT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
 find_package(OpenMP REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)

@@ -7,7 +7,7 @@ PACKAGES=(
   # toolchain
   build-essential cmake ninja-build pkg-config git
   # core libraries
-  nlohmann-json3-dev libcli11-dev libstb-dev libglm-dev
+  libcli11-dev libstb-dev nlohmann-json3-dev
   # offscreen OpenGL through EGL on Mesa (llvmpipe when there is no GPU)
   libegl-dev libgl-dev libgles-dev libepoxy-dev libegl-mesa0 libgl1-mesa-dri libgbm1
   # video encoding (H.264 through libavcodec/libx264) and ffprobe for the tests

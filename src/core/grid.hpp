@@ -19,8 +19,9 @@ class UniformGrid {
 
   /// Stable counting sort of n points by cell. Afterwards order()[k] is the old index of the
   /// point that goes to position k, and cell_begin/end give each cell's range in the new order.
-  /// Deterministic and independent of the thread count.
-  void sort(const float* x, const float* y, std::uint32_t n);
+  /// Deterministic and independent of the thread count. `keys` is caller-owned scratch (resized
+  /// to at least n) that holds each point's cell during the sort; it is free again afterwards.
+  void sort(const float* x, const float* y, std::uint32_t n, std::vector<std::uint32_t>& keys);
 
   int cell_x(float x) const {
     int c = int((x - origin_.x) * inv_cell_);
@@ -48,6 +49,7 @@ class UniformGrid {
   std::vector<std::uint32_t> start_;      // cells + 1
   std::vector<std::uint32_t> order_;      // n
   std::vector<std::uint32_t> histogram_;  // blocks x cells (parallel counting)
+  std::size_t used_lo_ = 0, used_hi_ = 0; // cell range the last sort touched
 };
 
 /// Applies a gather permutation to one array in place through a scratch buffer:

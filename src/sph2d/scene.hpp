@@ -54,6 +54,8 @@ struct Physics {
   float expected_speed = 0.0f;
   /// Artificial viscosity α (Monaghan) for WCSPH stability, 0..1; adds ν_art = α h c / 8.
   float artificial_viscosity = 0.02f;
+  /// Wall friction, 0 (free slip) .. 1 (no slip: the fluid's viscosity acts against the walls).
+  float wall_friction = 1.0f;
   PressureSolver solver = PressureSolver::kWcsph;
 };
 
@@ -66,6 +68,8 @@ struct SceneDesc {
   std::vector<FluidPolygon> polygons;
   std::vector<Obstacle> obstacles;
   Stripes stripes;
+  /// Seconds of damped settling before t = 0 (Solver::settle), 0..60: a tank that starts at rest.
+  float settle = 0.0f;
 };
 
 /// Checks the values an engine needs (positive spacing, fluid inside the container, ...).

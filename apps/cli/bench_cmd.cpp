@@ -1,0 +1,157 @@
+// `flowsculpt bench`: the Martin & Moyce dam break at several resolutions. Measures, never tests.
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "core/parallel.hpp"
+#include "sph2d/analysis.hpp"
+#include "sph2d/solver.hpp"
+
+namespace flowsculpt::cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr float kColumn = 0.25f;  // column width a [m]; height 2a; tank 5a x 3a
+
+sph2d::SceneDesc dam_break(int particles) {
+  const int per_a = std::max(4, int(std::lround(std::sqrt(particles / 2.0))));
+  sph2d::SceneDesc s;
+  s.name = "dambreak";
+  s.container = {{0, 0}, {5 * kColumn, 3 * kColumn}};
+  s.spacing = kColumn / float(per_a);
+  s.blocks.push_back({{{0, 0}, {kColumn, 2 * kColumn}}});
+  return s;
+}
+
+struct Run {
+  std::uint32_t particles = 0;
+  std::uint64_t steps = 0;
+  double wall = 0;       // stepping only [s]
+  double simulated = 0;  // [s]
+  std::size_t bytes_per_particle = 0;
+  sph2d::FrontError front;
+  sph2d::PhaseTimes phases;
+  double psteps_per_s() const { return double(steps) * particles / wall; }
+};
+
+/// Runs the dam break to T = t_end_T (T = t √(2g/a)), measuring the front at 100 instants.
+Run run_dam_break(int particles, float t_end_T, sph2d::SolverOptions opt, bool measure_front) {
+  sph2d::Solver s(dam_break(particles), opt);
+  const float scale = std::sqrt(2.0f * 9.81f / kColumn);
+  std::vector<float> T, Z;
+  Run r;
+  r.particles = s.count();
+  const int samples = 100;
+  for (int k = 1; k <= samples; ++k) {
+    const double t = k * (t_end_T / scale) / samples;
+    const auto t0 = Clock::now();
+    s.advance_to(t);
+    r.wall += std::chrono::duration<double>(Clock::now() - t0).count();
+    if (measure_front) {
+      T.push_back(float(t * scale));
+      Z.push_back(sph2d::front_x(s) / kColumn);
+    }
+  }
+  r.steps = s.steps();
+  r.simulated = s.time();
+  r.bytes_per_particle = s.bytes_per_particle();
+  r.phases = s.phase_times();
+  if (measure_front) r.front = sph2d::martin_moyce_error(T, Z);
+  return r;
+}
+
+}  // namespace
+
+int run_bench(const BenchArgs& args) {
+  std::vector<int> sizes;
+  {
+    std::stringstream ss(args.sizes);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      char* end = nullptr;
+      const long v = std::strtol(item.c_str(), &end, 10);
+      if (end == item.c_str() || *end != '\0' || v < 100 || v > 5000000) {
+        std::fprintf(stderr, "flowsculpt bench: --sizes: \"%s\" is not a particle count in 100..5000000\n",
+                     item.c_str());
+        return 2;
+      }
+      sizes.push_back(int(v));
+    }
+  }
+  core::set_thread_count(args.threads);
+  const int threads = core::thread_count();
+  std::printf("flowsculpt bench: 2D WCSPH dam break (Martin & Moyce), a = %.2f m, to T = 3\n",
+              kColumn);
+  std::printf("threads: %d of %d cores\n\n", threads, omp_get_num_procs());
+  std::printf("%9s %7s %9s %12s %12s %8s %9s %7s   %s\n", "particles", "steps", "wall [s]",
+              "Mpart-step/s", "wall/sim-s", "B/part", "front RMS", "shift",
+              "phases sort/density/forces/integrate [s]");
+  std::vector<Run> runs;
+  for (int n : sizes) {
+    const Run r = run_dam_break(n, 3.0f, {}, true);
+    runs.push_back(r);
+    std::printf("%9u %7llu %9.2f %12.2f %12.2f %8zu %8.1f%% %7.2f   %.2f/%.2f/%.2f/%.2f\n",
+                r.particles, static_cast<unsigned long long>(r.steps), r.wall,
+                r.psteps_per_s() / 1e6, r.wall / r.simulated, r.bytes_per_particle,
+                100 * r.front.rms_relative, r.front.shift, r.phases.sort, r.phases.density,
+                r.phases.forces, r.phases.integrate);
+    std::fflush(stdout);
+  }
+
+  std::string reference_json;
+  if (args.reference && !sizes.empty()) {
+    // Same process, same scene, first T = 0.5 of the run: the SIMD path against the scalar
+    // reference path, and all threads against one.
+    const int n = sizes.size() > 1 ? sizes[1] : sizes[0];
+    const Run simd = run_dam_break(n, 0.5f, {}, false);
+    const Run scalar = run_dam_break(n, 0.5f, {sph2d::KernelPath::kScalar}, false);
+    core::set_thread_count(1);
+    const Run one = run_dam_break(n, 0.5f, {}, false);
+    core::set_thread_count(args.threads);
+    const double simd_ratio = simd.psteps_per_s() / scalar.psteps_per_s();
+    const double thread_ratio = simd.psteps_per_s() / one.psteps_per_s();
+    std::printf("\nreference runs at %u particles, T in [0, 0.5]:\n", simd.particles);
+    std::printf("  SIMD path / scalar path   = %.2fx  (%.2f vs %.2f Mpart-step/s)\n", simd_ratio,
+                simd.psteps_per_s() / 1e6, scalar.psteps_per_s() / 1e6);
+    std::printf("  %d threads / 1 thread      = %.2fx  (%.2f vs %.2f Mpart-step/s)\n", threads,
+                thread_ratio, simd.psteps_per_s() / 1e6, one.psteps_per_s() / 1e6);
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  ",\n  \"reference\": {\"particles\": %u, \"simd_over_scalar\": %.3f, "
+                  "\"threads_over_one\": %.3f}",
+                  simd.particles, simd_ratio, thread_ratio);
+    reference_json = buf;
+  }
+
+  if (!args.json.empty()) {
+    std::ofstream out(args.json);
+    if (!out) {
+      std::fprintf(stderr, "flowsculpt bench: %s: cannot open for writing\n", args.json.c_str());
+      return 1;
+    }
+    out << "{\n  \"threads\": " << threads << ",\n  \"runs\": [";
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const Run& r = runs[k];
+      out << (k ? ",\n" : "\n") << "    {\"particles\": " << r.particles
+          << ", \"steps\": " << r.steps << ", \"wall_s\": " << r.wall
+          << ", \"particle_steps_per_s\": " << r.psteps_per_s()
+          << ", \"wall_per_sim_s\": " << r.wall / r.simulated
+          << ", \"bytes_per_particle\": " << r.bytes_per_particle
+          << ", \"front_rms\": " << r.front.rms_relative << ", \"front_shift\": " << r.front.shift
+          << "}";
+    }
+    out << "\n  ]" << reference_json << "\n}\n";
+  }
+  return 0;
+}
+
+}  // namespace flowsculpt::cli

@@ -1,0 +1,45 @@
+// flowsculpt: batch renders, benchmarks and tools. Thin: every piece of work lives in the libraries.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  using namespace flowsculpt::cli;
+  CLI::App app{"flowsculpt — a fluid-art studio (2D SPH shape design and 3D fluid sketching)"};
+  app.set_version_flag("--version", std::string("flowsculpt ") + FLOWSCULPT_VERSION);
+  app.require_subcommand(1);
+
+  RenderArgs r;
+  auto* render = app.add_subcommand("render", "render a scene headless to PNG frames and/or MP4");
+  render->add_option("scene", r.scene, "scene file (JSON, see docs/scene-format.md)")->required();
+  render->add_option("--frames", r.frames, "number of frames (default: scene duration x fps)")
+      ->check(CLI::Range(1, 1000000));
+  render->add_option("--out", r.out_dir, "directory for PNG frames");
+  render->add_option("--video", r.video, "H.264 MP4 file to write");
+  render->add_option("--size", r.size, "output size WxH in pixels (default: the scene's)");
+  render->add_option("--threads", r.threads, "simulation threads (0: all cores)")
+      ->check(CLI::Range(0, 256));
+
+  BenchArgs b;
+  auto* bench = app.add_subcommand("bench", "measure the 2D SPH solver on the dam break");
+  bench->add_option("--sizes", b.sizes, "comma-separated particle counts");
+  bench->add_option("--threads", b.threads, "threads (0: all cores)")->check(CLI::Range(0, 256));
+  bench->add_flag("!--no-reference", b.reference, "skip the scalar and 1-thread reference runs");
+  bench->add_option("--json", b.json, "also write the results as JSON to this file");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (*render) {
+    if (r.out_dir.empty() && r.video.empty()) {
+      std::fprintf(stderr, "flowsculpt render: give --out DIR and/or --video FILE.mp4\n");
+      return 2;
+    }
+    return run_render(r);
+  }
+  if (*bench) return run_bench(b);
+  return 2;
+}

@@ -1,0 +1,104 @@
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <system_error>
+
+#include "commands.hpp"
+#include "core/parallel.hpp"
+#include "io/png.hpp"
+#include "io/scene_json.hpp"
+#include "io/video.hpp"
+#include "progress.hpp"
+#include "render/gl_context_egl.hpp"
+#include "render/splat_renderer.hpp"
+#include "sph2d/solver.hpp"
+
+namespace flowsculpt::cli {
+
+namespace {
+
+int fail(const std::string& message) {
+  std::fprintf(stderr, "flowsculpt render: %s\n", message.c_str());
+  return 1;
+}
+
+/// Parses "WxH" with both sides in [16, 8192].
+bool parse_size(const std::string& text, int& w, int& h) {
+  const auto x = text.find('x');
+  if (x == std::string::npos) return false;
+  const char* b = text.data();
+  const char* e = b + text.size();
+  auto r1 = std::from_chars(b, b + x, w);
+  auto r2 = std::from_chars(b + x + 1, e, h);
+  return r1.ec == std::errc{} && r1.ptr == b + x && r2.ec == std::errc{} && r2.ptr == e &&
+         w >= 16 && w <= 8192 && h >= 16 && h <= 8192;
+}
+
+}  // namespace
+
+int run_render(const RenderArgs& args) {
+  auto loaded = io::load_scene(args.scene);
+  if (!loaded) return fail(loaded.error().message);
+  io::SceneFile file = std::move(loaded).value();
+  core::View2D view = file.view;
+  if (!args.size.empty() && !parse_size(args.size, view.pixels_w, view.pixels_h))
+    return fail("--size: expected WxH with each side in 16..8192 pixels, got \"" + args.size + "\"");
+  if (!args.video.empty() && (view.pixels_w % 2 || view.pixels_h % 2))
+    return fail("--size: H.264 video needs an even width and height, got " +
+                std::to_string(view.pixels_w) + "x" + std::to_string(view.pixels_h));
+  const int fps = int(std::lround(view.fps));
+  const int frames =
+      args.frames > 0 ? args.frames : std::max(1, int(std::lround(file.duration * view.fps)));
+
+  if (!args.out_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(args.out_dir, ec);
+    if (ec) return fail(args.out_dir + ": cannot create directory: " + ec.message());
+  }
+  core::set_thread_count(args.threads);
+
+  auto ctx = render::OffscreenContext::create(view.pixels_w, view.pixels_h);
+  if (!ctx) return fail(ctx.error().message);
+  render::SplatRenderer2D renderer;
+  if (auto st = renderer.init(); !st) return fail(st.error().message);
+
+  std::unique_ptr<io::Mp4Writer> video;
+  if (!args.video.empty()) {
+    auto v = io::Mp4Writer::open(args.video, view.pixels_w, view.pixels_h, fps);
+    if (!v) return fail(v.error().message);
+    video = std::move(v).value();
+  }
+
+  sph2d::Solver solver(file.scene);
+  if (file.scene.settle > 0) solver.settle(file.scene.settle);
+
+  std::vector<std::uint8_t> rgba;
+  Progress progress("rendering " + std::filesystem::path(args.scene).filename().string(), frames);
+  for (int f = 0; f < frames; ++f) {
+    solver.advance_to(double(f) / view.fps);
+    ctx.value()->bind();
+    renderer.draw(solver.view(), solver.solids(), view, view.pixels_w, view.pixels_h);
+    ctx.value()->read_rgba(rgba);
+    if (!args.out_dir.empty()) {
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%05d.png", f);
+      const std::string path = (std::filesystem::path(args.out_dir) / name).string();
+      if (auto st = io::write_png(path, view.pixels_w, view.pixels_h, rgba); !st)
+        return fail(st.error().message);
+    }
+    if (video)
+      if (auto st = video->add_frame(rgba); !st) return fail(st.error().message);
+    progress.update(f + 1);
+  }
+  progress.finish();
+  if (video)
+    if (auto st = video->finish(); !st) return fail(st.error().message);
+  std::printf("rendered %d frames of %s (%u particles, %.3f s simulated, %llu steps) on %s\n",
+              frames, args.scene.c_str(), solver.count(), solver.time(),
+              static_cast<unsigned long long>(solver.steps()), ctx.value()->renderer_name().c_str());
+  return 0;
+}
+
+}  // namespace flowsculpt::cli

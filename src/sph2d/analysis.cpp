@@ -1,0 +1,113 @@
+#include "sph2d/analysis.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace flowsculpt::sph2d {
+
+namespace {
+std::uint32_t find(std::vector<std::uint32_t>& parent, std::uint32_t a) {
+  while (parent[a] != a) a = parent[a] = parent[parent[a]];
+  return a;
+}
+}  // namespace
+
+float front_x(const Solver& s, float link) {
+  const std::uint32_t n = s.count();
+  if (n == 0) return 0.0f;
+  const auto x = s.x(), y = s.y();
+  const float r = link * s.spacing(), r2 = r * r;
+  core::UniformGrid g;
+  const Box2 c = s.scene().container;
+  g.configure(c, r);
+  std::vector<std::uint32_t> keys;
+  g.sort(x.data(), y.data(), n, keys);
+  const auto order = g.order();
+  std::vector<float> sx(n), sy(n);
+  for (std::uint32_t k = 0; k < n; ++k) sx[k] = x[order[k]], sy[k] = y[order[k]];
+  const int reach = 1;
+  std::vector<std::uint32_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0u);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const int cx = g.cell_x(sx[i]), cy = g.cell_y(sy[i]);
+    for (int dy = -reach; dy <= reach; ++dy) {
+      const int row = std::clamp(cy + dy, 0, g.rows() - 1) * g.cols();
+      const int c0 = std::max(0, cx - reach), c1 = std::min(g.cols() - 1, cx + reach);
+      for (std::uint32_t j = g.cell_begin(row + c0); j < g.cell_begin(row + c1 + 1); ++j) {
+        if (j <= i) continue;
+        const float ddx = sx[i] - sx[j], ddy = sy[i] - sy[j];
+        if (ddx * ddx + ddy * ddy < r2) {
+          const std::uint32_t a = find(parent, i), b = find(parent, j);
+          if (a != b) parent[std::max(a, b)] = std::min(a, b);
+        }
+      }
+    }
+  }
+  std::vector<std::uint32_t> size(n, 0);
+  for (std::uint32_t i = 0; i < n; ++i) ++size[find(parent, i)];
+  const std::uint32_t biggest =
+      std::uint32_t(std::max_element(size.begin(), size.end()) - size.begin());
+  float front = -INFINITY;
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (find(parent, i) == biggest) front = std::max(front, sx[i]);
+  return front;
+}
+
+FrontError martin_moyce_error(std::span<const float> t_sim, std::span<const float> z_sim,
+                              float max_shift) {
+  auto z_at = [&](float t) {
+    if (t <= t_sim.front()) return z_sim.front();
+    if (t >= t_sim.back()) return z_sim.back();
+    const auto it = std::upper_bound(t_sim.begin(), t_sim.end(), t);
+    const std::size_t k = std::size_t(it - t_sim.begin());
+    const float a = (t - t_sim[k - 1]) / (t_sim[k] - t_sim[k - 1]);
+    return z_sim[k - 1] + a * (z_sim[k] - z_sim[k - 1]);
+  };
+  FrontError best{INFINITY, 0};
+  for (int step = 0; step <= 100; ++step) {
+    const float shift = max_shift * float(step) / 100.0f;
+    double sum = 0;
+    for (int k = 0; k < 13; ++k) {
+      // Shifting the simulation later by `shift`: Z_sim'(T) = Z_sim(T − shift).
+      const float e = (z_at(MartinMoyce::T[k] - shift) - MartinMoyce::Z[k]) / MartinMoyce::Z[k];
+      sum += double(e) * e;
+    }
+    const float rms = float(std::sqrt(sum / 13.0));
+    if (rms < best.rms_relative) best = {rms, shift};
+  }
+  return best;
+}
+
+float mean_pressure_at(const Solver& s, float y, float x_lo, float x_hi) {
+  const auto px = s.x(), py = s.y();
+  double sum = 0;
+  int count = 0;
+  for (std::uint32_t i = 0; i < s.count(); ++i)
+    if (std::abs(py[i] - y) <= 0.5f * s.spacing() && px[i] >= x_lo && px[i] <= x_hi) {
+      sum += s.pressure(i);
+      ++count;
+    }
+  return count ? float(sum / count) : 0.0f;
+}
+
+double kinetic_energy(const Solver& s) {
+  const auto vx = s.vx(), vy = s.vy();
+  double e = 0;
+  for (std::uint32_t i = 0; i < s.count(); ++i) e += double(vx[i]) * vx[i] + double(vy[i]) * vy[i];
+  return 0.5 * s.particle_mass() * e;
+}
+
+std::uint32_t count_escaped_or_invalid(const Solver& s) {
+  const Box2 b = s.scene().container;
+  const auto x = s.x(), y = s.y(), vx = s.vx(), vy = s.vy();
+  std::uint32_t bad = 0;
+  for (std::uint32_t i = 0; i < s.count(); ++i) {
+    const bool finite =
+        std::isfinite(x[i]) && std::isfinite(y[i]) && std::isfinite(vx[i]) && std::isfinite(vy[i]);
+    if (!finite || !b.contains({x[i], y[i]})) ++bad;
+  }
+  return bad;
+}
+
+}  // namespace flowsculpt::sph2d

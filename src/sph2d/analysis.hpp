@@ -1,0 +1,48 @@
+#pragma once
+/// Measurements on a Solver's state for validation tests and benchmarks: the dam-break front,
+/// hydrostatic pressure probes, energy, and sanity checks (finite, inside the container).
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "sph2d/solver.hpp"
+
+namespace flowsculpt::sph2d {
+
+/// Farthest x [m] of the largest connected body of fluid. Two particles are connected when they
+/// are closer than `link` spacings (default 2, the kernel support). Lone splash particles and
+/// detached droplets are separate, smaller bodies and are ignored.
+float front_x(const Solver& s, float link = 2.0f);
+
+/// Martin & Moyce (1952), 2D collapse of a water column of width a and height 2a: front
+/// position Z = x_front / a against T = t √(2g/a).
+struct MartinMoyce {
+  static constexpr float T[13] = {0.41f, 0.84f, 1.19f, 1.43f, 1.63f, 1.83f, 1.98f,
+                                  2.20f, 2.32f, 2.51f, 2.65f, 2.83f, 2.98f};
+  static constexpr float Z[13] = {1.11f, 1.22f, 1.44f, 1.67f, 1.89f, 2.11f, 2.33f,
+                                  2.56f, 2.78f, 3.00f, 3.22f, 3.44f, 3.67f};
+};
+
+/// Result of comparing a simulated front curve with the experiment.
+struct FrontError {
+  float rms_relative = 0;  ///< sqrt(mean(((Z_sim − Z_exp)/Z_exp)²)) at the experiment's T
+  float shift = 0;         ///< constant T shift applied to the simulation, in [0, max_shift]
+};
+
+/// Compares a simulated curve (T_sim ascending, Z_sim) with Martin & Moyce. The simulation is
+/// shifted later in T by the constant in [0, max_shift] that minimizes the RMS error — the
+/// gate-opening allowance used in published comparisons. Samples are interpolated linearly.
+FrontError martin_moyce_error(std::span<const float> t_sim, std::span<const float> z_sim,
+                              float max_shift = 0.2f);
+
+/// Mean SPH pressure [Pa] of the particles whose y lies within half a spacing of `y` and whose
+/// x lies in [x_lo, x_hi].
+float mean_pressure_at(const Solver& s, float y, float x_lo, float x_hi);
+
+/// Kinetic energy Σ ½ m |v|² [J per metre of depth].
+double kinetic_energy(const Solver& s);
+
+/// Number of particles outside the container box or with non-finite position or velocity.
+std::uint32_t count_escaped_or_invalid(const Solver& s);
+
+}  // namespace flowsculpt::sph2d

@@ -1,0 +1,613 @@
+#include "sph2d/solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <unordered_set>
+
+#include <omp.h>
+
+#include "core/hash.hpp"
+#include "core/polygon.hpp"
+#include "core/simd.hpp"
+
+namespace flowsculpt::sph2d {
+
+namespace {
+
+constexpr std::uint32_t kPad = 8;         // SIMD loads may read up to 7 entries past a range
+constexpr std::uint32_t kBlock = 128;     // particles per parallel work item
+constexpr int kBoundaryLayers = 3;        // covers the 2h = 2dx support with a layer to spare
+constexpr float kWallGap = 0.01f;         // guard distance from a solid surface, in spacings
+
+/// Everything the neighbour kernels read; plain pointers into the solver's arrays.
+struct Ctx {
+  const float *x, *y, *vx, *vy, *rho, *pr;
+  const float *bx, *by;
+  const core::UniformGrid *grid, *bgrid;
+  float inv_h, support2, sigma, mass;
+  float rho0, tait_b;
+  float visc_k;       // 2(d+2) ν m, d = 2
+  float wall_visc_k;  // the same against boundary particles (wall friction)
+  float eps2;    // 0.01 h², keeps the viscosity term finite at r → 0
+  float gx, gy;
+  float *out_rho, *out_pr, *ax, *ay;
+};
+
+/// Pressure over density squared from the Tait equation, p = B((ρ/ρ0)^7 − 1), clamped at 0 so
+/// that the free surface does not pull particles together (tensile instability).
+FS_INLINE float tait_pr(float rho, float rho0, float b) {
+  const float r = rho / rho0;
+  const float r2 = r * r, r4 = r2 * r2;
+  const float p = b * (r4 * r2 * r - 1.0f);
+  return p > 0.0f ? p / (rho * rho) : 0.0f;
+}
+
+/// The 3 contiguous index ranges (grid rows cy-1..cy+1, columns cx-1..cx+1) around a point.
+struct Rows {
+  std::uint32_t begin[3], end[3];
+};
+FS_INLINE Rows rows_around(const core::UniformGrid& g, float px, float py) {
+  const int cx = g.cell_x(px), cy = g.cell_y(py), cols = g.cols();
+  Rows r;
+  for (int k = 0; k < 3; ++k) {
+    const int row = (cy - 1 + k) * cols;
+    r.begin[k] = g.cell_begin(row + cx - 1);
+    r.end[k] = g.cell_begin(row + cx + 2);
+  }
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scalar reference kernels.
+
+void density_scalar(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
+  for (std::uint32_t i = begin; i < end; ++i) {
+    const float xi = c.x[i], yi = c.y[i];
+    float sum = 0.0f;
+    auto gather = [&](const float* px, const float* py, const Rows& rows) {
+      for (int k = 0; k < 3; ++k)
+        for (std::uint32_t j = rows.begin[k]; j < rows.end[k]; ++j) {
+          const float dx = xi - px[j], dy = yi - py[j], r2 = dx * dx + dy * dy;
+          if (r2 >= c.support2) continue;
+          const float q = std::sqrt(r2) * c.inv_h;
+          const float t = 2.0f - q;
+          sum += q < 1.0f ? 1.0f - 1.5f * q * q + 0.75f * q * q * q : 0.25f * t * t * t;
+        }
+    };
+    gather(c.x, c.y, rows_around(*c.grid, xi, yi));
+    gather(c.bx, c.by, rows_around(*c.bgrid, xi, yi));
+    const float rho = c.mass * c.sigma * sum;
+    c.out_rho[i] = rho;
+    c.out_pr[i] = tait_pr(rho, c.rho0, c.tait_b);
+  }
+}
+
+void forces_scalar(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
+  const float g1k = c.sigma * c.inv_h * c.inv_h;  // (dW/dr)/r = g1k (−3 + 2.25 q) for q < 1
+  const float g2k = -0.75f * c.sigma * c.inv_h;   // dW/dr = g2k (2 − q)² for 1 ≤ q < 2
+  for (std::uint32_t i = begin; i < end; ++i) {
+    const float xi = c.x[i], yi = c.y[i], vxi = c.vx[i], vyi = c.vy[i], pri = c.pr[i];
+    float ax = 0.0f, ay = 0.0f;
+    const Rows fr = rows_around(*c.grid, xi, yi);
+    for (int k = 0; k < 3; ++k)
+      for (std::uint32_t j = fr.begin[k]; j < fr.end[k]; ++j) {
+        const float dx = xi - c.x[j], dy = yi - c.y[j], r2 = dx * dx + dy * dy;
+        if (r2 >= c.support2 || r2 <= 0.0f) continue;
+        const float r = std::sqrt(r2), q = r * c.inv_h, t = 2.0f - q;
+        const float gw = q < 1.0f ? g1k * (-3.0f + 2.25f * q) : g2k * t * t / r;
+        const float fp = -c.mass * (pri + c.pr[j]) * gw;
+        const float vdotr = (vxi - c.vx[j]) * dx + (vyi - c.vy[j]) * dy;
+        const float fv = c.visc_k / c.rho[j] * vdotr / (r2 + c.eps2) * gw;
+        ax += (fp + fv) * dx;
+        ay += (fp + fv) * dy;
+      }
+    const Rows br = rows_around(*c.bgrid, xi, yi);
+    for (int k = 0; k < 3; ++k)
+      for (std::uint32_t j = br.begin[k]; j < br.end[k]; ++j) {
+        const float dx = xi - c.bx[j], dy = yi - c.by[j], r2 = dx * dx + dy * dy;
+        if (r2 >= c.support2 || r2 <= 0.0f) continue;
+        const float r = std::sqrt(r2), q = r * c.inv_h, t = 2.0f - q;
+        const float gw = q < 1.0f ? g1k * (-3.0f + 2.25f * q) : g2k * t * t / r;
+        const float fp = -c.mass * pri * gw;  // boundary term of the density energy
+        // No-slip walls: viscosity against the resting boundary (v_b = 0, ρ_b = ρ_i).
+        const float fv = c.wall_visc_k / c.rho[i] * (vxi * dx + vyi * dy) / (r2 + c.eps2) * gw;
+        ax += (fp + fv) * dx;
+        ay += (fp + fv) * dy;
+      }
+    c.ax[i] = ax + c.gx;
+    c.ay[i] = ay + c.gy;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// 8-lane kernels. Same arithmetic as the scalar path; partial sums per lane, combined in lane
+// order, so the result is identical on every ISA clone and thread count.
+
+using core::simd::f8;
+using core::simd::i8;
+namespace simd = core::simd;
+
+__attribute__((target_clones("avx2", "default")))
+void density_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
+  const i8 lanes = simd::lane_index();
+  const f8 support2 = simd::splat(c.support2), inv_h = simd::splat(c.inv_h);
+  for (std::uint32_t i = begin; i < end; ++i) {
+    const float xi = c.x[i], yi = c.y[i];
+    f8 acc{};
+    for (int pass = 0; pass < 2; ++pass) {
+      const float* px = pass == 0 ? c.x : c.bx;
+      const float* py = pass == 0 ? c.y : c.by;
+      const Rows rows = rows_around(pass == 0 ? *c.grid : *c.bgrid, xi, yi);
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t e = rows.end[k];
+        for (std::uint32_t j = rows.begin[k]; j < e; j += 8) {
+          const f8 dx = xi - simd::load(px + j), dy = yi - simd::load(py + j);
+          const f8 r2 = dx * dx + dy * dy;
+          const i8 in = ((std::int32_t(j) + lanes) < std::int32_t(e)) & (r2 < support2);
+          const f8 q = simd::sqrt(r2) * inv_h, t = 2.0f - q;
+          const f8 w = q < 1.0f ? 1.0f - 1.5f * q * q + 0.75f * q * q * q : 0.25f * t * t * t;
+          acc += simd::keep(in, w);
+        }
+      }
+    }
+    const float rho = c.mass * c.sigma * simd::sum(acc);
+    c.out_rho[i] = rho;
+    c.out_pr[i] = tait_pr(rho, c.rho0, c.tait_b);
+  }
+}
+
+__attribute__((target_clones("avx2", "default")))
+void forces_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
+  const i8 lanes = simd::lane_index();
+  const f8 support2 = simd::splat(c.support2), inv_h = simd::splat(c.inv_h);
+  const float g1k = c.sigma * c.inv_h * c.inv_h;
+  const float g2k = -0.75f * c.sigma * c.inv_h;
+  for (std::uint32_t i = begin; i < end; ++i) {
+    const float xi = c.x[i], yi = c.y[i], vxi = c.vx[i], vyi = c.vy[i], pri = c.pr[i];
+    f8 ax{}, ay{};
+    const Rows fr = rows_around(*c.grid, xi, yi);
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t e = fr.end[k];
+      for (std::uint32_t j = fr.begin[k]; j < e; j += 8) {
+        const f8 dx = xi - simd::load(c.x + j), dy = yi - simd::load(c.y + j);
+        const f8 r2 = dx * dx + dy * dy;
+        const i8 in = ((std::int32_t(j) + lanes) < std::int32_t(e)) & (r2 < support2) & (r2 > 0.0f);
+        const f8 r = simd::sqrt(r2), q = r * inv_h, t = 2.0f - q;
+        const f8 gw = simd::keep(in, q < 1.0f ? g1k * (-3.0f + 2.25f * q) : g2k * t * t / r);
+        const f8 fp = -c.mass * (pri + simd::load(c.pr + j)) * gw;
+        const f8 vdotr = (vxi - simd::load(c.vx + j)) * dx + (vyi - simd::load(c.vy + j)) * dy;
+        const f8 fv = c.visc_k / simd::load(c.rho + j) * vdotr / (r2 + c.eps2) * gw;
+        ax += (fp + fv) * dx;
+        ay += (fp + fv) * dy;
+      }
+    }
+    f8 bax{}, bay{};
+    const float wall_k = c.wall_visc_k / c.rho[i];
+    const Rows br = rows_around(*c.bgrid, xi, yi);
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t e = br.end[k];
+      for (std::uint32_t j = br.begin[k]; j < e; j += 8) {
+        const f8 dx = xi - simd::load(c.bx + j), dy = yi - simd::load(c.by + j);
+        const f8 r2 = dx * dx + dy * dy;
+        const i8 in = ((std::int32_t(j) + lanes) < std::int32_t(e)) & (r2 < support2) & (r2 > 0.0f);
+        const f8 r = simd::sqrt(r2), q = r * inv_h, t = 2.0f - q;
+        const f8 gw = simd::keep(in, q < 1.0f ? g1k * (-3.0f + 2.25f * q) : g2k * t * t / r);
+        const f8 fp = -c.mass * pri * gw;
+        const f8 fv = wall_k * (vxi * dx + vyi * dy) / (r2 + c.eps2) * gw;
+        bax += (fp + fv) * dx;
+        bay += (fp + fv) * dy;
+      }
+    }
+    c.ax[i] = (simd::sum(ax) + simd::sum(bax)) + c.gx;
+    c.ay[i] = (simd::sum(ay) + simd::sum(bay)) + c.gy;
+  }
+}
+
+template <class F>
+void for_blocks(std::uint32_t n, F&& f) {
+  const std::int64_t blocks = (std::int64_t(n) + kBlock - 1) / kBlock;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t b = 0; b < blocks; ++b) {
+    const std::uint32_t lo = std::uint32_t(b) * kBlock;
+    f(std::uint32_t(b), lo, std::min(n, lo + kBlock));
+  }
+}
+
+}  // namespace
+
+// -----------------------------------------------------------------------------------------------
+
+Solver::Solver(const SceneDesc& scene, SolverOptions options)
+    : scene_(scene), options_(options), physics_(scene.physics), kernel_(options.smoothing_ratio * scene.spacing) {
+  FS_ASSERT(validate(scene).ok(), "Solver needs a validated scene");
+  const float dx = scene_.spacing;
+
+  // Mass so that a full lattice at spacing dx sums to exactly ρ0.
+  float lattice = 0.0f;
+  for (int i = -3; i <= 3; ++i)
+    for (int j = -3; j <= 3; ++j) lattice += kernel_.W(dx * std::sqrt(float(i * i + j * j)));
+  mass_ = physics_.rest_density / lattice;
+
+  for (const Obstacle& o : scene_.obstacles) {
+    obstacle_polys_.push_back(o.points);
+    obstacle_bounds_.push_back(core::bounds(o.points));
+  }
+
+  const float band = (kBoundaryLayers + 1) * dx;
+  const Box2 domain{{scene_.container.lo.x - band, scene_.container.lo.y - band},
+                    {scene_.container.hi.x + band, scene_.container.hi.y + band}};
+  grid_.configure(domain, kernel_.support());
+  bgrid_.configure(domain, kernel_.support());
+
+  build_boundary();
+  seed_fluid();
+
+  // Speed of sound from the scene's scale: the fastest expected speed is free fall over the
+  // fluid's height, or what the user's tools impose; c = 10 v keeps density errors near 1%.
+  float top = scene_.container.lo.y;
+  for (std::uint32_t i = 0; i < n_; ++i) top = std::max(top, y_[i]);
+  const float g = std::sqrt(core::dot(physics_.gravity, physics_.gravity));
+  const float height = std::max(top - scene_.container.lo.y, dx);
+  const float v_ref = std::max({std::sqrt(2.0f * g * height), physics_.expected_speed, 0.1f});
+  c_ = 10.0f * v_ref;
+  tait_b_ = physics_.rest_density * c_ * c_ / 7.0f;
+
+  for (std::uint32_t i = 0; i < n_; ++i)
+    max_speed_ = std::max(max_speed_, std::sqrt(vx_[i] * vx_[i] + vy_[i] * vy_[i]));
+}
+
+void Solver::build_boundary() {
+  const float dx = scene_.spacing;
+  const Box2 c = scene_.container;
+  // Container: kBoundaryLayers lattice layers outside each wall, corners included. The wall
+  // surface lies half a spacing beyond the innermost layer's centres.
+  auto axis = [&](float lo, float hi) {
+    std::vector<float> v;
+    for (int k = kBoundaryLayers - 1; k >= 0; --k) v.push_back(lo - (k + 0.5f) * dx);
+    const int inner = int(std::floor((hi - lo) / dx + 1e-3f));  // whole spacings that fit
+    for (int k = 0; k < inner; ++k) v.push_back(lo + (k + 0.5f) * dx);
+    for (int k = 0; k < kBoundaryLayers; ++k) v.push_back(hi + (k + 0.5f) * dx);
+    return v;
+  };
+  const std::vector<float> xs = axis(c.lo.x, c.hi.x), ys = axis(c.lo.y, c.hi.y);
+  std::vector<float> bx, by;
+  for (float yy : ys)
+    for (float xx : xs)
+      if (xx < c.lo.x || xx > c.hi.x || yy < c.lo.y || yy > c.hi.y) {
+        bx.push_back(xx);
+        by.push_back(yy);
+      }
+  // Obstacles: lattice points inside within a band of kBoundaryLayers spacings, plus samples on
+  // the outline where the lattice misses it (thin features).
+  for (const auto& poly : obstacle_polys_) {
+    const Box2 b = core::bounds(poly);
+    const std::size_t first = bx.size();
+    const int i0 = int(std::floor((b.lo.x - c.lo.x) / dx)) - 1;
+    const int i1 = int(std::ceil((b.hi.x - c.lo.x) / dx)) + 1;
+    const int j0 = int(std::floor((b.lo.y - c.lo.y) / dx)) - 1;
+    const int j1 = int(std::ceil((b.hi.y - c.lo.y) / dx)) + 1;
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) {
+        const Vec2 p{c.lo.x + (i + 0.5f) * dx, c.lo.y + (j + 0.5f) * dx};
+        if (!core::inside(poly, p)) continue;
+        const Vec2 q = core::closest_on_boundary(poly, p);
+        if (core::length(p - q) > kBoundaryLayers * dx) continue;
+        bx.push_back(p.x);
+        by.push_back(p.y);
+      }
+    for (std::size_t e = 0; e < poly.size(); ++e) {
+      const Vec2 a = poly[e], d = poly[(e + 1) % poly.size()] - a;
+      const int steps = std::max(1, int(std::ceil(core::length(d) / dx)));
+      for (int s = 0; s < steps; ++s) {
+        const Vec2 p = a + d * (float(s) / float(steps));
+        bool covered = false;
+        for (std::size_t k = first; k < bx.size() && !covered; ++k) {
+          const float ddx = bx[k] - p.x, ddy = by[k] - p.y;
+          covered = ddx * ddx + ddy * ddy < 0.5625f * dx * dx;
+        }
+        if (!covered) {
+          bx.push_back(p.x);
+          by.push_back(p.y);
+        }
+      }
+    }
+  }
+  nb_ = std::uint32_t(bx.size());
+  std::vector<std::uint32_t> keys;
+  bgrid_.sort(bx.data(), by.data(), nb_, keys);
+  bx_.assign(nb_ + kPad, 0.0f);
+  by_.assign(nb_ + kPad, 0.0f);
+  const auto order = bgrid_.order();
+  for (std::uint32_t k = 0; k < nb_; ++k) {
+    bx_[k] = bx[order[k]];
+    by_[k] = by[order[k]];
+  }
+}
+
+void Solver::seed_fluid() {
+  const float dx = scene_.spacing;
+  const Box2 c = scene_.container;
+  const float gap = 0.5f * dx;
+  std::unordered_set<std::uint64_t> taken;
+  std::vector<float> xs, ys;
+  std::vector<std::uint32_t> colors;
+  auto try_add = [&](int i, int j, Rgba8 color, auto&& accept) {
+    const Vec2 p{c.lo.x + (i + 0.5f) * dx, c.lo.y + (j + 0.5f) * dx};
+    if (!c.contains(p) || !accept(p)) return;
+    for (const auto& poly : obstacle_polys_)
+      if (core::inside(poly, p) || core::length(core::closest_on_boundary(poly, p) - p) < gap)
+        return;
+    if (!taken.insert((std::uint64_t(std::uint32_t(i)) << 32) | std::uint32_t(j)).second) return;
+    xs.push_back(p.x);
+    ys.push_back(p.y);
+    colors.push_back(color.packed());
+  };
+  auto lattice_range = [&](Box2 b, auto&& accept, Rgba8 color) {
+    const int i0 = std::max(0, int(std::floor((b.lo.x - c.lo.x) / dx - 0.5f)));
+    const int i1 = int(std::ceil((b.hi.x - c.lo.x) / dx));
+    const int j0 = std::max(0, int(std::floor((b.lo.y - c.lo.y) / dx - 0.5f)));
+    const int j1 = int(std::ceil((b.hi.y - c.lo.y) / dx));
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) try_add(i, j, color, accept);
+  };
+  for (const FluidBlock& blk : scene_.blocks)
+    lattice_range(blk.box, [&](Vec2 p) {
+      return p.x >= blk.box.lo.x && p.x < blk.box.hi.x && p.y >= blk.box.lo.y && p.y < blk.box.hi.y;
+    }, blk.color);
+  for (const FluidPolygon& fp : scene_.polygons)
+    lattice_range(core::bounds(fp.points), [&](Vec2 p) { return core::inside(fp.points, p); },
+                  fp.color);
+
+  n_ = std::uint32_t(xs.size());
+  const std::size_t cap = n_ + kPad;
+  x_.assign(cap, 0.0f);
+  y_.assign(cap, 0.0f);
+  vx_.assign(cap, 0.0f);
+  vy_.assign(cap, 0.0f);
+  ax_.assign(cap, 0.0f);
+  ay_.assign(cap, 0.0f);
+  rho_.assign(cap, physics_.rest_density);
+  pr_.assign(cap, 0.0f);
+  rgba_.assign(cap, 0u);
+  id_.assign(cap, 0u);
+  scratch_u32_.assign(cap, 0u);
+  for (std::uint32_t i = 0; i < n_; ++i) {
+    x_[i] = xs[i];
+    y_[i] = ys[i];
+    id_[i] = i;
+    rgba_[i] = colors[i];
+    if (scene_.stripes.enabled) {
+      const auto& sc = scene_.stripes.colors;
+      const auto band = std::size_t(std::max(0.0f, (ys[i] - c.lo.y) / scene_.stripes.width));
+      rgba_[i] = sc[band % sc.size()].packed();
+    }
+  }
+}
+
+void Solver::write_padding() {
+  for (std::uint32_t k = n_; k < n_ + kPad; ++k) {
+    x_[k] = y_[k] = vx_[k] = vy_[k] = pr_[k] = 0.0f;
+    rho_[k] = physics_.rest_density;
+  }
+}
+
+void Solver::sort_particles() {
+  grid_.sort(x_.data(), y_.data(), n_, scratch_u32_);
+  const std::uint32_t* order = grid_.order().data();
+  const std::int64_t n = n_;
+  // Gather every field in one parallel pass. Floats go through the acceleration arrays (they are
+  // recomputed every step) and rho/pr as scratch; the u32 fields through one scratch array.
+#pragma omp parallel
+  {
+#pragma omp for schedule(static) nowait
+    for (std::int64_t k = 0; k < n; ++k) {
+      const std::uint32_t o = order[k];
+      ax_[k] = x_[o], ay_[k] = y_[o], rho_[k] = vx_[o], pr_[k] = vy_[o];
+    }
+  }
+  x_.swap(ax_), y_.swap(ay_), vx_.swap(rho_), vy_.swap(pr_);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < n; ++k) scratch_u32_[k] = rgba_[order[k]];
+  rgba_.swap(scratch_u32_);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < n; ++k) scratch_u32_[k] = id_[order[k]];
+  id_.swap(scratch_u32_);
+  write_padding();
+}
+
+void Solver::compute_density() {
+  Ctx c{};
+  c.x = x_.data(), c.y = y_.data(), c.bx = bx_.data(), c.by = by_.data();
+  c.grid = &grid_, c.bgrid = &bgrid_;
+  c.inv_h = 1.0f / kernel_.h, c.support2 = kernel_.support() * kernel_.support();
+  c.sigma = kernel_.sigma, c.mass = mass_, c.rho0 = physics_.rest_density, c.tait_b = tait_b_;
+  c.out_rho = rho_.data(), c.out_pr = pr_.data();
+  const bool use_simd = options_.path == KernelPath::kSimd;
+  for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
+    use_simd ? density_simd(c, lo, hi) : density_scalar(c, lo, hi);
+  });
+}
+
+void Solver::compute_forces() {
+  Ctx c{};
+  c.x = x_.data(), c.y = y_.data(), c.vx = vx_.data(), c.vy = vy_.data();
+  c.rho = rho_.data(), c.pr = pr_.data(), c.bx = bx_.data(), c.by = by_.data();
+  c.grid = &grid_, c.bgrid = &bgrid_;
+  c.inv_h = 1.0f / kernel_.h, c.support2 = kernel_.support() * kernel_.support();
+  c.sigma = kernel_.sigma, c.mass = mass_;
+  // Laminar viscosity (Morris 1997 form): a = 2(d+2) ν Σ m/ρ_j (v_ij·x_ij)/(r² + 0.01h²) ∇W,
+  // with ν = user viscosity + artificial viscosity α h c / 8 (Monaghan, 2D equivalence).
+  const float nu = physics_.viscosity + physics_.artificial_viscosity * kernel_.h * c_ / 8.0f;
+  c.visc_k = 8.0f * nu * mass_;
+  c.wall_visc_k = physics_.wall_friction * c.visc_k;
+  c.eps2 = 0.01f * kernel_.h * kernel_.h;
+  c.gx = physics_.gravity.x, c.gy = physics_.gravity.y;
+  c.ax = ax_.data(), c.ay = ay_.data();
+  const bool use_simd = options_.path == KernelPath::kSimd;
+  for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
+    use_simd ? forces_simd(c, lo, hi) : forces_scalar(c, lo, hi);
+  });
+  if (!forces_.empty()) {
+    const ForceContext fc{n_, x_.data(), y_.data(), vx_.data(), vy_.data(), rho_.data(),
+                          id_.data(), ax_.data(), ay_.data(), time_};
+    for (auto& [handle, f] : forces_) f(fc);
+  }
+  // Largest acceleration, per block then in block order.
+  const std::uint32_t blocks = (n_ + kBlock - 1) / kBlock;
+  block_max_.assign(blocks, 0.0f);
+  for_blocks(n_, [&](std::uint32_t b, std::uint32_t lo, std::uint32_t hi) {
+    float m = 0.0f;
+    for (std::uint32_t i = lo; i < hi; ++i) m = std::max(m, ax_[i] * ax_[i] + ay_[i] * ay_[i]);
+    block_max_[b] = m;
+  });
+  float m = 0.0f;
+  for (float v : block_max_) m = std::max(m, v);
+  max_accel_ = std::sqrt(m);
+}
+
+double Solver::choose_dt(double max_dt) const {
+  const float h = kernel_.h;
+  const float nu = physics_.viscosity + physics_.artificial_viscosity * h * c_ / 8.0f;
+  double dt = options_.cfl * scene_.spacing / (c_ + max_speed_);                       // CFL
+  if (max_accel_ > 0) dt = std::min(dt, 0.25 * std::sqrt(h / max_accel_)); // force
+  if (nu > 0) dt = std::min(dt, 0.125 * h * h / nu);                      // viscosity
+  if (dt >= max_dt) return max_dt;
+  // Split the remaining interval evenly rather than leaving a sliver at its end.
+  const double pieces = std::ceil(max_dt / dt);
+  return max_dt / pieces;
+}
+
+void Solver::integrate(float dt) {
+  const Box2 box = scene_.container;
+  const float gap = kWallGap * scene_.spacing;
+  const Box2 inner{{box.lo.x + gap, box.lo.y + gap}, {box.hi.x - gap, box.hi.y - gap}};
+  const std::uint32_t blocks = (n_ + kBlock - 1) / kBlock;
+  block_max_.assign(blocks, 0.0f);
+  const float keep = damping_tau_ > 0 ? 1.0f / (1.0f + dt / damping_tau_) : 1.0f;
+  for_blocks(n_, [&](std::uint32_t b, std::uint32_t lo, std::uint32_t hi) {
+    float vmax2 = 0.0f;
+    for (std::uint32_t i = lo; i < hi; ++i) {
+      // Symplectic Euler: v ← v + dt a, x ← x + dt v.
+      float vx = (vx_[i] + dt * ax_[i]) * keep, vy = (vy_[i] + dt * ay_[i]) * keep;
+      const Vec2 from{x_[i], y_[i]};
+      Vec2 p{from.x + dt * vx, from.y + dt * vy};
+      // Obstacles: stop at the first crossing of the path, drop the velocity into the surface.
+      for (std::size_t o = 0; o < obstacle_polys_.size(); ++o) {
+        const Box2& ob = obstacle_bounds_[o];
+        if (std::max(from.x, p.x) < ob.lo.x || std::min(from.x, p.x) > ob.hi.x ||
+            std::max(from.y, p.y) < ob.lo.y || std::min(from.y, p.y) > ob.hi.y)
+          continue;
+        const auto& poly = obstacle_polys_[o];
+        if (auto hit = core::first_crossing(poly, from, p)) {
+          p = from + (p - from) * hit->t + hit->normal * gap;
+          const float vn = vx * hit->normal.x + vy * hit->normal.y;
+          if (vn < 0) vx -= vn * hit->normal.x, vy -= vn * hit->normal.y;
+        }
+        if (core::inside(poly, p)) {  // started inside (e.g. numerical contact): push out
+          const Vec2 q = core::closest_on_boundary(poly, p);
+          Vec2 out = q - p;
+          const float len = core::length(out);
+          out = len > 0 ? out * (1.0f / len) : Vec2{0, 1};
+          p = q + out * gap;
+          const float vn = vx * out.x + vy * out.y;
+          if (vn < 0) vx -= vn * out.x, vy -= vn * out.y;
+        }
+      }
+      // Container: clamp into the box, keep only the velocity away from the wall.
+      if (p.x < inner.lo.x) p.x = inner.lo.x, vx = std::max(vx, 0.0f);
+      if (p.x > inner.hi.x) p.x = inner.hi.x, vx = std::min(vx, 0.0f);
+      if (p.y < inner.lo.y) p.y = inner.lo.y, vy = std::max(vy, 0.0f);
+      if (p.y > inner.hi.y) p.y = inner.hi.y, vy = std::min(vy, 0.0f);
+      x_[i] = p.x, y_[i] = p.y, vx_[i] = vx, vy_[i] = vy;
+      vmax2 = std::max(vmax2, vx * vx + vy * vy);
+    }
+    block_max_[b] = vmax2;
+  });
+  float m = 0.0f;
+  for (float v : block_max_) m = std::max(m, v);
+  max_speed_ = std::sqrt(m);
+}
+
+double Solver::step(double max_dt) {
+  const double t0 = omp_get_wtime();
+  sort_particles();
+  const double ts = omp_get_wtime();
+  compute_density();
+  const double t1 = omp_get_wtime();
+  compute_forces();
+  const double t2 = omp_get_wtime();
+  const double dt = choose_dt(max_dt);
+  integrate(float(dt));
+  const double t3 = omp_get_wtime();
+  times_.sort += ts - t0;
+  times_.density += t1 - ts;
+  times_.forces += t2 - t1;
+  times_.integrate += t3 - t2;
+  time_ += dt;
+  ++steps_;
+  return dt;
+}
+
+void Solver::advance_to(double t_end) {
+  while (time_ < t_end) {
+    const double remaining = t_end - time_;
+    if (remaining < 1e-12) {
+      time_ = t_end;
+      break;
+    }
+    step(remaining);
+  }
+}
+
+void Solver::settle(double seconds, double tau) {
+  damping_tau_ = float(tau);
+  advance_to(time_ + seconds);
+  damping_tau_ = 0;
+  std::fill(vx_.begin(), vx_.end(), 0.0f);
+  std::fill(vy_.begin(), vy_.end(), 0.0f);
+  max_speed_ = 0;
+  time_ = 0;
+  steps_ = 0;
+}
+
+int Solver::add_external_force(ExternalForce f) {
+  forces_.emplace_back(next_force_handle_, std::move(f));
+  return next_force_handle_++;
+}
+
+void Solver::remove_external_force(int handle) {
+  std::erase_if(forces_, [&](const auto& p) { return p.first == handle; });
+}
+
+float Solver::pressure(std::uint32_t i) const {
+  const float r = rho_[i] / physics_.rest_density;
+  const float r2 = r * r, r4 = r2 * r2;
+  return std::max(0.0f, tait_b_ * (r4 * r2 * r - 1.0f));
+}
+
+core::ParticleView2D Solver::view() const {
+  return {n_, x_.data(), y_.data(), rgba_.data(), scene_.spacing};
+}
+
+core::SolidsView2D Solver::solids() const { return {scene_.container, obstacle_polys_}; }
+
+std::uint64_t Solver::state_hash() const {
+  core::Hasher h;
+  h.value(n_);
+  h.value(time_);
+  h.span(x());
+  h.span(y());
+  h.span(vx());
+  h.span(vy());
+  h.span(rgba());
+  h.span(id());
+  return h.digest();
+}
+
+std::size_t Solver::bytes_per_particle() const {
+  // x y vx vy ax ay rho pr (float) + rgba id scratch (u32) + the grid's permutation.
+  return 8 * sizeof(float) + 3 * sizeof(std::uint32_t) + core::UniformGrid::bytes_per_point();
+}
+
+}  // namespace flowsculpt::sph2d

@@ -1,0 +1,151 @@
+#pragma once
+/// The 2D weakly compressible SPH liquid of seed 000 §4 (eq. 1):
+///   ρ Dv/Dt = F_pressure + F_viscosity + ρ g + F_externals.
+/// Density by summation, Tait equation of state, symmetric pressure force, laminar viscosity
+/// (live parameter), gravity, and an external-force hook that tools write into. Boundaries are
+/// lattice boundary particles (mirrored pressure) plus a geometric guard that keeps every
+/// particle inside the container and outside obstacles at any speed.
+///
+/// Data: structure of arrays, reordered by grid cell every step (stable counting sort); inner
+/// loops over contiguous 3-cell row ranges in fixed-width 8-lane SIMD. Deterministic: the same
+/// scene gives bit-identical state after N steps for any thread count.
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "core/frame_view.hpp"
+#include "core/grid.hpp"
+#include "sph2d/kernel.hpp"
+#include "sph2d/scene.hpp"
+
+namespace flowsculpt::sph2d {
+
+/// Which implementation of the neighbour loops runs.
+enum class KernelPath {
+  kSimd,    ///< 8-lane vectorized kernels (default)
+  kScalar,  ///< plain scalar reference loops (for testing the SIMD path)
+};
+
+struct SolverOptions {
+  KernelPath path = KernelPath::kSimd;
+  float cfl = 0.4f;  ///< Courant number for dt ≤ cfl·dx/(c + v_max), 0.05..0.5
+  /// Smoothing length over particle spacing, h/dx, 1..1.5 (support 2h must stay ≤ 3 dx).
+  float smoothing_ratio = 1.0f;
+};
+
+/// What an external-force hook sees: the particles in the solver's current order, and the
+/// acceleration arrays it adds to [m/s²] (force per unit mass: F_externals / ρ of eq. 1).
+struct ForceContext {
+  std::uint32_t count;
+  const float* x;
+  const float* y;
+  const float* vx;
+  const float* vy;
+  const float* density;  ///< ρ [kg/m³]
+  const std::uint32_t* id;
+  float* ax;
+  float* ay;
+  double time;  ///< simulated time [s]
+};
+using ExternalForce = std::function<void(const ForceContext&)>;
+
+/// Wall time spent in each phase of step() since construction [s] (for the benchmark).
+struct PhaseTimes {
+  double sort = 0, density = 0, forces = 0, integrate = 0;
+};
+
+class Solver {
+ public:
+  /// Builds the particles of a validated scene (see validate()).
+  explicit Solver(const SceneDesc& scene, SolverOptions options = {});
+
+  /// Advances by one adaptive substep of at most max_dt [s]; returns the dt taken.
+  double step(double max_dt);
+  /// Substeps until the simulated time reaches t_end exactly. The substep sizes are decided from
+  /// the state (CFL, viscosity and force conditions), never from wall time.
+  void advance_to(double t_end);
+
+  /// Prepares a resting initial condition: runs `seconds` of simulation with strong velocity
+  /// damping (time constant tau [s]) so the fluid settles into hydrostatic equilibrium, then
+  /// zeroes velocities and restarts the clock at t = 0. Scenes ask for it with "settle".
+  void settle(double seconds, double tau = 0.01);
+
+  /// Adds an external force hook (eq. 1, F_externals); returns its handle for removal.
+  int add_external_force(ExternalForce f);
+  void remove_external_force(int handle);
+
+  /// Live physical parameters (viscosity may change between steps).
+  Physics& physics() { return physics_; }
+  const Physics& physics() const { return physics_; }
+
+  // --- read-only state -----------------------------------------------------------------------
+  std::uint32_t count() const { return n_; }
+  double time() const { return time_; }
+  std::uint64_t steps() const { return steps_; }
+  std::span<const float> x() const { return {x_.data(), n_}; }
+  std::span<const float> y() const { return {y_.data(), n_}; }
+  std::span<const float> vx() const { return {vx_.data(), n_}; }
+  std::span<const float> vy() const { return {vy_.data(), n_}; }
+  /// Density [kg/m³] computed in the last step (before its position update).
+  std::span<const float> density() const { return {rho_.data(), n_}; }
+  std::span<const std::uint32_t> rgba() const { return {rgba_.data(), n_}; }
+  std::span<const std::uint32_t> id() const { return {id_.data(), n_}; }
+  /// Pressure of particle i from the Tait equation [Pa].
+  float pressure(std::uint32_t i) const;
+  std::span<const float> boundary_x() const { return {bx_.data(), nb_}; }
+  std::span<const float> boundary_y() const { return {by_.data(), nb_}; }
+
+  const SceneDesc& scene() const { return scene_; }
+  const CubicSpline2D& kernel() const { return kernel_; }
+  float particle_mass() const { return mass_; }
+  float sound_speed() const { return c_; }
+  float spacing() const { return scene_.spacing; }
+  const PhaseTimes& phase_times() const { return times_; }
+
+  core::ParticleView2D view() const;
+  core::SolidsView2D solids() const;
+
+  /// FNV-1a hash of positions, velocities, colours, ids and time: equal hashes mean equal state.
+  std::uint64_t state_hash() const;
+  /// Bytes of per-particle solver state (all arrays that step() touches, incl. grid and scratch).
+  std::size_t bytes_per_particle() const;
+
+ private:
+  void build_boundary();
+  void seed_fluid();
+  void sort_particles();
+  void compute_density();
+  void compute_forces();
+  double choose_dt(double max_dt) const;
+  void integrate(float dt);
+  void write_padding();
+
+  SceneDesc scene_;
+  SolverOptions options_;
+  Physics physics_;
+  CubicSpline2D kernel_;
+  float mass_ = 0, c_ = 0, tait_b_ = 0;
+  std::uint32_t n_ = 0, nb_ = 0;
+  double time_ = 0;
+  std::uint64_t steps_ = 0;
+  float max_speed_ = 0, max_accel_ = 0;
+  float damping_tau_ = 0;  // > 0 only while settling
+
+  // Fluid particles (hot: x..pr; cold: rgba, id). Each array has kPad extra entries.
+  std::vector<float> x_, y_, vx_, vy_, ax_, ay_, rho_, pr_;
+  std::vector<std::uint32_t> rgba_, id_, scratch_u32_;
+  // Boundary particles, sorted once by cell.
+  std::vector<float> bx_, by_;
+  core::UniformGrid grid_, bgrid_;
+
+  std::vector<std::vector<Vec2>> obstacle_polys_;
+  std::vector<Box2> obstacle_bounds_;
+  std::vector<float> block_max_;  // per-block reductions, combined in block order
+
+  PhaseTimes times_;
+  std::vector<std::pair<int, ExternalForce>> forces_;
+  int next_force_handle_ = 1;
+};
+
+}  // namespace flowsculpt::sph2d

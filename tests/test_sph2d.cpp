@@ -1,0 +1,251 @@
+// Physics of the 2D SPH liquid against analytic answers and experiment (seed 000 §4, eq. 1).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "core/parallel.hpp"
+#include "core/polygon.hpp"
+#include "sph2d/analysis.hpp"
+#include "sph2d/kernel.hpp"
+#include "sph2d/solver.hpp"
+
+using namespace flowsculpt;
+using sph2d::Solver;
+
+namespace {
+
+sph2d::SceneDesc dam_break(float a, int per_a) {
+  sph2d::SceneDesc s;
+  s.name = "dambreak";
+  s.container = {{0, 0}, {5 * a, 3 * a}};
+  s.spacing = a / float(per_a);
+  s.blocks.push_back({{{0, 0}, {a, 2 * a}}});
+  return s;
+}
+
+sph2d::SceneDesc tank(float width, float depth, float dx) {
+  sph2d::SceneDesc s;
+  s.name = "tank";
+  s.container = {{0, 0}, {width, depth * 1.5f}};
+  s.spacing = dx;
+  s.blocks.push_back({{{0, 0}, {width, depth}}});
+  return s;
+}
+
+}  // namespace
+
+TEST(Kernel, IntegratesToOne) {
+  const sph2d::CubicSpline2D k(0.01f);
+  const double step = k.h / 200.0;
+  double sum = 0;
+  for (double x = -2 * k.h; x <= 2 * k.h; x += step)
+    for (double y = -2 * k.h; y <= 2 * k.h; y += step) sum += k.W(float(std::hypot(x, y)));
+  EXPECT_NEAR(sum * step * step, 1.0, 2e-3);
+}
+
+TEST(Kernel, GradientMatchesFiniteDifferenceAndIsAntisymmetric) {
+  const sph2d::CubicSpline2D k(0.02f);
+  for (float r = 0.001f; r < 0.04f; r += 0.0013f) {
+    const float e = 1e-5f;
+    const float fd = (k.W(r + e) - k.W(r - e)) / (2 * e);
+    EXPECT_NEAR(k.dWdr(r), fd, 2e-2f * std::abs(k.dWdr(0.02f))) << "r=" << r;
+  }
+  // ∇W(r⃗) = dW/dr r⃗/|r⃗| is odd: the sum over a symmetric lattice vanishes.
+  double gx = 0, gy = 0;
+  for (int i = -3; i <= 3; ++i)
+    for (int j = -3; j <= 3; ++j) {
+      const float rx = i * 0.013f, ry = j * 0.013f, r = std::hypot(rx, ry);
+      if (r == 0) continue;
+      gx += k.dWdr(r) * rx / r;
+      gy += k.dWdr(r) * ry / r;
+    }
+  EXPECT_NEAR(gx, 0.0, 1e-6);
+  EXPECT_NEAR(gy, 0.0, 1e-6);
+  EXPECT_EQ(k.W(2.0f * k.h), 0.0f);
+  EXPECT_EQ(k.dWdr(2.0f * k.h), 0.0f);
+}
+
+TEST(Solver, RestLatticeHasRestDensity) {
+  Solver s(tank(0.2f, 0.1f, 0.005f));
+  (void)s.step(1e-6);  // computes densities
+  // An interior particle of the initial lattice has exactly ρ0 (mass calibration).
+  const auto x = s.x(), y = s.y(), rho = s.density();
+  int checked = 0;
+  for (std::uint32_t i = 0; i < s.count(); ++i)
+    if (x[i] > 0.05f && x[i] < 0.15f && y[i] > 0.03f && y[i] < 0.07f) {
+      EXPECT_NEAR(rho[i], 1000.0f, 1.0f);
+      ++checked;
+    }
+  EXPECT_GT(checked, 50);
+}
+
+TEST(Solver, HydrostaticTankPressureAndRest) {
+  const float dx = 0.004f, depth = 0.1f, width = 0.2f;
+  Solver s(tank(width, depth, dx));
+  s.settle(2.0, 0.05);  // damped settling into hydrostatic equilibrium; then the clock starts
+  const auto n = s.count();
+  std::vector<float> x0(s.x().begin(), s.x().end()), y0(s.y().begin(), s.y().end());
+  std::vector<std::uint32_t> id0(s.id().begin(), s.id().end());
+  s.advance_to(5.0);
+
+  // Drift over 5 s of free (undamped) evolution. The bulk stays put: the mean displacement is
+  // under 0.1 spacing and 95% of particles move less than half a spacing. (Free-surface
+  // particles carry no pressure and may creep along the surface by up to ~1 spacing.)
+  std::vector<float> px(n), py(n);
+  for (std::uint32_t i = 0; i < n; ++i) px[id0[i]] = x0[i], py[id0[i]] = y0[i];
+  std::vector<float> d(n);
+  double mean = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t k = s.id()[i];
+    d[i] = std::hypot(s.x()[i] - px[k], s.y()[i] - py[k]) / dx;
+    mean += d[i] / n;
+  }
+  std::sort(d.begin(), d.end());
+  EXPECT_LT(mean, 0.1) << "mean drift in spacings";
+  EXPECT_LT(d[n * 95 / 100], 0.5f) << "95th percentile drift in spacings";
+  EXPECT_LT(d[n - 1], 1.5f) << "largest drift in spacings";
+  EXPECT_LT(sph2d::kinetic_energy(s), 1e-6) << "the tank comes to rest";
+
+  // Pressure at depth within 3% of ρ g h, h measured from the free surface (half a spacing
+  // above the top particle centres).
+  const float surface = *std::max_element(s.y().begin(), s.y().end()) + 0.5f * dx;
+  for (float frac : {0.25f, 0.5f, 0.75f}) {
+    const float yprobe = surface - frac * depth;
+    const float p = sph2d::mean_pressure_at(s, yprobe, 0.25f * width, 0.75f * width);
+    const float expected = 1000.0f * 9.81f * (surface - yprobe);
+    EXPECT_NEAR(p, expected, 0.03f * expected) << "depth " << frac << " of the tank";
+  }
+  EXPECT_EQ(sph2d::count_escaped_or_invalid(s), 0u);
+}
+
+TEST(Solver, ConservesParticlesAndMass) {
+  Solver s(dam_break(0.1f, 20));
+  const auto n = s.count();
+  const double mass = n * double(s.particle_mass());
+  s.advance_to(0.3);
+  ASSERT_EQ(s.count(), n);
+  EXPECT_EQ(s.count() * double(s.particle_mass()), mass);
+  std::set<std::uint32_t> ids(s.id().begin(), s.id().end());
+  EXPECT_EQ(ids.size(), n);  // every particle once: the reordering is a permutation
+  EXPECT_EQ(*ids.rbegin(), n - 1);
+}
+
+TEST(Solver, DamBreakMatchesMartinMoyce) {
+  const float a = 0.25f;
+  Solver s(dam_break(a, 40));
+  const float scale = std::sqrt(2.0f * 9.81f / a);  // T = t √(2g/a)
+  std::vector<float> T, Z;
+  for (int f = 1; f <= 100; ++f) {
+    const double t = f * (3.0 / scale) / 100;
+    s.advance_to(t);
+    T.push_back(float(t * scale));
+    Z.push_back(sph2d::front_x(s) / a);
+  }
+  const auto e = sph2d::martin_moyce_error(T, Z);
+  EXPECT_LE(e.rms_relative, 0.08f) << "shift " << e.shift;
+  EXPECT_LE(e.shift, 0.2f);
+  EXPECT_GT(Z.back(), 3.0f);  // the front really travelled
+  EXPECT_EQ(sph2d::count_escaped_or_invalid(s), 0u);
+}
+
+TEST(Solver, BitIdenticalForOneAndTwoThreads) {
+  auto run = [](int threads) {
+    core::set_thread_count(threads);
+    Solver s(dam_break(0.1f, 25));
+    for (int k = 0; k < 300; ++k) (void)s.step(1.0);
+    core::set_thread_count(0);
+    return s.state_hash();
+  };
+  const auto h1 = run(1), h2 = run(2);
+  EXPECT_EQ(h1, h2);
+  EXPECT_EQ(run(1), h1);  // and repeatable
+}
+
+TEST(Solver, SimdPathAgreesWithScalarReference) {
+  sph2d::SceneDesc scene = dam_break(0.1f, 20);
+  Solver simd(scene, {sph2d::KernelPath::kSimd});
+  Solver scalar(scene, {sph2d::KernelPath::kScalar});
+  for (int k = 0; k < 40; ++k) {
+    const double dt = simd.step(1.0);
+    EXPECT_EQ(scalar.step(1.0), dt);
+  }
+  float worst = 0, worst_rho = 0;
+  for (std::uint32_t i = 0; i < simd.count(); ++i) {
+    ASSERT_EQ(simd.id()[i], scalar.id()[i]);
+    worst = std::max(worst, std::hypot(simd.x()[i] - scalar.x()[i], simd.y()[i] - scalar.y()[i]));
+    worst_rho = std::max(worst_rho, std::abs(simd.density()[i] - scalar.density()[i]));
+  }
+  EXPECT_LT(worst, 1e-4f * scene.spacing);
+  EXPECT_LT(worst_rho, 0.05f);  // kg/m³, of 1000
+}
+
+TEST(Solver, ViolentSceneStaysFiniteAndContained) {
+  // A tall column dropped into a small box: 10,000 steps, no NaN, nothing escapes.
+  sph2d::SceneDesc s;
+  s.container = {{0, 0}, {0.3f, 0.3f}};
+  s.spacing = 0.006f;
+  s.blocks.push_back({{{0.0f, 0.15f}, {0.12f, 0.3f}}});
+  s.physics.gravity = {0, -30.0f};
+  Solver sol(s);
+  for (int k = 0; k < 10000; ++k) {
+    (void)sol.step(1.0);
+    if (k % 500 == 0) ASSERT_EQ(sph2d::count_escaped_or_invalid(sol), 0u) << "step " << k;
+  }
+  EXPECT_EQ(sph2d::count_escaped_or_invalid(sol), 0u);
+}
+
+TEST(Solver, NothingLeaksThroughAThinObstacle) {
+  // Fast fluid (strong gravity) falls onto a sliver of a wedge; no particle may ever be inside.
+  sph2d::SceneDesc s;
+  s.container = {{0, 0}, {0.4f, 0.4f}};
+  s.spacing = 0.005f;
+  s.blocks.push_back({{{0.1f, 0.25f}, {0.3f, 0.4f}}});
+  s.obstacles.push_back({{{0.05f, 0.12f}, {0.35f, 0.10f}, {0.35f, 0.102f}}});
+  s.physics.gravity = {0, -50.0f};
+  Solver sol(s);
+  const auto& poly = s.obstacles[0].points;
+  for (int k = 0; k < 3000; ++k) {
+    (void)sol.step(1.0);
+    for (std::uint32_t i = 0; i < sol.count(); ++i)
+      ASSERT_FALSE(core::inside(poly, {sol.x()[i], sol.y()[i]})) << "step " << k;
+  }
+  EXPECT_EQ(sph2d::count_escaped_or_invalid(sol), 0u);
+}
+
+TEST(Solver, ViscosityIsLiveAndDampsMotion) {
+  auto energy_after = [](float nu) {
+    Solver s(dam_break(0.1f, 20));
+    s.advance_to(0.1);
+    s.physics().viscosity = nu;  // the viscosity command changes it mid-run
+    s.advance_to(0.4);
+    return sph2d::kinetic_energy(s);
+  };
+  const double low = energy_after(1e-6f), high = energy_after(0.05f);
+  EXPECT_LT(high, 0.7 * low);
+}
+
+TEST(Solver, ExternalForceHookPushesFluid) {
+  sph2d::SceneDesc scene = tank(0.2f, 0.05f, 0.005f);
+  scene.physics.gravity = {0, 0};
+  Solver s(scene);
+  s.add_external_force([](const sph2d::ForceContext& c) {
+    for (std::uint32_t i = 0; i < c.count; ++i) c.ax[i] += 2.0f;  // 2 m/s² to the right
+  });
+  s.advance_to(0.05);
+  double mean_vx = 0;
+  for (float v : s.vx()) mean_vx += v;
+  mean_vx /= s.count();
+  EXPECT_GT(mean_vx, 0.05);  // ≈ a t = 0.1 m/s less wall effects
+}
+
+TEST(Solver, StripesColourByHeight) {
+  sph2d::SceneDesc scene = tank(0.2f, 0.1f, 0.005f);
+  scene.stripes = {true, 0.02f, {{255, 0, 0, 255}, {0, 0, 255, 255}}};
+  Solver s(scene);
+  for (std::uint32_t i = 0; i < s.count(); ++i) {
+    const int band = int(s.y()[i] / 0.02f) % 2;
+    EXPECT_EQ(s.rgba()[i], scene.stripes.colors[band].packed());
+  }
+}
