@@ -1,0 +1,112 @@
+// The flowsculpt program as a user runs it: headless renders, and clear errors for bad input.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Ran {
+  int code;
+  std::string output;  // stdout + stderr
+};
+
+Ran run(const std::string& args) {
+  const std::string cmd = std::string(FLOWSCULPT_CLI) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (p && std::fgets(buf.data(), int(buf.size()), p)) out += buf.data();
+  const int status = p ? pclose(p) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string capture(const std::string& cmd) {
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (p && std::fgets(buf.data(), int(buf.size()), p)) out += buf.data();
+  if (p) pclose(p);
+  return out;
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("flowsculpt_test_cli_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string scene(const std::string& name) {
+  return std::string(FLOWSCULPT_SOURCE_DIR) + "/scenes/" + name;
+}
+
+}  // namespace
+
+TEST(Cli, RendersPngFramesAndPlayableMp4) {
+  const fs::path dir = temp_dir("render");
+  const Ran r = run("render " + scene("violent.json") + " --frames 12 --size 320x240 --out " +
+                    (dir / "frames").string() + " --video " + (dir / "out.mp4").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (int f = 0; f < 12; ++f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", f);
+    EXPECT_TRUE(fs::exists(dir / "frames" / name)) << name;
+  }
+  const std::string probe = capture(
+      "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+      "stream=codec_name,width,height,pix_fmt,nb_read_frames -of default=nw=1 " +
+      (dir / "out.mp4").string());
+  EXPECT_NE(probe.find("codec_name=h264"), std::string::npos) << probe;
+  EXPECT_NE(probe.find("width=320"), std::string::npos) << probe;
+  EXPECT_NE(probe.find("height=240"), std::string::npos) << probe;
+  EXPECT_NE(probe.find("pix_fmt=yuv420p"), std::string::npos) << probe;
+  EXPECT_NE(probe.find("nb_read_frames=12"), std::string::npos) << probe;
+  // Not a terminal: no progress bar noise, one summary line.
+  EXPECT_EQ(r.output.find('\r'), std::string::npos);
+}
+
+TEST(Cli, ShippedScenesAllLoad) {
+  for (const char* name : {"dambreak.json", "tank.json", "obstacles.json", "violent.json"}) {
+    const fs::path dir = temp_dir(std::string("ship_") + name);
+    const Ran r = run("render " + scene(name) + " --frames 1 --size 64x48 --out " + dir.string());
+    EXPECT_EQ(r.code, 0) << name << ": " << r.output;
+  }
+}
+
+TEST(Cli, BadSceneGivesOneLineWithFileLineAndField) {
+  const fs::path dir = temp_dir("bad");
+  const fs::path bad = dir / "bad.json";
+  std::ofstream(bad) << "{\n  \"container\": {\"min\": [0, 0], \"max\": [1, 1]},\n"
+                        "  \"spacing\": 0.02,\n  \"physics\": {\"viscosity\": 3},\n"
+                        "  \"fluid\": [{\"box\": {\"min\": [0, 0], \"max\": [0.4, 0.8]}}]\n}\n";
+  const Ran r = run("render " + bad.string() + " --frames 1 --out " + (dir / "o").string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find(bad.string() + ":4:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("physics.viscosity"), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "o")) << "nothing is written for a scene that does not load";
+}
+
+TEST(Cli, MissingFileAndBadArgumentsFailCleanly) {
+  Ran r = run("render /nonexistent/scene.json --frames 1 --out /tmp/x");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("/nonexistent/scene.json"), std::string::npos) << r.output;
+  r = run("render " + scene("violent.json") + " --frames 1 --size 12x-3 --out /tmp/x");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("--size"), std::string::npos) << r.output;
+  r = run("render " + scene("violent.json") + " --frames 1 --size 321x240 --video /tmp/x.mp4");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("even"), std::string::npos) << r.output;
+  r = run("render " + scene("violent.json") + " --frames 0 --out /tmp/x");
+  EXPECT_NE(r.code, 0);
+  r = run("bench --sizes 12,abc");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("--sizes"), std::string::npos) << r.output;
+}
