@@ -58,6 +58,21 @@ FS_INLINE Rows rows_around(const core::UniformGrid& g, float px, float py) {
   return r;
 }
 
+/// rows_around with a one-entry cache: consecutive particles (sorted by cell) mostly share a cell.
+struct RowCache {
+  const core::UniformGrid* grid;
+  int cell = -1;
+  Rows rows{};
+  FS_INLINE const Rows& get(float px, float py) {
+    const int c = grid->cell_of(px, py);
+    if (c != cell) {
+      cell = c;
+      rows = rows_around(*grid, px, py);
+    }
+    return rows;
+  }
+};
+
 // ---------------------------------------------------------------------------------------------
 // Scalar reference kernels.
 
@@ -132,13 +147,14 @@ __attribute__((target_clones("avx2", "default")))
 void density_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
   const i8 lanes = simd::lane_index();
   const f8 support2 = simd::splat(c.support2), inv_h = simd::splat(c.inv_h);
+  RowCache fluid_rows{c.grid}, wall_rows{c.bgrid};
   for (std::uint32_t i = begin; i < end; ++i) {
     const float xi = c.x[i], yi = c.y[i];
     f8 acc{};
     for (int pass = 0; pass < 2; ++pass) {
       const float* px = pass == 0 ? c.x : c.bx;
       const float* py = pass == 0 ? c.y : c.by;
-      const Rows rows = rows_around(pass == 0 ? *c.grid : *c.bgrid, xi, yi);
+      const Rows& rows = pass == 0 ? fluid_rows.get(xi, yi) : wall_rows.get(xi, yi);
       for (int k = 0; k < 3; ++k) {
         const std::uint32_t e = rows.end[k];
         for (std::uint32_t j = rows.begin[k]; j < e; j += 8) {
@@ -163,10 +179,11 @@ void forces_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
   const f8 support2 = simd::splat(c.support2), inv_h = simd::splat(c.inv_h);
   const float g1k = c.sigma * c.inv_h * c.inv_h;
   const float g2k = -0.75f * c.sigma * c.inv_h;
+  RowCache fluid_rows{c.grid}, wall_rows{c.bgrid};
   for (std::uint32_t i = begin; i < end; ++i) {
     const float xi = c.x[i], yi = c.y[i], vxi = c.vx[i], vyi = c.vy[i], pri = c.pr[i];
     f8 ax{}, ay{};
-    const Rows fr = rows_around(*c.grid, xi, yi);
+    const Rows& fr = fluid_rows.get(xi, yi);
     for (int k = 0; k < 3; ++k) {
       const std::uint32_t e = fr.end[k];
       for (std::uint32_t j = fr.begin[k]; j < e; j += 8) {
@@ -184,7 +201,7 @@ void forces_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
     }
     f8 bax{}, bay{};
     const float wall_k = c.wall_visc_k / c.rho[i];
-    const Rows br = rows_around(*c.bgrid, xi, yi);
+    const Rows& br = wall_rows.get(xi, yi);
     for (int k = 0; k < 3; ++k) {
       const std::uint32_t e = br.end[k];
       for (std::uint32_t j = br.begin[k]; j < e; j += 8) {
