@@ -16,14 +16,7 @@ using sph2d::Solver;
 
 namespace {
 
-sph2d::SceneDesc dam_break(float a, int per_a) {
-  sph2d::SceneDesc s;
-  s.name = "dambreak";
-  s.container = {{0, 0}, {5 * a, 3 * a}};
-  s.spacing = a / float(per_a);
-  s.blocks.push_back({{{0, 0}, {a, 2 * a}}});
-  return s;
-}
+sph2d::SceneDesc dam_break(float a, int per_a) { return sph2d::martin_moyce_scene(a, per_a); }
 
 sph2d::SceneDesc tank(float width, float depth, float dx) {
   sph2d::SceneDesc s;

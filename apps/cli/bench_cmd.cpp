@@ -24,12 +24,7 @@ constexpr float kColumn = 0.25f;  // column width a [m]; height 2a; tank 5a x 3a
 
 sph2d::SceneDesc dam_break(int particles) {
   const int per_a = std::max(4, int(std::lround(std::sqrt(particles / 2.0))));
-  sph2d::SceneDesc s;
-  s.name = "dambreak";
-  s.container = {{0, 0}, {5 * kColumn, 3 * kColumn}};
-  s.spacing = kColumn / float(per_a);
-  s.blocks.push_back({{{0, 0}, {kColumn, 2 * kColumn}}});
-  return s;
+  return sph2d::martin_moyce_scene(kColumn, per_a);
 }
 
 struct Run {

@@ -1,14 +1,11 @@
 #include "io/png.hpp"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <memory>
+
+#include "io/atomic_file.hpp"
 
 // stb is compiled here, once, with internal linkage and without its own file I/O (errors are
 // reported with the file name below). Its warnings are not ours.
@@ -41,53 +38,6 @@ core::Error os_error(const char* what, const std::string& path, int err) {
                      ")"};
 }
 
-/// Writes `bytes` to `path` via a temporary file in the same folder, fsync and rename.
-core::Status write_file_atomic(const std::string& path, const std::vector<std::uint8_t>& bytes) {
-  std::string tmp = path + ".tmp.XXXXXX";
-  const int fd = ::mkstemp(tmp.data());
-  if (fd < 0) {
-    return os_error("cannot create a temporary file next to it", path, errno);
-  }
-  auto fail = [&](const char* what, int err) {
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    return os_error(what, path, err);
-  };
-  ::fchmod(fd, 0644);  // mkstemp makes the file private; images are for sharing
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) {
-        continue;
-      }
-      return fail("cannot write", errno);
-    }
-    done += std::size_t(n);
-  }
-  if (::fsync(fd) != 0) {
-    return fail("cannot flush to disk", errno);
-  }
-  if (::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    return os_error("cannot close", path, err);
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    return os_error("cannot rename the temporary file into place", path, err);
-  }
-  // Make the rename itself durable; failure here loses nothing already written.
-  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  const std::string dir = parent.empty() ? std::string(".") : parent.string();
-  if (const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY); dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
-  }
-  return {};
-}
-
 void append_bytes(void* context, void* data, int size) {
   auto* out = static_cast<std::vector<std::uint8_t>*>(context);
   const auto* p = static_cast<const std::uint8_t*>(data);
@@ -112,7 +62,18 @@ core::Status write_png(const std::string& path, int w, int h, std::span<const st
   if (stbi_write_png_to_func(append_bytes, &encoded, w, h, 4, rgba.data(), w * 4) == 0) {
     return core::Error{"PNG " + quoted(path) + ": encoding failed (out of memory?)"};
   }
-  return write_file_atomic(path, encoded);
+  const core::Status st = write_file_atomic(
+      path, std::span<const char>(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
+  if (!st.ok()) {
+    // "PATH: cannot write file: ..." -> "PNG 'PATH': cannot write file: ...", like our other errors.
+    const std::string msg = st.error().message;
+    const std::string prefix = path + ": ";
+    if (msg.compare(0, prefix.size(), prefix) == 0) {
+      return core::Error{"PNG " + quoted(path) + ": " + msg.substr(prefix.size())};
+    }
+    return core::Error{"PNG " + quoted(path) + ": " + msg};
+  }
+  return {};
 }
 
 core::Result<Image> read_png(const std::string& path) {

@@ -17,6 +17,8 @@
 #include <utility>
 #include <vector>
 
+#include "io/atomic_file.hpp"
+
 // Why a parser of our own: nlohmann::json 3.11 reports a byte offset only for syntax errors
 // (json_sax::parse_error); keys and values carry no positions (JSON_DIAGNOSTIC_POSITIONS came
 // in 3.12), and recovering them by counting what its lexer has consumed depends on its
@@ -1432,51 +1434,15 @@ std::string to_json(const SceneFile& file) {
 }
 
 core::Status save_scene(const std::string& path, const SceneFile& file) {
-  const std::string name = printable(path);
   const std::string text = to_json(file);
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    return core::Error{name + ": cannot write file: cannot create " + printable(tmp) + ": " +
-                       errno_text(errno)};
-  }
-  const auto give_up = [&](int err) {
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    return core::Error{name + ": cannot write file: " + errno_text(err)};
-  };
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t put = ::write(fd, text.data() + done, text.size() - done);
-    if (put < 0) {
-      if (errno == EINTR) {
-        continue;
-      }
-      return give_up(errno);
+  const core::Status st = write_file_atomic(path, text);
+  if (!st.ok()) {
+    // The message starts with the raw path; name the file printably, like the other errors here.
+    const std::string msg = st.error().message;
+    if (msg.compare(0, path.size(), path) == 0) {
+      return core::Error{printable(path) + printable(std::string_view(msg).substr(path.size()))};
     }
-    done += std::size_t(put);
-  }
-  if (::fsync(fd) != 0) {
-    return give_up(errno);
-  }
-  if (::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    return core::Error{name + ": cannot write file: " + errno_text(err)};
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    return core::Error{name + ": cannot write file: " + errno_text(err)};
-  }
-  // Make the rename itself durable (best effort: some file systems refuse a directory fsync).
-  const std::size_t slash = path.find_last_of('/');
-  const std::string dir =
-      slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    (void)::fsync(dfd);
-    ::close(dfd);
+    return core::Error{printable(msg)};
   }
   return {};
 }

@@ -54,6 +54,15 @@ float front_x(const Solver& s, float link) {
   return front;
 }
 
+SceneDesc martin_moyce_scene(float a, int per_a) {
+  SceneDesc s;
+  s.name = "dambreak";
+  s.container = {{0, 0}, {5 * a, 3 * a}};
+  s.spacing = a / float(per_a);
+  s.blocks.push_back({{{0, 0}, {a, 2 * a}}});
+  return s;
+}
+
 FrontError martin_moyce_error(std::span<const float> t_sim, std::span<const float> z_sim,
                               float max_shift) {
   auto z_at = [&](float t) {

@@ -23,6 +23,10 @@ struct MartinMoyce {
                                   2.56f, 2.78f, 3.00f, 3.22f, 3.44f, 3.67f};
 };
 
+/// The Martin & Moyce setup: a column a wide and 2a high at the left wall of a tank 5a x 3a,
+/// at `per_a` particles across the column (2 per_a² particles in all).
+SceneDesc martin_moyce_scene(float a, int per_a);
+
 /// Result of comparing a simulated front curve with the experiment.
 struct FrontError {
   float rms_relative = 0;  ///< sqrt(mean(((Z_sim − Z_exp)/Z_exp)²)) at the experiment's T

@@ -76,6 +76,12 @@ struct RowCache {
 // ---------------------------------------------------------------------------------------------
 // Scalar reference kernels.
 
+/// (dW/dr)/r of the cubic spline at squared distance 0 < r2 < (2h)².
+inline float grad_factor(float r2, float inv_h, float g1k, float g2k) {
+  const float r = std::sqrt(r2), q = r * inv_h, t = 2.0f - q;
+  return q < 1.0f ? g1k * (-3.0f + 2.25f * q) : g2k * t * t / r;
+}
+
 void density_scalar(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
   for (std::uint32_t i = begin; i < end; ++i) {
     const float xi = c.x[i], yi = c.y[i];
@@ -109,8 +115,7 @@ void forces_scalar(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
       for (std::uint32_t j = fr.begin[k]; j < fr.end[k]; ++j) {
         const float dx = xi - c.x[j], dy = yi - c.y[j], r2 = dx * dx + dy * dy;
         if (r2 >= c.support2 || r2 <= 0.0f) continue;
-        const float r = std::sqrt(r2), q = r * c.inv_h, t = 2.0f - q;
-        const float gw = q < 1.0f ? g1k * (-3.0f + 2.25f * q) : g2k * t * t / r;
+        const float gw = grad_factor(r2, c.inv_h, g1k, g2k);
         const float fp = -c.mass * (pri + c.pr[j]) * gw;
         const float vdotr = (vxi - c.vx[j]) * dx + (vyi - c.vy[j]) * dy;
         const float fv = c.visc_k / c.rho[j] * vdotr / (r2 + c.eps2) * gw;
@@ -122,8 +127,7 @@ void forces_scalar(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
       for (std::uint32_t j = br.begin[k]; j < br.end[k]; ++j) {
         const float dx = xi - c.bx[j], dy = yi - c.by[j], r2 = dx * dx + dy * dy;
         if (r2 >= c.support2 || r2 <= 0.0f) continue;
-        const float r = std::sqrt(r2), q = r * c.inv_h, t = 2.0f - q;
-        const float gw = q < 1.0f ? g1k * (-3.0f + 2.25f * q) : g2k * t * t / r;
+        const float gw = grad_factor(r2, c.inv_h, g1k, g2k);
         const float fp = -c.mass * pri * gw;  // boundary term of the density energy
         // No-slip walls: viscosity against the resting boundary (v_b = 0, ρ_b = ρ_i).
         const float fv = c.wall_visc_k / c.rho[i] * (vxi * dx + vyi * dy) / (r2 + c.eps2) * gw;
@@ -142,6 +146,12 @@ void forces_scalar(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
 using core::simd::f8;
 using core::simd::i8;
 namespace simd = core::simd;
+
+/// (dW/dr)/r of the cubic spline for 8 pairs at squared distances r2, zero outside `in`.
+FS_INLINE f8 grad_factor(f8 r2, i8 in, f8 inv_h, float g1k, float g2k) {
+  const f8 r = simd::sqrt(r2), q = r * inv_h, t = 2.0f - q;
+  return simd::keep(in, q < 1.0f ? g1k * (-3.0f + 2.25f * q) : g2k * t * t / r);
+}
 
 __attribute__((target_clones("avx2", "default")))
 void density_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
@@ -190,8 +200,7 @@ void forces_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
         const f8 dx = xi - simd::load(c.x + j), dy = yi - simd::load(c.y + j);
         const f8 r2 = dx * dx + dy * dy;
         const i8 in = ((std::int32_t(j) + lanes) < std::int32_t(e)) & (r2 < support2) & (r2 > 0.0f);
-        const f8 r = simd::sqrt(r2), q = r * inv_h, t = 2.0f - q;
-        const f8 gw = simd::keep(in, q < 1.0f ? g1k * (-3.0f + 2.25f * q) : g2k * t * t / r);
+        const f8 gw = grad_factor(r2, in, inv_h, g1k, g2k);
         const f8 fp = -c.mass * (pri + simd::load(c.pr + j)) * gw;
         const f8 vdotr = (vxi - simd::load(c.vx + j)) * dx + (vyi - simd::load(c.vy + j)) * dy;
         const f8 fv = c.visc_k / simd::load(c.rho + j) * vdotr / (r2 + c.eps2) * gw;
@@ -208,8 +217,7 @@ void forces_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
         const f8 dx = xi - simd::load(c.bx + j), dy = yi - simd::load(c.by + j);
         const f8 r2 = dx * dx + dy * dy;
         const i8 in = ((std::int32_t(j) + lanes) < std::int32_t(e)) & (r2 < support2) & (r2 > 0.0f);
-        const f8 r = simd::sqrt(r2), q = r * inv_h, t = 2.0f - q;
-        const f8 gw = simd::keep(in, q < 1.0f ? g1k * (-3.0f + 2.25f * q) : g2k * t * t / r);
+        const f8 gw = grad_factor(r2, in, inv_h, g1k, g2k);
         const f8 fp = -c.mass * pri * gw;
         const f8 fv = wall_k * (vxi * dx + vyi * dy) / (r2 + c.eps2) * gw;
         bax += (fp + fv) * dx;
