@@ -12,8 +12,8 @@ PACKAGES=(
   libegl-dev libgl-dev libgles-dev libepoxy-dev libegl-mesa0 libgl1-mesa-dri libgbm1
   # video encoding (H.264 through libavcodec/libx264) and ffprobe for the tests
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev ffmpeg
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  # tests (the benchmark is the `flowsculpt bench` subcommand)
+  libgtest-dev libgmock-dev
 )
 
 SUDO=""
