@@ -3,8 +3,9 @@
 ///   ρ Dv/Dt = F_pressure + F_viscosity + ρ g + F_externals.
 /// Density by summation, Tait equation of state, symmetric pressure force, laminar viscosity
 /// (live parameter), gravity, and an external-force hook that tools write into. Boundaries are
-/// lattice boundary particles (mirrored pressure) plus a geometric guard that keeps every
-/// particle inside the container and outside obstacles at any speed.
+/// lattice boundary particles (energy-consistent pressure term, optional wall friction) plus a
+/// geometric guard that keeps every particle inside the container and outside obstacles at
+/// any speed.
 ///
 /// Data: structure of arrays, reordered by grid cell every step (stable counting sort); inner
 /// loops over contiguous 3-cell row ranges in fixed-width 8-lane SIMD. Deterministic: the same
