@@ -242,3 +242,34 @@ TEST(Solver, StripesColourByHeight) {
     EXPECT_EQ(s.rgba()[i], scene.stripes.colors[band].packed());
   }
 }
+
+TEST(Solver, InviscidTankConservesEnergy) {
+  // Without viscosity or wall friction the scheme is conservative: kinetic + potential +
+  // internal (Tait) energy stays constant while the freshly placed lattice compresses and
+  // rings. Walls must do no work (a non-conservative boundary term fails this by far).
+  sph2d::SceneDesc scene = tank(0.2f, 0.1f, 0.005f);
+  scene.physics.viscosity = 0;
+  scene.physics.artificial_viscosity = 0;
+  scene.physics.wall_friction = 0;
+  Solver s(scene);
+  auto energy = [&] {
+    const double m = s.particle_mass(), rho0 = 1000.0;
+    const double b = rho0 * double(s.sound_speed()) * s.sound_speed() / 7.0;
+    double e = sph2d::kinetic_energy(s);
+    for (std::uint32_t i = 0; i < s.count(); ++i) {
+      e += m * 9.81 * s.y()[i];
+      const double r = s.density()[i] / rho0;
+      if (r > 1) e += m * b / rho0 * (std::pow(r, 6) / 6 + 1 / r - 7.0 / 6);
+    }
+    return e;
+  };
+  (void)s.step(1e-9);
+  const double e0 = energy();
+  double kinetic_peak = 0;
+  for (double t = 0.05; t <= 0.5; t += 0.05) {
+    s.advance_to(t);
+    kinetic_peak = std::max(kinetic_peak, sph2d::kinetic_energy(s));
+    EXPECT_NEAR(energy(), e0, 1e-3 * e0) << "t = " << t;
+  }
+  EXPECT_GT(kinetic_peak, 1e-4 * e0);  // something really moved
+}
