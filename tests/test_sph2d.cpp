@@ -184,7 +184,9 @@ TEST(Solver, ViolentSceneStaysFiniteAndContained) {
   Solver sol(s);
   for (int k = 0; k < 10000; ++k) {
     (void)sol.step(1.0);
-    if (k % 500 == 0) ASSERT_EQ(sph2d::count_escaped_or_invalid(sol), 0u) << "step " << k;
+    if (k % 500 == 0) {
+      ASSERT_EQ(sph2d::count_escaped_or_invalid(sol), 0u) << "step " << k;
+    }
   }
   EXPECT_EQ(sph2d::count_escaped_or_invalid(sol), 0u);
 }
