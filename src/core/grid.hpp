@@ -52,16 +52,4 @@ class UniformGrid {
   std::size_t used_lo_ = 0, used_hi_ = 0; // cell range the last sort touched
 };
 
-/// Applies a gather permutation to one array in place through a scratch buffer:
-/// field[k] = old_field[order[k]]. Parallel and deterministic.
-template <class T>
-void apply_order(std::span<const std::uint32_t> order, std::vector<T>& field,
-                 std::vector<T>& scratch) {
-  const std::int64_t n = std::int64_t(order.size());
-  if (scratch.size() < field.size()) scratch.resize(field.size());
-#pragma omp parallel for schedule(static)
-  for (std::int64_t k = 0; k < n; ++k) scratch[k] = field[order[k]];
-  field.swap(scratch);
-}
-
 }  // namespace flowsculpt::core
