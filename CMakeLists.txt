@@ -33,6 +33,12 @@ set(FLOWSCULPT_SCENES_DIR "${CMAKE_SOURCE_DIR}/scenes")
 add_subdirectory(src/core)
 add_subdirectory(src/sph2d)
 add_subdirectory(src/io)
+# Layers added by later issues; each folder brings its own CMakeLists.txt.
+foreach(layer session input)
+  if(EXISTS ${CMAKE_SOURCE_DIR}/src/${layer}/CMakeLists.txt)
+    add_subdirectory(src/${layer})
+  endif()
+endforeach()
 add_subdirectory(src/render)
 add_subdirectory(apps/cli)
 

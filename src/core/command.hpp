@@ -1,0 +1,63 @@
+#pragma once
+/// The Command: the one door into the engines (STYLE.md, "The shape of the house").
+///
+/// Every act of a person — a scripted demo, the mouse, pen, gamepad, the hand tracker, a
+/// recorded session — becomes a timestamped Command. Engines take Commands and nothing else, so
+/// a script, a recording and a replay are the same thing: applying the same Commands at the
+/// same simulated times reproduces a run bit for bit.
+///
+/// The kinds follow the seven gesture commands of seed 000 (Table 1, §4.1–§4.6) plus the
+/// parameter changes that any tool may make. Plain data; session/command_stream.hpp reads and
+/// writes them as JSON lines (docs/command-stream.md).
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/math.hpp"
+
+namespace flowsculpt::core {
+
+enum class CommandKind : std::uint8_t {
+  /// Start a trajectory at `point` [m]. `target` = kControl: draws control particles (seed 000
+  /// §4.1, fluid shape control); kLasso: draws a range outline (§4.3, range specification).
+  kStrokeBegin,
+  kStrokeExtend,  ///< add `point` [m] to the open trajectory
+  kStrokeEnd,     ///< close the open trajectory (control: a new control-particle set; lasso: the pending range)
+  kAttract,       ///< `on`: attraction to the control particles is active (left hand clenched, §4.1)
+  kFlow,          ///< `value` = hand speed [m/s] ≥ 0: flow along the control particles (§4.2); 0 stops it
+  kSelect,        ///< `target` = kFluid | kControl: select what lies inside the pending lasso (§4.3)
+  kScale,         ///< `on` = true: selected control particles narrow toward their centroid; false: stop (§4.4)
+  kViscosityBegin,///< viscosity control starts (§4.5); `value` = ν_max [m²/s], latched now
+  kViscosity,     ///< `value` = normalized thumb–index distance s in [0, 1]: ν = s · ν_max (§4.5)
+  kTouch,         ///< `on`: the hand outline `points` [m] collides with the fluid; repeated to move it (§4.6)
+  kReset,         ///< back to the initial condition, bit for bit (Table 1, command 2)
+  kSetParam,      ///< parameter `name` = `value` (see docs/command-stream.md for the names)
+};
+
+/// What a stroke draws or a selection picks.
+enum class CommandTarget : std::uint8_t {
+  kNone,
+  kControl,  ///< control particles
+  kLasso,    ///< a range outline (strokes only)
+  kFluid,    ///< fluid particles (selection only)
+};
+
+struct Command {
+  double t = 0.0;  ///< simulated time [s] at which the command applies, ≥ 0, non-decreasing in a stream
+  CommandKind kind = CommandKind::kReset;
+  CommandTarget target = CommandTarget::kNone;
+  bool on = false;
+  float value = 0.0f;
+  Vec2 point{};
+  std::vector<Vec2> points;  ///< kTouch: the hand outline polygon (≥ 3 vertices when on)
+  std::string name;          ///< kSetParam: the parameter's name
+
+  bool operator==(const Command&) const = default;
+};
+
+/// The stable spelling of a kind in files and messages ("stroke_begin", "attract", ...).
+std::string_view to_string(CommandKind kind);
+std::string_view to_string(CommandTarget target);
+
+}  // namespace flowsculpt::core
