@@ -489,7 +489,7 @@ TEST(SceneJson, OutOfRangeValuesPointAtTheValue) {
       {"\"#286ec8\"", "\"#286ec\"", "\"#286ec\"",
        "fluid[0].color: invalid colour \"#286ec\" (expected \"#rrggbb\" or \"#rrggbbaa\" in hex)"},
       {"\"wcsph\"", "\"iisph\"", "\"iisph\"",
-       "physics.solver: unknown solver \"iisph\" (expected \"wcsph\")"},
+       "physics.solver: unknown solver \"iisph\" (expected \"wcsph\" or \"dfsph\")"},
       {"\"max\": [2, 1]", "\"max\": [2000, 1]", "{\"min\": [0, 0], \"max\": [2000",
        "container: must be at most 1000 m on each side, got 2000 m x 1 m"},
       {"\"max\": [2, 1]", "\"max\": [0, 1]", "[0, 1]",

@@ -22,12 +22,19 @@ using Clock = std::chrono::steady_clock;
 
 constexpr float kColumn = 0.25f;  // column width a [m]; height 2a; tank 5a x 3a
 
-sph2d::SceneDesc dam_break(int particles) {
+sph2d::SceneDesc dam_break(int particles, sph2d::PressureSolver solver) {
   const int per_a = std::max(4, int(std::lround(std::sqrt(particles / 2.0))));
-  return sph2d::martin_moyce_scene(kColumn, per_a);
+  sph2d::SceneDesc scene = sph2d::martin_moyce_scene(kColumn, per_a);
+  scene.physics.solver = solver;
+  return scene;
+}
+
+const char* solver_name(sph2d::PressureSolver s) {
+  return s == sph2d::PressureSolver::kDfsph ? "dfsph" : "wcsph";
 }
 
 struct Run {
+  sph2d::PressureSolver solver = sph2d::PressureSolver::kWcsph;
   std::uint32_t particles = 0;
   std::uint64_t steps = 0;
   double wall = 0;       // stepping only [s]
@@ -35,15 +42,18 @@ struct Run {
   std::size_t bytes_per_particle = 0;
   sph2d::FrontError front;
   sph2d::PhaseTimes phases;
+  sph2d::SolverIterations iterations;
   double psteps_per_s() const { return double(steps) * particles / wall; }
 };
 
 /// Runs the dam break to T = t_end_T (T = t √(2g/a)), measuring the front at 100 instants.
-Run run_dam_break(int particles, float t_end_T, sph2d::SolverOptions opt, bool measure_front) {
-  sph2d::Solver s(dam_break(particles), opt);
+Run run_dam_break(int particles, sph2d::PressureSolver solver, float t_end_T,
+                  sph2d::SolverOptions opt, bool measure_front) {
+  sph2d::Solver s(dam_break(particles, solver), opt);
   const float scale = std::sqrt(2.0f * 9.81f / kColumn);
   std::vector<float> T, Z;
   Run r;
+  r.solver = solver;
   r.particles = s.count();
   const int samples = 100;
   for (int k = 1; k <= samples; ++k) {
@@ -60,6 +70,7 @@ Run run_dam_break(int particles, float t_end_T, sph2d::SolverOptions opt, bool m
   r.simulated = s.time();
   r.bytes_per_particle = s.bytes_per_particle();
   r.phases = s.phase_times();
+  r.iterations = s.iterations();
   if (measure_front) r.front = sph2d::martin_moyce_error(T, Z);
   return r;
 }
@@ -82,24 +93,32 @@ int run_bench(const BenchArgs& args) {
       sizes.push_back(int(v));
     }
   }
+  std::vector<sph2d::PressureSolver> solvers;
+  if (args.solver != "dfsph") solvers.push_back(sph2d::PressureSolver::kWcsph);
+  if (args.solver != "wcsph") solvers.push_back(sph2d::PressureSolver::kDfsph);
   core::set_thread_count(args.threads);
   const int threads = core::thread_count();
-  std::printf("flowsculpt bench: 2D WCSPH dam break (Martin & Moyce), a = %.2f m, to T = 3\n",
+  std::printf("flowsculpt bench: 2D SPH dam break (Martin & Moyce), a = %.2f m, to T = 3\n",
               kColumn);
   std::printf("threads: %d of %d cores\n\n", threads, omp_get_num_procs());
-  std::printf("%9s %7s %9s %12s %12s %8s %9s %7s   %s\n", "particles", "steps", "wall [s]",
-              "Mpart-step/s", "wall/sim-s", "B/part", "front RMS", "shift",
-              "phases sort/density/forces/integrate [s]");
+  std::printf("%6s %9s %7s %9s %12s %12s %8s %9s %7s %9s   %s\n", "solver", "particles",
+              "steps", "wall [s]", "Mpart-step/s", "wall/sim-s", "B/part", "front RMS", "shift",
+              "iter/step", "phases sort/density/forces/pressure/integrate [s]");
   std::vector<Run> runs;
   for (int n : sizes) {
-    const Run r = run_dam_break(n, 3.0f, {}, true);
-    runs.push_back(r);
-    std::printf("%9u %7llu %9.2f %12.2f %12.2f %8zu %8.1f%% %7.2f   %.2f/%.2f/%.2f/%.2f\n",
-                r.particles, static_cast<unsigned long long>(r.steps), r.wall,
-                r.psteps_per_s() / 1e6, r.wall / r.simulated, r.bytes_per_particle,
-                100 * r.front.rms_relative, r.front.shift, r.phases.sort, r.phases.density,
-                r.phases.forces, r.phases.integrate);
-    std::fflush(stdout);
+    for (sph2d::PressureSolver solver : solvers) {
+      const Run r = run_dam_break(n, solver, 3.0f, {}, true);
+      runs.push_back(r);
+      const double iters =
+          double(r.iterations.density + r.iterations.divergence) / double(std::max<std::uint64_t>(1, r.steps));
+      std::printf("%6s %9u %7llu %9.2f %12.2f %12.2f %8zu %8.1f%% %7.2f %9.2f   "
+                  "%.2f/%.2f/%.2f/%.2f/%.2f\n",
+                  solver_name(solver), r.particles, static_cast<unsigned long long>(r.steps),
+                  r.wall, r.psteps_per_s() / 1e6, r.wall / r.simulated, r.bytes_per_particle,
+                  100 * r.front.rms_relative, r.front.shift, iters, r.phases.sort,
+                  r.phases.density, r.phases.forces, r.phases.pressure, r.phases.integrate);
+      std::fflush(stdout);
+    }
   }
 
   std::string reference_json;
@@ -107,14 +126,18 @@ int run_bench(const BenchArgs& args) {
     // Same process, same scene, first T = 0.5 of the run: the SIMD path against the scalar
     // reference path, and all threads against one.
     const int n = sizes.size() > 1 ? sizes[1] : sizes[0];
-    const Run simd = run_dam_break(n, 0.5f, {}, false);
-    const Run scalar = run_dam_break(n, 0.5f, {sph2d::KernelPath::kScalar}, false);
+    const auto wc = sph2d::PressureSolver::kWcsph;
+    const Run simd = run_dam_break(n, wc, 0.5f, {}, false);
+    const Run scalar = run_dam_break(n, wc, 0.5f, {sph2d::KernelPath::kScalar}, false);
     core::set_thread_count(1);
-    const Run one = run_dam_break(n, 0.5f, {}, false);
-    core::set_thread_count(args.threads);
+    const Run one = run_dam_break(n, wc, 0.5f, {}, false);
+    std::vector<sph2d::PressureSolver> solvers;
+  if (args.solver != "dfsph") solvers.push_back(sph2d::PressureSolver::kWcsph);
+  if (args.solver != "wcsph") solvers.push_back(sph2d::PressureSolver::kDfsph);
+  core::set_thread_count(args.threads);
     const double simd_ratio = simd.psteps_per_s() / scalar.psteps_per_s();
     const double thread_ratio = simd.psteps_per_s() / one.psteps_per_s();
-    std::printf("\nreference runs at %u particles, T in [0, 0.5]:\n", simd.particles);
+    std::printf("\nreference runs (WCSPH) at %u particles, T in [0, 0.5]:\n", simd.particles);
     std::printf("  SIMD path / scalar path   = %.2fx  (%.2f vs %.2f Mpart-step/s)\n", simd_ratio,
                 simd.psteps_per_s() / 1e6, scalar.psteps_per_s() / 1e6);
     std::printf("  %d threads / 1 thread      = %.2fx  (%.2f vs %.2f Mpart-step/s)\n", threads,
@@ -136,11 +159,13 @@ int run_bench(const BenchArgs& args) {
     out << "{\n  \"threads\": " << threads << ",\n  \"runs\": [";
     for (std::size_t k = 0; k < runs.size(); ++k) {
       const Run& r = runs[k];
-      out << (k ? ",\n" : "\n") << "    {\"particles\": " << r.particles
+      out << (k ? ",\n" : "\n") << "    {\"solver\": \"" << solver_name(r.solver)
+          << "\", \"particles\": " << r.particles
           << ", \"steps\": " << r.steps << ", \"wall_s\": " << r.wall
           << ", \"particle_steps_per_s\": " << r.psteps_per_s()
           << ", \"wall_per_sim_s\": " << r.wall / r.simulated
           << ", \"bytes_per_particle\": " << r.bytes_per_particle
+          << ", \"pressure_iterations\": " << r.iterations.density + r.iterations.divergence
           << ", \"front_rms\": " << r.front.rms_relative << ", \"front_shift\": " << r.front.shift
           << "}";
     }

@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
   BenchArgs b;
   auto* bench = app.add_subcommand("bench", "measure the 2D SPH solver on the dam break");
   bench->add_option("--sizes", b.sizes, "comma-separated particle counts");
+  bench->add_option("--solver", b.solver, "pressure solver to measure")
+      ->check(CLI::IsMember({"wcsph", "dfsph", "both"}));
   bench->add_option("--threads", b.threads, "threads (0: all cores)")->check(CLI::Range(0, 256));
   bench->add_flag("!--no-reference", b.reference, "skip the scalar and 1-thread reference runs");
   bench->add_option("--json", b.json, "also write the results as JSON to this file");

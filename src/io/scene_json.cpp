@@ -1039,13 +1039,16 @@ SceneFile read_scene(const Node& root) {
     }
     if (const Node* v = o.get("solver")) {
       if (v->kind != Kind::kString) {
-        fail_type(*v, o.child("solver"), "the string \"wcsph\"");
+        fail_type(*v, o.child("solver"), "the string \"wcsph\" or \"dfsph\"");
       }
-      if (v->str != "wcsph") {
+      if (v->str == "wcsph") {
+        ph.solver = sph2d::PressureSolver::kWcsph;
+      } else if (v->str == "dfsph") {
+        ph.solver = sph2d::PressureSolver::kDfsph;
+      } else {
         fail(v->pos, o.child("solver"),
-             "unknown solver \"" + printable(v->str, 40) + "\" (expected \"wcsph\")");
+             "unknown solver \"" + printable(v->str, 40) + "\" (expected \"wcsph\" or \"dfsph\")");
       }
-      ph.solver = sph2d::PressureSolver::kWcsph;
     }
   }
 
@@ -1387,7 +1390,8 @@ std::string to_json(const SceneFile& file) {
   s += ",\n    \"expected_speed\": " + num(ph.expected_speed);
   s += ",\n    \"artificial_viscosity\": " + num(ph.artificial_viscosity);
   s += ",\n    \"wall_friction\": " + num(ph.wall_friction);
-  s += ",\n    \"solver\": \"wcsph\"";
+  s += ph.solver == sph2d::PressureSolver::kDfsph ? ",\n    \"solver\": \"dfsph\""
+                                                   : ",\n    \"solver\": \"wcsph\"";
   s += "\n  },\n  \"fluid\": [";
   bool first = true;
   for (const sph2d::FluidBlock& b : sc.blocks) {

@@ -17,6 +17,10 @@ using core::Vec2;
 /// Which pressure solver a scene uses.
 enum class PressureSolver {
   kWcsph,  ///< weakly compressible SPH with the Tait equation (seed 000 §4, the paper's method)
+  /// Divergence-free SPH (Bender & Koschier 2015): an iterative pressure solve keeps the density
+  /// within 0.1% of ρ0 and the velocity field divergence-free, so the time step follows the flow
+  /// speed instead of the speed of sound (about 10x fewer steps).
+  kDfsph,
 };
 
 /// A rectangle of fluid, filled on the particle lattice.

@@ -13,15 +13,8 @@
 
 namespace flowsculpt::sph2d {
 
-namespace {
-
-constexpr std::uint32_t kPad = 8;         // SIMD loads may read up to 7 entries past a range
-constexpr std::uint32_t kBlock = 128;     // particles per parallel work item
-constexpr int kBoundaryLayers = 3;        // covers the 2h = 2dx support with a layer to spare
-constexpr float kWallGap = 0.01f;         // guard distance from a solid surface, in spacings
-
 /// Everything the neighbour kernels read; plain pointers into the solver's arrays.
-struct Ctx {
+struct KernelCtx {
   const float *x, *y, *vx, *vy, *rho, *pr;
   const float *bx, *by;
   const core::UniformGrid *grid, *bgrid;
@@ -32,7 +25,24 @@ struct Ctx {
   float eps2;    // 0.01 h², keeps the viscosity term finite at r → 0
   float gx, gy;
   float *out_rho, *out_pr, *ax, *ay;
+  // DFSPH: β_i = 1/(|Σ m∇W_ij|² + Σ|m∇W_ij|²) (in pr), κ_i/ρ_i (k), the step's dt and the
+  // weight of the density error (1: constant-density solve, 0: divergence solve).
+  const float* k;
+  float* out_k;
+  float *vx_out, *vy_out;
+  float* pressure_sum;  // accumulates p/ρ² over both solves of a step
+  float dt, density_weight, den_min;
 };
+
+namespace {
+
+constexpr std::uint32_t kPad = 8;         // SIMD loads may read up to 7 entries past a range
+constexpr std::uint32_t kBlock = 128;     // particles per parallel work item
+constexpr int kBoundaryLayers = 3;        // covers the 2h = 2dx support with a layer to spare
+constexpr float kWallGap = 0.01f;         // guard distance from a solid surface, in spacings
+
+using Ctx = KernelCtx;
+
 
 /// Pressure over density squared from the Tait equation, p = B((ρ/ρ0)^7 − 1), clamped at 0 so
 /// that the free surface does not pull particles together (tensile instability).
@@ -183,15 +193,17 @@ void density_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
   }
 }
 
-__attribute__((target_clones("avx2", "default")))
-void forces_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
+/// Pressure (WCSPH only), viscosity, wall friction and gravity for particles [begin, end).
+template <bool kPressure>
+FS_INLINE void forces_impl(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
   const i8 lanes = simd::lane_index();
   const f8 support2 = simd::splat(c.support2), inv_h = simd::splat(c.inv_h);
   const float g1k = c.sigma * c.inv_h * c.inv_h;
   const float g2k = -0.75f * c.sigma * c.inv_h;
   RowCache fluid_rows{c.grid}, wall_rows{c.bgrid};
   for (std::uint32_t i = begin; i < end; ++i) {
-    const float xi = c.x[i], yi = c.y[i], vxi = c.vx[i], vyi = c.vy[i], pri = c.pr[i];
+    const float xi = c.x[i], yi = c.y[i], vxi = c.vx[i], vyi = c.vy[i];
+    const float pri = kPressure ? c.pr[i] : 0.0f;
     f8 ax{}, ay{};
     const Rows& fr = fluid_rows.get(xi, yi);
     for (int k = 0; k < 3; ++k) {
@@ -201,7 +213,7 @@ void forces_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
         const f8 r2 = dx * dx + dy * dy;
         const i8 in = ((std::int32_t(j) + lanes) < std::int32_t(e)) & (r2 < support2) & (r2 > 0.0f);
         const f8 gw = grad_factor(r2, in, inv_h, g1k, g2k);
-        const f8 fp = -c.mass * (pri + simd::load(c.pr + j)) * gw;
+        const f8 fp = kPressure ? -c.mass * (pri + simd::load(c.pr + j)) * gw : f8{};
         const f8 vdotr = (vxi - simd::load(c.vx + j)) * dx + (vyi - simd::load(c.vy + j)) * dy;
         const f8 fv = c.visc_k / simd::load(c.rho + j) * vdotr / (r2 + c.eps2) * gw;
         ax += (fp + fv) * dx;
@@ -218,7 +230,7 @@ void forces_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
         const f8 r2 = dx * dx + dy * dy;
         const i8 in = ((std::int32_t(j) + lanes) < std::int32_t(e)) & (r2 < support2) & (r2 > 0.0f);
         const f8 gw = grad_factor(r2, in, inv_h, g1k, g2k);
-        const f8 fp = -c.mass * pri * gw;
+        const f8 fp = kPressure ? -c.mass * pri * gw : f8{};
         const f8 fv = wall_k * (vxi * dx + vyi * dy) / (r2 + c.eps2) * gw;
         bax += (fp + fv) * dx;
         bay += (fp + fv) * dy;
@@ -226,6 +238,150 @@ void forces_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
     }
     c.ax[i] = (simd::sum(ax) + simd::sum(bax)) + c.gx;
     c.ay[i] = (simd::sum(ay) + simd::sum(bay)) + c.gy;
+  }
+}
+
+__attribute__((target_clones("avx2", "default")))
+void forces_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
+  forces_impl<true>(c, begin, end);
+}
+
+__attribute__((target_clones("avx2", "default")))
+void nonpressure_forces_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
+  forces_impl<false>(c, begin, end);
+}
+
+// ---------------------------------------------------------------------------------------------
+// DFSPH kernels (Bender & Koschier 2015, "Divergence-free smoothed particle hydrodynamics").
+// Boundary particles are resting neighbours of fluid mass (v_b = 0), as in the WCSPH path.
+
+/// Summation density ρ_i and the DFSPH factor, stored as β_i = α_i/ρ_i =
+/// 1 / (|Σ_j m∇W_ij|² + Σ_j |m∇W_ij|²) (B&K eq. 7 with the boundary in the first sum).
+__attribute__((target_clones("avx2", "default")))
+void density_factor_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
+  const i8 lanes = simd::lane_index();
+  const f8 support2 = simd::splat(c.support2), inv_h = simd::splat(c.inv_h);
+  const float g1k = c.sigma * c.inv_h * c.inv_h;
+  const float g2k = -0.75f * c.sigma * c.inv_h;
+  RowCache fluid_rows{c.grid}, wall_rows{c.bgrid};
+  for (std::uint32_t i = begin; i < end; ++i) {
+    const float xi = c.x[i], yi = c.y[i];
+    f8 w_sum{}, gx{}, gy{}, g2{};
+    for (int pass = 0; pass < 2; ++pass) {
+      const float* px = pass == 0 ? c.x : c.bx;
+      const float* py = pass == 0 ? c.y : c.by;
+      const Rows& rows = pass == 0 ? fluid_rows.get(xi, yi) : wall_rows.get(xi, yi);
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t e = rows.end[k];
+        for (std::uint32_t j = rows.begin[k]; j < e; j += 8) {
+          const f8 dx = xi - simd::load(px + j), dy = yi - simd::load(py + j);
+          const f8 r2 = dx * dx + dy * dy;
+          const i8 in = ((std::int32_t(j) + lanes) < std::int32_t(e)) & (r2 < support2);
+          const f8 q = simd::sqrt(r2) * inv_h, t = 2.0f - q;
+          const f8 w = q < 1.0f ? 1.0f - 1.5f * q * q + 0.75f * q * q * q : 0.25f * t * t * t;
+          w_sum += simd::keep(in, w);
+          const f8 gw = grad_factor(r2, in & (r2 > 0.0f), inv_h, g1k, g2k);
+          gx += gw * dx;
+          gy += gw * dy;
+          if (pass == 0) g2 += gw * gw * r2;
+        }
+      }
+    }
+    const float rho = c.mass * c.sigma * simd::sum(w_sum);
+    const float sx = simd::sum(gx), sy = simd::sum(gy);
+    const float den = c.mass * c.mass * (sx * sx + sy * sy + simd::sum(g2));
+    c.out_rho[i] = rho;
+    c.out_pr[i] = 1.0f / std::max(den, c.den_min);
+  }
+}
+
+/// One Jacobi pass of either DFSPH solve. Predicted density change over dt,
+/// e_i = w(ρ_i − ρ0) + dt Σ_j m (v_i − v_j)·∇W_ij (B&K eq. 9 for w = 1; eq. 11 for w = 0),
+/// clamped at 0 (only compression is corrected: the free surface stays free), and the pressure
+/// increment k_i = κ_i/ρ_i = e_i β_i / dt². Returns Σ e_i over the range (compression left).
+__attribute__((target_clones("avx2", "default")))
+float predict_density_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
+  const i8 lanes = simd::lane_index();
+  const f8 support2 = simd::splat(c.support2), inv_h = simd::splat(c.inv_h);
+  const float g1k = c.sigma * c.inv_h * c.inv_h;
+  const float g2k = -0.75f * c.sigma * c.inv_h;
+  const float inv_dt2 = 1.0f / (c.dt * c.dt);
+  RowCache fluid_rows{c.grid}, wall_rows{c.bgrid};
+  float total = 0.0f;
+  for (std::uint32_t i = begin; i < end; ++i) {
+    const float xi = c.x[i], yi = c.y[i], vxi = c.vx[i], vyi = c.vy[i];
+    f8 acc{};
+    const Rows& fr = fluid_rows.get(xi, yi);
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t e = fr.end[k];
+      for (std::uint32_t j = fr.begin[k]; j < e; j += 8) {
+        const f8 dx = xi - simd::load(c.x + j), dy = yi - simd::load(c.y + j);
+        const f8 r2 = dx * dx + dy * dy;
+        const i8 in = ((std::int32_t(j) + lanes) < std::int32_t(e)) & (r2 < support2) & (r2 > 0.0f);
+        const f8 gw = grad_factor(r2, in, inv_h, g1k, g2k);
+        acc += gw * ((vxi - simd::load(c.vx + j)) * dx + (vyi - simd::load(c.vy + j)) * dy);
+      }
+    }
+    const Rows& br = wall_rows.get(xi, yi);
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t e = br.end[k];
+      for (std::uint32_t j = br.begin[k]; j < e; j += 8) {
+        const f8 dx = xi - simd::load(c.bx + j), dy = yi - simd::load(c.by + j);
+        const f8 r2 = dx * dx + dy * dy;
+        const i8 in = ((std::int32_t(j) + lanes) < std::int32_t(e)) & (r2 < support2) & (r2 > 0.0f);
+        const f8 gw = grad_factor(r2, in, inv_h, g1k, g2k);
+        acc += gw * (vxi * dx + vyi * dy);
+      }
+    }
+    const float err = std::max(
+        0.0f, c.density_weight * (c.rho[i] - c.rho0) + c.dt * c.mass * simd::sum(acc));
+    c.out_k[i] = err * c.pr[i] * inv_dt2;
+    total += err;
+  }
+  return total;
+}
+
+/// The pressure velocity update of both solves: v_i −= dt Σ_j m (k_i + k_j) ∇W_ij, with the
+/// boundary term −dt Σ_b m k_i ∇W_ib (B&K eq. 12 and Alg. 2/3).
+__attribute__((target_clones("avx2", "default")))
+void pressure_update_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
+  const i8 lanes = simd::lane_index();
+  const f8 support2 = simd::splat(c.support2), inv_h = simd::splat(c.inv_h);
+  const float g1k = c.sigma * c.inv_h * c.inv_h;
+  const float g2k = -0.75f * c.sigma * c.inv_h;
+  RowCache fluid_rows{c.grid}, wall_rows{c.bgrid};
+  for (std::uint32_t i = begin; i < end; ++i) {
+    const float xi = c.x[i], yi = c.y[i], ki = c.k[i];
+    f8 ax{}, ay{};
+    const Rows& fr = fluid_rows.get(xi, yi);
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t e = fr.end[k];
+      for (std::uint32_t j = fr.begin[k]; j < e; j += 8) {
+        const f8 dx = xi - simd::load(c.x + j), dy = yi - simd::load(c.y + j);
+        const f8 r2 = dx * dx + dy * dy;
+        const i8 in = ((std::int32_t(j) + lanes) < std::int32_t(e)) & (r2 < support2) & (r2 > 0.0f);
+        const f8 f = (ki + simd::load(c.k + j)) * grad_factor(r2, in, inv_h, g1k, g2k);
+        ax += f * dx;
+        ay += f * dy;
+      }
+    }
+    f8 bax{}, bay{};
+    const Rows& br = wall_rows.get(xi, yi);
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t e = br.end[k];
+      for (std::uint32_t j = br.begin[k]; j < e; j += 8) {
+        const f8 dx = xi - simd::load(c.bx + j), dy = yi - simd::load(c.by + j);
+        const f8 r2 = dx * dx + dy * dy;
+        const i8 in = ((std::int32_t(j) + lanes) < std::int32_t(e)) & (r2 < support2) & (r2 > 0.0f);
+        const f8 f = ki * grad_factor(r2, in, inv_h, g1k, g2k);
+        bax += f * dx;
+        bay += f * dy;
+      }
+    }
+    const float s = c.dt * c.mass;
+    c.vx_out[i] -= s * (simd::sum(ax) + simd::sum(bax));
+    c.vy_out[i] -= s * (simd::sum(ay) + simd::sum(bay));
+    if (c.pressure_sum) c.pressure_sum[i] += ki;  // p_i/ρ_i² = Σ k_i over both solves
   }
 }
 
@@ -280,6 +436,24 @@ Solver::Solver(const SceneDesc& scene, SolverOptions options)
 
   for (std::uint32_t i = 0; i < n_; ++i)
     max_speed_ = std::max(max_speed_, std::sqrt(vx_[i] * vx_[i] + vy_[i] * vy_[i]));
+
+  if (physics_.solver == PressureSolver::kDfsph) {
+    // The DFSPH factor's denominator for a full lattice neighbourhood; a particle with less
+    // than 1% of it (nearly alone) gets no pressure correction rather than a huge one.
+    float gx = 0, gy = 0, g2 = 0;
+    for (int i = -3; i <= 3; ++i)
+      for (int j = -3; j <= 3; ++j) {
+        const float r = dx * std::sqrt(float(i * i + j * j));
+        if (r <= 0 || r >= kernel_.support()) continue;
+        const float dw = kernel_.dWdr(r);
+        gx += dw * i / std::sqrt(float(i * i + j * j));
+        gy += dw * j / std::sqrt(float(i * i + j * j));
+        g2 += dw * dw;
+      }
+    den_min_ = 0.01f * mass_ * mass_ * (gx * gx + gy * gy + g2);
+    sort_particles();
+    compute_density_factor();
+  }
 }
 
 void Solver::build_boundary() {
@@ -421,23 +595,23 @@ void Solver::sort_particles() {
   grid_.sort(x_.data(), y_.data(), n_, scratch_u32_);
   const std::uint32_t* order = grid_.order().data();
   const std::int64_t n = n_;
-  // Gather every field in one parallel pass. Floats go through the acceleration arrays (they are
-  // recomputed every step) and rho/pr as scratch; the u32 fields through one scratch array.
-#pragma omp parallel
-  {
-#pragma omp for schedule(static) nowait
-    for (std::int64_t k = 0; k < n; ++k) {
-      const std::uint32_t o = order[k];
-      ax_[k] = x_[o], ay_[k] = y_[o], rho_[k] = vx_[o], pr_[k] = vy_[o];
-    }
-  }
-  x_.swap(ax_), y_.swap(ay_), vx_.swap(rho_), vy_.swap(pr_);
+  // Gather each live field through one scratch array (the acceleration ax, which every step
+  // recomputes): after the swap the old field's storage is the next scratch.
+  auto gather = [&](std::vector<float>& field) {
+    float* dst = ax_.data();
+    const float* src = field.data();
 #pragma omp parallel for schedule(static)
-  for (std::int64_t k = 0; k < n; ++k) scratch_u32_[k] = rgba_[order[k]];
-  rgba_.swap(scratch_u32_);
+    for (std::int64_t k = 0; k < n; ++k) dst[k] = src[order[k]];
+    field.swap(ax_);
+  };
+  gather(x_), gather(y_), gather(vx_), gather(vy_);
+  if (physics_.solver == PressureSolver::kDfsph) gather(ay_);  // p/ρ² of the last solve
+  auto gather_u32 = [&](std::vector<std::uint32_t>& field) {
 #pragma omp parallel for schedule(static)
-  for (std::int64_t k = 0; k < n; ++k) scratch_u32_[k] = id_[order[k]];
-  id_.swap(scratch_u32_);
+    for (std::int64_t k = 0; k < n; ++k) scratch_u32_[k] = field[order[k]];
+    field.swap(scratch_u32_);
+  };
+  gather_u32(rgba_), gather_u32(id_);
   write_padding();
 }
 
@@ -455,6 +629,7 @@ void Solver::compute_density() {
 }
 
 void Solver::compute_forces() {
+  const bool dfsph = physics_.solver == PressureSolver::kDfsph;
   Ctx c{};
   c.x = x_.data(), c.y = y_.data(), c.vx = vx_.data(), c.vy = vy_.data();
   c.rho = rho_.data(), c.pr = pr_.data(), c.bx = bx_.data(), c.by = by_.data();
@@ -468,14 +643,22 @@ void Solver::compute_forces() {
   c.wall_visc_k = physics_.wall_friction * c.visc_k;
   c.eps2 = 0.01f * kernel_.h * kernel_.h;
   c.gx = physics_.gravity.x, c.gy = physics_.gravity.y;
-  c.ax = ax_.data(), c.ay = ay_.data();
+  // DFSPH keeps p/ρ² of the last solve in ay (pressure() reports it) and recomputes β after the
+  // kick, so the y acceleration goes through pr.
+  float* acc_y = dfsph ? pr_.data() : ay_.data();
+  c.ax = ax_.data(), c.ay = acc_y;
   const bool use_simd = options_.path == KernelPath::kSimd;
   for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
-    use_simd ? forces_simd(c, lo, hi) : forces_scalar(c, lo, hi);
+    if (dfsph) {
+      nonpressure_forces_simd(c, lo, hi);  // pressure comes from the solves
+    } else {
+      use_simd ? forces_simd(c, lo, hi) : forces_scalar(c, lo, hi);
+    }
   });
   if (!forces_.empty()) {
-    const ForceContext fc{n_, x_.data(), y_.data(), vx_.data(), vy_.data(), rho_.data(),
-                          id_.data(), ax_.data(), ay_.data(), time_};
+    const ForceContext fc{n_,         &grid_,      mass_,       x_.data(), y_.data(),
+                          vx_.data(), vy_.data(), rho_.data(), id_.data(), ax_.data(),
+                          acc_y,      time_};
     for (auto& [handle, f] : forces_) f(fc);
   }
   // Largest acceleration, per block then in block order.
@@ -483,7 +666,7 @@ void Solver::compute_forces() {
   block_max_.assign(blocks, 0.0f);
   for_blocks(n_, [&](std::uint32_t b, std::uint32_t lo, std::uint32_t hi) {
     float m = 0.0f;
-    for (std::uint32_t i = lo; i < hi; ++i) m = std::max(m, ax_[i] * ax_[i] + ay_[i] * ay_[i]);
+    for (std::uint32_t i = lo; i < hi; ++i) m = std::max(m, ax_[i] * ax_[i] + acc_y[i] * acc_y[i]);
     block_max_[b] = m;
   });
   float m = 0.0f;
@@ -494,8 +677,14 @@ void Solver::compute_forces() {
 double Solver::choose_dt(double max_dt) const {
   const float h = kernel_.h;
   const float nu = physics_.viscosity + physics_.artificial_viscosity * h * c_ / 8.0f;
-  double dt = options_.cfl * scene_.spacing / (c_ + max_speed_);                       // CFL
-  if (max_accel_ > 0) dt = std::min(dt, 0.25 * std::sqrt(h / max_accel_)); // force
+  // CFL: WCSPH resolves sound waves; DFSPH only the flow (its pressure is implicit).
+  const bool dfsph = physics_.solver == PressureSolver::kDfsph;
+  double dt = dfsph ? options_.dfsph_cfl * scene_.spacing / std::max(max_speed_, 1e-6f)
+                    : options_.cfl * scene_.spacing / (c_ + max_speed_);
+  // Force condition. DFSPH builds the pressure anew each step, so it limits the compression a
+  // step brings (a dt² ≤ h/100) more tightly than WCSPH (a dt² ≤ h/16).
+  const double force_k = dfsph ? 0.1 : 0.25;
+  if (max_accel_ > 0) dt = std::min(dt, force_k * std::sqrt(h / max_accel_));
   if (nu > 0) dt = std::min(dt, 0.125 * h * h / nu);                      // viscosity
   if (dt >= max_dt) return max_dt;
   // Split the remaining interval evenly rather than leaving a sliver at its end.
@@ -503,18 +692,20 @@ double Solver::choose_dt(double max_dt) const {
   return max_dt / pieces;
 }
 
-void Solver::integrate(float dt) {
+void Solver::integrate(float dt, bool kick) {
   const Box2 box = scene_.container;
   const float gap = kWallGap * scene_.spacing;
   const Box2 inner{{box.lo.x + gap, box.lo.y + gap}, {box.hi.x - gap, box.hi.y - gap}};
   const std::uint32_t blocks = (n_ + kBlock - 1) / kBlock;
   block_max_.assign(blocks, 0.0f);
   const float keep = damping_tau_ > 0 ? 1.0f / (1.0f + dt / damping_tau_) : 1.0f;
+  const float kdt = kick ? dt : 0.0f;
   for_blocks(n_, [&](std::uint32_t b, std::uint32_t lo, std::uint32_t hi) {
     float vmax2 = 0.0f;
     for (std::uint32_t i = lo; i < hi; ++i) {
-      // Symplectic Euler: v ← v + dt a, x ← x + dt v.
-      float vx = (vx_[i] + dt * ax_[i]) * keep, vy = (vy_[i] + dt * ay_[i]) * keep;
+      // Symplectic Euler: v ← v + dt a, x ← x + dt v (DFSPH has applied the kick already).
+      float vx = vx_[i], vy = vy_[i];
+      if (kick) vx = (vx + kdt * ax_[i]) * keep, vy = (vy + kdt * ay_[i]) * keep;
       const Vec2 from{x_[i], y_[i]};
       Vec2 p{from.x + dt * vx, from.y + dt * vy};
       // Obstacles: stop at the first crossing of the path, drop the velocity into the surface.
@@ -524,18 +715,21 @@ void Solver::integrate(float dt) {
             std::max(from.y, p.y) < ob.lo.y || std::min(from.y, p.y) > ob.hi.y)
           continue;
         const auto& poly = obstacle_polys_[o];
+        // Velocities relative to the solid: static obstacles rest; the moving one carries
+        // what it pushes along its normal.
+        const Vec2 vs = has_moving_ && o + 1 == obstacle_polys_.size() ? moving_velocity_ : Vec2{};
         if (auto hit = core::first_crossing(poly, from, p)) {
           p = from + (p - from) * hit->t + hit->normal * gap;
-          const float vn = vx * hit->normal.x + vy * hit->normal.y;
+          const float vn = (vx - vs.x) * hit->normal.x + (vy - vs.y) * hit->normal.y;
           if (vn < 0) vx -= vn * hit->normal.x, vy -= vn * hit->normal.y;
         }
-        if (core::inside(poly, p)) {  // started inside (e.g. numerical contact): push out
+        if (core::inside(poly, p)) {  // started inside (contact, or a solid moved onto it)
           const Vec2 q = core::closest_on_boundary(poly, p);
           Vec2 out = q - p;
           const float len = core::length(out);
           out = len > 0 ? out * (1.0f / len) : Vec2{0, 1};
           p = q + out * gap;
-          const float vn = vx * out.x + vy * out.y;
+          const float vn = (vx - vs.x) * out.x + (vy - vs.y) * out.y;
           if (vn < 0) vx -= vn * out.x, vy -= vn * out.y;
         }
       }
@@ -555,6 +749,10 @@ void Solver::integrate(float dt) {
 }
 
 double Solver::step(double max_dt) {
+  return physics_.solver == PressureSolver::kDfsph ? step_dfsph(max_dt) : step_wcsph(max_dt);
+}
+
+double Solver::step_wcsph(double max_dt) {
   const double t0 = omp_get_wtime();
   sort_particles();
   const double ts = omp_get_wtime();
@@ -563,7 +761,7 @@ double Solver::step(double max_dt) {
   compute_forces();
   const double t2 = omp_get_wtime();
   const double dt = choose_dt(max_dt);
-  integrate(float(dt));
+  integrate(float(dt), true);
   const double t3 = omp_get_wtime();
   times_.sort += ts - t0;
   times_.density += t1 - ts;
@@ -572,6 +770,115 @@ double Solver::step(double max_dt) {
   time_ += dt;
   ++steps_;
   return dt;
+}
+
+// DFSPH step (Bender & Koschier 2015, Alg. 1). On entry the particles are sorted, ρ holds for
+// the current positions, the velocity is divergence-free and ay holds p/ρ² of the last
+// constant-density solve (reported by pressure()).
+//   1. non-pressure forces (viscosity, wall friction, gravity, hooks) → a (ax, pr); dt from
+//      v_max and a_max
+//   2. v* = v + dt a; β at the current positions (pr)
+//   3. constant-density solve: correct v* until the mean predicted density error ≤ tolerance
+//      (no warm start: restarting from the last step's pressure, with clamped or with relaxed
+//      unclamped corrections, destabilised the dam break and the tank; docs/performance.md)
+//   4. x ← x + dt v* (with the same collision guard as WCSPH)
+//   5. sort, ρ and β at the new positions
+//   6. divergence solve: correct v until the mean density change dt·Dρ/Dt ≤ tolerance
+double Solver::step_dfsph(double max_dt) {
+  const double t0 = omp_get_wtime();
+  compute_forces();
+  const double dt = choose_dt(max_dt);
+  const float fdt = float(dt);
+  const float keep = damping_tau_ > 0 ? 1.0f / (1.0f + fdt / damping_tau_) : 1.0f;
+  for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
+    for (std::uint32_t i = lo; i < hi; ++i) {
+      vx_[i] = (vx_[i] + fdt * ax_[i]) * keep;
+      vy_[i] = (vy_[i] + fdt * pr_[i]) * keep;
+    }
+  });
+  const double t1 = omp_get_wtime();
+  compute_density_factor();
+  const double t2 = omp_get_wtime();
+  iterations_.density += pressure_solve(fdt, 1.0f, options_.dfsph_density_tolerance, 1);
+  const double t3 = omp_get_wtime();
+  integrate(fdt, false);
+  const double t4 = omp_get_wtime();
+  sort_particles();
+  const double t5 = omp_get_wtime();
+  compute_density_factor();
+  const double t6 = omp_get_wtime();
+  iterations_.divergence += pressure_solve(fdt, 0.0f, options_.dfsph_divergence_tolerance, 0);
+  update_max_speed();
+  const double t7 = omp_get_wtime();
+  times_.forces += t1 - t0;
+  times_.density += (t2 - t1) + (t6 - t5);
+  times_.pressure += (t3 - t2) + (t7 - t6);
+  times_.integrate += t4 - t3;
+  times_.sort += t5 - t4;
+  time_ += dt;
+  ++steps_;
+  return dt;
+}
+
+KernelCtx Solver::pressure_ctx(float dt, float density_weight) {
+  Ctx c{};
+  c.x = x_.data(), c.y = y_.data(), c.vx = vx_.data(), c.vy = vy_.data();
+  c.rho = rho_.data(), c.pr = pr_.data(), c.bx = bx_.data(), c.by = by_.data();
+  c.grid = &grid_, c.bgrid = &bgrid_;
+  c.inv_h = 1.0f / kernel_.h, c.support2 = kernel_.support() * kernel_.support();
+  c.sigma = kernel_.sigma, c.mass = mass_, c.rho0 = physics_.rest_density;
+  c.k = ax_.data(), c.out_k = ax_.data();
+  c.vx_out = vx_.data(), c.vy_out = vy_.data();
+  c.dt = dt, c.density_weight = density_weight, c.den_min = den_min_;
+  c.pressure_sum = ay_.data();
+  c.out_rho = rho_.data(), c.out_pr = pr_.data();
+  return c;
+}
+
+void Solver::compute_density_factor() {
+  const Ctx c = pressure_ctx(0.0f, 0.0f);
+  for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
+    density_factor_simd(c, lo, hi);
+  });
+  for (std::uint32_t k = n_; k < n_ + kPad; ++k) pr_[k] = 0.0f;
+}
+
+int Solver::pressure_solve(float dt, float density_weight, float tolerance, int min_updates) {
+  if (n_ == 0 || dt <= 0.0f) return 0;
+  Ctx c = pressure_ctx(dt, density_weight);
+  const std::uint32_t blocks = (n_ + kBlock - 1) / kBlock;
+  block_max_.assign(blocks, 0.0f);
+  const double limit = double(tolerance) * physics_.rest_density * n_;
+  for (std::uint32_t k = n_; k < n_ + kPad; ++k) ax_[k] = ay_[k] = 0.0f;  // SIMD tails
+  if (density_weight > 0) std::fill(ay_.begin(), ay_.end(), 0.0f);  // a new step's pressure
+  int updates = 0;
+  for (;;) {
+    for_blocks(n_, [&](std::uint32_t b, std::uint32_t lo, std::uint32_t hi) {
+      block_max_[b] = predict_density_simd(c, lo, hi);
+    });
+    double total = 0.0;
+    for (float e : block_max_) total += e;  // block order: deterministic
+    if ((updates >= min_updates && total <= limit) || updates >= options_.dfsph_max_iterations)
+      break;
+    for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
+      pressure_update_simd(c, lo, hi);
+    });
+    ++updates;
+  }
+  return updates;
+}
+
+void Solver::update_max_speed() {
+  const std::uint32_t blocks = (n_ + kBlock - 1) / kBlock;
+  block_max_.assign(blocks, 0.0f);
+  for_blocks(n_, [&](std::uint32_t b, std::uint32_t lo, std::uint32_t hi) {
+    float m = 0.0f;
+    for (std::uint32_t i = lo; i < hi; ++i) m = std::max(m, vx_[i] * vx_[i] + vy_[i] * vy_[i]);
+    block_max_[b] = m;
+  });
+  float m = 0.0f;
+  for (float v : block_max_) m = std::max(m, v);
+  max_speed_ = std::sqrt(m);
 }
 
 void Solver::advance_to(double t_end) {
@@ -596,6 +903,26 @@ void Solver::settle(double seconds, double tau) {
   steps_ = 0;
 }
 
+void Solver::set_moving_obstacle(std::vector<Vec2> outline, Vec2 velocity) {
+  FS_ASSERT(outline.size() >= 3, "a moving obstacle needs 3 vertices");
+  if (!has_moving_) {
+    obstacle_polys_.emplace_back();
+    obstacle_bounds_.emplace_back();
+  }
+  has_moving_ = true;
+  obstacle_bounds_.back() = core::bounds(outline);
+  obstacle_polys_.back() = std::move(outline);
+  moving_velocity_ = velocity;
+}
+
+void Solver::clear_moving_obstacle() {
+  if (!has_moving_) return;
+  obstacle_polys_.pop_back();
+  obstacle_bounds_.pop_back();
+  has_moving_ = false;
+  moving_velocity_ = {};
+}
+
 int Solver::add_external_force(ExternalForce f) {
   forces_.emplace_back(next_force_handle_, std::move(f));
   return next_force_handle_++;
@@ -606,6 +933,7 @@ void Solver::remove_external_force(int handle) {
 }
 
 float Solver::pressure(std::uint32_t i) const {
+  if (physics_.solver == PressureSolver::kDfsph) return rho_[i] * rho_[i] * ay_[i];
   const float r = rho_[i] / physics_.rest_density;
   const float r2 = r * r, r4 = r2 * r2;
   return std::max(0.0f, tait_b_ * (r4 * r2 * r - 1.0f));

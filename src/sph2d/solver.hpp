@@ -33,12 +33,29 @@ struct SolverOptions {
   float cfl = 0.4f;  ///< Courant number for dt ≤ cfl·dx/(c + v_max), 0.05..0.5
   /// Smoothing length over particle spacing, h/dx, 1..1.5 (support 2h must stay ≤ 3 dx).
   float smoothing_ratio = 1.0f;
+  // DFSPH (scenes with "solver": "dfsph"). Its kernels exist only as 8-lane SIMD code; `path`
+  // selects between SIMD and scalar for WCSPH only.
+  float dfsph_cfl = 0.5f;  ///< dt ≤ cfl·dx/v_max (flow speed, no sound speed), 0.05..1
+  /// Mean predicted density error the constant-density solve leaves, relative to ρ0.
+  float dfsph_density_tolerance = 0.002f;
+  /// Mean density change over one step from the velocity divergence, relative to ρ0.
+  float dfsph_divergence_tolerance = 0.002f;
+  int dfsph_max_iterations = 100;  ///< per solve and step
+};
+
+/// Pressure-solver iterations (velocity updates) summed over all steps (DFSPH only).
+struct SolverIterations {
+  std::uint64_t density = 0, divergence = 0;
 };
 
 /// What an external-force hook sees: the particles in the solver's current order, and the
 /// acceleration arrays it adds to [m/s²] (force per unit mass: F_externals / ρ of eq. 1).
 struct ForceContext {
   std::uint32_t count;
+  /// The solver's neighbour grid: particle k of a cell c lies in [cell_begin(c), cell_end(c)).
+  /// Valid for the positions below (cell size = kernel support 2h).
+  const core::UniformGrid* grid;
+  float particle_mass;  ///< m [kg per metre of depth]
   const float* x;
   const float* y;
   const float* vx;
@@ -54,7 +71,10 @@ using ExternalForce = std::function<void(const ForceContext&)>;
 /// Wall time spent in each phase of step() since construction [s] (for the benchmark).
 struct PhaseTimes {
   double sort = 0, density = 0, forces = 0, integrate = 0;
+  double pressure = 0;  ///< DFSPH pressure solves (0 for WCSPH, whose pressure is in `forces`)
 };
+
+struct KernelCtx;  // solver.cpp: what the neighbour kernels read
 
 class Solver {
  public:
@@ -76,6 +96,13 @@ class Solver {
   int add_external_force(ExternalForce f);
   void remove_external_force(int handle);
 
+  /// A moving solid (the hand outline of seed 000 §4.6, touching fluid): from the next step on,
+  /// no particle ends a step inside `outline` (≥ 3 vertices [m]); particles it sweeps over are
+  /// pushed to its surface and take its velocity [m/s] along the surface normal.
+  void set_moving_obstacle(std::vector<Vec2> outline, Vec2 velocity);
+  void clear_moving_obstacle();
+  bool has_moving_obstacle() const { return has_moving_; }
+
   /// Live physical parameters (viscosity may change between steps).
   Physics& physics() { return physics_; }
   const Physics& physics() const { return physics_; }
@@ -92,7 +119,8 @@ class Solver {
   std::span<const float> density() const { return {rho_.data(), n_}; }
   std::span<const std::uint32_t> rgba() const { return {rgba_.data(), n_}; }
   std::span<const std::uint32_t> id() const { return {id_.data(), n_}; }
-  /// Pressure of particle i from the Tait equation [Pa].
+  /// Pressure of particle i [Pa]: WCSPH from the Tait equation; DFSPH from the last
+  /// constant-density solve (p_i = ρ_i² Σ κ_i/ρ_i over its iterations).
   float pressure(std::uint32_t i) const;
   std::span<const float> boundary_x() const { return {bx_.data(), nb_}; }
   std::span<const float> boundary_y() const { return {by_.data(), nb_}; }
@@ -103,6 +131,7 @@ class Solver {
   float sound_speed() const { return c_; }
   float spacing() const { return scene_.spacing; }
   const PhaseTimes& phase_times() const { return times_; }
+  const SolverIterations& iterations() const { return iterations_; }
 
   core::ParticleView2D view() const;
   core::SolidsView2D solids() const;
@@ -119,7 +148,13 @@ class Solver {
   void compute_density();
   void compute_forces();
   double choose_dt(double max_dt) const;
-  void integrate(float dt);
+  void integrate(float dt, bool kick);
+  double step_wcsph(double max_dt);
+  double step_dfsph(double max_dt);
+  KernelCtx pressure_ctx(float dt, float density_weight);
+  void compute_density_factor();
+  int pressure_solve(float dt, float density_weight, float tolerance, int min_updates);
+  void update_max_speed();
   void write_padding();
 
   SceneDesc scene_;
@@ -127,6 +162,7 @@ class Solver {
   Physics physics_;
   CubicSpline2D kernel_;
   float mass_ = 0, c_ = 0, tait_b_ = 0;
+  float den_min_ = 0;  // DFSPH: smallest factor denominator used
   std::uint32_t n_ = 0, nb_ = 0;
   double time_ = 0;
   std::uint64_t steps_ = 0;
@@ -140,11 +176,15 @@ class Solver {
   std::vector<float> bx_, by_;
   core::UniformGrid grid_, bgrid_;
 
+  // Static obstacles, then (when has_moving_) the moving obstacle as the last entry.
   std::vector<std::vector<Vec2>> obstacle_polys_;
   std::vector<Box2> obstacle_bounds_;
+  bool has_moving_ = false;
+  Vec2 moving_velocity_{};
   std::vector<float> block_max_;  // per-block reductions, combined in block order
 
   PhaseTimes times_;
+  SolverIterations iterations_;
   std::vector<std::pair<int, ExternalForce>> forces_;
   int next_force_handle_ = 1;
 };

@@ -1,0 +1,456 @@
+#include "sph2d/shape.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "core/hash.hpp"
+#include "core/polygon.hpp"
+#include "sph2d/kernel.hpp"
+
+namespace flowsculpt::sph2d {
+
+namespace {
+
+using core::Command;
+using core::CommandKind;
+using core::CommandTarget;
+
+core::Error command_error(const Command& c, const std::string& what) {
+  return core::Error{std::string(core::to_string(c.kind)) + ": " + what};
+}
+
+core::Status check_range(const char* name, float v, float lo, float hi) {
+  if (!(v >= lo && v <= hi)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%s: must be in [%g, %g], got %g", name, double(lo),
+                  double(hi), double(v));
+    return core::Error{buf};
+  }
+  return {};
+}
+
+/// Resamples a polyline at arc-length spacing `ds`; returns points and unit tangents.
+void resample(const std::vector<Vec2>& line, float ds, bool closed, std::vector<Vec2>& pts,
+              std::vector<Vec2>& tangents) {
+  std::vector<Vec2> path = line;
+  if (closed) path.push_back(line.front());
+  float carry = 0.0f;  // arc length since the last emitted point
+  pts.push_back(path.front());
+  Vec2 first_dir{0, 0};
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    const Vec2 a = path[k - 1], d = path[k] - a;
+    const float len = core::length(d);
+    if (len <= 0) continue;
+    const Vec2 dir = d * (1.0f / len);
+    if (tangents.empty()) first_dir = dir, tangents.push_back(dir);
+    float along = ds - carry;
+    while (along <= len) {
+      pts.push_back(a + dir * along);
+      tangents.push_back(dir);
+      along += ds;
+    }
+    carry = len - (along - ds);
+  }
+  if (tangents.empty()) tangents.push_back(first_dir);  // a single point: no direction
+  // A closed loop's last sample may sit on top of the first one.
+  if (closed && pts.size() > 2 && core::length(pts.back() - pts.front()) < 0.5f * ds) {
+    pts.pop_back();
+    tangents.pop_back();
+  }
+}
+
+}  // namespace
+
+core::Status validate(const ShapeParams& p) {
+  if (auto s = check_range("attraction", p.attraction, -1000.0f, 1000.0f); !s) return s;
+  if (auto s = check_range("control_spacing", p.control_spacing, 0.0f, 1000.0f); !s) return s;
+  if (auto s = check_range("control_radius", p.control_radius, 0.0f, 1000.0f); !s) return s;
+  if (auto s = check_range("scale_rate", p.scale_rate, 0.01f, 10.0f); !s) return s;
+  if (auto s = check_range("scale_min", p.scale_min, 0.05f, 1.0f); !s) return s;
+  if (auto s = check_range("scale_max", p.scale_max, 1.0f, 4.0f); !s) return s;
+  if (auto s = check_range("flow_gain", p.flow_gain, 0.0f, 10.0f); !s) return s;
+  if (auto s = check_range("flow_response", p.flow_response, 0.01f, 10.0f); !s) return s;
+  return {};
+}
+
+core::Status set_param(ShapeParams& params, Physics& physics, const std::string& name,
+                       float value) {
+  ShapeParams p = params;
+  if (name == "viscosity") {
+    if (auto s = check_range("viscosity", value, 0.0f, 1.0f); !s) return s;
+    physics.viscosity = value;
+    return {};
+  }
+  if (name == "gravity_x" || name == "gravity_y") {
+    if (auto s = check_range(name.c_str(), value, -1000.0f, 1000.0f); !s) return s;
+    (name == "gravity_x" ? physics.gravity.x : physics.gravity.y) = value;
+    return {};
+  }
+  float* field = name == "attraction"        ? &p.attraction
+                 : name == "control_spacing" ? &p.control_spacing
+                 : name == "control_radius"  ? &p.control_radius
+                 : name == "scale_rate"      ? &p.scale_rate
+                 : name == "scale_min"       ? &p.scale_min
+                 : name == "scale_max"       ? &p.scale_max
+                 : name == "flow_gain"       ? &p.flow_gain
+                 : name == "flow_response"   ? &p.flow_response
+                                             : nullptr;
+  if (!field) {
+    return core::Error{"unknown parameter \"" + name +
+                       "\" (expected attraction, control_spacing, control_radius, scale_rate, "
+                       "scale_min, scale_max, flow_gain, flow_response, viscosity, gravity_x, "
+                       "gravity_y)"};
+  }
+  *field = value;
+  if (auto s = validate(p); !s) return s;
+  params = p;
+  return {};
+}
+
+// ---------------------------------------------------------------------------------------------
+
+ShapeEngine::ShapeEngine(const SceneDesc& scene, SolverOptions options, ShapeParams params)
+    : scene_(scene),
+      options_(options),
+      params_(params),
+      initial_params_(params),
+      solver_(scene, options),
+      initial_(solver_) {
+  FS_ASSERT(validate(params).ok(), "ShapeEngine needs valid ShapeParams");
+  if (scene.settle > 0) solver_.settle(scene.settle, 0.05);
+  fluid_selected_.assign(solver_.count(), 1);
+  install_forces();
+  initial_ = solver_;
+}
+
+void ShapeEngine::install_forces() {
+  solver_.add_external_force([this](const ForceContext& c) { control_forces(c); });
+}
+
+float ShapeEngine::control_spacing() const {
+  return params_.control_spacing > 0 ? std::max(params_.control_spacing, scene_.spacing)
+                                     : 4.0f * scene_.spacing;
+}
+
+float ShapeEngine::control_radius() const {
+  return params_.control_radius > 0 ? params_.control_radius : control_spacing();
+}
+
+float ShapeEngine::scale() const {
+  if (scale_mode_ == ScaleMode::kOff) return 1.0f;
+  if (scale_mode_ == ScaleMode::kHold) return scale_hold_;
+  // Narrow at scale_rate down to scale_min, then spread at the same rate up to scale_max.
+  const double t = time() - scale_t0_;
+  const double t_turn = (1.0 - params_.scale_min) / params_.scale_rate;
+  if (t <= t_turn) return float(1.0 - params_.scale_rate * t);
+  return float(std::min<double>(params_.scale_max,
+                                params_.scale_min + params_.scale_rate * (t - t_turn)));
+}
+
+ControlView ShapeEngine::controls() const { return {cx_, cy_, csel_, cset_}; }
+
+core::Status ShapeEngine::apply(const Command& c) {
+  switch (c.kind) {
+    case CommandKind::kStrokeBegin:
+      if (c.target != CommandTarget::kControl && c.target != CommandTarget::kLasso)
+        return command_error(c, "target must be control or lasso");
+      if (!stroke_.empty()) finish_stroke();
+      stroke_target_ = c.target;
+      stroke_.assign(1, c.point);
+      return {};
+    case CommandKind::kStrokeExtend:
+      if (stroke_.empty()) return command_error(c, "no stroke begun");
+      stroke_.push_back(c.point);
+      return {};
+    case CommandKind::kStrokeEnd:
+      if (stroke_.empty()) return command_error(c, "no stroke begun");
+      finish_stroke();
+      return {};
+    case CommandKind::kAttract:
+      attract_ = c.on;
+      return {};
+    case CommandKind::kFlow:
+      if (!(c.value >= 0.0f)) return command_error(c, "speed must be >= 0");
+      flow_speed_ = c.value;
+      return {};
+    case CommandKind::kSelect: {
+      if (lasso_.size() < 3) return command_error(c, "no range drawn (draw a lasso first)");
+      if (c.target == CommandTarget::kFluid) {
+        const auto x = solver_.x(), y = solver_.y();
+        const auto id = solver_.id();
+        for (std::uint32_t i = 0; i < solver_.count(); ++i)
+          fluid_selected_[id[i]] = core::inside(lasso_, {x[i], y[i]}) ? 1 : 0;
+        return {};
+      }
+      if (c.target == CommandTarget::kControl) {
+        if (cx_.empty()) return command_error(c, "no control particles drawn");
+        for (std::size_t k = 0; k < cx_.size(); ++k)
+          csel_[k] = core::inside(lasso_, {cx_[k], cy_[k]}) ? 1 : 0;
+        return {};
+      }
+      return command_error(c, "target must be fluid or control");
+    }
+    case CommandKind::kScale: {
+      if (!c.on) {
+        if (scale_mode_ == ScaleMode::kNarrow || scale_mode_ == ScaleMode::kSpread) {
+          scale_hold_ = scale();
+          scale_mode_ = ScaleMode::kHold;
+        }
+        return {};
+      }
+      if (cx_.empty()) return command_error(c, "no control particles drawn");
+      // Bake the current positions as the new base; scale the selection (all when none is
+      // selected) about its centroid.
+      update_controls(time());
+      bool any = std::find(csel_.begin(), csel_.end(), std::uint8_t{1}) != csel_.end();
+      double sx = 0, sy = 0;
+      std::size_t n = 0;
+      for (std::size_t k = 0; k < cx_.size(); ++k) {
+        bx_[k] = cx_[k], by_[k] = cy_[k];
+        if (any && !csel_[k]) continue;
+        sx += cx_[k], sy += cy_[k], ++n;
+      }
+      if (!any) std::fill(csel_.begin(), csel_.end(), std::uint8_t{1});
+      scale_center_ = {float(sx / double(n)), float(sy / double(n))};
+      scale_t0_ = time();
+      scale_mode_ = ScaleMode::kNarrow;
+      return {};
+    }
+    case CommandKind::kViscosityBegin:
+      if (!(c.value > 0.0f && c.value <= 1.0f)) return command_error(c, "nu_max must be in (0, 1]");
+      viscosity_max_ = c.value;
+      return {};
+    case CommandKind::kViscosity:
+      if (viscosity_max_ < 0) return command_error(c, "no viscosity_begin before it");
+      if (!(c.value >= 0.0f && c.value <= 1.0f)) return command_error(c, "s must be in [0, 1]");
+      // §4.5: ν from the normalized thumb–index distance, ν_max latched at the start.
+      solver_.physics().viscosity = c.value * viscosity_max_;
+      return {};
+    case CommandKind::kTouch: {
+      if (!c.on) {
+        solver_.clear_moving_obstacle();
+        hand_.clear();
+        return {};
+      }
+      if (c.points.size() < 3) return command_error(c, "the hand outline needs 3 points");
+      // The hand's velocity from the motion of its outline's centroid since the last update.
+      auto centroid = [](const std::vector<Vec2>& p) {
+        double x = 0, y = 0;
+        for (Vec2 q : p) x += q.x, y += q.y;
+        return Vec2{float(x / double(p.size())), float(y / double(p.size()))};
+      };
+      Vec2 velocity{};
+      if (!hand_.empty() && time() > hand_t_) {
+        velocity = (centroid(c.points) - centroid(hand_)) * float(1.0 / (time() - hand_t_));
+      }
+      hand_ = c.points;
+      hand_t_ = time();
+      solver_.set_moving_obstacle(hand_, velocity);
+      return {};
+    }
+    case CommandKind::kReset: {
+      solver_ = initial_;
+      params_ = initial_params_;
+      cx_.clear(), cy_.clear(), bx_.clear(), by_.clear(), tx_.clear(), ty_.clear();
+      alpha_.clear(), csel_.clear(), cset_.clear();
+      next_set_ = 1;
+      stroke_.clear(), lasso_.clear(), hand_.clear();
+      stroke_target_ = CommandTarget::kNone;
+      std::fill(fluid_selected_.begin(), fluid_selected_.end(), std::uint8_t{1});
+      attract_ = false;
+      flow_speed_ = 0.0f;
+      scale_mode_ = ScaleMode::kOff;
+      scale_hold_ = 1.0f;
+      viscosity_max_ = -1.0f;
+      hand_t_ = 0.0;
+      return {};
+    }
+    case CommandKind::kSetParam:
+      return set_param(params_, solver_.physics(), c.name, c.value);
+  }
+  return command_error(c, "unknown command");
+}
+
+void ShapeEngine::finish_stroke() {
+  if (stroke_target_ == CommandTarget::kLasso) {
+    lasso_ = stroke_;
+  } else if (stroke_target_ == CommandTarget::kControl) {
+    add_control_set(stroke_);
+  }
+  stroke_.clear();
+  stroke_target_ = CommandTarget::kNone;
+}
+
+void ShapeEngine::add_control_set(const std::vector<Vec2>& raw) {
+  const float ds = control_spacing();
+  const Box2 box = scene_.container;
+  std::vector<Vec2> line;
+  line.reserve(raw.size());
+  for (Vec2 p : raw)
+    line.push_back({std::clamp(p.x, box.lo.x, box.hi.x), std::clamp(p.y, box.lo.y, box.hi.y)});
+  float length = 0;
+  for (std::size_t k = 1; k < line.size(); ++k) length += core::length(line[k] - line[k - 1]);
+  // A trajectory that ends where it began outlines a shape: it is closed and its inside is
+  // filled with control particles too, so the fluid fills the shape rather than its rim.
+  const bool closed =
+      line.size() >= 3 && length > 4 * ds && core::length(line.back() - line.front()) < 2 * ds;
+  std::vector<Vec2> pts, tan;
+  resample(line, ds, closed, pts, tan);
+  if (closed) {
+    const Box2 b = core::bounds(line);
+    for (float y = b.lo.y + 0.5f * ds; y < b.hi.y; y += ds)
+      for (float x = b.lo.x + 0.5f * ds; x < b.hi.x; x += ds) {
+        const Vec2 p{x, y};
+        if (!core::inside(line, p)) continue;
+        if (core::length(core::closest_on_boundary(line, p) - p) < 0.5f * ds) continue;
+        pts.push_back(p);
+        tan.push_back({0, 0});
+      }
+  }
+  update_controls(time());  // bake any scaling in progress into the existing particles
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    cx_.push_back(pts[k].x), cy_.push_back(pts[k].y);
+    bx_.push_back(pts[k].x), by_.push_back(pts[k].y);
+    tx_.push_back(tan[k].x), ty_.push_back(tan[k].y);
+    alpha_.push_back(1.0f);
+    csel_.push_back(0);
+    cset_.push_back(next_set_);
+  }
+  ++next_set_;
+  if (scale_mode_ != ScaleMode::kOff) {
+    // New particles join unscaled: the scaling so far is baked into the old ones.
+    scale_hold_ = scale();
+    scale_mode_ = ScaleMode::kHold;
+  }
+}
+
+void ShapeEngine::update_controls(double t) {
+  (void)t;
+  if (scale_mode_ == ScaleMode::kOff) return;
+  const float s = scale();
+  const Vec2 c = scale_center_;
+  for (std::size_t k = 0; k < cx_.size(); ++k) {
+    if (!csel_[k]) continue;
+    cx_[k] = c.x + s * (bx_[k] - c.x);
+    cy_[k] = c.y + s * (by_[k] - c.y);
+  }
+  if (scale_mode_ == ScaleMode::kNarrow && s <= params_.scale_min) scale_mode_ = ScaleMode::kSpread;
+}
+
+void ShapeEngine::control_forces(const ForceContext& f) {
+  const std::size_t nc = cx_.size();
+  if (nc == 0 || (!attract_ && flow_speed_ <= 0.0f)) return;
+  update_controls(f.time);
+
+  // Sort the control particles by cell of a grid with cell = support 2h_c.
+  const float hc = control_radius(), support = 2.0f * hc, support2 = support * support;
+  const CubicSpline2D wc(hc);
+  const Box2 box = scene_.container;
+  cgrid_.configure({{box.lo.x - support, box.lo.y - support}, {box.hi.x + support, box.hi.y + support}},
+                   support);
+  cgrid_.sort(cx_.data(), cy_.data(), std::uint32_t(nc), keys_);
+  const auto order = cgrid_.order();
+  sx_.resize(nc), sy_.resize(nc), stx_.resize(nc), sty_.resize(nc), salpha_.resize(nc);
+  for (std::size_t k = 0; k < nc; ++k) {
+    const std::uint32_t o = order[k];
+    sx_[k] = cx_[o], sy_[k] = cy_[o], stx_[k] = tx_[o], sty_[k] = ty_[o];
+  }
+
+  // Seed 000 eq. 3: α_c = 1 − min(1, Σ_i V_i W(r_c − r_i, h)), V_i = m/ρ_i, over all fluid.
+  const core::UniformGrid& g = *f.grid;
+  const int reach = int(std::ceil(support / g.cell_size()));
+  const std::int64_t snc = std::int64_t(nc);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < snc; ++k) {
+    const float px = sx_[k], py = sy_[k];
+    const int gx = g.cell_x(px), gy = g.cell_y(py);
+    const int x0 = std::max(0, gx - reach), x1 = std::min(g.cols() - 1, gx + reach);
+    const int y0 = std::max(0, gy - reach), y1 = std::min(g.rows() - 1, gy + reach);
+    float cover = 0.0f;
+    for (int row = y0; row <= y1; ++row) {
+      const std::uint32_t b = g.cell_begin(row * g.cols() + x0);
+      const std::uint32_t e = g.cell_begin(row * g.cols() + x1 + 1);
+      for (std::uint32_t i = b; i < e; ++i) {
+        const float dx = px - f.x[i], dy = py - f.y[i], r2 = dx * dx + dy * dy;
+        if (r2 < support2) cover += f.particle_mass / f.density[i] * wc.W(std::sqrt(r2));
+      }
+    }
+    salpha_[k] = 1.0f - std::min(1.0f, cover);
+  }
+  for (std::size_t k = 0; k < nc; ++k) alpha_[order[k]] = salpha_[k];
+
+  // Seed 000 eq. 2 on each selected fluid particle, as an acceleration (F / ρ_i):
+  //   a_i = (w/ρ_i) Σ_c α_c (r_c − r_i)/|r_c − r_i| W(r_c − r_i, h_c),  w = ρ0 A Δc².
+  // Flow (§4.2): the W-weighted trajectory direction t̄ near i; the velocity along it relaxes
+  // to flow_gain × hand speed with the response time flow_response.
+  const float ds = control_spacing();
+  const float w = attract_ ? solver_.physics().rest_density * params_.attraction * ds * ds : 0.0f;
+  const float flow = flow_speed_ * params_.flow_gain;
+  const float inv_tau = 1.0f / params_.flow_response;
+  const std::int64_t n = f.count;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (!fluid_selected_[f.id[i]]) continue;
+    const float px = f.x[i], py = f.y[i];
+    const int gx = cgrid_.cell_x(px), gy = cgrid_.cell_y(py);
+    float ax = 0, ay = 0, fx = 0, fy = 0;
+    for (int row = gy - 1; row <= gy + 1; ++row) {
+      const std::uint32_t b = cgrid_.cell_begin(row * cgrid_.cols() + gx - 1);
+      const std::uint32_t e = cgrid_.cell_begin(row * cgrid_.cols() + gx + 2);
+      for (std::uint32_t k = b; k < e; ++k) {
+        const float dx = sx_[k] - px, dy = sy_[k] - py, r2 = dx * dx + dy * dy;
+        if (r2 >= support2 || r2 <= 0.0f) continue;
+        const float r = std::sqrt(r2), wk = wc.W(r);
+        const float s = salpha_[k] * wk / r;
+        ax += s * dx, ay += s * dy;
+        fx += wk * stx_[k], fy += wk * sty_[k];
+      }
+    }
+    float out_x = w / f.density[i] * ax, out_y = w / f.density[i] * ay;
+    if (flow > 0.0f) {
+      // Σ W Δc² is about 1 inside a band of control particles: the weight of the flow there.
+      const float tx = fx * ds * ds, ty = fy * ds * ds, tl = std::sqrt(tx * tx + ty * ty);
+      if (tl > 1e-3f) {
+        const float ux = tx / tl, uy = ty / tl, weight = std::min(1.0f, tl);
+        const float along = f.vx[i] * ux + f.vy[i] * uy;
+        const float k = weight * inv_tau * (flow - along);
+        out_x += k * ux, out_y += k * uy;
+      }
+    }
+    f.ax[i] += out_x;
+    f.ay[i] += out_y;
+  }
+}
+
+void ShapeEngine::advance_to(double t_end) {
+  solver_.advance_to(t_end);
+  update_controls(t_end);
+}
+
+std::uint64_t ShapeEngine::state_hash() const {
+  core::Hasher h;
+  h.value(solver_.state_hash());
+  h.span(std::span<const float>(cx_));
+  h.span(std::span<const float>(cy_));
+  h.span(std::span<const std::uint8_t>(csel_));
+  h.span(std::span<const std::uint32_t>(cset_));
+  h.span(std::span<const std::uint8_t>(fluid_selected_));
+  for (Vec2 p : lasso_) h.value(p.x), h.value(p.y);
+  for (Vec2 p : stroke_) h.value(p.x), h.value(p.y);
+  for (Vec2 p : hand_) h.value(p.x), h.value(p.y);
+  h.value(std::uint8_t(attract_));
+  h.value(flow_speed_);
+  h.value(std::uint8_t(scale_mode_));
+  h.value(scale_t0_);
+  h.value(scale_hold_);
+  h.value(viscosity_max_);
+  h.value(solver_.physics().viscosity);
+  const float p[8] = {params_.attraction, params_.control_spacing, params_.control_radius,
+                      params_.scale_rate, params_.scale_min,       params_.scale_max,
+                      params_.flow_gain,  params_.flow_response};
+  h.span(std::span<const float>(p));
+  return h.digest();
+}
+
+}  // namespace flowsculpt::sph2d

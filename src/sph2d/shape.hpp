@@ -1,0 +1,138 @@
+#pragma once
+/// Fluid shape design by direct manipulation (seed 000 §4.1–§4.6): control particles that the
+/// liquid is attracted to (eq. 2) with a density scale (eq. 3), flow along them, range
+/// specification, scaling, viscosity control, touching with a hand outline and reset.
+///
+/// ShapeEngine owns the SPH Solver and takes core::Commands and nothing else (the one door of
+/// STYLE.md). Applying the same Commands at the same simulated times reproduces a run bit for
+/// bit: every operator is a function of the state and the simulated time, never of wall time.
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/command.hpp"
+#include "core/error.hpp"
+#include "core/grid.hpp"
+#include "sph2d/solver.hpp"
+
+namespace flowsculpt::sph2d {
+
+/// The operators' parameters. Each can be changed by a "set" Command of the same name
+/// (docs/command-stream.md lists them with units and ranges).
+struct ShapeParams {
+  /// Attraction strength A [m/s²] (seed 000 eq. 2): the coefficient w = ρ0 A Δc², so a fluid
+  /// particle fully surrounded by uncovered control particles accelerates at about A toward
+  /// them. Negative values repel. −1000..1000.
+  float attraction = 40.0f;
+  /// Spacing Δc [m] at which trajectories are resampled into control particles; 0 chooses
+  /// 4 particle spacings. Range 0 or [spacing, container size / 4].
+  float control_spacing = 0.0f;
+  /// Smoothing length h_c [m] of W in eq. 2 and eq. 3 (support 2 h_c); 0 chooses Δc.
+  float control_radius = 0.0f;
+  /// Scaling (§4.4): relative change of the control interval per second, 0.01..10.
+  float scale_rate = 0.5f;
+  /// Scaling narrows to this fraction of the interval, then spreads again, 0.05..1.
+  float scale_min = 0.3f;
+  /// Spreading holds at this fraction of the interval the scaling started from, 1..4.
+  float scale_max = 1.0f;
+  /// Flow (§4.2): the fluid's speed along the trajectory follows hand speed × flow_gain …
+  float flow_gain = 1.0f;
+  /// … with this response time [s], 0.01..10.
+  float flow_response = 0.1f;
+};
+
+/// Checks every field; the error names it ("scale_min: must be in [0.05, 1], got 2").
+core::Status validate(const ShapeParams& p);
+
+/// Sets the parameter `name` (a ShapeParams field, or "viscosity" [m²/s], "gravity_x",
+/// "gravity_y" [m/s²] of the physics) from a "set" Command; errors name the parameter.
+core::Status set_param(ShapeParams& params, Physics& physics, const std::string& name,
+                       float value);
+
+/// A read-only view of the control particles for renderers and tests.
+struct ControlView {
+  std::span<const float> x, y;            ///< positions [m]
+  std::span<const std::uint8_t> selected;  ///< 1 when selected by range specification
+  std::span<const std::uint32_t> set;      ///< the stroke each particle came from (stable id)
+};
+
+class ShapeEngine {
+ public:
+  /// Builds the liquid of a validated scene (settled when the scene asks) and remembers that
+  /// initial condition for Reset.
+  explicit ShapeEngine(const SceneDesc& scene, SolverOptions options = {},
+                       ShapeParams params = {});
+
+  /// Applies one Command now (at time()). Returns an error naming the command and why when it
+  /// does not apply in the current state (e.g. "select: no range drawn"); the state is then
+  /// unchanged. Never crashes on any Command.
+  core::Status apply(const core::Command& command);
+
+  /// Simulates until time t_end [s] exactly (substeps decided from the state).
+  void advance_to(double t_end);
+
+  double time() const { return solver_.time(); }
+  const Solver& solver() const { return solver_; }
+  const ShapeParams& params() const { return params_; }
+  ControlView controls() const;
+  std::size_t control_count() const { return cx_.size(); }
+  /// Current control interval relative to the drawn one (scaling, §4.4).
+  float scale() const;
+  bool scaling() const { return scale_mode_ != ScaleMode::kOff; }
+  bool attracting() const { return attract_; }
+  float flow_speed() const { return flow_speed_; }
+  /// Per fluid particle id: 1 when subject to shape control (all, until a fluid range is set).
+  std::span<const std::uint8_t> fluid_selected() const { return fluid_selected_; }
+  /// The open or last closed lasso outline [m] (range specification).
+  std::span<const Vec2> lasso() const { return lasso_; }
+  /// The latest trajectory while it is being drawn [m].
+  std::span<const Vec2> open_stroke() const { return stroke_; }
+
+  /// Hash of everything a Command can change: the solver state, control particles,
+  /// selections and operator states. Equal hashes mean equal runs.
+  std::uint64_t state_hash() const;
+
+ private:
+  enum class ScaleMode : std::uint8_t { kOff, kNarrow, kSpread, kHold };
+
+  void install_forces();
+  void finish_stroke();
+  void add_control_set(const std::vector<Vec2>& stroke);
+  void update_controls(double t);
+  void control_forces(const ForceContext& c);
+  float control_spacing() const;
+  float control_radius() const;
+
+  SceneDesc scene_;
+  SolverOptions options_;
+  ShapeParams params_, initial_params_;
+  Solver solver_;
+  Solver initial_;
+
+  // Control particles (SoA). Base positions are where scaling started from.
+  std::vector<float> cx_, cy_, bx_, by_, tx_, ty_, alpha_;
+  std::vector<std::uint8_t> csel_;
+  std::vector<std::uint32_t> cset_;
+  std::uint32_t next_set_ = 1;
+  core::UniformGrid cgrid_;
+  std::vector<float> sx_, sy_, stx_, sty_, salpha_;  // control particles sorted by cell
+  std::vector<std::uint32_t> keys_;
+
+  std::vector<Vec2> stroke_;
+  core::CommandTarget stroke_target_ = core::CommandTarget::kNone;
+  std::vector<Vec2> lasso_;
+  std::vector<std::uint8_t> fluid_selected_;  // by particle id
+
+  bool attract_ = false;
+  float flow_speed_ = 0.0f;
+  ScaleMode scale_mode_ = ScaleMode::kOff;
+  double scale_t0_ = 0.0;   // when narrowing started
+  float scale_hold_ = 1.0f; // the relative interval while holding
+  Vec2 scale_center_{};
+  float viscosity_max_ = -1.0f;  // < 0: no viscosity command started
+  std::vector<Vec2> hand_;
+  double hand_t_ = 0.0;
+};
+
+}  // namespace flowsculpt::sph2d

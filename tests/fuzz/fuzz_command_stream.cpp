@@ -1,0 +1,63 @@
+// libFuzzer entry point for the command stream reader (session/command_stream). Build and run:
+// tests/fuzz/README.md. Any input must give either commands or one error line naming the
+// file; commands must also survive a write and a second read, bit for bit.
+#include <bit>
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+#include <string_view>
+
+#include "session/command_stream.hpp"
+
+namespace {
+
+bool same_bits(const flowsculpt::core::Command& a, const flowsculpt::core::Command& b) {
+  const auto f = [](float v) { return std::bit_cast<std::uint32_t>(v); };
+  if (std::bit_cast<std::uint64_t>(a.t) != std::bit_cast<std::uint64_t>(b.t) || a.kind != b.kind ||
+      a.target != b.target || a.on != b.on || f(a.value) != f(b.value) ||
+      f(a.point.x) != f(b.point.x) || f(a.point.y) != f(b.point.y) || a.name != b.name ||
+      a.points.size() != b.points.size()) {
+    return false;
+  }
+  for (std::size_t i = 0; i < a.points.size(); ++i) {
+    if (f(a.points[i].x) != f(b.points[i].x) || f(a.points[i].y) != f(b.points[i].y)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace flowsculpt::session;
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  auto r = parse_command_stream(text, "fuzz.jsonl");
+  if (!r.ok()) {
+    const std::string& m = r.error().message;
+    if (m.find('\n') != std::string::npos || m.find('\r') != std::string::npos ||
+        m.rfind("fuzz.jsonl:", 0) != 0) {
+      std::abort();
+    }
+    return 0;
+  }
+  std::string again;
+  for (const auto& c : r.value()) {
+    if (!validate_command(c).ok()) {
+      std::abort();  // the reader accepted what the writer's check refuses
+    }
+    again += to_json_line(c);
+    again += '\n';
+  }
+  auto back = parse_command_stream(again, "again.jsonl");
+  if (!back.ok() || back.value().size() != r.value().size()) {
+    std::abort();
+  }
+  for (std::size_t i = 0; i < back.value().size(); ++i) {
+    if (!same_bits(back.value()[i], r.value()[i])) {
+      std::abort();
+    }
+  }
+  return 0;
+}

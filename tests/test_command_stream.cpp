@@ -1,0 +1,827 @@
+// Command streams (session/command_stream): bit-exact round trips of every kind, atomic saves,
+// comments, and one-line errors that name the right file, line and field — also for a damaged
+// stream and the fuzz corpus.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <random>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "session/command_stream.hpp"
+
+namespace fs = std::filesystem;
+using flowsculpt::core::Command;
+using flowsculpt::core::CommandKind;
+using flowsculpt::core::CommandTarget;
+using flowsculpt::core::Vec2;
+using flowsculpt::session::CommandRecorder;
+using flowsculpt::session::kMaxCommandLineBytes;
+using flowsculpt::session::load_command_stream;
+using flowsculpt::session::normalized;
+using flowsculpt::session::parse_command;
+using flowsculpt::session::parse_command_stream;
+using flowsculpt::session::save_command_stream;
+using flowsculpt::session::to_json_line;
+using flowsculpt::session::validate_command;
+
+namespace {
+
+std::uint32_t bits(float v) { return std::bit_cast<std::uint32_t>(v); }
+std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
+
+// Equality of every field, floats compared by their bits (so -0 differs from 0).
+::testing::AssertionResult same_bits(const Command& a, const Command& b) {
+  std::ostringstream why;
+  if (bits(a.t) != bits(b.t)) {
+    why << "t " << a.t << " vs " << b.t;
+  } else if (a.kind != b.kind) {
+    why << "kind " << int(a.kind) << " vs " << int(b.kind);
+  } else if (a.target != b.target) {
+    why << "target " << int(a.target) << " vs " << int(b.target);
+  } else if (a.on != b.on) {
+    why << "on";
+  } else if (bits(a.value) != bits(b.value)) {
+    why << "value " << a.value << " vs " << b.value;
+  } else if (bits(a.point.x) != bits(b.point.x) || bits(a.point.y) != bits(b.point.y)) {
+    why << "point";
+  } else if (a.points.size() != b.points.size()) {
+    why << "points.size " << a.points.size() << " vs " << b.points.size();
+  } else if (a.name != b.name) {
+    why << "name " << a.name << " vs " << b.name;
+  } else {
+    for (std::size_t i = 0; i < a.points.size(); ++i) {
+      if (bits(a.points[i].x) != bits(b.points[i].x) ||
+          bits(a.points[i].y) != bits(b.points[i].y)) {
+        return ::testing::AssertionFailure() << "points[" << i << "]";
+      }
+    }
+    return ::testing::AssertionSuccess();
+  }
+  return ::testing::AssertionFailure() << why.str();
+}
+
+Command make(double t, CommandKind kind) {
+  Command c;
+  c.t = t;
+  c.kind = kind;
+  return c;
+}
+
+// One command of every kind, with values that are awkward to write (no short decimal form,
+// denormals, -0, the range limits).
+std::vector<Command> every_kind() {
+  std::vector<Command> v;
+  Command c = make(0.0, CommandKind::kReset);
+  v.push_back(c);
+  c = make(0.1, CommandKind::kStrokeBegin);
+  c.target = CommandTarget::kControl;
+  c.point = {1.0f / 3.0f, -0.0f};
+  v.push_back(c);
+  c = make(0.1 + 0.2, CommandKind::kStrokeExtend);
+  c.point = {1e4f, -1e4f};
+  v.push_back(c);
+  c = make(1.0 / 3.0, CommandKind::kStrokeExtend);
+  c.point = {std::numeric_limits<float>::denorm_min(), 2.7182817f};
+  v.push_back(c);
+  c = make(1.0 / 3.0, CommandKind::kStrokeEnd);
+  v.push_back(c);
+  c = make(0.5, CommandKind::kStrokeBegin);
+  c.target = CommandTarget::kLasso;
+  c.point = {0.123456789f, 9999.999f};
+  v.push_back(c);
+  c = make(0.5, CommandKind::kSelect);
+  c.target = CommandTarget::kFluid;
+  v.push_back(c);
+  c = make(0.5, CommandKind::kSelect);
+  c.target = CommandTarget::kControl;
+  v.push_back(c);
+  c = make(0.75, CommandKind::kAttract);
+  c.on = true;
+  v.push_back(c);
+  c = make(0.75, CommandKind::kFlow);
+  c.value = 100.0f;
+  v.push_back(c);
+  c = make(0.8, CommandKind::kFlow);
+  c.value = 1.17549435e-38f;  // the smallest normal float
+  v.push_back(c);
+  c = make(1.0, CommandKind::kScale);
+  c.on = true;
+  v.push_back(c);
+  c = make(1.0, CommandKind::kScale);
+  v.push_back(c);
+  c = make(1.25, CommandKind::kViscosityBegin);
+  c.value = 1e-6f;
+  v.push_back(c);
+  c = make(1.25, CommandKind::kViscosity);
+  c.value = 0.99999994f;  // the float just below 1
+  v.push_back(c);
+  c = make(1.5, CommandKind::kTouch);
+  c.on = true;
+  c.points = {{0.1f, 0.2f}, {0.30000001f, 0.2f}, {0.2f, 0.7f}, {-0.0f, 1e-30f}};
+  v.push_back(c);
+  c = make(1.5, CommandKind::kTouch);
+  v.push_back(c);
+  c = make(2.0, CommandKind::kAttract);
+  v.push_back(c);
+  c = make(2.0, CommandKind::kSetParam);
+  c.name = "gravity_y";
+  c.value = -9.80665f;
+  v.push_back(c);
+  c = make(3600.0, CommandKind::kSetParam);
+  c.name = "_a0";
+  c.value = std::numeric_limits<float>::max();
+  v.push_back(c);
+  c = make(1e300, CommandKind::kSetParam);
+  c.name = std::string(64, 'z');
+  c.value = -std::numeric_limits<float>::denorm_min();
+  v.push_back(c);
+  return v;
+}
+
+// Parses a stream that must fail; returns the message after checking it is one line.
+std::string error_of(const std::string& text, const std::string& name = "demo.jsonl") {
+  auto r = parse_command_stream(text, name);
+  EXPECT_FALSE(r.ok()) << text.substr(0, 200);
+  if (r.ok()) {
+    return "";
+  }
+  const std::string& m = r.error().message;
+  EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  EXPECT_EQ(m.find('\r'), std::string::npos) << m;
+  EXPECT_EQ(m.rfind(name + ":", 0), 0u) << m;
+  return m;
+}
+
+fs::path temp_dir(const std::string& leaf) {
+  fs::path dir = fs::path(::testing::TempDir()) / ("flowsculpt_command_stream_" + leaf);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string read_all(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+}  // namespace
+
+TEST(CommandStream, RoundTripOfEveryKindIsBitExact) {
+  std::set<CommandKind> kinds;
+  for (const Command& c : every_kind()) {
+    kinds.insert(c.kind);
+    ASSERT_TRUE(validate_command(c).ok()) << validate_command(c).error().message;
+    const std::string line = to_json_line(c);
+    EXPECT_EQ(line.find('\n'), std::string::npos) << line;
+    auto r = parse_command(line);
+    ASSERT_TRUE(r.ok()) << r.error().message << "\n" << line;
+    EXPECT_TRUE(same_bits(r.value(), c)) << line;
+    EXPECT_EQ(to_json_line(r.value()), line);  // writing is a fixed point
+  }
+  EXPECT_EQ(kinds.size(), 12u);  // every CommandKind
+}
+
+TEST(CommandStream, RoundTripOfRandomBitsIsExact) {
+  std::mt19937_64 rng(2024);
+  const auto random_float = [&](float limit) {
+    for (;;) {
+      const float f = std::bit_cast<float>(static_cast<std::uint32_t>(rng()));
+      if (std::isfinite(f) && std::fabs(f) <= limit) {
+        return f;
+      }
+    }
+  };
+  std::uniform_real_distribution<float> coord(-1e4f, 1e4f);
+  for (int i = 0; i < 20000; ++i) {
+    Command c = make(0.0, i % 2 == 0 ? CommandKind::kSetParam : CommandKind::kStrokeExtend);
+    do {
+      c.t = std::bit_cast<double>(rng() >> 1);  // sign bit clear
+    } while (!std::isfinite(c.t));
+    if (c.kind == CommandKind::kSetParam) {
+      c.name = "p";
+      c.value = random_float(std::numeric_limits<float>::max());
+    } else {
+      c.point = {i % 4 == 1 ? random_float(1e4f) : coord(rng), coord(rng)};
+    }
+    const std::string line = to_json_line(c);
+    auto r = parse_command(line);
+    ASSERT_TRUE(r.ok()) << r.error().message << "\n" << line;
+    ASSERT_TRUE(same_bits(r.value(), c)) << line;
+  }
+}
+
+// The one positive float whose shortest decimal (7.038531e-26) does not survive the reader's
+// double step: read as a double it lands next to a midpoint and rounds to the neighbouring
+// float. Found by checking all 2^31 positive floats; the writer must use 9 digits for it.
+TEST(CommandStream, FloatWhoseShortestFormFailsViaDouble) {
+  for (const std::uint32_t b : {0x15ae43fdu, 0x95ae43fdu}) {
+    const float v = std::bit_cast<float>(b);
+    Command c = make(0, CommandKind::kSetParam);
+    c.name = "tiny";
+    c.value = v;
+    const std::string line = to_json_line(c);
+    EXPECT_EQ(line.find("7.038531e-26,"), std::string::npos) << line;
+    auto r = parse_command(line);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_EQ(bits(r.value().value), b) << line;
+    Command p = make(0, CommandKind::kStrokeExtend);
+    p.point = {v, v};
+    auto q = parse_command(to_json_line(p));
+    ASSERT_TRUE(q.ok()) << q.error().message;
+    EXPECT_TRUE(same_bits(q.value(), p)) << to_json_line(p);
+  }
+  // The reason: the shortest form, read as a double and then rounded, gives another float.
+  EXPECT_NE(bits(static_cast<float>(7.038531e-26)), 0x15ae43fdu);
+}
+
+TEST(CommandStream, WritesOnlyTheFieldsOfTheKind) {
+  Command c = make(0.25, CommandKind::kStrokeBegin);
+  c.target = CommandTarget::kControl;
+  c.point = {0.1f, 0.2f};
+  c.value = 5.0f;  // not a field of stroke_begin: not written
+  EXPECT_EQ(to_json_line(c),
+            R"({"t": 0.25, "cmd": "stroke_begin", "target": "control", "x": 0.1, "y": 0.2})");
+
+  Command end = make(1, CommandKind::kStrokeEnd);
+  end.point = {3, 4};
+  end.on = true;
+  end.name = "x";
+  EXPECT_EQ(to_json_line(end), R"({"t": 1, "cmd": "stroke_end"})");
+
+  Command off = make(2, CommandKind::kTouch);
+  off.points = {{0, 0}, {1, 0}, {0, 1}};
+  EXPECT_EQ(to_json_line(off), R"({"t": 2, "cmd": "touch", "on": false})");
+  off.on = true;
+  EXPECT_EQ(to_json_line(off),
+            R"({"t": 2, "cmd": "touch", "on": true, "outline": [[0, 0], [1, 0], [0, 1]]})");
+
+  Command set = make(0, CommandKind::kSetParam);
+  set.name = "gravity_y";
+  set.value = -9.81f;
+  EXPECT_EQ(to_json_line(set), R"({"t": 0, "cmd": "set", "name": "gravity_y", "value": -9.81})");
+
+  Command neg = make(-0.0, CommandKind::kStrokeExtend);
+  neg.point = {-0.0f, 1e-7f};
+  EXPECT_EQ(to_json_line(neg), R"({"t": -0.0, "cmd": "stroke_extend", "x": -0.0, "y": 1e-07})");
+
+  // A read gives back exactly the normalized command.
+  for (const Command& x : {c, end, off, set, neg}) {
+    auto r = parse_command(to_json_line(x));
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_TRUE(same_bits(r.value(), normalized(x))) << to_json_line(x);
+  }
+  const Command n = normalized(c);
+  EXPECT_EQ(n.value, 0.0f);
+  EXPECT_EQ(n.point, (Vec2{0.1f, 0.2f}));
+  EXPECT_EQ(normalized(end), make(1, CommandKind::kStrokeEnd));
+  Command touch_off = off;
+  touch_off.on = false;
+  EXPECT_TRUE(normalized(touch_off).points.empty());
+}
+
+TEST(CommandStream, ValidateNamesTheField) {
+  Command v = make(1, CommandKind::kViscosity);
+  v.value = 1.5f;
+  EXPECT_EQ(validate_command(v).error().message,
+            "value: 1.5 is out of range 0..1 for \"viscosity\"");
+  Command f = make(1, CommandKind::kFlow);
+  f.value = 100.3f;  // shown as the float it is, not as 100.30000305175781
+  EXPECT_EQ(validate_command(f).error().message,
+            "value: 100.3 is out of range 0..100 for \"flow\"");
+  Command s = make(1, CommandKind::kStrokeExtend);
+  s.point = {std::nanf(""), 0};
+  EXPECT_EQ(validate_command(s).error().message, "x: nan is not a finite number");
+  Command b = make(1, CommandKind::kStrokeBegin);  // target left at kNone
+  EXPECT_EQ(validate_command(b).error().message,
+            "target: \"none\" is not allowed for \"stroke_begin\" (expected \"control\" or "
+            "\"lasso\")");
+  Command t = make(-1, CommandKind::kReset);
+  EXPECT_EQ(validate_command(t).error().message,
+            "t: -1 is negative (expected simulated time in seconds >= 0)");
+  Command k = make(1, static_cast<CommandKind>(200));
+  EXPECT_EQ(validate_command(k).error().message.rfind("cmd: unknown kind 200", 0), 0u);
+  Command touch = make(1, CommandKind::kTouch);
+  touch.on = true;
+  touch.points = {{0, 0}, {1, 1}};
+  EXPECT_EQ(validate_command(touch).error().message,
+            "outline: 2 vertices are too few (expected 3..4096 when \"on\" is true)");
+  touch.points.push_back({0, std::numeric_limits<float>::infinity()});
+  EXPECT_EQ(validate_command(touch).error().message, "outline[2][1]: inf is not a finite number");
+  Command name = make(1, CommandKind::kSetParam);
+  name.name = "9lives";
+  EXPECT_EQ(validate_command(name).error().message.rfind(
+                "name: \"9lives\" is not a valid parameter name", 0),
+            0u);
+}
+
+TEST(CommandStream, SaveAndLoadAFile) {
+  const fs::path dir = temp_dir("save");
+  const std::string path = (dir / "session.jsonl").string();
+  { std::ofstream(path) << "old contents"; }
+  const std::vector<Command> commands = every_kind();
+  ASSERT_TRUE(save_command_stream(path, commands).ok());
+  auto r = load_command_stream(path);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_EQ(r.value().size(), commands.size());
+  for (std::size_t i = 0; i < commands.size(); ++i) {
+    EXPECT_TRUE(same_bits(r.value()[i], commands[i])) << i;
+  }
+  // One line per command, and only the file is left in the folder: no temporary file.
+  const std::string text = read_all(path);
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), std::ptrdiff_t(commands.size()));
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    names.push_back(e.path().filename().string());
+  }
+  EXPECT_EQ(names, std::vector<std::string>{"session.jsonl"});
+
+  // An invalid command: an error naming it, and the file is left as it was.
+  std::vector<Command> bad = commands;
+  bad[2].point.x = 2e4f;
+  const auto st = save_command_stream(path, bad);
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().message,
+            path + ": command 3: x: 20000 is out of range -10000..10000 for \"stroke_extend\"");
+  std::vector<Command> backwards = {make(2, CommandKind::kReset), make(1, CommandKind::kReset)};
+  EXPECT_EQ(save_command_stream(path, backwards).error().message,
+            path + ": command 2: t: 1 is earlier than 2 on command 1 (t must not decrease)");
+  EXPECT_EQ(read_all(path), text);
+
+  // A folder that does not exist.
+  const std::string missing = (dir / "missing" / "s.jsonl").string();
+  const auto no_dir = save_command_stream(missing, commands);
+  ASSERT_FALSE(no_dir.ok());
+  EXPECT_EQ(no_dir.error().message.rfind(missing + ": cannot write file:", 0), 0u)
+      << no_dir.error().message;
+
+  // An empty stream is an empty file, and reads back empty.
+  ASSERT_TRUE(save_command_stream(path, {}).ok());
+  EXPECT_EQ(read_all(path), "");
+  auto empty = load_command_stream(path);
+  ASSERT_TRUE(empty.ok()) << empty.error().message;
+  EXPECT_TRUE(empty.value().empty());
+  fs::remove_all(dir);
+}
+
+TEST(CommandStream, LoadReadsLinesAcrossChunksLikeParse) {
+  // Lines of every length cross the reader's 64 KiB chunks; load must equal parse.
+  const fs::path dir = temp_dir("chunks");
+  const std::string path = (dir / "long.jsonl").string();
+  std::string text = "\xEF\xBB\xBF# generated\r\n";
+  std::mt19937 rng(3);
+  for (int i = 0; i < 3000; ++i) {
+    Command c = make(i * 0.01, CommandKind::kTouch);
+    c.on = true;
+    const int n = 3 + int(rng() % 60);
+    for (int k = 0; k < n; ++k) {
+      c.points.push_back({float(rng() % 1000) * 0.001f, float(k) * 0.01f});
+    }
+    text += to_json_line(c) + (i % 3 == 0 ? "\r\n" : "\n");
+    if (i % 7 == 0) {
+      text += "   # note\n\n";
+    }
+  }
+  text += R"({"t": 100, "cmd": "reset"})";  // no newline at the end
+  { std::ofstream(path, std::ios::binary) << text; }
+  ASSERT_GT(text.size(), std::size_t{4} << 16);
+  auto loaded = load_command_stream(path);
+  auto parsed = parse_command_stream(text, path);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  ASSERT_TRUE(parsed.ok()) << parsed.error().message;
+  ASSERT_EQ(loaded.value().size(), 3001u);
+  EXPECT_EQ(loaded.value(), parsed.value());
+
+  // A line over the limit after some good lines: the same error from both.
+  std::string big = "{\"t\": 0, \"cmd\": \"reset\"}\n# ";
+  big += std::string(kMaxCommandLineBytes, 'x');
+  big += "\n{\"t\": 1, \"cmd\": \"reset\"}\n";
+  { std::ofstream(path, std::ios::binary) << big; }
+  auto l = load_command_stream(path);
+  ASSERT_FALSE(l.ok());
+  EXPECT_EQ(l.error().message, path +
+                                   ":2: line: longer than 1 MiB (1048576 bytes; one command "
+                                   "per line)");
+  EXPECT_EQ(error_of(big, path), l.error().message);
+  fs::remove_all(dir);
+}
+
+TEST(CommandStream, CommentsBlankLinesAndLineEndings) {
+  const std::string text =
+      "\xEF\xBB\xBF# a demo: comments and blank lines are skipped\n"
+      "\n"
+      "   \t\n"
+      "{\"t\": 0, \"cmd\": \"reset\"}\r\n"
+      "  # an indented comment {\"t\": 9, \"cmd\": \"reset\"}\n"
+      "\t{\"t\": 0.5, \"cmd\" : \"attract\", \"on\" : true}   \n"
+      "#\n"
+      "{\"cmd\": \"flow\", \"value\": 2, \"t\": 0.5}";
+  auto r = parse_command_stream(text, "demo.jsonl");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_EQ(r.value().size(), 3u);
+  EXPECT_EQ(r.value()[0], make(0, CommandKind::kReset));
+  EXPECT_EQ(r.value()[1].kind, CommandKind::kAttract);
+  EXPECT_TRUE(r.value()[1].on);
+  EXPECT_EQ(r.value()[2].kind, CommandKind::kFlow);
+  EXPECT_EQ(r.value()[2].value, 2.0f);
+
+  // Comment and blank lines count: an error on the 9th line says 9.
+  EXPECT_EQ(error_of(text + "\n{\"t\": 1, \"cmd\": \"flow\"}"),
+            "demo.jsonl:9: value: missing required key for \"flow\" (expected hand speed in "
+            "m/s, 0..100)");
+  // Only comments, or nothing at all, is an empty stream.
+  for (const std::string empty : {"", "\n", "# x\n\n# y", "\r\n"}) {
+    auto e = parse_command_stream(empty, "e.jsonl");
+    ASSERT_TRUE(e.ok()) << e.error().message;
+    EXPECT_TRUE(e.value().empty());
+  }
+}
+
+TEST(CommandStream, MalformedLinesNameTheLineAndField) {
+  struct Case {
+    std::string line;
+    std::string expected;  // the whole message after "demo.jsonl:3: "
+  };
+  const std::string kinds =
+      "stroke_begin, stroke_extend, stroke_end, attract, flow, select, scale, "
+      "viscosity_begin, viscosity, touch, reset, set";
+  const std::vector<Case> cases = {
+      {R"({"t": 0.5, "cmd": "viscosity", "value": 1.5})",
+       "value: 1.5 is out of range 0..1 for \"viscosity\""},
+      {R"({"t": 0, "cmd": "flow", "value": 1, "speed": 2})",
+       "speed: unknown key for \"flow\" (expected t, cmd, value)"},
+      {R"({"t": 0, "cmd": "reset", "value": 1})",
+       "value: unknown key for \"reset\" (expected t, cmd)"},
+      {R"({"t": 0, "cmd": "reset", "a b": 1})",
+       "\"a b\": unknown key for \"reset\" (expected t, cmd)"},
+      {R"({"t": 0})", "cmd: missing required key (expected one of " + kinds + ")"},
+      {R"({"t": 0, "cmd": 3})", "cmd: wrong type: got a number (expected one of " + kinds + ")"},
+      {R"({"t": 0, "cmd": "strok"})",
+       "cmd: unknown command \"strok\" (expected one of " + kinds + ")"},
+      {R"({"cmd": "reset"})", "t: missing required key (expected simulated time in seconds >= 0)"},
+      {R"({"t": -1, "cmd": "reset"})",
+       "t: -1 is negative (expected simulated time in seconds >= 0)"},
+      {R"({"t": "0", "cmd": "reset"})",
+       "t: wrong type: got a string (expected simulated time in seconds >= 0)"},
+      {R"({"t": null, "cmd": "reset"})",
+       "t: wrong type: got null (expected simulated time in seconds >= 0)"},
+      {R"({"t": 0, "cmd": "reset", "t": 1})", "t: duplicate key"},
+      {R"({"t": 0, "cmd": "stroke_begin", "x": 0, "y": 0})",
+       "target: missing required key for \"stroke_begin\" (expected \"control\" or \"lasso\")"},
+      {R"({"t": 0, "cmd": "stroke_begin", "target": "fluid", "x": 0, "y": 0})",
+       "target: \"fluid\" is not allowed for \"stroke_begin\" (expected \"control\" or "
+       "\"lasso\")"},
+      {R"({"t": 0, "cmd": "select", "target": "lasso"})",
+       "target: \"lasso\" is not allowed for \"select\" (expected \"fluid\" or \"control\")"},
+      {R"({"t": 0, "cmd": "select", "target": 1})",
+       "target: wrong type: got a number (expected \"fluid\" or \"control\")"},
+      {R"({"t": 0, "cmd": "stroke_extend", "x": 20000, "y": 0})",
+       "x: 20000 is out of range -10000..10000 for \"stroke_extend\""},
+      {R"({"t": 0, "cmd": "stroke_extend", "x": 1})",
+       "y: missing required key for \"stroke_extend\" (expected a coordinate in metres, "
+       "-10000..10000)"},
+      {R"({"t": 0, "cmd": "stroke_extend", "x": [1], "y": 2})",
+       "x: wrong type: got an array (expected a number in metres)"},
+      {R"({"t": 0, "cmd": "stroke_end", "x": 1})",
+       "x: unknown key for \"stroke_end\" (expected t, cmd)"},
+      {R"({"t": 0, "cmd": "attract", "on": 1})",
+       "on: wrong type: got a number (expected true or false)"},
+      {R"({"t": 0, "cmd": "scale"})",
+       "on: missing required key for \"scale\" (expected true or false)"},
+      {R"({"t": 0, "cmd": "flow", "value": -0.5})",
+       "value: -0.5 is out of range 0..100 for \"flow\""},
+      {R"({"t": 0, "cmd": "flow", "value": 101})",
+       "value: 101 is out of range 0..100 for \"flow\""},
+      {R"({"t": 0, "cmd": "flow", "value": true})",
+       "value: wrong type: got a boolean (expected hand speed in m/s, 0..100)"},
+      {R"({"t": 0, "cmd": "viscosity_begin", "value": 0})",
+       "value: 0 is out of range (0, 1] for \"viscosity_begin\""},
+      {R"({"t": 0, "cmd": "viscosity_begin", "value": 1e-50})",
+       "value: 1e-50 is out of range (0, 1] for \"viscosity_begin\" (it rounds to 0 as a "
+       "float)"},
+      {R"({"t": 0, "cmd": "touch", "on": true})",
+       "outline: missing required key for \"touch\" when \"on\" is true (expected [[x, y], "
+       "...] in metres with 3..4096 vertices)"},
+      {R"({"t": 0, "cmd": "touch", "on": true, "outline": [[0, 0], [1, 0]]})",
+       "outline: 2 vertices are too few (expected 3..4096 when \"on\" is true)"},
+      {R"({"t": 0, "cmd": "touch", "on": false, "outline": [[0, 0], [1, 0], [1, 1]]})",
+       "outline: must be absent or [] when \"on\" is false (got 3 vertices)"},
+      {R"({"t": 0, "cmd": "touch", "on": true, "outline": [[0, 0], [1, 0], [0.5, "a"]]})",
+       "outline[2][1]: wrong type: got a string (expected a number in metres)"},
+      {R"({"t": 0, "cmd": "touch", "on": true, "outline": [[0, 0], [1, 0, 0], [1, 1]]})",
+       "outline[1]: has 3 numbers (expected a vertex [x, y] in metres)"},
+      {R"({"t": 0, "cmd": "touch", "on": true, "outline": [[0, 0], [1, 0], [1, -1e5]]})",
+       "outline[2][1]: -100000 is out of range -10000..10000 for \"touch\""},
+      {R"({"t": 0, "cmd": "touch", "on": true, "outline": {"x": 1}})",
+       "outline: wrong type: got an object (expected [[x, y], ...] in metres with 3..4096 "
+       "vertices)"},
+      {R"({"t": 0, "cmd": "set", "name": "Gravity", "value": 1})",
+       "name: \"Gravity\" is not a valid parameter name (expected a parameter name matching "
+       "[a-z_][a-z0-9_]*, at most 64 characters)"},
+      {R"({"t": 0, "cmd": "set", "name": "tab\there", "value": 1})",
+       "name: \"tab\\there\" is not a valid parameter name (expected a parameter name matching "
+       "[a-z_][a-z0-9_]*, at most 64 characters)"},
+      {R"({"t": 0, "cmd": "set", "value": 1})",
+       "name: missing required key for \"set\" (expected a parameter name matching "
+       "[a-z_][a-z0-9_]*, at most 64 characters)"},
+      {R"({"t": 0, "cmd": "set", "name": "g", "value": 1e300})",
+       "value: 1e+300 is out of range for a float (|value| <= 3.40282347e+38)"},
+      {R"([{"t": 0, "cmd": "reset"}])",
+       "top level: wrong type: got an array (expected an object {\"t\": ..., \"cmd\": ..., "
+       "...})"},
+      {R"("reset")",
+       "top level: wrong type: got a string (expected an object {\"t\": ..., \"cmd\": ..., "
+       "...})"},
+  };
+  ASSERT_GE(cases.size(), 15u);
+  const std::string before = "# two lines before the bad one\n{\"t\": 0, \"cmd\": \"reset\"}\n";
+  for (const Case& c : cases) {
+    EXPECT_EQ(error_of(before + c.line + "\n{\"t\": 9, \"cmd\": \"reset\"}\n"),
+              "demo.jsonl:3: " + c.expected);
+    // parse_command() reports the same, at the line it is told.
+    auto one = parse_command(c.line, "demo.jsonl", 3);
+    ASSERT_FALSE(one.ok()) << c.line;
+    EXPECT_EQ(one.error().message, "demo.jsonl:3: " + c.expected);
+  }
+  // A name of 65 characters is one too many.
+  EXPECT_NE(error_of("{\"t\": 0, \"cmd\": \"set\", \"value\": 0, \"name\": \"" +
+                     std::string(65, 'a') + "\"}")
+                .find("demo.jsonl:1: name: \"aaaa"),
+            std::string::npos);
+}
+
+TEST(CommandStream, TimeMustNotDecrease) {
+  const std::string text =
+      "{\"t\": 0.5, \"cmd\": \"reset\"}\n"
+      "{\"t\": 0.75, \"cmd\": \"reset\"}\n"
+      "# comment\n"
+      "{\"t\": 0.75, \"cmd\": \"reset\"}\n"  // equal times are fine
+      "{\"t\": 0.25, \"cmd\": \"reset\"}\n";
+  EXPECT_EQ(error_of(text),
+            "demo.jsonl:5: t: 0.25 is earlier than 0.75 on line 4 (t must not decrease)");
+}
+
+TEST(CommandStream, SyntaxErrorsHaveAColumn) {
+  struct Case {
+    std::string text;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {"{\"t\": 0, \"cmd\": \"reset\",}",
+       "demo.jsonl:1:25: syntax error: unexpected '}'; expected string literal"},
+      // The column is where the parser stopped: the end of the unexpected token.
+      {"\n\n{\"t\": 0 \"cmd\": \"reset\"}",
+       "demo.jsonl:3:13: syntax error: unexpected string literal; expected '}'"},
+      {"{\"t\": NaN, \"cmd\": \"reset\"}",
+       "demo.jsonl:1:7: syntax error: invalid literal; last read: '\"t\": N'"},
+      {"{\"t\": 1e400, \"cmd\": \"reset\"}",
+       "demo.jsonl:1:7: syntax error: number 1e400 is too large (expected a finite number)"},
+      {"{\"t\": 0, \"cmd\": \"reset\"} {}",
+       "demo.jsonl:1:26: syntax error: unexpected '{'; expected end of input"},
+      {"{\"t\": 0, \"cmd\": \"res",
+       "demo.jsonl:1:21: syntax error: invalid string: missing "
+       "closing quote; last read: '\"res'"},
+      // After a byte order mark the column still counts the file's bytes.
+      {"\xEF\xBB\xBF{\"t\": 0,}",
+       "demo.jsonl:1:12: syntax error: unexpected '}'; expected string "
+       "literal"},
+      // Control characters and invalid UTF-8 are escaped in the message.
+      {"{\"t\": 0, \"cmd\": \"a\x01\"}",
+       "demo.jsonl:1:19: syntax error: invalid string: control character U+0001 (SOH) must be "
+       "escaped to \\u0001; last read: '\"a<U+0001>'"},
+      {"{\"t\": 0, \"cmd\": \"\xFF\"}",
+       "demo.jsonl:1:18: syntax error: invalid string: ill-formed UTF-8 byte; last read: "
+       "'\"\\xff'"},
+  };
+  for (const Case& c : cases) {
+    EXPECT_EQ(error_of(c.text), c.expected);
+  }
+}
+
+TEST(CommandStream, LimitsOnLineLengthDepthAndOutline) {
+  // A line of exactly 1 MiB is read (here a comment); one byte more is refused.
+  const std::string ok_line = "#" + std::string(kMaxCommandLineBytes - 1, 'x');
+  auto ok = parse_command_stream(ok_line + "\n{\"t\": 0, \"cmd\": \"reset\"}", "demo.jsonl");
+  ASSERT_TRUE(ok.ok()) << ok.error().message;
+  EXPECT_EQ(ok.value().size(), 1u);
+  EXPECT_EQ(error_of("{\"t\": 0, \"cmd\": \"reset\"}\n" + ok_line + "x"),
+            "demo.jsonl:2: line: longer than 1 MiB (1048576 bytes; one command per line)");
+  // A 16 MiB line of one character never gets to the JSON parser.
+  EXPECT_EQ(error_of(std::string(std::size_t{16} << 20, '[')),
+            "demo.jsonl:1: line: longer than 1 MiB (1048576 bytes; one command per line)");
+
+  // Deep nesting is refused at the 65th level.
+  const std::string head = "{\"t\": 0, \"cmd\": \"touch\", \"on\": true, \"outline\": ";
+  EXPECT_EQ(error_of(head + std::string(100000, '[')),
+            "demo.jsonl:1:" + std::to_string(head.size() + 64) +
+                ": syntax error: nesting deeper than 64 levels");
+  // Brackets inside strings do not count.
+  EXPECT_EQ(error_of("{\"t\": 0, \"cmd\": \"" + std::string(100, '[') + "\"}")
+                .rfind("demo.jsonl:1: cmd: unknown command \"[[[[", 0),
+            0u);
+
+  // 4096 outline vertices are fine, 4097 are not.
+  std::string outline = "[0, 0]";
+  for (int i = 1; i < 4096; ++i) {
+    outline += ", [" + std::to_string(i % 100) + ", 1.5]";
+  }
+  auto big = parse_command(head + "[" + outline + "]}");
+  ASSERT_TRUE(big.ok()) << big.error().message;
+  EXPECT_EQ(big.value().points.size(), 4096u);
+  EXPECT_EQ(big.value().points[4095], (Vec2{95, 1.5f}));
+  EXPECT_EQ(error_of(head + "[" + outline + ", [1, 2]]}"),
+            "demo.jsonl:1: outline: 4097 vertices are too many (expected 3..4096)");
+}
+
+TEST(CommandStream, ParseCommandTakesExactlyOneLine) {
+  auto a = parse_command("{\"t\": 1, \"cmd\": \"reset\"}\r\n");
+  ASSERT_TRUE(a.ok()) << a.error().message;
+  EXPECT_EQ(a.value(), make(1, CommandKind::kReset));
+  auto two = parse_command("{\"t\": 1, \"cmd\": \"reset\"}\n{\"t\": 2, \"cmd\": \"reset\"}");
+  ASSERT_FALSE(two.ok());
+  EXPECT_EQ(two.error().message,
+            "command:1: line: holds a line break (expected one command on one line)");
+  auto blank = parse_command("  # note", "live", 42);
+  ASSERT_FALSE(blank.ok());
+  EXPECT_EQ(blank.error().message,
+            "live:42: line: is blank or a comment (expected a command {\"t\": ..., \"cmd\": "
+            "...})");
+  // A source name with a line break stays one line in the message.
+  auto odd = parse_command("[]", "a\nb", 1);
+  ASSERT_FALSE(odd.ok());
+  EXPECT_EQ(odd.error().message.rfind("a\\nb:1: top level:", 0), 0u) << odd.error().message;
+}
+
+TEST(CommandStream, MissingFileAndDirectory) {
+  const fs::path dir = temp_dir("missing");
+  const std::string path = (dir / "nope.jsonl").string();
+  auto r = load_command_stream(path);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().message, path + ": cannot open: No such file or directory");
+  auto d = load_command_stream(dir.string());
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(d.error().message, dir.string() + ": cannot read: Is a directory");
+  fs::remove_all(dir);
+}
+
+TEST(CommandStream, RecorderKeepsNormalizedCommandsAndSavesThem) {
+  CommandRecorder rec;
+  for (const Command& c : every_kind()) {
+    Command noisy = c;
+    if (c.kind == CommandKind::kStrokeEnd) {
+      noisy.point = {5, 6};  // e.g. a pointer adapter that fills in the last position
+    }
+    ASSERT_TRUE(rec.record(noisy).ok());
+  }
+  const std::size_t n = rec.commands().size();
+  EXPECT_EQ(rec.commands()[4], make(1.0 / 3.0, CommandKind::kStrokeEnd));
+
+  // Invalid or out-of-order commands are refused and not recorded.
+  Command late = make(0.5, CommandKind::kReset);
+  const auto st = rec.record(late);
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().message, "command " + std::to_string(n + 1) +
+                                    ": t: 0.5 is earlier than 1e+300 on command " +
+                                    std::to_string(n) + " (t must not decrease)");
+  Command bad = make(1e300, CommandKind::kFlow);
+  bad.value = -1;
+  EXPECT_EQ(rec.record(bad).error().message,
+            "command " + std::to_string(n + 1) + ": value: -1 is out of range 0..100 for \"flow\"");
+  EXPECT_EQ(rec.commands().size(), n);
+
+  // What is saved is what is loaded: a recording and a replay are the same thing.
+  const fs::path dir = temp_dir("recorder");
+  const std::string path = (dir / "rec.jsonl").string();
+  ASSERT_TRUE(rec.save(path).ok());
+  auto back = load_command_stream(path);
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  ASSERT_EQ(back.value().size(), n);
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_TRUE(same_bits(back.value()[i], rec.commands()[i])) << i;
+  }
+  rec.clear();
+  EXPECT_TRUE(rec.commands().empty());
+  fs::remove_all(dir);
+}
+
+// Random damage to a valid stream: every result is a stream or one line naming the file, and
+// whatever parses survives a write and a second read.
+TEST(CommandStream, MutatedInputNeverCrashes) {
+  std::string base = "# demo\n";
+  for (const Command& c : every_kind()) {
+    base += to_json_line(c) + "\n";
+  }
+  const std::vector<std::string> tokens = {"{",
+                                           "}",
+                                           "[",
+                                           "]",
+                                           ",",
+                                           ":",
+                                           "\"",
+                                           "\\",
+                                           "\\u",
+                                           "\\ud800",
+                                           "1e999",
+                                           "-",
+                                           "0",
+                                           "NaN",
+                                           "true",
+                                           "null",
+                                           "\xFF",
+                                           "\xC3",
+                                           "\n",
+                                           "\r\n",
+                                           " ",
+                                           "#",
+                                           "[[[[",
+                                           "\"x\":",
+                                           "1.5e+",
+                                           std::string(1, '\0'),
+                                           "\"cmd\": \"set\"",
+                                           "\"on\": true",
+                                           "-0"};
+  std::mt19937 rng(99);
+  int ok = 0;
+  int failed = 0;
+  for (int run = 0; run < 6000; ++run) {
+    std::string t = base;
+    const int edits = 1 + int(rng() % 4);
+    for (int e = 0; e < edits; ++e) {
+      const std::size_t at = rng() % (t.size() + 1);
+      switch (rng() % 4) {
+        case 0:
+          if (!t.empty()) {
+            t[at % t.size()] = char(t[at % t.size()] ^ (1 << (rng() % 8)));
+          }
+          break;
+        case 1:
+          if (!t.empty()) {
+            t[at % t.size()] = char(rng() % 256);
+          }
+          break;
+        case 2:
+          t.insert(at, tokens[rng() % tokens.size()]);
+          break;
+        default:
+          t.erase(at, rng() % 8);
+          break;
+      }
+    }
+    auto r = parse_command_stream(t, "fuzz.jsonl");
+    if (!r.ok()) {
+      ++failed;
+      const std::string& m = r.error().message;
+      ASSERT_EQ(m.find('\n'), std::string::npos) << m;
+      ASSERT_EQ(m.find('\r'), std::string::npos) << m;
+      ASSERT_EQ(m.rfind("fuzz.jsonl:", 0), 0u) << m;
+      continue;
+    }
+    ++ok;
+    std::string again;
+    for (const Command& c : r.value()) {
+      again += to_json_line(c) + "\n";
+    }
+    auto back = parse_command_stream(again, "again.jsonl");
+    ASSERT_TRUE(back.ok()) << back.error().message;
+    ASSERT_EQ(back.value().size(), r.value().size());
+    for (std::size_t i = 0; i < r.value().size(); ++i) {
+      ASSERT_TRUE(same_bits(back.value()[i], r.value()[i])) << i;
+    }
+  }
+  EXPECT_GT(failed, 1000);  // the mutations do break things
+  EXPECT_GT(ok, 100);       // and some (a changed digit, a damaged comment) still parse
+}
+
+#ifdef FLOWSCULPT_SOURCE_DIR
+// The fuzz corpus doubles as a test: ok_*.jsonl load, every other seed fails in one line.
+TEST(CommandStream, FuzzCorpus) {
+  const fs::path dir = fs::path(FLOWSCULPT_SOURCE_DIR) / "tests" / "fuzz" / "corpus_commands";
+  ASSERT_TRUE(fs::is_directory(dir)) << dir;
+  int seen = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (!e.is_regular_file()) {
+      continue;
+    }
+    ++seen;
+    const std::string path = e.path().string();
+    auto r = load_command_stream(path);
+    if (e.path().filename().string().rfind("ok_", 0) == 0) {
+      EXPECT_TRUE(r.ok()) << r.error().message;
+    } else {
+      ASSERT_FALSE(r.ok()) << path;
+      EXPECT_EQ(r.error().message.find('\n'), std::string::npos) << r.error().message;
+      EXPECT_EQ(r.error().message.rfind(path + ":", 0), 0u) << r.error().message;
+    }
+  }
+  EXPECT_GE(seen, 10);
+}
+#endif
