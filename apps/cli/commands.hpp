@@ -5,6 +5,8 @@
 namespace flowsculpt::cli {
 
 struct RenderArgs {
+  std::string commands;  ///< command stream to play, or empty
+  bool show_controls = false;  ///< draw the control particles over the fluid
   std::string scene;
   int frames = -1;           ///< -1: the scene's duration × fps
   std::string out_dir;       ///< PNG frames go here (empty: none)

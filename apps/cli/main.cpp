@@ -15,6 +15,9 @@ int main(int argc, char** argv) {
   render->add_option("scene", r.scene, "scene file (JSON, see docs/scene-format.md)")->required();
   render->add_option("--frames", r.frames, "number of frames (default: scene duration x fps)")
       ->check(CLI::Range(1, 1000000));
+  render->add_option("--commands", r.commands,
+                     "command stream to play (JSON lines, see docs/command-stream.md)");
+  render->add_flag("--show-controls", r.show_controls, "draw the control particles as dots");
   render->add_option("--out", r.out_dir, "directory for PNG frames");
   render->add_option("--video", r.video, "H.264 MP4 file to write");
   render->add_option("--size", r.size, "output size WxH in pixels (default: the scene's)");

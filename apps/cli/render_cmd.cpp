@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -13,7 +14,9 @@
 #include "progress.hpp"
 #include "render/gl_context_egl.hpp"
 #include "render/splat_renderer.hpp"
-#include "sph2d/solver.hpp"
+#include "session/command_stream.hpp"
+#include "session/player.hpp"
+#include "sph2d/shape.hpp"
 
 namespace flowsculpt::cli {
 
@@ -42,6 +45,12 @@ int run_render(const RenderArgs& args) {
   auto loaded = io::load_scene(args.scene);
   if (!loaded) return fail(loaded.error().message);
   io::SceneFile file = std::move(loaded).value();
+  std::vector<core::Command> commands;
+  if (!args.commands.empty()) {
+    auto stream = session::load_command_stream(args.commands);
+    if (!stream) return fail(stream.error().message);
+    commands = std::move(stream).value();
+  }
   core::View2D view = file.view;
   if (!args.size.empty() && !parse_size(args.size, view.pixels_w, view.pixels_h))
     return fail("--size: expected WxH with each side in 16..8192 pixels, got \"" + args.size + "\"");
@@ -71,15 +80,34 @@ int run_render(const RenderArgs& args) {
     video = std::move(v).value();
   }
 
-  sph2d::Solver solver(file.scene);
-  if (file.scene.settle > 0) solver.settle(file.scene.settle);
+  sph2d::ShapeEngine engine(file.scene);  // settles the scene when it asks
+  session::Player player(engine, std::move(commands),
+                         std::filesystem::path(args.commands).filename().string());
+  const sph2d::Solver& solver = engine.solver();
+  std::size_t warned = 0;
 
   std::vector<std::uint8_t> rgba;
+  std::vector<std::uint32_t> overlay_rgba;
   Progress progress("rendering " + std::filesystem::path(args.scene).filename().string(), frames);
   for (int f = 0; f < frames; ++f) {
-    solver.advance_to(double(f) / view.fps);
+    player.advance_to(double(f) / view.fps);
+    for (; warned < player.warnings().size(); ++warned)
+      std::fprintf(stderr, "flowsculpt render: %s\n", player.warnings()[warned].c_str());
     ctx.value()->bind();
     renderer.draw(solver.view(), solver.solids(), view, view.pixels_w, view.pixels_h);
+    if (args.show_controls) {
+      // Control particles as small dots: translucent white, brighter where still uncovered.
+      const sph2d::ControlView cv = engine.controls();
+      overlay_rgba.resize(cv.x.size());
+      for (std::size_t k = 0; k < cv.x.size(); ++k) {
+        const auto a = std::uint8_t(90 + 165 * std::clamp(cv.alpha[k], 0.0f, 1.0f));
+        overlay_rgba[k] = core::Rgba8{a, a, a, a}.packed();  // premultiplied white
+      }
+      const core::ParticleView2D pts{std::uint32_t(cv.x.size()), cv.x.data(), cv.y.data(),
+                                     overlay_rgba.data(), 0.0f};
+      renderer.draw_overlay(pts, view, view.pixels_w, view.pixels_h,
+                            std::max(3.0f, float(view.pixels_w) / 240.0f));
+    }
     ctx.value()->read_rgba(rgba);
     if (!args.out_dir.empty()) {
       char name[32];

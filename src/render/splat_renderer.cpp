@@ -449,4 +449,34 @@ void SplatRenderer2D::draw(const core::ParticleView2D& particles, const core::So
   glUseProgram(0);
 }
 
+void SplatRenderer2D::draw_overlay(const core::ParticleView2D& points, const core::View2D& view,
+                                   int fb_width, int fb_height, float diameter_px) {
+  FS_ASSERT(ready_, "SplatRenderer2D::draw_overlay before a successful init()");
+  if (points.count == 0 || !(view.width > 0.0f) || !std::isfinite(view.width)) return;
+  FS_ASSERT(points.x != nullptr && points.y != nullptr && points.rgba != nullptr,
+            "ParticleView2D with count > 0 needs x, y and rgba");
+  glViewport(0, 0, fb_width, fb_height);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  const float world_h = view.width * float(fb_height) / float(fb_width);
+  const std::size_t n = points.count;
+  glBindVertexArray(splat_vao_);
+  stream(x_vbo_, n * sizeof(float), points.x);
+  stream(y_vbo_, n * sizeof(float), points.y);
+  stream(rgba_vbo_, n * sizeof(std::uint32_t), points.rgba);
+  const float radius_px = std::max(0.5f * diameter_px, 0.5f);
+  glUseProgram(splat_program_);
+  glUniform2f(splat_u_center_, view.center.x, view.center.y);
+  glUniform2f(splat_u_scale_, 2.0f / view.width, 2.0f / world_h);
+  glUniform2f(splat_u_px_to_ndc_, 2.0f / float(fb_width), 2.0f / float(fb_height));
+  glUniform1f(splat_u_extent_, radius_px + kEdgeHalfWidthPx + 1.0f);
+  glUniform1f(splat_u_edge_, kEdgeHalfWidthPx);
+  glUniform1f(splat_u_radius_, radius_px);
+  glUniform1f(splat_u_shade_, 1.0f);
+  glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(n));
+  glBindVertexArray(0);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  glUseProgram(0);
+}
+
 }  // namespace flowsculpt::render

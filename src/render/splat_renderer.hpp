@@ -71,6 +71,12 @@ class SplatRenderer2D {
   void draw(const core::ParticleView2D& particles, const core::SolidsView2D& solids,
             const core::View2D& view, int fb_width, int fb_height);
 
+  /// Draws points over the current frame (no clear, no solids, no rim): overlays such as
+  /// control particles, a stroke being drawn or a lasso. Each point is a round dot of
+  /// `diameter_px` [px] in its packed RGBA colour. Same camera and state rules as draw().
+  void draw_overlay(const core::ParticleView2D& points, const core::View2D& view, int fb_width,
+                    int fb_height, float diameter_px);
+
  private:
   /// One vertex of the solid fills: world position [m] and packed colour.
   struct FillVertex {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "core/polygon.hpp"
+
 namespace flowsculpt::sph2d {
 
 namespace {
@@ -117,6 +119,44 @@ std::uint32_t count_escaped_or_invalid(const Solver& s) {
     if (!finite || !b.contains({x[i], y[i]})) ++bad;
   }
   return bad;
+}
+
+float fraction_inside(const Solver& s, std::span<const Vec2> outline, float dilation) {
+  if (s.count() == 0) return 0.0f;
+  std::uint32_t in = 0;
+  for (std::uint32_t i = 0; i < s.count(); ++i) {
+    const Vec2 p{s.x()[i], s.y()[i]};
+    if (core::inside(outline, p) || core::length(core::closest_on_boundary(outline, p) - p) <= dilation)
+      ++in;
+  }
+  return float(in) / float(s.count());
+}
+
+float raster_iou(const Solver& s, std::span<const Vec2> outline, float pixel) {
+  const Box2 box = s.scene().container;
+  const int w = std::max(1, int(std::ceil(box.width() / pixel)));
+  const int h = std::max(1, int(std::ceil(box.height() / pixel)));
+  std::vector<std::uint8_t> fluid(std::size_t(w) * h, 0);
+  const float r = 0.75f * s.spacing(), r2 = r * r;
+  const int reach = int(std::ceil(r / pixel));
+  for (std::uint32_t i = 0; i < s.count(); ++i) {
+    const float px = s.x()[i], py = s.y()[i];
+    const int cx = int((px - box.lo.x) / pixel), cy = int((py - box.lo.y) / pixel);
+    for (int y = std::max(0, cy - reach); y <= std::min(h - 1, cy + reach); ++y)
+      for (int x = std::max(0, cx - reach); x <= std::min(w - 1, cx + reach); ++x) {
+        const float dx = box.lo.x + (x + 0.5f) * pixel - px, dy = box.lo.y + (y + 0.5f) * pixel - py;
+        if (dx * dx + dy * dy <= r2) fluid[std::size_t(y) * w + x] = 1;
+      }
+  }
+  std::size_t inter = 0, uni = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const bool f = fluid[std::size_t(y) * w + x] != 0;
+      const bool shape = core::inside(outline, {box.lo.x + (x + 0.5f) * pixel, box.lo.y + (y + 0.5f) * pixel});
+      inter += f && shape;
+      uni += f || shape;
+    }
+  return uni ? float(double(inter) / double(uni)) : 0.0f;
 }
 
 }  // namespace flowsculpt::sph2d

@@ -46,6 +46,15 @@ float mean_pressure_at(const Solver& s, float y, float x_lo, float x_hi);
 /// Kinetic energy Σ ½ m |v|² [J per metre of depth].
 double kinetic_energy(const Solver& s);
 
+/// Fraction of fluid particles inside `outline` (winding number) or within `dilation` [m] of
+/// it: how well a shape is filled (seed 000 fig. 9, the heart demo).
+float fraction_inside(const Solver& s, std::span<const Vec2> outline, float dilation);
+
+/// Intersection over union of the fluid and `outline` rasterized on a square grid of `pixel`
+/// [m] over the container: a pixel is fluid when a particle centre lies within 0.75 spacing
+/// of the pixel centre (the rendered splat), shape when its centre is inside the outline.
+float raster_iou(const Solver& s, std::span<const Vec2> outline, float pixel);
+
 /// Number of particles outside the container box or with non-finite position or velocity.
 std::uint32_t count_escaped_or_invalid(const Solver& s);
 

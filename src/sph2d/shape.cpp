@@ -69,6 +69,7 @@ core::Status validate(const ShapeParams& p) {
   if (auto s = check_range("scale_rate", p.scale_rate, 0.01f, 10.0f); !s) return s;
   if (auto s = check_range("scale_min", p.scale_min, 0.05f, 1.0f); !s) return s;
   if (auto s = check_range("scale_max", p.scale_max, 1.0f, 4.0f); !s) return s;
+  if (auto s = check_range("control_damping", p.control_damping, 0.01f, 10.0f); !s) return s;
   if (auto s = check_range("flow_gain", p.flow_gain, 0.0f, 10.0f); !s) return s;
   if (auto s = check_range("flow_response", p.flow_response, 0.01f, 10.0f); !s) return s;
   return {};
@@ -93,13 +94,15 @@ core::Status set_param(ShapeParams& params, Physics& physics, const std::string&
                  : name == "scale_rate"      ? &p.scale_rate
                  : name == "scale_min"       ? &p.scale_min
                  : name == "scale_max"       ? &p.scale_max
+                 : name == "control_damping" ? &p.control_damping
                  : name == "flow_gain"       ? &p.flow_gain
                  : name == "flow_response"   ? &p.flow_response
                                              : nullptr;
   if (!field) {
     return core::Error{"unknown parameter \"" + name +
                        "\" (expected attraction, control_spacing, control_radius, scale_rate, "
-                       "scale_min, scale_max, flow_gain, flow_response, viscosity, gravity_x, "
+                       "scale_min, scale_max, control_damping, flow_gain, flow_response, viscosity, "
+                       "gravity_x, "
                        "gravity_y)"};
   }
   *field = value;
@@ -148,7 +151,7 @@ float ShapeEngine::scale() const {
                                 params_.scale_min + params_.scale_rate * (t - t_turn)));
 }
 
-ControlView ShapeEngine::controls() const { return {cx_, cy_, csel_, cset_}; }
+ControlView ShapeEngine::controls() const { return {cx_, cy_, csel_, cset_, alpha_}; }
 
 core::Status ShapeEngine::apply(const Command& c) {
   switch (c.kind) {
@@ -298,15 +301,37 @@ void ShapeEngine::add_control_set(const std::vector<Vec2>& raw) {
   std::vector<Vec2> pts, tan;
   resample(line, ds, closed, pts, tan);
   if (closed) {
+    // The inside on a lattice of spacing Δc, kept a kernel support 2h inside the outline so
+    // that a filled shape covers every control particle (eq. 3: α → 0, the pull stops) instead
+    // of the rim pulling outward for ever. Each takes the direction of the nearest outline
+    // sample, so flow circulates along the shape.
+    const float inset = std::max(2.0f * solver_.kernel().h, 0.25f * ds);
+    const std::vector<Vec2> rim = pts, rim_tan = tan;
+    pts.clear(), tan.clear();
     const Box2 b = core::bounds(line);
     for (float y = b.lo.y + 0.5f * ds; y < b.hi.y; y += ds)
       for (float x = b.lo.x + 0.5f * ds; x < b.hi.x; x += ds) {
         const Vec2 p{x, y};
         if (!core::inside(line, p)) continue;
-        if (core::length(core::closest_on_boundary(line, p) - p) < 0.5f * ds) continue;
+        if (core::length(core::closest_on_boundary(line, p) - p) < inset) continue;
+        std::size_t best = 0;
+        float best_d = 1e30f;
+        for (std::size_t k = 0; k < rim.size(); ++k) {
+          const float d = core::length(rim[k] - p);
+          if (d < best_d) best_d = d, best = k;
+        }
         pts.push_back(p);
-        tan.push_back({0, 0});
+        tan.push_back(rim_tan[best]);
       }
+    // Rim samples moved inside by the inset, along the inward normal, fill the border.
+    const float orient = core::signed_area(line) > 0 ? 1.0f : -1.0f;  // CCW: inward is left
+    for (std::size_t k = 0; k < rim.size(); ++k) {
+      const Vec2 inward{-rim_tan[k].y * orient, rim_tan[k].x * orient};
+      const Vec2 p = rim[k] + inward * inset;
+      if (!core::inside(line, p)) continue;
+      pts.push_back(p);
+      tan.push_back(rim_tan[k]);
+    }
   }
   update_controls(time());  // bake any scaling in progress into the existing particles
   for (std::size_t k = 0; k < pts.size(); ++k) {
@@ -330,12 +355,12 @@ void ShapeEngine::update_controls(double t) {
   if (scale_mode_ == ScaleMode::kOff) return;
   const float s = scale();
   const Vec2 c = scale_center_;
+  if (scale_mode_ == ScaleMode::kNarrow && s <= params_.scale_min) scale_mode_ = ScaleMode::kSpread;
   for (std::size_t k = 0; k < cx_.size(); ++k) {
     if (!csel_[k]) continue;
     cx_[k] = c.x + s * (bx_[k] - c.x);
     cy_[k] = c.y + s * (by_[k] - c.y);
   }
-  if (scale_mode_ == ScaleMode::kNarrow && s <= params_.scale_min) scale_mode_ = ScaleMode::kSpread;
 }
 
 void ShapeEngine::control_forces(const ForceContext& f) {
@@ -357,9 +382,12 @@ void ShapeEngine::control_forces(const ForceContext& f) {
     sx_[k] = cx_[o], sy_[k] = cy_[o], stx_[k] = tx_[o], sty_[k] = ty_[o];
   }
 
-  // Seed 000 eq. 3: α_c = 1 − min(1, Σ_i V_i W(r_c − r_i, h)), V_i = m/ρ_i, over all fluid.
+  // Seed 000 eq. 3: α_c = 1 − min(1, Σ_i V_i W(r_c − r_i, h)), V_i = m/ρ_i, over all fluid,
+  // with the fluid's own kernel h: α_c is 0 once fluid covers the control particle.
   const core::UniformGrid& g = *f.grid;
-  const int reach = int(std::ceil(support / g.cell_size()));
+  const CubicSpline2D& wf = solver_.kernel();
+  const float fluid_support2 = wf.support() * wf.support();
+  const int reach = 1;
   const std::int64_t snc = std::int64_t(nc);
 #pragma omp parallel for schedule(static)
   for (std::int64_t k = 0; k < snc; ++k) {
@@ -373,7 +401,7 @@ void ShapeEngine::control_forces(const ForceContext& f) {
       const std::uint32_t e = g.cell_begin(row * g.cols() + x1 + 1);
       for (std::uint32_t i = b; i < e; ++i) {
         const float dx = px - f.x[i], dy = py - f.y[i], r2 = dx * dx + dy * dy;
-        if (r2 < support2) cover += f.particle_mass / f.density[i] * wc.W(std::sqrt(r2));
+        if (r2 < fluid_support2) cover += f.particle_mass / f.density[i] * wf.W(std::sqrt(r2));
       }
     }
     salpha_[k] = 1.0f - std::min(1.0f, cover);
@@ -388,13 +416,14 @@ void ShapeEngine::control_forces(const ForceContext& f) {
   const float w = attract_ ? solver_.physics().rest_density * params_.attraction * ds * ds : 0.0f;
   const float flow = flow_speed_ * params_.flow_gain;
   const float inv_tau = 1.0f / params_.flow_response;
+  const float inv_damp = attract_ ? 1.0f / params_.control_damping : 0.0f;
   const std::int64_t n = f.count;
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i) {
     if (!fluid_selected_[f.id[i]]) continue;
     const float px = f.x[i], py = f.y[i];
     const int gx = cgrid_.cell_x(px), gy = cgrid_.cell_y(py);
-    float ax = 0, ay = 0, fx = 0, fy = 0;
+    float ax = 0, ay = 0, fx = 0, fy = 0, wsum = 0;
     for (int row = gy - 1; row <= gy + 1; ++row) {
       const std::uint32_t b = cgrid_.cell_begin(row * cgrid_.cols() + gx - 1);
       const std::uint32_t e = cgrid_.cell_begin(row * cgrid_.cols() + gx + 2);
@@ -405,9 +434,19 @@ void ShapeEngine::control_forces(const ForceContext& f) {
         const float s = salpha_[k] * wk / r;
         ax += s * dx, ay += s * dy;
         fx += wk * stx_[k], fy += wk * sty_[k];
+        wsum += wk;
       }
     }
     float out_x = w / f.density[i] * ax, out_y = w / f.density[i] * ay;
+    // Drag among the control particles (Σ W Δc² ≈ 1 inside them): attracted fluid settles.
+    // (Coupling to the control particles' own velocities while scaling was tried and drove
+    // an incompressible fluid to converge and then spray; resting drag does not.)
+    float dvx = 0, dvy = 0;
+    if (inv_damp > 0.0f && wsum > 0.0f) {
+      const float weight = std::min(1.0f, wsum * ds * ds) * inv_damp;
+      dvx = -weight * f.vx[i];
+      dvy = -weight * f.vy[i];
+    }
     if (flow > 0.0f) {
       // Σ W Δc² is about 1 inside a band of control particles: the weight of the flow there.
       const float tx = fx * ds * ds, ty = fy * ds * ds, tl = std::sqrt(tx * tx + ty * ty);
@@ -416,8 +455,11 @@ void ShapeEngine::control_forces(const ForceContext& f) {
         const float along = f.vx[i] * ux + f.vy[i] * uy;
         const float k = weight * inv_tau * (flow - along);
         out_x += k * ux, out_y += k * uy;
+        const float damp_along = dvx * ux + dvy * uy;  // the flow owns the along component
+        dvx -= damp_along * ux, dvy -= damp_along * uy;
       }
     }
+    out_x += dvx, out_y += dvy;
     f.ax[i] += out_x;
     f.ay[i] += out_y;
   }
@@ -446,9 +488,9 @@ std::uint64_t ShapeEngine::state_hash() const {
   h.value(scale_hold_);
   h.value(viscosity_max_);
   h.value(solver_.physics().viscosity);
-  const float p[8] = {params_.attraction, params_.control_spacing, params_.control_radius,
+  const float p[9] = {params_.attraction, params_.control_spacing, params_.control_radius,
                       params_.scale_rate, params_.scale_min,       params_.scale_max,
-                      params_.flow_gain,  params_.flow_response};
+                      params_.flow_gain,  params_.flow_response,   params_.control_damping};
   h.span(std::span<const float>(p));
   return h.digest();
 }

@@ -24,11 +24,12 @@ struct ShapeParams {
   /// Attraction strength A [m/s²] (seed 000 eq. 2): the coefficient w = ρ0 A Δc², so a fluid
   /// particle fully surrounded by uncovered control particles accelerates at about A toward
   /// them. Negative values repel. −1000..1000.
-  float attraction = 40.0f;
+  float attraction = 20.0f;
   /// Spacing Δc [m] at which trajectories are resampled into control particles; 0 chooses
   /// 4 particle spacings. Range 0 or [spacing, container size / 4].
   float control_spacing = 0.0f;
-  /// Smoothing length h_c [m] of W in eq. 2 and eq. 3 (support 2 h_c); 0 chooses Δc.
+  /// Smoothing length h_c [m] of W in eq. 2 (support 2 h_c: how far the pull reaches); 0
+  /// chooses Δc. Eq. 3 uses the fluid's own h, so α_c is the fluid cover at the particle.
   float control_radius = 0.0f;
   /// Scaling (§4.4): relative change of the control interval per second, 0.01..10.
   float scale_rate = 0.5f;
@@ -36,6 +37,10 @@ struct ShapeParams {
   float scale_min = 0.3f;
   /// Spreading holds at this fraction of the interval the scaling started from, 1..4.
   float scale_max = 1.0f;
+  /// Drag time constant [s]: while attracting, fluid among the control particles loses its
+  /// velocity with this time constant, so attracted fluid settles instead of overshooting and
+  /// flying off. 0.01..10.
+  float control_damping = 0.05f;
   /// Flow (§4.2): the fluid's speed along the trajectory follows hand speed × flow_gain …
   float flow_gain = 1.0f;
   /// … with this response time [s], 0.01..10.
@@ -55,6 +60,7 @@ struct ControlView {
   std::span<const float> x, y;            ///< positions [m]
   std::span<const std::uint8_t> selected;  ///< 1 when selected by range specification
   std::span<const std::uint32_t> set;      ///< the stroke each particle came from (stable id)
+  std::span<const float> alpha;            ///< eq. 3 scale of the last step, 0 (covered) .. 1
 };
 
 class ShapeEngine {
@@ -79,7 +85,10 @@ class ShapeEngine {
   std::size_t control_count() const { return cx_.size(); }
   /// Current control interval relative to the drawn one (scaling, §4.4).
   float scale() const;
-  bool scaling() const { return scale_mode_ != ScaleMode::kOff; }
+  /// True while the interval narrows or spreads (a scale command on, not yet stopped).
+  bool scaling() const {
+    return scale_mode_ == ScaleMode::kNarrow || scale_mode_ == ScaleMode::kSpread;
+  }
   bool attracting() const { return attract_; }
   float flow_speed() const { return flow_speed_; }
   /// Per fluid particle id: 1 when subject to shape control (all, until a fluid range is set).

@@ -1,0 +1,39 @@
+#pragma once
+/// Plays a Command stream into a ShapeEngine: each Command is applied at its own simulated
+/// time, the engine being advanced exactly to that time first. A scripted demo, a recorded
+/// session and a replay all go through here, so replaying a stream reproduces the run bit for
+/// bit (the engine's state_hash() is equal).
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "core/command.hpp"
+#include "sph2d/shape.hpp"
+
+namespace flowsculpt::session {
+
+class Player {
+ public:
+  /// `source` names the stream in messages (its file name).
+  Player(sph2d::ShapeEngine& engine, std::vector<core::Command> commands, std::string source);
+
+  /// Advances the engine to t_end [s], applying every command with t ≤ t_end at its time.
+  /// A command that does not apply in the engine's state (e.g. select before any lasso) is
+  /// skipped with a warning; the run goes on.
+  void advance_to(double t_end);
+
+  /// Commands applied so far.
+  std::size_t applied() const { return next_; }
+  bool done() const { return next_ == commands_.size(); }
+  /// One line per skipped command: "<source>: command <k> (t = <t> s): <why>".
+  const std::vector<std::string>& warnings() const { return warnings_; }
+
+ private:
+  sph2d::ShapeEngine& engine_;
+  std::vector<core::Command> commands_;
+  std::string source_;
+  std::size_t next_ = 0;
+  std::vector<std::string> warnings_;
+};
+
+}  // namespace flowsculpt::session

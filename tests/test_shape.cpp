@@ -1,0 +1,330 @@
+// The shape-design operators of seed 000 §4.1–§4.6, tested by what a user would see, and the
+// heart demo (fig. 9) that is the main job.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "core/polygon.hpp"
+#include "io/scene_json.hpp"
+#include "session/command_stream.hpp"
+#include "session/player.hpp"
+#include "sph2d/analysis.hpp"
+#include "sph2d/shape.hpp"
+
+using namespace flowsculpt;
+using core::Command;
+using core::CommandKind;
+using core::CommandTarget;
+using core::Vec2;
+
+namespace {
+
+Command cmd(double t, CommandKind kind) {
+  Command c;
+  c.t = t;
+  c.kind = kind;
+  return c;
+}
+Command stroke(double t, CommandKind kind, Vec2 p, CommandTarget target = CommandTarget::kNone) {
+  Command c = cmd(t, kind);
+  c.point = p;
+  c.target = target;
+  return c;
+}
+Command flag(double t, CommandKind kind, bool on) {
+  Command c = cmd(t, kind);
+  c.on = on;
+  return c;
+}
+Command value(double t, CommandKind kind, float v) {
+  Command c = cmd(t, kind);
+  c.value = v;
+  return c;
+}
+Command set(double t, const std::string& name, float v) {
+  Command c = value(t, CommandKind::kSetParam, v);
+  c.name = name;
+  return c;
+}
+
+/// A straight control stroke from a to b drawn at time t.
+void draw_line(std::vector<Command>& out, double t, Vec2 a, Vec2 b, CommandTarget target) {
+  out.push_back(stroke(t, CommandKind::kStrokeBegin, a, target));
+  for (int k = 1; k <= 20; ++k) {
+    const float s = float(k) / 20.0f;
+    out.push_back(stroke(t, CommandKind::kStrokeExtend, a + (b - a) * s));
+  }
+  out.push_back(cmd(t, CommandKind::kStrokeEnd));
+}
+
+/// A closed polygonal stroke (lasso or outline) at time t.
+void draw_loop(std::vector<Command>& out, double t, const std::vector<Vec2>& pts,
+               CommandTarget target) {
+  out.push_back(stroke(t, CommandKind::kStrokeBegin, pts[0], target));
+  for (std::size_t k = 1; k <= pts.size(); ++k)
+    out.push_back(stroke(t, CommandKind::kStrokeExtend, pts[k % pts.size()]));
+  out.push_back(cmd(t, CommandKind::kStrokeEnd));
+}
+
+std::vector<Vec2> rect(float x0, float y0, float x1, float y1) {
+  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+}
+
+/// A weightless canvas (seen from above) with fluid blocks, DFSPH.
+sph2d::SceneDesc canvas(std::vector<core::Box2> blocks, float dx = 0.005f) {
+  sph2d::SceneDesc s;
+  s.container = {{0, 0}, {1, 1}};
+  s.spacing = dx;
+  s.physics.gravity = {0, 0};
+  s.physics.viscosity = 1e-4f;
+  s.physics.solver = sph2d::PressureSolver::kDfsph;
+  for (const auto& b : blocks) s.blocks.push_back({b});
+  return s;
+}
+
+void play(sph2d::ShapeEngine& e, const std::vector<Command>& commands, double t_end) {
+  session::Player p(e, commands, "test");
+  p.advance_to(t_end);
+  ASSERT_TRUE(p.warnings().empty()) << p.warnings().front();
+}
+
+std::string heart_path(const char* ext) {
+  return std::string(FLOWSCULPT_SOURCE_DIR) + "/scenes/heart" + ext;
+}
+
+/// The heart's drawn outline: the points of the stream's first control stroke.
+std::vector<Vec2> heart_outline(const std::vector<Command>& cmds) {
+  std::vector<Vec2> out;
+  bool on = false;
+  for (const Command& c : cmds) {
+    if (c.kind == CommandKind::kStrokeBegin && c.target == CommandTarget::kControl) on = true;
+    if (!on) continue;
+    if (c.kind == CommandKind::kStrokeEnd) break;
+    out.push_back(c.point);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(HeartDemo, FluidBallBecomesTheHeart) {
+  auto scene = io::load_scene(heart_path(".json"));
+  ASSERT_TRUE(scene.ok()) << scene.error().message;
+  auto cmds = session::load_command_stream(heart_path(".jsonl"));
+  ASSERT_TRUE(cmds.ok()) << cmds.error().message;
+  sph2d::SceneDesc desc = scene.value().scene;
+  desc.spacing *= 2.0f;  // 5k particles instead of 20k: the same demo, fast enough for CI
+  sph2d::ShapeEngine e(desc);
+  const std::vector<Vec2> heart = heart_outline(cmds.value());
+  ASSERT_GT(heart.size(), 100u);
+  const float h = e.solver().kernel().h;
+  const float iou0 = sph2d::raster_iou(e.solver(), heart, 0.005f);
+  const float inside0 = sph2d::fraction_inside(e.solver(), heart, h);
+
+  session::Player p(e, cmds.value(), "heart.jsonl");
+  p.advance_to(scene.value().duration);
+  EXPECT_TRUE(p.warnings().empty());
+  EXPECT_TRUE(p.done());
+  const float iou = sph2d::raster_iou(e.solver(), heart, 0.005f);
+  const float inside = sph2d::fraction_inside(e.solver(), heart, h);
+  EXPECT_GE(inside, 0.90f) << "fluid inside the heart dilated by h (initial disc: " << inside0 << ")";
+  EXPECT_GE(iou, 0.75f) << "fluid/heart IoU (initial disc: " << iou0 << ")";
+  EXPECT_GT(iou, iou0 + 0.08f) << "the demo must deform the ball, not start as the heart";
+  EXPECT_EQ(sph2d::count_escaped_or_invalid(e.solver()), 0u);
+}
+
+TEST(Replay, StreamFileReproducesTheLiveRunBitForBit) {
+  // "Live": commands applied one by one as a person would, recorded; then saved, loaded and
+  // replayed in a fresh engine. Both hashes must match at every command time.
+  std::vector<Command> script;
+  script.push_back(set(0.0, "control_radius", 0.04f));
+  draw_line(script, 0.05, {0.3f, 0.5f}, {0.7f, 0.5f}, CommandTarget::kControl);
+  script.push_back(flag(0.1, CommandKind::kAttract, true));
+  script.push_back(value(0.2, CommandKind::kFlow, 0.2f));
+  script.push_back(value(0.3, CommandKind::kViscosityBegin, 0.01f));
+  script.push_back(value(0.35, CommandKind::kViscosity, 0.5f));
+  const auto scene = canvas({{{0.35f, 0.4f}, {0.65f, 0.6f}}}, 0.008f);
+
+  sph2d::ShapeEngine live(scene);
+  session::CommandRecorder recorder;
+  for (const Command& c : script) {
+    live.advance_to(c.t);
+    ASSERT_TRUE(live.apply(c).ok());
+    ASSERT_TRUE(recorder.record(c).ok());
+  }
+  live.advance_to(0.6);
+
+  const auto path = (std::filesystem::temp_directory_path() / "flowsculpt_replay.jsonl").string();
+  ASSERT_TRUE(recorder.save(path).ok());
+  auto loaded = session::load_command_stream(path);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  std::filesystem::remove(path);
+  sph2d::ShapeEngine replay(scene);
+  play(replay, loaded.value(), 0.6);
+  EXPECT_EQ(replay.state_hash(), live.state_hash());
+  EXPECT_GT(live.solver().steps(), 10u);
+}
+
+TEST(Reset, ReturnsToTheInitialStateBitForBit) {
+  const auto scene = canvas({{{0.35f, 0.4f}, {0.65f, 0.6f}}}, 0.008f);
+  sph2d::ShapeEngine e(scene);
+  const std::uint64_t initial = e.state_hash();
+  std::vector<Command> s;
+  draw_line(s, 0.0, {0.2f, 0.5f}, {0.8f, 0.5f}, CommandTarget::kControl);
+  s.push_back(flag(0.0, CommandKind::kAttract, true));
+  s.push_back(value(0.0, CommandKind::kFlow, 0.3f));
+  s.push_back(set(0.0, "attraction", 50.0f));
+  play(e, s, 0.3);
+  ASSERT_NE(e.state_hash(), initial);
+  ASSERT_TRUE(e.apply(cmd(e.time(), CommandKind::kReset)).ok());
+  EXPECT_EQ(e.state_hash(), initial);
+  EXPECT_EQ(e.control_count(), 0u);
+  EXPECT_EQ(e.params().attraction, sph2d::ShapeParams{}.attraction);
+}
+
+TEST(Flow, SpeedAlongTheTrajectoryGrowsWithHandSpeed) {
+  auto mean_along = [](float hand_speed) {
+    sph2d::ShapeEngine e(canvas({{{0.2f, 0.45f}, {0.8f, 0.55f}}}, 0.008f));
+    std::vector<Command> s;
+    draw_line(s, 0.0, {0.2f, 0.5f}, {0.8f, 0.5f}, CommandTarget::kControl);  // tangent +x
+    s.push_back(value(0.0, CommandKind::kFlow, hand_speed));
+    play(e, s, 0.4);
+    double vx = 0;
+    for (float v : e.solver().vx()) vx += v;
+    return vx / e.solver().count();
+  };
+  const double slow = mean_along(0.05f), fast = mean_along(0.2f);
+  EXPECT_GT(slow, 0.01);
+  EXPECT_GT(fast, 2.0 * slow);
+  EXPECT_LT(fast, 0.25);  // follows the hand, does not run away
+}
+
+TEST(Range, UnselectedFluidIsNotAttracted) {
+  // Two blobs far apart; a control stroke runs past both; only blob A is selected.
+  const auto scene = canvas({{{0.2f, 0.4f}, {0.35f, 0.6f}}, {{0.65f, 0.4f}, {0.8f, 0.6f}}});
+  auto blob_b_positions = [&](bool attract) {
+    sph2d::ShapeEngine e(scene);
+    std::vector<Command> s;
+    s.push_back(set(0.0, "control_radius", 0.04f));
+    draw_loop(s, 0.0, rect(0.1f, 0.3f, 0.45f, 0.7f), CommandTarget::kLasso);
+    s.push_back(stroke(0.0, CommandKind::kSelect, {}, CommandTarget::kFluid));
+    draw_line(s, 0.0, {0.1f, 0.65f}, {0.9f, 0.65f}, CommandTarget::kControl);
+    s.push_back(flag(0.0, CommandKind::kAttract, attract));
+    play(e, s, 0.5);
+    std::vector<float> pos;
+    float a_top = 0;
+    for (std::uint32_t i = 0; i < e.solver().count(); ++i) {
+      if (e.solver().x()[i] > 0.5f) pos.push_back(e.solver().x()[i]), pos.push_back(e.solver().y()[i]);
+      else a_top = std::max(a_top, e.solver().y()[i]);
+    }
+    return std::make_pair(pos, a_top);
+  };
+  const auto [with, a_with] = blob_b_positions(true);
+  const auto [without, a_without] = blob_b_positions(false);
+  ASSERT_EQ(with.size(), without.size());
+  float worst = 0;
+  for (std::size_t k = 0; k < with.size(); ++k) worst = std::max(worst, std::abs(with[k] - without[k]));
+  // Not bit-equal: DFSPH's solve stops on the mean density error over all particles, so A's
+  // motion changes B's iteration count; 10 µm is 0.2% of a particle spacing.
+  EXPECT_LT(worst, 1e-5f) << "blob B moved although it is not selected";
+  EXPECT_GT(a_with, a_without + 0.01f) << "the selected blob A is attracted toward the stroke";
+}
+
+TEST(Scaling, IntervalNarrowsToTheMinimumThenSpreadsAndStops) {
+  sph2d::ShapeEngine e(canvas({{{0.4f, 0.4f}, {0.6f, 0.6f}}}, 0.008f));
+  std::vector<Command> s;
+  draw_line(s, 0.0, {0.2f, 0.3f}, {0.8f, 0.3f}, CommandTarget::kControl);
+  s.push_back(flag(0.0, CommandKind::kScale, true));
+  play(e, s, 0.0);
+  auto interval = [&] {  // mean distance between neighbouring control particles
+    const auto c = e.controls();
+    double sum = 0;
+    for (std::size_t k = 1; k < c.x.size(); ++k) sum += std::hypot(c.x[k] - c.x[k - 1], c.y[k] - c.y[k - 1]);
+    return sum / double(c.x.size() - 1);
+  };
+  const double d0 = interval();
+  const auto& p = e.params();
+  const double t_turn = (1.0 - p.scale_min) / p.scale_rate;
+  e.advance_to(0.5 * t_turn);
+  EXPECT_NEAR(interval(), d0 * (1.0 - p.scale_rate * 0.5 * t_turn), 1e-3 * d0) << "narrowing";
+  e.advance_to(t_turn);
+  EXPECT_NEAR(interval(), d0 * p.scale_min, 1e-3 * d0) << "the minimum interval";
+  e.advance_to(t_turn + 0.4);
+  const double spread = interval();
+  EXPECT_NEAR(spread, d0 * (p.scale_min + p.scale_rate * 0.4), 1e-3 * d0) << "spreading again";
+  ASSERT_TRUE(e.apply(flag(e.time(), CommandKind::kScale, false)).ok());
+  e.advance_to(t_turn + 1.0);
+  EXPECT_NEAR(interval(), spread, 1e-6 * d0) << "stopped on command";
+  EXPECT_FALSE(e.scaling());
+}
+
+TEST(Viscosity, HigherViscositySplashesLowerAndCalmsFaster) {
+  // A column collapses against the right wall; the run-up height and the kinetic energy
+  // afterwards compare a thin and a thick liquid set by the viscosity command (§4.5).
+  auto run = [](float s) {
+    sph2d::SceneDesc sc;
+    sc.container = {{0, 0}, {0.5f, 0.4f}};
+    sc.spacing = 0.006f;
+    sc.physics.solver = sph2d::PressureSolver::kDfsph;
+    sc.blocks.push_back({{{0.0f, 0.0f}, {0.12f, 0.24f}}});
+    sph2d::ShapeEngine e(sc);
+    std::vector<Command> cmds{value(0.0, CommandKind::kViscosityBegin, 0.05f),
+                              value(0.0, CommandKind::kViscosity, s)};
+    play(e, cmds, 0.0);
+    float run_up = 0;
+    for (double t = 0.02; t <= 0.8; t += 0.02) {
+      e.advance_to(t);
+      for (std::uint32_t i = 0; i < e.solver().count(); ++i)
+        if (e.solver().x()[i] > 0.45f) run_up = std::max(run_up, e.solver().y()[i]);
+    }
+    e.advance_to(1.2);
+    return std::make_pair(run_up, sph2d::kinetic_energy(e.solver()));
+  };
+  const auto [thin_up, thin_ke] = run(0.002f);  // ν = 1e-4 m²/s
+  const auto [thick_up, thick_ke] = run(1.0f);  // ν = 0.05 m²/s
+  EXPECT_LT(thick_up, 0.8f * thin_up) << "run-up height [m]";
+  EXPECT_LT(thick_ke, 0.5 * thin_ke) << "kinetic energy after 1.2 s [J/m]";
+}
+
+TEST(Touch, NoFluidInsideTheHandAfterContact) {
+  sph2d::ShapeEngine e(canvas({{{0.3f, 0.3f}, {0.7f, 0.6f}}}, 0.006f));
+  // A hand outline pushed down into the fluid over 0.5 s.
+  std::vector<Command> s;
+  for (int k = 0; k <= 25; ++k) {
+    Command c = flag(0.02 * k, CommandKind::kTouch, true);
+    const float y = 0.75f - 0.012f * k;
+    c.points = {{0.45f, y}, {0.55f, y}, {0.57f, y + 0.12f}, {0.43f, y + 0.12f}};
+    s.push_back(c);
+  }
+  play(e, s, 0.5);
+  e.advance_to(0.6);
+  const std::vector<Vec2> hand = s.back().points;
+  std::uint32_t inside = 0;
+  for (std::uint32_t i = 0; i < e.solver().count(); ++i)
+    inside += core::inside(hand, {e.solver().x()[i], e.solver().y()[i]});
+  EXPECT_EQ(inside, 0u);
+  float min_y = 1;  // the hand really went into the fluid's former place
+  for (Vec2 p : hand) min_y = std::min(min_y, p.y);
+  EXPECT_LT(min_y, 0.5f);
+  ASSERT_TRUE(e.apply(flag(e.time(), CommandKind::kTouch, false)).ok());
+  EXPECT_FALSE(e.solver().has_moving_obstacle());
+}
+
+TEST(Commands, InapplicableCommandsAreRefusedWithAReason) {
+  sph2d::ShapeEngine e(canvas({{{0.4f, 0.4f}, {0.6f, 0.6f}}}, 0.01f));
+  const std::uint64_t before = e.state_hash();
+  auto err = [&](const Command& c) {
+    auto st = e.apply(c);
+    return st.ok() ? std::string() : st.error().message;
+  };
+  EXPECT_EQ(err(stroke(0, CommandKind::kSelect, {}, CommandTarget::kFluid)),
+            "select: no range drawn (draw a lasso first)");
+  EXPECT_EQ(err(flag(0, CommandKind::kScale, true)), "scale: no control particles drawn");
+  EXPECT_EQ(err(value(0, CommandKind::kViscosity, 0.5f)), "viscosity: no viscosity_begin before it");
+  EXPECT_EQ(err(cmd(0, CommandKind::kStrokeExtend)), "stroke_extend: no stroke begun");
+  EXPECT_EQ(err(set(0, "scale_min", 2.0f)), "scale_min: must be in [0.05, 1], got 2");
+  EXPECT_NE(err(set(0, "gravity", 1.0f)).find("unknown parameter \"gravity\""), std::string::npos);
+  EXPECT_EQ(e.state_hash(), before);  // refused commands change nothing
+}
