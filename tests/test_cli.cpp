@@ -73,11 +73,33 @@ TEST(Cli, RendersPngFramesAndPlayableMp4) {
 }
 
 TEST(Cli, ShippedScenesAllLoad) {
-  for (const char* name : {"dambreak.json", "tank.json", "obstacles.json", "violent.json"}) {
+  for (const char* name :
+       {"heart.json", "dambreak.json", "tank.json", "obstacles.json", "violent.json"}) {
     const fs::path dir = temp_dir(std::string("ship_") + name);
     const Ran r = run("render " + scene(name) + " --frames 1 --size 64x48 --out " + dir.string());
     EXPECT_EQ(r.code, 0) << name << ": " << r.output;
   }
+}
+
+TEST(Cli, PlaysACommandStreamAndShowsControls) {
+  const fs::path dir = temp_dir("heart");
+  const Ran r = run("render " + scene("heart.json") + " --commands " + scene("heart.jsonl") +
+                    " --show-controls --frames 2 --size 96x96 --out " + dir.string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "frame_00001.png"));
+}
+
+TEST(Cli, BadCommandStreamGivesOneLineWithFileAndLine) {
+  const fs::path dir = temp_dir("badcmd");
+  const fs::path bad = dir / "bad.jsonl";
+  std::ofstream(bad) << "# a demo\n{\"t\": 0, \"cmd\": \"attract\", \"on\": true}\n"
+                        "{\"t\": 0.5, \"cmd\": \"viscosity\", \"value\": 1.5}\n";
+  const Ran r = run("render " + scene("heart.json") + " --commands " + bad.string() +
+                    " --frames 1 --out " + (dir / "o").string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find(bad.string() + ":3: value:"), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "o")) << "nothing is written for a stream that does not load";
 }
 
 TEST(Cli, BadSceneGivesOneLineWithFileLineAndField) {

@@ -11,7 +11,11 @@
 
 #include "commands.hpp"
 #include "core/parallel.hpp"
+#include "io/scene_json.hpp"
+#include "session/command_stream.hpp"
+#include "session/player.hpp"
 #include "sph2d/analysis.hpp"
+#include "sph2d/shape.hpp"
 #include "sph2d/solver.hpp"
 
 namespace flowsculpt::cli {
@@ -75,6 +79,56 @@ Run run_dam_break(int particles, sph2d::PressureSolver solver, float t_end_T,
   return r;
 }
 
+/// The heart demo (scenes/heart.json + heart.jsonl, seed 000 fig. 9) at n particles: simulated
+/// seconds per wall second. SI units: 1 m canvas, water density, DFSPH density error ≤ 0.2%.
+int run_heart_bench(const std::vector<int>& sizes, const char* scenes_dir) {
+  const std::string dir = scenes_dir;
+  auto scene = io::load_scene(dir + "/heart.json");
+  if (!scene) {
+    std::fprintf(stderr, "flowsculpt bench: %s\n", scene.error().message.c_str());
+    return 1;
+  }
+  auto cmds = session::load_command_stream(dir + "/heart.jsonl");
+  if (!cmds) {
+    std::fprintf(stderr, "flowsculpt bench: %s\n", cmds.error().message.c_str());
+    return 1;
+  }
+  std::printf("flowsculpt bench: heart demo (seed 000 fig. 9), %.1f s simulated, %s\n",
+              scene.value().duration,
+              scene.value().scene.physics.solver == sph2d::PressureSolver::kDfsph ? "DFSPH"
+                                                                                  : "WCSPH");
+  std::printf("threads: %d of %d cores\n\n", core::thread_count(), omp_get_num_procs());
+  std::printf("%9s %7s %9s %14s %12s %9s %7s\n", "particles", "steps", "wall [s]",
+              "sim-s/wall-s", "Mpart-step/s", "inside", "IoU");
+  const float base_n = 20000.0f;  // the shipped scene's particle count
+  for (int n : sizes) {
+    sph2d::SceneDesc desc = scene.value().scene;
+    desc.spacing *= std::sqrt(base_n / float(n));
+    sph2d::ShapeEngine e(desc);
+    session::Player p(e, cmds.value(), "heart.jsonl");
+    const auto t0 = Clock::now();
+    p.advance_to(scene.value().duration);
+    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    std::vector<core::Vec2> heart;
+    bool on = false;
+    for (const core::Command& c : cmds.value()) {
+      if (c.kind == core::CommandKind::kStrokeBegin && c.target == core::CommandTarget::kControl)
+        on = true;
+      if (!on) continue;
+      if (c.kind == core::CommandKind::kStrokeEnd) break;
+      heart.push_back(c.point);
+    }
+    const sph2d::Solver& s = e.solver();
+    std::printf("%9u %7llu %9.2f %14.3f %12.2f %8.1f%% %7.3f\n", s.count(),
+                static_cast<unsigned long long>(s.steps()), wall, s.time() / wall,
+                double(s.steps()) * s.count() / wall / 1e6,
+                100 * sph2d::fraction_inside(s, heart, s.kernel().h),
+                sph2d::raster_iou(s, heart, 0.005f));
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int run_bench(const BenchArgs& args) {
@@ -92,6 +146,10 @@ int run_bench(const BenchArgs& args) {
       }
       sizes.push_back(int(v));
     }
+  }
+  if (args.scenario == "heart") {
+    core::set_thread_count(args.threads);
+    return run_heart_bench(sizes, FLOWSCULPT_SCENES_DIR);
   }
   std::vector<sph2d::PressureSolver> solvers;
   if (args.solver != "dfsph") solvers.push_back(sph2d::PressureSolver::kWcsph);
@@ -131,10 +189,7 @@ int run_bench(const BenchArgs& args) {
     const Run scalar = run_dam_break(n, wc, 0.5f, {sph2d::KernelPath::kScalar}, false);
     core::set_thread_count(1);
     const Run one = run_dam_break(n, wc, 0.5f, {}, false);
-    std::vector<sph2d::PressureSolver> solvers;
-  if (args.solver != "dfsph") solvers.push_back(sph2d::PressureSolver::kWcsph);
-  if (args.solver != "wcsph") solvers.push_back(sph2d::PressureSolver::kDfsph);
-  core::set_thread_count(args.threads);
+    core::set_thread_count(args.threads);
     const double simd_ratio = simd.psteps_per_s() / scalar.psteps_per_s();
     const double thread_ratio = simd.psteps_per_s() / one.psteps_per_s();
     std::printf("\nreference runs (WCSPH) at %u particles, T in [0, 0.5]:\n", simd.particles);

@@ -19,6 +19,7 @@ int run_render(const RenderArgs& args);
 struct BenchArgs {
   std::string sizes = "5000,20000,100000";  ///< particle counts of the dam break
   std::string solver = "both";              ///< wcsph | dfsph | both
+  std::string scenario = "dambreak";        ///< dambreak | heart
   int threads = 0;
   bool reference = true;  ///< also run the scalar path and 1 thread at the first size
   std::string json;       ///< optional machine-readable output
