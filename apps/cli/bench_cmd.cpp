@@ -81,7 +81,8 @@ Run run_dam_break(int particles, sph2d::PressureSolver solver, float t_end_T,
 
 /// The heart demo (scenes/heart.json + heart.jsonl, seed 000 fig. 9) at n particles: simulated
 /// seconds per wall second. SI units: 1 m canvas, water density, DFSPH density error ≤ 0.2%.
-int run_heart_bench(const std::vector<int>& sizes, const char* scenes_dir) {
+int run_heart_bench(const std::vector<int>& sizes, const std::string& solver,
+                    const char* scenes_dir) {
   const std::string dir = scenes_dir;
   auto scene = io::load_scene(dir + "/heart.json");
   if (!scene) {
@@ -93,6 +94,9 @@ int run_heart_bench(const std::vector<int>& sizes, const char* scenes_dir) {
     std::fprintf(stderr, "flowsculpt bench: %s\n", cmds.error().message.c_str());
     return 1;
   }
+  // --solver picks the pressure solver; "both" keeps the scene's own.
+  if (solver == "wcsph") scene.value().scene.physics.solver = sph2d::PressureSolver::kWcsph;
+  if (solver == "dfsph") scene.value().scene.physics.solver = sph2d::PressureSolver::kDfsph;
   std::printf("flowsculpt bench: heart demo (seed 000 fig. 9), %.1f s simulated, %s\n",
               scene.value().duration,
               scene.value().scene.physics.solver == sph2d::PressureSolver::kDfsph ? "DFSPH"
@@ -149,7 +153,7 @@ int run_bench(const BenchArgs& args) {
   }
   if (args.scenario == "heart") {
     core::set_thread_count(args.threads);
-    return run_heart_bench(sizes, FLOWSCULPT_SCENES_DIR);
+    return run_heart_bench(sizes, args.solver, FLOWSCULPT_SCENES_DIR);
   }
   std::vector<sph2d::PressureSolver> solvers;
   if (args.solver != "dfsph") solvers.push_back(sph2d::PressureSolver::kWcsph);
