@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
+#include <cstdio>
 
 #include "core/hash.hpp"
 #include "core/polygon.hpp"
@@ -205,7 +205,7 @@ core::Status ShapeEngine::apply(const Command& c) {
       if (cx_.empty()) return command_error(c, "no control particles drawn");
       // Bake the current positions as the new base; scale the selection (all when none is
       // selected) about its centroid.
-      update_controls(time());
+      update_controls();
       bool any = std::find(csel_.begin(), csel_.end(), std::uint8_t{1}) != csel_.end();
       double sx = 0, sy = 0;
       std::size_t n = 0;
@@ -333,7 +333,7 @@ void ShapeEngine::add_control_set(const std::vector<Vec2>& raw) {
       tan.push_back(rim_tan[k]);
     }
   }
-  update_controls(time());  // bake any scaling in progress into the existing particles
+  update_controls();  // bake any scaling in progress into the existing particles
   for (std::size_t k = 0; k < pts.size(); ++k) {
     cx_.push_back(pts[k].x), cy_.push_back(pts[k].y);
     bx_.push_back(pts[k].x), by_.push_back(pts[k].y);
@@ -350,8 +350,7 @@ void ShapeEngine::add_control_set(const std::vector<Vec2>& raw) {
   }
 }
 
-void ShapeEngine::update_controls(double t) {
-  (void)t;
+void ShapeEngine::update_controls() {
   if (scale_mode_ == ScaleMode::kOff) return;
   const float s = scale();
   const Vec2 c = scale_center_;
@@ -366,7 +365,7 @@ void ShapeEngine::update_controls(double t) {
 void ShapeEngine::control_forces(const ForceContext& f) {
   const std::size_t nc = cx_.size();
   if (nc == 0 || (!attract_ && flow_speed_ <= 0.0f)) return;
-  update_controls(f.time);
+  update_controls();
 
   // Sort the control particles by cell of a grid with cell = support 2h_c.
   const float hc = control_radius(), support = 2.0f * hc, support2 = support * support;
@@ -467,7 +466,7 @@ void ShapeEngine::control_forces(const ForceContext& f) {
 
 void ShapeEngine::advance_to(double t_end) {
   solver_.advance_to(t_end);
-  update_controls(t_end);
+  update_controls();
 }
 
 std::uint64_t ShapeEngine::state_hash() const {

@@ -69,6 +69,9 @@ class ShapeEngine {
   /// initial condition for Reset.
   explicit ShapeEngine(const SceneDesc& scene, SolverOptions options = {},
                        ShapeParams params = {});
+  // The solver's force hook points at this engine: not copyable or movable.
+  ShapeEngine(const ShapeEngine&) = delete;
+  ShapeEngine& operator=(const ShapeEngine&) = delete;
 
   /// Applies one Command now (at time()). Returns an error naming the command and why when it
   /// does not apply in the current state (e.g. "select: no range drawn"); the state is then
@@ -108,7 +111,7 @@ class ShapeEngine {
   void install_forces();
   void finish_stroke();
   void add_control_set(const std::vector<Vec2>& stroke);
-  void update_controls(double t);
+  void update_controls();
   void control_forces(const ForceContext& c);
   float control_spacing() const;
   float control_radius() const;
