@@ -94,19 +94,6 @@ std::string heart_path(const char* ext) {
   return std::string(FLOWSCULPT_SOURCE_DIR) + "/scenes/heart" + ext;
 }
 
-/// The heart's drawn outline: the points of the stream's first control stroke.
-std::vector<Vec2> heart_outline(const std::vector<Command>& cmds) {
-  std::vector<Vec2> out;
-  bool on = false;
-  for (const Command& c : cmds) {
-    if (c.kind == CommandKind::kStrokeBegin && c.target == CommandTarget::kControl) on = true;
-    if (!on) continue;
-    if (c.kind == CommandKind::kStrokeEnd) break;
-    out.push_back(c.point);
-  }
-  return out;
-}
-
 }  // namespace
 
 TEST(HeartDemo, FluidBallBecomesTheHeart) {
@@ -117,7 +104,7 @@ TEST(HeartDemo, FluidBallBecomesTheHeart) {
   sph2d::SceneDesc desc = scene.value().scene;
   desc.spacing *= 2.0f;  // 5k particles instead of 20k: the same demo, fast enough for CI
   sph2d::ShapeEngine e(desc);
-  const std::vector<Vec2> heart = heart_outline(cmds.value());
+  const std::vector<Vec2> heart = session::first_stroke(cmds.value(), CommandTarget::kControl);
   ASSERT_GT(heart.size(), 100u);
   const float h = e.solver().kernel().h;
   const float iou0 = sph2d::raster_iou(e.solver(), heart, 0.005f);

@@ -105,6 +105,8 @@ int run_heart_bench(const std::vector<int>& sizes, const std::string& solver,
   std::printf("%9s %7s %9s %14s %12s %9s %7s\n", "particles", "steps", "wall [s]",
               "sim-s/wall-s", "Mpart-step/s", "inside", "IoU");
   const float base_n = 20000.0f;  // the shipped scene's particle count
+  const std::vector<core::Vec2> heart =
+      session::first_stroke(cmds.value(), core::CommandTarget::kControl);
   for (int n : sizes) {
     sph2d::SceneDesc desc = scene.value().scene;
     desc.spacing *= std::sqrt(base_n / float(n));
@@ -113,15 +115,6 @@ int run_heart_bench(const std::vector<int>& sizes, const std::string& solver,
     const auto t0 = Clock::now();
     p.advance_to(scene.value().duration);
     const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-    std::vector<core::Vec2> heart;
-    bool on = false;
-    for (const core::Command& c : cmds.value()) {
-      if (c.kind == core::CommandKind::kStrokeBegin && c.target == core::CommandTarget::kControl)
-        on = true;
-      if (!on) continue;
-      if (c.kind == core::CommandKind::kStrokeEnd) break;
-      heart.push_back(c.point);
-    }
     const sph2d::Solver& s = e.solver();
     std::printf("%9u %7llu %9.2f %14.3f %12.2f %8.1f%% %7.3f\n", s.count(),
                 static_cast<unsigned long long>(s.steps()), wall, s.time() / wall,

@@ -1144,4 +1144,21 @@ core::Status CommandRecorder::save(const std::string& path) const {
   return save_command_stream(path, commands_);
 }
 
+std::vector<core::Vec2> first_stroke(std::span<const core::Command> commands,
+                                     core::CommandTarget target) {
+  std::vector<core::Vec2> points;
+  bool open = false;
+  for (const core::Command& c : commands) {
+    if (!open) {
+      open = c.kind == core::CommandKind::kStrokeBegin && c.target == target;
+      if (open) points.push_back(c.point);
+    } else if (c.kind == core::CommandKind::kStrokeExtend) {
+      points.push_back(c.point);
+    } else if (c.kind == core::CommandKind::kStrokeEnd || c.kind == core::CommandKind::kStrokeBegin) {
+      break;  // a new begin ends the open stroke too, as in the engine
+    }
+  }
+  return points;
+}
+
 }  // namespace flowsculpt::session

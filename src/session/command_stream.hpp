@@ -87,6 +87,11 @@ std::string to_json_line(const core::Command& command);
 /// nothing is written and the error reads "<path>: command <n>: <field>: <what>" (n 1-based).
 core::Status save_command_stream(const std::string& path, std::span<const core::Command> commands);
 
+/// The points [m] of the first stroke drawn with `target` in a stream (its begin and extends,
+/// up to its end), e.g. the outline a demo draws; empty when there is none.
+std::vector<core::Vec2> first_stroke(std::span<const core::Command> commands,
+                                     core::CommandTarget target);
+
 /// The recording side of "a recorded session and a replay are the same thing": collects the
 /// Commands applied to an engine, in order, and saves them as a stream file that
 /// load_command_stream() reads back equal to commands().

@@ -206,7 +206,7 @@ core::Status ShapeEngine::apply(const Command& c) {
       // Bake the current positions as the new base; scale the selection (all when none is
       // selected) about its centroid.
       update_controls();
-      bool any = std::find(csel_.begin(), csel_.end(), std::uint8_t{1}) != csel_.end();
+      const bool any = std::find(csel_.begin(), csel_.end(), std::uint8_t{1}) != csel_.end();
       double sx = 0, sy = 0;
       std::size_t n = 0;
       for (std::size_t k = 0; k < cx_.size(); ++k) {
@@ -371,8 +371,12 @@ void ShapeEngine::control_forces(const ForceContext& f) {
   const float hc = control_radius(), support = 2.0f * hc, support2 = support * support;
   const CubicSpline2D wc(hc);
   const Box2 box = scene_.container;
-  cgrid_.configure({{box.lo.x - support, box.lo.y - support}, {box.hi.x + support, box.hi.y + support}},
-                   support);
+  if (support != cgrid_cell_) {  // reconfigure (and reallocate) only when the radius changes
+    cgrid_.configure(
+        {{box.lo.x - support, box.lo.y - support}, {box.hi.x + support, box.hi.y + support}},
+        support);
+    cgrid_cell_ = support;
+  }
   cgrid_.sort(cx_.data(), cy_.data(), std::uint32_t(nc), keys_);
   const auto order = cgrid_.order();
   sx_.resize(nc), sy_.resize(nc), stx_.resize(nc), sty_.resize(nc), salpha_.resize(nc);

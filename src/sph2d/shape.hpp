@@ -128,6 +128,7 @@ class ShapeEngine {
   std::vector<std::uint32_t> cset_;
   std::uint32_t next_set_ = 1;
   core::UniformGrid cgrid_;
+  float cgrid_cell_ = 0.0f;  // the cell size cgrid_ is configured for
   std::vector<float> sx_, sy_, stx_, sty_, salpha_;  // control particles sorted by cell
   std::vector<std::uint32_t> keys_;
 
