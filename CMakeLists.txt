@@ -34,7 +34,7 @@ add_subdirectory(src/core)
 add_subdirectory(src/sph2d)
 add_subdirectory(src/io)
 # Layers added by later issues; each folder brings its own CMakeLists.txt.
-foreach(layer session input)
+foreach(layer sketch3d session input)
   if(EXISTS ${CMAKE_SOURCE_DIR}/src/${layer}/CMakeLists.txt)
     add_subdirectory(src/${layer})
   endif()

@@ -1,5 +1,5 @@
 #pragma once
-/// Small value types shared by every layer: 2D vectors, boxes and 8-bit colours.
+/// Small value types shared by every layer: 2D and 3D vectors, boxes and 8-bit colours.
 #include <cmath>
 #include <cstdint>
 
@@ -17,6 +17,22 @@ struct Vec2 {
 constexpr float dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
 constexpr float cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
 inline float length(Vec2 a) { return std::sqrt(dot(a, a)); }
+
+/// A 3D vector in metres or metres per second, single precision (the 3D sketch engine).
+struct Vec3 {
+  float x = 0.0f;
+  float y = 0.0f;
+  float z = 0.0f;
+  constexpr Vec3 operator+(Vec3 o) const { return {x + o.x, y + o.y, z + o.z}; }
+  constexpr Vec3 operator-(Vec3 o) const { return {x - o.x, y - o.y, z - o.z}; }
+  constexpr Vec3 operator*(float s) const { return {x * s, y * s, z * s}; }
+  constexpr bool operator==(const Vec3&) const = default;
+};
+constexpr float dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+constexpr Vec3 cross(Vec3 a, Vec3 b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+inline float length(Vec3 a) { return std::sqrt(dot(a, a)); }
 
 /// An axis-aligned rectangle [lo, hi] in metres.
 struct Box2 {

@@ -1,0 +1,12 @@
+# The 3D sketch engine of seed 001: curl noise, particles, brush, tools, presets, export.
+file(GLOB FLOWSCULPT_SKETCH3D_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(FLOWSCULPT_SKETCH3D_SOURCES)
+  add_library(flowsculpt_sketch3d STATIC ${FLOWSCULPT_SKETCH3D_SOURCES})
+else()
+  add_library(flowsculpt_sketch3d INTERFACE)
+endif()
+if(FLOWSCULPT_SKETCH3D_SOURCES)
+  target_link_libraries(flowsculpt_sketch3d PUBLIC flowsculpt_core)
+else()
+  target_link_libraries(flowsculpt_sketch3d INTERFACE flowsculpt_core)
+endif()
