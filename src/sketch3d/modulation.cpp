@@ -1,0 +1,120 @@
+#include "sketch3d/modulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+
+namespace flowsculpt::sketch3d {
+
+std::string_view to_string(ModSource s) {
+  switch (s) {
+    case ModSource::kJoystickX:
+      return "joystick_x";
+    case ModSource::kJoystickY:
+      return "joystick_y";
+    case ModSource::kVelocity:
+      return "velocity";
+    case ModSource::kPressure:
+      return "pressure";
+  }
+  return "?";
+}
+
+std::string_view to_string(ModTarget t) {
+  switch (t) {
+    case ModTarget::kSize:
+      return "size";
+    case ModTarget::kDensity:
+      return "density";
+    case ModTarget::kColor:
+      return "color";
+    case ModTarget::kBlowStrength:
+      return "blow_strength";
+  }
+  return "?";
+}
+
+namespace {
+
+float clamp_or_zero(float v, float lo, float hi) {
+  if (std::isnan(v)) {
+    return 0.0f;
+  }
+  return std::clamp(v, lo, hi);
+}
+
+}  // namespace
+
+float source_value(ModSource source, const SourceValues& values) {
+  switch (source) {
+    case ModSource::kJoystickX:
+      return clamp_or_zero(values.joystick_x, -1.0f, 1.0f);
+    case ModSource::kJoystickY:
+      return clamp_or_zero(values.joystick_y, -1.0f, 1.0f);
+    case ModSource::kVelocity:
+      return clamp_or_zero(values.velocity, 0.0f, 1.0f);
+    case ModSource::kPressure:
+      return clamp_or_zero(values.pressure, 0.0f, 1.0f);
+  }
+  return 0.0f;
+}
+
+// Seed 001 §4.4, eq. 5.
+float modulate(float base, ModTarget target, std::span<const Modulation> mods,
+               const SourceValues& values) {
+  FS_ASSERT(target != ModTarget::kColor, "colour is modulated by modulate_color (eq. 6-7)");
+  float a = base;
+  for (const Modulation& m : mods) {
+    if (m.target == target) {
+      a += source_value(m.source, values) * m.weight * m.offset;
+    }
+  }
+  return a;
+}
+
+// Seed 001 §4.4, eq. 6 (weights) and eq. 7 (convex combination).
+ColorF modulate_color_f(core::Rgba8 base, std::span<const Modulation> mods,
+                        const SourceValues& values) {
+  std::size_t n_active = 0;
+  for (const Modulation& m : mods) {
+    if (m.target == ModTarget::kColor && m.weight > 0.0f) {
+      ++n_active;
+    }
+  }
+  const ColorF cb = {float(base.r), float(base.g), float(base.b), float(base.a)};
+  if (n_active == 0) {
+    return cb;
+  }
+  const float n = float(n_active);
+  float alpha_sum = 0.0f;
+  ColorF acc = {0.0f, 0.0f, 0.0f, 0.0f};
+  for (const Modulation& m : mods) {
+    if (m.target != ModTarget::kColor || !(m.weight > 0.0f)) {
+      continue;
+    }
+    const float alpha_m = std::fabs(source_value(m.source, values)) * m.weight / n;  // eq. 6
+    alpha_sum += alpha_m;
+    const ColorF cm = {float(m.color.r), float(m.color.g), float(m.color.b), float(m.color.a)};
+    for (int k = 0; k < 4; ++k) {
+      acc[k] += alpha_m * cm[k];
+    }
+  }
+  const float alpha_b = 1.0f - alpha_sum;
+  ColorF c{};
+  for (int k = 0; k < 4; ++k) {
+    c[k] = alpha_b * cb[k] + acc[k];  // eq. 7
+  }
+  return c;
+}
+
+core::Rgba8 modulate_color(core::Rgba8 base, std::span<const Modulation> mods,
+                           const SourceValues& values) {
+  const ColorF c = modulate_color_f(base, mods, values);
+  const auto to8 = [](float v) {
+    return std::uint8_t(std::clamp(std::lround(v), 0L, 255L));
+  };
+  return {to8(c[0]), to8(c[1]), to8(c[2]), to8(c[3])};
+}
+
+}  // namespace flowsculpt::sketch3d

@@ -1,0 +1,94 @@
+#pragma once
+/// Source–target modulation of seed 001 §4.4: while a stroke is drawn, input "sources"
+/// (joystick X/Y, stroke velocity, pen pressure) change brush "targets" (size, density,
+/// colour) and, as the paper plans in §5.2.1, the blowing strength.
+///
+/// Scalar targets follow eq. 5 (offsets added to the base value); colour follows eq. 6–7 (a
+/// convex combination of the base colour and per-modulation target colours). Everything here
+/// is a pure function of its arguments.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string_view>
+
+#include "core/math.hpp"
+
+namespace flowsculpt::sketch3d {
+
+/// Where a modulation reads its value s_m (seed 001 §4.4). Ranges after source_value():
+enum class ModSource : std::uint8_t {
+  kJoystickX,  ///< analog joystick X, [-1, 1], 0 = centred (left negative)
+  kJoystickY,  ///< analog joystick Y, [-1, 1], 0 = centred (down negative)
+  kVelocity,   ///< stroke speed / BrushSettings::max_stroke_speed, [0, 1]
+  kPressure,   ///< pen pressure, [0, 1] (0 = none; not in the paper, a pen/tablet source)
+};
+
+/// What a modulation changes (seed 001 §4.4; blow strength from §5.2.1's planned addition).
+enum class ModTarget : std::uint8_t {
+  kSize,          ///< brush diameter [m], offset (eq. 5)
+  kDensity,       ///< f_density [(particles/m)^(1/3)], offset (eq. 5)
+  kColor,         ///< particle colour, target colour (eq. 6–7)
+  kBlowStrength,  ///< blowing strength factor (tools), offset (eq. 5)
+};
+
+inline constexpr std::array<ModSource, 4> kAllModSources = {
+    ModSource::kJoystickX, ModSource::kJoystickY, ModSource::kVelocity, ModSource::kPressure};
+inline constexpr std::array<ModTarget, 4> kAllModTargets = {
+    ModTarget::kSize, ModTarget::kDensity, ModTarget::kColor, ModTarget::kBlowStrength};
+
+/// The names used in preset files: "joystick_x", "joystick_y", "velocity", "pressure".
+std::string_view to_string(ModSource s);
+/// The names used in preset files: "size", "density", "color", "blow_strength".
+std::string_view to_string(ModTarget t);
+
+/// The raw source values at one instant. Values outside the ranges of ModSource are clamped
+/// by source_value(); NaN reads as 0.
+struct SourceValues {
+  float joystick_x = 0.0f;  ///< [-1, 1]
+  float joystick_y = 0.0f;  ///< [-1, 1]
+  float velocity = 0.0f;    ///< [0, 1], normalized stroke speed
+  float pressure = 0.0f;    ///< [0, 1]
+};
+
+/// s_m of eq. 5/6: the value of `source`, clamped to its range (see ModSource).
+float source_value(ModSource source, const SourceValues& values);
+
+/// One binding of a source to a target (seed 001 §4.4).
+struct Modulation {
+  ModSource source = ModSource::kJoystickX;
+  ModTarget target = ModTarget::kSize;
+  float weight = 1.0f;  ///< w_m in [0, 1]
+  /// A_m of eq. 5 for kSize [m], kDensity [(particles/m)^(1/3)] and kBlowStrength [factor];
+  /// unused (and 0) for kColor.
+  float offset = 0.0f;
+  /// C_m of eq. 7 for kColor (sRGB, straight alpha); unused for the other targets.
+  core::Rgba8 color{255, 255, 255, 255};
+  constexpr bool operator==(const Modulation&) const = default;
+};
+
+/// Largest number of modulations a brush holds (menus and preset files).
+inline constexpr std::size_t kMaxModulations = 16;
+
+/// Eq. 5: A = A_base + Σ_{m : target_m = target} s_m · w_m · A_m, summed in list order.
+/// `target` must be a scalar target (not kColor). The result is not clamped; the brush clamps
+/// it to the target's valid range.
+float modulate(float base, ModTarget target, std::span<const Modulation> mods,
+               const SourceValues& values);
+
+/// A colour with float channels on the 0–255 scale of Rgba8 (r, g, b, a).
+using ColorF = std::array<float, 4>;
+
+/// Eq. 6–7 without rounding. Over the N modulations whose target is kColor and whose weight
+/// is > 0 (the "active" ones; a weight-0 binding does not dilute the others):
+///   α_m = |s_m| · w_m / N,  α_b = 1 − Σ α_m,  C = α_b · C_b + Σ α_m · C_m,
+/// per channel including alpha, in list order. With N = 0 the result is C_b.
+/// Since |s_m| ≤ 1 and w_m ≤ 1, Σ α_m ≤ 1, so C is a convex combination.
+ColorF modulate_color_f(core::Rgba8 base, std::span<const Modulation> mods,
+                        const SourceValues& values);
+
+/// modulate_color_f() rounded to the nearest 8-bit value per channel (clamped to [0, 255]).
+core::Rgba8 modulate_color(core::Rgba8 base, std::span<const Modulation> mods,
+                           const SourceValues& values);
+
+}  // namespace flowsculpt::sketch3d
