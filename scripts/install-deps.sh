@@ -14,6 +14,8 @@ PACKAGES=(
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev ffmpeg
   # tests (the benchmark is the `flowsculpt bench` subcommand)
   libgtest-dev libgmock-dev
+  # test_export imports the OBJ/PLY point exports in Blender 3.4 headless (skipped without it)
+  blender
 )
 
 SUDO=""

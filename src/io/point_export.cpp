@@ -108,7 +108,7 @@ std::string to_ply(const Particles& p) {
       "property uchar alpha\n"
       "property float age\n"
       "end_header\n";
-  out.reserve(out.size() + n * 21);
+  out.reserve(out.size() + n * 20);
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (!(p.flags[i] & sketch3d::kActive)) {
       continue;

@@ -25,7 +25,7 @@ std::size_t count_active(const sketch3d::Particles& particles);
 std::string to_obj(const sketch3d::Particles& particles, bool colors = true);
 
 /// Binary little-endian PLY (format 1.0), one vertex element per active particle with
-/// properties `float x, y, z; uchar red, green, blue, alpha; float age` (21 bytes each,
+/// properties `float x, y, z; uchar red, green, blue, alpha; float age` (20 bytes each,
 /// packed, in that order). The header ends with "end_header\n".
 std::string to_ply(const sketch3d::Particles& particles);
 
