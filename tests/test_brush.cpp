@@ -110,7 +110,9 @@ TEST(BrushPath, IsC1AtEverySample) {
     const double e = 1e-2 * std::min(s[i + 1].time - s[i].time, s[i].time - s[i - 1].time);
     const Vec3 pl = left.position(t - e), pr = right.position(t + e), pc = right.position(t);
     for (int k = 0; k < 3; ++k) {
-      const auto c = [k](Vec3 v) { return k == 0 ? double(v.x) : k == 1 ? double(v.y) : double(v.z); };
+      const auto c = [k](Vec3 v) {
+        return k == 0 ? double(v.x) : k == 1 ? double(v.y) : double(v.z);
+      };
       const double dl = (c(pc) - c(pl)) / e, dr = (c(pr) - c(pc)) / e;
       const double scale = std::max(1.0, std::fabs(c(m)));
       EXPECT_NEAR(dl, c(m), 2e-2 * scale) << "sample " << i << " axis " << k;
@@ -215,8 +217,8 @@ TEST(BrushEmission, DensityModulationUsesEq5AtTheSegmentMiddle) {
   (void)draw(brush, s, &per_call);
   double carry = 0.0;
   for (std::size_t i = 0; i + 1 < s.size(); ++i) {
-    const float jx = float(double(s[i].joystick_x) +
-                           (double(s[i + 1].joystick_x) - s[i].joystick_x) * 0.5);
+    const float jx =
+        float(double(s[i].joystick_x) + (double(s[i + 1].joystick_x) - s[i].joystick_x) * 0.5);
     const float f = 15.0f + jx * 0.5f * 10.0f;  // eq. 5
     const double want = carry + double(f) * f * f * double(hermite_segment(s, i).chord());
     const double n = std::floor(want);
@@ -392,8 +394,8 @@ TEST(BrushEmission, SizeAndColourFollowTheSourcesAlongTheStroke) {
   st.color = {0, 0, 0, 255};
   // Joystick X fully right: size + 0.02 m (eq. 5) and colour fully the target (eq. 6–7).
   st.modulations.push_back({ModSource::kJoystickX, ModTarget::kSize, 1.0f, 0.02f, {}});
-  st.modulations.push_back({ModSource::kJoystickX, ModTarget::kColor, 1.0f, 0.0f,
-                            {250, 100, 50, 255}});
+  st.modulations.push_back(
+      {ModSource::kJoystickX, ModTarget::kColor, 1.0f, 0.0f, {250, 100, 50, 255}});
   Brush brush(st, 9);
   std::vector<TipSample> s(2);
   s[1].time = 0.1;
@@ -500,8 +502,8 @@ TEST(Modulation, ScalarTargetsAreEq5Offsets) {
       {ModSource::kJoystickX, ModTarget::kColor, 1.0f, 0.0f, {255, 0, 0, 255}},
   };
   const SourceValues v{-0.5f, 0.75f, 1.0f, 0.5f};
-  EXPECT_EQ(modulate(1.0f, ModTarget::kSize, mods, v), 1.0f + (-0.5f * 0.5f * 0.25f) +
-                                                            (1.0f * 0.25f * 0.5f));
+  EXPECT_EQ(modulate(1.0f, ModTarget::kSize, mods, v),
+            1.0f + (-0.5f * 0.5f * 0.25f) + (1.0f * 0.25f * 0.5f));
   EXPECT_EQ(modulate(1.0f, ModTarget::kSize, mods, v), 1.0625f);
   EXPECT_EQ(modulate(20.0f, ModTarget::kDensity, mods, v), 26.0f);
   EXPECT_EQ(modulate(1.0f, ModTarget::kBlowStrength, mods, v), 1.75f);
@@ -523,16 +525,16 @@ TEST(Modulation, ColourIsTheEq6And7ConvexCombination) {
       {ModSource::kJoystickX, ModTarget::kColor, 1.0f, 0.0f, {255, 0, 0, 255}},
       {ModSource::kPressure, ModTarget::kColor, 0.5f, 0.0f, {0, 128, 0, 0}},
       {ModSource::kJoystickY, ModTarget::kColor, 0.0f, 0.0f, {0, 0, 255, 255}},  // w = 0: inactive
-      {ModSource::kJoystickX, ModTarget::kSize, 1.0f, 0.5f, {}},                  // other target
+      {ModSource::kJoystickX, ModTarget::kSize, 1.0f, 0.5f, {}},                 // other target
   };
   // N = 2 active colour modulations. s: joystick x = −1 (|s| = 1), pressure = 0.5.
   // α1 = 1·1/2 = 0.5, α2 = 0.5·0.5/2 = 0.125, α_b = 1 − 0.625 = 0.375.
   const SourceValues v{-1.0f, 0.9f, 0.0f, 0.5f};
   const ColorF c = modulate_color_f(base, mods, v);
-  EXPECT_EQ(c[0], 0.375f * 64 + 0.5f * 255 + 0.125f * 0);    // 151.5
-  EXPECT_EQ(c[1], 0.375f * 32 + 0.5f * 0 + 0.125f * 128);    // 28
-  EXPECT_EQ(c[2], 0.375f * 16 + 0.5f * 0 + 0.125f * 0);      // 6
-  EXPECT_EQ(c[3], 0.375f * 255 + 0.5f * 255 + 0.125f * 0);   // 223.125
+  EXPECT_EQ(c[0], 0.375f * 64 + 0.5f * 255 + 0.125f * 0);   // 151.5
+  EXPECT_EQ(c[1], 0.375f * 32 + 0.5f * 0 + 0.125f * 128);   // 28
+  EXPECT_EQ(c[2], 0.375f * 16 + 0.5f * 0 + 0.125f * 0);     // 6
+  EXPECT_EQ(c[3], 0.375f * 255 + 0.5f * 255 + 0.125f * 0);  // 223.125
   EXPECT_EQ(c[0], 151.5f);
   EXPECT_EQ(modulate_color(base, mods, v), (Rgba8{152, 28, 6, 223}));
   // No active colour modulation: the base colour.

@@ -2,7 +2,6 @@
 // and binary PLY parsed back here value by value, atomic writes, and — when Blender is on
 // PATH — what Blender 3.4's importers read from both files.
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -42,7 +41,8 @@ Particles sample_particles(std::size_t* active_out = nullptr) {
   BrushSettings st;
   st.size = 0.04f;
   st.density = 14.0f;
-  st.modulations.push_back({ModSource::kJoystickX, ModTarget::kColor, 1.0f, 0.0f, {250, 20, 90, 128}});
+  st.modulations.push_back(
+      {ModSource::kJoystickX, ModTarget::kColor, 1.0f, 0.0f, {250, 20, 90, 128}});
   Brush brush(st, 3);
   std::vector<ParticleInit> out;
   for (int i = 0; i <= 30; ++i) {
@@ -162,11 +162,19 @@ TEST(ExportPly, BinaryLittleEndianValuesComeBackExactly) {
   ASSERT_NE(end, std::string::npos);
   const std::string header = ply.substr(0, end + 11);
   const auto h = lines_of(header);
-  const std::vector<std::string> want = {
-      "ply", "format binary_little_endian 1.0", "", "element vertex " + std::to_string(active),
-      "property float x", "property float y", "property float z", "property uchar red",
-      "property uchar green", "property uchar blue", "property uchar alpha", "property float age",
-      "end_header"};
+  const std::vector<std::string> want = {"ply",
+                                         "format binary_little_endian 1.0",
+                                         "",
+                                         "element vertex " + std::to_string(active),
+                                         "property float x",
+                                         "property float y",
+                                         "property float z",
+                                         "property uchar red",
+                                         "property uchar green",
+                                         "property uchar blue",
+                                         "property uchar alpha",
+                                         "property float age",
+                                         "end_header"};
   ASSERT_EQ(h.size(), want.size());
   for (std::size_t i = 0; i < h.size(); ++i) {
     if (i == 2) {
@@ -179,7 +187,9 @@ TEST(ExportPly, BinaryLittleEndianValuesComeBackExactly) {
   ASSERT_EQ(ply.size(), header.size() + 20 * active);
 
   const auto le_float = [&](std::size_t off) {
-    const auto b = [&](std::size_t k) { return std::uint32_t(static_cast<unsigned char>(ply[off + k])); };
+    const auto b = [&](std::size_t k) {
+      return std::uint32_t(static_cast<unsigned char>(ply[off + k]));
+    };
     const std::uint32_t u = b(0) | (b(1) << 8) | (b(2) << 16) | (b(3) << 24);
     float f;
     std::memcpy(&f, &u, 4);
@@ -333,8 +343,10 @@ TEST(ExportBlender, Blender34ImportsPointsAndColours) {
   const std::string script =
       "OBJ = \"" + obj + "\"\nPLY = \"" + ply + "\"\n" + std::string(kBlenderScript);
   ASSERT_EQ(script.find('\''), std::string::npos);
-  const auto [text, rc] = run("timeout 90 blender -b --factory-startup --python-exit-code 3 "
-                              "--python-expr '" + script + "'");
+  const auto [text, rc] =
+      run("timeout 90 blender -b --factory-startup --python-exit-code 3 "
+          "--python-expr '" +
+          script + "'");
   ASSERT_EQ(rc, 0) << text;
   std::map<std::string, std::string> r;
   std::istringstream in(text);

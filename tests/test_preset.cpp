@@ -65,7 +65,8 @@ const char* const kShipped[] = {"water", "honey", "smoke", "ink", "marbling"};
 
 TEST(Preset, ShippedPresetsLoadAndAreWrittenCanonically) {
   for (const char* name : kShipped) {
-    const fs::path path = fs::path(FLOWSCULPT_SOURCE_DIR) / "presets" / (std::string(name) + ".json");
+    const fs::path path =
+        fs::path(FLOWSCULPT_SOURCE_DIR) / "presets" / (std::string(name) + ".json");
     const auto r = load_preset(path.string());
     ASSERT_TRUE(r.ok()) << r.error().message;
     const Preset& p = r.value();
@@ -196,6 +197,15 @@ TEST(Preset, BadFilesGiveOneLineNamingFileLineAndField) {
       {"{\n\n  \"brush\": {\n    \"size\": 3\n  }\n}",
        "bad.json:4: brush.size: must be in (0, 1] m, got 3"},
       {"{\"brush\": {\"size\": 0}}", "bad.json:1: brush.size: must be in (0, 1] m, got 0"},
+      {"{\"brush\": {\"size\": 1e-50}}",
+       "bad.json:1: brush.size: must be in (0, 1] m, got 1e-50 (0 in single precision)"},
+      {"{\"brush\": {\"density\": true}}",
+       "bad.json:1: brush.density: wrong type: got a boolean (expected a number in [0, 200] "
+       "(particles/m)^(1/3))"},
+      {"{\"brush\": {\"modulations\": [{\"source\": \"velocity\", \"target\": \"size\", "
+       "\"color\": \"#ffffff\"}]}}",
+       "bad.json:1: brush.modulations[0].color: only the \"color\" target takes a colour "
+       "(\"size\" takes an \"offset\")"},
       {"{\"fluid\": {\"turbulence\": -0.5}}",
        "bad.json:1: fluid.turbulence: must be in [0, 1], got -0.5"},
       {"{\"tools\": {\"blow_range\": 1e9}}",
@@ -214,7 +224,8 @@ TEST(Preset, BadFilesGiveOneLineNamingFileLineAndField) {
        "\"offset\": 0.01},\n  {\"source\": \"tilt\", \"target\": \"size\", \"offset\": 0.01}\n]}}",
        "bad.json:3: brush.modulations[1].source: unknown value \"tilt\" (expected one of "
        "joystick_x, joystick_y, velocity, pressure)"},
-      {"{\"brush\": {\"modulations\": [\n  {\"source\": \"velocity\",\n   \"target\": \"size\"}\n]}}",
+      {"{\"brush\": {\"modulations\": [\n  {\"source\": \"velocity\",\n   \"target\": "
+       "\"size\"}\n]}}",
        "bad.json:2: brush.modulations[0].offset: missing required key for the \"size\" target "
        "(expected the offset A_m of eq. 5)"},
       {"{\"brush\": {\"modulations\": [{\"source\": \"velocity\", \"target\": \"color\", "
@@ -258,14 +269,13 @@ TEST(Preset, BadFilesGiveOneLineNamingFileLineAndField) {
 TEST(Preset, TooManyModulationsAndTooDeepAreRefused) {
   std::string text = "{\"brush\": {\"modulations\": [";
   for (std::size_t k = 0; k <= kMaxModulations; ++k) {
-    text += std::string(k ? ", " : "") +
-            R"({"source": "velocity", "target": "size", "offset": 0.01})";
+    text +=
+        std::string(k ? ", " : "") + R"({"source": "velocity", "target": "size", "offset": 0.01})";
   }
   text += "]}}";
   auto r = parse_preset(text, "many.json");
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().message,
-            "many.json:1: brush.modulations: at most 16 modulations, got 17");
+  EXPECT_EQ(r.error().message, "many.json:1: brush.modulations: at most 16 modulations, got 17");
 
   std::string deep = "{\"brush\": ";
   for (int k = 0; k < 40; ++k) deep += "[";
@@ -279,7 +289,8 @@ TEST(Preset, TooManyModulationsAndTooDeepAreRefused) {
 TEST(Preset, MissingFileAndInvalidSave) {
   const auto r = load_preset("/nonexistent/dir/x.json");
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().message, "/nonexistent/dir/x.json: cannot open file: No such file or directory");
+  EXPECT_EQ(r.error().message,
+            "/nonexistent/dir/x.json: cannot open file: No such file or directory");
 
   const fs::path dir = temp_dir("invalid");
   const std::string path = (dir / "keep.json").string();
@@ -289,7 +300,8 @@ TEST(Preset, MissingFileAndInvalidSave) {
   bad.brush.size = std::numeric_limits<float>::quiet_NaN();
   const auto st = save_preset(path, bad);
   ASSERT_FALSE(st.ok());
-  EXPECT_EQ(st.error().message, path + ": cannot save preset: brush.size: must be in (0, 1] m, got nan");
+  EXPECT_EQ(st.error().message,
+            path + ": cannot save preset: brush.size: must be in (0, 1] m, got nan");
   EXPECT_EQ(read_text(path), before);  // the old file is untouched
   bad = Preset{};
   bad.brush.modulations.push_back({ModSource::kVelocity, ModTarget::kColor, 0.5f, 1.0f, {}});
@@ -321,6 +333,29 @@ TEST(Preset, PresetDrivesTheBrush) {
   (void)brush.end_stroke(out);
   EXPECT_EQ(out.size(), 2700u);  // 30³ · 0.1 m
   for (const ParticleInit& p : out) EXPECT_EQ(p.damping, 0.9f);
+}
+
+}  // namespace
+
+namespace {
+
+// The fuzz corpus doubles as a test: ok_*.json load, every other seed fails in one line.
+TEST(Preset, FuzzCorpus) {
+  const fs::path dir = fs::path(FLOWSCULPT_SOURCE_DIR) / "tests" / "fuzz" / "corpus_presets";
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    const auto r = load_preset(e.path().string());
+    if (name.rfind("ok_", 0) == 0) {
+      EXPECT_TRUE(r.ok()) << name << ": " << r.error().message;
+    } else {
+      ASSERT_FALSE(r.ok()) << name;
+      EXPECT_EQ(r.error().message.rfind(e.path().string() + ":", 0), 0u) << r.error().message;
+      EXPECT_EQ(r.error().message.find('\n'), std::string::npos) << r.error().message;
+    }
+    ++n;
+  }
+  EXPECT_GE(n, 8u);
 }
 
 }  // namespace

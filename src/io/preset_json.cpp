@@ -207,7 +207,8 @@ class PositionScan {
   };
 
   void skip_ws() {
-    while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\t' || s_[i_] == '\n' || s_[i_] == '\r')) {
+    while (i_ < s_.size() &&
+           (s_[i_] == ' ' || s_[i_] == '\t' || s_[i_] == '\n' || s_[i_] == '\r')) {
       line_ += s_[i_] == '\n';
       ++i_;
     }
@@ -227,8 +228,8 @@ class PositionScan {
     } else if (c == '"') {
       (void)string();
     } else {
-      while (i_ < s_.size() && s_[i_] != ',' && s_[i_] != '}' && s_[i_] != ']' &&
-             s_[i_] != ' ' && s_[i_] != '\t' && s_[i_] != '\n' && s_[i_] != '\r') {
+      while (i_ < s_.size() && s_[i_] != ',' && s_[i_] != '}' && s_[i_] != ']' && s_[i_] != ' ' &&
+             s_[i_] != '\t' && s_[i_] != '\n' && s_[i_] != '\r') {
         ++i_;
       }
     }
@@ -375,12 +376,18 @@ class Reader {
     if (!ok) {
       fail(path, "must be in " + sketch3d::range_text(p) + ", got " + fmt(v));
     }
-    return float(v);
+    const float f = float(v);  // e.g. 1e-50 is > 0 but rounds to 0 in single precision
+    if (!(p.lo_open ? f > p.lo : f >= p.lo) || !(f <= p.hi)) {
+      fail(path, "must be in " + sketch3d::range_text(p) + ", got " + fmt(v) + " (" + fmt(f) +
+                     " in single precision)");
+    }
+    return f;
   }
 
   float number_in(const json& j, const std::string& path, float lo, float hi,
                   const std::string& unit) const {
-    const std::string range = "[" + fmt(lo) + ", " + fmt(hi) + "]" + (unit.empty() ? "" : " " + unit);
+    const std::string range =
+        "[" + fmt(lo) + ", " + fmt(hi) + "]" + (unit.empty() ? "" : " " + unit);
     if (!j.is_number()) {
       wrong_type(path, j, "a number in " + range);
     }
@@ -470,8 +477,9 @@ class Reader {
   }
 
   Preset read(const json& root) const {
-    object(root, "", kTopKeys,
-           "an object {\"description\": ..., \"brush\": {...}, \"fluid\": {...}, \"tools\": {...}}");
+    object(
+        root, "", kTopKeys,
+        "an object {\"description\": ..., \"brush\": {...}, \"fluid\": {...}, \"tools\": {...}}");
     Preset p;
     if (const auto it = root.find("version"); it != root.end()) {
       if (!it->is_number_integer() && !it->is_number_unsigned()) {
@@ -563,14 +571,16 @@ class Reader {
       Modulation mod;
       const auto src = m.find("source");
       if (src == m.end()) {
-        fail(mp + ".source", "missing required key (expected one of joystick_x, joystick_y, "
-                             "velocity, pressure)");
+        fail(mp + ".source",
+             "missing required key (expected one of joystick_x, joystick_y, "
+             "velocity, pressure)");
       }
       mod.source = name(*src, mp + ".source", sketch3d::kAllModSources);
       const auto tgt = m.find("target");
       if (tgt == m.end()) {
-        fail(mp + ".target", "missing required key (expected one of size, density, color, "
-                             "blow_strength)");
+        fail(mp + ".target",
+             "missing required key (expected one of size, density, color, "
+             "blow_strength)");
       }
       mod.target = name(*tgt, mp + ".target", sketch3d::kAllModTargets);
       if (const auto w = m.find("weight"); w != m.end()) {
@@ -684,7 +694,8 @@ core::Result<Preset> parse_preset(std::string_view text, const std::string& name
                          /*ignore_comments=*/false);
     } catch (const json::parse_error& e) {
       const std::size_t off = e.byte == 0 ? 0 : e.byte - 1;
-      if (off + 1 < text.size() && text[off] == '/' && (text[off + 1] == '/' || text[off + 1] == '*')) {
+      if (off + 1 < text.size() && text[off] == '/' &&
+          (text[off + 1] == '/' || text[off + 1] == '*')) {
         throw Failure{line_at(text, off), "syntax error: comments are not allowed in JSON"};
       }
       throw Failure{line_at(text, off), "syntax error: " + syntax_detail(e.what())};
@@ -716,8 +727,8 @@ core::Result<Preset> parse_preset(std::string_view text, const std::string& name
     }
     return p;
   } catch (const Failure& f) {
-    return core::Error{name + (f.line != 0 ? ":" + std::to_string(f.line) : std::string()) +
-                       ": " + f.text};
+    return core::Error{name + (f.line != 0 ? ":" + std::to_string(f.line) : std::string()) + ": " +
+                       f.text};
   } catch (const std::bad_alloc&) {
     return core::Error{name + ": out of memory while reading the preset"};
   } catch (const std::exception& e) {

@@ -132,8 +132,8 @@ std::size_t Brush::end_stroke(std::vector<ParticleInit>& out) {
   return n;
 }
 
-SourceValues Brush::sources_at(const HermiteSegment& seg, const TipSample& a,
-                               const TipSample& b, double t) const {
+SourceValues Brush::sources_at(const HermiteSegment& seg, const TipSample& a, const TipSample& b,
+                               double t) const {
   const double u = std::clamp((t - seg.t0) / (seg.t1 - seg.t0), 0.0, 1.0);
   const auto lerp = [u](float x, float y) { return float(double(x) + (double(y) - x) * u); };
   SourceValues v;
@@ -157,9 +157,9 @@ std::size_t Brush::emit_segment(std::size_t i, std::vector<ParticleInit>& out) {
   // n = f_density³ · ‖p1 − p0‖ (§4.2), f modulated by eq. 5 at the segment's middle; the
   // fractional part carries over so that a stroke's total follows the formula.
   const double t_mid = 0.5 * (seg.t0 + seg.t1);
-  const float f = std::clamp(
-      modulate(st.density, ModTarget::kDensity, mods, sources_at(seg, a, b, t_mid)), 0.0f,
-      kMaxDensity);
+  const float f =
+      std::clamp(modulate(st.density, ModTarget::kDensity, mods, sources_at(seg, a, b, t_mid)),
+                 0.0f, kMaxDensity);
   const double want = carry_ + double(f) * double(f) * double(f) * double(seg.chord());
   double whole = std::floor(want);
   carry_ = want - whole;

@@ -59,24 +59,24 @@ class SplitMix64 {
 
 /// One tracked sample of the brush tip (seed 001 §4.1: 60 Hz tracking).
 struct TipSample {
-  double time = 0.0;        ///< [s]; strictly increasing within a stroke
-  core::Vec3 position{};    ///< tip position [m]
+  double time = 0.0;                        ///< [s]; strictly increasing within a stroke
+  core::Vec3 position{};                    ///< tip position [m]
   core::Vec3 direction{0.0f, 0.0f, -1.0f};  ///< pointing direction (any length > 0; spray)
-  float joystick_x = 0.0f;  ///< modulation source, [-1, 1]
-  float joystick_y = 0.0f;  ///< modulation source, [-1, 1]
-  float pressure = 0.0f;    ///< modulation source, [0, 1] (pen pressure; 0 if none)
+  float joystick_x = 0.0f;                  ///< modulation source, [-1, 1]
+  float joystick_y = 0.0f;                  ///< modulation source, [-1, 1]
+  float pressure = 0.0f;                    ///< modulation source, [0, 1] (pen pressure; 0 if none)
 };
 
 /// The brush attributes of seed 001 §4.2 plus its modulations (§4.4). Valid ranges are those
 /// of the preset format (preset.hpp, docs/presets.md); emission clamps modulated values.
 struct BrushSettings {
-  float size = 0.03f;                     ///< sphere diameter [m], [0, 1]
-  core::Rgba8 color{60, 120, 216, 255};   ///< base colour C_b (sRGB, straight alpha)
-  float damping = 0.1f;                   ///< viscosity as k_d of eq. 4, [0, 1]
-  float density = 20.0f;                  ///< f_density [(particles/m)^(1/3)], [0, 200]
-  float spray_speed = 0.0f;               ///< initial speed along the direction [m/s], ≥ 0
-  float max_stroke_speed = 2.0f;          ///< stroke speed [m/s] at which the velocity source is 1
-  std::vector<Modulation> modulations;    ///< at most kMaxModulations
+  float size = 0.03f;                    ///< sphere diameter [m], [0, 1]
+  core::Rgba8 color{60, 120, 216, 255};  ///< base colour C_b (sRGB, straight alpha)
+  float damping = 0.1f;                  ///< viscosity as k_d of eq. 4, [0, 1]
+  float density = 20.0f;                 ///< f_density [(particles/m)^(1/3)], [0, 200]
+  float spray_speed = 0.0f;              ///< initial speed along the direction [m/s], ≥ 0
+  float max_stroke_speed = 2.0f;         ///< stroke speed [m/s] at which the velocity source is 1
+  std::vector<Modulation> modulations;   ///< at most kMaxModulations
   bool operator==(const BrushSettings&) const = default;
 };
 

@@ -111,9 +111,7 @@ ColorF modulate_color_f(core::Rgba8 base, std::span<const Modulation> mods,
 core::Rgba8 modulate_color(core::Rgba8 base, std::span<const Modulation> mods,
                            const SourceValues& values) {
   const ColorF c = modulate_color_f(base, mods, values);
-  const auto to8 = [](float v) {
-    return std::uint8_t(std::clamp(std::lround(v), 0L, 255L));
-  };
+  const auto to8 = [](float v) { return std::uint8_t(std::clamp(std::lround(v), 0L, 255L)); };
   return {to8(c[0]), to8(c[1]), to8(c[2]), to8(c[3])};
 }
 

@@ -10,10 +10,11 @@ namespace flowsculpt::sketch3d {
 namespace {
 
 // One row per scalar setting: section, key, unit, lo, lo_open, hi, and the field.
-#define FS_PRESET_PARAM(sec, member, key, unit, lo, lo_open, hi)              \
-  FloatParam {                                                                \
-    #sec, key, unit, lo, lo_open, hi, [](Preset& p) -> float& { return p.sec.member; }, \
-        [](const Preset& p) { return p.sec.member; }                          \
+#define FS_PRESET_PARAM(sec, member, key, unit, lo, lo_open, hi)                               \
+  FloatParam {                                                                                 \
+#sec, key, unit, lo, lo_open, hi,                                                          \
+        [](Preset &                                                                            \
+           p) -> float& { return p.sec.member; }, [](const Preset& p) { return p.sec.member; } \
   }
 
 const FloatParam kParams[] = {
@@ -60,8 +61,7 @@ core::Error field_error(const std::string& field, const std::string& what) {
 std::span<const FloatParam> float_params() { return kParams; }
 
 std::string range_text(const FloatParam& p) {
-  return with_unit(std::string(p.lo_open ? "(" : "[") + fmt(p.lo) + ", " + fmt(p.hi) + "]",
-                   p.unit);
+  return with_unit(std::string(p.lo_open ? "(" : "[") + fmt(p.lo) + ", " + fmt(p.hi) + "]", p.unit);
 }
 
 float modulated_blow_strength(const Preset& preset, const SourceValues& values) {
@@ -72,8 +72,8 @@ float modulated_blow_strength(const Preset& preset, const SourceValues& values) 
 
 core::Status validate(const Preset& preset) {
   if (preset.description.size() > kMaxDescriptionBytes) {
-    return field_error("description", "longer than " + std::to_string(kMaxDescriptionBytes) +
-                                          " bytes (one line)");
+    return field_error("description",
+                       "longer than " + std::to_string(kMaxDescriptionBytes) + " bytes (one line)");
   }
   for (char c : preset.description) {
     if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) {
@@ -90,8 +90,7 @@ core::Status validate(const Preset& preset) {
   const auto& mods = preset.brush.modulations;
   if (mods.size() > kMaxModulations) {
     return field_error("brush.modulations", "at most " + std::to_string(kMaxModulations) +
-                                                " modulations, got " +
-                                                std::to_string(mods.size()));
+                                                " modulations, got " + std::to_string(mods.size()));
   }
   for (std::size_t i = 0; i < mods.size(); ++i) {
     const Modulation& m = mods[i];
@@ -121,11 +120,10 @@ core::Status validate(const Preset& preset) {
         return field_error(f + ".offset", "must be 0 for the colour target (it uses \"color\")");
       }
     } else if (!in_range(m.offset, -max_offset, false, max_offset)) {
-      return field_error(f + ".offset", "must be in " +
-                                            with_unit("[" + fmt(-max_offset) + ", " +
-                                                          fmt(max_offset) + "]",
-                                                      unit) +
-                                            ", got " + fmt(m.offset));
+      return field_error(
+          f + ".offset",
+          "must be in " + with_unit("[" + fmt(-max_offset) + ", " + fmt(max_offset) + "]", unit) +
+              ", got " + fmt(m.offset));
     }
   }
   return {};

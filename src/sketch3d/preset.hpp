@@ -29,11 +29,11 @@ struct FluidSettings {
 
 /// The direct-interaction tools of seed 001 §4.5.
 struct ToolSettings {
-  float hand_radius = 0.12f;   ///< r_sphere of eq. 2 [m], (0, 2]
-  float hand_strength = 1.0f;  ///< f_strength of eq. 2 for the hand, [0, 10]
-  float blow_range = 0.8f;     ///< h_cone, height of the 60° blowing cone [m], (0, 5]
-  float blow_strength = 1.0f;  ///< factor on the microphone's blow strength, [0, 10]
-  float eraser_radius = 0.08f; ///< eraser sphere radius [m], (0, 2]
+  float hand_radius = 0.12f;    ///< r_sphere of eq. 2 [m], (0, 2]
+  float hand_strength = 1.0f;   ///< f_strength of eq. 2 for the hand, [0, 10]
+  float blow_range = 0.8f;      ///< h_cone, height of the 60° blowing cone [m], (0, 5]
+  float blow_strength = 1.0f;   ///< factor on the microphone's blow strength, [0, 10]
+  float eraser_radius = 0.08f;  ///< eraser sphere radius [m], (0, 2]
   bool operator==(const ToolSettings&) const = default;
 };
 
@@ -52,12 +52,12 @@ float modulated_blow_strength(const Preset& preset, const SourceValues& values);
 
 /// A scalar setting: where it lives in the file and in Preset, its unit and valid range.
 struct FloatParam {
-  std::string_view section;  ///< "brush", "fluid" or "tools"
-  std::string_view key;      ///< key in that section of the preset file
-  std::string_view unit;     ///< for messages and docs ("m", "m/s", "" for factors)
-  float lo = 0.0f;           ///< lower bound
-  bool lo_open = false;      ///< lower bound excluded ("(lo, hi]")
-  float hi = 1.0f;           ///< upper bound (always included)
+  std::string_view section;               ///< "brush", "fluid" or "tools"
+  std::string_view key;                   ///< key in that section of the preset file
+  std::string_view unit;                  ///< for messages and docs ("m", "m/s", "" for factors)
+  float lo = 0.0f;                        ///< lower bound
+  bool lo_open = false;                   ///< lower bound excluded ("(lo, hi]")
+  float hi = 1.0f;                        ///< upper bound (always included)
   float& (*ref)(Preset&) = nullptr;       ///< the field in a Preset
   float (*get)(const Preset&) = nullptr;  ///< its value
 };
@@ -66,9 +66,9 @@ struct FloatParam {
 std::span<const FloatParam> float_params();
 
 /// Ranges of modulation offsets A_m, per target [unit of the target].
-inline constexpr float kMaxSizeOffset = 1.0f;        ///< |A_m| for size [m]
-inline constexpr float kMaxDensityOffset = 200.0f;   ///< |A_m| for density
-inline constexpr float kMaxBlowOffset = 10.0f;       ///< |A_m| for blow strength
+inline constexpr float kMaxSizeOffset = 1.0f;       ///< |A_m| for size [m]
+inline constexpr float kMaxDensityOffset = 200.0f;  ///< |A_m| for density
+inline constexpr float kMaxBlowOffset = 10.0f;      ///< |A_m| for blow strength
 /// Longest description [bytes].
 inline constexpr std::size_t kMaxDescriptionBytes = 200;
 
