@@ -10,12 +10,12 @@ namespace flowsculpt::sketch3d {
 namespace {
 
 // One row per scalar setting: section, key, unit, lo, lo_open, hi, and the field.
-#define FS_PRESET_PARAM(sec, member, key, unit, lo, lo_open, hi)                               \
-  FloatParam {                                                                                 \
-#sec, key, unit, lo, lo_open, hi,                                                          \
-        [](Preset &                                                                            \
-           p) -> float& { return p.sec.member; }, [](const Preset& p) { return p.sec.member; } \
-  }
+// clang-format off
+#define FS_PRESET_PARAM(sec, member, key, unit, lo, lo_open, hi)        \
+  FloatParam{#sec, key, unit, lo, lo_open, hi,                           \
+             [](Preset& p) -> float& { return p.sec.member; },           \
+             [](const Preset& p) { return p.sec.member; }}
+// clang-format on
 
 const FloatParam kParams[] = {
     // brush, seed 001 §4.2 (+ the velocity source's scale of §4.4)
