@@ -70,7 +70,7 @@ struct TipSample {
 /// The brush attributes of seed 001 §4.2 plus its modulations (§4.4). Valid ranges are those
 /// of the preset format (preset.hpp, docs/presets.md); emission clamps modulated values.
 struct BrushSettings {
-  float size = 0.03f;                    ///< sphere diameter [m], [0, 1]
+  float size = 0.03f;                    ///< sphere diameter [m], (0, 1]
   core::Rgba8 color{60, 120, 216, 255};  ///< base colour C_b (sRGB, straight alpha)
   float damping = 0.1f;                  ///< viscosity as k_d of eq. 4, [0, 1]
   float density = 20.0f;                 ///< f_density [(particles/m)^(1/3)], [0, 200]
