@@ -19,6 +19,18 @@ struct ParticleView2D {
   float spacing = 0.01f;                ///< particle spacing [m]: sets the splat size
 };
 
+/// 3D particles as structure of arrays (the seed 001 sketch engine; sketch3d::Particles lends
+/// its arrays). Only particles whose flags have a bit of `active_mask` set are drawn.
+struct ParticleView3D {
+  std::uint32_t count = 0;
+  const float* x = nullptr;             ///< positions [m], world +y up
+  const float* y = nullptr;
+  const float* z = nullptr;
+  const std::uint32_t* rgba = nullptr;  ///< packed Rgba8 per particle, straight alpha
+  const std::uint8_t* flags = nullptr;  ///< per-particle flag bits; nullptr: all are active
+  std::uint8_t active_mask = 1;         ///< bits meaning "active" (sketch3d::kActive = 1)
+};
+
 /// Static solids drawn under the fluid.
 struct SolidsView2D {
   Box2 container;                              ///< the container's inner box [m]

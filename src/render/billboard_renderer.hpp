@@ -1,0 +1,160 @@
+#pragma once
+/// The 3D renderer of the sketch engine (seed 001 §4.7: "billboard rendering with additive
+/// blending"): every active particle is a camera-facing soft disc of a fixed world-space size,
+/// its light summed order-independently into a floating-point buffer and tone-mapped onto the
+/// background, plus optional tool feedback (hand and eraser spheres, the blow cone). Like
+/// SplatRenderer2D it draws into whatever framebuffer is bound in the current GL 3.3 core
+/// context (an OffscreenContext or a window) and knows nothing of EGL, windows or the engine.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/frame_view.hpp"
+#include "core/math.hpp"
+#include "render/orbit_camera.hpp"
+
+namespace flowsculpt::render {
+
+/// How the particles' summed light meets the background.
+enum class Compositing : std::uint8_t {
+  /// Seed 001 §4.7: particles emit light. The summed linear colour L is tone-mapped to
+  /// T = 1 − exp(−exposure·L) (see BillboardStyle::whitening for the hue) and screened over
+  /// the background: out = bg + (1 − bg)·T. Never brighter than white, never darker than bg.
+  kAdditive,
+  /// Particles are paint: each pixel shows the weighted mean linear colour of the particles
+  /// over it, covering the background by 1 − exp(−exposure·Σw) (order-independent weighted
+  /// blending), so a dense stroke converges to exactly its own colour: never burnt out to
+  /// white, readable on the light background. Ignores BillboardStyle::whitening.
+  kPaint,
+};
+
+/// Look of a frame: background, billboard size and the exposure of the tone mapping.
+struct BillboardStyle {
+  /// Seed 001 §4.6: the background is light gray normally and dark gray in pause mode.
+  static constexpr core::Rgba8 kBackgroundNormal{192, 192, 192, 255};
+  static constexpr core::Rgba8 kBackgroundPaused{56, 56, 56, 255};
+
+  /// Opaque sRGB background (its alpha is ignored; frames are always opaque).
+  core::Rgba8 background = kBackgroundNormal;
+  /// Billboard diameter [m], > 0: the footprint of one particle, shrinking with distance.
+  float diameter = 0.01f;
+  /// Billboards are never drawn smaller than this diameter [px] (>= 0); a smaller one is
+  /// enlarged and dimmed by the area ratio, so distant strokes keep their total light and
+  /// neither flicker nor vanish between pixels.
+  float min_diameter_px = 1.5f;
+  /// k of the tone mapping 1 − exp(−k·L) [1 per unit of summed light], > 0: a single opaque
+  /// white particle's centre reaches 1 − exp(−k) of the way from background to white, and
+  /// N white particles stacked at one point stay below 8-bit white while
+  /// k·N < ln((1 − bg)/0.0045), bg the linear background (about 5.4/k on black, 4.6/k on
+  /// kBackgroundNormal).
+  float exposure = 0.5f;
+  /// Hue of dense light in kAdditive, 0..1. 0: the tone curve is applied to the brightest
+  /// channel and the colour scaled along, so a dense red stroke stays red; 1: the curve is
+  /// applied per channel and dense strokes of any colour burn out towards white (classic
+  /// additive over-saturation). Ignored by kPaint.
+  float whitening = 0.3f;
+  Compositing compositing = Compositing::kAdditive;
+};
+
+/// A tool sphere overlay: the hand interaction region (seed 001 §4.5.1, white) or the eraser
+/// (§4.5.3, red). Drawn translucent with a stronger rim, so it reads as an outline that does
+/// not hide the sketch (the study's request).
+struct ToolSphere {
+  static constexpr core::Rgba8 kHandColor{255, 255, 255, 70};
+  static constexpr core::Rgba8 kEraserColor{230, 40, 40, 90};
+
+  core::Vec3 center{};   ///< [m]
+  float radius = 0.1f;   ///< [m], > 0 (r_sphere of seed 001 eq. 2)
+  core::Rgba8 color = kHandColor;  ///< sRGB, straight alpha: the alpha facing the camera
+};
+
+/// The blow cone overlay (seed 001 §4.5.2, the cone of eq. 3), drawn as a wireframe: base circle, a ring of
+/// generator lines from the apex and the axis.
+struct ToolCone {
+  /// Half of the 60° opening angle of seed 001 §4.5.2 (α of eq. 3) [rad].
+  static constexpr float kSeedHalfAngle = 0.5235988f;
+  static constexpr core::Rgba8 kColor{120, 180, 255, 200};
+
+  core::Vec3 apex{};               ///< [m]
+  core::Vec3 axis{0.0f, 0.0f, -1.0f};  ///< blowing direction, non-zero (need not be unit)
+  float height = 0.3f;             ///< h_cone of eq. 3 [m], > 0
+  float half_angle = kSeedHalfAngle;  ///< α of eq. 3 [rad], in (0, π/2)
+  core::Rgba8 color = kColor;      ///< sRGB, straight alpha
+};
+
+/// Draws the 3D sketch (seed 001 §4.7).
+///
+/// Each active particle becomes an instanced quad facing the camera (parallel to the image
+/// plane) of BillboardStyle::diameter, with the radial falloff w = (1 − r²)² (r: distance to
+/// the centre over the radius, 1 on the rim), weighted by its alpha. The weights times the
+/// linearized sRGB colours add up with glBlendFunc(GL_ONE, GL_ONE) in an RGBA16F buffer, with
+/// no depth test or write, so the result does not depend on particle order. A full-screen
+/// pass tone-maps that buffer (see Compositing), composites it onto the background and writes
+/// sRGB to the bound framebuffer.
+///
+/// Per frame the particle arrays go to the GPU as one orphaned buffer (5 copies, 17 bytes per
+/// particle) and are drawn with one instanced draw call; inactive particles are dropped in
+/// the vertex shader, so the engine's arrays are used as they are.
+///
+/// Needs a current OpenGL 3.3 core context for init(), draw(), draw_tools() and destruction;
+/// not thread safe. Reuses its buffers, so steady-state drawing allocates nothing.
+class BillboardRenderer {
+ public:
+  BillboardRenderer() = default;
+  BillboardRenderer(const BillboardRenderer&) = delete;
+  BillboardRenderer& operator=(const BillboardRenderer&) = delete;
+  /// Deletes the GL objects; the context that init() ran in must be current.
+  ~BillboardRenderer();
+
+  /// Compiles the GLSL 330 core shaders and creates the buffers and the sphere mesh. Errors
+  /// carry the shader or link log on one line. Calling it again recreates everything.
+  core::Status init();
+
+  /// Draws a frame of fb_width x fb_height [px] (> 0) into the framebuffer bound as
+  /// GL_DRAW_FRAMEBUFFER, which is bound again afterwards, setting viewport and blending
+  /// itself. The particle arrays must hold particles.count entries (count 0 or an invalid
+  /// style draw only the background). The camera's aspect is fb_width / fb_height. Fails only
+  /// when the floating-point buffer cannot be allocated at this size (the target then shows
+  /// the background). Requires init() to have succeeded.
+  core::Status draw(const core::ParticleView3D& particles, const OrbitCamera& camera,
+                    const BillboardStyle& style, int fb_width, int fb_height);
+
+  /// Draws tool feedback over the current frame (no clear, no depth test), blended with
+  /// premultiplied alpha: spheres first, then cones. Same camera and state rules as draw().
+  void draw_tools(std::span<const ToolSphere> spheres, std::span<const ToolCone> cones,
+                  const OrbitCamera& camera, int fb_width, int fb_height);
+
+ private:
+  void release();
+  core::Status ensure_hdr_target(int width, int height);
+  void upload(const core::ParticleView3D& particles);
+
+  bool ready_ = false;
+  unsigned particle_program_ = 0;
+  unsigned composite_program_ = 0;
+  unsigned overlay_program_ = 0;
+  unsigned particle_vao_ = 0;
+  unsigned particle_vbo_ = 0;
+  unsigned empty_vao_ = 0;
+  unsigned sphere_vao_ = 0;
+  unsigned sphere_vbo_ = 0;
+  unsigned sphere_ibo_ = 0;
+  unsigned line_vao_ = 0;
+  unsigned line_vbo_ = 0;
+  unsigned hdr_fbo_ = 0;
+  unsigned hdr_tex_ = 0;
+  int hdr_width_ = 0;
+  int hdr_height_ = 0;
+  std::size_t capacity_ = 0;  ///< particles the vertex buffer's layout has room for
+  int sphere_index_count_ = 0;
+  // Uniform locations.
+  int p_u_view_ = -1, p_u_proj_ = -1, p_u_radius_ = -1, p_u_min_radius_px_ = -1;
+  int p_u_half_height_px_ = -1, p_u_active_mask_ = -1;
+  int c_u_hdr_ = -1, c_u_background_ = -1, c_u_exposure_ = -1, c_u_whitening_ = -1;
+  int c_u_mode_ = -1;
+  int o_u_view_proj_ = -1, o_u_xform_ = -1, o_u_color_ = -1, o_u_eye_ = -1, o_u_shaded_ = -1;
+  std::vector<float> line_scratch_;
+};
+
+}  // namespace flowsculpt::render

@@ -1,0 +1,727 @@
+// The 3D sketch renderer (seed 001 §4.7): OrbitCamera maths without GL, then BillboardRenderer
+// offscreen (EGL) checked by measured pixel values — where a particle lands, how light adds up
+// and saturates, what is not drawn, the background and the tool overlays. No golden images.
+//
+// Without any usable EGL/OpenGL 3.3 the GL tests skip; set FLOWSCULPT_REQUIRE_GL=1 (CI on a
+// machine with Mesa) to make that a failure instead.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <memory>
+#include <numbers>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/frame_view.hpp"
+#include "core/math.hpp"
+#include "render/billboard_renderer.hpp"
+#include "render/gl_context_egl.hpp"
+#include "render/orbit_camera.hpp"
+
+namespace core = flowsculpt::core;
+namespace render = flowsculpt::render;
+using core::Rgba8;
+using core::Vec3;
+using render::BillboardStyle;
+using render::OrbitCamera;
+
+namespace {
+
+constexpr float kPi = std::numbers::pi_v<float>;
+
+bool env_is_1(const char* name) {
+  const char* v = std::getenv(name);
+  return v != nullptr && std::string(v) == "1";
+}
+
+float srgb_to_linear(float c) {
+  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+}
+float linear_to_srgb(float c) {
+  return c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+}
+
+// ---------------------------------------------------------------------------------------------
+// OrbitCamera (no GL)
+
+::testing::AssertionResult near_vec(Vec3 got, Vec3 want, float tol) {
+  const float d = core::length(got - want);
+  if (d <= tol) {
+    return ::testing::AssertionSuccess();
+  }
+  return ::testing::AssertionFailure() << "got (" << got.x << ", " << got.y << ", " << got.z
+                                       << ") want (" << want.x << ", " << want.y << ", "
+                                       << want.z << "), off by " << d;
+}
+
+TEST(OrbitCamera, TargetMapsToNdcOriginFromAnyOrbit) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (int i = 0; i < 200; ++i) {
+    OrbitCamera cam;
+    cam.target = {3.0f * u(rng), 3.0f * u(rng), 3.0f * u(rng)};
+    cam.yaw = kPi * u(rng);
+    cam.pitch = OrbitCamera::kMaxPitch * u(rng);
+    cam.distance = 0.5f + 4.5f * (0.5f + 0.5f * u(rng));
+    const auto ndc = cam.project(cam.target, 1.5f);
+    ASSERT_TRUE(ndc.has_value());
+    EXPECT_NEAR(ndc->x, 0.0f, 1e-5f) << "case " << i;
+    EXPECT_NEAR(ndc->y, 0.0f, 1e-5f) << "case " << i;
+    EXPECT_GT(ndc->z, -1.0f);
+    EXPECT_LT(ndc->z, 1.0f);
+    EXPECT_NEAR(core::length(cam.eye() - cam.target), cam.distance, 1e-4f * cam.distance);
+  }
+}
+
+TEST(OrbitCamera, DefaultLooksDownMinusZWithWorldXRightAndYUp) {
+  const OrbitCamera cam;
+  EXPECT_TRUE(near_vec(cam.eye(), {0.0f, 0.0f, cam.distance}, 1e-6f));
+  EXPECT_TRUE(near_vec(cam.forward(), {0.0f, 0.0f, -1.0f}, 1e-6f));
+  EXPECT_TRUE(near_vec(cam.right(), {1.0f, 0.0f, 0.0f}, 1e-6f));
+  EXPECT_TRUE(near_vec(cam.up(), {0.0f, 1.0f, 0.0f}, 1e-6f));
+  const auto px = cam.project({0.2f, 0.0f, 0.0f}, 1.0f);
+  const auto py = cam.project({0.0f, 0.2f, 0.0f}, 1.0f);
+  ASSERT_TRUE(px && py);
+  EXPECT_GT(px->x, 0.05f);
+  EXPECT_NEAR(px->y, 0.0f, 1e-6f);
+  EXPECT_GT(py->y, 0.05f);
+  EXPECT_NEAR(py->x, 0.0f, 1e-6f);
+}
+
+TEST(OrbitCamera, FieldOfViewSpansTheImage) {
+  OrbitCamera cam;
+  cam.target = {0.5f, -0.25f, 1.0f};
+  cam.yaw = 0.7f;
+  cam.pitch = 0.4f;
+  cam.fov_y = 1.0f;
+  const float aspect = 16.0f / 9.0f;
+  const float half_h = cam.distance * std::tan(0.5f * cam.fov_y);
+  const auto top = cam.project(cam.target + cam.up() * half_h, aspect);
+  const auto side = cam.project(cam.target + cam.right() * (half_h * aspect), aspect);
+  ASSERT_TRUE(top && side);
+  EXPECT_NEAR(top->y, 1.0f, 1e-5f);
+  EXPECT_NEAR(top->x, 0.0f, 1e-5f);
+  EXPECT_NEAR(side->x, 1.0f, 1e-5f);
+  EXPECT_NEAR(side->y, 0.0f, 1e-5f);
+  EXPECT_NEAR(cam.metres_per_pixel(720) * 720.0f, 2.0f * half_h, 1e-5f);
+}
+
+TEST(OrbitCamera, NearAndFarPlanesBoundDepthAndBehindIsRejected) {
+  OrbitCamera cam;
+  cam.yaw = -2.0f;
+  cam.pitch = -0.3f;
+  cam.near_clip = 0.05f;
+  cam.far_clip = 20.0f;
+  const auto n = cam.project(cam.eye() + cam.forward() * cam.near_clip, 1.0f);
+  const auto f = cam.project(cam.eye() + cam.forward() * cam.far_clip, 1.0f);
+  ASSERT_TRUE(n && f);
+  EXPECT_NEAR(n->z, -1.0f, 1e-4f);
+  EXPECT_NEAR(f->z, 1.0f, 1e-3f);
+  EXPECT_FALSE(cam.project(cam.eye() - cam.forward() * 0.5f, 1.0f).has_value());
+}
+
+TEST(OrbitCamera, ViewMatrixIsARigidMotionToTheEye) {
+  OrbitCamera cam;
+  cam.target = {1.0f, 2.0f, -3.0f};
+  cam.yaw = 2.2f;
+  cam.pitch = -0.9f;
+  cam.distance = 3.5f;
+  const render::Mat4 v = cam.view();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      float d = 0.0f;
+      for (int k = 0; k < 3; ++k) {
+        d += v.at(i, k) * v.at(j, k);
+      }
+      EXPECT_NEAR(d, i == j ? 1.0f : 0.0f, 1e-5f) << i << "," << j;
+    }
+  }
+  const Vec3 e = cam.eye();
+  const render::Vec4 e_view = v * render::Vec4{e.x, e.y, e.z, 1.0f};
+  EXPECT_TRUE(near_vec({e_view.x, e_view.y, e_view.z}, {}, 1e-5f));
+  const render::Vec4 t_view = v * render::Vec4{cam.target.x, cam.target.y, cam.target.z, 1.0f};
+  EXPECT_TRUE(near_vec({t_view.x, t_view.y, t_view.z}, {0.0f, 0.0f, -cam.distance}, 1e-5f));
+}
+
+TEST(OrbitCamera, YawHalfTurnMirrorsX) {
+  OrbitCamera a;
+  OrbitCamera b = a;
+  b.orbit(kPi, 0.0f);
+  for (const Vec3 p : {Vec3{0.3f, 0.1f, 0.0f}, Vec3{-0.2f, -0.3f, 0.0f}, Vec3{0.45f, 0.2f, 0.0f}}) {
+    const auto pa = a.project(p, 1.0f);
+    const auto pb = b.project(p, 1.0f);
+    ASSERT_TRUE(pa && pb);
+    EXPECT_NEAR(pb->x, -pa->x, 1e-5f);
+    EXPECT_NEAR(pb->y, pa->y, 1e-5f);
+  }
+}
+
+TEST(OrbitCamera, OrbitClampsPitchAndWrapsYaw) {
+  OrbitCamera cam;
+  cam.orbit(0.0f, 10.0f);
+  EXPECT_FLOAT_EQ(cam.pitch, OrbitCamera::kMaxPitch);
+  cam.orbit(0.0f, -20.0f);
+  EXPECT_FLOAT_EQ(cam.pitch, -OrbitCamera::kMaxPitch);
+  cam.orbit(7.0f * kPi + 0.25f, 0.0f);
+  EXPECT_GT(cam.yaw, -kPi);
+  EXPECT_LE(cam.yaw, kPi);
+  EXPECT_NEAR(cam.yaw, -kPi + 0.25f, 1e-4f);
+  // Even at the pole the view stays well defined: the target is still at the centre.
+  const auto ndc = cam.project(cam.target, 1.0f);
+  ASSERT_TRUE(ndc);
+  EXPECT_NEAR(ndc->x, 0.0f, 1e-4f);
+  EXPECT_NEAR(ndc->y, 0.0f, 1e-4f);
+}
+
+TEST(OrbitCamera, OrbitDragTurnsTheSceneWithTheCursor) {
+  OrbitCamera cam;
+  const Vec3 front{0.0f, 0.0f, 0.5f};  // the point of the scene nearest the eye
+  cam.orbit_pixels(40.0f, 0.0f);        // drag right
+  const auto p = cam.project(front, 1.0f);
+  ASSERT_TRUE(p);
+  EXPECT_GT(p->x, 0.01f);
+  const float eye_y = cam.eye().y;
+  cam.orbit_pixels(0.0f, 50.0f);  // drag down: look more from above
+  EXPECT_GT(cam.eye().y, eye_y + 0.1f);
+}
+
+TEST(OrbitCamera, PanDragKeepsThePointUnderTheCursor) {
+  OrbitCamera cam;
+  cam.target = {0.2f, 0.1f, -0.4f};
+  cam.yaw = 0.6f;
+  cam.pitch = 0.35f;
+  const int w = 800, h = 600;
+  const float aspect = float(w) / float(h);
+  const Vec3 old_target = cam.target;
+  cam.pan_pixels(120.0f, -45.0f, h);  // right and up on screen
+  const auto ndc = cam.project(old_target, aspect);
+  ASSERT_TRUE(ndc);
+  // Pixel coordinates with y down.
+  const float col = (ndc->x + 1.0f) * 0.5f * float(w);
+  const float row = (1.0f - ndc->y) * 0.5f * float(h);
+  EXPECT_NEAR(col, 0.5f * float(w) + 120.0f, 0.05f);
+  EXPECT_NEAR(row, 0.5f * float(h) - 45.0f, 0.05f);
+}
+
+TEST(OrbitCamera, ZoomScalesDistanceWithinLimits) {
+  OrbitCamera cam;
+  cam.distance = 2.0f;
+  cam.zoom(0.5f);
+  EXPECT_FLOAT_EQ(cam.distance, 1.0f);
+  cam.zoom_wheel(1.0f);
+  EXPECT_FLOAT_EQ(cam.distance, 0.9f);
+  cam.zoom(1e-9f);
+  EXPECT_FLOAT_EQ(cam.distance, OrbitCamera::kMinDistance);
+  cam.zoom(1e12f);
+  EXPECT_FLOAT_EQ(cam.distance, 0.5f * cam.far_clip);
+}
+
+// ---------------------------------------------------------------------------------------------
+// BillboardRenderer (offscreen EGL)
+
+constexpr int kW = 96;
+constexpr int kH = 96;
+
+/// A small particle set owned by the test.
+struct Cloud {
+  std::vector<float> x, y, z;
+  std::vector<std::uint32_t> rgba;
+  std::vector<std::uint8_t> flags;
+  void add(Vec3 p, Rgba8 c = {255, 255, 255, 255}, std::uint8_t f = 1) {
+    x.push_back(p.x);
+    y.push_back(p.y);
+    z.push_back(p.z);
+    rgba.push_back(c.packed());
+    flags.push_back(f);
+  }
+  core::ParticleView3D view() const {
+    return {std::uint32_t(x.size()), x.data(), y.data(), z.data(), rgba.data(), flags.data(), 1};
+  }
+};
+
+struct Image {
+  int w = 0, h = 0;
+  std::vector<std::uint8_t> rgba;
+  Rgba8 at(int col, int row) const {
+    const std::size_t i = (std::size_t(row) * std::size_t(w) + std::size_t(col)) * 4;
+    return {rgba[i], rgba[i + 1], rgba[i + 2], rgba[i + 3]};
+  }
+  /// Sum over r, g, b of |pixel − bg|: how much a pixel was changed.
+  int excess(int col, int row, Rgba8 bg) const {
+    const Rgba8 p = at(col, row);
+    return std::abs(p.r - bg.r) + std::abs(p.g - bg.g) + std::abs(p.b - bg.b);
+  }
+  /// Number of pixels differing from bg at all.
+  int changed_pixels(Rgba8 bg) const {
+    int n = 0;
+    for (int r = 0; r < h; ++r) {
+      for (int c = 0; c < w; ++c) {
+        n += excess(c, r, bg) > 0 ? 1 : 0;
+      }
+    }
+    return n;
+  }
+  /// Excess-weighted centroid in pixel units (x right, y down; pixel centres at +0.5).
+  std::array<double, 2> centroid(Rgba8 bg) const {
+    double sw = 0.0, sx = 0.0, sy = 0.0;
+    for (int r = 0; r < h; ++r) {
+      for (int c = 0; c < w; ++c) {
+        const double e = excess(c, r, bg);
+        sw += e;
+        sx += e * (c + 0.5);
+        sy += e * (r + 0.5);
+      }
+    }
+    return sw > 0.0 ? std::array<double, 2>{sx / sw, sy / sw} : std::array<double, 2>{-1, -1};
+  }
+};
+
+std::string str(Rgba8 c) {
+  std::string s(1, '(');  // built by appending: GCC 12 warns falsely on "(" + std::string
+  for (const int v : {int(c.r), int(c.g), int(c.b), int(c.a)}) {
+    s += std::to_string(v);
+    s += ',';
+  }
+  s.back() = ')';
+  return s;
+}
+
+class Render3DTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto ctx = render::OffscreenContext::create(kW, kH);
+    if (!ctx.ok()) {
+      if (env_is_1("FLOWSCULPT_REQUIRE_GL")) {
+        FAIL() << ctx.error().message;
+      }
+      GTEST_SKIP() << "no offscreen OpenGL 3.3 context: " << ctx.error().message;
+    }
+    ctx_ = std::move(ctx).value();
+    const core::Status st = renderer_.init();
+    ASSERT_TRUE(st.ok()) << st.error().message;
+    style_.diameter = 0.2f;  // ~10 px across at the default camera's target
+  }
+
+  Image render(const core::ParticleView3D& p, const OrbitCamera& cam, const BillboardStyle& s,
+               std::span<const render::ToolSphere> spheres = {},
+               std::span<const render::ToolCone> cones = {}) {
+    ctx_->bind();
+    const core::Status st = renderer_.draw(p, cam, s, ctx_->width(), ctx_->height());
+    EXPECT_TRUE(st.ok()) << st.error().message;
+    renderer_.draw_tools(spheres, cones, cam, ctx_->width(), ctx_->height());
+    Image img;
+    img.w = ctx_->width();
+    img.h = ctx_->height();
+    ctx_->read_rgba(img.rgba);
+    return img;
+  }
+  Image render(const Cloud& c) { return render(c.view(), cam_, style_); }
+
+  /// World offset that puts a point at the target onto a pixel centre (col 48, row 47 of 96)
+  /// for the default camera, so that the centre sample sees the falloff's peak.
+  Vec3 pixel_centre_offset() const {
+    const float mpp = cam_.metres_per_pixel(kH);
+    return {0.5f * mpp, 0.5f * mpp, 0.0f};
+  }
+
+  // Declared in this order so that the renderer's GL objects go before the context.
+  std::unique_ptr<render::OffscreenContext> ctx_;
+  render::BillboardRenderer renderer_;
+  OrbitCamera cam_;
+  BillboardStyle style_;
+};
+
+TEST_F(Render3DTest, EmptyFrameIsExactlyTheBackground) {
+  for (const Rgba8 bg : {BillboardStyle::kBackgroundNormal, BillboardStyle::kBackgroundPaused,
+                         Rgba8{30, 90, 200, 255}, Rgba8{0, 0, 0, 255}, Rgba8{255, 255, 255, 255}}) {
+    for (const auto mode : {render::Compositing::kAdditive, render::Compositing::kPaint}) {
+      style_.background = bg;
+      style_.compositing = mode;
+      const Image img = render(Cloud{});
+      for (int r = 0; r < kH; ++r) {
+        for (int c = 0; c < kW; ++c) {
+          ASSERT_EQ(img.at(c, r), bg) << "at " << c << "," << r << ": " << str(img.at(c, r))
+                                      << " vs " << str(bg);
+        }
+      }
+    }
+  }
+}
+
+TEST_F(Render3DTest, ParticleAtTheTargetIsCentred) {
+  Cloud c;
+  c.add(cam_.target);
+  for (const Rgba8 bg : {BillboardStyle::kBackgroundNormal, BillboardStyle::kBackgroundPaused}) {
+    style_.background = bg;
+    const Image img = render(c);
+    const auto [cx, cy] = img.centroid(bg);
+    EXPECT_NEAR(cx, 0.5 * kW, 0.05);
+    EXPECT_NEAR(cy, 0.5 * kH, 0.05);
+    // Brighter than the background in the middle, untouched at the image corner.
+    EXPECT_GT(img.excess(kW / 2, kH / 2, bg), 60);
+    EXPECT_EQ(img.excess(2, 2, bg), 0);
+  }
+}
+
+TEST_F(Render3DTest, ParticleAlongPlusXAppearsRightOfCentreWhereTheCameraProjectsIt) {
+  Cloud c;
+  const Vec3 p{0.4f, 0.0f, 0.0f};
+  c.add(p);
+  const Image img = render(c);
+  const auto [cx, cy] = img.centroid(style_.background);
+  const auto ndc = cam_.project(p, 1.0f);
+  ASSERT_TRUE(ndc);
+  EXPECT_GT(cx, 0.5 * kW + 10.0);
+  EXPECT_NEAR(cx, (ndc->x + 1.0) * 0.5 * kW, 0.1);
+  EXPECT_NEAR(cy, 0.5 * kH, 0.05);
+  // And +y goes up (smaller row).
+  Cloud up;
+  up.add({0.0f, 0.3f, 0.0f});
+  EXPECT_LT(render(up).centroid(style_.background)[1], 0.5 * kH - 8.0);
+}
+
+TEST_F(Render3DTest, YawHalfTurnMirrorsX) {
+  Cloud c;
+  c.add({0.4f, 0.25f, 0.0f});
+  const auto [x0, y0] = render(c).centroid(style_.background);
+  cam_.orbit(kPi, 0.0f);
+  const auto [x1, y1] = render(c).centroid(style_.background);
+  EXPECT_GT(x0, 0.5 * kW + 10.0);
+  EXPECT_NEAR(x1, kW - x0, 0.1);
+  EXPECT_NEAR(y1, y0, 0.1);
+}
+
+TEST_F(Render3DTest, OverlappingParticlesAddUp) {
+  style_.background = BillboardStyle::kBackgroundPaused;
+  const Vec3 o = pixel_centre_offset();
+  const Rgba8 teal{40, 160, 170, 255};
+  Cloud one, two;
+  one.add(o, teal);
+  two.add(o, teal);
+  two.add(o, teal);
+  const Rgba8 p1 = render(one).at(48, 47);
+  const Rgba8 p2 = render(two).at(48, 47);
+  EXPECT_GT(p2.r, p1.r);
+  EXPECT_GT(p2.g, p1.g + 10) << str(p1) << " " << str(p2);
+  EXPECT_GT(p2.b, p1.b + 10);
+  // Partial overlap: midway between two particles half a diameter apart is brighter than the
+  // same point next to only one of them.
+  const float d = style_.diameter;
+  Cloud a, ab;
+  a.add(o - Vec3{0.25f * d, 0, 0}, teal);
+  ab.add(o - Vec3{0.25f * d, 0, 0}, teal);
+  ab.add(o + Vec3{0.25f * d, 0, 0}, teal);
+  EXPECT_GT(render(ab).at(48, 47).g, render(a).at(48, 47).g + 10);
+  // Order independent: no depth test, commutative sums.
+  Cloud ba;
+  ba.add(o + Vec3{0.25f * d, 0, 0}, teal);
+  ba.add(o - Vec3{0.25f * d, 0, 0}, teal);
+  EXPECT_TRUE(render(ab).rgba == render(ba).rgba);
+}
+
+TEST_F(Render3DTest, NearerParticleDoesNotHideFartherOne) {
+  // No depth write: a particle behind another still adds its light.
+  style_.background = BillboardStyle::kBackgroundPaused;
+  const Vec3 o = pixel_centre_offset();
+  Cloud front, both;
+  front.add(o + Vec3{0, 0, 0.3f}, {200, 40, 40, 255});
+  both = front;
+  both.add(o - Vec3{0, 0, 0.3f}, {40, 40, 200, 255});
+  const Rgba8 f = render(front).at(48, 47);
+  const Rgba8 fb = render(both).at(48, 47);
+  EXPECT_GT(fb.b, f.b + 10) << str(f) << " " << str(fb);
+}
+
+TEST_F(Render3DTest, InactiveParticlesAreNotDrawn) {
+  const Image empty = render(Cloud{});
+  Cloud c;
+  c.add({0.0f, 0.0f, 0.0f}, {255, 0, 0, 255}, 0);                       // inactive
+  c.add({0.3f, 0.0f, 0.0f}, {255, 0, 0, 255}, 1u << 1);                 // frozen, not active
+  EXPECT_TRUE(render(c).rgba == empty.rgba) << "an inactive particle changed the frame";
+
+  c.add({-0.3f, 0.0f, 0.0f}, {255, 0, 0, 255}, 1u | (1u << 1));  // active and frozen: drawn
+  const Image img = render(c);
+  const Rgba8 bg = style_.background;
+  const auto col = [&](float x) {
+    return int(std::floor((cam_.project({x, 0, 0}, 1.0f)->x + 1.0f) * 0.5f * kW));
+  };
+  EXPECT_EQ(img.excess(col(0.0f), kH / 2, bg), 0);
+  EXPECT_EQ(img.excess(col(0.3f), kH / 2, bg), 0);
+  EXPECT_GT(img.excess(col(-0.3f), kH / 2, bg), 15);
+
+  // Without flags every particle is drawn.
+  core::ParticleView3D all = c.view();
+  all.flags = nullptr;
+  const Image img_all = render(all, cam_, style_);
+  EXPECT_GT(img_all.excess(col(0.0f), kH / 2, bg), 15);
+  EXPECT_GT(img_all.excess(col(0.3f), kH / 2, bg), 15);
+}
+
+TEST_F(Render3DTest, ParticlesBehindTheEyeAreNotDrawn) {
+  Cloud c;
+  c.add(cam_.eye() - cam_.forward() * 0.5f);
+  c.add(cam_.eye() - cam_.forward() * 0.05f);
+  EXPECT_TRUE(render(c).rgba == render(Cloud{}).rgba);
+}
+
+TEST_F(Render3DTest, StackedWhiteParticlesFollowTheToneCurveAndNeverReachWhite) {
+  // N opaque white particles at one point: the centre's light is N (falloff 1, linear white
+  // 1), so out = bg + (1 − bg)(1 − exp(−k·N)), which stays below 8-bit white while
+  // (1 − bg)·exp(−k·N) > 0.0045 (half a step of 255 through the sRGB slope at 1).
+  const Vec3 o = pixel_centre_offset();
+  for (const Rgba8 bg : {BillboardStyle::kBackgroundNormal, BillboardStyle::kBackgroundPaused}) {
+    style_.background = bg;
+    const float bg_lin = srgb_to_linear(float(bg.r) / 255.0f);
+    const float k = style_.exposure;
+    const int n_max = int(std::floor(std::log((1.0f - bg_lin) / 0.0045f) / k));
+    ASSERT_GE(n_max, 8) << "the default exposure saturates after too few particles";
+    int prev = bg.r;
+    Cloud c;
+    for (int n = 1; n <= n_max; ++n) {
+      c.add(o);
+      const Rgba8 p = render(c).at(48, 47);
+      const float want =
+          255.0f * linear_to_srgb(bg_lin + (1.0f - bg_lin) * (1.0f - std::exp(-k * float(n))));
+      EXPECT_NEAR(float(p.r), want, 2.0f) << "N = " << n << ", background " << str(bg);
+      EXPECT_EQ(p.r, p.g);
+      EXPECT_EQ(p.r, p.b);
+      EXPECT_LT(p.r, 255) << "N = " << n << " saturated on " << str(bg);
+      EXPECT_GE(p.r, prev) << "N = " << n << " is darker than N - 1";
+      if (n <= 4) {
+        EXPECT_GT(p.r, prev) << "N = " << n << " is not brighter than N - 1";
+      }
+      prev = p.r;
+    }
+  }
+}
+
+TEST_F(Render3DTest, DenseColouredStrokeKeepsItsHueUnlessWhiteningIsAsked) {
+  style_.background = BillboardStyle::kBackgroundPaused;
+  const Vec3 o = pixel_centre_offset();
+  Cloud c;
+  for (int i = 0; i < 200; ++i) {
+    c.add(o, {200, 40, 30, 255});
+  }
+  style_.whitening = 0.0f;
+  const Rgba8 keep = render(c).at(48, 47);
+  style_.whitening = 1.0f;
+  const Rgba8 burn = render(c).at(48, 47);
+  // Hue kept: red near full, green and blue far below it.
+  EXPECT_GE(keep.r, 250) << str(keep);
+  EXPECT_LT(keep.g, 140) << str(keep);
+  EXPECT_LT(keep.b, 130) << str(keep);
+  EXPECT_GT(keep.g, keep.b);
+  // Per-channel tone curve: 200 particles burn out to (nearly) white.
+  EXPECT_GE(burn.g, 230) << str(burn);
+  EXPECT_GE(burn.b, 210) << str(burn);
+  EXPECT_GT(burn.g, keep.g + 100);
+}
+
+TEST_F(Render3DTest, ExposureBrightens) {
+  style_.background = BillboardStyle::kBackgroundPaused;
+  Cloud c;
+  c.add(pixel_centre_offset(), {90, 140, 220, 200});
+  int prev = -1;
+  for (const float k : {0.1f, 0.3f, 1.0f, 3.0f}) {
+    style_.exposure = k;
+    const int e = render(c).excess(48, 47, style_.background);
+    EXPECT_GT(e, prev) << "exposure " << k;
+    prev = e;
+  }
+}
+
+TEST_F(Render3DTest, BillboardSizeIsInMetresWithPerspective) {
+  style_.background = BillboardStyle::kBackgroundPaused;
+  style_.diameter = 0.4f;
+  Cloud c;
+  c.add({});
+  cam_.distance = 2.0f;
+  const int near_area = render(c).changed_pixels(style_.background);
+  cam_.distance = 4.0f;
+  const int far_area = render(c).changed_pixels(style_.background);
+  const float px_diameter = style_.diameter / cam_.metres_per_pixel(kH);  // at 4 m
+  EXPECT_GT(far_area, 0.5f * kPi * 0.25f * px_diameter * px_diameter);
+  EXPECT_LT(far_area, 1.2f * kPi * 0.25f * px_diameter * px_diameter);
+  const double ratio = double(near_area) / double(far_area);
+  EXPECT_NEAR(ratio, 4.0, 0.8) << near_area << " vs " << far_area << " pixels";
+}
+
+TEST_F(Render3DTest, DistantParticlesStayVisibleAtTheMinimumSize) {
+  style_.background = BillboardStyle::kBackgroundPaused;
+  style_.diameter = 0.002f;  // 0.1 px at 2 m
+  Cloud c;
+  c.add(pixel_centre_offset());
+  style_.min_diameter_px = 2.0f;
+  const Image img = render(c);
+  EXPECT_GT(img.excess(48, 47, style_.background), 0);
+  EXPECT_LE(img.changed_pixels(style_.background), 9);
+}
+
+TEST_F(Render3DTest, PaintConvergesToThePigmentColour) {
+  style_.compositing = render::Compositing::kPaint;
+  const Rgba8 bg = BillboardStyle::kBackgroundNormal;
+  style_.background = bg;
+  const Vec3 o = pixel_centre_offset();
+  const Rgba8 red{200, 40, 30, 255};
+  Cloud c;
+  c.add(o, red);
+  const Rgba8 one = render(c).at(48, 47);
+  EXPECT_LT(one.g, bg.g - 10) << str(one);  // covers part of the background
+  EXPECT_GT(one.g, red.g + 10) << str(one);
+  for (int i = 0; i < 49; ++i) {
+    c.add(o, red);
+  }
+  const Rgba8 many = render(c).at(48, 47);
+  EXPECT_NEAR(many.r, red.r, 2) << str(many);
+  EXPECT_NEAR(many.g, red.g, 2) << str(many);
+  EXPECT_NEAR(many.b, red.b, 2) << str(many);
+  // Two pigments in equal amounts mix in linear light.
+  Cloud mix;
+  for (int i = 0; i < 50; ++i) {
+    mix.add(o, {255, 0, 0, 255});
+    mix.add(o, {0, 0, 255, 255});
+  }
+  const Rgba8 m = render(mix).at(48, 47);
+  const float half = 255.0f * linear_to_srgb(0.5f);
+  EXPECT_NEAR(m.r, half, 2.0f) << str(m);
+  EXPECT_NEAR(m.b, half, 2.0f) << str(m);
+  EXPECT_LE(m.g, 1) << str(m);
+}
+
+TEST_F(Render3DTest, FramesAreDeterministicAndOrderIndependentAtScale) {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<float> u(-0.6f, 0.6f);
+  std::uniform_int_distribution<int> byte(0, 255);
+  Cloud c;
+  for (int i = 0; i < 100000; ++i) {
+    c.add({u(rng), u(rng), u(rng)},
+          {std::uint8_t(byte(rng)), std::uint8_t(byte(rng)), std::uint8_t(byte(rng)), 160},
+          std::uint8_t(i % 3 == 0 ? 0 : 1));
+  }
+  style_.diameter = 0.02f;
+  style_.exposure = 0.3f;
+  const Image a = render(c);
+  EXPECT_TRUE(a.rgba == render(c).rgba) << "two renders of the same frame differ";
+  // Reversed order: floating-point sums may round differently, by at most one step.
+  Cloud r;
+  for (std::size_t i = c.x.size(); i-- > 0;) {
+    r.add({c.x[i], c.y[i], c.z[i]}, Rgba8::unpack(c.rgba[i]), c.flags[i]);
+  }
+  const Image b = render(r);
+  int worst = 0;
+  for (std::size_t i = 0; i < a.rgba.size(); ++i) {
+    worst = std::max(worst, std::abs(int(a.rgba[i]) - int(b.rgba[i])));
+  }
+  EXPECT_LE(worst, 1);
+  // The cloud fills the middle of the image.
+  EXPECT_GT(a.excess(kW / 2, kH / 2, style_.background), 30);
+}
+
+TEST_F(Render3DTest, FollowsAFramebufferResize) {
+  ASSERT_TRUE(ctx_->resize(64, 40).ok());
+  Cloud c;
+  c.add({});
+  const Image img = render(c);
+  ASSERT_EQ(img.w, 64);
+  ASSERT_EQ(img.h, 40);
+  const auto [cx, cy] = img.centroid(style_.background);
+  EXPECT_NEAR(cx, 32.0, 0.05);
+  EXPECT_NEAR(cy, 20.0, 0.05);
+  EXPECT_EQ(img.at(0, 0), style_.background);
+  EXPECT_EQ(img.at(63, 39), style_.background);
+}
+
+TEST_F(Render3DTest, InvalidStyleDrawsOnlyTheBackground) {
+  Cloud c;
+  c.add({});
+  style_.diameter = 0.0f;
+  EXPECT_TRUE(render(c).rgba == render(Cloud{}).rgba);
+  style_.diameter = 0.2f;
+  style_.exposure = std::nanf("");
+  EXPECT_TRUE(render(c).rgba == render(Cloud{}).rgba);
+}
+
+TEST_F(Render3DTest, ToolSpheresAreTranslucentTintedAndOutlined) {
+  const Rgba8 bg = BillboardStyle::kBackgroundNormal;
+  style_.background = bg;
+  const render::ToolSphere eraser{{0.0f, 0.0f, 0.0f}, 0.4f, render::ToolSphere::kEraserColor};
+  const Image img = render(Cloud{}.view(), cam_, style_, std::span(&eraser, 1));
+  const Rgba8 centre = img.at(48, 47);
+  // Translucent red over gray: red kept, green and blue pulled down, not opaque red.
+  EXPECT_GE(centre.r, bg.r - 10) << str(centre);
+  EXPECT_LT(centre.g, bg.g - 10) << str(centre);
+  EXPECT_GT(centre.g, 60) << str(centre);
+  EXPECT_EQ(centre.a, 255);
+  // Near the silhouette the sphere is more opaque (an outline), outside it untouched.
+  const float r_px = 0.4f / cam_.metres_per_pixel(kH) * (2.0f / std::sqrt(4.0f - 0.16f));
+  const int rim_col = 48 + int(r_px) - 2;
+  EXPECT_LT(img.at(rim_col, 47).g, centre.g) << str(img.at(rim_col, 47));
+  EXPECT_EQ(img.at(48 + int(r_px) + 3, 47), bg);
+  EXPECT_EQ(img.at(2, 2), bg);
+
+  // The hand sphere is white: it lightens a dark background without hiding it.
+  style_.background = BillboardStyle::kBackgroundPaused;
+  const render::ToolSphere hand{{0.0f, 0.0f, 0.0f}, 0.4f, render::ToolSphere::kHandColor};
+  const Rgba8 h = render(Cloud{}.view(), cam_, style_, std::span(&hand, 1)).at(48, 47);
+  EXPECT_GT(h.g, style_.background.g + 10) << str(h);
+  EXPECT_LT(h.g, 200) << str(h);
+  EXPECT_EQ(h.r, h.g);
+
+  // Seen from inside, the sphere is still drawn.
+  OrbitCamera inside = cam_;
+  const render::ToolSphere big{{0.0f, 0.0f, 0.0f}, 3.0f, render::ToolSphere::kHandColor};
+  EXPECT_GT(render(Cloud{}.view(), inside, style_, std::span(&big, 1))
+                .excess(48, 47, style_.background),
+            10);
+}
+
+TEST_F(Render3DTest, BlowConeIsDrawnAsAWireframe) {
+  style_.background = BillboardStyle::kBackgroundPaused;
+  render::ToolCone cone;
+  cone.apex = {-0.5f, 0.0f, 0.0f};
+  cone.axis = {1.0f, 0.0f, 0.0f};
+  cone.height = 0.8f;
+  const Image img = render(Cloud{}.view(), cam_, style_, {}, std::span(&cone, 1));
+  // The axis runs along the image's middle row from the apex to the base; pixels next to it
+  // are lit somewhere in the 2-row band around the row.
+  const auto max_excess_near = [&](Vec3 p) {
+    const auto ndc = cam_.project(p, 1.0f);
+    const int col = int((ndc->x + 1.0f) * 0.5f * kW);
+    const int row = int((1.0f - ndc->y) * 0.5f * kH);
+    int best = 0;
+    for (int dr = -1; dr <= 1; ++dr) {
+      for (int dc = -1; dc <= 1; ++dc) {
+        best = std::max(best, img.excess(col + dc, row + dr, style_.background));
+      }
+    }
+    return best;
+  };
+  EXPECT_GT(max_excess_near({-0.1f, 0.0f, 0.0f}), 40);  // the axis
+  const float r = cone.height * std::tan(cone.half_angle);
+  EXPECT_GT(max_excess_near({0.3f, r, 0.0f}), 40);        // top of the base circle
+  EXPECT_GT(max_excess_near({0.3f, -r, 0.0f}), 40);       // bottom of the base circle
+  EXPECT_EQ(img.excess(48, 10, style_.background), 0);    // above the cone: untouched
+  EXPECT_EQ(img.excess(5, 47, style_.background), 0);     // behind the apex: untouched
+}
+
+TEST_F(Render3DTest, ToolsDrawOverTheParticles) {
+  // draw() puts the caller's framebuffer back, so the overlay lands on the same frame.
+  style_.background = BillboardStyle::kBackgroundPaused;
+  Cloud c;
+  c.add({0.5f, 0.0f, 0.0f});
+  const render::ToolSphere s{{-0.4f, 0.0f, 0.0f}, 0.2f, render::ToolSphere::kEraserColor};
+  const Image img = render(c.view(), cam_, style_, std::span(&s, 1));
+  const auto col = [&](float x) {
+    return int(std::floor((cam_.project({x, 0, 0}, 1.0f)->x + 1.0f) * 0.5f * kW));
+  };
+  EXPECT_GT(img.excess(col(0.5f), kH / 2, style_.background), 60);
+  const Rgba8 sp = img.at(col(-0.4f), kH / 2);
+  EXPECT_GT(sp.r, sp.g + 20) << str(sp);
+}
+
+}  // namespace
