@@ -54,9 +54,9 @@ float linear_to_srgb(float c) {
   if (d <= tol) {
     return ::testing::AssertionSuccess();
   }
-  return ::testing::AssertionFailure() << "got (" << got.x << ", " << got.y << ", " << got.z
-                                       << ") want (" << want.x << ", " << want.y << ", "
-                                       << want.z << "), off by " << d;
+  return ::testing::AssertionFailure()
+         << "got (" << got.x << ", " << got.y << ", " << got.z << ") want (" << want.x << ", "
+         << want.y << ", " << want.z << "), off by " << d;
 }
 
 TEST(OrbitCamera, TargetMapsToNdcOriginFromAnyOrbit) {
@@ -181,7 +181,7 @@ TEST(OrbitCamera, OrbitClampsPitchAndWrapsYaw) {
 TEST(OrbitCamera, OrbitDragTurnsTheSceneWithTheCursor) {
   OrbitCamera cam;
   const Vec3 front{0.0f, 0.0f, 0.5f};  // the point of the scene nearest the eye
-  cam.orbit_pixels(40.0f, 0.0f);        // drag right
+  cam.orbit_pixels(40.0f, 0.0f);       // drag right
   const auto p = cam.project(front, 1.0f);
   ASSERT_TRUE(p);
   EXPECT_GT(p->x, 0.01f);
@@ -281,6 +281,16 @@ struct Image {
   }
 };
 
+/// Largest difference of any channel of any pixel.
+int max_diff(const Image& a, const Image& b) {
+  EXPECT_EQ(a.rgba.size(), b.rgba.size());
+  int worst = 0;
+  for (std::size_t i = 0; i < std::min(a.rgba.size(), b.rgba.size()); ++i) {
+    worst = std::max(worst, std::abs(int(a.rgba[i]) - int(b.rgba[i])));
+  }
+  return worst;
+}
+
 std::string str(Rgba8 c) {
   std::string s(1, '(');  // built by appending: GCC 12 warns falsely on "(" + std::string
   for (const int v : {int(c.r), int(c.g), int(c.b), int(c.a)}) {
@@ -345,8 +355,8 @@ TEST_F(Render3DTest, EmptyFrameIsExactlyTheBackground) {
       const Image img = render(Cloud{});
       for (int r = 0; r < kH; ++r) {
         for (int c = 0; c < kW; ++c) {
-          ASSERT_EQ(img.at(c, r), bg) << "at " << c << "," << r << ": " << str(img.at(c, r))
-                                      << " vs " << str(bg);
+          ASSERT_EQ(img.at(c, r), bg)
+              << "at " << c << "," << r << ": " << str(img.at(c, r)) << " vs " << str(bg);
         }
       }
     }
@@ -417,11 +427,12 @@ TEST_F(Render3DTest, OverlappingParticlesAddUp) {
   ab.add(o - Vec3{0.25f * d, 0, 0}, teal);
   ab.add(o + Vec3{0.25f * d, 0, 0}, teal);
   EXPECT_GT(render(ab).at(48, 47).g, render(a).at(48, 47).g + 10);
-  // Order independent: no depth test, commutative sums.
+  // Order independent: no depth test, and sums that differ only by the rounding of the
+  // 16-bit float buffer between additions.
   Cloud ba;
   ba.add(o + Vec3{0.25f * d, 0, 0}, teal);
   ba.add(o - Vec3{0.25f * d, 0, 0}, teal);
-  EXPECT_TRUE(render(ab).rgba == render(ba).rgba);
+  EXPECT_LE(max_diff(render(ab), render(ba)), 1);
 }
 
 TEST_F(Render3DTest, NearerParticleDoesNotHideFartherOne) {
@@ -440,8 +451,8 @@ TEST_F(Render3DTest, NearerParticleDoesNotHideFartherOne) {
 TEST_F(Render3DTest, InactiveParticlesAreNotDrawn) {
   const Image empty = render(Cloud{});
   Cloud c;
-  c.add({0.0f, 0.0f, 0.0f}, {255, 0, 0, 255}, 0);                       // inactive
-  c.add({0.3f, 0.0f, 0.0f}, {255, 0, 0, 255}, 1u << 1);                 // frozen, not active
+  c.add({0.0f, 0.0f, 0.0f}, {255, 0, 0, 255}, 0);        // inactive
+  c.add({0.3f, 0.0f, 0.0f}, {255, 0, 0, 255}, 1u << 1);  // frozen, not active
   EXPECT_TRUE(render(c).rgba == empty.rgba) << "an inactive particle changed the frame";
 
   c.add({-0.3f, 0.0f, 0.0f}, {255, 0, 0, 255}, 1u | (1u << 1));  // active and frozen: drawn
@@ -470,14 +481,18 @@ TEST_F(Render3DTest, ParticlesBehindTheEyeAreNotDrawn) {
 }
 
 TEST_F(Render3DTest, StackedWhiteParticlesFollowTheToneCurveAndNeverReachWhite) {
-  // N opaque white particles at one point: the centre's light is N (falloff 1, linear white
-  // 1), so out = bg + (1 − bg)(1 − exp(−k·N)), which stays below 8-bit white while
-  // (1 − bg)·exp(−k·N) > 0.0045 (half a step of 255 through the sRGB slope at 1).
+  // N opaque white particles at one point: the centre's light is N·g (falloff 1 at the
+  // centre, linear white 1, g = R²/(R² + f²) the pixel filter's dimming of a radius of R px),
+  // so out = bg + (1 − bg)(1 − exp(−k·N·g)), which stays below 8-bit white while
+  // (1 − bg)·exp(−k·N·g) > 0.0045 (half a step of 255 through the sRGB slope at 1).
   const Vec3 o = pixel_centre_offset();
+  const float r_px = 0.5f * style_.diameter / cam_.metres_per_pixel(kH);
+  const float f = style_.pixel_filter_px;
+  const float g = r_px * r_px / (r_px * r_px + f * f);
   for (const Rgba8 bg : {BillboardStyle::kBackgroundNormal, BillboardStyle::kBackgroundPaused}) {
     style_.background = bg;
     const float bg_lin = srgb_to_linear(float(bg.r) / 255.0f);
-    const float k = style_.exposure;
+    const float k = style_.exposure * g;
     const int n_max = int(std::floor(std::log((1.0f - bg_lin) / 0.0045f) / k));
     ASSERT_GE(n_max, 8) << "the default exposure saturates after too few particles";
     int prev = bg.r;
@@ -551,15 +566,57 @@ TEST_F(Render3DTest, BillboardSizeIsInMetresWithPerspective) {
   EXPECT_NEAR(ratio, 4.0, 0.8) << near_area << " vs " << far_area << " pixels";
 }
 
-TEST_F(Render3DTest, DistantParticlesStayVisibleAtTheMinimumSize) {
+TEST_F(Render3DTest, TinyParticlesKeepTheirLightAtAnySubpixelPosition) {
+  // A particle 0.8 px across is widened by the 1.5 px pixel filter and dimmed to keep its light:
+  // it lights a few pixels, and the light it adds (in linear units, undoing the tone curve)
+  // is its own, π/3·R² for the falloff (1 − r²)² of radius R, wherever in a pixel it sits —
+  // it neither vanishes between pixel centres nor twinkles as it moves.
+  style_.background = Rgba8{0, 0, 0, 255};
+  const float mpp = cam_.metres_per_pixel(kH);
+  const float r_px = 0.4f;
+  style_.diameter = 2.0f * r_px * mpp;
+  style_.exposure = 1.0f;
+  std::vector<double> sums;
+  for (const float dx : {0.0f, 0.25f, 0.5f}) {
+    for (const float dy : {0.0f, 0.5f}) {
+      Cloud c;
+      c.add(pixel_centre_offset() + Vec3{dx * mpp, dy * mpp, 0.0f});
+      const Image img = render(c);
+      EXPECT_LE(img.changed_pixels(style_.background), 9);
+      double sum = 0.0;
+      for (int r = 0; r < kH; ++r) {
+        for (int col = 0; col < kW; ++col) {
+          sum += -std::log(1.0 - srgb_to_linear(float(img.at(col, r).g) / 255.0f));
+        }
+      }
+      sums.push_back(sum / style_.exposure);
+    }
+  }
+  const double want = kPi / 3.0 * r_px * r_px;
+  const auto [lo, hi] = std::minmax_element(sums.begin(), sums.end());
+  EXPECT_GT(*lo, 0.75 * want) << *lo << " .. " << *hi << " px², want " << want;
+  EXPECT_LT(*hi, 1.25 * want) << *lo << " .. " << *hi << " px², want " << want;
+  EXPECT_LT(*hi / *lo, 1.1) << *lo << " .. " << *hi;
+}
+
+TEST_F(Render3DTest, BillboardsLeaveTheFrameSmoothly) {
+  // Points are clipped by their centre; the guard band keeps a billboard whose centre has
+  // just left the frame visible along the edge.
   style_.background = BillboardStyle::kBackgroundPaused;
-  style_.diameter = 0.002f;  // 0.1 px at 2 m
-  Cloud c;
-  c.add(pixel_centre_offset());
-  style_.min_diameter_px = 2.0f;
-  const Image img = render(c);
-  EXPECT_GT(img.excess(48, 47, style_.background), 0);
-  EXPECT_LE(img.changed_pixels(style_.background), 9);
+  const float mpp = cam_.metres_per_pixel(kH);
+  const float half_w = 0.5f * kW * mpp;
+  int prev = 1 << 30;
+  for (const float out_px : {0.5f, 2.0f, 4.0f}) {
+    Cloud c;
+    c.add({half_w + out_px * mpp, 0.0f, 0.0f});
+    const int e = render(c).excess(kW - 1, kH / 2, style_.background);
+    EXPECT_GT(e, 0) << "centre " << out_px << " px outside the right edge";
+    EXPECT_LT(e, prev);
+    prev = e;
+  }
+  Cloud gone;
+  gone.add({half_w + 8.0f * mpp, 0.0f, 0.0f});  // beyond its own radius: nothing left
+  EXPECT_EQ(render(gone).changed_pixels(style_.background), 0);
 }
 
 TEST_F(Render3DTest, PaintConvergesToThePigmentColour) {
@@ -612,12 +669,7 @@ TEST_F(Render3DTest, FramesAreDeterministicAndOrderIndependentAtScale) {
   for (std::size_t i = c.x.size(); i-- > 0;) {
     r.add({c.x[i], c.y[i], c.z[i]}, Rgba8::unpack(c.rgba[i]), c.flags[i]);
   }
-  const Image b = render(r);
-  int worst = 0;
-  for (std::size_t i = 0; i < a.rgba.size(); ++i) {
-    worst = std::max(worst, std::abs(int(a.rgba[i]) - int(b.rgba[i])));
-  }
-  EXPECT_LE(worst, 1);
+  EXPECT_LE(max_diff(a, render(r)), 1);
   // The cloud fills the middle of the image.
   EXPECT_GT(a.excess(kW / 2, kH / 2, style_.background), 30);
 }
@@ -675,9 +727,9 @@ TEST_F(Render3DTest, ToolSpheresAreTranslucentTintedAndOutlined) {
   // Seen from inside, the sphere is still drawn.
   OrbitCamera inside = cam_;
   const render::ToolSphere big{{0.0f, 0.0f, 0.0f}, 3.0f, render::ToolSphere::kHandColor};
-  EXPECT_GT(render(Cloud{}.view(), inside, style_, std::span(&big, 1))
-                .excess(48, 47, style_.background),
-            10);
+  EXPECT_GT(
+      render(Cloud{}.view(), inside, style_, std::span(&big, 1)).excess(48, 47, style_.background),
+      10);
 }
 
 TEST_F(Render3DTest, BlowConeIsDrawnAsAWireframe) {
@@ -703,10 +755,10 @@ TEST_F(Render3DTest, BlowConeIsDrawnAsAWireframe) {
   };
   EXPECT_GT(max_excess_near({-0.1f, 0.0f, 0.0f}), 40);  // the axis
   const float r = cone.height * std::tan(cone.half_angle);
-  EXPECT_GT(max_excess_near({0.3f, r, 0.0f}), 40);        // top of the base circle
-  EXPECT_GT(max_excess_near({0.3f, -r, 0.0f}), 40);       // bottom of the base circle
-  EXPECT_EQ(img.excess(48, 10, style_.background), 0);    // above the cone: untouched
-  EXPECT_EQ(img.excess(5, 47, style_.background), 0);     // behind the apex: untouched
+  EXPECT_GT(max_excess_near({0.3f, r, 0.0f}), 40);      // top of the base circle
+  EXPECT_GT(max_excess_near({0.3f, -r, 0.0f}), 40);     // bottom of the base circle
+  EXPECT_EQ(img.excess(48, 10, style_.background), 0);  // above the cone: untouched
+  EXPECT_EQ(img.excess(5, 47, style_.background), 0);   // behind the apex: untouched
 }
 
 TEST_F(Render3DTest, ToolsDrawOverTheParticles) {

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <numbers>
 #include <string>
+#include <string_view>
 
 namespace flowsculpt::render {
 
@@ -19,6 +20,8 @@ namespace {
 
 /// Bytes per particle in the vertex buffer: x, y, z (float), rgba (u32), flags (u8).
 constexpr std::size_t kBytesPerParticle = 3 * sizeof(float) + sizeof(std::uint32_t) + 1;
+/// Particles per draw call on a software rasterizer (see draw()).
+constexpr std::size_t kSoftwareChunk = 8192;
 /// Sphere overlay mesh resolution.
 constexpr int kSphereSlices = 48;
 constexpr int kSphereStacks = 24;
@@ -26,9 +29,10 @@ constexpr int kSphereStacks = 24;
 constexpr int kConeSegments = 64;
 constexpr int kConeGenerators = 12;
 
-// One instanced quad per particle, straight from the SoA arrays. The quad lies in view space
-// parallel to the image plane, so its size in metres shrinks with distance like the sketch.
-// Inactive particles collapse to one point outside the clip volume (culled before raster).
+// One point sprite per particle, straight from the SoA arrays: its size follows the particle's
+// world-space diameter with perspective, widened by the pixel filter (EWA splatting) with the
+// weight scaled so that the particle's total light is kept. Inactive particles and those
+// behind the eye go to a point outside the clip volume, which is discarded before raster.
 constexpr const char* kParticleVs = R"(#version 330 core
 layout(location = 0) in float a_x;
 layout(location = 1) in float a_y;
@@ -36,52 +40,42 @@ layout(location = 2) in float a_z;
 layout(location = 3) in vec4 a_color;
 layout(location = 4) in uint a_flags;
 uniform mat4 u_view;
-uniform mat4 u_proj;
-uniform float u_radius;         // billboard radius [m]
-uniform float u_min_radius_px;  // smallest drawn radius [px]
-uniform float u_half_height_px; // framebuffer height / 2 [px]
+uniform mat4 u_proj;           // includes the guard band's shrink
+uniform float u_radius;        // billboard radius [m]
+uniform float u_px_per_m;      // pixels per metre at unit depth
+uniform float u_filter_px2;    // squared pixel filter radius [px^2]
+uniform float u_max_size_px;   // largest point size the implementation draws
 uniform uint u_active_mask;
-out vec2 v_local;
-flat out vec4 v_weighted;  // linear colour * weight, weight
+flat out vec4 v_weighted;      // linear colour * weight, weight
 vec3 srgb_to_linear(vec3 c) {
   return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), step(vec3(0.04045), c));
 }
 void main() {
-  const vec2 corners[4] = vec2[4](vec2(-1.0, -1.0), vec2(1.0, -1.0), vec2(-1.0, 1.0),
-                                  vec2(1.0, 1.0));
-  vec2 corner = corners[gl_VertexID];
-  v_local = corner;
-  if ((a_flags & u_active_mask) == 0u || a_color.a <= 0.0) {
+  vec4 pv = u_view * vec4(a_x, a_y, a_z, 1.0);
+  float depth = -pv.z;
+  if ((a_flags & u_active_mask) == 0u || a_color.a <= 0.0 || depth <= 0.0) {
     v_weighted = vec4(0.0);
+    gl_PointSize = 1.0;
     gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
     return;
   }
-  vec4 pv = u_view * vec4(a_x, a_y, a_z, 1.0);
-  float radius = u_radius;
-  float gain = 1.0;
-  float depth = -pv.z;
-  if (depth > 0.0) {
-    float px_per_m = u_proj[1][1] * u_half_height_px / depth;
-    float r_px = u_radius * px_per_m;
-    if (r_px < u_min_radius_px) {
-      gain = (r_px * r_px) / (u_min_radius_px * u_min_radius_px);
-      radius = u_min_radius_px / px_per_m;
-    }
-  }
-  pv.xy += corner * radius;
+  float r_px = u_radius * u_px_per_m / depth;
+  float r2 = r_px * r_px;
+  float eff2 = r2 + u_filter_px2;
+  gl_PointSize = min(2.0 * sqrt(eff2), u_max_size_px);
   gl_Position = u_proj * pv;
-  float w = a_color.a * gain;
+  float w = a_color.a * (r2 / eff2);
   v_weighted = vec4(srgb_to_linear(a_color.rgb) * w, w);
 }
 )";
 
 // Soft radial falloff (1 - r^2)^2: 1 at the centre, 0 with zero slope at the rim.
 constexpr const char* kParticleFs = R"(#version 330 core
-in vec2 v_local;
 flat in vec4 v_weighted;
 out vec4 o_color;
 void main() {
-  float r2 = dot(v_local, v_local);
+  vec2 local = 2.0 * gl_PointCoord - 1.0;
+  float r2 = dot(local, local);
   if (r2 >= 1.0) discard;
   float f = 1.0 - r2;
   o_color = v_weighted * (f * f);
@@ -99,6 +93,7 @@ void main() {
 // Tone mapping and compositing (see Compositing); output is sRGB-encoded and opaque.
 constexpr const char* kCompositeFs = R"(#version 330 core
 uniform sampler2D u_hdr;
+uniform int u_guard;        // guard band width of the summed buffer [px]
 uniform vec3 u_background;  // linear
 uniform float u_exposure;
 uniform float u_whitening;
@@ -109,7 +104,7 @@ vec3 linear_to_srgb(vec3 c) {
   return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
 }
 void main() {
-  vec4 acc = max(texelFetch(u_hdr, ivec2(gl_FragCoord.xy), 0), vec4(0.0));
+  vec4 acc = max(texelFetch(u_hdr, ivec2(gl_FragCoord.xy) + u_guard, 0), vec4(0.0));
   vec3 lin;
   if (u_mode == 0) {
     vec3 l = acc.rgb * u_exposure;
@@ -245,8 +240,7 @@ float srgb_to_linear(std::uint8_t v) {
 
 bool style_is_valid(const BillboardStyle& s) {
   return std::isfinite(s.diameter) && s.diameter > 0.0f && std::isfinite(s.exposure) &&
-         s.exposure > 0.0f && std::isfinite(s.min_diameter_px) && s.min_diameter_px >= 0.0f &&
-         std::isfinite(s.whitening);
+         s.exposure > 0.0f && std::isfinite(s.pixel_filter_px) && std::isfinite(s.whitening);
 }
 
 core::Vec3 normalized(core::Vec3 v) { return v * (1.0f / core::length(v)); }
@@ -310,10 +304,12 @@ core::Status BillboardRenderer::init() {
   p_u_view_ = glGetUniformLocation(particle_program_, "u_view");
   p_u_proj_ = glGetUniformLocation(particle_program_, "u_proj");
   p_u_radius_ = glGetUniformLocation(particle_program_, "u_radius");
-  p_u_min_radius_px_ = glGetUniformLocation(particle_program_, "u_min_radius_px");
-  p_u_half_height_px_ = glGetUniformLocation(particle_program_, "u_half_height_px");
+  p_u_px_per_m_ = glGetUniformLocation(particle_program_, "u_px_per_m");
+  p_u_filter_px2_ = glGetUniformLocation(particle_program_, "u_filter_px2");
+  p_u_max_size_px_ = glGetUniformLocation(particle_program_, "u_max_size_px");
   p_u_active_mask_ = glGetUniformLocation(particle_program_, "u_active_mask");
   c_u_hdr_ = glGetUniformLocation(composite_program_, "u_hdr");
+  c_u_guard_ = glGetUniformLocation(composite_program_, "u_guard");
   c_u_background_ = glGetUniformLocation(composite_program_, "u_background");
   c_u_exposure_ = glGetUniformLocation(composite_program_, "u_exposure");
   c_u_whitening_ = glGetUniformLocation(composite_program_, "u_whitening");
@@ -324,13 +320,19 @@ core::Status BillboardRenderer::init() {
   o_u_eye_ = glGetUniformLocation(overlay_program_, "u_eye");
   o_u_shaded_ = glGetUniformLocation(overlay_program_, "u_shaded");
 
-  // Particles: every attribute advances once per instance; the layout is set in upload().
+  std::array<GLfloat, 2> point_range{1.0f, 1.0f};
+  glGetFloatv(GL_POINT_SIZE_RANGE, point_range.data());
+  max_point_size_ = std::max(point_range[1], 1.0f);
+  const auto* gl_renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  const std::string_view name = gl_renderer != nullptr ? gl_renderer : "";
+  software_rasterizer_ = name.find("llvmpipe") != std::string_view::npos ||
+                         name.find("softpipe") != std::string_view::npos ||
+                         name.find("SwiftShader") != std::string_view::npos;
+
+  // Particles: one vertex each; the attribute layout is set in upload().
   glGenVertexArrays(1, &particle_vao_);
   glGenBuffers(1, &particle_vbo_);
-  glBindVertexArray(particle_vao_);
-  for (GLuint loc = 0; loc < 5; ++loc) {
-    glVertexAttribDivisor(loc, 1);
-  }
+
   glGenVertexArrays(1, &empty_vao_);
 
   // Unit sphere, counter-clockwise seen from outside.
@@ -361,8 +363,8 @@ core::Status BillboardRenderer::init() {
   glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(verts.size() * sizeof(float)), verts.data(),
                GL_STATIC_DRAW);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, sphere_ibo_);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(idx.size() * sizeof(std::uint32_t)),
-               idx.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(idx.size() * sizeof(std::uint32_t)), idx.data(),
+               GL_STATIC_DRAW);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
 
@@ -475,12 +477,15 @@ core::Status BillboardRenderer::draw(const core::ParticleView3D& particles,
                                     srgb_to_linear(bg.b)};
   const bool valid = style_is_valid(style);
   const bool any = valid && particles.count > 0;
-  core::Status st = ensure_hdr_target(fb_width, fb_height);
+  const int gw = fb_width + 2 * kGuardPx, gh = fb_height + 2 * kGuardPx;
+  core::Status st = ensure_hdr_target(gw, gh);
 
-  // 1. Sum the particles' light into the floating-point buffer.
+  // 1. Sum the particles' light into the floating-point buffer, which has a guard band of
+  // kGuardPx around the frame: points are clipped by their centre, so billboards whose centre
+  // lies just outside the frame still reach into it instead of popping out.
   if (st.ok()) {
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, hdr_fbo_);
-    glViewport(0, 0, fb_width, fb_height);
+    glViewport(0, 0, gw, gh);
     glDisable(GL_BLEND);
     glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
     glClear(GL_COLOR_BUFFER_BIT);
@@ -490,20 +495,36 @@ core::Status BillboardRenderer::draw(const core::ParticleView3D& particles,
                   particles.rgba != nullptr,
               "ParticleView3D with count > 0 needs x, y, z and rgba");
     upload(particles);
-    const float aspect = float(fb_width) / float(fb_height);
     const Mat4 view = camera.view();
-    const Mat4 proj = camera.projection(aspect);
+    const Mat4 proj = camera.projection(float(fb_width) / float(fb_height));
+    Mat4 guard;  // NDC of the frame → NDC of the larger guarded buffer
+    guard.at(0, 0) = float(fb_width) / float(gw);
+    guard.at(1, 1) = float(fb_height) / float(gh);
+    const Mat4 guarded_proj = guard * proj;
+    const float filter = std::clamp(style.pixel_filter_px, kMinPixelFilterPx, kMaxPixelFilterPx);
     glEnable(GL_BLEND);
     glBlendEquation(GL_FUNC_ADD);
     glBlendFunc(GL_ONE, GL_ONE);
+    glEnable(GL_PROGRAM_POINT_SIZE);
     glUseProgram(particle_program_);
     glUniformMatrix4fv(p_u_view_, 1, GL_FALSE, view.data());
-    glUniformMatrix4fv(p_u_proj_, 1, GL_FALSE, proj.data());
+    glUniformMatrix4fv(p_u_proj_, 1, GL_FALSE, guarded_proj.data());
     glUniform1f(p_u_radius_, 0.5f * style.diameter);
-    glUniform1f(p_u_min_radius_px_, 0.5f * style.min_diameter_px);
-    glUniform1f(p_u_half_height_px_, 0.5f * float(fb_height));
+    glUniform1f(p_u_px_per_m_, proj.at(1, 1) * 0.5f * float(fb_height));
+    glUniform1f(p_u_filter_px2_, filter * filter);
+    glUniform1f(p_u_max_size_px_, max_point_size_);
     glUniform1ui(p_u_active_mask_, particles.flags != nullptr ? particles.active_mask : 0xffu);
-    glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(particles.count));
+    // A software rasterizer bins a whole draw before its threads start shading; flushing every
+    // chunk lets them shade one chunk while the next one is binned, and keeps bins in cache.
+    const std::size_t n = particles.count;
+    const std::size_t chunk = software_rasterizer_ ? kSoftwareChunk : n;
+    for (std::size_t first = 0; first < n; first += chunk) {
+      glDrawArrays(GL_POINTS, GLint(first), GLsizei(std::min(chunk, n - first)));
+      if (software_rasterizer_) {
+        glFlush();
+      }
+    }
+    glDisable(GL_PROGRAM_POINT_SIZE);
   }
 
   // 2. Tone-map and composite onto the background, into the caller's framebuffer.
@@ -515,6 +536,7 @@ core::Status BillboardRenderer::draw(const core::ParticleView3D& particles,
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, hdr_tex_);
     glUniform1i(c_u_hdr_, 0);
+    glUniform1i(c_u_guard_, kGuardPx);
     glUniform3f(c_u_background_, bg_lin[0], bg_lin[1], bg_lin[2]);
     glUniform1f(c_u_exposure_, valid ? style.exposure : 1.0f);
     glUniform1f(c_u_whitening_, std::clamp(style.whitening, 0.0f, 1.0f));

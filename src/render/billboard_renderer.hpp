@@ -29,6 +29,10 @@ enum class Compositing : std::uint8_t {
   kPaint,
 };
 
+/// Range of BillboardStyle::pixel_filter_px [px].
+inline constexpr float kMinPixelFilterPx = 0.5f;
+inline constexpr float kMaxPixelFilterPx = 4.0f;
+
 /// Look of a frame: background, billboard size and the exposure of the tone mapping.
 struct BillboardStyle {
   /// Seed 001 §4.6: the background is light gray normally and dark gray in pause mode.
@@ -39,10 +43,15 @@ struct BillboardStyle {
   core::Rgba8 background = kBackgroundNormal;
   /// Billboard diameter [m], > 0: the footprint of one particle, shrinking with distance.
   float diameter = 0.01f;
-  /// Billboards are never drawn smaller than this diameter [px] (>= 0); a smaller one is
-  /// enlarged and dimmed by the area ratio, so distant strokes keep their total light and
-  /// neither flicker nor vanish between pixels.
-  float min_diameter_px = 1.5f;
+  /// Radius [px] of the pixel filter that every billboard is widened by, as in EWA splatting
+  /// (Zwicker et al. 2001, the screen-space low-pass filter): a billboard of projected radius
+  /// R [px] is drawn with radius sqrt(R² + f²) and its weight scaled by R²/(R² + f²), so its
+  /// total light is kept. A particle far smaller than a pixel then neither vanishes between
+  /// pixel centres nor twinkles as it moves: with f = 1.5 the light it puts into the pixels
+  /// varies by < 7 % with its sub-pixel position (f = 1: 20 %, f = 0.75: it can vanish),
+  /// while a billboard 10 px across grows by 4 %. Clamped to [kMinPixelFilterPx,
+  /// kMaxPixelFilterPx].
+  float pixel_filter_px = 1.5f;
   /// k of the tone mapping 1 − exp(−k·L) [1 per unit of summed light], > 0: a single opaque
   /// white particle's centre reaches 1 − exp(−k) of the way from background to white, and
   /// N white particles stacked at one point stay below 8-bit white while
@@ -64,38 +73,43 @@ struct ToolSphere {
   static constexpr core::Rgba8 kHandColor{255, 255, 255, 70};
   static constexpr core::Rgba8 kEraserColor{230, 40, 40, 90};
 
-  core::Vec3 center{};   ///< [m]
-  float radius = 0.1f;   ///< [m], > 0 (r_sphere of seed 001 eq. 2)
+  core::Vec3 center{};             ///< [m]
+  float radius = 0.1f;             ///< [m], > 0 (r_sphere of seed 001 eq. 2)
   core::Rgba8 color = kHandColor;  ///< sRGB, straight alpha: the alpha facing the camera
 };
 
-/// The blow cone overlay (seed 001 §4.5.2, the cone of eq. 3), drawn as a wireframe: base circle, a ring of
-/// generator lines from the apex and the axis.
+/// The blow cone overlay (seed 001 §4.5.2, the cone of eq. 3), drawn as a wireframe: base circle, a
+/// ring of generator lines from the apex and the axis.
 struct ToolCone {
   /// Half of the 60° opening angle of seed 001 §4.5.2 (α of eq. 3) [rad].
   static constexpr float kSeedHalfAngle = 0.5235988f;
   static constexpr core::Rgba8 kColor{120, 180, 255, 200};
 
-  core::Vec3 apex{};               ///< [m]
+  core::Vec3 apex{};                   ///< [m]
   core::Vec3 axis{0.0f, 0.0f, -1.0f};  ///< blowing direction, non-zero (need not be unit)
-  float height = 0.3f;             ///< h_cone of eq. 3 [m], > 0
-  float half_angle = kSeedHalfAngle;  ///< α of eq. 3 [rad], in (0, π/2)
-  core::Rgba8 color = kColor;      ///< sRGB, straight alpha
+  float height = 0.3f;                 ///< h_cone of eq. 3 [m], > 0
+  float half_angle = kSeedHalfAngle;   ///< α of eq. 3 [rad], in (0, π/2)
+  core::Rgba8 color = kColor;          ///< sRGB, straight alpha
 };
 
 /// Draws the 3D sketch (seed 001 §4.7).
 ///
-/// Each active particle becomes an instanced quad facing the camera (parallel to the image
-/// plane) of BillboardStyle::diameter, with the radial falloff w = (1 − r²)² (r: distance to
-/// the centre over the radius, 1 on the rim), weighted by its alpha. The weights times the
-/// linearized sRGB colours add up with glBlendFunc(GL_ONE, GL_ONE) in an RGBA16F buffer, with
-/// no depth test or write, so the result does not depend on particle order. A full-screen
-/// pass tone-maps that buffer (see Compositing), composites it onto the background and writes
-/// sRGB to the bound framebuffer.
+/// Each active particle becomes a camera-facing point sprite (a square parallel to the image
+/// plane) of BillboardStyle::diameter [m] in perspective, widened by the pixel filter, with
+/// the radial falloff w = (1 − r²)² (r: distance to the centre over the drawn radius, 1 on
+/// the rim), weighted by its alpha. The weights times the linearized sRGB colours add up with
+/// glBlendFunc(GL_ONE, GL_ONE) in an RGBA16F buffer, with no depth test or write, so the
+/// result does not depend on particle order. A full-screen pass tone-maps that buffer (see
+/// Compositing), composites it onto the background and writes sRGB to the bound framebuffer.
 ///
 /// Per frame the particle arrays go to the GPU as one orphaned buffer (5 copies, 17 bytes per
-/// particle) and are drawn with one instanced draw call; inactive particles are dropped in
-/// the vertex shader, so the engine's arrays are used as they are.
+/// particle) and are drawn with one GL_POINTS draw call (chunks of 8192 with a flush between
+/// them on a software rasterizer such as llvmpipe, which then shades while it bins); inactive
+/// particles are dropped in the vertex shader, so the engine's arrays are used as they are.
+///
+/// Limits: a billboard is at most GL_POINT_SIZE_RANGE's upper end across (255 px on
+/// llvmpipe; nearer ones are drawn at that size), and one more than 64 px across whose centre
+/// leaves the frame disappears at once where the driver clips points by their centre.
 ///
 /// Needs a current OpenGL 3.3 core context for init(), draw(), draw_tools() and destruction;
 /// not thread safe. Reuses its buffers, so steady-state drawing allocates nothing.
@@ -130,6 +144,10 @@ class BillboardRenderer {
   core::Status ensure_hdr_target(int width, int height);
   void upload(const core::ParticleView3D& particles);
 
+  /// Width of the summed buffer's border beyond the frame on each side [px]: billboards up to
+  /// 2·kGuardPx across leave the frame smoothly although points are clipped by their centre.
+  static constexpr int kGuardPx = 32;
+
   bool ready_ = false;
   unsigned particle_program_ = 0;
   unsigned composite_program_ = 0;
@@ -148,10 +166,12 @@ class BillboardRenderer {
   int hdr_height_ = 0;
   std::size_t capacity_ = 0;  ///< particles the vertex buffer's layout has room for
   int sphere_index_count_ = 0;
+  float max_point_size_ = 1.0f;       ///< GL_POINT_SIZE_RANGE's upper end [px]
+  bool software_rasterizer_ = false;  ///< llvmpipe and the like: draw in flushed chunks
   // Uniform locations.
-  int p_u_view_ = -1, p_u_proj_ = -1, p_u_radius_ = -1, p_u_min_radius_px_ = -1;
-  int p_u_half_height_px_ = -1, p_u_active_mask_ = -1;
-  int c_u_hdr_ = -1, c_u_background_ = -1, c_u_exposure_ = -1, c_u_whitening_ = -1;
+  int p_u_view_ = -1, p_u_proj_ = -1, p_u_radius_ = -1, p_u_px_per_m_ = -1;
+  int p_u_filter_px2_ = -1, p_u_max_size_px_ = -1, p_u_active_mask_ = -1;
+  int c_u_hdr_ = -1, c_u_guard_ = -1, c_u_background_ = -1, c_u_exposure_ = -1, c_u_whitening_ = -1;
   int c_u_mode_ = -1;
   int o_u_view_proj_ = -1, o_u_xform_ = -1, o_u_color_ = -1, o_u_eye_ = -1, o_u_shaded_ = -1;
   std::vector<float> line_scratch_;

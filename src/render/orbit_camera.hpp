@@ -62,12 +62,12 @@ struct OrbitCamera {
   static constexpr float kRadiansPerPixel = 0.004f;
 
   core::Vec3 target{0.0f, 0.0f, 0.0f};  ///< the point orbited around and at the image centre [m]
-  float yaw = 0.0f;        ///< azimuth about world +y [rad], any value (0: eye on +z)
-  float pitch = 0.0f;      ///< elevation of the eye above the target [rad], |pitch| <= kMaxPitch
-  float distance = 2.0f;   ///< eye to target [m], > 0
+  float yaw = 0.0f;                     ///< azimuth about world +y [rad], any value (0: eye on +z)
+  float pitch = 0.0f;        ///< elevation of the eye above the target [rad], |pitch| <= kMaxPitch
+  float distance = 2.0f;     ///< eye to target [m], > 0
   float fov_y = 0.8726646f;  ///< vertical field of view [rad] (50°), in (0, π)
-  float near_clip = 0.01f;  ///< near clip plane [m], > 0
-  float far_clip = 100.0f;  ///< far clip plane [m], > near_clip
+  float near_clip = 0.01f;   ///< near clip plane [m], > 0
+  float far_clip = 100.0f;   ///< far clip plane [m], > near_clip
 
   /// Eye position [m].
   core::Vec3 eye() const;
