@@ -21,7 +21,7 @@ namespace {
 /// Bytes per particle in the vertex buffer: x, y, z (float), rgba (u32), flags (u8).
 constexpr std::size_t kBytesPerParticle = 3 * sizeof(float) + sizeof(std::uint32_t) + 1;
 /// Particles per draw call on a software rasterizer (see draw()).
-constexpr std::size_t kSoftwareChunk = 8192;
+constexpr std::size_t kSoftwareChunk = 2048;
 /// Sphere overlay mesh resolution.
 constexpr int kSphereSlices = 48;
 constexpr int kSphereStacks = 24;
@@ -405,9 +405,9 @@ core::Status BillboardRenderer::ensure_hdr_target(int width, int height) {
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   glBindTexture(GL_TEXTURE_2D, 0);
-  glBindFramebuffer(GL_FRAMEBUFFER, hdr_fbo_);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, hdr_tex_, 0);
-  const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, hdr_fbo_);  // the caller's read binding stays
+  glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, hdr_tex_, 0);
+  const GLenum status = glCheckFramebufferStatus(GL_DRAW_FRAMEBUFFER);
   const GLenum err = glGetError();
   if (status != GL_FRAMEBUFFER_COMPLETE || err != GL_NO_ERROR) {
     hdr_width_ = hdr_height_ = 0;

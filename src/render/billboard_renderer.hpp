@@ -103,7 +103,7 @@ struct ToolCone {
 /// Compositing), composites it onto the background and writes sRGB to the bound framebuffer.
 ///
 /// Per frame the particle arrays go to the GPU as one orphaned buffer (5 copies, 17 bytes per
-/// particle) and are drawn with one GL_POINTS draw call (chunks of 8192 with a flush between
+/// particle) and are drawn with one GL_POINTS draw call (chunks of 2048 with a flush between
 /// them on a software rasterizer such as llvmpipe, which then shades while it bins); inactive
 /// particles are dropped in the vertex shader, so the engine's arrays are used as they are.
 ///
