@@ -53,16 +53,18 @@ struct BillboardStyle {
   /// kMaxPixelFilterPx].
   float pixel_filter_px = 1.5f;
   /// k of the tone mapping 1 − exp(−k·L) [1 per unit of summed light], > 0: a single opaque
-  /// white particle's centre reaches 1 − exp(−k) of the way from background to white, and
+  /// white particle's centre reaches 1 − exp(−k·g) of the way from background to white (g =
+  /// R²/(R² + f²) the pixel filter's dimming, ≈ 1 for billboards of several pixels), and
   /// N white particles stacked at one point stay below 8-bit white while
-  /// k·N < ln((1 − bg)/0.0045), bg the linear background (about 5.4/k on black, 4.6/k on
-  /// kBackgroundNormal).
+  /// k·g·N < ln((1 − bg)/0.0045), bg the linear background (about 5.4 on black, 4.6 on
+  /// kBackgroundNormal). Dense sketches want it lower; it is the studio's brightness slider.
   float exposure = 0.5f;
   /// Hue of dense light in kAdditive, 0..1. 0: the tone curve is applied to the brightest
   /// channel and the colour scaled along, so a dense red stroke stays red; 1: the curve is
   /// applied per channel and dense strokes of any colour burn out towards white (classic
   /// additive over-saturation). Ignored by kPaint.
   float whitening = 0.3f;
+  /// Light (seed 001 §4.7) or paint.
   Compositing compositing = Compositing::kAdditive;
 };
 
