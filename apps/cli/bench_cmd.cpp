@@ -121,6 +121,10 @@ int run_heart_bench(const std::vector<int>& sizes, const std::string& solver,
                 double(s.steps()) * s.count() / wall / 1e6,
                 100 * sph2d::fraction_inside(s, heart, s.kernel().h),
                 sph2d::raster_iou(s, heart, 0.005f));
+    const sph2d::PhaseTimes& ph = s.phase_times();
+    std::printf("%9s phases [s]: forces+control %.2f  pressure %.2f  density %.2f  sort %.2f"
+                "  integrate %.2f\n",
+                "", ph.forces, ph.pressure, ph.density, ph.sort, ph.integrate);
     std::fflush(stdout);
   }
   return 0;

@@ -6,6 +6,7 @@
 
 #include "core/hash.hpp"
 #include "core/polygon.hpp"
+#include "core/simd.hpp"
 #include "sph2d/kernel.hpp"
 
 namespace flowsculpt::sph2d {
@@ -60,6 +61,58 @@ void resample(const std::vector<Vec2>& line, float ds, bool closed, std::vector<
   }
 }
 
+/// What the control-field kernel reads: control particles sorted by the cells of `grid`
+/// (padded by 8 so full-width loads stay in bounds) and the fluid particles to evaluate.
+struct FieldCtx {
+  const core::UniformGrid* grid;
+  const float *sx, *sy, *stx, *sty, *salpha;
+  float support2, inv_h, sigma;
+  const float *x, *y;
+  const std::uint32_t* id;
+  const std::uint8_t* selected;  // by id
+  float *ax, *ay, *tx, *ty, *w;  // out, by id
+};
+
+using core::simd::f8;
+using core::simd::i8;
+namespace simd = core::simd;
+
+/// For fluid particles [begin, end): Σ_c α_c r̂_ic W(r_ic, h_c) (seed 000 eq. 2 without w/ρ_i),
+/// Σ_c W t_c and Σ_c W over the control particles in the 3 × 3 cells around each. 8 lanes,
+/// partial sums combined in lane order: identical on every ISA clone and thread count.
+__attribute__((target_clones("avx2", "default")))
+void control_field_simd(const FieldCtx& c, std::int64_t begin, std::int64_t end) {
+  const core::UniformGrid& g = *c.grid;
+  const i8 lanes = simd::lane_index();
+  const f8 support2 = simd::splat(c.support2), inv_h = simd::splat(c.inv_h);
+  for (std::int64_t i = begin; i < end; ++i) {
+    const std::uint32_t id = c.id[i];
+    if (!c.selected[id]) continue;
+    const float px = c.x[i], py = c.y[i];
+    const int gx = g.cell_x(px), gy = g.cell_y(py);
+    f8 ax{}, ay{}, tx{}, ty{}, ws{};
+    for (int row = gy - 1; row <= gy + 1; ++row) {
+      const std::uint32_t b = g.cell_begin(row * g.cols() + gx - 1);
+      const std::uint32_t e = g.cell_begin(row * g.cols() + gx + 2);
+      for (std::uint32_t k = b; k < e; k += 8) {
+        const f8 dx = simd::load(c.sx + k) - px, dy = simd::load(c.sy + k) - py;
+        const f8 r2 = dx * dx + dy * dy;
+        const i8 in = ((std::int32_t(k) + lanes) < std::int32_t(e)) & (r2 < support2) & (r2 > 0.0f);
+        const f8 r = simd::sqrt(r2), q = r * inv_h, t = 2.0f - q;
+        const f8 wk = simd::keep(
+            in, c.sigma * (q < 1.0f ? 1.0f - 1.5f * q * q + 0.75f * q * q * q : 0.25f * t * t * t));
+        const f8 s = simd::keep(in, simd::load(c.salpha + k) * wk / r);
+        ax += s * dx, ay += s * dy;
+        tx += wk * simd::load(c.stx + k), ty += wk * simd::load(c.sty + k);
+        ws += wk;
+      }
+    }
+    c.ax[id] = simd::sum(ax), c.ay[id] = simd::sum(ay);
+    c.tx[id] = simd::sum(tx), c.ty[id] = simd::sum(ty);
+    c.w[id] = simd::sum(ws);
+  }
+}
+
 }  // namespace
 
 core::Status validate(const ShapeParams& p) {
@@ -72,6 +125,7 @@ core::Status validate(const ShapeParams& p) {
   if (auto s = check_range("control_damping", p.control_damping, 0.01f, 10.0f); !s) return s;
   if (auto s = check_range("flow_gain", p.flow_gain, 0.0f, 10.0f); !s) return s;
   if (auto s = check_range("flow_response", p.flow_response, 0.01f, 10.0f); !s) return s;
+  if (auto s = check_range("control_refresh", p.control_refresh, 0.0f, 0.5f); !s) return s;
   return {};
 }
 
@@ -97,13 +151,13 @@ core::Status set_param(ShapeParams& params, Physics& physics, const std::string&
                  : name == "control_damping" ? &p.control_damping
                  : name == "flow_gain"       ? &p.flow_gain
                  : name == "flow_response"   ? &p.flow_response
+                 : name == "control_refresh" ? &p.control_refresh
                                              : nullptr;
   if (!field) {
     return core::Error{"unknown parameter \"" + name +
                        "\" (expected attraction, control_spacing, control_radius, scale_rate, "
-                       "scale_min, scale_max, control_damping, flow_gain, flow_response, viscosity, "
-                       "gravity_x, "
-                       "gravity_y)"};
+                       "scale_min, scale_max, control_damping, flow_gain, flow_response, control_refresh, "
+                       "viscosity, gravity_x, gravity_y)"};
   }
   *field = value;
   if (auto s = validate(p); !s) return s;
@@ -125,6 +179,7 @@ ShapeEngine::ShapeEngine(const SceneDesc& scene, SolverOptions options, ShapePar
   fluid_selected_.assign(solver_.count(), 1);
   install_forces();
   initial_ = solver_;
+  last_call_ = solver_.time();
 }
 
 void ShapeEngine::install_forces() {
@@ -154,6 +209,7 @@ float ShapeEngine::scale() const {
 ControlView ShapeEngine::controls() const { return {cx_, cy_, csel_, cset_, alpha_}; }
 
 core::Status ShapeEngine::apply(const Command& c) {
+  field_valid_ = false;  // any command may change what the control field sums
   switch (c.kind) {
     case CommandKind::kStrokeBegin:
       if (c.target != CommandTarget::kControl && c.target != CommandTarget::kLasso)
@@ -267,6 +323,7 @@ core::Status ShapeEngine::apply(const Command& c) {
       scale_hold_ = 1.0f;
       viscosity_max_ = -1.0f;
       hand_t_ = 0.0;
+      last_call_ = solver_.time(), fluid_travel_ = 0.0f;
       return {};
     }
     case CommandKind::kSetParam:
@@ -364,57 +421,30 @@ void ShapeEngine::update_controls() {
 
 void ShapeEngine::control_forces(const ForceContext& f) {
   const std::size_t nc = cx_.size();
-  if (nc == 0 || (!attract_ && flow_speed_ <= 0.0f)) return;
+  if (nc == 0 || (!attract_ && flow_speed_ <= 0.0f)) {
+    field_valid_ = false;
+    return;
+  }
   update_controls();
 
-  // Sort the control particles by cell of a grid with cell = support 2h_c.
-  const float hc = control_radius(), support = 2.0f * hc, support2 = support * support;
-  const CubicSpline2D wc(hc);
-  const Box2 box = scene_.container;
-  if (support != cgrid_cell_) {  // reconfigure (and reallocate) only when the radius changes
-    cgrid_.configure(
-        {{box.lo.x - support, box.lo.y - support}, {box.hi.x + support, box.hi.y + support}},
-        support);
-    cgrid_cell_ = support;
-  }
-  cgrid_.sort(cx_.data(), cy_.data(), std::uint32_t(nc), keys_);
-  const auto order = cgrid_.order();
-  sx_.resize(nc), sy_.resize(nc), stx_.resize(nc), sty_.resize(nc), salpha_.resize(nc);
-  for (std::size_t k = 0; k < nc; ++k) {
-    const std::uint32_t o = order[k];
-    sx_[k] = cx_[o], sy_[k] = cy_[o], stx_[k] = tx_[o], sty_[k] = ty_[o];
-  }
-
-  // Seed 000 eq. 3: α_c = 1 − min(1, Σ_i V_i W(r_c − r_i, h)), V_i = m/ρ_i, over all fluid,
-  // with the fluid's own kernel h: α_c is 0 once fluid covers the control particle.
-  const core::UniformGrid& g = *f.grid;
-  const CubicSpline2D& wf = solver_.kernel();
-  const float fluid_support2 = wf.support() * wf.support();
-  const int reach = 1;
-  const std::int64_t snc = std::int64_t(nc);
-#pragma omp parallel for schedule(static)
-  for (std::int64_t k = 0; k < snc; ++k) {
-    const float px = sx_[k], py = sy_[k];
-    const int gx = g.cell_x(px), gy = g.cell_y(py);
-    const int x0 = std::max(0, gx - reach), x1 = std::min(g.cols() - 1, gx + reach);
-    const int y0 = std::max(0, gy - reach), y1 = std::min(g.rows() - 1, gy + reach);
-    float cover = 0.0f;
-    for (int row = y0; row <= y1; ++row) {
-      const std::uint32_t b = g.cell_begin(row * g.cols() + x0);
-      const std::uint32_t e = g.cell_begin(row * g.cols() + x1 + 1);
-      for (std::uint32_t i = b; i < e; ++i) {
-        const float dx = px - f.x[i], dy = py - f.y[i], r2 = dx * dx + dy * dy;
-        if (r2 < fluid_support2) cover += f.particle_mass / f.density[i] * wf.W(std::sqrt(r2));
-      }
+  // Re-evaluate the field once fluid or control particles may have moved control_refresh · h_c.
+  fluid_travel_ += solver_.max_speed() * float(f.time - last_call_);
+  last_call_ = f.time;
+  float control_travel = 0.0f;
+  if (field_valid_) {
+    for (std::size_t k = 0; k < nc; ++k) {
+      const float dx = cx_[k] - field_cx_[k], dy = cy_[k] - field_cy_[k];
+      control_travel = std::max(control_travel, dx * dx + dy * dy);
     }
-    salpha_[k] = 1.0f - std::min(1.0f, cover);
+    control_travel = std::sqrt(control_travel);
   }
-  for (std::size_t k = 0; k < nc; ++k) alpha_[order[k]] = salpha_[k];
+  if (!field_valid_ || fluid_travel_ + control_travel > params_.control_refresh * control_radius())
+    evaluate_control_field(f);
 
   // Seed 000 eq. 2 on each selected fluid particle, as an acceleration (F / ρ_i):
-  //   a_i = (w/ρ_i) Σ_c α_c (r_c − r_i)/|r_c − r_i| W(r_c − r_i, h_c),  w = ρ0 A Δc².
-  // Flow (§4.2): the W-weighted trajectory direction t̄ near i; the velocity along it relaxes
-  // to flow_gain × hand speed with the response time flow_response.
+  //   a_i = (w/ρ_i) Σ_c α_c (r_c − r_i)/|r_c − r_i| W(r_c − r_i, h_c),  w = ρ0 A Δc²,
+  // the sum taken from the field. Flow (§4.2): the W-weighted trajectory direction t̄ near i;
+  // the velocity along it relaxes to flow_gain × hand speed with the response time flow_response.
   const float ds = control_spacing();
   const float w = attract_ ? solver_.physics().rest_density * params_.attraction * ds * ds : 0.0f;
   const float flow = flow_speed_ * params_.flow_gain;
@@ -423,27 +453,13 @@ void ShapeEngine::control_forces(const ForceContext& f) {
   const std::int64_t n = f.count;
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i) {
-    if (!fluid_selected_[f.id[i]]) continue;
-    const float px = f.x[i], py = f.y[i];
-    const int gx = cgrid_.cell_x(px), gy = cgrid_.cell_y(py);
-    float ax = 0, ay = 0, fx = 0, fy = 0, wsum = 0;
-    for (int row = gy - 1; row <= gy + 1; ++row) {
-      const std::uint32_t b = cgrid_.cell_begin(row * cgrid_.cols() + gx - 1);
-      const std::uint32_t e = cgrid_.cell_begin(row * cgrid_.cols() + gx + 2);
-      for (std::uint32_t k = b; k < e; ++k) {
-        const float dx = sx_[k] - px, dy = sy_[k] - py, r2 = dx * dx + dy * dy;
-        if (r2 >= support2 || r2 <= 0.0f) continue;
-        const float r = std::sqrt(r2), wk = wc.W(r);
-        const float s = salpha_[k] * wk / r;
-        ax += s * dx, ay += s * dy;
-        fx += wk * stx_[k], fy += wk * sty_[k];
-        wsum += wk;
-      }
-    }
-    float out_x = w / f.density[i] * ax, out_y = w / f.density[i] * ay;
+    const std::uint32_t id = f.id[i];
+    if (!fluid_selected_[id]) continue;
+    float out_x = w / f.density[i] * field_ax_[id], out_y = w / f.density[i] * field_ay_[id];
     // Drag among the control particles (Σ W Δc² ≈ 1 inside them): attracted fluid settles.
     // (Coupling to the control particles' own velocities while scaling was tried and drove
     // an incompressible fluid to converge and then spray; resting drag does not.)
+    const float wsum = field_w_[id];
     float dvx = 0, dvy = 0;
     if (inv_damp > 0.0f && wsum > 0.0f) {
       const float weight = std::min(1.0f, wsum * ds * ds) * inv_damp;
@@ -452,7 +468,8 @@ void ShapeEngine::control_forces(const ForceContext& f) {
     }
     if (flow > 0.0f) {
       // Σ W Δc² is about 1 inside a band of control particles: the weight of the flow there.
-      const float tx = fx * ds * ds, ty = fy * ds * ds, tl = std::sqrt(tx * tx + ty * ty);
+      const float tx = field_tx_[id] * ds * ds, ty = field_ty_[id] * ds * ds;
+      const float tl = std::sqrt(tx * tx + ty * ty);
       if (tl > 1e-3f) {
         const float ux = tx / tl, uy = ty / tl, weight = std::min(1.0f, tl);
         const float along = f.vx[i] * ux + f.vy[i] * uy;
@@ -466,6 +483,69 @@ void ShapeEngine::control_forces(const ForceContext& f) {
     f.ax[i] += out_x;
     f.ay[i] += out_y;
   }
+}
+
+void ShapeEngine::evaluate_control_field(const ForceContext& f) {
+  const std::size_t nc = cx_.size();
+  field_valid_ = true;
+  field_time_ = f.time;
+  fluid_travel_ = 0.0f;
+  field_cx_ = cx_, field_cy_ = cy_;
+
+  // Sort the control particles by cell of a grid with cell = support 2h_c.
+  const float hc = control_radius(), support = 2.0f * hc;
+  const Box2 box = scene_.container;
+  if (support != cgrid_cell_) {  // reconfigure (and reallocate) only when the radius changes
+    cgrid_.configure(
+        {{box.lo.x - support, box.lo.y - support}, {box.hi.x + support, box.hi.y + support}},
+        support);
+    cgrid_cell_ = support;
+  }
+  cgrid_.sort(cx_.data(), cy_.data(), std::uint32_t(nc), keys_);
+  const auto order = cgrid_.order();
+  for (auto* v : {&sx_, &sy_, &stx_, &sty_, &salpha_}) v->assign(nc + 8, 0.0f);
+  for (std::size_t k = 0; k < nc; ++k) {
+    const std::uint32_t o = order[k];
+    sx_[k] = cx_[o], sy_[k] = cy_[o], stx_[k] = tx_[o], sty_[k] = ty_[o];
+  }
+
+  // Seed 000 eq. 3: α_c = 1 − min(1, Σ_i V_i W(r_c − r_i, h)), V_i = m/ρ_i, over all fluid,
+  // with the fluid's own kernel h: α_c is 0 once fluid covers the control particle.
+  const core::UniformGrid& g = *f.grid;
+  const CubicSpline2D& wf = solver_.kernel();
+  const float fluid_support2 = wf.support() * wf.support();
+  const std::int64_t snc = std::int64_t(nc);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < snc; ++k) {
+    const float px = sx_[k], py = sy_[k];
+    const int gx = g.cell_x(px), gy = g.cell_y(py);
+    const int x0 = std::max(0, gx - 1), x1 = std::min(g.cols() - 1, gx + 1);
+    const int y0 = std::max(0, gy - 1), y1 = std::min(g.rows() - 1, gy + 1);
+    float cover = 0.0f;
+    for (int row = y0; row <= y1; ++row) {
+      const std::uint32_t b = g.cell_begin(row * g.cols() + x0);
+      const std::uint32_t e = g.cell_begin(row * g.cols() + x1 + 1);
+      for (std::uint32_t i = b; i < e; ++i) {
+        const float dx = px - f.x[i], dy = py - f.y[i], r2 = dx * dx + dy * dy;
+        if (r2 < fluid_support2) cover += f.particle_mass / f.density[i] * wf.W(std::sqrt(r2));
+      }
+    }
+    salpha_[k] = 1.0f - std::min(1.0f, cover);
+  }
+  for (std::size_t k = 0; k < nc; ++k) alpha_[order[k]] = salpha_[k];
+
+  const std::size_t n = f.count;
+  for (auto* v : {&field_ax_, &field_ay_, &field_tx_, &field_ty_, &field_w_}) v->resize(n);
+  const CubicSpline2D wc(hc);
+  const FieldCtx ctx{&cgrid_,           sx_.data(),        sy_.data(),        stx_.data(),
+                     sty_.data(),       salpha_.data(),    support * support, 1.0f / hc,
+                     wc.sigma,          f.x,               f.y,               f.id,
+                     fluid_selected_.data(), field_ax_.data(), field_ay_.data(),
+                     field_tx_.data(),  field_ty_.data(),  field_w_.data()};
+  const std::int64_t block = 256, blocks = (std::int64_t(n) + block - 1) / block;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t b = 0; b < blocks; ++b)
+    control_field_simd(ctx, b * block, std::min<std::int64_t>(std::int64_t(n), (b + 1) * block));
 }
 
 void ShapeEngine::advance_to(double t_end) {
@@ -491,9 +571,10 @@ std::uint64_t ShapeEngine::state_hash() const {
   h.value(scale_hold_);
   h.value(viscosity_max_);
   h.value(solver_.physics().viscosity);
-  const float p[9] = {params_.attraction, params_.control_spacing, params_.control_radius,
-                      params_.scale_rate, params_.scale_min,       params_.scale_max,
-                      params_.flow_gain,  params_.flow_response,   params_.control_damping};
+  const float p[10] = {params_.attraction,     params_.control_spacing, params_.control_radius,
+                       params_.scale_rate,     params_.scale_min,       params_.scale_max,
+                       params_.flow_gain,      params_.flow_response,   params_.control_damping,
+                       params_.control_refresh};
   h.span(std::span<const float>(p));
   return h.digest();
 }

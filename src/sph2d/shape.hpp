@@ -45,6 +45,12 @@ struct ShapeParams {
   float flow_gain = 1.0f;
   /// … with this response time [s], 0.01..10.
   float flow_response = 0.1f;
+  /// The control field (the sums of eq. 2 and the flow direction at each fluid particle, and α
+  /// of eq. 3) varies over h_c, ten smoothing lengths of the fluid or more. It is re-evaluated
+  /// once fluid or control particles may have moved this fraction of h_c since the last
+  /// evaluation (and after every command); in between each step reuses it with the current
+  /// density and velocity. 0 evaluates every step. 0..0.5.
+  float control_refresh = 0.05f;
 };
 
 /// Checks every field; the error names it ("scale_min: must be in [0.05, 1], got 2").
@@ -131,6 +137,15 @@ class ShapeEngine {
   float cgrid_cell_ = 0.0f;  // the cell size cgrid_ is configured for
   std::vector<float> sx_, sy_, stx_, sty_, salpha_;  // control particles sorted by cell
   std::vector<std::uint32_t> keys_;
+  // The control field at each fluid particle (by id), valid while field_valid_: Σ α W r̂
+  // (eq. 2 without w/ρ), Σ W t (flow direction) and Σ W; see ShapeParams::control_refresh.
+  std::vector<float> field_ax_, field_ay_, field_tx_, field_ty_, field_w_;
+  std::vector<float> field_cx_, field_cy_;  // control positions when the field was evaluated
+  bool field_valid_ = false;
+  double field_time_ = 0.0;   // when the field was evaluated
+  double last_call_ = 0.0;    // time of the last force evaluation
+  float fluid_travel_ = 0.0f; // bound on the fluid's displacement since then [m]
+  void evaluate_control_field(const ForceContext& c);
 
   std::vector<Vec2> stroke_;
   core::CommandTarget stroke_target_ = core::CommandTarget::kNone;

@@ -129,6 +129,8 @@ class Solver {
   const CubicSpline2D& kernel() const { return kernel_; }
   float particle_mass() const { return mass_; }
   float sound_speed() const { return c_; }
+  /// Largest particle speed after the last step [m/s].
+  float max_speed() const { return max_speed_; }
   float spacing() const { return scene_.spacing; }
   const PhaseTimes& phase_times() const { return times_; }
   const SolverIterations& iterations() const { return iterations_; }
