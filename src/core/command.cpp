@@ -16,6 +16,15 @@ std::string_view to_string(CommandKind kind) {
     case CommandKind::kTouch: return "touch";
     case CommandKind::kReset: return "reset";
     case CommandKind::kSetParam: return "set";
+    case CommandKind::kBrushBegin: return "brush_begin";
+    case CommandKind::kBrushExtend: return "brush_extend";
+    case CommandKind::kBrushEnd: return "brush_end";
+    case CommandKind::kHand: return "hand";
+    case CommandKind::kBlow: return "blow";
+    case CommandKind::kErase: return "erase";
+    case CommandKind::kFreeze: return "freeze";
+    case CommandKind::kPause: return "pause";
+    case CommandKind::kPreset: return "preset";
   }
   return "?";
 }

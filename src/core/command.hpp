@@ -33,6 +33,18 @@ enum class CommandKind : std::uint8_t {
   kTouch,         ///< `on`: the hand outline `points` [m] collides with the fluid; repeated to move it (§4.6)
   kReset,         ///< back to the initial condition, bit for bit (Table 1, command 2)
   kSetParam,      ///< parameter `name` = `value` (see docs/command-stream.md for the names)
+
+  // The 3D sketch of seed 001 (§4.2–§4.6). Positions and directions are `position`,
+  // `direction` [m]; the brush's modulation sources (§4.4) are `joystick` and `pressure`.
+  kBrushBegin,   ///< a brush stroke starts with the tip at `position`, pointing along `direction`
+  kBrushExtend,  ///< the next tip sample of the open stroke (same fields)
+  kBrushEnd,     ///< the open stroke ends
+  kHand,         ///< `on`: the hand sphere at `position` pushes particles (eq. 2); repeated to move it
+  kBlow,         ///< `value` = blow level ≥ 0 (0 stops): the cone from apex `position` along `direction` (eq. 3)
+  kErase,        ///< `on`: the eraser sphere at `position` removes what it touches (§4.5.3); repeated to move it
+  kFreeze,       ///< `on`: every existing particle freezes (§4.6); off: all thaw
+  kPause,        ///< `on`: diffusion and interaction pause; drawing and erasing still work (§4.6)
+  kPreset,       ///< load the preset `name` (presets/<name>.json): brush, fluid and tool settings
 };
 
 /// What a stroke draws or a selection picks.
@@ -51,7 +63,11 @@ struct Command {
   float value = 0.0f;
   Vec2 point{};
   std::vector<Vec2> points;  ///< kTouch: the hand outline polygon (≥ 3 vertices when on)
-  std::string name;          ///< kSetParam: the parameter's name
+  std::string name;          ///< kSetParam: the parameter's name; kPreset: the preset's name
+  Vec3 position{};           ///< 3D kinds: brush tip, hand, eraser centre or cone apex [m]
+  Vec3 direction{};          ///< kBrush*: pointing direction; kBlow: cone axis (any length > 0)
+  Vec2 joystick{};           ///< kBrush*: modulation sources joystick X, Y in [−1, 1] (§4.4)
+  float pressure = 0.0f;     ///< kBrush*: pen pressure in [0, 1] (§4.4)
 
   bool operator==(const Command&) const = default;
 };

@@ -328,6 +328,16 @@ core::Status ShapeEngine::apply(const Command& c) {
     }
     case CommandKind::kSetParam:
       return set_param(params_, solver_.physics(), c.name, c.value);
+    case CommandKind::kBrushBegin:
+    case CommandKind::kBrushExtend:
+    case CommandKind::kBrushEnd:
+    case CommandKind::kHand:
+    case CommandKind::kBlow:
+    case CommandKind::kErase:
+    case CommandKind::kFreeze:
+    case CommandKind::kPause:
+    case CommandKind::kPreset:
+      return command_error(c, "a 3D sketch command (seed 001); this is a 2D liquid scene");
   }
   return command_error(c, "unknown command");
 }
