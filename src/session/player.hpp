@@ -1,13 +1,17 @@
 #pragma once
-/// Plays a Command stream into a ShapeEngine: each Command is applied at its own simulated
-/// time, the engine being advanced exactly to that time first. A scripted demo, a recorded
+/// Plays a Command stream into an engine — the 2D ShapeEngine (seed 000) or the 3D Sketch
+/// (seed 001): each Command is applied at its own simulated time, the engine being advanced
+/// to that time first. A scripted demo, a recorded
 /// session and a replay all go through here, so replaying a stream reproduces the run bit for
 /// bit (the engine's state_hash() is equal).
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "core/command.hpp"
+#include "core/error.hpp"
+#include "sketch3d/sketch.hpp"
 #include "sph2d/shape.hpp"
 
 namespace flowsculpt::session {
@@ -16,6 +20,7 @@ class Player {
  public:
   /// `source` names the stream in messages (its file name).
   Player(sph2d::ShapeEngine& engine, std::vector<core::Command> commands, std::string source);
+  Player(sketch3d::Sketch& sketch, std::vector<core::Command> commands, std::string source);
 
   /// Advances the engine to t_end [s], applying every command with t ≤ t_end at its time.
   /// A command that does not apply in the engine's state (e.g. select before any lasso) is
@@ -29,7 +34,9 @@ class Player {
   const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
-  sph2d::ShapeEngine& engine_;
+  std::function<core::Status(const core::Command&)> apply_;
+  std::function<void(double)> advance_;
+  std::function<double()> time_;
   std::vector<core::Command> commands_;
   std::string source_;
   std::size_t next_ = 0;

@@ -1,0 +1,221 @@
+#include "sketch3d/sketch.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/hash.hpp"
+
+namespace flowsculpt::sketch3d {
+
+namespace {
+
+using core::Command;
+using core::CommandKind;
+
+/// The curl-noise speed [m/s] at diffusion speed 1 (FluidSettings::diffusion_speed scales it).
+constexpr float kBaseNoiseSpeed = 0.1f;
+
+core::Error refused(const Command& c, const std::string& why) {
+  return core::Error{std::string(core::to_string(c.kind)) + ": " + why};
+}
+
+TipSample tip_of(const Command& c) {
+  TipSample s;
+  s.time = c.t;
+  s.position = c.position;
+  s.direction = c.direction;
+  s.joystick_x = c.joystick.x;
+  s.joystick_y = c.joystick.y;
+  s.pressure = c.pressure;
+  return s;
+}
+
+/// The engine parameters with the preset's fluid settings (seed 001 §4.3) applied.
+EngineParams with_fluid(EngineParams e, const FluidSettings& f) {
+  e.noise.persistence = f.turbulence;   // "turbulence" is p of eq. 1
+  e.noise.scale = f.vorticity;          // "vorticity" is L of eq. 1
+  e.noise.speed = kBaseNoiseSpeed * f.diffusion_speed;
+  e.settling = f.settling;
+  e.diffusion_time = f.diffusion_time;
+  return e;
+}
+
+}  // namespace
+
+core::Result<Sketch> Sketch::create(const EngineParams& engine, const Preset& preset,
+                                    std::uint64_t seed, float step) {
+  if (!(step > 0.0f && step <= 0.1f)) return core::Error{"step: must be in (0, 0.1] s"};
+  if (auto s = validate(preset); !s) return s.error();
+  auto e = SketchEngine::create(with_fluid(engine, preset.fluid));
+  if (!e) return e.error();
+  return Sketch(std::move(e.value()), preset, seed, step);
+}
+
+Sketch::Sketch(SketchEngine engine, Preset preset, std::uint64_t seed, float step)
+    : engine_(std::move(engine)), settings_(std::move(preset)), brush_(settings_.brush, seed),
+      step_(step) {}
+
+core::Status Sketch::use_settings(const Preset& preset) {
+  if (auto s = validate(preset); !s) return s;
+  if (auto s = engine_.set_params(with_fluid(engine_.params(), preset.fluid)); !s) return s;
+  settings_ = preset;
+  brush_.set_settings(settings_.brush);
+  return {};
+}
+
+core::Status Sketch::set_param(const std::string& name, float value) {
+  Preset p = settings_;
+  if (name == "fluid_settling") {
+    if (!(value == 0.0f || value == 1.0f)) return core::Error{"fluid_settling: must be 0 or 1"};
+    p.fluid.settling = value == 1.0f;
+    return use_settings(p);
+  }
+  for (const FloatParam& fp : float_params()) {
+    std::string key = std::string(fp.section) + "_" + std::string(fp.key);
+    if (key != name) continue;
+    fp.ref(p) = value;
+    if (auto s = validate(p); !s) return s;
+    return use_settings(p);
+  }
+  std::string names;
+  for (const FloatParam& fp : float_params())
+    names += std::string(names.empty() ? "" : ", ") + std::string(fp.section) + "_" +
+             std::string(fp.key);
+  return core::Error{"unknown parameter \"" + name + "\" (expected " + names +
+                     ", fluid_settling)"};
+}
+
+core::Status Sketch::add_emitted() {
+  if (emitted_.empty()) return {};
+  auto s = engine_.add(emitted_);
+  emitted_.clear();
+  return s;
+}
+
+core::Status Sketch::apply(const Command& c) {
+  switch (c.kind) {
+    case CommandKind::kBrushBegin: {
+      const TipSample tip = tip_of(c);
+      last_sources_ = {tip.joystick_x, tip.joystick_y, 0.0f, tip.pressure};
+      brush_.begin_stroke(tip, emitted_);
+      if (auto s = add_emitted(); !s) return refused(c, s.error().message);
+      return {};
+    }
+    case CommandKind::kBrushExtend: {
+      if (!brush_.in_stroke()) return refused(c, "no brush stroke open (brush_begin first)");
+      const TipSample tip = tip_of(c);
+      last_sources_ = {tip.joystick_x, tip.joystick_y, 0.0f, tip.pressure};
+      brush_.add_sample(tip, emitted_);
+      if (auto s = add_emitted(); !s) return refused(c, s.error().message);
+      return {};
+    }
+    case CommandKind::kBrushEnd:
+      if (!brush_.in_stroke()) return refused(c, "no brush stroke open");
+      brush_.end_stroke(emitted_);
+      if (auto s = add_emitted(); !s) return refused(c, s.error().message);
+      return {};
+    case CommandKind::kHand:
+      if (c.on && !hand_on_) hand_prev_ = c.position;  // appearing is not a push
+      hand_on_ = c.on;
+      hand_at_ = c.position;
+      return {};
+    case CommandKind::kErase:
+      eraser_on_ = c.on;
+      eraser_at_ = c.position;
+      if (c.on) engine_.erase(eraser_at_, settings_.tools.eraser_radius);
+      return {};
+    case CommandKind::kBlow:
+      if (!(c.value >= 0.0f) || !std::isfinite(c.value)) return refused(c, "level must be >= 0");
+      if (c.value > 0.0f && !(core::length(c.direction) > 0.0f))
+        return refused(c, "the cone axis (dir) must not be zero");
+      blow_level_ = c.value;
+      blow_apex_ = c.position;
+      if (c.value > 0.0f) blow_axis_ = c.direction;
+      return {};
+    case CommandKind::kFreeze:
+      if (c.on) engine_.freeze();
+      else engine_.unfreeze();
+      return {};
+    case CommandKind::kPause:
+      engine_.set_paused(c.on);
+      return {};
+    case CommandKind::kPreset: {
+      if (!loader_) return refused(c, "no preset folder to load \"" + c.name + "\" from");
+      auto p = loader_(c.name);
+      if (!p) return refused(c, p.error().message);
+      if (auto s = use_settings(p.value()); !s) return refused(c, s.error().message);
+      return {};
+    }
+    case CommandKind::kSetParam:
+      if (auto s = set_param(c.name, c.value); !s) return refused(c, s.error().message);
+      return {};
+    case CommandKind::kStrokeBegin:
+    case CommandKind::kStrokeExtend:
+    case CommandKind::kStrokeEnd:
+    case CommandKind::kAttract:
+    case CommandKind::kFlow:
+    case CommandKind::kSelect:
+    case CommandKind::kScale:
+    case CommandKind::kViscosityBegin:
+    case CommandKind::kViscosity:
+    case CommandKind::kTouch:
+    case CommandKind::kReset:
+      return refused(c, "a 2D shape-design command (seed 000); this is a 3D sketch");
+  }
+  return refused(c, "unknown command");
+}
+
+ToolState Sketch::tools() const {
+  ToolState t;
+  t.hand = hand_on_, t.hand_at = hand_at_, t.hand_radius = settings_.tools.hand_radius;
+  t.eraser = eraser_on_, t.eraser_at = eraser_at_;
+  t.eraser_radius = settings_.tools.eraser_radius;
+  t.blow = blow_level_ * modulated_blow_strength(settings_, last_sources_);
+  t.blow_apex = blow_apex_, t.blow_axis = blow_axis_, t.blow_range = settings_.tools.blow_range;
+  return t;
+}
+
+void Sketch::advance_to(double t) {
+  // Steps end at k·step; a step runs when it ends by t (with a little slack for rounding).
+  while (double(steps_ + 1) * double(step_) <= t + 1e-9) {
+    const ToolState tools = this->tools();
+    HandSphere hands[1];
+    BlowCone blows[1];
+    Influences inf;
+    if (hand_on_) {
+      hands[0] = {hand_at_, hand_prev_, tools.hand_radius, settings_.tools.hand_strength};
+      inf.hands = hands;
+    }
+    if (tools.blow > 0.0f) {
+      blows[0] = {blow_apex_, blow_axis_, tools.blow_range, tools.blow};
+      inf.blows = blows;
+    }
+    const core::Status s = engine_.step(step_, inf);
+    FS_ASSERT(s.ok(), "Sketch keeps its influences valid");
+    hand_prev_ = hand_at_;
+    // The eraser erases what moves into it too, not only where it was placed.
+    if (eraser_on_) engine_.erase(eraser_at_, settings_.tools.eraser_radius);
+    ++steps_;
+  }
+}
+
+core::ParticleView3D Sketch::view() const {
+  const Particles& p = engine_.particles();
+  return {std::uint32_t(p.size()), p.x.data(), p.y.data(), p.z.data(), p.rgba.data(),
+          p.flags.data(), kActive};
+}
+
+std::uint64_t Sketch::state_hash() const {
+  core::Hasher h;
+  h.value(engine_.state_hash());
+  h.value(steps_);
+  h.value(std::uint8_t(hand_on_));
+  h.value(std::uint8_t(eraser_on_));
+  const float f[13] = {hand_at_.x,   hand_at_.y,   hand_at_.z,   eraser_at_.x, eraser_at_.y,
+                       eraser_at_.z, blow_level_,  blow_apex_.x, blow_apex_.y, blow_apex_.z,
+                       blow_axis_.x, blow_axis_.y, blow_axis_.z};
+  h.span(std::span<const float>(f));
+  return h.digest();
+}
+
+}  // namespace flowsculpt::sketch3d
