@@ -46,6 +46,17 @@ struct Box2 {
   constexpr bool operator==(const Box2&) const = default;
 };
 
+/// An axis-aligned box [lo, hi] in metres (the 3D interaction volume).
+struct Box3 {
+  Vec3 lo;
+  Vec3 hi;
+  constexpr bool contains(Vec3 p) const {
+    return p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y && p.z >= lo.z &&
+           p.z <= hi.z;
+  }
+  constexpr bool operator==(const Box3&) const = default;
+};
+
 /// An sRGB colour with straight alpha, 8 bits per channel. Packed as 0xAABBGGRR in memory
 /// order R, G, B, A so that it uploads to OpenGL as GL_RGBA8 unchanged.
 struct Rgba8 {

@@ -1,0 +1,760 @@
+#include "sketch3d/engine.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <string>
+
+#include "core/hash.hpp"
+#include "core/simd.hpp"
+
+namespace flowsculpt::sketch3d {
+namespace {
+
+using core::Vec3;
+using core::simd::f8;
+using core::simd::i8;
+namespace simd = core::simd;
+
+// Grid sums are fixed point, 2⁻²⁰ m/s per unit, in int64: exact and independent of the order
+// of summation, hence of the thread count. Speeds are clamped to ±1 km/s for the grid only,
+// so even 2³² particles in one cell cannot overflow.
+constexpr double kFixedScale = 1048576.0;
+constexpr float kFixedScaleF = 1048576.0f;
+constexpr float kMaxGridSpeed = 1000.0f;
+constexpr std::size_t kMaxCells = std::size_t(1) << 21;
+constexpr float kCosHalfAngle = 0.86602540f;  // cos 30°
+constexpr std::size_t kChunk = 256;           // particles per work item of the update
+constexpr std::uint8_t kStopped = kFrozen | kSettled;
+
+std::int64_t to_fixed(float v) {
+  const float c = v < -kMaxGridSpeed ? -kMaxGridSpeed : (v > kMaxGridSpeed ? kMaxGridSpeed : v);
+  return std::int64_t(c * kFixedScaleF);
+}
+
+/// Mean velocity component from a fixed-point sum over `count` particles.
+float mean_of(std::int64_t sum, std::int64_t count) {
+  return count > 0 ? float(double(sum) / kFixedScale / double(count)) : 0.0f;
+}
+
+FS_INLINE float lane_sqrt(float v) { return std::sqrt(v); }
+FS_INLINE f8 lane_sqrt(f8 v) { return simd::sqrt(v); }
+
+/// θ = acos(c) for c in [cos 30°, 1], as 2·asin(√((1 − c)/2)) with the asin series to s⁷
+/// (error < 2e-7 rad for θ <= 30°). Plain arithmetic, so both update paths and every
+/// platform get the same bits (libm's acosf may differ between machines).
+template <class F>
+FS_INLINE F cone_angle(F cos_theta) {
+  F h = (1.0f - cos_theta) * 0.5f;
+  h = h > 0.0f ? h : F{};
+  const F s = lane_sqrt(h), s2 = s * s;
+  return 2.0f * (s * (1.0f + s2 * (1.0f / 6.0f + s2 * (3.0f / 40.0f + s2 * (15.0f / 336.0f)))));
+}
+
+struct GridDims {
+  int nx, ny, nz;  // interior cells per axis
+  std::size_t cells() const { return std::size_t(nx + 2) * std::size_t(ny + 2) * (nz + 2); }
+};
+
+GridDims grid_dims(const EngineParams& p) {
+  const auto cells_along = [&](float lo, float hi) {
+    return std::max(1, int(std::ceil((hi - lo) / p.cell_size)));
+  };
+  return {cells_along(p.volume.lo.x, p.volume.hi.x), cells_along(p.volume.lo.y, p.volume.hi.y),
+          cells_along(p.volume.lo.z, p.volume.hi.z)};
+}
+
+/// Cell along one axis, 1..n (0 and n + 1 are the ghost layers). Clamping before the
+/// conversion keeps it defined for any coordinate; outside the volume it is a border cell.
+template <class F>
+FS_INLINE auto axis_cell(F v, float lo, float inv_cell, int n) {
+  F c = (v - lo) * inv_cell;
+  c = c > 0.0f ? c : F{};
+  c = c < float(n - 1) ? c : F{} + float(n - 1);
+  if constexpr (std::is_same_v<F, float>) return int(c) + 1;
+  else return __builtin_convertvector(c, i8) + 1;
+}
+
+/// Linear index (ghost layers included) of the grid cell holding (x, y, z).
+template <class F>
+FS_INLINE auto cell_index(Vec3 lo, float inv_cell, const GridDims& d, F x, F y, F z) {
+  return (axis_cell(z, lo.z, inv_cell, d.nz) * (d.ny + 2) + axis_cell(y, lo.y, inv_cell, d.ny)) *
+             (d.nx + 2) +
+         axis_cell(x, lo.x, inv_cell, d.nx);
+}
+
+/// A hand sphere ready for eq. 2: u = Δp/Δt.
+struct Hand {
+  float cx, cy, cz, ux, uy, uz, radius, strength;
+};
+/// A blow cone ready for eq. 3: unit axis.
+struct Cone {
+  float ax, ay, az, dx, dy, dz, range, strength;
+};
+
+/// Everything one step's update reads besides the particles.
+struct StepContext {
+  float dt, w_prev, w_grid, w_ext, w_noise;
+  bool settling;
+  float diffusion_time, wake_speed2;
+  core::Box3 volume;
+  float inv_cell;
+  GridDims dims;
+  CurlParams noise;
+  float noise_time;
+  std::size_t hand_count, cone_count;
+  Hand hands[kMaxInfluences];
+  Cone cones[kMaxInfluences];
+
+  template <class F>
+  FS_INLINE auto cell(F x, F y, F z) const {
+    return cell_index(volume.lo, inv_cell, dims, x, y, z);
+  }
+};
+
+bool finite(Vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// ---------------------------------------------------------------------------------------------
+// Reference update: one function, plain loops, one thread, scalar noise. The fast path below
+// must give the same bits.
+
+void reference_update(const StepContext& c, Particles& p, std::vector<std::int64_t>& sums) {
+  const std::size_t n = p.size();
+  // §3.1 grid: sum the velocities of the moving particles per cell.
+  sums.assign(c.dims.cells() * 4, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if ((p.flags[i] & (kActive | kStopped)) != kActive) continue;
+    std::int64_t* s = &sums[std::size_t(c.cell(p.x[i], p.y[i], p.z[i])) * 4];
+    s[0] += to_fixed(p.vx[i]);
+    s[1] += to_fixed(p.vy[i]);
+    s[2] += to_fixed(p.vz[i]);
+    s[3] += 1;
+  }
+  const int sy = c.dims.nx + 2, sz = sy * (c.dims.ny + 2);
+  const float t_end = c.diffusion_time;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint8_t f = p.flags[i];
+    if (!(f & kActive)) continue;
+    const float x = p.x[i], y = p.y[i], z = p.z[i];
+    // Mean velocity of the moving particles in the cell and its 26 neighbours, from the sums
+    // made before any particle moved.
+    const int cell = c.cell(x, y, z);
+    std::int64_t box[4] = {0, 0, 0, 0};
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          for (int k = 0; k < 4; ++k) box[k] += sums[std::size_t(cell + dz * sz + dy * sy + dx) * 4 + k];
+    const float gx = mean_of(box[0], box[3]), gy = mean_of(box[1], box[3]),
+                gz = mean_of(box[2], box[3]);
+    // External velocity: hand spheres (eq. 2), then blow cones (eq. 3).
+    float ex = 0.0f, ey = 0.0f, ez = 0.0f;
+    for (std::size_t h = 0; h < c.hand_count; ++h) {
+      const Hand& s = c.hands[h];
+      const float dx = s.cx - x, dy = s.cy - y, dz = s.cz - z;
+      const float dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+      if (dist < s.radius) {
+        const float w = (1.0f - dist / s.radius) * s.strength;
+        ex += s.ux * w;
+        ey += s.uy * w;
+        ez += s.uz * w;
+      }
+    }
+    for (std::size_t k = 0; k < c.cone_count; ++k) {
+      const Cone& s = c.cones[k];
+      const float dx = x - s.ax, dy = y - s.ay, dz = z - s.az;
+      const float dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+      if (dist < s.range && dist > 0.0f) {
+        const float cos_theta = (dx * s.dx + dy * s.dy + dz * s.dz) / dist;
+        if (cos_theta > kCosHalfAngle) {
+          const float theta = cone_angle(cos_theta);
+          const float w = ((1.0f - dist / s.range) * (1.0f - theta / kConeHalfAngle)) * s.strength;
+          ex += (dx / dist) * w;
+          ey += (dy / dist) * w;
+          ez += (dz / dist) * w;
+        }
+      }
+    }
+    // Waking (§4.3, §4.6): a touch wakes and restarts the age; moving neighbours wake frozen
+    // (not settled) particles.
+    if (ex != 0.0f || ey != 0.0f || ez != 0.0f) {
+      f &= std::uint8_t(~kStopped);
+      p.age[i] = 0.0f;
+    } else if ((f & kStopped) == kFrozen && gx * gx + gy * gy + gz * gz > c.wake_speed2) {
+      f &= std::uint8_t(~kFrozen);
+    }
+    if (f & kStopped) {
+      p.flags[i] = f;
+      continue;
+    }
+    const Vec3 noise = curl(c.noise, {x, y, z}, c.noise_time);
+    // Settling (§4.3): the noise fades as (1 − age/T)², whose zero slope at T lets the
+    // smoothed velocity arrive at ~0 when the particle settles.
+    float fade = 1.0f;
+    if (c.settling) {
+      fade = 1.0f - p.age[i] / t_end;
+      fade = fade > 0.0f ? fade * fade : 0.0f;
+    }
+    const float damp = 1.0f - p.kd[i];
+    // v_sum (§3.2) and eq. 4.
+    float vx = damp * (((c.w_prev * p.vx[i] + c.w_grid * gx) + c.w_ext * ex) + c.w_noise * (fade * noise.x));
+    float vy = damp * (((c.w_prev * p.vy[i] + c.w_grid * gy) + c.w_ext * ey) + c.w_noise * (fade * noise.y));
+    float vz = damp * (((c.w_prev * p.vz[i] + c.w_grid * gz) + c.w_ext * ez) + c.w_noise * (fade * noise.z));
+    const Vec3 next{x + vx * c.dt, y + vy * c.dt, z + vz * c.dt};
+    const float age = p.age[i] + c.dt;
+    if (c.settling && age >= t_end) {
+      f |= kSettled;
+      vx = vy = vz = 0.0f;
+    }
+    if (!c.volume.contains(next)) f &= std::uint8_t(~kActive);
+    p.x[i] = next.x, p.y[i] = next.y, p.z[i] = next.z;
+    p.vx[i] = vx, p.vy[i] = vy, p.vz[i] = vz;
+    p.age[i] = age;
+    p.flags[i] = f;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Fast update: 8-lane kernels over chunks of kChunk particles, noise through curl_batch.
+
+using u8x8 = std::uint8_t __attribute__((vector_size(8)));
+
+FS_INLINE f8 load_n(const float* p, std::size_t count) {
+  f8 v{};
+  if (count == 8) std::memcpy(&v, p, sizeof v);
+  else std::memcpy(&v, p, count * sizeof(float));
+  return v;
+}
+FS_INLINE void store_n(float* p, f8 v, std::size_t count) {
+  if (count == 8) std::memcpy(p, &v, sizeof v);
+  else std::memcpy(p, &v, count * sizeof(float));
+}
+FS_INLINE i8 load_flags(const std::uint8_t* p, std::size_t count) {
+  u8x8 v{};
+  std::memcpy(&v, p, count);
+  return __builtin_convertvector(v, i8);
+}
+FS_INLINE void store_flags(std::uint8_t* p, i8 v, std::size_t count) {
+  const u8x8 b = __builtin_convertvector(v, u8x8);
+  std::memcpy(p, &b, count);
+}
+FS_INLINE bool any(i8 mask) {
+  std::int32_t r = 0;
+  for (int k = 0; k < 8; ++k) r |= mask[k];
+  return r != 0;
+}
+FS_INLINE f8 select(i8 mask, f8 a, f8 b) { return mask ? a : b; }
+
+/// The chunk's grid means, external velocities and noise, kept between the two passes.
+struct ChunkScratch {
+  float gx[kChunk], gy[kChunk], gz[kChunk];
+  float ex[kChunk], ey[kChunk], ez[kChunk];
+  float nx[kChunk], ny[kChunk], nz[kChunk];
+};
+
+__attribute__((target_clones("avx2", "default")))
+void update_chunk(const StepContext& c, Particles& p, const float* mean, std::size_t begin,
+                  std::size_t end) {
+  ChunkScratch s;
+  const i8 active = i8{} + int(kActive), frozen = i8{} + int(kFrozen), stopped = i8{} + int(kStopped);
+  bool any_awake = false;
+  // Pass 1: grid mean, external velocity, waking.
+  for (std::size_t i = begin; i < end; i += 8) {
+    const std::size_t count = std::min<std::size_t>(8, end - i), o = i - begin;
+    i8 flags = load_flags(&p.flags[i], count);
+    if (!any(flags & active)) continue;  // pass 2 skips the block too
+    const f8 x = load_n(&p.x[i], count), y = load_n(&p.y[i], count), z = load_n(&p.z[i], count);
+    const i8 cell = c.cell(x, y, z);
+    f8 gx, gy, gz;
+    for (int k = 0; k < 8; ++k) {
+      const float* m = mean + std::size_t(cell[k]) * 4;
+      gx[k] = m[0], gy[k] = m[1], gz[k] = m[2];
+    }
+    f8 ex{}, ey{}, ez{};
+    for (std::size_t h = 0; h < c.hand_count; ++h) {
+      const Hand& sph = c.hands[h];
+      const f8 dx = sph.cx - x, dy = sph.cy - y, dz = sph.cz - z;
+      const f8 dist = simd::sqrt(dx * dx + dy * dy + dz * dz);
+      const i8 in = dist < sph.radius;
+      if (!any(in)) continue;
+      const f8 w = (1.0f - dist / sph.radius) * sph.strength;
+      ex = select(in, ex + sph.ux * w, ex);
+      ey = select(in, ey + sph.uy * w, ey);
+      ez = select(in, ez + sph.uz * w, ez);
+    }
+    for (std::size_t k = 0; k < c.cone_count; ++k) {
+      const Cone& cone = c.cones[k];
+      const f8 dx = x - cone.ax, dy = y - cone.ay, dz = z - cone.az;
+      const f8 dist = simd::sqrt(dx * dx + dy * dy + dz * dz);
+      const f8 cos_theta = (dx * cone.dx + dy * cone.dy + dz * cone.dz) / dist;
+      const i8 in = (dist < cone.range) & (dist > 0.0f) & (cos_theta > kCosHalfAngle);
+      if (!any(in)) continue;
+      const f8 theta = cone_angle(cos_theta);
+      const f8 w = ((1.0f - dist / cone.range) * (1.0f - theta / kConeHalfAngle)) * cone.strength;
+      ex = select(in, ex + (dx / dist) * w, ex);
+      ey = select(in, ey + (dy / dist) * w, ey);
+      ez = select(in, ez + (dz / dist) * w, ez);
+    }
+    const i8 is_active = (flags & active) != 0;
+    const i8 touched = is_active & ((ex != 0.0f) | (ey != 0.0f) | (ez != 0.0f));
+    const i8 grid_wake = is_active & ((flags & stopped) == frozen) &
+                         ((gx * gx + gy * gy + gz * gz) > c.wake_speed2);
+    flags = touched ? flags & ~stopped : flags;
+    flags = grid_wake ? flags & ~frozen : flags;
+    if (any(touched)) store_n(&p.age[i], select(touched, f8{}, load_n(&p.age[i], count)), count);
+    store_flags(&p.flags[i], flags, count);
+    any_awake = any_awake || any((flags & (active | stopped)) == active);
+    store_n(s.gx + o, gx, 8), store_n(s.gy + o, gy, 8), store_n(s.gz + o, gz, 8);
+    store_n(s.ex + o, ex, 8), store_n(s.ey + o, ey, 8), store_n(s.ez + o, ez, 8);
+  }
+  if (!any_awake) return;
+  curl_batch(c.noise, c.noise_time, &p.x[begin], &p.y[begin], &p.z[begin], end - begin, s.nx,
+             s.ny, s.nz);
+  // Pass 2: v_sum, eq. 4, Euler step, settling, volume.
+  const f8 t_end = f8{} + c.diffusion_time;
+  for (std::size_t i = begin; i < end; i += 8) {
+    const std::size_t count = std::min<std::size_t>(8, end - i), o = i - begin;
+    i8 flags = load_flags(&p.flags[i], count);
+    const i8 awake = (flags & (active | stopped)) == active;
+    if (!any(awake)) continue;
+    const f8 x = load_n(&p.x[i], count), y = load_n(&p.y[i], count), z = load_n(&p.z[i], count);
+    const f8 age = load_n(&p.age[i], count);
+    f8 fade = f8{} + 1.0f;
+    if (c.settling) {
+      fade = 1.0f - age / t_end;
+      fade = fade > 0.0f ? fade * fade : f8{};
+    }
+    const f8 damp = 1.0f - load_n(&p.kd[i], count);
+    f8 vx = damp * (((c.w_prev * load_n(&p.vx[i], count) + c.w_grid * simd::load(s.gx + o)) +
+                     c.w_ext * simd::load(s.ex + o)) + c.w_noise * (fade * simd::load(s.nx + o)));
+    f8 vy = damp * (((c.w_prev * load_n(&p.vy[i], count) + c.w_grid * simd::load(s.gy + o)) +
+                     c.w_ext * simd::load(s.ey + o)) + c.w_noise * (fade * simd::load(s.ny + o)));
+    f8 vz = damp * (((c.w_prev * load_n(&p.vz[i], count) + c.w_grid * simd::load(s.gz + o)) +
+                     c.w_ext * simd::load(s.ez + o)) + c.w_noise * (fade * simd::load(s.nz + o)));
+    const f8 nx = x + vx * c.dt, ny = y + vy * c.dt, nz = z + vz * c.dt;
+    const f8 next_age = age + c.dt;
+    if (c.settling) {
+      const i8 settle = awake & (next_age >= t_end);
+      flags = settle ? flags | int(kSettled) : flags;
+      vx = select(settle, f8{}, vx), vy = select(settle, f8{}, vy), vz = select(settle, f8{}, vz);
+    }
+    const core::Box3& b = c.volume;
+    const i8 inside = (nx >= b.lo.x) & (nx <= b.hi.x) & (ny >= b.lo.y) & (ny <= b.hi.y) &
+                      (nz >= b.lo.z) & (nz <= b.hi.z);
+    flags = (awake & ~inside) ? flags & ~active : flags;
+    store_n(&p.x[i], select(awake, nx, x), count);
+    store_n(&p.y[i], select(awake, ny, y), count);
+    store_n(&p.z[i], select(awake, nz, z), count);
+    store_n(&p.vx[i], select(awake, vx, load_n(&p.vx[i], count)), count);
+    store_n(&p.vy[i], select(awake, vy, load_n(&p.vy[i], count)), count);
+    store_n(&p.vz[i], select(awake, vz, load_n(&p.vz[i], count)), count);
+    store_n(&p.age[i], select(awake, next_age, age), count);
+    store_flags(&p.flags[i], flags, count);
+  }
+}
+
+/// §3.1 grid for the fast path: per-thread fixed-point sums of the moving particles'
+/// velocities, then the 27-cell box sum as three separable passes (x, y, z) and the mean.
+/// Only the cell range the particles touched (plus the filter's reach) is processed; every
+/// buffer is zero outside it between steps.
+void build_grid(const StepContext& c, const Particles& p, detail::GridScratch& g) {
+  const std::size_t cells = c.dims.cells(), n = p.size();
+  const std::size_t sy = std::size_t(c.dims.nx + 2), sz = sy * std::size_t(c.dims.ny + 2);
+  const int threads = omp_get_max_threads();
+  if (g.sums.size() != std::size_t(threads) * cells * 4) g.sums.assign(std::size_t(threads) * cells * 4, 0);
+  g.ranges.assign(std::size_t(threads) * 2, 0);
+  for (int t = 0; t < threads; ++t) g.ranges[std::size_t(t) * 2] = cells;
+
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+#pragma omp parallel
+  {
+    const std::size_t t = std::size_t(omp_get_thread_num());
+    std::int64_t* sums = g.sums.data() + t * cells * 4;
+    std::size_t lo = cells, hi = 0;
+#pragma omp for schedule(static)
+    for (std::size_t k = 0; k < chunks; ++k)
+      for (std::size_t i = k * kChunk, e = std::min(n, i + kChunk); i < e; ++i) {
+        if ((p.flags[i] & (kActive | kStopped)) != kActive) continue;
+        const std::size_t cell = std::size_t(c.cell(p.x[i], p.y[i], p.z[i]));
+        std::int64_t* s = sums + cell * 4;
+        s[0] += to_fixed(p.vx[i]);
+        s[1] += to_fixed(p.vy[i]);
+        s[2] += to_fixed(p.vz[i]);
+        s[3] += 1;
+        lo = std::min(lo, cell), hi = std::max(hi, cell + 1);
+      }
+    g.ranges[t * 2] = lo, g.ranges[t * 2 + 1] = hi;
+  }
+  std::size_t lo = cells, hi = 0;
+  for (int t = 0; t < threads; ++t)
+    lo = std::min(lo, g.ranges[std::size_t(t) * 2]), hi = std::max(hi, g.ranges[std::size_t(t) * 2 + 1]);
+
+  float* mean = g.mean.data();
+  std::fill(mean + g.mean_lo * 4, mean + g.mean_hi * 4, 0.0f);
+  g.mean_lo = g.mean_hi = 0;
+  if (lo >= hi) return;  // nothing moves
+
+  // Output ranges of the z, y and x passes: each reaches one layer further than the next.
+  // The ghost z layers hold no particles, so every sum there is zero and no pass needs to
+  // write them; inside, the x pass covers what the y pass reads, and the y pass what the z
+  // pass reads (sums stay zero outside the range they were written in).
+  const std::size_t reach = sz + sy + 1;
+  const std::size_t z_lo = std::max(sz, lo > reach ? lo - reach : 0);
+  const std::size_t z_hi = std::min(cells - sz, hi + reach);
+  const std::size_t y_lo = std::max(sz, z_lo - sz), y_hi = std::min(cells - sz, z_hi + sz);
+  const std::size_t x_lo = y_lo - sy, x_hi = y_hi + sy;
+  const auto ip = [](std::size_t v) { return std::ptrdiff_t(v); };
+
+  // x pass over every thread's sums (integer adds: any order gives the same result).
+  std::int64_t* box = g.box.data();
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t cell = ip(x_lo); cell < ip(x_hi); ++cell) {
+    std::int64_t acc[4] = {0, 0, 0, 0};
+    for (int t = 0; t < threads; ++t) {
+      const std::int64_t* s = g.sums.data() + (std::size_t(t) * cells + std::size_t(cell)) * 4;
+      for (int k = 0; k < 4; ++k) acc[k] += s[k - 4] + s[k] + s[k + 4];
+    }
+    for (int k = 0; k < 4; ++k) box[std::size_t(cell) * 4 + k] = acc[k];
+  }
+  // The scatter's cells are free again; thread 0's block holds the y pass.
+#pragma omp parallel for schedule(static)
+  for (int t = 0; t < threads; ++t)
+    std::fill(g.sums.data() + (std::size_t(t) * cells + lo) * 4,
+              g.sums.data() + (std::size_t(t) * cells + hi) * 4, 0);
+  std::int64_t* ysum = g.sums.data();
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t cell = ip(y_lo); cell < ip(y_hi); ++cell)
+    for (int k = 0; k < 4; ++k) {
+      const std::size_t at = std::size_t(cell) * 4 + std::size_t(k);
+      ysum[at] = box[at - sy * 4] + box[at] + box[at + sy * 4];
+    }
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t cell = ip(z_lo); cell < ip(z_hi); ++cell) {
+    std::int64_t acc[4];
+    for (int k = 0; k < 4; ++k) {
+      const std::size_t at = std::size_t(cell) * 4 + std::size_t(k);
+      acc[k] = ysum[at - sz * 4] + ysum[at] + ysum[at + sz * 4];
+    }
+    for (int k = 0; k < 3; ++k) mean[std::size_t(cell) * 4 + k] = mean_of(acc[k], acc[3]);
+  }
+  std::fill(ysum + y_lo * 4, ysum + y_hi * 4, 0);
+  g.mean_lo = z_lo, g.mean_hi = z_hi;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+core::Status validate(const EngineParams& p) {
+  if (core::Status s = validate(p.noise); !s.ok()) return s;
+  const auto bad = [](const std::string& what) { return core::Error{"sketch3d engine: " + what}; };
+  const core::Box3& v = p.volume;
+  if (!finite(v.lo) || !finite(v.hi) || !(v.lo.x < v.hi.x && v.lo.y < v.hi.y && v.lo.z < v.hi.z))
+    return bad("volume must be a finite box with lo < hi on every axis");
+  if (!(p.cell_size > 0.0f && std::isfinite(p.cell_size)))
+    return bad("cell_size must be a positive length [m]");
+  const auto weight_ok = [](float w) { return w >= 0.0f && std::isfinite(w); };
+  if (!weight_ok(p.w_prev)) return bad("w_prev must be >= 0");
+  if (!weight_ok(p.w_grid)) return bad("w_grid must be >= 0");
+  if (!weight_ok(p.w_external)) return bad("w_external must be >= 0");
+  if (!weight_ok(p.w_noise)) return bad("w_noise must be >= 0");
+  if (!(p.w_prev + p.w_grid < 1.0f))
+    return bad("w_prev + w_grid must be < 1, or speeds grow without bound");
+  if (p.capacity < 1 || p.capacity > 0xffffffffu) return bad("capacity must be in [1, 2^32)");
+  if (!(p.diffusion_time > 0.0f && std::isfinite(p.diffusion_time)))
+    return bad("diffusion_time must be > 0 [s]");
+  if (!(p.wake_speed > 0.0f && std::isfinite(p.wake_speed)))
+    return bad("wake_speed must be > 0 [m/s]");
+  if (p.reorder_interval < 1) return bad("reorder_interval must be >= 1");
+  const double cells = (double((v.hi.x - v.lo.x) / p.cell_size) + 3.0) *
+                       (double((v.hi.y - v.lo.y) / p.cell_size) + 3.0) *
+                       (double((v.hi.z - v.lo.z) / p.cell_size) + 3.0);
+  if (cells > double(kMaxCells))
+    return bad("cell_size " + std::to_string(p.cell_size) + " m gives about " +
+               std::to_string(std::llround(cells)) + " grid cells over the volume; at most " +
+               std::to_string(kMaxCells) + " (use a larger cell)");
+  return {};
+}
+
+SketchEngine::SketchEngine() { FS_ASSERT(set_params(EngineParams{}).ok(), "defaults must be valid"); }
+
+core::Result<SketchEngine> SketchEngine::create(const EngineParams& params) {
+  SketchEngine engine;
+  if (core::Status s = engine.set_params(params); !s.ok()) return s.error();
+  return engine;
+}
+
+core::Status SketchEngine::set_params(const EngineParams& params) {
+  if (core::Status s = validate(params); !s.ok()) return s;
+  params_ = params;
+  const GridDims d = grid_dims(params_);
+  detail::GridScratch& g = grid_;
+  if (d.nx != g.nx || d.ny != g.ny || d.nz != g.nz) {
+    g.nx = d.nx, g.ny = d.ny, g.nz = d.nz;
+    g.sums.clear();  // sized by the thread count at the next step
+    g.box.assign(d.cells() * 4, 0);
+    g.mean.assign(d.cells() * 4, 0.0f);
+    g.mean_lo = g.mean_hi = 0;
+  }
+  return {};
+}
+
+core::Status SketchEngine::add(const ParticleInit& particle) { return add({&particle, 1}); }
+
+core::Status SketchEngine::add(std::span<const ParticleInit> batch) {
+  for (std::size_t k = 0; k < batch.size(); ++k) {
+    const ParticleInit& q = batch[k];
+    if (!finite(q.position) || !finite(q.velocity) || !(q.damping >= 0.0f && q.damping <= 1.0f))
+      return core::Error{"sketch3d engine: particle " + std::to_string(k) +
+                         " of the batch has a non-finite position or velocity or a damping "
+                         "outside [0, 1]; nothing was added"};
+  }
+  if (particles_.size() + batch.size() > params_.capacity) particles_.compact();
+  if (particles_.size() + batch.size() > params_.capacity)
+    return core::Error{"sketch3d engine: cannot add " + std::to_string(batch.size()) +
+                       " particles: " + std::to_string(particles_.size()) + " of the capacity of " +
+                       std::to_string(params_.capacity) +
+                       " are in use (erase particles or raise EngineParams::capacity)"};
+  const std::size_t need = particles_.size() + batch.size();
+  if (need > particles_.x.capacity())
+    particles_.reserve(std::max(need, particles_.x.capacity() + particles_.x.capacity() / 2));
+  for (const ParticleInit& q : batch) {
+    particles_.push(q);
+    if (!params_.volume.contains(q.position)) particles_.flags.back() &= std::uint8_t(~kActive);
+  }
+  return {};
+}
+
+std::size_t SketchEngine::erase(core::Vec3 center, float radius) {
+  std::size_t erased = 0;
+  const float r2 = radius * radius;
+  Particles& p = particles_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!(p.flags[i] & kActive)) continue;
+    const float dx = p.x[i] - center.x, dy = p.y[i] - center.y, dz = p.z[i] - center.z;
+    if (dx * dx + dy * dy + dz * dz <= r2) {
+      p.flags[i] &= std::uint8_t(~kActive);
+      ++erased;
+    }
+  }
+  return erased;
+}
+
+void SketchEngine::freeze() {
+  Particles& p = particles_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!(p.flags[i] & kActive)) continue;
+    p.flags[i] |= kFrozen;
+    p.vx[i] = p.vy[i] = p.vz[i] = 0.0f;
+  }
+}
+
+void SketchEngine::unfreeze() {
+  for (std::uint8_t& f : particles_.flags) f &= std::uint8_t(~kFrozen);
+}
+
+std::size_t SketchEngine::active_count() const {
+  return std::size_t(std::count_if(particles_.flags.begin(), particles_.flags.end(),
+                                   [](std::uint8_t f) { return (f & kActive) != 0; }));
+}
+
+core::Status SketchEngine::step(float dt, const Influences& influences) {
+  return run_step(dt, influences, false);
+}
+
+core::Status SketchEngine::step_reference(float dt, const Influences& influences) {
+  return run_step(dt, influences, true);
+}
+
+core::Status SketchEngine::run_step(float dt, const Influences& in, bool reference) {
+  if (!(dt > 0.0f && std::isfinite(dt)))
+    return core::Error{"sketch3d engine: step dt must be a positive number of seconds"};
+  for (const HandSphere& h : in.hands)
+    if (!finite(h.position) || !finite(h.previous) || !(h.radius > 0.0f) ||
+        !std::isfinite(h.radius) || !(h.strength >= 0.0f) || !std::isfinite(h.strength))
+      return core::Error{"sketch3d engine: a hand sphere needs finite positions, radius > 0 "
+                         "and strength >= 0"};
+  for (const BlowCone& b : in.blows)
+    if (!finite(b.apex) || !finite(b.axis) || !(dot(b.axis, b.axis) > 0.0f) ||
+        !(b.range > 0.0f) || !std::isfinite(b.range) || !(b.strength >= 0.0f) ||
+        !std::isfinite(b.strength))
+      return core::Error{"sketch3d engine: a blow cone needs a finite apex, a non-zero axis, "
+                         "range > 0 and strength >= 0"};
+  if (in.hands.size() > kMaxInfluences || in.blows.size() > kMaxInfluences)
+    return core::Error{"sketch3d engine: at most " + std::to_string(kMaxInfluences) +
+                       " hand spheres and " + std::to_string(kMaxInfluences) + " blow cones"};
+  if (paused_) return {};
+
+  if (steps_ % std::uint64_t(params_.reorder_interval) == 0) reorder();
+  StepContext c{dt,
+                params_.w_prev,
+                params_.w_grid,
+                params_.w_external,
+                params_.w_noise,
+                params_.settling,
+                params_.diffusion_time,
+                params_.wake_speed * params_.wake_speed,
+                params_.volume,
+                1.0f / params_.cell_size,
+                {grid_.nx, grid_.ny, grid_.nz},
+                params_.noise,
+                float(noise_time_),
+                in.hands.size(),
+                in.blows.size(),
+                {},
+                {}};
+  for (std::size_t k = 0; k < in.hands.size(); ++k) {
+    const HandSphere& h = in.hands[k];
+    // Δp/Δt of eq. 2.
+    c.hands[k] = {h.position.x, h.position.y, h.position.z, (h.position.x - h.previous.x) / dt,
+                  (h.position.y - h.previous.y) / dt, (h.position.z - h.previous.z) / dt,
+                  h.radius, h.strength};
+  }
+  for (std::size_t k = 0; k < in.blows.size(); ++k) {
+    const BlowCone& b = in.blows[k];
+    const float len = length(b.axis);
+    c.cones[k] = {b.apex.x, b.apex.y, b.apex.z, b.axis.x / len, b.axis.y / len, b.axis.z / len,
+                  b.range, b.strength};
+  }
+
+  if (reference) {
+    reference_update(c, particles_, grid_.box);
+  } else {
+    build_grid(c, particles_, grid_);
+    const std::size_t n = particles_.size(), chunks = (n + kChunk - 1) / kChunk;
+    const float* mean = grid_.mean.data();
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < chunks; ++k)
+      update_chunk(c, particles_, mean, k * kChunk, std::min(n, (k + 1) * kChunk));
+  }
+  noise_time_ += double(dt) * double(params_.noise.speed) / double(params_.noise.scale);
+  ++steps_;
+  return {};
+}
+
+}  // namespace flowsculpt::sketch3d
+
+namespace flowsculpt::sketch3d {
+
+void SketchEngine::reorder() {
+  Particles& p = particles_;
+  const std::size_t n = p.size();
+  const GridDims d{grid_.nx, grid_.ny, grid_.nz};
+  const float inv_cell = 1.0f / params_.cell_size;
+  const Vec3 lo = params_.volume.lo;
+  // Stable counting sort by cell; inactive particles are left out.
+  cell_start_.assign(d.cells() + 1, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (p.flags[i] & kActive) ++cell_start_[std::size_t(cell_index(lo, inv_cell, d, p.x[i], p.y[i], p.z[i])) + 1];
+  for (std::size_t k = 1; k < cell_start_.size(); ++k) cell_start_[k] += cell_start_[k - 1];
+  const std::size_t m = cell_start_.back();
+  order_.resize(m);
+  for (std::size_t i = 0; i < n; ++i)
+    if (p.flags[i] & kActive)
+      order_[cell_start_[std::size_t(cell_index(lo, inv_cell, d, p.x[i], p.y[i], p.z[i]))]++] =
+          std::uint32_t(i);
+  // Gather each field through one scratch array: the old field's storage becomes the scratch.
+  const std::uint32_t* order = order_.data();
+  for (std::vector<float>* field : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.kd, &p.age}) {
+    gather_.resize(m);
+    const float* src = field->data();
+    float* dst = gather_.data();
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < m; ++k) dst[k] = src[order[k]];
+    field->swap(gather_);
+  }
+  gather_.resize(m);
+  for (std::size_t k = 0; k < m; ++k) std::memcpy(&gather_[k], &p.rgba[order[k]], sizeof(float));
+  p.rgba.resize(m);
+  std::memcpy(p.rgba.data(), gather_.data(), m * sizeof(float));
+  gather_flags_.resize(m);
+  for (std::size_t k = 0; k < m; ++k) gather_flags_[k] = p.flags[order[k]];
+  p.flags.swap(gather_flags_);
+}
+
+std::uint64_t SketchEngine::state_hash() const {
+  core::Hasher h;
+  const Particles& p = particles_;
+  h.value(p.size());
+  for (const std::vector<float>* f : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.kd, &p.age})
+    h.span(std::span<const float>(*f));
+  h.span(std::span<const std::uint32_t>(p.rgba));
+  h.span(std::span<const std::uint8_t>(p.flags));
+  h.value(noise_time_);
+  h.value(steps_);
+  h.value(paused_);
+  return h.digest();
+}
+
+double SketchEngine::bytes_per_particle() const {
+  const Particles& p = particles_;
+  if (p.size() == 0) return 0.0;
+  std::size_t bytes = p.rgba.capacity() * sizeof(std::uint32_t) + p.flags.capacity();
+  for (const std::vector<float>* f : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.kd, &p.age})
+    bytes += f->capacity() * sizeof(float);
+  bytes += order_.capacity() * sizeof(std::uint32_t) + gather_.capacity() * sizeof(float) +
+           gather_flags_.capacity();
+  return double(bytes) / double(p.size());
+}
+
+std::size_t SketchEngine::grid_bytes() const {
+  const detail::GridScratch& g = grid_;
+  return (g.sums.capacity() + g.box.capacity()) * sizeof(std::int64_t) +
+         g.mean.capacity() * sizeof(float) + g.ranges.capacity() * sizeof(std::size_t) +
+         cell_start_.capacity() * sizeof(std::uint32_t);
+}
+
+BenchResult bench_update(std::size_t n, int steps, bool reference) {
+  EngineParams params;
+  params.settling = true;
+  params.diffusion_time = 1000.0f;  // the path runs, nobody settles during the benchmark
+  params.capacity = std::max<std::size_t>(n, 1);
+  SketchEngine engine;
+  FS_ASSERT(engine.set_params(params).ok(), "benchmark parameters must be valid");
+  // Particles uniform in the volume (a fixed LCG: the same population on every machine).
+  std::vector<ParticleInit> init(n);
+  std::uint64_t state = 0x9e3779b97f4a7c15ull;
+  const auto uniform = [&state] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return float(state >> 40) * (1.0f / 16777216.0f);
+  };
+  const core::Box3& v = params.volume;
+  for (ParticleInit& q : init) {
+    q.position = {v.lo.x + (v.hi.x - v.lo.x) * uniform(), v.lo.y + (v.hi.y - v.lo.y) * uniform(),
+                  v.lo.z + (v.hi.z - v.lo.z) * uniform()};
+    q.damping = 0.3f * uniform();
+  }
+  FS_ASSERT(engine.add(init).ok(), "benchmark population must fit");
+  init = {};
+  const float dt = 1.0f / 60.0f;
+  const BlowCone blow{{0.0f, 1.6f, 2.0f}, {0.0f, 0.0f, -1.0f}, 1.5f, 0.5f};
+  const auto run = [&](int k) {
+    // A hand sweeping through the middle of the volume at 1 m/s.
+    const float t = float(k) * dt;
+    const HandSphere hand{{-1.0f + t, 1.5f, 0.0f}, {-1.0f + t - dt, 1.5f, 0.0f}, 0.3f, 1.0f};
+    const Influences in{{&hand, 1}, {&blow, 1}};
+    const core::Status s = reference ? engine.step_reference(dt, in) : engine.step(dt, in);
+    FS_ASSERT(s.ok(), "benchmark step must succeed");
+  };
+  constexpr int kWarmup = 2;
+  for (int k = 0; k < kWarmup; ++k) run(k);
+  const auto start = std::chrono::steady_clock::now();
+  for (int k = 0; k < steps; ++k) run(kWarmup + k);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  BenchResult r;
+  r.particles = n;
+  r.steps = steps;
+  r.threads = reference ? 1 : omp_get_max_threads();
+  r.reference = reference;
+  r.seconds = seconds;
+  r.updates_per_second = seconds > 0.0 ? double(n) * double(steps) / seconds : 0.0;
+  r.bytes_per_particle = engine.bytes_per_particle();
+  r.grid_bytes = engine.grid_bytes();
+  return r;
+}
+
+}  // namespace flowsculpt::sketch3d
