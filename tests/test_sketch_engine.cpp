@@ -62,8 +62,9 @@ Vec3 velocity(const Particles& p, std::size_t i) { return {p.vx[i], p.vy[i], p.v
 /// A scripted session touching every feature: strokes, hand, blow, freeze, erase, settling,
 /// particles leaving the volume. Returns the state hash after every step.
 template <class Step>
-std::vector<std::uint64_t> scripted_session(Step step) {
+std::vector<std::uint64_t> scripted_session(Step step, SimdWidth width = SimdWidth::best) {
   EngineParams params;
+  params.simd = width;
   params.volume = {{-1.0f, 0.0f, -1.0f}, {1.0f, 2.0f, 1.0f}};
   params.settling = true;
   params.diffusion_time = 0.4f;
@@ -92,11 +93,17 @@ std::vector<std::uint64_t> scripted_session(Step step) {
 }
 
 TEST(SketchEngine, FastPathMatchesTheScalarReferenceBitForBit) {
-  const auto fast = scripted_session([](SketchEngine& e, const Influences& in) { return e.step(kDt, in); });
   const auto reference =
       scripted_session([](SketchEngine& e, const Influences& in) { return e.step_reference(kDt, in); });
-  ASSERT_EQ(fast.size(), reference.size());
-  for (std::size_t k = 0; k < fast.size(); ++k) ASSERT_EQ(fast[k], reference[k]) << "step " << k;
+  std::vector<SimdWidth> widths{SimdWidth::x8};
+  if (simd_width_available(SimdWidth::x16)) widths.push_back(SimdWidth::x16);
+  for (const SimdWidth width : widths) {
+    const auto fast = scripted_session(
+        [](SketchEngine& e, const Influences& in) { return e.step(kDt, in); }, width);
+    ASSERT_EQ(fast.size(), reference.size());
+    for (std::size_t k = 0; k < fast.size(); ++k)
+      ASSERT_EQ(fast[k], reference[k]) << "step " << k << ", width " << int(width);
+  }
 }
 
 TEST(SketchEngine, OneAndTwoThreadsGiveTheSameState) {

@@ -10,19 +10,20 @@
 #include <string>
 
 #include "core/hash.hpp"
-#include "core/simd.hpp"
+#include "sketch3d/lanes.hpp"
 
 namespace flowsculpt::sketch3d {
 namespace {
 
 using core::Vec3;
-using core::simd::f8;
-using core::simd::i8;
-namespace simd = core::simd;
+using lanes::any;
+using lanes::f8;
+using lanes::kLanes;
+using lanes::Lanes;
 
-// Grid sums are fixed point, 2⁻²⁰ m/s per unit, in int64: exact and independent of the order
-// of summation, hence of the thread count. Speeds are clamped to ±1 km/s for the grid only,
-// so even 2³² particles in one cell cannot overflow.
+// Grid sums are fixed point, 2⁻²⁰ m/s per unit, summed in int64: exact and independent of the
+// order of summation, hence of the thread count. Speeds are clamped to ±1000 m/s for the grid
+// only, so one particle's value fits an int32 and 2³² particles in one cell cannot overflow.
 constexpr double kFixedScale = 1048576.0;
 constexpr float kFixedScaleF = 1048576.0f;
 constexpr float kMaxGridSpeed = 1000.0f;
@@ -31,18 +32,17 @@ constexpr float kCosHalfAngle = 0.86602540f;  // cos 30°
 constexpr std::size_t kChunk = 256;           // particles per work item of the update
 constexpr std::uint8_t kStopped = kFrozen | kSettled;
 
-std::int64_t to_fixed(float v) {
-  const float c = v < -kMaxGridSpeed ? -kMaxGridSpeed : (v > kMaxGridSpeed ? kMaxGridSpeed : v);
-  return std::int64_t(c * kFixedScaleF);
+template <class F>
+FS_INLINE typename Lanes<F>::I to_fixed(F v) {
+  F c = v < -kMaxGridSpeed ? F{} - kMaxGridSpeed : v;
+  c = c > kMaxGridSpeed ? F{} + kMaxGridSpeed : c;
+  return lanes::trunc_int(c * kFixedScaleF);
 }
 
 /// Mean velocity component from a fixed-point sum over `count` particles.
 float mean_of(std::int64_t sum, std::int64_t count) {
   return count > 0 ? float(double(sum) / kFixedScale / double(count)) : 0.0f;
 }
-
-FS_INLINE float lane_sqrt(float v) { return std::sqrt(v); }
-FS_INLINE f8 lane_sqrt(f8 v) { return simd::sqrt(v); }
 
 /// θ = acos(c) for c in [cos 30°, 1], as 2·asin(√((1 − c)/2)) with the asin series to s⁷
 /// (error < 2e-7 rad for θ <= 30°). Plain arithmetic, so both update paths and every
@@ -51,7 +51,7 @@ template <class F>
 FS_INLINE F cone_angle(F cos_theta) {
   F h = (1.0f - cos_theta) * 0.5f;
   h = h > 0.0f ? h : F{};
-  const F s = lane_sqrt(h), s2 = s * s;
+  const F s = lanes::sqrt(h), s2 = s * s;
   return 2.0f * (s * (1.0f + s2 * (1.0f / 6.0f + s2 * (3.0f / 40.0f + s2 * (15.0f / 336.0f)))));
 }
 
@@ -75,8 +75,7 @@ FS_INLINE auto axis_cell(F v, float lo, float inv_cell, int n) {
   F c = (v - lo) * inv_cell;
   c = c > 0.0f ? c : F{};
   c = c < float(n - 1) ? c : F{} + float(n - 1);
-  if constexpr (std::is_same_v<F, float>) return int(c) + 1;
-  else return __builtin_convertvector(c, i8) + 1;
+  return lanes::trunc_int(c) + 1;
 }
 
 /// Linear index (ghost layers included) of the grid cell holding (x, y, z).
@@ -106,6 +105,7 @@ struct StepContext {
   GridDims dims;
   CurlParams noise;
   float noise_time;
+  SimdWidth width;
   std::size_t hand_count, cone_count;
   Hand hands[kMaxInfluences];
   Cone cones[kMaxInfluences];
@@ -218,35 +218,12 @@ void reference_update(const StepContext& c, Particles& p, std::vector<std::int64
 }
 
 // ---------------------------------------------------------------------------------------------
-// Fast update: 8-lane kernels over chunks of kChunk particles, noise through curl_batch.
+// Fast update: 8-lane kernels over chunks of kChunk particles (AVX2 or pairs of SSE registers:
+// GCC 12 compiles these mask-heavy kernels worse for AVX-512, measured), the noise through
+// curl_batch at its best width.
 
-using u8x8 = std::uint8_t __attribute__((vector_size(8)));
-
-FS_INLINE f8 load_n(const float* p, std::size_t count) {
-  f8 v{};
-  if (count == 8) std::memcpy(&v, p, sizeof v);
-  else std::memcpy(&v, p, count * sizeof(float));
-  return v;
-}
-FS_INLINE void store_n(float* p, f8 v, std::size_t count) {
-  if (count == 8) std::memcpy(p, &v, sizeof v);
-  else std::memcpy(p, &v, count * sizeof(float));
-}
-FS_INLINE i8 load_flags(const std::uint8_t* p, std::size_t count) {
-  u8x8 v{};
-  std::memcpy(&v, p, count);
-  return __builtin_convertvector(v, i8);
-}
-FS_INLINE void store_flags(std::uint8_t* p, i8 v, std::size_t count) {
-  const u8x8 b = __builtin_convertvector(v, u8x8);
-  std::memcpy(p, &b, count);
-}
-FS_INLINE bool any(i8 mask) {
-  std::int32_t r = 0;
-  for (int k = 0; k < 8; ++k) r |= mask[k];
-  return r != 0;
-}
-FS_INLINE f8 select(i8 mask, f8 a, f8 b) { return mask ? a : b; }
+using I = lanes::i8;
+constexpr std::size_t kWidth = kLanes<f8>;
 
 /// The chunk's grid means, external velocities and noise, kept between the two passes.
 struct ChunkScratch {
@@ -258,101 +235,134 @@ struct ChunkScratch {
 __attribute__((target_clones("avx2", "default")))
 void update_chunk(const StepContext& c, Particles& p, const float* mean, std::size_t begin,
                   std::size_t end) {
+  using F = f8;
   ChunkScratch s;
-  const i8 active = i8{} + int(kActive), frozen = i8{} + int(kFrozen), stopped = i8{} + int(kStopped);
+  const I active = I{} + int(kActive), frozen = I{} + int(kFrozen), stopped = I{} + int(kStopped);
   bool any_awake = false;
   // Pass 1: grid mean, external velocity, waking.
-  for (std::size_t i = begin; i < end; i += 8) {
-    const std::size_t count = std::min<std::size_t>(8, end - i), o = i - begin;
-    i8 flags = load_flags(&p.flags[i], count);
+  for (std::size_t i = begin; i < end; i += kWidth) {
+    const std::size_t count = std::min(kWidth, end - i), o = i - begin;
+    I flags = lanes::load_bytes<F>(&p.flags[i], count);
     if (!any(flags & active)) continue;  // pass 2 skips the block too
-    const f8 x = load_n(&p.x[i], count), y = load_n(&p.y[i], count), z = load_n(&p.z[i], count);
-    const i8 cell = c.cell(x, y, z);
-    f8 gx, gy, gz;
-    for (int k = 0; k < 8; ++k) {
+    const F x = lanes::load<F>(&p.x[i], count), y = lanes::load<F>(&p.y[i], count),
+            z = lanes::load<F>(&p.z[i], count);
+    const I cell = c.cell(x, y, z);
+    F gx, gy, gz;
+    for (std::size_t k = 0; k < kWidth; ++k) {
       const float* m = mean + std::size_t(cell[k]) * 4;
       gx[k] = m[0], gy[k] = m[1], gz[k] = m[2];
     }
-    f8 ex{}, ey{}, ez{};
+    F ex{}, ey{}, ez{};
     for (std::size_t h = 0; h < c.hand_count; ++h) {
       const Hand& sph = c.hands[h];
-      const f8 dx = sph.cx - x, dy = sph.cy - y, dz = sph.cz - z;
-      const f8 dist = simd::sqrt(dx * dx + dy * dy + dz * dz);
-      const i8 in = dist < sph.radius;
+      const F dx = sph.cx - x, dy = sph.cy - y, dz = sph.cz - z;
+      const F dist = lanes::sqrt(dx * dx + dy * dy + dz * dz);
+      const I in = dist < sph.radius;
       if (!any(in)) continue;
-      const f8 w = (1.0f - dist / sph.radius) * sph.strength;
-      ex = select(in, ex + sph.ux * w, ex);
-      ey = select(in, ey + sph.uy * w, ey);
-      ez = select(in, ez + sph.uz * w, ez);
+      const F w = (1.0f - dist / sph.radius) * sph.strength;
+      ex = in ? ex + sph.ux * w : ex;
+      ey = in ? ey + sph.uy * w : ey;
+      ez = in ? ez + sph.uz * w : ez;
     }
     for (std::size_t k = 0; k < c.cone_count; ++k) {
       const Cone& cone = c.cones[k];
-      const f8 dx = x - cone.ax, dy = y - cone.ay, dz = z - cone.az;
-      const f8 dist = simd::sqrt(dx * dx + dy * dy + dz * dz);
-      const f8 cos_theta = (dx * cone.dx + dy * cone.dy + dz * cone.dz) / dist;
-      const i8 in = (dist < cone.range) & (dist > 0.0f) & (cos_theta > kCosHalfAngle);
+      const F dx = x - cone.ax, dy = y - cone.ay, dz = z - cone.az;
+      const F dist = lanes::sqrt(dx * dx + dy * dy + dz * dz);
+      const F cos_theta = (dx * cone.dx + dy * cone.dy + dz * cone.dz) / dist;
+      const I in = (dist < cone.range) & (dist > 0.0f) & (cos_theta > kCosHalfAngle);
       if (!any(in)) continue;
-      const f8 theta = cone_angle(cos_theta);
-      const f8 w = ((1.0f - dist / cone.range) * (1.0f - theta / kConeHalfAngle)) * cone.strength;
-      ex = select(in, ex + (dx / dist) * w, ex);
-      ey = select(in, ey + (dy / dist) * w, ey);
-      ez = select(in, ez + (dz / dist) * w, ez);
+      const F theta = cone_angle(cos_theta);
+      const F w = ((1.0f - dist / cone.range) * (1.0f - theta / kConeHalfAngle)) * cone.strength;
+      ex = in ? ex + (dx / dist) * w : ex;
+      ey = in ? ey + (dy / dist) * w : ey;
+      ez = in ? ez + (dz / dist) * w : ez;
     }
-    const i8 is_active = (flags & active) != 0;
-    const i8 touched = is_active & ((ex != 0.0f) | (ey != 0.0f) | (ez != 0.0f));
-    const i8 grid_wake = is_active & ((flags & stopped) == frozen) &
-                         ((gx * gx + gy * gy + gz * gz) > c.wake_speed2);
+    const I is_active = (flags & active) != 0;
+    const I touched = is_active & ((ex != 0.0f) | (ey != 0.0f) | (ez != 0.0f));
+    const I grid_wake = is_active & ((flags & stopped) == frozen) &
+                        ((gx * gx + gy * gy + gz * gz) > c.wake_speed2);
     flags = touched ? flags & ~stopped : flags;
     flags = grid_wake ? flags & ~frozen : flags;
-    if (any(touched)) store_n(&p.age[i], select(touched, f8{}, load_n(&p.age[i], count)), count);
-    store_flags(&p.flags[i], flags, count);
+    if (any(touched))
+      lanes::store(&p.age[i], touched ? F{} : lanes::load<F>(&p.age[i], count), count);
+    lanes::store_bytes<F>(&p.flags[i], flags, count);
     any_awake = any_awake || any((flags & (active | stopped)) == active);
-    store_n(s.gx + o, gx, 8), store_n(s.gy + o, gy, 8), store_n(s.gz + o, gz, 8);
-    store_n(s.ex + o, ex, 8), store_n(s.ey + o, ey, 8), store_n(s.ez + o, ez, 8);
+    lanes::store(s.gx + o, gx), lanes::store(s.gy + o, gy), lanes::store(s.gz + o, gz);
+    lanes::store(s.ex + o, ex), lanes::store(s.ey + o, ey), lanes::store(s.ez + o, ez);
   }
   if (!any_awake) return;
   curl_batch(c.noise, c.noise_time, &p.x[begin], &p.y[begin], &p.z[begin], end - begin, s.nx,
-             s.ny, s.nz);
+             s.ny, s.nz, c.width);
   // Pass 2: v_sum, eq. 4, Euler step, settling, volume.
-  const f8 t_end = f8{} + c.diffusion_time;
-  for (std::size_t i = begin; i < end; i += 8) {
-    const std::size_t count = std::min<std::size_t>(8, end - i), o = i - begin;
-    i8 flags = load_flags(&p.flags[i], count);
-    const i8 awake = (flags & (active | stopped)) == active;
+  const F t_end = F{} + c.diffusion_time;
+  const core::Box3& b = c.volume;
+  for (std::size_t i = begin; i < end; i += kWidth) {
+    const std::size_t count = std::min(kWidth, end - i), o = i - begin;
+    I flags = lanes::load_bytes<F>(&p.flags[i], count);
+    const I awake = (flags & (active | stopped)) == active;
     if (!any(awake)) continue;
-    const f8 x = load_n(&p.x[i], count), y = load_n(&p.y[i], count), z = load_n(&p.z[i], count);
-    const f8 age = load_n(&p.age[i], count);
-    f8 fade = f8{} + 1.0f;
+    const F x = lanes::load<F>(&p.x[i], count), y = lanes::load<F>(&p.y[i], count),
+            z = lanes::load<F>(&p.z[i], count);
+    const F age = lanes::load<F>(&p.age[i], count);
+    const F vx0 = lanes::load<F>(&p.vx[i], count), vy0 = lanes::load<F>(&p.vy[i], count),
+            vz0 = lanes::load<F>(&p.vz[i], count);
+    F fade = F{} + 1.0f;
     if (c.settling) {
       fade = 1.0f - age / t_end;
-      fade = fade > 0.0f ? fade * fade : f8{};
+      fade = fade > 0.0f ? fade * fade : F{};
     }
-    const f8 damp = 1.0f - load_n(&p.kd[i], count);
-    f8 vx = damp * (((c.w_prev * load_n(&p.vx[i], count) + c.w_grid * simd::load(s.gx + o)) +
-                     c.w_ext * simd::load(s.ex + o)) + c.w_noise * (fade * simd::load(s.nx + o)));
-    f8 vy = damp * (((c.w_prev * load_n(&p.vy[i], count) + c.w_grid * simd::load(s.gy + o)) +
-                     c.w_ext * simd::load(s.ey + o)) + c.w_noise * (fade * simd::load(s.ny + o)));
-    f8 vz = damp * (((c.w_prev * load_n(&p.vz[i], count) + c.w_grid * simd::load(s.gz + o)) +
-                     c.w_ext * simd::load(s.ez + o)) + c.w_noise * (fade * simd::load(s.nz + o)));
-    const f8 nx = x + vx * c.dt, ny = y + vy * c.dt, nz = z + vz * c.dt;
-    const f8 next_age = age + c.dt;
+    const F damp = 1.0f - lanes::load<F>(&p.kd[i], count);
+    F vx = damp * (((c.w_prev * vx0 + c.w_grid * lanes::load<F>(s.gx + o)) +
+                    c.w_ext * lanes::load<F>(s.ex + o)) + c.w_noise * (fade * lanes::load<F>(s.nx + o)));
+    F vy = damp * (((c.w_prev * vy0 + c.w_grid * lanes::load<F>(s.gy + o)) +
+                    c.w_ext * lanes::load<F>(s.ey + o)) + c.w_noise * (fade * lanes::load<F>(s.ny + o)));
+    F vz = damp * (((c.w_prev * vz0 + c.w_grid * lanes::load<F>(s.gz + o)) +
+                    c.w_ext * lanes::load<F>(s.ez + o)) + c.w_noise * (fade * lanes::load<F>(s.nz + o)));
+    const F nx = x + vx * c.dt, ny = y + vy * c.dt, nz = z + vz * c.dt;
+    const F next_age = age + c.dt;
     if (c.settling) {
-      const i8 settle = awake & (next_age >= t_end);
+      const I settle = awake & (next_age >= t_end);
       flags = settle ? flags | int(kSettled) : flags;
-      vx = select(settle, f8{}, vx), vy = select(settle, f8{}, vy), vz = select(settle, f8{}, vz);
+      vx = settle ? F{} : vx, vy = settle ? F{} : vy, vz = settle ? F{} : vz;
     }
-    const core::Box3& b = c.volume;
-    const i8 inside = (nx >= b.lo.x) & (nx <= b.hi.x) & (ny >= b.lo.y) & (ny <= b.hi.y) &
-                      (nz >= b.lo.z) & (nz <= b.hi.z);
+    const I inside = (nx >= b.lo.x) & (nx <= b.hi.x) & (ny >= b.lo.y) & (ny <= b.hi.y) &
+                     (nz >= b.lo.z) & (nz <= b.hi.z);
     flags = (awake & ~inside) ? flags & ~active : flags;
-    store_n(&p.x[i], select(awake, nx, x), count);
-    store_n(&p.y[i], select(awake, ny, y), count);
-    store_n(&p.z[i], select(awake, nz, z), count);
-    store_n(&p.vx[i], select(awake, vx, load_n(&p.vx[i], count)), count);
-    store_n(&p.vy[i], select(awake, vy, load_n(&p.vy[i], count)), count);
-    store_n(&p.vz[i], select(awake, vz, load_n(&p.vz[i], count)), count);
-    store_n(&p.age[i], select(awake, next_age, age), count);
-    store_flags(&p.flags[i], flags, count);
+    lanes::store(&p.x[i], awake ? nx : x, count);
+    lanes::store(&p.y[i], awake ? ny : y, count);
+    lanes::store(&p.z[i], awake ? nz : z, count);
+    lanes::store(&p.vx[i], awake ? vx : vx0, count);
+    lanes::store(&p.vy[i], awake ? vy : vy0, count);
+    lanes::store(&p.vz[i], awake ? vz : vz0, count);
+    lanes::store(&p.age[i], awake ? next_age : age, count);
+    lanes::store_bytes<F>(&p.flags[i], flags, count);
+  }
+}
+
+/// Adds the fixed-point velocities of the moving particles in [begin, end) to their cells'
+/// sums; widens [lo, hi) to the cells touched.
+__attribute__((target_clones("avx2", "default")))
+void scatter(const StepContext& c, const Particles& p, std::size_t begin, std::size_t end,
+             std::int64_t* sums, std::size_t& lo, std::size_t& hi) {
+  using F = f8;
+  const I moving = I{} + int(kActive), mask = I{} + int(kActive | kStopped);
+  for (std::size_t i = begin; i < end; i += kWidth) {
+    const std::size_t count = std::min(kWidth, end - i);
+    const I flags = lanes::load_bytes<F>(&p.flags[i], count);
+    const I take = (flags & mask) == moving;
+    if (!any(take)) continue;
+    const I cell = c.cell(lanes::load<F>(&p.x[i], count), lanes::load<F>(&p.y[i], count),
+                          lanes::load<F>(&p.z[i], count));
+    const I qx = to_fixed(lanes::load<F>(&p.vx[i], count)),
+            qy = to_fixed(lanes::load<F>(&p.vy[i], count)),
+            qz = to_fixed(lanes::load<F>(&p.vz[i], count));
+    for (std::size_t k = 0; k < kWidth; ++k) {
+      if (!take[k]) continue;
+      const std::size_t at = std::size_t(cell[k]);
+      std::int64_t* s = sums + at * 4;
+      s[0] += qx[k], s[1] += qy[k], s[2] += qz[k], s[3] += 1;
+      lo = std::min(lo, at), hi = std::max(hi, at + 1);
+    }
   }
 }
 
@@ -376,16 +386,7 @@ void build_grid(const StepContext& c, const Particles& p, detail::GridScratch& g
     std::size_t lo = cells, hi = 0;
 #pragma omp for schedule(static)
     for (std::size_t k = 0; k < chunks; ++k)
-      for (std::size_t i = k * kChunk, e = std::min(n, i + kChunk); i < e; ++i) {
-        if ((p.flags[i] & (kActive | kStopped)) != kActive) continue;
-        const std::size_t cell = std::size_t(c.cell(p.x[i], p.y[i], p.z[i]));
-        std::int64_t* s = sums + cell * 4;
-        s[0] += to_fixed(p.vx[i]);
-        s[1] += to_fixed(p.vy[i]);
-        s[2] += to_fixed(p.vz[i]);
-        s[3] += 1;
-        lo = std::min(lo, cell), hi = std::max(hi, cell + 1);
-      }
+      scatter(c, p, k * kChunk, std::min(n, (k + 1) * kChunk), sums, lo, hi);
     g.ranges[t * 2] = lo, g.ranges[t * 2 + 1] = hi;
   }
   std::size_t lo = cells, hi = 0;
@@ -469,6 +470,7 @@ core::Status validate(const EngineParams& p) {
   if (!(p.wake_speed > 0.0f && std::isfinite(p.wake_speed)))
     return bad("wake_speed must be > 0 [m/s]");
   if (p.reorder_interval < 1) return bad("reorder_interval must be >= 1");
+  if (!simd_width_available(p.simd)) return bad("simd x16 needs an AVX-512 (x86-64-v4) CPU");
   const double cells = (double((v.hi.x - v.lo.x) / p.cell_size) + 3.0) *
                        (double((v.hi.y - v.lo.y) / p.cell_size) + 3.0) *
                        (double((v.hi.z - v.lo.z) / p.cell_size) + 3.0);
@@ -602,6 +604,7 @@ core::Status SketchEngine::run_step(float dt, const Influences& in, bool referen
                 {grid_.nx, grid_.ny, grid_.nz},
                 params_.noise,
                 float(noise_time_),
+                params_.simd,
                 in.hands.size(),
                 in.blows.size(),
                 {},

@@ -93,6 +93,9 @@ struct EngineParams {
   /// diffusing neighbours do not wake a frozen sketch; hand and blow are faster.
   float wake_speed = 0.2f;
   int reorder_interval = 16;  ///< steps between sorts by grid cell (and compactions), >= 1
+  /// Lane width of step()'s curl noise: results are identical for every width (tests run
+  /// both).
+  SimdWidth simd = SimdWidth::best;
 };
 
 /// Checks every range documented on EngineParams; the error names the field.

@@ -3,56 +3,19 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <string>
-#include <type_traits>
 
-#include "core/simd.hpp"
+#include "sketch3d/lanes.hpp"
 
 namespace flowsculpt::sketch3d {
 namespace {
 
-using core::simd::f8;
-using core::simd::i8;
-using u8 = std::uint32_t __attribute__((vector_size(32)));
-// 16 float lanes, one AVX-512 register (not half precision). The kernels have no cross-lane
-// operations, so the lane count changes the speed and nothing else.
-using f16 = float __attribute__((vector_size(64)));
-using i16 = std::int32_t __attribute__((vector_size(64)));
-using u16 = std::uint32_t __attribute__((vector_size(64)));
-
-// The kernels below are written once for F = float (one point), f8 and f16 (8 and 16 points).
-// Every operation is lane-wise and the same for all three, with no contraction (top
-// CMakeLists), so all instantiations give identical bits. Comparisons give bool for float and
-// a lane mask for vectors; `m ? a : b` selects in both.
-template <class F> struct Lanes;
-template <> struct Lanes<float> {
-  using I = std::int32_t;
-  using U = std::uint32_t;
-};
-template <> struct Lanes<f8> {
-  using I = i8;
-  using U = u8;
-};
-template <> struct Lanes<f16> {
-  using I = i16;
-  using U = u16;
-};
-
-template <class F>
-FS_INLINE F to_float(typename Lanes<F>::I v) {
-  if constexpr (std::is_same_v<F, float>) return float(v);
-  else return __builtin_convertvector(v, F);
-}
-/// Largest integer <= v, for |v| < 2³¹ (truncate, then step down below negative non-integers).
-template <class F>
-FS_INLINE typename Lanes<F>::I floor_int(F v) {
-  using I = typename Lanes<F>::I;
-  I t;
-  if constexpr (std::is_same_v<F, float>) t = I(v);
-  else t = __builtin_convertvector(v, I);
-  return to_float<F>(t) > v ? t - 1 : t;
-}
+using lanes::f16;
+using lanes::f8;
+using lanes::floor_int;
+using lanes::kLanes;
+using lanes::Lanes;
+using lanes::to_float;
 
 // Skew and unskew factors of the 4D simplex lattice: F = (√5 − 1)/4, G = (5 − √5)/20.
 constexpr float kSkew = 0.309016994f;
@@ -267,49 +230,32 @@ FS_INLINE void curl_impl(const CurlSetup& cs, F x, F y, F z, F& vx, F& vy, F& vz
 }
 
 template <class F>
-constexpr std::size_t kLaneCount = sizeof(F) / sizeof(float);
-
-/// `count` floats from p as a vector, zero-padded, and the way back (count <= lanes).
-template <class F>
-FS_INLINE F load_lanes(const float* p, std::size_t count) {
-  F v{};
-  if (count == kLaneCount<F>) std::memcpy(&v, p, sizeof v);
-  else std::memcpy(&v, p, count * sizeof(float));
-  return v;
-}
-template <class F>
-FS_INLINE void store_lanes(float* p, F v, std::size_t count) {
-  if (count == kLaneCount<F>) std::memcpy(p, &v, sizeof v);
-  else std::memcpy(p, &v, count * sizeof(float));
-}
-
-template <class F>
 FS_INLINE void simplex4_blocks(const float* x, const float* y, const float* z, const float* w,
                                std::size_t n, float* value, float* const (&grad)[4]) {
-  constexpr std::size_t kLanes = kLaneCount<F>;
-  for (std::size_t i = 0; i < n; i += kLanes) {
-    const std::size_t count = n - i < kLanes ? n - i : kLanes;  // the last block may be partial
+  constexpr std::size_t kWidth = kLanes<F>;
+  for (std::size_t i = 0; i < n; i += kWidth) {
+    const std::size_t count = n - i < kWidth ? n - i : kWidth;  // the last block may be partial
     F g[4];
-    const F v = simplex4_impl(load_lanes<F>(x + i, count), load_lanes<F>(y + i, count),
-                              load_lanes<F>(z + i, count), load_lanes<F>(w + i, count), g);
-    store_lanes(value + i, v, count);
+    const F v = simplex4_impl(lanes::load<F>(x + i, count), lanes::load<F>(y + i, count),
+                              lanes::load<F>(z + i, count), lanes::load<F>(w + i, count), g);
+    lanes::store(value + i, v, count);
     for (int a = 0; a < 4; ++a)
-      if (grad[a]) store_lanes(grad[a] + i, g[a], count);
+      if (grad[a]) lanes::store(grad[a] + i, g[a], count);
   }
 }
 
 template <class F>
 FS_INLINE void curl_blocks(const CurlSetup& cs, const float* x, const float* y, const float* z,
                            std::size_t n, float* vx, float* vy, float* vz) {
-  constexpr std::size_t kLanes = kLaneCount<F>;
-  for (std::size_t i = 0; i < n; i += kLanes) {
-    const std::size_t count = n - i < kLanes ? n - i : kLanes;  // the last block may be partial
+  constexpr std::size_t kWidth = kLanes<F>;
+  for (std::size_t i = 0; i < n; i += kWidth) {
+    const std::size_t count = n - i < kWidth ? n - i : kWidth;  // the last block may be partial
     F u, v, w;
-    curl_impl(cs, load_lanes<F>(x + i, count), load_lanes<F>(y + i, count),
-              load_lanes<F>(z + i, count), u, v, w);
-    store_lanes(vx + i, u, count);
-    store_lanes(vy + i, v, count);
-    store_lanes(vz + i, w, count);
+    curl_impl(cs, lanes::load<F>(x + i, count), lanes::load<F>(y + i, count),
+              lanes::load<F>(z + i, count), u, v, w);
+    lanes::store(vx + i, u, count);
+    lanes::store(vy + i, v, count);
+    lanes::store(vz + i, w, count);
   }
 }
 
