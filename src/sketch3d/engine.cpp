@@ -340,12 +340,19 @@ void update_chunk(const StepContext& c, Particles& p, const float* mean, std::si
 }
 
 /// Adds the fixed-point velocities of the moving particles in [begin, end) to their cells'
-/// sums; widens [lo, hi) to the cells touched.
+/// sums; widens [lo, hi) to the cells touched. Particles are sorted by cell, so runs of one
+/// cell are summed in registers and written once.
 __attribute__((target_clones("avx2", "default")))
 void scatter(const StepContext& c, const Particles& p, std::size_t begin, std::size_t end,
              std::int64_t* sums, std::size_t& lo, std::size_t& hi) {
   using F = f8;
   const I moving = I{} + int(kActive), mask = I{} + int(kActive | kStopped);
+  std::size_t run = 0;
+  std::int64_t acc[4] = {0, 0, 0, 0};
+  const auto flush = [&] {
+    std::int64_t* s = sums + run * 4;
+    for (int k = 0; k < 4; ++k) s[k] += acc[k], acc[k] = 0;
+  };
   for (std::size_t i = begin; i < end; i += kWidth) {
     const std::size_t count = std::min(kWidth, end - i);
     const I flags = lanes::load_bytes<F>(&p.flags[i], count);
@@ -359,11 +366,15 @@ void scatter(const StepContext& c, const Particles& p, std::size_t begin, std::s
     for (std::size_t k = 0; k < kWidth; ++k) {
       if (!take[k]) continue;
       const std::size_t at = std::size_t(cell[k]);
-      std::int64_t* s = sums + at * 4;
-      s[0] += qx[k], s[1] += qy[k], s[2] += qz[k], s[3] += 1;
-      lo = std::min(lo, at), hi = std::max(hi, at + 1);
+      if (at != run) {
+        flush();
+        run = at;
+        lo = std::min(lo, at), hi = std::max(hi, at + 1);
+      }
+      acc[0] += qx[k], acc[1] += qy[k], acc[2] += qz[k], acc[3] += 1;
     }
   }
+  flush();
 }
 
 /// §3.1 grid for the fast path: per-thread fixed-point sums of the moving particles'
@@ -394,7 +405,10 @@ void build_grid(const StepContext& c, const Particles& p, detail::GridScratch& g
     lo = std::min(lo, g.ranges[std::size_t(t) * 2]), hi = std::max(hi, g.ranges[std::size_t(t) * 2 + 1]);
 
   float* mean = g.mean.data();
-  std::fill(mean + g.mean_lo * 4, mean + g.mean_hi * 4, 0.0f);
+  const auto ip = [](std::size_t v) { return std::ptrdiff_t(v); };
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t cell = ip(g.mean_lo); cell < ip(g.mean_hi); ++cell)
+    for (int k = 0; k < 4; ++k) mean[std::size_t(cell) * 4 + std::size_t(k)] = 0.0f;
   g.mean_lo = g.mean_hi = 0;
   if (lo >= hi) return;  // nothing moves
 
@@ -407,7 +421,6 @@ void build_grid(const StepContext& c, const Particles& p, detail::GridScratch& g
   const std::size_t z_hi = std::min(cells - sz, hi + reach);
   const std::size_t y_lo = std::max(sz, z_lo - sz), y_hi = std::min(cells - sz, z_hi + sz);
   const std::size_t x_lo = y_lo - sy, x_hi = y_hi + sy;
-  const auto ip = [](std::size_t v) { return std::ptrdiff_t(v); };
 
   // x pass over every thread's sums (integer adds: any order gives the same result).
   std::int64_t* box = g.box.data();
@@ -441,7 +454,9 @@ void build_grid(const StepContext& c, const Particles& p, detail::GridScratch& g
     }
     for (int k = 0; k < 3; ++k) mean[std::size_t(cell) * 4 + k] = mean_of(acc[k], acc[3]);
   }
-  std::fill(ysum + y_lo * 4, ysum + y_hi * 4, 0);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t cell = ip(y_lo); cell < ip(y_hi); ++cell)
+    for (int k = 0; k < 4; ++k) ysum[std::size_t(cell) * 4 + std::size_t(k)] = 0;
   g.mean_lo = z_lo, g.mean_hi = z_hi;
 }
 
@@ -648,17 +663,37 @@ void SketchEngine::reorder() {
   const GridDims d{grid_.nx, grid_.ny, grid_.nz};
   const float inv_cell = 1.0f / params_.cell_size;
   const Vec3 lo = params_.volume.lo;
-  // Stable counting sort by cell; inactive particles are left out.
-  cell_start_.assign(d.cells() + 1, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    if (p.flags[i] & kActive) ++cell_start_[std::size_t(cell_index(lo, inv_cell, d, p.x[i], p.y[i], p.z[i])) + 1];
-  for (std::size_t k = 1; k < cell_start_.size(); ++k) cell_start_[k] += cell_start_[k - 1];
-  const std::size_t m = cell_start_.back();
+  // Stable counting sort by cell, inactive particles left out: one histogram per block of
+  // particles, an exclusive prefix over (cell, block), then each block scatters its particles
+  // in index order. The result is the unique stable order, whatever the number of blocks.
+  const std::size_t cells = d.cells();
+  const int blocks = omp_get_max_threads();
+  const std::size_t per = (n + std::size_t(blocks) - 1) / std::size_t(blocks);
+  cell_start_.assign(std::size_t(blocks) * cells, 0);
+  const auto cell_of = [&](std::size_t i) {
+    return std::size_t(cell_index(lo, inv_cell, d, p.x[i], p.y[i], p.z[i]));
+  };
+#pragma omp parallel for schedule(static)
+  for (int b = 0; b < blocks; ++b) {
+    std::uint32_t* h = cell_start_.data() + std::size_t(b) * cells;
+    for (std::size_t i = std::size_t(b) * per, e = std::min(n, i + per); i < e; ++i)
+      if (p.flags[i] & kActive) ++h[cell_of(i)];
+  }
+  std::uint32_t m = 0;
+  for (std::size_t cell = 0; cell < cells; ++cell)
+    for (int b = 0; b < blocks; ++b) {
+      std::uint32_t& h = cell_start_[std::size_t(b) * cells + cell];
+      const std::uint32_t count = h;
+      h = m;
+      m += count;
+    }
   order_.resize(m);
-  for (std::size_t i = 0; i < n; ++i)
-    if (p.flags[i] & kActive)
-      order_[cell_start_[std::size_t(cell_index(lo, inv_cell, d, p.x[i], p.y[i], p.z[i]))]++] =
-          std::uint32_t(i);
+#pragma omp parallel for schedule(static)
+  for (int b = 0; b < blocks; ++b) {
+    std::uint32_t* h = cell_start_.data() + std::size_t(b) * cells;
+    for (std::size_t i = std::size_t(b) * per, e = std::min(n, i + per); i < e; ++i)
+      if (p.flags[i] & kActive) order_[h[cell_of(i)]++] = std::uint32_t(i);
+  }
   // Gather each field through one scratch array: the old field's storage becomes the scratch.
   const std::uint32_t* order = order_.data();
   for (std::vector<float>* field : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.kd, &p.age}) {
@@ -669,12 +704,19 @@ void SketchEngine::reorder() {
     for (std::size_t k = 0; k < m; ++k) dst[k] = src[order[k]];
     field->swap(gather_);
   }
+  // Colours go through the same float scratch as bits, then back.
   gather_.resize(m);
-  for (std::size_t k = 0; k < m; ++k) std::memcpy(&gather_[k], &p.rgba[order[k]], sizeof(float));
+  const std::uint32_t* rgba = p.rgba.data();
+  float* bits = gather_.data();
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < m; ++k) std::memcpy(&bits[k], &rgba[order[k]], sizeof(float));
   p.rgba.resize(m);
   std::memcpy(p.rgba.data(), gather_.data(), m * sizeof(float));
   gather_flags_.resize(m);
-  for (std::size_t k = 0; k < m; ++k) gather_flags_[k] = p.flags[order[k]];
+  const std::uint8_t* flags = p.flags.data();
+  std::uint8_t* out = gather_flags_.data();
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < m; ++k) out[k] = flags[order[k]];
   p.flags.swap(gather_flags_);
 }
 
