@@ -1,4 +1,5 @@
-// `flowsculpt bench`: the Martin & Moyce dam break at several resolutions. Measures, never tests.
+// `flowsculpt bench`: the Martin & Moyce dam break at several resolutions, the heart demo, and
+// the 3D sketch particle update. Measures, never tests.
 #include <omp.h>
 
 #include <chrono>
@@ -14,6 +15,7 @@
 #include "io/scene_json.hpp"
 #include "session/command_stream.hpp"
 #include "session/player.hpp"
+#include "sketch3d/engine.hpp"
 #include "sph2d/analysis.hpp"
 #include "sph2d/shape.hpp"
 #include "sph2d/solver.hpp"
@@ -130,23 +132,57 @@ int run_heart_bench(const std::vector<int>& sizes, const std::string& solver,
   return 0;
 }
 
+/// The full particle update of seed 001 (noise + grid + influences + damping + integrate) at
+/// each size, beside the plain scalar reference update in the same run: the ratio is the figure.
+int run_sketch_bench(const std::vector<int>& sizes, bool reference) {
+  std::printf("flowsculpt bench: 3D sketch particle update (seed 001 §3), one hand + one blow,\n"
+              "settling on; threads: %d of %d cores\n\n",
+              core::thread_count(), omp_get_num_procs());
+  std::printf("%9s %6s %10s %14s %8s %14s %8s\n", "particles", "steps", "wall [s]",
+              "Mupdates/s", "B/part", "reference M/s", "ratio");
+  for (int n : sizes) {
+    // About 2 s of stepping per size; the reference gets a tenth of the steps.
+    const int steps = std::clamp(int(60e6 / n), 5, 600);
+    const sketch3d::BenchResult fast = sketch3d::bench_update(std::size_t(n), steps, false);
+    std::printf("%9zu %6d %10.3f %14.2f %8.1f", fast.particles, fast.steps, fast.seconds,
+                fast.updates_per_second / 1e6, fast.bytes_per_particle);
+    if (reference) {
+      const sketch3d::BenchResult ref =
+          sketch3d::bench_update(std::size_t(n), std::max(2, steps / 10), true);
+      std::printf(" %14.2f %7.1fx", ref.updates_per_second / 1e6,
+                  fast.updates_per_second / ref.updates_per_second);
+    }
+    std::printf("\n");
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int run_bench(const BenchArgs& args) {
   std::vector<int> sizes;
   {
-    std::stringstream ss(args.sizes);
+    const std::string list = !args.sizes.empty()          ? args.sizes
+                             : args.scenario == "heart"  ? "20000,50000,100000"
+                             : args.scenario == "sketch" ? "100000,1000000,4000000"
+                                                         : "5000,20000,100000";
+    std::stringstream ss(list);
     std::string item;
     while (std::getline(ss, item, ',')) {
       char* end = nullptr;
       const long v = std::strtol(item.c_str(), &end, 10);
-      if (end == item.c_str() || *end != '\0' || v < 100 || v > 5000000) {
-        std::fprintf(stderr, "flowsculpt bench: --sizes: \"%s\" is not a particle count in 100..5000000\n",
+      if (end == item.c_str() || *end != '\0' || v < 100 || v > 16000000) {
+        std::fprintf(stderr, "flowsculpt bench: --sizes: \"%s\" is not a particle count in 100..16000000\n",
                      item.c_str());
         return 2;
       }
       sizes.push_back(int(v));
     }
+  }
+  if (args.scenario == "sketch") {
+    core::set_thread_count(args.threads);
+    return run_sketch_bench(sizes, args.reference);
   }
   if (args.scenario == "heart") {
     core::set_thread_count(args.threads);

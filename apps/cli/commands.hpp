@@ -15,11 +15,15 @@ struct RenderArgs {
   int threads = 0;           ///< 0: all cores
 };
 int run_render(const RenderArgs& args);
+/// run_render for a 3D sketch scene; width/height 0: the scene's size.
+int run_render_sketch(const RenderArgs& args, int width, int height);
 
 struct BenchArgs {
-  std::string sizes = "5000,20000,100000";  ///< particle counts of the dam break
+  /// Particle counts; empty: the scenario's own (dambreak 5k,20k,100k; heart 20k,50k,100k;
+  /// sketch 100k,1M,4M).
+  std::string sizes;
   std::string solver = "both";              ///< wcsph | dfsph | both
-  std::string scenario = "dambreak";        ///< dambreak | heart
+  std::string scenario = "dambreak";        ///< dambreak | heart | sketch
   int threads = 0;
   bool reference = true;  ///< also run the scalar path and 1 thread at the first size
   std::string json;       ///< optional machine-readable output

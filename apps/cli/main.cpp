@@ -25,11 +25,12 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 256));
 
   BenchArgs b;
-  auto* bench = app.add_subcommand("bench", "measure the 2D SPH solver on the dam break");
+  auto* bench = app.add_subcommand("bench", "measure the engines (see --scenario)");
   bench->add_option("--sizes", b.sizes, "comma-separated particle counts");
   bench->add_option("--scenario", b.scenario,
-                    "dambreak (Martin & Moyce, issue 1) or heart (the heart demo, issue 2)")
-      ->check(CLI::IsMember({"dambreak", "heart"}));
+                    "dambreak (Martin & Moyce), heart (the heart demo) or sketch (3D particle "
+                    "update; sizes default to 100000,1000000,4000000)")
+      ->check(CLI::IsMember({"dambreak", "heart", "sketch"}));
   bench->add_option("--solver", b.solver, "pressure solver to measure")
       ->check(CLI::IsMember({"wcsph", "dfsph", "both"}));
   bench->add_option("--threads", b.threads, "threads (0: all cores)")->check(CLI::Range(0, 256));

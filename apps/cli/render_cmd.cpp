@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <system_error>
 
@@ -10,6 +12,7 @@
 #include "core/parallel.hpp"
 #include "io/png.hpp"
 #include "io/scene_json.hpp"
+#include "io/sketch_scene.hpp"
 #include "io/video.hpp"
 #include "progress.hpp"
 #include "render/gl_context_egl.hpp"
@@ -42,6 +45,19 @@ bool parse_size(const std::string& text, int& w, int& h) {
 }  // namespace
 
 int run_render(const RenderArgs& args) {
+  {
+    // A file whose top level has a "sketch" object is a 3D sketch scene (io/sketch_scene.hpp).
+    std::ifstream in(args.scene, std::ios::binary);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (in && io::is_sketch_scene_text(text)) {
+      int w = 0, h = 0;
+      if (!args.size.empty() && !parse_size(args.size, w, h))
+        return fail("--size: expected WxH with each side in 16..8192 pixels, got \"" +
+                    args.size + "\"");
+      if (args.show_controls) return fail("--show-controls: a 2D shape-design option");
+      return run_render_sketch(args, w, h);
+    }
+  }
   auto loaded = io::load_scene(args.scene);
   if (!loaded) return fail(loaded.error().message);
   io::SceneFile file = std::move(loaded).value();

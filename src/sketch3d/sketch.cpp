@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string_view>
 
 #include "core/hash.hpp"
 
@@ -70,6 +71,14 @@ core::Status Sketch::set_param(const std::string& name, float value) {
     p.fluid.settling = value == 1.0f;
     return use_settings(p);
   }
+  if (name.size() == 13 && name.compare(0, 12, "brush_color_") == 0 &&
+      std::string_view("rgba").find(name[12]) != std::string_view::npos) {
+    if (!(value >= 0.0f && value <= 1.0f)) return core::Error{name + ": must be in [0, 1]"};
+    const auto v = std::uint8_t(std::lround(value * 255.0f));
+    core::Rgba8& c = p.brush.color;
+    (name[12] == 'r' ? c.r : name[12] == 'g' ? c.g : name[12] == 'b' ? c.b : c.a) = v;
+    return use_settings(p);
+  }
   for (const FloatParam& fp : float_params()) {
     std::string key = std::string(fp.section) + "_" + std::string(fp.key);
     if (key != name) continue;
@@ -82,7 +91,7 @@ core::Status Sketch::set_param(const std::string& name, float value) {
     names += std::string(names.empty() ? "" : ", ") + std::string(fp.section) + "_" +
              std::string(fp.key);
   return core::Error{"unknown parameter \"" + name + "\" (expected " + names +
-                     ", fluid_settling)"};
+                     ", fluid_settling, brush_color_r/g/b/a)"};
 }
 
 core::Status Sketch::add_emitted() {

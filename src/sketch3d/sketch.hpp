@@ -66,7 +66,8 @@ class Sketch {
   std::uint64_t state_hash() const;
 
   /// Sets a setting by Command name: any preset scalar as "<section>_<key>" (brush_size,
-  /// fluid_turbulence, tools_hand_radius, …; docs/presets.md), or "fluid_settling" (0 or 1).
+  /// fluid_turbulence, tools_hand_radius, …; docs/presets.md), "fluid_settling" (0 or 1) or
+  /// "brush_color_r", "_g", "_b", "_a" (0..1, the sRGB channel of the brush colour).
   core::Status set_param(const std::string& name, float value);
 
  private:
