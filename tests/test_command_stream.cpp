@@ -24,6 +24,7 @@ using flowsculpt::core::Command;
 using flowsculpt::core::CommandKind;
 using flowsculpt::core::CommandTarget;
 using flowsculpt::core::Vec2;
+using flowsculpt::core::Vec3;
 using flowsculpt::session::CommandRecorder;
 using flowsculpt::session::kMaxCommandLineBytes;
 using flowsculpt::session::load_command_stream;
@@ -58,6 +59,18 @@ std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
     why << "points.size " << a.points.size() << " vs " << b.points.size();
   } else if (a.name != b.name) {
     why << "name " << a.name << " vs " << b.name;
+  } else if (bits(a.position.x) != bits(b.position.x) || bits(a.position.y) != bits(b.position.y) ||
+             bits(a.position.z) != bits(b.position.z)) {
+    why << "position";
+  } else if (bits(a.direction.x) != bits(b.direction.x) ||
+             bits(a.direction.y) != bits(b.direction.y) ||
+             bits(a.direction.z) != bits(b.direction.z)) {
+    why << "direction";
+  } else if (bits(a.joystick.x) != bits(b.joystick.x) || bits(a.joystick.y) != bits(b.joystick.y)) {
+    why << "joystick " << a.joystick.x << ", " << a.joystick.y << " vs " << b.joystick.x << ", "
+        << b.joystick.y;
+  } else if (bits(a.pressure) != bits(b.pressure)) {
+    why << "pressure " << a.pressure << " vs " << b.pressure;
   } else {
     for (std::size_t i = 0; i < a.points.size(); ++i) {
       if (bits(a.points[i].x) != bits(b.points[i].x) ||
@@ -137,6 +150,67 @@ std::vector<Command> every_kind() {
   c.name = "gravity_y";
   c.value = -9.80665f;
   v.push_back(c);
+  // The 3D sketch (seed 001).
+  c = make(2.0, CommandKind::kPreset);
+  c.name = "ink";
+  v.push_back(c);
+  c = make(2.0, CommandKind::kBrushBegin);
+  c.position = {1.0f / 3.0f, -0.0f, 1e4f};
+  c.direction = {0.0f, 0.0f, -1.0f};
+  c.joystick = {-1.0f, 1.0f};
+  c.pressure = 1.0f;
+  v.push_back(c);
+  c = make(2.0 + 1.0 / 60.0, CommandKind::kBrushExtend);  // joy and pressure at their default
+  c.position = {std::numeric_limits<float>::denorm_min(), -1e4f, 2.7182817f};
+  c.direction = {1e-30f, -0.0f, 0.0f};
+  v.push_back(c);
+  c = make(2.0 + 2.0 / 60.0, CommandKind::kBrushExtend);  // -0.0 differs from the default
+  c.position = {0.1f, 0.2f, 0.3f};
+  c.direction = {-1e4f, std::numeric_limits<float>::denorm_min(), 0.5f};
+  c.joystick = {-0.0f, 0.99999994f};
+  c.pressure = -0.0f;
+  v.push_back(c);
+  c = make(2.0 + 3.0 / 60.0, CommandKind::kBrushExtend);  // only the pen
+  c.position = {0.1f, 0.25f, 0.3f};
+  c.direction = {0.0f, 1.0f, 0.0f};
+  c.pressure = std::numeric_limits<float>::denorm_min();
+  v.push_back(c);
+  c = make(2.1, CommandKind::kBrushEnd);
+  v.push_back(c);
+  c = make(2.1, CommandKind::kHand);
+  c.on = true;
+  c.position = {0.30000001f, -9999.999f, 1e-30f};
+  v.push_back(c);
+  c = make(2.2, CommandKind::kHand);
+  v.push_back(c);
+  c = make(2.2, CommandKind::kBlow);
+  c.value = 100.0f;
+  c.position = {0.0f, 1.5f, 2.0f};
+  c.direction = {0.0f, -0.70710677f, -0.70710677f};
+  v.push_back(c);
+  c = make(2.3, CommandKind::kBlow);  // stops
+  c.position = {0.0f, 1.5f, 2.0f};
+  c.direction = {0.0f, 0.0f, 7.0f};
+  v.push_back(c);
+  c = make(2.3, CommandKind::kErase);
+  c.on = true;
+  c.position = {-0.0f, 0.0f, 1.17549435e-38f};
+  v.push_back(c);
+  c = make(2.4, CommandKind::kErase);
+  v.push_back(c);
+  c = make(2.4, CommandKind::kFreeze);
+  c.on = true;
+  v.push_back(c);
+  c = make(2.5, CommandKind::kFreeze);
+  v.push_back(c);
+  c = make(2.5, CommandKind::kPause);
+  c.on = true;
+  v.push_back(c);
+  c = make(2.6, CommandKind::kPause);
+  v.push_back(c);
+  c = make(2.6, CommandKind::kPreset);
+  c.name = "_" + std::string(62, '-') + "9";  // 64 characters
+  v.push_back(c);
   c = make(3600.0, CommandKind::kSetParam);
   c.name = "_a0";
   c.value = std::numeric_limits<float>::max();
@@ -188,7 +262,7 @@ TEST(CommandStream, RoundTripOfEveryKindIsBitExact) {
     EXPECT_TRUE(same_bits(r.value(), c)) << line;
     EXPECT_EQ(to_json_line(r.value()), line);  // writing is a fixed point
   }
-  EXPECT_EQ(kinds.size(), 12u);  // every CommandKind
+  EXPECT_EQ(kinds.size(), 21u);  // every CommandKind
 }
 
 TEST(CommandStream, RoundTripOfRandomBitsIsExact) {
@@ -208,7 +282,7 @@ TEST(CommandStream, RoundTripOfRandomBitsIsExact) {
       c.t = std::bit_cast<double>(rng() >> 1);  // sign bit clear
     } while (!std::isfinite(c.t));
     if (c.kind == CommandKind::kSetParam) {
-      c.name = "p";
+      c.name = std::string(1, 'p');  // not = "p": g++ 12 warns wrongly (-Wrestrict)
       c.value = random_float(std::numeric_limits<float>::max());
     } else {
       c.point = {i % 4 == 1 ? random_float(1e4f) : coord(rng), coord(rng)};
@@ -217,6 +291,62 @@ TEST(CommandStream, RoundTripOfRandomBitsIsExact) {
     auto r = parse_command(line);
     ASSERT_TRUE(r.ok()) << r.error().message << "\n" << line;
     ASSERT_TRUE(same_bits(r.value(), c)) << line;
+  }
+}
+
+TEST(CommandStream, RoundTripOfRandom3DBitsIsExact) {
+  std::mt19937_64 rng(2025);
+  const auto random_float = [&](float limit) {
+    for (;;) {
+      const float f = std::bit_cast<float>(static_cast<std::uint32_t>(rng()));
+      if (std::isfinite(f) && std::fabs(f) <= limit) {
+        return f;
+      }
+    }
+  };
+  const auto random_vec3 = [&](float limit) {
+    return Vec3{random_float(limit), random_float(limit), random_float(limit)};
+  };
+  const CommandKind kinds[] = {CommandKind::kBrushBegin, CommandKind::kBrushExtend,
+                               CommandKind::kBlow, CommandKind::kHand, CommandKind::kErase};
+  std::uniform_real_distribution<float> coord(-1e4f, 1e4f);
+  for (int i = 0; i < 20000; ++i) {
+    Command c = make(0.0, kinds[i % 5]);
+    do {
+      c.t = std::bit_cast<double>(rng() >> 1);  // sign bit clear
+    } while (!std::isfinite(c.t));
+    c.position = i % 3 == 0 ? random_vec3(1e4f) : Vec3{coord(rng), coord(rng), coord(rng)};
+    switch (c.kind) {
+      case CommandKind::kBrushBegin:
+      case CommandKind::kBrushExtend:
+        do {
+          c.direction = random_vec3(1e4f);
+        } while (c.direction == Vec3{});
+        // Now and then the defaults (left out by the writer) or one of them.
+        if (i % 7 != 0) {
+          c.joystick = {random_float(1.0f), i % 11 == 0 ? 0.0f : random_float(1.0f)};
+        }
+        if (i % 13 != 0) {
+          // Negative pressures are invalid, -0.0 is not (and is written: it is not the default).
+          c.pressure = i % 17 == 0 ? -0.0f : std::fabs(random_float(1.0f));
+        }
+        break;
+      case CommandKind::kBlow:
+        c.value = std::fabs(random_float(100.0f));
+        do {
+          c.direction = random_vec3(1e4f);
+        } while (c.direction == Vec3{});
+        break;
+      default:
+        c.on = true;
+        break;
+    }
+    ASSERT_TRUE(validate_command(c).ok()) << validate_command(c).error().message;
+    const std::string line = to_json_line(c);
+    auto r = parse_command(line);
+    ASSERT_TRUE(r.ok()) << r.error().message << "\n" << line;
+    ASSERT_TRUE(same_bits(r.value(), c)) << line;
+    ASSERT_EQ(to_json_line(r.value()), line);
   }
 }
 
@@ -289,6 +419,144 @@ TEST(CommandStream, WritesOnlyTheFieldsOfTheKind) {
   EXPECT_TRUE(normalized(touch_off).points.empty());
 }
 
+TEST(CommandStream, Writes3DKindsWithTheirFieldsOnly) {
+  Command b = make(2, CommandKind::kBrushBegin);
+  b.position = {0.1f, 0.2f, 0.3f};
+  b.direction = {0, 0, -1};
+  b.value = 5;  // not fields of brush_begin: not written
+  b.on = true;
+  b.point = {1, 2};
+  b.name = "x";
+  EXPECT_EQ(to_json_line(b),
+            R"({"t": 2, "cmd": "brush_begin", "pos": [0.1, 0.2, 0.3], "dir": [0, 0, -1]})");
+  b.joystick = {0.5f, -1};
+  b.pressure = 0.75f;
+  EXPECT_EQ(to_json_line(b), R"({"t": 2, "cmd": "brush_begin", "pos": [0.1, 0.2, 0.3], )"
+                             R"("dir": [0, 0, -1], "joy": [0.5, -1], "pressure": 0.75})");
+  // Each optional field is written on its own, when it is not the default (in bits).
+  Command e = make(2.5, CommandKind::kBrushExtend);
+  e.position = {1, 2, 3};
+  e.direction = {1, 0, 0};
+  e.joystick = {0, 0.25f};
+  EXPECT_EQ(to_json_line(e), R"({"t": 2.5, "cmd": "brush_extend", "pos": [1, 2, 3], )"
+                             R"("dir": [1, 0, 0], "joy": [0, 0.25]})");
+  e.joystick = {};
+  e.pressure = 0.5f;
+  EXPECT_EQ(to_json_line(e), R"({"t": 2.5, "cmd": "brush_extend", "pos": [1, 2, 3], )"
+                             R"("dir": [1, 0, 0], "pressure": 0.5})");
+  e.pressure = -0.0f;
+  e.joystick = {-0.0f, 0};
+  EXPECT_EQ(to_json_line(e), R"({"t": 2.5, "cmd": "brush_extend", "pos": [1, 2, 3], )"
+                             R"("dir": [1, 0, 0], "joy": [-0.0, 0], "pressure": -0.0})");
+
+  Command end = make(3, CommandKind::kBrushEnd);
+  end.position = {1, 2, 3};
+  end.direction = {1, 0, 0};
+  end.joystick = {1, 1};
+  end.pressure = 1;
+  end.on = true;
+  EXPECT_EQ(to_json_line(end), R"({"t": 3, "cmd": "brush_end"})");
+
+  Command hand = make(4, CommandKind::kHand);
+  hand.on = true;
+  hand.position = {-0.5f, 1, 1e-7f};
+  hand.direction = {1, 0, 0};  // not a field of hand
+  EXPECT_EQ(to_json_line(hand), R"({"t": 4, "cmd": "hand", "on": true, "pos": [-0.5, 1, 1e-07]})");
+  Command hand_off = hand;
+  hand_off.on = false;
+  EXPECT_EQ(to_json_line(hand_off), R"({"t": 4, "cmd": "hand", "on": false})");
+  Command erase = hand;
+  erase.kind = CommandKind::kErase;
+  EXPECT_EQ(to_json_line(erase),
+            R"({"t": 4, "cmd": "erase", "on": true, "pos": [-0.5, 1, 1e-07]})");
+  Command erase_off = erase;
+  erase_off.on = false;
+  EXPECT_EQ(to_json_line(erase_off), R"({"t": 4, "cmd": "erase", "on": false})");
+
+  Command blow = make(5, CommandKind::kBlow);
+  blow.value = 50;
+  blow.position = {0, 1, 2};
+  blow.direction = {0, 0, 1};
+  blow.joystick = {1, 1};  // not fields of blow
+  blow.pressure = 1;
+  EXPECT_EQ(to_json_line(blow),
+            R"({"t": 5, "cmd": "blow", "value": 50, "pos": [0, 1, 2], "dir": [0, 0, 1]})");
+
+  Command freeze = make(6, CommandKind::kFreeze);
+  freeze.on = true;
+  freeze.position = {1, 1, 1};
+  EXPECT_EQ(to_json_line(freeze), R"({"t": 6, "cmd": "freeze", "on": true})");
+  Command pause = make(6, CommandKind::kPause);
+  EXPECT_EQ(to_json_line(pause), R"({"t": 6, "cmd": "pause", "on": false})");
+  Command preset = make(7, CommandKind::kPreset);
+  preset.name = "my-ink_2";
+  preset.value = 3;
+  EXPECT_EQ(to_json_line(preset), R"({"t": 7, "cmd": "preset", "name": "my-ink_2"})");
+
+  // 2D kinds carry no 3D fields.
+  Command stroke = make(8, CommandKind::kStrokeExtend);
+  stroke.position = {1, 2, 3};
+  stroke.pressure = 1;
+  EXPECT_EQ(to_json_line(stroke), R"({"t": 8, "cmd": "stroke_extend", "x": 0, "y": 0})");
+  EXPECT_EQ(normalized(stroke), make(8, CommandKind::kStrokeExtend));
+
+  // A read gives back exactly the normalized command.
+  for (const Command& x :
+       {b, e, end, hand, hand_off, erase, erase_off, blow, freeze, pause, preset, stroke}) {
+    ASSERT_TRUE(validate_command(x).ok()) << validate_command(x).error().message;
+    auto r = parse_command(to_json_line(x));
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_TRUE(same_bits(r.value(), normalized(x))) << to_json_line(x);
+  }
+  EXPECT_EQ(normalized(end), make(3, CommandKind::kBrushEnd));
+  EXPECT_EQ(normalized(hand_off).position, Vec3{});
+  EXPECT_EQ(normalized(hand).position, (Vec3{-0.5f, 1, 1e-7f}));
+  EXPECT_EQ(normalized(hand).direction, Vec3{});
+  EXPECT_EQ(normalized(erase_off), make(4, CommandKind::kErase));
+  const Command nb = normalized(blow);
+  EXPECT_EQ(nb.joystick, Vec2{});
+  EXPECT_EQ(nb.pressure, 0.0f);
+  EXPECT_EQ(nb.direction, (Vec3{0, 0, 1}));
+  const Command nbr = normalized(b);
+  EXPECT_EQ(nbr.value, 0.0f);
+  EXPECT_FALSE(nbr.on);
+  EXPECT_EQ(nbr.point, Vec2{});
+  EXPECT_EQ(nbr.name, "");
+  EXPECT_EQ(nbr.joystick, (Vec2{0.5f, -1}));
+  EXPECT_EQ(normalized(freeze).position, Vec3{});
+  EXPECT_EQ(normalized(preset).value, 0.0f);
+}
+
+TEST(CommandStream, OptionalBrushFieldsDefaultToZero) {
+  const std::string bare = R"({"t": 0, "cmd": "brush_extend", "pos": [0, 0, 0], "dir": [1, 0, 0]})";
+  auto a = parse_command(bare);
+  ASSERT_TRUE(a.ok()) << a.error().message;
+  EXPECT_EQ(a.value().joystick, Vec2{});
+  EXPECT_EQ(bits(a.value().pressure), 0u);
+  // Given explicitly at their default they read the same, and are not written back.
+  auto b = parse_command(
+      R"({"pressure": 0, "joy": [0, 0], "t": 0, "cmd": "brush_extend", "pos": [0, 0, 0], "dir": [1, 0, 0]})");
+  ASSERT_TRUE(b.ok()) << b.error().message;
+  EXPECT_TRUE(same_bits(b.value(), a.value()));
+  EXPECT_EQ(to_json_line(b.value()), bare);
+  // -0.0 is not the default: kept, and written.
+  auto c = parse_command(
+      R"({"t": 0, "cmd": "brush_extend", "pos": [0, 0, 0], "dir": [1, 0, 0], "joy": [0, -0.0]})");
+  ASSERT_TRUE(c.ok()) << c.error().message;
+  EXPECT_TRUE(std::signbit(c.value().joystick.y));
+  EXPECT_EQ(
+      to_json_line(c.value()),
+      R"({"t": 0, "cmd": "brush_extend", "pos": [0, 0, 0], "dir": [1, 0, 0], "joy": [0, -0.0]})");
+  // The range limits are inclusive.
+  auto d = parse_command(R"({"t": 0, "cmd": "brush_begin", "pos": [-10000, 10000, 0], )"
+                         R"("dir": [1e-30, 0, 0], "joy": [-1, 1], "pressure": 1})");
+  ASSERT_TRUE(d.ok()) << d.error().message;
+  EXPECT_EQ(d.value().joystick, (Vec2{-1, 1}));
+  EXPECT_EQ(d.value().pressure, 1.0f);
+  EXPECT_EQ(d.value().position, (Vec3{-1e4f, 1e4f, 0}));
+  EXPECT_EQ(d.value().direction, (Vec3{1e-30f, 0, 0}));
+}
+
 TEST(CommandStream, ValidateNamesTheField) {
   Command v = make(1, CommandKind::kViscosity);
   v.value = 1.5f;
@@ -322,6 +590,80 @@ TEST(CommandStream, ValidateNamesTheField) {
   EXPECT_EQ(validate_command(name).error().message.rfind(
                 "name: \"9lives\" is not a valid parameter name", 0),
             0u);
+  name.name = "a-b";  // '-' is for preset names only
+  EXPECT_FALSE(validate_command(name).ok());
+
+  // The 3D kinds.
+  Command brush = make(1, CommandKind::kBrushBegin);  // direction left at {0, 0, 0}
+  EXPECT_EQ(validate_command(brush).error().message,
+            "dir: [0, 0, 0] is the zero vector (expected a direction [x, y, z], not all zero)");
+  brush.direction = {0, -0.0f, 0};
+  EXPECT_EQ(validate_command(brush).error().message,
+            "dir: [0, -0, 0] is the zero vector (expected a direction [x, y, z], not all zero)");
+  brush.direction = {0, std::numeric_limits<float>::denorm_min(), 0};
+  EXPECT_TRUE(validate_command(brush).ok());
+  brush.position.z = std::nanf("");
+  EXPECT_EQ(validate_command(brush).error().message, "pos[2]: nan is not a finite number");
+  brush.position.z = -2e4f;
+  EXPECT_EQ(validate_command(brush).error().message,
+            "pos[2]: -20000 is out of range -10000..10000 for \"brush_begin\"");
+  brush.position = {};
+  brush.direction = {1e5f, 0, 0};
+  EXPECT_EQ(validate_command(brush).error().message,
+            "dir[0]: 100000 is out of range -10000..10000 for \"brush_begin\"");
+  brush.direction = {1, 0, 0};
+  brush.kind = CommandKind::kBrushExtend;
+  brush.joystick = {-1.5f, 0};
+  EXPECT_EQ(validate_command(brush).error().message,
+            "joy[0]: -1.5 is out of range -1..1 for \"brush_extend\"");
+  brush.joystick = {0, std::numeric_limits<float>::infinity()};
+  EXPECT_EQ(validate_command(brush).error().message, "joy[1]: inf is not a finite number");
+  brush.joystick = {};
+  brush.pressure = 2;
+  EXPECT_EQ(validate_command(brush).error().message,
+            "pressure: 2 is out of range 0..1 for \"brush_extend\"");
+  brush.pressure = -0.0f;
+  EXPECT_TRUE(validate_command(brush).ok());
+
+  Command hand = make(1, CommandKind::kHand);
+  hand.position = {std::nanf(""), 0, 0};  // off: the position is not used, and not checked
+  EXPECT_TRUE(validate_command(hand).ok());
+  hand.on = true;
+  EXPECT_EQ(validate_command(hand).error().message, "pos[0]: nan is not a finite number");
+  Command erase = make(1, CommandKind::kErase);
+  erase.on = true;
+  erase.position = {0, 1e6f, 0};
+  EXPECT_EQ(validate_command(erase).error().message,
+            "pos[1]: 1000000 is out of range -10000..10000 for \"erase\"");
+
+  Command blow = make(1, CommandKind::kBlow);
+  blow.value = -1;
+  EXPECT_EQ(validate_command(blow).error().message,
+            "value: -1 is out of range 0..100 for \"blow\"");
+  blow.value = 0;  // 0 stops, but the cone still needs an axis
+  EXPECT_EQ(validate_command(blow).error().message,
+            "dir: [0, 0, 0] is the zero vector (expected a direction [x, y, z], not all zero)");
+  blow.direction = {0, 0, 1};
+  EXPECT_TRUE(validate_command(blow).ok());
+
+  Command preset = make(1, CommandKind::kPreset);
+  EXPECT_EQ(validate_command(preset).error().message,
+            "name: \"\" is not a valid preset name (expected a preset name matching "
+            "[a-z_][a-z0-9_-]*, at most 64 characters: presets/<name>.json)");
+  for (const std::string bad : {"../ink", "a/b", "ink.json", "-ink", "Ink", "9ink", "in k"}) {
+    preset.name = bad;
+    EXPECT_EQ(validate_command(preset).error().message.rfind(
+                  "name: " + std::string("\"") + bad + "\" is not a valid preset name", 0),
+              0u)
+        << bad;
+  }
+  preset.name = std::string(65, 'a');
+  EXPECT_FALSE(validate_command(preset).ok());
+  for (const std::string& good :
+       std::vector<std::string>{"ink", "_", "a-", "my-ink_2", std::string(64, 'z')}) {
+    preset.name = good;
+    EXPECT_TRUE(validate_command(preset).ok()) << good;
+  }
 }
 
 TEST(CommandStream, SaveAndLoadAFile) {
@@ -453,7 +795,14 @@ TEST(CommandStream, MalformedLinesNameTheLineAndField) {
   };
   const std::string kinds =
       "stroke_begin, stroke_extend, stroke_end, attract, flow, select, scale, "
-      "viscosity_begin, viscosity, touch, reset, set";
+      "viscosity_begin, viscosity, touch, reset, set, brush_begin, brush_extend, brush_end, "
+      "hand, blow, erase, freeze, pause, preset";
+  const std::string pos_expected = "(expected [x, y, z] in metres, each -10000..10000)";
+  const std::string dir_expected =
+      "(expected a direction [x, y, z], not all zero, each -10000..10000)";
+  const std::string preset_expected =
+      "(expected a preset name matching [a-z_][a-z0-9_-]*, at most 64 characters: "
+      "presets/<name>.json)";
   const std::vector<Case> cases = {
       {R"({"t": 0.5, "cmd": "viscosity", "value": 1.5})",
        "value: 1.5 is out of range 0..1 for \"viscosity\""},
@@ -541,6 +890,117 @@ TEST(CommandStream, MalformedLinesNameTheLineAndField) {
       {R"("reset")",
        "top level: wrong type: got a string (expected an object {\"t\": ..., \"cmd\": ..., "
        "...})"},
+      // The 3D kinds: brush.
+      {R"({"t": 0, "cmd": "brush_begin", "dir": [0, 0, 1]})",
+       "pos: missing required key for \"brush_begin\" " + pos_expected},
+      {R"({"t": 0, "cmd": "brush_extend", "pos": [0, 0, 0]})",
+       "dir: missing required key for \"brush_extend\" " + dir_expected},
+      {R"({"t": 0, "cmd": "brush_begin", "pos": [0, 0, 0], "dir": [0, -0.0, 0]})",
+       "dir: [0, -0, 0] is the zero vector (expected a direction [x, y, z], not all zero)"},
+      {R"({"t": 0, "cmd": "brush_begin", "pos": [0, 0, 0], "dir": [1e-50, 0, 0]})",
+       "dir: [1e-50, 0, 0] is the zero vector once rounded to floats (expected a direction "
+       "[x, y, z], not all zero)"},
+      {R"({"t": 0, "cmd": "brush_begin", "pos": [0, 0, 0], "dir": [0, 1e5, 0]})",
+       "dir[1]: 100000 is out of range -10000..10000 for \"brush_begin\""},
+      {R"({"t": 0, "cmd": "brush_begin", "pos": [0, 0, 0], "dir": "up"})",
+       "dir: wrong type: got a string " + dir_expected},
+      {R"({"t": 0, "cmd": "brush_begin", "pos": [1, 2], "dir": [0, 0, 1]})",
+       "pos: has 2 numbers " + pos_expected},
+      {R"({"t": 0, "cmd": "brush_begin", "pos": [1, 2, 3, 4], "dir": [0, 0, 1]})",
+       "pos: has 4 numbers " + pos_expected},
+      {R"({"t": 0, "cmd": "brush_begin", "pos": 1, "dir": [0, 0, 1]})",
+       "pos: wrong type: got a number " + pos_expected},
+      {R"({"t": 0, "cmd": "brush_begin", "pos": {"x": 1}, "dir": [0, 0, 1]})",
+       "pos: wrong type: got an object " + pos_expected},
+      {R"({"t": 0, "cmd": "brush_begin", "pos": [1, 2, "3"], "dir": [0, 0, 1]})",
+       "pos[2]: wrong type: got a string (expected a number in metres)"},
+      {R"({"t": 0, "cmd": "brush_extend", "pos": [2e4, 0, 0], "dir": [0, 0, 1]})",
+       "pos[0]: 20000 is out of range -10000..10000 for \"brush_extend\""},
+      {R"({"t": 0, "cmd": "brush_extend", "pos": [0, 0, 0], "dir": [0, 0, 1], "joy": [0, 1.5]})",
+       "joy[1]: 1.5 is out of range -1..1 for \"brush_extend\""},
+      {R"({"t": 0, "cmd": "brush_extend", "pos": [0, 0, 0], "dir": [0, 0, 1], "joy": [-1.01, 0]})",
+       "joy[0]: -1.01 is out of range -1..1 for \"brush_extend\""},
+      {R"({"t": 0, "cmd": "brush_extend", "pos": [0, 0, 0], "dir": [0, 0, 1], "joy": [0]})",
+       "joy: has 1 number (expected [jx, jy], each -1..1)"},
+      {R"({"t": 0, "cmd": "brush_extend", "pos": [0, 0, 0], "dir": [0, 0, 1], "joy": "left"})",
+       "joy: wrong type: got a string (expected [jx, jy], each -1..1)"},
+      {R"({"t": 0, "cmd": "brush_extend", "pos": [0, 0, 0], "dir": [0, 0, 1], "joy": [null, 0]})",
+       "joy[0]: wrong type: got null (expected a number, -1..1)"},
+      {R"({"t": 0, "cmd": "brush_begin", "pos": [0, 0, 0], "dir": [0, 0, 1], "pressure": 1.5})",
+       "pressure: 1.5 is out of range 0..1 for \"brush_begin\""},
+      {R"({"t": 0, "cmd": "brush_begin", "pos": [0, 0, 0], "dir": [0, 0, 1], "pressure": -0.1})",
+       "pressure: -0.1 is out of range 0..1 for \"brush_begin\""},
+      {R"({"t": 0, "cmd": "brush_begin", "pos": [0, 0, 0], "dir": [0, 0, 1], "pressure": true})",
+       "pressure: wrong type: got a boolean (expected pen pressure, 0..1)"},
+      {R"({"t": 0, "cmd": "brush_begin", "pos": [0, 0, 0], "dir": [0, 0, 1], "tilt": 1})",
+       "tilt: unknown key for \"brush_begin\" (expected t, cmd, pos, dir; optional joy, "
+       "pressure)"},
+      {R"({"t": 0, "cmd": "brush_end", "pos": [0, 0, 0]})",
+       "pos: unknown key for \"brush_end\" (expected t, cmd)"},
+      {R"({"t": 0, "cmd": "brush_end", "on": false})",
+       "on: unknown key for \"brush_end\" (expected t, cmd)"},
+      // hand, erase
+      {R"({"t": 0, "cmd": "hand", "on": true})",
+       "pos: missing required key for \"hand\" when \"on\" is true " + pos_expected},
+      {R"({"t": 0, "cmd": "hand", "on": false, "pos": [0, 0, 0]})",
+       "pos: must be absent for \"hand\" when \"on\" is false"},
+      {R"({"t": 0, "cmd": "hand", "pos": [0, 0, 0]})",
+       "on: missing required key for \"hand\" (expected true or false)"},
+      {R"({"t": 0, "cmd": "hand", "on": true, "pos": [0, 0, 0], "dir": [0, 0, 1]})",
+       "dir: unknown key for \"hand\" (expected t, cmd, on, pos)"},
+      {R"({"t": 0, "cmd": "erase", "on": "yes", "pos": [0, 0, 0]})",
+       "on: wrong type: got a string (expected true or false)"},
+      {R"({"t": 0, "cmd": "erase", "on": true, "pos": [0, -1e5, 0]})",
+       "pos[1]: -100000 is out of range -10000..10000 for \"erase\""},
+      {R"({"t": 0, "cmd": "erase", "on": false, "pos": null})",
+       "pos: must be absent for \"erase\" when \"on\" is false"},
+      // blow
+      {R"({"t": 0, "cmd": "blow", "value": 101, "pos": [0, 0, 0], "dir": [0, 0, 1]})",
+       "value: 101 is out of range 0..100 for \"blow\""},
+      {R"({"t": 0, "cmd": "blow", "value": -1, "pos": [0, 0, 0], "dir": [0, 0, 1]})",
+       "value: -1 is out of range 0..100 for \"blow\""},
+      {R"({"t": 0, "cmd": "blow", "pos": [0, 0, 0], "dir": [0, 0, 1]})",
+       "value: missing required key for \"blow\" (expected blow level 0..100, 0 stops)"},
+      {R"({"t": 0, "cmd": "blow", "value": "loud", "pos": [0, 0, 0], "dir": [0, 0, 1]})",
+       "value: wrong type: got a string (expected blow level 0..100, 0 stops)"},
+      {R"({"t": 0, "cmd": "blow", "value": 0, "dir": [0, 0, 1]})",
+       "pos: missing required key for \"blow\" " + pos_expected},
+      {R"({"t": 0, "cmd": "blow", "value": 0, "pos": [0, 0, 0]})",
+       "dir: missing required key for \"blow\" " + dir_expected},
+      {R"({"t": 0, "cmd": "blow", "value": 10, "pos": [0, 0, 0], "dir": [0, 0, 0]})",
+       "dir: [0, 0, 0] is the zero vector (expected a direction [x, y, z], not all zero)"},
+      {R"({"t": 0, "cmd": "blow", "value": 10, "pos": [0, 0, 0], "dir": [0, 0, 1], "on": true})",
+       "on: unknown key for \"blow\" (expected t, cmd, value, pos, dir)"},
+      // freeze, pause
+      {R"({"t": 0, "cmd": "freeze"})",
+       "on: missing required key for \"freeze\" (expected true or false)"},
+      {R"({"t": 0, "cmd": "pause", "on": 0})",
+       "on: wrong type: got a number (expected true or false)"},
+      {R"({"t": 0, "cmd": "pause", "on": true, "pos": [0, 0, 0]})",
+       "pos: unknown key for \"pause\" (expected t, cmd, on)"},
+      // preset
+      {R"({"t": 0, "cmd": "preset", "name": "Ink"})",
+       "name: \"Ink\" is not a valid preset name " + preset_expected},
+      {R"({"t": 0, "cmd": "preset", "name": "../ink"})",
+       "name: \"../ink\" is not a valid preset name " + preset_expected},
+      {R"({"t": 0, "cmd": "preset", "name": "ink.json"})",
+       "name: \"ink.json\" is not a valid preset name " + preset_expected},
+      {R"({"t": 0, "cmd": "preset", "name": "presets/ink"})",
+       "name: \"presets/ink\" is not a valid preset name " + preset_expected},
+      {R"({"t": 0, "cmd": "preset", "name": "-ink"})",
+       "name: \"-ink\" is not a valid preset name " + preset_expected},
+      {R"({"t": 0, "cmd": "preset", "name": ""})",
+       "name: \"\" is not a valid preset name " + preset_expected},
+      {R"({"t": 0, "cmd": "preset", "name": 3})",
+       "name: wrong type: got a number " + preset_expected},
+      {R"({"t": 0, "cmd": "preset"})",
+       "name: missing required key for \"preset\" " + preset_expected},
+      {R"({"t": 0, "cmd": "preset", "name": "ink", "value": 1})",
+       "value: unknown key for \"preset\" (expected t, cmd, name)"},
+      // set keeps its own names: no '-'.
+      {R"({"t": 0, "cmd": "set", "name": "a-b", "value": 1})",
+       "name: \"a-b\" is not a valid parameter name (expected a parameter name matching "
+       "[a-z_][a-z0-9_]*, at most 64 characters)"},
   };
   ASSERT_GE(cases.size(), 15u);
   const std::string before = "# two lines before the bad one\n{\"t\": 0, \"cmd\": \"reset\"}\n";
@@ -557,6 +1017,13 @@ TEST(CommandStream, MalformedLinesNameTheLineAndField) {
                      std::string(65, 'a') + "\"}")
                 .find("demo.jsonl:1: name: \"aaaa"),
             std::string::npos);
+  EXPECT_NE(error_of("{\"t\": 0, \"cmd\": \"preset\", \"name\": \"" + std::string(65, 'a') + "\"}")
+                .find("demo.jsonl:1: name: \"aaaa"),
+            std::string::npos);
+  auto longest =
+      parse_command("{\"t\": 0, \"cmd\": \"preset\", \"name\": \"" + std::string(64, 'a') + "\"}");
+  ASSERT_TRUE(longest.ok()) << longest.error().message;
+  EXPECT_EQ(longest.value().name, std::string(64, 'a'));
 }
 
 TEST(CommandStream, TimeMustNotDecrease) {
@@ -680,10 +1147,20 @@ TEST(CommandStream, RecorderKeepsNormalizedCommandsAndSavesThem) {
     if (c.kind == CommandKind::kStrokeEnd) {
       noisy.point = {5, 6};  // e.g. a pointer adapter that fills in the last position
     }
+    if (c.kind == CommandKind::kBrushEnd || c.kind == CommandKind::kFreeze ||
+        c.kind == CommandKind::kPreset || (c.kind == CommandKind::kHand && !c.on)) {
+      noisy.position = {5, 6, 7};  // e.g. a tracker adapter that fills in the last sample
+      noisy.direction = {0, 0, 1};
+      noisy.joystick = {0.5f, 0.5f};
+      noisy.pressure = 0.5f;
+    }
     ASSERT_TRUE(rec.record(noisy).ok());
   }
   const std::size_t n = rec.commands().size();
   EXPECT_EQ(rec.commands()[4], make(1.0 / 3.0, CommandKind::kStrokeEnd));
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_TRUE(same_bits(rec.commands()[i], every_kind()[i])) << i;  // every_kind() is normalized
+  }
 
   // Invalid or out-of-order commands are refused and not recorded.
   Command late = make(0.5, CommandKind::kReset);
@@ -748,6 +1225,10 @@ TEST(CommandStream, MutatedInputNeverCrashes) {
                                            std::string(1, '\0'),
                                            "\"cmd\": \"set\"",
                                            "\"on\": true",
+                                           "\"pos\": [0, 0, 0]",
+                                           "\"joy\": [1, -1]",
+                                           "\"pressure\": 0.5",
+                                           "\"cmd\": \"brush_end\"",
                                            "-0"};
   std::mt19937 rng(99);
   int ok = 0;

@@ -32,6 +32,7 @@ using core::Command;
 using core::CommandKind;
 using core::CommandTarget;
 using core::Vec2;
+using core::Vec3;
 using json = nlohmann::json;
 
 struct Failure {
@@ -225,10 +226,14 @@ enum Field : unsigned {
   kFOn = 1u << 4,
   kFValue = 1u << 5,
   kFOutline = 1u << 6,
+  kFPos = 1u << 7,        ///< "pos": Command::position
+  kFDir = 1u << 8,        ///< "dir": Command::direction
+  kFJoy = 1u << 9,        ///< "joy": Command::joystick (optional, default [0, 0])
+  kFPressure = 1u << 10,  ///< "pressure": Command::pressure (optional, default 0)
 };
 
 /// Every field in the order it is written and checked.
-constexpr std::array<std::pair<Field, std::string_view>, 7> kFieldNames = {{
+constexpr std::array<std::pair<Field, std::string_view>, 11> kFieldNames = {{
     {kFTarget, "target"},
     {kFName, "name"},
     {kFX, "x"},
@@ -236,13 +241,28 @@ constexpr std::array<std::pair<Field, std::string_view>, 7> kFieldNames = {{
     {kFOn, "on"},
     {kFValue, "value"},
     {kFOutline, "outline"},
+    {kFPos, "pos"},
+    {kFDir, "dir"},
+    {kFJoy, "joy"},
+    {kFPressure, "pressure"},
 }};
 
-constexpr std::array<CommandKind, 12> kAllKinds = {
+/// The fields that may be left out (they then read as their default, and are written only
+/// when they differ from it in bits).
+constexpr unsigned kOptionalFields = kFJoy | kFPressure;
+
+/// The fields that exist only while "on" is true, for a kind that has "on" (touch: outline;
+/// hand, erase: pos). When "on" is false they must be absent and normalize away.
+constexpr unsigned kOnlyWhenOn = kFOutline | kFPos;
+
+constexpr std::array<CommandKind, 21> kAllKinds = {
     CommandKind::kStrokeBegin, CommandKind::kStrokeExtend,   CommandKind::kStrokeEnd,
     CommandKind::kAttract,     CommandKind::kFlow,           CommandKind::kSelect,
     CommandKind::kScale,       CommandKind::kViscosityBegin, CommandKind::kViscosity,
     CommandKind::kTouch,       CommandKind::kReset,          CommandKind::kSetParam,
+    CommandKind::kBrushBegin,  CommandKind::kBrushExtend,    CommandKind::kBrushEnd,
+    CommandKind::kHand,        CommandKind::kBlow,           CommandKind::kErase,
+    CommandKind::kFreeze,      CommandKind::kPause,          CommandKind::kPreset,
 };
 
 bool known_kind(CommandKind kind) {
@@ -279,8 +299,30 @@ unsigned fields_of(CommandKind kind) {
       return 0;
     case CommandKind::kSetParam:
       return kFName | kFValue;
+    case CommandKind::kBrushBegin:
+    case CommandKind::kBrushExtend:
+      return kFPos | kFDir | kFJoy | kFPressure;
+    case CommandKind::kBrushEnd:
+      return 0;
+    case CommandKind::kHand:
+    case CommandKind::kErase:
+      return kFOn | kFPos;
+    case CommandKind::kBlow:
+      return kFValue | kFPos | kFDir;
+    case CommandKind::kFreeze:
+    case CommandKind::kPause:
+      return kFOn;
+    case CommandKind::kPreset:
+      return kFName;
   }
   return 0;
+}
+
+/// The fields of the kind that `c` carries: fields_of() less those that exist only while
+/// "on" is true when it is false.
+unsigned live_fields(const Command& c) {
+  const unsigned f = fields_of(c.kind);
+  return (f & kFOn) && !c.on ? f & ~kOnlyWhenOn : f;
 }
 
 std::string kind_list() {
@@ -292,15 +334,18 @@ std::string kind_list() {
   return s;
 }
 
+/// "t, cmd, pos, dir; optional joy, pressure".
 std::string expected_keys(CommandKind kind) {
   std::string s = "t, cmd";
+  std::string optional;
   for (const auto& [f, name] : kFieldNames) {
     if (fields_of(kind) & f) {
-      s += ", ";
-      s += name;
+      std::string& to = (kOptionalFields & f) ? optional : s;
+      to += to.empty() ? "" : ", ";
+      to += name;
     }
   }
-  return s;
+  return optional.empty() ? s : s + "; optional " + optional;
 }
 
 /// The two targets a kind accepts (stroke_begin: control, lasso; select: fluid, control).
@@ -327,6 +372,8 @@ std::string value_expectation(CommandKind kind) {
       return "nu_max in m^2/s, (0, 1]";
     case CommandKind::kViscosity:
       return "normalized finger distance, 0..1";
+    case CommandKind::kBlow:
+      return "blow level 0..100, 0 stops";
     default:
       return "a finite number";
   }
@@ -337,7 +384,10 @@ std::string field_expectation(Field f, CommandKind kind) {
     case kFTarget:
       return target_expectation(kind);
     case kFName:
-      return "a parameter name matching [a-z_][a-z0-9_]*, at most 64 characters";
+      return kind == CommandKind::kPreset
+                 ? "a preset name matching [a-z_][a-z0-9_-]*, at most 64 characters: "
+                   "presets/<name>.json"
+                 : "a parameter name matching [a-z_][a-z0-9_]*, at most 64 characters";
     case kFX:
     case kFY:
       return "a coordinate in metres, -10000..10000";
@@ -347,6 +397,14 @@ std::string field_expectation(Field f, CommandKind kind) {
       return value_expectation(kind);
     case kFOutline:
       return "[[x, y], ...] in metres with 3..4096 vertices";
+    case kFPos:
+      return "[x, y, z] in metres, each -10000..10000";
+    case kFDir:
+      return "a direction [x, y, z], not all zero, each -10000..10000";
+    case kFJoy:
+      return "[jx, jy], each -1..1";
+    case kFPressure:
+      return "pen pressure, 0..1";
   }
   return "?";
 }
@@ -364,6 +422,8 @@ std::string value_problem(CommandKind kind, T v) {
       return v >= 0.0 && v <= kMaxFlowSpeed ? "" : n + " is out of range 0..100" + for_kind(kind);
     case CommandKind::kViscosity:
       return v >= 0.0 && v <= 1.0 ? "" : n + " is out of range 0..1" + for_kind(kind);
+    case CommandKind::kBlow:
+      return v >= 0.0 && v <= kMaxBlowLevel ? "" : n + " is out of range 0..100" + for_kind(kind);
     case CommandKind::kViscosityBegin:
       if (!(v > 0.0 && v <= kMaxViscosity)) {
         return n + " is out of range (0, 1]" + for_kind(kind);
@@ -392,6 +452,52 @@ std::string coordinate_problem(CommandKind kind, T v) {
   return "";
 }
 
+/// Why `v` is not a valid joystick component (T as for value_problem()), or "".
+template <class T>
+std::string joystick_problem(CommandKind kind, T v) {
+  if (!std::isfinite(v)) {
+    return number_text(v) + " is not a finite number";
+  }
+  if (!(v >= -1.0 && v <= 1.0)) {
+    return number_text(v) + " is out of range -1..1" + for_kind(kind);
+  }
+  return "";
+}
+
+/// Why `v` is not a valid pen pressure (T as for value_problem()), or "".
+template <class T>
+std::string pressure_problem(CommandKind kind, T v) {
+  if (!std::isfinite(v)) {
+    return number_text(v) + " is not a finite number";
+  }
+  if (!(v >= 0.0 && v <= 1.0)) {
+    return number_text(v) + " is out of range 0..1" + for_kind(kind);
+  }
+  return "";
+}
+
+/// Why a direction whose components are each finite and in range is not one, or "": all
+/// zero, as given (T as for value_problem()) or once rounded to floats (1e-50 is 0 there).
+template <class T>
+std::string direction_problem(const std::array<T, 3>& d) {
+  const std::string text =
+      "[" + number_text(d[0]) + ", " + number_text(d[1]) + ", " + number_text(d[2]) + "]";
+  const std::string expected = " (expected a direction [x, y, z], not all zero)";
+  if (d[0] == T(0) && d[1] == T(0) && d[2] == T(0)) {
+    return text + " is the zero vector" + expected;
+  }
+  if (static_cast<float>(d[0]) == 0.0f && static_cast<float>(d[1]) == 0.0f &&
+      static_cast<float>(d[2]) == 0.0f) {
+    return text + " is the zero vector once rounded to floats" + expected;
+  }
+  return "";
+}
+
+/// "<name>[<i>]", the field name of an array element in messages.
+std::string element_field(std::string_view name, std::size_t i) {
+  return std::string(name) + "[" + std::to_string(i) + "]";
+}
+
 std::string time_problem(double t) {
   if (!std::isfinite(t)) {
     return number_text(t) + " is not a finite number";
@@ -402,13 +508,18 @@ std::string time_problem(double t) {
   return "";
 }
 
-bool valid_name(std::string_view s) {
-  if (s.empty() || s.size() > kMaxParamNameBytes) {
+/// Parameter names ("set"): [a-z_][a-z0-9_]*; preset names ("preset") also allow '-' after
+/// the first character. Both at most 64 bytes; neither can hold a '/' or a '.', so a preset
+/// name is always one file name under presets/.
+bool valid_name(CommandKind kind, std::string_view s) {
+  const bool preset = kind == CommandKind::kPreset;
+  if (s.empty() || s.size() > (preset ? kMaxPresetNameBytes : kMaxParamNameBytes)) {
     return false;
   }
   for (std::size_t i = 0; i < s.size(); ++i) {
     const char c = s[i];
-    const bool ok = (c >= 'a' && c <= 'z') || c == '_' || (i > 0 && c >= '0' && c <= '9');
+    const bool ok = (c >= 'a' && c <= 'z') || c == '_' ||
+                    (i > 0 && ((c >= '0' && c <= '9') || (preset && c == '-')));
     if (!ok) {
       return false;
     }
@@ -416,12 +527,14 @@ bool valid_name(std::string_view s) {
   return true;
 }
 
-std::string name_problem(std::string_view s) {
-  if (valid_name(s)) {
+std::string name_problem(CommandKind kind, std::string_view s) {
+  if (valid_name(kind, s)) {
     return "";
   }
-  return in_quotes(s) + " is not a valid parameter name (expected " +
-         field_expectation(kFName, CommandKind::kSetParam) + ")";
+  return in_quotes(s) +
+         (kind == CommandKind::kPreset ? " is not a valid preset name (expected "
+                                       : " is not a valid parameter name (expected ") +
+         field_expectation(kFName, kind) + ")";
 }
 
 std::string outline_size_problem(std::size_t n) {
@@ -458,7 +571,7 @@ std::string command_problem(const Command& c) {
     }
   }
   if (f & kFName) {
-    if (std::string p = name_problem(c.name); !p.empty()) {
+    if (std::string p = name_problem(c.kind, c.name); !p.empty()) {
       return "name: " + p;
     }
   }
@@ -488,6 +601,39 @@ std::string command_problem(const Command& c) {
           return vertex_field(i, axis) + ": " + p;
         }
       }
+    }
+  }
+  const unsigned live = live_fields(c);
+  if (live & kFPos) {
+    const std::array<float, 3> p = {c.position.x, c.position.y, c.position.z};
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (std::string why = coordinate_problem(c.kind, p[i]); !why.empty()) {
+        return element_field("pos", i) + ": " + why;
+      }
+    }
+  }
+  if (live & kFDir) {
+    const std::array<float, 3> d = {c.direction.x, c.direction.y, c.direction.z};
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (std::string why = coordinate_problem(c.kind, d[i]); !why.empty()) {
+        return element_field("dir", i) + ": " + why;
+      }
+    }
+    if (std::string why = direction_problem(d); !why.empty()) {
+      return "dir: " + why;
+    }
+  }
+  if (live & kFJoy) {
+    const std::array<float, 2> j = {c.joystick.x, c.joystick.y};
+    for (std::size_t i = 0; i < 2; ++i) {
+      if (std::string why = joystick_problem(c.kind, j[i]); !why.empty()) {
+        return element_field("joy", i) + ": " + why;
+      }
+    }
+  }
+  if (live & kFPressure) {
+    if (std::string why = pressure_problem(c.kind, c.pressure); !why.empty()) {
+      return "pressure: " + why;
     }
   }
   return "";
@@ -705,9 +851,10 @@ class LineParser {
 
   double number(const json& j, std::string_view name, Field f, CommandKind kind) const {
     if (!j.is_number()) {
-      wrong_type(name, j,
-                 f == kFX || f == kFY || f == kFOutline ? "a number in metres"
-                                                        : field_expectation(f, kind));
+      if (f == kFX || f == kFY || f == kFOutline || f == kFPos || f == kFDir) {
+        wrong_type(name, j, "a number in metres");
+      }
+      wrong_type(name, j, f == kFJoy ? "a number, -1..1" : field_expectation(f, kind));
     }
     return j.get<double>();
   }
@@ -772,7 +919,7 @@ class LineParser {
         wrong_type("name", j, field_expectation(kFName, c.kind));
       }
       c.name = j.get<std::string>();
-      if (std::string p = name_problem(c.name); !p.empty()) {
+      if (std::string p = name_problem(c.kind, c.name); !p.empty()) {
         fail("name", p);
       }
     }
@@ -799,7 +946,81 @@ class LineParser {
     if (fields & kFOutline) {
       read_outline(obj, c);
     }
+    if (fields & kFPos) {
+      read_position(obj, c);
+    }
+    if (fields & kFDir) {
+      const auto d = numbers<3>(required(obj, kFDir, "dir", c.kind), "dir", kFDir, c.kind);
+      for (std::size_t i = 0; i < 3; ++i) {
+        if (std::string p = coordinate_problem(c.kind, d[i]); !p.empty()) {
+          fail(element_field("dir", i), p);
+        }
+      }
+      if (std::string p = direction_problem(d); !p.empty()) {
+        fail("dir", p);
+      }
+      c.direction = {static_cast<float>(d[0]), static_cast<float>(d[1]), static_cast<float>(d[2])};
+    }
+    if (const auto it = obj.find("joy"); (fields & kFJoy) && it != obj.end()) {
+      const auto j = numbers<2>(*it, "joy", kFJoy, c.kind);
+      for (std::size_t i = 0; i < 2; ++i) {
+        if (std::string p = joystick_problem(c.kind, j[i]); !p.empty()) {
+          fail(element_field("joy", i), p);
+        }
+      }
+      c.joystick = {static_cast<float>(j[0]), static_cast<float>(j[1])};
+    }
+    if (const auto it = obj.find("pressure"); (fields & kFPressure) && it != obj.end()) {
+      const double v = number(*it, "pressure", kFPressure, c.kind);
+      if (std::string p = pressure_problem(c.kind, v); !p.empty()) {
+        fail("pressure", p);
+      }
+      c.pressure = static_cast<float>(v);
+    }
     return c;
+  }
+
+  /// The N numbers of an array field ("pos", "dir": 3, "joy": 2) as read, not yet checked
+  /// for range.
+  template <std::size_t N>
+  std::array<double, N> numbers(const json& j, std::string_view name, Field f,
+                                CommandKind kind) const {
+    if (!j.is_array()) {
+      wrong_type(name, j, field_expectation(f, kind));
+    }
+    if (j.size() != N) {
+      fail(name, "has " + std::to_string(j.size()) + (j.size() == 1 ? " number" : " numbers") +
+                     " (expected " + field_expectation(f, kind) + ")");
+    }
+    std::array<double, N> v{};
+    for (std::size_t i = 0; i < N; ++i) {
+      v[i] = number(j[i], element_field(name, i), f, kind);
+    }
+    return v;
+  }
+
+  /// "pos": required, except for a kind with "on" (hand, erase) while it is false, when it
+  /// must be absent (like touch's outline).
+  void read_position(const json& obj, Command& c) const {
+    const auto it = obj.find("pos");
+    if ((fields_of(c.kind) & kFOn) && !c.on) {
+      if (it != obj.end()) {
+        fail("pos", "must be absent" + for_kind(c.kind) + " when \"on\" is false");
+      }
+      return;
+    }
+    if (it == obj.end()) {
+      fail("pos", "missing required key" + for_kind(c.kind) +
+                      ((fields_of(c.kind) & kFOn) ? " when \"on\" is true" : "") + " (expected " +
+                      field_expectation(kFPos, c.kind) + ")");
+    }
+    const auto p = numbers<3>(*it, "pos", kFPos, c.kind);
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (std::string why = coordinate_problem(c.kind, p[i]); !why.empty()) {
+        fail(element_field("pos", i), why);
+      }
+    }
+    c.position = {static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2])};
   }
 
   void read_outline(const json& obj, Command& c) const {
@@ -1062,8 +1283,21 @@ Command normalized(const Command& command) {
   if (f & kFValue) {
     n.value = command.value;
   }
-  if ((f & kFOutline) && command.on) {
+  const unsigned live = live_fields(command);
+  if (live & kFOutline) {
     n.points = command.points;
+  }
+  if (live & kFPos) {
+    n.position = command.position;
+  }
+  if (live & kFDir) {
+    n.direction = command.direction;
+  }
+  if (live & kFJoy) {
+    n.joystick = command.joystick;
+  }
+  if (live & kFPressure) {
+    n.pressure = command.pressure;
   }
   return n;
 }
@@ -1092,13 +1326,31 @@ std::string to_json_line(const Command& c) {
   if (f & kFValue) {
     s += ", \"value\": " + json_number(c.value);
   }
-  if ((f & kFOutline) && c.on) {
+  const unsigned live = live_fields(c);
+  if (live & kFOutline) {
     s += ", \"outline\": [";
     for (std::size_t i = 0; i < c.points.size(); ++i) {
       s += i == 0 ? "[" : ", [";
       s += json_number(c.points[i].x) + ", " + json_number(c.points[i].y) + "]";
     }
     s += "]";
+  }
+  const auto vec3 = [](Vec3 v) {
+    return "[" + json_number(v.x) + ", " + json_number(v.y) + ", " + json_number(v.z) + "]";
+  };
+  if (live & kFPos) {
+    s += ", \"pos\": " + vec3(c.position);
+  }
+  if (live & kFDir) {
+    s += ", \"dir\": " + vec3(c.direction);
+  }
+  // Optional fields: only when not the default in bits (-0.0 is written).
+  const auto is_default = [](float v) { return std::bit_cast<std::uint32_t>(v) == 0u; };
+  if ((live & kFJoy) && !(is_default(c.joystick.x) && is_default(c.joystick.y))) {
+    s += ", \"joy\": [" + json_number(c.joystick.x) + ", " + json_number(c.joystick.y) + "]";
+  }
+  if ((live & kFPressure) && !is_default(c.pressure)) {
+    s += ", \"pressure\": " + json_number(c.pressure);
   }
   s += "}";
   return s;

@@ -31,7 +31,8 @@ inline constexpr std::size_t kMaxCommandLineBytes = std::size_t{1} << 20;
 inline constexpr int kMaxCommandJsonDepth = 64;
 /// The most vertices a touch outline may have; the fewest is 3.
 inline constexpr std::size_t kMaxOutlinePoints = 4096;
-/// The largest coordinate magnitude accepted for x, y and outline vertices [m].
+/// The largest coordinate magnitude accepted for x, y, outline vertices and the components of
+/// pos and dir [m].
 inline constexpr float kMaxCoordinate = 1.0e4f;
 /// The largest hand speed accepted by "flow" [m/s].
 inline constexpr float kMaxFlowSpeed = 100.0f;
@@ -39,6 +40,10 @@ inline constexpr float kMaxFlowSpeed = 100.0f;
 inline constexpr float kMaxViscosity = 1.0f;
 /// The longest parameter name accepted by "set" [bytes].
 inline constexpr std::size_t kMaxParamNameBytes = 64;
+/// The largest blow level accepted by "blow".
+inline constexpr float kMaxBlowLevel = 100.0f;
+/// The longest preset name accepted by "preset" [bytes].
+inline constexpr std::size_t kMaxPresetNameBytes = 64;
 
 /// Parses one command line (no comments or blank lines: those are an error here). A single
 /// trailing "\n" or "\r\n" is allowed. Errors read "<source_name>:<line_number>: <field>:
@@ -63,19 +68,25 @@ core::Result<std::vector<core::Command>> parse_command_stream(std::string_view t
 core::Result<std::vector<core::Command>> load_command_stream(const std::string& path);
 
 /// Checks that a command would be written and read back unchanged (up to normalized()): a
-/// known kind, a target allowed for it, finite values in range, a valid name, an outline of
-/// 3..kMaxOutlinePoints finite vertices when touch is on, and 0 ≤ t < ∞. The error reads
-/// "<field>: <what>", e.g. `value: 1.5 is out of range 0..1 for "viscosity"`.
+/// known kind, a target allowed for it, finite values in range, a valid name (parameter or
+/// preset), an outline of 3..kMaxOutlinePoints finite vertices when touch is on, a position
+/// in range where the kind uses one (hand and erase: when on), a direction in range and not
+/// all zero, joystick components in [-1, 1], a pressure in [0, 1], and 0 ≤ t < ∞. The error
+/// reads "<field>: <what>", e.g. `value: 1.5 is out of range 0..1 for "viscosity"` or
+/// `pos[2]: nan is not a finite number`.
 core::Status validate_command(const core::Command& command);
 
 /// `command` with every field its kind does not use reset to its default (target kNone,
-/// on false, value 0, point {0, 0}, no points, no name; a touch that is off has no outline).
-/// This is what a write and a read give back.
+/// on false, value 0, point {0, 0}, no points, no name, position, direction and joystick
+/// {0, ...}, pressure 0; a touch that is off has no outline, a hand or erase that is off no
+/// position). This is what a write and a read give back.
 core::Command normalized(const core::Command& command);
 
 /// One line of JSON (no trailing newline) with "t", "cmd" and exactly the fields of the kind,
 /// in the order of docs/command-stream.md, e.g.
 ///   {"t": 0.25, "cmd": "stroke_begin", "target": "control", "x": 0.1, "y": 0.2}
+/// The brush's optional "joy" and "pressure" are written only when they differ from their
+/// default 0 in bits (so -0.0 is written, and a read of the line gives the same bits back).
 /// Numbers are written in the shortest form that reads back to the same bits (floats at most
 /// 9 significant digits, doubles 17); -0 is written as -0.0. A non-finite number is written
 /// as null, which the reader rejects (validate_command() catches it first).

@@ -17,7 +17,11 @@ bool same_bits(const flowsculpt::core::Command& a, const flowsculpt::core::Comma
   if (std::bit_cast<std::uint64_t>(a.t) != std::bit_cast<std::uint64_t>(b.t) || a.kind != b.kind ||
       a.target != b.target || a.on != b.on || f(a.value) != f(b.value) ||
       f(a.point.x) != f(b.point.x) || f(a.point.y) != f(b.point.y) || a.name != b.name ||
-      a.points.size() != b.points.size()) {
+      a.points.size() != b.points.size() || f(a.position.x) != f(b.position.x) ||
+      f(a.position.y) != f(b.position.y) || f(a.position.z) != f(b.position.z) ||
+      f(a.direction.x) != f(b.direction.x) || f(a.direction.y) != f(b.direction.y) ||
+      f(a.direction.z) != f(b.direction.z) || f(a.joystick.x) != f(b.joystick.x) ||
+      f(a.joystick.y) != f(b.joystick.y) || f(a.pressure) != f(b.pressure)) {
     return false;
   }
   for (std::size_t i = 0; i < a.points.size(); ++i) {
