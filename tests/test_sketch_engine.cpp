@@ -59,8 +59,8 @@ std::size_t index_of(const Particles& p, std::uint32_t id) {
 Vec3 position(const Particles& p, std::size_t i) { return {p.x[i], p.y[i], p.z[i]}; }
 Vec3 velocity(const Particles& p, std::size_t i) { return {p.vx[i], p.vy[i], p.vz[i]}; }
 
-/// A scripted session touching every feature: strokes, hand, blow, freeze, erase, settling,
-/// particles leaving the volume. Returns the state hash after every step.
+/// A scripted session touching every feature: strokes, hand, blow, freeze, erase, unfreeze,
+/// settling, particles leaving the volume, a new grid. Returns the state hash after every step.
 template <class Step>
 std::vector<std::uint64_t> scripted_session(Step step, SimdWidth width = SimdWidth::best) {
   EngineParams params;
@@ -86,6 +86,13 @@ std::vector<std::uint64_t> scripted_session(Step step, SimdWidth width = SimdWid
       EXPECT_TRUE(engine.add(fast).ok());
     }
     if (k == 20) engine.erase({0.3f, 1.2f, 0.2f}, 0.35f);
+    if (k == 35) engine.erase({0.1f, 1.0f, 0.0f}, 0.2f);  // where the hand woke particles
+    if (k == 40) engine.unfreeze();
+    if (k == 45) {
+      params.cell_size = 0.13f;
+      params.w_grid = 0.25f;
+      EXPECT_TRUE(engine.set_params(params).ok());
+    }
     EXPECT_TRUE(step(engine, in).ok());
     hashes.push_back(engine.state_hash());
   }
