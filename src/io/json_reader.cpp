@@ -542,7 +542,6 @@ Node parse_document(std::string_view text, const Limits& limits) {
   return parser.parse_document();
 }
 
-
 // ------------------------------------------------------------------------------------------
 // Reading the schema from the tree.
 
@@ -1002,7 +1001,6 @@ Rgba8 color(const Node& n, const std::string& field) {
   fail_type(n, field, kColorExpected);
 }
 
-
 // ------------------------------------------------------------------------------------------
 // Whole documents and files.
 
@@ -1045,8 +1043,7 @@ core::Result<std::string> read_file(const std::string& path, std::size_t max_byt
     }
     if (text.size() + std::size_t(got) > max_bytes) {
       ::close(fd);
-      return core::Error{name + ": file too large (expected at most " + size_text(max_bytes) +
-                         ")"};
+      return core::Error{name + ": file too large (expected at most " + size_text(max_bytes) + ")"};
     }
     text.append(buf.data(), std::size_t(got));
   }
