@@ -4,8 +4,10 @@
 sketch-swirl: six coloured helical strokes drawn around a vertical axis with the ink preset;
   the curl noise curls them and age-based settling (§4.3) brings them to rest; the camera
   turns slowly around the sketch.
+  Additive light (§4.7) on a dark background.
 sketch-push:  one thick horizontal stroke; a hand sweeps through it and drags it along
   (sphere influence, eq. 2), then a blow from the front scatters it (cone influence, eq. 3).
+  Composited as paint on the seed's light gray.
 
 Brush samples come at 60 Hz, as from the tracker of §4.1. Run from the repository root:
   python3 scripts/make_sketch_demos.py
@@ -75,7 +77,7 @@ def swirl():
         cmds += brush_stroke(t, pts, dirs, pressure=press)
         t += n / HZ + 0.1
     view = {"target": [0, 1.1, 0], "yaw": 0, "pitch": 18, "distance": 3.0, "fov": 45,
-            "orbit": 12, "size": [960, 960], "fps": 30, "background": "#c0c0c0",
+            "orbit": 12, "size": [960, 960], "fps": 30, "background": "#1e2026",
             "exposure": 0.35, "diameter": 0.012, "compositing": "additive"}
     return cmds, scene("swirl of coloured strokes settling (seed 001 §4.2, §4.3)",
                        "sketch-swirl.jsonl", "ink", 14.0, view)
@@ -86,7 +88,8 @@ def push():
             {"t": 0.0, "cmd": "set", "name": "brush_size", "value": 0.08},
             {"t": 0.0, "cmd": "set", "name": "fluid_diffusion_speed", "value": 0.3},
             {"t": 0.0, "cmd": "set", "name": "tools_hand_radius", "value": 0.25},
-            {"t": 0.0, "cmd": "set", "name": "tools_hand_strength", "value": 3}]
+            {"t": 0.0, "cmd": "set", "name": "tools_hand_strength", "value": 3},
+            {"t": 0.0, "cmd": "set", "name": "tools_blow_range", "value": 2.0}]
     cmds += set_color(0.0, (0.2, 0.5, 0.95))
     n = 60
     pts = [(-0.7 + 1.4 * k / (n - 1), 1.0, 0.0) for k in range(n)]
@@ -98,13 +101,13 @@ def push():
     cmds.append({"t": 3.1, "cmd": "hand", "on": False})
     # A blow from the front and slightly above, ramping up and down over 2 s.
     for k in range(121):
-        level = math.sin(math.pi * k / 120)
+        level = 4 * math.sin(math.pi * k / 120)
         cmds.append({"t": round(4.0 + k / HZ, 6), "cmd": "blow", "value": round(level, 6),
                      "pos": [0.0, 1.2, 1.2], "dir": [0.0, -0.15, -1.0]})
     cmds.append({"t": 6.05, "cmd": "blow", "value": 0, "pos": [0.0, 1.2, 1.2], "dir": [0.0, -0.15, -1.0]})
     view = {"target": [0, 1.0, 0], "yaw": 35, "pitch": 20, "distance": 2.6, "fov": 45,
             "orbit": 0, "size": [960, 960], "fps": 30, "background": "#c0c0c0",
-            "exposure": 0.3, "diameter": 0.012, "compositing": "additive"}
+            "exposure": 0.3, "diameter": 0.012, "compositing": "paint"}
     return cmds, scene("a stroke pushed by a hand and blown apart (seed 001 eq. 2, eq. 3)",
                        "sketch-push.jsonl", "water", 8.0, view)
 

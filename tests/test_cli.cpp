@@ -132,3 +132,53 @@ TEST(Cli, MissingFileAndBadArgumentsFailCleanly) {
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.output.find("--sizes"), std::string::npos) << r.output;
 }
+
+// The 3D sketch scenes (seed 001): rendered headless from their own Command streams, with the
+// last frame exported as OBJ and PLY, and a broken stream named by file and line.
+TEST(Cli, RendersASketchSceneAndExportsItsPoints) {
+  const fs::path dir = temp_dir("sketch");
+  // 75 frames at 30 fps: 2.5 s; the stroke is drawn and the hand has started to push it.
+  const Ran r = run("render " + scene("sketch-push.json") + " --frames 75 --size 160x120 --out " +
+                    (dir / "frames").string() + " --video " + (dir / "out.mp4").string() +
+                    " --obj " + (dir / "s.obj").string() + " --ply " + (dir / "s.ply").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "frames" / "frame_00074.png"));
+  EXPECT_GT(fs::file_size(dir / "out.mp4"), 1000u);
+  // One vertex line per active particle: the stroke's 1.4 m at density 30 (27000/m).
+  std::ifstream obj(dir / "s.obj");
+  std::string line;
+  std::size_t vertices = 0;
+  while (std::getline(obj, line)) vertices += line.rfind("v ", 0) == 0;
+  EXPECT_NEAR(double(vertices), 27000.0 * 1.4, 0.05 * 27000.0 * 1.4);
+  // PLY: the header names the same count.
+  std::ifstream ply(dir / "s.ply", std::ios::binary);
+  std::string header;
+  std::size_t count = 0;
+  while (std::getline(ply, header) && header != "end_header")
+    if (header.rfind("element vertex ", 0) == 0) count = std::stoul(header.substr(15));
+  EXPECT_EQ(count, vertices);
+}
+
+TEST(Cli, BadSketchStreamIsNamedByFileAndLine) {
+  const fs::path dir = temp_dir("sketch_bad");
+  {
+    std::ofstream s(dir / "bad.json");
+    s << "{\"sketch\": {\"commands\": \"bad.jsonl\"}, \"duration\": 1}\n";
+    std::ofstream c(dir / "bad.jsonl");
+    c << "{\"t\": 0, \"cmd\": \"brush_begin\", \"pos\": [0, 1, 0], \"dir\": [0, 0, -1]}\n"
+      << "{\"t\": 0.1, \"cmd\": \"brush_extend\", \"pos\": [0, 1], \"dir\": [0, 0, -1]}\n";
+  }
+  const Ran r = run("render " + (dir / "bad.json").string() + " --out " + (dir / "f").string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("bad.jsonl:2: pos"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "f" / "frame_00000.png"));
+  // A bad value in the scene itself names the scene file, line and column.
+  {
+    std::ofstream s(dir / "bad2.json");
+    s << "{\"sketch\": {\"cell_size\": -1}}\n";
+  }
+  const Ran r2 = run("render " + (dir / "bad2.json").string() + " --out " + (dir / "f").string());
+  EXPECT_NE(r2.code, 0);
+  EXPECT_NE(r2.output.find("bad2.json:1:"), std::string::npos) << r2.output;
+  EXPECT_NE(r2.output.find("sketch.cell_size"), std::string::npos) << r2.output;
+}

@@ -730,10 +730,15 @@ TEST(SketchScene, TellsSketchScenesFromOtherText) {
   ASSERT_FALSE(heart.empty());
   ASSERT_TRUE(flowsculpt::io::parse_scene(heart, "heart.json").ok());  // a valid 2D scene
   EXPECT_FALSE(is_sketch_scene_text(heart));
+  // Every shipped scene is told apart by its name: sketch-*.json are the 3D sketches, and each
+  // loads with the reader it is told to.
   for (const auto& e : fs::directory_iterator(fs::path(FLOWSCULPT_SOURCE_DIR) / "scenes")) {
-    if (e.path().extension() == ".json") {
-      EXPECT_FALSE(is_sketch_scene_text(read_text(e.path()))) << e.path();
-    }
+    if (e.path().extension() != ".json") continue;
+    const std::string text = read_text(e.path());
+    const bool sketch = e.path().filename().string().rfind("sketch-", 0) == 0;
+    EXPECT_EQ(is_sketch_scene_text(text), sketch) << e.path();
+    if (sketch) EXPECT_TRUE(parse_sketch_scene(text, e.path().string()).ok()) << e.path();
+    else EXPECT_TRUE(flowsculpt::io::parse_scene(text, e.path().string()).ok()) << e.path();
   }
 #endif
 }

@@ -13,6 +13,8 @@ struct RenderArgs {
   std::string video;         ///< MP4 path (empty: none)
   std::string size;          ///< "WxH" (empty: the scene's view size)
   int threads = 0;           ///< 0: all cores
+  std::string obj;           ///< sketch scenes: OBJ point export of the last frame (empty: none)
+  std::string ply;           ///< sketch scenes: binary PLY export of the last frame (empty: none)
 };
 int run_render(const RenderArgs& args);
 /// run_render for a 3D sketch scene; width/height 0: the scene's size.

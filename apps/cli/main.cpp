@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
   render->add_option("--size", r.size, "output size WxH in pixels (default: the scene's)");
   render->add_option("--threads", r.threads, "simulation threads (0: all cores)")
       ->check(CLI::Range(0, 256));
+  render->add_option("--obj", r.obj, "3D sketch: export the last frame's points as OBJ (v x y z r g b)");
+  render->add_option("--ply", r.ply, "3D sketch: export the last frame's points as binary PLY");
 
   BenchArgs b;
   auto* bench = app.add_subcommand("bench", "measure the engines (see --scenario)");
@@ -43,8 +45,8 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   if (*render) {
-    if (r.out_dir.empty() && r.video.empty()) {
-      std::fprintf(stderr, "flowsculpt render: give --out DIR and/or --video FILE.mp4\n");
+    if (r.out_dir.empty() && r.video.empty() && r.obj.empty() && r.ply.empty()) {
+      std::fprintf(stderr, "flowsculpt render: give --out DIR and/or --video FILE.mp4 (or --obj/--ply for a sketch)\n");
       return 2;
     }
     return run_render(r);

@@ -58,6 +58,8 @@ int run_render(const RenderArgs& args) {
       return run_render_sketch(args, w, h);
     }
   }
+  if (!args.obj.empty() || !args.ply.empty())
+    return fail("--obj/--ply: point export is for 3D sketch scenes");
   auto loaded = io::load_scene(args.scene);
   if (!loaded) return fail(loaded.error().message);
   io::SceneFile file = std::move(loaded).value();

@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "core/parallel.hpp"
 #include "io/png.hpp"
+#include "io/point_export.hpp"
 #include "io/preset_json.hpp"
 #include "io/sketch_scene.hpp"
 #include "io/video.hpp"
@@ -161,6 +162,13 @@ int run_render_sketch(const RenderArgs& args, int width, int height) {
   progress.finish();
   if (video)
     if (auto st = video->finish(); !st) return fail(st.error().message);
+  // Export the sketch as it is at the last frame (seed 001 §4.6; docs/export.md).
+  if (!args.obj.empty())
+    if (auto st = io::export_obj(args.obj, sketch.engine().particles()); !st)
+      return fail(st.error().message);
+  if (!args.ply.empty())
+    if (auto st = io::export_ply(args.ply, sketch.engine().particles()); !st)
+      return fail(st.error().message);
   std::printf("rendered %d frames of %s (%zu particles, %.3f s simulated) on %s\n", frames,
               args.scene.c_str(), sketch.engine().active_count(), sketch.time(),
               ctx.value()->renderer_name().c_str());
