@@ -5,7 +5,6 @@
 /// else: all instantiations give the same bits (no contraction, see the top CMakeLists).
 /// Comparisons give bool for float and a lane mask for vectors; `m ? a : b` selects in both.
 /// Internal to sketch3d (noise.cpp, engine.cpp).
-#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -42,9 +41,6 @@ template <> struct Lanes<f16> {
   static constexpr std::size_t kCount = 16;
 };
 template <class F> inline constexpr std::size_t kLanes = Lanes<F>::kCount;
-
-template <class F>
-FS_INLINE F splat(float v) { return F{} + v; }
 
 template <class F>
 FS_INLINE F to_float(typename Lanes<F>::I v) {
