@@ -63,7 +63,8 @@ TEST(Simplex4, GradientMatchesCentralDifferences) {
       hi[a] += 3e-3f;
       const double step = double(hi[a]) - double(lo[a]);  // the step floats actually took
       const double fd = (double(simplex4(hi[0], hi[1], hi[2], hi[3], unused)) -
-                         double(simplex4(lo[0], lo[1], lo[2], lo[3], unused))) / step;
+                         double(simplex4(lo[0], lo[1], lo[2], lo[3], unused))) /
+                        step;
       worst = std::max(worst, std::abs(fd - double(g[a])));
     }
   }
@@ -141,8 +142,8 @@ TEST(CurlNoise, VelocityIsDivergenceFree) {
   const double count = double(p.x.size());
   const double mean_div = div_sum / count, mean_grad = grad_sum / count;
   EXPECT_GT(mean_grad, 0.0);
-  EXPECT_LE(mean_div, 1e-3 * mean_grad) << "mean |div v| " << mean_div << ", mean |∇v| "
-                                        << mean_grad;
+  EXPECT_LE(mean_div, 1e-3 * mean_grad)
+      << "mean |div v| " << mean_div << ", mean |∇v| " << mean_grad;
   EXPECT_GT(trace_of_gradient_field / count, 0.3) << "the measurement must see divergence";
 }
 

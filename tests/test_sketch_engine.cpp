@@ -75,8 +75,8 @@ std::vector<std::uint64_t> scripted_session(Step step, SimdWidth width = SimdWid
   std::vector<std::uint64_t> hashes;
   for (int k = 0; k < 60; ++k) {
     const float t = float(k) * kDt;
-    const HandSphere hand{{-0.5f + 2.0f * t, 1.0f, 0.0f}, {-0.5f + 2.0f * (t - kDt), 1.0f, 0.0f},
-                          0.3f, 1.5f};
+    const HandSphere hand{
+        {-0.5f + 2.0f * t, 1.0f, 0.0f}, {-0.5f + 2.0f * (t - kDt), 1.0f, 0.0f}, 0.3f, 1.5f};
     const BlowCone blow{{0.0f, 1.0f, 0.9f}, {0.0f, 0.0f, -1.0f}, 1.2f, 0.8f};
     const Influences in{{&hand, k % 3 == 0 ? 0u : 1u}, {&blow, k > 30 ? 1u : 0u}};
     if (k == 10) engine.freeze();
@@ -100,8 +100,8 @@ std::vector<std::uint64_t> scripted_session(Step step, SimdWidth width = SimdWid
 }
 
 TEST(SketchEngine, FastPathMatchesTheScalarReferenceBitForBit) {
-  const auto reference =
-      scripted_session([](SketchEngine& e, const Influences& in) { return e.step_reference(kDt, in); });
+  const auto reference = scripted_session(
+      [](SketchEngine& e, const Influences& in) { return e.step_reference(kDt, in); });
   std::vector<SimdWidth> widths{SimdWidth::x8};
   if (simd_width_available(SimdWidth::x16)) widths.push_back(SimdWidth::x16);
   for (const SimdWidth width : widths) {
@@ -131,11 +131,13 @@ TEST(SketchEngine, FrozenParticlesStayUntilTouchedAndWakingSpreadsToNeighbours) 
   SketchEngine engine = make_engine(params);
   // A row of particles along x, 2 cm apart; id = index.
   constexpr std::uint32_t kRow = 101, kStroke = 1000;
-  for (std::uint32_t i = 0; i < kRow; ++i) ASSERT_TRUE(engine.add(tagged({float(i) * 0.02f, 1.5f, 0.0f}, i)).ok());
+  for (std::uint32_t i = 0; i < kRow; ++i)
+    ASSERT_TRUE(engine.add(tagged({float(i) * 0.02f, 1.5f, 0.0f}, i)).ok());
   for (int k = 0; k < 30; ++k) ASSERT_TRUE(engine.step(kDt).ok());  // let it diffuse a little
   engine.freeze();
   std::vector<Vec3> frozen_at(kRow);
-  for (std::uint32_t i = 0; i < kRow; ++i) frozen_at[i] = position(engine.particles(), index_of(engine.particles(), i));
+  for (std::uint32_t i = 0; i < kRow; ++i)
+    frozen_at[i] = position(engine.particles(), index_of(engine.particles(), i));
   for (int k = 0; k < 120; ++k) ASSERT_TRUE(engine.step(kDt).ok());
   const Particles& p = engine.particles();
   for (std::uint32_t id = 0; id < kRow; ++id) {
@@ -186,7 +188,11 @@ TEST(SketchEngine, EraserRemovesExactlyWhatLiesInItsSphere) {
   for (int i = 0; i < 20; ++i)
     for (int j = 0; j < 20; ++j)
       for (int k = 0; k < 20; ++k)
-        lattice.push_back({{-0.5f + 0.05f * float(i), 1.0f + 0.05f * float(j), -0.5f + 0.05f * float(k)}, {}, {}, 0.0f});
+        lattice.push_back(
+            {{-0.5f + 0.05f * float(i), 1.0f + 0.05f * float(j), -0.5f + 0.05f * float(k)},
+             {},
+             {},
+             0.0f});
   ASSERT_TRUE(engine.add(lattice).ok());
   engine.set_paused(true);  // the eraser works while paused
   const Vec3 center{0.01f, 1.47f, 0.02f};
@@ -194,7 +200,8 @@ TEST(SketchEngine, EraserRemovesExactlyWhatLiesInItsSphere) {
   std::size_t inside = 0;
   std::vector<bool> expect_erased;
   for (const ParticleInit& q : lattice) {
-    const double dx = q.position.x - center.x, dy = q.position.y - center.y, dz = q.position.z - center.z;
+    const double dx = q.position.x - center.x, dy = q.position.y - center.y,
+                 dz = q.position.z - center.z;
     const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
     ASSERT_GT(std::abs(d - radius), 1e-4) << "no particle on the boundary";
     expect_erased.push_back(d <= radius);
@@ -335,7 +342,8 @@ TEST(SketchEngine, HandPushesParticlesAlongItsMotionWithLinearFallOff) {
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double d = p.x[i] - center.x;
     // v = w_ext·v_sphere (eq. 2 in the v_sum of §3.2; k_d = 0, nothing else moves yet).
-    const double expect = d < radius ? params.w_external * speed * (1.0 - d / radius) * strength : 0.0;
+    const double expect =
+        d < radius ? params.w_external * speed * (1.0 - d / radius) * strength : 0.0;
     EXPECT_NEAR(p.vz[i], expect, 1e-5 * speed) << "distance " << d;
     EXPECT_EQ(p.vx[i], 0.0f);
     EXPECT_EQ(p.vy[i], 0.0f);
@@ -356,7 +364,8 @@ TEST(SketchEngine, ConePushesAwayFromTheApexInside60DegreesOnly) {
     start.push_back({apex.x + r * float(std::cos(a)), apex.y + r * float(std::sin(a)), apex.z});
   }
   start.push_back({apex.x + 1.1f, apex.y, apex.z});  // on the axis, beyond the range
-  for (std::uint32_t id = 0; id < start.size(); ++id) ASSERT_TRUE(engine.add(tagged(start[id], id)).ok());
+  for (std::uint32_t id = 0; id < start.size(); ++id)
+    ASSERT_TRUE(engine.add(tagged(start[id], id)).ok());
   const BlowCone blow{apex, {2.0f, 0.0f, 0.0f}, range, strength};
   ASSERT_TRUE(engine.step(kDt, {{}, {&blow, 1}}).ok());
   const Particles& p = engine.particles();
@@ -368,7 +377,8 @@ TEST(SketchEngine, ConePushesAwayFromTheApexInside60DegreesOnly) {
     if (theta < alpha && dist < range) {
       ++inside;
       // v = w_ext·v_cone, eq. 3, along the ray from the apex.
-      const double expect = params.w_external * (1.0 - dist / range) * (1.0 - theta / alpha) * strength;
+      const double expect =
+          params.w_external * (1.0 - dist / range) * (1.0 - theta / alpha) * strength;
       EXPECT_NEAR(length(v), expect, 1e-6) << "angle " << theta * 180.0 / std::numbers::pi;
       EXPECT_GT(dot(v, d), 0.0f) << "pushed away from the apex";
       EXPECT_NEAR(dot(v, d) / (length(v) * dist), 1.0, 1e-5) << "along the ray";
@@ -392,7 +402,9 @@ TEST(SketchEngine, SpeedStaysBoundedOverAThousandSteps) {
     // A hand circling through the particles and a blow that never stops.
     const float a = float(k) * kDt * hand_speed / 0.8f, b = float(k - 1) * kDt * hand_speed / 0.8f;
     const HandSphere hand{{0.8f * std::cos(a), 1.5f, 0.8f * std::sin(a)},
-                          {0.8f * std::cos(b), 1.5f, 0.8f * std::sin(b)}, 0.4f, hand_strength};
+                          {0.8f * std::cos(b), 1.5f, 0.8f * std::sin(b)},
+                          0.4f,
+                          hand_strength};
     const BlowCone blow{{0.0f, 1.5f, 2.0f}, {0.0f, 0.0f, -1.0f}, 2.5f, blow_strength};
     ASSERT_TRUE(engine.step(kDt, {{&hand, 1}, {&blow, 1}}).ok());
     const Particles& p = engine.particles();

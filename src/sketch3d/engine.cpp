@@ -146,7 +146,8 @@ void reference_update(const StepContext& c, Particles& p, std::vector<std::int64
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx)
-          for (int k = 0; k < 4; ++k) box[k] += sums[std::size_t(cell + dz * sz + dy * sy + dx) * 4 + k];
+          for (int k = 0; k < 4; ++k)
+            box[k] += sums[std::size_t(cell + dz * sz + dy * sy + dx) * 4 + k];
     const float gx = mean_of(box[0], box[3]), gy = mean_of(box[1], box[3]),
                 gz = mean_of(box[2], box[3]);
     // External velocity: hand spheres (eq. 2), then blow cones (eq. 3).
@@ -199,9 +200,12 @@ void reference_update(const StepContext& c, Particles& p, std::vector<std::int64
     }
     const float damp = 1.0f - p.kd[i];
     // v_sum (§3.2) and eq. 4.
-    float vx = damp * (((c.w_prev * p.vx[i] + c.w_grid * gx) + c.w_ext * ex) + c.w_noise * (fade * noise.x));
-    float vy = damp * (((c.w_prev * p.vy[i] + c.w_grid * gy) + c.w_ext * ey) + c.w_noise * (fade * noise.y));
-    float vz = damp * (((c.w_prev * p.vz[i] + c.w_grid * gz) + c.w_ext * ez) + c.w_noise * (fade * noise.z));
+    float vx = damp * (((c.w_prev * p.vx[i] + c.w_grid * gx) + c.w_ext * ex) +
+                       c.w_noise * (fade * noise.x));
+    float vy = damp * (((c.w_prev * p.vy[i] + c.w_grid * gy) + c.w_ext * ey) +
+                       c.w_noise * (fade * noise.y));
+    float vz = damp * (((c.w_prev * p.vz[i] + c.w_grid * gz) + c.w_ext * ez) +
+                       c.w_noise * (fade * noise.z));
     const Vec3 next{x + vx * c.dt, y + vy * c.dt, z + vz * c.dt};
     const float age = p.age[i] + c.dt;
     if (c.settling && age >= t_end) {
@@ -231,9 +235,10 @@ struct ChunkScratch {
   float nx[kChunk], ny[kChunk], nz[kChunk];
 };
 
-__attribute__((target_clones("avx2", "default")))
-void update_chunk(const StepContext& c, Particles& p, const float* mean, std::size_t begin,
-                  std::size_t end) {
+__attribute__((target_clones("avx2", "default"))) void update_chunk(const StepContext& c,
+                                                                    Particles& p, const float* mean,
+                                                                    std::size_t begin,
+                                                                    std::size_t end) {
   using F = f8;
   ChunkScratch s;
   const I active = I{} + int(kActive), frozen = I{} + int(kFrozen), stopped = I{} + int(kStopped);
@@ -278,8 +283,8 @@ void update_chunk(const StepContext& c, Particles& p, const float* mean, std::si
     }
     const I is_active = (flags & active) != 0;
     const I touched = is_active & ((ex != 0.0f) | (ey != 0.0f) | (ez != 0.0f));
-    const I grid_wake = is_active & ((flags & stopped) == frozen) &
-                        ((gx * gx + gy * gy + gz * gz) > c.wake_speed2);
+    const I grid_wake =
+        is_active & ((flags & stopped) == frozen) & ((gx * gx + gy * gy + gz * gz) > c.wake_speed2);
     flags = touched ? flags & ~stopped : flags;
     flags = grid_wake ? flags & ~frozen : flags;
     if (any(touched))
@@ -290,8 +295,8 @@ void update_chunk(const StepContext& c, Particles& p, const float* mean, std::si
     lanes::store(s.ex + o, ex), lanes::store(s.ey + o, ey), lanes::store(s.ez + o, ez);
   }
   if (!any_awake) return;
-  curl_batch(c.noise, c.noise_time, &p.x[begin], &p.y[begin], &p.z[begin], end - begin, s.nx,
-             s.ny, s.nz, c.width);
+  curl_batch(c.noise, c.noise_time, &p.x[begin], &p.y[begin], &p.z[begin], end - begin, s.nx, s.ny,
+             s.nz, c.width);
   // Pass 2: v_sum, eq. 4, Euler step, settling, volume.
   const F t_end = F{} + c.diffusion_time;
   const core::Box3& b = c.volume;
@@ -312,11 +317,14 @@ void update_chunk(const StepContext& c, Particles& p, const float* mean, std::si
     }
     const F damp = 1.0f - lanes::load<F>(&p.kd[i], count);
     F vx = damp * (((c.w_prev * vx0 + c.w_grid * lanes::load<F>(s.gx + o)) +
-                    c.w_ext * lanes::load<F>(s.ex + o)) + c.w_noise * (fade * lanes::load<F>(s.nx + o)));
+                    c.w_ext * lanes::load<F>(s.ex + o)) +
+                   c.w_noise * (fade * lanes::load<F>(s.nx + o)));
     F vy = damp * (((c.w_prev * vy0 + c.w_grid * lanes::load<F>(s.gy + o)) +
-                    c.w_ext * lanes::load<F>(s.ey + o)) + c.w_noise * (fade * lanes::load<F>(s.ny + o)));
+                    c.w_ext * lanes::load<F>(s.ey + o)) +
+                   c.w_noise * (fade * lanes::load<F>(s.ny + o)));
     F vz = damp * (((c.w_prev * vz0 + c.w_grid * lanes::load<F>(s.gz + o)) +
-                    c.w_ext * lanes::load<F>(s.ez + o)) + c.w_noise * (fade * lanes::load<F>(s.nz + o)));
+                    c.w_ext * lanes::load<F>(s.ez + o)) +
+                   c.w_noise * (fade * lanes::load<F>(s.nz + o)));
     const F nx = x + vx * c.dt, ny = y + vy * c.dt, nz = z + vz * c.dt;
     const F next_age = age + c.dt;
     if (c.settling) {
@@ -341,9 +349,11 @@ void update_chunk(const StepContext& c, Particles& p, const float* mean, std::si
 /// Adds the fixed-point velocities of the moving particles in [begin, end) to their cells'
 /// sums; widens [lo, hi) to the cells touched. Particles are sorted by cell, so runs of one
 /// cell are summed in registers and written once.
-__attribute__((target_clones("avx2", "default")))
-void scatter(const StepContext& c, const Particles& p, std::size_t begin, std::size_t end,
-             std::int64_t* sums, std::size_t& lo, std::size_t& hi) {
+__attribute__((target_clones("avx2", "default"))) void scatter(const StepContext& c,
+                                                               const Particles& p,
+                                                               std::size_t begin, std::size_t end,
+                                                               std::int64_t* sums, std::size_t& lo,
+                                                               std::size_t& hi) {
   using F = f8;
   const I moving = I{} + int(kActive), mask = I{} + int(kActive | kStopped);
   std::size_t run = 0;
@@ -384,7 +394,8 @@ void build_grid(const StepContext& c, const Particles& p, detail::GridScratch& g
   const std::size_t cells = c.dims.cells(), n = p.size();
   const std::size_t sy = std::size_t(c.dims.nx + 2), sz = sy * std::size_t(c.dims.ny + 2);
   const int threads = omp_get_max_threads();
-  if (g.sums.size() != std::size_t(threads) * cells * 4) g.sums.assign(std::size_t(threads) * cells * 4, 0);
+  if (g.sums.size() != std::size_t(threads) * cells * 4)
+    g.sums.assign(std::size_t(threads) * cells * 4, 0);
   g.ranges.assign(std::size_t(threads) * 2, 0);
   for (int t = 0; t < threads; ++t) g.ranges[std::size_t(t) * 2] = cells;
 
@@ -401,7 +412,8 @@ void build_grid(const StepContext& c, const Particles& p, detail::GridScratch& g
   }
   std::size_t lo = cells, hi = 0;
   for (int t = 0; t < threads; ++t)
-    lo = std::min(lo, g.ranges[std::size_t(t) * 2]), hi = std::max(hi, g.ranges[std::size_t(t) * 2 + 1]);
+    lo = std::min(lo, g.ranges[std::size_t(t) * 2]),
+    hi = std::max(hi, g.ranges[std::size_t(t) * 2 + 1]);
 
   float* mean = g.mean.data();
   const auto ip = [](std::size_t v) { return std::ptrdiff_t(v); };
@@ -495,7 +507,9 @@ core::Status validate(const EngineParams& p) {
   return {};
 }
 
-SketchEngine::SketchEngine() { FS_ASSERT(set_params(EngineParams{}).ok(), "defaults must be valid"); }
+SketchEngine::SketchEngine() {
+  FS_ASSERT(set_params(EngineParams{}).ok(), "defaults must be valid");
+}
 
 core::Result<SketchEngine> SketchEngine::create(const EngineParams& params) {
   SketchEngine engine;
@@ -591,14 +605,15 @@ core::Status SketchEngine::run_step(float dt, const Influences& in, bool referen
   for (const HandSphere& h : in.hands)
     if (!finite(h.position) || !finite(h.previous) || !(h.radius > 0.0f) ||
         !std::isfinite(h.radius) || !(h.strength >= 0.0f) || !std::isfinite(h.strength))
-      return core::Error{"sketch3d engine: a hand sphere needs finite positions, radius > 0 "
-                         "and strength >= 0"};
+      return core::Error{
+          "sketch3d engine: a hand sphere needs finite positions, radius > 0 "
+          "and strength >= 0"};
   for (const BlowCone& b : in.blows)
-    if (!finite(b.apex) || !finite(b.axis) || !(dot(b.axis, b.axis) > 0.0f) ||
-        !(b.range > 0.0f) || !std::isfinite(b.range) || !(b.strength >= 0.0f) ||
-        !std::isfinite(b.strength))
-      return core::Error{"sketch3d engine: a blow cone needs a finite apex, a non-zero axis, "
-                         "range > 0 and strength >= 0"};
+    if (!finite(b.apex) || !finite(b.axis) || !(dot(b.axis, b.axis) > 0.0f) || !(b.range > 0.0f) ||
+        !std::isfinite(b.range) || !(b.strength >= 0.0f) || !std::isfinite(b.strength))
+      return core::Error{
+          "sketch3d engine: a blow cone needs a finite apex, a non-zero axis, "
+          "range > 0 and strength >= 0"};
   if (in.hands.size() > kMaxInfluences || in.blows.size() > kMaxInfluences)
     return core::Error{"sketch3d engine: at most " + std::to_string(kMaxInfluences) +
                        " hand spheres and " + std::to_string(kMaxInfluences) + " blow cones"};
@@ -626,15 +641,20 @@ core::Status SketchEngine::run_step(float dt, const Influences& in, bool referen
   for (std::size_t k = 0; k < in.hands.size(); ++k) {
     const HandSphere& h = in.hands[k];
     // Δp/Δt of eq. 2.
-    c.hands[k] = {h.position.x, h.position.y, h.position.z, (h.position.x - h.previous.x) / dt,
-                  (h.position.y - h.previous.y) / dt, (h.position.z - h.previous.z) / dt,
-                  h.radius, h.strength};
+    c.hands[k] = {h.position.x,
+                  h.position.y,
+                  h.position.z,
+                  (h.position.x - h.previous.x) / dt,
+                  (h.position.y - h.previous.y) / dt,
+                  (h.position.z - h.previous.z) / dt,
+                  h.radius,
+                  h.strength};
   }
   for (std::size_t k = 0; k < in.blows.size(); ++k) {
     const BlowCone& b = in.blows[k];
     const float len = length(b.axis);
-    c.cones[k] = {b.apex.x, b.apex.y, b.apex.z, b.axis.x / len, b.axis.y / len, b.axis.z / len,
-                  b.range, b.strength};
+    c.cones[k] = {b.apex.x,       b.apex.y,       b.apex.z, b.axis.x / len,
+                  b.axis.y / len, b.axis.z / len, b.range,  b.strength};
   }
 
   if (reference) {

@@ -31,10 +31,10 @@ namespace flowsculpt::sketch3d {
 ///   v_sphere = (Δp_sphere/Δt)·(1 − ‖p_sphere − p‖/r_sphere)·f_strength  inside the sphere.
 /// Δt is the step's dt, so `previous` is where the hand was one step ago.
 struct HandSphere {
-  core::Vec3 position;   ///< p_sphere now [m]
-  core::Vec3 previous;   ///< p_sphere at the previous step [m]
-  float radius = 0.15f;  ///< r_sphere [m], > 0
-  float strength = 1.0f; ///< f_strength, >= 0 (1: particles at the centre follow the hand)
+  core::Vec3 position;    ///< p_sphere now [m]
+  core::Vec3 previous;    ///< p_sphere at the previous step [m]
+  float radius = 0.15f;   ///< r_sphere [m], > 0
+  float strength = 1.0f;  ///< f_strength, >= 0 (1: particles at the centre follow the hand)
 };
 
 /// A blow's conical influence (seed 001 eq. 3, §4.5.2) for one step:
@@ -80,14 +80,14 @@ struct EngineParams {
   /// Interaction volume (§3.1): particles outside it are inactive and cost nothing. Default:
   /// the aixCAVE of §4.1, 5.25 × 3.3 × 5.25 m, floor at y = 0.
   core::Box3 volume{{-2.625f, 0.0f, -2.625f}, {2.625f, 3.3f, 2.625f}};
-  float cell_size = 0.1f;     ///< edge of the low-resolution interaction grid cells [m], > 0
-  float w_prev = 0.6f;        ///< weight of the previous velocity (temporal smoothing), >= 0
-  float w_grid = 0.3f;        ///< weight of the neighbourhood mean velocity (§3.1), >= 0
-  float w_external = 0.1f;    ///< weight of Σ v_sphere + Σ v_cone (eq. 2, 3), >= 0
-  float w_noise = 0.1f;       ///< weight of the curl-noise velocity (eq. 1), >= 0
+  float cell_size = 0.1f;            ///< edge of the low-resolution interaction grid cells [m], > 0
+  float w_prev = 0.6f;               ///< weight of the previous velocity (temporal smoothing), >= 0
+  float w_grid = 0.3f;               ///< weight of the neighbourhood mean velocity (§3.1), >= 0
+  float w_external = 0.1f;           ///< weight of Σ v_sphere + Σ v_cone (eq. 2, 3), >= 0
+  float w_noise = 0.1f;              ///< weight of the curl-noise velocity (eq. 1), >= 0
   std::size_t capacity = 4'000'000;  ///< most particles held at once, >= 1
-  bool settling = false;      ///< age-based settling (§4.3)
-  float diffusion_time = 10.0f;  ///< settling time [s], > 0: noise fades to 0 over it
+  bool settling = false;             ///< age-based settling (§4.3)
+  float diffusion_time = 10.0f;      ///< settling time [s], > 0: noise fades to 0 over it
   /// A frozen particle wakes when the mean velocity of the moving particles around it (its
   /// cell and the 26 neighbours) exceeds this [m/s], > 0. Keep it above noise.speed so that
   /// diffusing neighbours do not wake a frozen sketch; hand and blow are faster.
@@ -117,11 +117,11 @@ namespace detail {
 /// The interaction grid's storage (engine.cpp): the volume's cells plus one ghost layer on
 /// every side, so the 27-cell neighbourhood of any particle's cell needs no bounds check.
 struct GridScratch {
-  int nx = 0, ny = 0, nz = 0;         ///< interior cells per axis
-  std::vector<std::int64_t> sums;     ///< per thread: cells × {Σvx, Σvy, Σvz, count}, fixed point
-  std::vector<std::int64_t> box;      ///< cells × 4: box-filter pass
-  std::vector<float> mean;            ///< cells × 4: neighbourhood mean velocity (4th unused)
-  std::vector<std::size_t> ranges;    ///< per thread: cell range its scatter touched
+  int nx = 0, ny = 0, nz = 0;       ///< interior cells per axis
+  std::vector<std::int64_t> sums;   ///< per thread: cells × {Σvx, Σvy, Σvz, count}, fixed point
+  std::vector<std::int64_t> box;    ///< cells × 4: box-filter pass
+  std::vector<float> mean;          ///< cells × 4: neighbourhood mean velocity (4th unused)
+  std::vector<std::size_t> ranges;  ///< per thread: cell range its scatter touched
   std::size_t mean_lo = 0, mean_hi = 0;  ///< cell range of `mean` that may be non-zero
 };
 }  // namespace detail

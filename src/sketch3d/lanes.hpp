@@ -22,37 +22,46 @@ using f16 = float __attribute__((vector_size(64)));  ///< 16 float lanes (not ha
 using i16 = std::int32_t __attribute__((vector_size(64)));
 using u16 = std::uint32_t __attribute__((vector_size(64)));
 
-template <class F> struct Lanes;
-template <> struct Lanes<float> {
+template <class F>
+struct Lanes;
+template <>
+struct Lanes<float> {
   using I = std::int32_t;
   using U = std::uint32_t;
   static constexpr std::size_t kCount = 1;
 };
-template <> struct Lanes<f8> {
+template <>
+struct Lanes<f8> {
   using I = i8;
   using U = u8;
   using Bytes = std::uint8_t __attribute__((vector_size(8)));
   static constexpr std::size_t kCount = 8;
 };
-template <> struct Lanes<f16> {
+template <>
+struct Lanes<f16> {
   using I = i16;
   using U = u16;
   using Bytes = std::uint8_t __attribute__((vector_size(16)));
   static constexpr std::size_t kCount = 16;
 };
-template <class F> inline constexpr std::size_t kLanes = Lanes<F>::kCount;
+template <class F>
+inline constexpr std::size_t kLanes = Lanes<F>::kCount;
 
 template <class F>
 FS_INLINE F to_float(typename Lanes<F>::I v) {
-  if constexpr (std::is_same_v<F, float>) return float(v);
-  else return __builtin_convertvector(v, F);
+  if constexpr (std::is_same_v<F, float>)
+    return float(v);
+  else
+    return __builtin_convertvector(v, F);
 }
 /// Truncation toward zero, for |v| < 2³¹.
 template <class F>
 FS_INLINE typename Lanes<F>::I trunc_int(F v) {
   using I = typename Lanes<F>::I;
-  if constexpr (std::is_same_v<F, float>) return I(v);
-  else return __builtin_convertvector(v, I);
+  if constexpr (std::is_same_v<F, float>)
+    return I(v);
+  else
+    return __builtin_convertvector(v, I);
 }
 /// Largest integer <= v, for |v| < 2³¹ (truncate, then step down below negative non-integers).
 template <class F>
@@ -89,28 +98,36 @@ FS_INLINE bool any(i16 mask) {
 template <class F>
 FS_INLINE F load(const float* p, std::size_t count = kLanes<F>) {
   F v{};
-  if (count == kLanes<F>) std::memcpy(&v, p, sizeof v);
-  else std::memcpy(&v, p, count * sizeof(float));
+  if (count == kLanes<F>)
+    std::memcpy(&v, p, sizeof v);
+  else
+    std::memcpy(&v, p, count * sizeof(float));
   return v;
 }
 template <class F>
 FS_INLINE void store(float* p, F v, std::size_t count = kLanes<F>) {
-  if (count == kLanes<F>) std::memcpy(p, &v, sizeof v);
-  else std::memcpy(p, &v, count * sizeof(float));
+  if (count == kLanes<F>)
+    std::memcpy(p, &v, sizeof v);
+  else
+    std::memcpy(p, &v, count * sizeof(float));
 }
 /// `count` bytes widened to int lanes (zero-padded), and narrowed back.
 template <class F>
 FS_INLINE typename Lanes<F>::I load_bytes(const std::uint8_t* p, std::size_t count) {
   typename Lanes<F>::Bytes b{};
-  if (count == kLanes<F>) std::memcpy(&b, p, sizeof b);
-  else std::memcpy(&b, p, count);
+  if (count == kLanes<F>)
+    std::memcpy(&b, p, sizeof b);
+  else
+    std::memcpy(&b, p, count);
   return __builtin_convertvector(b, typename Lanes<F>::I);
 }
 template <class F>
 FS_INLINE void store_bytes(std::uint8_t* p, typename Lanes<F>::I v, std::size_t count) {
   const auto b = __builtin_convertvector(v, typename Lanes<F>::Bytes);
-  if (count == kLanes<F>) std::memcpy(p, &b, sizeof b);
-  else std::memcpy(p, &b, count);
+  if (count == kLanes<F>)
+    std::memcpy(p, &b, sizeof b);
+  else
+    std::memcpy(p, &b, count);
 }
 
 }  // namespace flowsculpt::sketch3d::lanes

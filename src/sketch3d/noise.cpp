@@ -261,24 +261,28 @@ FS_INLINE void curl_blocks(const CurlSetup& cs, const float* x, const float* y, 
 
 // One entry point per lane width: 16 lanes need AVX-512 (x86-64-v4); 8 lanes run as AVX2 or
 // as pairs of SSE registers on baseline x86-64.
-__attribute__((target("arch=x86-64-v4")))
-void simplex4_x16(const float* x, const float* y, const float* z, const float* w,
-                  std::size_t n, float* value, float* const (&grad)[4]) {
+__attribute__((target("arch=x86-64-v4"))) void simplex4_x16(const float* x, const float* y,
+                                                            const float* z, const float* w,
+                                                            std::size_t n, float* value,
+                                                            float* const (&grad)[4]) {
   simplex4_blocks<f16>(x, y, z, w, n, value, grad);
 }
-__attribute__((target_clones("avx2", "default")))
-void simplex4_x8(const float* x, const float* y, const float* z, const float* w,
-                 std::size_t n, float* value, float* const (&grad)[4]) {
+__attribute__((target_clones("avx2", "default"))) void simplex4_x8(const float* x, const float* y,
+                                                                   const float* z, const float* w,
+                                                                   std::size_t n, float* value,
+                                                                   float* const (&grad)[4]) {
   simplex4_blocks<f8>(x, y, z, w, n, value, grad);
 }
-__attribute__((target("arch=x86-64-v4")))
-void curl_x16(const CurlSetup& cs, const float* x, const float* y, const float* z,
-              std::size_t n, float* vx, float* vy, float* vz) {
+__attribute__((target("arch=x86-64-v4"))) void curl_x16(const CurlSetup& cs, const float* x,
+                                                        const float* y, const float* z,
+                                                        std::size_t n, float* vx, float* vy,
+                                                        float* vz) {
   curl_blocks<f16>(cs, x, y, z, n, vx, vy, vz);
 }
-__attribute__((target_clones("avx2", "default")))
-void curl_x8(const CurlSetup& cs, const float* x, const float* y, const float* z,
-             std::size_t n, float* vx, float* vy, float* vz) {
+__attribute__((target_clones("avx2", "default"))) void curl_x8(const CurlSetup& cs, const float* x,
+                                                               const float* y, const float* z,
+                                                               std::size_t n, float* vx, float* vy,
+                                                               float* vz) {
   curl_blocks<f8>(cs, x, y, z, n, vx, vy, vz);
 }
 
@@ -301,12 +305,14 @@ float simplex4(float x, float y, float z, float w, float grad[4]) {
   return n;
 }
 
-void simplex4_batch(const float* x, const float* y, const float* z, const float* w,
-                    std::size_t n, float* value, float* grad_x, float* grad_y, float* grad_z,
-                    float* grad_w, SimdWidth width) {
+void simplex4_batch(const float* x, const float* y, const float* z, const float* w, std::size_t n,
+                    float* value, float* grad_x, float* grad_y, float* grad_z, float* grad_w,
+                    SimdWidth width) {
   float* const grad[4] = {grad_x, grad_y, grad_z, grad_w};
-  if (use_16_lanes(width)) simplex4_x16(x, y, z, w, n, value, grad);
-  else simplex4_x8(x, y, z, w, n, value, grad);
+  if (use_16_lanes(width))
+    simplex4_x16(x, y, z, w, n, value, grad);
+  else
+    simplex4_x8(x, y, z, w, n, value, grad);
 }
 
 core::Status validate(const CurlParams& p) {
@@ -328,12 +334,13 @@ core::Vec3 curl(const CurlParams& params, core::Vec3 p, float t) {
   return v;
 }
 
-void curl_batch(const CurlParams& params, float t, const float* x, const float* y,
-                const float* z, std::size_t n, float* vx, float* vy, float* vz,
-                SimdWidth width) {
+void curl_batch(const CurlParams& params, float t, const float* x, const float* y, const float* z,
+                std::size_t n, float* vx, float* vy, float* vz, SimdWidth width) {
   const CurlSetup cs = make_setup(params, t);
-  if (use_16_lanes(width)) curl_x16(cs, x, y, z, n, vx, vy, vz);
-  else curl_x8(cs, x, y, z, n, vx, vy, vz);
+  if (use_16_lanes(width))
+    curl_x16(cs, x, y, z, n, vx, vy, vz);
+  else
+    curl_x8(cs, x, y, z, n, vx, vy, vz);
 }
 
 }  // namespace flowsculpt::sketch3d

@@ -29,9 +29,9 @@ float simplex4(float x, float y, float z, float w, float grad[4]);
 
 /// simplex4 for n points (structure of arrays), 8 or 16 at a time: value[i] and grad_k[i] equal
 /// the one-point results bit for bit. Any output pointer but `value` may be null.
-void simplex4_batch(const float* x, const float* y, const float* z, const float* w,
-                    std::size_t n, float* value, float* grad_x, float* grad_y, float* grad_z,
-                    float* grad_w, SimdWidth width = SimdWidth::best);
+void simplex4_batch(const float* x, const float* y, const float* z, const float* w, std::size_t n,
+                    float* value, float* grad_x, float* grad_y, float* grad_z, float* grad_w,
+                    SimdWidth width = SimdWidth::best);
 
 /// Parameters of the curl-noise field (seed 001 eq. 1 and §4.3).
 struct CurlParams {
@@ -50,14 +50,13 @@ core::Status validate(const CurlParams& params);
 ///   v = speed · K · ∇×ψ,  ∇ψ_c = Σ_{i<O} p^i ∇N_c(x·l^i/L + o_i, t + τ_i)   (seed 001 eq. 1)
 /// where N_c = N(· + Δ_c) are three copies of simplex4 decorrelated by constant offsets Δ_c,
 /// o_i, τ_i are constant per-octave offsets (so the octaves' lattices do not line up) and K
-/// normalizes: the RMS speed over space and time is `speed` (octaves add in quadrature). Divergence-free up to
-/// float rounding, because each ∇ψ_c is the exact gradient of a potential.
+/// normalizes: the RMS speed over space and time is `speed` (octaves add in quadrature).
+/// Divergence-free up to float rounding, because each ∇ψ_c is the exact gradient of a potential.
 core::Vec3 curl(const CurlParams& params, core::Vec3 p, float t);
 
 /// curl() for n positions (structure of arrays), 8 or 16 at a time, bit-identical to curl()
 /// lane by lane: the particle engine's hot loop. Outputs may not alias inputs.
-void curl_batch(const CurlParams& params, float t, const float* x, const float* y,
-                const float* z, std::size_t n, float* vx, float* vy, float* vz,
-                SimdWidth width = SimdWidth::best);
+void curl_batch(const CurlParams& params, float t, const float* x, const float* y, const float* z,
+                std::size_t n, float* vx, float* vy, float* vz, SimdWidth width = SimdWidth::best);
 
 }  // namespace flowsculpt::sketch3d
