@@ -61,7 +61,9 @@ def swirl():
     colors = [(0.85, 0.18, 0.16), (0.95, 0.55, 0.10), (0.95, 0.85, 0.20),
               (0.15, 0.65, 0.35), (0.15, 0.45, 0.85), (0.55, 0.25, 0.75)]
     cmds = [{"t": 0.0, "cmd": "set", "name": "brush_density", "value": 24},
-            {"t": 0.0, "cmd": "set", "name": "brush_size", "value": 0.03}]
+            {"t": 0.0, "cmd": "set", "name": "brush_size", "value": 0.03},
+            {"t": 0.0, "cmd": "set", "name": "fluid_diffusion_speed", "value": 3},
+            {"t": 0.0, "cmd": "set", "name": "fluid_vorticity", "value": 0.3}]
     t = 0.2
     for s, rgb in enumerate(colors):
         cmds += set_color(round(t, 6), rgb)
