@@ -41,6 +41,7 @@ foreach(layer sketch3d session input)
 endforeach()
 add_subdirectory(src/render)
 add_subdirectory(apps/cli)
+add_subdirectory(apps/studio)
 
 if(FLOWSCULPT_TESTS)
   enable_testing()

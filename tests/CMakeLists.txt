@@ -13,7 +13,8 @@ foreach(src ${FLOWSCULPT_TEST_SOURCES})
   target_compile_definitions(${name} PRIVATE
     FLOWSCULPT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     FLOWSCULPT_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data"
-    FLOWSCULPT_CLI="$<TARGET_FILE:flowsculpt>")
-  add_dependencies(${name} flowsculpt)
+    FLOWSCULPT_CLI="$<TARGET_FILE:flowsculpt>"
+    FLOWSCULPT_STUDIO="$<TARGET_FILE:flowsculpt-studio>")
+  add_dependencies(${name} flowsculpt flowsculpt-studio)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()

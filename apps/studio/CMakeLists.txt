@@ -1,0 +1,17 @@
+# The desktop studio: one GLFW window, OpenGL 3.3 core (libepoxy), Dear ImGui (Debian's
+# libimgui-dev 1.86 ships the GLFW and OpenGL3 backends inside libimgui.a). Thin: input →
+# Commands, panels, drawing; the engines run on their own threads (sim_runner).
+find_package(Threads REQUIRED)
+pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
+# imgui.pc brings libstb (its font rasterizer and rect packer) along.
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+find_path(IMGUI_BACKENDS_DIR imgui_impl_glfw.h PATH_SUFFIXES imgui/backends REQUIRED)
+
+add_executable(flowsculpt-studio main.cpp studio.cpp shape_mode.cpp sketch_mode.cpp)
+target_include_directories(flowsculpt-studio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${IMGUI_BACKENDS_DIR})
+target_link_libraries(flowsculpt-studio PRIVATE flowsculpt_session flowsculpt_io flowsculpt_render
+                      flowsculpt_sph2d flowsculpt_core PkgConfig::IMGUI PkgConfig::GLFW PkgConfig::EPOXY
+                      CLI11::CLI11 Threads::Threads ${CMAKE_DL_LIBS})
+target_compile_definitions(flowsculpt-studio PRIVATE FLOWSCULPT_VERSION="${PROJECT_VERSION}"
+                           FLOWSCULPT_SCENES_DIR="${FLOWSCULPT_SCENES_DIR}"
+                           FLOWSCULPT_PRESETS_DIR="${CMAKE_SOURCE_DIR}/presets")

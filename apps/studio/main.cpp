@@ -1,0 +1,28 @@
+// flowsculpt-studio: the desktop studio (docs/studio.md).
+#include <CLI/CLI.hpp>
+
+#include "studio.hpp"
+
+int main(int argc, char** argv) {
+  flowsculpt::studio::Options o;
+  CLI::App app{"flowsculpt studio: shape 2D liquid and sketch 3D fluid", "flowsculpt-studio"};
+  app.set_version_flag("--version", FLOWSCULPT_VERSION);
+  app.add_option("--scene", o.scene, "2D scene or 3D sketch scene (default scenes/heart.json)");
+  app.add_option("--mode", o.mode, "mode shown first")->check(CLI::IsMember({"shape", "sketch"}));
+  std::string size;
+  app.add_option("--size", size, "window size WxH (default 1280x720)");
+  app.add_option("--screenshot", o.screenshot, "save the window as PNG (after --frames, else at exit)");
+  app.add_option("--frames", o.frames, "exit after N UI frames")->check(CLI::PositiveNumber);
+  app.add_option("--save-session", o.save_session,
+                 "on exit write the recorded Commands: FILE (Shape) and FILE.sketch.jsonl (Sketch)");
+  CLI11_PARSE(app, argc, argv);
+  if (!size.empty() && std::sscanf(size.c_str(), "%dx%d", &o.width, &o.height) != 2) {
+    std::fprintf(stderr, "flowsculpt-studio: --size: expected WxH, got \"%s\"\n", size.c_str());
+    return 1;
+  }
+  if (o.width < 320 || o.height < 240 || o.width > 8192 || o.height > 8192) {
+    std::fprintf(stderr, "flowsculpt-studio: --size: must be 320x240 .. 8192x8192, got %s\n", size.c_str());
+    return 1;
+  }
+  return flowsculpt::studio::run(o);
+}

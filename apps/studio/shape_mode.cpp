@@ -1,0 +1,245 @@
+// Shape mode: pointer and keys → seed 000 Commands; toolbar, panel and 2D drawing.
+#include "shape_mode.hpp"
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace flowsculpt::studio {
+
+using core::Command;
+using core::CommandKind;
+using core::CommandTarget;
+
+void ShapeModel::publish(ShapeFrame& f) const {
+  const sph2d::Solver& s = engine_.solver();
+  const core::ParticleView2D v = s.view();
+  f.x.assign(v.x, v.x + v.count);
+  f.y.assign(v.y, v.y + v.count);
+  f.rgba.assign(v.rgba, v.rgba + v.count);
+  f.spacing = v.spacing;
+  const core::SolidsView2D solids = s.solids();
+  f.container = solids.container;
+  f.polygons.assign(solids.polygons.begin(), solids.polygons.end());
+  const sph2d::ControlView c = engine_.controls();
+  f.cx.assign(c.x.begin(), c.x.end());
+  f.cy.assign(c.y.begin(), c.y.end());
+  f.csel.assign(c.selected.begin(), c.selected.end());
+  f.lasso.assign(engine_.lasso().begin(), engine_.lasso().end());
+  f.params = engine_.params();
+  f.viscosity = s.physics().viscosity;
+  f.attracting = engine_.attracting();
+  f.scaling = engine_.scaling();
+  f.flow = engine_.flow_speed();
+}
+
+ShapeMode::ShapeMode(io::SceneFile file)
+    : file_(std::move(file)),
+      runner_([scene = file_.scene]() -> core::Result<std::unique_ptr<ShapeModel>> {
+        // The constructor settles the scene when it asks: on the sim thread, not the UI's.
+        return std::make_unique<ShapeModel>(scene);
+      }) {}
+
+core::Vec2 ShapeMode::to_world(double px, double py, int fb_w, int fb_h) const {
+  const core::View2D& v = file_.view;
+  const double height = double(v.width) * fb_h / fb_w;
+  return {float(v.center.x + (px / fb_w - 0.5) * v.width),
+          float(v.center.y - (py / fb_h - 0.5) * height)};
+}
+
+void ShapeMode::send(Command c) {
+  c.t = runner_.front().info.time;  // the simulated time the UI shows
+  runner_.push(std::move(c));
+}
+
+void ShapeMode::touch_at(core::Vec2 p) {
+  // The hand outline: a 16-gon around the pointer, 4 % of the view wide.
+  Command c{.kind = CommandKind::kTouch, .on = true};
+  const float r = 0.04f * file_.view.width;
+  for (int k = 0; k < 16; ++k) {
+    const float a = float(k) * 6.2831853f / 16.0f;
+    c.points.push_back({p.x + r * std::cos(a), p.y + r * std::sin(a)});
+  }
+  send(std::move(c));
+  touching_ = true;
+}
+
+void ShapeMode::handle(const FrameInput& in) {
+  runner_.acquire();
+  using T = InputEvent::Type;
+  for (const InputEvent& e : in.events) {
+    const core::Vec2 w = to_world(e.x, e.y, in.fb_w, in.fb_h);
+    if (e.type == T::kButton && e.code == GLFW_MOUSE_BUTTON_LEFT) {
+      if (e.press && !e.over_ui) {
+        if (touch_mode_) {
+          touch_at(w);
+          continue;
+        }
+        stroking_ = true;
+        stroke_target_ = (e.mods & GLFW_MOD_SHIFT) ? CommandTarget::kLasso : CommandTarget::kControl;
+        stroke_.assign(1, w);
+        last_px_ = e.x, last_py_ = e.y;
+        send({.kind = CommandKind::kStrokeBegin, .target = stroke_target_, .point = w});
+      } else if (!e.press) {
+        if (stroking_) {
+          if (e.x != last_px_ || e.y != last_py_)
+            send({.kind = CommandKind::kStrokeExtend, .point = w});
+          send({.kind = CommandKind::kStrokeEnd});
+          stroking_ = false;
+          stroke_.clear();
+        }
+        if (touching_) {
+          send({.kind = CommandKind::kTouch, .on = false});
+          touching_ = false;
+        }
+      }
+    } else if (e.type == T::kMove) {
+      if (stroking_ && std::hypot(e.x - last_px_, e.y - last_py_) >= 3.0) {
+        send({.kind = CommandKind::kStrokeExtend, .point = w});
+        stroke_.push_back(w);
+        last_px_ = e.x, last_py_ = e.y;
+      }
+      if (touching_) touch_at(w);
+    } else if (e.type == T::kButton && e.code == GLFW_MOUSE_BUTTON_RIGHT) {
+      if (!e.press || !e.over_ui) right_held_ = e.press;
+    } else if (e.type == T::kKey && e.code == GLFW_KEY_SPACE && !in.keyboard_taken) {
+      space_held_ = e.press;
+    }
+    // The left hand's clench (seed 000 §4.1): attract while Space or the right button is held.
+    const bool clench = space_held_ || right_held_;
+    if (clench != attract_sent_) {
+      send({.kind = CommandKind::kAttract, .on = clench});
+      attract_sent_ = clench;
+    }
+  }
+}
+
+void ShapeMode::draw(int fb_w, int fb_h) {
+  const auto& pub = runner_.front();
+  const ShapeFrame& f = pub.frame;
+  core::View2D view = file_.view;
+  // Pause shows by the background turning dark gray (seed 001 §4.6, used in both modes).
+  if (paused()) view.background = {56, 56, 56, 255};
+  const core::ParticleView2D particles{std::uint32_t(f.x.size()), f.x.data(), f.y.data(),
+                                       f.rgba.data(), f.spacing};
+  const core::SolidsView2D solids{f.container, f.polygons};
+  renderer_.draw(particles, solids, view, fb_w, fb_h);
+  // Overlays (premultiplied colours): control particles orange (selected) or brown, the lasso
+  // blue, and the stroke being drawn as the pointer left it.
+  overlay_x_.clear(), overlay_y_.clear(), overlay_rgba_.clear();
+  auto dot = [&](core::Vec2 p, core::Rgba8 c) {
+    overlay_x_.push_back(p.x), overlay_y_.push_back(p.y), overlay_rgba_.push_back(c.packed());
+  };
+  for (std::size_t k = 0; k < f.cx.size(); ++k)
+    dot({f.cx[k], f.cy[k]}, f.csel[k] ? core::Rgba8{240, 120, 0, 255} : core::Rgba8{140, 80, 30, 255});
+  for (core::Vec2 p : f.lasso) dot(p, {30, 90, 220, 255});
+  const core::Rgba8 live = stroke_target_ == CommandTarget::kLasso ? core::Rgba8{30, 90, 220, 255}
+                                                                    : core::Rgba8{240, 120, 0, 255};
+  for (core::Vec2 p : stroke_) dot(p, live);
+  const core::ParticleView2D pts{std::uint32_t(overlay_x_.size()), overlay_x_.data(),
+                                 overlay_y_.data(), overlay_rgba_.data(), 0.0f};
+  renderer_.draw_overlay(pts, view, fb_w, fb_h, std::max(4.0f, float(fb_w) / 200.0f));
+}
+
+namespace {
+/// A toggle button that shows its state.
+bool toggle(const char* label, bool on, const char* tip) {
+  if (on) ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.85f, 0.45f, 0.1f, 1.0f));
+  const bool clicked = ImGui::Button(label);
+  if (on) ImGui::PopStyleColor();
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", tip);
+  return clicked;
+}
+void tip(const char* text) {
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", text);
+}
+}  // namespace
+
+void ShapeMode::toolbar() {
+  const ShapeFrame& f = runner_.front().frame;
+  if (ImGui::Button("Select fluid")) send({.kind = CommandKind::kSelect, .target = CommandTarget::kFluid});
+  tip("Shape control acts only on the fluid inside the lasso (shift+drag draws it).");
+  ImGui::SameLine();
+  if (ImGui::Button("Select control")) send({.kind = CommandKind::kSelect, .target = CommandTarget::kControl});
+  tip("Only the control particles inside the lasso scale and attract.");
+  ImGui::SameLine();
+  if (toggle("Attract", f.attracting, "The left hand's clench: hold Space or the right button."))
+    send({.kind = CommandKind::kAttract, .on = !f.attracting});
+  ImGui::SameLine();
+  if (toggle("Scale", f.scaling, "Selected control particles narrow toward their centre, then spread."))
+    send({.kind = CommandKind::kScale, .on = !f.scaling});
+  ImGui::SameLine();
+  if (toggle("Flow", flow_on_, "The fluid streams along the drawn trajectory at the speed beside.")) {
+    flow_on_ = !flow_on_;
+    send({.kind = CommandKind::kFlow, .value = flow_on_ ? flow_speed_ : 0.0f});
+  }
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(90);
+  if (ImGui::SliderFloat("##flowspeed", &flow_speed_, 0.0f, 2.0f, "%.2f m/s") && flow_on_)
+    send({.kind = CommandKind::kFlow, .value = flow_speed_});
+  tip("Hand speed for flow [m/s]: how fast the fluid streams along the trajectory.");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(110);
+  const bool moved = ImGui::SliderFloat("s##visc", &visc_s_, 0.0f, 1.0f, "visc s %.2f");
+  if (ImGui::IsItemActivated()) send({.kind = CommandKind::kViscosityBegin, .value = visc_max_});
+  if (moved) send({.kind = CommandKind::kViscosity, .value = visc_s_});
+  tip("Thumb-index distance: 0 = thin as water, 1 = as thick as the panel's maximum.");
+  ImGui::SameLine();
+  if (toggle("Touch", touch_mode_, "Left-drag moves a hand outline that pushes the fluid.")) touch_mode_ = !touch_mode_;
+  ImGui::SameLine();
+  if (ImGui::Button("Reset")) send({.kind = CommandKind::kReset});
+  tip("Back to the starting fluid, exactly.");
+}
+
+void ShapeMode::panel() {
+  const ShapeFrame& f = runner_.front().frame;
+  if (!ImGui::IsAnyItemActive()) ui_params_ = f.params, ui_viscosity_ = f.viscosity;
+  auto slider = [&](const char* name, float* v, float lo, float hi, const char* fmt, const char* text,
+                    ImGuiSliderFlags flags = 0) {
+    if (ImGui::SliderFloat(name, v, lo, hi, fmt, flags))
+      send({.kind = CommandKind::kSetParam, .value = *v, .name = name});
+    tip(text);
+  };
+  ImGui::TextUnformatted("Liquid");
+  slider("attraction", &ui_params_.attraction, -200.0f, 200.0f, "%.0f m/s2",
+         "How hard the fluid is pulled to the control particles (negative pushes away).");
+  slider("control_damping", &ui_params_.control_damping, 0.01f, 10.0f, "%.2f s",
+         "How quickly attracted fluid calms down instead of overshooting.", ImGuiSliderFlags_Logarithmic);
+  slider("scale_rate", &ui_params_.scale_rate, 0.01f, 10.0f, "%.2f /s",
+         "How fast scaling narrows or spreads the control particles.", ImGuiSliderFlags_Logarithmic);
+  slider("scale_min", &ui_params_.scale_min, 0.05f, 1.0f, "%.2f",
+         "How far scaling narrows before it spreads again (fraction of the drawn size).");
+  slider("scale_max", &ui_params_.scale_max, 1.0f, 4.0f, "%.2f",
+         "How far spreading goes (multiple of the size scaling started from).");
+  slider("flow_gain", &ui_params_.flow_gain, 0.0f, 10.0f, "%.2f",
+         "Fluid speed along the trajectory per unit of hand speed.");
+  slider("flow_response", &ui_params_.flow_response, 0.01f, 10.0f, "%.2f s",
+         "How quickly the flow follows the hand.", ImGuiSliderFlags_Logarithmic);
+  slider("viscosity", &ui_viscosity_, 0.0f, 1.0f, "%.6f m2/s",
+         "How thick the liquid is now: water is 0.000001.", ImGuiSliderFlags_Logarithmic);
+  ImGui::SliderFloat("visc max", &visc_max_, 1e-5f, 1.0f, "%.5f m2/s", ImGuiSliderFlags_Logarithmic);
+  tip("The thickness the viscosity slider s reaches at 1 (taken when you grab s).");
+  if (!runner_.front().info.last_refusal.empty())
+    ImGui::TextWrapped("last refused: %s", runner_.front().info.last_refusal.c_str());
+  const std::string failure = runner_.failure();
+  if (!failure.empty()) ImGui::TextWrapped("engine: %s", failure.c_str());
+}
+
+std::string ShapeMode::hud() const {
+  const auto& p = runner_.front();
+  char buf[256];
+  const char* tool = touch_mode_ ? "touch" : stroking_ ? (stroke_target_ == CommandTarget::kLasso ? "lasso" : "control stroke")
+                                                       : "stroke (shift: lasso)";
+  if (!p.info.ready)
+    std::snprintf(buf, sizeof buf, "Shape | preparing the liquid...");
+  else
+    std::snprintf(buf, sizeof buf, "Shape | particles %zu | sim %.0f ticks/s | t %.2f s | %s%s | tool: %s",
+                  p.frame.x.size(), p.info.ticks_per_s, p.info.time, paused() ? "PAUSED" : "running",
+                  p.frame.attracting ? " | attracting" : "", tool);
+  return buf;
+}
+
+}  // namespace flowsculpt::studio

@@ -1,0 +1,92 @@
+#pragma once
+/// Shape mode (seed 000): the 2D liquid shaped by control particles. The pointer is the right
+/// index fingertip (trajectories, lassos, the hand outline for touch); Space or the right
+/// button is the left hand's clench; toolbar buttons send the other commands.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/command.hpp"
+#include "core/view.hpp"
+#include "input.hpp"
+#include "io/scene_json.hpp"
+#include "render/splat_renderer.hpp"
+#include "sim_runner.hpp"
+#include "sph2d/shape.hpp"
+
+namespace flowsculpt::studio {
+
+/// What the renderer and the panel need from the 2D engine, copied on the sim thread.
+struct ShapeFrame {
+  std::vector<float> x, y;
+  std::vector<std::uint32_t> rgba;
+  float spacing = 0.01f;
+  core::Box2 container{};
+  std::vector<std::vector<core::Vec2>> polygons;
+  std::vector<float> cx, cy;
+  std::vector<std::uint8_t> csel;
+  std::vector<core::Vec2> lasso;
+  sph2d::ShapeParams params;
+  float viscosity = 0.0f;
+  bool attracting = false, scaling = false;
+  float flow = 0.0f;
+};
+
+/// The engine side (sim thread): a ShapeEngine behind SimRunner's Model interface.
+class ShapeModel {
+ public:
+  using Frame = ShapeFrame;
+  explicit ShapeModel(const sph2d::SceneDesc& scene) : engine_(scene) {}
+  core::Status apply(const core::Command& c) { return engine_.apply(c); }
+  void tick() { engine_.advance_to(engine_.time() + kTick); }
+  double time() const { return engine_.time(); }
+  void publish(ShapeFrame& f) const;
+
+ private:
+  sph2d::ShapeEngine engine_;
+};
+
+/// The UI side (UI thread): input → Commands, the toolbar and panel, drawing.
+class ShapeMode {
+ public:
+  explicit ShapeMode(io::SceneFile file);
+  core::Status init_gl() { return renderer_.init(); }
+  void set_active(bool active) { runner_.set_active(active); }
+  void handle(const FrameInput& input);
+  void toggle_pause() { runner_.set_clock_paused(!runner_.clock_paused()); }
+  bool paused() const { return runner_.clock_paused(); }
+  void draw(int fb_w, int fb_h);
+  void toolbar();
+  void panel();
+  /// "particles 1600 | sim 60 ticks/s | t 1.25 s | tool: control stroke".
+  std::string hud() const;
+  /// Stops the sim thread; then recorded() holds every applied Command.
+  void stop() { runner_.stop(); }
+  const session::CommandRecorder& recorded() const { return runner_.recorded(); }
+
+ private:
+  core::Vec2 to_world(double px, double py, int fb_w, int fb_h) const;
+  void send(core::Command c);
+  void touch_at(core::Vec2 p);
+
+  io::SceneFile file_;
+  SimRunner<ShapeModel> runner_;
+  render::SplatRenderer2D renderer_;
+  // Pointer gestures.
+  bool stroking_ = false;
+  core::CommandTarget stroke_target_ = core::CommandTarget::kNone;
+  std::vector<core::Vec2> stroke_;  // drawn so far (shown at once, before the engine has it)
+  double last_px_ = 0, last_py_ = 0;
+  bool space_held_ = false, right_held_ = false, attract_sent_ = false;
+  bool touch_mode_ = false, touching_ = false;
+  // Toolbar/panel state.
+  bool flow_on_ = false;
+  float flow_speed_ = 0.3f;
+  float visc_s_ = 0.0f, visc_max_ = 0.01f;
+  sph2d::ShapeParams ui_params_;
+  float ui_viscosity_ = 0.0f;
+  std::vector<std::uint32_t> overlay_rgba_;
+  std::vector<float> overlay_x_, overlay_y_;
+};
+
+}  // namespace flowsculpt::studio

@@ -1,0 +1,165 @@
+#pragma once
+/// The studio's simulation thread: it owns one engine (through a Model), applies the Commands
+/// the UI queues, advances at a fixed step paced by the wall clock, records every applied
+/// Command and publishes a copy of what the renderer needs through a triple buffer. The UI
+/// thread only pushes Commands and reads the newest published frame: it never waits on the
+/// simulation (the queue's lock is held for a push or a swap, never during a step).
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/command.hpp"
+#include "core/error.hpp"
+#include "core/triple_buffer.hpp"
+#include "session/command_stream.hpp"
+
+namespace flowsculpt::studio {
+
+/// Fixed simulation step of both modes [s of simulated time per tick], run in real time.
+inline constexpr double kTick = 1.0 / 60.0;
+
+/// What the runner tells the UI along with each frame.
+struct RunInfo {
+  bool ready = false;           ///< the engine exists (it is built on the sim thread)
+  double time = 0.0;            ///< simulated time of the frame [s]
+  std::uint64_t ticks = 0;      ///< ticks simulated so far
+  float ticks_per_s = 0.0f;     ///< measured over the last second of wall time
+  bool clock_paused = false;    ///< the clock stands (Shape mode pause)
+  std::string last_refusal;     ///< the latest refused Command and why ("" if none)
+};
+
+/// Model requirements (ShapeModel, SketchModel): `using Frame = ...;`
+/// `core::Status apply(const core::Command&)`, `void tick()` (advance one kTick of simulated
+/// time, or the engine's own fixed step), `double time()`, `void publish(Frame&) const`.
+template <class Model>
+class SimRunner {
+ public:
+  using Frame = typename Model::Frame;
+  struct Published {
+    RunInfo info;
+    Frame frame;
+  };
+  using Factory = std::function<core::Result<std::unique_ptr<Model>>()>;
+
+  /// Starts the thread; the engine is built there by `factory` (a slow settle never blocks
+  /// the window). The runner starts inactive: set_active(true) lets it run.
+  explicit SimRunner(Factory factory) : thread_([this, f = std::move(factory)] { run(f); }) {}
+  SimRunner(const SimRunner&) = delete;
+  SimRunner& operator=(const SimRunner&) = delete;
+  ~SimRunner() { stop(); }
+
+  /// UI thread: queues a Command. Its t is the simulated time the UI saw; the sim thread
+  /// applies it at its own current time (≥ that) and records it with that time, so the
+  /// recorded stream replays exactly.
+  void push(core::Command command) {
+    {
+      std::lock_guard lock(mutex_);
+      queue_.push_back(std::move(command));
+    }
+    wake_.notify_one();
+  }
+
+  /// UI thread: an inactive runner (the other mode) keeps its state and sleeps.
+  void set_active(bool active) {
+    active_.store(active);
+    wake_.notify_one();
+  }
+  /// Shape mode's pause: the clock stands (Commands still apply).
+  void set_clock_paused(bool paused) { clock_paused_.store(paused); }
+  bool clock_paused() const { return clock_paused_.load(); }
+
+  /// UI thread: takes the newest frame if one came; front() is the latest taken.
+  bool acquire() { return buffer_.acquire(); }
+  const Published& front() const { return buffer_.front(); }
+  /// Set when the engine could not be built (the UI shows it).
+  std::string failure() const {
+    std::lock_guard lock(mutex_);
+    return failure_;
+  }
+
+  /// Stops and joins the thread (idempotent). Afterwards recorded() is safe to read.
+  void stop() {
+    stop_.store(true);
+    wake_.notify_one();
+    if (thread_.joinable()) thread_.join();
+  }
+  /// The applied Commands; read only after stop().
+  const session::CommandRecorder& recorded() const { return recorder_; }
+
+ private:
+  void run(const Factory& factory) {
+    auto made = factory();
+    if (!made) {
+      std::lock_guard lock(mutex_);
+      failure_ = made.error().message;
+      return;
+    }
+    std::unique_ptr<Model> model = std::move(made).value();
+    using Clock = std::chrono::steady_clock;
+    const auto tick = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kTick));
+    auto next = Clock::now();
+    auto rate_t0 = next;
+    std::uint64_t ticks = 0, rate_ticks = 0;
+    float rate = 0.0f;
+    std::string refusal;
+    std::vector<core::Command> batch;
+    while (!stop_.load()) {
+      {
+        std::unique_lock lock(mutex_);
+        if (!active_.load() && queue_.empty()) {
+          wake_.wait(lock, [&] { return stop_.load() || active_.load() || !queue_.empty(); });
+          next = Clock::now();
+        }
+        batch.swap(queue_);
+      }
+      for (core::Command& c : batch) {
+        c.t = model->time();
+        if (core::Status st = model->apply(c); !st) {
+          refusal = std::string(core::to_string(c.kind)) + ": " + st.error().message;
+          continue;
+        }
+        if (core::Status st = recorder_.record(c); !st) refusal = st.error().message;
+      }
+      batch.clear();
+      const bool paused = clock_paused_.load();
+      if (active_.load() && !paused) {
+        model->tick();
+        ++ticks;
+        ++rate_ticks;
+      }
+      const auto now = Clock::now();
+      if (now - rate_t0 >= std::chrono::seconds(1)) {
+        rate = float(double(rate_ticks) / std::chrono::duration<double>(now - rate_t0).count());
+        rate_t0 = now;
+        rate_ticks = 0;
+      }
+      Published& out = buffer_.back();
+      out.info = {true, model->time(), ticks, rate, paused, refusal};
+      model->publish(out.frame);
+      buffer_.publish();
+      // Real-time pacing; when the engine cannot keep up, simulated time runs slower (no
+      // catch-up spiral).
+      next += tick;
+      if (now > next + 4 * tick) next = now;
+      std::unique_lock lock(mutex_);
+      wake_.wait_until(lock, next, [&] { return stop_.load(); });
+    }
+  }
+
+  core::TripleBuffer<Published> buffer_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::vector<core::Command> queue_;
+  std::string failure_;
+  std::atomic<bool> active_{false}, stop_{false}, clock_paused_{false};
+  session::CommandRecorder recorder_;
+  std::thread thread_;  // last: starts after every other member is built
+};
+
+}  // namespace flowsculpt::studio

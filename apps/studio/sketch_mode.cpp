@@ -1,0 +1,291 @@
+// Sketch mode: pointer, wheel and keys → seed 001 Commands; camera, panel and 3D drawing.
+#include "sketch_mode.hpp"
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+
+#include "io/preset_json.hpp"
+
+namespace flowsculpt::studio {
+
+namespace fs = std::filesystem;
+using core::Command;
+using core::CommandKind;
+using core::Vec3;
+
+namespace {
+constexpr float kDeg = std::numbers::pi_v<float> / 180.0f;
+Vec3 add(Vec3 a, Vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+Vec3 mul(Vec3 a, float s) { return {a.x * s, a.y * s, a.z * s}; }
+float dot3(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+void tip(const char* text) {
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", text);
+}
+
+/// One line in plain words per preset setting (section_key), for the panel's tooltips.
+const char* describe(std::string_view name) {
+  static const std::pair<std::string_view, const char*> kTips[] = {
+      {"brush_size", "How wide the brush paints."},
+      {"brush_viscosity", "How quickly new paint slows down: 0 flows freely, 1 stops at once."},
+      {"brush_density", "How many particles the brush lays down (more: denser, slower)."},
+      {"brush_spray_speed", "How fast particles shoot out of the brush tip."},
+      {"brush_max_stroke_speed", "The stroke speed at which speed-driven effects are full."},
+      {"fluid_turbulence", "How much fine detail the swirls have."},
+      {"fluid_vorticity", "How big the swirls are."},
+      {"fluid_diffusion_speed", "How fast the paint drifts and curls (0 stands still)."},
+      {"fluid_diffusion_time", "How long paint keeps moving before it settles (with settling on)."},
+      {"tools_hand_radius", "How big the hand sphere is (hold H)."},
+      {"tools_hand_strength", "How hard the hand sphere pushes paint."},
+      {"tools_blow_range", "How far blowing reaches."},
+      {"tools_blow_strength", "How hard blowing pushes."},
+      {"tools_eraser_radius", "How big the eraser sphere is (hold E)."},
+  };
+  for (const auto& [k, v] : kTips)
+    if (k == name) return v;
+  return "A sketch setting.";
+}
+}  // namespace
+
+core::Status SketchModel::apply(const Command& c) {
+  core::Status st = sketch_.apply(c);
+  if (st && c.kind == CommandKind::kFreeze) frozen_ = c.on;
+  return st;
+}
+
+void SketchModel::publish(SketchFrame& f) const {
+  const core::ParticleView3D v = sketch_.view();
+  f.x.assign(v.x, v.x + v.count);
+  f.y.assign(v.y, v.y + v.count);
+  f.z.assign(v.z, v.z + v.count);
+  f.rgba.assign(v.rgba, v.rgba + v.count);
+  if (v.flags) f.flags.assign(v.flags, v.flags + v.count);
+  else f.flags.assign(v.count, 0xff);
+  f.active_mask = v.active_mask;
+  f.active = sketch_.engine().active_count();
+  f.tools = sketch_.tools();
+  f.settings = sketch_.settings();
+  f.paused = sketch_.engine().paused();
+  f.frozen = frozen_;
+}
+
+sketch3d::PresetLoader preset_loader(std::vector<std::string> dirs) {
+  return [dirs](const std::string& name) -> core::Result<sketch3d::Preset> {
+    for (const std::string& dir : dirs) {
+      const fs::path p = fs::path(dir) / (name + ".json");
+      std::error_code ec;
+      if (fs::exists(p, ec)) return io::load_preset(p.string());
+    }
+    return core::Error{"no preset \"" + name + "\" in " + (dirs.empty() ? "" : dirs.front())};
+  };
+}
+
+SketchMode::SketchMode(io::SketchSceneFile file, std::vector<std::string> preset_dirs)
+    : file_(std::move(file)),
+      preset_dirs_(std::move(preset_dirs)),
+      runner_([f = file_, dirs = preset_dirs_]() -> core::Result<std::unique_ptr<SketchModel>> {
+        const sketch3d::PresetLoader loader = preset_loader(dirs);
+        sketch3d::Preset preset;
+        if (!f.preset.empty()) {
+          auto p = loader(f.preset);
+          if (!p) return p.error();
+          preset = std::move(p).value();
+        }
+        sketch3d::EngineParams engine;
+        engine.volume = f.volume;
+        engine.cell_size = f.cell_size;
+        engine.capacity = f.capacity;
+        auto created = sketch3d::Sketch::create(engine, preset, f.seed);
+        if (!created) return created.error();
+        created.value().set_preset_loader(loader);
+        return std::make_unique<SketchModel>(std::move(created).value());
+      }) {
+  const core::View3D& v = file_.view;
+  camera_.target = v.target;
+  camera_.yaw = v.yaw_deg * kDeg;
+  camera_.pitch = v.pitch_deg * kDeg;
+  camera_.distance = v.distance;
+  camera_.fov_y = v.fov_deg * kDeg;
+  style_.diameter = v.diameter;
+  style_.exposure = v.exposure;
+  style_.compositing = v.paint ? render::Compositing::kPaint : render::Compositing::kAdditive;
+  std::error_code ec;
+  if (!preset_dirs_.empty())
+    for (const auto& entry : fs::directory_iterator(preset_dirs_.front(), ec))
+      if (entry.path().extension() == ".json") preset_names_.push_back(entry.path().stem().string());
+  std::sort(preset_names_.begin(), preset_names_.end());
+}
+
+void SketchMode::send(Command c) {
+  c.t = runner_.front().info.time;
+  runner_.push(std::move(c));
+}
+
+void SketchMode::pointer_ray(double px, double py, int fb_w, int fb_h, Vec3& dir, Vec3& tip_out) const {
+  const float aspect = float(fb_w) / float(fb_h);
+  const float ty = std::tan(camera_.fov_y * 0.5f);
+  const float nx = float(2.0 * px / fb_w - 1.0), ny = float(1.0 - 2.0 * py / fb_h);
+  Vec3 d = add(camera_.forward(), add(mul(camera_.right(), nx * ty * aspect), mul(camera_.up(), ny * ty)));
+  d = mul(d, 1.0f / std::sqrt(dot3(d, d)));
+  // The brush plane faces the camera at the target's depth plus depth_.
+  const float along = std::max(camera_.near_clip * 2.0f, camera_.distance + depth_);
+  tip_out = add(camera_.eye(), mul(d, along / dot3(d, camera_.forward())));
+  dir = d;
+}
+
+void SketchMode::toggle_pause() { send({.kind = CommandKind::kPause, .on = !paused()}); }
+
+void SketchMode::handle(const FrameInput& in) {
+  runner_.acquire();
+  using T = InputEvent::Type;
+  for (const InputEvent& e : in.events) {
+    pointer_ray(e.x, e.y, in.fb_w, in.fb_h, dir_, tip_);
+    if (e.type == T::kButton) {
+      if (e.press && e.over_ui) continue;
+      if (e.code == GLFW_MOUSE_BUTTON_LEFT) {
+        if (e.press) {
+          brushing_ = true;
+          send({.kind = CommandKind::kBrushBegin, .position = tip_, .direction = dir_});
+        } else if (brushing_) {
+          send({.kind = CommandKind::kBrushExtend, .position = tip_, .direction = dir_});
+          send({.kind = CommandKind::kBrushEnd});
+          brushing_ = false;
+        }
+      } else if (e.code == GLFW_MOUSE_BUTTON_RIGHT) {
+        orbiting_ = e.press;
+      } else if (e.code == GLFW_MOUSE_BUTTON_MIDDLE) {
+        panning_ = e.press;
+      }
+      drag_x_ = e.x, drag_y_ = e.y;
+    } else if (e.type == T::kMove) {
+      const float dx = float(e.x - drag_x_), dy = float(e.y - drag_y_);
+      if (orbiting_) camera_.orbit_pixels(dx, dy);
+      if (panning_) camera_.pan_pixels(dx, dy, in.fb_h);
+      drag_x_ = e.x, drag_y_ = e.y;
+      if (orbiting_ || panning_) pointer_ray(e.x, e.y, in.fb_w, in.fb_h, dir_, tip_);
+      if (brushing_) send({.kind = CommandKind::kBrushExtend, .position = tip_, .direction = dir_});
+    } else if (e.type == T::kScroll && !e.over_ui) {
+      if (e.mods & GLFW_MOD_CONTROL) depth_ -= float(e.scroll) * 0.05f;  // away from the viewer
+      else camera_.zoom_wheel(float(e.scroll));
+      pointer_ray(e.x, e.y, in.fb_w, in.fb_h, dir_, tip_);
+    } else if (e.type == T::kKey && !in.keyboard_taken) {
+      if (e.code == GLFW_KEY_F && e.press)
+        send({.kind = CommandKind::kFreeze, .on = !runner_.front().frame.frozen});
+      else if (e.code == GLFW_KEY_E) {
+        erasing_ = e.press;
+        send({.kind = CommandKind::kErase, .on = e.press, .position = tip_});
+      } else if (e.code == GLFW_KEY_H) {
+        hand_ = e.press;
+        send({.kind = CommandKind::kHand, .on = e.press, .position = tip_});
+      }
+    }
+    // The eraser and the hand sphere follow the cursor while their key is held.
+    if (e.type == T::kMove || e.type == T::kScroll) {
+      if (erasing_) send({.kind = CommandKind::kErase, .on = true, .position = tip_});
+      if (hand_) send({.kind = CommandKind::kHand, .on = true, .position = tip_});
+    }
+  }
+}
+
+void SketchMode::draw(int fb_w, int fb_h) {
+  const SketchFrame& f = runner_.front().frame;
+  // Seed 001 §4.6: light gray normally, dark gray in pause mode.
+  style_.background = f.paused ? render::BillboardStyle::kBackgroundPaused : file_.view.background;
+  const core::ParticleView3D view{std::uint32_t(f.x.size()), f.x.data(), f.y.data(), f.z.data(),
+                                  f.rgba.data(), f.flags.data(), f.active_mask};
+  (void)renderer_.draw(view, camera_, style_, fb_w, fb_h);  // a failure shows the background
+  std::vector<render::ToolSphere> spheres;
+  const sketch3d::ToolState& t = f.tools;
+  if (t.hand) spheres.push_back({t.hand_at, t.hand_radius, render::ToolSphere::kHandColor});
+  if (t.eraser) spheres.push_back({t.eraser_at, t.eraser_radius, render::ToolSphere::kEraserColor});
+  // The 3D cursor at the brush tip, in the brush colour; brighter while emitting.
+  core::Rgba8 c = f.settings.brush.color;
+  c.a = brushing_ ? 230 : 120;
+  spheres.push_back({tip_, std::max(0.5f * f.settings.brush.size, 0.015f), c});
+  std::vector<render::ToolCone> cones;
+  if (t.blow > 0.0f) {
+    render::ToolCone cone;
+    cone.apex = t.blow_apex, cone.axis = t.blow_axis, cone.height = t.blow_range;
+    cones.push_back(cone);
+  }
+  renderer_.draw_tools(spheres, cones, camera_, fb_w, fb_h);
+}
+
+void SketchMode::toolbar() {
+  const SketchFrame& f = runner_.front().frame;
+  auto button = [&](const char* label, bool on, const char* text) {
+    if (on) ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.85f, 0.45f, 0.1f, 1.0f));
+    const bool clicked = ImGui::Button(label);
+    if (on) ImGui::PopStyleColor();
+    tip(text);
+    return clicked;
+  };
+  if (button("Freeze (F)", f.frozen, "Stop everything drawn so far; hand and blowing wake it."))
+    send({.kind = CommandKind::kFreeze, .on = !f.frozen});
+  ImGui::SameLine();
+  if (button("Pause (P)", f.paused, "Stop the motion; you can still draw and erase."))
+    toggle_pause();
+  ImGui::SameLine();
+  ImGui::TextDisabled("E: eraser  H: hand  right-drag: orbit  middle-drag: pan  wheel: zoom  ctrl+wheel: depth");
+}
+
+void SketchMode::panel() {
+  const SketchFrame& f = runner_.front().frame;
+  if (!ImGui::IsAnyItemActive()) {
+    ui_settings_ = f.settings;
+    const core::Rgba8 c = f.settings.brush.color;
+    ui_color_[0] = c.r / 255.0f, ui_color_[1] = c.g / 255.0f, ui_color_[2] = c.b / 255.0f;
+  }
+  ImGui::TextUnformatted("Presets");
+  int n = 0;
+  for (const std::string& name : preset_names_) {
+    if (n++ % 3) ImGui::SameLine();
+    if (ImGui::Button(name.c_str())) send({.kind = CommandKind::kPreset, .name = name});
+    tip("Load this preset's brush, fluid and tool settings.");
+  }
+  if (ImGui::ColorEdit3("brush colour", ui_color_)) {
+    static const char* kChannels[] = {"brush_color_r", "brush_color_g", "brush_color_b"};
+    for (int k = 0; k < 3; ++k) send({.kind = CommandKind::kSetParam, .value = ui_color_[k], .name = kChannels[k]});
+  }
+  tip("The colour new strokes are painted in.");
+  std::string_view section;
+  for (const sketch3d::FloatParam& p : sketch3d::float_params()) {
+    if (p.section != section) {
+      section = p.section;
+      ImGui::Separator();
+      ImGui::TextUnformatted(std::string(section).c_str());
+    }
+    const std::string name = std::string(p.section) + "_" + std::string(p.key);
+    float& v = p.ref(ui_settings_);
+    // Long ranges (diffusion time to an hour) are easier on a logarithmic slider.
+    const float lo = p.lo_open ? std::max(p.lo, p.hi * 1e-4f) : p.lo;
+    const ImGuiSliderFlags flags = p.hi / std::max(lo, 1e-6f) > 500.0f && lo > 0 ? ImGuiSliderFlags_Logarithmic : 0;
+    if (ImGui::SliderFloat(std::string(p.key).append("##").append(section).c_str(), &v, lo, p.hi, "%.3g", flags))
+      send({.kind = CommandKind::kSetParam, .value = v, .name = name});
+    tip(describe(name));
+  }
+  if (!runner_.front().info.last_refusal.empty())
+    ImGui::TextWrapped("last refused: %s", runner_.front().info.last_refusal.c_str());
+  const std::string failure = runner_.failure();
+  if (!failure.empty()) ImGui::TextWrapped("engine: %s", failure.c_str());
+}
+
+std::string SketchMode::hud() const {
+  const auto& p = runner_.front();
+  char buf[256];
+  const char* tool = brushing_ ? "brush (drawing)" : erasing_ ? "eraser" : hand_ ? "hand" : "brush";
+  if (!p.info.ready)
+    std::snprintf(buf, sizeof buf, "Sketch | preparing the volume...");
+  else
+    std::snprintf(buf, sizeof buf, "Sketch | particles %zu | sim %.0f steps/s | t %.2f s | %s%s | tool: %s | depth %+.2f m",
+                  p.frame.active, p.info.ticks_per_s, p.info.time, p.frame.paused ? "PAUSED" : "running",
+                  p.frame.frozen ? " | FROZEN" : "", tool, depth_);
+  return buf;
+}
+
+}  // namespace flowsculpt::studio

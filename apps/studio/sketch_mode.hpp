@@ -1,0 +1,86 @@
+#pragma once
+/// Sketch mode (seed 001): 3D curl-noise particles drawn with a brush on a depth plane under
+/// the pointer, an orbit camera, and the hand, eraser, freeze and pause tools on keys.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/command.hpp"
+#include "input.hpp"
+#include "io/sketch_scene.hpp"
+#include "render/billboard_renderer.hpp"
+#include "render/orbit_camera.hpp"
+#include "sim_runner.hpp"
+#include "sketch3d/sketch.hpp"
+
+namespace flowsculpt::studio {
+
+/// What the renderer and the panel need from the sketch, copied on the sim thread.
+struct SketchFrame {
+  std::vector<float> x, y, z;
+  std::vector<std::uint32_t> rgba;
+  std::vector<std::uint8_t> flags;
+  std::uint8_t active_mask = 1;
+  std::size_t active = 0;
+  sketch3d::ToolState tools;
+  sketch3d::Preset settings;
+  bool paused = false, frozen = false;
+};
+
+/// The engine side (sim thread): a sketch3d::Sketch behind SimRunner's Model interface.
+class SketchModel {
+ public:
+  using Frame = SketchFrame;
+  explicit SketchModel(sketch3d::Sketch sketch) : sketch_(std::move(sketch)) {}
+  core::Status apply(const core::Command& c);
+  void tick() { sketch_.advance_to(sketch_.time() + sketch_.step_seconds()); }
+  double time() const { return sketch_.time(); }
+  void publish(SketchFrame& f) const;
+
+ private:
+  sketch3d::Sketch sketch_;
+  bool frozen_ = false;
+};
+
+/// Reads presets/<name>.json from `dirs` in order.
+sketch3d::PresetLoader preset_loader(std::vector<std::string> dirs);
+
+class SketchMode {
+ public:
+  /// `file`: the sketch scene (engine settings, preset, camera); the default is an empty
+  /// volume. `preset_dirs`: where presets are looked for (the panel lists the first's).
+  SketchMode(io::SketchSceneFile file, std::vector<std::string> preset_dirs);
+  core::Status init_gl() { return renderer_.init(); }
+  void set_active(bool active) { runner_.set_active(active); }
+  void handle(const FrameInput& input);
+  void toggle_pause();
+  bool paused() const { return runner_.front().frame.paused; }
+  void draw(int fb_w, int fb_h);
+  void toolbar();
+  void panel();
+  std::string hud() const;
+  void stop() { runner_.stop(); }
+  const session::CommandRecorder& recorded() const { return runner_.recorded(); }
+
+ private:
+  void send(core::Command c);
+  /// The view ray through pixel (px, py) and where it meets the brush's depth plane.
+  void pointer_ray(double px, double py, int fb_w, int fb_h, core::Vec3& dir, core::Vec3& tip) const;
+
+  io::SketchSceneFile file_;
+  std::vector<std::string> preset_dirs_;
+  std::vector<std::string> preset_names_;
+  SimRunner<SketchModel> runner_;
+  render::BillboardRenderer renderer_;
+  render::OrbitCamera camera_;
+  render::BillboardStyle style_;
+  float depth_ = 0.0f;  ///< brush plane offset from the target's depth along the view [m]
+  core::Vec3 tip_{}, dir_{0, 0, -1};
+  bool brushing_ = false, orbiting_ = false, panning_ = false, erasing_ = false, hand_ = false;
+  double drag_x_ = 0, drag_y_ = 0;
+  core::Vec3 last_sent_{};
+  sketch3d::Preset ui_settings_;
+  float ui_color_[3] = {1, 1, 1};
+};
+
+}  // namespace flowsculpt::studio

@@ -1,0 +1,262 @@
+// The studio window and its frame loop. The UI thread never waits on a simulation: each mode's
+// engine runs on its own SimRunner thread and the loop draws the newest published frame.
+#include "studio.hpp"
+
+#include <epoxy/gl.h>
+// GLFW after epoxy (which provides the GL declarations).
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <thread>
+
+#include "input.hpp"
+#include "io/png.hpp"
+#include "io/scene_json.hpp"
+#include "io/sketch_scene.hpp"
+#include "shape_mode.hpp"
+#include "sketch_mode.hpp"
+
+namespace flowsculpt::studio {
+
+namespace fs = std::filesystem;
+
+std::string sketch_session_path(const std::string& path) {
+  fs::path p(path);
+  if (p.extension() == ".jsonl") p.replace_extension();
+  return p.string() + ".sketch.jsonl";
+}
+
+namespace {
+
+int fail(const std::string& message) {
+  std::fprintf(stderr, "flowsculpt-studio: %s\n", message.c_str());
+  return 1;
+}
+
+/// Collects GLFW's events between frames (installed before ImGui's, which chains to them).
+struct EventSink {
+  FrameInput frame;
+  double x = 0, y = 0;
+  double scale_x = 1, scale_y = 1;  // window → framebuffer pixels
+  InputEvent make(InputEvent::Type type) const {
+    InputEvent e;
+    e.type = type, e.x = x, e.y = y;
+    e.over_ui = ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureMouse;
+    return e;
+  }
+};
+
+EventSink* sink(GLFWwindow* w) { return static_cast<EventSink*>(glfwGetWindowUserPointer(w)); }
+
+void on_cursor(GLFWwindow* w, double x, double y) {
+  EventSink* s = sink(w);
+  s->x = x * s->scale_x, s->y = y * s->scale_y;
+  s->frame.events.push_back(s->make(InputEvent::Type::kMove));
+}
+void on_button(GLFWwindow* w, int button, int action, int mods) {
+  EventSink* s = sink(w);
+  InputEvent e = s->make(InputEvent::Type::kButton);
+  e.code = button, e.press = action == GLFW_PRESS, e.mods = mods;
+  s->frame.events.push_back(e);
+}
+void on_key(GLFWwindow* w, int key, int, int action, int mods) {
+  if (action == GLFW_REPEAT) return;
+  EventSink* s = sink(w);
+  InputEvent e = s->make(InputEvent::Type::kKey);
+  e.code = key, e.press = action == GLFW_PRESS, e.mods = mods;
+  s->frame.events.push_back(e);
+}
+void on_scroll(GLFWwindow* w, double, double dy) {
+  EventSink* s = sink(w);
+  InputEvent e = s->make(InputEvent::Type::kScroll);
+  e.scroll = dy;
+  e.mods = (glfwGetKey(w, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_CONTROL) == GLFW_PRESS)
+               ? GLFW_MOD_CONTROL : 0;
+  s->frame.events.push_back(e);
+}
+
+/// The window's back buffer as RGBA8, top row first, opaque.
+std::vector<std::uint8_t> read_back_buffer(int w, int h) {
+  std::vector<std::uint8_t> rows(std::size_t(w) * h * 4), out(rows.size());
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  glReadBuffer(GL_BACK);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
+  const std::size_t stride = std::size_t(w) * 4;
+  for (int y = 0; y < h; ++y)
+    std::copy_n(rows.data() + std::size_t(h - 1 - y) * stride, stride, out.data() + std::size_t(y) * stride);
+  for (std::size_t k = 3; k < out.size(); k += 4) out[k] = 255;
+  return out;
+}
+
+}  // namespace
+
+int run(const Options& o) {
+  // Scenes load before the window opens, so a bad file is one clear line and nothing else.
+  std::string shape_path = o.scene.empty() ? std::string(FLOWSCULPT_SCENES_DIR) + "/heart.json" : o.scene;
+  io::SketchSceneFile sketch_file;
+  std::string first_mode = o.mode;
+  if (!o.scene.empty()) {
+    std::ifstream in(o.scene, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    if (io::is_sketch_scene_text(text.str())) {
+      auto s = io::load_sketch_scene(o.scene);
+      if (!s) return fail(s.error().message);
+      sketch_file = std::move(s).value();
+      shape_path = std::string(FLOWSCULPT_SCENES_DIR) + "/heart.json";
+      first_mode = "sketch";
+    }
+  }
+  auto shape_file = io::load_scene(shape_path);
+  if (!shape_file) return fail(shape_file.error().message);
+  std::vector<std::string> preset_dirs;
+  if (!sketch_file.path.empty())
+    preset_dirs.push_back((fs::path(sketch_file.path).parent_path().parent_path() / "presets").string());
+  preset_dirs.insert(preset_dirs.begin(), FLOWSCULPT_PRESETS_DIR);
+
+  if (!glfwInit()) return fail("cannot open a window: GLFW could not initialize (is DISPLAY set?)");
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+  GLFWwindow* window = glfwCreateWindow(o.width, o.height, "flowsculpt-studio", nullptr, nullptr);
+  if (!window) {
+    glfwTerminate();
+    return fail("cannot open an OpenGL 3.3 core window");
+  }
+  glfwMakeContextCurrent(window);
+  glfwSwapInterval(1);
+  EventSink events;
+  glfwSetWindowUserPointer(window, &events);
+  glfwSetCursorPosCallback(window, on_cursor);
+  glfwSetMouseButtonCallback(window, on_button);
+  glfwSetKeyCallback(window, on_key);
+  glfwSetScrollCallback(window, on_scroll);
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini beside the user's files
+  ImGui::StyleColorsLight();
+  ImGui_ImplGlfw_InitForOpenGL(window, true);
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+
+  int code = 0;
+  {
+    ShapeMode shape(std::move(shape_file).value());
+    SketchMode sketch(std::move(sketch_file), preset_dirs);
+    if (auto st = shape.init_gl(); !st) code = fail(st.error().message);
+    if (auto st = sketch.init_gl(); !st) code = fail(st.error().message);
+    bool sketch_mode = first_mode == "sketch";
+    shape.set_active(!sketch_mode);
+    sketch.set_active(sketch_mode);
+
+    using Clock = std::chrono::steady_clock;
+    auto fps_t0 = Clock::now();
+    int fps_frames = 0, frame = 0;
+    float fps = 0.0f;
+    bool quit = code != 0;
+    while (!quit) {
+      const auto frame_start = Clock::now();
+      int win_w, win_h, fb_w, fb_h;
+      glfwGetWindowSize(window, &win_w, &win_h);
+      glfwGetFramebufferSize(window, &fb_w, &fb_h);
+      events.scale_x = win_w > 0 ? double(fb_w) / win_w : 1.0;
+      events.scale_y = win_h > 0 ? double(fb_h) / win_h : 1.0;
+      events.frame.events.clear();
+      glfwPollEvents();
+      FrameInput& in = events.frame;
+      in.x = events.x, in.y = events.y, in.fb_w = std::max(fb_w, 1), in.fb_h = std::max(fb_h, 1);
+      in.keyboard_taken = ImGui::GetIO().WantTextInput;
+      // App-wide keys: Tab switches the mode, P pauses, Escape quits.
+      bool switch_mode = false, pause = false;
+      for (const InputEvent& e : in.events)
+        if (e.type == InputEvent::Type::kKey && e.press && !in.keyboard_taken) {
+          if (e.code == GLFW_KEY_TAB) switch_mode = true;
+          if (e.code == GLFW_KEY_P) pause = true;
+          if (e.code == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(window, GLFW_TRUE);
+        }
+      if (sketch_mode) sketch.handle(in);
+      else shape.handle(in);
+      if (pause) sketch_mode ? sketch.toggle_pause() : shape.toggle_pause();
+
+      ImGui_ImplOpenGL3_NewFrame();
+      ImGui_ImplGlfw_NewFrame();
+      ImGui::NewFrame();
+      const float panel_w = 330.0f;
+      const float scale_x = float(events.scale_x);
+      const float ui_w = float(fb_w) / scale_x, ui_h = float(fb_h) / float(events.scale_y);
+      ImGui::SetNextWindowPos(ImVec2(0, 0));
+      ImGui::SetNextWindowSize(ImVec2(ui_w, 0));
+      ImGui::Begin("toolbar", nullptr,
+                   ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove |
+                       ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings);
+      if (ImGui::Button(sketch_mode ? "Mode: Sketch 3D (Tab)" : "Mode: Shape 2D (Tab)")) switch_mode = true;
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("Switch between shaping 2D liquid and sketching 3D fluid.");
+      ImGui::SameLine();
+      if (sketch_mode) sketch.toolbar();
+      else shape.toolbar();
+      ImGui::Text("%s | UI %.0f fps", sketch_mode ? sketch.hud().c_str() : shape.hud().c_str(), fps);
+      const float bar_h = ImGui::GetWindowHeight();
+      ImGui::End();
+      ImGui::SetNextWindowPos(ImVec2(ui_w - panel_w, bar_h));
+      ImGui::SetNextWindowSize(ImVec2(panel_w, ui_h - bar_h));
+      ImGui::Begin(sketch_mode ? "Sketch settings" : "Shape settings", nullptr,
+                   ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoCollapse |
+                       ImGuiWindowFlags_NoSavedSettings);
+      if (sketch_mode) sketch.panel();
+      else shape.panel();
+      ImGui::End();
+      ImGui::Render();
+
+      if (switch_mode) {
+        sketch_mode = !sketch_mode;
+        shape.set_active(!sketch_mode);
+        sketch.set_active(sketch_mode);
+      }
+      if (sketch_mode) sketch.draw(fb_w, fb_h);
+      else shape.draw(fb_w, fb_h);
+      glBindFramebuffer(GL_FRAMEBUFFER, 0);
+      glViewport(0, 0, fb_w, fb_h);
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+
+      ++frame;
+      quit = glfwWindowShouldClose(window) || (o.frames > 0 && frame >= o.frames);
+      if (quit && !o.screenshot.empty())
+        if (auto st = io::write_png(o.screenshot, fb_w, fb_h, read_back_buffer(fb_w, fb_h)); !st)
+          code = fail(st.error().message);
+      glfwSwapBuffers(window);
+
+      ++fps_frames;
+      const auto now = Clock::now();
+      if (now - fps_t0 >= std::chrono::seconds(1)) {
+        fps = float(fps_frames / std::chrono::duration<double>(now - fps_t0).count());
+        fps_t0 = now, fps_frames = 0;
+      }
+      // At most 60 UI frames a second where the driver does not wait for the display.
+      std::this_thread::sleep_until(frame_start + std::chrono::microseconds(16600));
+    }
+    shape.stop();
+    sketch.stop();
+    if (!o.save_session.empty()) {
+      if (auto st = shape.recorded().save(o.save_session); !st) code = fail(st.error().message);
+      if (auto st = sketch.recorded().save(sketch_session_path(o.save_session)); !st)
+        code = fail(st.error().message);
+    }
+  }  // the renderers release their GL objects while the context is current
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+  glfwDestroyWindow(window);
+  glfwTerminate();
+  return code;
+}
+
+}  // namespace flowsculpt::studio

@@ -1,0 +1,23 @@
+#pragma once
+/// The studio window: GLFW + OpenGL 3.3 core + Dear ImGui, the two modes, the HUD, and the
+/// screenshot and session outputs that tests check.
+#include <string>
+
+namespace flowsculpt::studio {
+
+struct Options {
+  std::string scene;          ///< a 2D scene or a sketch scene ("": the defaults)
+  std::string mode = "shape"; ///< the mode shown first: "shape" or "sketch"
+  int width = 1280, height = 720;
+  std::string screenshot;     ///< PNG of the window: after `frames` frames, else at exit
+  int frames = 0;             ///< > 0: exit after this many UI frames
+  std::string save_session;   ///< FILE.jsonl: the Shape stream; FILE.sketch.jsonl: the Sketch one
+};
+
+/// Runs the studio until the window closes or Escape; returns the exit code.
+int run(const Options& options);
+
+/// "x/session.jsonl" → "x/session.sketch.jsonl" (the Sketch mode's recorded stream).
+std::string sketch_session_path(const std::string& path);
+
+}  // namespace flowsculpt::studio
