@@ -1,0 +1,300 @@
+// flowsculpt-studio end to end under Xvfb (no GPU: Mesa llvmpipe through GLX): the app starts,
+// scripted input arrives as real X events (xdotool, XTEST), and the screenshot and recorded
+// session show what the script did. Skipped when Xvfb or xdotool is not installed.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/command.hpp"
+#include "io/png.hpp"
+#include "session/command_stream.hpp"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using flowsculpt::core::Command;
+using flowsculpt::core::CommandKind;
+using flowsculpt::core::CommandTarget;
+
+bool on_path(const std::string& tool) {
+  return std::system(("command -v " + tool + " >/dev/null 2>&1").c_str()) == 0;
+}
+
+pid_t spawn(const std::vector<std::string>& argv, const std::vector<std::string>& extra_env) {
+  std::vector<std::string> env_strings(extra_env);
+  for (char** e = environ; *e; ++e) env_strings.emplace_back(*e);
+  std::vector<char*> args, envp;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  for (auto& e : env_strings) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawnp(&pid, args[0], nullptr, nullptr, args.data(), envp.data()) != 0) return -1;
+  return pid;
+}
+
+/// Waits up to `seconds` for the process; returns its exit code, or -1 (killed) on timeout.
+int wait_exit(pid_t pid, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  int status = 0;
+  while (std::chrono::steady_clock::now() < end) {
+    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  return -1;
+}
+
+class Studio : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (!on_path("Xvfb") || !on_path("xdotool")) return;
+    for (int n = 40 + getpid() % 50; n < 200; ++n) {
+      if (fs::exists("/tmp/.X11-unix/X" + std::to_string(n)) || fs::exists("/tmp/.X" + std::to_string(n) + "-lock"))
+        continue;
+      display_ = n;
+      break;
+    }
+    xvfb_ = spawn({"Xvfb", ":" + std::to_string(display_), "-screen", "0", "1280x800x24", "-nolisten", "tcp"}, {});
+    for (int k = 0; k < 100 && !fs::exists("/tmp/.X11-unix/X" + std::to_string(display_)); ++k)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  static void TearDownTestSuite() {
+    if (xvfb_ > 0) kill(xvfb_, SIGTERM), wait_exit(xvfb_, 5);
+    xvfb_ = -1;
+  }
+
+  void SetUp() override {
+    if (!on_path("Xvfb") || !on_path("xdotool"))
+      GTEST_SKIP() << "Xvfb or xdotool is not on PATH (scripts/install-deps.sh installs both)";
+    ASSERT_GT(xvfb_, 0) << "Xvfb did not start";
+    dir_ = fs::temp_directory_path() / ("flowsculpt_studio_" + std::to_string(getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    // A small liquid: 20 x 20 particles in a weightless unit box, seen whole.
+    scene_ = (dir_ / "small.json").string();
+    std::ofstream(scene_) << R"({"name": "studio test", "container": {"min": [0, 0], "max": [1, 1]},
+      "spacing": 0.01, "physics": {"rest_density": 1000, "gravity": [0, 0], "viscosity": 1e-4},
+      "fluid": [{"box": {"min": [0.25, 0.35], "max": [0.45, 0.55]}, "color": "#2a6fb0"}],
+      "view": {"center": [0.5, 0.5], "width": 1.0, "size": [960, 600], "fps": 60}, "duration": 5})";
+  }
+  void TearDown() override {
+    if (!dir_.empty() && !HasFailure()) fs::remove_all(dir_);
+  }
+
+  std::string display() const { return ":" + std::to_string(display_); }
+  /// Runs xdotool with `args` on the test display.
+  void xdo(const std::string& args) const {
+    ASSERT_EQ(std::system(("DISPLAY=" + display() + " xdotool " + args).c_str()), 0) << args;
+  }
+  /// Starts the studio with `args`, waits for its window and lets it draw a few frames.
+  pid_t launch(std::vector<std::string> args) {
+    args.insert(args.begin(), FLOWSCULPT_STUDIO);
+    for (const char* a : {"--size", "960x600", "--screenshot", "", "--save-session", ""}) args.emplace_back(a);
+    args[args.size() - 3] = (dir_ / "shot.png").string();
+    args[args.size() - 1] = (dir_ / "session.jsonl").string();
+    const pid_t pid = spawn(args, {"DISPLAY=" + display(), "LIBGL_ALWAYS_SOFTWARE=1"});
+    EXPECT_GT(pid, 0);
+    const int found = std::system(("DISPLAY=" + display() +
+                                   " timeout 20 xdotool search --sync --onlyvisible --name flowsculpt-studio >/dev/null")
+                                      .c_str());
+    EXPECT_EQ(found, 0) << "the studio window did not appear";
+    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+    return pid;
+  }
+  /// A left-button drag through `points` (window pixels; the window sits at the screen origin).
+  void drag(const std::vector<std::pair<int, int>>& points, const std::string& modifier = "") {
+    xdo("mousemove " + std::to_string(points[0].first) + " " + std::to_string(points[0].second));
+    if (!modifier.empty()) xdo("keydown " + modifier);
+    xdo("mousedown 1");
+    for (std::size_t k = 1; k < points.size(); ++k) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(40));
+      xdo("mousemove " + std::to_string(points[k].first) + " " + std::to_string(points[k].second));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(80));
+    xdo("mouseup 1");
+    if (!modifier.empty()) xdo("keyup " + modifier);
+  }
+  /// Escape, then the exit code (the app saves its screenshot and session first).
+  int quit(pid_t pid) {
+    xdo("key Escape");
+    return wait_exit(pid, 20);
+  }
+  flowsculpt::io::Image shot() const {
+    auto img = flowsculpt::io::read_png((dir_ / "shot.png").string());
+    EXPECT_TRUE(img.ok()) << (img.ok() ? "" : img.error().message);
+    return img.ok() ? img.value() : flowsculpt::io::Image{};
+  }
+  std::vector<Command> session(const std::string& name) const {
+    auto s = flowsculpt::session::load_command_stream((dir_ / name).string());
+    EXPECT_TRUE(s.ok()) << (s.ok() ? "" : s.error().message);
+    return s.ok() ? s.value() : std::vector<Command>{};
+  }
+
+  static inline int display_ = 99;
+  static inline pid_t xvfb_ = -1;
+  fs::path dir_;
+  std::string scene_;
+};
+
+struct Px {
+  int r, g, b;
+};
+Px at(const flowsculpt::io::Image& img, int x, int y) {
+  const std::size_t i = (std::size_t(y) * img.w + x) * 4;
+  return {img.rgba[i], img.rgba[i + 1], img.rgba[i + 2]};
+}
+int distance(Px a, Px b) { return std::abs(a.r - b.r) + std::abs(a.g - b.g) + std::abs(a.b - b.b); }
+
+// World (x, y) [m] of the small scene to window pixels (view centre 0.5, 0.5; 1 m = 960 px).
+std::pair<int, int> px(float x, float y) { return {int(std::lround((x - 0.5f) * 960 + 480)), int(std::lround(300 - (y - 0.5f) * 960))}; }
+
+TEST_F(Studio, ShapeStrokeIsRecordedAndDrawnWithTheFluidInPlace) {
+  const pid_t pid = launch({"--scene", scene_});
+  std::vector<std::pair<int, int>> path;
+  for (int k = 0; k <= 8; ++k) path.push_back(px(0.15f + 0.05f * k, 0.25f));  // under the fluid
+  drag(path);
+  xdo("keydown space");  // the left hand's clench: attract
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  xdo("keyup space");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(quit(pid), 0);
+
+  const std::vector<Command> cmds = session("session.jsonl");
+  std::size_t begin = cmds.size(), extends = 0, end = cmds.size(), attract_on = cmds.size(), attract_off = cmds.size();
+  for (std::size_t k = 0; k < cmds.size(); ++k) {
+    const Command& c = cmds[k];
+    if (c.kind == CommandKind::kStrokeBegin && begin == cmds.size()) {
+      begin = k;
+      EXPECT_EQ(c.target, CommandTarget::kControl);
+      EXPECT_NEAR(c.point.x, 0.15f, 0.005f);
+      EXPECT_NEAR(c.point.y, 0.25f, 0.005f);
+    }
+    if (c.kind == CommandKind::kStrokeExtend) {
+      ++extends;
+      EXPECT_NEAR(c.point.y, 0.25f, 0.005f);
+    }
+    if (c.kind == CommandKind::kStrokeEnd) end = k;
+    if (c.kind == CommandKind::kAttract) (c.on ? attract_on : attract_off) = k;
+  }
+  ASSERT_LT(begin, cmds.size()) << "no stroke_begin recorded";
+  EXPECT_GE(extends, 4u);
+  ASSERT_LT(end, cmds.size());
+  EXPECT_LT(begin, end);
+  EXPECT_NEAR(cmds[end - 1].point.x, 0.55f, 0.005f) << "the stroke ends where the drag ended";
+  EXPECT_LT(end, attract_on);
+  EXPECT_LT(attract_on, attract_off) << "Space pressed then released";
+
+  const auto img = shot();
+  ASSERT_EQ(img.w, 960);
+  ASSERT_EQ(img.h, 600);
+  const Px paper{246, 244, 240};
+  const auto [fx, fy] = px(0.35f, 0.45f);
+  EXPECT_GT(distance(at(img, fx, fy), paper), 60) << "fluid at the centre of the liquid's box";
+  const Px fluid = at(img, fx, fy);
+  EXPECT_GT(fluid.b, fluid.r + 30) << "the liquid is blue";
+  const auto [bx, by] = px(0.1f, 0.45f);
+  EXPECT_LT(distance(at(img, bx, by), paper), 8) << "paper where there is no liquid";
+  // Control particles along the drawn path: orange (selected) or brown dots, in the scene
+  // below the toolbar and left of the panel.
+  int orange = 0, orange_elsewhere = 0;
+  for (int y = 70; y < img.h; ++y)
+    for (int x = 0; x < 620; ++x) {
+      const Px p = at(img, x, y);
+      if (p.r > 110 && p.r > p.g + 40 && p.g > p.b + 20 && p.b < 90)
+        ++(std::abs(y - path[0].second) <= 6 ? orange : orange_elsewhere);
+    }
+  EXPECT_GT(orange, 30) << "control particles drawn along the stroke";
+  EXPECT_LT(orange_elsewhere, orange / 2);
+}
+
+TEST_F(Studio, SketchStrokeIsRecordedAndPaintsAlongThePath) {
+  const pid_t pid = launch({"--mode", "sketch"});
+  std::vector<std::pair<int, int>> path;
+  for (int x = 200; x <= 500; x += 30) path.push_back({x, 400});
+  drag(path);
+  xdo("mousemove 600 560");
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ASSERT_EQ(quit(pid), 0);
+
+  const std::vector<Command> cmds = session("session.sketch.jsonl");
+  int begins = 0, extends = 0, ends = 0;
+  for (const Command& c : cmds) {
+    begins += c.kind == CommandKind::kBrushBegin;
+    extends += c.kind == CommandKind::kBrushExtend;
+    ends += c.kind == CommandKind::kBrushEnd;
+    if (c.kind == CommandKind::kBrushBegin || c.kind == CommandKind::kBrushExtend)
+      EXPECT_LT(c.direction.z, -0.5f) << "the brush points along the view ray (into the screen)";
+  }
+  EXPECT_EQ(begins, 1);
+  EXPECT_GE(extends, 5);
+  EXPECT_EQ(ends, 1);
+  EXPECT_TRUE(session("session.jsonl").empty()) << "nothing was done in Shape mode";
+
+  const auto img = shot();
+  ASSERT_EQ(img.w, 960);
+  const Px gray{192, 192, 192};
+  int changed = 0, total = 0;
+  for (int x = 220; x <= 460; x += 4) {
+    int best = 0;
+    for (int y = 392; y <= 408; ++y) best = std::max(best, distance(at(img, x, y), gray));
+    changed += best > 15, ++total;
+  }
+  EXPECT_GT(changed, total * 6 / 10) << changed << " of " << total << " columns show paint along the stroke";
+  EXPECT_LT(distance(at(img, 100, 200), gray), 6) << "light gray background away from the stroke";
+}
+
+TEST_F(Studio, TabSwitchesModeAndPauseTurnsTheBackgroundDarkGray) {
+  const pid_t pid = launch({"--scene", scene_});
+  xdo("mousemove 100 560");
+  xdo("key Tab");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  xdo("key p");
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ASSERT_EQ(quit(pid), 0);
+  const auto img = shot();
+  ASSERT_EQ(img.w, 960);
+  EXPECT_LT(distance(at(img, 100, 200), Px{56, 56, 56}), 6) << "the paused sketch's dark gray";
+  const std::vector<Command> cmds = session("session.sketch.jsonl");
+  ASSERT_EQ(cmds.size(), 1u);
+  EXPECT_EQ(cmds[0].kind, CommandKind::kPause);
+  EXPECT_TRUE(cmds[0].on);
+}
+
+TEST_F(Studio, FramesFlagScreenshotsAndExitsCleanly) {
+  std::vector<std::string> args = {FLOWSCULPT_STUDIO, "--scene", scene_, "--frames", "5", "--size", "640x480",
+                                   "--screenshot", (dir_ / "shot.png").string()};
+  const pid_t pid = spawn(args, {"DISPLAY=" + display(), "LIBGL_ALWAYS_SOFTWARE=1"});
+  ASSERT_EQ(wait_exit(pid, 30), 0);
+  const auto img = shot();
+  EXPECT_EQ(img.w, 640);
+  EXPECT_EQ(img.h, 480);
+}
+
+TEST_F(Studio, BadSceneIsOneClearErrorAndNoWindow) {
+  std::ofstream(dir_ / "bad.json") << "{\"container\": 3}";
+  const std::string cmd = std::string("DISPLAY=") + display() + " " + FLOWSCULPT_STUDIO + " --scene " +
+                          (dir_ / "bad.json").string() + " 2>" + (dir_ / "err.txt").string();
+  EXPECT_NE(std::system(cmd.c_str()), 0);
+  std::ifstream err(dir_ / "err.txt");
+  std::string line;
+  std::getline(err, line);
+  EXPECT_NE(line.find("bad.json"), std::string::npos) << line;
+}
+
+}  // namespace
