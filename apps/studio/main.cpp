@@ -1,9 +1,19 @@
 // flowsculpt-studio: the desktop studio (docs/studio.md).
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 
 #include "studio.hpp"
 
 int main(int argc, char** argv) {
+  // OpenMP threads that spin while waiting starve the UI thread and the GL driver's threads
+  // (measured: 2 instead of 60 sim ticks/s under Xvfb on 2 cores). libgomp reads its policy
+  // when it loads, before main, so set it and start again once.
+  if (!std::getenv("OMP_WAIT_POLICY")) {
+    setenv("OMP_WAIT_POLICY", "passive", 1);
+    execv("/proc/self/exe", argv);  // returns only on failure: go on with the default policy
+  }
   flowsculpt::studio::Options o;
   CLI::App app{"flowsculpt studio: shape 2D liquid and sketch 3D fluid", "flowsculpt-studio"};
   app.set_version_flag("--version", FLOWSCULPT_VERSION);
