@@ -3,6 +3,6 @@
 # static library carries its PRIVATE link dependencies to its users).
 find_package(nlohmann_json 3.10 REQUIRED GLOBAL)
 
-add_library(flowsculpt_session STATIC command_stream.cpp player.cpp)
+add_library(flowsculpt_session STATIC command_stream.cpp player.cpp history.cpp)
 target_link_libraries(flowsculpt_session PUBLIC flowsculpt_core flowsculpt_sketch3d flowsculpt_io
                       PRIVATE nlohmann_json::nlohmann_json)

@@ -65,6 +65,15 @@ class Sketch {
   /// Engine state, tool state and time: equal hashes mean equal runs.
   std::uint64_t state_hash() const;
 
+  /// The whole state at one moment, for undo (session/history.hpp). A Sketch holds values only
+  /// (no pointers into itself), so a snapshot is a copy; restore() keeps the live preset loader.
+  struct Snapshot;
+  /// Copies the whole state. restore(snapshot()) changes nothing: state_hash() is equal and
+  /// the run goes on bit for bit as it would have.
+  Snapshot snapshot() const;
+  /// Returns to a snapshot (vectors reuse their memory: no reallocation when it fits).
+  void restore(const Snapshot& snapshot);
+
   /// Sets a setting by Command name: any preset scalar as "<section>_<key>" (brush_size,
   /// fluid_turbulence, tools_hand_radius, …; docs/presets.md), "fluid_settling" (0 or 1) or
   /// "brush_color_r", "_g", "_b", "_a" (0..1, the sRGB channel of the brush colour).
@@ -91,5 +100,18 @@ class Sketch {
   float blow_level_ = 0.0f;
   core::Vec3 blow_apex_{}, blow_axis_{0, 0, -1};
 };
+
+struct Sketch::Snapshot {
+  Sketch sketch;
+  double time() const { return sketch.time(); }
+};
+
+inline Sketch::Snapshot Sketch::snapshot() const { return Snapshot{*this}; }
+
+inline void Sketch::restore(const Snapshot& snapshot) {
+  PresetLoader loader = std::move(loader_);
+  *this = snapshot.sketch;
+  loader_ = std::move(loader);
+}
 
 }  // namespace flowsculpt::sketch3d

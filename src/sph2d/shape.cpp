@@ -168,22 +168,32 @@ core::Status set_param(ShapeParams& params, Physics& physics, const std::string&
 // ---------------------------------------------------------------------------------------------
 
 ShapeEngine::ShapeEngine(const SceneDesc& scene, SolverOptions options, ShapeParams params)
-    : scene_(scene),
+    : detail::ShapeState(scene, options, params),
+      scene_(scene),
       options_(options),
-      params_(params),
       initial_params_(params),
-      solver_(scene, options),
       initial_(solver_) {
   FS_ASSERT(validate(params).ok(), "ShapeEngine needs valid ShapeParams");
   if (scene.settle > 0) solver_.settle(scene.settle, 0.05);
   fluid_selected_.assign(solver_.count(), 1);
-  install_forces();
   initial_ = solver_;
+  install_forces();
   last_call_ = solver_.time();
 }
 
 void ShapeEngine::install_forces() {
-  solver_.add_external_force([this](const ForceContext& c) { control_forces(c); });
+  force_handle_ = solver_.add_external_force([this](const ForceContext& c) { control_forces(c); });
+}
+
+ShapeEngine::Snapshot ShapeEngine::snapshot() const {
+  Snapshot s(static_cast<const detail::ShapeState&>(*this));
+  s.state_.solver_.remove_external_force(force_handle_);  // never a pointer to this engine
+  return s;
+}
+
+void ShapeEngine::restore(const Snapshot& snapshot) {
+  static_cast<detail::ShapeState&>(*this) = snapshot.state_;  // vectors reuse their memory
+  install_forces();
 }
 
 float ShapeEngine::control_spacing() const {
@@ -309,7 +319,8 @@ core::Status ShapeEngine::apply(const Command& c) {
       return {};
     }
     case CommandKind::kReset: {
-      solver_ = initial_;
+      solver_ = initial_;  // without a hook: install this engine's own
+      install_forces();
       params_ = initial_params_;
       cx_.clear(), cy_.clear(), bx_.clear(), by_.clear(), tx_.clear(), ty_.clear();
       alpha_.clear(), csel_.clear(), cset_.clear();

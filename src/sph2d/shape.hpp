@@ -69,15 +69,86 @@ struct ControlView {
   std::span<const float> alpha;            ///< eq. 3 scale of the last step, 0 (covered) .. 1
 };
 
-class ShapeEngine {
+namespace detail {
+
+/// Everything of a ShapeEngine that Commands and steps change: the Solver, the control
+/// particles, selections, operator states, parameters, and the caches and scratch they use (so
+/// that a restored engine goes on bit for bit as the original did). Not the constant part (the
+/// scene, the solver options, the initial condition). ShapeEngine derives from it privately;
+/// ShapeEngine::Snapshot holds a copy whose Solver has no force hook.
+struct ShapeState {
+  ShapeState(const SceneDesc& scene, SolverOptions options, ShapeParams params)
+      : params_(params), solver_(scene, options) {}
+
+  enum class ScaleMode : std::uint8_t { kOff, kNarrow, kSpread, kHold };
+
+  ShapeParams params_;
+  Solver solver_;
+
+  // Control particles (SoA). Base positions are where scaling started from.
+  std::vector<float> cx_, cy_, bx_, by_, tx_, ty_, alpha_;
+  std::vector<std::uint8_t> csel_;
+  std::vector<std::uint32_t> cset_;
+  std::uint32_t next_set_ = 1;
+  core::UniformGrid cgrid_;
+  float cgrid_cell_ = 0.0f;  // the cell size cgrid_ is configured for
+  std::vector<float> sx_, sy_, stx_, sty_, salpha_;  // control particles sorted by cell
+  std::vector<std::uint32_t> keys_;
+  // The control field at each fluid particle (by id), valid while field_valid_: Σ α W r̂
+  // (eq. 2 without w/ρ), Σ W t (flow direction) and Σ W; see ShapeParams::control_refresh.
+  std::vector<float> field_ax_, field_ay_, field_tx_, field_ty_, field_w_;
+  std::vector<float> field_cx_, field_cy_;  // control positions when the field was evaluated
+  bool field_valid_ = false;
+  double field_time_ = 0.0;   // when the field was evaluated
+  double last_call_ = 0.0;    // time of the last force evaluation
+  float fluid_travel_ = 0.0f; // bound on the fluid's displacement since then [m]
+
+  std::vector<Vec2> stroke_;
+  core::CommandTarget stroke_target_ = core::CommandTarget::kNone;
+  std::vector<Vec2> lasso_;
+  std::vector<std::uint8_t> fluid_selected_;  // by particle id
+
+  bool attract_ = false;
+  float flow_speed_ = 0.0f;
+  ScaleMode scale_mode_ = ScaleMode::kOff;
+  double scale_t0_ = 0.0;   // when narrowing started
+  float scale_hold_ = 1.0f; // the relative interval while holding
+  Vec2 scale_center_{};
+  float viscosity_max_ = -1.0f;  // < 0: no viscosity command started
+  std::vector<Vec2> hand_;
+  double hand_t_ = 0.0;
+};
+
+}  // namespace detail
+
+class ShapeEngine : private detail::ShapeState {
  public:
   /// Builds the liquid of a validated scene (settled when the scene asks) and remembers that
   /// initial condition for Reset.
   explicit ShapeEngine(const SceneDesc& scene, SolverOptions options = {},
                        ShapeParams params = {});
-  // The solver's force hook points at this engine: not copyable or movable.
+  // The solver's force hook points at this engine: not copyable or movable (Snapshot copies).
   ShapeEngine(const ShapeEngine&) = delete;
   ShapeEngine& operator=(const ShapeEngine&) = delete;
+
+  /// The whole changeable state at one moment (detail::ShapeState: solver, control particles,
+  /// selections, operator states, parameters, caches), for undo (session/history.hpp). Its Solver copy holds no force hook, so a Snapshot never points
+  /// at an engine; restore() installs the live engine's own.
+  class Snapshot {
+   public:
+    double time() const { return state_.solver_.time(); }
+
+   private:
+    friend class ShapeEngine;
+    explicit Snapshot(const detail::ShapeState& s) : state_(s) {}
+    detail::ShapeState state_;
+  };
+
+  /// Copies the whole state. restore(snapshot()) changes nothing: state_hash() is equal and
+  /// the run goes on bit for bit as it would have.
+  Snapshot snapshot() const;
+  /// Returns to a snapshot of this engine (or of one built from the same scene and options).
+  void restore(const Snapshot& snapshot);
 
   /// Applies one Command now (at time()). Returns an error naming the command and why when it
   /// does not apply in the current state (e.g. "select: no range drawn"); the state is then
@@ -112,55 +183,20 @@ class ShapeEngine {
   std::uint64_t state_hash() const;
 
  private:
-  enum class ScaleMode : std::uint8_t { kOff, kNarrow, kSpread, kHold };
-
   void install_forces();
   void finish_stroke();
   void add_control_set(const std::vector<Vec2>& stroke);
   void update_controls();
   void control_forces(const ForceContext& c);
+  void evaluate_control_field(const ForceContext& c);
   float control_spacing() const;
   float control_radius() const;
 
   SceneDesc scene_;
   SolverOptions options_;
-  ShapeParams params_, initial_params_;
-  Solver solver_;
-  Solver initial_;
-
-  // Control particles (SoA). Base positions are where scaling started from.
-  std::vector<float> cx_, cy_, bx_, by_, tx_, ty_, alpha_;
-  std::vector<std::uint8_t> csel_;
-  std::vector<std::uint32_t> cset_;
-  std::uint32_t next_set_ = 1;
-  core::UniformGrid cgrid_;
-  float cgrid_cell_ = 0.0f;  // the cell size cgrid_ is configured for
-  std::vector<float> sx_, sy_, stx_, sty_, salpha_;  // control particles sorted by cell
-  std::vector<std::uint32_t> keys_;
-  // The control field at each fluid particle (by id), valid while field_valid_: Σ α W r̂
-  // (eq. 2 without w/ρ), Σ W t (flow direction) and Σ W; see ShapeParams::control_refresh.
-  std::vector<float> field_ax_, field_ay_, field_tx_, field_ty_, field_w_;
-  std::vector<float> field_cx_, field_cy_;  // control positions when the field was evaluated
-  bool field_valid_ = false;
-  double field_time_ = 0.0;   // when the field was evaluated
-  double last_call_ = 0.0;    // time of the last force evaluation
-  float fluid_travel_ = 0.0f; // bound on the fluid's displacement since then [m]
-  void evaluate_control_field(const ForceContext& c);
-
-  std::vector<Vec2> stroke_;
-  core::CommandTarget stroke_target_ = core::CommandTarget::kNone;
-  std::vector<Vec2> lasso_;
-  std::vector<std::uint8_t> fluid_selected_;  // by particle id
-
-  bool attract_ = false;
-  float flow_speed_ = 0.0f;
-  ScaleMode scale_mode_ = ScaleMode::kOff;
-  double scale_t0_ = 0.0;   // when narrowing started
-  float scale_hold_ = 1.0f; // the relative interval while holding
-  Vec2 scale_center_{};
-  float viscosity_max_ = -1.0f;  // < 0: no viscosity command started
-  std::vector<Vec2> hand_;
-  double hand_t_ = 0.0;
+  ShapeParams initial_params_;
+  Solver initial_;        // the initial condition for Reset, without the force hook
+  int force_handle_ = 0;  // the hook's handle in solver_
 };
 
 }  // namespace flowsculpt::sph2d

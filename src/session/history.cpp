@@ -1,0 +1,414 @@
+#include "session/history.hpp"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "io/atomic_file.hpp"
+#include "session/command_stream.hpp"
+#include "sketch3d/sketch.hpp"
+#include "sph2d/shape.hpp"
+
+namespace flowsculpt::session {
+
+using core::Command;
+using core::CommandKind;
+
+namespace {
+
+/// Does `c` continue the inferred gesture opened by `opener`? (end: it joins and closes it.)
+bool continues(const Command& opener, const Command& c, bool& end) {
+  end = false;
+  switch (opener.kind) {
+    case CommandKind::kStrokeBegin:
+      end = c.kind == CommandKind::kStrokeEnd;
+      return end || c.kind == CommandKind::kStrokeExtend;
+    case CommandKind::kBrushBegin:
+      end = c.kind == CommandKind::kBrushEnd;
+      return end || c.kind == CommandKind::kBrushExtend;
+    case CommandKind::kViscosityBegin:
+      return c.kind == CommandKind::kViscosity;
+    case CommandKind::kTouch:
+    case CommandKind::kHand:
+    case CommandKind::kErase:
+      if (c.kind != opener.kind) return false;
+      end = !c.on;
+      return true;
+    case CommandKind::kBlow:
+    case CommandKind::kFlow:
+      if (c.kind != opener.kind) return false;
+      end = c.value <= 0.0f;
+      return true;
+    default:
+      return false;
+  }
+}
+
+/// Does `c` open a gesture (an inferred action of several Commands)?
+bool opens_gesture(const Command& c) {
+  switch (c.kind) {
+    case CommandKind::kStrokeBegin:
+    case CommandKind::kBrushBegin:
+    case CommandKind::kViscosityBegin:
+      return true;
+    case CommandKind::kTouch:
+    case CommandKind::kHand:
+    case CommandKind::kErase:
+      return c.on;
+    case CommandKind::kBlow:
+    case CommandKind::kFlow:
+      return c.value > 0.0f;
+    default:
+      return false;
+  }
+}
+
+}  // namespace
+
+// --- History -----------------------------------------------------------------------------------
+
+template <class Engine>
+History<Engine>::History(Engine& engine, HistoryOptions options)
+    : engine_(engine), options_(options) {
+  FS_ASSERT(options_.tick > 0 && options_.snapshot_every_actions >= 1 &&
+                options_.max_snapshots >= 1 && options_.snapshot_every_seconds >= 0,
+            "HistoryOptions out of range");
+  now_ = engine_.time();
+  ticks_ = std::uint64_t(std::floor(now_ / options_.tick));
+  base_.emplace(mark());
+}
+
+template <class Engine>
+typename History<Engine>::Mark History<Engine>::mark() const {
+  return Mark{engine_.snapshot(), commands_.size(), starts_.size(), ticks_, now_};
+}
+
+template <class Engine>
+void History<Engine>::restore(const Mark& m) {
+  engine_.restore(m.state);
+  ticks_ = m.ticks;
+  now_ = m.now;
+}
+
+template <class Engine>
+void History<Engine>::advance_ticks(double t) {
+  // Tick k ends at k·tick, computed the same way on every run (never accumulated).
+  while (double(ticks_ + 1) * options_.tick <= t) {
+    ++ticks_;
+    engine_.advance_to(double(ticks_) * options_.tick);
+  }
+}
+
+template <class Engine>
+void History<Engine>::advance_for(const Command& c) {
+  advance_ticks(c.t);
+  engine_.advance_to(c.t);
+  now_ = std::max(now_, c.t);
+}
+
+template <class Engine>
+core::Status History<Engine>::apply_now(const Command& c) {
+  advance_for(c);
+  return engine_.apply(c);
+}
+
+template <class Engine>
+void History<Engine>::advance_to(double t) {
+  if (t <= now_) return;
+  advance_ticks(t);
+  now_ = t;
+}
+
+template <class Engine>
+void History<Engine>::begin_action() {
+  end_action();
+  open_ = Open::kExplicitEmpty;
+}
+
+template <class Engine>
+void History<Engine>::end_action() {
+  open_ = Open::kNone;
+}
+
+template <class Engine>
+void History<Engine>::start_action(const Command& first) {
+  redo_.clear();
+  advance_for(first);  // the snapshot is the state just before the action's first Command
+  const Mark* last = ring_.empty() ? &*base_ : &ring_.back();
+  const bool due =
+      ring_.empty() || starts_.size() - last->action >= options_.snapshot_every_actions ||
+      (options_.snapshot_every_seconds > 0 &&
+       now_ - last->now >= options_.snapshot_every_seconds);
+  if (due) {
+    ring_.push_back(mark());
+    if (ring_.size() > options_.max_snapshots) ring_.pop_front();
+  }
+  starts_.push_back(commands_.size());
+}
+
+template <class Engine>
+core::Status History<Engine>::record(Command c) {
+  if (auto st = validate_command(c); !st) return core::Error{"command: " + st.error().message};
+  c = normalized(c);
+  if (c.t < now_) c.t = now_;
+
+  bool end = false;
+  if (open_ == Open::kGesture && !continues(commands_[starts_.back()], c, end)) open_ = Open::kNone;
+  if (open_ == Open::kNone || open_ == Open::kExplicitEmpty) {
+    start_action(c);
+    if (open_ == Open::kExplicitEmpty) {
+      open_ = Open::kExplicit;
+    } else if (opens_gesture(c)) {
+      open_ = Open::kGesture;
+    }
+  }
+  core::Status st = apply_now(c);
+  commands_.push_back(c);
+  ++revision_;
+  if (open_ == Open::kGesture && end) open_ = Open::kNone;
+  return st;
+}
+
+template <class Engine>
+void History<Engine>::rebuild_to(std::size_t applied) {
+  const Mark* from = &*base_;
+  for (auto it = ring_.rbegin(); it != ring_.rend(); ++it) {
+    if (it->applied <= applied) {
+      from = &*it;
+      break;
+    }
+  }
+  restore(*from);
+  for (std::size_t k = from->applied; k < applied; ++k) (void)apply_now(commands_[k]);
+}
+
+template <class Engine>
+core::Status History<Engine>::undo() {
+  end_action();
+  if (starts_.empty()) return core::Error{"undo: nothing to undo"};
+  const std::size_t first = starts_.back();
+  Undone u{{commands_.begin() + std::ptrdiff_t(first), commands_.end()}, now_, std::nullopt};
+  if (options_.max_redo_snapshots > 0) {
+    u.at_press.emplace(mark());
+    // Only the newest max_redo_snapshots entries keep theirs.
+    if (redo_.size() >= options_.max_redo_snapshots)
+      redo_[redo_.size() - options_.max_redo_snapshots].at_press.reset();
+  }
+  const double pressed = now_;
+  const double began = commands_[first].t;
+  starts_.pop_back();
+  // Snapshots taken after the action began contain it.
+  while (!ring_.empty() && ring_.back().action > starts_.size()) ring_.pop_back();
+  rebuild_to(first);
+  commands_.resize(first);
+  if (options_.undo_clock == UndoClock::kRewind) {
+    Command at = u.commands.front();
+    at.t = began;
+    advance_for(at);  // where the live run stood just before the action's first Command
+    now_ = began;
+  } else {
+    advance_to(pressed);
+  }
+  redo_.push_back(std::move(u));
+  ++revision_;
+  return {};
+}
+
+template <class Engine>
+core::Status History<Engine>::redo() {
+  end_action();
+  if (redo_.empty()) return core::Error{"redo: nothing to redo"};
+  Undone u = std::move(redo_.back());
+  redo_.pop_back();
+  const double target = std::max(now_, u.pressed);
+  const bool instant = u.at_press && now_ <= u.pressed;
+  if (instant) {
+    restore(*u.at_press);  // the very state undo left
+  } else {
+    // The kept stream from its nearest snapshot, the action at its original times, then on.
+    rebuild_to(commands_.size());
+    for (const Command& c : u.commands) (void)apply_now(c);
+    advance_to(target);
+  }
+  starts_.push_back(commands_.size());
+  commands_.insert(commands_.end(), u.commands.begin(), u.commands.end());
+  ++revision_;
+  return {};
+}
+
+template <class Engine>
+std::size_t History<Engine>::replay(const Session& session) {
+  std::size_t refused = 0;
+  std::size_t next_start = 0;
+  for (std::size_t k = 0; k < session.commands.size(); ++k) {
+    if (next_start < session.action_starts.size() && session.action_starts[next_start] == k) {
+      begin_action();
+      ++next_start;
+    }
+    if (!record(session.commands[k])) ++refused;
+  }
+  end_action();
+  advance_to(session.time);
+  return refused;
+}
+
+template <class Engine>
+Session History<Engine>::session(std::string scene_path) const {
+  return Session{std::move(scene_path), commands_, starts_, now_};
+}
+
+template class History<sph2d::ShapeEngine>;
+template class History<sketch3d::Sketch>;
+
+// --- Session files -----------------------------------------------------------------------------
+
+core::Status save_session(const std::string& path, const Session& s) {
+  if (s.scene_path.empty() || s.scene_path.find('\n') != std::string::npos)
+    return core::Error{path + ": scene: a scene file name on one line is needed"};
+  std::string text = "# scene: " + s.scene_path + "\n";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "# time: %.17g\n", s.time);
+  text += buf;
+  std::size_t next_start = 0;
+  double last_t = 0.0;
+  for (std::size_t k = 0; k < s.commands.size(); ++k) {
+    const Command& c = s.commands[k];
+    if (auto st = validate_command(c); !st)
+      return core::Error{path + ": command " + std::to_string(k + 1) + ": " + st.error().message};
+    if (k > 0 && c.t < last_t)
+      return core::Error{path + ": command " + std::to_string(k + 1) +
+                         ": t: earlier than the command before it"};
+    last_t = c.t;
+    while (next_start < s.action_starts.size() && s.action_starts[next_start] <= k) {
+      if (s.action_starts[next_start] == k) text += "# action\n";
+      ++next_start;
+    }
+    text += to_json_line(c);
+    text += '\n';
+  }
+  return io::write_file_atomic(path, std::span<const char>(text.data(), text.size()));
+}
+
+core::Result<Session> load_session(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return core::Error{path + ": cannot open: " + std::strerror(errno)};
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) return core::Error{path + ": cannot read: " + std::strerror(errno)};
+  const std::string text = ss.str();
+
+  Session s;
+  std::size_t line_no = 0, commands = 0, pos = 0;
+  while (pos < text.size()) {
+    std::size_t eol = text.find('\n', pos);
+    if (eol == std::string::npos) eol = text.size();
+    std::string_view line(text.data() + pos, eol - pos);
+    pos = eol + 1;
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line_no == 1 && line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);
+    const std::string where = path + ":" + std::to_string(line_no) + ": ";
+    if (line_no == 1) {
+      constexpr std::string_view kScene = "# scene: ";
+      if (line.substr(0, kScene.size()) != kScene || line.size() == kScene.size())
+        return core::Error{where + "scene: expected '# scene: <file>' as the first line"};
+      s.scene_path = std::string(line.substr(kScene.size()));
+      continue;
+    }
+    if (line_no == 2) {
+      constexpr std::string_view kTime = "# time: ";
+      const std::string value(line.substr(std::min(line.size(), kTime.size())));
+      char* end = nullptr;
+      const double t = line.substr(0, kTime.size()) == kTime ? std::strtod(value.c_str(), &end) : -1;
+      if (!end || *end != '\0' || value.empty() || !(t >= 0) || !std::isfinite(t))
+        return core::Error{where + "time: expected '# time: <seconds>' (a number >= 0) as the second line"};
+      s.time = t;
+      continue;
+    }
+    const std::size_t b = line.find_first_not_of(" \t");
+    if (b == std::string_view::npos) continue;
+    if (line[b] == '#') {
+      if (line.substr(b) == "# action") s.action_starts.push_back(commands);
+      continue;
+    }
+    ++commands;
+  }
+  if (line_no < 2)
+    return core::Error{path + ":" + std::to_string(line_no + 1) +
+                       (line_no == 0 ? ": scene: expected '# scene: <file>' as the first line"
+                                     : ": time: expected '# time: <seconds>' as the second line")};
+  auto parsed = parse_command_stream(text, path);
+  if (!parsed) return parsed.error();
+  s.commands = std::move(parsed).value();
+  // Repeated marks before one Command mean one action.
+  s.action_starts.erase(std::unique(s.action_starts.begin(), s.action_starts.end()),
+                        s.action_starts.end());
+  if (!s.action_starts.empty() && s.action_starts.back() == s.commands.size())
+    s.action_starts.pop_back();  // a mark after the last Command starts nothing
+  return s;
+}
+
+// --- Autosave ----------------------------------------------------------------------------------
+
+std::string xdg_state_dir() {
+  const char* state = std::getenv("XDG_STATE_HOME");
+  // The XDG spec: a relative path is invalid and is ignored.
+  if (state && state[0] == '/') return std::string(state) + "/flowsculpt";
+  const char* home = std::getenv("HOME");
+  if (home && home[0] != '\0') return std::string(home) + "/.local/state/flowsculpt";
+  return {};
+}
+
+Autosaver::Autosaver(std::string dir, double interval_s)
+    : dir_(std::move(dir)),
+      autosave_(dir_ + "/autosave.jsonl"),
+      marker_(dir_ + "/running"),
+      interval_(interval_s) {
+  struct stat st{};
+  crashed_ = !dir_.empty() && ::stat(marker_.c_str(), &st) == 0;
+}
+
+core::Status Autosaver::start(double now) {
+  if (dir_.empty()) return core::Error{"autosave: no state folder (neither XDG_STATE_HOME nor HOME is set)"};
+  std::error_code ec;
+  std::filesystem::create_directories(dir_, ec);
+  if (ec) return core::Error{dir_ + ": cannot create folder: " + ec.message()};
+  const std::string text = "flowsculpt is running (removed on a clean exit)\n";
+  if (auto st = io::write_file_atomic(marker_, std::span<const char>(text.data(), text.size())); !st)
+    return st;
+  last_ = now;
+  return {};
+}
+
+core::Result<bool> Autosaver::maybe_save(double now, std::uint64_t revision,
+                                         const std::function<Session()>& make) {
+  if (now - last_ < interval_ || saved_revision_ == revision) return false;
+  if (auto st = save_session(autosave_, make()); !st) return st.error();
+  last_ = now;
+  saved_revision_ = revision;
+  return true;
+}
+
+void Autosaver::finish() {
+  std::error_code ec;
+  std::filesystem::remove(marker_, ec);
+}
+
+core::Result<std::optional<Session>> Autosaver::crashed_session() const {
+  if (!crashed_) return std::optional<Session>{};
+  std::error_code ec;
+  if (!std::filesystem::exists(autosave_, ec)) return std::optional<Session>{};
+  auto s = load_session(autosave_);
+  if (!s) return s.error();
+  return std::optional<Session>(std::move(s).value());
+}
+
+}  // namespace flowsculpt::session

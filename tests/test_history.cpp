@@ -1,0 +1,461 @@
+// Record, replay, undo (session/history.hpp): engine snapshots, undo/redo in the living
+// simulation against runs that never had the action, session files and autosave.
+#include <gtest/gtest.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "core/command.hpp"
+#include "session/history.hpp"
+#include "sketch3d/sketch.hpp"
+#include "sph2d/shape.hpp"
+
+namespace {
+
+using namespace flowsculpt;
+using core::Command;
+using core::CommandKind;
+using core::CommandTarget;
+using core::Vec2;
+using core::Vec3;
+using session::History;
+using session::HistoryOptions;
+using session::Session;
+using session::UndoClock;
+
+sph2d::SceneDesc canvas(float dx = 0.02f) {
+  sph2d::SceneDesc s;
+  s.container = {{0, 0}, {1, 1}};
+  s.spacing = dx;
+  s.physics.gravity = {0, 0};
+  s.physics.viscosity = 1e-4f;
+  s.physics.solver = sph2d::PressureSolver::kDfsph;
+  s.blocks.push_back({core::Box2{{0.15f, 0.15f}, {0.85f, 0.85f}}});
+  return s;
+}
+
+Command stroke_cmd(CommandKind k, double t, Vec2 p = {}) {
+  Command c;
+  c.t = t, c.kind = k, c.point = p;
+  if (k == CommandKind::kStrokeBegin) c.target = CommandTarget::kControl;
+  return c;
+}
+Command flag(CommandKind k, double t, bool on) {
+  Command c;
+  c.t = t, c.kind = k, c.on = on;
+  return c;
+}
+Command set(double t, const std::string& name, float value) {
+  Command c;
+  c.t = t, c.kind = CommandKind::kSetParam, c.name = name, c.value = value;
+  return c;
+}
+
+/// Action `i` of a 2D session starting at t0: alternately a control stroke, attract on/off or
+/// a parameter change (each an action of its own, inferred).
+std::vector<Command> action2d(int i, double t0) {
+  switch (i % 3) {
+    case 0: {
+      const float y = 0.3f + 0.05f * float(i % 8);
+      return {stroke_cmd(CommandKind::kStrokeBegin, t0, {0.3f, y}),
+              stroke_cmd(CommandKind::kStrokeExtend, t0 + 0.02, {0.5f, y + 0.05f}),
+              stroke_cmd(CommandKind::kStrokeExtend, t0 + 0.04, {0.7f, y}),
+              stroke_cmd(CommandKind::kStrokeEnd, t0 + 0.05)};
+    }
+    case 1:
+      return {flag(CommandKind::kAttract, t0, (i / 3) % 2 == 0)};
+    default:
+      return {set(t0, "attraction", 10.0f + float(i % 7))};
+  }
+}
+
+/// Records `n` actions spaced `gap` seconds, advancing with irregular "frames" in between.
+template <class E>
+void record_actions(History<E>& h, int n, double gap, double t0,
+                    std::vector<Command> (*make)(int, double)) {
+  for (int i = 0; i < n; ++i) {
+    const double t = t0 + gap * i;
+    for (const Command& c : make(i, t)) {
+      ASSERT_TRUE(h.record(c).ok()) << "action " << i;
+      h.advance_to(c.t + 0.003 * (i % 3));  // frames that never land on the tick grid
+    }
+    h.advance_to(t + 0.7 * gap);
+  }
+}
+
+// --- snapshots ---------------------------------------------------------------------------------
+
+TEST(ShapeSnapshot, RestoreGivesTheSameHashAndTheSameFuture) {
+  sph2d::ShapeEngine e(canvas());
+  for (const Command& c : action2d(0, 0.0)) ASSERT_TRUE(e.apply(c).ok());
+  ASSERT_TRUE(e.apply(flag(CommandKind::kAttract, 0.0, true)).ok());
+  e.advance_to(0.2);
+  const auto snap = e.snapshot();
+  const std::uint64_t at_snap = e.state_hash();
+  EXPECT_EQ(snap.time(), e.time());
+  e.advance_to(0.4);
+  ASSERT_TRUE(e.apply(set(0.4, "attraction", 50)).ok());
+  e.advance_to(0.5);
+  const std::uint64_t later = e.state_hash();
+  ASSERT_NE(later, at_snap);
+
+  e.restore(snap);
+  EXPECT_EQ(e.state_hash(), at_snap);
+  e.advance_to(0.4);
+  ASSERT_TRUE(e.apply(set(0.4, "attraction", 50)).ok());
+  e.advance_to(0.5);
+  EXPECT_EQ(e.state_hash(), later) << "the restored engine's force hook must act on it";
+
+  // Reset after a restore installs exactly one hook: the same run as a fresh engine's.
+  sph2d::ShapeEngine f(canvas());
+  for (auto* x : {&e, &f}) {
+    ASSERT_TRUE(x->apply(Command{}).ok());  // reset: back to t = 0
+    for (Command c : action2d(0, 0.0)) ASSERT_TRUE(x->apply(c).ok());
+    ASSERT_TRUE(x->apply(flag(CommandKind::kAttract, 0.0, true)).ok());
+    x->advance_to(0.2);
+  }
+  EXPECT_EQ(e.state_hash(), f.state_hash());
+}
+
+Command brush(CommandKind kind, double t, Vec3 pos) {
+  Command c;
+  c.t = t, c.kind = kind, c.position = pos, c.direction = {0, 0, -1};
+  return c;
+}
+
+sketch3d::Sketch make_sketch() {
+  sketch3d::EngineParams e;
+  e.volume = {{-1, 0, -1}, {1, 2, 1}};
+  auto s = sketch3d::Sketch::create(e);
+  EXPECT_TRUE(s.ok()) << s.error().message;
+  return std::move(s).value();
+}
+
+/// Action `i` of a 3D session: a short brush stroke (begin, 5 extends, end) or a hand push.
+std::vector<Command> action3d(int i, double t0) {
+  const float y = 0.6f + 0.1f * float(i % 8);
+  if (i % 4 == 3) {
+    Command on = flag(CommandKind::kHand, t0, true), off = flag(CommandKind::kHand, t0 + 0.1, false);
+    on.position = {0.0f, y, 0.0f};
+    return {on, off};
+  }
+  std::vector<Command> s;
+  for (int k = 0; k <= 5; ++k)
+    s.push_back(brush(k == 0 ? CommandKind::kBrushBegin : CommandKind::kBrushExtend,
+                      t0 + k / 60.0, {-0.4f + 0.16f * float(k), y, 0.0f}));
+  s.push_back(brush(CommandKind::kBrushEnd, t0 + 6 / 60.0, {}));
+  return s;
+}
+
+TEST(SketchSnapshot, RestoreGivesTheSameHashAndTheSameFuture) {
+  sketch3d::Sketch s = make_sketch();
+  for (const Command& c : action3d(0, 0.0)) {
+    s.advance_to(c.t);
+    ASSERT_TRUE(s.apply(c).ok());
+  }
+  s.advance_to(0.5);
+  const auto snap = s.snapshot();
+  const std::uint64_t at_snap = s.state_hash();
+  for (const Command& c : action3d(1, 0.5)) {
+    s.advance_to(c.t);
+    ASSERT_TRUE(s.apply(c).ok());
+  }
+  s.advance_to(1.0);
+  const std::uint64_t later = s.state_hash();
+  ASSERT_NE(later, at_snap);
+  s.restore(snap);
+  EXPECT_EQ(s.state_hash(), at_snap);
+  for (const Command& c : action3d(1, 0.5)) {
+    s.advance_to(c.t);
+    ASSERT_TRUE(s.apply(c).ok());
+  }
+  s.advance_to(1.0);
+  EXPECT_EQ(s.state_hash(), later);
+}
+
+// --- actions -----------------------------------------------------------------------------------
+
+TEST(History, InfersGesturesAndHonoursExplicitActions) {
+  sph2d::ShapeEngine e(canvas(0.05f));
+  History<sph2d::ShapeEngine> h(e);
+  for (const Command& c : action2d(0, 0.1)) ASSERT_TRUE(h.record(c).ok());  // one stroke
+  ASSERT_TRUE(h.record(flag(CommandKind::kAttract, 0.2, true)).ok());
+  ASSERT_TRUE(h.record(set(0.3, "attraction", 30)).ok());
+  EXPECT_EQ(h.action_starts(), (std::vector<std::size_t>{0, 4, 5}));
+  h.begin_action();
+  ASSERT_TRUE(h.record(set(0.4, "attraction", 31)).ok());
+  ASSERT_TRUE(h.record(set(0.4, "scale_rate", 1)).ok());
+  h.end_action();
+  EXPECT_EQ(h.action_count(), 4u);
+  ASSERT_TRUE(h.undo().ok());
+  EXPECT_EQ(h.commands().size(), 6u) << "both commands of the explicit action are gone";
+  // A refused Command is recorded (a replay refuses it too); an invalid one is not.
+  EXPECT_FALSE(h.record(stroke_cmd(CommandKind::kStrokeEnd, 0.5)).ok());
+  EXPECT_EQ(h.commands().size(), 7u);
+  Command bad = set(0.5, "attraction", std::nanf(""));
+  EXPECT_FALSE(h.record(bad).ok());
+  EXPECT_EQ(h.commands().size(), 7u);
+  // A new action cleared the redo stack.
+  EXPECT_FALSE(h.can_redo());
+  EXPECT_FALSE(h.redo().ok());
+}
+
+// --- undo / redo against runs that never had the action --------------------------------------
+
+template <class E>
+void check_undo_redo(E& live, E& fresh, E& again, std::vector<Command> (*make)(int, double),
+                     UndoClock clock, int steps_back) {
+  HistoryOptions opt;
+  opt.undo_clock = clock;
+  opt.snapshot_every_actions = 3;  // undo replays from a snapshot up to 2 actions back
+  const int n = 8;
+  const double gap = 0.25;
+  History<E> h(live, opt);
+  record_actions(h, n, gap, 0.05, make);
+  const double pressed = h.time();
+  const std::uint64_t original = live.state_hash();
+
+  for (int k = 0; k < steps_back; ++k) ASSERT_TRUE(h.undo().ok());
+  EXPECT_EQ(h.action_count(), std::size_t(n - steps_back));
+  const double began = 0.05 + gap * (n - steps_back);
+  EXPECT_DOUBLE_EQ(h.time(), clock == UndoClock::kRewind ? began : pressed);
+
+  // A run that never had the undone actions, with other frame times, to the same time.
+  History<E> f(fresh);
+  for (int i = 0; i < n - steps_back; ++i)
+    for (const Command& c : make(i, 0.05 + gap * i)) ASSERT_TRUE(f.record(c).ok());
+  if (clock == UndoClock::kRewind) {
+    // The live run stood just before the undone action's first Command.
+    f.advance_to(began);
+    fresh.advance_to(began);
+  } else {
+    f.advance_to(pressed);
+  }
+  EXPECT_EQ(live.state_hash(), fresh.state_hash());
+
+  // Replaying the remaining stream (what "open session" does) gives the same state.
+  History<E> r(again);
+  r.replay(h.session("scene"));
+  EXPECT_EQ(again.state_hash(), live.state_hash());
+
+  for (int k = 0; k < steps_back; ++k) ASSERT_TRUE(h.redo().ok());
+  EXPECT_EQ(live.state_hash(), original);
+  EXPECT_DOUBLE_EQ(h.time(), pressed);
+  EXPECT_EQ(h.action_count(), std::size_t(n));
+}
+
+TEST(History, ShapeUndoRewindsToBeforeTheActionAndRedoRestores) {
+  sph2d::ShapeEngine a(canvas(0.04f)), b(canvas(0.04f)), c(canvas(0.04f));
+  check_undo_redo(a, b, c, action2d, UndoClock::kRewind, 3);  // ~300 particles
+}
+
+TEST(History, ShapeUndoKeepingTheClockEqualsARunWithoutTheAction) {
+  sph2d::ShapeEngine a(canvas(0.04f)), b(canvas(0.04f)), c(canvas(0.04f));
+  check_undo_redo(a, b, c, action2d, UndoClock::kKeepTime, 2);
+}
+
+TEST(History, SketchUndoRewindsAndRedoRestores) {
+  sketch3d::Sketch a = make_sketch(), b = make_sketch(), c = make_sketch();
+  check_undo_redo(a, b, c, action3d, UndoClock::kRewind, 3);
+}
+
+TEST(History, SketchUndoKeepingTheClockEqualsARunWithoutTheAction) {
+  sketch3d::Sketch a = make_sketch(), b = make_sketch(), c = make_sketch();
+  check_undo_redo(a, b, c, action3d, UndoClock::kKeepTime, 2);
+}
+
+TEST(History, RedoAfterTheSimulationWentOnReplays) {
+  sph2d::ShapeEngine live(canvas(0.04f)), fresh(canvas(0.04f));
+  History<sph2d::ShapeEngine> h(live);
+  record_actions(h, 4, 0.2, 0.05, action2d);
+  ASSERT_TRUE(h.undo().ok());
+  h.advance_to(h.time() + 1.0);  // the living simulation went on past the undo time
+  const double now = h.time();
+  ASSERT_TRUE(h.redo().ok());
+  History<sph2d::ShapeEngine> f(fresh);
+  for (int i = 0; i < 4; ++i)
+    for (const Command& c : action2d(i, 0.05 + 0.2 * i)) ASSERT_TRUE(f.record(c).ok());
+  f.advance_to(now);
+  EXPECT_EQ(live.state_hash(), fresh.state_hash());
+}
+
+// --- sessions ----------------------------------------------------------------------------------
+
+struct TempDir {
+  std::string path;
+  TempDir() {
+    char tmpl[] = "/tmp/flowsculpt_history_XXXXXX";
+    path = mkdtemp(tmpl);
+  }
+  ~TempDir() { std::filesystem::remove_all(path); }
+};
+
+void write(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+TEST(Session, SaveLoadRoundTripReplaysToTheSameState) {
+  TempDir dir;
+  sph2d::ShapeEngine live(canvas(0.04f)), opened(canvas(0.04f));
+  History<sph2d::ShapeEngine> h(live);
+  record_actions(h, 6, 0.2, 0.05, action2d);
+  const Session s = h.session("scenes/heart.json");
+  const std::string path = dir.path + "/s.jsonl";
+  ASSERT_TRUE(session::save_session(path, s).ok());
+  std::ifstream in(path);
+  std::string first;
+  std::getline(in, first);
+  EXPECT_EQ(first, "# scene: scenes/heart.json");
+
+  auto loaded = session::load_session(path);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  EXPECT_EQ(loaded.value(), s);
+  History<sph2d::ShapeEngine> o(opened);
+  EXPECT_EQ(o.replay(loaded.value()), 0u);
+  EXPECT_EQ(opened.state_hash(), live.state_hash());
+  EXPECT_EQ(o.action_starts(), h.action_starts());
+  // The undo history survives: undo in both gives the same state.
+  ASSERT_TRUE(h.undo().ok());
+  ASSERT_TRUE(o.undo().ok());
+  EXPECT_EQ(opened.state_hash(), live.state_hash());
+}
+
+TEST(Session, ErrorsNameTheFileAndLine) {
+  TempDir dir;
+  const std::string p = dir.path + "/bad.jsonl";
+  write(p, "{\"t\": 0, \"cmd\": \"reset\"}\n");
+  auto r = session::load_session(p);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().message.rfind(p + ":1: scene:", 0), 0u) << r.error().message;
+  write(p, "# scene: a.json\n# time: soon\n");
+  r = session::load_session(p);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().message.rfind(p + ":2: time:", 0), 0u) << r.error().message;
+  write(p, "# scene: a.json\n# time: 1\n# action\n{\"t\": 0, \"cmd\": \"reset\"}\n{\"t\": 0, \"cmd\": \"nope\"}\n");
+  r = session::load_session(p);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().message.rfind(p + ":5:", 0), 0u) << r.error().message;
+  EXPECT_EQ(r.error().message.find('\n'), std::string::npos);
+  r = session::load_session(dir.path + "/missing.jsonl");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("missing.jsonl: cannot open"), std::string::npos);
+}
+
+// --- autosave ----------------------------------------------------------------------------------
+
+TEST(Autosave, EveryMinuteWhenChangedAndCrashRecovery) {
+  TempDir dir;
+  const std::string state = dir.path + "/state";
+  ASSERT_EQ(setenv("XDG_STATE_HOME", state.c_str(), 1), 0);
+  EXPECT_EQ(session::xdg_state_dir(), state + "/flowsculpt");
+
+  Session s{"scenes/heart.json", {set(0.5, "attraction", 30)}, {0}, 1.0};
+  auto make = [&] { return s; };
+  {
+    session::Autosaver a;
+    auto none = a.crashed_session();
+    ASSERT_TRUE(none.ok());
+    EXPECT_FALSE(none.value().has_value()) << "first run: nothing to restore";
+    ASSERT_TRUE(a.start(1000.0).ok());
+    EXPECT_TRUE(std::filesystem::exists(a.marker_path()));
+    EXPECT_FALSE(a.maybe_save(1030.0, 1, make).value()) << "not a minute yet";
+    EXPECT_TRUE(a.maybe_save(1060.0, 1, make).value());
+    EXPECT_FALSE(a.maybe_save(1200.0, 1, make).value()) << "nothing changed";
+    s.commands.push_back(set(0.7, "attraction", 40));
+    s.action_starts.push_back(1);
+    EXPECT_FALSE(a.maybe_save(1100.0, 2, make).value()) << "changed, but saved 40 s ago";
+    EXPECT_TRUE(a.maybe_save(1121.0, 2, make).value());
+    // no finish(): the studio crashed
+  }
+  {
+    session::Autosaver b;
+    auto crashed = b.crashed_session();
+    ASSERT_TRUE(crashed.ok()) << crashed.error().message;
+    ASSERT_TRUE(crashed.value().has_value());
+    EXPECT_EQ(*crashed.value(), s);
+    ASSERT_TRUE(b.start(0.0).ok());
+    b.finish();
+    EXPECT_FALSE(std::filesystem::exists(b.marker_path()));
+    EXPECT_TRUE(std::filesystem::exists(b.autosave_path())) << "the autosave is kept";
+  }
+  {
+    session::Autosaver c;
+    auto clean = c.crashed_session();
+    ASSERT_TRUE(clean.ok());
+    EXPECT_FALSE(clean.value().has_value()) << "the last run exited cleanly";
+    ASSERT_TRUE(c.start(0.0).ok());
+    // A corrupt autosave after a crash: a one-line error naming it; the file is kept.
+    write(c.autosave_path(), "# scene: a.json\n# time: 1\n{\"t\": 0, \"cmd\": \"reset\"\n");
+  }
+  session::Autosaver d;
+  auto corrupt = d.crashed_session();
+  ASSERT_FALSE(corrupt.ok());
+  EXPECT_EQ(corrupt.error().message.rfind(d.autosave_path() + ":3:", 0), 0u)
+      << corrupt.error().message;
+  EXPECT_TRUE(std::filesystem::exists(d.autosave_path()));
+  d.finish();
+
+  ASSERT_EQ(setenv("XDG_STATE_HOME", "relative/dir", 1), 0);
+  const char* home = std::getenv("HOME");
+  if (home) {
+    EXPECT_EQ(session::xdg_state_dir(), std::string(home) + "/.local/state/flowsculpt");
+  }
+  unsetenv("XDG_STATE_HOME");
+}
+
+// --- undo time (measured and printed, not a pass/fail timing) ----------------------------------
+
+template <class E>
+void measure_undo(const char* what, E& engine, std::vector<Command> (*make)(int, double),
+                  double gap, std::size_t every, std::size_t (*count)(const E&)) {
+  HistoryOptions opt;
+  opt.snapshot_every_actions = every;
+  History<E> h(engine, opt);
+  const int n = 60;
+  record_actions(h, n, gap, 0.05, make);
+  double last_ms = 0, worst_ms = 0;
+  for (int k = 0; k < 50; ++k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    ASSERT_TRUE(h.undo().ok());
+    last_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    worst_ms = std::max(worst_ms, last_ms);
+  }
+  std::printf("[ undo     ] %s, %zu particles, %d actions over %.0f s, snapshot every %zu "
+              "action(s): undo of the 50th-last action %.2f ms (slowest of the 50 undos %.2f ms)\n",
+              what, count(engine), n, n * gap, every, last_ms, worst_ms);
+  EXPECT_EQ(h.action_count(), std::size_t(n - 50));
+}
+
+std::size_t fluid_count(const sph2d::ShapeEngine& e) { return e.solver().count(); }
+
+TEST(UndoTime, Shape5kParticles) {
+  const sph2d::SceneDesc scene = canvas(0.0099f);  // 0.7 m square block: ~5000 particles
+  for (std::size_t every : {std::size_t{1}, std::size_t{4}}) {
+    sph2d::ShapeEngine e(scene);
+    ASSERT_GE(fluid_count(e), 4900u);
+    measure_undo("2D ShapeEngine", e, action2d, 0.1, every, fluid_count);
+  }
+}
+
+std::vector<Command> dense_action3d(int i, double t0) {
+  if (i == 0) return {set(t0, "brush_size", 0.3f)};
+  if (i == 1) return {set(t0, "brush_density", 120.0f)};
+  return action3d(i, t0);
+}
+
+std::size_t active(const sketch3d::Sketch& s) { return s.engine().active_count(); }
+
+TEST(UndoTime, Sketch50kParticles) {
+  for (std::size_t every : {std::size_t{1}, std::size_t{4}}) {
+    sketch3d::Sketch s = make_sketch();
+    measure_undo("3D Sketch", s, dense_action3d, 1.0, every, active);
+  }
+}
+
+}  // namespace
