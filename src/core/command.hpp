@@ -62,8 +62,8 @@ struct Command {
   bool on = false;
   float value = 0.0f;
   Vec2 point{};
-  std::vector<Vec2> points;  ///< kTouch: the hand outline polygon (≥ 3 vertices when on)
-  std::string name;          ///< kSetParam: the parameter's name; kPreset: the preset's name
+  std::vector<Vec2> points{};  ///< kTouch: the hand outline polygon (≥ 3 vertices when on)
+  std::string name{};        ///< kSetParam: the parameter's name; kPreset: the preset's name
   Vec3 position{};           ///< 3D kinds: brush tip, hand, eraser centre or cone apex [m]
   Vec3 direction{};          ///< kBrush*: pointing direction; kBlow: cone axis (any length > 0)
   Vec2 joystick{};           ///< kBrush*: modulation sources joystick X, Y in [−1, 1] (§4.4)
