@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -19,6 +20,7 @@
 #include "core/command.hpp"
 #include "io/png.hpp"
 #include "session/command_stream.hpp"
+#include "session/history.hpp"
 
 extern char** environ;
 
@@ -102,13 +104,18 @@ class Studio : public ::testing::Test {
   void xdo(const std::string& args) const {
     ASSERT_EQ(std::system(("DISPLAY=" + display() + " xdotool " + args).c_str()), 0) << args;
   }
-  /// Starts the studio with `args`, waits for its window and lets it draw a few frames.
+  /// The test's own autosave folder ($XDG_STATE_HOME/flowsculpt).
+  fs::path state_dir() const { return dir_ / "state" / "flowsculpt"; }
+  /// Starts the studio with `args`, waits for its window and lets it draw a few frames. Its
+  /// XDG_STATE_HOME is the test's folder; without a --restore in `args` it never offers one.
   pid_t launch(std::vector<std::string> args) {
+    if (std::find(args.begin(), args.end(), "--restore") == args.end()) args.emplace_back("--no-restore-prompt");
     args.insert(args.begin(), FLOWSCULPT_STUDIO);
     for (const char* a : {"--size", "960x600", "--screenshot", "", "--save-session", ""}) args.emplace_back(a);
     args[args.size() - 3] = (dir_ / "shot.png").string();
     args[args.size() - 1] = (dir_ / "session.jsonl").string();
-    const pid_t pid = spawn(args, {"DISPLAY=" + display(), "LIBGL_ALWAYS_SOFTWARE=1"});
+    const pid_t pid = spawn(args, {"DISPLAY=" + display(), "LIBGL_ALWAYS_SOFTWARE=1",
+                                   "XDG_STATE_HOME=" + (dir_ / "state").string()});
     EXPECT_GT(pid, 0);
     const int found = std::system(("DISPLAY=" + display() +
                                    " timeout 20 xdotool search --sync --onlyvisible --name flowsculpt-studio >/dev/null")
@@ -139,6 +146,11 @@ class Studio : public ::testing::Test {
     auto img = flowsculpt::io::read_png((dir_ / "shot.png").string());
     EXPECT_TRUE(img.ok()) << (img.ok() ? "" : img.error().message);
     return img.ok() ? img.value() : flowsculpt::io::Image{};
+  }
+  flowsculpt::session::Session full_session(const std::string& name) const {
+    auto s = flowsculpt::session::load_session((dir_ / name).string());
+    EXPECT_TRUE(s.ok()) << (s.ok() ? "" : s.error().message);
+    return s.ok() ? s.value() : flowsculpt::session::Session{};
   }
   std::vector<Command> session(const std::string& name) const {
     auto s = flowsculpt::session::load_command_stream((dir_ / name).string());
@@ -276,10 +288,85 @@ TEST_F(Studio, TabSwitchesModeAndPauseTurnsTheBackgroundDarkGray) {
   EXPECT_TRUE(cmds[0].on);
 }
 
+/// Stroke begins recorded in `s` and the y of each [m].
+std::vector<float> stroke_begins(const flowsculpt::session::Session& s) {
+  std::vector<float> ys;
+  for (const Command& c : s.commands)
+    if (c.kind == CommandKind::kStrokeBegin) ys.push_back(c.point.y);
+  return ys;
+}
+
+TEST_F(Studio, CtrlZUndoesTheLastStrokeAndCtrlShiftZRedoesIt) {
+  const pid_t pid = launch({"--scene", scene_});
+  std::vector<std::pair<int, int>> low, high;
+  for (int k = 0; k <= 6; ++k) low.push_back(px(0.15f + 0.05f * k, 0.25f)), high.push_back(px(0.15f + 0.05f * k, 0.7f));
+  drag(low);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  drag(high);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  xdo("key ctrl+z");  // the second stroke goes
+  xdo("key ctrl+z");  // the first too
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  xdo("key ctrl+shift+z");  // the first comes back
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  ASSERT_EQ(quit(pid), 0);
+
+  // The saved session is the History's live stream: the first stroke only, as one action.
+  const flowsculpt::session::Session s = full_session("session.jsonl");
+  EXPECT_EQ(s.scene_path, scene_);
+  const std::vector<float> begins = stroke_begins(s);
+  ASSERT_EQ(begins.size(), 1u) << "one stroke left after undo, undo, redo";
+  EXPECT_NEAR(begins[0], 0.25f, 0.005f) << "the first stroke is the one left";
+  ASSERT_EQ(s.action_starts.size(), 1u);
+  EXPECT_EQ(s.commands.back().kind, CommandKind::kStrokeEnd);
+  for (const Command& c : s.commands) {
+    if (c.kind == CommandKind::kStrokeExtend) {
+      EXPECT_NEAR(c.point.y, 0.25f, 0.005f);
+    }
+  }
+  EXPECT_FALSE(fs::exists(state_dir() / "running")) << "a clean exit removes the crash marker";
+}
+
+TEST_F(Studio, AutosaveOfAKilledRunIsRestoredWithRestore) {
+  pid_t pid = launch({"--scene", scene_, "--autosave-seconds", "1"});
+  std::vector<std::pair<int, int>> path;
+  for (int k = 0; k <= 6; ++k) path.push_back(px(0.15f + 0.05f * k, 0.25f));
+  drag(path);
+  std::this_thread::sleep_for(std::chrono::milliseconds(3000));  // > the 1 s autosave + publish
+  kill(pid, SIGKILL);
+  wait_exit(pid, 5);
+  ASSERT_TRUE(fs::exists(state_dir() / "running")) << "the killed run left its marker";
+  ASSERT_TRUE(fs::exists(state_dir() / "autosave.jsonl"));
+  auto autosaved = flowsculpt::session::load_session((state_dir() / "autosave.jsonl").string());
+  ASSERT_TRUE(autosaved.ok()) << autosaved.error().message;
+  ASSERT_EQ(stroke_begins(autosaved.value()).size(), 1u) << "the autosave holds the stroke";
+
+  // Without a prompt the autosave is not restored: the new session is empty.
+  pid = launch({"--scene", scene_});
+  ASSERT_EQ(quit(pid), 0);
+  EXPECT_TRUE(stroke_begins(full_session("session.jsonl")).empty());
+  EXPECT_FALSE(fs::exists(state_dir() / "running"));
+
+  // Kill again (the marker is back), then --restore replays the autosave without asking.
+  pid = launch({"--scene", scene_, "--autosave-seconds", "1"});
+  kill(pid, SIGKILL);
+  wait_exit(pid, 5);
+  pid = launch({"--restore"});  // no --scene: the session's own scene opens
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ASSERT_EQ(quit(pid), 0);
+  const flowsculpt::session::Session s = full_session("session.jsonl");
+  EXPECT_EQ(s.scene_path, scene_);
+  const std::vector<float> begins = stroke_begins(s);
+  ASSERT_EQ(begins.size(), 1u) << "the restored session has the killed run's stroke";
+  EXPECT_NEAR(begins[0], 0.25f, 0.005f);
+  EXPECT_GE(s.time, autosaved.value().time);
+}
+
 TEST_F(Studio, FramesFlagScreenshotsAndExitsCleanly) {
   std::vector<std::string> args = {FLOWSCULPT_STUDIO, "--scene", scene_, "--frames", "5", "--size", "640x480",
-                                   "--screenshot", (dir_ / "shot.png").string()};
-  const pid_t pid = spawn(args, {"DISPLAY=" + display(), "LIBGL_ALWAYS_SOFTWARE=1"});
+                                   "--screenshot", (dir_ / "shot.png").string(), "--no-restore-prompt"};
+  const pid_t pid = spawn(args, {"DISPLAY=" + display(), "LIBGL_ALWAYS_SOFTWARE=1",
+                                 "XDG_STATE_HOME=" + (dir_ / "state").string()});
   ASSERT_EQ(wait_exit(pid, 30), 0);
   const auto img = shot();
   EXPECT_EQ(img.w, 640);
@@ -288,7 +375,7 @@ TEST_F(Studio, FramesFlagScreenshotsAndExitsCleanly) {
 
 TEST_F(Studio, BadSceneIsOneClearErrorAndNoWindow) {
   std::ofstream(dir_ / "bad.json") << "{\"container\": 3}";
-  const std::string cmd = std::string("DISPLAY=") + display() + " " + FLOWSCULPT_STUDIO + " --scene " +
+  const std::string cmd = std::string("DISPLAY=") + display() + " XDG_STATE_HOME=" + (dir_ / "state").string() + " " + FLOWSCULPT_STUDIO + " --scene " +
                           (dir_ / "bad.json").string() + " 2>" + (dir_ / "err.txt").string();
   EXPECT_NE(std::system(cmd.c_str()), 0);
   std::ifstream err(dir_ / "err.txt");

@@ -24,7 +24,12 @@ int main(int argc, char** argv) {
   app.add_option("--screenshot", o.screenshot, "save the window as PNG (after --frames, else at exit)");
   app.add_option("--frames", o.frames, "exit after N UI frames")->check(CLI::PositiveNumber);
   app.add_option("--save-session", o.save_session,
-                 "on exit write the recorded Commands: FILE (Shape) and FILE.sketch.jsonl (Sketch)");
+                 "on exit write the sessions: FILE (Shape) and FILE.sketch.jsonl (Sketch)");
+  app.add_flag("--no-restore-prompt", o.no_restore_prompt,
+               "do not offer to restore the autosave of a run that did not exit cleanly");
+  app.add_flag("--restore", o.restore, "restore the autosave of a run that did not exit cleanly, without asking");
+  app.add_option("--autosave-seconds", o.autosave_seconds, "wall time between autosaves (default 60)")
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   if (!size.empty() && std::sscanf(size.c_str(), "%dx%d", &o.width, &o.height) != 2) {
     std::fprintf(stderr, "flowsculpt-studio: --size: expected WxH, got \"%s\"\n", size.c_str());

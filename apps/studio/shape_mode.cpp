@@ -36,12 +36,20 @@ void ShapeModel::publish(ShapeFrame& f) const {
   f.flow = engine_.flow_speed();
 }
 
-ShapeMode::ShapeMode(io::SceneFile file)
+ShapeMode::ShapeMode(io::SceneFile file, std::string scene_path)
     : file_(std::move(file)),
-      runner_([scene = file_.scene]() -> core::Result<std::unique_ptr<ShapeModel>> {
+      scene_path_(std::move(scene_path)),
+      runner_([scene = file_.scene, path = scene_path_]() -> core::Result<std::unique_ptr<ShapeModel>> {
         // The constructor settles the scene when it asks: on the sim thread, not the UI's.
-        return std::make_unique<ShapeModel>(scene);
+        return std::make_unique<ShapeModel>(scene, path);
       }) {}
+
+session::Session ShapeMode::session() const {
+  if (const ShapeModel* m = runner_.model()) return m->session();
+  session::Session s;
+  s.scene_path = scene_path_;
+  return s;
+}
 
 core::Vec2 ShapeMode::to_world(double px, double py, int fb_w, int fb_h) const {
   const core::View2D& v = file_.view;

@@ -32,24 +32,36 @@ struct ShapeFrame {
   float flow = 0.0f;
 };
 
-/// The engine side (sim thread): a ShapeEngine behind SimRunner's Model interface.
+/// The engine side (sim thread): a ShapeEngine, driven through a session::History (record,
+/// undo, redo), behind SimRunner's Model interface.
 class ShapeModel {
  public:
   using Frame = ShapeFrame;
-  explicit ShapeModel(const sph2d::SceneDesc& scene) : engine_(scene) {}
-  core::Status apply(const core::Command& c) { return engine_.apply(c); }
-  void tick() { engine_.advance_to(engine_.time() + kTick); }
-  double time() const { return engine_.time(); }
+  ShapeModel(const sph2d::SceneDesc& scene, std::string scene_path)
+      : engine_(scene), history_(engine_), scene_path_(std::move(scene_path)) {}
+  core::Status apply(const core::Command& c) { return history_.record(c); }
+  void tick() { history_.advance_to(history_.time() + kTick); }
+  double time() const { return history_.time(); }
+  core::Status undo() { return history_.undo(); }
+  core::Status redo() { return history_.redo(); }
+  bool can_undo() const { return history_.can_undo(); }
+  bool can_redo() const { return history_.can_redo(); }
+  std::uint64_t revision() const { return history_.revision(); }
+  std::size_t replay(const session::Session& s) { return history_.replay(s); }
+  session::Session session() const { return history_.session(scene_path_); }
   void publish(ShapeFrame& f) const;
 
  private:
   sph2d::ShapeEngine engine_;
+  session::History<sph2d::ShapeEngine> history_;  // after engine_: it holds a reference
+  std::string scene_path_;
 };
 
 /// The UI side (UI thread): input → Commands, the toolbar and panel, drawing.
 class ShapeMode {
  public:
-  explicit ShapeMode(io::SceneFile file);
+  /// `scene_path`: the scene file, written into saved and autosaved sessions.
+  ShapeMode(io::SceneFile file, std::string scene_path);
   core::Status init_gl() { return renderer_.init(); }
   void set_active(bool active) { runner_.set_active(active); }
   void handle(const FrameInput& input);
@@ -60,9 +72,16 @@ class ShapeMode {
   void panel();
   /// "particles 1600 | sim 60 ticks/s | t 1.25 s | tool: control stroke".
   std::string hud() const;
-  /// Stops the sim thread; then recorded() holds every applied Command.
+  void undo() { runner_.push_undo(); }
+  void redo() { runner_.push_redo(); }
+  bool can_undo() const { return runner_.front().info.can_undo; }
+  bool can_redo() const { return runner_.front().info.can_redo; }
+  void restore(session::Session s) { runner_.push_replay(std::move(s)); }
+  /// The session for autosave (published by the sim thread) and its revision.
+  auto latest_session() const { return runner_.latest_session(); }
+  /// Stops the sim thread; then session() is the History's whole session.
   void stop() { runner_.stop(); }
-  const session::CommandRecorder& recorded() const { return runner_.recorded(); }
+  session::Session session() const;
 
  private:
   core::Vec2 to_world(double px, double py, int fb_w, int fb_h) const;
@@ -70,6 +89,7 @@ class ShapeMode {
   void touch_at(core::Vec2 p);
 
   io::SceneFile file_;
+  std::string scene_path_;
   SimRunner<ShapeModel> runner_;
   render::SplatRenderer2D renderer_;
   // Pointer gestures.

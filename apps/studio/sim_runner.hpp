@@ -1,7 +1,7 @@
 #pragma once
 /// The studio's simulation thread: it owns one engine (through a Model), applies the Commands
-/// the UI queues, advances at a fixed step paced by the wall clock, records every applied
-/// Command and publishes a copy of what the renderer needs through a triple buffer. The UI
+/// the UI queues through its session::History (which records them, and undoes and redoes on
+/// request), advances at a fixed step paced by the wall clock and publishes a copy of what the renderer needs through a triple buffer. The UI
 /// thread only pushes Commands and reads the newest published frame: it never waits on the
 /// simulation (the queue's lock is held for a push or a swap, never during a step).
 #include <atomic>
@@ -12,12 +12,13 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "core/command.hpp"
 #include "core/error.hpp"
 #include "core/triple_buffer.hpp"
-#include "session/command_stream.hpp"
+#include "session/history.hpp"
 
 namespace flowsculpt::studio {
 
@@ -32,11 +33,23 @@ struct RunInfo {
   float ticks_per_s = 0.0f;     ///< measured over the last second of wall time
   bool clock_paused = false;    ///< the clock stands (Shape mode pause)
   std::string last_refusal;     ///< the latest refused Command and why ("" if none)
+  bool can_undo = false, can_redo = false;
+  std::uint64_t revision = 0;   ///< History::revision() of the frame
+};
+
+/// What the UI queues: a Command, an undo or redo request, or a session to replay (restore).
+struct Request {
+  enum class Kind : std::uint8_t { kCommand, kUndo, kRedo, kReplay } kind = Kind::kCommand;
+  core::Command command;
+  std::shared_ptr<const session::Session> session;  ///< kReplay
 };
 
 /// Model requirements (ShapeModel, SketchModel): `using Frame = ...;`
-/// `core::Status apply(const core::Command&)`, `void tick()` (advance one kTick of simulated
-/// time, or the engine's own fixed step), `double time()`, `void publish(Frame&) const`.
+/// `core::Status apply(const core::Command&)` (History::record), `void tick()` (advance one
+/// kTick of simulated time, or the engine's own fixed step), `double time()`,
+/// `void publish(Frame&) const`, and the History's `undo()`, `redo()`, `can_undo()`,
+/// `can_redo()`, `revision()`, `replay(const session::Session&)` and `session::Session
+/// session() const`.
 template <class Model>
 class SimRunner {
  public:
@@ -57,12 +70,27 @@ class SimRunner {
   /// UI thread: queues a Command. Its t is the simulated time the UI saw; the sim thread
   /// applies it at its own current time (≥ that) and records it with that time, so the
   /// recorded stream replays exactly.
-  void push(core::Command command) {
+  void push(core::Command command) { push(Request{Request::Kind::kCommand, std::move(command), nullptr}); }
+  /// UI thread: queues undo / redo of the last action (in order with the Commands).
+  void push_undo() { push(Request{Request::Kind::kUndo, {}, nullptr}); }
+  void push_redo() { push(Request{Request::Kind::kRedo, {}, nullptr}); }
+  /// UI thread: queues a session to replay into the History (restore after a crash).
+  void push_replay(session::Session s) {
+    push(Request{Request::Kind::kReplay, {}, std::make_shared<const session::Session>(std::move(s))});
+  }
+  void push(Request request) {
     {
       std::lock_guard lock(mutex_);
-      queue_.push_back(std::move(command));
+      queue_.push_back(std::move(request));
     }
     wake_.notify_one();
+  }
+
+  /// UI thread: the newest session the sim thread published (at most ~0.5 s old; nullptr
+  /// before the first change) and its History revision. The lock is held for a pointer copy.
+  std::pair<std::shared_ptr<const session::Session>, std::uint64_t> latest_session() const {
+    std::lock_guard lock(mutex_);
+    return {session_, session_revision_};
   }
 
   /// UI thread: an inactive runner (the other mode) keeps its state and sleeps.
@@ -83,14 +111,14 @@ class SimRunner {
     return failure_;
   }
 
-  /// Stops and joins the thread (idempotent). Afterwards recorded() is safe to read.
+  /// Stops and joins the thread (idempotent). Afterwards model() is safe to read.
   void stop() {
     stop_.store(true);
     wake_.notify_one();
     if (thread_.joinable()) thread_.join();
   }
-  /// The applied Commands; read only after stop().
-  const session::CommandRecorder& recorded() const { return recorder_; }
+  /// The model (and its History); read only after stop(). nullptr when it could not be built.
+  const Model* model() const { return model_.get(); }
 
  private:
   void run(const Factory& factory) {
@@ -100,7 +128,8 @@ class SimRunner {
       failure_ = made.error().message;
       return;
     }
-    std::unique_ptr<Model> model = std::move(made).value();
+    model_ = std::move(made).value();
+    Model* model = model_.get();
     using Clock = std::chrono::steady_clock;
     const auto tick = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kTick));
     auto next = Clock::now();
@@ -108,7 +137,9 @@ class SimRunner {
     std::uint64_t ticks = 0, rate_ticks = 0;
     float rate = 0.0f;
     std::string refusal;
-    std::vector<core::Command> batch;
+    std::vector<Request> batch;
+    std::uint64_t published_revision = model->revision();
+    auto session_t0 = next;
     while (!stop_.load()) {
       {
         std::unique_lock lock(mutex_);
@@ -118,13 +149,26 @@ class SimRunner {
         }
         batch.swap(queue_);
       }
-      for (core::Command& c : batch) {
-        c.t = model->time();
-        if (core::Status st = model->apply(c); !st) {
-          refusal = std::string(core::to_string(c.kind)) + ": " + st.error().message;
-          continue;
+      for (Request& r : batch) {
+        switch (r.kind) {
+          case Request::Kind::kCommand: {
+            core::Command& c = r.command;
+            c.t = model->time();
+            if (core::Status st = model->apply(c); !st)
+              refusal = std::string(core::to_string(c.kind)) + ": " + st.error().message;
+            break;
+          }
+          case Request::Kind::kUndo:
+            if (model->can_undo()) (void)model->undo();
+            break;
+          case Request::Kind::kRedo:
+            if (model->can_redo()) (void)model->redo();
+            break;
+          case Request::Kind::kReplay:
+            if (const std::size_t refused = model->replay(*r.session); refused > 0)
+              refusal = "restore: " + std::to_string(refused) + " Commands refused";
+            break;
         }
-        if (core::Status st = recorder_.record(c); !st) refusal = st.error().message;
       }
       batch.clear();
       const bool paused = clock_paused_.load();
@@ -140,7 +184,17 @@ class SimRunner {
         rate_ticks = 0;
       }
       Published& out = buffer_.back();
-      out.info = {true, model->time(), ticks, rate, paused, refusal};
+      out.info = {true, model->time(), ticks, rate, paused, refusal,
+                  model->can_undo(), model->can_redo(), model->revision()};
+      // The session for autosave: copied when the stream changed, at most twice a second.
+      if (model->revision() != published_revision && now - session_t0 >= std::chrono::milliseconds(500)) {
+        auto s = std::make_shared<const session::Session>(model->session());
+        published_revision = model->revision();
+        session_t0 = now;
+        std::lock_guard lock(mutex_);
+        session_ = std::move(s);
+        session_revision_ = published_revision;
+      }
       model->publish(out.frame);
       buffer_.publish();
       // Real-time pacing; when the engine cannot keep up, simulated time runs slower (no
@@ -155,10 +209,12 @@ class SimRunner {
   core::TripleBuffer<Published> buffer_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
-  std::vector<core::Command> queue_;
+  std::vector<Request> queue_;
   std::string failure_;
+  std::shared_ptr<const session::Session> session_;
+  std::uint64_t session_revision_ = 0;
+  std::unique_ptr<Model> model_;
   std::atomic<bool> active_{false}, stop_{false}, clock_paused_{false};
-  session::CommandRecorder recorder_;
   std::thread thread_;  // last: starts after every other member is built
 };
 

@@ -53,9 +53,40 @@ const char* describe(std::string_view name) {
 }  // namespace
 
 core::Status SketchModel::apply(const Command& c) {
-  core::Status st = sketch_.apply(c);
+  core::Status st = history_.record(c);
   if (st && c.kind == CommandKind::kFreeze) frozen_ = c.on;
   return st;
+}
+
+void SketchModel::refresh_frozen() {
+  frozen_ = false;
+  for (const Command& c : history_.commands())
+    if (c.kind == CommandKind::kFreeze) frozen_ = c.on;
+}
+
+core::Status SketchModel::undo() {
+  core::Status st = history_.undo();
+  refresh_frozen();
+  return st;
+}
+
+core::Status SketchModel::redo() {
+  core::Status st = history_.redo();
+  refresh_frozen();
+  return st;
+}
+
+std::size_t SketchModel::replay(const session::Session& s) {
+  const std::size_t refused = history_.replay(s);
+  refresh_frozen();
+  return refused;
+}
+
+session::Session SketchMode::session() const {
+  if (const SketchModel* m = runner_.model()) return m->session();
+  session::Session s;
+  s.scene_path = scene_path();
+  return s;
 }
 
 void SketchModel::publish(SketchFrame& f) const {
@@ -88,7 +119,7 @@ sketch3d::PresetLoader preset_loader(std::vector<std::string> dirs) {
 SketchMode::SketchMode(io::SketchSceneFile file, std::vector<std::string> preset_dirs)
     : file_(std::move(file)),
       preset_dirs_(std::move(preset_dirs)),
-      runner_([f = file_, dirs = preset_dirs_]() -> core::Result<std::unique_ptr<SketchModel>> {
+      runner_([f = file_, dirs = preset_dirs_, path = file_.path.empty() ? std::string(kDefaultSketchScene) : file_.path]() -> core::Result<std::unique_ptr<SketchModel>> {
         const sketch3d::PresetLoader loader = preset_loader(dirs);
         sketch3d::Preset preset;
         if (!f.preset.empty()) {
@@ -103,7 +134,7 @@ SketchMode::SketchMode(io::SketchSceneFile file, std::vector<std::string> preset
         auto created = sketch3d::Sketch::create(engine, preset, f.seed);
         if (!created) return created.error();
         created.value().set_preset_loader(loader);
-        return std::make_unique<SketchModel>(std::move(created).value());
+        return std::make_unique<SketchModel>(std::move(created).value(), path);
       }) {
   const core::View3D& v = file_.view;
   camera_.target = v.target;

@@ -27,20 +27,38 @@ struct SketchFrame {
   bool paused = false, frozen = false;
 };
 
-/// The engine side (sim thread): a sketch3d::Sketch behind SimRunner's Model interface.
+/// The engine side (sim thread): a sketch3d::Sketch, driven through a session::History on
+/// the sketch's own step, behind SimRunner's Model interface.
 class SketchModel {
  public:
   using Frame = SketchFrame;
-  explicit SketchModel(sketch3d::Sketch sketch) : sketch_(std::move(sketch)) {}
+  SketchModel(sketch3d::Sketch sketch, std::string scene_path)
+      : sketch_(std::move(sketch)),
+        history_(sketch_, {.tick = double(sketch_.step_seconds())}),
+        scene_path_(std::move(scene_path)) {}
   core::Status apply(const core::Command& c);
-  void tick() { sketch_.advance_to(sketch_.time() + sketch_.step_seconds()); }
-  double time() const { return sketch_.time(); }
+  void tick() { history_.advance_to(history_.time() + double(sketch_.step_seconds())); }
+  double time() const { return history_.time(); }
+  core::Status undo();
+  core::Status redo();
+  bool can_undo() const { return history_.can_undo(); }
+  bool can_redo() const { return history_.can_redo(); }
+  std::uint64_t revision() const { return history_.revision(); }
+  std::size_t replay(const session::Session& s);
+  session::Session session() const { return history_.session(scene_path_); }
   void publish(SketchFrame& f) const;
 
  private:
+  void refresh_frozen();  // from the live stream's last freeze Command
+
   sketch3d::Sketch sketch_;
+  session::History<sketch3d::Sketch> history_;  // after sketch_: it holds a reference
+  std::string scene_path_;
   bool frozen_ = false;
 };
+
+/// The scene path a Sketch session names when the studio runs on the default volume.
+inline constexpr const char* kDefaultSketchScene = "sketch:default";
 
 /// Reads presets/<name>.json from `dirs` in order.
 sketch3d::PresetLoader preset_loader(std::vector<std::string> dirs);
@@ -59,8 +77,17 @@ class SketchMode {
   void toolbar();
   void panel();
   std::string hud() const;
+  void undo() { runner_.push_undo(); }
+  void redo() { runner_.push_redo(); }
+  bool can_undo() const { return runner_.front().info.can_undo; }
+  bool can_redo() const { return runner_.front().info.can_redo; }
+  void restore(session::Session s) { runner_.push_replay(std::move(s)); }
+  auto latest_session() const { return runner_.latest_session(); }
+  /// The scene path its sessions name (the file, or kDefaultSketchScene).
+  std::string scene_path() const { return file_.path.empty() ? kDefaultSketchScene : file_.path; }
   void stop() { runner_.stop(); }
-  const session::CommandRecorder& recorded() const { return runner_.recorded(); }
+  /// After stop(): the History's whole session.
+  session::Session session() const;
 
  private:
   void send(core::Command c);

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -21,6 +22,7 @@
 #include "io/png.hpp"
 #include "io/scene_json.hpp"
 #include "io/sketch_scene.hpp"
+#include "session/history.hpp"
 #include "shape_mode.hpp"
 #include "sketch_mode.hpp"
 
@@ -99,7 +101,24 @@ std::vector<std::uint8_t> read_back_buffer(int w, int h) {
 
 }  // namespace
 
-int run(const Options& o) {
+int run(const Options& options) {
+  Options o = options;
+  using Clock = std::chrono::steady_clock;
+  auto wall = [] { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); };
+  // Autosave and crash detection ($XDG_STATE_HOME/flowsculpt): a previous run that did not exit
+  // cleanly left its marker; its autosave is offered (or restored with --restore).
+  session::Autosaver autosaver(session::xdg_state_dir(), o.autosave_seconds);
+  std::optional<session::Session> pending;  // the crashed run's session, to offer
+  if (o.restore || !o.no_restore_prompt) {
+    auto crashed = autosaver.crashed_session();
+    if (!crashed) std::fprintf(stderr, "flowsculpt-studio: autosave not restored: %s\n", crashed.error().message.c_str());
+    else pending = std::move(crashed).value();
+  }
+  if (pending && o.scene.empty()) {
+    // The session runs on its own scene: open that one (when no --scene says otherwise).
+    if (pending->scene_path == kDefaultSketchScene) o.mode = "sketch";
+    else if (fs::exists(pending->scene_path)) o.scene = pending->scene_path;
+  }
   // Scenes load before the window opens, so a bad file is one clear line and nothing else.
   std::string shape_path = o.scene.empty() ? std::string(FLOWSCULPT_SCENES_DIR) + "/heart.json" : o.scene;
   io::SketchSceneFile sketch_file;
@@ -150,15 +169,37 @@ int run(const Options& o) {
 
   int code = 0;
   {
-    ShapeMode shape(std::move(shape_file).value());
+    ShapeMode shape(std::move(shape_file).value(), shape_path);
     SketchMode sketch(std::move(sketch_file), preset_dirs);
     if (auto st = shape.init_gl(); !st) code = fail(st.error().message);
     if (auto st = sketch.init_gl(); !st) code = fail(st.error().message);
     bool sketch_mode = first_mode == "sketch";
+    // Which mode the crashed session belongs to (by its scene); one for another scene is left.
+    bool pending_sketch = false;
+    if (pending) {
+      if (pending->scene_path == sketch.scene_path()) pending_sketch = true;
+      else if (pending->scene_path != shape_path) {
+        std::fprintf(stderr, "flowsculpt-studio: autosave not restored: it is for the scene %s\n",
+                     pending->scene_path.c_str());
+        pending.reset();
+      }
+    }
+    auto restore_pending = [&] {
+      if (pending_sketch) sketch.restore(std::move(*pending));
+      else shape.restore(std::move(*pending));
+      sketch_mode = pending_sketch;
+      pending.reset();
+    };
+    if (pending && o.restore) restore_pending();
+    bool prompt = pending.has_value();
     shape.set_active(!sketch_mode);
     sketch.set_active(sketch_mode);
+    bool autosave = true;
+    if (auto st = autosaver.start(wall()); !st) {
+      std::fprintf(stderr, "flowsculpt-studio: no autosave: %s\n", st.error().message.c_str());
+      autosave = false;
+    }
 
-    using Clock = std::chrono::steady_clock;
     auto fps_t0 = Clock::now();
     int fps_frames = 0, frame = 0;
     float fps = 0.0f;
@@ -175,17 +216,26 @@ int run(const Options& o) {
       FrameInput& in = events.frame;
       in.x = events.x, in.y = events.y, in.fb_w = std::max(fb_w, 1), in.fb_h = std::max(fb_h, 1);
       in.keyboard_taken = ImGui::GetIO().WantTextInput;
-      // App-wide keys: Tab switches the mode, P pauses, Escape quits.
-      bool switch_mode = false, pause = false;
+      // App-wide keys: Tab switches the mode, P pauses, Escape quits, Ctrl+Z undoes, Ctrl+Shift+Z
+      // and Ctrl+Y redo. While the restore prompt is up the scene gets no input.
+      bool switch_mode = false, pause = false, undo = false, redo = false;
       for (const InputEvent& e : in.events)
-        if (e.type == InputEvent::Type::kKey && e.press && !in.keyboard_taken) {
+        if (e.type == InputEvent::Type::kKey && e.press && !in.keyboard_taken && !prompt) {
+          const bool ctrl = e.mods & GLFW_MOD_CONTROL, shift = e.mods & GLFW_MOD_SHIFT;
           if (e.code == GLFW_KEY_TAB) switch_mode = true;
-          if (e.code == GLFW_KEY_P) pause = true;
+          if (e.code == GLFW_KEY_P && !ctrl) pause = true;
           if (e.code == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(window, GLFW_TRUE);
+          if (ctrl && e.code == GLFW_KEY_Z) (shift ? redo : undo) = true;
+          if (ctrl && e.code == GLFW_KEY_Y) redo = true;
         }
-      if (sketch_mode) sketch.handle(in);
-      else shape.handle(in);
+      if (!prompt) {
+        if (sketch_mode) sketch.handle(in);
+        else shape.handle(in);
+      }
       if (pause) sketch_mode ? sketch.toggle_pause() : shape.toggle_pause();
+      // Undo/redo go through the mode's queue, in order with its Commands.
+      if (undo) sketch_mode ? sketch.undo() : shape.undo();
+      if (redo) sketch_mode ? sketch.redo() : shape.redo();
 
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
@@ -201,6 +251,17 @@ int run(const Options& o) {
       if (ImGui::Button(sketch_mode ? "Mode: Sketch 3D (Tab)" : "Mode: Shape 2D (Tab)")) switch_mode = true;
       if (ImGui::IsItemHovered()) ImGui::SetTooltip("Switch between shaping 2D liquid and sketching 3D fluid.");
       ImGui::SameLine();
+      ImGui::BeginDisabled(!(sketch_mode ? sketch.can_undo() : shape.can_undo()));
+      if (ImGui::Button("Undo")) sketch_mode ? sketch.undo() : shape.undo();
+      if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("Undo the last action (Ctrl+Z).");
+      ImGui::EndDisabled();
+      ImGui::SameLine();
+      ImGui::BeginDisabled(!(sketch_mode ? sketch.can_redo() : shape.can_redo()));
+      if (ImGui::Button("Redo")) sketch_mode ? sketch.redo() : shape.redo();
+      if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+        ImGui::SetTooltip("Redo the last undone action (Ctrl+Shift+Z or Ctrl+Y).");
+      ImGui::EndDisabled();
+      ImGui::SameLine();
       if (sketch_mode) sketch.toolbar();
       else shape.toolbar();
       ImGui::Text("%s | UI %.0f fps", sketch_mode ? sketch.hud().c_str() : shape.hud().c_str(), fps);
@@ -214,6 +275,29 @@ int run(const Options& o) {
       if (sketch_mode) sketch.panel();
       else shape.panel();
       ImGui::End();
+      if (prompt) {
+        const char* title = "Restore the session from the last run?";
+        if (!ImGui::IsPopupOpen(title)) ImGui::OpenPopup(title);
+        ImGui::SetNextWindowPos(ImVec2(ui_w * 0.5f, ui_h * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+        if (ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings)) {
+          ImGui::Text("The studio did not exit cleanly. Its autosave (%s mode, %zu Commands, t %.1f s) is here.",
+                      pending_sketch ? "Sketch" : "Shape", pending->commands.size(), pending->time);
+          if (ImGui::Button("Restore")) {
+            restore_pending();
+            shape.set_active(!sketch_mode);
+            sketch.set_active(sketch_mode);
+            prompt = false;
+            ImGui::CloseCurrentPopup();
+          }
+          ImGui::SameLine();
+          if (ImGui::Button("Discard")) {
+            pending.reset();
+            prompt = false;
+            ImGui::CloseCurrentPopup();
+          }
+          ImGui::EndPopup();
+        }
+      }
       ImGui::Render();
 
       if (switch_mode) {
@@ -239,6 +323,12 @@ int run(const Options& o) {
       if (now - fps_t0 >= std::chrono::seconds(1)) {
         fps = float(fps_frames / std::chrono::duration<double>(now - fps_t0).count());
         fps_t0 = now, fps_frames = 0;
+        // Once a UI second: autosave the current mode's session when due and changed.
+        const auto [latest, revision] = sketch_mode ? sketch.latest_session() : shape.latest_session();
+        if (autosave && latest && !prompt) {
+          auto saved = autosaver.maybe_save(wall(), revision * 2 + (sketch_mode ? 1 : 0), [&] { return *latest; });
+          if (!saved) std::fprintf(stderr, "flowsculpt-studio: autosave: %s\n", saved.error().message.c_str());
+        }
       }
       // At most 60 UI frames a second where the driver does not wait for the display.
       std::this_thread::sleep_until(frame_start + std::chrono::microseconds(16600));
@@ -246,10 +336,11 @@ int run(const Options& o) {
     shape.stop();
     sketch.stop();
     if (!o.save_session.empty()) {
-      if (auto st = shape.recorded().save(o.save_session); !st) code = fail(st.error().message);
-      if (auto st = sketch.recorded().save(sketch_session_path(o.save_session)); !st)
+      if (auto st = session::save_session(o.save_session, shape.session()); !st) code = fail(st.error().message);
+      if (auto st = session::save_session(sketch_session_path(o.save_session), sketch.session()); !st)
         code = fail(st.error().message);
     }
+    if (autosave) autosaver.finish();
   }  // the renderers release their GL objects while the context is current
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();

@@ -11,7 +11,10 @@ struct Options {
   int width = 1280, height = 720;
   std::string screenshot;     ///< PNG of the window: after `frames` frames, else at exit
   int frames = 0;             ///< > 0: exit after this many UI frames
-  std::string save_session;   ///< FILE.jsonl: the Shape stream; FILE.sketch.jsonl: the Sketch one
+  std::string save_session;   ///< FILE.jsonl: the Shape session; FILE.sketch.jsonl: the Sketch one
+  bool no_restore_prompt = false; ///< a crashed run's autosave is not offered (tests)
+  bool restore = false;       ///< a crashed run's autosave is restored without asking
+  double autosave_seconds = 60.0; ///< wall time between autosaves (> 0)
 };
 
 /// Runs the studio until the window closes or Escape; returns the exit code.
