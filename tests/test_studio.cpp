@@ -109,7 +109,8 @@ class Studio : public ::testing::Test {
   /// Starts the studio with `args`, waits for its window and lets it draw a few frames. Its
   /// XDG_STATE_HOME is the test's folder; without a --restore in `args` it never offers one.
   pid_t launch(std::vector<std::string> args) {
-    if (std::find(args.begin(), args.end(), "--restore") == args.end()) args.emplace_back("--no-restore-prompt");
+    if (!prompt_ && std::find(args.begin(), args.end(), "--restore") == args.end())
+      args.emplace_back("--no-restore-prompt");
     args.insert(args.begin(), FLOWSCULPT_STUDIO);
     for (const char* a : {"--size", "960x600", "--screenshot", "", "--save-session", ""}) args.emplace_back(a);
     args[args.size() - 3] = (dir_ / "shot.png").string();
@@ -158,6 +159,21 @@ class Studio : public ::testing::Test {
     return s.ok() ? s.value() : std::vector<Command>{};
   }
 
+  /// A run that crashed with one stroke (begin, extend, end) in its autosave, 2.5 s in.
+  void fake_crash() const {
+    fs::create_directories(state_dir());
+    flowsculpt::session::Session s;
+    s.scene_path = scene_;
+    s.commands = {{.t = 0.5, .kind = CommandKind::kStrokeBegin, .target = CommandTarget::kControl, .point = {0.2f, 0.25f}},
+                  {.t = 0.6, .kind = CommandKind::kStrokeExtend, .point = {0.4f, 0.25f}},
+                  {.t = 0.7, .kind = CommandKind::kStrokeEnd}};
+    s.action_starts = {0};
+    s.time = 2.5;
+    ASSERT_TRUE(flowsculpt::session::save_session((state_dir() / "autosave.jsonl").string(), s).ok());
+    std::ofstream(state_dir() / "running") << "";
+  }
+
+  bool prompt_ = false;  ///< launch() lets the studio offer a crashed run's autosave
   static inline int display_ = 99;
   static inline pid_t xvfb_ = -1;
   fs::path dir_;
@@ -360,6 +376,32 @@ TEST_F(Studio, AutosaveOfAKilledRunIsRestoredWithRestore) {
   ASSERT_EQ(begins.size(), 1u) << "the restored session has the killed run's stroke";
   EXPECT_NEAR(begins[0], 0.25f, 0.005f);
   EXPECT_GE(s.time, autosaved.value().time);
+}
+
+// The modal's buttons, centred in the 960x600 window (for fake_crash()'s text: "3 Commands,
+// t 2.5 s").
+TEST_F(Studio, RestorePromptRestoresOrDiscardsTheCrashedSession) {
+  fake_crash();
+  prompt_ = true;
+  pid_t pid = launch({"--scene", scene_});
+  drag({px(0.2f, 0.7f), px(0.4f, 0.7f)});  // the prompt is up: the scene takes no stroke
+  xdo("mousemove 199 317");  // Restore (hovered a few frames before the click)
+  std::this_thread::sleep_for(std::chrono::milliseconds(250));
+  xdo("click 1");
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ASSERT_EQ(quit(pid), 0);
+  std::vector<float> begins = stroke_begins(full_session("session.jsonl"));
+  ASSERT_EQ(begins.size(), 1u) << "Restore replays the autosave's stroke (and nothing else)";
+  EXPECT_NEAR(begins[0], 0.25f, 0.005f);
+
+  fake_crash();
+  pid = launch({"--scene", scene_});
+  xdo("mousemove 263 317");  // Discard (hovered a few frames before the click)
+  std::this_thread::sleep_for(std::chrono::milliseconds(250));
+  xdo("click 1");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(quit(pid), 0);
+  EXPECT_TRUE(stroke_begins(full_session("session.jsonl")).empty()) << "Discard starts empty";
 }
 
 TEST_F(Studio, FramesFlagScreenshotsAndExitsCleanly) {
