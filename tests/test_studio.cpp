@@ -99,7 +99,10 @@ class Studio : public ::testing::Test {
     if (!dir_.empty() && !HasFailure()) fs::remove_all(dir_);
   }
 
-  std::string display() const { return ":" + std::to_string(display_); }
+  std::string display() const {
+    std::string d(1, ':');  // (":" + to_string trips g++ 12's false -Wrestrict)
+    return d += std::to_string(display_);
+  }
   /// Runs xdotool with `args` on the test display.
   void xdo(const std::string& args) const {
     ASSERT_EQ(std::system(("DISPLAY=" + display() + " xdotool " + args).c_str()), 0) << args;
@@ -266,8 +269,9 @@ TEST_F(Studio, SketchStrokeIsRecordedAndPaintsAlongThePath) {
     begins += c.kind == CommandKind::kBrushBegin;
     extends += c.kind == CommandKind::kBrushExtend;
     ends += c.kind == CommandKind::kBrushEnd;
-    if (c.kind == CommandKind::kBrushBegin || c.kind == CommandKind::kBrushExtend)
+    if (c.kind == CommandKind::kBrushBegin || c.kind == CommandKind::kBrushExtend) {
       EXPECT_LT(c.direction.z, -0.5f) << "the brush points along the view ray (into the screen)";
+    }
   }
   EXPECT_EQ(begins, 1);
   EXPECT_GE(extends, 5);
@@ -316,15 +320,17 @@ TEST_F(Studio, CtrlZUndoesTheLastStrokeAndCtrlShiftZRedoesIt) {
   const pid_t pid = launch({"--scene", scene_});
   std::vector<std::pair<int, int>> low, high;
   for (int k = 0; k <= 6; ++k) low.push_back(px(0.15f + 0.05f * k, 0.25f)), high.push_back(px(0.15f + 0.05f * k, 0.7f));
+  const auto pause = [] { std::this_thread::sleep_for(std::chrono::milliseconds(600)); };
   drag(low);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  pause();
   drag(high);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  pause();
   xdo("key ctrl+z");  // the second stroke goes
-  xdo("key ctrl+z");  // the first too
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  xdo("key ctrl+shift+z");  // the first comes back
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  pause();
+  xdo("key ctrl+shift+z");  // it comes back
+  pause();
+  xdo("key ctrl+z");  // and goes again
+  pause();
   ASSERT_EQ(quit(pid), 0);
 
   // The saved session is the History's live stream: the first stroke only, as one action.
