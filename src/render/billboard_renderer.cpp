@@ -11,6 +11,8 @@
 #include <string>
 #include <string_view>
 
+#include "render/gl_program.hpp"
+
 namespace flowsculpt::render {
 
 // Packed colours are uploaded byte-wise as R, G, B, A.
@@ -158,74 +160,6 @@ void main() {
 }
 )";
 
-std::string one_line(std::string s) {
-  while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) {
-    s.pop_back();
-  }
-  std::string out;
-  out.reserve(s.size());
-  for (char c : s) {
-    if (c == '\n') {
-      out += " | ";
-    } else if (c != '\r') {
-      out += c;
-    }
-  }
-  return out;
-}
-
-core::Result<GLuint> compile(GLenum type, const char* src, const char* name) {
-  GLuint sh = glCreateShader(type);
-  glShaderSource(sh, 1, &src, nullptr);
-  glCompileShader(sh);
-  GLint ok = 0;
-  glGetShaderiv(sh, GL_COMPILE_STATUS, &ok);
-  if (ok == GL_TRUE) {
-    return sh;
-  }
-  GLint len = 0;
-  glGetShaderiv(sh, GL_INFO_LOG_LENGTH, &len);
-  std::string log(std::size_t(std::max(len, 1)), '\0');
-  glGetShaderInfoLog(sh, len, nullptr, log.data());
-  glDeleteShader(sh);
-  log.resize(std::strlen(log.c_str()));
-  return core::Error{std::string("billboard renderer: ") + name +
-                     (type == GL_VERTEX_SHADER ? " vertex" : " fragment") +
-                     " shader does not compile: " + one_line(log)};
-}
-
-core::Result<GLuint> link(const char* vs_src, const char* fs_src, const char* name) {
-  auto vs = compile(GL_VERTEX_SHADER, vs_src, name);
-  if (!vs.ok()) {
-    return vs.error();
-  }
-  auto fs = compile(GL_FRAGMENT_SHADER, fs_src, name);
-  if (!fs.ok()) {
-    glDeleteShader(vs.value());
-    return fs.error();
-  }
-  GLuint prog = glCreateProgram();
-  glAttachShader(prog, vs.value());
-  glAttachShader(prog, fs.value());
-  glLinkProgram(prog);
-  glDetachShader(prog, vs.value());
-  glDetachShader(prog, fs.value());
-  glDeleteShader(vs.value());
-  glDeleteShader(fs.value());
-  GLint ok = 0;
-  glGetProgramiv(prog, GL_LINK_STATUS, &ok);
-  if (ok == GL_TRUE) {
-    return prog;
-  }
-  GLint len = 0;
-  glGetProgramiv(prog, GL_INFO_LOG_LENGTH, &len);
-  std::string log(std::size_t(std::max(len, 1)), '\0');
-  glGetProgramInfoLog(prog, len, nullptr, log.data());
-  glDeleteProgram(prog);
-  log.resize(std::strlen(log.c_str()));
-  return core::Error{std::string("billboard renderer: ") + name +
-                     " program does not link: " + one_line(log)};
-}
 
 /// A byte offset into the bound vertex buffer, in the pointer type GL's API wants.
 const void* gl_offset(std::size_t bytes) {
@@ -283,18 +217,18 @@ void BillboardRenderer::release() {
 
 core::Status BillboardRenderer::init() {
   release();
-  auto particle = link(kParticleVs, kParticleFs, "particle");
+  auto particle = link_program(kParticleVs, kParticleFs, "billboard renderer", "particle");
   if (!particle.ok()) {
     return particle.error();
   }
   particle_program_ = particle.value();
-  auto composite = link(kCompositeVs, kCompositeFs, "composite");
+  auto composite = link_program(kCompositeVs, kCompositeFs, "billboard renderer", "composite");
   if (!composite.ok()) {
     release();
     return composite.error();
   }
   composite_program_ = composite.value();
-  auto overlay = link(kOverlayVs, kOverlayFs, "overlay");
+  auto overlay = link_program(kOverlayVs, kOverlayFs, "billboard renderer", "overlay");
   if (!overlay.ok()) {
     release();
     return overlay.error();

@@ -1,0 +1,81 @@
+#include "render/gl_program.hpp"
+
+#include <epoxy/gl.h>
+
+#include <algorithm>
+#include <cstring>
+#include <string>
+
+namespace flowsculpt::render {
+
+namespace {
+
+/// A driver log on one line: trailing blanks dropped, line breaks as " | ".
+std::string one_line(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
+  std::string out;
+  out.reserve(s.size());
+  for (char c : s) {
+    if (c == '\n') {
+      out += " | ";
+    } else if (c != '\r') {
+      out += c;
+    }
+  }
+  return out;
+}
+
+std::string prefix(std::string_view owner, std::string_view name) {
+  return std::string(owner) + ": " + std::string(name);
+}
+
+core::Result<GLuint> compile(GLenum type, const char* src, std::string_view owner,
+                             std::string_view name) {
+  GLuint sh = glCreateShader(type);
+  glShaderSource(sh, 1, &src, nullptr);
+  glCompileShader(sh);
+  GLint ok = 0;
+  glGetShaderiv(sh, GL_COMPILE_STATUS, &ok);
+  if (ok == GL_TRUE) return sh;
+  GLint len = 0;
+  glGetShaderiv(sh, GL_INFO_LOG_LENGTH, &len);
+  std::string log(std::size_t(std::max(len, 1)), '\0');
+  glGetShaderInfoLog(sh, len, nullptr, log.data());
+  glDeleteShader(sh);
+  log.resize(std::strlen(log.c_str()));
+  return core::Error{prefix(owner, name) + (type == GL_VERTEX_SHADER ? " vertex" : " fragment") +
+                     " shader does not compile: " + one_line(log)};
+}
+
+}  // namespace
+
+core::Result<unsigned> link_program(const char* vertex_src, const char* fragment_src,
+                                    std::string_view owner, std::string_view name) {
+  auto vs = compile(GL_VERTEX_SHADER, vertex_src, owner, name);
+  if (!vs.ok()) return vs.error();
+  auto fs = compile(GL_FRAGMENT_SHADER, fragment_src, owner, name);
+  if (!fs.ok()) {
+    glDeleteShader(vs.value());
+    return fs.error();
+  }
+  GLuint prog = glCreateProgram();
+  glAttachShader(prog, vs.value());
+  glAttachShader(prog, fs.value());
+  glLinkProgram(prog);
+  glDetachShader(prog, vs.value());
+  glDetachShader(prog, fs.value());
+  glDeleteShader(vs.value());
+  glDeleteShader(fs.value());
+  GLint ok = 0;
+  glGetProgramiv(prog, GL_LINK_STATUS, &ok);
+  if (ok == GL_TRUE) return prog;
+  GLint len = 0;
+  glGetProgramiv(prog, GL_INFO_LOG_LENGTH, &len);
+  std::string log(std::size_t(std::max(len, 1)), '\0');
+  glGetProgramInfoLog(prog, len, nullptr, log.data());
+  glDeleteProgram(prog);
+  log.resize(std::strlen(log.c_str()));
+  return core::Error{prefix(owner, name) + " program does not link: " + one_line(log)};
+}
+
+}  // namespace flowsculpt::render
