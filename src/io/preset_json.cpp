@@ -1,11 +1,7 @@
 #include "io/preset_json.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -14,12 +10,12 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <span>
-#include <system_error>
 #include <unordered_map>
 #include <utility>
 #include <vector>
 
 #include "io/atomic_file.hpp"
+#include "io/json_reader.hpp"
 
 // nlohmann::json (3.11) checks the syntax and builds the tree; it records no positions for
 // keys or values. Once the text is known to be valid JSON, a small scanner below walks it
@@ -32,7 +28,7 @@
 namespace flowsculpt::io {
 namespace {
 
-using json = nlohmann::json;
+using Json = nlohmann::json;
 using core::Rgba8;
 using sketch3d::FloatParam;
 using sketch3d::ModSource;
@@ -48,28 +44,9 @@ struct Failure {
 // ------------------------------------------------------------------------------------------
 // Text for messages: whatever echoes input is printable and short, so a message stays one line.
 
+/// io/json_reader's escaping (\n, \r, \t, \xNN), cut after max_len bytes of input.
 std::string printable(std::string_view s, std::size_t max_len = 80) {
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string out;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (out.size() >= max_len) {
-      out += "...";
-      break;
-    }
-    const auto c = static_cast<unsigned char>(s[i]);
-    if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\t') {
-      out += "\\t";
-    } else if (c < 0x20 || c == 0x7F) {
-      out += "\\x";
-      out += kHex[c >> 4];
-      out += kHex[c & 15];
-    } else {
-      out += char(c);  // UTF-8 passes through (nlohmann has checked it)
-    }
-  }
-  return out;
+  return json::printable(s, max_len);
 }
 
 std::string in_quotes(std::string_view s) {
@@ -91,23 +68,22 @@ std::string fmt(float v) {
   return ec == std::errc() ? std::string(buf.data(), end) : std::string("null");
 }
 
-std::string errno_text(int err) { return std::error_code(err, std::generic_category()).message(); }
 
-const char* type_of(const json& j) {
+const char* type_of(const Json& j) {
   switch (j.type()) {
-    case json::value_t::null:
+    case Json::value_t::null:
       return "null";
-    case json::value_t::boolean:
+    case Json::value_t::boolean:
       return "a boolean";
-    case json::value_t::number_integer:
-    case json::value_t::number_unsigned:
-    case json::value_t::number_float:
+    case Json::value_t::number_integer:
+    case Json::value_t::number_unsigned:
+    case Json::value_t::number_float:
       return "a number";
-    case json::value_t::string:
+    case Json::value_t::string:
       return "a string";
-    case json::value_t::array:
+    case Json::value_t::array:
       return "an array";
-    case json::value_t::object:
+    case Json::value_t::object:
       return "an object";
     default:
       return "an unsupported value";
@@ -334,13 +310,13 @@ class Reader {
     throw Failure{pos_.line(path), printable(path, 200) + ": " + what};
   }
 
-  [[noreturn]] void wrong_type(const std::string& path, const json& j,
+  [[noreturn]] void wrong_type(const std::string& path, const Json& j,
                                const std::string& expected) const {
     fail(path, std::string("wrong type: got ") + type_of(j) + " (expected " + expected + ")");
   }
 
   /// Checks that `j` is an object whose keys are all in `allowed`.
-  void object(const json& j, const std::string& path, std::span<const std::string_view> allowed,
+  void object(const Json& j, const std::string& path, std::span<const std::string_view> allowed,
               const std::string& expected) const {
     if (!j.is_object()) {
       wrong_type(path.empty() ? "top level" : path, j, expected);
@@ -367,7 +343,7 @@ class Reader {
     }
   }
 
-  float number(const json& j, const std::string& path, const FloatParam& p) const {
+  float number(const Json& j, const std::string& path, const FloatParam& p) const {
     if (!j.is_number()) {
       wrong_type(path, j, "a number in " + sketch3d::range_text(p));
     }
@@ -384,10 +360,14 @@ class Reader {
     return f;
   }
 
-  float number_in(const json& j, const std::string& path, float lo, float hi,
+  float number_in(const Json& j, const std::string& path, float lo, float hi,
                   const std::string& unit) const {
-    const std::string range =
-        "[" + fmt(lo) + ", " + fmt(hi) + "]" + (unit.empty() ? "" : " " + unit);
+    std::string range(1, '[');  // built in steps: g++ 12 warns falsely (-Wrestrict) on "[" + …
+    range += fmt(lo);
+    range += ", ";
+    range += fmt(hi);
+    range += ']';
+    if (!unit.empty()) (range += ' ') += unit;
     if (!j.is_number()) {
       wrong_type(path, j, "a number in " + range);
     }
@@ -398,7 +378,7 @@ class Reader {
     return float(v);
   }
 
-  bool boolean(const json& j, const std::string& path) const {
+  bool boolean(const Json& j, const std::string& path) const {
     if (!j.is_boolean()) {
       wrong_type(path, j, "true or false");
     }
@@ -408,7 +388,7 @@ class Reader {
   static constexpr const char* kColorExpected =
       "a colour \"#rrggbb\", \"#rrggbbaa\", [r, g, b] or [r, g, b, a] with 0-255 channels";
 
-  Rgba8 color(const json& j, const std::string& path) const {
+  Rgba8 color(const Json& j, const std::string& path) const {
     if (j.is_string()) {
       const std::string& s = j.get_ref<const std::string&>();
       const auto hex = [](char c) -> int {
@@ -439,7 +419,7 @@ class Reader {
       }
       std::array<std::uint8_t, 4> ch = {0, 0, 0, 255};
       for (std::size_t k = 0; k < j.size(); ++k) {
-        const json& c = j[k];
+        const Json& c = j[k];
         const std::string cp = index_path(path, k);
         if (!c.is_number_integer() && !c.is_number_unsigned()) {
           if (c.is_number()) {
@@ -459,7 +439,7 @@ class Reader {
   }
 
   template <class E, std::size_t N>
-  E name(const json& j, const std::string& path, const std::array<E, N>& all) const {
+  E name(const Json& j, const std::string& path, const std::array<E, N>& all) const {
     std::string list;
     for (E e : all) {
       list += (list.empty() ? "" : ", ") + std::string(sketch3d::to_string(e));
@@ -476,7 +456,7 @@ class Reader {
     fail(path, "unknown value " + in_quotes(s) + " (expected one of " + list + ")");
   }
 
-  Preset read(const json& root) const {
+  Preset read(const Json& root) const {
     object(
         root, "", kTopKeys,
         "an object {\"description\": ..., \"brush\": {...}, \"fluid\": {...}, \"tools\": {...}}");
@@ -516,7 +496,7 @@ class Reader {
   }
 
  private:
-  void read_section(const json& j, const std::string& section, Preset& p) const {
+  void read_section(const Json& j, const std::string& section, Preset& p) const {
     // Allowed keys: the section's scalar parameters plus its non-scalar ones.
     std::vector<std::string_view> allowed;
     for (const FloatParam& fp : sketch3d::float_params()) {
@@ -553,7 +533,7 @@ class Reader {
     }
   }
 
-  std::vector<Modulation> modulations(const json& j, const std::string& path) const {
+  std::vector<Modulation> modulations(const Json& j, const std::string& path) const {
     if (!j.is_array()) {
       wrong_type(path, j, "an array of {\"source\": ..., \"target\": ..., ...}");
     }
@@ -564,7 +544,7 @@ class Reader {
     std::vector<Modulation> out;
     for (std::size_t i = 0; i < j.size(); ++i) {
       const std::string mp = index_path(path, i);
-      const json& m = j[i];
+      const Json& m = j[i];
       object(m, mp, kModKeys,
              "an object {\"source\": ..., \"target\": ..., \"weight\": ..., \"offset\" or "
              "\"color\": ...}");
@@ -688,18 +668,18 @@ core::Result<Preset> parse_preset(std::string_view text, const std::string& name
     if (text.substr(0, 3) == "\xEF\xBB\xBF") {
       text.remove_prefix(3);  // a UTF-8 byte order mark, as some editors write
     }
-    json root;
+    Json root;
     try {
-      root = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/true,
+      root = Json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/true,
                          /*ignore_comments=*/false);
-    } catch (const json::parse_error& e) {
+    } catch (const Json::parse_error& e) {
       const std::size_t off = e.byte == 0 ? 0 : e.byte - 1;
       if (off + 1 < text.size() && text[off] == '/' &&
           (text[off + 1] == '/' || text[off + 1] == '*')) {
         throw Failure{line_at(text, off), "syntax error: comments are not allowed in JSON"};
       }
       throw Failure{line_at(text, off), "syntax error: " + syntax_detail(e.what())};
-    } catch (const json::out_of_range& e) {
+    } catch (const Json::out_of_range& e) {
       // 406: "number overflow parsing '1e400'".
       const std::string_view w(e.what());
       const std::size_t open = w.find('\'');
@@ -737,40 +717,15 @@ core::Result<Preset> parse_preset(std::string_view text, const std::string& name
 }
 
 core::Result<Preset> load_preset(const std::string& path) {
-  const std::string name = printable(path, 4096);
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
-    return core::Error{name + ": cannot open file: " + errno_text(errno)};
-  }
-  std::string text;
-  std::array<char, 1 << 14> buf{};
-  for (;;) {
-    const ssize_t got = ::read(fd, buf.data(), buf.size());
-    if (got < 0) {
-      if (errno == EINTR) {
-        continue;
-      }
-      const int err = errno;
-      ::close(fd);
-      return core::Error{name + ": cannot read file: " + errno_text(err)};
-    }
-    if (got == 0) {
-      break;
-    }
-    if (text.size() + std::size_t(got) > kMaxPresetFileBytes) {
-      ::close(fd);
-      return core::Error{name + ": file too large (expected at most 1 MiB)"};
-    }
-    text.append(buf.data(), std::size_t(got));
-  }
-  ::close(fd);
-  return parse_preset(text, path);
+  auto text = json::read_file(path, kMaxPresetFileBytes);  // the scene files' reader
+  if (!text) return text.error();
+  return parse_preset(text.value(), path);
 }
 
 std::string preset_to_json(const Preset& p) {
   std::string s = "{\n  \"version\": " + std::to_string(kPresetFormatVersion);
   s += ",\n  \"description\": " +
-       json(p.description).dump(-1, ' ', false, json::error_handler_t::replace);
+       Json(p.description).dump(-1, ' ', false, Json::error_handler_t::replace);
   s += ",\n  \"brush\": {";
   // size first, then the colour, then the other scalars and the modulations.
   s += "\n    \"size\": " + fmt(p.brush.size);
