@@ -16,6 +16,7 @@
 
 #include "io/atomic_file.hpp"
 #include "io/json_reader.hpp"
+#include "io/nlohmann_text.hpp"
 
 // nlohmann::json (3.11) checks the syntax and builds the tree; it records no positions for
 // keys or values. Once the text is known to be valid JSON, a small scanner below walks it
@@ -69,26 +70,7 @@ std::string fmt(float v) {
 }
 
 
-const char* type_of(const Json& j) {
-  switch (j.type()) {
-    case Json::value_t::null:
-      return "null";
-    case Json::value_t::boolean:
-      return "a boolean";
-    case Json::value_t::number_integer:
-    case Json::value_t::number_unsigned:
-    case Json::value_t::number_float:
-      return "a number";
-    case Json::value_t::string:
-      return "a string";
-    case Json::value_t::array:
-      return "an array";
-    case Json::value_t::object:
-      return "an object";
-    default:
-      return "an unsupported value";
-  }
-}
+const char* type_of(const Json& j) { return json_type_name(j).data(); }
 
 std::size_t edit_distance(std::string_view a, std::string_view b) {
   std::vector<std::size_t> row(b.size() + 1);

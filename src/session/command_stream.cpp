@@ -19,6 +19,7 @@
 #include <utility>
 
 #include "io/atomic_file.hpp"
+#include "io/nlohmann_text.hpp"
 
 // Each line is parsed by nlohmann::json (3.11: iterative parser, iterative destructor) and the
 // resulting object is checked field by field. Syntax errors give a column from nlohmann's
@@ -648,26 +649,7 @@ std::string order_problem(double t, double previous_t, const std::string& previo
 // ------------------------------------------------------------------------------------------
 // One line of JSON → one Command.
 
-std::string_view type_of(const json& j) {
-  switch (j.type()) {
-    case json::value_t::null:
-      return "null";
-    case json::value_t::boolean:
-      return "a boolean";
-    case json::value_t::number_integer:
-    case json::value_t::number_unsigned:
-    case json::value_t::number_float:
-      return "a number";
-    case json::value_t::string:
-      return "a string";
-    case json::value_t::array:
-      return "an array";
-    case json::value_t::object:
-      return "an object";
-    default:
-      return "an unknown value";
-  }
-}
+std::string_view type_of(const json& j) { return io::json_type_name(j); }
 
 /// 1-based column of the first '[' or '{' nested deeper than kMaxCommandJsonDepth outside
 /// strings, or 0.
