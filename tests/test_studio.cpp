@@ -115,9 +115,13 @@ class Studio : public ::testing::Test {
     if (!prompt_ && std::find(args.begin(), args.end(), "--restore") == args.end())
       args.emplace_back("--no-restore-prompt");
     args.insert(args.begin(), FLOWSCULPT_STUDIO);
-    for (const char* a : {"--size", "960x600", "--screenshot", "", "--save-session", ""}) args.emplace_back(a);
-    args[args.size() - 3] = (dir_ / "shot.png").string();
-    args[args.size() - 1] = (dir_ / "session.jsonl").string();
+    const fs::path ready = dir_ / "ready";
+    fs::remove(ready);
+    for (const char* a : {"--size", "960x600", "--screenshot", "", "--save-session", "", "--ready-file", ""})
+      args.emplace_back(a);
+    args[args.size() - 5] = (dir_ / "shot.png").string();
+    args[args.size() - 3] = (dir_ / "session.jsonl").string();
+    args[args.size() - 1] = ready.string();
     const pid_t pid = spawn(args, {"DISPLAY=" + display(), "LIBGL_ALWAYS_SOFTWARE=1",
                                    "XDG_STATE_HOME=" + (dir_ / "state").string()});
     EXPECT_GT(pid, 0);
@@ -125,7 +129,11 @@ class Studio : public ::testing::Test {
                                    " timeout 20 xdotool search --sync --onlyvisible --name flowsculpt-studio >/dev/null")
                                       .c_str());
     EXPECT_EQ(found, 0) << "the studio window did not appear";
-    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+    // Input only once the studio has drawn its first frames (it says so with --ready-file).
+    for (int k = 0; k < 300 && !fs::exists(ready); ++k)
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    EXPECT_TRUE(fs::exists(ready)) << "the studio did not get ready within 30 s";
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
     return pid;
   }
   /// A left-button drag through `points` (window pixels; the window sits at the screen origin).

@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "input.hpp"
+#include "io/atomic_file.hpp"
 #include "io/png.hpp"
 #include "io/scene_json.hpp"
 #include "io/sketch_scene.hpp"
@@ -312,6 +313,10 @@ int run(const Options& options) {
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 
       ++frame;
+      if (frame == 10 && !o.ready_file.empty()) {
+        if (auto st = io::write_file_atomic(o.ready_file, std::span<const char>{}); !st)
+          std::fprintf(stderr, "flowsculpt-studio: --ready-file: %s\n", st.error().message.c_str());
+      }
       quit = glfwWindowShouldClose(window) || (o.frames > 0 && frame >= o.frames);
       if (quit && !o.screenshot.empty())
         if (auto st = io::write_png(o.screenshot, fb_w, fb_h, read_back_buffer(fb_w, fb_h)); !st)

@@ -15,6 +15,9 @@ struct Options {
   bool no_restore_prompt = false; ///< a crashed run's autosave is not offered (tests)
   bool restore = false;       ///< a crashed run's autosave is restored without asking
   double autosave_seconds = 60.0; ///< wall time between autosaves (> 0)
+  /// Written (empty) once 10 UI frames are on screen: scripts and tests wait for it before
+  /// they send input ("": none).
+  std::string ready_file;
 };
 
 /// Runs the studio until the window closes or Escape; returns the exit code.
