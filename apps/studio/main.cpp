@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   app.add_option("--size", size, "window size WxH (default 1280x720)");
   app.add_option("--screenshot", o.screenshot, "save the window as PNG (after --frames, else at exit)");
   app.add_option("--frames", o.frames, "exit after N UI frames")->check(CLI::PositiveNumber);
+  app.add_flag("--frame-stats", o.frame_stats, "at exit, print the UI+render work per frame");
   app.add_option("--ready-file", o.ready_file,
                  "write this (empty) file once the window takes input (for scripts and tests)");
   app.add_option("--save-session", o.save_session,

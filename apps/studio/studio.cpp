@@ -9,6 +9,7 @@
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -17,6 +18,7 @@
 #include <optional>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "input.hpp"
 #include "io/atomic_file.hpp"
@@ -202,6 +204,7 @@ int run(const Options& options) {
     }
 
     auto fps_t0 = Clock::now();
+    std::vector<double> work_ms;  // --frame-stats
     int fps_frames = 0, frame = 0;
     float fps = 0.0f;
     bool quit = code != 0;
@@ -335,8 +338,21 @@ int run(const Options& options) {
           if (!saved) std::fprintf(stderr, "flowsculpt-studio: autosave: %s\n", saved.error().message.c_str());
         }
       }
+      // The UI + render thread's own work this frame (input, panels, draw, swap), before
+      // the pacing sleep: what --frame-stats reports.
+      if (o.frame_stats)
+        work_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - frame_start).count());
       // At most 60 UI frames a second where the driver does not wait for the display.
       std::this_thread::sleep_until(frame_start + std::chrono::microseconds(16600));
+    }
+    if (o.frame_stats && work_ms.size() > 20) {
+      std::vector<double> w(work_ms.begin() + 10, work_ms.end());  // past the first frames
+      std::sort(w.begin(), w.end());
+      double sum = 0;
+      for (double v : w) sum += v;
+      std::printf("flowsculpt-studio: %zu UI frames, UI+render work per frame: mean %.2f ms, "
+                  "median %.2f ms, p95 %.2f ms, max %.2f ms\n",
+                  w.size(), sum / double(w.size()), w[w.size() / 2], w[w.size() * 95 / 100], w.back());
     }
     shape.stop();
     sketch.stop();

@@ -18,6 +18,8 @@ struct Options {
   /// Written (empty) once 10 UI frames are on screen: scripts and tests wait for it before
   /// they send input ("": none).
   std::string ready_file;
+  /// At exit, print the UI + render thread's work per frame (mean, median, p95, max).
+  bool frame_stats = false;
 };
 
 /// Runs the studio until the window closes or Escape; returns the exit code.
