@@ -139,6 +139,8 @@ class Studio : public ::testing::Test {
   /// A left-button drag through `points` (window pixels; the window sits at the screen origin).
   void drag(const std::vector<std::pair<int, int>>& points, const std::string& modifier = "") {
     xdo("mousemove " + std::to_string(points[0].first) + " " + std::to_string(points[0].second));
+    // Let the studio see the pointer arrive (a frame or more) before the button goes down.
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
     if (!modifier.empty()) xdo("keydown " + modifier);
     xdo("mousedown 1");
     for (std::size_t k = 1; k < points.size(); ++k) {
