@@ -899,37 +899,38 @@ const std::string& string_value(const Node& n, const std::string& field,
   return n.str;
 }
 
-Vec2 vec2(const Node& n, const std::string& field, double limit, const char* what) {
-  const std::string expected = std::string(what) + " [x, y]";
+namespace {
+
+/// An array of exactly `N` numbers within ±limit into `out` (the vec2/vec3 readers).
+template <std::size_t N>
+void fixed_numbers(const Node& n, const std::string& field, double limit, const char* what,
+                   const char* shape, float (&out)[N]) {
+  const std::string expected = std::string(what) + " " + shape;
   if (n.kind != Kind::kArray) {
     fail_type(n, field, expected);
   }
-  if (n.items.size() != 2) {
+  if (n.items.size() != N) {
     fail(n.pos, field,
-         "must have 2 numbers, got " + std::to_string(n.items.size()) + " (expected " + expected +
-             ")");
+         "must have " + std::to_string(N) + " numbers, got " + std::to_string(n.items.size()) +
+             " (expected " + expected + ")");
   }
-  Vec2 v;
-  v.x = number_in(n.items[0], index_path(field, 0), -limit, limit);
-  v.y = number_in(n.items[1], index_path(field, 1), -limit, limit);
-  return v;
+  for (std::size_t k = 0; k < N; ++k) {
+    out[k] = number_in(n.items[k], index_path(field, k), -limit, limit);
+  }
+}
+
+}  // namespace
+
+Vec2 vec2(const Node& n, const std::string& field, double limit, const char* what) {
+  float v[2];
+  fixed_numbers(n, field, limit, what, "[x, y]", v);
+  return {v[0], v[1]};
 }
 
 Vec3 vec3(const Node& n, const std::string& field, double limit, const char* what) {
-  const std::string expected = std::string(what) + " [x, y, z]";
-  if (n.kind != Kind::kArray) {
-    fail_type(n, field, expected);
-  }
-  if (n.items.size() != 3) {
-    fail(n.pos, field,
-         "must have 3 numbers, got " + std::to_string(n.items.size()) + " (expected " + expected +
-             ")");
-  }
-  Vec3 v;
-  v.x = number_in(n.items[0], index_path(field, 0), -limit, limit);
-  v.y = number_in(n.items[1], index_path(field, 1), -limit, limit);
-  v.z = number_in(n.items[2], index_path(field, 2), -limit, limit);
-  return v;
+  float v[3];
+  fixed_numbers(n, field, limit, what, "[x, y, z]", v);
+  return {v[0], v[1], v[2]};
 }
 
 PixelSize pixel_size(const Node& n, const std::string& field) {
