@@ -122,8 +122,10 @@ class Studio : public ::testing::Test {
     args[args.size() - 5] = (dir_ / "shot.png").string();
     args[args.size() - 3] = (dir_ / "session.jsonl").string();
     args[args.size() - 1] = ready.string();
-    const pid_t pid = spawn(args, {"DISPLAY=" + display(), "LIBGL_ALWAYS_SOFTWARE=1",
-                                   "XDG_STATE_HOME=" + (dir_ / "state").string()});
+    std::vector<std::string> env = {"DISPLAY=" + display(), "LIBGL_ALWAYS_SOFTWARE=1",
+                                    "XDG_STATE_HOME=" + (dir_ / "state").string()};
+    env.insert(env.end(), extra_env_.begin(), extra_env_.end());
+    const pid_t pid = spawn(args, env);
     EXPECT_GT(pid, 0);
     const int found = std::system(("DISPLAY=" + display() +
                                    " timeout 20 xdotool search --sync --onlyvisible --name flowsculpt-studio >/dev/null")
@@ -187,6 +189,7 @@ class Studio : public ::testing::Test {
   }
 
   bool prompt_ = false;  ///< launch() lets the studio offer a crashed run's autosave
+  std::vector<std::string> extra_env_;  ///< more NAME=value for the studio (before the test's own)
   static inline int display_ = 99;
   static inline pid_t xvfb_ = -1;
   fs::path dir_;
@@ -316,6 +319,99 @@ TEST_F(Studio, TabSwitchesModeAndPauseTurnsTheBackgroundDarkGray) {
   ASSERT_EQ(cmds.size(), 1u);
   EXPECT_EQ(cmds[0].kind, CommandKind::kPause);
   EXPECT_TRUE(cmds[0].on);
+}
+
+// Sketch mode's pie: Brush..., Fluid..., Tools..., Presets..., Pause, Freeze, Eraser, Export...
+// clockwise from the top, 45° each, the ring 34..120 px around where it opened.
+TEST_F(Studio, PieMenuOpensAtThePointerAndHighlightsTheSliceUnderIt) {
+  const pid_t pid = launch({"--scene", scene_, "--mode", "sketch"});
+  xdo("mousemove 300 300");
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  xdo("key m");
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  xdo("mousemove 317 202");  // in the top slice, off its label
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  kill(pid, SIGTERM);  // quits like closing the window: the screenshot shows the open menu
+  ASSERT_EQ(wait_exit(pid, 20), 0);
+  const auto img = shot();
+  ASSERT_EQ(img.w, 960);
+  const Px hot = at(img, 317, 202);
+  EXPECT_TRUE(hot.r > 200 && hot.g > 90 && hot.g < 150 && hot.b < 80) << "the slice under the pointer is orange: "
+                                                                      << hot.r << "," << hot.g << "," << hot.b;
+  for (auto [x, y] : {std::pair{317, 398}, std::pair{398, 317}, std::pair{202, 283}}) {  // bottom, right, left
+    const Px p = at(img, x, y);
+    EXPECT_LT(distance(p, Px{52, 56, 64}), 40) << "the other slices are dark at " << x << "," << y << ": " << p.r
+                                               << "," << p.g << "," << p.b;
+  }
+  const Px gray = at(img, 100, 560);
+  EXPECT_GT(distance(at(img, 300 + 200, 300), Px{52, 56, 64}), 100) << "outside the ring: the scene";
+  EXPECT_GT(gray.r, 150) << "the sketch's light background where the menu is not";
+  EXPECT_TRUE(session("session.sketch.jsonl").empty()) << "opening the menu sent nothing";
+}
+
+TEST_F(Studio, PieMenuSliceActsAndTheClickDoesNotReachTheScene) {
+  const pid_t pid = launch({"--scene", scene_, "--mode", "sketch"});
+  xdo("mousemove 300 300");
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  xdo("key m");
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  xdo("mousemove 317 398");  // the bottom slice: Pause
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  xdo("click 1");
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  ASSERT_EQ(quit(pid), 0);  // the menu closed with the click: Escape quits
+  const std::vector<Command> cmds = session("session.sketch.jsonl");
+  ASSERT_EQ(cmds.size(), 1u) << "one pause, and no brush stroke from the click";
+  EXPECT_EQ(cmds[0].kind, CommandKind::kPause);
+  EXPECT_TRUE(cmds[0].on);
+  EXPECT_LT(distance(at(shot(), 100, 200), Px{56, 56, 56}), 6) << "paused: dark gray";
+}
+
+TEST_F(Studio, ScreenshotsAndClipGoToTheXdgFoldersWithoutOverwriting) {
+  const fs::path home = dir_ / "home";
+  fs::create_directories(dir_ / "config");
+  std::ofstream(dir_ / "config" / "user-dirs.dirs") << "XDG_PICTURES_DIR=\"$HOME/Bilder\"\n";
+  extra_env_ = {"HOME=" + home.string(), "XDG_CONFIG_HOME=" + (dir_ / "config").string(),
+                "XDG_VIDEOS_DIR=" + (dir_ / "vids").string()};
+  const pid_t pid = launch({"--scene", scene_});
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // a second and a half of clip
+  xdo("key F12");
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  xdo("key F12");
+  xdo("key shift+F12");
+  const fs::path pictures = home / "Bilder" / "flowsculpt", videos = dir_ / "vids" / "flowsculpt";
+  auto count = [](const fs::path& d, const std::string& ext) {
+    int n = 0;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(d, ec)) n += e.path().extension() == ext && fs::file_size(e.path()) > 0;
+    return n;
+  };
+  for (int k = 0; k < 200 && (count(pictures, ".png") < 2 || count(videos, ".mp4") < 1); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_EQ(quit(pid), 0);
+  ASSERT_EQ(count(pictures, ".png"), 2) << "two screenshots, two names";
+  for (const auto& e : fs::directory_iterator(pictures)) {
+    EXPECT_EQ(e.path().filename().string().rfind("flowsculpt-", 0), 0u) << e.path();
+    auto img = flowsculpt::io::read_png(e.path().string());
+    ASSERT_TRUE(img.ok());
+    EXPECT_EQ(img.value().w, 960);
+    const Px paper{246, 244, 240};
+    EXPECT_LT(distance(at(img.value(), 5, 5), paper), 8) << "the picture without the toolbar";
+    const auto [fx, fy] = px(0.35f, 0.45f);
+    EXPECT_GT(distance(at(img.value(), fx, fy), paper), 60) << "the liquid";
+  }
+  ASSERT_EQ(count(videos, ".mp4"), 1);
+  const fs::path mp4 = fs::directory_iterator(videos)->path();
+  const std::string probe = (dir_ / "probe.txt").string();
+  ASSERT_EQ(std::system(("ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+                         "stream=codec_name,width,height,nb_read_frames -of csv=p=0 '" + mp4.string() + "' > '" + probe + "'")
+                            .c_str()),
+            0);
+  std::ifstream in(probe);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("h264,960,600,", 0), 0u) << line;
+  EXPECT_GE(std::stoi(line.substr(line.rfind(',') + 1)), 20) << "at least 2/3 s at 30 fps: " << line;
 }
 
 /// Stroke begins recorded in `s` and the y of each [m].

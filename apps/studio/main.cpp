@@ -33,6 +33,11 @@ int main(int argc, char** argv) {
   app.add_flag("--restore", o.restore, "restore the autosave of a run that did not exit cleanly, without asking");
   app.add_option("--autosave-seconds", o.autosave_seconds, "wall time between autosaves (default 60)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--play", o.play, "play this Command stream into the first mode at its own times "
+                 "(default: a sketch scene's own stream)");
+  app.add_option("--open-session", o.open_session, "open a saved session (replayed into its mode)");
+  app.add_option("--clip-seconds", o.clip_seconds, "seconds kept for the MP4 export of the last seconds (0: off)")
+      ->check(CLI::Range(0.0, 120.0));
   CLI11_PARSE(app, argc, argv);
   if (!size.empty() && std::sscanf(size.c_str(), "%dx%d", &o.width, &o.height) != 2) {
     std::fprintf(stderr, "flowsculpt-studio: --size: expected WxH, got \"%s\"\n", size.c_str());

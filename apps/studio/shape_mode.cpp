@@ -115,6 +115,13 @@ void ShapeMode::handle(const FrameInput& in) {
       if (!e.press || !e.over_ui) right_held_ = e.press;
     } else if (e.type == T::kKey && e.code == GLFW_KEY_SPACE && !in.keyboard_taken) {
       space_held_ = e.press;
+    } else if (e.type == T::kScroll && !e.over_ui && e.scroll != 0.0) {
+      // The wheel is the thumb–index distance (seed 000 §4.5): the first notch starts the
+      // viscosity command with the current maximum, each notch opens or closes the fingers 5%.
+      if (!wheel_viscosity_) send({.kind = CommandKind::kViscosityBegin, .value = visc_max_});
+      wheel_viscosity_ = true;
+      visc_s_ = std::clamp(visc_s_ + 0.05f * float(e.scroll), 0.0f, 1.0f);
+      send({.kind = CommandKind::kViscosity, .value = visc_s_});
     }
     // The left hand's clench (seed 000 §4.1): attract while Space or the right button is held.
     const bool clench = space_held_ || right_held_;
@@ -192,7 +199,10 @@ void ShapeMode::toolbar() {
   ImGui::SameLine();
   ImGui::SetNextItemWidth(110);
   const bool moved = ImGui::SliderFloat("s##visc", &visc_s_, 0.0f, 1.0f, "visc s %.2f");
-  if (ImGui::IsItemActivated()) send({.kind = CommandKind::kViscosityBegin, .value = visc_max_});
+  if (ImGui::IsItemActivated()) {
+    send({.kind = CommandKind::kViscosityBegin, .value = visc_max_});
+    wheel_viscosity_ = true;
+  }
   if (moved) send({.kind = CommandKind::kViscosity, .value = visc_s_});
   tip("Thumb-index distance: 0 = thin as water, 1 = as thick as the panel's maximum.");
   ImGui::SameLine();
@@ -203,6 +213,34 @@ void ShapeMode::toolbar() {
 }
 
 void ShapeMode::panel() {
+  liquid_sliders();
+  if (!runner_.front().info.last_refusal.empty())
+    ImGui::TextWrapped("last refused: %s", runner_.front().info.last_refusal.c_str());
+  const std::string failure = runner_.failure();
+  if (!failure.empty()) ImGui::TextWrapped("engine: %s", failure.c_str());
+}
+
+std::vector<PieItem> ShapeMode::pie_items() {
+  std::vector<PieItem> items;
+  items.push_back({"Select fluid", "Shape control acts only on the fluid inside the lasso.",
+                   [this] { send({.kind = CommandKind::kSelect, .target = CommandTarget::kFluid}); }, {}});
+  items.push_back({"Select control", "Only the control particles inside the lasso scale and attract.",
+                   [this] { send({.kind = CommandKind::kSelect, .target = CommandTarget::kControl}); }, {}});
+  items.push_back({"Attract", "Pull the fluid to the control particles (or stop).",
+                   [this] { send({.kind = CommandKind::kAttract, .on = !runner_.front().frame.attracting}); }, {}});
+  items.push_back({"Scale", "Selected control particles narrow toward their centre, then spread (or stop).",
+                   [this] { send({.kind = CommandKind::kScale, .on = !runner_.front().frame.scaling}); }, {}});
+  items.push_back({"Flow", "The fluid streams along the drawn trajectory (or stops).", [this] {
+                     flow_on_ = !flow_on_;
+                     send({.kind = CommandKind::kFlow, .value = flow_on_ ? flow_speed_ : 0.0f});
+                   }, {}});
+  items.push_back({"Touch", "Left-drag moves a hand outline that pushes the fluid.", [this] { touch_mode_ = !touch_mode_; }, {}});
+  items.push_back({"Reset", "Back to the starting fluid, exactly.", [this] { send({.kind = CommandKind::kReset}); }, {}});
+  items.push_back({"Liquid...", "Attraction, scaling, flow and thickness settings.", {}, [this] { liquid_sliders(); }});
+  return items;
+}
+
+void ShapeMode::liquid_sliders() {
   const ShapeFrame& f = runner_.front().frame;
   if (!ImGui::IsAnyItemActive()) ui_params_ = f.params, ui_viscosity_ = f.viscosity;
   auto slider = [&](const char* name, float* v, float lo, float hi, const char* fmt, const char* text,
@@ -229,11 +267,7 @@ void ShapeMode::panel() {
   slider("viscosity", &ui_viscosity_, 0.0f, 1.0f, "%.6f m2/s",
          "How thick the liquid is now: water is 0.000001.", ImGuiSliderFlags_Logarithmic);
   ImGui::SliderFloat("visc max", &visc_max_, 1e-5f, 1.0f, "%.5f m2/s", ImGuiSliderFlags_Logarithmic);
-  tip("The thickness the viscosity slider s reaches at 1 (taken when you grab s).");
-  if (!runner_.front().info.last_refusal.empty())
-    ImGui::TextWrapped("last refused: %s", runner_.front().info.last_refusal.c_str());
-  const std::string failure = runner_.failure();
-  if (!failure.empty()) ImGui::TextWrapped("engine: %s", failure.c_str());
+  tip("The thickness the viscosity slider s (or the wheel) reaches at 1 (taken when you grab s).");
 }
 
 std::string ShapeMode::hud() const {

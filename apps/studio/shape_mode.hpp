@@ -9,6 +9,7 @@
 #include "core/command.hpp"
 #include "core/view.hpp"
 #include "input.hpp"
+#include "pie_menu.hpp"
 #include "io/scene_json.hpp"
 #include "render/splat_renderer.hpp"
 #include "sim_runner.hpp"
@@ -72,11 +73,15 @@ class ShapeMode {
   void panel();
   /// "particles 1600 | sim 60 ticks/s | t 1.25 s | tool: control stroke".
   std::string hud() const;
+  /// The slices of the pie menu in this mode.
+  std::vector<PieItem> pie_items();
   void undo() { runner_.push_undo(); }
   void redo() { runner_.push_redo(); }
   bool can_undo() const { return runner_.front().info.can_undo; }
   bool can_redo() const { return runner_.front().info.can_redo; }
   void restore(session::Session s) { runner_.push_replay(std::move(s)); }
+  /// Plays a Command stream from now at its own times (a scene's stream, a script).
+  void play(std::vector<core::Command> commands) { runner_.push_script(std::move(commands)); }
   /// The session for autosave (published by the sim thread) and its revision.
   auto latest_session() const { return runner_.latest_session(); }
   /// Stops the sim thread; then session() is the History's whole session.
@@ -87,6 +92,7 @@ class ShapeMode {
   core::Vec2 to_world(double px, double py, int fb_w, int fb_h) const;
   void send(core::Command c);
   void touch_at(core::Vec2 p);
+  void liquid_sliders();
 
   io::SceneFile file_;
   std::string scene_path_;
@@ -103,6 +109,7 @@ class ShapeMode {
   bool flow_on_ = false;
   float flow_speed_ = 0.3f;
   float visc_s_ = 0.0f, visc_max_ = 0.01f;
+  bool wheel_viscosity_ = false;  ///< viscosity_begin sent (by the wheel or the s slider)
   sph2d::ShapeParams ui_params_;
   float ui_viscosity_ = 0.0f;
   std::vector<std::uint32_t> overlay_rgba_;

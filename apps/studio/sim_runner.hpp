@@ -39,9 +39,11 @@ struct RunInfo {
 
 /// What the UI queues: a Command, an undo or redo request, or a session to replay (restore).
 struct Request {
-  enum class Kind : std::uint8_t { kCommand, kUndo, kRedo, kReplay } kind = Kind::kCommand;
-  core::Command command;
-  std::shared_ptr<const session::Session> session;  ///< kReplay
+  enum class Kind : std::uint8_t { kCommand, kUndo, kRedo, kReplay, kTask, kScript } kind = Kind::kCommand;
+  core::Command command{};
+  std::shared_ptr<const session::Session> session{};  ///< kReplay
+  std::function<void(const void* model)> task{};       ///< kTask: reads the model (e.g. an export copy)
+  std::shared_ptr<const std::vector<core::Command>> script{};  ///< kScript
 };
 
 /// Model requirements (ShapeModel, SketchModel): `using Frame = ...;`
@@ -70,13 +72,26 @@ class SimRunner {
   /// UI thread: queues a Command. Its t is the simulated time the UI saw; the sim thread
   /// applies it at its own current time (≥ that) and records it with that time, so the
   /// recorded stream replays exactly.
-  void push(core::Command command) { push(Request{Request::Kind::kCommand, std::move(command), nullptr}); }
+  void push(core::Command command) { push(Request{.kind = Request::Kind::kCommand, .command = std::move(command)}); }
   /// UI thread: queues undo / redo of the last action (in order with the Commands).
-  void push_undo() { push(Request{Request::Kind::kUndo, {}, nullptr}); }
-  void push_redo() { push(Request{Request::Kind::kRedo, {}, nullptr}); }
+  void push_undo() { push(Request{.kind = Request::Kind::kUndo}); }
+  void push_redo() { push(Request{.kind = Request::Kind::kRedo}); }
   /// UI thread: queues a session to replay into the History (restore after a crash).
   void push_replay(session::Session s) {
-    push(Request{Request::Kind::kReplay, {}, std::make_shared<const session::Session>(std::move(s))});
+    push(Request{.kind = Request::Kind::kReplay, .session = std::make_shared<const session::Session>(std::move(s))});
+  }
+  /// UI thread: plays `commands` (times from 0, non-decreasing) as a script: each is applied
+  /// once the model's simulated time reaches its t (relative to the time it was queued),
+  /// recorded like the user's own, so it can be undone. Replaces a script still playing.
+  void push_script(std::vector<core::Command> commands) {
+    auto shared = std::make_shared<const std::vector<core::Command>>(std::move(commands));
+    push(Request{.kind = Request::Kind::kScript, .script = std::move(shared)});
+  }
+  /// UI thread: runs `task` on the sim thread between two ticks, with the model (read only),
+  /// in order with the Commands. Keep it short (copy what you need, work elsewhere).
+  void push_task(std::function<void(const Model&)> task) {
+    push(Request{.kind = Request::Kind::kTask,
+                 .task = [t = std::move(task)](const void* m) { t(*static_cast<const Model*>(m)); }});
   }
   void push(Request request) {
     {
@@ -138,6 +153,9 @@ class SimRunner {
     float rate = 0.0f;
     std::string refusal;
     std::vector<Request> batch;
+    std::shared_ptr<const std::vector<core::Command>> script;
+    std::size_t script_next = 0;
+    double script_t0 = 0.0;
     std::uint64_t published_revision = model->revision();
     auto session_t0 = next;
     while (!stop_.load()) {
@@ -168,9 +186,25 @@ class SimRunner {
             if (const std::size_t refused = model->replay(*r.session); refused > 0)
               refusal = "restore: " + std::to_string(refused) + " Commands refused";
             break;
+          case Request::Kind::kTask:
+            r.task(static_cast<const void*>(model));
+            break;
+          case Request::Kind::kScript:
+            script = r.script;
+            script_next = 0;
+            script_t0 = model->time();
+            break;
         }
       }
       batch.clear();
+      // The script's Commands that are due by now, at their own times.
+      while (script && script_next < script->size() && (*script)[script_next].t + script_t0 <= model->time() + 1e-9) {
+        core::Command c = (*script)[script_next++];
+        c.t = model->time();
+        if (core::Status st = model->apply(c); !st)
+          refusal = "script: " + std::string(core::to_string(c.kind)) + ": " + st.error().message;
+      }
+      if (script && script_next >= script->size()) script.reset();
       const bool paused = clock_paused_.load();
       if (active_.load() && !paused) {
         model->tick();

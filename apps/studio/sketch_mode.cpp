@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <numbers>
 
+#include "export.hpp"
+#include "io/point_export.hpp"
 #include "io/preset_json.hpp"
 
 namespace flowsculpt::studio {
@@ -181,9 +183,9 @@ void SketchMode::handle(const FrameInput& in) {
       if (e.code == GLFW_MOUSE_BUTTON_LEFT) {
         if (e.press) {
           brushing_ = true;
-          send({.kind = CommandKind::kBrushBegin, .position = tip_, .direction = dir_});
+          send(brush(CommandKind::kBrushBegin));
         } else if (brushing_) {
-          send({.kind = CommandKind::kBrushExtend, .position = tip_, .direction = dir_});
+          send(brush(CommandKind::kBrushExtend));
           send({.kind = CommandKind::kBrushEnd});
           brushing_ = false;
         }
@@ -199,7 +201,7 @@ void SketchMode::handle(const FrameInput& in) {
       if (panning_) camera_.pan_pixels(dx, dy, in.fb_h);
       drag_x_ = e.x, drag_y_ = e.y;
       if (orbiting_ || panning_) pointer_ray(e.x, e.y, in.fb_w, in.fb_h, dir_, tip_);
-      if (brushing_) send({.kind = CommandKind::kBrushExtend, .position = tip_, .direction = dir_});
+      if (brushing_) send(brush(CommandKind::kBrushExtend));
     } else if (e.type == T::kScroll && !e.over_ui) {
       if (e.mods & GLFW_MOD_CONTROL) depth_ -= float(e.scroll) * 0.05f;  // away from the viewer
       else camera_.zoom_wheel(float(e.scroll));
@@ -232,8 +234,12 @@ void SketchMode::draw(int fb_w, int fb_h) {
   (void)renderer_.draw(view, camera_, style_, fb_w, fb_h);  // a failure shows the background
   std::vector<render::ToolSphere> spheres;
   const sketch3d::ToolState& t = f.tools;
-  if (t.hand) spheres.push_back({t.hand_at, t.hand_radius, render::ToolSphere::kHandColor});
-  if (t.eraser) spheres.push_back({t.eraser_at, t.eraser_radius, render::ToolSphere::kEraserColor});
+  using Look = render::ToolSphere::Look;
+  if (t.hand && hand_look_ != kHidden)
+    spheres.push_back({t.hand_at, t.hand_radius, render::ToolSphere::kHandColor, hand_look_ == kSolid ? Look::kSolid : Look::kOutline});
+  if (t.eraser && eraser_look_ != kHidden)
+    spheres.push_back({t.eraser_at, t.eraser_radius, render::ToolSphere::kEraserColor,
+                       eraser_look_ == kSolid ? Look::kSolid : Look::kOutline});
   // The 3D cursor at the brush tip, in the brush colour; brighter while emitting.
   core::Rgba8 c = f.settings.brush.color;
   c.a = brushing_ ? 230 : 120;
@@ -265,6 +271,20 @@ void SketchMode::toolbar() {
   ImGui::TextDisabled("E: eraser  H: hand  right-drag: orbit  middle-drag: pan  wheel: zoom  ctrl+wheel: depth");
 }
 
+void SketchMode::send_color() {
+  static const char* kChannels[] = {"brush_color_r", "brush_color_g", "brush_color_b"};
+  for (int k = 0; k < 3; ++k) send({.kind = CommandKind::kSetParam, .value = ui_color_[k], .name = kChannels[k]});
+}
+
+void SketchMode::preset_buttons() {
+  int n = 0;
+  for (const std::string& name : preset_names_) {
+    if (n++ % 3) ImGui::SameLine();
+    if (ImGui::Button(name.c_str())) send({.kind = CommandKind::kPreset, .name = name});
+    tip("Load this preset's brush, fluid and tool settings.");
+  }
+}
+
 void SketchMode::panel() {
   const SketchFrame& f = runner_.front().frame;
   if (!ImGui::IsAnyItemActive()) {
@@ -273,24 +293,24 @@ void SketchMode::panel() {
     ui_color_[0] = c.r / 255.0f, ui_color_[1] = c.g / 255.0f, ui_color_[2] = c.b / 255.0f;
   }
   ImGui::TextUnformatted("Presets");
-  int n = 0;
-  for (const std::string& name : preset_names_) {
-    if (n++ % 3) ImGui::SameLine();
-    if (ImGui::Button(name.c_str())) send({.kind = CommandKind::kPreset, .name = name});
-    tip("Load this preset's brush, fluid and tool settings.");
-  }
-  if (ImGui::ColorEdit3("brush colour", ui_color_)) {
-    static const char* kChannels[] = {"brush_color_r", "brush_color_g", "brush_color_b"};
-    for (int k = 0; k < 3; ++k) send({.kind = CommandKind::kSetParam, .value = ui_color_[k], .name = kChannels[k]});
-  }
+  preset_buttons();
+  if (ImGui::ColorEdit3("brush colour", ui_color_)) send_color();
   tip("The colour new strokes are painted in.");
-  std::string_view section;
+  for (std::string_view section : {"brush", "fluid", "tools"}) {
+    ImGui::Separator();
+    ImGui::TextUnformatted(std::string(section).c_str());
+    param_sliders(section);
+  }
+  tool_looks();
+  if (!runner_.front().info.last_refusal.empty())
+    ImGui::TextWrapped("last refused: %s", runner_.front().info.last_refusal.c_str());
+  const std::string failure = runner_.failure();
+  if (!failure.empty()) ImGui::TextWrapped("engine: %s", failure.c_str());
+}
+
+void SketchMode::param_sliders(std::string_view section) {
   for (const sketch3d::FloatParam& p : sketch3d::float_params()) {
-    if (p.section != section) {
-      section = p.section;
-      ImGui::Separator();
-      ImGui::TextUnformatted(std::string(section).c_str());
-    }
+    if (p.section != section) continue;
     const std::string name = std::string(p.section) + "_" + std::string(p.key);
     float& v = p.ref(ui_settings_);
     // Long ranges (diffusion time to an hour) are easier on a logarithmic slider.
@@ -300,10 +320,96 @@ void SketchMode::panel() {
       send({.kind = CommandKind::kSetParam, .value = v, .name = name});
     tip(describe(name));
   }
-  if (!runner_.front().info.last_refusal.empty())
-    ImGui::TextWrapped("last refused: %s", runner_.front().info.last_refusal.c_str());
-  const std::string failure = runner_.failure();
-  if (!failure.empty()) ImGui::TextWrapped("engine: %s", failure.c_str());
+}
+
+void SketchMode::tool_looks() {
+  static const char* kLooks[] = {"outline", "solid", "hidden"};
+  ImGui::Combo("hand sphere", &hand_look_, kLooks, 3);
+  tip("How the hand's reach is shown: a see-through outline, a solid ball, or not at all.");
+  ImGui::Combo("eraser sphere", &eraser_look_, kLooks, 3);
+  tip("How the eraser (red) is shown: a see-through outline, a solid ball, or not at all.");
+}
+
+Command SketchMode::brush(CommandKind kind) const {
+  return {.kind = kind, .position = tip_, .direction = dir_, .joystick = joystick_, .pressure = pressure_};
+}
+
+void SketchMode::toggle_eraser() {
+  eraser_toggled_ = !eraser_toggled_;
+  erasing_ = eraser_toggled_;
+  send({.kind = CommandKind::kErase, .on = erasing_, .position = tip_});
+}
+
+void SketchMode::gamepad(const input::GamepadActions& a, const FrameInput& in, double dt, double& px, double& py) {
+  runner_.acquire();
+  joystick_ = a.joystick;
+  if (a.drawing || a.draw_end) pressure_ = a.pressure;
+  // The right stick moves the pointer (1.5 screen heights a second at full tilt); the bumpers
+  // would be the Flystick's 6DOF, which a gamepad does not have.
+  const double speed = 1.5 * in.fb_h * dt;
+  if (a.look.x != 0.0f || a.look.y != 0.0f) {
+    px = std::clamp(px + a.look.x * speed, 0.0, double(in.fb_w - 1));
+    py = std::clamp(py - a.look.y * speed, 0.0, double(in.fb_h - 1));
+  }
+  if (a.depth_step != 0) depth_ -= float(a.depth_step) * 0.05f;
+  pointer_ray(px, py, in.fb_w, in.fb_h, dir_, tip_);
+  if (a.draw_begin && !brushing_) {
+    brushing_ = true;
+    send(brush(CommandKind::kBrushBegin));
+  } else if (a.drawing && brushing_) {
+    send(brush(CommandKind::kBrushExtend));
+  }
+  if (a.draw_end && brushing_) {
+    send(brush(CommandKind::kBrushExtend));
+    send({.kind = CommandKind::kBrushEnd});
+    brushing_ = false;
+    pressure_ = 0.0f;
+  }
+  if (a.hand_begin || (a.hand && !a.hand_begin)) {
+    hand_ = true;
+    send({.kind = CommandKind::kHand, .on = true, .position = tip_});
+  }
+  if (a.hand_end) {
+    hand_ = false;
+    send({.kind = CommandKind::kHand, .on = false, .position = tip_});
+  }
+  if (a.freeze) send({.kind = CommandKind::kFreeze, .on = !runner_.front().frame.frozen});
+  if (a.eraser) toggle_eraser();
+  else if (erasing_ && (a.look.x != 0.0f || a.look.y != 0.0f)) send({.kind = CommandKind::kErase, .on = true, .position = tip_});
+  if (a.pause) toggle_pause();
+}
+
+void SketchMode::export_points(bool ply, Exporter& exporter) {
+  Exporter* ex = &exporter;
+  runner_.push_task([ply, ex](const SketchModel& m) {
+    auto copy = std::make_shared<const sketch3d::Particles>(m.sketch().engine().particles());
+    ex->run(ply ? "PLY" : "OBJ", [copy, ply]() -> core::Result<std::string> {
+      auto path = io::save_new(io::xdg_user_dir("DOCUMENTS", "Documents") / "flowsculpt", ply ? "ply" : "obj",
+                               [&](const std::string& p) { return ply ? io::export_ply(p, *copy) : io::export_obj(p, *copy); });
+      if (!path) return path.error();
+      return path.value().string() + " (" + std::to_string(io::count_active(*copy)) + " particles)";
+    });
+  });
+}
+
+std::vector<PieItem> SketchMode::pie_items() {
+  std::vector<PieItem> items;
+  items.push_back({"Brush...", "Brush size, colour, density, spray speed and viscosity.", {}, [this] {
+                     if (ImGui::ColorEdit3("brush colour", ui_color_)) send_color();
+                     tip("The colour new strokes are painted in.");
+                     param_sliders("brush");
+                   }});
+  items.push_back({"Fluid...", "How the paint swirls and settles.", {}, [this] { param_sliders("fluid"); }});
+  items.push_back({"Tools...", "Hand, blowing and eraser: size, strength, how they show.", {}, [this] {
+                     param_sliders("tools");
+                     tool_looks();
+                   }});
+  items.push_back({"Presets...", "Water, honey, smoke, ink, marbling: a whole look at once.", {}, [this] { preset_buttons(); }});
+  items.push_back({"Pause", "Stop the motion; you can still draw and erase.", [this] { toggle_pause(); }, {}});
+  items.push_back({"Freeze", "Stop everything drawn so far; hand and blowing wake it.",
+                   [this] { send({.kind = CommandKind::kFreeze, .on = !runner_.front().frame.frozen}); }, {}});
+  items.push_back({"Eraser", "Erase what the red sphere touches (again: stop erasing).", [this] { toggle_eraser(); }, {}});
+  return items;
 }
 
 std::string SketchMode::hud() const {

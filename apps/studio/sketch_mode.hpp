@@ -7,6 +7,8 @@
 
 #include "core/command.hpp"
 #include "input.hpp"
+#include "input/gamepad.hpp"
+#include "pie_menu.hpp"
 #include "io/sketch_scene.hpp"
 #include "render/billboard_renderer.hpp"
 #include "render/orbit_camera.hpp"
@@ -47,6 +49,7 @@ class SketchModel {
   std::size_t replay(const session::Session& s);
   session::Session session() const { return history_.session(scene_path_); }
   void publish(SketchFrame& f) const;
+  const sketch3d::Sketch& sketch() const { return sketch_; }
 
  private:
   void refresh_frozen();  // from the live stream's last freeze Command
@@ -77,11 +80,22 @@ class SketchMode {
   void toolbar();
   void panel();
   std::string hud() const;
+  /// The gamepad in the Flystick's roles (input::GamepadMapper); (px, py) is the pointer
+  /// [framebuffer px], which the right stick moves.
+  void gamepad(const input::GamepadActions& a, const FrameInput& in, double dt, double& px, double& py);
+  /// The slices of the pie menu in this mode.
+  std::vector<PieItem> pie_items();
+  void toggle_eraser();
   void undo() { runner_.push_undo(); }
   void redo() { runner_.push_redo(); }
   bool can_undo() const { return runner_.front().info.can_undo; }
   bool can_redo() const { return runner_.front().info.can_redo; }
   void restore(session::Session s) { runner_.push_replay(std::move(s)); }
+  /// Plays a Command stream from now at its own times (a scene's stream, a script).
+  void play(std::vector<core::Command> commands) { runner_.push_script(std::move(commands)); }
+  /// Copies the particles on the sim thread, then writes them as OBJ (or binary PLY) to a new
+  /// file in the XDG Documents folder on the exporter's thread.
+  void export_points(bool ply, class Exporter& exporter);
   auto latest_session() const { return runner_.latest_session(); }
   /// The scene path its sessions name (the file, or kDefaultSketchScene).
   std::string scene_path() const { return file_.path.empty() ? kDefaultSketchScene : file_.path; }
@@ -91,6 +105,12 @@ class SketchMode {
 
  private:
   void send(core::Command c);
+  /// A brush Command at the tip with the current modulation sources (joystick, pressure).
+  core::Command brush(core::CommandKind kind) const;
+  void param_sliders(std::string_view section);
+  void tool_looks();
+  void preset_buttons();
+  void send_color();
   /// The view ray through pixel (px, py) and where it meets the brush's depth plane.
   void pointer_ray(double px, double py, int fb_w, int fb_h, core::Vec3& dir, core::Vec3& tip) const;
 
@@ -104,6 +124,11 @@ class SketchMode {
   float depth_ = 0.0f;  ///< brush plane offset from the target's depth along the view [m]
   core::Vec3 tip_{}, dir_{0, 0, -1};
   bool brushing_ = false, orbiting_ = false, panning_ = false, erasing_ = false, hand_ = false;
+  bool eraser_toggled_ = false;  ///< the eraser stays on without E held (pie menu, gamepad B)
+  core::Vec2 joystick_{};        ///< the modulation sources sent with brush Commands
+  float pressure_ = 0.0f;
+  static constexpr int kOutline = 0, kSolid = 1, kHidden = 2;
+  int hand_look_ = kOutline, eraser_look_ = kOutline;
   double drag_x_ = 0, drag_y_ = 0;
   core::Vec3 last_sent_{};
   sketch3d::Preset ui_settings_;

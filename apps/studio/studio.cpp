@@ -10,6 +10,7 @@
 #include <imgui_impl_opengl3.h>
 
 #include <algorithm>
+#include <csignal>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -20,11 +21,15 @@
 #include <thread>
 #include <vector>
 
+#include "export.hpp"
 #include "input.hpp"
+#include "input/gamepad.hpp"
 #include "io/atomic_file.hpp"
 #include "io/png.hpp"
 #include "io/scene_json.hpp"
 #include "io/sketch_scene.hpp"
+#include "pie_menu.hpp"
+#include "session/command_stream.hpp"
 #include "session/history.hpp"
 #include "shape_mode.hpp"
 #include "sketch_mode.hpp"
@@ -40,6 +45,11 @@ std::string sketch_session_path(const std::string& path) {
 }
 
 namespace {
+
+// SIGTERM / SIGINT (logout, Ctrl+C in the terminal, a test): leave the loop as if the window
+// closed, so the session, screenshot and autosave are written and nothing is lost.
+volatile std::sig_atomic_t g_quit_signal = 0;
+extern "C" void on_quit_signal(int) { g_quit_signal = 1; }
 
 int fail(const std::string& message) {
   std::fprintf(stderr, "flowsculpt-studio: %s\n", message.c_str());
@@ -117,6 +127,12 @@ int run(const Options& options) {
     if (!crashed) std::fprintf(stderr, "flowsculpt-studio: autosave not restored: %s\n", crashed.error().message.c_str());
     else pending = std::move(crashed).value();
   }
+  if (!o.open_session.empty()) {
+    auto opened = session::load_session(o.open_session);
+    if (!opened) return fail(opened.error().message);
+    pending = std::move(opened).value();
+    o.restore = true;  // replayed at once, no question
+  }
   if (pending && o.scene.empty()) {
     // The session runs on its own scene: open that one (when no --scene says otherwise).
     if (pending->scene_path == kDefaultSketchScene) o.mode = "sketch";
@@ -140,6 +156,16 @@ int run(const Options& options) {
   }
   auto shape_file = io::load_scene(shape_path);
   if (!shape_file) return fail(shape_file.error().message);
+  // A stream to play from the start: --play, else the sketch scene's own.
+  std::string play_path = o.play;
+  if (play_path.empty() && !sketch_file.commands.empty())
+    play_path = (fs::path(sketch_file.path).parent_path() / sketch_file.commands).string();
+  std::vector<core::Command> script;
+  if (!play_path.empty()) {
+    auto stream = session::load_command_stream(play_path);
+    if (!stream) return fail(stream.error().message);
+    script = std::move(stream).value();
+  }
   std::vector<std::string> preset_dirs;
   if (!sketch_file.path.empty())
     preset_dirs.push_back((fs::path(sketch_file.path).parent_path().parent_path() / "presets").string());
@@ -170,7 +196,10 @@ int run(const Options& options) {
   ImGui_ImplGlfw_InitForOpenGL(window, true);
   ImGui_ImplOpenGL3_Init("#version 330 core");
 
+  std::signal(SIGTERM, on_quit_signal);
+  std::signal(SIGINT, on_quit_signal);
   int code = 0;
+  Exporter exporter;  // outlives the modes: their export tasks hand it work
   {
     ShapeMode shape(std::move(shape_file).value(), shape_path);
     SketchMode sketch(std::move(sketch_file), preset_dirs);
@@ -194,6 +223,7 @@ int run(const Options& options) {
       pending.reset();
     };
     if (pending && o.restore) restore_pending();
+    if (!script.empty()) sketch_mode ? sketch.play(std::move(script)) : shape.play(std::move(script));
     bool prompt = pending.has_value();
     shape.set_active(!sketch_mode);
     sketch.set_active(sketch_mode);
@@ -202,6 +232,42 @@ int run(const Options& options) {
       std::fprintf(stderr, "flowsculpt-studio: no autosave: %s\n", st.error().message.c_str());
       autosave = false;
     }
+
+    // Pie menu, gamepad, exports.
+    PieMenu pie;
+    input::GamepadMapper pad;
+    bool pad_present = false;
+    std::string pad_name;
+    double pad_x = o.width * 0.5, pad_y = o.height * 0.5;  // the pointer the right stick moves
+    double last_mouse_x = -1, last_mouse_y = -1;
+    bool show_export = false, want_screenshot = false, want_clip = false;
+    io::ClipRecorder clip(o.clip_seconds, 30.0, std::size_t(384) << 20, 960);
+    double last_frame_wall = wall();
+    auto export_panel = [&] {
+      if (ImGui::Button("Screenshot (F12)")) want_screenshot = true;
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("Save the picture, without the menus, to Pictures/flowsculpt.");
+      ImGui::BeginDisabled(clip.seconds() <= 0);
+      char label[64];
+      std::snprintf(label, sizeof label, "MP4 of the last %.0f s", clip.seconds());
+      if (ImGui::Button(label)) want_clip = true;
+      if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+        ImGui::SetTooltip("Save what the window showed in the last seconds as a video, to Videos/flowsculpt (Shift+F12).");
+      ImGui::EndDisabled();
+      if (sketch_mode) {
+        if (ImGui::Button("Points as OBJ")) sketch.export_points(false, exporter);
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("The sketch as a point cloud for Blender & co., to Documents/flowsculpt.");
+        ImGui::SameLine();
+        if (ImGui::Button("Points as PLY")) sketch.export_points(true, exporter);
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("The same as binary PLY: smaller, keeps alpha and age.");
+      }
+      const std::string st = exporter.status();
+      if (!st.empty()) ImGui::TextWrapped("%s", st.c_str());
+    };
+    auto pie_items = [&] {
+      std::vector<PieItem> items = sketch_mode ? sketch.pie_items() : shape.pie_items();
+      items.push_back({"Export...", "Screenshot, video of the last seconds, 3D points.", {}, export_panel});
+      return items;
+    };
 
     auto fps_t0 = Clock::now();
     std::vector<double> work_ms;  // --frame-stats
@@ -223,19 +289,91 @@ int run(const Options& options) {
       // App-wide keys: Tab switches the mode, P pauses, Escape quits, Ctrl+Z undoes, Ctrl+Shift+Z
       // and Ctrl+Y redo. While the restore prompt is up the scene gets no input.
       bool switch_mode = false, pause = false, undo = false, redo = false;
+      const bool pie_was_open = pie.is_open();
+      const float ui_x = float(in.x / events.scale_x), ui_y = float(in.y / events.scale_y);
       for (const InputEvent& e : in.events)
         if (e.type == InputEvent::Type::kKey && e.press && !in.keyboard_taken && !prompt) {
           const bool ctrl = e.mods & GLFW_MOD_CONTROL, shift = e.mods & GLFW_MOD_SHIFT;
+          if (e.code == GLFW_KEY_M && !ctrl) {
+            if (pie.is_open()) pie.close();
+            else pie.open(ui_x, ui_y, pie_items());
+            continue;
+          }
+          if (e.code == GLFW_KEY_ESCAPE && pie.is_open()) {
+            pie.close();
+            continue;
+          }
           if (e.code == GLFW_KEY_TAB) switch_mode = true;
           if (e.code == GLFW_KEY_P && !ctrl) pause = true;
+          if (e.code == GLFW_KEY_F12 && !shift) want_screenshot = true;
+          if (e.code == GLFW_KEY_F12 && shift) want_clip = true;
           if (e.code == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(window, GLFW_TRUE);
           if (ctrl && e.code == GLFW_KEY_Z) (shift ? redo : undo) = true;
           if (ctrl && e.code == GLFW_KEY_Y) redo = true;
         }
-      if (!prompt) {
-        if (sketch_mode) sketch.handle(in);
-        else shape.handle(in);
+      // The gamepad (seed 001 §4.1's Flystick roles): the first controller GLFW maps.
+      input::GamepadActions pa;
+      {
+        int id = -1;
+        for (int j = GLFW_JOYSTICK_1; j <= GLFW_JOYSTICK_LAST && id < 0; ++j)
+          if (glfwJoystickIsGamepad(j)) id = j;
+        GLFWgamepadstate gs;
+        if (id >= 0 && glfwGetGamepadState(id, &gs)) {
+          input::GamepadState st;
+          for (int b = 0; b < 15; ++b) st.buttons[std::size_t(b)] = gs.buttons[b] == GLFW_PRESS;
+          for (int a = 0; a < 6; ++a) st.axes[std::size_t(a)] = gs.axes[a];
+          pa = pad.update(st);
+          if (!pad_present) pad_name = glfwGetGamepadName(id) ? glfwGetGamepadName(id) : "gamepad";
+          pad_present = true;
+        } else if (pad_present) {
+          pa = pad.release();  // unplugged: a held trigger ends its stroke
+          pad_present = false;
+        }
       }
+      const double now_wall = wall(), dt = std::min(0.1, now_wall - last_frame_wall);
+      last_frame_wall = now_wall;
+      if (in.x != last_mouse_x || in.y != last_mouse_y) pad_x = in.x, pad_y = in.y;  // the mouse leads
+      last_mouse_x = in.x, last_mouse_y = in.y;
+      if (!prompt && pa.menu) {
+        if (pie.is_open()) pie.close();
+        else pie.open(float(pad_x / events.scale_x), float(pad_y / events.scale_y), pie_items());
+      }
+      if (pie.is_open()) {
+        pie.aim(pa.joystick.x, pa.joystick.y);
+        if (pa.pause) pie.pick();  // A chooses while the menu is open
+        pa.pause = false;
+      }
+      if (!prompt && !pie_was_open && !pie.is_open()) {
+        if (sketch_mode) {
+          sketch.handle(in);
+          sketch.gamepad(pa, in, dt, pad_x, pad_y);
+        } else {
+          shape.handle(in);
+          // The gamepad in Shape mode: the right stick moves the fingertip, the right trigger
+          // draws (the left button), the left trigger is the left hand's clench (Space).
+          FrameInput g;
+          g.fb_w = in.fb_w, g.fb_h = in.fb_h;
+          auto ev = [&](InputEvent::Type type, int code, bool press) {
+            InputEvent e;
+            e.type = type, e.code = code, e.press = press, e.x = pad_x, e.y = pad_y;
+            g.events.push_back(e);
+          };
+          if (pa.look.x != 0.0f || pa.look.y != 0.0f) {
+            const double speed = 1.5 * in.fb_h * dt;
+            pad_x = std::clamp(pad_x + pa.look.x * speed, 0.0, double(in.fb_w - 1));
+            pad_y = std::clamp(pad_y - pa.look.y * speed, 0.0, double(in.fb_h - 1));
+            ev(InputEvent::Type::kMove, 0, false);
+          }
+          if (pa.draw_begin) ev(InputEvent::Type::kButton, GLFW_MOUSE_BUTTON_LEFT, true);
+          if (pa.draw_end) ev(InputEvent::Type::kButton, GLFW_MOUSE_BUTTON_LEFT, false);
+          if (pa.hand_begin) ev(InputEvent::Type::kKey, GLFW_KEY_SPACE, true);
+          if (pa.hand_end) ev(InputEvent::Type::kKey, GLFW_KEY_SPACE, false);
+          g.x = pad_x, g.y = pad_y;
+          if (!g.events.empty()) shape.handle(g);
+          if (pa.pause) pause = true;
+        }
+      }
+      if (pa.undo) undo = true;
       if (pause) sketch_mode ? sketch.toggle_pause() : shape.toggle_pause();
       // Undo/redo go through the mode's queue, in order with its Commands.
       if (undo) sketch_mode ? sketch.undo() : shape.undo();
@@ -266,9 +404,17 @@ int run(const Options& options) {
         ImGui::SetTooltip("Redo the last undone action (Ctrl+Shift+Z or Ctrl+Y).");
       ImGui::EndDisabled();
       ImGui::SameLine();
+      if (ImGui::Button("Export")) show_export = !show_export;
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("Screenshot, video of the last seconds, 3D points. M opens the pie menu.");
+      ImGui::SameLine();
       if (sketch_mode) sketch.toolbar();
       else shape.toolbar();
-      ImGui::Text("%s | UI %.0f fps", sketch_mode ? sketch.hud().c_str() : shape.hud().c_str(), fps);
+      ImGui::Text("%s | UI %.0f fps | gamepad: %s", sketch_mode ? sketch.hud().c_str() : shape.hud().c_str(), fps,
+                  pad_present ? pad_name.c_str() : "none");
+      if (const std::string st = exporter.status(); !st.empty()) {
+        ImGui::SameLine();
+        ImGui::TextDisabled("| %s", st.c_str());
+      }
       const float bar_h = ImGui::GetWindowHeight();
       ImGui::End();
       ImGui::SetNextWindowPos(ImVec2(ui_w - panel_w, bar_h));
@@ -279,6 +425,13 @@ int run(const Options& options) {
       if (sketch_mode) sketch.panel();
       else shape.panel();
       ImGui::End();
+      if (show_export) {
+        ImGui::SetNextWindowPos(ImVec2(ui_w * 0.5f, bar_h + 10.0f), ImGuiCond_Appearing, ImVec2(0.5f, 0.0f));
+        if (ImGui::Begin("Export", &show_export, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings))
+          export_panel();
+        ImGui::End();
+      }
+      pie.draw();
       if (prompt) {
         const char* title = "Restore the session from the last run?";
         if (!ImGui::IsPopupOpen(title)) ImGui::OpenPopup(title);
@@ -312,6 +465,31 @@ int run(const Options& options) {
       if (sketch_mode) sketch.draw(fb_w, fb_h);
       else shape.draw(fb_w, fb_h);
       glBindFramebuffer(GL_FRAMEBUFFER, 0);
+      if (want_clip) {
+        want_clip = false;
+        auto frames = clip.frames();
+        const double clip_fps = clip.fps();
+        exporter.run("MP4", [frames = std::move(frames), clip_fps]() -> core::Result<std::string> {
+          auto path = io::save_new(io::xdg_user_dir("VIDEOS", "Videos") / "flowsculpt", "mp4",
+                                   [&](const std::string& p) { return io::write_clip(p, frames, clip_fps); });
+          if (!path) return path.error();
+          return path.value().string() + " (" + std::to_string(frames.size()) + " frames)";
+        });
+      }
+      // The picture without the menus: for the screenshot and the clip of the last seconds.
+      if (want_screenshot || clip.due(now_wall)) {
+        auto pixels = std::make_shared<const std::vector<std::uint8_t>>(read_back_buffer(fb_w, fb_h));
+        if (clip.due(now_wall)) clip.add(fb_w, fb_h, *pixels, now_wall);
+        if (want_screenshot) {
+          want_screenshot = false;
+          exporter.run("PNG", [pixels, fb_w, fb_h]() -> core::Result<std::string> {
+            auto path = io::save_new(io::xdg_user_dir("PICTURES", "Pictures") / "flowsculpt", "png",
+                                     [&](const std::string& p) { return io::write_png(p, fb_w, fb_h, *pixels); });
+            if (!path) return path.error();
+            return path.value().string();
+          });
+        }
+      }
       glViewport(0, 0, fb_w, fb_h);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 
@@ -320,7 +498,7 @@ int run(const Options& options) {
         if (auto st = io::write_file_atomic(o.ready_file, std::span<const char>{}); !st)
           std::fprintf(stderr, "flowsculpt-studio: --ready-file: %s\n", st.error().message.c_str());
       }
-      quit = glfwWindowShouldClose(window) || (o.frames > 0 && frame >= o.frames);
+      quit = glfwWindowShouldClose(window) || g_quit_signal || (o.frames > 0 && frame >= o.frames);
       if (quit && !o.screenshot.empty())
         if (auto st = io::write_png(o.screenshot, fb_w, fb_h, read_back_buffer(fb_w, fb_h)); !st)
           code = fail(st.error().message);

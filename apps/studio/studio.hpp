@@ -20,6 +20,14 @@ struct Options {
   std::string ready_file;
   /// At exit, print the UI + render thread's work per frame (mean, median, p95, max).
   bool frame_stats = false;
+  /// A Command stream played into the first mode from the start, at its own times ("": a
+  /// sketch scene's own stream, if it names one).
+  std::string play;
+  /// A saved session (--save-session, autosave) to open: replayed into its mode, whose scene
+  /// is opened when --scene does not say otherwise.
+  std::string open_session;
+  /// Seconds of the window kept for "Export MP4 of the last seconds" (0: off).
+  double clip_seconds = 10.0;
 };
 
 /// Runs the studio until the window closes or Escape; returns the exit code.

@@ -1,2 +1,2 @@
-add_library(flowsculpt_input STATIC gesture_table.cpp)
+add_library(flowsculpt_input STATIC gesture_table.cpp gamepad.cpp)
 target_link_libraries(flowsculpt_input PUBLIC flowsculpt_core)

@@ -138,8 +138,8 @@ void main() {
 }
 )";
 
-// Shaded: alpha rises towards the silhouette (a translucent bubble with a visible outline);
-// unshaded: flat colour. Output is premultiplied.
+// Shaded 1: alpha rises towards the silhouette (a translucent bubble with a visible outline);
+// shaded 2: an opaque ball lit from the eye; unshaded: flat colour. Output is premultiplied.
 constexpr const char* kOverlayFs = R"(#version 330 core
 in vec3 v_world;
 in vec3 v_normal;
@@ -150,7 +150,11 @@ out vec4 o_color;
 void main() {
   vec3 c = u_color.rgb;
   float a = u_color.a;
-  if (u_shaded != 0) {
+  if (u_shaded == 2) {  // solid: opaque, lit from the eye
+    float facing = abs(dot(normalize(v_normal), normalize(u_eye - v_world)));
+    a = 0.92;
+    c *= 0.45 + 0.55 * facing;
+  } else if (u_shaded != 0) {
     float facing = abs(dot(normalize(v_normal), normalize(u_eye - v_world)));
     float rim = (1.0 - facing) * (1.0 - facing);
     a = clamp(a * (0.6 + 2.4 * rim), 0.0, 1.0);
@@ -526,6 +530,7 @@ void BillboardRenderer::draw_tools(std::span<const ToolSphere> spheres,
     const bool inside = core::length(eye - s.center) < s.radius;
     glCullFace(inside ? GL_FRONT : GL_BACK);
     glUniform4f(o_u_xform_, s.center.x, s.center.y, s.center.z, s.radius);
+    glUniform1i(o_u_shaded_, s.look == ToolSphere::Look::kSolid ? 2 : 1);
     set_color(s.color);
     glDrawElements(GL_TRIANGLES, sphere_index_count_, GL_UNSIGNED_INT, nullptr);
   }

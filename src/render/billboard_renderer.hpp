@@ -78,6 +78,9 @@ struct ToolSphere {
   core::Vec3 center{};             ///< [m]
   float radius = 0.1f;             ///< [m], > 0 (r_sphere of seed 001 eq. 2)
   core::Rgba8 color = kHandColor;  ///< sRGB, straight alpha: the alpha facing the camera
+  /// kOutline: a translucent bubble whose rim is stronger; kSolid: an opaque, lit ball (the
+  /// paper's "white solid sphere"). (Hidden is the caller not drawing it.)
+  enum class Look : std::uint8_t { kOutline, kSolid } look = Look::kOutline;
 };
 
 /// The blow cone overlay (seed 001 §4.5.2, the cone of eq. 3), drawn as a wireframe: base circle, a
