@@ -14,7 +14,11 @@ foreach(src ${FLOWSCULPT_TEST_SOURCES})
     FLOWSCULPT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     FLOWSCULPT_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data"
     FLOWSCULPT_CLI="$<TARGET_FILE:flowsculpt>"
-    FLOWSCULPT_STUDIO="$<TARGET_FILE:flowsculpt-studio>")
+    FLOWSCULPT_STUDIO="$<TARGET_FILE:flowsculpt-studio>"
+    FLOWSCULPT_STUDIO_ASAN="$<$<TARGET_EXISTS:flowsculpt-studio-asan>:$<TARGET_FILE:flowsculpt-studio-asan>>")
   add_dependencies(${name} flowsculpt flowsculpt-studio)
+  if(TARGET flowsculpt-studio-asan)
+    add_dependencies(${name} flowsculpt-studio-asan)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()

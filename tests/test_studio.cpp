@@ -13,14 +13,19 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "core/command.hpp"
 #include "io/png.hpp"
+#include "io/scene_json.hpp"
+#include "io/sketch_scene.hpp"
 #include "session/command_stream.hpp"
 #include "session/history.hpp"
+#include "sketch3d/sketch.hpp"
+#include "sph2d/shape.hpp"
 
 extern char** environ;
 
@@ -114,7 +119,7 @@ class Studio : public ::testing::Test {
   pid_t launch(std::vector<std::string> args) {
     if (!prompt_ && std::find(args.begin(), args.end(), "--restore") == args.end())
       args.emplace_back("--no-restore-prompt");
-    args.insert(args.begin(), FLOWSCULPT_STUDIO);
+    args.insert(args.begin(), binary_);
     const fs::path ready = dir_ / "ready";
     fs::remove(ready);
     for (const char* a : {"--size", "960x600", "--screenshot", "", "--save-session", "", "--ready-file", ""})
@@ -190,6 +195,7 @@ class Studio : public ::testing::Test {
 
   bool prompt_ = false;  ///< launch() lets the studio offer a crashed run's autosave
   std::vector<std::string> extra_env_;  ///< more NAME=value for the studio (before the test's own)
+  std::string binary_ = FLOWSCULPT_STUDIO;  ///< what launch() starts
   static inline int display_ = 99;
   static inline pid_t xvfb_ = -1;
   fs::path dir_;
@@ -412,6 +418,128 @@ TEST_F(Studio, ScreenshotsAndClipGoToTheXdgFoldersWithoutOverwriting) {
   std::getline(in, line);
   EXPECT_EQ(line.rfind("h264,960,600,", 0), 0u) << line;
   EXPECT_GE(std::stoi(line.substr(line.rfind(',') + 1)), 20) << "at least 2/3 s at 30 fps: " << line;
+}
+
+TEST_F(Studio, SavedSessionsReplayHeadlessToTheAppsStateHash) {
+  const std::string hashes = (dir_ / "hashes.txt").string();
+  const pid_t pid = launch({"--scene", scene_, "--state-hash-file", hashes});
+  std::vector<std::pair<int, int>> path;
+  for (int k = 0; k <= 6; ++k) path.push_back(px(0.2f + 0.05f * k, 0.3f));
+  drag(path);
+  xdo("keydown space");
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  xdo("keyup space");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  xdo("key Tab");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  drag({{200, 300}, {260, 320}, {320, 300}, {380, 280}});
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ASSERT_EQ(quit(pid), 0);
+  std::ifstream in(hashes);
+  std::string shape_name, sketch_name, shape_hex, sketch_hex;
+  in >> shape_name >> shape_hex >> sketch_name >> sketch_hex;
+  ASSERT_EQ(shape_name, "shape");
+  ASSERT_EQ(sketch_name, "sketch");
+
+  // Shape: the scene file and the saved session, nothing of the app.
+  const flowsculpt::session::Session shape_session = full_session("session.jsonl");
+  ASSERT_GE(shape_session.commands.size(), 5u);
+  auto scene = flowsculpt::io::load_scene(scene_);
+  ASSERT_TRUE(scene.ok());
+  flowsculpt::sph2d::ShapeEngine shape(scene.value().scene);
+  flowsculpt::session::History<flowsculpt::sph2d::ShapeEngine> shape_history(shape);
+  EXPECT_EQ(shape_history.replay(shape_session), 0u);
+  char hex[32];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(shape.state_hash()));
+  EXPECT_EQ(hex, shape_hex) << "Shape session replayed to t " << shape_session.time;
+
+  // Sketch: the default volume the studio opens without a sketch scene.
+  const flowsculpt::session::Session sketch_session = full_session("session.sketch.jsonl");
+  ASSERT_GE(sketch_session.commands.size(), 3u);
+  const flowsculpt::io::SketchSceneFile f;
+  flowsculpt::sketch3d::EngineParams params;
+  params.volume = f.volume, params.cell_size = f.cell_size, params.capacity = f.capacity;
+  auto sketch = flowsculpt::sketch3d::Sketch::create(params, {}, f.seed);
+  ASSERT_TRUE(sketch.ok());
+  flowsculpt::session::History<flowsculpt::sketch3d::Sketch> sketch_history(
+      sketch.value(), {.tick = double(sketch.value().step_seconds())});
+  EXPECT_EQ(sketch_history.replay(sketch_session), 0u);
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(sketch.value().state_hash()));
+  EXPECT_EQ(hex, sketch_hex) << "Sketch session replayed to t " << sketch_session.time;
+}
+
+/// LeakSanitizer's report blocks ("Direct leak of ..." up to the blank line) whose allocation
+/// stack names a function of ours: a frame "in NAME" that is not the allocator itself. Leaks of
+/// Mesa's llvmpipe (two 56-byte blocks from swrast_dri.so at context creation, found with gdb),
+/// whose frames have no symbols because the driver has no frame pointers, do not count.
+std::vector<std::string> own_leaks(const std::string& report) {
+  std::vector<std::string> out;
+  std::size_t at = 0;
+  while ((at = report.find(" leak of ", at)) != std::string::npos) {
+    const std::size_t start = report.rfind('\n', at) + 1, end = report.find("\n\n", at);
+    const std::string block = report.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    bool ours = false;
+    std::istringstream lines(block);
+    for (std::string line; std::getline(lines, line) && !ours;) {
+      // "    #3 0x55d0c0ffee00 in flowsculpt::studio::run(...) /work/main/apps/studio/studio.cpp:179"
+      const std::size_t hash = line.find_first_not_of(' ');
+      if (hash == std::string::npos || line[hash] != '#') continue;
+      const std::size_t in = line.find(" in ");
+      if (in == std::string::npos) continue;  // an address without a symbol
+      const std::string name = line.substr(in + 4);
+      ours = !(name.rfind("__interceptor_", 0) == 0 || name.rfind("operator new", 0) == 0 ||
+               name.rfind("malloc", 0) == 0 || name.rfind("calloc", 0) == 0 || name.rfind("realloc", 0) == 0);
+    }
+    if (ours) out.push_back(block);
+    at = end == std::string::npos ? report.size() : end;
+  }
+  return out;
+}
+
+// The "exit is clean (no leaks under ASan)": the studio's own code built with
+// AddressSanitizer + UBSan (flowsculpt-studio-asan) runs a session through both modes, the pie
+// menu and an export, and exits without a sanitizer error or a leak of its own.
+TEST_F(Studio, ExitIsCleanUnderAddressSanitizer) {
+  const std::string asan = FLOWSCULPT_STUDIO_ASAN;
+  if (asan.empty()) GTEST_SKIP() << "flowsculpt-studio-asan is not built (FLOWSCULPT_STUDIO_ASAN=OFF)";
+  binary_ = asan;
+  auto run = [&](bool control) {
+    const std::string log = (dir_ / (control ? "asan-control.txt" : "asan.txt")).string();
+    extra_env_ = {"ASAN_OPTIONS=detect_leaks=1:log_path=" + log, "LSAN_OPTIONS=exitcode=0",
+                  "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1", "HOME=" + (dir_ / "home").string()};
+    if (control) extra_env_.emplace_back("FLOWSCULPT_STUDIO_TEST_LEAK=1");
+    const pid_t pid = launch({"--scene", scene_, "--frames", control ? "30" : "100000"});
+    if (!control) {
+      drag({{200, 300}, {260, 320}, {320, 300}});
+      xdo("key m");
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      xdo("key m");
+      xdo("key F12");
+      xdo("key Tab");
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      drag({{200, 300}, {260, 320}, {320, 300}});
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      EXPECT_EQ(quit(pid), 0);
+    } else {
+      EXPECT_EQ(wait_exit(pid, 60), 0);
+    }
+    std::string report;
+    for (const auto& e : fs::directory_iterator(dir_))
+      if (e.path().filename().string().rfind(fs::path(log).filename().string(), 0) == 0) {
+        std::ifstream in(e.path());
+        report.append(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+      }
+    return report;
+  };
+  const std::string report = run(false);
+  EXPECT_EQ(report.find("ERROR: AddressSanitizer"), std::string::npos) << report;
+  EXPECT_EQ(report.find("runtime error"), std::string::npos) << report;
+  const auto leaks = own_leaks(report);
+  EXPECT_TRUE(leaks.empty()) << leaks.size() << " leaks of the studio's own:\n" << (leaks.empty() ? "" : leaks[0]);
+  // The control: a block the studio leaks on purpose is found and attributed to main().
+  const auto control = own_leaks(run(true));
+  ASSERT_EQ(control.size(), 1u) << "the leak test did not see the planted leak";
+  EXPECT_NE(control[0].find("main"), std::string::npos) << control[0];
 }
 
 /// Stroke begins recorded in `s` and the y of each [m].

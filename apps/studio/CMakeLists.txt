@@ -15,3 +15,18 @@ target_link_libraries(flowsculpt-studio PRIVATE flowsculpt_session flowsculpt_in
 target_compile_definitions(flowsculpt-studio PRIVATE FLOWSCULPT_VERSION="${PROJECT_VERSION}"
                            FLOWSCULPT_SCENES_DIR="${FLOWSCULPT_SCENES_DIR}"
                            FLOWSCULPT_PRESETS_DIR="${CMAKE_SOURCE_DIR}/presets")
+
+# The same studio built with AddressSanitizer + UBSan (its own code instrumented, the libraries
+# as they are): test_studio runs a scripted session in it and checks a clean, leak-free exit.
+option(FLOWSCULPT_STUDIO_ASAN "also build flowsculpt-studio-asan for the leak test" ON)
+if(FLOWSCULPT_STUDIO_ASAN AND NOT FLOWSCULPT_SANITIZE)
+  add_executable(flowsculpt-studio-asan main.cpp studio.cpp shape_mode.cpp sketch_mode.cpp pie_menu.cpp export.cpp)
+  get_target_property(_studio_includes flowsculpt-studio INCLUDE_DIRECTORIES)
+  get_target_property(_studio_libs flowsculpt-studio LINK_LIBRARIES)
+  get_target_property(_studio_defs flowsculpt-studio COMPILE_DEFINITIONS)
+  target_include_directories(flowsculpt-studio-asan PRIVATE ${_studio_includes})
+  target_link_libraries(flowsculpt-studio-asan PRIVATE ${_studio_libs})
+  target_compile_definitions(flowsculpt-studio-asan PRIVATE ${_studio_defs})
+  target_compile_options(flowsculpt-studio-asan PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer -O1 -g)
+  target_link_options(flowsculpt-studio-asan PRIVATE -fsanitize=address,undefined)
+endif()

@@ -2,9 +2,18 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <cstdlib>
 
 #include "studio.hpp"
+
+namespace {
+/// Allocates a block and keeps only a scrambled copy of its address, so no scan finds it.
+[[gnu::noinline]] void plant_leak() {
+  [[maybe_unused]] static volatile std::uintptr_t scrambled = 0;
+  scrambled = reinterpret_cast<std::uintptr_t>(new int[64]) ^ 0x5a5a5a5a5a5a5a5aULL;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   // OpenMP threads that spin while waiting starve the UI thread and the GL driver's threads
@@ -38,6 +47,8 @@ int main(int argc, char** argv) {
   app.add_option("--open-session", o.open_session, "open a saved session (replayed into its mode)");
   app.add_option("--clip-seconds", o.clip_seconds, "seconds kept for the MP4 export of the last seconds (0: off)")
       ->check(CLI::Range(0.0, 120.0));
+  app.add_option("--state-hash-file", o.state_hash_file,
+                 "at exit write the engines' state hashes here (to check a headless replay)");
   CLI11_PARSE(app, argc, argv);
   if (!size.empty() && std::sscanf(size.c_str(), "%dx%d", &o.width, &o.height) != 2) {
     std::fprintf(stderr, "flowsculpt-studio: --size: expected WxH, got \"%s\"\n", size.c_str());
@@ -47,5 +58,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "flowsculpt-studio: --size: must be 320x240 .. 8192x8192, got %s\n", size.c_str());
     return 1;
   }
+  // The leak test's positive control (tests/test_studio.cpp): a block nobody frees, so the
+  // test proves it would see a leak of the studio's own.
+  if (std::getenv("FLOWSCULPT_STUDIO_TEST_LEAK")) plant_leak();
   return flowsculpt::studio::run(o);
 }

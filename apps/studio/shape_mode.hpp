@@ -51,6 +51,7 @@ class ShapeModel {
   std::size_t replay(const session::Session& s) { return history_.replay(s); }
   session::Session session() const { return history_.session(scene_path_); }
   void publish(ShapeFrame& f) const;
+  std::uint64_t state_hash() const { return engine_.state_hash(); }
 
  private:
   sph2d::ShapeEngine engine_;
@@ -87,6 +88,8 @@ class ShapeMode {
   /// Stops the sim thread; then session() is the History's whole session.
   void stop() { runner_.stop(); }
   session::Session session() const;
+  /// After stop(): the engine's state hash (0 when it could not be built).
+  std::uint64_t state_hash() const { return runner_.model() ? runner_.model()->state_hash() : 0; }
 
  private:
   core::Vec2 to_world(double px, double py, int fb_w, int fb_h) const;

@@ -50,6 +50,7 @@ class SketchModel {
   session::Session session() const { return history_.session(scene_path_); }
   void publish(SketchFrame& f) const;
   const sketch3d::Sketch& sketch() const { return sketch_; }
+  std::uint64_t state_hash() const { return sketch_.state_hash(); }
 
  private:
   void refresh_frozen();  // from the live stream's last freeze Command
@@ -102,6 +103,8 @@ class SketchMode {
   void stop() { runner_.stop(); }
   /// After stop(): the History's whole session.
   session::Session session() const;
+  /// After stop(): the sketch's state hash (0 when it could not be built).
+  std::uint64_t state_hash() const { return runner_.model() ? runner_.model()->state_hash() : 0; }
 
  private:
   void send(core::Command c);

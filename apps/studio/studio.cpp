@@ -539,6 +539,14 @@ int run(const Options& options) {
       if (auto st = session::save_session(sketch_session_path(o.save_session), sketch.session()); !st)
         code = fail(st.error().message);
     }
+    if (!o.state_hash_file.empty()) {
+      char text[96];
+      const int n = std::snprintf(text, sizeof text, "shape %016llx\nsketch %016llx\n",
+                                  static_cast<unsigned long long>(shape.state_hash()),
+                                  static_cast<unsigned long long>(sketch.state_hash()));
+      if (auto st = io::write_file_atomic(o.state_hash_file, std::span<const char>(text, std::size_t(n))); !st)
+        code = fail(st.error().message);
+    }
     if (autosave) autosaver.finish();
   }  // the renderers release their GL objects while the context is current
   ImGui_ImplOpenGL3_Shutdown();

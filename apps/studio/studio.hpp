@@ -26,6 +26,9 @@ struct Options {
   /// A saved session (--save-session, autosave) to open: replayed into its mode, whose scene
   /// is opened when --scene does not say otherwise.
   std::string open_session;
+  /// At exit, write "shape HASH" and "sketch HASH" (the engines' state hashes, hex) to this
+  /// file: a script checks that the saved sessions replay headless to the same state.
+  std::string state_hash_file;
   /// Seconds of the window kept for "Export MP4 of the last seconds" (0: off).
   double clip_seconds = 10.0;
 };
