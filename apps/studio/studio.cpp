@@ -524,13 +524,19 @@ int run(const Options& options) {
       std::this_thread::sleep_until(frame_start + std::chrono::microseconds(16600));
     }
     if (o.frame_stats && work_ms.size() > 20) {
-      std::vector<double> w(work_ms.begin() + 10, work_ms.end());  // past the first frames
-      std::sort(w.begin(), w.end());
-      double sum = 0;
-      for (double v : w) sum += v;
-      std::printf("flowsculpt-studio: %zu UI frames, UI+render work per frame: mean %.2f ms, "
-                  "median %.2f ms, p95 %.2f ms, max %.2f ms\n",
-                  w.size(), sum / double(w.size()), w[w.size() / 2], w[w.size() * 95 / 100], w.back());
+      // Past the first frames (start-up), and the last 100 on their own: a scene that grows
+      // (a played stream) is measured at its final size there.
+      auto report = [&](const char* what, std::vector<double> w) {
+        std::sort(w.begin(), w.end());
+        double sum = 0;
+        for (double v : w) sum += v;
+        std::printf("flowsculpt-studio: %s: %zu UI frames, UI+render work per frame: mean %.2f ms, "
+                    "median %.2f ms, p95 %.2f ms, max %.2f ms\n",
+                    what, w.size(), sum / double(w.size()), w[w.size() / 2], w[w.size() * 95 / 100], w.back());
+      };
+      report("all", {work_ms.begin() + 10, work_ms.end()});
+      if (work_ms.size() > 120) report("last 100", {work_ms.end() - 100, work_ms.end()});
+      std::printf("flowsculpt-studio: at exit: %s\n", sketch_mode ? sketch.hud().c_str() : shape.hud().c_str());
     }
     shape.stop();
     sketch.stop();
