@@ -20,6 +20,7 @@
 
 #include "core/command.hpp"
 #include "io/png.hpp"
+#include "io/preset_json.hpp"
 #include "io/scene_json.hpp"
 #include "io/sketch_scene.hpp"
 #include "session/command_stream.hpp"
@@ -540,6 +541,32 @@ TEST_F(Studio, ExitIsCleanUnderAddressSanitizer) {
   const auto control = own_leaks(run(true));
   ASSERT_EQ(control.size(), 1u) << "the leak test did not see the planted leak";
   EXPECT_NE(control[0].find("main"), std::string::npos) << control[0];
+}
+
+// Positions of the Sketch panel's preset fields for the ImGui default font at 960x600.
+TEST_F(Studio, SavePresetWritesTheUsersPresetAndRefusesAShippedName) {
+  extra_env_ = {"XDG_DATA_HOME=" + (dir_ / "share").string()};
+  const pid_t pid = launch({"--scene", scene_, "--mode", "sketch"});
+  auto save_as = [&](const std::string& name) {
+    xdo("mousemove 700 151");
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    xdo("click --repeat 2 1");
+    xdo("key ctrl+a BackSpace");
+    xdo("type --delay 30 " + name);
+    xdo("mousemove 680 197");
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    xdo("click 1");
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  };
+  save_as("ink");     // shipped: refused
+  save_as("my-ink");  // the user's
+  ASSERT_EQ(quit(pid), 0);
+  const fs::path dir = dir_ / "share" / "flowsculpt" / "presets";
+  EXPECT_FALSE(fs::exists(dir / "ink.json")) << "a shipped name is not saved over";
+  ASSERT_TRUE(fs::exists(dir / "my-ink.json"));
+  auto preset = flowsculpt::io::load_preset((dir / "my-ink.json").string());
+  ASSERT_TRUE(preset.ok()) << preset.error().message;
+  EXPECT_EQ(preset.value().brush.density, flowsculpt::sketch3d::Preset{}.brush.density) << "the settings in use";
 }
 
 /// Stroke begins recorded in `s` and the y of each [m].

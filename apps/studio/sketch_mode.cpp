@@ -13,6 +13,7 @@
 #include "export.hpp"
 #include "io/point_export.hpp"
 #include "io/preset_json.hpp"
+#include "session/command_stream.hpp"
 
 namespace flowsculpt::studio {
 
@@ -147,11 +148,54 @@ SketchMode::SketchMode(io::SketchSceneFile file, std::vector<std::string> preset
   style_.diameter = v.diameter;
   style_.exposure = v.exposure;
   style_.compositing = v.paint ? render::Compositing::kPaint : render::Compositing::kAdditive;
+  if (!preset_dirs_.empty()) preset_names_ = list_presets(preset_dirs_.front());
+}
+
+std::vector<std::string> SketchMode::list_presets(const std::string& dir) {
+  std::vector<std::string> names;
   std::error_code ec;
-  if (!preset_dirs_.empty())
-    for (const auto& entry : fs::directory_iterator(preset_dirs_.front(), ec))
-      if (entry.path().extension() == ".json") preset_names_.push_back(entry.path().stem().string());
-  std::sort(preset_names_.begin(), preset_names_.end());
+  for (const auto& entry : fs::directory_iterator(dir, ec))
+    if (entry.path().extension() == ".json") names.push_back(entry.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+void SketchMode::set_user_preset_dir(std::string dir) {
+  user_preset_dir_ = std::move(dir);
+  user_preset_names_ = list_presets(user_preset_dir_);
+}
+
+void SketchMode::save_preset_ui() {
+  ImGui::SetNextItemWidth(140);
+  ImGui::InputText("name##preset", save_name_, sizeof save_name_);
+  tip("A name for the current brush, fluid and tool settings: small letters, digits, - and _.");
+  ImGui::SetNextItemWidth(220);
+  ImGui::InputText("description##preset", save_description_, sizeof save_description_);
+  tip("One line shown with the preset.");
+  ImGui::BeginDisabled(user_preset_dir_.empty());
+  if (ImGui::Button("Save preset")) {
+    const std::string name = save_name_;
+    const bool shipped = std::find(preset_names_.begin(), preset_names_.end(), name) != preset_names_.end();
+    sketch3d::Preset p = runner_.front().frame.settings;
+    p.description = save_description_;
+    if (auto st = session::validate_command({.kind = CommandKind::kPreset, .name = name}); !st) {
+      save_status_ = st.error().message;
+    } else if (shipped) {
+      save_status_ = "\"" + name + "\" is a shipped preset: choose another name";
+    } else if (auto valid = sketch3d::validate(p); !valid) {
+      save_status_ = valid.error().message;
+    } else {
+      std::error_code ec;
+      fs::create_directories(user_preset_dir_, ec);
+      const std::string path = (fs::path(user_preset_dir_) / (name + ".json")).string();
+      const bool existed = fs::exists(path, ec);
+      if (auto saved = io::save_preset(path, p); !saved) save_status_ = saved.error().message;
+      else save_status_ = (existed ? "updated " : "saved ") + path;
+      user_preset_names_ = list_presets(user_preset_dir_);
+    }
+  }
+  ImGui::EndDisabled();
+  if (!save_status_.empty()) ImGui::TextWrapped("%s", save_status_.c_str());
 }
 
 void SketchMode::send(Command c) {
@@ -283,6 +327,15 @@ void SketchMode::preset_buttons() {
     if (ImGui::Button(name.c_str())) send({.kind = CommandKind::kPreset, .name = name});
     tip("Load this preset's brush, fluid and tool settings.");
   }
+  if (!user_preset_names_.empty()) ImGui::TextDisabled("yours");
+  n = 0;
+  for (const std::string& name : user_preset_names_) {
+    if (std::find(preset_names_.begin(), preset_names_.end(), name) != preset_names_.end()) continue;
+    if (n++ % 3) ImGui::SameLine();
+    if (ImGui::Button((name + "##user").c_str())) send({.kind = CommandKind::kPreset, .name = name});
+    tip("One of your presets: load its settings.");
+  }
+  save_preset_ui();
 }
 
 void SketchMode::panel() {

@@ -72,6 +72,8 @@ class SketchMode {
   /// `file`: the sketch scene (engine settings, preset, camera); the default is an empty
   /// volume. `preset_dirs`: where presets are looked for (the panel lists the first's).
   SketchMode(io::SketchSceneFile file, std::vector<std::string> preset_dirs);
+  /// The user's own presets: saved to and listed from `dir` (also one of preset_dirs).
+  void set_user_preset_dir(std::string dir);
   core::Status init_gl() { return renderer_.init(); }
   void set_active(bool active) { runner_.set_active(active); }
   void handle(const FrameInput& input);
@@ -120,6 +122,13 @@ class SketchMode {
   io::SketchSceneFile file_;
   std::vector<std::string> preset_dirs_;
   std::vector<std::string> preset_names_;
+  std::string user_preset_dir_;
+  std::vector<std::string> user_preset_names_;
+  char save_name_[65] = "";
+  char save_description_[160] = "";
+  std::string save_status_;
+  void save_preset_ui();
+  static std::vector<std::string> list_presets(const std::string& dir);
   SimRunner<SketchModel> runner_;
   render::BillboardRenderer renderer_;
   render::OrbitCamera camera_;

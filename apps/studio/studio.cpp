@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/xdg.hpp"
 #include "export.hpp"
 #include "input.hpp"
 #include "input/gamepad.hpp"
@@ -170,6 +171,10 @@ int run(const Options& options) {
   if (!sketch_file.path.empty())
     preset_dirs.push_back((fs::path(sketch_file.path).parent_path().parent_path() / "presets").string());
   preset_dirs.insert(preset_dirs.begin(), FLOWSCULPT_PRESETS_DIR);
+  // The user's own presets ("Save preset"), after the shipped ones: a saved session's preset
+  // Commands name shipped presets the same on every machine.
+  const std::string user_presets = core::xdg_app_dir("XDG_DATA_HOME", ".local/share");
+  if (!user_presets.empty()) preset_dirs.push_back(user_presets + "/presets");
 
   if (!glfwInit()) return fail("cannot open a window: GLFW could not initialize (is DISPLAY set?)");
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
@@ -203,6 +208,7 @@ int run(const Options& options) {
   {
     ShapeMode shape(std::move(shape_file).value(), shape_path);
     SketchMode sketch(std::move(sketch_file), preset_dirs);
+    if (!user_presets.empty()) sketch.set_user_preset_dir(user_presets + "/presets");
     if (auto st = shape.init_gl(); !st) code = fail(st.error().message);
     if (auto st = sketch.init_gl(); !st) code = fail(st.error().message);
     bool sketch_mode = first_mode == "sketch";

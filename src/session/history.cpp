@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/xdg.hpp"
 #include "io/atomic_file.hpp"
 #include "session/command_stream.hpp"
 #include "sketch3d/sketch.hpp"
@@ -358,14 +359,7 @@ core::Result<Session> load_session(const std::string& path) {
 
 // --- Autosave ----------------------------------------------------------------------------------
 
-std::string xdg_state_dir() {
-  const char* state = std::getenv("XDG_STATE_HOME");
-  // The XDG spec: a relative path is invalid and is ignored.
-  if (state && state[0] == '/') return std::string(state) + "/flowsculpt";
-  const char* home = std::getenv("HOME");
-  if (home && home[0] != '\0') return std::string(home) + "/.local/state/flowsculpt";
-  return {};
-}
+std::string xdg_state_dir() { return core::xdg_app_dir("XDG_STATE_HOME", ".local/state"); }
 
 Autosaver::Autosaver(std::string dir, double interval_s)
     : dir_(std::move(dir)),
