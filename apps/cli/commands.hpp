@@ -32,4 +32,26 @@ struct BenchArgs {
 };
 int run_bench(const BenchArgs& args);
 
+struct BlowArgs {
+  std::string file;          ///< sound file (WAV, FLAC, OGG, .raw 16-bit mono); empty with --mic
+  float block_ms = 10.0f;    ///< analysis block [ms], 2..20
+  float window_ms = 0.0f;    ///< analysis window [ms] (0: the detector's default)
+  bool json = false;         ///< JSON instead of text lines
+  bool features = false;     ///< text: also print every block's features
+  float strength = 1.0f;     ///< user strength factor, 0..10
+  float smoothing = 0.08f;   ///< strength smoothing time constant [s]
+  int raw_rate = 16000;      ///< sample rate of headerless .raw/.pcm files [Hz]
+  std::string commands;      ///< write kBlow Commands (JSON lines) here (empty: none)
+  std::string apex, axis;    ///< "x,y,z" of the cone for --commands (empty: defaults)
+  bool list_devices = false; ///< list the input devices and exit
+  bool mic = false;          ///< live: detect from the microphone
+  std::string device;        ///< live: device index or part of its name (empty: default)
+  int rate = 0;              ///< live: sample rate [Hz] (0: the device's default)
+  double seconds = 0.0;      ///< live: stop after this long (0: until Ctrl+C)
+};
+/// `flowsculpt blow FILE`: per-block strength lines and the detected segments.
+int run_blow(const BlowArgs& args);
+/// --list-devices and --mic (blow_live.cpp).
+int run_blow_live(const BlowArgs& args);
+
 }  // namespace flowsculpt::cli

@@ -39,6 +39,32 @@ int main(int argc, char** argv) {
   bench->add_flag("!--no-reference", b.reference, "skip the scalar and 1-thread reference runs");
   bench->add_option("--json", b.json, "also write the results as JSON to this file");
 
+  BlowArgs w;
+  auto* blow = app.add_subcommand(
+      "blow", "blow detection (docs/blowing.md): per-block strength and segments of a sound file "
+              "or the live microphone");
+  blow->add_option("file", w.file, "sound file: WAV, FLAC, OGG or headerless 16-bit .raw");
+  blow->add_option("--block-ms", w.block_ms, "analysis block [ms]")->check(CLI::Range(2.0, 20.0));
+  blow->add_option("--window-ms", w.window_ms, "analysis window [ms] (default 40)")
+      ->check(CLI::Range(0.0, 100.0));
+  blow->add_flag("--json", w.json, "print JSON instead of text lines");
+  blow->add_flag("--features", w.features, "text: print every block's features too");
+  blow->add_option("--strength", w.strength, "user strength factor")->check(CLI::Range(0.0, 10.0));
+  blow->add_option("--smoothing", w.smoothing, "strength smoothing time constant [s]")
+      ->check(CLI::Range(0.0, 5.0));
+  blow->add_option("--raw-rate", w.raw_rate, "sample rate of .raw/.pcm files [Hz]")
+      ->check(CLI::Range(8000, 384000));
+  blow->add_option("--commands", w.commands, "write the strength as blow Commands (JSON lines)");
+  blow->add_option("--apex", w.apex, "cone apex x,y,z [m] for --commands (default 0,1.6,2)");
+  blow->add_option("--axis", w.axis, "cone axis x,y,z for --commands (default 0,0,-1)");
+  blow->add_flag("--list-devices", w.list_devices, "list the audio input devices");
+  blow->add_flag("--mic", w.mic, "detect live from the microphone");
+  blow->add_option("--device", w.device, "--mic: device index or part of its name");
+  blow->add_option("--rate", w.rate, "--mic: sample rate [Hz] (default: the device's)")
+      ->check(CLI::Range(0, 384000));
+  blow->add_option("--seconds", w.seconds, "--mic: stop after this many seconds")
+      ->check(CLI::Range(0.0, 86400.0));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -52,5 +78,6 @@ int main(int argc, char** argv) {
     return run_render(r);
   }
   if (*bench) return run_bench(b);
+  if (*blow) return run_blow(w);
   return 2;
 }

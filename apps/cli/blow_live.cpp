@@ -1,0 +1,4 @@
+#include "commands.hpp"
+namespace flowsculpt::cli {
+int run_blow_live(const BlowArgs&) { return 2; }
+}

@@ -1,0 +1,135 @@
+#pragma once
+/// The blow detector of flowsculpt (seed 001 §4.5.2): blowing, not speaking.
+///
+/// Seed 001 §4.5.2 feeds "the amplitude of recorded sound" to the cone of eq. 3, "exponentially
+/// smoothed over time" and "multiplied with a user-configurable strength factor"; §5.2.1
+/// reports that 6 of 10 users triggered it by speaking. flowsculpt decides per block whether
+/// the sound is a blow, from features.hpp, before any strength reaches the cone:
+///
+///   floor     noise floor [dBFS]: the 20th percentile of the block levels during the first
+///             calibration_s, then tracked — it follows a quieter level down at once and
+///             rises at most floor_rise_db_per_s while no blow is on (a slow fan noise
+///             becomes the new floor instead of a blow).
+///   snr       level_db − floor [dB].
+///   candidate snr ≥ on_snr_db, harmonicity ≤ max_harmonicity (not voiced),
+///             local_flatness ≥ min_local_flatness (noise-like in every sub-band) and
+///             high_ratio ≤ max_high_ratio (not a sibilant).
+///   voiced    snr ≥ on_snr_db and harmonicity > max_harmonicity: speech or singing is
+///             going on; for voiced_hold_s afterwards an onset needs voiced_onset_blocks
+///             candidates in a row instead of onset_blocks (the fricatives and breaths
+///             between syllables are noise-like but short).
+///   blowing   (hysteresis) starts after onset_blocks consecutive candidates; while on, a
+///             block sustains it when snr ≥ off_snr_db and harmonicity ≤ max_harmonicity;
+///             it ends after release_blocks blocks in a row that do not.
+///   strength  raw = clamp((snr − off_snr_db) / (full_snr_db − off_snr_db), 0, 1) while
+///             blowing, else 0; smoothed s += (1 − e^(−block/smoothing_s))·(raw − s);
+///             reported as s · strength_factor (the user's factor, §4.5.2).
+///
+/// Deterministic: the same blocks give the same frames bit for bit. docs/blowing.md has the
+/// feature distributions the thresholds were chosen from and the evaluation.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/error.hpp"
+#include "input/audio/audio_file.hpp"
+#include "input/audio/features.hpp"
+
+namespace flowsculpt::input::audio {
+
+/// Detector parameters (units in the names; ranges checked by validate()).
+struct BlowParams {
+  FeatureParams features;
+  float calibration_s = 1.0f;        ///< initial noise-floor calibration [s], 0.1..10
+  float floor_rise_db_per_s = 2.0f;  ///< fastest upward floor tracking [dB/s], 0..20
+  float floor_min_db = -80.0f;       ///< the floor never goes below this [dBFS], −120..0
+  float on_snr_db = 10.0f;           ///< candidate level above the floor [dB], 0..60
+  float off_snr_db = 6.0f;           ///< sustain level above the floor [dB], 0..on_snr_db
+  float full_snr_db = 40.0f;         ///< level for strength 1 [dB], > off_snr_db, ≤ 100
+  float max_harmonicity = 0.40f;     ///< candidate: at most this harmonicity [0, 1]
+  float min_local_flatness = 0.45f;  ///< candidate: at least this local flatness [0, 1]
+  float max_change_db = 6.0f;        ///< candidate: at most this spectral change [dB], 0..100
+  float voiced_harmonicity = 0.45f;  ///< voiced: at least this harmonicity [max_harmonicity, 1]
+  float voiced_flatness = 0.20f;     ///< ... or local flatness below this [0, min_local_flatness]
+  int speech_window = 10;            ///< blocks looked back for the speech veto, 1..64
+  int speech_votes = 2;              ///< voiced blocks among them that end a blow, 1..speech_window
+  float sustain_flatness = 0.30f;    ///< sustain: at least this local flatness [0, min_local_flatness]
+  float max_high_ratio = 0.2f;       ///< candidate: at most this high-band ratio [0, 1]
+  int onset_blocks = 4;              ///< candidates in a row to start, 1..20
+  int voiced_onset_blocks = 20;      ///< ... within voiced_hold_s of voicing, onset_blocks..100
+  float voiced_hold_s = 1.0f;        ///< [s], 0..5
+  float voiced_margin_db = 6.0f;     ///< ... unless the block is this much louder than the voicing [dB], 0..60
+  int release_blocks = 6;            ///< stop after this many non-sustaining blocks in a row, or more than this many among the last 2×, 1..15
+  float smoothing_s = 0.08f;         ///< exponential smoothing time constant [s], 0..5 (0: none)
+  float strength_factor = 1.0f;      ///< user strength factor, 0..10
+};
+
+/// Checks every range documented on BlowParams; the error names the field.
+core::Status validate(const BlowParams& params);
+
+/// What the detector said about one block.
+struct BlowFrame {
+  double t = 0.0;          ///< end of the block [s] since the first block
+  BlockFeatures features;
+  float floor_db = 0.0f;   ///< noise floor used for this block [dBFS]
+  float snr_db = 0.0f;     ///< level above the floor [dB]
+  bool candidate = false;  ///< the block alone looks like a blow
+  bool voiced = false;     ///< the block is voiced sound (speech, singing)
+  bool blowing = false;    ///< the decision after hysteresis
+  float strength = 0.0f;   ///< smoothed strength × strength_factor, [0, strength_factor]
+};
+
+/// Blocks → decisions and strength. Allocation only in the constructor.
+class BlowDetector {
+ public:
+  /// rate [Hz] ≥ 8000; params must pass validate() (FS_ASSERT).
+  BlowDetector(int rate, const BlowParams& params);
+
+  int rate() const { return features_.rate(); }
+  std::size_t block_size() const { return features_.block_size(); }
+  double block_seconds() const { return double(block_size()) / double(rate()); }
+  const BlowParams& params() const { return params_; }
+  /// Changes the user strength factor (0..10) from the next block on.
+  void set_strength_factor(float factor);
+  /// Changes the smoothing time constant [s] (0..5) from the next block on.
+  void set_smoothing(float seconds);
+
+  /// Analyses one block of exactly block_size() mono samples.
+  BlowFrame process(std::span<const float> block);
+  /// Back to the state after construction (calibration starts again).
+  void reset();
+
+ private:
+  BlowParams params_;
+  FeatureExtractor features_;
+  std::vector<float> calibration_;  // levels of the calibration blocks (capacity reserved)
+  std::size_t calibration_blocks_ = 0;
+  std::vector<float> sorted_;       // scratch for the percentile
+  std::size_t blocks_ = 0;
+  float floor_db_ = 0.0f;
+  int run_ = 0;        // consecutive candidates
+  int misses_ = 0;     // consecutive non-sustaining blocks while blowing
+  double last_voiced_ = -1e9;
+  std::uint64_t voiced_bits_ = 0;  // bit k: block k back was voiced
+  std::uint32_t fail_bits_ = 0;    // bit k: block k back did not sustain the blow
+  float voiced_level_ = -200.0f;   // loudest voiced level [dBFS] within voiced_hold_s
+  float levels_[4] = {};           // the last 4 block levels [dBFS], ring
+  int level_pos_ = 0;
+  bool blowing_ = false;
+  float smooth_ = 0.0f, alpha_ = 1.0f;
+};
+
+/// Runs a detector over a whole clip in blocks (a last partial block is dropped).
+std::vector<BlowFrame> analyze(const AudioClip& clip, const BlowParams& params = {});
+
+/// A detected blow: [start, end) in seconds, from the first to the last blowing block.
+struct BlowSegment {
+  double start = 0.0, end = 0.0;
+  float peak_strength = 0.0f;
+};
+
+/// The runs of blowing frames; block_s is the block length [s].
+std::vector<BlowSegment> segments(std::span<const BlowFrame> frames, double block_s);
+
+}  // namespace flowsculpt::input::audio

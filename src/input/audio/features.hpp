@@ -1,0 +1,85 @@
+#pragma once
+/// Per-block spectral features for telling blowing from speech (docs/blowing.md).
+///
+/// Every block of block_ms (≤ 20 ms) the extractor analyses the last window_ms of signal
+/// (an asymmetric window — sin² rise over 3/4, cos² fall over the last 1/4, so the newest
+/// samples count most — zero-padded real FFT of at least twice the window so that the
+/// autocorrelation below is not circular). All lengths are in milliseconds and all bands in
+/// Hz, so the features mean the same at any sample rate (bands above 0.45·rate are cut there).
+///
+///  level_db        band power 60 Hz..7 kHz of the window, mean square [dBFS]: a full-scale
+///                  sine reads −3 dB.
+///  flatness        spectral flatness (geometric / arithmetic mean of the power spectrum)
+///                  over the band, 0..1: 1 for white noise, small for coloured noise too.
+///  local_flatness  the same in 400 Hz sub-bands from 60 Hz to 4 kHz, each with its linear
+///                  trend of log power removed, energy-weighted: a noise spectrum of any
+///                  colour or tilt reads ≈ 0.5 (chi-square periodogram bins), a harmonic one
+///                  (voiced speech, singing) far less, its energy being in peaks.
+///  high_ratio      power above 3 kHz / band power: sibilants (/s/, /ʃ/) read > 0.5; breath
+///                  and blow turbulence on a microphone is mostly low-frequency.
+///  low_ratio       power below 200 Hz / band power (rumble; a near-mic breath reads high).
+///  zcr             zero crossings of the block per second [1/s].
+///  harmonicity     pitch strength 0..1: the largest cepstral peak at quefrencies 1/400..1/70 s
+///                  of the log power spectrum in 60 Hz..2 kHz after its linear trend is
+///                  removed, normalized so that a pure harmonic ripple reads 1 and a noise
+///                  periodogram ~0.1–0.25. The log takes the spectral envelope out and the
+///                  detrend the tilt, so low-pass noise (breath near 100 Hz, brown noise)
+///                  reads as low as white noise; voiced speech and singing read high.
+///  spectral_change_db  RMS difference [dB] of the spectral shape against the window 3 blocks
+///                  earlier: 12 log-spaced band levels (60 Hz..7 kHz, each floored 30 dB
+///                  below the loudest) minus their mean. A blow's shape is steady while it
+///                  swells; speech changes shape from phone to phone.
+///  pitch_hz        the lag of that peak as a frequency [Hz] (0 when harmonicity is 0).
+#include <cstddef>
+#include <memory>
+#include <span>
+#include <vector>
+
+namespace flowsculpt::input::audio {
+
+/// Analysis lengths and bands.
+struct FeatureParams {
+  float block_ms = 10.0f;   ///< hop: one feature vector per block [ms], 2..20
+  float window_ms = 64.0f;  ///< analysis window ending at the block's end [ms], ≥ block_ms, ≤ 100
+};
+
+/// One block's features (see the file comment for each one's definition).
+struct BlockFeatures {
+  float level_db = -120.0f;
+  float flatness = 0.0f;
+  float local_flatness = 0.0f;
+  float high_ratio = 0.0f;
+  float low_ratio = 0.0f;
+  float zcr = 0.0f;
+  float harmonicity = 0.0f;
+  float pitch_hz = 0.0f;
+  float spectral_change_db = 0.0f;
+};
+
+/// Turns fixed blocks of mono samples into BlockFeatures. Allocates only when constructed;
+/// process() is deterministic (same blocks → same bits). Not thread-safe per instance;
+/// separate instances may run on separate threads (FFTW plans are made under a lock).
+class FeatureExtractor {
+ public:
+  /// rate [Hz] ≥ 8000; params as documented (FS_ASSERT on a bad value: validate first).
+  FeatureExtractor(int rate, FeatureParams params);
+  ~FeatureExtractor();
+  FeatureExtractor(FeatureExtractor&&) noexcept;
+  FeatureExtractor& operator=(FeatureExtractor&&) noexcept;
+  FeatureExtractor(const FeatureExtractor&) = delete;
+  FeatureExtractor& operator=(const FeatureExtractor&) = delete;
+
+  int rate() const;
+  /// Samples per block: round(block_ms · rate / 1000).
+  std::size_t block_size() const;
+  /// Features of the window ending with `block` (exactly block_size() samples).
+  BlockFeatures process(std::span<const float> block);
+  /// Forgets the signal history (the next window starts from silence).
+  void reset();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace flowsculpt::input::audio

@@ -1,0 +1,1 @@
+#include "input/audio/mic_source.hpp"
