@@ -56,7 +56,7 @@ struct BlowParams {
   int speech_votes = 2;              ///< voiced blocks among them that end a blow, 1..speech_window
   float sustain_flatness = 0.30f;    ///< sustain: at least this local flatness [0, min_local_flatness]
   float max_high_ratio = 0.2f;       ///< candidate: at most this high-band ratio [0, 1]
-  int onset_blocks = 4;              ///< candidates in a row to start, 1..20
+  int onset_blocks = 3;              ///< candidates in a row to start, 1..20
   int voiced_onset_blocks = 20;      ///< ... within voiced_hold_s of voicing, onset_blocks..100
   float voiced_hold_s = 1.0f;        ///< [s], 0..5
   float voiced_margin_db = 6.0f;     ///< ... unless the block is this much louder than the voicing [dB], 0..60
