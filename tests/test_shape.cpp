@@ -4,8 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <tuple>
 #include <filesystem>
 
+#include "core/parallel.hpp"
 #include "core/polygon.hpp"
 #include "io/scene_json.hpp"
 #include "session/command_stream.hpp"
@@ -314,4 +317,109 @@ TEST(Commands, InapplicableCommandsAreRefusedWithAReason) {
   EXPECT_EQ(err(set(0, "scale_min", 2.0f)), "scale_min: must be in [0.05, 1], got 2");
   EXPECT_NE(err(set(0, "gravity", 1.0f)).find("unknown parameter \"gravity\""), std::string::npos);
   EXPECT_EQ(e.state_hash(), before);  // refused commands change nothing
+}
+
+// Blowing on the liquid (seed 001 §4.5.2, eq. 3 in 2D): a kBlow Command's cone pushes the
+// fluid inside it away from the apex and leaves the fluid well outside it alone.
+namespace {
+
+struct Polar {
+  float dist, angle;  // from the apex [m], to the axis [rad]
+};
+Polar polar(Vec2 p, Vec2 apex, Vec2 axis) {
+  const Vec2 d = p - apex;
+  const float r = core::length(d);
+  return {r, std::acos(std::clamp((d.x * axis.x + d.y * axis.y) / r, -1.0f, 1.0f))};
+}
+
+Command blow(double t, float level, Vec2 apex, Vec2 axis) {
+  Command c = value(t, CommandKind::kBlow, level);
+  c.position = {apex.x, apex.y, 0.0f};
+  c.direction = {axis.x, axis.y, 0.0f};
+  return c;
+}
+
+}  // namespace
+
+TEST(Blow, ConePushesFluidAwayFromTheApexInsideAndNotOutside) {
+  const Vec2 apex{0.5f, 0.3f}, axis{0.0f, 1.0f};
+  sph2d::ShapeEngine e(canvas({{{0.1f, 0.35f}, {0.9f, 0.55f}}}, 0.01f));
+  // Where each particle (by id) started.
+  std::vector<Vec2> start(e.solver().count());
+  for (std::uint32_t i = 0; i < e.solver().count(); ++i)
+    start[e.solver().id()[i]] = {e.solver().x()[i], e.solver().y()[i]};
+  std::vector<Command> s{set(0.0, "blow_range", 0.6f), blow(0.0, 1.0f, apex, axis)};
+  play(e, s, 0.25);
+  EXPECT_EQ(e.blow_level(), 1.0f);
+  double inside_out = 0, outside_move = 0;
+  int inside = 0, outside = 0;
+  for (std::uint32_t i = 0; i < e.solver().count(); ++i) {
+    const Vec2 p0 = start[e.solver().id()[i]], p1{e.solver().x()[i], e.solver().y()[i]};
+    const Polar a = polar(p0, apex, axis);
+    if (a.angle < 0.25f && a.dist < 0.2f) {  // well inside the 30° half angle, within range
+      ++inside;
+      inside_out += polar(p1, apex, axis).dist - a.dist;  // moved away from the apex
+    } else if (a.angle > 1.0f) {  // ≥ 57°: far outside the cone
+      ++outside;
+      outside_move += core::length(p1 - p0);
+    }
+  }
+  ASSERT_GT(inside, 50);
+  ASSERT_GT(outside, 50);
+  inside_out /= inside, outside_move /= outside;
+  std::printf("blow: inside moved %.4f m away from the apex, outside moved %.4f m\n", inside_out,
+              outside_move);
+  EXPECT_GT(inside_out, 0.02) << "fluid inside the cone is pushed away from the apex";
+  EXPECT_LT(outside_move, 0.2 * inside_out) << "fluid well outside the cone stays";
+
+  // Level 0 stops it; without blowing the canvas stays at rest.
+  ASSERT_TRUE(e.apply(blow(e.time(), 0.0f, apex, axis)).ok());
+  EXPECT_EQ(e.blow_level(), 0.0f);
+  sph2d::ShapeEngine calm(canvas({{{0.1f, 0.35f}, {0.9f, 0.55f}}}, 0.01f));
+  play(calm, {}, 0.25);
+  float vmax = 0;
+  for (float v : calm.solver().vy()) vmax = std::max(vmax, std::abs(v));
+  EXPECT_LT(vmax, 0.01f);
+}
+
+TEST(Blow, FartherFluidIsPushedLessAndReplayIsBitIdentical) {
+  const Vec2 apex{0.5f, 0.1f}, axis{0.0f, 1.0f};
+  auto run = [&](float range) {
+    // Two small blobs on the axis, 0.1–0.16 m and 0.4–0.46 m from the apex.
+    sph2d::ShapeEngine e(
+        canvas({{{0.47f, 0.2f}, {0.53f, 0.26f}}, {{0.47f, 0.5f}, {0.53f, 0.56f}}}, 0.005f));
+    std::vector<Command> s{set(0.0, "blow_range", range), blow(0.0, 1.0f, apex, axis),
+                           blow(0.1, 2.0f, apex, {0.1f, 1.0f}), blow(0.2, 0.0f, apex, axis)};
+    play(e, s, 0.04);
+    double near_vy = 0, far_vy = 0;
+    int nn = 0, nf = 0;
+    for (std::uint32_t i = 0; i < e.solver().count(); ++i) {
+      if (e.solver().y()[i] < 0.45f) near_vy += e.solver().vy()[i], ++nn;
+      else far_vy += e.solver().vy()[i], ++nf;
+    }
+    play(e, s, 0.3);
+    return std::tuple{near_vy / nn, far_vy / nf, e.state_hash()};
+  };
+  const auto [near_vy, far_vy, hash] = run(0.6f);
+  std::printf("blow: near blob %.3f m/s, far blob %.3f m/s\n", near_vy, far_vy);
+  EXPECT_GT(near_vy, 0.2);
+  // Eq. 3's distance weight: (1 − 0.13/0.6)/(1 − 0.43/0.6) ≈ 2.8.
+  EXPECT_GT(near_vy, 1.8 * far_vy) << "eq. 3 falls off with distance from the apex";
+  EXPECT_GT(far_vy, 0.02);
+  EXPECT_EQ(std::get<2>(run(0.6f)), hash) << "the same Commands replay bit for bit";
+  core::set_thread_count(1);
+  EXPECT_EQ(std::get<2>(run(0.6f)), hash) << "one thread gives the same bits";
+  core::set_thread_count(0);
+  EXPECT_NE(std::get<2>(run(0.5f)), hash) << "the range changes the run";
+}
+
+TEST(Blow, BadBlowCommandsAreRefused) {
+  sph2d::ShapeEngine e(canvas({{{0.4f, 0.4f}, {0.6f, 0.6f}}}, 0.01f));
+  const std::uint64_t before = e.state_hash();
+  Command c = blow(0, 1.0f, {0.5f, 0.1f}, {0.0f, 0.0f});
+  c.direction = {0, 0, -1};  // a 3D axis with no x, y part
+  EXPECT_EQ(e.apply(c).error().message, "blow: the cone axis (dir) has no x, y component");
+  EXPECT_EQ(e.apply(set(0, "blow_range", 0.0f)).error().message,
+            "blow_range: must be in [0.01, 100], got 0");
+  EXPECT_EQ(e.state_hash(), before);
 }

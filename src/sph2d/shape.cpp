@@ -126,6 +126,9 @@ core::Status validate(const ShapeParams& p) {
   if (auto s = check_range("flow_gain", p.flow_gain, 0.0f, 10.0f); !s) return s;
   if (auto s = check_range("flow_response", p.flow_response, 0.01f, 10.0f); !s) return s;
   if (auto s = check_range("control_refresh", p.control_refresh, 0.0f, 0.5f); !s) return s;
+  if (auto s = check_range("blow_range", p.blow_range, 0.01f, 100.0f); !s) return s;
+  if (auto s = check_range("blow_speed", p.blow_speed, 0.0f, 100.0f); !s) return s;
+  if (auto s = check_range("blow_response", p.blow_response, 0.005f, 10.0f); !s) return s;
   return {};
 }
 
@@ -152,12 +155,15 @@ core::Status set_param(ShapeParams& params, Physics& physics, const std::string&
                  : name == "flow_gain"       ? &p.flow_gain
                  : name == "flow_response"   ? &p.flow_response
                  : name == "control_refresh" ? &p.control_refresh
+                 : name == "blow_range"      ? &p.blow_range
+                 : name == "blow_speed"      ? &p.blow_speed
+                 : name == "blow_response"   ? &p.blow_response
                                              : nullptr;
   if (!field) {
     return core::Error{"unknown parameter \"" + name +
                        "\" (expected attraction, control_spacing, control_radius, scale_rate, "
                        "scale_min, scale_max, control_damping, flow_gain, flow_response, control_refresh, "
-                       "viscosity, gravity_x, gravity_y)"};
+                       "blow_range, blow_speed, blow_response, viscosity, gravity_x, gravity_y)"};
   }
   *field = value;
   if (auto s = validate(p); !s) return s;
@@ -334,16 +340,33 @@ core::Status ShapeEngine::apply(const Command& c) {
       scale_hold_ = 1.0f;
       viscosity_max_ = -1.0f;
       hand_t_ = 0.0;
+      blow_level_ = 0.0f, blow_apex_ = {}, blow_axis_ = {0, -1};
       last_call_ = solver_.time(), fluid_travel_ = 0.0f;
       return {};
     }
     case CommandKind::kSetParam:
       return set_param(params_, solver_.physics(), c.name, c.value);
+    case CommandKind::kBlow: {
+      // Seed 001 §4.5.2 on the 2D liquid: apex position.xy, axis direction.xy.
+      if (!(c.value >= 0.0f && std::isfinite(c.value))) return command_error(c, "level must be >= 0");
+      if (c.value == 0.0f) {
+        blow_level_ = 0.0f;
+        return {};
+      }
+      const float len = std::sqrt(c.direction.x * c.direction.x + c.direction.y * c.direction.y);
+      if (!(len > 1e-6f) || !std::isfinite(len))
+        return command_error(c, "the cone axis (dir) has no x, y component");
+      if (!std::isfinite(c.position.x) || !std::isfinite(c.position.y))
+        return command_error(c, "the apex (pos) must be finite");
+      blow_level_ = c.value;
+      blow_apex_ = {c.position.x, c.position.y};
+      blow_axis_ = {c.direction.x / len, c.direction.y / len};
+      return {};
+    }
     case CommandKind::kBrushBegin:
     case CommandKind::kBrushExtend:
     case CommandKind::kBrushEnd:
     case CommandKind::kHand:
-    case CommandKind::kBlow:
     case CommandKind::kErase:
     case CommandKind::kFreeze:
     case CommandKind::kPause:
@@ -440,7 +463,40 @@ void ShapeEngine::update_controls() {
   }
 }
 
+void ShapeEngine::blow_forces(const ForceContext& f) {
+  // Seed 001 eq. 3 adapted to the 2D liquid. Eq. 3 gives each particle inside the cone (60°
+  // opening, height h_cone = blow_range) a velocity away from the apex,
+  //   v_cone = d̂ (1 − ‖p_apex − p‖/h_cone) (1 − θ/α) f_strength,  f_strength = level × blow_speed,
+  // d̂ the unit vector apex → particle, θ its angle to the axis, α = 30°. The sketch of seed 001
+  // adds it to the particle velocity; an SPH liquid takes forces, so here the speed along d̂
+  // relaxes towards |v_cone| with the time constant blow_response (an acceleration
+  // (|v_cone| − v·d̂)/τ along d̂, only ever pushing: blowing does not hold fluid back).
+  if (blow_level_ <= 0.0f || params_.blow_speed <= 0.0f) return;
+  const float h = params_.blow_range, strength = blow_level_ * params_.blow_speed;
+  const float inv_tau = 1.0f / params_.blow_response;
+  const float cos_alpha = std::cos(kBlowHalfAngle);
+  const Vec2 apex = blow_apex_, axis = blow_axis_;
+  const std::int64_t n = f.count;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    const float dx = f.x[i] - apex.x, dy = f.y[i] - apex.y;
+    const float dist = std::sqrt(dx * dx + dy * dy);
+    if (!(dist < h && dist > 0.0f)) continue;
+    const float ux = dx / dist, uy = dy / dist;
+    const float cos_theta = ux * axis.x + uy * axis.y;
+    if (!(cos_theta > cos_alpha)) continue;
+    const float theta = std::acos(std::min(1.0f, cos_theta));
+    const float target = (1.0f - dist / h) * (1.0f - theta / kBlowHalfAngle) * strength;
+    const float along = f.vx[i] * ux + f.vy[i] * uy;
+    if (along >= target) continue;
+    const float a = (target - along) * inv_tau;
+    f.ax[i] += a * ux;
+    f.ay[i] += a * uy;
+  }
+}
+
 void ShapeEngine::control_forces(const ForceContext& f) {
+  blow_forces(f);
   const std::size_t nc = cx_.size();
   if (nc == 0 || (!attract_ && flow_speed_ <= 0.0f)) {
     field_valid_ = false;
@@ -592,10 +648,13 @@ std::uint64_t ShapeEngine::state_hash() const {
   h.value(scale_hold_);
   h.value(viscosity_max_);
   h.value(solver_.physics().viscosity);
-  const float p[10] = {params_.attraction,     params_.control_spacing, params_.control_radius,
+  h.value(blow_level_);
+  h.value(blow_apex_.x), h.value(blow_apex_.y), h.value(blow_axis_.x), h.value(blow_axis_.y);
+  const float p[13] = {params_.attraction,     params_.control_spacing, params_.control_radius,
                        params_.scale_rate,     params_.scale_min,       params_.scale_max,
                        params_.flow_gain,      params_.flow_response,   params_.control_damping,
-                       params_.control_refresh};
+                       params_.control_refresh, params_.blow_range,     params_.blow_speed,
+                       params_.blow_response};
   h.span(std::span<const float>(p));
   return h.digest();
 }

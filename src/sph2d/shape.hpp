@@ -1,7 +1,8 @@
 #pragma once
 /// Fluid shape design by direct manipulation (seed 000 §4.1–§4.6): control particles that the
 /// liquid is attracted to (eq. 2) with a density scale (eq. 3), flow along them, range
-/// specification, scaling, viscosity control, touching with a hand outline and reset.
+/// specification, scaling, viscosity control, touching with a hand outline and reset; and
+/// blowing on the liquid (seed 001 §4.5.2, eq. 3 in 2D; a kBlow Command, see blow_forces).
 ///
 /// ShapeEngine owns the SPH Solver and takes core::Commands and nothing else (the one door of
 /// STYLE.md). Applying the same Commands at the same simulated times reproduces a run bit for
@@ -51,7 +52,19 @@ struct ShapeParams {
   /// evaluation (and after every command); in between each step reuses it with the current
   /// density and velocity. 0 evaluates every step. 0..0.5.
   float control_refresh = 0.05f;
+  /// Blowing on the liquid (seed 001 §4.5.2, eq. 3 in 2D): the cone's height h_cone [m], the
+  /// blowing range. 0.01..100.
+  float blow_range = 0.5f;
+  /// Speed [m/s] that eq. 3 gives at the apex on the axis for blow level 1 (f_strength =
+  /// level × blow_speed). 0..100.
+  float blow_speed = 1.0f;
+  /// Response time [s] with which the liquid's speed away from the apex rises to eq. 3's
+  /// speed, 0.005..10.
+  float blow_response = 0.05f;
 };
+
+/// Half opening angle α of the blowing cone [rad]: the 60° opening of seed 001 §4.5.2.
+inline constexpr float kBlowHalfAngle = 0.52359878f;
 
 /// Checks every field; the error names it ("scale_min: must be in [0.05, 1], got 2").
 core::Status validate(const ShapeParams& p);
@@ -117,6 +130,8 @@ struct ShapeState {
   float viscosity_max_ = -1.0f;  // < 0: no viscosity command started
   std::vector<Vec2> hand_;
   double hand_t_ = 0.0;
+  float blow_level_ = 0.0f;          // 0: not blowing
+  Vec2 blow_apex_{}, blow_axis_{0, -1};  // axis unit length
 };
 
 }  // namespace detail
@@ -170,6 +185,10 @@ class ShapeEngine : private detail::ShapeState {
     return scale_mode_ == ScaleMode::kNarrow || scale_mode_ == ScaleMode::kSpread;
   }
   bool attracting() const { return attract_; }
+  /// Current blow level (a kBlow Command's value; 0: not blowing), apex [m] and unit axis.
+  float blow_level() const { return blow_level_; }
+  Vec2 blow_apex() const { return blow_apex_; }
+  Vec2 blow_axis() const { return blow_axis_; }
   float flow_speed() const { return flow_speed_; }
   /// Per fluid particle id: 1 when subject to shape control (all, until a fluid range is set).
   std::span<const std::uint8_t> fluid_selected() const { return fluid_selected_; }
@@ -188,6 +207,7 @@ class ShapeEngine : private detail::ShapeState {
   void add_control_set(const std::vector<Vec2>& stroke);
   void update_controls();
   void control_forces(const ForceContext& c);
+  void blow_forces(const ForceContext& c);
   void evaluate_control_field(const ForceContext& c);
   float control_spacing() const;
   float control_radius() const;
