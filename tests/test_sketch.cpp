@@ -2,6 +2,8 @@
 // blow, eraser, freeze, pause, presets and parameters, and that a replay of the same
 // Commands gives the same sketch, bit for bit, with one or two threads.
 #include <gtest/gtest.h>
+
+#include <numbers>
 #include <omp.h>
 
 #include <cmath>
@@ -205,3 +207,25 @@ TEST(Sketch, ParticleLimitRefusesTheStrokeWithAMessageAndKeepsWhatWasDrawn) {
 }
 
 }  // namespace
+
+TEST(Sketch, BlowStrengthIsTheLevelTimesTheModulatedFactorAnd60DegreesWithTheRange) {
+  // Seed 001 §4.5.2: f_strength = microphone level × user factor; §5.2.1: the blow strength
+  // is a modulation target (eq. 5), here bound to the joystick X of the brush.
+  Preset p;
+  p.tools.blow_strength = 2.0f;
+  p.tools.blow_range = 1.25f;
+  p.brush.modulations = {{ModSource::kJoystickX, ModTarget::kBlowStrength, 1.0f, 3.0f, {}}};
+  Sketch s = make_sketch(small_volume(), p);
+  Command blow;
+  blow.t = 0.0, blow.kind = CommandKind::kBlow, blow.value = 0.5f;
+  blow.position = {0, 1, 1}, blow.direction = {0, 0, -1};
+  ASSERT_TRUE(s.apply(blow).ok());
+  EXPECT_FLOAT_EQ(s.tools().blow, 0.5f * 2.0f);  // no brush sample yet: source 0
+  EXPECT_FLOAT_EQ(s.tools().blow_range, 1.25f);
+  Command tip;
+  tip.t = 0.0, tip.kind = CommandKind::kBrushBegin;
+  tip.position = {0, 1, 0}, tip.direction = {0, 0, -1}, tip.joystick = {0.5f, 0.0f};
+  ASSERT_TRUE(s.apply(tip).ok());
+  EXPECT_FLOAT_EQ(s.tools().blow, 0.5f * (2.0f + 0.5f * 1.0f * 3.0f));  // eq. 5
+  EXPECT_FLOAT_EQ(flowsculpt::sketch3d::kConeHalfAngle * 2.0f, float(60.0 * std::numbers::pi / 180.0));
+}

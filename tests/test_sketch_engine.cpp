@@ -472,3 +472,42 @@ TEST(SketchEngine, ParametersAreValidatedWithTheFieldNamed) {
 }
 
 }  // namespace
+
+TEST(SketchEngine, BlowWakesTheFrozenAndSettledParticlesItReachesOnly) {
+  // §4.6: frozen parts wake when blown on; §4.3: settled particles are reactivated by blowing.
+  for (const bool settle : {false, true}) {
+    EngineParams params;
+    params.noise.speed = 0.05f;
+    params.settling = settle;
+    params.diffusion_time = 0.2f;
+    params.volume = {{-0.5f, 1.0f, -1.5f}, {0.5f, 2.0f, 1.5f}};  // small: a fast test
+    params.capacity = 1000;
+    SketchEngine engine = make_engine(params);
+    // A row along +z from z = 0.1 to 1.1 in front of the mouth at z = 0 (ids 0..49), and one
+    // behind it (ids 100..149): the cone points along +z.
+    for (std::uint32_t i = 0; i < 50; ++i) {
+      ASSERT_TRUE(engine.add(tagged({0.0f, 1.5f, 0.1f + 0.02f * float(i)}, i)).ok());
+      ASSERT_TRUE(engine.add(tagged({0.0f, 1.5f, -0.3f - 0.02f * float(i)}, 100 + i)).ok());
+    }
+    for (int k = 0; k < 30; ++k) ASSERT_TRUE(engine.step(kDt).ok());  // 0.5 s: settled if on
+    if (!settle) engine.freeze();
+    const Particles& p = engine.particles();
+    const std::uint8_t stopped = settle ? kSettled : kFrozen;
+    for (std::size_t i = 0; i < p.size(); ++i) ASSERT_TRUE(p.flags[i] & stopped);
+    std::vector<Vec3> before(150);
+    for (std::uint32_t id : {0u, 10u, 20u, 100u, 120u})
+      before[id] = position(p, index_of(p, id));
+    const BlowCone blow{{0.0f, 1.5f, 0.0f}, {0.0f, 0.0f, 1.0f}, 0.8f, 1.0f};
+    for (int k = 0; k < 10; ++k) ASSERT_TRUE(engine.step(kDt, {{}, {&blow, 1}}).ok());
+    for (std::uint32_t id : {0u, 10u, 20u}) {  // 0.1–0.5 m in front: inside the 0.8 m range
+      const std::size_t i = index_of(p, id);
+      EXPECT_FALSE(p.flags[i] & kFrozen) << "blown particle " << id << " still frozen";
+      EXPECT_GT(p.z[i], before[id].z) << "blown particle " << id << " not pushed away";
+    }
+    for (std::uint32_t id : {100u, 120u}) {  // behind the mouth
+      const std::size_t i = index_of(p, id);
+      EXPECT_TRUE(p.flags[i] & stopped) << "particle " << id << " behind the mouth woke";
+      EXPECT_EQ(position(p, i), before[id]);
+    }
+  }
+}
