@@ -21,7 +21,9 @@
 #include "input/audio/audio_file.hpp"
 #include "input/audio/blow_commands.hpp"
 #include "input/audio/blow_detector.hpp"
+#include "input/audio/mic_source.hpp"
 #include "input/audio/ring_buffer.hpp"
+#include "session/command_stream.hpp"
 
 namespace fs = std::filesystem;
 using namespace flowsculpt::input::audio;
@@ -377,7 +379,9 @@ TEST_F(SynthBlows, StrengthIsSmoothedScaledAndDeterministic) {
   const auto slow = analyze(clip, p);
   const double t_check = kBursts[0].start + 0.15;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (std::abs(a[i].t - t_check) < 0.005) EXPECT_LT(slow[i].strength, 0.6f * a[i].strength);
+    if (std::abs(a[i].t - t_check) < 0.005) {
+      EXPECT_LT(slow[i].strength, 0.6f * a[i].strength);
+    }
   }
   // Silence gives zero strength and no segment.
   const auto segs = segments(a, 0.01);
@@ -448,6 +452,71 @@ TEST(RingBuffer, SingleProducerSingleConsumerKeepsOrderAndCountsOverruns) {
   EXPECT_EQ(ring.pop(out.data(), 64), 64u);
   EXPECT_EQ(out[0], 20.0f);
   EXPECT_EQ(out[30], 0.0f);  // the second push started again at 0
+}
+
+TEST(MicSource, AMissingDeviceIsAClearErrorNamingIt) {
+  MicOptions o;
+  o.device = "no-such-microphone-xyz";
+  auto mic = MicSource::open(o);
+  ASSERT_FALSE(mic.ok());
+  const std::string& m = mic.error().message;
+  EXPECT_EQ(m.rfind("audio: ", 0), 0u) << m;
+  // With devices present the message names the one asked for; with none it says so.
+  EXPECT_TRUE(m.find("no-such-microphone-xyz") != std::string::npos ||
+              m.find("no input device") != std::string::npos)
+      << m;
+  auto list = list_input_devices();
+  ASSERT_TRUE(list.ok()) << list.error().message;
+}
+
+// --- flowsculpt blow ---------------------------------------------------------------------
+
+struct Ran {
+  int code;
+  std::string out;
+};
+Ran cli(const std::string& args) {
+  FILE* p = popen((std::string(FLOWSCULPT_CLI) + " " + args + " 2>&1").c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (p && std::fgets(buf.data(), int(buf.size()), p)) out += buf.data();
+  const int status = p ? pclose(p) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+TEST(BlowCli, PrintsStrengthPerBlockAndTheSegmentsAndWritesCommands) {
+  const std::string breath = kShared + "/breath-near-mic.wav";
+  if (!fs::exists(breath)) GTEST_SKIP() << "real recordings absent: " << kShared;
+  const Ran r = cli("blow " + breath);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("\n0.010 "), std::string::npos) << "a line per block";
+  EXPECT_NE(r.out.find("segment 0.7"), std::string::npos) << r.out.substr(r.out.size() - 300);
+  EXPECT_NE(r.out.find("segment 3."), std::string::npos);
+  const Ran j = cli("blow --json --block-ms 20 " + breath);
+  ASSERT_EQ(j.code, 0);
+  EXPECT_EQ(j.out.rfind("{\"file\": ", 0), 0u);
+  EXPECT_NE(j.out.find("\"block_ms\": 20"), std::string::npos);
+  EXPECT_NE(j.out.find("\"segments\": [{\"start\": "), std::string::npos);
+
+  const std::string stream = (temp_dir() / "breath.jsonl").string();
+  const Ran c = cli("blow " + breath + " --commands " + stream + " --apex 0.5,0.1,0 --axis 0,1,0");
+  ASSERT_EQ(c.code, 0) << c.out;
+  auto cmds = flowsculpt::session::load_command_stream(stream);
+  ASSERT_TRUE(cmds.ok()) << cmds.error().message;
+  ASSERT_GT(cmds.value().size(), 4u);
+  EXPECT_EQ(cmds.value().front().kind, flowsculpt::core::CommandKind::kBlow);
+  EXPECT_EQ(cmds.value().front().position, (flowsculpt::core::Vec3{0.5f, 0.1f, 0.0f}));
+  EXPECT_EQ(cmds.value().back().value, 0.0f);
+}
+
+TEST(BlowCli, BadInputIsAClearError) {
+  const Ran r = cli("blow /nonexistent/x.wav");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("/nonexistent/x.wav: cannot open"), std::string::npos) << r.out;
+  const Ran a = cli("blow /nonexistent/x.wav --axis 0,0,0");
+  EXPECT_EQ(a.code, 2);
+  EXPECT_NE(a.out.find("--axis must not be 0,0,0"), std::string::npos) << a.out;
+  EXPECT_EQ(cli("blow").code, 2);
 }
 
 }  // namespace

@@ -26,6 +26,13 @@ std::vector<core::Command> blow_commands(std::span<const BlowFrame> frames,
     sent = v;
     last_t = f.t;
   }
+  // A clip that ends mid-blow stops the blow at its last block (a render goes on silently).
+  if (sent != 0.0f && !frames.empty()) {
+    core::Command c = out.back();
+    c.t = frames.back().t + o.t_offset;
+    c.value = 0.0f;
+    out.push_back(c);
+  }
   return out;
 }
 

@@ -21,7 +21,8 @@ struct BlowCommandOptions {
 
 /// kBlow Commands with value = frame strength: one when the strength first differs from the
 /// last sent by ≥ min_change (at most one per min_interval_s), and a value 0 as soon as it
-/// reaches 0. Times are the frames' block ends plus t_offset, non-decreasing.
+/// reaches 0, and a final value 0 at the last block when the clip ends mid-blow. Times are
+/// the frames' block ends plus t_offset, non-decreasing.
 std::vector<core::Command> blow_commands(std::span<const BlowFrame> frames,
                                          const BlowCommandOptions& options = {});
 
