@@ -60,7 +60,8 @@ double rms_db(const AudioClip& c) {
 }
 
 std::size_t blowing(const std::vector<BlowFrame>& frames) {
-  return std::size_t(std::count_if(frames.begin(), frames.end(), [](auto& f) { return f.blowing; }));
+  return std::size_t(
+      std::count_if(frames.begin(), frames.end(), [](auto& f) { return f.blowing; }));
 }
 
 /// Real speech: every wav/raw of pocketsphinx-testdata, the spoken alsa-utils channel names
@@ -88,8 +89,9 @@ std::vector<std::string> speech_files() {
   add_dir(kAlsa, false);
   if (have("espeak-ng")) {
     const std::pair<const char*, const char*> lines[] = {
-        {"espeak-sentence.wav", "-s 150 \"Please hold the brush still while I blow softly into the "
-                                "smoke, then we can freeze the sketch and save it.\""},
+        {"espeak-sentence.wav",
+         "-s 150 \"Please hold the brush still while I blow softly into the "
+         "smoke, then we can freeze the sketch and save it.\""},
         {"espeak-whisper.wav", "-v en+whisper \"She sells sea shells, softly, so she says.\""},
         {"espeak-sung.wav", "-p 80 -s 60 \"aaaah oooooh eeeeh maaaa\""},
     };
@@ -258,8 +260,9 @@ class SynthBlows : public ::testing::Test {
       }
     }
     if (beds_["room"] && beds_["speech"])
-      beds_["speech+room"] = sh("sox -R -m -v 1 " + (d / "room.wav").string() + " -v 1 " +
-                                (d / "speech.wav").string() + " " + (d / "speech+room.wav").string());
+      beds_["speech+room"] =
+          sh("sox -R -m -v 1 " + (d / "room.wav").string() + " -v 1 " +
+             (d / "speech.wav").string() + " " + (d / "speech+room.wav").string());
   }
 
   /// Writes the bursts of `color` at `level` dBFS RMS over `bed` ("" for silence); returns the
@@ -297,8 +300,9 @@ TEST_F(SynthBlows, RecallAndLatencyAloneAndMixed) {
   ASSERT_TRUE(ok_) << "sox could not synthesize the noise";
   std::size_t positives = 0, hits = 0, negatives = 0, alarms = 0;
   std::vector<double> all_latencies;
-  std::printf("| blow | bed | blow blocks | recall | false blocks | latency mean / max [ms] |\n"
-              "|---|---|---|---|---|---|\n");
+  std::printf(
+      "| blow | bed | blow blocks | recall | false blocks | latency mean / max [ms] |\n"
+      "|---|---|---|---|---|---|\n");
   for (const std::string bed : {"", "room", "speech", "speech+room", "speech-40"}) {
     const bool asserted = bed != "speech-40";
     if (!bed.empty() && !beds_[bed]) {
@@ -321,7 +325,8 @@ TEST_F(SynthBlows, RecallAndLatencyAloneAndMixed) {
                     100.0 * double(s.hits) / double(s.positives), s.false_alarms, s.negatives,
                     mean * 1000.0, worst * 1000.0);
         if (!asserted) continue;
-        for (double l : s.latencies) EXPECT_TRUE(std::isfinite(l)) << file << ": a burst was missed";
+        for (double l : s.latencies)
+          EXPECT_TRUE(std::isfinite(l)) << file << ": a burst was missed";
         // Per file ≥ 70%: −30 dBFS brown noise under speech 20 dB down reads 72–82% (the
         // speech's harmonics stand above the brown noise's thin mid band); the rest ≥ 92%.
         EXPECT_GE(double(s.hits), 0.7 * double(s.positives)) << file;
@@ -337,11 +342,11 @@ TEST_F(SynthBlows, RecallAndLatencyAloneAndMixed) {
   mean /= double(all_latencies.size());
   const double median = all_latencies[all_latencies.size() / 2];
   const double p90 = all_latencies[all_latencies.size() * 9 / 10];
-  std::printf("all: recall %.1f%% of %zu blow blocks, %zu false of %zu, latency mean %.0f ms, "
-              "median %.0f ms, 90th percentile %.0f ms, max %.0f ms over %zu bursts\n",
-              100.0 * double(hits) / double(positives), positives, alarms, negatives,
-              mean * 1000.0, median * 1000.0, p90 * 1000.0, all_latencies.back() * 1000.0,
-              all_latencies.size());
+  std::printf(
+      "all: recall %.1f%% of %zu blow blocks, %zu false of %zu, latency mean %.0f ms, "
+      "median %.0f ms, 90th percentile %.0f ms, max %.0f ms over %zu bursts\n",
+      100.0 * double(hits) / double(positives), positives, alarms, negatives, mean * 1000.0,
+      median * 1000.0, p90 * 1000.0, all_latencies.back() * 1000.0, all_latencies.size());
   EXPECT_GE(double(hits), 0.95 * double(positives));
   EXPECT_LE(double(alarms), 0.01 * double(negatives));
   EXPECT_LE(median, 0.050);
@@ -425,7 +430,10 @@ TEST(AudioFile, ErrorsNameTheFile) {
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("/nonexistent/blow.wav"), std::string::npos);
   const fs::path empty = temp_dir() / "empty.raw";
-  { std::FILE* f = std::fopen(empty.c_str(), "wb"); if (f) std::fclose(f); }
+  {
+    std::FILE* f = std::fopen(empty.c_str(), "wb");
+    if (f) std::fclose(f);
+  }
   auto e = read_audio_file(empty.string());
   ASSERT_FALSE(e.ok());
   EXPECT_NE(e.error().message.find("empty.raw"), std::string::npos);

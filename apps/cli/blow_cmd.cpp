@@ -29,11 +29,12 @@ bool parse_vec3(const std::string& s, core::Vec3& v) {
 void print_text(const BlowArgs& args, const audio::AudioClip& clip,
                 const std::vector<audio::BlowFrame>& frames,
                 const std::vector<audio::BlowSegment>& segs, double block_s) {
-  std::printf("# flowsculpt blow %s: %d Hz, %.3g s, block %.3g ms, %zu blocks\n",
-              args.file.c_str(), clip.rate, clip.seconds(), block_s * 1000.0, frames.size());
+  std::printf("# flowsculpt blow %s: %d Hz, %.3g s, block %.3g ms, %zu blocks\n", args.file.c_str(),
+              clip.rate, clip.seconds(), block_s * 1000.0, frames.size());
   if (args.features)
-    std::printf("# t_s strength blow level_db floor_db snr_db flatness local_flatness high_ratio "
-                "low_ratio zcr harmonicity pitch_hz change_db\n");
+    std::printf(
+        "# t_s strength blow level_db floor_db snr_db flatness local_flatness high_ratio "
+        "low_ratio zcr harmonicity pitch_hz change_db\n");
   else
     std::printf("# t_s strength blow\n");
   for (const audio::BlowFrame& f : frames) {
@@ -42,9 +43,8 @@ void print_text(const BlowArgs& args, const audio::AudioClip& clip,
       std::printf("%.3f %.4f %d %.2f %.2f %.2f %.4f %.4f %.4f %.4f %.0f %.4f %.1f %.2f\n", f.t,
                   double(f.strength), int(f.blowing), double(x.level_db), double(f.floor_db),
                   double(f.snr_db), double(x.flatness), double(x.local_flatness),
-                  double(x.high_ratio), double(x.low_ratio), double(x.zcr),
-                  double(x.harmonicity), double(x.pitch_hz),
-                  double(x.spectral_change_db));
+                  double(x.high_ratio), double(x.low_ratio), double(x.zcr), double(x.harmonicity),
+                  double(x.pitch_hz), double(x.spectral_change_db));
     } else {
       std::printf("%.3f %.4f %d\n", f.t, double(f.strength), int(f.blowing));
     }
@@ -72,8 +72,8 @@ void print_json(const BlowArgs& args, const audio::AudioClip& clip,
                 double(frames[i].strength), frames[i].blowing ? "true" : "false");
   std::printf("], \"segments\": [");
   for (std::size_t i = 0; i < segs.size(); ++i)
-    std::printf("%s{\"start\": %.4f, \"end\": %.4f, \"peak\": %.5f}", i ? ", " : "",
-                segs[i].start, segs[i].end, double(segs[i].peak_strength));
+    std::printf("%s{\"start\": %.4f, \"end\": %.4f, \"peak\": %.5f}", i ? ", " : "", segs[i].start,
+                segs[i].end, double(segs[i].peak_strength));
   std::printf("]}\n");
 }
 

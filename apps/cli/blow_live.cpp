@@ -41,7 +41,8 @@ int run_blow_live(const BlowArgs& args) {
     std::fprintf(stderr, "flowsculpt blow: %s\n", mic.error().message.c_str());
     return 1;
   }
-  std::fprintf(stderr, "flowsculpt blow: listening on %s at %d Hz (Ctrl+C stops; the first "
+  std::fprintf(stderr,
+               "flowsculpt blow: listening on %s at %d Hz (Ctrl+C stops; the first "
                "second calibrates the noise floor)\n",
                mic.value()->device_name().c_str(), mic.value()->rate());
   std::signal(SIGINT, on_sigint);

@@ -13,8 +13,8 @@ std::vector<core::Command> blow_commands(std::span<const BlowFrame> frames,
     // A strength that has decayed below min_change is sent as the stop (0).
     const float v = f.strength < o.min_change ? 0.0f : f.strength;
     const bool stop = v == 0.0f && sent != 0.0f;
-    const bool change = v != 0.0f && std::abs(v - sent) >= o.min_change &&
-                        f.t - last_t >= o.min_interval_s - 1e-9;
+    const bool change =
+        v != 0.0f && std::abs(v - sent) >= o.min_change && f.t - last_t >= o.min_interval_s - 1e-9;
     if (!stop && !change) continue;
     core::Command c;
     c.t = f.t + o.t_offset;

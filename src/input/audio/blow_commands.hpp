@@ -12,7 +12,7 @@ namespace flowsculpt::input::audio {
 
 /// Where the cone is and how densely the strength is sampled.
 struct BlowCommandOptions {
-  core::Vec3 apex{0.0f, 1.6f, 2.0f};  ///< cone apex (the mouth) [m]; Shape mode reads x, y
+  core::Vec3 apex{0.0f, 1.6f, 2.0f};   ///< cone apex (the mouth) [m]; Shape mode reads x, y
   core::Vec3 axis{0.0f, 0.0f, -1.0f};  ///< blowing direction (any length > 0)
   double min_interval_s = 1.0 / 60.0;  ///< at most one Command per this interval [s]
   float min_change = 0.01f;            ///< smaller strength changes are not sent

@@ -48,12 +48,13 @@ core::Status validate(const BlowParams& p) {
       {p.smoothing_s, 0.0f, 5.0f},
       {p.strength_factor, 0.0f, 10.0f},
   };
-  const char* names[] = {"block_ms",        "window_ms",       "calibration_s",
-                         "floor_rise_db_per_s", "floor_min_db", "on_snr_db",
-                         "off_snr_db",      "full_snr_db",     "max_harmonicity", "voiced_harmonicity", "voiced_flatness",
-                         "min_local_flatness", "max_high_ratio", "onset_blocks",
-                         "voiced_onset_blocks", "voiced_hold_s", "voiced_margin_db", "max_change_db", "speech_window", "speech_votes", "sustain_flatness", "release_blocks",
-                         "smoothing_s",     "strength_factor"};
+  const char* names[] = {
+      "block_ms",         "window_ms",          "calibration_s",       "floor_rise_db_per_s",
+      "floor_min_db",     "on_snr_db",          "off_snr_db",          "full_snr_db",
+      "max_harmonicity",  "voiced_harmonicity", "voiced_flatness",     "min_local_flatness",
+      "max_high_ratio",   "onset_blocks",       "voiced_onset_blocks", "voiced_hold_s",
+      "voiced_margin_db", "max_change_db",      "speech_window",       "speech_votes",
+      "sustain_flatness", "release_blocks",     "smoothing_s",         "strength_factor"};
   for (std::size_t i = 0; i < std::size(names); ++i)
     if (auto s = range(names[i], checks[i][0], checks[i][1], checks[i][2]); !s) return s;
   return {};
@@ -62,8 +63,8 @@ core::Status validate(const BlowParams& p) {
 BlowDetector::BlowDetector(int rate, const BlowParams& params)
     : params_(params), features_(rate, params.features) {
   FS_ASSERT(validate(params).ok(), "BlowDetector needs valid BlowParams");
-  calibration_blocks_ = std::max<std::size_t>(
-      1, std::size_t(std::lround(params.calibration_s / block_seconds())));
+  calibration_blocks_ =
+      std::max<std::size_t>(1, std::size_t(std::lround(params.calibration_s / block_seconds())));
   calibration_.reserve(calibration_blocks_);
   sorted_.reserve(calibration_blocks_);
   set_smoothing(params.smoothing_s);
@@ -120,7 +121,8 @@ BlowFrame BlowDetector::process(std::span<const float> block) {
 
   const BlockFeatures& x = f.features;
   const bool loud = f.snr_db >= p.on_snr_db;
-  f.voiced = loud && (x.harmonicity >= p.voiced_harmonicity || x.local_flatness < p.voiced_flatness);
+  f.voiced =
+      loud && (x.harmonicity >= p.voiced_harmonicity || x.local_flatness < p.voiced_flatness);
   // Spectral change compares with 3 blocks back: meaningless when a new, louder sound has
   // come in since (that block was ≥ 6 dB quieter).
   const bool comparable = level <= levels_[(level_pos_ + 1) % 4] + 6.0f;
@@ -131,19 +133,20 @@ BlowFrame BlowDetector::process(std::span<const float> block) {
                 (!comparable || x.spectral_change_db <= p.max_change_db);
   voiced_bits_ = (voiced_bits_ << 1) | std::uint64_t(f.voiced);
   if (f.voiced) {
-    voiced_level_ = f.t - last_voiced_ <= double(p.voiced_hold_s) ? std::max(voiced_level_, level) : level;
+    voiced_level_ =
+        f.t - last_voiced_ <= double(p.voiced_hold_s) ? std::max(voiced_level_, level) : level;
     last_voiced_ = f.t;
   }
   // Voiced blocks among the last speech_window blocks (≤ 64).
-  const std::uint64_t mask = p.speech_window >= 64 ? ~std::uint64_t{0}
-                                                   : (std::uint64_t{1} << p.speech_window) - 1;
+  const std::uint64_t mask =
+      p.speech_window >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << p.speech_window) - 1;
   const int recent_voiced = std::popcount(voiced_bits_ & mask);
 
   if (!blowing_) {
     run_ = f.candidate ? run_ + 1 : 0;
     // Recent voicing at a level like this block's: the speaker may be talking.
-    const bool after_voice = f.t - last_voiced_ <= double(p.voiced_hold_s) &&
-                             level < voiced_level_ + p.voiced_margin_db;
+    const bool after_voice =
+        f.t - last_voiced_ <= double(p.voiced_hold_s) && level < voiced_level_ + p.voiced_margin_db;
     const bool calibrated = 2 * calibration_.size() >= calibration_blocks_;
     if (calibrated && run_ >= (after_voice ? p.voiced_onset_blocks : p.onset_blocks)) {
       blowing_ = true;

@@ -54,15 +54,18 @@ struct BlowParams {
   float voiced_flatness = 0.20f;     ///< ... or local flatness below this [0, min_local_flatness]
   int speech_window = 10;            ///< blocks looked back for the speech veto, 1..64
   int speech_votes = 2;              ///< voiced blocks among them that end a blow, 1..speech_window
-  float sustain_flatness = 0.30f;    ///< sustain: at least this local flatness [0, min_local_flatness]
-  float max_high_ratio = 0.2f;       ///< candidate: at most this high-band ratio [0, 1]
-  int onset_blocks = 3;              ///< candidates in a row to start, 1..20
-  int voiced_onset_blocks = 20;      ///< ... within voiced_hold_s of voicing, onset_blocks..100
-  float voiced_hold_s = 1.0f;        ///< [s], 0..5
-  float voiced_margin_db = 6.0f;     ///< ... unless the block is this much louder than the voicing [dB], 0..60
-  int release_blocks = 6;            ///< stop after this many non-sustaining blocks in a row, or more than this many among the last 2×, 1..15
-  float smoothing_s = 0.08f;         ///< exponential smoothing time constant [s], 0..5 (0: none)
-  float strength_factor = 1.0f;      ///< user strength factor, 0..10
+  float sustain_flatness =
+      0.30f;                     ///< sustain: at least this local flatness [0, min_local_flatness]
+  float max_high_ratio = 0.2f;   ///< candidate: at most this high-band ratio [0, 1]
+  int onset_blocks = 3;          ///< candidates in a row to start, 1..20
+  int voiced_onset_blocks = 20;  ///< ... within voiced_hold_s of voicing, onset_blocks..100
+  float voiced_hold_s = 1.0f;    ///< [s], 0..5
+  float voiced_margin_db =
+      6.0f;  ///< ... unless the block is this much louder than the voicing [dB], 0..60
+  int release_blocks = 6;     ///< stop after this many non-sustaining blocks in a row, or more than
+                              ///< this many among the last 2×, 1..15
+  float smoothing_s = 0.08f;  ///< exponential smoothing time constant [s], 0..5 (0: none)
+  float strength_factor = 1.0f;  ///< user strength factor, 0..10
 };
 
 /// Checks every range documented on BlowParams; the error names the field.
@@ -70,7 +73,7 @@ core::Status validate(const BlowParams& params);
 
 /// What the detector said about one block.
 struct BlowFrame {
-  double t = 0.0;          ///< end of the block [s] since the first block
+  double t = 0.0;  ///< end of the block [s] since the first block
   BlockFeatures features;
   float floor_db = 0.0f;   ///< noise floor used for this block [dBFS]
   float snr_db = 0.0f;     ///< level above the floor [dB]
@@ -105,11 +108,11 @@ class BlowDetector {
   FeatureExtractor features_;
   std::vector<float> calibration_;  // levels of the calibration blocks (capacity reserved)
   std::size_t calibration_blocks_ = 0;
-  std::vector<float> sorted_;       // scratch for the percentile
+  std::vector<float> sorted_;  // scratch for the percentile
   std::size_t blocks_ = 0;
   float floor_db_ = 0.0f;
-  int run_ = 0;        // consecutive candidates
-  int misses_ = 0;     // consecutive non-sustaining blocks while blowing
+  int run_ = 0;     // consecutive candidates
+  int misses_ = 0;  // consecutive non-sustaining blocks while blowing
   double last_voiced_ = -1e9;
   std::uint64_t voiced_bits_ = 0;  // bit k: block k back was voiced
   std::uint32_t fail_bits_ = 0;    // bit k: block k back did not sustain the blow

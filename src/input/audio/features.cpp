@@ -25,8 +25,8 @@ constexpr float kHighSplit = 3000.0f, kLowSplit = 200.0f;
 constexpr float kSubBandHz = 400.0f, kSubBandTop = 4000.0f;  // local flatness
 constexpr float kPitchLo = 70.0f, kPitchHi = 400.0f;         // harmonicity lags
 constexpr float kCepstrumTop = 2000.0f;  // harmonics of voice are strongest below [Hz]
-constexpr int kChangeBands = 12;          // log-spaced bands for spectral change
-constexpr int kChangeLag = 3;             // blocks back for spectral change
+constexpr int kChangeBands = 12;         // log-spaced bands for spectral change
+constexpr int kChangeLag = 3;            // blocks back for spectral change
 constexpr float kEps = 1e-20f;
 
 struct FftwFree {
@@ -57,7 +57,8 @@ struct FeatureExtractor::Impl {
   }
 };
 
-FeatureExtractor::FeatureExtractor(int rate, FeatureParams params) : impl_(std::make_unique<Impl>()) {
+FeatureExtractor::FeatureExtractor(int rate, FeatureParams params)
+    : impl_(std::make_unique<Impl>()) {
   FS_ASSERT(rate >= 8000, "FeatureExtractor needs a rate of 8 kHz or more");
   FS_ASSERT(params.block_ms >= 2.0f && params.block_ms <= 20.0f, "block_ms must be in [2, 20]");
   FS_ASSERT(params.window_ms >= params.block_ms && params.window_ms <= 100.0f,
@@ -86,8 +87,10 @@ FeatureExtractor::FeatureExtractor(int rate, FeatureParams params) : impl_(std::
   m.spec_buf.reset(static_cast<fftwf_complex*>(fftwf_malloc(sizeof(fftwf_complex) * m.bins)));
   {
     std::lock_guard lock(planner_mutex());
-    m.forward = fftwf_plan_dft_r2c_1d(int(m.nfft), m.time_buf.get(), m.spec_buf.get(), FFTW_ESTIMATE);
-    m.inverse = fftwf_plan_dft_c2r_1d(int(m.nfft), m.spec_buf.get(), m.time_buf.get(), FFTW_ESTIMATE);
+    m.forward =
+        fftwf_plan_dft_r2c_1d(int(m.nfft), m.time_buf.get(), m.spec_buf.get(), FFTW_ESTIMATE);
+    m.inverse =
+        fftwf_plan_dft_c2r_1d(int(m.nfft), m.spec_buf.get(), m.time_buf.get(), FFTW_ESTIMATE);
   }
   FS_ASSERT(m.forward && m.inverse, "FFTW could not make a plan");
   m.power.assign(m.bins, 0.0f);
@@ -187,7 +190,8 @@ BlockFeatures FeatureExtractor::process(std::span<const float> block) {
     float top = -300.0f;
     for (int b = 0; b < kChangeBands; ++b) {
       double e = 0.0;
-      for (std::size_t k = m.change_edges[b]; k < std::max(m.change_edges[b + 1], m.change_edges[b] + 1); ++k)
+      for (std::size_t k = m.change_edges[b];
+           k < std::max(m.change_edges[b + 1], m.change_edges[b] + 1); ++k)
         e += m.power[k];
       now[b] = float(10.0 * std::log10(e + 1e-12));
       top = std::max(top, now[b]);

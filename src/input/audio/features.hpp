@@ -39,7 +39,7 @@ namespace flowsculpt::input::audio {
 
 /// Analysis lengths and bands.
 struct FeatureParams {
-  float block_ms = 10.0f;   ///< hop: one feature vector per block [ms], 2..20
+  float block_ms = 10.0f;  ///< hop: one feature vector per block [ms], 2..20
   float window_ms = 64.0f;  ///< analysis window ending at the block's end [ms], ≥ block_ms, ≤ 100
 };
 

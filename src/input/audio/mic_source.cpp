@@ -66,7 +66,8 @@ struct MicSource::Impl {
       const unsigned long n = std::min<unsigned long>(256, frames - done);
       for (unsigned long i = 0; i < n; ++i) {
         float s = 0.0f;
-        for (int c = 0; c < self->channels; ++c) s += in[(done + i) * unsigned(self->channels) + unsigned(c)];
+        for (int c = 0; c < self->channels; ++c)
+          s += in[(done + i) * unsigned(self->channels) + unsigned(c)];
         mono[i] = s / float(self->channels);
       }
       self->ring->push(mono, n);
@@ -85,7 +86,8 @@ struct MicSource::Impl {
 
 core::Result<std::vector<InputDevice>> list_input_devices() {
   PaScope pa;
-  if (!pa.ok()) return core::Error{std::string("audio: PortAudio cannot start: ") + Pa_GetErrorText(pa.err)};
+  if (!pa.ok())
+    return core::Error{std::string("audio: PortAudio cannot start: ") + Pa_GetErrorText(pa.err)};
   return devices();
 }
 
@@ -97,29 +99,35 @@ core::Result<std::unique_ptr<MicSource>> MicSource::open(const MicOptions& optio
   m->impl_ = std::make_unique<Impl>();
   Impl& impl = *m->impl_;
   if (!impl.pa.ok())
-    return core::Error{std::string("audio: PortAudio cannot start: ") + Pa_GetErrorText(impl.pa.err)};
+    return core::Error{std::string("audio: PortAudio cannot start: ") +
+                       Pa_GetErrorText(impl.pa.err)};
   const std::vector<InputDevice> ds = devices();
-  if (ds.empty()) return core::Error{"audio: no input device (no microphone found); blowing is off"};
+  if (ds.empty())
+    return core::Error{"audio: no input device (no microphone found); blowing is off"};
   const InputDevice* chosen = nullptr;
   if (options.device.empty()) {
     for (const auto& d : ds) chosen = d.is_default ? &d : chosen;
     if (!chosen) chosen = &ds.front();
-  } else if (std::all_of(options.device.begin(), options.device.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); })) {
+  } else if (std::all_of(options.device.begin(), options.device.end(),
+                         [](char c) { return std::isdigit(static_cast<unsigned char>(c)); })) {
     const int index = std::stoi(options.device);
     for (const auto& d : ds) chosen = d.index == index ? &d : chosen;
     if (!chosen)
-      return core::Error{"audio: no input device with index " + options.device + " (" + device_list(ds) + ")"};
+      return core::Error{"audio: no input device with index " + options.device + " (" +
+                         device_list(ds) + ")"};
   } else {
     const std::string want = lower(options.device);
     for (const auto& d : ds)
       if (!chosen && lower(d.name).find(want) != std::string::npos) chosen = &d;
     if (!chosen)
-      return core::Error{"audio: no input device matches \"" + options.device + "\" (" + device_list(ds) + ")"};
+      return core::Error{"audio: no input device matches \"" + options.device + "\" (" +
+                         device_list(ds) + ")"};
   }
   m->device_name_ = chosen->name;
   const double rate = options.rate > 0 ? double(options.rate) : chosen->default_rate;
   if (rate < 8000.0)
-    return core::Error{"audio: " + chosen->name + ": sample rate " + std::to_string(int(rate)) + " Hz is below 8000 Hz"};
+    return core::Error{"audio: " + chosen->name + ": sample rate " + std::to_string(int(rate)) +
+                       " Hz is below 8000 Hz"};
   m->rate_ = int(rate);
 
   PaStreamParameters in{};
@@ -136,8 +144,9 @@ core::Result<std::unique_ptr<MicSource>> MicSource::open(const MicOptions& optio
   impl.channels = in.channelCount;
   m->ring_ = std::make_unique<SpscRing>(std::size_t(rate));  // one second
   impl.ring = m->ring_.get();
-  if (const PaError e = Pa_OpenStream(&impl.stream, &in, nullptr, rate, paFramesPerBufferUnspecified,
-                                      paClipOff, &Impl::callback, &impl);
+  if (const PaError e =
+          Pa_OpenStream(&impl.stream, &in, nullptr, rate, paFramesPerBufferUnspecified, paClipOff,
+                        &Impl::callback, &impl);
       e != paNoError) {
     impl.stream = nullptr;
     return core::Error{"audio: " + chosen->name + ": cannot open: " + Pa_GetErrorText(e)};

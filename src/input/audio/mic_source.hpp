@@ -30,11 +30,11 @@ namespace flowsculpt::input::audio {
 
 /// An audio input device as PortAudio lists it.
 struct InputDevice {
-  int index = -1;              ///< PortAudio device index
-  std::string name;            ///< "<host API>: <device name>"
-  int channels = 0;            ///< most input channels
-  double default_rate = 0.0;   ///< [Hz]
-  bool is_default = false;     ///< the host's default input
+  int index = -1;             ///< PortAudio device index
+  std::string name;           ///< "<host API>: <device name>"
+  int channels = 0;           ///< most input channels
+  double default_rate = 0.0;  ///< [Hz]
+  bool is_default = false;    ///< the host's default input
 };
 
 /// Every device with input channels. Error: PortAudio cannot start ("audio: ...").
@@ -44,8 +44,8 @@ struct MicOptions {
   /// "" the default input; digits: a device index of list_input_devices(); otherwise the
   /// first device whose name contains this text (case-insensitive).
   std::string device;
-  int rate = 0;             ///< sample rate [Hz]; 0: the device's default (≥ 8000)
-  BlowParams params;        ///< detector parameters (validate() must pass)
+  int rate = 0;       ///< sample rate [Hz]; 0: the device's default (≥ 8000)
+  BlowParams params;  ///< detector parameters (validate() must pass)
   /// Called on the worker thread after every block (may be empty). Must not block long.
   std::function<void(const BlowFrame&)> on_frame;
 };
@@ -54,9 +54,9 @@ enum class MicState : std::uint8_t { kRunning, kFailed, kStopped };
 
 struct MicStatus {
   MicState state = MicState::kStopped;
-  std::string message;            ///< why it failed, naming the device (empty when running)
-  std::uint64_t dropped = 0;      ///< samples lost because the worker fell behind
-  std::uint64_t blocks = 0;       ///< blocks analysed
+  std::string message;        ///< why it failed, naming the device (empty when running)
+  std::uint64_t dropped = 0;  ///< samples lost because the worker fell behind
+  std::uint64_t blocks = 0;   ///< blocks analysed
 };
 
 class MicSource {

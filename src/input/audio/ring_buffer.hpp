@@ -44,7 +44,8 @@ class SpscRing {
 
   /// Samples ready for the consumer.
   std::size_t available() const {
-    return std::size_t(write_.load(std::memory_order_acquire) - read_.load(std::memory_order_acquire));
+    return std::size_t(write_.load(std::memory_order_acquire) -
+                       read_.load(std::memory_order_acquire));
   }
   std::size_t capacity() const { return size_; }
   /// Samples the producer could not write since construction.
