@@ -10,17 +10,22 @@
 ///             calibration_s, then tracked — it follows a quieter level down at once and
 ///             rises at most floor_rise_db_per_s while no blow is on (a slow fan noise
 ///             becomes the new floor instead of a blow).
-///   snr       level_db − floor [dB].
-///   candidate snr ≥ on_snr_db, harmonicity ≤ max_harmonicity (not voiced),
-///             local_flatness ≥ min_local_flatness (noise-like in every sub-band) and
-///             high_ratio ≤ max_high_ratio (not a sibilant).
-///   voiced    snr ≥ on_snr_db and harmonicity > max_harmonicity: speech or singing is
-///             going on; for voiced_hold_s afterwards an onset needs voiced_onset_blocks
-///             candidates in a row instead of onset_blocks (the fricatives and breaths
-///             between syllables are noise-like but short).
-///   blowing   (hysteresis) starts after onset_blocks consecutive candidates; while on, a
-///             block sustains it when snr ≥ off_snr_db and harmonicity ≤ max_harmonicity;
-///             it ends after release_blocks blocks in a row that do not.
+///   snr       level_db − floor [dB]. Onsets wait for half the calibration.
+///   candidate snr ≥ on_snr_db, harmonicity ≤ max_harmonicity, local_flatness ≥
+///             min_local_flatness (noise-like in every sub-band), high_ratio ≤
+///             max_high_ratio (not a sibilant) and spectral_change_db ≤ max_change_db
+///             (steady; not tested when the level rose ≥ 6 dB within 3 blocks).
+///   voiced    snr ≥ on_snr_db and (harmonicity ≥ voiced_harmonicity or local_flatness <
+///             voiced_flatness): speech or singing.
+///   onset     (hysteresis) onset_blocks candidates in a row; within voiced_hold_s of a
+///             voiced block no more than voiced_margin_db quieter than this one (the
+///             speaker may be talking: fricatives and breaths between syllables are
+///             noise-like but short), voiced_onset_blocks in a row instead.
+///   sustain   while blowing, a block sustains when snr ≥ off_snr_db, it is not voiced and
+///             local_flatness ≥ sustain_flatness. The blow ends after release_blocks
+///             non-sustaining blocks in a row, or more than release_blocks of the last
+///             2·release_blocks, or at once when speech_votes of the last speech_window
+///             blocks are voiced (the speech veto).
 ///   strength  raw = clamp((snr − off_snr_db) / (full_snr_db − off_snr_db), 0, 1) while
 ///             blowing, else 0; smoothed s += (1 − e^(−block/smoothing_s))·(raw − s);
 ///             reported as s · strength_factor (the user's factor, §4.5.2).
