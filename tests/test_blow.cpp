@@ -47,6 +47,18 @@ fs::path temp_dir() {
   return d;
 }
 
+/// Removes the synthesized files when the test program ends.
+class RemoveTempDir : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(fs::temp_directory_path() / ("flowsculpt_test_blow_" + std::to_string(getpid())),
+                   ec);
+  }
+};
+[[maybe_unused]] ::testing::Environment* const kRemoveTempDir =
+    ::testing::AddGlobalTestEnvironment(new RemoveTempDir);
+
 AudioClip read(const std::string& path) {
   auto clip = read_audio_file(path);
   EXPECT_TRUE(clip.ok()) << (clip.ok() ? "" : clip.error().message);
@@ -269,24 +281,30 @@ class SynthBlows : public ::testing::Test {
   /// file, or "" when sox failed.
   static std::string make(const std::string& color, int level, const std::string& bed) {
     const fs::path d = temp_dir();
-    const std::string name = color + std::to_string(-level) + (bed.empty() ? "" : "-" + bed);
-    const double gain = std::pow(10.0, (level - rms_[color]) / 20.0);
-    std::string mix = "sox -R -m";
-    int k = 0;
-    for (const Burst& u : kBursts) {
-      const std::string b = (d / (name + "-b" + std::to_string(k) + ".wav")).string();
-      char cmd[512];
-      std::snprintf(cmd, sizeof cmd,
-                    "sox -R -v %.6f %s %s trim %.2f %.3f fade t %.3f %.3f %.3f pad %.3f %.3f", gain,
-                    (d / (color + ".wav")).string().c_str(), b.c_str(), 2.5 * k, u.dur, kFadeIn,
-                    u.dur, kFadeOut, u.start, kLength - u.start - u.dur);
-      if (!sh(cmd)) return "";
-      mix += " -v 1 " + b;
-      ++k;
+    const std::string alone = (d / (color + std::to_string(-level) + ".wav")).string();
+    if (!fs::exists(alone)) {
+      const double gain = std::pow(10.0, (level - rms_[color]) / 20.0);
+      std::string mix = "sox -R -m";
+      int k = 0;
+      for (const Burst& u : kBursts) {
+        const std::string b =
+            (d / (color + std::to_string(-level) + "-b" + std::to_string(k) + ".wav")).string();
+        char cmd[512];
+        std::snprintf(cmd, sizeof cmd,
+                      "sox -R -v %.6f %s %s trim %.2f %.3f fade t %.3f %.3f %.3f pad %.3f %.3f",
+                      gain, (d / (color + ".wav")).string().c_str(), b.c_str(), 2.5 * k, u.dur,
+                      kFadeIn, u.dur, kFadeOut, u.start, kLength - u.start - u.dur);
+        if (!sh(cmd)) return "";
+        mix += " -v 1 " + b;
+        ++k;
+      }
+      if (!sh(mix + " " + alone + " trim 0 " + std::to_string(kLength))) return "";
     }
-    if (!bed.empty()) mix += " -v 1 " + (d / (bed + ".wav")).string();
-    const std::string out = (d / (name + ".wav")).string();
-    if (!sh(mix + " " + out + " trim 0 " + std::to_string(kLength))) return "";
+    if (bed.empty()) return alone;
+    const std::string out = (d / (color + std::to_string(-level) + "-" + bed + ".wav")).string();
+    if (!sh("sox -R -m -v 1 " + alone + " -v 1 " + (d / (bed + ".wav")).string() + " " + out +
+            " trim 0 " + std::to_string(kLength)))
+      return "";
     return out;
   }
 
