@@ -19,7 +19,7 @@ PACKAGES=(
   # test_export imports the OBJ/PLY point exports in Blender 3.4 headless (skipped without it)
   blender
   # blow detection (src/input/audio): microphone, sound files, FFT
-  portaudio19-dev libsndfile1-dev libfftw3-dev
+  portaudio19-dev libasound2-dev libsndfile1-dev libfftw3-dev
   # test_blow: real speech (pocketsphinx test data, alsa-utils' spoken channel names), blows
   # synthesized with sox, speech synthesized with espeak-ng
   pocketsphinx-testdata alsa-utils sox espeak-ng

@@ -3,10 +3,12 @@
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 pkg_check_modules(PORTAUDIO REQUIRED IMPORTED_TARGET portaudio-2.0)
 pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
+# ALSA only to silence its stderr diagnostics while PortAudio probes (mic_source.cpp).
+pkg_check_modules(ALSA REQUIRED IMPORTED_TARGET alsa)
 find_package(Threads REQUIRED)
 
 add_library(flowsculpt_audio STATIC audio_file.cpp features.cpp blow_detector.cpp
             mic_source.cpp blow_commands.cpp)
 target_link_libraries(flowsculpt_audio PUBLIC flowsculpt_core
-                      PRIVATE PkgConfig::SNDFILE PkgConfig::PORTAUDIO PkgConfig::FFTW3F
+                      PRIVATE PkgConfig::SNDFILE PkgConfig::PORTAUDIO PkgConfig::FFTW3F PkgConfig::ALSA
                       Threads::Threads)

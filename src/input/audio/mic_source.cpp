@@ -1,18 +1,49 @@
 #include "input/audio/mic_source.hpp"
 
+#include <alsa/asoundlib.h>
+#include <fcntl.h>
 #include <portaudio.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <cstdio>
 
 namespace flowsculpt::input::audio {
 
 namespace {
 
+/// ALSA prints its own diagnostics to stderr while PortAudio probes devices (a dozen lines
+/// per missing card: "ALSA lib confmisc.c:855:(parse_card) cannot find card '0'", ...). The
+/// user gets one message naming the device from us instead, so ALSA's are dropped.
+extern "C" void quiet_alsa(const char*, int, const char*, int, const char*, ...) {}
+
+int silence_alsa() {
+  snd_lib_error_set_handler(quiet_alsa);
+  return 0;
+}
+
+/// Pa_Initialize with stderr pointed at /dev/null: its JACK host API lets libjack print
+/// "Cannot connect to server socket ... jack server is not running" when no JACK server runs
+/// (the usual desktop). Other threads' stderr lines in that moment are lost too; it is short.
+PaError quiet_initialize() {
+  silence_alsa();
+  std::fflush(stderr);
+  const int saved = ::dup(2);
+  const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+  if (saved >= 0 && null >= 0) ::dup2(null, 2);
+  const PaError err = Pa_Initialize();
+  std::fflush(stderr);
+  if (saved >= 0 && null >= 0) ::dup2(saved, 2);
+  if (null >= 0) ::close(null);
+  if (saved >= 0) ::close(saved);
+  return err;
+}
+
 /// Pa_Initialize/Pa_Terminate as a scope (PortAudio counts them).
 struct PaScope {
-  PaError err = Pa_Initialize();
+  PaError err = quiet_initialize();
   ~PaScope() {
     if (err == paNoError) Pa_Terminate();
   }
