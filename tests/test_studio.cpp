@@ -543,6 +543,27 @@ TEST_F(Studio, ExitIsCleanUnderAddressSanitizer) {
   EXPECT_NE(control[0].find("main"), std::string::npos) << control[0];
 }
 
+TEST_F(Studio, HoldingBBlowsFromThePointerTowardTheMiddleWithoutAMicrophone) {
+  const pid_t pid = launch({"--scene", scene_, "--mic", "off"});
+  const auto [ax, ay] = px(0.1f, 0.45f);  // left of the liquid
+  xdo("mousemove " + std::to_string(ax) + " " + std::to_string(ay));
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  xdo("keydown b");
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  xdo("keyup b");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(quit(pid), 0);
+  const std::vector<Command> cmds = session("session.jsonl");
+  ASSERT_GE(cmds.size(), 2u);
+  EXPECT_EQ(cmds.front().kind, CommandKind::kBlow);
+  EXPECT_FLOAT_EQ(cmds.front().value, 1.0f);
+  EXPECT_NEAR(cmds.front().position.x, 0.1f, 0.005f);
+  EXPECT_NEAR(cmds.front().position.y, 0.45f, 0.005f);
+  EXPECT_GT(cmds.front().direction.x, 0.99f) << "toward the middle of the view (0.5, 0.5)";
+  EXPECT_EQ(cmds.back().kind, CommandKind::kBlow);
+  EXPECT_EQ(cmds.back().value, 0.0f) << "released: blowing stops";
+}
+
 // Positions of the Sketch panel's preset fields for the ImGui default font at 960x600.
 TEST_F(Studio, SavePresetWritesTheUsersPresetAndRefusesAShippedName) {
   extra_env_ = {"XDG_DATA_HOME=" + (dir_ / "share").string()};

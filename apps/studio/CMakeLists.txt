@@ -9,7 +9,7 @@ find_path(IMGUI_BACKENDS_DIR imgui_impl_glfw.h PATH_SUFFIXES imgui/backends REQU
 
 add_executable(flowsculpt-studio main.cpp studio.cpp shape_mode.cpp sketch_mode.cpp pie_menu.cpp export.cpp)
 target_include_directories(flowsculpt-studio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${IMGUI_BACKENDS_DIR})
-target_link_libraries(flowsculpt-studio PRIVATE flowsculpt_session flowsculpt_input flowsculpt_sketch3d flowsculpt_io flowsculpt_render
+target_link_libraries(flowsculpt-studio PRIVATE flowsculpt_session flowsculpt_audio flowsculpt_input flowsculpt_sketch3d flowsculpt_io flowsculpt_render
                       flowsculpt_sph2d flowsculpt_core PkgConfig::IMGUI PkgConfig::GLFW PkgConfig::EPOXY
                       CLI11::CLI11 Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(flowsculpt-studio PRIVATE FLOWSCULPT_VERSION="${PROJECT_VERSION}"

@@ -49,6 +49,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 120.0));
   app.add_option("--state-hash-file", o.state_hash_file,
                  "at exit write the engines' state hashes here (to check a headless replay)");
+  app.add_option("--mic", o.mic, "microphone for blowing: a device index, part of its name, or off "
+                 "(default: the default input)");
   CLI11_PARSE(app, argc, argv);
   if (!size.empty() && std::sscanf(size.c_str(), "%dx%d", &o.width, &o.height) != 2) {
     std::fprintf(stderr, "flowsculpt-studio: --size: expected WxH, got \"%s\"\n", size.c_str());

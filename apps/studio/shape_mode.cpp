@@ -220,6 +220,26 @@ void ShapeMode::panel() {
   if (!failure.empty()) ImGui::TextWrapped("engine: %s", failure.c_str());
 }
 
+void ShapeMode::blow(float level, double px, double py, int fb_w, int fb_h, double wall_time) {
+  const core::Vec2 apex = to_world(px, py, fb_w, fb_h), centre = file_.view.center;
+  core::Vec2 axis{centre.x - apex.x, centre.y - apex.y};
+  const float len = std::sqrt(axis.x * axis.x + axis.y * axis.y);
+  axis = len > 1e-3f ? core::Vec2{axis.x / len, axis.y / len} : core::Vec2{0.0f, -1.0f};
+  auto command = [&](float v) {
+    return Command{.kind = CommandKind::kBlow, .value = v, .position = {apex.x, apex.y, 0.0f},
+                   .direction = {axis.x, axis.y, 0.0f}};
+  };
+  if (level <= 0.0f) {
+    if (blow_sent_ > 0.0f) send(command(0.0f));
+    blow_sent_ = 0.0f;
+    return;
+  }
+  const bool moved = std::abs(apex.x - blow_apex_.x) + std::abs(apex.y - blow_apex_.y) > 1e-3f;
+  if (wall_time - blow_sent_at_ < 0.05 || (std::abs(level - blow_sent_) < 0.02f && !moved)) return;
+  send(command(level));
+  blow_sent_ = level, blow_sent_at_ = wall_time, blow_apex_ = apex;
+}
+
 std::vector<PieItem> ShapeMode::pie_items() {
   std::vector<PieItem> items;
   items.push_back({"Select fluid", "Shape control acts only on the fluid inside the lasso.",

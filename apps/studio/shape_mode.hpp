@@ -76,6 +76,10 @@ class ShapeMode {
   std::string hud() const;
   /// The slices of the pie menu in this mode.
   std::vector<PieItem> pie_items();
+  /// Blowing on the liquid at `level` ≥ 0 (seed 001 §4.5.2 in 2D): the cone's apex at the
+  /// pointer (px, py) [framebuffer px], its axis toward the middle of the view. Sends kBlow on a
+  /// change (at most 20 times a second), 0 once when it stops.
+  void blow(float level, double px, double py, int fb_w, int fb_h, double wall_time);
   void undo() { runner_.push_undo(); }
   void redo() { runner_.push_redo(); }
   bool can_undo() const { return runner_.front().info.can_undo; }
@@ -112,7 +116,10 @@ class ShapeMode {
   bool flow_on_ = false;
   float flow_speed_ = 0.3f;
   float visc_s_ = 0.0f, visc_max_ = 0.01f;
-  bool wheel_viscosity_ = false;  ///< viscosity_begin sent (by the wheel or the s slider)
+  bool wheel_viscosity_ = false;
+  float blow_sent_ = 0.0f;
+  double blow_sent_at_ = -1e9;
+  core::Vec2 blow_apex_{};  ///< viscosity_begin sent (by the wheel or the s slider)
   sph2d::ShapeParams ui_params_;
   float ui_viscosity_ = 0.0f;
   std::vector<std::uint32_t> overlay_rgba_;

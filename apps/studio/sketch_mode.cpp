@@ -445,6 +445,20 @@ void SketchMode::export_points(bool ply, Exporter& exporter) {
   });
 }
 
+void SketchMode::blow(float level, double wall_time) {
+  // The cone's apex at the viewer, its axis the view direction: the user blows into the screen.
+  const Vec3 apex = camera_.eye(), axis = camera_.forward();
+  if (level <= 0.0f) {
+    if (blow_sent_ > 0.0f) send({.kind = CommandKind::kBlow, .value = 0.0f, .position = apex, .direction = axis});
+    blow_sent_ = 0.0f;
+    return;
+  }
+  const bool moved = !(apex == blow_apex_) || !(axis == blow_axis_);
+  if (wall_time - blow_sent_at_ < 0.05 || (std::abs(level - blow_sent_) < 0.02f && !moved)) return;
+  send({.kind = CommandKind::kBlow, .value = level, .position = apex, .direction = axis});
+  blow_sent_ = level, blow_sent_at_ = wall_time, blow_apex_ = apex, blow_axis_ = axis;
+}
+
 std::vector<PieItem> SketchMode::pie_items() {
   std::vector<PieItem> items;
   items.push_back({"Brush...", "Brush size, colour, density, spray speed and viscosity.", {}, [this] {

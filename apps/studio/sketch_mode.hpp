@@ -89,6 +89,10 @@ class SketchMode {
   /// The slices of the pie menu in this mode.
   std::vector<PieItem> pie_items();
   void toggle_eraser();
+  /// Blowing (seed 001 §4.5.2) at `level` ≥ 0 from the viewer along the view direction; sends
+  /// kBlow when the level or the camera changed (at most 20 times a second), and 0 once when
+  /// it stops.
+  void blow(float level, double wall_time);
   void undo() { runner_.push_undo(); }
   void redo() { runner_.push_redo(); }
   bool can_undo() const { return runner_.front().info.can_undo; }
@@ -138,6 +142,9 @@ class SketchMode {
   bool brushing_ = false, orbiting_ = false, panning_ = false, erasing_ = false, hand_ = false;
   bool eraser_toggled_ = false;  ///< the eraser stays on without E held (pie menu, gamepad B)
   core::Vec2 joystick_{};        ///< the modulation sources sent with brush Commands
+  float blow_sent_ = 0.0f;       ///< the last blow level sent
+  double blow_sent_at_ = -1e9;
+  core::Vec3 blow_apex_{}, blow_axis_{};
   float pressure_ = 0.0f;
   static constexpr int kOutline = 0, kSolid = 1, kHidden = 2;
   int hand_look_ = kOutline, eraser_look_ = kOutline;

@@ -24,6 +24,7 @@
 #include "core/xdg.hpp"
 #include "export.hpp"
 #include "input.hpp"
+#include "input/audio/mic_source.hpp"
 #include "input/gamepad.hpp"
 #include "io/atomic_file.hpp"
 #include "io/png.hpp"
@@ -239,6 +240,37 @@ int run(const Options& options) {
       autosave = false;
     }
 
+    // The microphone (seed 001 §4.5.2): blowing into it pushes the fluid; without one the
+    // studio goes on (B held blows at full strength).
+    std::unique_ptr<input::audio::MicSource> mic;
+    std::string mic_line = "mic: off";
+    bool mic_failure_shown = false;
+    float blow_factor = 1.0f;
+    if (o.mic != "off") {
+      input::audio::MicOptions mic_options;
+      mic_options.device = o.mic;
+      auto opened = input::audio::MicSource::open(mic_options);
+      if (opened) {
+        mic = std::move(opened).value();
+        mic_line = "mic: " + mic->device_name();
+      } else {
+        std::fprintf(stderr, "flowsculpt-studio: %s; blowing with the microphone is off (B blows)\n",
+                     opened.error().message.c_str());
+        mic_line = "mic: none";
+      }
+    }
+    bool blow_key = false;
+    auto blowing_panel = [&] {
+      ImGui::Separator();
+      ImGui::TextUnformatted("Blowing");
+      ImGui::TextWrapped("%s", mic_line.c_str());
+      const float level = mic ? mic->strength() : 0.0f;
+      ImGui::ProgressBar(std::min(1.0f, level), ImVec2(-1, 0), level > 0 ? "blowing" : "quiet");
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("How hard you are blowing into the microphone now.");
+      if (ImGui::SliderFloat("mic strength", &blow_factor, 0.0f, 4.0f, "%.2f") && mic) mic->set_strength_factor(blow_factor);
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("How much a breath pushes: more for a quiet microphone. Hold B to blow without one.");
+    };
+
     // Pie menu, gamepad, exports.
     PieMenu pie;
     input::GamepadMapper pad;
@@ -298,6 +330,8 @@ int run(const Options& options) {
       const bool pie_was_open = pie.is_open();
       const float ui_x = float(in.x / events.scale_x), ui_y = float(in.y / events.scale_y);
       for (const InputEvent& e : in.events)
+        if (e.type == InputEvent::Type::kKey && !e.press && e.code == GLFW_KEY_B) blow_key = false;
+      for (const InputEvent& e : in.events)
         if (e.type == InputEvent::Type::kKey && e.press && !in.keyboard_taken && !prompt) {
           const bool ctrl = e.mods & GLFW_MOD_CONTROL, shift = e.mods & GLFW_MOD_SHIFT;
           if (e.code == GLFW_KEY_M && !ctrl) {
@@ -311,6 +345,7 @@ int run(const Options& options) {
           }
           if (e.code == GLFW_KEY_TAB) switch_mode = true;
           if (e.code == GLFW_KEY_P && !ctrl) pause = true;
+          if (e.code == GLFW_KEY_B && !ctrl) blow_key = true;
           if (e.code == GLFW_KEY_F12 && !shift) want_screenshot = true;
           if (e.code == GLFW_KEY_F12 && shift) want_clip = true;
           if (e.code == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(window, GLFW_TRUE);
@@ -380,6 +415,17 @@ int run(const Options& options) {
         }
       }
       if (pa.undo) undo = true;
+      // Blowing: the microphone's strength (or B held), sent to the mode on screen.
+      if (mic && !mic_failure_shown && mic->status().state == input::audio::MicState::kFailed) {
+        std::fprintf(stderr, "flowsculpt-studio: %s\n", mic->status().message.c_str());
+        mic_line = "mic: " + mic->status().message;
+        mic_failure_shown = true;
+      }
+      if (!prompt) {
+        const float level = std::max(blow_key ? blow_factor : 0.0f, mic ? mic->strength() : 0.0f);
+        if (sketch_mode) sketch.blow(level, now_wall);
+        else shape.blow(level, in.x, in.y, in.fb_w, in.fb_h, now_wall);
+      }
       if (pause) sketch_mode ? sketch.toggle_pause() : shape.toggle_pause();
       // Undo/redo go through the mode's queue, in order with its Commands.
       if (undo) sketch_mode ? sketch.undo() : shape.undo();
@@ -430,6 +476,7 @@ int run(const Options& options) {
                        ImGuiWindowFlags_NoSavedSettings);
       if (sketch_mode) sketch.panel();
       else shape.panel();
+      blowing_panel();
       ImGui::End();
       if (show_export) {
         ImGui::SetNextWindowPos(ImVec2(ui_w * 0.5f, bar_h + 10.0f), ImGuiCond_Appearing, ImVec2(0.5f, 0.0f));

@@ -29,6 +29,9 @@ struct Options {
   /// At exit, write "shape HASH" and "sketch HASH" (the engines' state hashes, hex) to this
   /// file: a script checks that the saved sessions replay headless to the same state.
   std::string state_hash_file;
+  /// The microphone for blowing: "" the default input, digits a device index, else part of
+  /// a device name (flowsculpt blow --list-devices); "off": none.
+  std::string mic;
   /// Seconds of the window kept for "Export MP4 of the last seconds" (0: off).
   double clip_seconds = 10.0;
 };
