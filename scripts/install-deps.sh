@@ -8,6 +8,8 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config git
   # core libraries
   libcli11-dev libstb-dev nlohmann-json3-dev
+  # the Leap Motion / Ultraleap WebSocket client (src/input/leap_ws): Boost.Beast, header-only
+  libboost-dev
   # offscreen OpenGL through EGL on Mesa (llvmpipe when there is no GPU)
   libegl-dev libgl-dev libgles-dev libepoxy-dev libegl-mesa0 libgl1-mesa-dri libgbm1
   # video encoding (H.264 through libavcodec/libx264) and ffprobe for the tests

@@ -7,6 +7,7 @@ foreach(src ${FLOWSCULPT_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE $<TARGET_NAME_IF_EXISTS:flowsculpt_input>
+                        $<TARGET_NAME_IF_EXISTS:flowsculpt_leap_ws>
                         $<TARGET_NAME_IF_EXISTS:flowsculpt_session>
                         $<TARGET_NAME_IF_EXISTS:flowsculpt_sketch3d> flowsculpt_io flowsculpt_render flowsculpt_sph2d
                         flowsculpt_core GTest::gtest GTest::gtest_main)
