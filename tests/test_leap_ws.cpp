@@ -116,6 +116,8 @@ TEST(LeapWsUrl, ParsesTheServiceUrlAndRefusesBadOnes) {
   EXPECT_EQ(v6.value().port, 9000);
   EXPECT_EQ(v6.value().path, "/v6.json?x=1");
   EXPECT_EQ(parse_ws_url("ws://10.0.0.2/").value().port, 80);
+  EXPECT_EQ(parse_ws_url(flowsculpt::input::kLeapDefaultUrl).value().str(),
+            flowsculpt::input::kLeapDefaultUrl);
 
   struct Bad {
     const char* url;
@@ -454,7 +456,8 @@ TEST(LeapWsClient, ADeadListenerTimesOutTheHandshakeAndTheDestructorReturns) {
     // Destroyed in the middle of a handshake that would take its full 3 s default timeout.
     auto client = connect({.url = url});
     ASSERT_TRUE(client);
-    ASSERT_TRUE(eventually([&] { return client->status().counters.attempts >= 1; }));
+    ASSERT_TRUE(eventually([&] { return client->status().state == LeapWsState::kConnecting; }));
+    EXPECT_EQ(client->status().text, "hand tracker: connecting to " + url);
   }
   ::close(fd);
 }

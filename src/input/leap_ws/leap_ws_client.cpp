@@ -15,6 +15,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <string_view>
+#include <system_error>
 #include <thread>
 
 #include "input/leap_ws/message_text.hpp"
@@ -456,7 +457,11 @@ core::Result<std::unique_ptr<LeapWsClient>> LeapWsClient::start(LeapWsOptions op
   auto impl = std::make_unique<Impl>(std::move(options), std::move(url).value());
   Impl* p = impl.get();
   net::post(p->ioc, [p] { p->connect(); });
-  p->thread = std::thread([p] { p->run(); });
+  try {
+    p->thread = std::thread([p] { p->run(); });
+  } catch (const std::system_error& e) {
+    return core::Error{std::string("hand tracker: cannot start the I/O thread: ") + e.what()};
+  }
   return std::unique_ptr<LeapWsClient>(new LeapWsClient(std::move(impl)));
 }
 

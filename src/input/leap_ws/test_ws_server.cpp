@@ -17,6 +17,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <system_error>
 #include <thread>
 
 namespace flowsculpt::input {
@@ -185,7 +186,11 @@ core::Result<std::unique_ptr<TestWsServer>> TestWsServer::start(TestWsServerOpti
   impl->port = impl->opt.port;
   if (auto ok = impl->listen(); !ok) return ok.error();
   Impl* p = impl.get();
-  p->thread = std::thread([p] { p->ioc.run(); });
+  try {
+    p->thread = std::thread([p] { p->ioc.run(); });
+  } catch (const std::system_error& e) {
+    return core::Error{std::string("test server: cannot start the I/O thread: ") + e.what()};
+  }
   return std::unique_ptr<TestWsServer>(new TestWsServer(std::move(impl)));
 }
 
