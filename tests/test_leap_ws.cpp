@@ -85,6 +85,7 @@ std::vector<ServedMessage> synthetic_frames(int n, int first_id = 0) {
 
 std::vector<std::string> payloads(const std::vector<ServedMessage>& m) {
   std::vector<std::string> out;
+  out.reserve(m.size());
   for (const auto& x : m) out.push_back(x.payload);
   return out;
 }
@@ -123,17 +124,16 @@ TEST(LeapWsUrl, ParsesTheServiceUrlAndRefusesBadOnes) {
     const char* url;
     const char* says;
   };
-  for (const Bad& b : {Bad{"", "empty"}, Bad{"http://127.0.0.1:6437/", "must start with ws://"},
-                       Bad{"wss://127.0.0.1:6436/v6.json", "not supported"},
-                       Bad{"ws://:6437/", "no host"}, Bad{"ws://leap.example.com:6437/", "host names"},
-                       Bad{"ws://127.0.0.1:0/", "out of range"},
-                       Bad{"ws://127.0.0.1:99999/", "out of range"},
-                       Bad{"ws://127.0.0.1:64x/", "not a number"},
-                       Bad{"ws://127.0.0.1:/", "empty port"}, Bad{"ws://[::1/", "unterminated"},
-                       Bad{"ws://127.0.0.1:6437/v6 .json", "space"},
-                       Bad{"ws://127.0.0.1:6437/v6.json#top", "fragment"},
-                       Bad{"ws://user@127.0.0.1:6437/", "user information"},
-                       Bad{"ws://300.1.1.1:6437/", "not an IPv4 address"}}) {
+  for (const Bad& b :
+       {Bad{"", "empty"}, Bad{"http://127.0.0.1:6437/", "must start with ws://"},
+        Bad{"wss://127.0.0.1:6436/v6.json", "not supported"}, Bad{"ws://:6437/", "no host"},
+        Bad{"ws://leap.example.com:6437/", "host names"}, Bad{"ws://127.0.0.1:0/", "out of range"},
+        Bad{"ws://127.0.0.1:99999/", "out of range"}, Bad{"ws://127.0.0.1:64x/", "not a number"},
+        Bad{"ws://127.0.0.1:/", "empty port"}, Bad{"ws://[::1/", "unterminated"},
+        Bad{"ws://127.0.0.1:6437/v6 .json", "space"},
+        Bad{"ws://127.0.0.1:6437/v6.json#top", "fragment"},
+        Bad{"ws://user@127.0.0.1:6437/", "user information"},
+        Bad{"ws://300.1.1.1:6437/", "not an IPv4 address"}}) {
     auto r = parse_ws_url(b.url);
     ASSERT_FALSE(r.ok()) << b.url;
     EXPECT_NE(r.error().message.find(b.says), std::string::npos) << r.error().message;
@@ -177,7 +177,8 @@ TEST(LeapWsClient, ReceivesSyntheticFramesInOrderAfterSendingBackground) {
   ASSERT_TRUE(eventually([&] {
     in.drain(*client);
     return in.all.size() >= frames.size();
-  })) << "received " << in.all.size() << " of " << frames.size();
+  })) << "received "
+      << in.all.size() << " of " << frames.size();
   EXPECT_EQ(in.all, payloads(frames));
 
   const LeapWsStatus st = client->status();
@@ -217,7 +218,8 @@ TEST(LeapWsClient, ReceivesTheGunRecordingInOrder) {
   ASSERT_TRUE(eventually([&] {
     in.drain(*client);
     return in.all.size() >= frames.value().size();
-  })) << "received " << in.all.size();
+  })) << "received "
+      << in.all.size();
   EXPECT_EQ(in.all, payloads(frames.value()));
   EXPECT_NE(in.all.front().find("\"id\":76910"), std::string::npos);  // the first frame's id
   EXPECT_EQ(client->status().counters.dropped(), 0u);
@@ -253,7 +255,7 @@ TEST(LeapWsClient, DropsAndCountsMalformedBinaryAndOversizedMessagesAndStaysConn
       ServedMessage::text(
           R"({"event":{"state":{"attached":true,"id":"LP1","streaming":false,"type":"Peripheral"},"type":"deviceEvent"}})"),
       ServedMessage::text(R"({"id":2,"palmPosition":[NaN,1e999,0]})"),  // shape ok: parser's job
-      ServedMessage::bytes(std::string(2u << 20, '\x7f')),               // oversized binary
+      ServedMessage::bytes(std::string(2u << 20, '\x7f')),              // oversized binary
       ServedMessage::text(R"({"id":3,"hands":[]})"),
   };
   auto server = serve({.script = script});
@@ -265,7 +267,8 @@ TEST(LeapWsClient, DropsAndCountsMalformedBinaryAndOversizedMessagesAndStaysConn
   ASSERT_TRUE(eventually([&] {
     in.drain(*client);
     return in.all.size() >= 3;
-  })) << "received " << in.all.size() << "; status: " << client->status().text;
+  })) << "received "
+      << in.all.size() << "; status: " << client->status().text;
   ASSERT_EQ(in.all.size(), 3u);
   EXPECT_EQ(in.all[0], script[0].payload);
   EXPECT_EQ(in.all[1], script[7].payload);
@@ -415,7 +418,8 @@ TEST(LeapWsClient, AnotherProtocolVersionIsReportedAndRetried) {
 }
 
 TEST(LeapWsClient, AMissingOrGarbledVersionMessageIsAProtocolErrorAndRetried) {
-  for (const std::string& version : {std::string(), std::string("hello"), std::string("{\"v\":6}")}) {
+  for (const std::string& version :
+       {std::string(), std::string("hello"), std::string("{\"v\":6}")}) {
     auto server = serve({.version_message = version, .script = {}});
     ASSERT_TRUE(server);
     auto client = connect({.url = server->url(),
@@ -426,7 +430,8 @@ TEST(LeapWsClient, AMissingOrGarbledVersionMessageIsAProtocolErrorAndRetried) {
     ASSERT_TRUE(eventually([&] {
       const auto st = client->status();
       return st.counters.protocol_errors >= 2 && st.state != LeapWsState::kConnected;
-    })) << "version message '" << version << "': " << client->status().reason;
+    })) << "version message '"
+        << version << "': " << client->status().reason;
     EXPECT_EQ(client->status().counters.connections, 0u);
   }
 }

@@ -177,7 +177,8 @@ struct LeapWsClient::Impl {
       c->drop = c->ws.got_binary() ? Drop::kBinary : Drop::kNone;
     }
     c->message_bytes += n;
-    if (c->drop == Drop::kNone && c->message_bytes > opt.max_message_bytes) c->drop = Drop::kOversized;
+    if (c->drop == Drop::kNone && c->message_bytes > opt.max_message_bytes)
+      c->drop = Drop::kOversized;
     if (c->drop != Drop::kNone) c->buffer.clear();  // read on to the end, keep nothing
     if (c->ws.is_message_done()) {
       c->in_message = false;
@@ -197,9 +198,10 @@ struct LeapWsClient::Impl {
     if (!c->got_version) {
       if (drop != Drop::kNone) {
         c->buffer.clear();
-        return fail(c, std::string("the first message is ") +
-                           (drop == Drop::kBinary ? "binary" : "oversized") +
-                           ", not a version message",
+        return fail(c,
+                    std::string("the first message is ") +
+                        (drop == Drop::kBinary ? "binary" : "oversized") +
+                        ", not a version message",
                     LeapWsState::kNotFound, true);
       }
       std::string text = beast::buffers_to_string(c->buffer.data());
@@ -213,8 +215,8 @@ struct LeapWsClient::Impl {
         st.last_warning = "dropped a binary message of " + std::to_string(size) + " bytes";
       } else {
         ++st.counters.dropped_oversized;
-        st.last_warning = "dropped a text message of " + std::to_string(size) +
-                          " bytes (limit " + std::to_string(opt.max_message_bytes) + ")";
+        st.last_warning = "dropped a text message of " + std::to_string(size) + " bytes (limit " +
+                          std::to_string(opt.max_message_bytes) + ")";
       }
       warned_queue_full = 0;
       return;
@@ -225,8 +227,8 @@ struct LeapWsClient::Impl {
       case MessageClass::kNotObject: {
         std::lock_guard lock(mu);
         ++st.counters.dropped_not_json;
-        st.last_warning = "dropped a text message that is not a JSON object (" +
-                          std::to_string(size) + " bytes)";
+        st.last_warning =
+            "dropped a text message that is not a JSON object (" + std::to_string(size) + " bytes)";
         warned_queue_full = 0;
         return;
       }
@@ -326,17 +328,15 @@ struct LeapWsClient::Impl {
   void write_next(const std::shared_ptr<Connection>& c) {
     c->writing = true;
     c->ws.text(true);
-    c->ws.async_write(net::buffer(c->outbox.front()),
-                      [this, c](beast::error_code ec, std::size_t) {
-                        if (c != conn) return;
-                        if (ec) {
-                          return fail(c, "write: " + describe(ec), LeapWsState::kNotFound,
-                                      is_protocol(ec));
-                        }
-                        c->outbox.pop_front();
-                        c->writing = false;
-                        if (!c->outbox.empty()) write_next(c);
-                      });
+    c->ws.async_write(net::buffer(c->outbox.front()), [this, c](beast::error_code ec, std::size_t) {
+      if (c != conn) return;
+      if (ec) {
+        return fail(c, "write: " + describe(ec), LeapWsState::kNotFound, is_protocol(ec));
+      }
+      c->outbox.pop_front();
+      c->writing = false;
+      if (!c->outbox.empty()) write_next(c);
+    });
   }
 
   // --- failure and retry ------------------------------------------------------------------
@@ -359,10 +359,9 @@ struct LeapWsClient::Impl {
       st.retry_in_s = delay;
       st.device_streaming.reset();
       const std::string retry = " (retrying in " + format_seconds(delay) + " s)";
-      st.text = state == LeapWsState::kUnsupported
-                    ? "hand tracker: unsupported protocol version " +
-                          std::to_string(st.protocol_version) + retry
-                    : "hand tracker: not found" + retry;
+      st.text = state == LeapWsState::kUnsupported ? "hand tracker: unsupported protocol version " +
+                                                         std::to_string(st.protocol_version) + retry
+                                                   : "hand tracker: not found" + retry;
     }
     if (stopping) return;
     retry_timer.expires_after(seconds(delay));
@@ -433,14 +432,16 @@ core::Status check_options(const LeapWsOptions& o) {
   }
   auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; };
   if (!in(o.backoff_initial_s, 0.001, 60.0)) {
-    return bad("backoff_initial_s " + format_seconds(o.backoff_initial_s) + " out of range 0.001..60");
+    return bad("backoff_initial_s " + format_seconds(o.backoff_initial_s) +
+               " out of range 0.001..60");
   }
   if (!in(o.backoff_max_s, o.backoff_initial_s, 600.0)) {
     return bad("backoff_max_s " + format_seconds(o.backoff_max_s) +
                " out of range backoff_initial_s..600");
   }
   if (!in(o.connect_timeout_s, 0.05, 60.0)) {
-    return bad("connect_timeout_s " + format_seconds(o.connect_timeout_s) + " out of range 0.05..60");
+    return bad("connect_timeout_s " + format_seconds(o.connect_timeout_s) +
+               " out of range 0.05..60");
   }
   if (!in(o.idle_timeout_s, 0.1, 3600.0)) {
     return bad("idle_timeout_s " + format_seconds(o.idle_timeout_s) + " out of range 0.1..3600");
@@ -503,10 +504,14 @@ void LeapWsClient::set_focused(bool value) {
 
 const char* to_string(LeapWsState state) {
   switch (state) {
-    case LeapWsState::kConnecting: return "connecting";
-    case LeapWsState::kConnected: return "connected";
-    case LeapWsState::kNotFound: return "not found";
-    case LeapWsState::kUnsupported: return "unsupported protocol";
+    case LeapWsState::kConnecting:
+      return "connecting";
+    case LeapWsState::kConnected:
+      return "connected";
+    case LeapWsState::kNotFound:
+      return "not found";
+    case LeapWsState::kUnsupported:
+      return "unsupported protocol";
   }
   return "?";
 }

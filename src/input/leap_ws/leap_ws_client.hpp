@@ -69,12 +69,12 @@ struct LeapWsOptions {
 
 /// Counters since start(); they only grow.
 struct LeapWsCounters {
-  std::uint64_t attempts = 0;          ///< TCP connects tried
-  std::uint64_t connections = 0;       ///< connections that reached kConnected
-  std::uint64_t disconnects = 0;       ///< connections (of any stage) that ended with an error
-  std::uint64_t messages = 0;          ///< text messages queued for poll() (frames and others)
-  std::uint64_t events = 0;            ///< {"event": ...} messages (device state; not queued)
-  std::uint64_t bytes = 0;             ///< payload bytes of every message read
+  std::uint64_t attempts = 0;            ///< TCP connects tried
+  std::uint64_t connections = 0;         ///< connections that reached kConnected
+  std::uint64_t disconnects = 0;         ///< connections (of any stage) that ended with an error
+  std::uint64_t messages = 0;            ///< text messages queued for poll() (frames and others)
+  std::uint64_t events = 0;              ///< {"event": ...} messages (device state; not queued)
+  std::uint64_t bytes = 0;               ///< payload bytes of every message read
   std::uint64_t dropped_queue_full = 0;  ///< queued messages dropped for a newer one
   std::uint64_t dropped_oversized = 0;   ///< text messages over max_message_bytes
   std::uint64_t dropped_binary = 0;      ///< binary messages (the protocol is JSON text)

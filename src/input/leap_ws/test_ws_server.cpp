@@ -35,7 +35,7 @@ struct Session {
   beast::flat_buffer buffer;
   std::deque<ServedMessage> outbox;
   bool writing = false;
-  bool open = false;           ///< handshake done and not closed
+  bool open = false;  ///< handshake done and not closed
   bool script_started = false;
 };
 
@@ -145,23 +145,22 @@ struct TestWsServer::Impl {
     }
     s->writing = true;
     s->ws.binary(s->outbox.front().binary);
-    s->ws.async_write(net::buffer(s->outbox.front().payload),
-                      [this, s](beast::error_code ec, std::size_t) {
-                        if (ec || !s->open) return close(s);
-                        s->outbox.pop_front();
-                        ++sent;
-                        if (opt.interval_s > 0.0) {
-                          s->timer.expires_after(
-                              std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                  std::chrono::duration<double>(opt.interval_s)));
-                          s->timer.async_wait([this, s](beast::error_code e) {
-                            if (e) return close(s);
-                            write_next(s);
-                          });
-                        } else {
-                          write_next(s);
-                        }
-                      });
+    s->ws.async_write(
+        net::buffer(s->outbox.front().payload), [this, s](beast::error_code ec, std::size_t) {
+          if (ec || !s->open) return close(s);
+          s->outbox.pop_front();
+          ++sent;
+          if (opt.interval_s > 0.0) {
+            s->timer.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                std::chrono::duration<double>(opt.interval_s)));
+            s->timer.async_wait([this, s](beast::error_code e) {
+              if (e) return close(s);
+              write_next(s);
+            });
+          } else {
+            write_next(s);
+          }
+        });
   }
 
   void close(const std::shared_ptr<Session>& s) {

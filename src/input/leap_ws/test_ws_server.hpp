@@ -5,8 +5,9 @@
 /// messages — a recording's frames, and on purpose also malformed, binary and oversized ones.
 ///
 ///   auto frames = load_playback_messages("gun.json");          // LeapJS playback recording
-///   auto server = TestWsServer::start({.script = std::move(frames).value(), .interval_s = 1/110.});
-///   LeapWsClient::start({.url = "ws://127.0.0.1:" + std::to_string(server.value()->port()) + "/v6.json"});
+///   auto server = TestWsServer::start({.script = std::move(frames).value(), .interval_s =
+///   1/110.}); LeapWsClient::start({.url = "ws://127.0.0.1:" +
+///   std::to_string(server.value()->port()) + "/v6.json"});
 #include <cstdint>
 #include <memory>
 #include <string>

@@ -53,7 +53,8 @@ core::Result<WsUrl> parse_ws_url(std::string_view text) {
 
   const std::size_t path_at = rest.find_first_of("/?#");
   std::string_view authority = rest.substr(0, path_at);
-  std::string_view path = path_at == std::string_view::npos ? std::string_view{} : rest.substr(path_at);
+  std::string_view path =
+      path_at == std::string_view::npos ? std::string_view{} : rest.substr(path_at);
   if (authority.find('@') != std::string_view::npos) {
     return url_error(text, "user information (user@host) is not supported");
   }
@@ -74,7 +75,8 @@ core::Result<WsUrl> parse_ws_url(std::string_view text) {
     }
     boost::system::error_code ec;
     const auto addr = boost::asio::ip::make_address_v6(std::string(host), ec);
-    if (ec) return url_error(text, std::string(1, '\'').append(host).append("' is not an IPv6 address"));
+    if (ec)
+      return url_error(text, std::string(1, '\'').append(host).append("' is not an IPv6 address"));
     url.host = addr.to_string();
   } else {
     const std::size_t colon = authority.find(':');
@@ -102,10 +104,12 @@ core::Result<WsUrl> parse_ws_url(std::string_view text) {
 
   if (has_port) {
     if (port.empty()) return url_error(text, "empty port after ':'");
-    if (port.size() > 5) return url_error(text, "port '" + std::string(port) + "' out of range 1..65535");
+    if (port.size() > 5)
+      return url_error(text, "port '" + std::string(port) + "' out of range 1..65535");
     unsigned value = 0;
     for (char c : port) {
-      if (c < '0' || c > '9') return url_error(text, "port '" + std::string(port) + "' is not a number");
+      if (c < '0' || c > '9')
+        return url_error(text, "port '" + std::string(port) + "' is not a number");
       value = value * 10 + static_cast<unsigned>(c - '0');
     }
     if (value < 1 || value > 65535) {
@@ -114,7 +118,8 @@ core::Result<WsUrl> parse_ws_url(std::string_view text) {
     url.port = static_cast<std::uint16_t>(value);
   }
 
-  if (path.find('#') != std::string_view::npos) return url_error(text, "a #fragment is not allowed");
+  if (path.find('#') != std::string_view::npos)
+    return url_error(text, "a #fragment is not allowed");
   // An empty path keeps the default "/".
   if (!path.empty() && path.front() == '?') {
     url.path = std::string(1, '/').append(path);

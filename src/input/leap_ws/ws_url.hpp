@@ -15,10 +15,10 @@ inline constexpr std::string_view kLeapDefaultUrl = "ws://127.0.0.1:6437/v6.json
 /// A parsed plain-WebSocket URL. `host` is a numeric address (IPv4 dotted quad or IPv6 without
 /// brackets); "localhost" is stored as 127.0.0.1, where the Leap service listens.
 struct WsUrl {
-  std::string host;          ///< numeric address, e.g. "127.0.0.1" or "::1"
-  std::uint16_t port = 80;   ///< 1..65535; 80 when the URL names none (RFC 6455 §3)
-  std::string path = "/";    ///< request target: starts with '/', may hold a ?query
-  std::string host_header;   ///< the Host header value as written ("127.0.0.1:6437")
+  std::string host;         ///< numeric address, e.g. "127.0.0.1" or "::1"
+  std::uint16_t port = 80;  ///< 1..65535; 80 when the URL names none (RFC 6455 §3)
+  std::string path = "/";   ///< request target: starts with '/', may hold a ?query
+  std::string host_header;  ///< the Host header value as written ("127.0.0.1:6437")
 
   /// The URL written back in canonical form, e.g. "ws://127.0.0.1:6437/v6.json".
   std::string str() const;
