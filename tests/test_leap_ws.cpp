@@ -12,6 +12,8 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <thread>
@@ -133,12 +135,32 @@ TEST(LeapWsUrl, ParsesTheServiceUrlAndRefusesBadOnes) {
         Bad{"ws://127.0.0.1:6437/v6 .json", "space"},
         Bad{"ws://127.0.0.1:6437/v6.json#top", "fragment"},
         Bad{"ws://user@127.0.0.1:6437/", "user information"},
-        Bad{"ws://300.1.1.1:6437/", "not an IPv4 address"}}) {
+        Bad{"ws://300.1.1.1:6437/", "not an IPv4 address"},
+        Bad{"ws://[fe80::1%eth0]:6437/", "zone ids"}}) {
     auto r = parse_ws_url(b.url);
     ASSERT_FALSE(r.ok()) << b.url;
     EXPECT_NE(r.error().message.find(b.says), std::string::npos) << r.error().message;
     EXPECT_EQ(r.error().message.rfind("hand tracker URL '", 0), 0u) << r.error().message;
   }
+}
+
+// The fuzz corpus doubles as a test: ok_*.txt parse, every other seed fails in one line.
+TEST(LeapWsUrl, FuzzCorpus) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(FLOWSCULPT_SOURCE_DIR) / "tests" / "fuzz" / "corpus_ws_url";
+  int seen = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    std::ifstream in(entry.path(), std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto r = parse_ws_url(text);
+    const bool ok = entry.path().filename().string().rfind("ok_", 0) == 0;
+    EXPECT_EQ(r.ok(), ok) << entry.path() << (r.ok() ? "" : ": " + r.error().message);
+    if (!r.ok()) {
+      EXPECT_EQ(r.error().message.find('\n'), std::string::npos);
+    }
+    ++seen;
+  }
+  EXPECT_GE(seen, 8);
 }
 
 TEST(LeapWsUrl, ClientRefusesABadUrlOrOptionWithAnError) {

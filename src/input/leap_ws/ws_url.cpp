@@ -73,6 +73,9 @@ core::Result<WsUrl> parse_ws_url(std::string_view text) {
       port = after.substr(1);
       has_port = true;
     }
+    if (host.find('%') != std::string_view::npos) {
+      return url_error(text, "IPv6 zone ids (%...) are not supported");
+    }
     boost::system::error_code ec;
     const auto addr = boost::asio::ip::make_address_v6(std::string(host), ec);
     if (ec)

@@ -25,10 +25,11 @@ struct WsUrl {
 };
 
 /// Parses and validates `text`. Accepted: `ws://` (case-insensitive), then an IPv4 address, an
-/// IPv6 address in brackets or `localhost`, an optional `:port` (1..65535), and an optional
-/// path of printable ASCII without spaces or a '#fragment'. Refused with a one-line Error that
-/// quotes the URL: other schemes (wss:// is not supported), host names (no DNS lookups, so a
-/// client can never hang in a resolver), empty or out-of-range ports, control characters.
+/// IPv6 address in brackets (no %zone id) or `localhost`, an optional `:port` (1..65535), and
+/// an optional path of printable ASCII without spaces or a '#fragment'. Refused with a one-line
+/// Error that quotes the URL: other schemes (wss:// is not supported), host names (no DNS
+/// lookups, so a client can never hang in a resolver), empty or out-of-range ports, control
+/// characters.
 core::Result<WsUrl> parse_ws_url(std::string_view text);
 
 }  // namespace flowsculpt::input
