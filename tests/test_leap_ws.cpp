@@ -458,6 +458,25 @@ TEST(LeapWsClient, AMissingOrGarbledVersionMessageIsAProtocolErrorAndRetried) {
   }
 }
 
+TEST(LeapWsClient, AHungServiceIsDetectedByTheIdleTimeoutAndRetried) {
+  // The server sends the version message and one frame, then neither sends nor reads: the
+  // client's keep-alive ping goes unanswered and the idle timeout ends the connection.
+  auto server = serve({.script = synthetic_frames(1), .read_client = false});
+  ASSERT_TRUE(server);
+  auto client = connect({.url = server->url(),
+                         .backoff_initial_s = 0.01,
+                         .backoff_max_s = 0.02,
+                         .idle_timeout_s = 0.3});
+  ASSERT_TRUE(client);
+  ASSERT_TRUE(eventually([&] { return client->status().counters.disconnects >= 2; }))
+      << client->status().reason;
+  const LeapWsStatus st = client->status();
+  EXPECT_GE(st.counters.connections, 2u);
+  EXPECT_EQ(st.reason, "read: timed out");
+  std::vector<std::string> out;
+  EXPECT_GE(client->poll(out), 1u);
+}
+
 TEST(LeapWsClient, ADeadListenerTimesOutTheHandshakeAndTheDestructorReturns) {
   // A socket that listens but never accepts: the TCP connect succeeds through the kernel
   // backlog, the WebSocket handshake never gets an answer.

@@ -106,7 +106,7 @@ struct TestWsServer::Impl {
     if (!opt.version_message.empty()) s->outbox.push_back(ServedMessage::text(opt.version_message));
     if (!opt.wait_for_client_message) start_script(s);
     kick(s);
-    read(s);
+    if (opt.read_client) read(s);
   }
 
   void start_script(const std::shared_ptr<Session>& s) {

@@ -41,6 +41,9 @@ struct TestWsServerOptions {
   bool wait_for_client_message = false;
   /// Start the script again from the top after its last message, until the client leaves.
   bool loop = false;
+  /// Read what clients send. false plays a hung service: nothing is read, so pings go
+  /// unanswered (and wait_for_client_message never starts the script).
+  bool read_client = true;
 };
 
 /// The server; runs its own I/O thread. Thread-safe.
