@@ -101,12 +101,12 @@ struct LeapWsClient::Impl {
         ioc.run();
         return;
       } catch (const std::exception& e) {
-        // A handler threw (std::bad_alloc in a flood, say): drop this connection, go on.
-        {
-          std::lock_guard lock(mu);
-          st.reason = std::string("internal error: ") + e.what();
-        }
-        if (conn) fail(conn, "internal error", LeapWsState::kNotFound, false);
+        // A handler threw (std::bad_alloc in a flood, say): drop this connection and retry
+        // with backoff, as for any other failure.
+        if (stopping) return;
+        if (!conn) conn = std::make_shared<Connection>(ioc);
+        retry_timer.cancel();
+        fail(conn, std::string("internal error: ") + e.what(), LeapWsState::kNotFound, false);
       }
     }
   }
