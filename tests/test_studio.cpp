@@ -543,6 +543,30 @@ TEST_F(Studio, ExitIsCleanUnderAddressSanitizer) {
   EXPECT_NE(control[0].find("main"), std::string::npos) << control[0];
 }
 
+TEST_F(Studio, CtrlZInTheMiddleOfADragUndoesTheWholeStrokeAndTheRestDrawsNothing) {
+  const pid_t pid = launch({"--scene", scene_});
+  const auto [x0, y0] = px(0.2f, 0.25f);
+  xdo("mousemove " + std::to_string(x0) + " " + std::to_string(y0));
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  xdo("mousedown 1");
+  for (int k = 1; k <= 4; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(40));
+    xdo("mousemove " + std::to_string(x0 + 20 * k) + " " + std::to_string(y0));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  xdo("key ctrl+z");
+  for (int k = 5; k <= 8; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(40));
+    xdo("mousemove " + std::to_string(x0 + 20 * k) + " " + std::to_string(y0));
+  }
+  xdo("mouseup 1");
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  ASSERT_EQ(quit(pid), 0);
+  const flowsculpt::session::Session s = full_session("session.jsonl");
+  EXPECT_TRUE(s.commands.empty()) << s.commands.size() << " Commands left; the first: "
+                                  << (s.commands.empty() ? "" : flowsculpt::session::to_json_line(s.commands[0]));
+}
+
 TEST_F(Studio, HoldingBBlowsFromThePointerTowardTheMiddleWithoutAMicrophone) {
   const pid_t pid = launch({"--scene", scene_, "--mic", "off"});
   const auto [ax, ay] = px(0.1f, 0.45f);  // left of the liquid

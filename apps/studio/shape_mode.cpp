@@ -75,6 +75,13 @@ void ShapeMode::touch_at(core::Vec2 p) {
   touching_ = true;
 }
 
+void ShapeMode::end_gesture() {
+  if (stroking_) send({.kind = CommandKind::kStrokeEnd});
+  if (touching_) send({.kind = CommandKind::kTouch, .on = false});
+  stroking_ = touching_ = false;
+  stroke_.clear();
+}
+
 void ShapeMode::handle(const FrameInput& in) {
   runner_.acquire();
   using T = InputEvent::Type;

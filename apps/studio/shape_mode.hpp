@@ -80,7 +80,12 @@ class ShapeMode {
   /// pointer (px, py) [framebuffer px], its axis toward the middle of the view. Sends kBlow on a
   /// change (at most 20 times a second), 0 once when it stops.
   void blow(float level, double px, double py, int fb_w, int fb_h, double wall_time);
-  void undo() { runner_.push_undo(); }
+  /// Undo in the middle of a drag first closes the open stroke (or touch), so the whole
+  /// gesture goes and the rest of the drag draws nothing.
+  void undo() {
+    end_gesture();
+    runner_.push_undo();
+  }
   void redo() { runner_.push_redo(); }
   bool can_undo() const { return runner_.front().info.can_undo; }
   bool can_redo() const { return runner_.front().info.can_redo; }
@@ -100,6 +105,7 @@ class ShapeMode {
   void send(core::Command c);
   void touch_at(core::Vec2 p);
   void liquid_sliders();
+  void end_gesture();
 
   io::SceneFile file_;
   std::string scene_path_;

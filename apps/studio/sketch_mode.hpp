@@ -93,7 +93,13 @@ class SketchMode {
   /// kBlow when the level or the camera changed (at most 20 times a second), and 0 once when
   /// it stops.
   void blow(float level, double wall_time);
-  void undo() { runner_.push_undo(); }
+  /// Undo in the middle of a brush stroke first ends it, so the whole stroke goes and the
+  /// rest of the drag paints nothing.
+  void undo() {
+    if (brushing_) send({.kind = core::CommandKind::kBrushEnd});
+    brushing_ = false;
+    runner_.push_undo();
+  }
   void redo() { runner_.push_redo(); }
   bool can_undo() const { return runner_.front().info.can_undo; }
   bool can_redo() const { return runner_.front().info.can_redo; }
