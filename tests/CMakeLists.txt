@@ -6,7 +6,7 @@ file(GLOB FLOWSCULPT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 foreach(src ${FLOWSCULPT_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE $<TARGET_NAME_IF_EXISTS:flowsculpt_input>
+  target_link_libraries(${name} PRIVATE $<TARGET_NAME_IF_EXISTS:flowsculpt_leap> $<TARGET_NAME_IF_EXISTS:flowsculpt_input>
                         $<TARGET_NAME_IF_EXISTS:flowsculpt_session>
                         $<TARGET_NAME_IF_EXISTS:flowsculpt_sketch3d> flowsculpt_io flowsculpt_render flowsculpt_sph2d
                         flowsculpt_core GTest::gtest GTest::gtest_main)

@@ -1,6 +1,6 @@
-add_executable(flowsculpt main.cpp render_cmd.cpp render_sketch.cpp bench_cmd.cpp progress.cpp)
+add_executable(flowsculpt main.cpp render_cmd.cpp render_sketch.cpp bench_cmd.cpp progress.cpp hands_cmd.cpp)
 target_include_directories(flowsculpt PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(flowsculpt PRIVATE flowsculpt_session flowsculpt_io flowsculpt_render flowsculpt_sph2d
+target_link_libraries(flowsculpt PRIVATE flowsculpt_leap flowsculpt_session flowsculpt_io flowsculpt_render flowsculpt_sph2d
                       flowsculpt_core CLI11::CLI11)
 target_compile_definitions(flowsculpt PRIVATE FLOWSCULPT_VERSION="${PROJECT_VERSION}")
 target_compile_definitions(flowsculpt PRIVATE FLOWSCULPT_SCENES_DIR="${FLOWSCULPT_SCENES_DIR}"

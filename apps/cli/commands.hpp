@@ -32,4 +32,15 @@ struct BenchArgs {
 };
 int run_bench(const BenchArgs& args);
 
+/// flowsculpt hands: Leap frames → finger states → gesture commands, printed per frame.
+struct HandsArgs {
+  std::string source;      ///< a LeapJS playback recording (.json), or ws://host:port/v6.json
+  bool realtime = false;   ///< files: replay at the recording's own timing (default: at once)
+  bool sketch = false;     ///< print Sketch-mode commands (brush, hand sphere) instead
+  std::string method = "chord";  ///< chord | palm (finger rule, docs/hand-tracking.md)
+  std::string scene;       ///< map the interaction box onto this scene's container
+  std::string record;      ///< also write the frames to this recording file (atomically)
+};
+int run_hands(const HandsArgs& args);
+
 }  // namespace flowsculpt::cli

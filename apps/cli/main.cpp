@@ -39,6 +39,18 @@ int main(int argc, char** argv) {
   bench->add_flag("!--no-reference", b.reference, "skip the scalar and 1-thread reference runs");
   bench->add_option("--json", b.json, "also write the results as JSON to this file");
 
+  HandsArgs h;
+  auto* hands = app.add_subcommand(
+      "hands", "print per-frame finger states and gesture commands from Leap Motion frames");
+  hands->add_option("source", h.source, "LeapJS playback recording (.json) or ws://host:port/v6.json")
+      ->required();
+  hands->add_flag("--realtime", h.realtime, "replay a file at its own timing");
+  hands->add_flag("--sketch", h.sketch, "Sketch mode: brush (right pinch) and hand sphere (left palm)");
+  hands->add_option("--method", h.method, "finger rule: chord (default) or palm (seed 000 literal)")
+      ->check(CLI::IsMember({"chord", "palm"}));
+  hands->add_option("--scene", h.scene, "map the interaction box onto this scene's container");
+  hands->add_option("--record", h.record, "also write the frames to this recording file");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -52,5 +64,6 @@ int main(int argc, char** argv) {
     return run_render(r);
   }
   if (*bench) return run_bench(b);
+  if (*hands) return run_hands(h);
   return 2;
 }

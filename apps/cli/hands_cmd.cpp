@@ -1,0 +1,196 @@
+// flowsculpt hands: per-frame finger states and recognized commands from Leap frames (a
+// recording file, or ws://… once the WebSocket client is wired in). A debugging tool for
+// users with a device; docs/hand-tracking.md.
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "commands.hpp"
+#include "core/command.hpp"
+#include "input/gesture_table.hpp"
+#include "input/leap/frame.hpp"
+#include "input/leap/recording.hpp"
+#include "input/leap/tracker.hpp"
+#include "io/atomic_file.hpp"
+#include "io/scene_json.hpp"
+
+namespace flowsculpt::cli {
+
+namespace leap = input::leap;
+
+namespace {
+
+// The seam for live frames. Returns the WebSocket message source for `url`, or nullptr with
+// `error` set. The WebSocket client is built separately; wiring it in means returning it
+// here (each received text message is one std::string from MessageSource::next()).
+std::unique_ptr<leap::MessageSource> open_websocket(const std::string& url, std::string& error) {
+  error = url + ": live ws:// sources are not built into this flowsculpt yet (the WebSocket "
+                "client lands separately); record with the Leap service's own tools and run "
+                "`flowsculpt hands FILE.json`";
+  return nullptr;
+}
+
+// A message source that keeps a copy of every message for --record.
+class TeeSource final : public leap::MessageSource {
+ public:
+  TeeSource(leap::MessageSource& src, leap::Recorder* rec) : src_(src), rec_(rec) {}
+  std::optional<std::string> next() override {
+    std::optional<std::string> m = src_.next();
+    if (m && rec_) rec_->add(*m);
+    return m;
+  }
+
+ private:
+  leap::MessageSource& src_;
+  leap::Recorder* rec_;
+};
+
+std::string fingers(const input::HandState& h) {
+  if (!h.present) return "-----";
+  static constexpr char kLetters[] = "TIMRP";
+  std::string s(5, '.');
+  for (int f = 0; f < 5; ++f) {
+    if (h.up[f]) s[std::size_t(f)] = kLetters[f];
+  }
+  return s;
+}
+
+std::string describe(const core::Command& c) {
+  std::string s(core::to_string(c.kind));
+  char buf[160];
+  switch (c.kind) {
+    case core::CommandKind::kStrokeBegin:
+    case core::CommandKind::kStrokeExtend:
+      std::snprintf(buf, sizeof buf, " %s (%.3f,%.3f)", std::string(to_string(c.target)).c_str(),
+                    double(c.point.x), double(c.point.y));
+      s += buf;
+      break;
+    case core::CommandKind::kStrokeEnd:
+    case core::CommandKind::kSelect:
+      s += " " + std::string(to_string(c.target));
+      break;
+    case core::CommandKind::kAttract:
+    case core::CommandKind::kScale:
+      s += c.on ? " on" : " off";
+      break;
+    case core::CommandKind::kTouch:
+      std::snprintf(buf, sizeof buf, " %s (%zu points)", c.on ? "on" : "off", c.points.size());
+      s += buf;
+      break;
+    case core::CommandKind::kFlow:
+    case core::CommandKind::kViscosityBegin:
+    case core::CommandKind::kViscosity:
+      std::snprintf(buf, sizeof buf, " %.4g", double(c.value));
+      s += buf;
+      break;
+    case core::CommandKind::kBrushBegin:
+    case core::CommandKind::kBrushExtend:
+    case core::CommandKind::kHand:
+      std::snprintf(buf, sizeof buf, "%s (%.3f,%.3f,%.3f)",
+                    c.kind == core::CommandKind::kHand ? (c.on ? " on" : " off") : "",
+                    double(c.position.x), double(c.position.y), double(c.position.z));
+      s += buf;
+      break;
+    default:
+      break;
+  }
+  return s;
+}
+
+}  // namespace
+
+int run_hands(const HandsArgs& args) {
+  core::Box2 canvas{{0, 0}, {1, 1}};
+  if (!args.scene.empty()) {
+    auto scene = io::load_scene(args.scene);
+    if (!scene) {
+      std::fprintf(stderr, "flowsculpt hands: %s\n", scene.error().message.c_str());
+      return 1;
+    }
+    canvas = scene.value().scene.container;
+  }
+  leap::FingerOptions fopts;
+  if (args.method == "palm") fopts.method = leap::FingerMethod::kPalmTip;
+
+  std::optional<leap::Recording> recording;
+  std::unique_ptr<leap::MessageSource> live;
+  std::unique_ptr<TeeSource> tee;
+  std::unique_ptr<leap::MessageFrameSource> live_frames;
+  std::unique_ptr<leap::RecordingSource> file_frames;
+  leap::Recorder recorder;
+  leap::FrameSource* source = nullptr;
+  const bool is_ws = args.source.rfind("ws://", 0) == 0 || args.source.rfind("wss://", 0) == 0;
+  if (is_ws) {
+    std::string error;
+    live = open_websocket(args.source, error);
+    if (!live) {
+      std::fprintf(stderr, "flowsculpt hands: %s\n", error.c_str());
+      return 2;
+    }
+    tee = std::make_unique<TeeSource>(*live, args.record.empty() ? nullptr : &recorder);
+    live_frames = std::make_unique<leap::MessageFrameSource>(*tee);
+    source = live_frames.get();
+  } else {
+    auto rec = leap::load_recording(args.source);
+    if (!rec) {
+      std::fprintf(stderr, "flowsculpt hands: %s\n", rec.error().message.c_str());
+      return 1;
+    }
+    recording = std::move(rec.value());
+    file_frames = std::make_unique<leap::RecordingSource>(*recording);
+    source = file_frames.get();
+  }
+
+  leap::SteadyClock clock;
+  leap::Playback playback(*source,
+                          args.realtime || is_ws ? leap::Pacing::kOwnTiming
+                                                 : leap::Pacing::kAsFastAsPossible,
+                          clock);
+  leap::HandTracker tracker(canvas, fopts);
+  std::optional<input::GestureRecognizer> gestures;
+  leap::SketchHands sketch;
+
+  std::printf("# frame  t[s]     left  right  pinch/H  pose(L,R)  commands\n");
+  std::size_t n = 0, n_commands = 0;
+  while (std::optional<leap::LeapFrame> f = playback.next()) {
+    if (!gestures) gestures.emplace(leap::leap_gesture_options(tracker.mapping()));
+    if (!is_ws && !args.record.empty()) recorder.add(leap::to_json_text(*f));
+    const leap::TrackedFrame tf = tracker.update(*f);
+    std::vector<core::Command> cmds =
+        args.sketch ? sketch.update(tf, *f) : gestures->update(tf.hands);
+    n_commands += cmds.size();
+    std::string line;
+    for (const core::Command& c : cmds) {
+      if (!line.empty()) line += ", ";
+      line += describe(c);
+    }
+    char pinch[16] = "   -";
+    if (tf.right.present) std::snprintf(pinch, sizeof pinch, "%.3f", double(tf.right.geometry.pinch));
+    std::printf("%7zu  %7.4f  %s  %s  %7s  %s,%s  %s\n", n, tf.hands.t,
+                fingers(tf.hands.left).c_str(), fingers(tf.hands.right).c_str(), pinch,
+                std::string(to_string(gestures->left_pose())).c_str(),
+                std::string(to_string(gestures->right_pose())).c_str(), line.c_str());
+    ++n;
+  }
+  std::printf("# %zu frames, %zu commands\n", n, n_commands);
+  if (recording && recording->skipped > 0) {
+    std::printf("# skipped %zu non-frame entries\n", recording->skipped);
+  }
+  if (live_frames && live_frames->drops().total() > 0) {
+    std::fprintf(stderr, "flowsculpt hands: %s\n", live_frames->drops().summary().c_str());
+  }
+  if (!args.record.empty()) {
+    const std::string text = recorder.to_json();
+    if (auto s = io::write_file_atomic(args.record, text); !s) {
+      std::fprintf(stderr, "flowsculpt hands: %s\n", s.error().message.c_str());
+      return 1;
+    }
+    std::printf("# recorded %zu frames to %s\n", recorder.size(), args.record.c_str());
+  }
+  return 0;
+}
+
+}  // namespace flowsculpt::cli
