@@ -70,7 +70,8 @@ std::string describe(const core::Command& c) {
       break;
     case core::CommandKind::kStrokeEnd:
     case core::CommandKind::kSelect:
-      s += " " + std::string(to_string(c.target));
+      s += ' ';
+      s += to_string(c.target);
       break;
     case core::CommandKind::kAttract:
     case core::CommandKind::kScale:
