@@ -120,10 +120,18 @@ VolumeMapping VolumeMapping::fit(const InteractionBox& box, const core::Box3& vo
   VolumeMapping m;
   m.volume_center = (volume.lo + volume.hi) * 0.5f;
   m.box_center_mm = box.center;
+  m.volume_lo = volume.lo;
+  m.volume_hi = volume.hi;
   const Vec3 ext = volume.hi - volume.lo;
   const float s = std::min({ext.x / box.size.x, ext.y / box.size.y, ext.z / box.size.z});
   if (std::isfinite(s) && s > 0.0f) m.scale = s;
   return m;
+}
+
+Vec3 VolumeMapping::map(Vec3 mm) const {
+  const Vec3 p = volume_center + (mm - box_center_mm) * scale;
+  return {std::clamp(p.x, volume_lo.x, volume_hi.x), std::clamp(p.y, volume_lo.y, volume_hi.y),
+          std::clamp(p.z, volume_lo.z, volume_hi.z)};
 }
 
 SketchHands::SketchHands(core::Box3 volume, SketchHandOptions options)

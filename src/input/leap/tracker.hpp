@@ -96,13 +96,15 @@ class HandTracker {
 };
 
 /// The interaction box onto the sketch volume (seed 001): uniform scale, centre on centre,
-/// device axes kept (x right, y up, z toward the user) [m per mm].
+/// device axes kept (x right, y up, z toward the user) [m per mm]; positions outside the box
+/// are clamped onto the volume's boundary.
 struct VolumeMapping {
   core::Vec3 volume_center{0.0f, 1.0f, 0.0f};
   core::Vec3 box_center_mm{0.0f, 200.0f, 0.0f};
   float scale = 0.01f;
   static VolumeMapping fit(const InteractionBox& box, const core::Box3& volume);
-  core::Vec3 map(core::Vec3 mm) const { return volume_center + (mm - box_center_mm) * scale; }
+  core::Vec3 volume_lo{-1.5f, 0.0f, -1.5f}, volume_hi{1.5f, 2.5f, 1.5f};
+  core::Vec3 map(core::Vec3 mm) const;
 };
 
 /// Tuning of SketchHands.
