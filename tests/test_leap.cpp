@@ -408,6 +408,10 @@ TEST(LeapRecordingFile, MalformedFilesGiveOneErrorNamingTheFileAndFrame) {
                        "\"metadata\" and \"frames\")");
   EXPECT_EQ(err("{\"frames\":[\"meta\"]}"), "x.json: frames: no frame objects");
   EXPECT_NE(err("{\"frames\":[").find("x.json: not valid JSON at byte"), std::string::npos);
+  EXPECT_NE(err("{\"frames\":[{\"timestamp\":2e400}]}").find("x.json: not valid JSON"),
+            std::string::npos);
+  EXPECT_NE(err(std::string(100, '[') + std::string(100, ']')).find("nested deeper"),
+            std::string::npos);
   EXPECT_EQ(err("{\"metadata\":{\"protocolVersion\":5},\"frames\":[]}"),
             "x.json: metadata.protocolVersion: not 6 (only v6 frames are read)");
   const auto missing = leap::load_recording("/nonexistent/leap.json");

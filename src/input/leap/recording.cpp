@@ -31,6 +31,8 @@ core::Result<Recording> parse_recording(std::string_view text, std::string_view 
     // e.byte is the 1-based offset where parsing stopped.
     return core::Error{where + "not valid JSON at byte " + std::to_string(e.byte) +
                        " (a LeapJS playback recording is {\"metadata\": ..., \"frames\": [...]})"};
+  } catch (const Json::exception& e) {  // e.g. out_of_range: a number that overflows
+    return core::Error{where + "not valid JSON (" + e.what() + ")"};
   }
   if (!j.is_object()) {
     return core::Error{where + "not a LeapJS playback recording (expected an object with "
