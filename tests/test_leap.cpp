@@ -27,15 +27,15 @@ namespace finger = flowsculpt::input::finger;
 namespace {
 
 const std::string kLeapDir = std::string(FLOWSCULPT_SHARED_DATA_DIR) + "/leap";
-const char* const kRecordings[] = {"grab",           "pinch",          "gun", "HandSplay-110fps",
-                                   "confidence2-49fps", "waiting-short"};
+const char* const kRecordings[] = {
+    "grab", "pinch", "gun", "HandSplay-110fps", "confidence2-49fps", "waiting-short"};
 
-#define REQUIRE_LEAP_DATA()                                                              \
-  do {                                                                                   \
-    if (!fs::exists(kLeapDir + "/gun.json")) {                                           \
-      GTEST_SKIP() << "../shared/data/leap not found: " << kLeapDir                      \
-                   << " (the shared Leap recordings; see ../shared/data/README.md)";     \
-    }                                                                                    \
+#define REQUIRE_LEAP_DATA()                                                          \
+  do {                                                                               \
+    if (!fs::exists(kLeapDir + "/gun.json")) {                                       \
+      GTEST_SKIP() << "../shared/data/leap not found: " << kLeapDir                  \
+                   << " (the shared Leap recordings; see ../shared/data/README.md)"; \
+    }                                                                                \
   } while (0)
 
 leap::Recording load(const std::string& name) {
@@ -91,9 +91,12 @@ Agreement agreement(const leap::Recording& rec, leap::FingerOptions opts) {
 
 TEST(LeapRecordings, EveryRecordingLoads) {
   REQUIRE_LEAP_DATA();
-  const std::map<std::string, std::size_t> frames = {
-      {"grab", 374}, {"pinch", 307}, {"gun", 134}, {"HandSplay-110fps", 288},
-      {"confidence2-49fps", 171}, {"waiting-short", 118}};
+  const std::map<std::string, std::size_t> frames = {{"grab", 374},
+                                                     {"pinch", 307},
+                                                     {"gun", 134},
+                                                     {"HandSplay-110fps", 288},
+                                                     {"confidence2-49fps", 171},
+                                                     {"waiting-short", 118}};
   for (const char* name : kRecordings) {
     const leap::Recording r = load(name);
     EXPECT_EQ(r.frames.size(), frames.at(name)) << name;
@@ -104,8 +107,8 @@ TEST(LeapRecordings, EveryRecordingLoads) {
 TEST(LeapRecordings, PerFingerAgreementWithExtendedIsAtLeast97PercentOnEveryRecording) {
   REQUIRE_LEAP_DATA();
   std::printf("\nper-finger agreement with the tracker's `extended` (all frames, all hands)\n");
-  std::printf("%-20s %5s  %-6s %6s %6s %6s %6s %6s %6s\n", "recording", "hands", "method",
-              "thumb", "index", "middle", "ring", "pinky", "all");
+  std::printf("%-20s %5s  %-6s %6s %6s %6s %6s %6s %6s\n", "recording", "hands", "method", "thumb",
+              "index", "middle", "ring", "pinky", "all");
   for (const char* name : kRecordings) {
     const leap::Recording r = load(name);
     for (const auto method : {leap::FingerMethod::kChord, leap::FingerMethod::kPalmTip}) {
@@ -123,6 +126,12 @@ TEST(LeapRecordings, PerFingerAgreementWithExtendedIsAtLeast97PercentOnEveryReco
       }
     }
   }
+  // The measure discriminates: a rule off by 0.15 in the cosine fails somewhere.
+  leap::FingerOptions off;
+  for (int f = 1; f < 5; ++f) off.chord_threshold[std::size_t(f)] += 0.15f;
+  double worst = 1.0;
+  for (const char* name : kRecordings) worst = std::min(worst, agreement(load(name), off).worst());
+  EXPECT_LT(worst, 0.97);
 }
 
 TEST(LeapRecordings, GunIsThumbAndIndexUpTheRestDown) {
@@ -300,18 +309,17 @@ TEST(LeapParse, BadMessagesAreRefusedWithTheirReasonAndField) {
   EXPECT_EQ(reason_of("[1,2,3]"), R::kNotAFrame);
   EXPECT_EQ(reason_of("{\"event\":{\"type\":\"deviceConnect\"}}"), R::kNotAFrame);
   EXPECT_EQ(reason_of("\"version\""), R::kNotAFrame);
-  EXPECT_EQ(reason_of(replaced(ok, "\"timestamp\":1000", "\"timestamp\":\"1000\"")),
-            R::kWrongType);
+  EXPECT_EQ(reason_of(replaced(ok, "\"timestamp\":1000", "\"timestamp\":\"1000\"")), R::kWrongType);
   EXPECT_EQ(reason_of(replaced(ok, "\"timestamp\":1000", "\"timestamp\":-5")), R::kOutOfRange);
   EXPECT_EQ(reason_of(replaced(ok, ",\"timestamp\":1000", "")), R::kMissingField);
   EXPECT_EQ(reason_of(replaced(ok, "\"palmPosition\":[0.0,200.0,0.0]", "\"palmPosition\":[0,200]")),
             R::kWrongType);
-  EXPECT_EQ(reason_of(replaced(ok, "\"palmPosition\":[0.0,200.0,0.0]",
-                               "\"palmPosition\":[0,2e400,0]")),
-            R::kMalformedJson);  // nlohmann refuses an overflowing number
-  EXPECT_EQ(reason_of(replaced(ok, "\"palmPosition\":[0.0,200.0,0.0]",
-                               "\"palmPosition\":[0,2e30,0]")),
-            R::kOutOfRange);
+  EXPECT_EQ(
+      reason_of(replaced(ok, "\"palmPosition\":[0.0,200.0,0.0]", "\"palmPosition\":[0,2e400,0]")),
+      R::kMalformedJson);  // nlohmann refuses an overflowing number
+  EXPECT_EQ(
+      reason_of(replaced(ok, "\"palmPosition\":[0.0,200.0,0.0]", "\"palmPosition\":[0,2e30,0]")),
+      R::kOutOfRange);
   EXPECT_EQ(reason_of(replaced(ok, "\"direction\":[0.0,0.0,-1.0]", "\"direction\":[0,0,0]")),
             R::kOutOfRange);
   EXPECT_EQ(reason_of(replaced(ok, "\"type\":\"right\"", "\"type\":\"middle\"")), R::kWrongType);
@@ -365,13 +373,21 @@ TEST(LeapParse, AFloodOfGarbageIsCountedNeverCrashes) {
   for (int i = 0; i < n; ++i) {
     std::string m = ok;
     switch (i % 5) {
-      case 0: m.resize(rnd() % m.size()); break;
-      case 1: m[rnd() % m.size()] = char(rnd()); break;
+      case 0:
+        m.resize(rnd() % m.size());
+        break;
+      case 1:
+        m[rnd() % m.size()] = char(rnd());
+        break;
       case 2:
         for (int k = 0; k < 8; ++k) m[rnd() % m.size()] = "[]{}\",:0e-"[rnd() % 10];
         break;
-      case 3: m = std::string(rnd() % 64, char(rnd())); break;
-      case 4: m = i % 1000 == 4 ? std::string((1u << 20) + 1, '1') : ok; break;
+      case 3:
+        m = std::string(rnd() % 64, char(rnd()));
+        break;
+      case 4:
+        m = i % 1000 == 4 ? std::string((1u << 20) + 1, '1') : ok;
+        break;
     }
     msgs.push_back(std::move(m));
   }
@@ -404,8 +420,9 @@ TEST(LeapRecordingFile, MalformedFilesGiveOneErrorNamingTheFileAndFrame) {
   EXPECT_EQ(err("{\"metadata\":{},\"frames\":[1,{\"hands\":3,\"pointables\":[]}]}"),
             "x.json: frames[1]: hands: not an array");
   EXPECT_EQ(err("{\"metadata\":{}}"), "x.json: frames: missing");
-  EXPECT_EQ(err("[]"), "x.json: not a LeapJS playback recording (expected an object with "
-                       "\"metadata\" and \"frames\")");
+  EXPECT_EQ(err("[]"),
+            "x.json: not a LeapJS playback recording (expected an object with "
+            "\"metadata\" and \"frames\")");
   EXPECT_EQ(err("{\"frames\":[\"meta\"]}"), "x.json: frames: no frame objects");
   EXPECT_NE(err("{\"frames\":[").find("x.json: not valid JSON at byte"), std::string::npos);
   EXPECT_NE(err("{\"frames\":[{\"timestamp\":2e400}]}").find("x.json: not valid JSON"),
@@ -547,8 +564,8 @@ TEST(LeapCli, BadFileGivesOneClearErrorAndNonZeroExit) {
   }
   const Ran r = run_cli("hands " + bad.string());
   EXPECT_EQ(r.code, 1);
-  EXPECT_EQ(r.output, "flowsculpt hands: " + bad.string() +
-                          ": frames[0]: hands[0].type: missing\n");
+  EXPECT_EQ(r.output,
+            "flowsculpt hands: " + bad.string() + ": frames[0]: hands[0].type: missing\n");
   fs::remove(bad);
   const Ran ws = run_cli("hands ws://127.0.0.1:6437/v6.json");
   EXPECT_EQ(ws.code, 2);

@@ -272,8 +272,7 @@ TEST(LeapGestures, IndexAndMiddleGenerateFlowWithTheHandSpeed) {
   EXPECT_EQ(flow.back().value, 0.0f);
 
   flowsculpt::sph2d::ShapeEngine e(canvas_scene());
-  play(e, std::vector<Command>(p.commands().begin(), p.commands().end() - 1),
-       p.t(p.frames() - 4));
+  play(e, std::vector<Command>(p.commands().begin(), p.commands().end() - 1), p.t(p.frames() - 4));
   EXPECT_GT(e.flow_speed(), 0.5f);
 }
 
@@ -456,8 +455,8 @@ TEST(LeapGestures, ReplayingTheRecordingsGivesTheExpectedPoses) {
   };
   using V = std::vector<std::string>;
   EXPECT_EQ(poses("gun", false), (V{"absent/absent", "absent/thumb_index"}));
-  for (const char* name : {"grab", "pinch", "gun", "HandSplay-110fps", "confidence2-49fps",
-                           "waiting-short"}) {
+  for (const char* name :
+       {"grab", "pinch", "gun", "HandSplay-110fps", "confidence2-49fps", "waiting-short"}) {
     const V ours = poses(name, false), ref = poses(name, true);
     std::string s;
     for (const auto& x : ours) s += " " + x;
@@ -487,8 +486,7 @@ TEST(LeapGestures, SketchRightPinchDrawsAndLeftPalmIsTheHandSphere) {
     for (int k = 0; k < n; ++k) {
       Hands hk = h;
       move(k, hk);
-      const leap::ParseResult p =
-          leap::parse_frame(frame_text(frame_no++, 110.0, hk));
+      const leap::ParseResult p = leap::parse_frame(frame_text(frame_no++, 110.0, hk));
       ASSERT_TRUE(p.ok());
       for (Command& c : hands.update(tracker.update(p.frame), p.frame)) cmds.push_back(c);
     }
@@ -507,7 +505,8 @@ TEST(LeapGestures, SketchRightPinchDrawsAndLeftPalmIsTheHandSphere) {
   });
   feed(5, open, [](int, Hands&) {});
   auto count = [&](K kind) {
-    return std::count_if(cmds.begin(), cmds.end(), [&](const Command& c) { return c.kind == kind; });
+    return std::count_if(cmds.begin(), cmds.end(),
+                         [&](const Command& c) { return c.kind == kind; });
   };
   EXPECT_EQ(count(K::kBrushBegin), 1);
   EXPECT_GE(count(K::kBrushExtend), 10);

@@ -27,9 +27,10 @@ namespace {
 // `error` set. The WebSocket client is built separately; wiring it in means returning it
 // here (each received text message is one std::string from MessageSource::next()).
 std::unique_ptr<leap::MessageSource> open_websocket(const std::string& url, std::string& error) {
-  error = url + ": live ws:// sources are not built into this flowsculpt yet (the WebSocket "
-                "client lands separately); record with the Leap service's own tools and run "
-                "`flowsculpt hands FILE.json`";
+  error = url +
+          ": live ws:// sources are not built into this flowsculpt yet (the WebSocket "
+          "client lands separately); record with the Leap service's own tools and run "
+          "`flowsculpt hands FILE.json`";
   return nullptr;
 }
 
@@ -146,10 +147,9 @@ int run_hands(const HandsArgs& args) {
   }
 
   leap::SteadyClock clock;
-  leap::Playback playback(*source,
-                          args.realtime || is_ws ? leap::Pacing::kOwnTiming
-                                                 : leap::Pacing::kAsFastAsPossible,
-                          clock);
+  leap::Playback playback(
+      *source, args.realtime || is_ws ? leap::Pacing::kOwnTiming : leap::Pacing::kAsFastAsPossible,
+      clock);
   leap::HandTracker tracker(canvas, fopts);
   std::optional<input::GestureRecognizer> gestures;
   leap::SketchHands sketch;
@@ -169,7 +169,8 @@ int run_hands(const HandsArgs& args) {
       line += describe(c);
     }
     char pinch[16] = "   -";
-    if (tf.right.present) std::snprintf(pinch, sizeof pinch, "%.3f", double(tf.right.geometry.pinch));
+    if (tf.right.present)
+      std::snprintf(pinch, sizeof pinch, "%.3f", double(tf.right.geometry.pinch));
     std::printf("%7zu  %7.4f  %s  %s  %7s  %s,%s  %s\n", n, tf.hands.t,
                 fingers(tf.hands.left).c_str(), fingers(tf.hands.right).c_str(), pinch,
                 std::string(to_string(gestures->left_pose())).c_str(),

@@ -35,8 +35,8 @@ HandGeometry measure(const LeapHand& hand, const FingerOptions& o) {
 
   // Thumb (seed 000 §3: palm → tip against the reference vectors).
   const Vec3 vt = hand.fingers[finger::kThumb].tip - hand.palm;
-  g.score[finger::kThumb] = (o.thumb[0] * dot(vt, g.side) + o.thumb[1] * dot(vt, g.dir)) / h -
-                            o.thumb[2];
+  g.score[finger::kThumb] =
+      (o.thumb[0] * dot(vt, g.side) + o.thumb[1] * dot(vt, g.dir)) / h - o.thumb[2];
   for (int f = finger::kIndex; f < finger::kCount; ++f) {
     const LeapFinger& fg = hand.fingers[std::size_t(f)];
     if (o.method == FingerMethod::kChord) {

@@ -54,9 +54,11 @@ struct FingerOptions {
   float hysteresis = 0.01f;  ///< ≥ 0, half the dead band around each threshold
   std::array<float, finger::kCount> chord_threshold{0.0f, 0.25f, 0.28f, 0.29f, 0.24f};
   /// kPalmTip: (a, b, c) per finger, index..pinky (entry 0 unused).
-  std::array<std::array<float, 3>, finger::kCount> palm_tip{
-      {{0, 0, 0}, {0.94f, 0.342f, 0.698f}, {0.94f, 0.342f, 0.794f}, {0.94f, 0.342f, 0.711f},
-       {0.985f, 0.174f, 0.394f}}};
+  std::array<std::array<float, 3>, finger::kCount> palm_tip{{{0, 0, 0},
+                                                             {0.94f, 0.342f, 0.698f},
+                                                             {0.94f, 0.342f, 0.794f},
+                                                             {0.94f, 0.342f, 0.711f},
+                                                             {0.985f, 0.174f, 0.394f}}};
   /// Thumb: (along s, along d, threshold) of the palm → tip vector / H.
   std::array<float, 3> thumb{0.906f, -0.423f, 0.262f};
 };

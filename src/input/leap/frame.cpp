@@ -12,18 +12,30 @@ using Json = nlohmann::json;
 
 std::string_view to_string(DropReason reason) {
   switch (reason) {
-    case DropReason::kTooLarge: return "too_large";
-    case DropReason::kTooDeep: return "too_deep";
-    case DropReason::kMalformedJson: return "malformed_json";
-    case DropReason::kNotAFrame: return "not_a_frame";
-    case DropReason::kMissingField: return "missing_field";
-    case DropReason::kWrongType: return "wrong_type";
-    case DropReason::kNotFinite: return "not_finite";
-    case DropReason::kOutOfRange: return "out_of_range";
-    case DropReason::kTooManyHands: return "too_many_hands";
-    case DropReason::kTooManyPointables: return "too_many_pointables";
-    case DropReason::kIncompleteHand: return "incomplete_hand";
-    case DropReason::kCount_: break;
+    case DropReason::kTooLarge:
+      return "too_large";
+    case DropReason::kTooDeep:
+      return "too_deep";
+    case DropReason::kMalformedJson:
+      return "malformed_json";
+    case DropReason::kNotAFrame:
+      return "not_a_frame";
+    case DropReason::kMissingField:
+      return "missing_field";
+    case DropReason::kWrongType:
+      return "wrong_type";
+    case DropReason::kNotFinite:
+      return "not_finite";
+    case DropReason::kOutOfRange:
+      return "out_of_range";
+    case DropReason::kTooManyHands:
+      return "too_many_hands";
+    case DropReason::kTooManyPointables:
+      return "too_many_pointables";
+    case DropReason::kIncompleteHand:
+      return "incomplete_hand";
+    case DropReason::kCount_:
+      break;
   }
   return "?";
 }
@@ -62,9 +74,12 @@ int json_depth(std::string_view text, int stop_above) {
   bool in_string = false, escaped = false;
   for (char c : text) {
     if (in_string) {
-      if (escaped) escaped = false;
-      else if (c == '\\') escaped = true;
-      else if (c == '"') in_string = false;
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        in_string = false;
       continue;
     }
     if (c == '"') {
@@ -152,8 +167,7 @@ class Reader {
       if (!std::isfinite(d)) return fail(DropReason::kNotFinite, where + key + ": not finite");
       if (std::fabs(d) > double(limits_.max_abs_mm)) {
         return fail(DropReason::kOutOfRange, where + key + ": coordinate beyond " +
-                                                 std::to_string(int(limits_.max_abs_mm)) +
-                                                 " mm");
+                                                 std::to_string(int(limits_.max_abs_mm)) + " mm");
       }
       c[i] = float(d);
     }
@@ -216,9 +230,9 @@ ParseResult parse_frame_value(const Json& j, const FrameLimits& limits) {
     return done();
   }
   if (pointables->size() > std::size_t(limits.max_pointables)) {
-    in.fail(DropReason::kTooManyPointables,
-            "pointables: " + std::to_string(pointables->size()) + " (at most " +
-                std::to_string(limits.max_pointables) + ")");
+    in.fail(DropReason::kTooManyPointables, "pointables: " + std::to_string(pointables->size()) +
+                                                " (at most " +
+                                                std::to_string(limits.max_pointables) + ")");
     return done();
   }
   LeapFrame& f = r.frame;
@@ -276,8 +290,8 @@ ParseResult parse_frame_value(const Json& j, const FrameLimits& limits) {
     hand.grab_strength = float(gs);
     for (const LeapHand& other : f.hands) {
       if (other.id == hand.id) {
-        in.fail(DropReason::kOutOfRange, where + "id: two hands with id " +
-                                             std::to_string(hand.id));
+        in.fail(DropReason::kOutOfRange,
+                where + "id: two hands with id " + std::to_string(hand.id));
         return done();
       }
     }
@@ -308,9 +322,8 @@ ParseResult parse_frame_value(const Json& j, const FrameLimits& limits) {
     if (h == f.hands.size()) continue;  // a finger of a hand the frame does not list
     LeapFinger& fg = f.hands[h].fingers[std::size_t(type)];
     if (seen[h][std::size_t(type)]) {
-      in.fail(DropReason::kIncompleteHand,
-              where + "type: finger " + std::to_string(type) + " of hand " +
-                  std::to_string(hand_id) + " twice");
+      in.fail(DropReason::kIncompleteHand, where + "type: finger " + std::to_string(type) +
+                                               " of hand " + std::to_string(hand_id) + " twice");
       return done();
     }
     seen[h][std::size_t(type)] = true;

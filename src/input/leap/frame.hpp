@@ -74,17 +74,17 @@ struct FrameLimits {
 
 /// Why a message was not a usable frame. Counted by DropCounter.
 enum class DropReason : std::uint8_t {
-  kTooLarge,        ///< over max_message_bytes
-  kTooDeep,         ///< nested deeper than max_depth
-  kMalformedJson,   ///< not JSON
-  kNotAFrame,       ///< JSON, but not a frame object (playback metadata, a status message...)
-  kMissingField,    ///< a required field is absent
-  kWrongType,       ///< a field has the wrong type or length
-  kNotFinite,       ///< NaN or infinite number
-  kOutOfRange,      ///< absurd value: coordinate, zero direction, finger type, negative time
-  kTooManyHands,    ///< over max_hands
+  kTooLarge,           ///< over max_message_bytes
+  kTooDeep,            ///< nested deeper than max_depth
+  kMalformedJson,      ///< not JSON
+  kNotAFrame,          ///< JSON, but not a frame object (playback metadata, a status message...)
+  kMissingField,       ///< a required field is absent
+  kWrongType,          ///< a field has the wrong type or length
+  kNotFinite,          ///< NaN or infinite number
+  kOutOfRange,         ///< absurd value: coordinate, zero direction, finger type, negative time
+  kTooManyHands,       ///< over max_hands
   kTooManyPointables,  ///< over max_pointables
-  kIncompleteHand,  ///< a hand without all five fingers, or one finger twice
+  kIncompleteHand,     ///< a hand without all five fingers, or one finger twice
   kCount_,
 };
 inline constexpr int kDropReasonCount = int(DropReason::kCount_);

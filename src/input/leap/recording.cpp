@@ -21,8 +21,7 @@ core::Result<Recording> parse_recording(std::string_view text, std::string_view 
   // metadata + frames array + a frame's own depth.
   const int max_depth = limits.frame.max_depth + 2;
   if (detail::json_depth(text, max_depth) > max_depth) {
-    return core::Error{where + "JSON nested deeper than " + std::to_string(max_depth) +
-                       " levels"};
+    return core::Error{where + "JSON nested deeper than " + std::to_string(max_depth) + " levels"};
   }
   Json j;
   try {
@@ -35,15 +34,16 @@ core::Result<Recording> parse_recording(std::string_view text, std::string_view 
     return core::Error{where + "not valid JSON (" + e.what() + ")"};
   }
   if (!j.is_object()) {
-    return core::Error{where + "not a LeapJS playback recording (expected an object with "
-                               "\"metadata\" and \"frames\")"};
+    return core::Error{where +
+                       "not a LeapJS playback recording (expected an object with "
+                       "\"metadata\" and \"frames\")"};
   }
   const auto frames = j.find("frames");
   if (frames == j.end()) return core::Error{where + "frames: missing"};
   if (!frames->is_array()) return core::Error{where + "frames: not an array"};
   if (frames->size() > limits.max_frames) {
-    return core::Error{where + "frames: " + std::to_string(frames->size()) +
-                       " entries (at most " + std::to_string(limits.max_frames) + ")"};
+    return core::Error{where + "frames: " + std::to_string(frames->size()) + " entries (at most " +
+                       std::to_string(limits.max_frames) + ")"};
   }
   Recording rec;
   if (const auto meta = j.find("metadata"); meta != j.end()) {
@@ -98,8 +98,8 @@ bool Recorder::add(std::string_view message, const FrameLimits& limits) {
     return false;
   }
   if (bytes_ + message.size() > max_bytes_) {
-    drops_.add({DropReason::kTooLarge, "recording full (" + std::to_string(max_bytes_) +
-                                           " bytes)"});
+    drops_.add(
+        {DropReason::kTooLarge, "recording full (" + std::to_string(max_bytes_) + " bytes)"});
     return false;
   }
   bytes_ += message.size();

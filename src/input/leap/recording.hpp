@@ -24,7 +24,7 @@ struct Recording {
   std::vector<LeapFrame> frames;  ///< the frame objects, in file order
   /// Index in the file's "frames" array of each entry of `frames` (for messages).
   std::vector<std::size_t> file_index;
-  std::size_t skipped = 0;  ///< non-object entries (playback metadata), skipped
+  std::size_t skipped = 0;            ///< non-object entries (playback metadata), skipped
   std::int64_t declared_frames = -1;  ///< metadata.frames, -1 when absent
 };
 
@@ -41,8 +41,7 @@ struct RecordingLimits {
 core::Result<Recording> parse_recording(std::string_view text, std::string_view name,
                                         const RecordingLimits& limits = {});
 /// Reads and parses the file at `path`; errors name the file.
-core::Result<Recording> load_recording(const std::string& path,
-                                       const RecordingLimits& limits = {});
+core::Result<Recording> load_recording(const std::string& path, const RecordingLimits& limits = {});
 
 /// Collects live messages and writes them as a recording in the same format (the raw frame
 /// text is kept, so every field the service sent survives). Bounded by `max_bytes`: frames
@@ -140,8 +139,7 @@ enum class Pacing : std::uint8_t {
 /// bad timestamp never stalls playback.
 class Playback {
  public:
-  Playback(FrameSource& source, Pacing pacing, Clock& clock,
-           std::int64_t max_gap_us = 2'000'000)
+  Playback(FrameSource& source, Pacing pacing, Clock& clock, std::int64_t max_gap_us = 2'000'000)
       : src_(source), pacing_(pacing), clock_(clock), max_gap_us_(max_gap_us) {}
   /// The next frame, after waiting for its time; nullopt at the end.
   std::optional<LeapFrame> next();

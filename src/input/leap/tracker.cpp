@@ -46,7 +46,9 @@ std::vector<Vec2> overlay_points(const HandDrawing& hand, float spacing) {
 }
 
 HandTracker::HandTracker(core::Box2 canvas, FingerOptions fingers)
-    : canvas_(canvas), left_(fingers), right_(fingers),
+    : canvas_(canvas),
+      left_(fingers),
+      right_(fingers),
       map_(CanvasMapping::fit(InteractionBox{}, canvas)) {}
 
 void HandTracker::reset() {

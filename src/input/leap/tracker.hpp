@@ -68,10 +68,10 @@ struct TrackedHand {
 
 /// Everything one Leap frame gives.
 struct TrackedFrame {
-  HandFrame hands;         ///< for GestureRecognizer (canvas metres, t [s] from the first frame)
+  HandFrame hands;  ///< for GestureRecognizer (canvas metres, t [s] from the first frame)
   HandDrawing left_drawing, right_drawing;
   TrackedHand left, right;
-  int extra_hands = 0;     ///< hands beyond the first left and first right one (ignored)
+  int extra_hands = 0;  ///< hands beyond the first left and first right one (ignored)
 };
 
 /// Leap frames → finger states with hysteresis (per side) → projected HandFrame.
@@ -140,8 +140,8 @@ class SketchHands {
   SketchHandOptions opts_;
   VolumeMapping map_;
   bool fitted_ = false;
-  bool pinched_ = false;   // debounced pinch
-  int flip_count_ = 0;     // consecutive frames disagreeing with pinched_
+  bool pinched_ = false;  // debounced pinch
+  int flip_count_ = 0;    // consecutive frames disagreeing with pinched_
   bool drawing_ = false;
   core::Vec3 last_tip_{};
   bool hand_on_ = false;
