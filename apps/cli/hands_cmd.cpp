@@ -160,8 +160,9 @@ int run_hands(const HandsArgs& args) {
     if (!gestures) gestures.emplace(leap::leap_gesture_options(tracker.mapping()));
     if (!is_ws && !args.record.empty()) recorder.add(leap::to_json_text(*f));
     const leap::TrackedFrame tf = tracker.update(*f);
-    std::vector<core::Command> cmds =
-        args.sketch ? sketch.update(tf, *f) : gestures->update(tf.hands);
+    // The recognizer always runs, so the pose column means the same in both modes.
+    std::vector<core::Command> cmds = gestures->update(tf.hands);
+    if (args.sketch) cmds = sketch.update(tf, *f);
     n_commands += cmds.size();
     std::string line;
     for (const core::Command& c : cmds) {
