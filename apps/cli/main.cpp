@@ -64,6 +64,17 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 384000));
   blow->add_option("--seconds", w.seconds, "--mic: stop after this many seconds")
       ->check(CLI::Range(0.0, 86400.0));
+  HandsArgs h;
+  auto* hands = app.add_subcommand(
+      "hands", "print per-frame finger states and gesture commands from Leap Motion frames");
+  hands->add_option("source", h.source, "LeapJS playback recording (.json) or ws://host:port/v6.json")
+      ->required();
+  hands->add_flag("--realtime", h.realtime, "replay a file at its own timing");
+  hands->add_flag("--sketch", h.sketch, "Sketch mode: brush (right pinch) and hand sphere (left palm)");
+  hands->add_option("--method", h.method, "finger rule: chord (default) or palm (seed 000 literal)")
+      ->check(CLI::IsMember({"chord", "palm"}));
+  hands->add_option("--scene", h.scene, "map the interaction box onto this scene's container");
+  hands->add_option("--record", h.record, "also write the frames to this recording file");
 
   try {
     app.parse(argc, argv);
@@ -79,5 +90,6 @@ int main(int argc, char** argv) {
   }
   if (*bench) return run_bench(b);
   if (*blow) return run_blow(w);
+  if (*hands) return run_hands(h);
   return 2;
 }
