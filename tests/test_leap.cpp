@@ -3,21 +3,26 @@
 // paced playback and the `flowsculpt hands` tool.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "input/leap/fingers.hpp"
 #include "input/leap/frame.hpp"
 #include "input/leap/recording.hpp"
 #include "input/leap/tracker.hpp"
+#include "input/leap_ws/test_ws_server.hpp"
 #include "io/atomic_file.hpp"
 
 namespace fs = std::filesystem;
@@ -567,7 +572,49 @@ TEST(LeapCli, BadFileGivesOneClearErrorAndNonZeroExit) {
   EXPECT_EQ(r.output,
             "flowsculpt hands: " + bad.string() + ": frames[0]: hands[0].type: missing\n");
   fs::remove(bad);
-  const Ran ws = run_cli("hands ws://127.0.0.1:6437/v6.json");
+  // A host name is refused before anything connects (no DNS wait): one line naming the URL.
+  const Ran ws = run_cli("hands ws://leap.example.com:6437/v6.json");
   EXPECT_EQ(ws.code, 2);
-  EXPECT_NE(ws.output.find("not built into this flowsculpt yet"), std::string::npos);
+  EXPECT_NE(ws.output.find("ws://leap.example.com:6437/v6.json"), std::string::npos) << ws.output;
+  EXPECT_EQ(count(ws.output, "\n"), 1) << ws.output;
+}
+
+// The live path end to end: a WebSocket server on 127.0.0.1 speaks protocol v6 and serves
+// gun.json's frames; `flowsculpt hands ws://…` prints their states and records them, and quits
+// on SIGINT.
+TEST(LeapCli, HandsReadsTheLiveServiceAndRecordsIt) {
+  REQUIRE_LEAP_DATA();
+  auto frames = flowsculpt::input::load_playback_messages(kLeapDir + "/gun.json");
+  ASSERT_TRUE(frames.ok()) << frames.error().message;
+  flowsculpt::input::TestWsServerOptions options;
+  options.script = frames.value();
+  options.wait_for_client_message = true;
+  options.interval_s = 1.0 / 120.0;  // a device's pace (the client keeps only the newest 64 of a flood)
+  auto server = flowsculpt::input::TestWsServer::start(options);
+  ASSERT_TRUE(server.ok()) << server.error().message;
+  const fs::path out = fs::temp_directory_path() / ("flowsculpt_test_leap_live_" + std::to_string(getpid()));
+  const std::string url = "ws://127.0.0.1:" + std::to_string(server.value()->port()) + "/v6.json";
+  const std::string cmd = std::string(FLOWSCULPT_CLI) + " hands " + url + " --record " + out.string() +
+                          ".json > " + out.string() + ".txt 2>&1 & echo $!";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  int pid = 0;
+  ASSERT_EQ(std::fscanf(p, "%d", &pid), 1);
+  pclose(p);
+  auto printed = [&] {
+    std::ifstream in(out.string() + ".txt");
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  for (int k = 0; k < 200 && count(printed(), "  -----  TI...  ") < 134; ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  kill(pid, SIGINT);
+  for (int k = 0; k < 100 && kill(pid, 0) == 0; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const std::string text = printed();
+  EXPECT_EQ(count(text, "  -----  TI...  "), 134) << text.substr(0, 2000);
+  EXPECT_NE(text.find("hand tracker: connected"), std::string::npos) << text.substr(0, 2000);
+  auto rec = flowsculpt::input::leap::load_recording(out.string() + ".json");
+  ASSERT_TRUE(rec.ok()) << rec.error().message;
+  EXPECT_EQ(rec.value().frames.size(), 134u);
+  fs::remove(out.string() + ".json");
+  fs::remove(out.string() + ".txt");
 }

@@ -1,8 +1,12 @@
 // flowsculpt hands: per-frame finger states and recognized commands from Leap frames (a
-// recording file, or ws://… once the WebSocket client is wired in). A debugging tool for
-// users with a device; docs/hand-tracking.md.
+// recording file, or the live service at ws://…). A debugging tool for users with a device;
+// docs/hand-tracking.md.
+#include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <deque>
 #include <memory>
+#include <thread>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -14,6 +18,7 @@
 #include "input/leap/frame.hpp"
 #include "input/leap/recording.hpp"
 #include "input/leap/tracker.hpp"
+#include "input/leap_ws/leap_ws_client.hpp"
 #include "io/atomic_file.hpp"
 #include "io/scene_json.hpp"
 
@@ -23,15 +28,54 @@ namespace leap = input::leap;
 
 namespace {
 
-// The seam for live frames. Returns the WebSocket message source for `url`, or nullptr with
-// `error` set. The WebSocket client is built separately; wiring it in means returning it
-// here (each received text message is one std::string from MessageSource::next()).
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_stop(int) { g_stop = 1; }
+
+// Live frames from the Leap / Ultraleap service: each text message the WebSocket client
+// received is one message here. next() waits for the next one (printing the tracker's status
+// line to stderr whenever it changes: connecting, not found and retrying, connected) and
+// returns nullopt on Ctrl+C.
+class WsMessageSource final : public leap::MessageSource {
+ public:
+  explicit WsMessageSource(std::unique_ptr<input::LeapWsClient> client) : client_(std::move(client)) {}
+  std::optional<std::string> next() override {
+    while (pending_.empty()) {
+      if (g_stop) return std::nullopt;
+      const input::LeapWsStatus st = client_->status();
+      if (st.text != last_status_) {
+        std::fprintf(stderr, "%s%s%s\n", st.text.c_str(), st.reason.empty() ? "" : ": ", st.reason.c_str());
+        last_status_ = st.text;
+      }
+      if (client_->poll(batch_) == 0) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        continue;
+      }
+      for (std::string& m : batch_) pending_.push_back(std::move(m));
+    }
+    std::string m = std::move(pending_.front());
+    pending_.pop_front();
+    return m;
+  }
+
+ private:
+  std::unique_ptr<input::LeapWsClient> client_;
+  std::vector<std::string> batch_;
+  std::deque<std::string> pending_;
+  std::string last_status_;
+};
+
 std::unique_ptr<leap::MessageSource> open_websocket(const std::string& url, std::string& error) {
-  error = url +
-          ": live ws:// sources are not built into this flowsculpt yet (the WebSocket "
-          "client lands separately); record with the Leap service's own tools and run "
-          "`flowsculpt hands FILE.json`";
-  return nullptr;
+  input::LeapWsOptions options;
+  options.url = url;
+  auto client = input::LeapWsClient::start(options);
+  if (!client) {
+    error = client.error().message;
+    return nullptr;
+  }
+  std::signal(SIGINT, on_stop);
+  std::signal(SIGTERM, on_stop);
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // live: each frame's line at once, also into a pipe
+  return std::make_unique<WsMessageSource>(std::move(client).value());
 }
 
 // A message source that keeps a copy of every message for --record.
