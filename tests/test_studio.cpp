@@ -21,12 +21,14 @@
 #include "core/command.hpp"
 #include "io/png.hpp"
 #include "io/preset_json.hpp"
+#include "input/leap_ws/test_ws_server.hpp"
 #include "io/scene_json.hpp"
 #include "io/sketch_scene.hpp"
 #include "session/command_stream.hpp"
 #include "session/history.hpp"
 #include "sketch3d/sketch.hpp"
 #include "sph2d/shape.hpp"
+#include "leap_poses.hpp"
 
 extern char** environ;
 
@@ -565,6 +567,59 @@ TEST_F(Studio, CtrlZInTheMiddleOfADragUndoesTheWholeStrokeAndTheRestDrawsNothing
   const flowsculpt::session::Session s = full_session("session.jsonl");
   EXPECT_TRUE(s.commands.empty()) << s.commands.size() << " Commands left; the first: "
                                   << (s.commands.empty() ? "" : flowsculpt::session::to_json_line(s.commands[0]));
+}
+
+// The hand tracker in the studio: a Leap v6 service on 127.0.0.1 (TestWsServer) streams a right
+// hand drawing with its index finger, then holding a fist; the studio's session has the
+// control stroke (Table 1, row 3) and its screenshot the hand drawn over the liquid.
+TEST_F(Studio, LeapHandDrawsAControlStrokeAndIsDrawnOverTheLiquid) {
+  using flowsculpt::test::Hands;
+  std::vector<flowsculpt::input::ServedMessage> script;
+  Hands h;
+  h.right = true;
+  h.right_pose.fingers = ".I...";
+  const double fps = 110.0;
+  int index = 0;
+  for (int k = 0; k < 80; ++k, ++index) {  // the index sweeps 100 mm to the right
+    h.right_palm = {-150.0f + 1.25f * float(k), 200.0f, 0.0f};
+    script.push_back(flowsculpt::input::ServedMessage::text(flowsculpt::test::frame_text(index, fps, h)));
+  }
+  h.right_pose.fingers = ".....";  // a fist: the stroke ends, the hand stays in view
+  for (int k = 0; k < 2000; ++k, ++index)
+    script.push_back(flowsculpt::input::ServedMessage::text(flowsculpt::test::frame_text(index, fps, h)));
+  flowsculpt::input::TestWsServerOptions options;
+  options.script = std::move(script);
+  options.interval_s = 1.0 / fps;
+  options.wait_for_client_message = true;
+  auto server = flowsculpt::input::TestWsServer::start(options);
+  ASSERT_TRUE(server.ok()) << server.error().message;
+  const std::string url = "ws://127.0.0.1:" + std::to_string(server.value()->port()) + "/v6.json";
+  const pid_t pid = launch({"--scene", scene_, "--hands", url});
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  ASSERT_EQ(quit(pid), 0);
+  const std::vector<Command> cmds = session("session.jsonl");
+  std::size_t begins = 0, extends = 0, ends = 0;
+  for (const Command& c : cmds) {
+    if (c.kind == CommandKind::kStrokeBegin) {
+      ++begins;
+      EXPECT_EQ(c.target, CommandTarget::kControl);
+    }
+    extends += c.kind == CommandKind::kStrokeExtend;
+    ends += c.kind == CommandKind::kStrokeEnd;
+  }
+  EXPECT_EQ(begins, 1u);
+  EXPECT_GE(extends, 5u);
+  EXPECT_EQ(ends, 1u) << "the fist ends the stroke";
+  // The hand (palm at −70 mm → canvas x ≈ 0.2) in pencil gray over the liquid's box.
+  const auto img = shot();
+  ASSERT_EQ(img.w, 960);
+  int gray = 0;
+  for (int y = 240; y < 360; ++y)
+    for (int x = 100; x < 330; ++x) {
+      const Px p = at(img, x, y);
+      gray += p.r < 140 && p.g < 140 && p.b < 150 && std::abs(p.r - p.b) < 30;
+    }
+  EXPECT_GT(gray, 40) << "the tracked hand's dots";
 }
 
 TEST_F(Studio, HoldingBBlowsFromThePointerTowardTheMiddleWithoutAMicrophone) {

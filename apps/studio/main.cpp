@@ -51,6 +51,8 @@ int main(int argc, char** argv) {
                  "at exit write the engines' state hashes here (to check a headless replay)");
   app.add_option("--mic", o.mic, "microphone for blowing: a device index, part of its name, or off "
                  "(default: the default input)");
+  app.add_option("--hands", o.hands, "hand tracker service URL (Leap / Ultraleap WebSocket v6), or off "
+                 "(default ws://127.0.0.1:6437/v6.json)");
   CLI11_PARSE(app, argc, argv);
   if (!size.empty() && std::sscanf(size.c_str(), "%dx%d", &o.width, &o.height) != 2) {
     std::fprintf(stderr, "flowsculpt-studio: --size: expected WxH, got \"%s\"\n", size.c_str());

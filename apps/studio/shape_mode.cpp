@@ -161,6 +161,7 @@ void ShapeMode::draw(int fb_w, int fb_h) {
   const core::Rgba8 live = stroke_target_ == CommandTarget::kLasso ? core::Rgba8{30, 90, 220, 255}
                                                                     : core::Rgba8{240, 120, 0, 255};
   for (core::Vec2 p : stroke_) dot(p, live);
+  for (core::Vec2 p : hand_dots_) dot(p, {90, 90, 96, 200});  // the hands, in pencil gray
   const core::ParticleView2D pts{std::uint32_t(overlay_x_.size()), overlay_x_.data(),
                                  overlay_y_.data(), overlay_rgba_.data(), 0.0f};
   renderer_.draw_overlay(pts, view, fb_w, fb_h, std::max(4.0f, float(fb_w) / 200.0f));

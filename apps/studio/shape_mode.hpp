@@ -76,6 +76,11 @@ class ShapeMode {
   std::string hud() const;
   /// The slices of the pie menu in this mode.
   std::vector<PieItem> pie_items();
+  /// A Command from another input (the hand tracker), applied at the current time.
+  void send_external(core::Command c) { send(std::move(c)); }
+  /// Dots drawn over the liquid this frame: the tracked hands projected on the canvas
+  /// (seed 000 §3) [m].
+  void set_hand_overlay(const std::vector<core::Vec2>& dots) { hand_dots_ = dots; }
   /// Blowing on the liquid at `level` ≥ 0 (seed 001 §4.5.2 in 2D): the cone's apex at the
   /// pointer (px, py) [framebuffer px], its axis toward the middle of the view. Sends kBlow on a
   /// change (at most 20 times a second), 0 once when it stops.
@@ -123,6 +128,7 @@ class ShapeMode {
   float flow_speed_ = 0.3f;
   float visc_s_ = 0.0f, visc_max_ = 0.01f;
   bool wheel_viscosity_ = false;
+  std::vector<core::Vec2> hand_dots_;
   float blow_sent_ = 0.0f;
   double blow_sent_at_ = -1e9;
   core::Vec2 blow_apex_{};  ///< viscosity_begin sent (by the wheel or the s slider)

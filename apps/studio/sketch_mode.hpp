@@ -89,6 +89,8 @@ class SketchMode {
   /// The slices of the pie menu in this mode.
   std::vector<PieItem> pie_items();
   void toggle_eraser();
+  /// A Command from another input (the hand tracker), applied at the current time.
+  void send_external(core::Command c) { send(std::move(c)); }
   /// Blowing (seed 001 §4.5.2) at `level` ≥ 0 from the viewer along the view direction; sends
   /// kBlow when the level or the camera changed (at most 20 times a second), and 0 once when
   /// it stops.

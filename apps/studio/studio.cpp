@@ -23,6 +23,7 @@
 
 #include "core/xdg.hpp"
 #include "export.hpp"
+#include "hands.hpp"
 #include "input.hpp"
 #include "input/audio/mic_source.hpp"
 #include "input/gamepad.hpp"
@@ -158,6 +159,8 @@ int run(const Options& options) {
   }
   auto shape_file = io::load_scene(shape_path);
   if (!shape_file) return fail(shape_file.error().message);
+  const core::Box2 shape_container = shape_file.value().scene.container;
+  const core::Box3 sketch_volume = sketch_file.volume;
   // A stream to play from the start: --play, else the sketch scene's own.
   std::string play_path = o.play;
   if (play_path.empty() && !sketch_file.commands.empty())
@@ -239,6 +242,9 @@ int run(const Options& options) {
       std::fprintf(stderr, "flowsculpt-studio: no autosave: %s\n", st.error().message.c_str());
       autosave = false;
     }
+
+    // The hand tracker (seed 000 §3): its frames become Commands of the mode on screen.
+    HandInput hands(o.hands, shape_container, sketch_volume);
 
     // The microphone (seed 001 §4.5.2): blowing into it pushes the fluid; without one the
     // studio goes on (B held blows at full strength).
@@ -415,6 +421,14 @@ int run(const Options& options) {
         }
       }
       if (pa.undo) undo = true;
+      {
+        std::vector<core::Command> from_hands;
+        hands.set_focused(glfwGetWindowAttrib(window, GLFW_FOCUSED) == GLFW_TRUE);
+        hands.update(sketch_mode, from_hands);
+        if (!prompt)
+          for (core::Command& c : from_hands) sketch_mode ? sketch.send_external(std::move(c)) : shape.send_external(std::move(c));
+        if (!sketch_mode) shape.set_hand_overlay(hands.overlay());
+      }
       // Blowing: the microphone's strength (or B held), sent to the mode on screen.
       if (mic && !mic_failure_shown && mic->status().state == input::audio::MicState::kFailed) {
         std::fprintf(stderr, "flowsculpt-studio: %s\n", mic->status().message.c_str());
@@ -461,8 +475,8 @@ int run(const Options& options) {
       ImGui::SameLine();
       if (sketch_mode) sketch.toolbar();
       else shape.toolbar();
-      ImGui::Text("%s | UI %.0f fps | gamepad: %s", sketch_mode ? sketch.hud().c_str() : shape.hud().c_str(), fps,
-                  pad_present ? pad_name.c_str() : "none");
+      ImGui::Text("%s | UI %.0f fps | gamepad: %s | %s", sketch_mode ? sketch.hud().c_str() : shape.hud().c_str(), fps,
+                  pad_present ? pad_name.c_str() : "none", hands.status().c_str());
       if (const std::string st = exporter.status(); !st.empty()) {
         ImGui::SameLine();
         ImGui::TextDisabled("| %s", st.c_str());
