@@ -135,9 +135,9 @@ TEST(BlowDetector, SpeechDoesNotBlow) {
     std::printf("| %s | %zu | %zu | %.1f%% |\n", short_name(f).c_str(), frames.size(), on,
                 100.0 * rate);
     EXPECT_GT(frames.size(), 50u) << f;
-    // Per file at most 2%: the rest of the budget is word-initial consonants (a /g/ or /s/
-    // burst 50 ms before the vowel's voicing shows), docs/blowing.md.
-    EXPECT_LE(rate, 0.02) << f << ": speech detected as blowing";
+    // Per file at most 1% (issue 6/6): what remains are word-initial consonants (a /g/ or
+    // /s/ burst some 40 ms before the vowel's voicing shows), docs/blowing.md.
+    EXPECT_LE(rate, 0.01) << f << ": speech detected as blowing";
     total += frames.size(), total_on += on;
   }
   std::printf("| all speech | %zu | %zu | %.2f%% |\n", total, total_on,
@@ -313,13 +313,30 @@ class SynthBlows : public ::testing::Test {
   static inline std::map<std::string, bool> beds_;
 };
 
+/// Latency statistics of a set of bursts [s]: median, mean, 90th percentile, max.
+struct LatencyStats {
+  double median = 0, mean = 0, p90 = 0, max = 0;
+};
+LatencyStats latency_stats(std::vector<double> l) {
+  LatencyStats s;
+  if (l.empty()) return s;
+  std::sort(l.begin(), l.end());
+  for (double x : l) s.mean += x;
+  s.mean /= double(l.size());
+  s.median = l[l.size() / 2];
+  s.p90 = l[l.size() * 9 / 10];
+  s.max = l.back();
+  return s;
+}
+
 TEST_F(SynthBlows, RecallAndLatencyAloneAndMixed) {
   if (!have("sox")) GTEST_SKIP() << "sox absent (scripts/install-deps.sh installs it)";
   ASSERT_TRUE(ok_) << "sox could not synthesize the noise";
   std::size_t positives = 0, hits = 0, negatives = 0, alarms = 0;
   std::vector<double> all_latencies;
+  std::vector<std::string> bed_lines;
   std::printf(
-      "| blow | bed | blow blocks | recall | false blocks | latency mean / max [ms] |\n"
+      "| blow | bed | blow blocks | recall | false blocks | latency per burst [ms] |\n"
       "|---|---|---|---|---|---|\n");
   for (const std::string bed : {"", "room", "speech", "speech+room", "speech-40"}) {
     const bool asserted = bed != "speech-40";
@@ -327,6 +344,8 @@ TEST_F(SynthBlows, RecallAndLatencyAloneAndMixed) {
       std::printf("| (bed %s absent: skipped) |||||\n", bed.c_str());
       continue;
     }
+    std::vector<double> bed_latencies;
+    double bed_min_recall = 1.0;
     for (const std::string color : {"pink", "brown"}) {
       for (int level : {-30, -20, -10}) {
         const std::string file = make(color, level, bed);
@@ -335,41 +354,52 @@ TEST_F(SynthBlows, RecallAndLatencyAloneAndMixed) {
         const BlowParams params;
         const auto frames = analyze(clip, params);
         const Score s = score(frames, BlowDetector(clip.rate, params).block_seconds());
-        double mean = 0, worst = 0;
-        for (double l : s.latencies) mean += l, worst = std::max(worst, l);
-        mean /= double(s.latencies.size());
-        std::printf("| %s %d dBFS | %s | %zu | %.1f%% | %zu of %zu | %.0f / %.0f |\n",
-                    color.c_str(), level, bed.empty() ? "silence" : bed.c_str(), s.positives,
-                    100.0 * double(s.hits) / double(s.positives), s.false_alarms, s.negatives,
-                    mean * 1000.0, worst * 1000.0);
+        const double recall = double(s.hits) / double(s.positives);
+        std::string lat;
+        for (double l : s.latencies)
+          lat += (lat.empty() ? "" : " / ") +
+                 (std::isfinite(l) ? std::to_string(int(std::lround(l * 1000.0))) : "missed");
+        std::printf("| %s %d dBFS | %s | %zu | %.1f%% | %zu of %zu | %s |\n", color.c_str(), level,
+                    bed.empty() ? "silence" : bed.c_str(), s.positives, 100.0 * recall,
+                    s.false_alarms, s.negatives, lat.c_str());
+        bed_latencies.insert(bed_latencies.end(), s.latencies.begin(), s.latencies.end());
+        bed_min_recall = std::min(bed_min_recall, recall);
         if (!asserted) continue;
         for (double l : s.latencies)
           EXPECT_TRUE(std::isfinite(l)) << file << ": a burst was missed";
-        // Per file ≥ 70%: −30 dBFS brown noise under speech 20 dB down reads 72–82% (the
-        // speech's harmonics stand above the brown noise's thin mid band); the rest ≥ 92%.
-        EXPECT_GE(double(s.hits), 0.7 * double(s.positives)) << file;
+        // Every condition ≥ 95% (issue 6/6), not only the whole set.
+        EXPECT_GE(recall, 0.95) << file;
         positives += s.positives, hits += s.hits, negatives += s.negatives;
         alarms += s.false_alarms;
         all_latencies.insert(all_latencies.end(), s.latencies.begin(), s.latencies.end());
       }
     }
+    const LatencyStats b = latency_stats(bed_latencies);
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "| %s%s | %zu bursts | lowest recall %.1f%% | latency median %.0f, mean %.0f, "
+                  "90th pct %.0f, max %.0f ms |",
+                  bed.empty() ? "silence" : bed.c_str(), asserted ? "" : " (reported)",
+                  bed_latencies.size(), 100.0 * bed_min_recall, b.median * 1000.0, b.mean * 1000.0,
+                  b.p90 * 1000.0, b.max * 1000.0);
+    bed_lines.push_back(line);
   }
-  std::sort(all_latencies.begin(), all_latencies.end());
-  double mean = 0;
-  for (double l : all_latencies) mean += l;
-  mean /= double(all_latencies.size());
-  const double median = all_latencies[all_latencies.size() / 2];
-  const double p90 = all_latencies[all_latencies.size() * 9 / 10];
+  std::printf("\n| bed | bursts | recall | latency |\n|---|---|---|---|\n");
+  for (const std::string& l : bed_lines) std::printf("%s\n", l.c_str());
+  const LatencyStats a = latency_stats(all_latencies);
   std::printf(
-      "all: recall %.1f%% of %zu blow blocks, %zu false of %zu, latency mean %.0f ms, "
+      "all asserted: recall %.1f%% of %zu blow blocks, %zu false of %zu, latency mean %.0f ms, "
       "median %.0f ms, 90th percentile %.0f ms, max %.0f ms over %zu bursts\n",
-      100.0 * double(hits) / double(positives), positives, alarms, negatives, mean * 1000.0,
-      median * 1000.0, p90 * 1000.0, all_latencies.back() * 1000.0, all_latencies.size());
+      100.0 * double(hits) / double(positives), positives, alarms, negatives, a.mean * 1000.0,
+      a.median * 1000.0, a.p90 * 1000.0, a.max * 1000.0, all_latencies.size());
   EXPECT_GE(double(hits), 0.95 * double(positives));
   EXPECT_LE(double(alarms), 0.01 * double(negatives));
-  EXPECT_LE(median, 0.050);
-  EXPECT_LE(mean, 0.060);  // the slow cases are −30 dBFS brown noise under speech
-  EXPECT_LE(p90, 0.100);
+  // Latency: block end of the first blowing block − the burst's start (the fade-in's first
+  // sample, 4 ms before its envelope passes 10%). Issue 6/6: ≤ 50 ms.
+  EXPECT_LE(a.p90, 0.050 + 1e-9);
+  EXPECT_LE(a.median, 0.040);
+  EXPECT_LE(a.mean, 0.045);
+  EXPECT_LE(a.max, 0.100);
 }
 
 // --- the detector's own contract ---------------------------------------------------------
@@ -401,13 +431,14 @@ TEST_F(SynthBlows, StrengthIsSmoothedScaledAndDeterministic) {
   p.smoothing_s = 0.5f;
   const auto slow = analyze(clip, p);
   const double t_check = kBursts[0].start + 0.15;
+  const double block_s = BlowDetector(clip.rate, p).block_seconds();
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (std::abs(a[i].t - t_check) < 0.005) {
+    if (std::abs(a[i].t - t_check) < 0.5 * block_s) {
       EXPECT_LT(slow[i].strength, 0.6f * a[i].strength);
     }
   }
   // Silence gives zero strength and no segment.
-  const auto segs = segments(a, 0.01);
+  const auto segs = segments(a, block_s);
   EXPECT_EQ(segs.size(), std::size(kBursts));
 }
 

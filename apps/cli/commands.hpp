@@ -34,7 +34,7 @@ int run_bench(const BenchArgs& args);
 
 struct BlowArgs {
   std::string file;          ///< sound file (WAV, FLAC, OGG, .raw 16-bit mono); empty with --mic
-  float block_ms = 10.0f;    ///< analysis block [ms], 2..20
+  float block_ms = 5.0f;     ///< analysis block [ms], 2..20 (the detector's counts assume 5)
   float window_ms = 0.0f;    ///< analysis window [ms] (0: the detector's default)
   bool json = false;         ///< JSON instead of text lines
   bool features = false;     ///< text: also print every block's features

@@ -44,8 +44,9 @@ int main(int argc, char** argv) {
       "blow", "blow detection (docs/blowing.md): per-block strength and segments of a sound file "
               "or the live microphone");
   blow->add_option("file", w.file, "sound file: WAV, FLAC, OGG or headerless 16-bit .raw");
-  blow->add_option("--block-ms", w.block_ms, "analysis block [ms]")->check(CLI::Range(2.0, 20.0));
-  blow->add_option("--window-ms", w.window_ms, "analysis window [ms] (default 40)")
+  blow->add_option("--block-ms", w.block_ms, "analysis block [ms] (default 5)")
+      ->check(CLI::Range(2.0, 20.0));
+  blow->add_option("--window-ms", w.window_ms, "analysis window [ms] (default 64)")
       ->check(CLI::Range(0.0, 100.0));
   blow->add_flag("--json", w.json, "print JSON instead of text lines");
   blow->add_flag("--features", w.features, "text: print every block's features too");

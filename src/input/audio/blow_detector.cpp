@@ -45,6 +45,9 @@ core::Status validate(const BlowParams& p) {
       {float(p.speech_votes), 1.0f, float(p.speech_window)},
       {p.sustain_flatness, 0.0f, p.min_local_flatness},
       {float(p.release_blocks), 1.0f, 15.0f},
+      {float(p.young_blocks), 0.0f, 64.0f},
+      {float(p.young_rough_blocks), 1.0f, 64.0f},
+      {float(p.steady_blocks), 0.0f, 20.0f},
       {p.smoothing_s, 0.0f, 5.0f},
       {p.strength_factor, 0.0f, 10.0f},
   };
@@ -54,7 +57,8 @@ core::Status validate(const BlowParams& p) {
       "max_harmonicity",  "voiced_harmonicity", "voiced_flatness",     "min_local_flatness",
       "max_high_ratio",   "onset_blocks",       "voiced_onset_blocks", "voiced_hold_s",
       "voiced_margin_db", "max_change_db",      "speech_window",       "speech_votes",
-      "sustain_flatness", "release_blocks",     "smoothing_s",         "strength_factor"};
+      "sustain_flatness", "release_blocks",     "young_blocks",        "young_rough_blocks",
+      "steady_blocks",    "smoothing_s",        "strength_factor"};
   for (std::size_t i = 0; i < std::size(names); ++i)
     if (auto s = range(names[i], checks[i][0], checks[i][1], checks[i][2]); !s) return s;
   return {};
@@ -88,6 +92,7 @@ void BlowDetector::reset() {
   blocks_ = 0;
   floor_db_ = params_.floor_min_db;
   run_ = misses_ = 0;
+  blow_blocks_ = young_rough_ = 0;
   last_voiced_ = -1e9;
   voiced_bits_ = 0;
   for (float& l : levels_) l = 0.0f;  // loud: the first blocks never skip the change test
@@ -128,9 +133,10 @@ BlowFrame BlowDetector::process(std::span<const float> block) {
   const bool comparable = level <= levels_[(level_pos_ + 1) % 4] + 6.0f;
   levels_[level_pos_] = level;
   level_pos_ = (level_pos_ + 1) % 4;
+  const bool steady = !comparable || x.spectral_change_db <= p.max_change_db;
   f.candidate = loud && x.harmonicity <= p.max_harmonicity &&
                 x.local_flatness >= p.min_local_flatness && x.high_ratio <= p.max_high_ratio &&
-                (!comparable || x.spectral_change_db <= p.max_change_db);
+                steady;
   voiced_bits_ = (voiced_bits_ << 1) | std::uint64_t(f.voiced);
   if (f.voiced) {
     voiced_level_ =
@@ -140,30 +146,55 @@ BlowFrame BlowDetector::process(std::span<const float> block) {
   // Voiced blocks among the last speech_window blocks (≤ 64).
   const std::uint64_t mask =
       p.speech_window >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << p.speech_window) - 1;
-  const int recent_voiced = std::popcount(voiced_bits_ & mask);
+  // Only blocks since the blow began vote: voicing that the blow has drowned out (someone
+  // stopped talking as the blow started) is no evidence against it.
+  const std::uint64_t since =
+      blow_blocks_ >= 63 ? ~std::uint64_t{0} : (std::uint64_t{1} << (blow_blocks_ + 1)) - 1;
+  const int recent_voiced = std::popcount(voiced_bits_ & mask & since);
 
   if (!blowing_) {
-    run_ = f.candidate ? run_ + 1 : 0;
     // Recent voicing at a level like this block's: the speaker may be talking.
     const bool after_voice =
         f.t - last_voiced_ <= double(p.voiced_hold_s) && level < voiced_level_ + p.voiced_margin_db;
+    // Away from speech, a block that is noise-like and steady but misses a candidate
+    // threshold (the local flatness of low-pass noise scatters around 0.45) pauses the run
+    // instead of restarting it. Near speech every miss restarts it.
+    const bool pause = f.t - last_voiced_ > double(p.voiced_hold_s) && loud && !f.voiced &&
+                       steady && x.local_flatness >= p.sustain_flatness &&
+                       x.high_ratio <= p.max_high_ratio;
+    run_ = f.candidate ? run_ + 1 : pause ? run_ : 0;
     const bool calibrated = 2 * calibration_.size() >= calibration_blocks_;
     if (calibrated && run_ >= (after_voice ? p.voiced_onset_blocks : p.onset_blocks)) {
       blowing_ = true;
+      blow_blocks_ = 0;
+      young_rough_ = 0;
       misses_ = 0;
       fail_bits_ = 0;
     }
-  } else if (recent_voiced >= p.speech_votes) {
-    blowing_ = false, run_ = 0;  // speech veto: voicing keeps coming back
   } else {
-    const bool sustain =
-        f.snr_db >= p.off_snr_db && !f.voiced && x.local_flatness >= p.sustain_flatness;
-    fail_bits_ = (fail_bits_ << 1) | std::uint32_t(!sustain);
-    misses_ = sustain ? 0 : misses_ + 1;
-    const int window = 2 * p.release_blocks;
-    const std::uint32_t wmask = window >= 32 ? ~0u : (1u << window) - 1;
-    if (misses_ >= p.release_blocks || std::popcount(fail_bits_ & wmask) > p.release_blocks)
+    ++blow_blocks_;
+    const bool young = blow_blocks_ < p.young_blocks;
+    if (young && x.local_flatness < p.min_local_flatness) ++young_rough_;
+    if (recent_voiced >= (young ? 1 : p.speech_votes)) {
+      // Speech veto: voicing keeps coming back (in a young blow, once: the noise was the
+      // consonant before a vowel).
       blowing_ = false, run_ = 0;
+    } else if ((blow_blocks_ < p.steady_blocks && !steady) ||
+               (young && young_rough_ >= p.young_rough_blocks)) {
+      // A young blow that changes its spectral shape at once (a plosive burst turning into
+      // aspiration) or whose flatness keeps dropping under the candidate threshold (a
+      // fricative or breathy onset turning into a vowel) was not a blow.
+      blowing_ = false, run_ = 0;
+    } else {
+      const bool sustain =
+          f.snr_db >= p.off_snr_db && !f.voiced && x.local_flatness >= p.sustain_flatness;
+      fail_bits_ = (fail_bits_ << 1) | std::uint32_t(!sustain);
+      misses_ = sustain ? 0 : misses_ + 1;
+      const int window = 2 * p.release_blocks;
+      const std::uint32_t wmask = window >= 32 ? ~0u : (1u << window) - 1;
+      if (misses_ >= p.release_blocks || std::popcount(fail_bits_ & wmask) > p.release_blocks)
+        blowing_ = false, run_ = 0;
+    }
   }
   f.blowing = blowing_;
 

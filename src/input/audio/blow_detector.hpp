@@ -13,19 +13,29 @@
 ///   snr       level_db − floor [dB]. Onsets wait for half the calibration.
 ///   candidate snr ≥ on_snr_db, harmonicity ≤ max_harmonicity, local_flatness ≥
 ///             min_local_flatness (noise-like in every sub-band), high_ratio ≤
-///             max_high_ratio (not a sibilant) and spectral_change_db ≤ max_change_db
-///             (steady; not tested when the level rose ≥ 6 dB within 3 blocks).
+///             max_high_ratio (not a sibilant) and steady: spectral_change_db ≤
+///             max_change_db (not tested when the level rose ≥ 6 dB within 3 blocks).
 ///   voiced    snr ≥ on_snr_db and (harmonicity ≥ voiced_harmonicity or local_flatness <
 ///             voiced_flatness): speech or singing.
-///   onset     (hysteresis) onset_blocks candidates in a row; within voiced_hold_s of a
-///             voiced block no more than voiced_margin_db quieter than this one (the
+///   onset     (hysteresis) onset_blocks candidates in a row (15 ms at the default 5 ms
+///             block); away from speech (no voiced block within voiced_hold_s) a block that
+///             is loud, unvoiced, steady, local_flatness ≥ sustain_flatness and high_ratio ≤
+///             max_high_ratio pauses the run instead of restarting it. Within voiced_hold_s
+///             of a voiced block no more than voiced_margin_db quieter than this one (the
 ///             speaker may be talking: fricatives and breaths between syllables are
-///             noise-like but short), voiced_onset_blocks in a row instead.
+///             noise-like but short), voiced_onset_blocks in a row instead, no pauses.
+///   young     a blow younger than young_blocks ends at its first voiced block (the noise was
+///             the consonant before a vowel), when young_rough_blocks of its blocks had
+///             local_flatness < min_local_flatness (a fricative or breathy onset turning into
+///             a vowel), or, younger than steady_blocks, at an unsteady block (a plosive
+///             burst changing shape).
 ///   sustain   while blowing, a block sustains when snr ≥ off_snr_db, it is not voiced and
 ///             local_flatness ≥ sustain_flatness. The blow ends after release_blocks
 ///             non-sustaining blocks in a row, or more than release_blocks of the last
 ///             2·release_blocks, or at once when speech_votes of the last speech_window
-///             blocks are voiced (the speech veto).
+///             blocks since the onset are voiced (the speech veto; voicing before the onset,
+///             drowned by the blow, does not vote).
+///   Counts are in blocks; the defaults are for the default 5 ms block.
 ///   strength  raw = clamp((snr − off_snr_db) / (full_snr_db − off_snr_db), 0, 1) while
 ///             blowing, else 0; smoothed s += (1 − e^(−block/smoothing_s))·(raw − s);
 ///             reported as s · strength_factor (the user's factor, §4.5.2).
@@ -57,19 +67,22 @@ struct BlowParams {
   float max_change_db = 6.0f;        ///< candidate: at most this spectral change [dB], 0..100
   float voiced_harmonicity = 0.45f;  ///< voiced: at least this harmonicity [max_harmonicity, 1]
   float voiced_flatness = 0.20f;     ///< ... or local flatness below this [0, min_local_flatness]
-  int speech_window = 10;            ///< blocks looked back for the speech veto, 1..64
-  int speech_votes = 2;              ///< voiced blocks among them that end a blow, 1..speech_window
+  int speech_window = 20;            ///< blocks looked back for the speech veto, 1..64
+  int speech_votes = 4;              ///< voiced blocks among them that end a blow, 1..speech_window
   float sustain_flatness =
       0.30f;                     ///< sustain: at least this local flatness [0, min_local_flatness]
   float max_high_ratio = 0.2f;   ///< candidate: at most this high-band ratio [0, 1]
   int onset_blocks = 3;          ///< candidates in a row to start, 1..20
-  int voiced_onset_blocks = 20;  ///< ... within voiced_hold_s of voicing, onset_blocks..100
+  int voiced_onset_blocks = 40;  ///< ... within voiced_hold_s of voicing, onset_blocks..100
   float voiced_hold_s = 1.0f;    ///< [s], 0..5
   float voiced_margin_db =
-      6.0f;  ///< ... unless the block is this much louder than the voicing [dB], 0..60
-  int release_blocks = 6;     ///< stop after this many non-sustaining blocks in a row, or more than
-                              ///< this many among the last 2×, 1..15
-  float smoothing_s = 0.08f;  ///< exponential smoothing time constant [s], 0..5 (0: none)
+      3.0f;  ///< ... unless the block is this much louder than the voicing [dB], 0..60
+  int release_blocks = 12;  ///< stop after this many non-sustaining blocks in a row, or more than
+                            ///< this many among the last 2×, 1..15
+  int young_blocks = 20;    ///< a blow younger than this is young (see the file comment), 0..64
+  int young_rough_blocks = 2;    ///< young blocks under min_local_flatness that end it, 1..64
+  int steady_blocks = 4;         ///< a blow younger than this ends at an unsteady block, 0..20
+  float smoothing_s = 0.08f;     ///< exponential smoothing time constant [s], 0..5 (0: none)
   float strength_factor = 1.0f;  ///< user strength factor, 0..10
 };
 
@@ -116,8 +129,10 @@ class BlowDetector {
   std::vector<float> sorted_;  // scratch for the percentile
   std::size_t blocks_ = 0;
   float floor_db_ = 0.0f;
-  int run_ = 0;     // consecutive candidates
-  int misses_ = 0;  // consecutive non-sustaining blocks while blowing
+  int run_ = 0;          // consecutive candidates
+  int misses_ = 0;       // consecutive non-sustaining blocks while blowing
+  int blow_blocks_ = 0;  // blocks since the blow began (0: the onset block)
+  int young_rough_ = 0;  // blocks of this young blow under min_local_flatness
   double last_voiced_ = -1e9;
   std::uint64_t voiced_bits_ = 0;  // bit k: block k back was voiced
   std::uint32_t fail_bits_ = 0;    // bit k: block k back did not sustain the blow

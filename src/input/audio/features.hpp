@@ -1,7 +1,7 @@
 #pragma once
 /// Per-block spectral features for telling blowing from speech (docs/blowing.md).
 ///
-/// Every block of block_ms (≤ 20 ms) the extractor analyses the last window_ms of signal
+/// Every block of block_ms (default 5 ms, ≤ 20 ms) the extractor analyses the last window_ms of signal
 /// (an asymmetric window — sin² rise over 3/4, cos² fall over the last 1/4, so the newest
 /// samples count most — zero-padded real FFT of at least twice the window so that the
 /// autocorrelation below is not circular). All lengths are in milliseconds and all bands in
@@ -26,7 +26,7 @@
 ///                  detrend the tilt, so low-pass noise (breath near 100 Hz, brown noise)
 ///                  reads as low as white noise; voiced speech and singing read high.
 ///  spectral_change_db  RMS difference [dB] of the spectral shape against the window 3 blocks
-///                  earlier: 12 log-spaced band levels (60 Hz..7 kHz, each floored 30 dB
+///                  (15 ms at the default block) earlier: 12 log-spaced band levels (60 Hz..7 kHz, each floored 30 dB
 ///                  below the loudest) minus their mean. A blow's shape is steady while it
 ///                  swells; speech changes shape from phone to phone.
 ///  pitch_hz        the lag of that peak as a frequency [Hz] (0 when harmonicity is 0).
@@ -39,7 +39,7 @@ namespace flowsculpt::input::audio {
 
 /// Analysis lengths and bands.
 struct FeatureParams {
-  float block_ms = 10.0f;  ///< hop: one feature vector per block [ms], 2..20
+  float block_ms = 5.0f;  ///< hop: one feature vector per block [ms], 2..20
   float window_ms = 64.0f;  ///< analysis window ending at the block's end [ms], ≥ block_ms, ≤ 100
 };
 
