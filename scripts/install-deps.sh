@@ -14,8 +14,9 @@ PACKAGES=(
   libegl-dev libgl-dev libgles-dev libepoxy-dev libegl-mesa0 libgl1-mesa-dri libgbm1
   # video encoding (H.264 through libavcodec/libx264) and ffprobe for the tests
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev ffmpeg
-  # the desktop studio (apps/studio): window, GUI; its tests run it under Xvfb driven by xdotool
-  libglfw3-dev libimgui-dev xvfb xdotool
+  # the desktop studio (apps/studio): window, GUI, pen pressure (XInput 2); its tests run it
+  # under Xvfb driven by xdotool
+  libglfw3-dev libimgui-dev libxi-dev libx11-dev xvfb xdotool
   # tests (the benchmark is the `flowsculpt bench` subcommand)
   libgtest-dev libgmock-dev
   # test_export imports the OBJ/PLY point exports in Blender 3.4 headless (skipped without it)

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "input/gamepad.hpp"
+#include "input/pen.hpp"
 
 using namespace flowsculpt::input;
 
@@ -93,4 +94,15 @@ TEST(Gamepad, UnplugEndsHeldTriggers) {
   a = m.release();
   EXPECT_FALSE(a.draw_end);
   EXPECT_TRUE(m.update(with_trigger(1.0f)).draw_begin);  // a new stroke after replugging
+}
+
+TEST(Pen, PressureIsTheValuatorsShareOfItsRange) {
+  EXPECT_FLOAT_EQ(normalize_pressure(0, 0, 65535), 0.0f);
+  EXPECT_FLOAT_EQ(normalize_pressure(65535, 0, 65535), 1.0f);
+  EXPECT_NEAR(normalize_pressure(16384, 0, 65536), 0.25f, 1e-6f);
+  EXPECT_NEAR(normalize_pressure(512, 0, 1024), 0.5f, 1e-6f);  // a 1024-level Wacom
+  EXPECT_FLOAT_EQ(normalize_pressure(-5, 0, 1024), 0.0f);       // clamped
+  EXPECT_FLOAT_EQ(normalize_pressure(2000, 0, 1024), 1.0f);
+  EXPECT_FLOAT_EQ(normalize_pressure(10, 5, 5), 0.0f);           // an empty range
+  EXPECT_FLOAT_EQ(normalize_pressure(std::nan(""), 0, 1), 0.0f);
 }

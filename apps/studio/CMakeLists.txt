@@ -5,12 +5,14 @@ find_package(Threads REQUIRED)
 pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
 # imgui.pc brings libstb (its font rasterizer and rect packer) along.
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+# Pen pressure: XInput 2 raw events on the studio's own X connection (pen_tablet.cpp).
+pkg_check_modules(XI REQUIRED IMPORTED_TARGET xi x11)
 find_path(IMGUI_BACKENDS_DIR imgui_impl_glfw.h PATH_SUFFIXES imgui/backends REQUIRED)
 
-add_executable(flowsculpt-studio main.cpp studio.cpp shape_mode.cpp sketch_mode.cpp pie_menu.cpp export.cpp hands.cpp)
+add_executable(flowsculpt-studio main.cpp studio.cpp shape_mode.cpp sketch_mode.cpp pie_menu.cpp export.cpp hands.cpp pen_tablet.cpp)
 target_include_directories(flowsculpt-studio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${IMGUI_BACKENDS_DIR})
 target_link_libraries(flowsculpt-studio PRIVATE flowsculpt_session flowsculpt_audio flowsculpt_leap flowsculpt_leap_ws flowsculpt_input flowsculpt_sketch3d flowsculpt_io flowsculpt_render
-                      flowsculpt_sph2d flowsculpt_core PkgConfig::IMGUI PkgConfig::GLFW PkgConfig::EPOXY
+                      flowsculpt_sph2d flowsculpt_core PkgConfig::IMGUI PkgConfig::GLFW PkgConfig::EPOXY PkgConfig::XI
                       CLI11::CLI11 Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(flowsculpt-studio PRIVATE FLOWSCULPT_VERSION="${PROJECT_VERSION}"
                            FLOWSCULPT_SCENES_DIR="${FLOWSCULPT_SCENES_DIR}"
@@ -20,7 +22,7 @@ target_compile_definitions(flowsculpt-studio PRIVATE FLOWSCULPT_VERSION="${PROJE
 # as they are): test_studio runs a scripted session in it and checks a clean, leak-free exit.
 option(FLOWSCULPT_STUDIO_ASAN "also build flowsculpt-studio-asan for the leak test" ON)
 if(FLOWSCULPT_STUDIO_ASAN AND NOT FLOWSCULPT_SANITIZE)
-  add_executable(flowsculpt-studio-asan main.cpp studio.cpp shape_mode.cpp sketch_mode.cpp pie_menu.cpp export.cpp hands.cpp)
+  add_executable(flowsculpt-studio-asan main.cpp studio.cpp shape_mode.cpp sketch_mode.cpp pie_menu.cpp export.cpp hands.cpp pen_tablet.cpp)
   get_target_property(_studio_includes flowsculpt-studio INCLUDE_DIRECTORIES)
   get_target_property(_studio_libs flowsculpt-studio LINK_LIBRARIES)
   get_target_property(_studio_defs flowsculpt-studio COMPILE_DEFINITIONS)

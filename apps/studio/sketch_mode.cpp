@@ -384,7 +384,8 @@ void SketchMode::tool_looks() {
 }
 
 Command SketchMode::brush(CommandKind kind) const {
-  return {.kind = kind, .position = tip_, .direction = dir_, .joystick = joystick_, .pressure = pressure_};
+  return {.kind = kind, .position = tip_, .direction = dir_, .joystick = joystick_,
+          .pressure = std::max(pressure_, pen_pressure_)};
 }
 
 void SketchMode::toggle_eraser() {

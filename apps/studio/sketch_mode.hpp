@@ -89,6 +89,9 @@ class SketchMode {
   /// The slices of the pie menu in this mode.
   std::vector<PieItem> pie_items();
   void toggle_eraser();
+  /// The pen's pressure in [0, 1] (0: no pen): the pressure modulation source of brush
+  /// Commands, unless the gamepad's trigger gives one.
+  void set_pen_pressure(float p) { pen_pressure_ = p; }
   /// A Command from another input (the hand tracker), applied at the current time.
   void send_external(core::Command c) { send(std::move(c)); }
   /// Blowing (seed 001 §4.5.2) at `level` ≥ 0 from the viewer along the view direction; sends
@@ -153,7 +156,7 @@ class SketchMode {
   float blow_sent_ = 0.0f;       ///< the last blow level sent
   double blow_sent_at_ = -1e9;
   core::Vec3 blow_apex_{}, blow_axis_{};
-  float pressure_ = 0.0f;
+  float pressure_ = 0.0f, pen_pressure_ = 0.0f;
   static constexpr int kOutline = 0, kSolid = 1, kHidden = 2;
   int hand_look_ = kOutline, eraser_look_ = kOutline;
   double drag_x_ = 0, drag_y_ = 0;

@@ -31,6 +31,7 @@
 #include "io/png.hpp"
 #include "io/scene_json.hpp"
 #include "io/sketch_scene.hpp"
+#include "pen_tablet.hpp"
 #include "pie_menu.hpp"
 #include "session/command_stream.hpp"
 #include "session/history.hpp"
@@ -243,6 +244,9 @@ int run(const Options& options) {
       autosave = false;
     }
 
+    // A graphics tablet's pen pressure (XInput 2; none without a tablet).
+    PenTablet pen;
+
     // The hand tracker (seed 000 §3): its frames become Commands of the mode on screen.
     HandInput hands(o.hands, shape_container, sketch_volume);
 
@@ -270,6 +274,7 @@ int run(const Options& options) {
       ImGui::Separator();
       ImGui::TextUnformatted("Blowing");
       ImGui::TextWrapped("%s", mic_line.c_str());
+      ImGui::TextDisabled("%s", pen.status().c_str());
       const float level = mic ? mic->strength() : 0.0f;
       ImGui::ProgressBar(std::min(1.0f, level), ImVec2(-1, 0), level > 0 ? "blowing" : "quiet");
       if (ImGui::IsItemHovered()) ImGui::SetTooltip("How hard you are blowing into the microphone now.");
@@ -421,6 +426,8 @@ int run(const Options& options) {
         }
       }
       if (pa.undo) undo = true;
+      pen.poll();
+      sketch.set_pen_pressure(pen.pressure());
       {
         std::vector<core::Command> from_hands;
         hands.set_focused(glfwGetWindowAttrib(window, GLFW_FOCUSED) == GLFW_TRUE);
