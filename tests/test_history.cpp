@@ -329,6 +329,28 @@ TEST(Session, SaveLoadRoundTripReplaysToTheSameState) {
   EXPECT_EQ(opened.state_hash(), live.state_hash());
 }
 
+TEST(Session, OpenReplacesTheWorkWithTheSessionExactly) {
+  sph2d::ShapeEngine a(canvas(0.04f)), b(canvas(0.04f)), fresh(canvas(0.04f));
+  History<sph2d::ShapeEngine> source(a);
+  record_actions(source, 4, 0.2, 0.05, action2d);
+  const Session s = source.session("scenes/heart.json");
+  // Other work first: two actions and an undo (a redo stack), 1.5 s on.
+  History<sph2d::ShapeEngine> h(b);
+  record_actions(h, 2, 0.1, 0.07, action2d);
+  ASSERT_TRUE(h.undo().ok());
+  h.advance_to(1.5);
+  EXPECT_EQ(h.open(s), 0u);
+  History<sph2d::ShapeEngine> f(fresh);
+  EXPECT_EQ(f.replay(s), 0u);
+  EXPECT_EQ(b.state_hash(), fresh.state_hash());
+  EXPECT_EQ(h.session("scenes/heart.json"), f.session("scenes/heart.json"));
+  EXPECT_FALSE(h.can_redo()) << "the old redo stack is gone";
+  // Its undo history is the session's: undo in both gives the same state.
+  ASSERT_TRUE(h.undo().ok());
+  ASSERT_TRUE(f.undo().ok());
+  EXPECT_EQ(b.state_hash(), fresh.state_hash());
+}
+
 TEST(Session, ErrorsNameTheFileAndLine) {
   TempDir dir;
   const std::string p = dir.path + "/bad.jsonl";

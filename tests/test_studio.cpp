@@ -330,6 +330,8 @@ TEST_F(Studio, TabSwitchesModeAndPauseTurnsTheBackgroundDarkGray) {
   EXPECT_TRUE(cmds[0].on);
 }
 
+std::vector<float> stroke_begins(const flowsculpt::session::Session& s);
+
 // Sketch mode's pie: Brush..., Fluid..., Tools..., Presets..., Pause, Freeze, Eraser, Export...
 // clockwise from the top, 45° each, the ring 34..120 px around where it opened.
 TEST_F(Studio, PieMenuOpensAtThePointerAndHighlightsTheSliceUnderIt) {
@@ -620,6 +622,43 @@ TEST_F(Studio, LeapHandDrawsAControlStrokeAndIsDrawnOverTheLiquid) {
       gray += p.r < 140 && p.g < 140 && p.b < 150 && std::abs(p.r - p.b) < 30;
     }
   EXPECT_GT(gray, 40) << "the tracked hand's dots";
+}
+
+TEST_F(Studio, CtrlSSavesTheSessionAndOpenSessionReopensItExactly) {
+  extra_env_ = {"XDG_DOCUMENTS_DIR=" + (dir_ / "docs").string()};
+  const std::string hashes = (dir_ / "hashes.txt").string();
+  pid_t pid = launch({"--scene", scene_, "--state-hash-file", hashes});
+  std::vector<std::pair<int, int>> path;
+  for (int k = 0; k <= 6; ++k) path.push_back(px(0.2f + 0.05f * k, 0.3f));
+  drag(path);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  xdo("key ctrl+s");
+  const fs::path saved_dir = dir_ / "docs" / "flowsculpt";
+  auto saved = [&] {
+    std::vector<fs::path> out;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(saved_dir, ec))
+      if (e.path().extension() == ".jsonl" && fs::file_size(e.path()) > 0) out.push_back(e.path());
+    return out;
+  };
+  for (int k = 0; k < 100 && saved().empty(); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_EQ(quit(pid), 0);
+  ASSERT_EQ(saved().size(), 1u);
+  const fs::path file = saved()[0];
+  auto s = flowsculpt::session::load_session(file.string());
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  EXPECT_EQ(s.value().scene_path, scene_);
+  EXPECT_EQ(stroke_begins(s.value()).size(), 1u);
+
+  // Reopened (its own scene: no --scene), it is the session, undo history and all.
+  fs::remove(dir_ / "session.jsonl");
+  pid = launch({"--open-session", file.string(), "--state-hash-file", hashes});
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(quit(pid), 0);
+  const flowsculpt::session::Session reopened = full_session("session.jsonl");
+  EXPECT_EQ(reopened.commands, s.value().commands);
+  EXPECT_EQ(reopened.action_starts, s.value().action_starts);
+  EXPECT_GE(reopened.time, s.value().time);
 }
 
 TEST_F(Studio, HoldingBBlowsFromThePointerTowardTheMiddleWithoutAMicrophone) {

@@ -2,6 +2,7 @@
 /// Shape mode (seed 000): the 2D liquid shaped by control particles. The pointer is the right
 /// index fingertip (trajectories, lassos, the hand outline for touch); Space or the right
 /// button is the left hand's clench; toolbar buttons send the other commands.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -49,6 +50,7 @@ class ShapeModel {
   bool can_redo() const { return history_.can_redo(); }
   std::uint64_t revision() const { return history_.revision(); }
   std::size_t replay(const session::Session& s) { return history_.replay(s); }
+  std::size_t open(const session::Session& s) { return history_.open(s); }
   session::Session session() const { return history_.session(scene_path_); }
   void publish(ShapeFrame& f) const;
   std::uint64_t state_hash() const { return engine_.state_hash(); }
@@ -95,6 +97,16 @@ class ShapeMode {
   bool can_undo() const { return runner_.front().info.can_undo; }
   bool can_redo() const { return runner_.front().info.can_redo; }
   void restore(session::Session s) { runner_.push_replay(std::move(s)); }
+  /// Opens a saved session in place of the current work.
+  void open(session::Session s) {
+    end_gesture();
+    runner_.push_open(std::move(s));
+  }
+  /// The session (copied on the sim thread, in order with the Commands) handed to `done` there.
+  void with_session(std::function<void(session::Session)> done) {
+    runner_.push_task([done = std::move(done)](const ShapeModel& m) { done(m.session()); });
+  }
+  const std::string& scene_path() const { return scene_path_; }
   /// Plays a Command stream from now at its own times (a scene's stream, a script).
   void play(std::vector<core::Command> commands) { runner_.push_script(std::move(commands)); }
   /// The session for autosave (published by the sim thread) and its revision.

@@ -39,7 +39,7 @@ struct RunInfo {
 
 /// What the UI queues: a Command, an undo or redo request, or a session to replay (restore).
 struct Request {
-  enum class Kind : std::uint8_t { kCommand, kUndo, kRedo, kReplay, kTask, kScript } kind = Kind::kCommand;
+  enum class Kind : std::uint8_t { kCommand, kUndo, kRedo, kReplay, kOpen, kTask, kScript } kind = Kind::kCommand;
   core::Command command{};
   std::shared_ptr<const session::Session> session{};  ///< kReplay
   std::function<void(const void* model)> task{};       ///< kTask: reads the model (e.g. an export copy)
@@ -50,8 +50,8 @@ struct Request {
 /// `core::Status apply(const core::Command&)` (History::record), `void tick()` (advance one
 /// kTick of simulated time, or the engine's own fixed step), `double time()`,
 /// `void publish(Frame&) const`, and the History's `undo()`, `redo()`, `can_undo()`,
-/// `can_redo()`, `revision()`, `replay(const session::Session&)` and `session::Session
-/// session() const`.
+/// `can_redo()`, `revision()`, `replay(const session::Session&)`, `open(const
+/// session::Session&)` and `session::Session session() const`.
 template <class Model>
 class SimRunner {
  public:
@@ -79,6 +79,10 @@ class SimRunner {
   /// UI thread: queues a session to replay into the History (restore after a crash).
   void push_replay(session::Session s) {
     push(Request{.kind = Request::Kind::kReplay, .session = std::make_shared<const session::Session>(std::move(s))});
+  }
+  /// UI thread: queues a session to open in place of the current work (History::open).
+  void push_open(session::Session s) {
+    push(Request{.kind = Request::Kind::kOpen, .session = std::make_shared<const session::Session>(std::move(s))});
   }
   /// UI thread: plays `commands` (times from 0, non-decreasing) as a script: each is applied
   /// once the model's simulated time reaches its t (relative to the time it was queued),
@@ -185,6 +189,11 @@ class SimRunner {
           case Request::Kind::kReplay:
             if (const std::size_t refused = model->replay(*r.session); refused > 0)
               refusal = "restore: " + std::to_string(refused) + " Commands refused";
+            break;
+          case Request::Kind::kOpen:
+            script.reset();  // a playing script belongs to the work being replaced
+            if (const std::size_t refused = model->open(*r.session); refused > 0)
+              refusal = "open: " + std::to_string(refused) + " Commands refused";
             break;
           case Request::Kind::kTask:
             r.task(static_cast<const void*>(model));

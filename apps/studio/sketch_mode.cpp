@@ -79,6 +79,12 @@ core::Status SketchModel::redo() {
   return st;
 }
 
+std::size_t SketchModel::open(const session::Session& s) {
+  const std::size_t refused = history_.open(s);
+  refresh_frozen();
+  return refused;
+}
+
 std::size_t SketchModel::replay(const session::Session& s) {
   const std::size_t refused = history_.replay(s);
   refresh_frozen();

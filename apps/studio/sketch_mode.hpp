@@ -1,6 +1,7 @@
 #pragma once
 /// Sketch mode (seed 001): 3D curl-noise particles drawn with a brush on a depth plane under
 /// the pointer, an orbit camera, and the hand, eraser, freeze and pause tools on keys.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -47,6 +48,7 @@ class SketchModel {
   bool can_redo() const { return history_.can_redo(); }
   std::uint64_t revision() const { return history_.revision(); }
   std::size_t replay(const session::Session& s);
+  std::size_t open(const session::Session& s);
   session::Session session() const { return history_.session(scene_path_); }
   void publish(SketchFrame& f) const;
   const sketch3d::Sketch& sketch() const { return sketch_; }
@@ -109,6 +111,16 @@ class SketchMode {
   bool can_undo() const { return runner_.front().info.can_undo; }
   bool can_redo() const { return runner_.front().info.can_redo; }
   void restore(session::Session s) { runner_.push_replay(std::move(s)); }
+  /// Opens a saved session in place of the current work.
+  void open(session::Session s) {
+    if (brushing_) send({.kind = core::CommandKind::kBrushEnd});
+    brushing_ = false;
+    runner_.push_open(std::move(s));
+  }
+  /// The session (copied on the sim thread, in order with the Commands) handed to `done` there.
+  void with_session(std::function<void(session::Session)> done) {
+    runner_.push_task([done = std::move(done)](const SketchModel& m) { done(m.session()); });
+  }
   /// Plays a Command stream from now at its own times (a scene's stream, a script).
   void play(std::vector<core::Command> commands) { runner_.push_script(std::move(commands)); }
   /// Copies the particles on the sim thread, then writes them as OBJ (or binary PLY) to a new

@@ -292,6 +292,66 @@ int run(const Options& options) {
     bool show_export = false, want_screenshot = false, want_clip = false;
     io::ClipRecorder clip(o.clip_seconds, 30.0, std::size_t(384) << 20, 960);
     double last_frame_wall = wall();
+    // Sessions: saved to and opened from Documents/flowsculpt (Ctrl+S saves).
+    const fs::path sessions_dir = io::xdg_user_dir("DOCUMENTS", "Documents") / "flowsculpt";
+    std::vector<fs::path> recent;
+    double recent_at = -1e9;
+    std::string session_line;
+    auto save_session_of = [&](bool sketch_side, const std::string& what) {
+      auto job = [&exporter, sessions_dir, what](session::Session s) {
+        exporter.run(what, [s = std::move(s), sessions_dir]() -> core::Result<std::string> {
+          auto path = io::save_new(sessions_dir, "jsonl", [&](const std::string& p) { return session::save_session(p, s); });
+          if (!path) return path.error();
+          return path.value().string() + " (" + std::to_string(s.commands.size()) + " Commands)";
+        });
+      };
+      if (sketch_side) sketch.with_session(job);
+      else shape.with_session(job);
+      recent_at = -1e9;  // list it
+    };
+    auto open_session_file = [&](const fs::path& path) {
+      auto loaded = session::load_session(path.string());
+      if (!loaded) {
+        session_line = loaded.error().message;
+        return;
+      }
+      session::Session s = std::move(loaded).value();
+      const bool for_sketch = s.scene_path == sketch.scene_path();
+      if (!for_sketch && s.scene_path != shape_path) {
+        session_line = path.filename().string() + " is for the scene " + s.scene_path +
+                       ": start the studio with --open-session " + path.string();
+        return;
+      }
+      // The work it replaces is kept: saved first, like any session.
+      save_session_of(for_sketch, "the work before opening");
+      if (for_sketch) sketch.open(std::move(s));
+      else shape.open(std::move(s));
+      if (for_sketch != sketch_mode) {
+        sketch_mode = for_sketch;
+        shape.set_active(!sketch_mode);
+        sketch.set_active(sketch_mode);
+      }
+      session_line = "opened " + path.filename().string();
+    };
+    auto sessions_panel = [&] {
+      ImGui::Separator();
+      if (ImGui::Button("Save session (Ctrl+S)")) save_session_of(sketch_mode, "session");
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Everything you did in this mode, to Documents/flowsculpt; open it again below.");
+      if (wall() - recent_at > 2.0) {
+        recent.clear();
+        std::error_code ec;
+        for (const auto& e : fs::directory_iterator(sessions_dir, ec))
+          if (e.path().extension() == ".jsonl") recent.push_back(e.path());
+        std::sort(recent.begin(), recent.end(), [](const fs::path& a, const fs::path& b) { return a.filename() > b.filename(); });
+        if (recent.size() > 8) recent.resize(8);
+        recent_at = wall();
+      }
+      if (!recent.empty()) ImGui::TextDisabled("open a session (replaces the work, which is saved first):");
+      for (const fs::path& p : recent)
+        if (ImGui::SmallButton(p.filename().string().c_str())) open_session_file(p);
+      if (!session_line.empty()) ImGui::TextWrapped("%s", session_line.c_str());
+    };
     auto export_panel = [&] {
       if (ImGui::Button("Screenshot (F12)")) want_screenshot = true;
       if (ImGui::IsItemHovered()) ImGui::SetTooltip("Save the picture, without the menus, to Pictures/flowsculpt.");
@@ -311,10 +371,11 @@ int run(const Options& options) {
       }
       const std::string st = exporter.status();
       if (!st.empty()) ImGui::TextWrapped("%s", st.c_str());
+      sessions_panel();
     };
     auto pie_items = [&] {
       std::vector<PieItem> items = sketch_mode ? sketch.pie_items() : shape.pie_items();
-      items.push_back({"Export...", "Screenshot, video of the last seconds, 3D points.", {}, export_panel});
+      items.push_back({"File...", "Screenshot, video of the last seconds, 3D points; sessions.", {}, export_panel});
       return items;
     };
 
@@ -357,6 +418,7 @@ int run(const Options& options) {
           if (e.code == GLFW_KEY_TAB) switch_mode = true;
           if (e.code == GLFW_KEY_P && !ctrl) pause = true;
           if (e.code == GLFW_KEY_B && !ctrl) blow_key = true;
+          if (e.code == GLFW_KEY_S && ctrl) save_session_of(sketch_mode, "session");
           if (e.code == GLFW_KEY_F12 && !shift) want_screenshot = true;
           if (e.code == GLFW_KEY_F12 && shift) want_clip = true;
           if (e.code == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(window, GLFW_TRUE);
@@ -477,8 +539,9 @@ int run(const Options& options) {
         ImGui::SetTooltip("Redo the last undone action (Ctrl+Shift+Z or Ctrl+Y).");
       ImGui::EndDisabled();
       ImGui::SameLine();
-      if (ImGui::Button("Export")) show_export = !show_export;
-      if (ImGui::IsItemHovered()) ImGui::SetTooltip("Screenshot, video of the last seconds, 3D points. M opens the pie menu.");
+      if (ImGui::Button("File")) show_export = !show_export;
+      if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Screenshot, video of the last seconds, 3D points; save and open sessions. M opens the pie menu.");
       ImGui::SameLine();
       if (sketch_mode) sketch.toolbar();
       else shape.toolbar();
@@ -501,7 +564,7 @@ int run(const Options& options) {
       ImGui::End();
       if (show_export) {
         ImGui::SetNextWindowPos(ImVec2(ui_w * 0.5f, bar_h + 10.0f), ImGuiCond_Appearing, ImVec2(0.5f, 0.0f));
-        if (ImGui::Begin("Export", &show_export, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings))
+        if (ImGui::Begin("File", &show_export, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings))
           export_panel();
         ImGui::End();
       }

@@ -262,6 +262,18 @@ std::size_t History<Engine>::replay(const Session& session) {
 }
 
 template <class Engine>
+std::size_t History<Engine>::open(const Session& session) {
+  restore(*base_);
+  commands_.clear();
+  starts_.clear();
+  ring_.clear();
+  redo_.clear();
+  open_ = Open::kNone;
+  ++revision_;
+  return replay(session);
+}
+
+template <class Engine>
 Session History<Engine>::session(std::string scene_path) const {
   return Session{std::move(scene_path), commands_, starts_, now_};
 }

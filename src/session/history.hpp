@@ -112,6 +112,11 @@ class History {
   /// advance_to(session.time)). Commands the engine refuses are counted in the returned value.
   std::size_t replay(const Session& session);
 
+  /// Opens a session in place of everything recorded: back to the base snapshot (the state
+  /// the History started from), the stream, actions, snapshots and redo stack cleared, then
+  /// replay(session). The state is that of a fresh History that replayed it.
+  std::size_t open(const Session& session);
+
   /// The live Command stream (undone actions removed) and where each action starts.
   const std::vector<core::Command>& commands() const { return commands_; }
   const std::vector<std::size_t>& action_starts() const { return starts_; }
