@@ -53,6 +53,8 @@ int main(int argc, char** argv) {
                  "(default: the default input)");
   app.add_option("--hands", o.hands, "hand tracker service URL (Leap / Ultraleap WebSocket v6), or off "
                  "(default ws://127.0.0.1:6437/v6.json)");
+  app.add_option("--mic-rate", o.mic_rate, "microphone sample rate [Hz] (default: the device's)")
+      ->check(CLI::Range(0, 384000));
   CLI11_PARSE(app, argc, argv);
   if (!size.empty() && std::sscanf(size.c_str(), "%dx%d", &o.width, &o.height) != 2) {
     std::fprintf(stderr, "flowsculpt-studio: --size: expected WxH, got \"%s\"\n", size.c_str());

@@ -259,6 +259,7 @@ int run(const Options& options) {
     if (o.mic != "off") {
       input::audio::MicOptions mic_options;
       mic_options.device = o.mic;
+      mic_options.rate = o.mic_rate;
       auto opened = input::audio::MicSource::open(mic_options);
       if (opened) {
         mic = std::move(opened).value();

@@ -32,6 +32,8 @@ struct Options {
   /// The microphone for blowing: "" the default input, digits a device index, else part of
   /// a device name (flowsculpt blow --list-devices); "off": none.
   std::string mic;
+  /// The microphone's sample rate [Hz]; 0: the device's default.
+  int mic_rate = 0;
   /// The hand tracker's WebSocket (Leap / Ultraleap service, protocol v6), or "off".
   std::string hands = "ws://127.0.0.1:6437/v6.json";
   /// Seconds of the window kept for "Export MP4 of the last seconds" (0: off).
