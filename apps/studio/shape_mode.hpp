@@ -97,6 +97,9 @@ class ShapeMode {
   bool can_undo() const { return runner_.front().info.can_undo; }
   bool can_redo() const { return runner_.front().info.can_redo; }
   void restore(session::Session s) { runner_.push_replay(std::move(s)); }
+  /// Ends an open stroke or touch (before undo, opening a session, the pie menu taking the
+  /// input).
+  void end_gesture();
   /// Opens a saved session in place of the current work.
   void open(session::Session s) {
     end_gesture();
@@ -122,7 +125,6 @@ class ShapeMode {
   void send(core::Command c);
   void touch_at(core::Vec2 p);
   void liquid_sliders();
-  void end_gesture();
 
   io::SceneFile file_;
   std::string scene_path_;

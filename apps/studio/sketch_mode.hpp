@@ -103,9 +103,13 @@ class SketchMode {
   /// Undo in the middle of a brush stroke first ends it, so the whole stroke goes and the
   /// rest of the drag paints nothing.
   void undo() {
+    end_gesture();
+    runner_.push_undo();
+  }
+  /// Ends an open brush stroke (before undo, opening a session, the pie menu taking the input).
+  void end_gesture() {
     if (brushing_) send({.kind = core::CommandKind::kBrushEnd});
     brushing_ = false;
-    runner_.push_undo();
   }
   void redo() { runner_.push_redo(); }
   bool can_undo() const { return runner_.front().info.can_undo; }
@@ -113,8 +117,7 @@ class SketchMode {
   void restore(session::Session s) { runner_.push_replay(std::move(s)); }
   /// Opens a saved session in place of the current work.
   void open(session::Session s) {
-    if (brushing_) send({.kind = core::CommandKind::kBrushEnd});
-    brushing_ = false;
+    end_gesture();
     runner_.push_open(std::move(s));
   }
   /// The session (copied on the sim thread, in order with the Commands) handed to `done` there.

@@ -408,8 +408,12 @@ int run(const Options& options) {
         if (e.type == InputEvent::Type::kKey && e.press && !in.keyboard_taken && !prompt) {
           const bool ctrl = e.mods & GLFW_MOD_CONTROL, shift = e.mods & GLFW_MOD_SHIFT;
           if (e.code == GLFW_KEY_M && !ctrl) {
-            if (pie.is_open()) pie.close();
-            else pie.open(ui_x, ui_y, pie_items());
+            if (pie.is_open()) {
+              pie.close();
+            } else {
+              sketch_mode ? sketch.end_gesture() : shape.end_gesture();  // the menu takes the input
+              pie.open(ui_x, ui_y, pie_items());
+            }
             continue;
           }
           if (e.code == GLFW_KEY_ESCAPE && pie.is_open()) {
@@ -450,8 +454,12 @@ int run(const Options& options) {
       if (in.x != last_mouse_x || in.y != last_mouse_y) pad_x = in.x, pad_y = in.y;  // the mouse leads
       last_mouse_x = in.x, last_mouse_y = in.y;
       if (!prompt && pa.menu) {
-        if (pie.is_open()) pie.close();
-        else pie.open(float(pad_x / events.scale_x), float(pad_y / events.scale_y), pie_items());
+        if (pie.is_open()) {
+          pie.close();
+        } else {
+          sketch_mode ? sketch.end_gesture() : shape.end_gesture();
+          pie.open(float(pad_x / events.scale_x), float(pad_y / events.scale_y), pie_items());
+        }
       }
       if (pie.is_open()) {
         pie.aim(pa.joystick.x, pa.joystick.y);
@@ -596,6 +604,7 @@ int run(const Options& options) {
       ImGui::Render();
 
       if (switch_mode) {
+        sketch_mode ? sketch.end_gesture() : shape.end_gesture();  // nothing stays half drawn
         sketch_mode = !sketch_mode;
         shape.set_active(!sketch_mode);
         sketch.set_active(sketch_mode);
