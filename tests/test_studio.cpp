@@ -784,6 +784,36 @@ TEST_F(Studio, AutosaveOfAKilledRunIsRestoredWithRestore) {
   EXPECT_GE(s.time, autosaved.value().time);
 }
 
+TEST_F(Studio, BothModesAreAutosavedAndRestoredAfterAKill) {
+  pid_t pid = launch({"--scene", scene_, "--autosave-seconds", "1"});
+  std::vector<std::pair<int, int>> path;
+  for (int k = 0; k <= 6; ++k) path.push_back(px(0.15f + 0.05f * k, 0.25f));
+  drag(path);  // Shape
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  xdo("key Tab");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  drag({{200, 300}, {260, 320}, {320, 300}, {380, 280}});  // Sketch
+  std::this_thread::sleep_for(std::chrono::milliseconds(3000));  // > the 1 s autosave + publish
+  kill(pid, SIGKILL);
+  wait_exit(pid, 5);
+  auto shape = flowsculpt::session::load_session((state_dir() / "autosave.jsonl").string());
+  auto sketch = flowsculpt::session::load_session((state_dir() / "autosave-sketch.jsonl").string());
+  ASSERT_TRUE(shape.ok()) << shape.error().message;
+  ASSERT_TRUE(sketch.ok()) << sketch.error().message;
+  EXPECT_EQ(stroke_begins(shape.value()).size(), 1u) << "the Shape work survives the switch to Sketch";
+  std::size_t brush = 0;
+  for (const Command& c : sketch.value().commands) brush += c.kind == CommandKind::kBrushBegin;
+  EXPECT_EQ(brush, 1u);
+
+  pid = launch({"--scene", scene_, "--restore"});
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ASSERT_EQ(quit(pid), 0);
+  EXPECT_EQ(stroke_begins(full_session("session.jsonl")).size(), 1u);
+  brush = 0;
+  for (const Command& c : session("session.sketch.jsonl")) brush += c.kind == CommandKind::kBrushBegin;
+  EXPECT_EQ(brush, 1u) << "both modes restored";
+}
+
 // The modal's buttons, centred in the 960x600 window (for fake_crash()'s text: "3 Commands,
 // t 2.5 s").
 TEST_F(Studio, RestorePromptRestoresOrDiscardsTheCrashedSession) {

@@ -124,23 +124,33 @@ int run(const Options& options) {
   auto wall = [] { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); };
   // Autosave and crash detection ($XDG_STATE_HOME/flowsculpt): a previous run that did not exit
   // cleanly left its marker; its autosave is offered (or restored with --restore).
+  // One autosave per mode (autosave.jsonl: Shape, autosave-sketch.jsonl: Sketch), sharing the
+  // crash marker, so work in the mode not on screen is never overwritten by the other's.
   session::Autosaver autosaver(session::xdg_state_dir(), o.autosave_seconds);
-  std::optional<session::Session> pending;  // the crashed run's session, to offer
+  session::Autosaver autosaver_sketch(session::xdg_state_dir(), o.autosave_seconds, "autosave-sketch");
+  std::vector<session::Session> pending;  // the crashed run's sessions, to offer
   if (o.restore || !o.no_restore_prompt) {
-    auto crashed = autosaver.crashed_session();
-    if (!crashed) std::fprintf(stderr, "flowsculpt-studio: autosave not restored: %s\n", crashed.error().message.c_str());
-    else pending = std::move(crashed).value();
+    for (session::Autosaver* a : {&autosaver, &autosaver_sketch}) {
+      auto crashed = a->crashed_session();
+      if (!crashed) std::fprintf(stderr, "flowsculpt-studio: autosave not restored: %s\n", crashed.error().message.c_str());
+      else if (crashed.value()) pending.push_back(std::move(*crashed.value()));
+    }
   }
   if (!o.open_session.empty()) {
     auto opened = session::load_session(o.open_session);
     if (!opened) return fail(opened.error().message);
-    pending = std::move(opened).value();
+    pending.assign(1, std::move(opened).value());
     o.restore = true;  // replayed at once, no question
   }
-  if (pending && o.scene.empty()) {
-    // The session runs on its own scene: open that one (when no --scene says otherwise).
-    if (pending->scene_path == kDefaultSketchScene) o.mode = "sketch";
-    else if (fs::exists(pending->scene_path)) o.scene = pending->scene_path;
+  if (!pending.empty() && o.scene.empty()) {
+    // The sessions run on their own scenes: open those (when no --scene says otherwise).
+    for (const session::Session& p : pending) {
+      if (p.scene_path == kDefaultSketchScene) {
+        if (pending.size() == 1) o.mode = "sketch";
+      } else if (o.scene.empty() && fs::exists(p.scene_path)) {
+        o.scene = p.scene_path;
+      }
+    }
   }
   // Scenes load before the window opens, so a bad file is one clear line and nothing else.
   std::string shape_path = o.scene.empty() ? std::string(FLOWSCULPT_SCENES_DIR) + "/heart.json" : o.scene;
@@ -217,32 +227,38 @@ int run(const Options& options) {
     if (auto st = shape.init_gl(); !st) code = fail(st.error().message);
     if (auto st = sketch.init_gl(); !st) code = fail(st.error().message);
     bool sketch_mode = first_mode == "sketch";
-    // Which mode the crashed session belongs to (by its scene); one for another scene is left.
-    bool pending_sketch = false;
-    if (pending) {
-      if (pending->scene_path == sketch.scene_path()) pending_sketch = true;
-      else if (pending->scene_path != shape_path) {
+    // Which mode each crashed session belongs to (by its scene); one for another scene is left.
+    std::vector<bool> pending_sketch;
+    for (std::size_t k = 0; k < pending.size();) {
+      const bool is_sketch = pending[k].scene_path == sketch.scene_path();
+      if (!is_sketch && pending[k].scene_path != shape_path) {
         std::fprintf(stderr, "flowsculpt-studio: autosave not restored: it is for the scene %s\n",
-                     pending->scene_path.c_str());
-        pending.reset();
+                     pending[k].scene_path.c_str());
+        pending.erase(pending.begin() + std::ptrdiff_t(k));
+        continue;
       }
+      pending_sketch.push_back(is_sketch);
+      ++k;
     }
     auto restore_pending = [&] {
-      if (pending_sketch) sketch.restore(std::move(*pending));
-      else shape.restore(std::move(*pending));
-      sketch_mode = pending_sketch;
-      pending.reset();
+      for (std::size_t k = 0; k < pending.size(); ++k) {
+        if (pending_sketch[k]) sketch.restore(std::move(pending[k]));
+        else shape.restore(std::move(pending[k]));
+      }
+      if (!pending.empty()) sketch_mode = pending_sketch.front();
+      pending.clear();
     };
-    if (pending && o.restore) restore_pending();
+    if (!pending.empty() && o.restore) restore_pending();
     if (!script.empty()) sketch_mode ? sketch.play(std::move(script)) : shape.play(std::move(script));
-    bool prompt = pending.has_value();
+    bool prompt = !pending.empty();
     shape.set_active(!sketch_mode);
     sketch.set_active(sketch_mode);
     bool autosave = true;
-    if (auto st = autosaver.start(wall()); !st) {
-      std::fprintf(stderr, "flowsculpt-studio: no autosave: %s\n", st.error().message.c_str());
-      autosave = false;
-    }
+    for (session::Autosaver* a : {&autosaver, &autosaver_sketch})
+      if (auto st = a->start(wall()); !st && autosave) {
+        std::fprintf(stderr, "flowsculpt-studio: no autosave: %s\n", st.error().message.c_str());
+        autosave = false;
+      }
 
     // A graphics tablet's pen pressure (XInput 2; none without a tablet).
     PenTablet pen;
@@ -583,8 +599,14 @@ int run(const Options& options) {
         if (!ImGui::IsPopupOpen(title)) ImGui::OpenPopup(title);
         ImGui::SetNextWindowPos(ImVec2(ui_w * 0.5f, ui_h * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
         if (ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings)) {
-          ImGui::Text("The studio did not exit cleanly. Its autosave (%s mode, %zu Commands, t %.1f s) is here.",
-                      pending_sketch ? "Sketch" : "Shape", pending->commands.size(), pending->time);
+          std::string what;
+          for (std::size_t k = 0; k < pending.size(); ++k) {
+            char one[128];
+            std::snprintf(one, sizeof one, "%s%s mode, %zu Commands, t %.1f s", k ? " and " : "",
+                          pending_sketch[k] ? "Sketch" : "Shape", pending[k].commands.size(), pending[k].time);
+            what += one;
+          }
+          ImGui::Text("The studio did not exit cleanly. Its autosave (%s) is here.", what.c_str());
           if (ImGui::Button("Restore")) {
             restore_pending();
             shape.set_active(!sketch_mode);
@@ -594,7 +616,7 @@ int run(const Options& options) {
           }
           ImGui::SameLine();
           if (ImGui::Button("Discard")) {
-            pending.reset();
+            pending.clear();
             prompt = false;
             ImGui::CloseCurrentPopup();
           }
@@ -656,11 +678,16 @@ int run(const Options& options) {
       if (now - fps_t0 >= std::chrono::seconds(1)) {
         fps = float(fps_frames / std::chrono::duration<double>(now - fps_t0).count());
         fps_t0 = now, fps_frames = 0;
-        // Once a UI second: autosave the current mode's session when due and changed.
-        const auto [latest, revision] = sketch_mode ? sketch.latest_session() : shape.latest_session();
-        if (autosave && latest && !prompt) {
-          auto saved = autosaver.maybe_save(wall(), revision * 2 + (sketch_mode ? 1 : 0), [&] { return *latest; });
-          if (!saved) std::fprintf(stderr, "flowsculpt-studio: autosave: %s\n", saved.error().message.c_str());
+        // Once a UI second: autosave each mode's session when due and changed.
+        if (autosave && !prompt) {
+          auto save = [&](session::Autosaver& a, auto latest_and_revision) {
+            const auto [latest, revision] = latest_and_revision;
+            if (!latest) return;
+            auto saved = a.maybe_save(wall(), revision, [&] { return *latest; });
+            if (!saved) std::fprintf(stderr, "flowsculpt-studio: autosave: %s\n", saved.error().message.c_str());
+          };
+          save(autosaver, shape.latest_session());
+          save(autosaver_sketch, sketch.latest_session());
         }
       }
       // The UI + render thread's own work this frame (input, panels, draw, swap), before
@@ -700,7 +727,7 @@ int run(const Options& options) {
       if (auto st = io::write_file_atomic(o.state_hash_file, std::span<const char>(text, std::size_t(n))); !st)
         code = fail(st.error().message);
     }
-    if (autosave) autosaver.finish();
+    if (autosave) autosaver.finish(), autosaver_sketch.finish();
   }  // the renderers release their GL objects while the context is current
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();

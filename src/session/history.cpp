@@ -373,9 +373,9 @@ core::Result<Session> load_session(const std::string& path) {
 
 std::string xdg_state_dir() { return core::xdg_app_dir("XDG_STATE_HOME", ".local/state"); }
 
-Autosaver::Autosaver(std::string dir, double interval_s)
+Autosaver::Autosaver(std::string dir, double interval_s, const std::string& name)
     : dir_(std::move(dir)),
-      autosave_(dir_ + "/autosave.jsonl"),
+      autosave_(dir_ + "/" + name + ".jsonl"),
       marker_(dir_ + "/running"),
       interval_(interval_s) {
   struct stat st{};

@@ -197,8 +197,9 @@ std::string xdg_state_dir();
 class Autosaver {
  public:
   /// Looks for the marker a previous run left (read it with crashed_session()). Creates
-  /// nothing yet.
-  explicit Autosaver(std::string dir = xdg_state_dir(), double interval_s = 60.0);
+  /// nothing yet. The autosave is `dir/<name>.jsonl`; Autosavers of one run with different
+  /// names share the marker `dir/running` (one per mode of the studio).
+  explicit Autosaver(std::string dir = xdg_state_dir(), double interval_s = 60.0, const std::string& name = "autosave");
 
   /// Creates `dir` (and parents) and the marker; the first autosave is due interval_s after
   /// `now`. Error names the path.
