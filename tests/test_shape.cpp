@@ -104,17 +104,24 @@ TEST(HeartDemo, FluidBallBecomesTheHeart) {
   ASSERT_TRUE(scene.ok()) << scene.error().message;
   auto cmds = session::load_command_stream(heart_path(".jsonl"));
   ASSERT_TRUE(cmds.ok()) << cmds.error().message;
-  sph2d::SceneDesc desc = scene.value().scene;
-  desc.spacing *= 2.0f;  // 5k particles instead of 20k: the same demo, fast enough for CI
-  sph2d::ShapeEngine e(desc);
+  // The shipped scene as it is: 20k particles, DFSPH (≈ 10 s on two cores).
+  sph2d::ShapeEngine e(scene.value().scene);
+  ASSERT_GT(e.solver().count(), 19000u);
   const std::vector<Vec2> heart = session::first_stroke(cmds.value(), CommandTarget::kControl);
   ASSERT_GT(heart.size(), 100u);
-  const float h = e.solver().kernel().h;
+  const float h = e.solver().kernel().h, dx = e.solver().spacing();
   const float iou0 = sph2d::raster_iou(e.solver(), heart, 0.005f);
   const float inside0 = sph2d::fraction_inside(e.solver(), heart, h);
 
+  // The weightless fluid, pulled by the attraction and the scaling, must stay one filled body
+  // all the way: no void inside it larger than a few particle spacings² at any quarter second.
   session::Player p(e, cmds.value(), "heart.jsonl");
-  p.advance_to(scene.value().duration);
+  float worst_void = 0.0f, worst_at = 0.0f;
+  for (double t = 0.25; t < scene.value().duration + 0.25; t += 0.25) {
+    p.advance_to(std::min(t, double(scene.value().duration)));
+    const float v = sph2d::largest_void_area(e.solver()) / (dx * dx);
+    if (v > worst_void) worst_void = v, worst_at = float(t);
+  }
   EXPECT_TRUE(p.warnings().empty());
   EXPECT_TRUE(p.done());
   const float iou = sph2d::raster_iou(e.solver(), heart, 0.005f);
@@ -122,6 +129,7 @@ TEST(HeartDemo, FluidBallBecomesTheHeart) {
   EXPECT_GE(inside, 0.90f) << "fluid inside the heart dilated by h (initial disc: " << inside0 << ")";
   EXPECT_GE(iou, 0.75f) << "fluid/heart IoU (initial disc: " << iou0 << ")";
   EXPECT_GT(iou, iou0 + 0.08f) << "the demo must deform the ball, not start as the heart";
+  EXPECT_LT(worst_void, 4.0f) << "largest void inside the fluid [spacing²], at t = " << worst_at << " s";
   EXPECT_EQ(sph2d::count_escaped_or_invalid(e.solver()), 0u);
 }
 

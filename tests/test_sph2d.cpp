@@ -208,6 +208,51 @@ TEST(Solver, SimdPathAgreesWithScalarReference) {
   EXPECT_LT(worst_rho, 0.05f);  // kg/m³, of 1000
 }
 
+TEST(Solver, DfsphNeighbourListsAgreeWithTheGridScan) {
+  // The pressure solves read per-step neighbour lists; the reference scans the grid in every
+  // pass. Same physics, different summation order: the states agree to rounding.
+  const sph2d::SceneDesc scene = dam_break(0.1f, 20, PressureSolver::kDfsph);
+  for (std::uint32_t cap : {0u, 8u}) {  // 8: most particles overflow and scan the grid
+    SCOPED_TRACE(cap);
+    sph2d::SolverOptions list_options;
+    list_options.dfsph_neighbour_cap = cap;
+    Solver lists(scene, list_options);
+    sph2d::SolverOptions scan_options;
+    scan_options.dfsph_neighbour_lists = false;
+    Solver scan(scene, scan_options);
+    for (int k = 0; k < 40; ++k) {
+      const double dt = lists.step(1.0);
+      EXPECT_NEAR(scan.step(1.0), dt, 1e-6 * dt);
+    }
+    float worst = 0, worst_rho = 0;
+    for (std::uint32_t i = 0; i < lists.count(); ++i) {
+      ASSERT_EQ(lists.id()[i], scan.id()[i]);
+      worst = std::max(worst, std::hypot(lists.x()[i] - scan.x()[i], lists.y()[i] - scan.y()[i]));
+      worst_rho = std::max(worst_rho, std::abs(lists.density()[i] - scan.density()[i]));
+    }
+    EXPECT_LT(worst, 1e-4f * scene.spacing);
+    EXPECT_LT(worst_rho, 0.05f);  // kg/m³, of 1000
+    EXPECT_GT(lists.bytes_per_particle(), scan.bytes_per_particle());
+  }
+}
+
+TEST_P(BothSolvers, ACopyContinuesBitIdentically) {
+  // Undo snapshots and reset copy the Solver; DFSPH's neighbour lists are not copied but
+  // rebuilt from the same positions, so a copy steps exactly as the original.
+  Solver a(dam_break(0.1f, 20, GetParam()));
+  for (int k = 0; k < 30; ++k) (void)a.step(1.0);
+  Solver b = a;
+  Solver c(dam_break(0.1f, 20, GetParam()));
+  c = a;
+  for (int k = 0; k < 30; ++k) {
+    (void)a.step(1.0);
+    (void)b.step(1.0);
+    (void)c.step(1.0);
+  }
+  EXPECT_EQ(a.state_hash(), b.state_hash());
+  EXPECT_EQ(a.state_hash(), c.state_hash());
+}
+
 TEST_P(BothSolvers, ViolentSceneStaysFiniteAndContained) {
   // A tall column dropped into a small box: 10,000 steps, no NaN, nothing escapes.
   sph2d::SceneDesc s;

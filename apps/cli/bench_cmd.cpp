@@ -2,6 +2,7 @@
 // the 3D sketch particle update. Measures, never tests.
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -82,9 +83,10 @@ Run run_dam_break(int particles, sph2d::PressureSolver solver, float t_end_T,
 }
 
 /// The heart demo (scenes/heart.json + heart.jsonl, seed 000 fig. 9) at n particles: simulated
-/// seconds per wall second. SI units: 1 m canvas, water density, DFSPH density error ≤ 0.2%.
+/// seconds per wall second. SI units: 1 m canvas, water density, the scene's solver (DFSPH: mean
+/// density error ≤ 0.2%), gravity as the scene has it (none: the canvas is seen from above).
 int run_heart_bench(const std::vector<int>& sizes, const std::string& solver,
-                    const char* scenes_dir) {
+                    const char* scenes_dir, bool reference) {
   const std::string dir = scenes_dir;
   auto scene = io::load_scene(dir + "/heart.json");
   if (!scene) {
@@ -104,30 +106,70 @@ int run_heart_bench(const std::vector<int>& sizes, const std::string& solver,
               scene.value().scene.physics.solver == sph2d::PressureSolver::kDfsph ? "DFSPH"
                                                                                   : "WCSPH");
   std::printf("threads: %d of %d cores\n\n", core::thread_count(), omp_get_num_procs());
-  std::printf("%9s %7s %9s %14s %12s %9s %7s\n", "particles", "steps", "wall [s]",
-              "sim-s/wall-s", "Mpart-step/s", "inside", "IoU");
+  std::printf("%9s %7s %9s %14s %12s %9s %7s %17s\n", "particles", "steps", "wall [s]",
+              "sim-s/wall-s", "Mpart-step/s", "inside", "IoU", "compr. max/mean");
   const float base_n = 20000.0f;  // the shipped scene's particle count
   const std::vector<core::Vec2> heart =
       session::first_stroke(cmds.value(), core::CommandTarget::kControl);
-  for (int n : sizes) {
+  const bool dfsph = scene.value().scene.physics.solver == sph2d::PressureSolver::kDfsph;
+  // One run at n particles; prints its row and returns its wall time [s].
+  auto run = [&](int n, const sph2d::SolverOptions& options) {
     sph2d::SceneDesc desc = scene.value().scene;
     desc.spacing *= std::sqrt(base_n / float(n));
-    sph2d::ShapeEngine e(desc);
+    sph2d::ShapeEngine e(desc, options);
     session::Player p(e, cmds.value(), "heart.jsonl");
-    const auto t0 = Clock::now();
-    p.advance_to(scene.value().duration);
-    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    // Compression (ρ − ρ0)/ρ0 sampled every 0.25 s of simulated time (outside the timing):
+    // the largest of any particle and the mean over the particles, the issue's "density
+    // error ≤ 1%".
     const sph2d::Solver& s = e.solver();
-    std::printf("%9u %7llu %9.2f %14.3f %12.2f %8.1f%% %7.3f\n", s.count(),
+    double wall = 0.0, compr_max = 0.0, compr_mean = 0.0;
+    int samples = 0;
+    for (double t = 0.25; t < scene.value().duration + 0.25; t += 0.25) {
+      const auto t0 = Clock::now();
+      p.advance_to(std::min(t, double(scene.value().duration)));
+      wall += std::chrono::duration<double>(Clock::now() - t0).count();
+      const float rho0 = s.physics().rest_density;
+      double sum = 0.0;
+      for (float rho : s.density()) {
+        const double c = std::max(0.0, double(rho - rho0) / rho0);
+        compr_max = std::max(compr_max, c);
+        sum += c;
+      }
+      compr_mean += s.count() ? sum / s.count() : 0.0;
+      ++samples;
+    }
+    compr_mean /= std::max(samples, 1);
+    std::printf("%9u %7llu %9.2f %14.3f %12.2f %8.1f%% %7.3f %8.2f%%/%.3f%%\n", s.count(),
                 static_cast<unsigned long long>(s.steps()), wall, s.time() / wall,
                 double(s.steps()) * s.count() / wall / 1e6,
                 100 * sph2d::fraction_inside(s, heart, s.kernel().h),
-                sph2d::raster_iou(s, heart, 0.005f));
+                sph2d::raster_iou(s, heart, 0.005f), 100 * compr_max, 100 * compr_mean);
     const sph2d::PhaseTimes& ph = s.phase_times();
     std::printf("%9s phases [s]: forces+control %.2f  pressure %.2f  density %.2f  sort %.2f"
                 "  integrate %.2f\n",
                 "", ph.forces, ph.pressure, ph.density, ph.sort, ph.integrate);
+    if (dfsph && s.steps() > 0) {
+      std::printf("%9s pressure updates per step: density %.2f  divergence %.2f\n", "",
+                  double(s.iterations().density) / double(s.steps()),
+                  double(s.iterations().divergence) / double(s.steps()));
+    }
     std::fflush(stdout);
+    return wall;
+  };
+  double first_wall = 0.0;
+  for (int n : sizes) {
+    const double wall = run(n, {});
+    if (n == sizes.front()) first_wall = wall;
+  }
+  if (reference && dfsph && !sizes.empty()) {
+    // The same run with the grid scanned in every pressure pass instead of the neighbour
+    // lists, in the same process: the ratio is the lists' speed-up.
+    std::printf("\nreference: %d particles, pressure passes scanning the grid (no neighbour lists)\n",
+                sizes.front());
+    sph2d::SolverOptions scan;
+    scan.dfsph_neighbour_lists = false;
+    const double ref_wall = run(sizes.front(), scan);
+    std::printf("neighbour lists: %.2fx the scanning run's speed\n", ref_wall / first_wall);
   }
   return 0;
 }
@@ -186,7 +228,7 @@ int run_bench(const BenchArgs& args) {
   }
   if (args.scenario == "heart") {
     core::set_thread_count(args.threads);
-    return run_heart_bench(sizes, args.solver, FLOWSCULPT_SCENES_DIR);
+    return run_heart_bench(sizes, args.solver, FLOWSCULPT_SCENES_DIR, args.reference);
   }
   std::vector<sph2d::PressureSolver> solvers;
   if (args.solver != "dfsph") solvers.push_back(sph2d::PressureSolver::kWcsph);

@@ -281,7 +281,7 @@ int run(const Options& options) {
         mic = std::move(opened).value();
         mic_line = "mic: " + mic->device_name();
       } else {
-        std::fprintf(stderr, "flowsculpt-studio: %s; blowing with the microphone is off (B blows)\n",
+        std::fprintf(stderr, "flowsculpt-studio: %s (hold B to blow)\n",
                      opened.error().message.c_str());
         mic_line = "mic: none";
       }

@@ -159,4 +159,52 @@ float raster_iou(const Solver& s, std::span<const Vec2> outline, float pixel) {
   return uni ? float(double(inter) / double(uni)) : 0.0f;
 }
 
+float largest_void_area(const Solver& s) {
+  const Box2 box = s.scene().container;
+  const float pixel = s.spacing();
+  const int w = std::max(1, int(std::ceil(box.width() / pixel)));
+  const int h = std::max(1, int(std::ceil(box.height() / pixel)));
+  // 0 empty, 1 fluid, 2 empty and reached from the border.
+  std::vector<std::uint8_t> px(std::size_t(w) * h, 0);
+  const float r2 = pixel * pixel;
+  for (std::uint32_t i = 0; i < s.count(); ++i) {
+    const float x0 = s.x()[i], y0 = s.y()[i];
+    const int cx = int((x0 - box.lo.x) / pixel), cy = int((y0 - box.lo.y) / pixel);
+    for (int y = std::max(0, cy - 1); y <= std::min(h - 1, cy + 1); ++y)
+      for (int x = std::max(0, cx - 1); x <= std::min(w - 1, cx + 1); ++x) {
+        const float dx = box.lo.x + (x + 0.5f) * pixel - x0, dy = box.lo.y + (y + 0.5f) * pixel - y0;
+        if (dx * dx + dy * dy <= r2) px[std::size_t(y) * w + x] = 1;
+      }
+  }
+  std::vector<std::size_t> stack;
+  auto flood = [&](std::size_t start, std::uint8_t mark) {
+    std::size_t area = 0;
+    px[start] = mark;
+    stack.assign(1, start);
+    while (!stack.empty()) {
+      const std::size_t k = stack.back();
+      stack.pop_back();
+      ++area;
+      const int x = int(k % std::size_t(w)), y = int(k / std::size_t(w));
+      const std::size_t nb[4] = {x > 0 ? k - 1 : k, x + 1 < w ? k + 1 : k,
+                                 y > 0 ? k - std::size_t(w) : k, y + 1 < h ? k + std::size_t(w) : k};
+      for (std::size_t q : nb)
+        if (px[q] == 0) px[q] = mark, stack.push_back(q);
+    }
+    return area;
+  };
+  for (int x = 0; x < w; ++x) {
+    if (px[std::size_t(x)] == 0) flood(std::size_t(x), 2);
+    if (px[std::size_t(h - 1) * w + x] == 0) flood(std::size_t(h - 1) * w + x, 2);
+  }
+  for (int y = 0; y < h; ++y) {
+    if (px[std::size_t(y) * w] == 0) flood(std::size_t(y) * w, 2);
+    if (px[std::size_t(y) * w + w - 1] == 0) flood(std::size_t(y) * w + w - 1, 2);
+  }
+  std::size_t largest = 0;
+  for (std::size_t k = 0; k < px.size(); ++k)
+    if (px[k] == 0) largest = std::max(largest, flood(k, 3));
+  return float(largest) * pixel * pixel;
+}
+
 }  // namespace flowsculpt::sph2d

@@ -55,6 +55,12 @@ float fraction_inside(const Solver& s, std::span<const Vec2> outline, float dila
 /// of the pixel centre (the rendered splat), shape when its centre is inside the outline.
 float raster_iou(const Solver& s, std::span<const Vec2> outline, float pixel);
 
+/// Area [m²] of the largest void inside the fluid: on a raster of one spacing over the
+/// container, a pixel is fluid when a particle centre lies within one spacing of its centre;
+/// a void is a 4-connected region of empty pixels that does not reach the raster's border
+/// (a hole in the fluid's filled outline). 0 when the fluid has no hole.
+float largest_void_area(const Solver& s);
+
 /// Number of particles outside the container box or with non-finite position or velocity.
 std::uint32_t count_escaped_or_invalid(const Solver& s);
 

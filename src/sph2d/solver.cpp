@@ -32,6 +32,12 @@ struct KernelCtx {
   float *vx_out, *vy_out;
   float* pressure_sum;  // accumulates p/ρ² over both solves of a step
   float dt, density_weight, den_min;
+  // DFSPH neighbour lists (null: scan the grid): written by the density/factor pass, read by
+  // the pressure solves.
+  NeighbourLists::Entry* nb;
+  std::uint32_t* nb_count;
+  float *gbx, *gby;
+  std::uint32_t nb_cap;
 };
 
 namespace {
@@ -267,6 +273,9 @@ void density_factor_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
   for (std::uint32_t i = begin; i < end; ++i) {
     const float xi = c.x[i], yi = c.y[i];
     f8 w_sum{}, gx{}, gy{}, g2{};
+    f8 wall_gx{}, wall_gy{};
+    NeighbourLists::Entry* list = c.nb ? c.nb + std::size_t(i) * c.nb_cap : nullptr;
+    std::uint32_t listed = 0;
     for (int pass = 0; pass < 2; ++pass) {
       const float* px = pass == 0 ? c.x : c.bx;
       const float* py = pass == 0 ? c.y : c.by;
@@ -280,10 +289,34 @@ void density_factor_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
           const f8 q = simd::sqrt(r2) * inv_h, t = 2.0f - q;
           const f8 w = q < 1.0f ? 1.0f - 1.5f * q * q + 0.75f * q * q * q : 0.25f * t * t * t;
           w_sum += simd::keep(in, w);
-          const f8 gw = grad_factor(r2, in & (r2 > 0.0f), inv_h, g1k, g2k);
-          gx += gw * dx;
-          gy += gw * dy;
-          if (pass == 0) g2 += gw * gw * r2;
+          const i8 used = in & (r2 > 0.0f);
+          const f8 gw = grad_factor(r2, used, inv_h, g1k, g2k);
+          const f8 gwx = gw * dx, gwy = gw * dy;
+          gx += gwx;
+          gy += gwy;
+          if (pass == 0) {
+            g2 += gw * gw * r2;
+            if (list) {
+              // The neighbours among the 8 lanes, in lane order. Past cap the count still
+              // grows and marks the overflow (the solves scan the grid for this particle).
+              unsigned bits = 0;
+              for (int l = 0; l < 8; ++l) bits |= unsigned(used[l] & 1) << l;
+              if (listed + 8 <= c.nb_cap) {
+                for (; bits; bits &= bits - 1) {
+                  const int l = __builtin_ctz(bits);
+                  list[listed++] = {j + std::uint32_t(l), gwx[l], gwy[l]};
+                }
+              } else {
+                for (; bits; bits &= bits - 1, ++listed) {
+                  const int l = __builtin_ctz(bits);
+                  if (listed < c.nb_cap) list[listed] = {j + std::uint32_t(l), gwx[l], gwy[l]};
+                }
+              }
+            }
+          } else {
+            wall_gx += gwx;
+            wall_gy += gwy;
+          }
         }
       }
     }
@@ -292,22 +325,28 @@ void density_factor_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
     const float den = c.mass * c.mass * (sx * sx + sy * sy + simd::sum(g2));
     c.out_rho[i] = rho;
     c.out_pr[i] = 1.0f / std::max(den, c.den_min);
+    if (list) {
+      c.nb_count[i] = listed;
+      c.gbx[i] = simd::sum(wall_gx);
+      c.gby[i] = simd::sum(wall_gy);
+    }
   }
 }
 
 /// One Jacobi pass of either DFSPH solve. Predicted density change over dt,
 /// e_i = w(ρ_i − ρ0) + dt Σ_j m (v_i − v_j)·∇W_ij (B&K eq. 9 for w = 1; eq. 11 for w = 0),
 /// clamped at 0 (only compression is corrected: the free surface stays free), and the pressure
-/// increment k_i = κ_i/ρ_i = e_i β_i / dt². Returns Σ e_i over the range (compression left).
+/// increment k_i = κ_i/ρ_i = e_i β_i / dt². Returns Σ e_i over the range (compression left)
+/// and the largest e_i in `peak`.
 __attribute__((target_clones("avx2", "default")))
-float predict_density_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
+float predict_density_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end, float& peak) {
   const i8 lanes = simd::lane_index();
   const f8 support2 = simd::splat(c.support2), inv_h = simd::splat(c.inv_h);
   const float g1k = c.sigma * c.inv_h * c.inv_h;
   const float g2k = -0.75f * c.sigma * c.inv_h;
   const float inv_dt2 = 1.0f / (c.dt * c.dt);
   RowCache fluid_rows{c.grid}, wall_rows{c.bgrid};
-  float total = 0.0f;
+  float total = 0.0f, largest = 0.0f;
   for (std::uint32_t i = begin; i < end; ++i) {
     const float xi = c.x[i], yi = c.y[i], vxi = c.vx[i], vyi = c.vy[i];
     f8 acc{};
@@ -337,7 +376,9 @@ float predict_density_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end)
         0.0f, c.density_weight * (c.rho[i] - c.rho0) + c.dt * c.mass * simd::sum(acc));
     c.out_k[i] = err * c.pr[i] * inv_dt2;
     total += err;
+    largest = std::max(largest, err);
   }
+  peak = largest;
   return total;
 }
 
@@ -381,6 +422,61 @@ void pressure_update_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) 
     const float s = c.dt * c.mass;
     c.vx_out[i] -= s * (simd::sum(ax) + simd::sum(bax));
     c.vy_out[i] -= s * (simd::sum(ay) + simd::sum(bay));
+    if (c.pressure_sum) c.pressure_sum[i] += ki;  // p_i/ρ_i² = Σ k_i over both solves
+  }
+}
+
+/// predict_density_simd from the neighbour lists (same positions as when they were built).
+/// A particle whose list overflowed scans the grid.
+__attribute__((target_clones("avx2", "default")))
+float predict_density_lists(const Ctx& c, std::uint32_t begin, std::uint32_t end, float& peak) {
+  const float inv_dt2 = 1.0f / (c.dt * c.dt);
+  float total = 0.0f, largest = 0.0f;
+  for (std::uint32_t i = begin; i < end; ++i) {
+    const std::uint32_t n = c.nb_count[i];
+    if (n > c.nb_cap) {
+      float p = 0.0f;
+      total += predict_density_simd(c, i, i + 1, p);
+      largest = std::max(largest, p);
+      continue;
+    }
+    const float vxi = c.vx[i], vyi = c.vy[i];
+    const NeighbourLists::Entry* list = c.nb + std::size_t(i) * c.nb_cap;
+    float acc = vxi * c.gbx[i] + vyi * c.gby[i];  // resting boundary particles
+    for (std::uint32_t q = 0; q < n; ++q) {
+      const NeighbourLists::Entry& e = list[q];
+      acc += e.gx * (vxi - c.vx[e.j]) + e.gy * (vyi - c.vy[e.j]);
+    }
+    const float err = std::max(0.0f, c.density_weight * (c.rho[i] - c.rho0) + c.dt * c.mass * acc);
+    c.out_k[i] = err * c.pr[i] * inv_dt2;
+    total += err;
+    largest = std::max(largest, err);
+  }
+  peak = largest;
+  return total;
+}
+
+/// pressure_update_simd from the neighbour lists.
+__attribute__((target_clones("avx2", "default")))
+void pressure_update_lists(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
+  for (std::uint32_t i = begin; i < end; ++i) {
+    const std::uint32_t n = c.nb_count[i];
+    if (n > c.nb_cap) {
+      pressure_update_simd(c, i, i + 1);
+      continue;
+    }
+    const float ki = c.k[i];
+    const NeighbourLists::Entry* list = c.nb + std::size_t(i) * c.nb_cap;
+    float ax = ki * c.gbx[i], ay = ki * c.gby[i];
+    for (std::uint32_t q = 0; q < n; ++q) {
+      const NeighbourLists::Entry& e = list[q];
+      const float kk = ki + c.k[e.j];
+      ax += kk * e.gx;
+      ay += kk * e.gy;
+    }
+    const float s = c.dt * c.mass;
+    c.vx_out[i] -= s * ax;
+    c.vy_out[i] -= s * ay;
     if (c.pressure_sum) c.pressure_sum[i] += ki;  // p_i/ρ_i² = Σ k_i over both solves
   }
 }
@@ -568,6 +664,7 @@ void Solver::seed_fluid() {
   ay_.assign(cap, 0.0f);
   rho_.assign(cap, physics_.rest_density);
   pr_.assign(cap, 0.0f);
+  if (physics_.solver == PressureSolver::kDfsph) fy_.assign(cap, 0.0f);
   rgba_.assign(cap, 0u);
   id_.assign(cap, 0u);
   scratch_u32_.assign(cap, 0u);
@@ -592,6 +689,7 @@ void Solver::write_padding() {
 }
 
 void Solver::sort_particles() {
+  nbs_.valid = false;  // indices change
   grid_.sort(x_.data(), y_.data(), n_, scratch_u32_);
   const std::uint32_t* order = grid_.order().data();
   const std::int64_t n = n_;
@@ -643,9 +741,9 @@ void Solver::compute_forces() {
   c.wall_visc_k = physics_.wall_friction * c.visc_k;
   c.eps2 = 0.01f * kernel_.h * kernel_.h;
   c.gx = physics_.gravity.x, c.gy = physics_.gravity.y;
-  // DFSPH keeps p/ρ² of the last solve in ay (pressure() reports it) and recomputes β after the
-  // kick, so the y acceleration goes through pr.
-  float* acc_y = dfsph ? pr_.data() : ay_.data();
+  // DFSPH keeps p/ρ² of the last solve in ay (pressure() reports it) and β in pr, so the y
+  // acceleration goes to fy.
+  float* acc_y = dfsph ? fy_.data() : ay_.data();
   c.ax = ax_.data(), c.ay = acc_y;
   const bool use_simd = options_.path == KernelPath::kSimd;
   for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
@@ -693,6 +791,7 @@ double Solver::choose_dt(double max_dt) const {
 }
 
 void Solver::integrate(float dt, bool kick) {
+  nbs_.valid = false;  // positions move
   const Box2 box = scene_.container;
   const float gap = kWallGap * scene_.spacing;
   const Box2 inner{{box.lo.x + gap, box.lo.y + gap}, {box.hi.x - gap, box.hi.y - gap}};
@@ -777,7 +876,8 @@ double Solver::step_wcsph(double max_dt) {
 // constant-density solve (reported by pressure()).
 //   1. non-pressure forces (viscosity, wall friction, gravity, hooks) → a (ax, pr); dt from
 //      v_max and a_max
-//   2. v* = v + dt a; β at the current positions (pr)
+//   2. v* = v + dt a; ρ and β at the current positions (rho, pr) are those of step 5 of the
+//      last step (same positions: one neighbour pass per step saved)
 //   3. constant-density solve: correct v* until the mean predicted density error ≤ tolerance
 //      (no warm start: restarting from the last step's pressure, with clamped or with relaxed
 //      unclamped corrections, destabilised the dam break and the tank; docs/performance.md)
@@ -793,11 +893,14 @@ double Solver::step_dfsph(double max_dt) {
   for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
     for (std::uint32_t i = lo; i < hi; ++i) {
       vx_[i] = (vx_[i] + fdt * ax_[i]) * keep;
-      vy_[i] = (vy_[i] + fdt * pr_[i]) * keep;
+      vy_[i] = (vy_[i] + fdt * fy_[i]) * keep;
     }
   });
+  // ρ and β at the current positions (and the neighbour lists) are still those of step 5 of
+  // the last step (or the constructor): nothing moves particles between steps, and the force
+  // pass writes fy. A copied Solver has no lists yet and rebuilds them (the same ρ and β).
   const double t1 = omp_get_wtime();
-  compute_density_factor();
+  if (options_.dfsph_neighbour_lists && !nbs_.valid) compute_density_factor();
   const double t2 = omp_get_wtime();
   iterations_.density += pressure_solve(fdt, 1.0f, options_.dfsph_density_tolerance, 1);
   const double t3 = omp_get_wtime();
@@ -832,15 +935,35 @@ KernelCtx Solver::pressure_ctx(float dt, float density_weight) {
   c.dt = dt, c.density_weight = density_weight, c.den_min = den_min_;
   c.pressure_sum = ay_.data();
   c.out_rho = rho_.data(), c.out_pr = pr_.data();
+  if (nbs_.valid) {
+    c.nb = nbs_.entries.data(), c.nb_count = nbs_.count.data();
+    c.gbx = nbs_.gbx.data(), c.gby = nbs_.gby.data(), c.nb_cap = nbs_.cap;
+  }
   return c;
 }
 
 void Solver::compute_density_factor() {
-  const Ctx c = pressure_ctx(0.0f, 0.0f);
+  Ctx c = pressure_ctx(0.0f, 0.0f);
+  if (options_.dfsph_neighbour_lists) {
+    if (nbs_.cap == 0) nbs_.cap = (options_.dfsph_neighbour_cap + 7u) & ~7u;
+    if (nbs_.cap == 0) {
+      // Room for 1.6× the neighbours of a rest lattice within the support (π (2h/dx)²), in
+      // whole 8-entry groups: a particle needs 60% compression to overflow.
+      const float r = kernel_.support() / scene_.spacing;
+      nbs_.cap = (std::uint32_t(1.6f * 3.14159265f * r * r) + 7u) & ~7u;
+    }
+    nbs_.entries.resize(std::size_t(n_) * nbs_.cap);
+    nbs_.count.resize(n_);
+    nbs_.gbx.resize(n_);
+    nbs_.gby.resize(n_);
+    c.nb = nbs_.entries.data(), c.nb_count = nbs_.count.data();
+    c.gbx = nbs_.gbx.data(), c.gby = nbs_.gby.data(), c.nb_cap = nbs_.cap;
+  }
   for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
     density_factor_simd(c, lo, hi);
   });
   for (std::uint32_t k = n_; k < n_ + kPad; ++k) pr_[k] = 0.0f;
+  nbs_.valid = options_.dfsph_neighbour_lists;
 }
 
 int Solver::pressure_solve(float dt, float density_weight, float tolerance, int min_updates) {
@@ -848,20 +971,31 @@ int Solver::pressure_solve(float dt, float density_weight, float tolerance, int 
   Ctx c = pressure_ctx(dt, density_weight);
   const std::uint32_t blocks = (n_ + kBlock - 1) / kBlock;
   block_max_.assign(blocks, 0.0f);
+  block_peak_.assign(blocks, 0.0f);
   const double limit = double(tolerance) * physics_.rest_density * n_;
+  // The density solve also bounds the largest compression; the divergence solve the mean only.
+  const float peak_limit = density_weight > 0
+                               ? options_.dfsph_peak_density_tolerance * physics_.rest_density
+                               : std::numeric_limits<float>::infinity();
   for (std::uint32_t k = n_; k < n_ + kPad; ++k) ax_[k] = ay_[k] = 0.0f;  // SIMD tails
   if (density_weight > 0) std::fill(ay_.begin(), ay_.end(), 0.0f);  // a new step's pressure
   int updates = 0;
   for (;;) {
     for_blocks(n_, [&](std::uint32_t b, std::uint32_t lo, std::uint32_t hi) {
-      block_max_[b] = predict_density_simd(c, lo, hi);
+      block_max_[b] = c.nb ? predict_density_lists(c, lo, hi, block_peak_[b])
+                           : predict_density_simd(c, lo, hi, block_peak_[b]);
     });
     double total = 0.0;
-    for (float e : block_max_) total += e;  // block order: deterministic
-    if ((updates >= min_updates && total <= limit) || updates >= options_.dfsph_max_iterations)
+    float peak = 0.0f;
+    for (std::size_t b = 0; b < blocks; ++b) {  // block order: deterministic
+      total += block_max_[b];
+      peak = std::max(peak, block_peak_[b]);
+    }
+    if ((updates >= min_updates && total <= limit && peak <= peak_limit) ||
+        updates >= options_.dfsph_max_iterations)
       break;
     for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
-      pressure_update_simd(c, lo, hi);
+      c.nb ? pressure_update_lists(c, lo, hi) : pressure_update_simd(c, lo, hi);
     });
     ++updates;
   }
@@ -959,8 +1093,13 @@ std::uint64_t Solver::state_hash() const {
 }
 
 std::size_t Solver::bytes_per_particle() const {
-  // x y vx vy ax ay rho pr (float) + rgba id scratch (u32) + the grid's permutation.
-  return 8 * sizeof(float) + 3 * sizeof(std::uint32_t) + core::UniformGrid::bytes_per_point();
+  // x y vx vy ax ay rho pr [fy: DFSPH] (float) + rgba id scratch (u32) + the grid's permutation.
+  const std::size_t floats = physics_.solver == PressureSolver::kDfsph ? 9 : 8;
+  std::size_t lists = 0;  // DFSPH neighbour lists: cap entries, count, Σ boundary ∇W
+  if (nbs_.cap > 0)
+    lists = nbs_.cap * sizeof(NeighbourLists::Entry) + sizeof(std::uint32_t) + 2 * sizeof(float);
+  return floats * sizeof(float) + 3 * sizeof(std::uint32_t) + core::UniformGrid::bytes_per_point() +
+         lists;
 }
 
 }  // namespace flowsculpt::sph2d

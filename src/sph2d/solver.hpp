@@ -38,9 +38,44 @@ struct SolverOptions {
   float dfsph_cfl = 0.5f;  ///< dt ≤ cfl·dx/v_max (flow speed, no sound speed), 0.05..1
   /// Mean predicted density error the constant-density solve leaves, relative to ρ0.
   float dfsph_density_tolerance = 0.002f;
+  /// Largest predicted compression of any one particle the constant-density solve leaves,
+  /// relative to ρ0: the solve also goes on until no particle is compressed more than this
+  /// (the density error ≤ 1% that WCSPH gets from c ≥ 10 v_max, here for every particle).
+  float dfsph_peak_density_tolerance = 0.01f;
   /// Mean density change over one step from the velocity divergence, relative to ρ0.
   float dfsph_divergence_tolerance = 0.002f;
   int dfsph_max_iterations = 100;  ///< per solve and step
+  /// DFSPH: the density/factor pass stores each particle's fluid neighbours with m∇W and the
+  /// boundary's Σ m∇W, and the pressure solves' passes (same positions) read them instead of
+  /// scanning the grid. false: scan in every pass (the reference the lists are tested against).
+  bool dfsph_neighbour_lists = true;
+  /// Neighbour slots per particle, a multiple of 8; 0: room for 1.6× a rest lattice's. A
+  /// particle with more neighbours scans the grid in the solves.
+  std::uint32_t dfsph_neighbour_cap = 0;
+};
+
+/// DFSPH neighbour lists (see SolverOptions::dfsph_neighbour_lists): `cap` slots per particle.
+/// Not part of the copyable state: a copied Solver starts without lists and rebuilds them
+/// (bit-identically, from the same positions) before its next pressure solve.
+struct NeighbourLists {
+  struct Entry {
+    std::uint32_t j;
+    float gx, gy;  ///< ∇W_ij (i − j direction), without the mass
+  };
+  std::vector<Entry> entries;      // particle i's are [i·cap, i·cap + count[i])
+  std::vector<std::uint32_t> count;  // > cap: overflow, that particle scans the grid
+  std::vector<float> gbx, gby;     // Σ_b ∇W_ib over boundary particles
+  std::uint32_t cap = 0;
+  bool valid = false;
+
+  NeighbourLists() = default;
+  NeighbourLists(const NeighbourLists&) {}
+  NeighbourLists& operator=(const NeighbourLists&) {
+    valid = false;
+    return *this;
+  }
+  NeighbourLists(NeighbourLists&&) = default;
+  NeighbourLists& operator=(NeighbourLists&&) = default;
 };
 
 /// Pressure-solver iterations (velocity updates) summed over all steps (DFSPH only).
@@ -173,6 +208,9 @@ class Solver {
 
   // Fluid particles (hot: x..pr; cold: rgba, id). Each array has kPad extra entries.
   std::vector<float> x_, y_, vx_, vy_, ax_, ay_, rho_, pr_;
+  // DFSPH only: the non-pressure y acceleration (x goes to ax_), so that β in pr_ survives the
+  // force pass and the step reuses the β of the previous step's end (same positions).
+  std::vector<float> fy_;
   std::vector<std::uint32_t> rgba_, id_, scratch_u32_;
   // Boundary particles, sorted once by cell.
   std::vector<float> bx_, by_;
@@ -184,6 +222,8 @@ class Solver {
   bool has_moving_ = false;
   Vec2 moving_velocity_{};
   std::vector<float> block_max_;  // per-block reductions, combined in block order
+  std::vector<float> block_peak_;
+  NeighbourLists nbs_;  // DFSPH, valid from a density/factor pass to the next position update
 
   PhaseTimes times_;
   SolverIterations iterations_;
