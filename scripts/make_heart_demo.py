@@ -50,7 +50,7 @@ def main():
         "container": {"min": [0, 0], "max": [1, 1]},
         "spacing": round(spacing, 7),
         "physics": {"rest_density": 1000, "gravity": [0, 0], "viscosity": 1e-4,
-                    "expected_speed": 0.5, "solver": "wcsph"},
+                    "expected_speed": 0.5, "solver": "dfsph"},
         "fluid": [{"polygon": disc, "color": "#2a6fb0"}],
         "stripes": {"width": 0.03, "colors": ["#c0392b", "#f4f1ea", "#e67e22", "#f4f1ea",
                                               "#8e44ad", "#f4f1ea"]},

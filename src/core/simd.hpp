@@ -28,6 +28,23 @@ FS_INLINE f8 sqrt(f8 v) {
 /// Keeps lanes where mask is all-ones, zeroes the rest.
 FS_INLINE f8 keep(i8 mask, f8 v) { return (f8)(mask & (i8)v); }
 FS_INLINE f8 max(f8 a, f8 b) { return a > b ? a : b; }
+/// Lane l of the result is lane idx[l] of v (idx in 0..7): vpermps in AVX2 code.
+template <class V>
+FS_INLINE V permute(V v, i8 idx) {
+#if defined(__clang__)
+  V r;
+  for (int k = 0; k < 8; ++k) r[k] = v[idx[k] & 7];
+  return r;
+#else
+  return __builtin_shuffle(v, idx);
+#endif
+}
+/// Bit l set where lane l of mask is all-ones.
+FS_INLINE unsigned bits(i8 mask) {
+  unsigned m = 0;
+  for (int l = 0; l < 8; ++l) m |= unsigned(mask[l] & 1) << l;
+  return m;
+}
 /// Horizontal sum in a fixed order (lane 0 first).
 FS_INLINE float sum(f8 v) {
   float s = v[0];

@@ -1,6 +1,7 @@
 #include "sph2d/solver.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <unordered_set>
@@ -34,7 +35,8 @@ struct KernelCtx {
   float dt, density_weight, den_min;
   // DFSPH neighbour lists (null: scan the grid): written by the density/factor pass, read by
   // the pressure solves.
-  NeighbourLists::Entry* nb;
+  std::uint32_t* nb_j;
+  float *nb_gx, *nb_gy;
   std::uint32_t* nb_count;
   float *gbx, *gby;
   std::uint32_t nb_cap;
@@ -73,6 +75,19 @@ FS_INLINE Rows rows_around(const core::UniformGrid& g, float px, float py) {
   }
   return r;
 }
+
+/// kPack[m]: the lane indices whose bit is set in m, in order, then zeros — the shuffle that
+/// moves the lanes of a mask to the front (left-pack).
+constexpr auto make_pack_table() {
+  std::array<std::array<std::int32_t, 8>, 256> t{};
+  for (unsigned m = 0; m < 256; ++m) {
+    int k = 0;
+    for (int l = 0; l < 8; ++l)
+      if (m & (1u << l)) t[m][k++] = l;
+  }
+  return t;
+}
+alignas(32) constexpr std::array<std::array<std::int32_t, 8>, 256> kPack = make_pack_table();
 
 /// rows_around with a one-entry cache: consecutive particles (sorted by cell) mostly share a cell.
 struct RowCache {
@@ -274,7 +289,8 @@ void density_factor_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
     const float xi = c.x[i], yi = c.y[i];
     f8 w_sum{}, gx{}, gy{}, g2{};
     f8 wall_gx{}, wall_gy{};
-    NeighbourLists::Entry* list = c.nb ? c.nb + std::size_t(i) * c.nb_cap : nullptr;
+    const std::size_t base = std::size_t(i) * (c.nb_cap + 8);
+    const bool list = c.nb_j != nullptr;
     std::uint32_t listed = 0;
     for (int pass = 0; pass < 2; ++pass) {
       const float* px = pass == 0 ? c.x : c.bx;
@@ -297,21 +313,19 @@ void density_factor_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
           if (pass == 0) {
             g2 += gw * gw * r2;
             if (list) {
-              // The neighbours among the 8 lanes, in lane order. Past cap the count still
-              // grows and marks the overflow (the solves scan the grid for this particle).
-              unsigned bits = 0;
-              for (int l = 0; l < 8; ++l) bits |= unsigned(used[l] & 1) << l;
-              if (listed + 8 <= c.nb_cap) {
-                for (; bits; bits &= bits - 1) {
-                  const int l = __builtin_ctz(bits);
-                  list[listed++] = {j + std::uint32_t(l), gwx[l], gwy[l]};
-                }
-              } else {
-                for (; bits; bits &= bits - 1, ++listed) {
-                  const int l = __builtin_ctz(bits);
-                  if (listed < c.nb_cap) list[listed] = {j + std::uint32_t(l), gwx[l], gwy[l]};
-                }
-              }
+              // Left-pack the neighbour lanes and store all 8 at the next free slot (the
+              // lanes past the neighbours are overwritten by the next store or lie past the
+              // count). Past cap the stores stay at cap and the count marks the overflow.
+              const unsigned bits = simd::bits(used);
+              i8 order;
+              std::memcpy(&order, kPack[bits].data(), sizeof order);
+              const i8 pj = simd::permute(std::int32_t(j) + lanes, order);
+              const f8 pgx = simd::permute(gwx, order), pgy = simd::permute(gwy, order);
+              const std::size_t at = base + std::min(listed, c.nb_cap);
+              std::memcpy(c.nb_j + at, &pj, sizeof pj);
+              std::memcpy(c.nb_gx + at, &pgx, sizeof pgx);
+              std::memcpy(c.nb_gy + at, &pgy, sizeof pgy);
+              listed += std::uint32_t(__builtin_popcount(bits));
             }
           } else {
             wall_gx += gwx;
@@ -441,12 +455,12 @@ float predict_density_lists(const Ctx& c, std::uint32_t begin, std::uint32_t end
       continue;
     }
     const float vxi = c.vx[i], vyi = c.vy[i];
-    const NeighbourLists::Entry* list = c.nb + std::size_t(i) * c.nb_cap;
+    const std::size_t base = std::size_t(i) * (c.nb_cap + 8);
+    const std::uint32_t* nj = c.nb_j + base;
+    const float *ngx = c.nb_gx + base, *ngy = c.nb_gy + base;
     float acc = vxi * c.gbx[i] + vyi * c.gby[i];  // resting boundary particles
-    for (std::uint32_t q = 0; q < n; ++q) {
-      const NeighbourLists::Entry& e = list[q];
-      acc += e.gx * (vxi - c.vx[e.j]) + e.gy * (vyi - c.vy[e.j]);
-    }
+    for (std::uint32_t q = 0; q < n; ++q)
+      acc += ngx[q] * (vxi - c.vx[nj[q]]) + ngy[q] * (vyi - c.vy[nj[q]]);
     const float err = std::max(0.0f, c.density_weight * (c.rho[i] - c.rho0) + c.dt * c.mass * acc);
     c.out_k[i] = err * c.pr[i] * inv_dt2;
     total += err;
@@ -466,13 +480,14 @@ void pressure_update_lists(const Ctx& c, std::uint32_t begin, std::uint32_t end)
       continue;
     }
     const float ki = c.k[i];
-    const NeighbourLists::Entry* list = c.nb + std::size_t(i) * c.nb_cap;
+    const std::size_t base = std::size_t(i) * (c.nb_cap + 8);
+    const std::uint32_t* nj = c.nb_j + base;
+    const float *ngx = c.nb_gx + base, *ngy = c.nb_gy + base;
     float ax = ki * c.gbx[i], ay = ki * c.gby[i];
     for (std::uint32_t q = 0; q < n; ++q) {
-      const NeighbourLists::Entry& e = list[q];
-      const float kk = ki + c.k[e.j];
-      ax += kk * e.gx;
-      ay += kk * e.gy;
+      const float kk = ki + c.k[nj[q]];
+      ax += kk * ngx[q];
+      ay += kk * ngy[q];
     }
     const float s = c.dt * c.mass;
     c.vx_out[i] -= s * ax;
@@ -936,7 +951,8 @@ KernelCtx Solver::pressure_ctx(float dt, float density_weight) {
   c.pressure_sum = ay_.data();
   c.out_rho = rho_.data(), c.out_pr = pr_.data();
   if (nbs_.valid) {
-    c.nb = nbs_.entries.data(), c.nb_count = nbs_.count.data();
+    c.nb_j = nbs_.j.data(), c.nb_gx = nbs_.gx.data(), c.nb_gy = nbs_.gy.data();
+    c.nb_count = nbs_.count.data();
     c.gbx = nbs_.gbx.data(), c.gby = nbs_.gby.data(), c.nb_cap = nbs_.cap;
   }
   return c;
@@ -952,11 +968,15 @@ void Solver::compute_density_factor() {
       const float r = kernel_.support() / scene_.spacing;
       nbs_.cap = (std::uint32_t(1.6f * 3.14159265f * r * r) + 7u) & ~7u;
     }
-    nbs_.entries.resize(std::size_t(n_) * nbs_.cap);
+    const std::size_t slots = std::size_t(n_) * (nbs_.cap + 8);
+    nbs_.j.resize(slots);
+    nbs_.gx.resize(slots);
+    nbs_.gy.resize(slots);
     nbs_.count.resize(n_);
     nbs_.gbx.resize(n_);
     nbs_.gby.resize(n_);
-    c.nb = nbs_.entries.data(), c.nb_count = nbs_.count.data();
+    c.nb_j = nbs_.j.data(), c.nb_gx = nbs_.gx.data(), c.nb_gy = nbs_.gy.data();
+    c.nb_count = nbs_.count.data();
     c.gbx = nbs_.gbx.data(), c.gby = nbs_.gby.data(), c.nb_cap = nbs_.cap;
   }
   for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
@@ -982,7 +1002,7 @@ int Solver::pressure_solve(float dt, float density_weight, float tolerance, int 
   int updates = 0;
   for (;;) {
     for_blocks(n_, [&](std::uint32_t b, std::uint32_t lo, std::uint32_t hi) {
-      block_max_[b] = c.nb ? predict_density_lists(c, lo, hi, block_peak_[b])
+      block_max_[b] = c.nb_j ? predict_density_lists(c, lo, hi, block_peak_[b])
                            : predict_density_simd(c, lo, hi, block_peak_[b]);
     });
     double total = 0.0;
@@ -995,7 +1015,7 @@ int Solver::pressure_solve(float dt, float density_weight, float tolerance, int 
         updates >= options_.dfsph_max_iterations)
       break;
     for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
-      c.nb ? pressure_update_lists(c, lo, hi) : pressure_update_simd(c, lo, hi);
+      c.nb_j ? pressure_update_lists(c, lo, hi) : pressure_update_simd(c, lo, hi);
     });
     ++updates;
   }
@@ -1097,7 +1117,7 @@ std::size_t Solver::bytes_per_particle() const {
   const std::size_t floats = physics_.solver == PressureSolver::kDfsph ? 9 : 8;
   std::size_t lists = 0;  // DFSPH neighbour lists: cap entries, count, Σ boundary ∇W
   if (nbs_.cap > 0)
-    lists = nbs_.cap * sizeof(NeighbourLists::Entry) + sizeof(std::uint32_t) + 2 * sizeof(float);
+    lists = (nbs_.cap + 8) * 3 * sizeof(float) + sizeof(std::uint32_t) + 2 * sizeof(float);
   return floats * sizeof(float) + 3 * sizeof(std::uint32_t) + core::UniformGrid::bytes_per_point() +
          lists;
 }

@@ -58,11 +58,11 @@ struct SolverOptions {
 /// Not part of the copyable state: a copied Solver starts without lists and rebuilds them
 /// (bit-identically, from the same positions) before its next pressure solve.
 struct NeighbourLists {
-  struct Entry {
-    std::uint32_t j;
-    float gx, gy;  ///< ∇W_ij (i − j direction), without the mass
-  };
-  std::vector<Entry> entries;      // particle i's are [i·cap, i·cap + count[i])
+  // Particle i's neighbours are [i·stride, i·stride + count[i]) of j (index), gx, gy (∇W_ij in
+  // the i − j direction, without the mass); stride = cap + 8, room for one 8-lane store past
+  // the last.
+  std::vector<std::uint32_t> j;
+  std::vector<float> gx, gy;
   std::vector<std::uint32_t> count;  // > cap: overflow, that particle scans the grid
   std::vector<float> gbx, gby;     // Σ_b ∇W_ib over boundary particles
   std::uint32_t cap = 0;
