@@ -39,9 +39,10 @@ struct SolverOptions {
   /// Mean predicted density error the constant-density solve leaves, relative to ρ0.
   float dfsph_density_tolerance = 0.002f;
   /// Largest predicted compression of any one particle the constant-density solve leaves,
-  /// relative to ρ0: the solve also goes on until no particle is compressed more than this
-  /// (the density error ≤ 1% that WCSPH gets from c ≥ 10 v_max, here for every particle).
-  float dfsph_peak_density_tolerance = 0.01f;
+  /// relative to ρ0: the solve also goes on until no particle is compressed more than this.
+  /// 0.3%: the weightless heart demo cracks open and sprays with the mean criterion alone and
+  /// still shows cracks at 1% (docs/performance.md); at 0.3% it stays whole, as with WCSPH.
+  float dfsph_peak_density_tolerance = 0.003f;
   /// Mean density change over one step from the velocity divergence, relative to ρ0.
   float dfsph_divergence_tolerance = 0.002f;
   int dfsph_max_iterations = 100;  ///< per solve and step
