@@ -347,6 +347,16 @@ void density_factor_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
   }
 }
 
+/// The DFSPH pressure increment of particle i from its predicted density change: e_i =
+/// max(0, w(ρ_i − ρ0) + dt m Σ_j v_ij·∇W_ij) with `flux` = that sum, k_i = e_i β_i / dt² into
+/// out_k; returns e_i. Shared by the scanning and the list passes.
+FS_INLINE float pressure_increment(const Ctx& c, std::uint32_t i, float flux, float inv_dt2) {
+  const float err =
+      std::max(0.0f, c.density_weight * (c.rho[i] - c.rho0) + c.dt * c.mass * flux);
+  c.out_k[i] = err * c.pr[i] * inv_dt2;
+  return err;
+}
+
 /// One Jacobi pass of either DFSPH solve. Predicted density change over dt,
 /// e_i = w(ρ_i − ρ0) + dt Σ_j m (v_i − v_j)·∇W_ij (B&K eq. 9 for w = 1; eq. 11 for w = 0),
 /// clamped at 0 (only compression is corrected: the free surface stays free), and the pressure
@@ -386,9 +396,7 @@ float predict_density_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end,
         acc += gw * (vxi * dx + vyi * dy);
       }
     }
-    const float err = std::max(
-        0.0f, c.density_weight * (c.rho[i] - c.rho0) + c.dt * c.mass * simd::sum(acc));
-    c.out_k[i] = err * c.pr[i] * inv_dt2;
+    const float err = pressure_increment(c, i, simd::sum(acc), inv_dt2);
     total += err;
     largest = std::max(largest, err);
   }
@@ -461,8 +469,7 @@ float predict_density_lists(const Ctx& c, std::uint32_t begin, std::uint32_t end
     float acc = vxi * c.gbx[i] + vyi * c.gby[i];  // resting boundary particles
     for (std::uint32_t q = 0; q < n; ++q)
       acc += ngx[q] * (vxi - c.vx[nj[q]]) + ngy[q] * (vyi - c.vy[nj[q]]);
-    const float err = std::max(0.0f, c.density_weight * (c.rho[i] - c.rho0) + c.dt * c.mass * acc);
-    c.out_k[i] = err * c.pr[i] * inv_dt2;
+    const float err = pressure_increment(c, i, acc, inv_dt2);
     total += err;
     largest = std::max(largest, err);
   }
