@@ -119,13 +119,11 @@ TEST(HeartDemo, FluidBallBecomesTheHeart) {
   // 0.3%; with its mean criterion alone one reached 1.26% and the fluid tore there).
   session::Player p(e, cmds.value(), "heart.jsonl");
   float worst_void = 0.0f, worst_at = 0.0f, worst_compression = 0.0f;
-  const float rho0 = e.solver().physics().rest_density;
   for (double t = 0.25; t < scene.value().duration + 0.25; t += 0.25) {
     p.advance_to(std::min(t, double(scene.value().duration)));
     const float v = sph2d::largest_void_area(e.solver()) / (dx * dx);
     if (v > worst_void) worst_void = v, worst_at = float(t);
-    for (float rho : e.solver().density())
-      worst_compression = std::max(worst_compression, (rho - rho0) / rho0);
+    worst_compression = std::max(worst_compression, sph2d::compression(e.solver()).largest);
   }
   EXPECT_LT(worst_compression, 0.005f) << "largest compression (ρ − ρ0)/ρ0 of any particle";
   EXPECT_TRUE(p.warnings().empty());

@@ -128,14 +128,9 @@ int run_heart_bench(const std::vector<int>& sizes, const std::string& solver,
       const auto t0 = Clock::now();
       p.advance_to(std::min(t, double(scene.value().duration)));
       wall += std::chrono::duration<double>(Clock::now() - t0).count();
-      const float rho0 = s.physics().rest_density;
-      double sum = 0.0;
-      for (float rho : s.density()) {
-        const double c = std::max(0.0, double(rho - rho0) / rho0);
-        compr_max = std::max(compr_max, c);
-        sum += c;
-      }
-      compr_mean += s.count() ? sum / s.count() : 0.0;
+      const sph2d::Compression c = sph2d::compression(s);
+      compr_max = std::max(compr_max, double(c.largest));
+      compr_mean += c.mean;
       ++samples;
     }
     compr_mean /= std::max(samples, 1);

@@ -253,12 +253,16 @@ int run(const Options& options) {
     bool prompt = !pending.empty();
     shape.set_active(!sketch_mode);
     sketch.set_active(sketch_mode);
-    bool autosave = true;
-    for (session::Autosaver* a : {&autosaver, &autosaver_sketch})
-      if (auto st = a->start(wall()); !st && autosave) {
-        std::fprintf(stderr, "flowsculpt-studio: no autosave: %s\n", st.error().message.c_str());
-        autosave = false;
-      }
+    // Both or neither: a half-started pair would leave the shared marker behind on exit.
+    bool autosave = false;
+    if (auto st = autosaver.start(wall()); !st) {
+      std::fprintf(stderr, "flowsculpt-studio: no autosave: %s\n", st.error().message.c_str());
+    } else if (auto st2 = autosaver_sketch.start(wall()); !st2) {
+      std::fprintf(stderr, "flowsculpt-studio: no autosave: %s\n", st2.error().message.c_str());
+      autosaver.finish();
+    } else {
+      autosave = true;
+    }
 
     // A graphics tablet's pen pressure (XInput 2; none without a tablet).
     PenTablet pen;

@@ -207,4 +207,15 @@ float largest_void_area(const Solver& s) {
   return float(largest) * pixel * pixel;
 }
 
+Compression compression(const Solver& s) {
+  const float rho0 = s.physics().rest_density;
+  double largest = 0.0, sum = 0.0;
+  for (float rho : s.density()) {
+    const double c = std::max(0.0, double(rho - rho0) / rho0);
+    largest = std::max(largest, c);
+    sum += c;
+  }
+  return {float(largest), s.count() ? float(sum / s.count()) : 0.0f};
+}
+
 }  // namespace flowsculpt::sph2d

@@ -61,6 +61,14 @@ float raster_iou(const Solver& s, std::span<const Vec2> outline, float pixel);
 /// (a hole in the fluid's filled outline). 0 when the fluid has no hole.
 float largest_void_area(const Solver& s);
 
+/// Compression (ρ_i − ρ0)/ρ0 of the last step's densities, expansion counted as 0: the largest
+/// of any particle and the mean over the particles (the "density error" of a solver).
+struct Compression {
+  float largest = 0;
+  float mean = 0;
+};
+Compression compression(const Solver& s);
+
 /// Number of particles outside the container box or with non-finite position or velocity.
 std::uint32_t count_escaped_or_invalid(const Solver& s);
 
