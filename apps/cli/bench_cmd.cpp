@@ -36,9 +36,7 @@ sph2d::SceneDesc dam_break(int particles, sph2d::PressureSolver solver) {
   return scene;
 }
 
-const char* solver_name(sph2d::PressureSolver s) {
-  return s == sph2d::PressureSolver::kDfsph ? "dfsph" : "wcsph";
-}
+using sph2d::solver_name;
 
 struct Run {
   sph2d::PressureSolver solver = sph2d::PressureSolver::kWcsph;
@@ -98,13 +96,15 @@ int run_heart_bench(const std::vector<int>& sizes, const std::string& solver,
     std::fprintf(stderr, "flowsculpt bench: %s\n", cmds.error().message.c_str());
     return 1;
   }
-  // --solver picks the pressure solver; "both" keeps the scene's own.
-  if (solver == "wcsph") scene.value().scene.physics.solver = sph2d::PressureSolver::kWcsph;
-  if (solver == "dfsph") scene.value().scene.physics.solver = sph2d::PressureSolver::kDfsph;
+  // --solver picks the pressure solver; none (or "scene") keeps the scene's own.
+  if (!solver.empty() && solver != "scene" &&
+      !sph2d::solver_from_name(solver, scene.value().scene.physics.solver)) {
+    std::fprintf(stderr, "flowsculpt bench: --solver: \"%s\" is not %s or scene\n",
+                 solver.c_str(), sph2d::kSolverNames);
+    return 2;
+  }
   std::printf("flowsculpt bench: heart demo (seed 000 fig. 9), %.1f s simulated, %s\n",
-              scene.value().duration,
-              scene.value().scene.physics.solver == sph2d::PressureSolver::kDfsph ? "DFSPH"
-                                                                                  : "WCSPH");
+              scene.value().duration, solver_name(scene.value().scene.physics.solver));
   std::printf("threads: %d of %d cores\n\n", core::thread_count(), omp_get_num_procs());
   std::printf("%9s %7s %9s %14s %12s %9s %7s %17s\n", "particles", "steps", "wall [s]",
               "sim-s/wall-s", "Mpart-step/s", "inside", "IoU", "compr. max/mean");
@@ -143,7 +143,7 @@ int run_heart_bench(const std::vector<int>& sizes, const std::string& solver,
     std::printf("%9s phases [s]: forces+control %.2f  pressure %.2f  density %.2f  sort %.2f"
                 "  integrate %.2f\n",
                 "", ph.forces, ph.pressure, ph.density, ph.sort, ph.integrate);
-    if (dfsph && s.steps() > 0) {
+    if (s.steps() > 0 && (dfsph || s.scene().physics.solver == sph2d::PressureSolver::kIisph)) {
       std::printf("%9s pressure updates per step: density %.2f  divergence %.2f\n", "",
                   double(s.iterations().density) / double(s.steps()),
                   double(s.iterations().divergence) / double(s.steps()));
@@ -226,8 +226,19 @@ int run_bench(const BenchArgs& args) {
     return run_heart_bench(sizes, args.solver, FLOWSCULPT_SCENES_DIR, args.reference);
   }
   std::vector<sph2d::PressureSolver> solvers;
-  if (args.solver != "dfsph") solvers.push_back(sph2d::PressureSolver::kWcsph);
-  if (args.solver != "wcsph") solvers.push_back(sph2d::PressureSolver::kDfsph);
+  {
+    std::stringstream ss(args.solver.empty() ? "iisph,dfsph" : args.solver);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      sph2d::PressureSolver s;
+      if (!sph2d::solver_from_name(item, s)) {
+        std::fprintf(stderr, "flowsculpt bench: --solver: \"%s\" is not %s\n", item.c_str(),
+                     sph2d::kSolverNames);
+        return 2;
+      }
+      solvers.push_back(s);
+    }
+  }
   core::set_thread_count(args.threads);
   const int threads = core::thread_count();
   std::printf("flowsculpt bench: 2D SPH dam break (Martin & Moyce), a = %.2f m, to T = 3\n",

@@ -24,7 +24,7 @@ struct BenchArgs {
   /// Particle counts; empty: the scenario's own (dambreak 5k,20k,100k; heart 20k,50k,100k;
   /// sketch 100k,1M,4M).
   std::string sizes;
-  std::string solver = "both";              ///< wcsph | dfsph | both
+  std::string solver;  ///< dambreak: list of wcsph, dfsph, iisph; heart: one, or "scene"
   std::string scenario = "dambreak";        ///< dambreak | heart | sketch
   int threads = 0;
   bool reference = true;  ///< also run the scalar path and 1 thread at the first size

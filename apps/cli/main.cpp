@@ -33,8 +33,10 @@ int main(int argc, char** argv) {
                     "dambreak (Martin & Moyce), heart (the heart demo) or sketch (3D particle "
                     "update; sizes default to 100000,1000000,4000000)")
       ->check(CLI::IsMember({"dambreak", "heart", "sketch"}));
-  bench->add_option("--solver", b.solver, "pressure solver to measure")
-      ->check(CLI::IsMember({"wcsph", "dfsph", "both"}));
+  bench->add_option("--solver", b.solver,
+                    "dambreak: comma-separated solvers of wcsph, dfsph, iisph (default iisph,dfsph: "
+                    "the new solver beside the old one); heart: one of them, or 'scene' for the "
+                    "scene's own");
   bench->add_option("--threads", b.threads, "threads (0: all cores)")->check(CLI::Range(0, 256));
   bench->add_flag("!--no-reference", b.reference, "skip the scalar and 1-thread reference runs");
   bench->add_option("--json", b.json, "also write the results as JSON to this file");

@@ -166,15 +166,11 @@ SceneFile read_scene(const Node& root) {
     }
     if (const Node* v = o.get("solver")) {
       if (v->kind != Kind::kString) {
-        fail_type(*v, o.child("solver"), "the string \"wcsph\" or \"dfsph\"");
+        fail_type(*v, o.child("solver"), std::string("one of the strings ") + sph2d::kSolverNames);
       }
-      if (v->str == "wcsph") {
-        ph.solver = sph2d::PressureSolver::kWcsph;
-      } else if (v->str == "dfsph") {
-        ph.solver = sph2d::PressureSolver::kDfsph;
-      } else {
+      if (!sph2d::solver_from_name(v->str, ph.solver)) {
         fail(v->pos, o.child("solver"),
-             "unknown solver \"" + printable(v->str, 40) + "\" (expected \"wcsph\" or \"dfsph\")");
+             "unknown solver \"" + printable(v->str, 40) + "\" (expected " + sph2d::kSolverNames + ")");
       }
     }
   }
@@ -385,8 +381,7 @@ std::string to_json(const SceneFile& file) {
   s += ",\n    \"expected_speed\": " + num(ph.expected_speed);
   s += ",\n    \"artificial_viscosity\": " + num(ph.artificial_viscosity);
   s += ",\n    \"wall_friction\": " + num(ph.wall_friction);
-  s += ph.solver == sph2d::PressureSolver::kDfsph ? ",\n    \"solver\": \"dfsph\""
-                                                   : ",\n    \"solver\": \"wcsph\"";
+  s += std::string(",\n    \"solver\": \"") + sph2d::solver_name(ph.solver) + "\"";
   s += "\n  },\n  \"fluid\": [";
   bool first = true;
   for (const sph2d::FluidBlock& b : sc.blocks) {

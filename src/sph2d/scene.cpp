@@ -5,6 +5,24 @@
 
 namespace flowsculpt::sph2d {
 
+const char* solver_name(PressureSolver s) {
+  switch (s) {
+    case PressureSolver::kWcsph: return "wcsph";
+    case PressureSolver::kDfsph: return "dfsph";
+    case PressureSolver::kIisph: return "iisph";
+  }
+  return "?";
+}
+
+bool solver_from_name(std::string_view name, PressureSolver& out) {
+  for (PressureSolver s : {PressureSolver::kWcsph, PressureSolver::kDfsph, PressureSolver::kIisph})
+    if (name == solver_name(s)) {
+      out = s;
+      return true;
+    }
+  return false;
+}
+
 namespace {
 bool finite(Vec2 v) { return std::isfinite(v.x) && std::isfinite(v.y); }
 bool inside_box(const Box2& outer, Vec2 p) {

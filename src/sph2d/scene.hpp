@@ -3,6 +3,7 @@
 /// io/scene_json.hpp parses and validates it from files; tests and benches build it in code.
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/error.hpp"
@@ -21,7 +22,19 @@ enum class PressureSolver {
   /// within 0.1% of ρ0 and the velocity field divergence-free, so the time step follows the flow
   /// speed instead of the speed of sound (about 10x fewer steps).
   kDfsph,
+  /// Implicit incompressible SPH (Ihmsen et al. 2014) with a warm-started relaxed Jacobi
+  /// solve of the pressure Poisson equation, clamped to p ≥ 0 as a complementarity problem:
+  /// confined fluid resists compression and expansion alike while a free surface stays free.
+  /// Flow-speed time steps and a few iterations per step (docs/performance.md): the default.
+  kIisph,
 };
+
+/// The name of a solver in scene files and on the command line: "wcsph", "dfsph", "iisph".
+const char* solver_name(PressureSolver s);
+/// The solver of a name (see solver_name); false when there is none.
+bool solver_from_name(std::string_view name, PressureSolver& out);
+/// What a scene file or a command line may say: "\"wcsph\", \"dfsph\" or \"iisph\"".
+inline constexpr const char* kSolverNames = "\"wcsph\", \"dfsph\" or \"iisph\"";
 
 /// A rectangle of fluid, filled on the particle lattice.
 struct FluidBlock {
@@ -60,7 +73,7 @@ struct Physics {
   float artificial_viscosity = 0.02f;
   /// Wall friction, 0 (free slip) .. 1 (no slip: the fluid's viscosity acts against the walls).
   float wall_friction = 1.0f;
-  PressureSolver solver = PressureSolver::kWcsph;
+  PressureSolver solver = PressureSolver::kIisph;
 };
 
 struct SceneDesc {

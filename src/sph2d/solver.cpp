@@ -555,8 +555,8 @@ Solver::Solver(const SceneDesc& scene, SolverOptions options)
   for (std::uint32_t i = 0; i < n_; ++i)
     max_speed_ = std::max(max_speed_, std::sqrt(vx_[i] * vx_[i] + vy_[i] * vy_[i]));
 
-  if (physics_.solver == PressureSolver::kDfsph) {
-    // The DFSPH factor's denominator for a full lattice neighbourhood; a particle with less
+  if (physics_.solver != PressureSolver::kWcsph) {
+    // The DFSPH factor's (and IISPH diagonal's) denominator for a full lattice neighbourhood; a particle with less
     // than 1% of it (nearly alone) gets no pressure correction rather than a huge one.
     float gx = 0, gy = 0, g2 = 0;
     for (int i = -3; i <= 3; ++i)
@@ -569,6 +569,8 @@ Solver::Solver(const SceneDesc& scene, SolverOptions options)
         g2 += dw * dw;
       }
     den_min_ = 0.01f * mass_ * mass_ * (gx * gx + gy * gy + g2);
+  }
+  if (physics_.solver == PressureSolver::kDfsph) {
     sort_particles();
     compute_density_factor();
   }
@@ -694,6 +696,7 @@ void Solver::seed_fluid() {
     x_[i] = xs[i];
     y_[i] = ys[i];
     id_[i] = i;
+    next_id_ = i + 1;
     rgba_[i] = colors[i];
     if (scene_.stripes.enabled) {
       const auto& sc = scene_.stripes.colors;
@@ -726,6 +729,7 @@ void Solver::sort_particles() {
   };
   gather(x_), gather(y_), gather(vx_), gather(vy_);
   if (physics_.solver == PressureSolver::kDfsph) gather(ay_);  // p/ρ² of the last solve
+  if (physics_.solver == PressureSolver::kIisph) gather(pr_);  // p: the next warm start
   auto gather_u32 = [&](std::vector<std::uint32_t>& field) {
 #pragma omp parallel for schedule(static)
     for (std::int64_t k = 0; k < n; ++k) scratch_u32_[k] = field[order[k]];
@@ -797,13 +801,16 @@ void Solver::compute_forces() {
 double Solver::choose_dt(double max_dt) const {
   const float h = kernel_.h;
   const float nu = physics_.viscosity + physics_.artificial_viscosity * h * c_ / 8.0f;
-  // CFL: WCSPH resolves sound waves; DFSPH only the flow (its pressure is implicit).
-  const bool dfsph = physics_.solver == PressureSolver::kDfsph;
-  double dt = dfsph ? options_.dfsph_cfl * scene_.spacing / std::max(max_speed_, 1e-6f)
-                    : options_.cfl * scene_.spacing / (c_ + max_speed_);
-  // Force condition. DFSPH builds the pressure anew each step, so it limits the compression a
-  // step brings (a dt² ≤ h/100) more tightly than WCSPH (a dt² ≤ h/16).
-  const double force_k = dfsph ? 0.1 : 0.25;
+  // CFL: WCSPH resolves sound waves; DFSPH and IISPH only the flow (their pressure is
+  // implicit).
+  const PressureSolver solver = physics_.solver;
+  const double v = std::max(max_speed_, 1e-6f);
+  double dt = solver == PressureSolver::kDfsph   ? options_.dfsph_cfl * scene_.spacing / v
+              : solver == PressureSolver::kIisph ? options_.iisph_cfl * scene_.spacing / v
+                                                 : options_.cfl * scene_.spacing / (c_ + max_speed_);
+  // Force condition. The implicit solvers limit the compression a step brings before the
+  // solve (a dt² ≤ h/100) more tightly than WCSPH (a dt² ≤ h/16).
+  const double force_k = solver == PressureSolver::kWcsph ? 0.25 : 0.1;
   if (max_accel_ > 0) dt = std::min(dt, force_k * std::sqrt(h / max_accel_));
   if (nu > 0) dt = std::min(dt, 0.125 * h * h / nu);                      // viscosity
   if (dt >= max_dt) return max_dt;
@@ -870,7 +877,12 @@ void Solver::integrate(float dt, bool kick) {
 }
 
 double Solver::step(double max_dt) {
-  return physics_.solver == PressureSolver::kDfsph ? step_dfsph(max_dt) : step_wcsph(max_dt);
+  switch (physics_.solver) {
+    case PressureSolver::kDfsph: return step_dfsph(max_dt);
+    case PressureSolver::kIisph: return step_iisph(max_dt);
+    case PressureSolver::kWcsph: break;
+  }
+  return step_wcsph(max_dt);
 }
 
 double Solver::step_wcsph(double max_dt) {
@@ -1064,6 +1076,47 @@ void Solver::settle(double seconds, double tau) {
   steps_ = 0;
 }
 
+std::uint32_t Solver::add_particles(std::span<const Vec2> positions, Vec2 velocity,
+                                    std::uint32_t rgba, std::uint32_t max_total) {
+  const Box2 c = scene_.container;
+  const float gap = kWallGap * scene_.spacing;
+  std::uint32_t added = 0;
+  for (const Vec2 p : positions) {
+    if (n_ >= max_total) break;
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+    if (p.x <= c.lo.x + gap || p.x >= c.hi.x - gap || p.y <= c.lo.y + gap || p.y >= c.hi.y - gap)
+      continue;
+    bool blocked = false;
+    for (const auto& poly : obstacle_polys_) blocked = blocked || core::inside(poly, p);
+    if (blocked) continue;
+    // Every per-particle array grows by one (the padding stays behind the last particle).
+    auto grow = [&](auto& v, auto value) {
+      if (v.empty()) return;
+      v.resize(std::max<std::size_t>(v.size(), n_ + 1 + kPad));
+      v[n_] = value;
+    };
+    grow(x_, p.x), grow(y_, p.y), grow(vx_, velocity.x), grow(vy_, velocity.y);
+    grow(ax_, 0.0f), grow(ay_, 0.0f), grow(rho_, physics_.rest_density), grow(pr_, 0.0f);
+    grow(fy_, 0.0f), grow(rgba_, rgba), grow(id_, next_id_++), grow(scratch_u32_, 0u);
+    for (auto* v : {&q_, &p_next_, &q_next_, &source_, &aii_, &gbx_, &gby_, &wxx_, &wxy_, &wyy_})
+      grow(*v, 0.0f);
+    ++n_;
+    ++added;
+  }
+  if (added > 0) {
+    write_padding();
+    nbs_.valid = false;
+    const float v = std::sqrt(velocity.x * velocity.x + velocity.y * velocity.y);
+    max_speed_ = std::max(max_speed_, v);
+    // DFSPH expects ρ and β at the current positions on entry to a step.
+    if (physics_.solver == PressureSolver::kDfsph) {
+      sort_particles();
+      compute_density_factor();
+    }
+  }
+  return added;
+}
+
 void Solver::set_moving_obstacle(std::vector<Vec2> outline, Vec2 velocity) {
   FS_ASSERT(outline.size() >= 3, "a moving obstacle needs 3 vertices");
   if (!has_moving_) {
@@ -1095,6 +1148,7 @@ void Solver::remove_external_force(int handle) {
 
 float Solver::pressure(std::uint32_t i) const {
   if (physics_.solver == PressureSolver::kDfsph) return rho_[i] * rho_[i] * ay_[i];
+  if (physics_.solver == PressureSolver::kIisph) return pr_[i];
   const float r = rho_[i] / physics_.rest_density;
   const float r2 = r * r, r4 = r2 * r2;
   return std::max(0.0f, tait_b_ * (r4 * r2 * r - 1.0f));
@@ -1120,11 +1174,17 @@ std::uint64_t Solver::state_hash() const {
 }
 
 std::size_t Solver::bytes_per_particle() const {
-  // x y vx vy ax ay rho pr [fy: DFSPH] (float) + rgba id scratch (u32) + the grid's permutation.
-  const std::size_t floats = physics_.solver == PressureSolver::kDfsph ? 9 : 8;
+  // x y vx vy ax ay rho pr [fy: DFSPH; q p' q' s a_ii ∇W_b(2) T_b(3): IISPH] (float) +
+  // rgba id scratch (u32) + the grid's permutation.
+  const PressureSolver solver = physics_.solver;
+  const std::size_t floats =
+      solver == PressureSolver::kDfsph ? 9 : solver == PressureSolver::kIisph ? 18 : 8;
   std::size_t lists = 0;  // DFSPH neighbour lists: cap entries, count, Σ boundary ∇W
   if (nbs_.cap > 0)
     lists = (nbs_.cap + 8) * 3 * sizeof(float) + sizeof(std::uint32_t) + 2 * sizeof(float);
+  // IISPH neighbour table: the allocated entries (j, ∇W) per particle, begin and count.
+  if (solver == PressureSolver::kIisph && n_ > 0)
+    lists = (table_.j.size() * 3 * sizeof(float) + n_ - 1) / n_ + 2 * sizeof(std::uint32_t);
   return floats * sizeof(float) + 3 * sizeof(std::uint32_t) + core::UniformGrid::bytes_per_point() +
          lists;
 }

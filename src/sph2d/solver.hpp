@@ -53,6 +53,38 @@ struct SolverOptions {
   /// Neighbour slots per particle, a multiple of 8; 0: room for 1.6× a rest lattice's. A
   /// particle with more neighbours scans the grid in the solves.
   std::uint32_t dfsph_neighbour_cap = 0;
+
+  // IISPH (scenes with "solver": "iisph", the default).
+  float iisph_cfl = 0.5f;  ///< dt ≤ cfl·dx/v_max (flow speed), 0.05..1
+  /// Mean density error the pressure solve leaves, relative to ρ0: compression anywhere, and
+  /// expansion where the pressure is positive (confined fluid).
+  float iisph_density_tolerance = 0.001f;
+  /// Largest predicted compression of any one particle the solve leaves, relative to ρ0.
+  float iisph_peak_tolerance = 0.01f;
+  int iisph_min_iterations = 1;    ///< pressure updates per step at least
+  int iisph_max_iterations = 100;  ///< per step
+  float iisph_omega = 0.5f;        ///< relaxed Jacobi weight (Ihmsen et al. 2014: 0.5)
+  /// The solve starts from this fraction of the last step's pressure (warm start).
+  float iisph_warm_start = 0.5f;
+};
+
+/// One step's fluid neighbours (IISPH): particle i's are entries [begin[i], begin[i] +
+/// count[i]) of j (index) and gx, gy (∇W_ij in the i − j direction, without the mass), built
+/// by one grid scan per step and read by every other pass of the step, forces included.
+/// Blocks of particles claim their ranges in whatever order threads finish, so the layout
+/// varies but each particle's list (and every sum over it) does not. Not part of the copyable
+/// state: every step rebuilds it.
+struct NeighbourTable {
+  std::vector<std::uint32_t> j;
+  std::vector<float> gx, gy;
+  std::vector<std::uint32_t> begin, count;
+  std::size_t used = 0;  ///< entries in use after the last build
+
+  NeighbourTable() = default;
+  NeighbourTable(const NeighbourTable&) {}
+  NeighbourTable& operator=(const NeighbourTable&) { return *this; }
+  NeighbourTable(NeighbourTable&&) = default;
+  NeighbourTable& operator=(NeighbourTable&&) = default;
 };
 
 /// DFSPH neighbour lists (see SolverOptions::dfsph_neighbour_lists): `cap` slots per particle.
@@ -79,7 +111,7 @@ struct NeighbourLists {
   NeighbourLists& operator=(NeighbourLists&&) = default;
 };
 
-/// Pressure-solver iterations (velocity updates) summed over all steps (DFSPH only).
+/// Pressure-solver iterations (velocity updates) summed over all steps (DFSPH, IISPH).
 struct SolverIterations {
   std::uint64_t density = 0, divergence = 0;
 };
@@ -107,10 +139,11 @@ using ExternalForce = std::function<void(const ForceContext&)>;
 /// Wall time spent in each phase of step() since construction [s] (for the benchmark).
 struct PhaseTimes {
   double sort = 0, density = 0, forces = 0, integrate = 0;
-  double pressure = 0;  ///< DFSPH pressure solves (0 for WCSPH, whose pressure is in `forces`)
+  double pressure = 0;  ///< implicit pressure solves (0 for WCSPH: its pressure is in `forces`)
 };
 
 struct KernelCtx;  // solver.cpp: what the neighbour kernels read
+struct IisphCtx;   // iisph.cpp: the same for the IISPH passes
 
 class Solver {
  public:
@@ -138,6 +171,14 @@ class Solver {
   void set_moving_obstacle(std::vector<Vec2> outline, Vec2 velocity);
   void clear_moving_obstacle();
   bool has_moving_obstacle() const { return has_moving_; }
+
+  /// Adds fluid particles at `positions` [m] with velocity `velocity` [m/s] and colour `rgba`
+  /// (packed Rgba8), e.g. from an emitter. Positions outside the container or inside an
+  /// obstacle are skipped; at most `max_total` particles exist afterwards. New particles get
+  /// the next ids, zero pressure and the rest density until the next step computes theirs.
+  /// Returns how many were added.
+  std::uint32_t add_particles(std::span<const Vec2> positions, Vec2 velocity, std::uint32_t rgba,
+                              std::uint32_t max_total);
 
   /// Live physical parameters (viscosity may change between steps).
   Physics& physics() { return physics_; }
@@ -193,6 +234,12 @@ class Solver {
   void compute_density_factor();
   int pressure_solve(float dt, float density_weight, float tolerance, int min_updates);
   void update_max_speed();
+  // IISPH (iisph.cpp)
+  double step_iisph(double max_dt);
+  IisphCtx iisph_ctx(float dt);
+  void build_neighbours();
+  void iisph_forces();
+  int iisph_solve(float dt);
   void write_padding();
 
   SceneDesc scene_;
@@ -225,6 +272,14 @@ class Solver {
   std::vector<float> block_max_;  // per-block reductions, combined in block order
   std::vector<float> block_peak_;
   NeighbourLists nbs_;  // DFSPH, valid from a density/factor pass to the next position update
+  // IISPH: per-step arrays (pr_ holds the pressure p [Pa], kept for the next step's warm
+  // start): q = p/ρ², the next iterate of p and q, the source ρ0 − ρ*, the diagonal a_ii (the
+  // build stores the factor's denominator there), Σ_b ∇W_ib and the wall-friction tensor
+  // Σ_b (dW/dr)/r x_ib x_ibᵀ/(r² + ε²) (xx, xy, yy) over boundary particles.
+  std::vector<float> q_, p_next_, q_next_, source_, aii_, gbx_, gby_, wxx_, wxy_, wyy_;
+  NeighbourTable table_;
+  std::uint32_t next_id_ = 0;  // the id the next added particle gets
+  std::vector<std::uint32_t> block_entries_;  // per block: list entries (build)
 
   PhaseTimes times_;
   SolverIterations iterations_;
