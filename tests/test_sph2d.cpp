@@ -35,17 +35,19 @@ sph2d::SceneDesc tank(float width, float depth, float dx,
   return s;
 }
 
-/// The physics tests run for both pressure solvers: WCSPH (the paper's) and DFSPH.
+/// The physics tests run for every pressure solver: WCSPH (the paper's), DFSPH and IISPH (the
+/// default).
 class BothSolvers : public ::testing::TestWithParam<PressureSolver> {};
 
 std::string solver_name(const ::testing::TestParamInfo<PressureSolver>& info) {
-  return info.param == PressureSolver::kDfsph ? "dfsph" : "wcsph";
+  return sph2d::solver_name(info.param);
 }
 
 }  // namespace
 
 INSTANTIATE_TEST_SUITE_P(Solver, BothSolvers,
-                         ::testing::Values(PressureSolver::kWcsph, PressureSolver::kDfsph),
+                         ::testing::Values(PressureSolver::kWcsph, PressureSolver::kDfsph,
+                                           PressureSolver::kIisph),
                          solver_name);
 
 TEST(Kernel, IntegratesToOne) {
@@ -137,6 +139,14 @@ TEST_P(BothSolvers, HydrostaticTankPressureAndRest) {
   EXPECT_LT(d[n - 1], dfsph ? 3.0f : 1.5f) << "largest drift in spacings";
   // DFSPH: 20 kg of water with under 2 mJ, an rms speed under 1.5 cm/s.
   EXPECT_LT(sph2d::kinetic_energy(s), dfsph ? 2e-3 : 1e-6) << "the tank comes to rest";
+  if (GetParam() == PressureSolver::kIisph) {
+    // The gates for the new solver: the largest speed after settling ≤ 1% of √(gH),
+    // no particle compressed more than 1%.
+    float vmax = 0;
+    for (std::uint32_t i = 0; i < n; ++i) vmax = std::max(vmax, std::hypot(s.vx()[i], s.vy()[i]));
+    EXPECT_LE(vmax, 0.01f * std::sqrt(9.81f * depth));
+    EXPECT_LE(sph2d::compression(s).largest, 0.01f);
+  }
 
   for (int k = 0; k < 3; ++k) {
     const double p = p_sum[k] / samples;
@@ -356,3 +366,73 @@ TEST(Solver, InviscidTankConservesEnergy) {
   }
   EXPECT_GT(kinetic_peak, 1e-4 * e0);  // something really moved
 }
+
+// ---------------------------------------------------------------------------------------------
+// IISPH (the default solver): the gates, measured.
+
+TEST(Iisph, DamBreakKeepsItsVolumeAndSpeedBound) {
+  // Confined fluid neither compresses nor expands: the interior particles' mean density stays
+  // within ±0.5% of ρ0 at every sample, and no particle is faster than 1.5 √(2g·2a).
+  const float a = 0.25f;
+  Solver s(dam_break(a, 40, PressureSolver::kIisph));
+  const float scale = std::sqrt(2.0f * 9.81f / a), bound = 1.5f * std::sqrt(2 * 9.81f * 2 * a);
+  float lo = 1, hi = -1, fastest = 0, compressed = 0;
+  for (int f = 1; f <= 30; ++f) {
+    s.advance_to(f * (3.0 / scale) / 30);
+    const sph2d::InteriorDensity d = sph2d::interior_density(s);
+    ASSERT_GT(d.count, s.count() / 4);
+    lo = std::min(lo, d.mean), hi = std::max(hi, d.mean);
+    fastest = std::max(fastest, s.max_speed());
+    compressed = std::max(compressed, sph2d::compression(s).largest);
+  }
+  EXPECT_GE(lo, -0.005f);
+  EXPECT_LE(hi, 0.005f);
+  EXPECT_LE(fastest, bound);
+  EXPECT_LE(compressed, 0.02f);  // the measured largest is in docs/performance.md
+  EXPECT_EQ(sph2d::count_escaped_or_invalid(s), 0u);
+}
+
+TEST(Iisph, ScalarPathAgreesWithSimd) {
+  // The neighbour table's grid scan is one template: W = 8 (SIMD) and W = 1 (scalar) differ
+  // only by rounding.
+  const sph2d::SceneDesc scene = dam_break(0.1f, 20, PressureSolver::kIisph);
+  Solver simd(scene, {sph2d::KernelPath::kSimd});
+  Solver scalar(scene, {sph2d::KernelPath::kScalar});
+  for (int k = 0; k < 40; ++k) {
+    const double dt = simd.step(1.0);
+    EXPECT_NEAR(scalar.step(1.0), dt, 1e-5 * dt);
+  }
+  float worst = 0;
+  for (std::uint32_t i = 0; i < simd.count(); ++i) {
+    ASSERT_EQ(simd.id()[i], scalar.id()[i]);
+    worst = std::max(worst, std::hypot(simd.x()[i] - scalar.x()[i], simd.y()[i] - scalar.y()[i]));
+  }
+  EXPECT_LT(worst, 1e-3f * scene.spacing);
+}
+
+TEST(Iisph, MemoryPerParticleWithTheNeighbourTable) {
+  Solver s(dam_break(0.1f, 30, PressureSolver::kIisph));
+  for (int k = 0; k < 50; ++k) (void)s.step(1.0);
+  EXPECT_LE(s.bytes_per_particle(), 256u);  // the bound, neighbour table included
+  EXPECT_GT(s.bytes_per_particle(), 100u);  // and it is counted
+}
+
+TEST(Iisph, AddedParticlesJoinTheFluid) {
+  sph2d::SceneDesc scene = tank(0.2f, 0.05f, 0.005f, PressureSolver::kIisph);
+  Solver s(scene);
+  const std::uint32_t n = s.count();
+  std::vector<sph2d::Vec2> row;
+  for (int k = 0; k < 10; ++k) row.push_back({0.05f + k * 0.005f, 0.065f});
+  row.push_back({-1.0f, 0.1f});   // outside the container: skipped
+  row.push_back({0.1f, 0.5f});    // outside too
+  EXPECT_EQ(s.add_particles(row, {0.0f, -1.0f}, 0xff0000ffu, n + 8), 8u);  // capped
+  ASSERT_EQ(s.count(), n + 8);
+  std::set<std::uint32_t> ids(s.id().begin(), s.id().end());
+  EXPECT_EQ(ids.size(), n + 8);
+  EXPECT_EQ(*ids.rbegin(), n + 7);
+  s.advance_to(0.3);
+  EXPECT_EQ(sph2d::count_escaped_or_invalid(s), 0u);
+  for (std::uint32_t i = 0; i < s.count(); ++i)
+    if (s.id()[i] >= n) EXPECT_LT(s.y()[i], 0.07f) << "the drop fell into the tank";
+}
+

@@ -48,6 +48,10 @@ struct Run {
   sph2d::FrontError front;
   sph2d::PhaseTimes phases;
   sph2d::SolverIterations iterations;
+  // Sampled with the front (outside the timing): the largest compression of any particle, the
+  // range of the interior particles' mean density error, the fastest particle over the
+  // issue's bound 1.5 √(2g·2a).
+  float compression = 0, interior_lo = 0, interior_hi = 0, speed_ratio = 0;
   double psteps_per_s() const { return double(steps) * particles / wall; }
 };
 
@@ -69,6 +73,11 @@ Run run_dam_break(int particles, sph2d::PressureSolver solver, float t_end_T,
     if (measure_front) {
       T.push_back(float(t * scale));
       Z.push_back(sph2d::front_x(s) / kColumn);
+      r.compression = std::max(r.compression, sph2d::compression(s).largest);
+      const float interior = sph2d::interior_density(s).mean;
+      r.interior_lo = k == 1 ? interior : std::min(r.interior_lo, interior);
+      r.interior_hi = k == 1 ? interior : std::max(r.interior_hi, interior);
+      r.speed_ratio = std::max(r.speed_ratio, s.max_speed() / (1.5f * std::sqrt(2 * 9.81f * 2 * kColumn)));
     }
   }
   r.steps = s.steps();
@@ -244,9 +253,10 @@ int run_bench(const BenchArgs& args) {
   std::printf("flowsculpt bench: 2D SPH dam break (Martin & Moyce), a = %.2f m, to T = 3\n",
               kColumn);
   std::printf("threads: %d of %d cores\n\n", threads, omp_get_num_procs());
-  std::printf("%6s %9s %7s %9s %12s %12s %8s %9s %7s %9s   %s\n", "solver", "particles",
-              "steps", "wall [s]", "Mpart-step/s", "wall/sim-s", "B/part", "front RMS", "shift",
-              "iter/step", "phases sort/density/forces/pressure/integrate [s]");
+  std::printf("%6s %9s %7s %9s %12s %12s %8s %9s %7s %9s %7s %15s %7s   %s\n", "solver",
+              "particles", "steps", "wall [s]", "Mpart-step/s", "wall/sim-s", "B/part",
+              "front RMS", "shift", "iter/step", "compr.", "interior rho", "v/vmax",
+              "phases sort/neighbours+density/forces/pressure/integrate [s]");
   std::vector<Run> runs;
   for (int n : sizes) {
     for (sph2d::PressureSolver solver : solvers) {
@@ -254,11 +264,12 @@ int run_bench(const BenchArgs& args) {
       runs.push_back(r);
       const double iters =
           double(r.iterations.density + r.iterations.divergence) / double(std::max<std::uint64_t>(1, r.steps));
-      std::printf("%6s %9u %7llu %9.2f %12.2f %12.2f %8zu %8.1f%% %7.2f %9.2f   "
-                  "%.2f/%.2f/%.2f/%.2f/%.2f\n",
+      std::printf("%6s %9u %7llu %9.2f %12.2f %12.2f %8zu %8.1f%% %7.2f %9.2f %6.2f%% "
+                  "%+6.2f..%+.2f%% %7.2f   %.2f/%.2f/%.2f/%.2f/%.2f\n",
                   solver_name(solver), r.particles, static_cast<unsigned long long>(r.steps),
                   r.wall, r.psteps_per_s() / 1e6, r.wall / r.simulated, r.bytes_per_particle,
-                  100 * r.front.rms_relative, r.front.shift, iters, r.phases.sort,
+                  100 * r.front.rms_relative, r.front.shift, iters, 100 * r.compression,
+                  100 * r.interior_lo, 100 * r.interior_hi, r.speed_ratio, r.phases.sort,
                   r.phases.density, r.phases.forces, r.phases.pressure, r.phases.integrate);
       std::fflush(stdout);
     }
@@ -315,3 +326,4 @@ int run_bench(const BenchArgs& args) {
 }
 
 }  // namespace flowsculpt::cli
+

@@ -218,4 +218,55 @@ Compression compression(const Solver& s) {
   return {float(largest), s.count() ? float(sum / s.count()) : 0.0f};
 }
 
+std::vector<bool> interior_particles(const Solver& s) {
+  const std::uint32_t n = s.count(), nb = std::uint32_t(s.boundary_x().size());
+  std::vector<bool> interior(n, false);
+  if (n == 0) return interior;
+  // All points (fluid first, then boundary) on a grid of the kernel support.
+  std::vector<float> px(n + nb), py(n + nb);
+  for (std::uint32_t i = 0; i < n; ++i) px[i] = s.x()[i], py[i] = s.y()[i];
+  for (std::uint32_t b = 0; b < nb; ++b) px[n + b] = s.boundary_x()[b], py[n + b] = s.boundary_y()[b];
+  const float r = s.kernel().support(), r2 = r * r;
+  const Box2 c = s.scene().container;
+  core::UniformGrid g;
+  g.configure({{c.lo.x - 2 * r, c.lo.y - 2 * r}, {c.hi.x + 2 * r, c.hi.y + 2 * r}}, r);
+  std::vector<std::uint32_t> keys;
+  g.sort(px.data(), py.data(), n + nb, keys);
+  const auto order = g.order();
+  auto visit = [&](std::uint32_t i, auto&& f) {  // f(point k in original numbering)
+    const int cx = g.cell_x(px[i]), cy = g.cell_y(py[i]);
+    for (int dy = -1; dy <= 1; ++dy) {
+      const int row = (cy + dy) * g.cols();
+      for (std::uint32_t k = g.cell_begin(row + cx - 1); k < g.cell_begin(row + cx + 2); ++k) {
+        const std::uint32_t j = order[k];
+        const float ddx = px[i] - px[j], ddy = py[i] - py[j];
+        if (ddx * ddx + ddy * ddy < r2) f(j);
+      }
+    }
+  };
+  std::vector<std::uint32_t> count(n, 0);
+  for (std::uint32_t i = 0; i < n; ++i) visit(i, [&](std::uint32_t) { ++count[i]; });
+  std::vector<std::uint32_t> sorted = count;
+  std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+  const float full = 0.8f * float(sorted[n / 2]);
+  std::vector<bool> surface(n);
+  for (std::uint32_t i = 0; i < n; ++i) surface[i] = float(count[i]) < full;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    bool near_surface = surface[i];
+    visit(i, [&](std::uint32_t j) { near_surface = near_surface || (j < n && surface[j]); });
+    interior[i] = !near_surface;
+  }
+  return interior;
+}
+
+InteriorDensity interior_density(const Solver& s) {
+  const std::vector<bool> interior = interior_particles(s);
+  const float rho0 = s.physics().rest_density;
+  double sum = 0.0;
+  std::uint32_t count = 0;
+  for (std::uint32_t i = 0; i < s.count(); ++i)
+    if (interior[i]) sum += double(s.density()[i] - rho0) / rho0, ++count;
+  return {count ? float(sum / count) : 0.0f, count};
+}
+
 }  // namespace flowsculpt::sph2d

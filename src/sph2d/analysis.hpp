@@ -69,6 +69,21 @@ struct Compression {
 };
 Compression compression(const Solver& s);
 
+/// Interior particles: those with a full neighbourhood. A particle is at the surface when its
+/// kernel support (2h, fluid and boundary particles counted) holds fewer than 80% of the
+/// median particle's neighbours; interior when neither it nor any particle within its support
+/// is at the surface (so its density sum sees no missing mass). `interior[i]` per particle.
+std::vector<bool> interior_particles(const Solver& s);
+
+/// Mean relative density (ρ_i − ρ0)/ρ0 of the last step's densities over interior particles
+/// (compression > 0, expansion < 0), and how many there are: whether confined fluid keeps its
+/// volume.
+struct InteriorDensity {
+  float mean = 0;
+  std::uint32_t count = 0;
+};
+InteriorDensity interior_density(const Solver& s);
+
 /// Number of particles outside the container box or with non-finite position or velocity.
 std::uint32_t count_escaped_or_invalid(const Solver& s);
 

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 
 #include "core/simd.hpp"
 #include "sph2d/neighbours.hpp"
@@ -26,8 +27,8 @@ namespace flowsculpt::sph2d {
 struct IisphCtx {
   // positions, velocities, densities (the step's), pressure p and q = p/ρ²
   const float *x, *y;
-  float *vx, *vy, *rho, *p, *q;
-  float *p_next, *q_next, *source, *aii;
+  float *vx, *vy, *rho, *p;
+  float *res, *dir, *kdir, *adx, *ady, *diag;  // the solve's vectors (see iisph_solve)
   float *ax, *ay;  // non-pressure acceleration, then the pressure acceleration
   float *gbx, *gby, *wxx, *wxy, *wyy;
   const float *bx, *by;
@@ -36,7 +37,8 @@ struct IisphCtx {
   float support2, sigma, mass, rho0, den_min;
   SplineGrad grad{1.0f, 1.0f};
   float visc_k, wall_visc_k, eps2, gx, gy;
-  float dt, omega;
+  float dt, c0;  // c0 = m/ρ0²
+  float warm, free_deficit;
 };
 
 namespace {
@@ -110,7 +112,7 @@ FS_INLINE std::uint32_t scan_particle(const IisphCtx& c, RowCache& fluid_rows,
   const float sbx = simd::sum(bgx), sby = simd::sum(bgy);
   const float sx = simd::sum(gx) + sbx, sy = simd::sum(gy) + sby;
   c.rho[i] = rho;
-  c.aii[i] = c.mass * c.mass * (sx * sx + sy * sy + simd::sum(g2));
+  c.diag[i] = c.mass * c.mass * (sx * sx + sy * sy + simd::sum(g2));
   c.gbx[i] = sbx, c.gby[i] = sby;
   c.wxx[i] = simd::sum(txx), c.wxy[i] = simd::sum(txy), c.wyy[i] = simd::sum(tyy);
   return listed;
@@ -134,7 +136,7 @@ FS_INLINE bool build_block(const IisphCtx& c, std::atomic<std::size_t>& claimed,
   }
   NeighbourTable& t = *c.table;
   const std::size_t start = claimed.fetch_add(total, std::memory_order_relaxed);
-  if (start + total > t.j.size()) return false;
+  if (start + total + 8 > t.j.size()) return false;  // 8 entries of padding past the last
   std::size_t at = start;
   for (std::uint32_t i = lo; i < hi; ++i) {
     const std::uint32_t n = local.count[i - lo], from = (i - lo) * kLocalSlots;
@@ -148,88 +150,133 @@ FS_INLINE bool build_block(const IisphCtx& c, std::atomic<std::size_t>& claimed,
   return true;
 }
 
+/// Lane l of the result is a[j[l]].
+template <int W>
+FS_INLINE simd::fv<W> gather(const float* a, simd::iv<W> j) {
+  if constexpr (W == 1) {
+    return a[j];
+  } else {
+    simd::fv<W> v;
+    for (int l = 0; l < W; ++l) v[l] = a[j[l]];
+    return v;
+  }
+}
+
+/// The one walk over particle i's entries of the neighbour table, W at a time: f(j, gx, gy)
+/// with ∇W_ij = (gx, gy), zero in the lanes past the list (their j is still a valid index:
+/// the table is zero-initialized and padded), so every term must carry a factor of gx or gy.
+template <int W, class F>
+FS_INLINE void for_each_listed(const NeighbourTable& t, std::uint32_t i, F&& f) {
+  const std::uint32_t b = t.begin[i], n = t.count[i];
+  const simd::iv<W> lanes = simd::lane_index<W>();
+  for (std::uint32_t k = 0; k < n; k += W) {
+    simd::iv<W> j;
+    std::memcpy(&j, t.j.data() + b + k, sizeof j);
+    const simd::iv<W> in = (std::int32_t(k) + lanes) < std::int32_t(n);
+    f(j, simd::keep(in, simd::load<W>(t.gx.data() + b + k)),
+      simd::keep(in, simd::load<W>(t.gy.data() + b + k)));
+  }
+}
+
 /// Viscosity (Morris 1997 form, as in solver.cpp), wall friction against the resting boundary
 /// and gravity: a_i = 2(d+2)ν Σ_j m/ρ_j (v_ij·x_ij)/(r² + ε²) ∇W_ij + friction + g.
+template <int W>
 FS_INLINE void forces_particle(const IisphCtx& c, std::uint32_t i) {
-  const NeighbourTable& t = *c.table;
+  using V = simd::fv<W>;
   const float xi = c.x[i], yi = c.y[i], vxi = c.vx[i], vyi = c.vy[i];
-  const std::uint32_t b = t.begin[i], n = t.count[i];
-  float ax = 0.0f, ay = 0.0f;
-  for (std::uint32_t k = b; k < b + n; ++k) {
-    const std::uint32_t j = t.j[k];
-    const float dx = xi - c.x[j], dy = yi - c.y[j];
-    const float vdotr = (vxi - c.vx[j]) * dx + (vyi - c.vy[j]) * dy;
-    const float f = c.visc_k / c.rho[j] * vdotr / (dx * dx + dy * dy + c.eps2);
-    ax += f * t.gx[k];
-    ay += f * t.gy[k];
-  }
+  V ax{}, ay{};
+  for_each_listed<W>(*c.table, i, [&](simd::iv<W> j, V gx, V gy) {
+    const V dx = xi - gather<W>(c.x, j), dy = yi - gather<W>(c.y, j);
+    const V vdotr = (vxi - gather<W>(c.vx, j)) * dx + (vyi - gather<W>(c.vy, j)) * dy;
+    const V f = c.visc_k / gather<W>(c.rho, j) * vdotr / (dx * dx + dy * dy + c.eps2);
+    ax += f * gx;
+    ay += f * gy;
+  });
   // No-slip walls: Σ_b (dW/dr)/r (v_i·x_ib) x_ib/(r² + ε²) = T v_i with the stored tensor T.
   const float wk = c.wall_visc_k / c.rho[i];
-  ax += wk * (c.wxx[i] * vxi + c.wxy[i] * vyi);
-  ay += wk * (c.wxy[i] * vxi + c.wyy[i] * vyi);
-  c.ax[i] = ax + c.gx;
-  c.ay[i] = ay + c.gy;
+  c.ax[i] = simd::sum(ax) + wk * (c.wxx[i] * vxi + c.wxy[i] * vyi) + c.gx;
+  c.ay[i] = simd::sum(ay) + wk * (c.wxy[i] * vxi + c.wyy[i] * vyi) + c.gy;
 }
 
-/// The source s_i = ρ0 − ρ*_i with ρ*_i = ρ_i + Δt Σ_j m (v*_i − v*_j)·∇W_ij + Δt m v*_i·Σ_b
-/// ∇W_ib (the density the intermediate velocity would give), the diagonal a_ii, and the warm
-/// start p_i ← w p_i^last.
-FS_INLINE void source_particle(const IisphCtx& c, std::uint32_t i, float warm) {
-  const NeighbourTable& t = *c.table;
+/// The right-hand side b_i = ρ*_i − ρ0, with ρ*_i = ρ_i + Δt Σ_j m (v*_i − v*_j)·∇W_ij +
+/// Δt m v*_i·Σ_b ∇W_ib the density the intermediate velocity would give; the diagonal of K and
+/// whether particle i is an unknown; the warm start p_i ← w max(p_i^last, 0) (0 for a free
+/// particle).
+/// Free (p = 0, Dirichlet): particles at the free surface, whose summed density lacks more than
+/// `free_deficit` of ρ0 (a top-row particle of a rest lattice lacks 16%, an interior one none),
+/// and particles nearly alone.
+template <int W>
+FS_INLINE void source_particle(const IisphCtx& c, std::uint32_t i) {
+  using V = simd::fv<W>;
   const float vxi = c.vx[i], vyi = c.vy[i];
-  const std::uint32_t b = t.begin[i], n = t.count[i];
-  float div = vxi * c.gbx[i] + vyi * c.gby[i];
-  for (std::uint32_t k = b; k < b + n; ++k) {
-    const std::uint32_t j = t.j[k];
-    div += (vxi - c.vx[j]) * t.gx[k] + (vyi - c.vy[j]) * t.gy[k];
-  }
+  V div{};
+  for_each_listed<W>(*c.table, i, [&](simd::iv<W> j, V gx, V gy) {
+    div += (vxi - gather<W>(c.vx, j)) * gx + (vyi - gather<W>(c.vy, j)) * gy;
+  });
   const float rho = c.rho[i];
-  c.source[i] = c.rho0 - rho - c.dt * c.mass * div;
-  const float den = c.aii[i];
-  const bool alone = den < c.den_min;  // nearly alone: no pressure rather than a huge one
-  c.aii[i] = alone ? 0.0f : -c.dt * c.dt * den / (rho * rho);
-  const float p = alone ? 0.0f : warm * c.p[i];
-  c.p[i] = p;
-  c.q[i] = p / (rho * rho);
+  const float flux = vxi * c.gbx[i] + vyi * c.gby[i] + simd::sum(div);
+  c.res[i] = rho + c.dt * c.mass * flux - c.rho0;  // b_i until the initial residual replaces it
+  const float den = c.diag[i];
+  const bool unknown = den >= c.den_min && rho >= (1.0f - c.free_deficit) * c.rho0;
+  c.diag[i] = unknown ? c.dt * c.dt * c.c0 * den / c.mass : 0.0f;
+  // Tension is not carried over: starting from the last negative pressures, the solve pulls
+  // the front's thin layers together and needs half again as many iterations (measured).
+  c.p[i] = unknown ? c.warm * std::max(c.p[i], 0.0f) : 0.0f;
 }
 
-/// Pressure acceleration a_i = −Σ_j m (q_i + q_j) ∇W_ij − m q_i Σ_b ∇W_ib (q = p/ρ²).
-FS_INLINE void pressure_accel_particle(const IisphCtx& c, std::uint32_t i) {
-  const NeighbourTable& t = *c.table;
-  const float qi = c.q[i];
-  const std::uint32_t b = t.begin[i], n = t.count[i];
-  float ax = qi * c.gbx[i], ay = qi * c.gby[i];
-  for (std::uint32_t k = b; k < b + n; ++k) {
-    const float qq = qi + c.q[t.j[k]];
-    ax += qq * t.gx[k];
-    ay += qq * t.gy[k];
-  }
-  c.ax[i] = -c.mass * ax;
-  c.ay[i] = -c.mass * ay;
+/// The pressure acceleration of a field f (the pressure, or a search direction):
+/// a_i = −(m/ρ0²) [Σ_j (f_i + f_j) ∇W_ij + f_i Σ_b ∇W_ib] into (out_x, out_y).
+template <int W>
+FS_INLINE void gradient_particle(const IisphCtx& c, const float* f, float* out_x, float* out_y,
+                                 std::uint32_t i) {
+  using V = simd::fv<W>;
+  const float fi = f[i];
+  V ax{}, ay{};
+  for_each_listed<W>(*c.table, i, [&](simd::iv<W> j, V gx, V gy) {
+    const V ff = fi + gather<W>(f, j);
+    ax += ff * gx;
+    ay += ff * gy;
+  });
+  out_x[i] = -c.c0 * (fi * c.gbx[i] + simd::sum(ax));
+  out_y[i] = -c.c0 * (fi * c.gby[i] + simd::sum(ay));
 }
 
-/// (A p)_i = Δt² m [Σ_j (a_i − a_j)·∇W_ij + a_i·Σ_b ∇W_ib], the residual r_i = (A p)_i − s_i
-/// (the density error the current pressure leaves), and the next iterate
-/// p_i ← max(0, p_i − ω r_i / a_ii). Returns the error counted for convergence: |r_i| where
-/// p_i > 0 (confined: compression and expansion), max(r_i, 0) where p_i = 0 (free).
-FS_INLINE float jacobi_particle(const IisphCtx& c, std::uint32_t i, float& compression) {
-  const NeighbourTable& t = *c.table;
-  const float axi = c.ax[i], ayi = c.ay[i];
-  const std::uint32_t b = t.begin[i], n = t.count[i];
-  float div = axi * c.gbx[i] + ayi * c.gby[i];
-  for (std::uint32_t k = b; k < b + n; ++k) {
-    const std::uint32_t j = t.j[k];
-    div += (axi - c.ax[j]) * t.gx[k] + (ayi - c.ay[j]) * t.gy[k];
-  }
-  const float r = c.dt * c.dt * c.mass * div - c.source[i];
-  const float p = c.p[i], a = c.aii[i];
-  const float next = a < 0.0f ? std::max(0.0f, p - c.omega * r / a) : 0.0f;
-  const float rho = c.rho[i];
-  c.p_next[i] = next;
-  c.q_next[i] = next / (rho * rho);
-  compression = a < 0.0f ? r : 0.0f;
-  if (a >= 0.0f) return 0.0f;  // alone: no pressure, no error counted
-  return p > 0.0f ? (getenv("T_ABS") ? std::abs(r) : r) : std::max(r, 0.0f);
+/// (K f)_i = −Δt² m [Σ_j (a_i − a_j)·∇W_ij + a_i·Σ_b ∇W_ib] for the acceleration a of f: the
+/// density change that pressure f brings about, with the sign that makes K positive (for
+/// unknowns; 0 for free particles).
+template <int W>
+FS_INLINE float divergence_particle(const IisphCtx& c, const float* ax, const float* ay,
+                                    std::uint32_t i) {
+  using V = simd::fv<W>;
+  if (c.diag[i] == 0.0f) return 0.0f;
+  const float axi = ax[i], ayi = ay[i];
+  V div{};
+  for_each_listed<W>(*c.table, i, [&](simd::iv<W> j, V gx, V gy) {
+    div += (axi - gather<W>(ax, j)) * gx + (ayi - gather<W>(ay, j)) * gy;
+  });
+  return -c.dt * c.dt * c.mass * (axi * c.gbx[i] + ayi * c.gby[i] + simd::sum(div));
+}
+
+/// The passes of a step over particles [lo, hi), for one lane width: instantiated as the SIMD
+/// path (W = 8, compiled for AVX2 and baseline) and the scalar reference (W = 1).
+enum class Pass { kForces, kSource, kGradientP, kGradientD, kDivergenceP, kDivergenceD };
+template <int W>
+FS_INLINE void run_pass(const IisphCtx& c, Pass pass, std::uint32_t lo, std::uint32_t hi) {
+  for (std::uint32_t i = lo; i < hi; ++i) switch (pass) {
+      case Pass::kForces: forces_particle<W>(c, i); break;
+      case Pass::kSource: source_particle<W>(c, i); break;
+      case Pass::kGradientP: gradient_particle<W>(c, c.p, c.ax, c.ay, i); break;
+      case Pass::kGradientD: gradient_particle<W>(c, c.dir, c.adx, c.ady, i); break;
+      case Pass::kDivergenceP: c.kdir[i] = divergence_particle<W>(c, c.ax, c.ay, i); break;
+      case Pass::kDivergenceD: c.kdir[i] = divergence_particle<W>(c, c.adx, c.ady, i); break;
+    }
+}
+__attribute__((target_clones("avx2", "default")))
+void run_pass_simd(const IisphCtx& c, Pass pass, std::uint32_t lo, std::uint32_t hi) {
+  run_pass<8>(c, pass, lo, hi);
+}
+void run_pass_scalar(const IisphCtx& c, Pass pass, std::uint32_t lo, std::uint32_t hi) {
+  run_pass<1>(c, pass, lo, hi);
 }
 
 __attribute__((target_clones("avx2", "default")))
@@ -244,15 +291,13 @@ bool build_block_scalar(const IisphCtx& c, std::atomic<std::size_t>& claimed, Lo
 
 }  // namespace
 
-static float envf(const char* n, float d) { const char* v = getenv(n); return v ? float(atof(v)) : d; }
 IisphCtx Solver::iisph_ctx(float dt) {
-  static bool once = [this]{ options_.iisph_density_tolerance = envf("T_TOL", options_.iisph_density_tolerance); options_.iisph_peak_tolerance = envf("T_PEAK", options_.iisph_peak_tolerance); options_.iisph_omega = envf("T_OMEGA", options_.iisph_omega); options_.iisph_warm_start = envf("T_WARM", options_.iisph_warm_start); options_.iisph_cfl = envf("T_CFL", options_.iisph_cfl); return true;}();
-  (void)once;
   IisphCtx c{};
   c.x = x_.data(), c.y = y_.data(), c.vx = vx_.data(), c.vy = vy_.data();
-  c.rho = rho_.data(), c.p = pr_.data(), c.q = q_.data();
-  c.p_next = p_next_.data(), c.q_next = q_next_.data();
-  c.source = source_.data(), c.aii = aii_.data(), c.ax = ax_.data(), c.ay = ay_.data();
+  c.rho = rho_.data(), c.p = pr_.data();
+  c.res = res_.data(), c.dir = dir_.data(), c.kdir = kdir_.data();
+  c.adx = adx_.data(), c.ady = ady_.data(), c.diag = diag_.data();
+  c.ax = ax_.data(), c.ay = ay_.data();
   c.gbx = gbx_.data(), c.gby = gby_.data();
   c.wxx = wxx_.data(), c.wxy = wxy_.data(), c.wyy = wyy_.data();
   c.bx = bx_.data(), c.by = by_.data();
@@ -267,13 +312,14 @@ IisphCtx Solver::iisph_ctx(float dt) {
   c.wall_visc_k = physics_.wall_friction * c.visc_k;
   c.eps2 = 0.01f * kernel_.h * kernel_.h;
   c.gx = physics_.gravity.x, c.gy = physics_.gravity.y;
-  c.dt = dt, c.omega = options_.iisph_omega;
+  c.dt = dt, c.c0 = mass_ / (c.rho0 * c.rho0);
+  c.warm = options_.iisph_warm_start, c.free_deficit = options_.iisph_free_deficit;
   return c;
 }
 
 void Solver::build_neighbours() {
   const std::size_t cap = n_ + 8;
-  for (auto* v : {&q_, &p_next_, &q_next_, &source_, &aii_, &gbx_, &gby_, &wxx_, &wxy_, &wyy_})
+  for (auto* v : {&res_, &dir_, &kdir_, &adx_, &ady_, &diag_, &gbx_, &gby_, &wxx_, &wxy_, &wyy_})
     if (v->size() < cap) v->assign(cap, 0.0f);
   table_.begin.resize(n_);
   table_.count.resize(n_);
@@ -307,9 +353,7 @@ void Solver::build_neighbours() {
 
 void Solver::iisph_forces() {
   const IisphCtx c = iisph_ctx(0.0f);
-  for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
-    for (std::uint32_t i = lo; i < hi; ++i) forces_particle(c, i);
-  });
+  iisph_pass(c, int(Pass::kForces));
   if (!forces_.empty()) {
     const ForceContext fc{n_,         &grid_,      mass_,       x_.data(), y_.data(),
                           vx_.data(), vy_.data(), rho_.data(), id_.data(), ax_.data(),
@@ -328,45 +372,95 @@ void Solver::iisph_forces() {
   max_accel_ = std::sqrt(m);
 }
 
-int Solver::iisph_solve(float dt) {
-  IisphCtx c = iisph_ctx(dt);
-  const float warm = options_.iisph_warm_start;
-  for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
-    for (std::uint32_t i = lo; i < hi; ++i) source_particle(c, i, warm);
+namespace {
+
+/// One parallel pass over the particles that fills a SolveSums per block; returns their sum in
+/// block order.
+template <class F>
+SolveSums sum_blocks(std::uint32_t n, std::vector<SolveSums>& sums, F&& per_particle) {
+  sums.assign((n + kBlock - 1) / kBlock, SolveSums{});
+  for_blocks(n, [&](std::uint32_t b, std::uint32_t lo, std::uint32_t hi) {
+    SolveSums s;
+    for (std::uint32_t i = lo; i < hi; ++i) per_particle(i, s);
+    sums[b] = s;
   });
-  const std::uint32_t blocks = (n_ + kBlock - 1) / kBlock;
-  block_max_.assign(blocks, 0.0f);
-  block_peak_.assign(blocks, 0.0f);
+  SolveSums t;
+  for (const SolveSums& s : sums)
+    t.dot += s.dot, t.error += s.error, t.compression = std::max(t.compression, s.compression);
+  return t;
+}
+
+/// r_i ← r_i − α (K d)_i for unknowns; the sums of r·z (z = r/diag), |r| and the largest r.
+FS_INLINE void update_residual(const IisphCtx& c, std::uint32_t i, float alpha, SolveSums& s) {
+  if (c.diag[i] == 0.0f) {
+    c.res[i] = 0.0f;
+    return;
+  }
+  const float r = c.res[i] - alpha * c.kdir[i];
+  c.res[i] = r;
+  s.dot += double(r) * double(r / c.diag[i]);
+  s.error += std::abs(r);
+  s.compression = std::max(s.compression, r);
+}
+
+}  // namespace
+
+// The pressure solve: K p = b over the unknowns (free particles keep p = 0), K = −A symmetric
+// positive semi-definite (with ρ0 for ρ_i in the operator, the SPH divergence of the symmetric
+// SPH gradient is its negative transpose, so K = Δt² m (m/ρ0²) GᵀG), by conjugate gradients
+// with the diagonal as preconditioner, from the warm start. The residual r = b − K p is the
+// density error ρ − ρ0 the current pressure leaves (compression > 0, expansion < 0): the solve
+// stops when its mean magnitude is within tolerance and no particle is compressed more than
+// the peak tolerance. The pressure acceleration a(p), linear in p, is accumulated beside it in
+// ax, ay. Returns the CG iterations (each two neighbour passes).
+void Solver::iisph_pass(const IisphCtx& c, int pass) {
+  const bool use_simd = options_.path == KernelPath::kSimd;
+  for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
+    use_simd ? run_pass_simd(c, Pass(pass), lo, hi) : run_pass_scalar(c, Pass(pass), lo, hi);
+  });
+}
+
+int Solver::iisph_solve(float dt) {
+  const IisphCtx c = iisph_ctx(dt);
+  std::vector<SolveSums>& sums = solve_sums_;
+  auto each = [&](auto&& f) {
+    for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
+      for (std::uint32_t i = lo; i < hi; ++i) f(i);
+    });
+  };
+  // b, diag, p0; a(p0) and r = b − K p0; d = z.
+  iisph_pass(c, int(Pass::kSource));
+  iisph_pass(c, int(Pass::kGradientP));
+  iisph_pass(c, int(Pass::kDivergenceP));
+  SolveSums now = sum_blocks(n_, sums, [&](std::uint32_t i, SolveSums& s) {
+    update_residual(c, i, 1.0f, s);
+    c.dir[i] = c.diag[i] > 0.0f ? c.res[i] / c.diag[i] : 0.0f;
+  });
   const double limit = double(options_.iisph_density_tolerance) * physics_.rest_density * n_;
   const float peak_limit = options_.iisph_peak_tolerance * physics_.rest_density;
   int updates = 0;
-  for (;;) {
-    for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
-      for (std::uint32_t i = lo; i < hi; ++i) pressure_accel_particle(c, i);
+  while (updates < options_.iisph_max_iterations && now.dot > 0.0 &&
+         (updates < options_.iisph_min_iterations || now.error > limit ||
+          now.compression > peak_limit)) {
+    // K d (two passes), α = (r·z)/(d·Kd).
+    iisph_pass(c, int(Pass::kGradientD));
+    iisph_pass(c, int(Pass::kDivergenceD));
+    const SolveSums dkd = sum_blocks(n_, sums, [&](std::uint32_t i, SolveSums& s) {
+      s.dot += double(c.dir[i]) * c.kdir[i];
     });
-    for_blocks(n_, [&](std::uint32_t b, std::uint32_t lo, std::uint32_t hi) {
-      float total = 0.0f, peak = 0.0f;
-      for (std::uint32_t i = lo; i < hi; ++i) {
-        float compression;
-        total += jacobi_particle(c, i, compression);
-        peak = std::max(peak, compression);
-      }
-      block_max_[b] = total;
-      block_peak_[b] = peak;
+    if (!(dkd.dot > 0.0)) break;  // the direction lies in K's null space: nothing left to do
+    const float alpha = float(now.dot / dkd.dot);
+    const SolveSums next = sum_blocks(n_, sums, [&](std::uint32_t i, SolveSums& s) {
+      c.p[i] += alpha * c.dir[i];
+      c.ax[i] += alpha * c.adx[i];
+      c.ay[i] += alpha * c.ady[i];
+      update_residual(c, i, alpha, s);
     });
-    double total = 0.0;
-    float peak = 0.0f;
-    for (std::uint32_t b = 0; b < blocks; ++b) {  // block order: deterministic
-      total += block_max_[b];
-      peak = std::max(peak, block_peak_[b]);
-    }
-    if ((updates >= options_.iisph_min_iterations && total <= limit && peak <= peak_limit) ||
-        updates >= options_.iisph_max_iterations)
-      break;
-    // Not converged: the next iterate becomes the pressure (the acceleration in ax/ay then
-    // belongs to the old one and is recomputed at the top of the loop).
-    p_next_.swap(pr_), q_next_.swap(q_);
-    c.p = pr_.data(), c.q = q_.data(), c.p_next = p_next_.data(), c.q_next = q_next_.data();
+    const float beta = float(next.dot / now.dot);
+    now = next;
+    each([&](std::uint32_t i) {
+      c.dir[i] = c.diag[i] > 0.0f ? c.res[i] / c.diag[i] + beta * c.dir[i] : 0.0f;
+    });
     ++updates;
   }
   return updates;
@@ -378,8 +472,9 @@ int Solver::iisph_solve(float dt) {
 //      diagonal's terms
 //   2. non-pressure forces (viscosity, wall friction, gravity, hooks) from the table; dt from
 //      v_max and a_max; v* = v + dt a
-//   3. the pressure solve: source, warm start, Jacobi until the mean density error ≤
-//      tolerance and no particle is compressed more than the peak tolerance
+//   3. the pressure solve (iisph_solve): conjugate gradients from the warm start until the
+//      mean density error ≤ tolerance and no particle is compressed more than the peak
+//      tolerance; the pressure acceleration a_p comes with it
 //   4. v = v* + dt a_p; x ← x + dt v (with the same collision guard as the other solvers)
 double Solver::step_iisph(double max_dt) {
   const double t0 = omp_get_wtime();
@@ -398,7 +493,7 @@ double Solver::step_iisph(double max_dt) {
     }
   });
   const double t3 = omp_get_wtime();
-  iterations_.density += iisph_solve(fdt);
+  iterations_.density += std::uint64_t(iisph_solve(fdt));
   for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
     for (std::uint32_t i = lo; i < hi; ++i) {
       vx_[i] += fdt * ax_[i];

@@ -1098,7 +1098,7 @@ std::uint32_t Solver::add_particles(std::span<const Vec2> positions, Vec2 veloci
     grow(x_, p.x), grow(y_, p.y), grow(vx_, velocity.x), grow(vy_, velocity.y);
     grow(ax_, 0.0f), grow(ay_, 0.0f), grow(rho_, physics_.rest_density), grow(pr_, 0.0f);
     grow(fy_, 0.0f), grow(rgba_, rgba), grow(id_, next_id_++), grow(scratch_u32_, 0u);
-    for (auto* v : {&q_, &p_next_, &q_next_, &source_, &aii_, &gbx_, &gby_, &wxx_, &wxy_, &wyy_})
+    for (auto* v : {&res_, &dir_, &kdir_, &adx_, &ady_, &diag_, &gbx_, &gby_, &wxx_, &wxy_, &wyy_})
       grow(*v, 0.0f);
     ++n_;
     ++added;

@@ -61,11 +61,13 @@ struct SolverOptions {
   float iisph_density_tolerance = 0.001f;
   /// Largest predicted compression of any one particle the solve leaves, relative to ρ0.
   float iisph_peak_tolerance = 0.01f;
-  int iisph_min_iterations = 1;    ///< pressure updates per step at least
+  int iisph_min_iterations = 0;    ///< solver iterations per step at least
   int iisph_max_iterations = 100;  ///< per step
-  float iisph_omega = 0.5f;        ///< relaxed Jacobi weight (Ihmsen et al. 2014: 0.5)
   /// The solve starts from this fraction of the last step's pressure (warm start).
-  float iisph_warm_start = 0.5f;
+  float iisph_warm_start = 1.0f;
+  /// A particle whose summed density lacks more than this fraction of ρ0 is at the free
+  /// surface: its pressure is 0 (a top-row particle of a rest lattice lacks 16%).
+  float iisph_free_deficit = 0.02f;
 };
 
 /// One step's fluid neighbours (IISPH): particle i's are entries [begin[i], begin[i] +
@@ -140,6 +142,13 @@ using ExternalForce = std::function<void(const ForceContext&)>;
 struct PhaseTimes {
   double sort = 0, density = 0, forces = 0, integrate = 0;
   double pressure = 0;  ///< implicit pressure solves (0 for WCSPH: its pressure is in `forces`)
+};
+
+/// Per-block partial sums of the IISPH solve (iisph.cpp), combined in block order.
+struct SolveSums {
+  double dot = 0;         ///< d·Kd, or r·z
+  double error = 0;       ///< Σ |r_i| over the unknowns
+  float compression = 0;  ///< largest r_i
 };
 
 struct KernelCtx;  // solver.cpp: what the neighbour kernels read
@@ -239,6 +248,7 @@ class Solver {
   IisphCtx iisph_ctx(float dt);
   void build_neighbours();
   void iisph_forces();
+  void iisph_pass(const IisphCtx& c, int pass);  // one pass of iisph.cpp's Pass enum
   int iisph_solve(float dt);
   void write_padding();
 
@@ -276,10 +286,10 @@ class Solver {
   // start): q = p/ρ², the next iterate of p and q, the source ρ0 − ρ*, the diagonal a_ii (the
   // build stores the factor's denominator there), Σ_b ∇W_ib and the wall-friction tensor
   // Σ_b (dW/dr)/r x_ib x_ibᵀ/(r² + ε²) (xx, xy, yy) over boundary particles.
-  std::vector<float> q_, p_next_, q_next_, source_, aii_, gbx_, gby_, wxx_, wxy_, wyy_;
+  std::vector<float> res_, dir_, kdir_, adx_, ady_, diag_, gbx_, gby_, wxx_, wxy_, wyy_;
   NeighbourTable table_;
   std::uint32_t next_id_ = 0;  // the id the next added particle gets
-  std::vector<std::uint32_t> block_entries_;  // per block: list entries (build)
+  std::vector<SolveSums> solve_sums_;  // IISPH: per-block sums of the solve
 
   PhaseTimes times_;
   SolverIterations iterations_;
