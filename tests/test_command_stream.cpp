@@ -71,6 +71,10 @@ std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
         << b.joystick.y;
   } else if (bits(a.pressure) != bits(b.pressure)) {
     why << "pressure " << a.pressure << " vs " << b.pressure;
+  } else if (bits(a.width) != bits(b.width)) {
+    why << "width " << a.width << " vs " << b.width;
+  } else if (a.rgba != b.rgba) {
+    why << "rgba " << a.rgba << " vs " << b.rgba;
   } else {
     for (std::size_t i = 0; i < a.points.size(); ++i) {
       if (bits(a.points[i].x) != bits(b.points[i].x) ||
@@ -211,6 +215,24 @@ std::vector<Command> every_kind() {
   c = make(2.6, CommandKind::kPreset);
   c.name = "_" + std::string(62, '-') + "9";  // 64 characters
   v.push_back(c);
+  // The 2D emitter: on with and without a colour, off.
+  c = make(2.7, CommandKind::kEmit);
+  c.on = true;
+  c.point = {0.175f, -9999.999f};
+  c.direction = {1.0f, -0.2f, 0.0f};
+  c.value = 1.5f;
+  c.width = 1000.0f;
+  c.rgba = flowsculpt::core::Rgba8{231, 111, 81, 128}.packed();
+  v.push_back(c);
+  c = make(2.8, CommandKind::kEmit);
+  c.on = true;
+  c.point = {-0.0f, 1e4f};
+  c.direction = {std::numeric_limits<float>::denorm_min(), 0.0f, 0.0f};
+  c.value = 100.0f;
+  c.width = std::numeric_limits<float>::denorm_min();
+  v.push_back(c);
+  c = make(2.9, CommandKind::kEmit);
+  v.push_back(c);
   c = make(3600.0, CommandKind::kSetParam);
   c.name = "_a0";
   c.value = std::numeric_limits<float>::max();
@@ -262,7 +284,7 @@ TEST(CommandStream, RoundTripOfEveryKindIsBitExact) {
     EXPECT_TRUE(same_bits(r.value(), c)) << line;
     EXPECT_EQ(to_json_line(r.value()), line);  // writing is a fixed point
   }
-  EXPECT_EQ(kinds.size(), 21u);  // every CommandKind
+  EXPECT_EQ(kinds.size(), 22u);  // every CommandKind
 }
 
 TEST(CommandStream, RoundTripOfRandomBitsIsExact) {
@@ -796,7 +818,7 @@ TEST(CommandStream, MalformedLinesNameTheLineAndField) {
   const std::string kinds =
       "stroke_begin, stroke_extend, stroke_end, attract, flow, select, scale, "
       "viscosity_begin, viscosity, touch, reset, set, brush_begin, brush_extend, brush_end, "
-      "hand, blow, erase, freeze, pause, preset";
+      "hand, blow, erase, freeze, pause, preset, emit";
   const std::string pos_expected = "(expected [x, y, z] in metres, each -10000..10000)";
   const std::string dir_expected =
       "(expected a direction [x, y, z], not all zero, each -10000..10000)";

@@ -56,6 +56,7 @@ constexpr const char* kFull = R"({
     "fps": 30,
     "splat_scale": 2
   },
+  "max_particles": 50000,
   "duration": 4.5
 }
 )";
@@ -139,6 +140,7 @@ void expect_same(const SceneFile& a, const SceneFile& b) {
   EXPECT_EQ(a.view.fps, b.view.fps);
   EXPECT_EQ(a.view.splat_scale, b.view.splat_scale);
   EXPECT_EQ(a.duration, b.duration);
+  EXPECT_EQ(x.max_particles, y.max_particles);
   EXPECT_EQ(a.path, b.path);
 }
 
@@ -188,6 +190,7 @@ TEST(SceneJson, GoodFileParsesEveryField) {
   EXPECT_EQ(f.view.fps, 30.0f);
   EXPECT_EQ(f.view.splat_scale, 2.0f);
   EXPECT_EQ(f.duration, 4.5f);
+  EXPECT_EQ(s.max_particles, 50000u);
 }
 
 TEST(SceneJson, OptionalKeysTakeTheirDefaults) {
@@ -204,6 +207,8 @@ TEST(SceneJson, OptionalKeysTakeTheirDefaults) {
   EXPECT_TRUE(f.scene.obstacles.empty());
   EXPECT_FALSE(f.scene.stripes.enabled);
   EXPECT_EQ(f.duration, 3.0f);
+  EXPECT_EQ(f.scene.max_particles, 0u) << "0: the engine's default cap for emitters";
+  EXPECT_EQ(to_json(f).find("max_particles"), std::string::npos) << "written only when set";
   // The default view frames the 2 m x 1 m container with 5% margin on each side at 1280x720:
   // the width binds (2 > 1 * 16/9), so 2.2 m across, centred on the container.
   EXPECT_EQ(f.view.pixels_w, 1280);
@@ -480,6 +485,10 @@ TEST(SceneJson, OutOfRangeValuesPointAtTheValue) {
       {"[640, 480]", "[640.5, 480]", "640.5", "view.size[0]: must be a whole number, got 640.5"},
       {"\"width\": 2.4", "\"width\": 0", "0,\n", "view.width: must be in (0, 1000000] m, got 0"},
       {"\"duration\": 4.5", "\"duration\": 0", "0\n", "duration: must be in (0, 3600] s, got 0"},
+      {"\"max_particles\": 50000", "\"max_particles\": 0", "0,\n  \"duration",
+       "max_particles: must be in [1, 10000000], got 0"},
+      {"\"max_particles\": 50000", "\"max_particles\": 2.5", "2.5,\n  \"duration",
+       "max_particles: must be a whole number, got 2.5"},
       {"\"duration\": 4.5", "\"duration\": 1e999", "1e999",
        "duration: number 1e999 is too large (expected a number in (0, 3600] s)"},
       {"\"width\": 0.04", "\"width\": -0.04", "-0.04",

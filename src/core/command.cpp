@@ -25,6 +25,7 @@ std::string_view to_string(CommandKind kind) {
     case CommandKind::kFreeze: return "freeze";
     case CommandKind::kPause: return "pause";
     case CommandKind::kPreset: return "preset";
+    case CommandKind::kEmit: return "emit";
   }
   return "?";
 }

@@ -45,6 +45,13 @@ enum class CommandKind : std::uint8_t {
   kFreeze,       ///< `on`: every existing particle freezes (§4.6); off: all thaw
   kPause,        ///< `on`: diffusion and interaction pause; drawing and erasing still work (§4.6)
   kPreset,       ///< load the preset `name` (presets/<name>.json): brush, fluid and tool settings
+
+  // The 2D liquid again (kept last so that the values above stay as they were).
+  /// `on`: an emitter (a nozzle) pours liquid: its centre is `point` [m], it points along
+  /// `direction` (x, y; z = 0; any length > 0), the liquid leaves it at `value` [m/s] > 0
+  /// across `width` [m] in the colour `rgba` (0: the scene's fluid colour); repeated to move
+  /// or change it. Off: it stops (docs/command-stream.md, "emit").
+  kEmit,
 };
 
 /// What a stroke draws or a selection picks.
@@ -61,13 +68,17 @@ struct Command {
   CommandTarget target = CommandTarget::kNone;
   bool on = false;
   float value = 0.0f;
-  Vec2 point{};
+  Vec2 point{};                ///< kStroke*: a trajectory point; kEmit: the nozzle centre [m]
   std::vector<Vec2> points{};  ///< kTouch: the hand outline polygon (≥ 3 vertices when on)
   std::string name{};        ///< kSetParam: the parameter's name; kPreset: the preset's name
   Vec3 position{};           ///< 3D kinds: brush tip, hand, eraser centre or cone apex [m]
-  Vec3 direction{};          ///< kBrush*: pointing direction; kBlow: cone axis (any length > 0)
+  /// kBrush*: pointing direction; kBlow: cone axis; kEmit: nozzle direction (x, y; z = 0).
+  /// Any length > 0.
+  Vec3 direction{};
   Vec2 joystick{};           ///< kBrush*: modulation sources joystick X, Y in [−1, 1] (§4.4)
   float pressure = 0.0f;     ///< kBrush*: pen pressure in [0, 1] (§4.4)
+  float width = 0.0f;        ///< kEmit: nozzle width [m], > 0 while on
+  std::uint32_t rgba = 0;    ///< kEmit: poured colour (packed Rgba8, alpha > 0); 0: the scene's
 
   bool operator==(const Command&) const = default;
 };

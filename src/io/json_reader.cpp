@@ -965,26 +965,32 @@ int hex_digit(char c) {
 
 }  // namespace
 
+bool hex_color(std::string_view s, Rgba8& out) {
+  bool ok = (s.size() == 7 || s.size() == 9) && s[0] == '#';
+  std::array<int, 4> ch{0, 0, 0, 255};
+  for (std::size_t k = 0; ok && 1 + 2 * k < s.size(); ++k) {
+    const int hi = hex_digit(s[1 + 2 * k]);
+    const int lo = hex_digit(s[2 + 2 * k]);
+    ok = hi >= 0 && lo >= 0;
+    if (ok) {
+      ch[k] = hi * 16 + lo;
+    }
+  }
+  if (ok) {
+    out = Rgba8{std::uint8_t(ch[0]), std::uint8_t(ch[1]), std::uint8_t(ch[2]), std::uint8_t(ch[3])};
+  }
+  return ok;
+}
+
 Rgba8 color(const Node& n, const std::string& field) {
   if (n.kind == Kind::kString) {
-    const std::string& s = n.str;
-    bool ok = (s.size() == 7 || s.size() == 9) && s[0] == '#';
-    std::array<int, 4> ch{0, 0, 0, 255};
-    for (std::size_t k = 0; ok && 1 + 2 * k < s.size(); ++k) {
-      const int hi = hex_digit(s[1 + 2 * k]);
-      const int lo = hex_digit(s[2 + 2 * k]);
-      ok = hi >= 0 && lo >= 0;
-      if (ok) {
-        ch[k] = hi * 16 + lo;
-      }
-    }
-    if (!ok) {
+    Rgba8 c;
+    if (!hex_color(n.str, c)) {
       fail(n.pos, field,
-           "invalid colour \"" + printable(s, 40) +
+           "invalid colour \"" + printable(n.str, 40) +
                "\" (expected \"#rrggbb\" or \"#rrggbbaa\" in hex)");
     }
-    return Rgba8{std::uint8_t(ch[0]), std::uint8_t(ch[1]), std::uint8_t(ch[2]),
-                 std::uint8_t(ch[3])};
+    return c;
   }
   if (n.kind == Kind::kArray) {
     if (n.items.size() != 3 && n.items.size() != 4) {

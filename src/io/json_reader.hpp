@@ -187,6 +187,10 @@ inline constexpr const char* kColorExpected =
 /// "#rrggbb", "#rrggbbaa" (hex, any case) or [r, g, b] / [r, g, b, a] in 0..255.
 core::Rgba8 color(const Node& n, const std::string& field);
 
+/// Reads "#rrggbb" or "#rrggbbaa" (hex, any case; alpha 255 when left out) into `out`; false
+/// (and `out` unchanged) when `s` is neither. Shared with the command-stream reader.
+bool hex_color(std::string_view s, core::Rgba8& out);
+
 // ------------------------------------------------------------------------------------------
 // Whole documents and files.
 

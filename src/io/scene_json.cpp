@@ -95,7 +95,7 @@ constexpr double kMaxParticlesPerAxis = 20000.0;  // container size / spacing
 SceneFile read_scene(const Node& root) {
   const Obj top(root, "",
                 {"name", "container", "spacing", "physics", "fluid", "obstacles", "stripes", "view",
-                 "duration", "settle"},
+                 "duration", "settle", "max_particles"},
                 "an object with the scene: {\"container\": ..., \"spacing\": ..., \"fluid\": "
                 "[...], ...}");
   SceneFile file;
@@ -309,6 +309,10 @@ SceneFile read_scene(const Node& root) {
   if (const Node* n = top.get("duration")) {
     file.duration = number_in(*n, "duration", 0.0, 3600.0, Lo::kOpen, " s");
   }
+  if (const Node* n = top.get("max_particles")) {
+    sc.max_particles =
+        std::uint32_t(json::integer_in(*n, "max_particles", 1, int(sph2d::kMaxParticlesLimit)));
+  }
   return file;
 }
 
@@ -423,6 +427,9 @@ std::string to_json(const SceneFile& file) {
   s += ",\n    \"splat_scale\": " + num(v.splat_scale);
   s += "\n  },\n  \"duration\": " + num(file.duration);
   s += ",\n  \"settle\": " + num(sc.settle);
+  if (sc.max_particles != 0) {
+    s += ",\n  \"max_particles\": " + std::to_string(sc.max_particles);
+  }
   s += "\n}\n";
   return s;
 }

@@ -19,6 +19,7 @@
 #include <utility>
 
 #include "io/atomic_file.hpp"
+#include "io/json_reader.hpp"
 #include "io/nlohmann_text.hpp"
 
 // Each line is parsed by nlohmann::json (3.11: iterative parser, iterative destructor) and the
@@ -231,10 +232,12 @@ enum Field : unsigned {
   kFDir = 1u << 8,        ///< "dir": Command::direction
   kFJoy = 1u << 9,        ///< "joy": Command::joystick (optional, default [0, 0])
   kFPressure = 1u << 10,  ///< "pressure": Command::pressure (optional, default 0)
+  kFWidth = 1u << 11,     ///< "width": Command::width
+  kFColor = 1u << 12,     ///< "color": Command::rgba (optional, default 0: the scene's colour)
 };
 
 /// Every field in the order it is written and checked.
-constexpr std::array<std::pair<Field, std::string_view>, 11> kFieldNames = {{
+constexpr std::array<std::pair<Field, std::string_view>, 13> kFieldNames = {{
     {kFTarget, "target"},
     {kFName, "name"},
     {kFX, "x"},
@@ -246,17 +249,15 @@ constexpr std::array<std::pair<Field, std::string_view>, 11> kFieldNames = {{
     {kFDir, "dir"},
     {kFJoy, "joy"},
     {kFPressure, "pressure"},
+    {kFWidth, "width"},
+    {kFColor, "color"},
 }};
 
 /// The fields that may be left out (they then read as their default, and are written only
 /// when they differ from it in bits).
-constexpr unsigned kOptionalFields = kFJoy | kFPressure;
+constexpr unsigned kOptionalFields = kFJoy | kFPressure | kFColor;
 
-/// The fields that exist only while "on" is true, for a kind that has "on" (touch: outline;
-/// hand, erase: pos). When "on" is false they must be absent and normalize away.
-constexpr unsigned kOnlyWhenOn = kFOutline | kFPos;
-
-constexpr std::array<CommandKind, 21> kAllKinds = {
+constexpr std::array<CommandKind, 22> kAllKinds = {
     CommandKind::kStrokeBegin, CommandKind::kStrokeExtend,   CommandKind::kStrokeEnd,
     CommandKind::kAttract,     CommandKind::kFlow,           CommandKind::kSelect,
     CommandKind::kScale,       CommandKind::kViscosityBegin, CommandKind::kViscosity,
@@ -264,6 +265,7 @@ constexpr std::array<CommandKind, 21> kAllKinds = {
     CommandKind::kBrushBegin,  CommandKind::kBrushExtend,    CommandKind::kBrushEnd,
     CommandKind::kHand,        CommandKind::kBlow,           CommandKind::kErase,
     CommandKind::kFreeze,      CommandKind::kPause,          CommandKind::kPreset,
+    CommandKind::kEmit,
 };
 
 bool known_kind(CommandKind kind) {
@@ -315,16 +317,22 @@ unsigned fields_of(CommandKind kind) {
       return kFOn;
     case CommandKind::kPreset:
       return kFName;
+    case CommandKind::kEmit:
+      return kFX | kFY | kFOn | kFValue | kFDir | kFWidth | kFColor;
   }
   return 0;
 }
 
-/// The fields of the kind that `c` carries: fields_of() less those that exist only while
-/// "on" is true when it is false.
+/// The fields of the kind that `c` carries. A kind with "on" has its other fields (touch:
+/// outline; hand, erase: pos; emit: x, y, value, dir, width, color) only while "on" is true:
+/// when it is false they must be absent and normalize away.
 unsigned live_fields(const Command& c) {
   const unsigned f = fields_of(c.kind);
-  return (f & kFOn) && !c.on ? f & ~kOnlyWhenOn : f;
+  return (f & kFOn) && !c.on ? kFOn : f;
 }
+
+/// How many components "dir" has: [x, y] for the 2D emitter, [x, y, z] for the 3D kinds.
+std::size_t dir_size(CommandKind kind) { return kind == CommandKind::kEmit ? 2 : 3; }
 
 std::string kind_list() {
   std::string s;
@@ -375,6 +383,8 @@ std::string value_expectation(CommandKind kind) {
       return "normalized finger distance, 0..1";
     case CommandKind::kBlow:
       return "blow level 0..100, 0 stops";
+    case CommandKind::kEmit:
+      return "speed in m/s along dir, (0, 100]";
     default:
       return "a finite number";
   }
@@ -401,13 +411,31 @@ std::string field_expectation(Field f, CommandKind kind) {
     case kFPos:
       return "[x, y, z] in metres, each -10000..10000";
     case kFDir:
-      return "a direction [x, y, z], not all zero, each -10000..10000";
+      return kind == CommandKind::kEmit ? "a direction [x, y], not both zero, each -10000..10000"
+                                        : "a direction [x, y, z], not all zero, each -10000..10000";
     case kFJoy:
       return "[jx, jy], each -1..1";
     case kFPressure:
       return "pen pressure, 0..1";
+    case kFWidth:
+      return "nozzle width in metres, (0, 1000]";
+    case kFColor:
+      return "\"#rrggbb\" or \"#rrggbbaa\" in hex, alpha > 0";
   }
   return "?";
+}
+
+/// Why `v` (finite) is not in (0, hi] (`range` spells it) also once rounded to a float, or "".
+template <class T>
+std::string positive_problem(CommandKind kind, T v, float hi, std::string_view range) {
+  const std::string n = number_text(v) + " is out of range " + std::string(range) + for_kind(kind);
+  if (!(v > 0.0 && v <= hi)) {
+    return n;
+  }
+  if (!(static_cast<float>(v) > 0.0f)) {
+    return n + " (it rounds to 0 as a float)";
+  }
+  return "";
 }
 
 /// Why `v` is not a valid "value" for `kind`, or "" when it is. T: double as read, or float
@@ -426,13 +454,9 @@ std::string value_problem(CommandKind kind, T v) {
     case CommandKind::kBlow:
       return v >= 0.0 && v <= kMaxBlowLevel ? "" : n + " is out of range 0..100" + for_kind(kind);
     case CommandKind::kViscosityBegin:
-      if (!(v > 0.0 && v <= kMaxViscosity)) {
-        return n + " is out of range (0, 1]" + for_kind(kind);
-      }
-      if (!(static_cast<float>(v) > 0.0f)) {
-        return n + " is out of range (0, 1]" + for_kind(kind) + " (it rounds to 0 as a float)";
-      }
-      return "";
+      return positive_problem(kind, v, kMaxViscosity, "(0, 1]");
+    case CommandKind::kEmit:
+      return positive_problem(kind, v, kMaxEmitSpeed, "(0, 100]");
     default:
       // Below (2 - 2^-24) * 2^127 a double rounds to a finite float (at most FLT_MAX).
       return std::fabs(v) < 0x1.ffffffp+127
@@ -477,19 +501,44 @@ std::string pressure_problem(CommandKind kind, T v) {
   return "";
 }
 
-/// Why a direction whose components are each finite and in range is not one, or "": all
-/// zero, as given (T as for value_problem()) or once rounded to floats (1e-50 is 0 there).
+/// Why a direction ([x, y] or [x, y, z]) whose components are each finite and in range is not
+/// one, or "": all zero, as given (T as for value_problem()) or once rounded to floats (1e-50
+/// is 0 there).
 template <class T>
-std::string direction_problem(const std::array<T, 3>& d) {
-  const std::string text =
-      "[" + number_text(d[0]) + ", " + number_text(d[1]) + ", " + number_text(d[2]) + "]";
-  const std::string expected = " (expected a direction [x, y, z], not all zero)";
-  if (d[0] == T(0) && d[1] == T(0) && d[2] == T(0)) {
+std::string direction_problem(std::span<const T> d) {
+  std::string text = "[";
+  bool zero = true, zero_as_float = true;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    text += (i == 0 ? "" : ", ") + number_text(d[i]);
+    zero = zero && d[i] == T(0);
+    zero_as_float = zero_as_float && static_cast<float>(d[i]) == 0.0f;
+  }
+  text += "]";
+  const std::string expected = d.size() == 2 ? " (expected a direction [x, y], not both zero)"
+                                             : " (expected a direction [x, y, z], not all zero)";
+  if (zero) {
     return text + " is the zero vector" + expected;
   }
-  if (static_cast<float>(d[0]) == 0.0f && static_cast<float>(d[1]) == 0.0f &&
-      static_cast<float>(d[2]) == 0.0f) {
+  if (zero_as_float) {
     return text + " is the zero vector once rounded to floats" + expected;
+  }
+  return "";
+}
+
+/// Why `v` is not a valid nozzle width [m] (T as for value_problem()), or "".
+template <class T>
+std::string width_problem(CommandKind kind, T v) {
+  if (!std::isfinite(v)) {
+    return number_text(v) + " is not a finite number";
+  }
+  return positive_problem(kind, v, kMaxEmitWidth, "(0, 1000]");
+}
+
+/// Why a colour given as a Command's packed rgba is not one, or "": alpha 0 would be
+/// invisible (and 0 itself is the default, "the scene's colour").
+std::string color_problem(std::uint32_t rgba) {
+  if (rgba != 0 && (rgba >> 24) == 0) {
+    return "alpha 0 is invisible (expected " + field_expectation(kFColor, CommandKind::kEmit) + ")";
   }
   return "";
 }
@@ -555,56 +604,8 @@ std::string vertex_field(std::size_t i, int axis) {
 // ------------------------------------------------------------------------------------------
 // Checks of an in-memory Command (validate_command, save, record): "<field>: <what>".
 
-std::string command_problem(const Command& c) {
-  if (!known_kind(c.kind)) {
-    return "cmd: unknown kind " + std::to_string(unsigned(c.kind)) + " (expected one of " +
-           kind_list() + ")";
-  }
-  if (std::string p = time_problem(c.t); !p.empty()) {
-    return "t: " + p;
-  }
-  const unsigned f = fields_of(c.kind);
-  if (f & kFTarget) {
-    const auto allowed = targets_of(c.kind);
-    if (c.target != allowed[0] && c.target != allowed[1]) {
-      return "target: " + in_quotes(core::to_string(c.target)) + " is not allowed" +
-             for_kind(c.kind) + " (expected " + target_expectation(c.kind) + ")";
-    }
-  }
-  if (f & kFName) {
-    if (std::string p = name_problem(c.kind, c.name); !p.empty()) {
-      return "name: " + p;
-    }
-  }
-  if (f & kFX) {
-    if (std::string p = coordinate_problem(c.kind, c.point.x); !p.empty()) {
-      return "x: " + p;
-    }
-  }
-  if (f & kFY) {
-    if (std::string p = coordinate_problem(c.kind, c.point.y); !p.empty()) {
-      return "y: " + p;
-    }
-  }
-  if (f & kFValue) {
-    if (std::string p = value_problem(c.kind, c.value); !p.empty()) {
-      return "value: " + p;
-    }
-  }
-  if ((f & kFOutline) && c.on) {
-    if (std::string p = outline_size_problem(c.points.size()); !p.empty()) {
-      return "outline: " + p;
-    }
-    for (std::size_t i = 0; i < c.points.size(); ++i) {
-      for (int axis = 0; axis < 2; ++axis) {
-        const float v = axis == 0 ? c.points[i].x : c.points[i].y;
-        if (std::string p = coordinate_problem(c.kind, v); !p.empty()) {
-          return vertex_field(i, axis) + ": " + p;
-        }
-      }
-    }
-  }
-  const unsigned live = live_fields(c);
+/// The problems of the vector fields of a Command: pos, dir, joy (in-memory checks).
+std::string vector_problem(const Command& c, unsigned live) {
   if (live & kFPos) {
     const std::array<float, 3> p = {c.position.x, c.position.y, c.position.z};
     for (std::size_t i = 0; i < 3; ++i) {
@@ -614,8 +615,9 @@ std::string command_problem(const Command& c) {
     }
   }
   if (live & kFDir) {
-    const std::array<float, 3> d = {c.direction.x, c.direction.y, c.direction.z};
-    for (std::size_t i = 0; i < 3; ++i) {
+    const std::array<float, 3> d3 = {c.direction.x, c.direction.y, c.direction.z};
+    const std::span<const float> d(d3.data(), dir_size(c.kind));
+    for (std::size_t i = 0; i < d.size(); ++i) {
       if (std::string why = coordinate_problem(c.kind, d[i]); !why.empty()) {
         return element_field("dir", i) + ": " + why;
       }
@@ -632,12 +634,70 @@ std::string command_problem(const Command& c) {
       }
     }
   }
-  if (live & kFPressure) {
-    if (std::string why = pressure_problem(c.kind, c.pressure); !why.empty()) {
-      return "pressure: " + why;
+  return "";
+}
+
+/// The first problem of the scalar fields of a Command among `live` (x, y, value, pressure,
+/// width, color), in the order of kFieldNames: "<field>: <what>", or "".
+std::string scalar_problem(const Command& c, unsigned live) {
+  const auto problem = [&c](Field f) -> std::string {
+    if (f == kFX) return coordinate_problem(c.kind, c.point.x);
+    if (f == kFY) return coordinate_problem(c.kind, c.point.y);
+    if (f == kFValue) return value_problem(c.kind, c.value);
+    if (f == kFPressure) return pressure_problem(c.kind, c.pressure);
+    if (f == kFWidth) return width_problem(c.kind, c.width);
+    if (f == kFColor) return color_problem(c.rgba);
+    return "";
+  };
+  for (const auto& [f, name] : kFieldNames) {
+    if (std::string why = (live & f) ? problem(f) : ""; !why.empty()) {
+      return std::string(name) + ": " + why;
     }
   }
   return "";
+}
+
+std::string command_problem(const Command& c) {
+  if (!known_kind(c.kind)) {
+    return "cmd: unknown kind " + std::to_string(unsigned(c.kind)) + " (expected one of " +
+           kind_list() + ")";
+  }
+  if (std::string p = time_problem(c.t); !p.empty()) {
+    return "t: " + p;
+  }
+  const unsigned live = live_fields(c);
+  if (live & kFTarget) {
+    const auto allowed = targets_of(c.kind);
+    if (c.target != allowed[0] && c.target != allowed[1]) {
+      return "target: " + in_quotes(core::to_string(c.target)) + " is not allowed" +
+             for_kind(c.kind) + " (expected " + target_expectation(c.kind) + ")";
+    }
+  }
+  if (live & kFName) {
+    if (std::string p = name_problem(c.kind, c.name); !p.empty()) {
+      return "name: " + p;
+    }
+  }
+  if (std::string p = scalar_problem(c, live & (kFX | kFY | kFValue)); !p.empty()) {
+    return p;
+  }
+  if (live & kFOutline) {
+    if (std::string p = outline_size_problem(c.points.size()); !p.empty()) {
+      return "outline: " + p;
+    }
+    for (std::size_t i = 0; i < c.points.size(); ++i) {
+      for (int axis = 0; axis < 2; ++axis) {
+        const float v = axis == 0 ? c.points[i].x : c.points[i].y;
+        if (std::string p = coordinate_problem(c.kind, v); !p.empty()) {
+          return vertex_field(i, axis) + ": " + p;
+        }
+      }
+    }
+  }
+  if (std::string p = vector_problem(c, live); !p.empty()) {
+    return p;
+  }
+  return scalar_problem(c, live & (kFPressure | kFWidth | kFColor));
 }
 
 /// Why a time is out of order ("t: " is left to the caller).
@@ -819,8 +879,9 @@ class LineParser {
   const json& required(const json& obj, Field f, std::string_view name, CommandKind kind) const {
     const auto it = obj.find(name);
     if (it == obj.end()) {
-      fail(name, "missing required key" + for_kind(kind) + " (expected " +
-                     field_expectation(f, kind) + ")");
+      const bool when_on = f != kFOn && (fields_of(kind) & kFOn);
+      fail(name, "missing required key" + for_kind(kind) + (when_on ? " when \"on\" is true" : "") +
+                     " (expected " + field_expectation(f, kind) + ")");
     }
     return *it;
   }
@@ -833,7 +894,7 @@ class LineParser {
 
   double number(const json& j, std::string_view name, Field f, CommandKind kind) const {
     if (!j.is_number()) {
-      if (f == kFX || f == kFY || f == kFOutline || f == kFPos || f == kFDir) {
+      if (f == kFX || f == kFY || f == kFOutline || f == kFPos || f == kFDir || f == kFWidth) {
         wrong_type(name, j, "a number in metres");
       }
       wrong_type(name, j, f == kFJoy ? "a number, -1..1" : field_expectation(f, kind));
@@ -852,7 +913,48 @@ class LineParser {
   Command command_of(const json& obj) const {
     Command c;
     c.kind = kind_of(obj);
+    check_keys(obj, c.kind);
+    c.t = read_time(obj);
     const unsigned fields = fields_of(c.kind);
+    if (fields & kFOn) {
+      const json& j = required(obj, kFOn, "on", c.kind);
+      if (!j.is_boolean()) {
+        wrong_type("on", j, "true or false");
+      }
+      c.on = j.get<bool>();
+    }
+    const unsigned live = live_fields(c);
+    check_absent(obj, c.kind, fields & ~live);
+    read_words(obj, c, live);
+    if (live & kFX) {
+      c.point.x = coordinate(required(obj, kFX, "x", c.kind), "x", c.kind);
+    }
+    if (live & kFY) {
+      c.point.y = coordinate(required(obj, kFY, "y", c.kind), "y", c.kind);
+    }
+    if (live & kFValue) {
+      const double v = number(required(obj, kFValue, "value", c.kind), "value", kFValue, c.kind);
+      if (std::string p = value_problem(c.kind, v); !p.empty()) {
+        fail("value", p);
+      }
+      c.value = static_cast<float>(v);
+    }
+    if (fields & kFOutline) {
+      read_outline(obj, c);
+    }
+    if (live & kFPos) {
+      read_position(obj, c);
+    }
+    if (live & kFDir) {
+      read_direction(obj, c);
+    }
+    read_tail(obj, c, live);
+    return c;
+  }
+
+  /// Every key must be one of the kind's fields (or t, cmd).
+  void check_keys(const json& obj, CommandKind kind) const {
+    const unsigned fields = fields_of(kind);
     for (const auto& [key, value] : obj.items()) {
       if (key == "t" || key == "cmd") {
         continue;
@@ -863,10 +965,12 @@ class LineParser {
       }
       if (!known) {
         fail(key_text(key),
-             "unknown key" + for_kind(c.kind) + " (expected " + expected_keys(c.kind) + ")");
+             "unknown key" + for_kind(kind) + " (expected " + expected_keys(kind) + ")");
       }
     }
+  }
 
+  double read_time(const json& obj) const {
     const auto t_it = obj.find("t");
     if (t_it == obj.end()) {
       fail("t", "missing required key (expected simulated time in seconds >= 0)");
@@ -874,12 +978,26 @@ class LineParser {
     if (!t_it->is_number()) {
       wrong_type("t", *t_it, "simulated time in seconds >= 0");
     }
-    c.t = t_it->get<double>();
-    if (std::string p = time_problem(c.t); !p.empty()) {
+    const double t = t_it->get<double>();
+    if (std::string p = time_problem(t); !p.empty()) {
       fail("t", p);
     }
+    return t;
+  }
 
-    if (fields & kFTarget) {
+  /// The fields `absent` (those of a kind with "on" while it is false) must not be given;
+  /// touch's outline may also be [] (read_outline checks it).
+  void check_absent(const json& obj, CommandKind kind, unsigned absent) const {
+    for (const auto& [f, name] : kFieldNames) {
+      if ((absent & f) && f != kFOutline && obj.contains(name)) {
+        fail(name, "must be absent" + for_kind(kind) + " when \"on\" is false");
+      }
+    }
+  }
+
+  /// "target" and "name".
+  void read_words(const json& obj, Command& c, unsigned live) const {
+    if (live & kFTarget) {
       const json& j = required(obj, kFTarget, "target", c.kind);
       if (!j.is_string()) {
         wrong_type("target", j, target_expectation(c.kind));
@@ -895,7 +1013,7 @@ class LineParser {
                            target_expectation(c.kind) + ")");
       }
     }
-    if (fields & kFName) {
+    if (live & kFName) {
       const json& j = required(obj, kFName, "name", c.kind);
       if (!j.is_string()) {
         wrong_type("name", j, field_expectation(kFName, c.kind));
@@ -905,45 +1023,33 @@ class LineParser {
         fail("name", p);
       }
     }
-    if (fields & kFX) {
-      c.point.x = coordinate(required(obj, kFX, "x", c.kind), "x", c.kind);
+  }
+
+  /// "dir": [x, y, z], or [x, y] for emit (z = 0).
+  void read_direction(const json& obj, Command& c) const {
+    const json& j = required(obj, kFDir, "dir", c.kind);
+    std::array<double, 3> d{};
+    if (dir_size(c.kind) == 2) {
+      const auto d2 = numbers<2>(j, "dir", kFDir, c.kind);
+      d = {d2[0], d2[1], 0.0};
+    } else {
+      d = numbers<3>(j, "dir", kFDir, c.kind);
     }
-    if (fields & kFY) {
-      c.point.y = coordinate(required(obj, kFY, "y", c.kind), "y", c.kind);
-    }
-    if (fields & kFOn) {
-      const json& j = required(obj, kFOn, "on", c.kind);
-      if (!j.is_boolean()) {
-        wrong_type("on", j, "true or false");
+    const std::span<const double> given(d.data(), dir_size(c.kind));
+    for (std::size_t i = 0; i < given.size(); ++i) {
+      if (std::string p = coordinate_problem(c.kind, given[i]); !p.empty()) {
+        fail(element_field("dir", i), p);
       }
-      c.on = j.get<bool>();
     }
-    if (fields & kFValue) {
-      const double v = number(required(obj, kFValue, "value", c.kind), "value", kFValue, c.kind);
-      if (std::string p = value_problem(c.kind, v); !p.empty()) {
-        fail("value", p);
-      }
-      c.value = static_cast<float>(v);
+    if (std::string p = direction_problem(given); !p.empty()) {
+      fail("dir", p);
     }
-    if (fields & kFOutline) {
-      read_outline(obj, c);
-    }
-    if (fields & kFPos) {
-      read_position(obj, c);
-    }
-    if (fields & kFDir) {
-      const auto d = numbers<3>(required(obj, kFDir, "dir", c.kind), "dir", kFDir, c.kind);
-      for (std::size_t i = 0; i < 3; ++i) {
-        if (std::string p = coordinate_problem(c.kind, d[i]); !p.empty()) {
-          fail(element_field("dir", i), p);
-        }
-      }
-      if (std::string p = direction_problem(d); !p.empty()) {
-        fail("dir", p);
-      }
-      c.direction = {static_cast<float>(d[0]), static_cast<float>(d[1]), static_cast<float>(d[2])};
-    }
-    if (const auto it = obj.find("joy"); (fields & kFJoy) && it != obj.end()) {
+    c.direction = {static_cast<float>(d[0]), static_cast<float>(d[1]), static_cast<float>(d[2])};
+  }
+
+  /// The fields after "dir": the optional "joy", "pressure" and "color", and "width".
+  void read_tail(const json& obj, Command& c, unsigned live) const {
+    if (const auto it = obj.find("joy"); (live & kFJoy) && it != obj.end()) {
       const auto j = numbers<2>(*it, "joy", kFJoy, c.kind);
       for (std::size_t i = 0; i < 2; ++i) {
         if (std::string p = joystick_problem(c.kind, j[i]); !p.empty()) {
@@ -952,14 +1058,36 @@ class LineParser {
       }
       c.joystick = {static_cast<float>(j[0]), static_cast<float>(j[1])};
     }
-    if (const auto it = obj.find("pressure"); (fields & kFPressure) && it != obj.end()) {
+    if (const auto it = obj.find("pressure"); (live & kFPressure) && it != obj.end()) {
       const double v = number(*it, "pressure", kFPressure, c.kind);
       if (std::string p = pressure_problem(c.kind, v); !p.empty()) {
         fail("pressure", p);
       }
       c.pressure = static_cast<float>(v);
     }
-    return c;
+    if (live & kFWidth) {
+      const double v = number(required(obj, kFWidth, "width", c.kind), "width", kFWidth, c.kind);
+      if (std::string p = width_problem(c.kind, v); !p.empty()) {
+        fail("width", p);
+      }
+      c.width = static_cast<float>(v);
+    }
+    if (const auto it = obj.find("color"); (live & kFColor) && it != obj.end()) {
+      const std::string expected = field_expectation(kFColor, c.kind);
+      if (!it->is_string()) {
+        wrong_type("color", *it, expected);
+      }
+      const std::string& text = it->get_ref<const std::string&>();
+      core::Rgba8 rgba;
+      if (!io::json::hex_color(text, rgba)) {
+        fail("color", "invalid colour " + in_quotes(text) + " (expected " + expected + ")");
+      }
+      if (rgba.a == 0) {
+        fail("color",
+             in_quotes(text) + " has alpha 0, which is invisible (expected " + expected + ")");
+      }
+      c.rgba = rgba.packed();
+    }
   }
 
   /// The N numbers of an array field ("pos", "dir": 3, "joy": 2) as read, not yet checked
@@ -981,22 +1109,10 @@ class LineParser {
     return v;
   }
 
-  /// "pos": required, except for a kind with "on" (hand, erase) while it is false, when it
-  /// must be absent (like touch's outline).
+  /// "pos": required (for a kind with "on", hand and erase, while it is true; check_absent()
+  /// refuses it while it is false, as touch's outline).
   void read_position(const json& obj, Command& c) const {
-    const auto it = obj.find("pos");
-    if ((fields_of(c.kind) & kFOn) && !c.on) {
-      if (it != obj.end()) {
-        fail("pos", "must be absent" + for_kind(c.kind) + " when \"on\" is false");
-      }
-      return;
-    }
-    if (it == obj.end()) {
-      fail("pos", "missing required key" + for_kind(c.kind) +
-                      ((fields_of(c.kind) & kFOn) ? " when \"on\" is true" : "") + " (expected " +
-                      field_expectation(kFPos, c.kind) + ")");
-    }
-    const auto p = numbers<3>(*it, "pos", kFPos, c.kind);
+    const auto p = numbers<3>(required(obj, kFPos, "pos", c.kind), "pos", kFPos, c.kind);
     for (std::size_t i = 0; i < 3; ++i) {
       if (std::string why = coordinate_problem(c.kind, p[i]); !why.empty()) {
         fail(element_field("pos", i), why);
@@ -1246,26 +1362,25 @@ Command normalized(const Command& command) {
   Command n;
   n.t = command.t;
   n.kind = command.kind;
-  const unsigned f = fields_of(command.kind);
-  if (f & kFTarget) {
+  const unsigned live = live_fields(command);
+  if (live & kFTarget) {
     n.target = command.target;
   }
-  if (f & kFName) {
+  if (live & kFName) {
     n.name = command.name;
   }
-  if (f & kFX) {
+  if (live & kFX) {
     n.point.x = command.point.x;
   }
-  if (f & kFY) {
+  if (live & kFY) {
     n.point.y = command.point.y;
   }
-  if (f & kFOn) {
+  if (live & kFOn) {
     n.on = command.on;
   }
-  if (f & kFValue) {
+  if (live & kFValue) {
     n.value = command.value;
   }
-  const unsigned live = live_fields(command);
   if (live & kFOutline) {
     n.points = command.points;
   }
@@ -1274,6 +1389,9 @@ Command normalized(const Command& command) {
   }
   if (live & kFDir) {
     n.direction = command.direction;
+    if (dir_size(command.kind) == 2) {
+      n.direction.z = 0.0f;
+    }
   }
   if (live & kFJoy) {
     n.joystick = command.joystick;
@@ -1281,34 +1399,39 @@ Command normalized(const Command& command) {
   if (live & kFPressure) {
     n.pressure = command.pressure;
   }
+  if (live & kFWidth) {
+    n.width = command.width;
+  }
+  if (live & kFColor) {
+    n.rgba = command.rgba;
+  }
   return n;
 }
 
 std::string to_json_line(const Command& c) {
   std::string s = "{\"t\": " + json_number(c.t) + ", \"cmd\": ";
   put_string(s, core::to_string(c.kind));
-  const unsigned f = fields_of(c.kind);
-  if (f & kFTarget) {
+  const unsigned live = live_fields(c);
+  if (live & kFTarget) {
     s += ", \"target\": ";
     put_string(s, core::to_string(c.target));
   }
-  if (f & kFName) {
+  if (live & kFName) {
     s += ", \"name\": ";
     put_string(s, c.name);
   }
-  if (f & kFX) {
+  if (live & kFX) {
     s += ", \"x\": " + json_number(c.point.x);
   }
-  if (f & kFY) {
+  if (live & kFY) {
     s += ", \"y\": " + json_number(c.point.y);
   }
-  if (f & kFOn) {
+  if (live & kFOn) {
     s += c.on ? ", \"on\": true" : ", \"on\": false";
   }
-  if (f & kFValue) {
+  if (live & kFValue) {
     s += ", \"value\": " + json_number(c.value);
   }
-  const unsigned live = live_fields(c);
   if (live & kFOutline) {
     s += ", \"outline\": [";
     for (std::size_t i = 0; i < c.points.size(); ++i) {
@@ -1324,7 +1447,9 @@ std::string to_json_line(const Command& c) {
     s += ", \"pos\": " + vec3(c.position);
   }
   if (live & kFDir) {
-    s += ", \"dir\": " + vec3(c.direction);
+    s += ", \"dir\": " + (dir_size(c.kind) == 2 ? "[" + json_number(c.direction.x) + ", " +
+                                                      json_number(c.direction.y) + "]"
+                                                : vec3(c.direction));
   }
   // Optional fields: only when not the default in bits (-0.0 is written).
   const auto is_default = [](float v) { return std::bit_cast<std::uint32_t>(v) == 0u; };
@@ -1333,6 +1458,12 @@ std::string to_json_line(const Command& c) {
   }
   if ((live & kFPressure) && !is_default(c.pressure)) {
     s += ", \"pressure\": " + json_number(c.pressure);
+  }
+  if (live & kFWidth) {
+    s += ", \"width\": " + json_number(c.width);
+  }
+  if ((live & kFColor) && c.rgba != 0) {
+    s += ", \"color\": " + io::json::color_text(core::Rgba8::unpack(c.rgba));
   }
   s += "}";
   return s;

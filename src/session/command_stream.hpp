@@ -42,6 +42,10 @@ inline constexpr float kMaxViscosity = 1.0f;
 inline constexpr std::size_t kMaxParamNameBytes = 64;
 /// The largest blow level accepted by "blow".
 inline constexpr float kMaxBlowLevel = 100.0f;
+/// The largest nozzle speed accepted by "emit" [m/s].
+inline constexpr float kMaxEmitSpeed = 100.0f;
+/// The widest nozzle accepted by "emit" [m] (the largest container side).
+inline constexpr float kMaxEmitWidth = 1000.0f;
 /// The longest preset name accepted by "preset" [bytes].
 inline constexpr std::size_t kMaxPresetNameBytes = 64;
 
@@ -71,15 +75,18 @@ core::Result<std::vector<core::Command>> load_command_stream(const std::string& 
 /// known kind, a target allowed for it, finite values in range, a valid name (parameter or
 /// preset), an outline of 3..kMaxOutlinePoints finite vertices when touch is on, a position
 /// in range where the kind uses one (hand and erase: when on), a direction in range and not
-/// all zero, joystick components in [-1, 1], a pressure in [0, 1], and 0 ≤ t < ∞. The error
+/// all zero ([x, y] for emit), joystick components in [-1, 1], a pressure in [0, 1], an
+/// emitter's width in (0, kMaxEmitWidth] and colour with alpha > 0 (or 0: none given), and
+/// 0 ≤ t < ∞. The error
 /// reads "<field>: <what>", e.g. `value: 1.5 is out of range 0..1 for "viscosity"` or
 /// `pos[2]: nan is not a finite number`.
 core::Status validate_command(const core::Command& command);
 
 /// `command` with every field its kind does not use reset to its default (target kNone,
 /// on false, value 0, point {0, 0}, no points, no name, position, direction and joystick
-/// {0, ...}, pressure 0; a touch that is off has no outline, a hand or erase that is off no
-/// position). This is what a write and a read give back.
+/// {0, ...}, pressure 0, width 0, rgba 0; a kind with "on" that is off keeps only "on": a
+/// touch no outline, a hand or erase no position, an emit nothing else; an emit's direction
+/// has z = 0). This is what a write and a read give back.
 core::Command normalized(const core::Command& command);
 
 /// One line of JSON (no trailing newline) with "t", "cmd" and exactly the fields of the kind,

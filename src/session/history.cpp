@@ -40,6 +40,7 @@ bool continues(const Command& opener, const Command& c, bool& end) {
     case CommandKind::kTouch:
     case CommandKind::kHand:
     case CommandKind::kErase:
+    case CommandKind::kEmit:
       if (c.kind != opener.kind) return false;
       end = !c.on;
       return true;
@@ -63,6 +64,7 @@ bool opens_gesture(const Command& c) {
     case CommandKind::kTouch:
     case CommandKind::kHand:
     case CommandKind::kErase:
+    case CommandKind::kEmit:
       return c.on;
     case CommandKind::kBlow:
     case CommandKind::kFlow:

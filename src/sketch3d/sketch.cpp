@@ -170,6 +170,8 @@ core::Status Sketch::apply(const Command& c) {
     case CommandKind::kTouch:
     case CommandKind::kReset:
       return refused(c, "a 2D shape-design command (seed 000); this is a 3D sketch");
+    case CommandKind::kEmit:
+      return refused(c, "a 2D liquid command (the emitter); this is a 3D sketch");
   }
   return refused(c, "unknown command");
 }

@@ -75,6 +75,8 @@ core::Status validate(const SceneDesc& s) {
     for (Vec2 q : s.obstacles[i].points)
       if (!finite(q)) return err(f, "points must be finite");
   }
+  if (s.max_particles > kMaxParticlesLimit)
+    return err("max_particles", "must be at most " + std::to_string(kMaxParticlesLimit));
   if (s.stripes.enabled) {
     if (!(s.stripes.width > 0.0f) || !std::isfinite(s.stripes.width))
       return err("stripes.width", "must be positive");

@@ -1,6 +1,7 @@
 #pragma once
 /// The engine-side description of a 2D liquid scene (seed 000 §4–§5), in SI units. Plain data:
 /// io/scene_json.hpp parses and validates it from files; tests and benches build it in code.
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -87,7 +88,20 @@ struct SceneDesc {
   Stripes stripes;
   /// Seconds of damped settling before t = 0 (Solver::settle), 0..60: a tank that starts at rest.
   float settle = 0.0f;
+  /// The most fluid particles an emitter may fill the scene up to (ShapeEngine, "emit"
+  /// Commands), 1..kMaxParticlesLimit; 0: default_max_particles() of the initial count.
+  std::uint32_t max_particles = 0;
 };
+
+/// The largest max_particles a scene may ask for.
+inline constexpr std::uint32_t kMaxParticlesLimit = 10'000'000;
+
+/// The emitters' particle cap of a scene without max_particles: 4 × its initial particle
+/// count, at least 10000.
+inline std::uint32_t default_max_particles(std::uint32_t initial_count) {
+  const std::uint64_t n = 4 * std::uint64_t(initial_count);
+  return std::uint32_t(std::clamp<std::uint64_t>(n, 10'000, kMaxParticlesLimit));
+}
 
 /// Checks the values an engine needs (positive spacing, fluid inside the container, ...).
 /// Returns an error naming the field, e.g. "blocks[1].box: outside the container".

@@ -183,6 +183,10 @@ ShapeEngine::ShapeEngine(const SceneDesc& scene, SolverOptions options, ShapePar
   if (scene.settle > 0) solver_.settle(scene.settle, 0.05);
   fluid_selected_.assign(solver_.count(), 1);
   initial_ = solver_;
+  max_particles_ =
+      scene.max_particles > 0 ? scene.max_particles : default_max_particles(solver_.count());
+  fluid_rgba_ =
+      (scene.blocks.empty() ? scene.polygons.front().color : scene.blocks.front().color).packed();
   install_forces();
   last_call_ = solver_.time();
 }
@@ -256,6 +260,7 @@ core::Status ShapeEngine::apply(const Command& c) {
         const auto id = solver_.id();
         for (std::uint32_t i = 0; i < solver_.count(); ++i)
           fluid_selected_[id[i]] = core::inside(lasso_, {x[i], y[i]}) ? 1 : 0;
+        fluid_range_ = true;
         return {};
       }
       if (c.target == CommandTarget::kControl) {
@@ -333,7 +338,9 @@ core::Status ShapeEngine::apply(const Command& c) {
       next_set_ = 1;
       stroke_.clear(), lasso_.clear(), hand_.clear();
       stroke_target_ = CommandTarget::kNone;
-      std::fill(fluid_selected_.begin(), fluid_selected_.end(), std::uint8_t{1});
+      fluid_selected_.assign(solver_.count(), 1);
+      fluid_range_ = false;
+      emitter_ = {};
       attract_ = false;
       flow_speed_ = 0.0f;
       scale_mode_ = ScaleMode::kOff;
@@ -363,6 +370,8 @@ core::Status ShapeEngine::apply(const Command& c) {
       blow_axis_ = {c.direction.x / len, c.direction.y / len};
       return {};
     }
+    case CommandKind::kEmit:
+      return apply_emit(c);
     case CommandKind::kBrushBegin:
     case CommandKind::kBrushExtend:
     case CommandKind::kBrushEnd:
@@ -374,6 +383,84 @@ core::Status ShapeEngine::apply(const Command& c) {
       return command_error(c, "a 3D sketch command (seed 001); this is a 2D liquid scene");
   }
   return command_error(c, "unknown command");
+}
+
+core::Status ShapeEngine::apply_emit(const Command& c) {
+  if (!c.on) {
+    emitter_.on = false;
+    return {};
+  }
+  const Box2 box = scene_.container;
+  const Vec2 d{c.direction.x, c.direction.y};
+  const float len = core::length(d);
+  if (!(len > 0.0f) || !std::isfinite(len))
+    return command_error(c, "dir must be a direction [x, y], not zero");
+  if (!(c.value > 0.0f && c.value <= 100.0f))
+    return command_error(c, "speed (value) must be in (0, 100] m/s");
+  if (!(c.width > 0.0f && c.width <= std::max(box.width(), box.height())))
+    return command_error(c, "width must be positive and at most the container's larger side");
+  if (!(c.point.x >= box.lo.x && c.point.x <= box.hi.x && c.point.y >= box.lo.y &&
+        c.point.y <= box.hi.y))
+    return command_error(c, "the nozzle centre (x, y) lies outside the container");
+  if (c.rgba != 0 && (c.rgba >> 24) == 0) return command_error(c, "color: alpha 0 is invisible");
+  if (emitter_.on) {
+    emitter_.travel += emitter_.speed * float(time() - emitter_.last_time);  // keep the phase
+  } else {
+    emitter_.travel = scene_.spacing;  // the first row leaves at once
+  }
+  emitter_.last_time = time();
+  emitter_.on = true;
+  emitter_.centre = c.point;
+  emitter_.direction = d * (1.0f / len);
+  emitter_.speed = c.value;
+  emitter_.width = c.width;
+  emitter_.rgba = c.rgba != 0 ? c.rgba : fluid_rgba_;
+  return {};
+}
+
+void ShapeEngine::emit_rows() {
+  Emitter& e = emitter_;
+  if (!e.on) return;
+  const double now = time();
+  e.travel += e.speed * float(now - e.last_time);
+  e.last_time = now;
+  const float dx = scene_.spacing;
+  while (e.travel >= dx) {
+    e.travel -= dx;
+    // This row left the nozzle travel / speed ago: it has come `travel` along the axis since.
+    emit_row(e.centre + e.direction * e.travel);
+  }
+}
+
+void ShapeEngine::emit_row(Vec2 centre) {
+  const Emitter& e = emitter_;
+  const float dx = scene_.spacing;
+  const int across = std::max(1, int(std::lround(e.width / dx)));
+  const Vec2 side{-e.direction.y, e.direction.x};
+  emit_row_.clear();
+  for (int k = 0; k < across; ++k)
+    emit_row_.push_back(centre + side * ((float(k) - 0.5f * float(across - 1)) * dx));
+  // Skip positions crowded by liquid already there (one pass over the particles near the row).
+  const float r = kEmitClearance * dx, r2 = r * r;
+  const Box2 b = core::bounds(emit_row_);
+  const auto x = solver_.x(), y = solver_.y();
+  emit_blocked_.assign(emit_row_.size(), 0);
+  for (std::uint32_t i = 0; i < solver_.count(); ++i) {
+    if (x[i] < b.lo.x - r || x[i] > b.hi.x + r || y[i] < b.lo.y - r || y[i] > b.hi.y + r) continue;
+    for (std::size_t k = 0; k < emit_row_.size(); ++k) {
+      const float ex = emit_row_[k].x - x[i], ey = emit_row_[k].y - y[i];
+      if (ex * ex + ey * ey < r2) emit_blocked_[k] = 1;
+    }
+  }
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < emit_row_.size(); ++k)
+    if (!emit_blocked_[k]) emit_row_[kept++] = emit_row_[k];
+  emit_row_.resize(kept);
+  const std::uint32_t added =
+      solver_.add_particles(emit_row_, e.direction * e.speed, e.rgba, max_particles_);
+  if (added == 0) return;
+  fluid_selected_.resize(solver_.count(), fluid_range_ ? 0 : 1);  // ids are 0 .. count - 1
+  field_valid_ = false;  // the control field is kept per particle id
 }
 
 void ShapeEngine::finish_stroke() {
@@ -626,7 +713,19 @@ void ShapeEngine::evaluate_control_field(const ForceContext& f) {
 }
 
 void ShapeEngine::advance_to(double t_end) {
-  solver_.advance_to(t_end);
+  if (!emitter_.on) {
+    solver_.advance_to(t_end);
+  } else {
+    // Solver::advance_to, with the emitter's rows added before each substep.
+    while (solver_.time() < t_end) {
+      emit_rows();
+      if (t_end - solver_.time() < 1e-12) {
+        solver_.advance_to(t_end);  // the last sliver: the clock lands on t_end
+        break;
+      }
+      solver_.step(t_end - solver_.time());
+    }
+  }
   update_controls();
 }
 
@@ -650,6 +749,10 @@ std::uint64_t ShapeEngine::state_hash() const {
   h.value(solver_.physics().viscosity);
   h.value(blow_level_);
   h.value(blow_apex_.x), h.value(blow_apex_.y), h.value(blow_axis_.x), h.value(blow_axis_.y);
+  const Emitter& e = emitter_;
+  h.value(std::uint8_t(e.on)), h.value(std::uint8_t(fluid_range_));
+  h.value(e.centre.x), h.value(e.centre.y), h.value(e.direction.x), h.value(e.direction.y);
+  h.value(e.speed), h.value(e.width), h.value(e.rgba), h.value(e.travel), h.value(e.last_time);
   const float p[13] = {params_.attraction,     params_.control_spacing, params_.control_radius,
                        params_.scale_rate,     params_.scale_min,       params_.scale_max,
                        params_.flow_gain,      params_.flow_response,   params_.control_damping,

@@ -1,8 +1,9 @@
 #pragma once
 /// Fluid shape design by direct manipulation (seed 000 §4.1–§4.6): control particles that the
 /// liquid is attracted to (eq. 2) with a density scale (eq. 3), flow along them, range
-/// specification, scaling, viscosity control, touching with a hand outline and reset; and
-/// blowing on the liquid (seed 001 §4.5.2, eq. 3 in 2D; a kBlow Command, see blow_forces).
+/// specification, scaling, viscosity control, touching with a hand outline and reset;
+/// blowing on the liquid (seed 001 §4.5.2, eq. 3 in 2D; a kBlow Command, see blow_forces);
+/// and an emitter that pours liquid in (a kEmit Command, see Emitter).
 ///
 /// ShapeEngine owns the SPH Solver and takes core::Commands and nothing else (the one door of
 /// STYLE.md). Applying the same Commands at the same simulated times reproduces a run bit for
@@ -74,6 +75,27 @@ core::Status validate(const ShapeParams& p);
 core::Status set_param(ShapeParams& params, Physics& physics, const std::string& name,
                        float value);
 
+/// An emitter (a nozzle pouring liquid, the "emit" Command): while on, a row of particles
+/// across the nozzle leaves it each time the liquid has advanced one particle spacing.
+struct Emitter {
+  bool on = false;
+  Vec2 centre{};           ///< nozzle centre [m]
+  Vec2 direction{0, -1};   ///< unit vector the liquid leaves along
+  float speed = 0.0f;      ///< [m/s] along direction, > 0 while on
+  float width = 0.0f;      ///< nozzle width [m] (rows of max(1, round(width / spacing)))
+  std::uint32_t rgba = 0;  ///< colour of the poured particles (packed Rgba8)
+  float travel = 0.0f;     ///< how far the liquid has advanced since the last row [m]
+  double last_time = 0.0;  ///< when `travel` was last brought up to date [s]
+};
+
+/// An emitted position closer than this many particle spacings to an existing particle is
+/// skipped: a nozzle under the surface pours nothing instead of stacking particles. More than
+/// 1/√2, so no position in a resting lattice is free. Measured (1 m tank 0.3 m deep, 1 cm
+/// spacing, IISPH, a 5 cm nozzle at 1.5 m/s under the surface for 1 s): 0 lets 750 particles
+/// in, the fluid reaches 5 m/s and 5% compression; 0.5 lets 512 in, 3.3 m/s and 7%; 0.75
+/// lets none in, the tank stays at 0.4 m/s and 1% (the solver's own tolerance).
+inline constexpr float kEmitClearance = 0.75f;
+
 /// A read-only view of the control particles for renderers and tests.
 struct ControlView {
   std::span<const float> x, y;            ///< positions [m]
@@ -132,6 +154,10 @@ struct ShapeState {
   double hand_t_ = 0.0;
   float blow_level_ = 0.0f;          // 0: not blowing
   Vec2 blow_apex_{}, blow_axis_{0, -1};  // axis unit length
+  Emitter emitter_;
+  bool fluid_range_ = false;    // a fluid range was selected: emitted particles are outside it
+  std::vector<Vec2> emit_row_;  // scratch: one row's positions
+  std::vector<std::uint8_t> emit_blocked_;  // scratch: crowded row positions
 };
 
 }  // namespace detail
@@ -190,6 +216,11 @@ class ShapeEngine : private detail::ShapeState {
   Vec2 blow_apex() const { return blow_apex_; }
   Vec2 blow_axis() const { return blow_axis_; }
   float flow_speed() const { return flow_speed_; }
+  /// The emitter (the last "emit" Command; `on` false when none pours).
+  const Emitter& emitter() const { return emitter_; }
+  /// The most fluid particles emitters fill the scene up to (SceneDesc::max_particles, or
+  /// default_max_particles() of the initial count).
+  std::uint32_t max_particles() const { return max_particles_; }
   /// Per fluid particle id: 1 when subject to shape control (all, until a fluid range is set).
   std::span<const std::uint8_t> fluid_selected() const { return fluid_selected_; }
   /// The open or last closed lasso outline [m] (range specification).
@@ -208,6 +239,9 @@ class ShapeEngine : private detail::ShapeState {
   void update_controls();
   void control_forces(const ForceContext& c);
   void blow_forces(const ForceContext& c);
+  core::Status apply_emit(const core::Command& c);
+  void emit_rows();
+  void emit_row(Vec2 centre);
   void evaluate_control_field(const ForceContext& c);
   float control_spacing() const;
   float control_radius() const;
@@ -217,6 +251,8 @@ class ShapeEngine : private detail::ShapeState {
   ShapeParams initial_params_;
   Solver initial_;        // the initial condition for Reset, without the force hook
   int force_handle_ = 0;  // the hook's handle in solver_
+  std::uint32_t max_particles_ = 0;
+  std::uint32_t fluid_rgba_ = 0;  // the colour of emitted liquid when "emit" gives none
 };
 
 }  // namespace flowsculpt::sph2d
