@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/command.hpp"
+#include "core/parallel.hpp"
 #include "io/png.hpp"
 #include "io/preset_json.hpp"
 #include "input/leap_ws/test_ws_server.hpp"
@@ -838,6 +839,57 @@ TEST_F(Studio, RestorePromptRestoresOrDiscardsTheCrashedSession) {
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_EQ(quit(pid), 0);
   EXPECT_TRUE(stroke_begins(full_session("session.jsonl")).empty()) << "Discard starts empty";
+}
+
+TEST_F(Studio, PourScenePlaysItsStreamWithAGrowingLiquidFramedWhole) {
+  // The shipped pour scene at twice its spacing (a quarter of the particles), its own stream.
+  auto pour = flowsculpt::io::load_scene(std::string(FLOWSCULPT_SOURCE_DIR) + "/scenes/pour.json");
+  ASSERT_TRUE(pour.ok()) << pour.error().message;
+  pour.value().scene.spacing *= 2.0f;
+  const std::string scene = (dir_ / "pour.json").string();
+  ASSERT_TRUE(flowsculpt::io::save_scene(scene, pour.value()).ok());
+  const std::string hashes = (dir_ / "hashes.txt").string();
+  const pid_t pid = launch({"--scene", scene, "--play", std::string(FLOWSCULPT_SOURCE_DIR) + "/scenes/pour.jsonl",
+                            "--state-hash-file", hashes});
+  std::this_thread::sleep_for(std::chrono::milliseconds(4000));
+  ASSERT_EQ(quit(pid), 0);
+
+  // The played stream is the session; replayed headless it gives the app's state.
+  const flowsculpt::session::Session played = full_session("session.jsonl");
+  ASSERT_GE(played.commands.size(), 1u);
+  EXPECT_EQ(played.commands[0].kind, CommandKind::kEmit);
+  ASSERT_GT(played.time, 0.3) << "the simulation got past the start of the pour";
+  flowsculpt::sph2d::ShapeEngine fresh(pour.value().scene);
+  const std::uint32_t initial = fresh.solver().count();
+  flowsculpt::session::History<flowsculpt::sph2d::ShapeEngine> history(fresh);
+  flowsculpt::core::set_thread_count(1);  // the same bits; no spinning threads on a busy machine
+  EXPECT_EQ(history.replay(played), 0u);
+  flowsculpt::core::set_thread_count(0);
+  EXPECT_GT(fresh.solver().count(), initial + 50) << "the liquid grew";
+  std::ifstream in(hashes);
+  std::string name, hex;
+  in >> name >> hex;
+  char want[32];
+  std::snprintf(want, sizeof want, "%016llx", static_cast<unsigned long long>(fresh.state_hash()));
+  EXPECT_EQ(hex, want) << "replayed to t " << played.time;
+
+  // The square scene in the 960 x 600 window is framed whole: the coral jet shows, and so
+  // does the container's floor (below the window with the view's own width).
+  const auto img = shot();
+  ASSERT_EQ(img.w, 960);
+  int coral = 0, floor = 0;
+  for (int y = 0; y < img.h; ++y)
+    for (int x = 0; x < img.w; ++x) {
+      const Px p = at(img, x, y);
+      coral += p.r > 180 && p.g > 80 && p.g < 150 && p.b < 120;
+    }
+  const int floor_y = int(std::lround(300 + (0.5 + 0.011) / (1.08 * 960.0 / 600.0) * 960));
+  for (int x = 300; x < 600; ++x) {
+    const Px p = at(img, x, floor_y);
+    floor += std::abs(p.r - p.b) < 10 && p.r > 80 && p.r < 200;
+  }
+  EXPECT_GT(coral, 400) << "the poured liquid";
+  EXPECT_GT(floor, 270) << "the container's floor, gray, at y " << floor_y;
 }
 
 TEST_F(Studio, FramesFlagScreenshotsAndExitsCleanly) {

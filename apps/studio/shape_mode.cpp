@@ -51,8 +51,18 @@ session::Session ShapeMode::session() const {
   return s;
 }
 
+core::View2D ShapeMode::fitted_view(int fb_w, int fb_h) const {
+  // The scene frames view.width × view.width · h/w (its `size`); a window of another shape
+  // shows all of that frame, widening the view where the window is narrower than the frame.
+  core::View2D v = file_.view;
+  const double frame_h = double(v.width) * v.pixels_h / std::max(1, v.pixels_w);
+  const double fit_w = frame_h * fb_w / std::max(1, fb_h);
+  if (fit_w > v.width) v.width = float(fit_w);
+  return v;
+}
+
 core::Vec2 ShapeMode::to_world(double px, double py, int fb_w, int fb_h) const {
-  const core::View2D& v = file_.view;
+  const core::View2D v = fitted_view(fb_w, fb_h);
   const double height = double(v.width) * fb_h / fb_w;
   return {float(v.center.x + (px / fb_w - 0.5) * v.width),
           float(v.center.y - (py / fb_h - 0.5) * height)};
@@ -142,7 +152,7 @@ void ShapeMode::handle(const FrameInput& in) {
 void ShapeMode::draw(int fb_w, int fb_h) {
   const auto& pub = runner_.front();
   const ShapeFrame& f = pub.frame;
-  core::View2D view = file_.view;
+  core::View2D view = fitted_view(fb_w, fb_h);
   // Pause shows by the background turning dark gray (seed 001 §4.6, used in both modes).
   if (paused()) view.background = {56, 56, 56, 255};
   const core::ParticleView2D particles{std::uint32_t(f.x.size()), f.x.data(), f.y.data(),

@@ -121,6 +121,9 @@ class ShapeMode {
   std::uint64_t state_hash() const { return runner_.model() ? runner_.model()->state_hash() : 0; }
 
  private:
+  /// The scene's view widened so that its whole frame (view.width across, view.width ·
+  /// size h/w high) fits a framebuffer of fb_w × fb_h.
+  core::View2D fitted_view(int fb_w, int fb_h) const;
   core::Vec2 to_world(double px, double py, int fb_w, int fb_h) const;
   void send(core::Command c);
   void touch_at(core::Vec2 p);
