@@ -324,9 +324,9 @@ void Solver::build_neighbours() {
   table_.begin.resize(n_);
   table_.count.resize(n_);
   if (table_.j.empty()) {
-    // A first guess: the neighbours of a rest lattice within the support (π (2h/dx)²) + 25%.
+    // A first guess: the neighbours of a rest lattice within the support, π (2h/dx)² − 1.
     const float r = kernel_.support() / scene_.spacing;
-    const std::size_t guess = std::size_t(1.25f * 3.14159265f * r * r) * n_ + 64;
+    const std::size_t guess = std::size_t((3.14159265f * r * r - 1.0f) * float(n_)) + 64;
     table_.j.resize(guess), table_.gx.resize(guess), table_.gy.resize(guess);
   }
   const IisphCtx c = iisph_ctx(0.0f);
@@ -345,8 +345,8 @@ void Solver::build_neighbours() {
       table_.used = need;
       return;
     }
-    // Full (the fluid was compressed or its neighbourhoods grew): room for 25% more, again.
-    const std::size_t grow = need + need / 4 + 64;
+    // Full (the fluid was compressed or its neighbourhoods grew): room for 1/8 more, again.
+    const std::size_t grow = need + need / 8 + 64;
     table_.j.resize(grow), table_.gx.resize(grow), table_.gy.resize(grow);
   }
 }
