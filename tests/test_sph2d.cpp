@@ -4,9 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <string>
+#include <utility>
 
 #include "core/parallel.hpp"
 #include "core/polygon.hpp"
+#include "core/simd.hpp"
 #include "sph2d/analysis.hpp"
 #include "sph2d/kernel.hpp"
 #include "sph2d/solver.hpp"
@@ -77,6 +80,26 @@ TEST(Kernel, GradientMatchesFiniteDifferenceAndIsAntisymmetric) {
   EXPECT_NEAR(gy, 0.0, 1e-6);
   EXPECT_EQ(k.W(2.0f * k.h), 0.0f);
   EXPECT_EQ(k.dWdr(2.0f * k.h), 0.0f);
+}
+
+TEST(Kernel, EveryLaneWidthEvaluatesTheSameSpline) {
+  // The solvers' passes evaluate kernel.hpp's spline_shape and SplineGrad::over_r on 8 lanes
+  // (SIMD path) or on floats (scalar path, and CubicSpline2D::W and dWdr, tested above): lane
+  // by lane they give the same bits, so the tests above check what every pass runs.
+  const sph2d::CubicSpline2D k(0.013f);
+  const sph2d::SplineGrad g = k.grad();
+  for (int s = 0; s < 40; ++s) {
+    core::simd::f8 r;
+    for (int l = 0; l < 8; ++l) r[l] = k.support() * float(8 * s + l + 1) / 321.0f;  // (0, 2h)
+    const core::simd::f8 q = r * g.inv_h, r2 = r * r;
+    const core::simd::f8 shape = sph2d::spline_shape(q), over_r = g.over_r(r2);
+    for (int l = 0; l < 8; ++l) {
+      EXPECT_EQ(shape[l], sph2d::spline_shape(q[l])) << "r=" << r[l];
+      EXPECT_EQ(over_r[l], g.over_r(r2[l])) << "r=" << r[l];
+      EXPECT_EQ(k.dWdr(r[l]), over_r[l] * r[l]) << "r=" << r[l];
+      EXPECT_NEAR(k.sigma * shape[l], k.W(r[l]), 1e-6f * k.sigma) << "r=" << r[l];
+    }
+  }
 }
 
 TEST(Solver, RestLatticeHasRestDensity) {
@@ -178,34 +201,59 @@ TEST_P(BothSolvers, DamBreakMatchesMartinMoyce) {
 }
 
 TEST_P(BothSolvers, BitIdenticalForOneAndTwoThreads) {
-  auto run = [this](int threads) {
-    core::set_thread_count(threads);
-    Solver s(dam_break(0.1f, 25, GetParam()));
-    for (int k = 0; k < 300; ++k) (void)s.step(1.0);
-    core::set_thread_count(0);
-    return s.state_hash();
-  };
-  const auto h1 = run(1), h2 = run(2);
-  EXPECT_EQ(h1, h2);
-  EXPECT_EQ(run(1), h1);  // and repeatable
+  // 300 steps on the 8-lane path (the default), 60 on the 1-lane scalar path.
+  for (const auto& [path, steps] : {std::pair{sph2d::KernelPath::kSimd, 300},
+                                    std::pair{sph2d::KernelPath::kScalar, 60}}) {
+    SCOPED_TRACE(path == sph2d::KernelPath::kSimd ? "8 lanes" : "1 lane");
+    auto run = [&](int threads) {
+      core::set_thread_count(threads);
+      sph2d::SolverOptions options;
+      options.path = path;
+      Solver s(dam_break(0.1f, 25, GetParam()), options);
+      for (int k = 0; k < steps; ++k) (void)s.step(1.0);
+      core::set_thread_count(0);
+      return s.state_hash();
+    };
+    const auto h1 = run(1), h2 = run(2);
+    EXPECT_EQ(h1, h2);
+    EXPECT_EQ(run(1), h1);  // and repeatable
+  }
 }
 
-TEST(Solver, SimdPathAgreesWithScalarReference) {
-  sph2d::SceneDesc scene = dam_break(0.1f, 20);
-  Solver simd(scene, {sph2d::KernelPath::kSimd});
-  Solver scalar(scene, {sph2d::KernelPath::kScalar});
-  for (int k = 0; k < 40; ++k) {
-    const double dt = simd.step(1.0);
-    EXPECT_EQ(scalar.step(1.0), dt);
+TEST(Solver, ScalarPathAgreesWithSimdPath) {
+  // Every neighbour pass is one template over the lane count: the scalar path (1 lane) runs
+  // the arithmetic of the SIMD path (8 lanes), summed in another order. After 40 steps of a
+  // small dam break the states agree to rounding (grown through DFSPH's and IISPH's iterated
+  // solves), for every solver and for DFSPH with and without neighbour lists.
+  struct Case {
+    PressureSolver solver;
+    bool lists;
+    float position;  // largest position difference allowed, in spacings
+  };
+  for (const Case k : {Case{PressureSolver::kWcsph, true, 1e-4f},
+                       Case{PressureSolver::kDfsph, true, 5e-4f},
+                       Case{PressureSolver::kDfsph, false, 5e-4f},
+                       Case{PressureSolver::kIisph, true, 5e-4f}}) {
+    SCOPED_TRACE(std::string(sph2d::solver_name(k.solver)) + (k.lists ? " lists" : " scan"));
+    const sph2d::SceneDesc scene = dam_break(0.1f, 20, k.solver);
+    sph2d::SolverOptions simd_options, scalar_options;
+    simd_options.dfsph_neighbour_lists = scalar_options.dfsph_neighbour_lists = k.lists;
+    scalar_options.path = sph2d::KernelPath::kScalar;
+    Solver simd(scene, simd_options), scalar(scene, scalar_options);
+    for (int step = 0; step < 40; ++step) {
+      const double dt = simd.step(1.0);
+      EXPECT_NEAR(scalar.step(1.0), dt, 1e-6 * dt);
+    }
+    EXPECT_NE(simd.state_hash(), scalar.state_hash());  // two paths really ran
+    float worst = 0, worst_rho = 0;
+    for (std::uint32_t i = 0; i < simd.count(); ++i) {
+      ASSERT_EQ(simd.id()[i], scalar.id()[i]);
+      worst = std::max(worst, std::hypot(simd.x()[i] - scalar.x()[i], simd.y()[i] - scalar.y()[i]));
+      worst_rho = std::max(worst_rho, std::abs(simd.density()[i] - scalar.density()[i]));
+    }
+    EXPECT_LT(worst, k.position * scene.spacing);
+    EXPECT_LT(worst_rho, 0.05f);  // kg/m³, of 1000
   }
-  float worst = 0, worst_rho = 0;
-  for (std::uint32_t i = 0; i < simd.count(); ++i) {
-    ASSERT_EQ(simd.id()[i], scalar.id()[i]);
-    worst = std::max(worst, std::hypot(simd.x()[i] - scalar.x()[i], simd.y()[i] - scalar.y()[i]));
-    worst_rho = std::max(worst_rho, std::abs(simd.density()[i] - scalar.density()[i]));
-  }
-  EXPECT_LT(worst, 1e-4f * scene.spacing);
-  EXPECT_LT(worst_rho, 0.05f);  // kg/m³, of 1000
 }
 
 TEST(Solver, DfsphNeighbourListsAgreeWithTheGridScan) {

@@ -17,7 +17,7 @@ namespace flowsculpt::sph2d {
 struct Rows {
   std::uint32_t begin[3], end[3];
 };
-inline Rows rows_around(const core::UniformGrid& g, float px, float py) {
+FS_INLINE Rows rows_around(const core::UniformGrid& g, float px, float py) {
   const int cx = g.cell_x(px), cy = g.cell_y(py), cols = g.cols();
   Rows r;
   for (int k = 0; k < 3; ++k) {
@@ -55,6 +55,7 @@ struct Candidates {
 
 /// Calls f(Candidates<W>) for every group of the 3 row ranges of points (px, py). Reads up to
 /// W − 1 entries past a range's end (the arrays carry that padding); those lanes are masked.
+/// W = 1 calls f only for candidates within the support.
 template <int W, class F>
 FS_INLINE void for_each_candidate(const Rows& rows, const float* px, const float* py, float xi,
                                   float yi, float support2, F&& f) {
@@ -69,6 +70,9 @@ FS_INLINE void for_each_candidate(const Rows& rows, const float* px, const float
       c.dy = yi - simd::load<W>(py + j);
       c.r2 = c.dx * c.dx + c.dy * c.dy;
       c.in = ((std::int32_t(j) + lanes) < std::int32_t(e)) & (c.r2 < support2);
+      if constexpr (W == 1) {
+        if (!c.in) continue;  // one lane: skip what the mask would zero (most of the 3 × 3 cells)
+      }
       f(c);
     }
   }

@@ -8,6 +8,7 @@
 #include "core/polygon.hpp"
 #include "core/simd.hpp"
 #include "sph2d/kernel.hpp"
+#include "sph2d/neighbours.hpp"
 
 namespace flowsculpt::sph2d {
 
@@ -81,32 +82,24 @@ namespace simd = core::simd;
 /// Σ_c W t_c and Σ_c W over the control particles in the 3 × 3 cells around each. 8 lanes,
 /// partial sums combined in lane order: identical on every ISA clone and thread count.
 __attribute__((target_clones("avx2", "default")))
-void control_field_simd(const FieldCtx& c, std::int64_t begin, std::int64_t end) {
-  const core::UniformGrid& g = *c.grid;
-  const i8 lanes = simd::lane_index();
-  const f8 support2 = simd::splat(c.support2), inv_h = simd::splat(c.inv_h);
+void control_field_simd(const FieldCtx& ctx, std::int64_t begin, std::int64_t end) {
+  const FieldCtx c = ctx;  // a copy no store can change: its constants stay in registers
   for (std::int64_t i = begin; i < end; ++i) {
     const std::uint32_t id = c.id[i];
     if (!c.selected[id]) continue;
     const float px = c.x[i], py = c.y[i];
-    const int gx = g.cell_x(px), gy = g.cell_y(py);
     f8 ax{}, ay{}, tx{}, ty{}, ws{};
-    for (int row = gy - 1; row <= gy + 1; ++row) {
-      const std::uint32_t b = g.cell_begin(row * g.cols() + gx - 1);
-      const std::uint32_t e = g.cell_begin(row * g.cols() + gx + 2);
-      for (std::uint32_t k = b; k < e; k += 8) {
-        const f8 dx = simd::load(c.sx + k) - px, dy = simd::load(c.sy + k) - py;
-        const f8 r2 = dx * dx + dy * dy;
-        const i8 in = ((std::int32_t(k) + lanes) < std::int32_t(e)) & (r2 < support2) & (r2 > 0.0f);
-        const f8 r = simd::sqrt(r2), q = r * inv_h, t = 2.0f - q;
-        const f8 wk = simd::keep(
-            in, c.sigma * (q < 1.0f ? 1.0f - 1.5f * q * q + 0.75f * q * q * q : 0.25f * t * t * t));
-        const f8 s = simd::keep(in, simd::load(c.salpha + k) * wk / r);
-        ax += s * dx, ay += s * dy;
-        tx += wk * simd::load(c.stx + k), ty += wk * simd::load(c.sty + k);
-        ws += wk;
-      }
-    }
+    for_each_candidate<8>(
+        rows_around(*c.grid, px, py), c.sx, c.sy, px, py, c.support2,
+        [&](const Candidates<8>& k) __attribute__((always_inline)) {
+          const i8 in = k.in & (k.r2 > 0.0f);
+          const f8 r = simd::sqrt(k.r2);
+          const f8 wk = simd::keep(in, c.sigma * spline_shape(r * c.inv_h));
+          const f8 s = simd::keep(in, simd::load(c.salpha + k.j0) * wk / r);
+          ax -= s * k.dx, ay -= s * k.dy;  // k.dx = x_i − x_c: towards the control particle
+          tx += wk * simd::load(c.stx + k.j0), ty += wk * simd::load(c.sty + k.j0);
+          ws += wk;
+        });
     c.ax[id] = simd::sum(ax), c.ay[id] = simd::sum(ay);
     c.tx[id] = simd::sum(tx), c.ty[id] = simd::sum(ty);
     c.w[id] = simd::sum(ws);

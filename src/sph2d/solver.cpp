@@ -1,7 +1,6 @@
 #include "sph2d/solver.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <unordered_set>
@@ -11,6 +10,7 @@
 #include "core/hash.hpp"
 #include "core/polygon.hpp"
 #include "core/simd.hpp"
+#include "sph2d/neighbours.hpp"
 
 namespace flowsculpt::sph2d {
 
@@ -19,7 +19,8 @@ struct KernelCtx {
   const float *x, *y, *vx, *vy, *rho, *pr;
   const float *bx, *by;
   const core::UniformGrid *grid, *bgrid;
-  float inv_h, support2, sigma, mass;
+  float support2, sigma, mass;
+  SplineGrad grad{1.0f, 1.0f};
   float rho0, tait_b;
   float visc_k;       // 2(d+2) ν m, d = 2
   float wall_visc_k;  // the same against boundary particles (wall friction)
@@ -50,7 +51,7 @@ constexpr int kBoundaryLayers = 3;        // covers the 2h = 2dx support with a 
 constexpr float kWallGap = 0.01f;         // guard distance from a solid surface, in spacings
 
 using Ctx = KernelCtx;
-
+namespace simd = core::simd;
 
 /// Pressure over density squared from the Tait equation, p = B((ρ/ρ0)^7 − 1), clamped at 0 so
 /// that the free surface does not pull particles together (tensile instability).
@@ -61,279 +62,109 @@ FS_INLINE float tait_pr(float rho, float rho0, float b) {
   return p > 0.0f ? p / (rho * rho) : 0.0f;
 }
 
-/// The 3 contiguous index ranges (grid rows cy-1..cy+1, columns cx-1..cx+1) around a point.
-struct Rows {
-  std::uint32_t begin[3], end[3];
-};
-FS_INLINE Rows rows_around(const core::UniformGrid& g, float px, float py) {
-  const int cx = g.cell_x(px), cy = g.cell_y(py), cols = g.cols();
-  Rows r;
-  for (int k = 0; k < 3; ++k) {
-    const int row = (cy - 1 + k) * cols;
-    r.begin[k] = g.cell_begin(row + cx - 1);
-    r.end[k] = g.cell_begin(row + cx + 2);
-  }
-  return r;
-}
-
-/// kPack[m]: the lane indices whose bit is set in m, in order, then zeros — the shuffle that
-/// moves the lanes of a mask to the front (left-pack).
-constexpr auto make_pack_table() {
-  std::array<std::array<std::int32_t, 8>, 256> t{};
-  for (unsigned m = 0; m < 256; ++m) {
-    int k = 0;
-    for (int l = 0; l < 8; ++l)
-      if (m & (1u << l)) t[m][k++] = l;
-  }
-  return t;
-}
-alignas(32) constexpr std::array<std::array<std::int32_t, 8>, 256> kPack = make_pack_table();
-
-/// rows_around with a one-entry cache: consecutive particles (sorted by cell) mostly share a cell.
-struct RowCache {
-  const core::UniformGrid* grid;
-  int cell = -1;
-  Rows rows{};
-  FS_INLINE const Rows& get(float px, float py) {
-    const int c = grid->cell_of(px, py);
-    if (c != cell) {
-      cell = c;
-      rows = rows_around(*grid, px, py);
-    }
-    return rows;
-  }
-};
-
 // ---------------------------------------------------------------------------------------------
-// Scalar reference kernels.
+// Neighbour passes, each written once as a template over the lane count W on the walker of
+// neighbours.hpp and the spline of kernel.hpp: W = 8 is the vectorized path, W = 1 the scalar
+// reference (KernelPath::kScalar). Partial sums per lane, combined in lane order, so the 8-lane
+// result is identical on every ISA clone and thread count; the two paths differ by rounding.
 
-/// (dW/dr)/r of the cubic spline at squared distance 0 < r2 < (2h)².
-inline float grad_factor(float r2, float inv_h, float g1k, float g2k) {
-  const float r = std::sqrt(r2), q = r * inv_h, t = 2.0f - q;
-  return q < 1.0f ? g1k * (-3.0f + 2.25f * q) : g2k * t * t / r;
-}
-
-void density_scalar(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
-  for (std::uint32_t i = begin; i < end; ++i) {
-    const float xi = c.x[i], yi = c.y[i];
-    float sum = 0.0f;
-    auto gather = [&](const float* px, const float* py, const Rows& rows) {
-      for (int k = 0; k < 3; ++k)
-        for (std::uint32_t j = rows.begin[k]; j < rows.end[k]; ++j) {
-          const float dx = xi - px[j], dy = yi - py[j], r2 = dx * dx + dy * dy;
-          if (r2 >= c.support2) continue;
-          const float q = std::sqrt(r2) * c.inv_h;
-          const float t = 2.0f - q;
-          sum += q < 1.0f ? 1.0f - 1.5f * q * q + 0.75f * q * q * q : 0.25f * t * t * t;
-        }
-    };
-    gather(c.x, c.y, rows_around(*c.grid, xi, yi));
-    gather(c.bx, c.by, rows_around(*c.bgrid, xi, yi));
-    const float rho = c.mass * c.sigma * sum;
-    c.out_rho[i] = rho;
-    c.out_pr[i] = tait_pr(rho, c.rho0, c.tait_b);
-  }
-}
-
-void forces_scalar(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
-  const float g1k = c.sigma * c.inv_h * c.inv_h;  // (dW/dr)/r = g1k (−3 + 2.25 q) for q < 1
-  const float g2k = -0.75f * c.sigma * c.inv_h;   // dW/dr = g2k (2 − q)² for 1 ≤ q < 2
-  for (std::uint32_t i = begin; i < end; ++i) {
-    const float xi = c.x[i], yi = c.y[i], vxi = c.vx[i], vyi = c.vy[i], pri = c.pr[i];
-    float ax = 0.0f, ay = 0.0f;
-    const Rows fr = rows_around(*c.grid, xi, yi);
-    for (int k = 0; k < 3; ++k)
-      for (std::uint32_t j = fr.begin[k]; j < fr.end[k]; ++j) {
-        const float dx = xi - c.x[j], dy = yi - c.y[j], r2 = dx * dx + dy * dy;
-        if (r2 >= c.support2 || r2 <= 0.0f) continue;
-        const float gw = grad_factor(r2, c.inv_h, g1k, g2k);
-        const float fp = -c.mass * (pri + c.pr[j]) * gw;
-        const float vdotr = (vxi - c.vx[j]) * dx + (vyi - c.vy[j]) * dy;
-        const float fv = c.visc_k / c.rho[j] * vdotr / (r2 + c.eps2) * gw;
-        ax += (fp + fv) * dx;
-        ay += (fp + fv) * dy;
-      }
-    const Rows br = rows_around(*c.bgrid, xi, yi);
-    for (int k = 0; k < 3; ++k)
-      for (std::uint32_t j = br.begin[k]; j < br.end[k]; ++j) {
-        const float dx = xi - c.bx[j], dy = yi - c.by[j], r2 = dx * dx + dy * dy;
-        if (r2 >= c.support2 || r2 <= 0.0f) continue;
-        const float gw = grad_factor(r2, c.inv_h, g1k, g2k);
-        const float fp = -c.mass * pri * gw;  // boundary term of the density energy
-        // No-slip walls: viscosity against the resting boundary (v_b = 0, ρ_b = ρ_i).
-        const float fv = c.wall_visc_k / c.rho[i] * (vxi * dx + vyi * dy) / (r2 + c.eps2) * gw;
-        ax += (fp + fv) * dx;
-        ay += (fp + fv) * dy;
-      }
-    c.ax[i] = ax + c.gx;
-    c.ay[i] = ay + c.gy;
-  }
-}
-
-// ---------------------------------------------------------------------------------------------
-// 8-lane kernels. Same arithmetic as the scalar path; partial sums per lane, combined in lane
-// order, so the result is identical on every ISA clone and thread count.
-
-using core::simd::f8;
-using core::simd::i8;
-namespace simd = core::simd;
-
-/// (dW/dr)/r of the cubic spline for 8 pairs at squared distances r2, zero outside `in`.
-FS_INLINE f8 grad_factor(f8 r2, i8 in, f8 inv_h, float g1k, float g2k) {
-  const f8 r = simd::sqrt(r2), q = r * inv_h, t = 2.0f - q;
-  return simd::keep(in, q < 1.0f ? g1k * (-3.0f + 2.25f * q) : g2k * t * t / r);
-}
-
-__attribute__((target_clones("avx2", "default")))
-void density_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
-  const i8 lanes = simd::lane_index();
-  const f8 support2 = simd::splat(c.support2), inv_h = simd::splat(c.inv_h);
+/// Summation density ρ_i = Σ_j m W_ij over fluid and boundary particles and, for WCSPH, the
+/// Tait p/ρ² into out_pr (step 2 of docs/ARCHITECTURE.md).
+template <int W>
+FS_INLINE void density(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
+  using V = simd::fv<W>;
   RowCache fluid_rows{c.grid}, wall_rows{c.bgrid};
   for (std::uint32_t i = begin; i < end; ++i) {
     const float xi = c.x[i], yi = c.y[i];
-    f8 acc{};
-    for (int pass = 0; pass < 2; ++pass) {
-      const float* px = pass == 0 ? c.x : c.bx;
-      const float* py = pass == 0 ? c.y : c.by;
-      const Rows& rows = pass == 0 ? fluid_rows.get(xi, yi) : wall_rows.get(xi, yi);
-      for (int k = 0; k < 3; ++k) {
-        const std::uint32_t e = rows.end[k];
-        for (std::uint32_t j = rows.begin[k]; j < e; j += 8) {
-          const f8 dx = xi - simd::load(px + j), dy = yi - simd::load(py + j);
-          const f8 r2 = dx * dx + dy * dy;
-          const i8 in = ((std::int32_t(j) + lanes) < std::int32_t(e)) & (r2 < support2);
-          const f8 q = simd::sqrt(r2) * inv_h, t = 2.0f - q;
-          const f8 w = q < 1.0f ? 1.0f - 1.5f * q * q + 0.75f * q * q * q : 0.25f * t * t * t;
-          acc += simd::keep(in, w);
-        }
-      }
-    }
+    V acc{};
+    auto add = [&](const Candidates<W>& k) __attribute__((always_inline)) {
+      acc += simd::keep(k.in, spline_shape(simd::sqrt(k.r2) * c.grad.inv_h));
+    };
+    for_each_candidate<W>(fluid_rows.get(xi, yi), c.x, c.y, xi, yi, c.support2, add);
+    for_each_candidate<W>(wall_rows.get(xi, yi), c.bx, c.by, xi, yi, c.support2, add);
     const float rho = c.mass * c.sigma * simd::sum(acc);
     c.out_rho[i] = rho;
     c.out_pr[i] = tait_pr(rho, c.rho0, c.tait_b);
   }
 }
 
-/// Pressure (WCSPH only), viscosity, wall friction and gravity for particles [begin, end).
-template <bool kPressure>
-FS_INLINE void forces_impl(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
-  const i8 lanes = simd::lane_index();
-  const f8 support2 = simd::splat(c.support2), inv_h = simd::splat(c.inv_h);
-  const float g1k = c.sigma * c.inv_h * c.inv_h;
-  const float g2k = -0.75f * c.sigma * c.inv_h;
+/// Pressure (WCSPH only: −m (p_i/ρ_i² + p_j/ρ_j²) ∇W_ij, the boundary term −m p_i/ρ_i² ∇W_ib),
+/// viscosity (Morris 1997 form, see compute_forces), wall friction against the resting
+/// boundary (v_b = 0, ρ_b = ρ_i) and gravity for particles [begin, end).
+template <int W, bool kPressure>
+FS_INLINE void forces(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
+  using V = simd::fv<W>;
   RowCache fluid_rows{c.grid}, wall_rows{c.bgrid};
   for (std::uint32_t i = begin; i < end; ++i) {
     const float xi = c.x[i], yi = c.y[i], vxi = c.vx[i], vyi = c.vy[i];
     const float pri = kPressure ? c.pr[i] : 0.0f;
-    f8 ax{}, ay{};
-    const Rows& fr = fluid_rows.get(xi, yi);
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t e = fr.end[k];
-      for (std::uint32_t j = fr.begin[k]; j < e; j += 8) {
-        const f8 dx = xi - simd::load(c.x + j), dy = yi - simd::load(c.y + j);
-        const f8 r2 = dx * dx + dy * dy;
-        const i8 in = ((std::int32_t(j) + lanes) < std::int32_t(e)) & (r2 < support2) & (r2 > 0.0f);
-        const f8 gw = grad_factor(r2, in, inv_h, g1k, g2k);
-        const f8 fp = kPressure ? -c.mass * (pri + simd::load(c.pr + j)) * gw : f8{};
-        const f8 vdotr = (vxi - simd::load(c.vx + j)) * dx + (vyi - simd::load(c.vy + j)) * dy;
-        const f8 fv = c.visc_k / simd::load(c.rho + j) * vdotr / (r2 + c.eps2) * gw;
-        ax += (fp + fv) * dx;
-        ay += (fp + fv) * dy;
-      }
-    }
-    f8 bax{}, bay{};
+    V ax{}, ay{}, bax{}, bay{};
+    for_each_candidate<W>(
+        fluid_rows.get(xi, yi), c.x, c.y, xi, yi, c.support2,
+        [&](const Candidates<W>& k) __attribute__((always_inline)) {
+          const std::uint32_t j = k.j0;
+          const V gw = simd::keep(k.in & (k.r2 > 0.0f), c.grad.over_r(k.r2));
+          const V fp = kPressure ? -c.mass * (pri + simd::load<W>(c.pr + j)) * gw : V{};
+          const V vdotr =
+              (vxi - simd::load<W>(c.vx + j)) * k.dx + (vyi - simd::load<W>(c.vy + j)) * k.dy;
+          const V fv = c.visc_k / simd::load<W>(c.rho + j) * vdotr / (k.r2 + c.eps2) * gw;
+          ax += (fp + fv) * k.dx;
+          ay += (fp + fv) * k.dy;
+        });
     const float wall_k = c.wall_visc_k / c.rho[i];
-    const Rows& br = wall_rows.get(xi, yi);
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t e = br.end[k];
-      for (std::uint32_t j = br.begin[k]; j < e; j += 8) {
-        const f8 dx = xi - simd::load(c.bx + j), dy = yi - simd::load(c.by + j);
-        const f8 r2 = dx * dx + dy * dy;
-        const i8 in = ((std::int32_t(j) + lanes) < std::int32_t(e)) & (r2 < support2) & (r2 > 0.0f);
-        const f8 gw = grad_factor(r2, in, inv_h, g1k, g2k);
-        const f8 fp = kPressure ? -c.mass * pri * gw : f8{};
-        const f8 fv = wall_k * (vxi * dx + vyi * dy) / (r2 + c.eps2) * gw;
-        bax += (fp + fv) * dx;
-        bay += (fp + fv) * dy;
-      }
-    }
+    for_each_candidate<W>(
+        wall_rows.get(xi, yi), c.bx, c.by, xi, yi, c.support2,
+        [&](const Candidates<W>& k) __attribute__((always_inline)) {
+          const V gw = simd::keep(k.in & (k.r2 > 0.0f), c.grad.over_r(k.r2));
+          const V fp = kPressure ? -c.mass * pri * gw : V{};
+          const V fv = wall_k * (vxi * k.dx + vyi * k.dy) / (k.r2 + c.eps2) * gw;
+          bax += (fp + fv) * k.dx;
+          bay += (fp + fv) * k.dy;
+        });
     c.ax[i] = (simd::sum(ax) + simd::sum(bax)) + c.gx;
     c.ay[i] = (simd::sum(ay) + simd::sum(bay)) + c.gy;
   }
 }
 
-__attribute__((target_clones("avx2", "default")))
-void forces_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
-  forces_impl<true>(c, begin, end);
-}
-
-__attribute__((target_clones("avx2", "default")))
-void nonpressure_forces_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
-  forces_impl<false>(c, begin, end);
-}
-
 // ---------------------------------------------------------------------------------------------
-// DFSPH kernels (Bender & Koschier 2015, "Divergence-free smoothed particle hydrodynamics").
+// DFSPH passes (Bender & Koschier 2015, "Divergence-free smoothed particle hydrodynamics").
 // Boundary particles are resting neighbours of fluid mass (v_b = 0), as in the WCSPH path.
 
 /// Summation density ρ_i and the DFSPH factor, stored as β_i = α_i/ρ_i =
-/// 1 / (|Σ_j m∇W_ij|² + Σ_j |m∇W_ij|²) (B&K eq. 7 with the boundary in the first sum).
-__attribute__((target_clones("avx2", "default")))
-void density_factor_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
-  const i8 lanes = simd::lane_index();
-  const f8 support2 = simd::splat(c.support2), inv_h = simd::splat(c.inv_h);
-  const float g1k = c.sigma * c.inv_h * c.inv_h;
-  const float g2k = -0.75f * c.sigma * c.inv_h;
+/// 1 / (|Σ_j m∇W_ij|² + Σ_j |m∇W_ij|²) (B&K eq. 7 with the boundary in the first sum). With
+/// lists, also i's fluid neighbours with ∇W_ij and the boundary's Σ_b ∇W_ib.
+template <int W>
+FS_INLINE void density_factor(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
+  using V = simd::fv<W>;
   RowCache fluid_rows{c.grid}, wall_rows{c.bgrid};
+  const bool list = c.nb_j != nullptr;
   for (std::uint32_t i = begin; i < end; ++i) {
     const float xi = c.x[i], yi = c.y[i];
-    f8 w_sum{}, gx{}, gy{}, g2{};
-    f8 wall_gx{}, wall_gy{};
+    V w_sum{}, gx{}, gy{}, g2{}, wall_gx{}, wall_gy{};
     const std::size_t base = std::size_t(i) * (c.nb_cap + 8);
-    const bool list = c.nb_j != nullptr;
     std::uint32_t listed = 0;
-    for (int pass = 0; pass < 2; ++pass) {
-      const float* px = pass == 0 ? c.x : c.bx;
-      const float* py = pass == 0 ? c.y : c.by;
-      const Rows& rows = pass == 0 ? fluid_rows.get(xi, yi) : wall_rows.get(xi, yi);
-      for (int k = 0; k < 3; ++k) {
-        const std::uint32_t e = rows.end[k];
-        for (std::uint32_t j = rows.begin[k]; j < e; j += 8) {
-          const f8 dx = xi - simd::load(px + j), dy = yi - simd::load(py + j);
-          const f8 r2 = dx * dx + dy * dy;
-          const i8 in = ((std::int32_t(j) + lanes) < std::int32_t(e)) & (r2 < support2);
-          const f8 q = simd::sqrt(r2) * inv_h, t = 2.0f - q;
-          const f8 w = q < 1.0f ? 1.0f - 1.5f * q * q + 0.75f * q * q * q : 0.25f * t * t * t;
-          w_sum += simd::keep(in, w);
-          const i8 used = in & (r2 > 0.0f);
-          const f8 gw = grad_factor(r2, used, inv_h, g1k, g2k);
-          const f8 gwx = gw * dx, gwy = gw * dy;
-          gx += gwx;
-          gy += gwy;
-          if (pass == 0) {
-            g2 += gw * gw * r2;
-            if (list) {
-              // Left-pack the neighbour lanes and store all 8 at the next free slot (the
-              // lanes past the neighbours are overwritten by the next store or lie past the
-              // count). Past cap the stores stay at cap and the count marks the overflow.
-              const unsigned bits = simd::bits(used);
-              i8 order;
-              std::memcpy(&order, kPack[bits].data(), sizeof order);
-              const i8 pj = simd::permute(std::int32_t(j) + lanes, order);
-              const f8 pgx = simd::permute(gwx, order), pgy = simd::permute(gwy, order);
-              const std::size_t at = base + std::min(listed, c.nb_cap);
-              std::memcpy(c.nb_j + at, &pj, sizeof pj);
-              std::memcpy(c.nb_gx + at, &pgx, sizeof pgx);
-              std::memcpy(c.nb_gy + at, &pgy, sizeof pgy);
-              listed += std::uint32_t(__builtin_popcount(bits));
-            }
-          } else {
-            wall_gx += gwx;
-            wall_gy += gwy;
-          }
-        }
-      }
-    }
+    for_each_candidate<W>(
+        fluid_rows.get(xi, yi), c.x, c.y, xi, yi, c.support2,
+        [&](const Candidates<W>& k) __attribute__((always_inline)) {
+          w_sum += simd::keep(k.in, spline_shape(simd::sqrt(k.r2) * c.grad.inv_h));
+          const simd::iv<W> used = k.in & (k.r2 > 0.0f);
+          const V gw = simd::keep(used, c.grad.over_r(k.r2));
+          const V gwx = gw * k.dx, gwy = gw * k.dy;
+          gx += gwx, gy += gwy, g2 += gw * gw * k.r2;
+          if (!list) return;
+          // Past cap the stores stay at cap and the count marks the overflow.
+          const std::size_t at = base + std::min(listed, c.nb_cap);
+          listed += append_lanes<W>(used, k.j0, gwx, gwy, c.nb_j + at, c.nb_gx + at,
+                                    c.nb_gy + at);
+        });
+    for_each_candidate<W>(
+        wall_rows.get(xi, yi), c.bx, c.by, xi, yi, c.support2,
+        [&](const Candidates<W>& k) __attribute__((always_inline)) {
+          w_sum += simd::keep(k.in, spline_shape(simd::sqrt(k.r2) * c.grad.inv_h));
+          const V gw = simd::keep(k.in & (k.r2 > 0.0f), c.grad.over_r(k.r2));
+          const V gwx = gw * k.dx, gwy = gw * k.dy;
+          gx += gwx, gy += gwy, wall_gx += gwx, wall_gy += gwy;
+        });
     const float rho = c.mass * c.sigma * simd::sum(w_sum);
     const float sx = simd::sum(gx), sy = simd::sum(gy);
     const float den = c.mass * c.mass * (sx * sx + sy * sy + simd::sum(g2));
@@ -347,56 +178,62 @@ void density_factor_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
   }
 }
 
-/// The DFSPH pressure increment of particle i from its predicted density change: e_i =
-/// max(0, w(ρ_i − ρ0) + dt m Σ_j v_ij·∇W_ij) with `flux` = that sum, k_i = e_i β_i / dt² into
-/// out_k; returns e_i. Shared by the scanning and the list passes.
-FS_INLINE float pressure_increment(const Ctx& c, std::uint32_t i, float flux, float inv_dt2) {
-  const float err =
-      std::max(0.0f, c.density_weight * (c.rho[i] - c.rho0) + c.dt * c.mass * flux);
-  c.out_k[i] = err * c.pr[i] * inv_dt2;
-  return err;
+/// Whether particle i's neighbour list holds all its neighbours (else its passes scan the grid).
+FS_INLINE bool listed(const Ctx& c, std::uint32_t i) {
+  return c.nb_j != nullptr && c.nb_count[i] <= c.nb_cap;
+}
+
+/// Σ_j (v_i − v_j)·∇W_ij + Σ_b v_i·∇W_ib (resting boundary) for particle i: from its list or
+/// by scanning the grid.
+template <int W>
+FS_INLINE float velocity_flux(const Ctx& c, RowCache& fluid_rows, RowCache& wall_rows,
+                              std::uint32_t i) {
+  const float vxi = c.vx[i], vyi = c.vy[i];
+  if (listed(c, i)) {
+    const std::size_t base = std::size_t(i) * (c.nb_cap + 8);
+    const std::uint32_t* nj = c.nb_j + base;
+    const std::uint32_t n = c.nb_count[i];
+    const float *ngx = c.nb_gx + base, *ngy = c.nb_gy + base;
+    float acc = vxi * c.gbx[i] + vyi * c.gby[i];
+    for (std::uint32_t q = 0; q < n; ++q)
+      acc += ngx[q] * (vxi - c.vx[nj[q]]) + ngy[q] * (vyi - c.vy[nj[q]]);
+    return acc;
+  }
+  using V = simd::fv<W>;
+  const float xi = c.x[i], yi = c.y[i];
+  V acc{};
+  for_each_candidate<W>(
+      fluid_rows.get(xi, yi), c.x, c.y, xi, yi, c.support2,
+      [&](const Candidates<W>& k) __attribute__((always_inline)) {
+        const V gw = simd::keep(k.in & (k.r2 > 0.0f), c.grad.over_r(k.r2));
+        acc += gw * ((vxi - simd::load<W>(c.vx + k.j0)) * k.dx +
+                     (vyi - simd::load<W>(c.vy + k.j0)) * k.dy);
+      });
+  for_each_candidate<W>(
+      wall_rows.get(xi, yi), c.bx, c.by, xi, yi, c.support2,
+      [&](const Candidates<W>& k) __attribute__((always_inline)) {
+        const V gw = simd::keep(k.in & (k.r2 > 0.0f), c.grad.over_r(k.r2));
+        acc += gw * (vxi * k.dx + vyi * k.dy);
+      });
+  return simd::sum(acc);
 }
 
 /// One Jacobi pass of either DFSPH solve. Predicted density change over dt,
 /// e_i = w(ρ_i − ρ0) + dt Σ_j m (v_i − v_j)·∇W_ij (B&K eq. 9 for w = 1; eq. 11 for w = 0),
 /// clamped at 0 (only compression is corrected: the free surface stays free), and the pressure
-/// increment k_i = κ_i/ρ_i = e_i β_i / dt². Returns Σ e_i over the range (compression left)
-/// and the largest e_i in `peak`.
-__attribute__((target_clones("avx2", "default")))
-float predict_density_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end, float& peak) {
-  const i8 lanes = simd::lane_index();
-  const f8 support2 = simd::splat(c.support2), inv_h = simd::splat(c.inv_h);
-  const float g1k = c.sigma * c.inv_h * c.inv_h;
-  const float g2k = -0.75f * c.sigma * c.inv_h;
+/// increment k_i = κ_i/ρ_i = e_i β_i / dt² into out_k. Returns Σ e_i over the range
+/// (compression left) and the largest e_i in `peak`.
+template <int W>
+FS_INLINE float predict_density(const Ctx& c, std::uint32_t begin, std::uint32_t end,
+                                float& peak) {
   const float inv_dt2 = 1.0f / (c.dt * c.dt);
   RowCache fluid_rows{c.grid}, wall_rows{c.bgrid};
   float total = 0.0f, largest = 0.0f;
   for (std::uint32_t i = begin; i < end; ++i) {
-    const float xi = c.x[i], yi = c.y[i], vxi = c.vx[i], vyi = c.vy[i];
-    f8 acc{};
-    const Rows& fr = fluid_rows.get(xi, yi);
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t e = fr.end[k];
-      for (std::uint32_t j = fr.begin[k]; j < e; j += 8) {
-        const f8 dx = xi - simd::load(c.x + j), dy = yi - simd::load(c.y + j);
-        const f8 r2 = dx * dx + dy * dy;
-        const i8 in = ((std::int32_t(j) + lanes) < std::int32_t(e)) & (r2 < support2) & (r2 > 0.0f);
-        const f8 gw = grad_factor(r2, in, inv_h, g1k, g2k);
-        acc += gw * ((vxi - simd::load(c.vx + j)) * dx + (vyi - simd::load(c.vy + j)) * dy);
-      }
-    }
-    const Rows& br = wall_rows.get(xi, yi);
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t e = br.end[k];
-      for (std::uint32_t j = br.begin[k]; j < e; j += 8) {
-        const f8 dx = xi - simd::load(c.bx + j), dy = yi - simd::load(c.by + j);
-        const f8 r2 = dx * dx + dy * dy;
-        const i8 in = ((std::int32_t(j) + lanes) < std::int32_t(e)) & (r2 < support2) & (r2 > 0.0f);
-        const f8 gw = grad_factor(r2, in, inv_h, g1k, g2k);
-        acc += gw * (vxi * dx + vyi * dy);
-      }
-    }
-    const float err = pressure_increment(c, i, simd::sum(acc), inv_dt2);
+    const float flux = velocity_flux<W>(c, fluid_rows, wall_rows, i);
+    const float err =
+        std::max(0.0f, c.density_weight * (c.rho[i] - c.rho0) + c.dt * c.mass * flux);
+    c.out_k[i] = err * c.pr[i] * inv_dt2;
     total += err;
     largest = std::max(largest, err);
   }
@@ -404,103 +241,103 @@ float predict_density_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end,
   return total;
 }
 
-/// The pressure velocity update of both solves: v_i −= dt Σ_j m (k_i + k_j) ∇W_ij, with the
-/// boundary term −dt Σ_b m k_i ∇W_ib (B&K eq. 12 and Alg. 2/3).
-__attribute__((target_clones("avx2", "default")))
-void pressure_update_simd(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
-  const i8 lanes = simd::lane_index();
-  const f8 support2 = simd::splat(c.support2), inv_h = simd::splat(c.inv_h);
-  const float g1k = c.sigma * c.inv_h * c.inv_h;
-  const float g2k = -0.75f * c.sigma * c.inv_h;
-  RowCache fluid_rows{c.grid}, wall_rows{c.bgrid};
-  for (std::uint32_t i = begin; i < end; ++i) {
-    const float xi = c.x[i], yi = c.y[i], ki = c.k[i];
-    f8 ax{}, ay{};
-    const Rows& fr = fluid_rows.get(xi, yi);
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t e = fr.end[k];
-      for (std::uint32_t j = fr.begin[k]; j < e; j += 8) {
-        const f8 dx = xi - simd::load(c.x + j), dy = yi - simd::load(c.y + j);
-        const f8 r2 = dx * dx + dy * dy;
-        const i8 in = ((std::int32_t(j) + lanes) < std::int32_t(e)) & (r2 < support2) & (r2 > 0.0f);
-        const f8 f = (ki + simd::load(c.k + j)) * grad_factor(r2, in, inv_h, g1k, g2k);
-        ax += f * dx;
-        ay += f * dy;
-      }
-    }
-    f8 bax{}, bay{};
-    const Rows& br = wall_rows.get(xi, yi);
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t e = br.end[k];
-      for (std::uint32_t j = br.begin[k]; j < e; j += 8) {
-        const f8 dx = xi - simd::load(c.bx + j), dy = yi - simd::load(c.by + j);
-        const f8 r2 = dx * dx + dy * dy;
-        const i8 in = ((std::int32_t(j) + lanes) < std::int32_t(e)) & (r2 < support2) & (r2 > 0.0f);
-        const f8 f = ki * grad_factor(r2, in, inv_h, g1k, g2k);
-        bax += f * dx;
-        bay += f * dy;
-      }
-    }
-    const float s = c.dt * c.mass;
-    c.vx_out[i] -= s * (simd::sum(ax) + simd::sum(bax));
-    c.vy_out[i] -= s * (simd::sum(ay) + simd::sum(bay));
-    if (c.pressure_sum) c.pressure_sum[i] += ki;  // p_i/ρ_i² = Σ k_i over both solves
-  }
-}
-
-/// predict_density_simd from the neighbour lists (same positions as when they were built).
-/// A particle whose list overflowed scans the grid.
-__attribute__((target_clones("avx2", "default")))
-float predict_density_lists(const Ctx& c, std::uint32_t begin, std::uint32_t end, float& peak) {
-  const float inv_dt2 = 1.0f / (c.dt * c.dt);
-  float total = 0.0f, largest = 0.0f;
-  for (std::uint32_t i = begin; i < end; ++i) {
-    const std::uint32_t n = c.nb_count[i];
-    if (n > c.nb_cap) {
-      float p = 0.0f;
-      total += predict_density_simd(c, i, i + 1, p);
-      largest = std::max(largest, p);
-      continue;
-    }
-    const float vxi = c.vx[i], vyi = c.vy[i];
+/// Σ_j (k_i + k_j) ∇W_ij + Σ_b k_i ∇W_ib for particle i into (ax, ay): from its list or by
+/// scanning the grid (fluid and boundary sums apart, then added).
+template <int W>
+FS_INLINE void pressure_sum(const Ctx& c, RowCache& fluid_rows, RowCache& wall_rows,
+                            std::uint32_t i, float& ax, float& ay) {
+  const float ki = c.k[i];
+  if (listed(c, i)) {
     const std::size_t base = std::size_t(i) * (c.nb_cap + 8);
     const std::uint32_t* nj = c.nb_j + base;
-    const float *ngx = c.nb_gx + base, *ngy = c.nb_gy + base;
-    float acc = vxi * c.gbx[i] + vyi * c.gby[i];  // resting boundary particles
-    for (std::uint32_t q = 0; q < n; ++q)
-      acc += ngx[q] * (vxi - c.vx[nj[q]]) + ngy[q] * (vyi - c.vy[nj[q]]);
-    const float err = pressure_increment(c, i, acc, inv_dt2);
-    total += err;
-    largest = std::max(largest, err);
-  }
-  peak = largest;
-  return total;
-}
-
-/// pressure_update_simd from the neighbour lists.
-__attribute__((target_clones("avx2", "default")))
-void pressure_update_lists(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
-  for (std::uint32_t i = begin; i < end; ++i) {
     const std::uint32_t n = c.nb_count[i];
-    if (n > c.nb_cap) {
-      pressure_update_simd(c, i, i + 1);
-      continue;
-    }
-    const float ki = c.k[i];
-    const std::size_t base = std::size_t(i) * (c.nb_cap + 8);
-    const std::uint32_t* nj = c.nb_j + base;
     const float *ngx = c.nb_gx + base, *ngy = c.nb_gy + base;
-    float ax = ki * c.gbx[i], ay = ki * c.gby[i];
+    ax = ki * c.gbx[i], ay = ki * c.gby[i];
     for (std::uint32_t q = 0; q < n; ++q) {
       const float kk = ki + c.k[nj[q]];
       ax += kk * ngx[q];
       ay += kk * ngy[q];
     }
-    const float s = c.dt * c.mass;
+    return;
+  }
+  using V = simd::fv<W>;
+  const float xi = c.x[i], yi = c.y[i];
+  V fx{}, fy{}, bx{}, by{};
+  for_each_candidate<W>(
+      fluid_rows.get(xi, yi), c.x, c.y, xi, yi, c.support2,
+      [&](const Candidates<W>& k) __attribute__((always_inline)) {
+        const V gw = simd::keep(k.in & (k.r2 > 0.0f), c.grad.over_r(k.r2));
+        const V f = (ki + simd::load<W>(c.k + k.j0)) * gw;
+        fx += f * k.dx, fy += f * k.dy;
+      });
+  for_each_candidate<W>(
+      wall_rows.get(xi, yi), c.bx, c.by, xi, yi, c.support2,
+      [&](const Candidates<W>& k) __attribute__((always_inline)) {
+        const V f = ki * simd::keep(k.in & (k.r2 > 0.0f), c.grad.over_r(k.r2));
+        bx += f * k.dx, by += f * k.dy;
+      });
+  ax = simd::sum(fx) + simd::sum(bx);
+  ay = simd::sum(fy) + simd::sum(by);
+}
+
+/// The pressure velocity update of both solves: v_i −= dt Σ_j m (k_i + k_j) ∇W_ij, with the
+/// boundary term −dt Σ_b m k_i ∇W_ib (B&K eq. 12 and Alg. 2/3).
+template <int W>
+FS_INLINE void pressure_update(const Ctx& c, std::uint32_t begin, std::uint32_t end) {
+  RowCache fluid_rows{c.grid}, wall_rows{c.bgrid};
+  const float s = c.dt * c.mass;
+  for (std::uint32_t i = begin; i < end; ++i) {
+    float ax, ay;
+    pressure_sum<W>(c, fluid_rows, wall_rows, i, ax, ay);
     c.vx_out[i] -= s * ax;
     c.vy_out[i] -= s * ay;
-    if (c.pressure_sum) c.pressure_sum[i] += ki;  // p_i/ρ_i² = Σ k_i over both solves
+    if (c.pressure_sum) c.pressure_sum[i] += c.k[i];  // p_i/ρ_i² = Σ k_i over both solves
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The passes on either path: one switch per block of particles. The passes are FS_INLINE so
+// that they are compiled into each ISA clone of run_simd (a template left out of line would be
+// built for the baseline ISA only).
+
+/// density, forces<W, true>, forces<W, false>, density_factor, predict_density, pressure_update.
+enum class Pass { kDensity, kForces, kNonpressureForces, kDensityFactor, kPredict, kUpdate };
+
+template <int W>
+FS_INLINE float run_pass(Pass pass, const Ctx& ctx, std::uint32_t lo, std::uint32_t hi,
+                         float& peak) {
+  // A copy on the stack: no store of a pass can change it, so its constants stay in registers
+  // rather than being read again after every store through the arrays.
+  const Ctx c = ctx;
+  switch (pass) {
+    case Pass::kDensity: density<W>(c, lo, hi); break;
+    case Pass::kForces: forces<W, true>(c, lo, hi); break;
+    case Pass::kNonpressureForces: forces<W, false>(c, lo, hi); break;
+    case Pass::kDensityFactor: density_factor<W>(c, lo, hi); break;
+    case Pass::kPredict: return predict_density<W>(c, lo, hi, peak);
+    case Pass::kUpdate: pressure_update<W>(c, lo, hi); break;
+  }
+  return 0.0f;
+}
+
+__attribute__((target_clones("avx2", "default")))
+float run_simd(Pass pass, const Ctx& c, std::uint32_t lo, std::uint32_t hi, float& peak) {
+  return run_pass<8>(pass, c, lo, hi, peak);
+}
+float run_scalar(Pass pass, const Ctx& c, std::uint32_t lo, std::uint32_t hi, float& peak) {
+  return run_pass<1>(pass, c, lo, hi, peak);
+}
+
+/// Runs `pass` over particles [lo, hi) on `path`. Returns predict_density's Σ e_i (its largest
+/// e_i in peak), 0 for the other passes.
+float run(KernelPath path, Pass pass, const Ctx& c, std::uint32_t lo, std::uint32_t hi,
+          float& peak) {
+  return path == KernelPath::kSimd ? run_simd(pass, c, lo, hi, peak)
+                                   : run_scalar(pass, c, lo, hi, peak);
+}
+void run(KernelPath path, Pass pass, const Ctx& c, std::uint32_t lo, std::uint32_t hi) {
+  float unused = 0.0f;
+  (void)run(path, pass, c, lo, hi, unused);
 }
 
 template <class F>
@@ -740,26 +577,16 @@ void Solver::sort_particles() {
 }
 
 void Solver::compute_density() {
-  Ctx c{};
-  c.x = x_.data(), c.y = y_.data(), c.bx = bx_.data(), c.by = by_.data();
-  c.grid = &grid_, c.bgrid = &bgrid_;
-  c.inv_h = 1.0f / kernel_.h, c.support2 = kernel_.support() * kernel_.support();
-  c.sigma = kernel_.sigma, c.mass = mass_, c.rho0 = physics_.rest_density, c.tait_b = tait_b_;
-  c.out_rho = rho_.data(), c.out_pr = pr_.data();
-  const bool use_simd = options_.path == KernelPath::kSimd;
+  Ctx c = pressure_ctx(0.0f, 0.0f);
+  c.tait_b = tait_b_;
   for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
-    use_simd ? density_simd(c, lo, hi) : density_scalar(c, lo, hi);
+    run(options_.path, Pass::kDensity, c, lo, hi);
   });
 }
 
 void Solver::compute_forces() {
   const bool dfsph = physics_.solver == PressureSolver::kDfsph;
-  Ctx c{};
-  c.x = x_.data(), c.y = y_.data(), c.vx = vx_.data(), c.vy = vy_.data();
-  c.rho = rho_.data(), c.pr = pr_.data(), c.bx = bx_.data(), c.by = by_.data();
-  c.grid = &grid_, c.bgrid = &bgrid_;
-  c.inv_h = 1.0f / kernel_.h, c.support2 = kernel_.support() * kernel_.support();
-  c.sigma = kernel_.sigma, c.mass = mass_;
+  Ctx c = pressure_ctx(0.0f, 0.0f);
   // Laminar viscosity (Morris 1997 form): a = 2(d+2) ν Σ m/ρ_j (v_ij·x_ij)/(r² + 0.01h²) ∇W,
   // with ν = user viscosity + artificial viscosity α h c / 8 (Monaghan, 2D equivalence).
   const float nu = physics_.viscosity + physics_.artificial_viscosity * kernel_.h * c_ / 8.0f;
@@ -771,13 +598,9 @@ void Solver::compute_forces() {
   // acceleration goes to fy.
   float* acc_y = dfsph ? fy_.data() : ay_.data();
   c.ax = ax_.data(), c.ay = acc_y;
-  const bool use_simd = options_.path == KernelPath::kSimd;
+  const Pass pass = dfsph ? Pass::kNonpressureForces : Pass::kForces;  // DFSPH: from the solves
   for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
-    if (dfsph) {
-      nonpressure_forces_simd(c, lo, hi);  // pressure comes from the solves
-    } else {
-      use_simd ? forces_simd(c, lo, hi) : forces_scalar(c, lo, hi);
-    }
+    run(options_.path, pass, c, lo, hi);
   });
   if (!forces_.empty()) {
     const ForceContext fc{n_,         &grid_,      mass_,       x_.data(), y_.data(),
@@ -957,13 +780,16 @@ double Solver::step_dfsph(double max_dt) {
   return dt;
 }
 
+// The context of every neighbour pass (named for the DFSPH solves, its first user): the force
+// pass adds its viscosity and gravity constants, the WCSPH density pass the Tait B.
 KernelCtx Solver::pressure_ctx(float dt, float density_weight) {
   Ctx c{};
   c.x = x_.data(), c.y = y_.data(), c.vx = vx_.data(), c.vy = vy_.data();
   c.rho = rho_.data(), c.pr = pr_.data(), c.bx = bx_.data(), c.by = by_.data();
   c.grid = &grid_, c.bgrid = &bgrid_;
-  c.inv_h = 1.0f / kernel_.h, c.support2 = kernel_.support() * kernel_.support();
-  c.sigma = kernel_.sigma, c.mass = mass_, c.rho0 = physics_.rest_density;
+  c.support2 = kernel_.support() * kernel_.support();
+  c.sigma = kernel_.sigma, c.grad = kernel_.grad();
+  c.mass = mass_, c.rho0 = physics_.rest_density;
   c.k = ax_.data(), c.out_k = ax_.data();
   c.vx_out = vx_.data(), c.vy_out = vy_.data();
   c.dt = dt, c.density_weight = density_weight, c.den_min = den_min_;
@@ -999,7 +825,7 @@ void Solver::compute_density_factor() {
     c.gbx = nbs_.gbx.data(), c.gby = nbs_.gby.data(), c.nb_cap = nbs_.cap;
   }
   for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
-    density_factor_simd(c, lo, hi);
+    run(options_.path, Pass::kDensityFactor, c, lo, hi);
   });
   for (std::uint32_t k = n_; k < n_ + kPad; ++k) pr_[k] = 0.0f;
   nbs_.valid = options_.dfsph_neighbour_lists;
@@ -1021,8 +847,7 @@ int Solver::pressure_solve(float dt, float density_weight, float tolerance, int 
   int updates = 0;
   for (;;) {
     for_blocks(n_, [&](std::uint32_t b, std::uint32_t lo, std::uint32_t hi) {
-      block_max_[b] = c.nb_j ? predict_density_lists(c, lo, hi, block_peak_[b])
-                           : predict_density_simd(c, lo, hi, block_peak_[b]);
+      block_max_[b] = run(options_.path, Pass::kPredict, c, lo, hi, block_peak_[b]);
     });
     double total = 0.0;
     float peak = 0.0f;
@@ -1034,7 +859,7 @@ int Solver::pressure_solve(float dt, float density_weight, float tolerance, int 
         updates >= options_.dfsph_max_iterations)
       break;
     for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
-      c.nb_j ? pressure_update_lists(c, lo, hi) : pressure_update_simd(c, lo, hi);
+      run(options_.path, Pass::kUpdate, c, lo, hi);
     });
     ++updates;
   }

@@ -8,8 +8,9 @@
 /// any speed.
 ///
 /// Data: structure of arrays, reordered by grid cell every step (stable counting sort); inner
-/// loops over contiguous 3-cell row ranges in fixed-width 8-lane SIMD. Deterministic: the same
-/// scene gives bit-identical state after N steps for any thread count.
+/// loops over contiguous 3-cell row ranges, 8 lanes at a time (or 1: the scalar reference path,
+/// see KernelPath). Deterministic: the same scene gives bit-identical state after N steps for
+/// any thread count.
 #include <cstdint>
 #include <functional>
 #include <span>
@@ -22,10 +23,12 @@
 
 namespace flowsculpt::sph2d {
 
-/// Which implementation of the neighbour loops runs.
+/// Which instantiation of the neighbour passes runs. Every pass is one template over the lane
+/// count (solver.cpp, iisph.cpp): the same arithmetic on both paths, summed in a different
+/// order, so the two agree to rounding.
 enum class KernelPath {
-  kSimd,    ///< 8-lane vectorized kernels (default)
-  kScalar,  ///< plain scalar reference loops (for testing the SIMD path)
+  kSimd,    ///< 8 lanes (default): bit-identical across thread counts and ISA clones
+  kScalar,  ///< 1 lane: the scalar reference the SIMD path is tested against
 };
 
 struct SolverOptions {
@@ -33,8 +36,8 @@ struct SolverOptions {
   float cfl = 0.4f;  ///< Courant number for dt ≤ cfl·dx/(c + v_max), 0.05..0.5
   /// Smoothing length over particle spacing, h/dx, 1..1.5 (support 2h must stay ≤ 3 dx).
   float smoothing_ratio = 1.0f;
-  // DFSPH (scenes with "solver": "dfsph"). Its kernels exist only as 8-lane SIMD code; `path`
-  // selects between SIMD and scalar for WCSPH only.
+  // DFSPH (scenes with "solver": "dfsph"). `path` selects its passes' lane count too (the
+  // neighbour-list loops are scalar on both paths).
   float dfsph_cfl = 0.5f;  ///< dt ≤ cfl·dx/v_max (flow speed, no sound speed), 0.05..1
   /// Mean predicted density error the constant-density solve leaves, relative to ρ0.
   float dfsph_density_tolerance = 0.002f;
