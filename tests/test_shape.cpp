@@ -307,6 +307,8 @@ TEST(Touch, NoFluidInsideTheHandAfterContact) {
   for (std::uint32_t i = 0; i < e.solver().count(); ++i)
     inside += core::inside(hand, {e.solver().x()[i], e.solver().y()[i]});
   EXPECT_EQ(inside, 0u);
+  // Every particle finite and in the box (a NaN position is never "inside" the hand).
+  EXPECT_EQ(sph2d::count_escaped_or_invalid(e.solver()), 0u);
   float min_y = 1;  // the hand really went into the fluid's former place
   for (Vec2 p : hand) min_y = std::min(min_y, p.y);
   EXPECT_LT(min_y, 0.5f);

@@ -485,21 +485,10 @@ double Solver::step_iisph(double max_dt) {
   iisph_forces();
   const double dt = choose_dt(max_dt);
   const float fdt = float(dt);
-  const float keep = damping_tau_ > 0 ? 1.0f / (1.0f + fdt / damping_tau_) : 1.0f;
-  for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
-    for (std::uint32_t i = lo; i < hi; ++i) {
-      vx_[i] = (vx_[i] + fdt * ax_[i]) * keep;
-      vy_[i] = (vy_[i] + fdt * ay_[i]) * keep;
-    }
-  });
+  kick(fdt, ax_.data(), ay_.data(), true);
   const double t3 = omp_get_wtime();
   iterations_.density += std::uint64_t(iisph_solve(fdt));
-  for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
-    for (std::uint32_t i = lo; i < hi; ++i) {
-      vx_[i] += fdt * ax_[i];
-      vy_[i] += fdt * ay_[i];
-    }
-  });
+  kick(fdt, ax_.data(), ay_.data(), false);  // the pressure acceleration
   const double t4 = omp_get_wtime();
   integrate(fdt, false);
   const double t5 = omp_get_wtime();

@@ -627,7 +627,9 @@ double Solver::choose_dt(double max_dt) const {
   // CFL: WCSPH resolves sound waves; DFSPH and IISPH only the flow (their pressure is
   // implicit).
   const PressureSolver solver = physics_.solver;
-  const double v = std::max(max_speed_, 1e-6f);
+  // The flow speed, or a moving solid's when it is faster: it pushes particles as far.
+  const float solid = has_moving_ ? core::length(moving_velocity_) : 0.0f;
+  const double v = std::max({max_speed_, solid, 1e-6f});
   double dt = solver == PressureSolver::kDfsph   ? options_.dfsph_cfl * scene_.spacing / v
               : solver == PressureSolver::kIisph ? options_.iisph_cfl * scene_.spacing / v
                                                  : options_.cfl * scene_.spacing / (c_ + max_speed_);
@@ -741,18 +743,22 @@ double Solver::step_wcsph(double max_dt) {
 //   4. x ← x + dt v* (with the same collision guard as WCSPH)
 //   5. sort, ρ and β at the new positions
 //   6. divergence solve: correct v until the mean density change dt·Dρ/Dt ≤ tolerance
+void Solver::kick(float dt, const float* ax, const float* ay, bool damp) {
+  const float keep = damp && damping_tau_ > 0 ? 1.0f / (1.0f + dt / damping_tau_) : 1.0f;
+  for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
+    for (std::uint32_t i = lo; i < hi; ++i) {
+      vx_[i] = (vx_[i] + dt * ax[i]) * keep;
+      vy_[i] = (vy_[i] + dt * ay[i]) * keep;
+    }
+  });
+}
+
 double Solver::step_dfsph(double max_dt) {
   const double t0 = omp_get_wtime();
   compute_forces();
   const double dt = choose_dt(max_dt);
   const float fdt = float(dt);
-  const float keep = damping_tau_ > 0 ? 1.0f / (1.0f + fdt / damping_tau_) : 1.0f;
-  for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
-    for (std::uint32_t i = lo; i < hi; ++i) {
-      vx_[i] = (vx_[i] + fdt * ax_[i]) * keep;
-      vy_[i] = (vy_[i] + fdt * fy_[i]) * keep;
-    }
-  });
+  kick(fdt, ax_.data(), fy_.data(), true);
   // ρ and β at the current positions (and the neighbour lists) are still those of step 5 of
   // the last step (or the constructor): nothing moves particles between steps, and the force
   // pass writes fy. A copied Solver has no lists yet and rebuilds them (the same ρ and β).

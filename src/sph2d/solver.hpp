@@ -70,7 +70,7 @@ struct SolverOptions {
   float iisph_warm_start = 1.0f;
   /// A particle whose summed density lacks more than this fraction of ρ0 is at the free
   /// surface: its pressure is 0 (a top-row particle of a rest lattice lacks 16%).
-  float iisph_free_deficit = 0.02f;
+  float iisph_free_deficit = 0.05f;
 };
 
 /// One step's fluid neighbours (IISPH): particle i's are entries [begin[i], begin[i] +
@@ -246,6 +246,8 @@ class Solver {
   void compute_density_factor();
   int pressure_solve(float dt, float density_weight, float tolerance, int min_updates);
   void update_max_speed();
+  /// v ← (v + dt a) · (the settling damping when `damp`), a = (ax, ay).
+  void kick(float dt, const float* ax, const float* ay, bool damp);
   // IISPH (iisph.cpp)
   double step_iisph(double max_dt);
   IisphCtx iisph_ctx(float dt);
