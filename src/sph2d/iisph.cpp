@@ -2,9 +2,10 @@
 // "Implicit Incompressible SPH", IEEE TVCG 20(3)), in the compact form of the SPH tutorial of
 // Koschier, Bender, Solenthaler and Teschner (Eurographics 2019 / 2022, §4.3): the pressure
 // Poisson equation  Δt² ∇·(∇p/ρ) = ρ* − ρ0  discretized with the SPH divergence of the SPH
-// pressure acceleration, solved by relaxed Jacobi with p ≥ 0 (a linear complementarity
-// problem: a particle with p > 0 ends the step at ρ0, compressed or expanded; one with p = 0,
-// at the free surface or in spray, may stay expanded).
+// pressure acceleration. Unlike the paper's relaxed Jacobi with p ≥ 0, the system is solved by
+// preconditioned conjugate gradients (it is symmetric: see iisph_solve) with the free surface
+// as p = 0: confined fluid ends the step at ρ0, compressed or expanded, while surface and spray
+// particles stay free (docs/performance.md: why, and what was tried).
 //
 // One neighbour table per step, built by the only grid scan (density, the diagonal's terms,
 // the boundary sums), read by the force pass, the source pass and both passes of every
@@ -15,7 +16,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <cstdio>
+#include <cstring>
 
 #include "core/simd.hpp"
 #include "sph2d/neighbours.hpp"

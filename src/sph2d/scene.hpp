@@ -23,10 +23,10 @@ enum class PressureSolver {
   /// within 0.1% of ρ0 and the velocity field divergence-free, so the time step follows the flow
   /// speed instead of the speed of sound (about 10x fewer steps).
   kDfsph,
-  /// Implicit incompressible SPH (Ihmsen et al. 2014) with a warm-started relaxed Jacobi
-  /// solve of the pressure Poisson equation, clamped to p ≥ 0 as a complementarity problem:
-  /// confined fluid resists compression and expansion alike while a free surface stays free.
-  /// Flow-speed time steps and a few iterations per step (docs/performance.md): the default.
+  /// Implicit incompressible SPH: the pressure Poisson equation of Ihmsen et al. (2014),
+  /// solved by warm-started conjugate gradients with the free surface at p = 0, so confined
+  /// fluid resists compression and expansion alike while a free surface stays free.
+  /// Flow-speed time steps (docs/performance.md): the default.
   kIisph,
 };
 
