@@ -21,6 +21,7 @@
 #include "core/simd.hpp"
 #include "sph2d/neighbours.hpp"
 #include "sph2d/solver.hpp"
+#include "sph2d/blocks.hpp"
 
 namespace flowsculpt::sph2d {
 
@@ -44,18 +45,8 @@ struct IisphCtx {
 
 namespace {
 
-constexpr std::uint32_t kBlock = 128;  // particles per parallel work item (as in solver.cpp)
 constexpr std::uint32_t kLocalSlots = 64;  // per particle in a block's scratch list
 
-template <class F>
-void for_blocks(std::uint32_t n, F&& f) {
-  const std::int64_t blocks = (std::int64_t(n) + kBlock - 1) / kBlock;
-#pragma omp parallel for schedule(static)
-  for (std::int64_t b = 0; b < blocks; ++b) {
-    const std::uint32_t lo = std::uint32_t(b) * kBlock;
-    f(std::uint32_t(b), lo, std::min(n, lo + kBlock));
-  }
-}
 
 namespace simd = core::simd;
 
@@ -355,22 +346,7 @@ void Solver::build_neighbours() {
 void Solver::iisph_forces() {
   const IisphCtx c = iisph_ctx(0.0f);
   iisph_pass(c, int(Pass::kForces));
-  if (!forces_.empty()) {
-    const ForceContext fc{n_,         &grid_,      mass_,       x_.data(), y_.data(),
-                          vx_.data(), vy_.data(), rho_.data(), id_.data(), ax_.data(),
-                          ay_.data(), time_};
-    for (auto& [handle, f] : forces_) f(fc);
-  }
-  const std::uint32_t blocks = (n_ + kBlock - 1) / kBlock;
-  block_max_.assign(blocks, 0.0f);
-  for_blocks(n_, [&](std::uint32_t b, std::uint32_t lo, std::uint32_t hi) {
-    float m = 0.0f;
-    for (std::uint32_t i = lo; i < hi; ++i) m = std::max(m, ax_[i] * ax_[i] + ay_[i] * ay_[i]);
-    block_max_[b] = m;
-  });
-  float m = 0.0f;
-  for (float v : block_max_) m = std::max(m, v);  // block order: deterministic
-  max_accel_ = std::sqrt(m);
+  finish_forces(ay_.data());
 }
 
 namespace {

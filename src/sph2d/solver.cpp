@@ -10,6 +10,7 @@
 #include "core/hash.hpp"
 #include "core/polygon.hpp"
 #include "core/simd.hpp"
+#include "sph2d/blocks.hpp"
 #include "sph2d/neighbours.hpp"
 
 namespace flowsculpt::sph2d {
@@ -46,7 +47,6 @@ struct KernelCtx {
 namespace {
 
 constexpr std::uint32_t kPad = 8;         // SIMD loads may read up to 7 entries past a range
-constexpr std::uint32_t kBlock = 128;     // particles per parallel work item
 constexpr int kBoundaryLayers = 3;        // covers the 2h = 2dx support with a layer to spare
 constexpr float kWallGap = 0.01f;         // guard distance from a solid surface, in spacings
 
@@ -340,15 +340,6 @@ void run(KernelPath path, Pass pass, const Ctx& c, std::uint32_t lo, std::uint32
   (void)run(path, pass, c, lo, hi, unused);
 }
 
-template <class F>
-void for_blocks(std::uint32_t n, F&& f) {
-  const std::int64_t blocks = (std::int64_t(n) + kBlock - 1) / kBlock;
-#pragma omp parallel for schedule(static)
-  for (std::int64_t b = 0; b < blocks; ++b) {
-    const std::uint32_t lo = std::uint32_t(b) * kBlock;
-    f(std::uint32_t(b), lo, std::min(n, lo + kBlock));
-  }
-}
 
 }  // namespace
 
@@ -602,6 +593,10 @@ void Solver::compute_forces() {
   for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
     run(options_.path, pass, c, lo, hi);
   });
+  finish_forces(acc_y);
+}
+
+void Solver::finish_forces(float* acc_y) {
   if (!forces_.empty()) {
     const ForceContext fc{n_,         &grid_,      mass_,       x_.data(), y_.data(),
                           vx_.data(), vy_.data(), rho_.data(), id_.data(), ax_.data(),

@@ -238,6 +238,8 @@ class Solver {
   void sort_particles();
   void compute_density();
   void compute_forces();
+  /// After a force pass: the external-force hooks add to (ax, acc_y); max_accel_ from both.
+  void finish_forces(float* acc_y);
   double choose_dt(double max_dt) const;
   void integrate(float dt, bool kick);
   double step_wcsph(double max_dt);

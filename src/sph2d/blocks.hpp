@@ -1,0 +1,23 @@
+#pragma once
+/// How the 2D solvers split particles over threads: fixed blocks of kBlock particles in a
+/// static schedule, per-block partial results combined in block order afterwards, so every
+/// result is the same for any thread count.
+#include <algorithm>
+#include <cstdint>
+
+namespace flowsculpt::sph2d {
+
+inline constexpr std::uint32_t kBlock = 128;  // particles per parallel work item
+
+/// Calls f(block, lo, hi) for each block [lo, hi) of [0, n), on all threads.
+template <class F>
+void for_blocks(std::uint32_t n, F&& f) {
+  const std::int64_t blocks = (std::int64_t(n) + kBlock - 1) / kBlock;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t b = 0; b < blocks; ++b) {
+    const std::uint32_t lo = std::uint32_t(b) * kBlock;
+    f(std::uint32_t(b), lo, std::min(n, lo + kBlock));
+  }
+}
+
+}  // namespace flowsculpt::sph2d
