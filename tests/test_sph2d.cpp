@@ -164,12 +164,11 @@ TEST_P(BothSolvers, HydrostaticTankPressureAndRest) {
   const double rest_energy = GetParam() == PressureSolver::kWcsph ? 1e-6 : dfsph ? 2e-3 : 1e-2;
   EXPECT_LT(sph2d::kinetic_energy(s), rest_energy) << "the tank comes to rest";
   if (GetParam() == PressureSolver::kIisph) {
-    // What IISPH meets (docs/performance.md): no particle compressed more than 1%; the
-    // largest speed after settling 0.07–0.11 m/s at the walls (the issue asks for 1% of
-    // √(gH) = 0.01 m/s: not met at the default tolerance, met nearly at 0.03%).
+    // The issue's gates: no particle compressed more than 1%, the largest speed after settling
+    // at most 1% of √(gH) (measured: 0.03%, docs/performance.md).
     float vmax = 0;
     for (std::uint32_t i = 0; i < n; ++i) vmax = std::max(vmax, std::hypot(s.vx()[i], s.vy()[i]));
-    EXPECT_LE(vmax, 0.2f * std::sqrt(9.81f * depth));
+    EXPECT_LE(vmax, 0.01f * std::sqrt(9.81f * depth));
     EXPECT_LE(sph2d::compression(s).largest, 0.01f);
   }
 
@@ -259,7 +258,7 @@ TEST(Solver, ScalarPathAgreesWithSimdPath) {
     // (otherwise one can stop an iteration earlier on a step where the error sits at it).
     if (k.solver == PressureSolver::kIisph)
       for (sph2d::SolverOptions* o : {&simd_options, &scalar_options})
-        o->iisph_min_iterations = o->iisph_max_iterations = 6;
+        o->iisph_min_iterations = o->iisph_max_iterations = 6, o->iisph_cold_iteration_factor = 1;
     scalar_options.path = sph2d::KernelPath::kScalar;
     Solver simd(scene, simd_options), scalar(scene, scalar_options);
     // dt = 1/ceil(1/dt_CFL): IISPH's flow-speed dt can land one piece apart between the
@@ -272,10 +271,14 @@ TEST(Solver, ScalarPathAgreesWithSimdPath) {
     }
     EXPECT_NE(simd.state_hash(), scalar.state_hash());  // two paths really ran
     float worst = 0, worst_rho = 0;
+    // Matched by id: a particle on a cell boundary may sort differently in the two runs.
+    ASSERT_EQ(simd.count(), scalar.count());
+    std::vector<std::uint32_t> at(scalar.count());
+    for (std::uint32_t i = 0; i < scalar.count(); ++i) at[scalar.id()[i]] = i;
     for (std::uint32_t i = 0; i < simd.count(); ++i) {
-      ASSERT_EQ(simd.id()[i], scalar.id()[i]);
-      worst = std::max(worst, std::hypot(simd.x()[i] - scalar.x()[i], simd.y()[i] - scalar.y()[i]));
-      worst_rho = std::max(worst_rho, std::abs(simd.density()[i] - scalar.density()[i]));
+      const std::uint32_t k = at[simd.id()[i]];
+      worst = std::max(worst, std::hypot(simd.x()[i] - scalar.x()[k], simd.y()[i] - scalar.y()[k]));
+      worst_rho = std::max(worst_rho, std::abs(simd.density()[i] - scalar.density()[k]));
     }
     EXPECT_LT(worst, k.position * scene.spacing);
     EXPECT_LT(worst_rho, k.density);
@@ -478,7 +481,10 @@ TEST(Iisph, AddedParticlesJoinTheFluid) {
   EXPECT_EQ(*ids.rbegin(), n + 7);
   s.advance_to(0.3);
   EXPECT_EQ(sph2d::count_escaped_or_invalid(s), 0u);
-  for (std::uint32_t i = 0; i < s.count(); ++i)
-    if (s.id()[i] >= n) EXPECT_LT(s.y()[i], 0.07f) << "the drop fell into the tank";
+  for (std::uint32_t i = 0; i < s.count(); ++i) {
+    if (s.id()[i] >= n) {
+      EXPECT_LT(s.y()[i], 0.07f) << "the drop fell into the tank";
+    }
+  }
 }
 

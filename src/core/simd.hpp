@@ -46,6 +46,21 @@ FS_INLINE fv<W> load(const float* p) {
   return v;
 }
 template <int W = 8>
+FS_INLINE void store(float* p, fv<W> v) {
+  std::memcpy(p, &v, sizeof v);
+}
+/// Lane l of the result is a[j[l]].
+template <int W = 8>
+FS_INLINE fv<W> gather(const float* a, iv<W> j) {
+  if constexpr (W == 1) {
+    return a[j];
+  } else {
+    fv<W> v;
+    for (int l = 0; l < W; ++l) v[l] = a[j[l]];
+    return v;
+  }
+}
+template <int W = 8>
 FS_INLINE fv<W> splat(float s) {
   return fv<W>{} + s;
 }

@@ -3,9 +3,10 @@
 // Koschier, Bender, Solenthaler and Teschner (Eurographics 2019 / 2022, §4.3): the pressure
 // Poisson equation  Δt² ∇·(∇p/ρ) = ρ* − ρ0  discretized with the SPH divergence of the SPH
 // pressure acceleration. Unlike the paper's relaxed Jacobi with p ≥ 0, the system is solved by
-// preconditioned conjugate gradients (it is symmetric: see iisph_solve) with the free surface
-// as p = 0: confined fluid ends the step at ρ0, compressed or expanded, while surface and spray
-// particles stay free (docs/performance.md: why, and what was tried).
+// conjugate gradients (it is symmetric: see iisph_solve) with a two-level preconditioner (the
+// diagonal plus a coarse grid, sph2d/coarse.hpp) and the free surface as p = 0: confined fluid
+// ends the step at ρ0, compressed or expanded, while surface and spray particles stay free
+// (docs/performance.md: why, and what was tried).
 //
 // One neighbour table per step, built by the only grid scan (density, the diagonal's terms,
 // the boundary sums), read by the force pass, the source pass and both passes of every
@@ -36,6 +37,7 @@ struct IisphCtx {
   const float *bx, *by;
   const core::UniformGrid *grid, *bgrid;
   NeighbourTable* table;
+  std::uint32_t n;  // particles
   float support2, sigma, mass, rho0, den_min;
   SplineGrad grad{1.0f, 1.0f};
   float visc_k, wall_visc_k, eps2, gx, gy;
@@ -46,6 +48,8 @@ struct IisphCtx {
 namespace {
 
 constexpr std::uint32_t kLocalSlots = 64;  // per particle in a block's scratch list
+constexpr std::uint32_t kSlice = kTableSlice;
+static_assert(kBlock % kSlice == 0, "blocks hold whole slices");
 
 
 namespace simd = core::simd;
@@ -55,6 +59,7 @@ struct LocalList {
   std::vector<std::uint32_t> j;
   std::vector<float> gx, gy;
   std::uint32_t count[kBlock];
+  std::uint32_t width[kBlock / kSlice];
   LocalList() : j(kBlock * kLocalSlots + 8), gx(j.size()), gy(j.size()) {}
 };
 /// The calling thread's LocalList (constructed on the thread's first call).
@@ -111,73 +116,95 @@ FS_INLINE std::uint32_t scan_particle(const IisphCtx& c, RowCache& fluid_rows,
 }
 
 /// Builds the table for particles [lo, hi): scans into the thread's scratch list, then claims
-/// the block's range of the table. Returns false when the table is full (the caller grows it
-/// and builds again). A particle keeps at most kLocalSlots − 8 neighbours: five times a rest
-/// lattice's, a density no step can reach while the solve bounds compression at 1%.
+/// the block's range of the table and writes its slices. Returns false when the table is full
+/// (the caller grows it and builds again). A particle keeps at most kLocalSlots − 8
+/// neighbours: five times a rest lattice's, a density no step can reach while the solve bounds
+/// compression at 1%.
 template <int W>
 FS_INLINE bool build_block(const IisphCtx& c, std::atomic<std::size_t>& claimed, LocalList& local,
-                 std::uint32_t lo, std::uint32_t hi) {
+                           std::uint32_t lo, std::uint32_t hi) {
   RowCache fluid_rows{c.grid}, wall_rows{c.bgrid};
-  std::uint32_t total = 0;
   for (std::uint32_t i = lo; i < hi; ++i) {
     const std::uint32_t at = (i - lo) * kLocalSlots;
     const std::uint32_t n = scan_particle<W>(c, fluid_rows, wall_rows, i, local.j.data() + at,
                                              local.gx.data() + at, local.gy.data() + at);
     local.count[i - lo] = std::min(n, kLocalSlots - 8);
-    total += local.count[i - lo];
+  }
+  const std::uint32_t slices = (hi - lo + kSlice - 1) / kSlice;
+  std::size_t total = 0;
+  for (std::uint32_t s = 0; s < slices; ++s) {
+    std::uint32_t w = 0;
+    for (std::uint32_t l = s * kSlice; l < std::min(hi - lo, (s + 1) * kSlice); ++l)
+      w = std::max(w, local.count[l]);
+    local.width[s] = w;
+    total += std::size_t(w) * kSlice;
   }
   NeighbourTable& t = *c.table;
   const std::size_t start = claimed.fetch_add(total, std::memory_order_relaxed);
-  if (start + total + 8 > t.j.size()) return false;  // 8 entries of padding past the last
+  if (start + total > t.j.size()) return false;
   std::size_t at = start;
-  for (std::uint32_t i = lo; i < hi; ++i) {
-    const std::uint32_t n = local.count[i - lo], from = (i - lo) * kLocalSlots;
-    std::memcpy(t.j.data() + at, local.j.data() + from, n * sizeof(std::uint32_t));
-    std::memcpy(t.gx.data() + at, local.gx.data() + from, n * sizeof(float));
-    std::memcpy(t.gy.data() + at, local.gy.data() + from, n * sizeof(float));
-    t.begin[i] = std::uint32_t(at);
-    t.count[i] = n;
-    at += n;
+  for (std::uint32_t s = 0; s < slices; ++s) {
+    const std::uint32_t w = local.width[s], first = lo + s * kSlice;
+    t.begin[first / kSlice] = std::uint32_t(at);
+    t.width[first / kSlice] = w;
+    for (std::uint32_t l = 0; l < kSlice; ++l) {
+      const std::uint32_t i = first + l;
+      const std::uint32_t n = i < hi ? local.count[i - lo] : 0, from = (i - lo) * kLocalSlots;
+      for (std::uint32_t k = 0; k < w; ++k) {
+        const std::size_t e = at + std::size_t(k) * kSlice + l;
+        const bool listed = k < n;
+        t.j[e] = listed ? local.j[from + k] : first;
+        t.gx[e] = listed ? local.gx[from + k] : 0.0f;
+        t.gy[e] = listed ? local.gy[from + k] : 0.0f;
+      }
+    }
+    at += std::size_t(w) * kSlice;
   }
   return true;
 }
 
-/// Lane l of the result is a[j[l]].
-template <int W>
-FS_INLINE simd::fv<W> gather(const float* a, simd::iv<W> j) {
-  if constexpr (W == 1) {
-    return a[j];
-  } else {
-    simd::fv<W> v;
-    for (int l = 0; l < W; ++l) v[l] = a[j[l]];
-    return v;
+using simd::gather;
+using simd::load;
+
+/// The walk over the lists of lanes [l0, l0 + W) of slice s, one entry of all W lists at a
+/// time: f(j, gx, gy) with ∇W_ij = (gx, gy), zero where a lane's list has ended (its j is then
+/// the slice's first particle, a valid index), so every term must carry a factor of gx or gy.
+template <int W, class F>
+FS_INLINE void for_each_entry(const NeighbourTable& t, std::uint32_t s, std::uint32_t l0, F&& f) {
+  const std::size_t b = std::size_t(t.begin[s]) + l0;
+  const std::uint32_t w = t.width[s];
+  for (std::uint32_t k = 0; k < w; ++k) {
+    const std::size_t e = b + std::size_t(k) * kSlice;
+    simd::iv<W> j;
+    std::memcpy(&j, t.j.data() + e, sizeof j);
+    f(j, load<W>(t.gx.data() + e), load<W>(t.gy.data() + e));
   }
 }
 
-/// The one walk over particle i's entries of the neighbour table, W at a time: f(j, gx, gy)
-/// with ∇W_ij = (gx, gy), zero in the lanes past the list (their j is still a valid index:
-/// the table is zero-initialized and padded), so every term must carry a factor of gx or gy.
-template <int W, class F>
-FS_INLINE void for_each_listed(const NeighbourTable& t, std::uint32_t i, F&& f) {
-  const std::uint32_t b = t.begin[i], n = t.count[i];
-  const simd::iv<W> lanes = simd::lane_index<W>();
-  for (std::uint32_t k = 0; k < n; k += W) {
-    simd::iv<W> j;
-    std::memcpy(&j, t.j.data() + b + k, sizeof j);
-    const simd::iv<W> in = (std::int32_t(k) + lanes) < std::int32_t(n);
-    f(j, simd::keep(in, simd::load<W>(t.gx.data() + b + k)),
-      simd::keep(in, simd::load<W>(t.gy.data() + b + k)));
+/// Stores the lanes of v that are particles (< n) at out + i.
+template <int W>
+FS_INLINE void put(float* out, std::uint32_t i, simd::fv<W> v, std::uint32_t n) {
+  if constexpr (W == 1) {
+    out[i] = v;
+  } else if (i + W <= n) {
+    simd::store<W>(out + i, v);
+  } else {
+    for (std::uint32_t l = 0; i + l < n; ++l) out[i + l] = v[l];
   }
 }
+
+// The passes below run on lanes [l0, l0 + W) of slice s, particles i = 8s + l0 + lane.
 
 /// Viscosity (Morris 1997 form, as in solver.cpp), wall friction against the resting boundary
 /// and gravity: a_i = 2(d+2)ν Σ_j m/ρ_j (v_ij·x_ij)/(r² + ε²) ∇W_ij + friction + g.
 template <int W>
-FS_INLINE void forces_particle(const IisphCtx& c, std::uint32_t i) {
+FS_INLINE void forces_lanes(const IisphCtx& c, std::uint32_t s, std::uint32_t l0) {
   using V = simd::fv<W>;
-  const float xi = c.x[i], yi = c.y[i], vxi = c.vx[i], vyi = c.vy[i];
+  const std::uint32_t i = s * kSlice + l0;
+  const V xi = load<W>(c.x + i), yi = load<W>(c.y + i);
+  const V vxi = load<W>(c.vx + i), vyi = load<W>(c.vy + i);
   V ax{}, ay{};
-  for_each_listed<W>(*c.table, i, [&](simd::iv<W> j, V gx, V gy) {
+  for_each_entry<W>(*c.table, s, l0, [&](simd::iv<W> j, V gx, V gy) {
     const V dx = xi - gather<W>(c.x, j), dy = yi - gather<W>(c.y, j);
     const V vdotr = (vxi - gather<W>(c.vx, j)) * dx + (vyi - gather<W>(c.vy, j)) * dy;
     const V f = c.visc_k / gather<W>(c.rho, j) * vdotr / (dx * dx + dy * dy + c.eps2);
@@ -185,9 +212,10 @@ FS_INLINE void forces_particle(const IisphCtx& c, std::uint32_t i) {
     ay += f * gy;
   });
   // No-slip walls: Σ_b (dW/dr)/r (v_i·x_ib) x_ib/(r² + ε²) = T v_i with the stored tensor T.
-  const float wk = c.wall_visc_k / c.rho[i];
-  c.ax[i] = simd::sum(ax) + wk * (c.wxx[i] * vxi + c.wxy[i] * vyi) + c.gx;
-  c.ay[i] = simd::sum(ay) + wk * (c.wxy[i] * vxi + c.wyy[i] * vyi) + c.gy;
+  const V wk = c.wall_visc_k / load<W>(c.rho + i);
+  const V txx = load<W>(c.wxx + i), txy = load<W>(c.wxy + i), tyy = load<W>(c.wyy + i);
+  put<W>(c.ax, i, ax + wk * (txx * vxi + txy * vyi) + c.gx, c.n);
+  put<W>(c.ay, i, ay + wk * (txy * vxi + tyy * vyi) + c.gy, c.n);
 }
 
 /// The right-hand side b_i = ρ*_i − ρ0, with ρ*_i = ρ_i + Δt Σ_j m (v*_i − v*_j)·∇W_ij +
@@ -195,73 +223,79 @@ FS_INLINE void forces_particle(const IisphCtx& c, std::uint32_t i) {
 /// whether particle i is an unknown; the warm start p_i ← w max(p_i^last, 0) (0 for a free
 /// particle).
 /// Free (p = 0, Dirichlet): particles at the free surface, whose summed density lacks more than
-/// `free_deficit` of ρ0 (a top-row particle of a rest lattice lacks 16%, an interior one none),
-/// and particles nearly alone.
+/// `free_deficit` of ρ0 (a top-row particle of a rest lattice lacks 16%), and particles nearly
+/// alone.
 template <int W>
-FS_INLINE void source_particle(const IisphCtx& c, std::uint32_t i) {
+FS_INLINE void source_lanes(const IisphCtx& c, std::uint32_t s, std::uint32_t l0) {
   using V = simd::fv<W>;
-  const float vxi = c.vx[i], vyi = c.vy[i];
+  const std::uint32_t i = s * kSlice + l0;
+  const V vxi = load<W>(c.vx + i), vyi = load<W>(c.vy + i);
   V div{};
-  for_each_listed<W>(*c.table, i, [&](simd::iv<W> j, V gx, V gy) {
+  for_each_entry<W>(*c.table, s, l0, [&](simd::iv<W> j, V gx, V gy) {
     div += (vxi - gather<W>(c.vx, j)) * gx + (vyi - gather<W>(c.vy, j)) * gy;
   });
-  const float rho = c.rho[i];
-  const float flux = vxi * c.gbx[i] + vyi * c.gby[i] + simd::sum(div);
-  c.res[i] = rho + c.dt * c.mass * flux - c.rho0;  // b_i until the initial residual replaces it
-  const float den = c.diag[i];
-  const bool unknown = den >= c.den_min && rho >= (1.0f - c.free_deficit) * c.rho0;
-  c.diag[i] = unknown ? c.dt * c.dt * c.c0 * den / c.mass : 0.0f;
+  const V rho = load<W>(c.rho + i), den = load<W>(c.diag + i);
+  const V flux = vxi * load<W>(c.gbx + i) + vyi * load<W>(c.gby + i) + div;
+  put<W>(c.res, i, rho + c.dt * c.mass * flux - c.rho0, c.n);  // b_i until r replaces it
+  const auto unknown = (den >= c.den_min) & (rho >= (1.0f - c.free_deficit) * c.rho0);
+  const V zero{};
+  put<W>(c.diag, i, unknown ? c.dt * c.dt * c.c0 / c.mass * den : zero, c.n);
   // Tension is not carried over: starting from the last negative pressures, the solve pulls
   // the front's thin layers together and needs half again as many iterations (measured).
-  c.p[i] = unknown ? c.warm * std::max(c.p[i], 0.0f) : 0.0f;
+  put<W>(c.p, i, unknown ? c.warm * simd::max(load<W>(c.p + i), zero) : zero, c.n);
 }
 
 /// The pressure acceleration of a field f (the pressure, or a search direction):
 /// a_i = −(m/ρ0²) [Σ_j (f_i + f_j) ∇W_ij + f_i Σ_b ∇W_ib] into (out_x, out_y).
 template <int W>
-FS_INLINE void gradient_particle(const IisphCtx& c, const float* f, float* out_x, float* out_y,
-                                 std::uint32_t i) {
+FS_INLINE void gradient_lanes(const IisphCtx& c, const float* f, float* out_x, float* out_y,
+                              std::uint32_t s, std::uint32_t l0) {
   using V = simd::fv<W>;
-  const float fi = f[i];
+  const std::uint32_t i = s * kSlice + l0;
+  const V fi = load<W>(f + i);
   V ax{}, ay{};
-  for_each_listed<W>(*c.table, i, [&](simd::iv<W> j, V gx, V gy) {
+  for_each_entry<W>(*c.table, s, l0, [&](simd::iv<W> j, V gx, V gy) {
     const V ff = fi + gather<W>(f, j);
     ax += ff * gx;
     ay += ff * gy;
   });
-  out_x[i] = -c.c0 * (fi * c.gbx[i] + simd::sum(ax));
-  out_y[i] = -c.c0 * (fi * c.gby[i] + simd::sum(ay));
+  put<W>(out_x, i, -c.c0 * (fi * load<W>(c.gbx + i) + ax), c.n);
+  put<W>(out_y, i, -c.c0 * (fi * load<W>(c.gby + i) + ay), c.n);
 }
 
 /// (K f)_i = −Δt² m [Σ_j (a_i − a_j)·∇W_ij + a_i·Σ_b ∇W_ib] for the acceleration a of f: the
 /// density change that pressure f brings about, with the sign that makes K positive (for
 /// unknowns; 0 for free particles).
 template <int W>
-FS_INLINE float divergence_particle(const IisphCtx& c, const float* ax, const float* ay,
-                                    std::uint32_t i) {
+FS_INLINE void divergence_lanes(const IisphCtx& c, const float* ax, const float* ay,
+                                std::uint32_t s, std::uint32_t l0) {
   using V = simd::fv<W>;
-  if (c.diag[i] == 0.0f) return 0.0f;
-  const float axi = ax[i], ayi = ay[i];
+  const std::uint32_t i = s * kSlice + l0;
+  const V axi = load<W>(ax + i), ayi = load<W>(ay + i);
   V div{};
-  for_each_listed<W>(*c.table, i, [&](simd::iv<W> j, V gx, V gy) {
+  for_each_entry<W>(*c.table, s, l0, [&](simd::iv<W> j, V gx, V gy) {
     div += (axi - gather<W>(ax, j)) * gx + (ayi - gather<W>(ay, j)) * gy;
   });
-  return -c.dt * c.dt * c.mass * (axi * c.gbx[i] + ayi * c.gby[i] + simd::sum(div));
+  const V k = -c.dt * c.dt * c.mass * (axi * load<W>(c.gbx + i) + ayi * load<W>(c.gby + i) + div);
+  const V zero{};
+  put<W>(c.kdir, i, load<W>(c.diag + i) != zero ? k : zero, c.n);
 }
 
 /// The passes of a step over particles [lo, hi), for one lane width: instantiated as the SIMD
-/// path (W = 8, compiled for AVX2 and baseline) and the scalar reference (W = 1).
+/// path (W = 8, compiled for AVX2 and baseline) and the scalar reference (W = 1). Both sum
+/// each particle's list in the same order.
 enum class Pass { kForces, kSource, kGradientP, kGradientD, kDivergenceP, kDivergenceD };
 template <int W>
 FS_INLINE void run_pass(const IisphCtx& c, Pass pass, std::uint32_t lo, std::uint32_t hi) {
-  for (std::uint32_t i = lo; i < hi; ++i) switch (pass) {
-      case Pass::kForces: forces_particle<W>(c, i); break;
-      case Pass::kSource: source_particle<W>(c, i); break;
-      case Pass::kGradientP: gradient_particle<W>(c, c.p, c.ax, c.ay, i); break;
-      case Pass::kGradientD: gradient_particle<W>(c, c.dir, c.adx, c.ady, i); break;
-      case Pass::kDivergenceP: c.kdir[i] = divergence_particle<W>(c, c.ax, c.ay, i); break;
-      case Pass::kDivergenceD: c.kdir[i] = divergence_particle<W>(c, c.adx, c.ady, i); break;
-    }
+  for (std::uint32_t s = lo / kSlice; s * kSlice < hi; ++s)
+    for (std::uint32_t l0 = 0; l0 < kSlice && s * kSlice + l0 < hi; l0 += W) switch (pass) {
+        case Pass::kForces: forces_lanes<W>(c, s, l0); break;
+        case Pass::kSource: source_lanes<W>(c, s, l0); break;
+        case Pass::kGradientP: gradient_lanes<W>(c, c.p, c.ax, c.ay, s, l0); break;
+        case Pass::kGradientD: gradient_lanes<W>(c, c.dir, c.adx, c.ady, s, l0); break;
+        case Pass::kDivergenceP: divergence_lanes<W>(c, c.ax, c.ay, s, l0); break;
+        case Pass::kDivergenceD: divergence_lanes<W>(c, c.adx, c.ady, s, l0); break;
+      }
 }
 __attribute__((target_clones("avx2", "default")))
 void run_pass_simd(const IisphCtx& c, Pass pass, std::uint32_t lo, std::uint32_t hi) {
@@ -295,6 +329,7 @@ IisphCtx Solver::iisph_ctx(float dt) {
   c.bx = bx_.data(), c.by = by_.data();
   c.grid = &grid_, c.bgrid = &bgrid_;
   c.table = &table_;
+  c.n = n_;
   c.support2 = kernel_.support() * kernel_.support();
   c.sigma = kernel_.sigma, c.mass = mass_, c.rho0 = physics_.rest_density, c.den_min = den_min_;
   c.grad = kernel_.grad();
@@ -311,10 +346,12 @@ IisphCtx Solver::iisph_ctx(float dt) {
 
 void Solver::build_neighbours() {
   const std::size_t cap = n_ + 8;
-  for (auto* v : {&res_, &dir_, &kdir_, &adx_, &ady_, &diag_, &gbx_, &gby_, &wxx_, &wxy_, &wyy_})
+  for (auto* v : {&res_, &dir_, &kdir_, &adx_, &ady_, &diag_, &gbx_, &gby_, &wxx_, &wxy_, &wyy_,
+                  &zres_})
     if (v->size() < cap) v->assign(cap, 0.0f);
-  table_.begin.resize(n_);
-  table_.count.resize(n_);
+  const std::uint32_t slices = (n_ + kSlice - 1) / kSlice;
+  table_.begin.resize(slices);
+  table_.width.resize(slices);
   if (table_.j.empty()) {
     // A first guess: the neighbours of a rest lattice within the support, π (2h/dx)² − 1.
     const float r = kernel_.support() / scene_.spacing;
@@ -351,23 +388,30 @@ void Solver::iisph_forces() {
 
 namespace {
 
-/// One parallel pass over the particles that fills a SolveSums per block; returns their sum in
-/// block order.
-template <class F>
-SolveSums sum_blocks(std::uint32_t n, std::vector<SolveSums>& sums, F&& per_particle) {
+/// One parallel pass over the blocks: before(lo, hi) on the block, then per_particle(i, sums)
+/// over it while its data is in cache; returns the blocks' sums added in block order.
+template <class B, class F>
+SolveSums sum_blocks_after(std::uint32_t n, std::vector<SolveSums>& sums, B&& before,
+                           F&& per_particle) {
   sums.assign((n + kBlock - 1) / kBlock, SolveSums{});
   for_blocks(n, [&](std::uint32_t b, std::uint32_t lo, std::uint32_t hi) {
+    before(lo, hi);
     SolveSums s;
     for (std::uint32_t i = lo; i < hi; ++i) per_particle(i, s);
     sums[b] = s;
   });
   SolveSums t;
   for (const SolveSums& s : sums)
-    t.dot += s.dot, t.error += s.error, t.compression = std::max(t.compression, s.compression);
+    t.dot += s.dot, t.error += s.error, t.source += s.source,
+    t.compression = std::max(t.compression, s.compression);
   return t;
 }
+template <class F>
+SolveSums sum_blocks(std::uint32_t n, std::vector<SolveSums>& sums, F&& per_particle) {
+  return sum_blocks_after(n, sums, [](std::uint32_t, std::uint32_t) {}, per_particle);
+}
 
-/// r_i ← r_i − α (K d)_i for unknowns; the sums of r·z (z = r/diag), |r| and the largest r.
+/// r_i ← r_i − α (K d)_i for unknowns; the sums of |r| and the largest r.
 FS_INLINE void update_residual(const IisphCtx& c, std::uint32_t i, float alpha, SolveSums& s) {
   if (c.diag[i] == 0.0f) {
     c.res[i] = 0.0f;
@@ -375,21 +419,13 @@ FS_INLINE void update_residual(const IisphCtx& c, std::uint32_t i, float alpha, 
   }
   const float r = c.res[i] - alpha * c.kdir[i];
   c.res[i] = r;
-  s.dot += double(r) * double(r / c.diag[i]);
   s.error += std::abs(r);
   s.compression = std::max(s.compression, r);
 }
 
 }  // namespace
 
-// The pressure solve: K p = b over the unknowns (free particles keep p = 0), K = −A symmetric
-// positive semi-definite (with ρ0 for ρ_i in the operator, the SPH divergence of the symmetric
-// SPH gradient is its negative transpose, so K = Δt² m (m/ρ0²) GᵀG), by conjugate gradients
-// with the diagonal as preconditioner, from the warm start. The residual r = b − K p is the
-// density error ρ − ρ0 the current pressure leaves (compression > 0, expansion < 0): the solve
-// stops when its mean magnitude is within tolerance and no particle is compressed more than
-// the peak tolerance. The pressure acceleration a(p), linear in p, is accumulated beside it in
-// ax, ay. Returns the CG iterations (each two neighbour passes).
+// One pass of run_pass over all particles, in parallel.
 void Solver::iisph_pass(const IisphCtx& c, int pass) {
   const bool use_simd = options_.path == KernelPath::kSimd;
   for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
@@ -397,49 +433,89 @@ void Solver::iisph_pass(const IisphCtx& c, int pass) {
   });
 }
 
+// The pressure solve: K p = b over the unknowns (free particles keep p = 0), K = −A symmetric
+// positive semi-definite (with ρ0 for ρ_i in the operator, the SPH divergence of the symmetric
+// SPH gradient is its negative transpose, so K = Δt² m (m/ρ0²) GᵀG), by conjugate gradients
+// with the two-level preconditioner M⁻¹ = D⁻¹ + P A_c⁻¹ Pᵀ (coarse.hpp), from the warm start.
+// The residual r = b − K p is the density error ρ − ρ0 the current pressure leaves
+// (compression > 0, expansion < 0): the solve stops when its mean magnitude is within
+// tolerance and no particle is compressed more than the peak tolerance, then goes on (up to
+// iisph_relative_iterations) while Σ|r| is above iisph_relative_tolerance of Σ|b|. Then one
+// gradient pass gives the pressure acceleration a(p) in ax, ay. Returns the CG iterations
+// (each two neighbour passes, three sweeps and a coarse solve).
 int Solver::iisph_solve(float dt) {
   const IisphCtx c = iisph_ctx(dt);
   std::vector<SolveSums>& sums = solve_sums_;
-  auto each = [&](auto&& f) {
-    for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
-      for (std::uint32_t i = lo; i < hi; ++i) f(i);
-    });
-  };
-  // b, diag, p0; a(p0) and r = b − K p0; d = z.
+  const bool use_simd = options_.path == KernelPath::kSimd;
+  // b, diag, p0; r = b − K p0; d = z.
   iisph_pass(c, int(Pass::kSource));
   iisph_pass(c, int(Pass::kGradientP));
   iisph_pass(c, int(Pass::kDivergenceP));
   SolveSums now = sum_blocks(n_, sums, [&](std::uint32_t i, SolveSums& s) {
+    if (c.diag[i] > 0.0f) s.source += std::abs(c.res[i]);
     update_residual(c, i, 1.0f, s);
-    c.dir[i] = c.diag[i] > 0.0f ? c.res[i] / c.diag[i] : 0.0f;
   });
-  const double limit = double(options_.iisph_density_tolerance) * physics_.rest_density * n_;
-  const float peak_limit = options_.iisph_peak_tolerance * physics_.rest_density;
-  int updates = 0;
-  while (updates < options_.iisph_max_iterations && now.dot > 0.0 &&
-         (updates < options_.iisph_min_iterations || now.error > limit ||
-          now.compression > peak_limit)) {
-    // K d (two passes), α = (r·z)/(d·Kd).
-    iisph_pass(c, int(Pass::kGradientD));
-    iisph_pass(c, int(Pass::kDivergenceD));
-    const SolveSums dkd = sum_blocks(n_, sums, [&](std::uint32_t i, SolveSums& s) {
-      s.dot += double(c.dir[i]) * c.kdir[i];
+  // z = M⁻¹ r: the diagonal, plus the coarse level's correction when it is on; returns r·z.
+  float* z = zres_.data();
+  const bool two_level =
+      options_.iisph_coarse_cell > 0.0f &&
+      coarse_.build(c.x, c.y, c.diag, n_, scene_.container,
+                    options_.iisph_coarse_cell * scene_.spacing, scene_.spacing, kernel_.h, dt);
+  auto precondition = [&]() {
+    if (!two_level)
+      return sum_blocks(n_, sums, [&](std::uint32_t i, SolveSums& s) {
+               z[i] = c.diag[i] > 0.0f ? c.res[i] / c.diag[i] : 0.0f;
+               s.dot += double(c.res[i]) * z[i];
+             }).dot;
+    for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
+      for (std::uint32_t i = lo; i < hi; ++i) z[i] = c.diag[i] > 0.0f ? c.res[i] / c.diag[i] : 0.0f;
     });
+    coarse_.apply(c.res, z, n_);
+    return sum_blocks(n_, sums, [&](std::uint32_t i, SolveSums& s) {
+             s.dot += double(c.res[i]) * z[i];
+           }).dot;
+  };
+  now.dot = precondition();
+  for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
+    for (std::uint32_t i = lo; i < hi; ++i) c.dir[i] = z[i];
+  });
+  // The first solve builds the whole pressure field from zero: tighter, with more iterations.
+  const bool cold = last_dt_ == 0.0;
+  const double tighten = cold ? options_.iisph_cold_tightening : 1.0;
+  const int max_iterations =
+      options_.iisph_max_iterations * (cold ? options_.iisph_cold_iteration_factor : 1);
+  const double limit = tighten * options_.iisph_density_tolerance * physics_.rest_density * n_;
+  const double peak_limit = tighten * options_.iisph_peak_tolerance * physics_.rest_density;
+  const double relative_limit = options_.iisph_relative_tolerance * now.source;
+  int updates = 0, extra = 0;
+  while (updates < max_iterations && now.dot > 0.0) {
+    if (updates >= options_.iisph_min_iterations && now.error <= limit &&
+        now.compression <= peak_limit) {
+      if (now.error <= relative_limit || extra == options_.iisph_relative_iterations) break;
+      ++extra;
+    }
+    // K d (two passes; d·Kd summed per block as the second pass leaves it), α = (r·z)/(d·Kd).
+    iisph_pass(c, int(Pass::kGradientD));
+    const SolveSums dkd = sum_blocks_after(n_, sums, [&](std::uint32_t lo, std::uint32_t hi) {
+      use_simd ? run_pass_simd(c, Pass::kDivergenceD, lo, hi)
+               : run_pass_scalar(c, Pass::kDivergenceD, lo, hi);
+    }, [&](std::uint32_t i, SolveSums& s) { s.dot += double(c.dir[i]) * c.kdir[i]; });
     if (!(dkd.dot > 0.0)) break;  // the direction lies in K's null space: nothing left to do
     const float alpha = float(now.dot / dkd.dot);
-    const SolveSums next = sum_blocks(n_, sums, [&](std::uint32_t i, SolveSums& s) {
+    SolveSums next = sum_blocks(n_, sums, [&](std::uint32_t i, SolveSums& s) {
       c.p[i] += alpha * c.dir[i];
-      c.ax[i] += alpha * c.adx[i];
-      c.ay[i] += alpha * c.ady[i];
       update_residual(c, i, alpha, s);
     });
+    next.dot = precondition();
+    next.source = now.source;
     const float beta = float(next.dot / now.dot);
     now = next;
-    each([&](std::uint32_t i) {
-      c.dir[i] = c.diag[i] > 0.0f ? c.res[i] / c.diag[i] + beta * c.dir[i] : 0.0f;
+    for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
+      for (std::uint32_t i = lo; i < hi; ++i) c.dir[i] = z[i] + beta * c.dir[i];
     });
     ++updates;
   }
+  iisph_pass(c, int(Pass::kGradientP));  // the pressure acceleration a(p)
   return updates;
 }
 
@@ -475,6 +551,7 @@ double Solver::step_iisph(double max_dt) {
   times_.pressure += t4 - t3;
   times_.integrate += t5 - t4;
   time_ += dt;
+  last_dt_ = dt;
   ++steps_;
   return dt;
 }

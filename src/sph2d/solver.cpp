@@ -633,6 +633,9 @@ double Solver::choose_dt(double max_dt) const {
   const double force_k = solver == PressureSolver::kWcsph ? 0.25 : 0.1;
   if (max_accel_ > 0) dt = std::min(dt, force_k * std::sqrt(h / max_accel_));
   if (nu > 0) dt = std::min(dt, 0.125 * h * h / nu);                      // viscosity
+  // IISPH warm-starts from the last pressure: dt recovers from a slowdown gradually.
+  if (solver == PressureSolver::kIisph && last_dt_ > 0)
+    dt = std::min(dt, double(options_.iisph_dt_growth) * last_dt_);
   if (dt >= max_dt) return max_dt;
   // Split the remaining interval evenly rather than leaving a sliver at its end.
   const double pieces = std::ceil(max_dt / dt);
@@ -1008,9 +1011,11 @@ std::size_t Solver::bytes_per_particle() const {
   std::size_t lists = 0;  // DFSPH neighbour lists: cap entries, count, Σ boundary ∇W
   if (nbs_.cap > 0)
     lists = (nbs_.cap + 8) * 3 * sizeof(float) + sizeof(std::uint32_t) + 2 * sizeof(float);
-  // IISPH neighbour table: the allocated entries (j, ∇W) per particle, begin and count.
+  // IISPH neighbour table: the allocated entries (j, ∇W) per particle, each slice's begin and
+  // width.
   if (solver == PressureSolver::kIisph && n_ > 0)
-    lists = (table_.j.size() * 3 * sizeof(float) + n_ - 1) / n_ + 2 * sizeof(std::uint32_t);
+    lists = (table_.j.size() * 3 * sizeof(float) + table_.begin.size() * 2 * sizeof(std::uint32_t) +
+             n_ - 1) / n_;
   return floats * sizeof(float) + 3 * sizeof(std::uint32_t) + core::UniformGrid::bytes_per_point() +
          lists;
 }

@@ -19,6 +19,7 @@
 #include "core/frame_view.hpp"
 #include "core/grid.hpp"
 #include "sph2d/kernel.hpp"
+#include "sph2d/coarse.hpp"
 #include "sph2d/scene.hpp"
 
 namespace flowsculpt::sph2d {
@@ -62,8 +63,28 @@ struct SolverOptions {
   /// Mean density error the pressure solve leaves, relative to ρ0: compression anywhere, and
   /// expansion where the pressure is positive (confined fluid).
   float iisph_density_tolerance = 0.001f;
-  /// Largest predicted compression of any one particle the solve leaves, relative to ρ0.
-  float iisph_peak_tolerance = 0.01f;
+  /// Largest predicted compression of any one particle the solve leaves, relative to ρ0. The
+  /// density a step reaches differs from the linear prediction by second-order terms: at 0.7%
+  /// the largest compression measured in the 20k dam break stays under 1%.
+  float iisph_peak_tolerance = 0.007f;
+  /// Once those hold, up to iisph_relative_iterations more iterations while the summed error is
+  /// above this fraction of the error without pressure, Σ|b|. A fluid at rest needs them: its
+  /// pressure (hydrostatic, carried over from step to step) changes a step's densities only by
+  /// Δt² g/h at the floor, far below the density tolerance, so without them a resting pressure
+  /// 30% off is never corrected; with them (and the coarse level) it converges over the steps
+  /// (the tank's largest speed drops from 0.07–0.11 m/s to under 1% of √(gH)).
+  float iisph_relative_tolerance = 0.1f;
+  int iisph_relative_iterations = 20;
+  /// Side of the coarse level's cells in spacings (sph2d/coarse.hpp); 0 turns it off.
+  float iisph_coarse_cell = 8.0f;
+  /// The first solve (no last pressure to start from: the whole hydrostatic field is built from
+  /// zero) runs to tolerances this much tighter, with this many times the iteration limit; an
+  /// unconverged start leaves the column falling and the next solves chasing it.
+  float iisph_cold_tightening = 0.01f;
+  int iisph_cold_iteration_factor = 10;
+  /// dt may grow by at most this factor per step (after a slowdown, so the warm start stays
+  /// close to the new step's pressure).
+  float iisph_dt_growth = 1.25f;
   int iisph_min_iterations = 0;    ///< solver iterations per step at least
   int iisph_max_iterations = 100;  ///< per step
   /// The solve starts from this fraction of the last step's pressure (warm start).
@@ -73,16 +94,20 @@ struct SolverOptions {
   float iisph_free_deficit = 0.05f;
 };
 
-/// One step's fluid neighbours (IISPH): particle i's are entries [begin[i], begin[i] +
-/// count[i]) of j (index) and gx, gy (∇W_ij in the i − j direction, without the mass), built
-/// by one grid scan per step and read by every other pass of the step, forces included.
-/// Blocks of particles claim their ranges in whatever order threads finish, so the layout
+/// One step's fluid neighbours (IISPH), built by one grid scan per step and read by every other
+/// pass of the step, forces included: j (index) and gx, gy (∇W_ij in the i − j direction,
+/// without the mass) in slices of kTableSlice particles (sliced ELLPACK): slice s holds the
+/// lists of particles [8s, 8s + 8) side by side, entry k of lane l at begin[s] + 8k + l for
+/// k < width[s] (the longest of the 8 lists); a lane whose list is shorter repeats particle 8s
+/// with ∇W = 0. A pass then runs over 8 particles at once with unit-stride loads and no
+/// horizontal sums. Blocks claim their ranges in whatever order threads finish, so the layout
 /// varies but each particle's list (and every sum over it) does not. Not part of the copyable
 /// state: every step rebuilds it.
+inline constexpr std::uint32_t kTableSlice = 8;
 struct NeighbourTable {
   std::vector<std::uint32_t> j;
   std::vector<float> gx, gy;
-  std::vector<std::uint32_t> begin, count;
+  std::vector<std::uint32_t> begin, width;  // per slice
   std::size_t used = 0;  ///< entries in use after the last build
 
   NeighbourTable() = default;
@@ -151,6 +176,7 @@ struct PhaseTimes {
 struct SolveSums {
   double dot = 0;         ///< d·Kd, or r·z
   double error = 0;       ///< Σ |r_i| over the unknowns
+  double source = 0;      ///< Σ |b_i| over the unknowns (IISPH: the error without pressure)
   float compression = 0;  ///< largest r_i
 };
 
@@ -268,6 +294,8 @@ class Solver {
   std::uint32_t n_ = 0, nb_ = 0;
   double time_ = 0;
   std::uint64_t steps_ = 0;
+  double last_dt_ = 0;
+  float pressure_accel_ = 0;  // the largest pressure acceleration of the last IISPH step  // the implicit solvers' previous step (0 before the first)
   float max_speed_ = 0, max_accel_ = 0;
   float damping_tau_ = 0;  // > 0 only while settling
 
@@ -295,6 +323,8 @@ class Solver {
   // Σ_b (dW/dr)/r x_ib x_ibᵀ/(r² + ε²) (xx, xy, yy) over boundary particles.
   std::vector<float> res_, dir_, kdir_, adx_, ady_, diag_, gbx_, gby_, wxx_, wxy_, wyy_;
   NeighbourTable table_;
+  CoarseLevel coarse_;  // IISPH's coarse level, rebuilt every solve
+  std::vector<float> zres_;  // IISPH: the preconditioned residual z
   std::uint32_t next_id_ = 0;  // the id the next added particle gets
   std::vector<SolveSums> solve_sums_;  // IISPH: per-block sums of the solve
 
