@@ -18,6 +18,7 @@
 #include "session/player.hpp"
 #include "sketch3d/engine.hpp"
 #include "sph2d/analysis.hpp"
+#include "sph2d/shape_metrics.hpp"
 #include "sph2d/shape.hpp"
 #include "sph2d/solver.hpp"
 
@@ -131,7 +132,14 @@ int run_heart_bench(const std::vector<int>& sizes, const std::string& solver,
     // the largest of any particle and the mean over the particles, the issue's "density
     // error ≤ 1%".
     const sph2d::Solver& s = e.solver();
+    // The liquid as drawn (sph2d/shape_metrics.hpp): the render's pixel and splat radius.
+    const core::View2D& view = scene.value().view;
+    const float pixel = view.width / float(view.pixels_w);
+    const float splat = 0.5f * view.splat_scale * s.spacing();
+    const sph2d::Raster target = sph2d::outline_raster(heart, sph2d::liquid_raster(s, pixel, splat));
+    const float area0 = sph2d::shape_metrics(sph2d::liquid_raster(s, pixel, splat), target).area;
     double wall = 0.0, compr_max = 0.0, compr_mean = 0.0;
+    float area_lo = 1, area_hi = 1, disc_best = 0;
     int samples = 0;
     for (double t = 0.25; t < scene.value().duration + 0.25; t += 0.25) {
       const auto t0 = Clock::now();
@@ -140,6 +148,9 @@ int run_heart_bench(const std::vector<int>& sizes, const std::string& solver,
       const sph2d::Compression c = sph2d::compression(s);
       compr_max = std::max(compr_max, double(c.largest));
       compr_mean += c.mean;
+      const sph2d::ShapeMetrics m = sph2d::shape_metrics(sph2d::liquid_raster(s, pixel, splat), target);
+      area_lo = std::min(area_lo, m.area / area0), area_hi = std::max(area_hi, m.area / area0);
+      disc_best = std::max(disc_best, m.disc_iou);
       ++samples;
     }
     compr_mean /= std::max(samples, 1);
@@ -148,6 +159,13 @@ int run_heart_bench(const std::vector<int>& sizes, const std::string& solver,
                 double(s.steps()) * s.count() / wall / 1e6,
                 100 * sph2d::fraction_inside(s, heart, s.kernel().h),
                 sph2d::raster_iou(s, heart, 0.005f), 100 * compr_max, 100 * compr_mean);
+    const sph2d::ShapeMetrics m = sph2d::shape_metrics(sph2d::liquid_raster(s, pixel, splat), target);
+    std::printf("%9s shape, last frame: inside %.1f%%  IoU %.3f  outline mean/p95/max %.1f/%.1f/%.1f%%"
+                " of the width  notch %.0f%%  tip %.1f%%  disc IoU %.3f (best over the run %.3f)"
+                "  area %.3f..%.3f of the start\n",
+                "", 100 * m.inside, m.iou, 100 * m.outline_mean, 100 * m.outline_p95,
+                100 * m.outline_max, 100 * m.notch, 100 * m.tip_error, m.disc_iou, disc_best,
+                area_lo, area_hi);
     const sph2d::PhaseTimes& ph = s.phase_times();
     std::printf("%9s phases [s]: forces+control %.2f  pressure %.2f  density %.2f  sort %.2f"
                 "  integrate %.2f\n",

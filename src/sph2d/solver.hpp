@@ -74,7 +74,7 @@ struct SolverOptions {
   /// 30% off is never corrected; with them (and the coarse level) it converges over the steps
   /// (the tank's largest speed drops from 0.07–0.11 m/s to under 1% of √(gH)).
   float iisph_relative_tolerance = 0.1f;
-  int iisph_relative_iterations = 20;
+  int iisph_relative_iterations = 6;
   /// Side of the coarse level's cells in spacings (sph2d/coarse.hpp); 0 turns it off.
   float iisph_coarse_cell = 8.0f;
   /// The first solve (no last pressure to start from: the whole hydrostatic field is built from
