@@ -14,6 +14,7 @@
 #include "session/command_stream.hpp"
 #include "session/player.hpp"
 #include "sph2d/analysis.hpp"
+#include "sph2d/shape_metrics.hpp"
 #include "sph2d/shape.hpp"
 
 using namespace flowsculpt;
@@ -118,13 +119,30 @@ TEST(HeartDemo, FluidBallBecomesTheHeart) {
   // Nor may any particle be compressed by more than the issue's 1% (the solve bounds it at
   // 0.3%; with its mean criterion alone one reached 1.26% and the fluid tore there).
   session::Player p(e, cmds.value(), "heart.jsonl");
-  float worst_void = 0.0f, worst_at = 0.0f, worst_compression = 0.0f;
+  // The liquid as drawn: the render's pixel and splat radius (sph2d/shape_metrics.hpp).
+  const float pixel = scene.value().view.width / float(scene.value().view.pixels_w);
+  const float splat = 0.5f * scene.value().view.splat_scale * dx;
+  const sph2d::Raster target = sph2d::outline_raster(heart, sph2d::liquid_raster(e.solver(), pixel, splat));
+  const float area0 = sph2d::shape_metrics(sph2d::liquid_raster(e.solver(), pixel, splat), target).area;
+  float worst_void = 0.0f, worst_at = 0.0f, worst_compression = 0.0f, area_lo = 1, area_hi = 1;
   for (double t = 0.25; t < scene.value().duration + 0.25; t += 0.25) {
     p.advance_to(std::min(t, double(scene.value().duration)));
     const float v = sph2d::largest_void_area(e.solver()) / (dx * dx);
     if (v > worst_void) worst_void = v, worst_at = float(t);
     worst_compression = std::max(worst_compression, sph2d::compression(e.solver()).largest);
+    const float a = sph2d::shape_metrics(sph2d::liquid_raster(e.solver(), pixel, splat), target).area / area0;
+    area_lo = std::min(area_lo, a), area_hi = std::max(area_hi, a);
   }
+  // Issue [W2 2/8]: the last frame is the drawn heart, cusp and tip included, and the liquid
+  // keeps its drawn area throughout.
+  const sph2d::ShapeMetrics m = sph2d::shape_metrics(sph2d::liquid_raster(e.solver(), pixel, splat), target);
+  EXPECT_GE(m.inside, 0.97f);
+  EXPECT_GE(m.notch, 0.70f) << "the cusp's depth relative to the drawn heart's";
+  EXPECT_LE(m.tip_error, 0.02f);
+  EXPECT_LE(m.outline_mean, 0.015f);
+  EXPECT_LE(m.outline_p95, 0.04f);
+  EXPECT_GE(area_lo, 0.98f);
+  EXPECT_LE(area_hi, 1.02f);
   EXPECT_LT(worst_compression, 0.005f) << "largest compression (ρ − ρ0)/ρ0 of any particle";
   EXPECT_TRUE(p.warnings().empty());
   EXPECT_TRUE(p.done());
@@ -134,6 +152,58 @@ TEST(HeartDemo, FluidBallBecomesTheHeart) {
   EXPECT_GE(iou, 0.75f) << "fluid/heart IoU (initial disc: " << iou0 << ")";
   EXPECT_GT(iou, iou0 + 0.08f) << "the demo must deform the ball, not start as the heart";
   EXPECT_LT(worst_void, 4.0f) << "largest void inside the fluid [spacing²], at t = " << worst_at << " s";
+  EXPECT_EQ(sph2d::count_escaped_or_invalid(e.solver()), 0u);
+}
+
+TEST(HeartDemo, ARedrawnOutlineIsTheShapeTheLiquidTakes) {
+  // The target is whatever the stream's first control stroke draws: the same stream with that
+  // stroke redrawn as a five-pointed star of the heart's area and centre must give the star
+  // (concave notches, sharp tips): nothing in the operators knows the heart.
+  auto scene = io::load_scene(heart_path(".json"));
+  ASSERT_TRUE(scene.ok()) << scene.error().message;
+  auto cmds = session::load_command_stream(heart_path(".jsonl"));
+  ASSERT_TRUE(cmds.ok()) << cmds.error().message;
+  std::vector<Command> stream = cmds.value();
+  const std::vector<Vec2> heart = session::first_stroke(stream, CommandTarget::kControl);
+  double cx = 0, cy = 0;
+  for (const Vec2 q : heart) cx += q.x, cy += q.y;
+  const Vec2 centre{float(cx / heart.size()), float(cy / heart.size())};
+  const float area = std::abs(core::signed_area(heart));
+  // A star with outer radius R and inner 0.5 R has area 5 R² sin(36°) · 0.5 · … : scale to fit.
+  auto star = [&](float r_out, std::size_t n) {
+    std::vector<Vec2> pts;
+    for (std::size_t k = 0; k < n; ++k) {
+      const float u = float(k) / float(n) * 10.0f;  // 10 corners, walked evenly
+      const int c0 = int(u) % 10, c1 = (c0 + 1) % 10;
+      auto corner = [&](int c) {
+        const float ang = 1.5707963f + c * 0.62831853f, r = c % 2 ? 0.5f * r_out : r_out;
+        return Vec2{centre.x + r * std::cos(ang), centre.y + r * std::sin(ang)};
+      };
+      const float f = u - std::floor(u);
+      pts.push_back(corner(c0) * (1 - f) + corner(c1) * f);
+    }
+    pts.push_back(pts.front());  // closed, as drawn
+    return pts;
+  };
+  std::vector<Vec2> drawn = star(1.0f, heart.size() - 1);
+  const float r_out = std::sqrt(area / std::abs(core::signed_area(drawn)));
+  drawn = star(r_out, heart.size() - 1);
+  std::size_t k = 0;
+  bool open = false;
+  for (Command& c : stream) {
+    if (!open && c.kind == CommandKind::kStrokeBegin && c.target == CommandTarget::kControl) open = true;
+    else if (open && c.kind != CommandKind::kStrokeExtend) break;
+    if (open) c.point = drawn[std::min(k++, drawn.size() - 1)];
+  }
+  ASSERT_EQ(k, heart.size());
+  sph2d::ShapeEngine e(scene.value().scene);
+  session::Player p(e, stream, "star");
+  p.advance_to(scene.value().duration);
+  const float pixel = scene.value().view.width / float(scene.value().view.pixels_w);
+  const float splat = 0.5f * scene.value().view.splat_scale * e.solver().spacing();
+  const sph2d::ShapeMetrics m = sph2d::shape_metrics(e.solver(), drawn, pixel, splat);
+  EXPECT_GE(m.inside, 0.95f);
+  EXPECT_LE(m.outline_p95, 0.05f) << "of the star's width";
   EXPECT_EQ(sph2d::count_escaped_or_invalid(e.solver()), 0u);
 }
 

@@ -106,7 +106,51 @@ void control_field_simd(const FieldCtx& ctx, std::int64_t begin, std::int64_t en
   }
 }
 
+/// The outline of a closed control stroke with its signed distance on a grid over its
+/// bounding box grown by half its size (a particle farther out reads the border's value plus
+/// its distance to the border).
+detail::ShapeState::Outline make_outline(const std::vector<Vec2>& line, std::uint32_t set,
+                                         float spacing) {
+  detail::ShapeState::Outline o;
+  o.set = set;
+  o.area = std::abs(core::signed_area(line));
+  const Box2 b = core::bounds(line);
+  const float margin = 0.5f * std::max(b.width(), b.height());
+  o.cell = std::max(spacing, std::max(b.width(), b.height()) / 256.0f);
+  o.lo = {b.lo.x - margin, b.lo.y - margin};
+  o.cols = int(std::ceil((b.width() + 2 * margin) / o.cell)) + 1;
+  o.rows = int(std::ceil((b.height() + 2 * margin) / o.cell)) + 1;
+  o.sdf.resize(std::size_t(o.cols) * o.rows);
+  for (int y = 0; y < o.rows; ++y)
+    for (int x = 0; x < o.cols; ++x) {
+      const Vec2 p{o.lo.x + x * o.cell, o.lo.y + y * o.cell};
+      const float d = core::length(core::closest_on_boundary(line, p) - p);
+      o.sdf[std::size_t(y) * o.cols + x] = core::inside(line, p) ? -d : d;
+    }
+  return o;
+}
+
 }  // namespace
+
+float detail::ShapeState::Outline::distance(Vec2 p, Vec2& gradient) const {
+  // Bilinear in the cell; outside the grid, the border's value plus the distance to it.
+  const float gx = (p.x - lo.x) / cell, gy = (p.y - lo.y) / cell;
+  const float cx = std::clamp(gx, 0.0f, float(cols - 1) - 1e-3f);
+  const float cy = std::clamp(gy, 0.0f, float(rows - 1) - 1e-3f);
+  const int x0 = int(cx), y0 = int(cy);
+  const float fx = cx - x0, fy = cy - y0;
+  auto at = [&](int x, int y) { return sdf[std::size_t(y) * cols + x]; };
+  const float d00 = at(x0, y0), d10 = at(x0 + 1, y0), d01 = at(x0, y0 + 1), d11 = at(x0 + 1, y0 + 1);
+  const float d = (d00 * (1 - fx) + d10 * fx) * (1 - fy) + (d01 * (1 - fx) + d11 * fx) * fy;
+  Vec2 g{((d10 - d00) * (1 - fy) + (d11 - d01) * fy) / cell,
+         ((d01 - d00) * (1 - fx) + (d11 - d10) * fx) / cell};
+  const Vec2 off{(gx - cx) * cell, (gy - cy) * cell};
+  const float out = core::length(off);
+  if (out > 0.0f) g = off * (1.0f / out);  // beyond the grid: away from it
+  const float gl = core::length(g);
+  gradient = gl > 0.0f ? g * (1.0f / gl) : Vec2{};
+  return d + out;
+}
 
 core::Status validate(const ShapeParams& p) {
   if (auto s = check_range("attraction", p.attraction, -1000.0f, 1000.0f); !s) return s;
@@ -286,6 +330,7 @@ core::Status ShapeEngine::apply(const Command& c) {
       }
       if (!any) std::fill(csel_.begin(), csel_.end(), std::uint8_t{1});
       scale_center_ = {float(sx / double(n)), float(sy / double(n))};
+      for (Outline& o : outlines_) o.base_k = o.k, o.base_o = o.o;
       scale_t0_ = time();
       scale_mode_ = ScaleMode::kNarrow;
       return {};
@@ -328,6 +373,7 @@ core::Status ShapeEngine::apply(const Command& c) {
       params_ = initial_params_;
       cx_.clear(), cy_.clear(), bx_.clear(), by_.clear(), tx_.clear(), ty_.clear();
       alpha_.clear(), csel_.clear(), cset_.clear();
+      outlines_.clear();
       next_set_ = 1;
       stroke_.clear(), lasso_.clear(), hand_.clear();
       stroke_target_ = CommandTarget::kNone;
@@ -515,6 +561,7 @@ void ShapeEngine::add_control_set(const std::vector<Vec2>& raw) {
     }
   }
   update_controls();  // bake any scaling in progress into the existing particles
+  if (closed) outlines_.push_back(make_outline(line, next_set_, solver_.spacing()));
   for (std::size_t k = 0; k < pts.size(); ++k) {
     cx_.push_back(pts[k].x), cy_.push_back(pts[k].y);
     bx_.push_back(pts[k].x), by_.push_back(pts[k].y);
@@ -531,6 +578,12 @@ void ShapeEngine::add_control_set(const std::vector<Vec2>& raw) {
   }
 }
 
+bool ShapeEngine::set_selected(std::uint32_t set) const {
+  for (std::size_t k = 0; k < cset_.size(); ++k)
+    if (cset_[k] == set && csel_[k]) return true;
+  return false;
+}
+
 void ShapeEngine::update_controls() {
   if (scale_mode_ == ScaleMode::kOff) return;
   const float s = scale();
@@ -540,6 +593,12 @@ void ShapeEngine::update_controls() {
     if (!csel_[k]) continue;
     cx_[k] = c.x + s * (bx_[k] - c.x);
     cy_[k] = c.y + s * (by_[k] - c.y);
+  }
+  // An outline moves with its set's control particles when any of them is selected.
+  for (Outline& o : outlines_) {
+    if (!set_selected(o.set)) continue;
+    o.k = s * o.base_k;
+    o.o = c + (o.base_o - c) * s;
   }
 }
 
@@ -640,6 +699,61 @@ void ShapeEngine::control_forces(const ForceContext& f) {
     f.ax[i] += out_x;
     f.ay[i] += out_y;
   }
+  if (attract_) confine(f, params_.attraction);
+}
+
+// Shapes drawn as closed strokes are filled, not ringed: eq. 2 pulls liquid only within the
+// control kernel's reach and only toward uncovered control particles (eq. 3), so liquid that
+// the filling pushed out beyond a concave feature (a heart's cusp, a star's notches) has
+// nothing to bring it back, and the SPH pressure rounds the shape. Each selected fluid particle
+// outside a selected closed outline is therefore pulled toward the outline, at any distance:
+//   a_i = −A · min(1, d_i / 2h) ∇d,
+// d the signed distance to the outline (> 0 outside), A the attraction strength, 2h the fluid
+// kernel's support (the pull fades in over the last support so that the surface does not
+// ring). It is the distance-field form of the target-driven force of Fattal & Lischinski
+// (2004, "Target-driven smoke animation", the gradient of the blurred target), sharpened to
+// the outline's distance so that concave corners pull as strongly as convex ones.
+void ShapeEngine::confine(const ForceContext& f, float strength) {
+  // Only outlines that can hold the liquid pull it: one scaled below the selected liquid's area
+  // (the narrowing of scaling) would squeeze incompressible liquid; the pull fades in between
+  // 90% and 100% of that area. (Pulling toward the disc of the liquid's own area meanwhile
+  // made the ball of fig. 9 but trapped the heart's cusp as a void; a harmonic pull toward the
+  // centre made a clean ball but slowed DFSPH 5–8×: docs/performance.md.)
+  std::size_t selected = 0;
+  for (std::uint32_t i = 0; i < f.count; ++i) selected += fluid_selected_[f.id[i]];
+  const float liquid = float(selected) * solver_.spacing() * solver_.spacing();
+  std::vector<const Outline*> active;
+  float fade = 0.0f;
+  for (const Outline& o : outlines_) {
+    if (!set_selected(o.set) || liquid <= 0.0f) continue;
+    const float room = o.k * o.k * o.area / liquid;
+    if (room <= 0.9f) continue;
+    active.push_back(&o);
+    fade = std::max(fade, std::min(1.0f, (room - 0.9f) / 0.1f));
+  }
+  strength *= fade;
+  if (active.empty() || strength == 0.0f) return;
+  const float ramp = 1.0f / (2.0f * solver_.kernel().h);
+  const float inv_damp = 1.0f / params_.control_damping;
+  const std::int64_t n = f.count;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (!fluid_selected_[f.id[i]]) continue;
+    const Vec2 p{f.x[i], f.y[i]};
+    float best = 1e30f;
+    Vec2 grad{};
+    for (const Outline* o : active) {
+      Vec2 g;
+      const float d = o->k * o->distance((p - o->o) * (1.0f / o->k), g);
+      if (d < best) best = d, grad = g;
+    }
+    if (best <= 0.0f) continue;  // inside one of the shapes
+    // The pull, and the drag of eq. 2's control particles (control_damping) so that pulled
+    // liquid arrives instead of rushing through the shape and out at its far side.
+    const float w = std::min(1.0f, best * ramp);
+    f.ax[i] -= strength * w * grad.x + w * inv_damp * f.vx[i];
+    f.ay[i] -= strength * w * grad.y + w * inv_damp * f.vy[i];
+  }
 }
 
 void ShapeEngine::evaluate_control_field(const ForceContext& f) {
@@ -729,6 +843,7 @@ std::uint64_t ShapeEngine::state_hash() const {
   h.span(std::span<const float>(cy_));
   h.span(std::span<const std::uint8_t>(csel_));
   h.span(std::span<const std::uint32_t>(cset_));
+  for (const Outline& o : outlines_) h.value(o.set), h.value(o.k), h.value(o.o.x), h.value(o.o.y);
   h.span(std::span<const std::uint8_t>(fluid_selected_));
   for (Vec2 p : lasso_) h.value(p.x), h.value(p.y);
   for (Vec2 p : stroke_) h.value(p.x), h.value(p.y);

@@ -138,6 +138,22 @@ struct ShapeState {
   double last_call_ = 0.0;    // time of the last force evaluation
   float fluid_travel_ = 0.0f; // bound on the fluid's displacement since then [m]
 
+  // The outlines of closed control strokes (shapes to fill, see ShapeEngine::confine): the
+  // drawn polygon's signed distance (> 0 outside) on a grid in drawn coordinates, and where
+  // scaling has moved it: current = k·drawn + o (base_*: at the start of the scaling).
+  struct Outline {
+    std::uint32_t set = 0;
+    Vec2 lo{};
+    float cell = 0;
+    int cols = 0, rows = 0;
+    std::vector<float> sdf;
+    float area = 0;  // of the drawn polygon [m²]
+    float k = 1, base_k = 1;
+    Vec2 o{}, base_o{};
+    float distance(Vec2 drawn, Vec2& gradient) const;  // signed distance and its gradient
+  };
+  std::vector<Outline> outlines_;
+
   std::vector<Vec2> stroke_;
   core::CommandTarget stroke_target_ = core::CommandTarget::kNone;
   std::vector<Vec2> lasso_;
@@ -238,6 +254,8 @@ class ShapeEngine : private detail::ShapeState {
   void add_control_set(const std::vector<Vec2>& stroke);
   void update_controls();
   void control_forces(const ForceContext& c);
+  void confine(const ForceContext& c, float strength);
+  bool set_selected(std::uint32_t set) const;
   void blow_forces(const ForceContext& c);
   core::Status apply_emit(const core::Command& c);
   void emit_rows();
