@@ -13,12 +13,8 @@ bool CoarseLevel::build(const float* x, const float* y, const float* diag, std::
   const std::size_t grid = std::size_t(cols) * std::size_t(rows);
   // Cells: 0 empty, 1 free particles only (a Dirichlet neighbour), 2 holds an unknown.
   std::vector<std::uint8_t> kind(grid, 0);
-  of_.assign(n, -1);
-  auto cell_of = [&](std::uint32_t i) {
-    const int cx = std::clamp(int((x[i] - box.lo.x) / cell), 0, cols - 1);
-    const int cy = std::clamp(int((y[i] - box.lo.y) / cell), 0, rows - 1);
-    return std::size_t(cy) * std::size_t(cols) + std::size_t(cx);
-  };
+  cols_ = cols, rows_ = rows, lo_ = box.lo, cell_ = cell;
+  auto cell_of = [&](std::uint32_t i) { return cell_index(x[i], y[i]); };
   for (std::uint32_t i = 0; i < n; ++i) {
     const std::size_t c = cell_of(i);
     kind[c] = std::max<std::uint8_t>(kind[c], diag[i] > 0.0f ? 2 : 1);
@@ -27,6 +23,7 @@ bool CoarseLevel::build(const float* x, const float* y, const float* diag, std::
   for (std::size_t c = 0; c < grid; ++c)
     if (kind[c] == 2) index_[c] = std::int32_t(unknowns_++);
   if (unknowns_ < 4) return (unknowns_ = 0, false);
+  of_.assign(n, -1);
   for (std::uint32_t i = 0; i < n; ++i)
     if (diag[i] > 0.0f) of_[i] = index_[cell_of(i)];
   // Bandwidth: the largest index distance of two coupled (face-neighbour) cells.
@@ -90,6 +87,7 @@ bool CoarseLevel::build(const float* x, const float* y, const float* diag, std::
 void CoarseLevel::apply(const float* r, float* z, std::uint32_t n) {
   if (unknowns_ == 0) return;
   std::fill(rhs_.begin(), rhs_.end(), 0.0);
+  // P aggregates the unknowns only (of_ ≥ 0), each into its cell's coarse unknown.
   for (std::uint32_t i = 0; i < n; ++i)
     if (of_[i] >= 0) rhs_[std::size_t(of_[i])] += r[i];  // Pᵀ r
   const std::size_t stride = bw_ + 1;

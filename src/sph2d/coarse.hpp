@@ -13,6 +13,7 @@
 /// additive two-level M⁻¹ = D⁻¹ + P A_c⁻¹ Pᵀ (Toselli & Widlund 2005, ch. 2; aggregation as in
 /// Vaněk, Mandel & Brezina 1996 without the smoothing of P): symmetric positive definite, so
 /// the solve stays a preconditioned CG.
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -26,13 +27,24 @@ class CoarseLevel {
   /// (and the level is then unused) when there are too few cells to help or the factor fails.
   bool build(const float* x, const float* y, const float* diag, std::uint32_t n, Box2 box,
              float cell, float spacing, float h, float dt);
-  /// z_i += (P A_c⁻¹ Pᵀ r)_i for the unknowns: the coarse correction of the residual r.
+  /// z_i += (P A_c⁻¹ Pᵀ r)_i for the unknowns of the last build(): the coarse correction of
+  /// the residual r.
   void apply(const float* r, float* z, std::uint32_t n);
 
   std::uint32_t cells() const { return unknowns_; }
+  static constexpr std::size_t kBytesPerParticle = sizeof(std::int32_t);
 
  private:
+  std::size_t cell_index(float x, float y) const {
+    const int cx = std::clamp(int((x - lo_.x) / cell_), 0, cols_ - 1);
+    const int cy = std::clamp(int((y - lo_.y) / cell_), 0, rows_ - 1);
+    return std::size_t(cy) * std::size_t(cols_) + std::size_t(cx);
+  }
+
   std::vector<std::int32_t> of_;      // per particle: its coarse unknown, −1 for none
+  int cols_ = 0, rows_ = 0;            // the grid of cells over the container
+  Vec2 lo_{};
+  float cell_ = 0;
   std::vector<std::int32_t> index_;   // per grid cell: its coarse unknown, −1 for none
   std::vector<double> band_;          // Cholesky factor L, row i at i·(bw+1), L_ij at bw − (i − j)
   std::vector<double> rhs_;

@@ -346,8 +346,7 @@ IisphCtx Solver::iisph_ctx(float dt) {
 
 void Solver::build_neighbours() {
   const std::size_t cap = n_ + 8;
-  for (auto* v : {&res_, &dir_, &kdir_, &adx_, &ady_, &diag_, &gbx_, &gby_, &wxx_, &wxy_, &wyy_,
-                  &zres_})
+  for (auto* v : {&res_, &dir_, &kdir_, &adx_, &ady_, &diag_, &gbx_, &gby_, &wxx_, &wxy_, &wyy_})
     if (v->size() < cap) v->assign(cap, 0.0f);
   const std::uint32_t slices = (n_ + kSlice - 1) / kSlice;
   table_.begin.resize(slices);
@@ -456,7 +455,8 @@ int Solver::iisph_solve(float dt) {
     update_residual(c, i, 1.0f, s);
   });
   // z = M⁻¹ r: the diagonal, plus the coarse level's correction when it is on; returns r·z.
-  float* z = zres_.data();
+  // z lives in kdir: K d is spent once the residual is updated, until the next K d.
+  float* z = c.kdir;
   const bool two_level =
       options_.iisph_coarse_cell > 0.0f &&
       coarse_.build(c.x, c.y, c.diag, n_, scene_.container,

@@ -1003,11 +1003,11 @@ std::uint64_t Solver::state_hash() const {
 }
 
 std::size_t Solver::bytes_per_particle() const {
-  // x y vx vy ax ay rho pr [fy: DFSPH; q p' q' s a_ii ∇W_b(2) T_b(3): IISPH] (float) +
+  // x y vx vy ax ay rho pr [fy: DFSPH; r d Kd a_d(2) diag ∇W_b(2) T_b(3): IISPH] (float) +
   // rgba id scratch (u32) + the grid's permutation.
   const PressureSolver solver = physics_.solver;
   const std::size_t floats =
-      solver == PressureSolver::kDfsph ? 9 : solver == PressureSolver::kIisph ? 18 : 8;
+      solver == PressureSolver::kDfsph ? 9 : solver == PressureSolver::kIisph ? 19 : 8;
   std::size_t lists = 0;  // DFSPH neighbour lists: cap entries, count, Σ boundary ∇W
   if (nbs_.cap > 0)
     lists = (nbs_.cap + 8) * 3 * sizeof(float) + sizeof(std::uint32_t) + 2 * sizeof(float);
@@ -1015,7 +1015,7 @@ std::size_t Solver::bytes_per_particle() const {
   // width.
   if (solver == PressureSolver::kIisph && n_ > 0)
     lists = (table_.j.size() * 3 * sizeof(float) + table_.begin.size() * 2 * sizeof(std::uint32_t) +
-             n_ - 1) / n_;
+             n_ - 1) / n_ + CoarseLevel::kBytesPerParticle;  // and the coarse level's cell index
   return floats * sizeof(float) + 3 * sizeof(std::uint32_t) + core::UniformGrid::bytes_per_point() +
          lists;
 }

@@ -324,7 +324,6 @@ class Solver {
   std::vector<float> res_, dir_, kdir_, adx_, ady_, diag_, gbx_, gby_, wxx_, wxy_, wyy_;
   NeighbourTable table_;
   CoarseLevel coarse_;  // IISPH's coarse level, rebuilt every solve
-  std::vector<float> zres_;  // IISPH: the preconditioned residual z
   std::uint32_t next_id_ = 0;  // the id the next added particle gets
   std::vector<SolveSums> solve_sums_;  // IISPH: per-block sums of the solve
 
