@@ -11,17 +11,15 @@ bool CoarseLevel::build(const float* x, const float* y, const float* diag, std::
   const int cols = std::max(1, int(std::ceil((box.hi.x - box.lo.x) / cell)));
   const int rows = std::max(1, int(std::ceil((box.hi.y - box.lo.y) / cell)));
   const std::size_t grid = std::size_t(cols) * std::size_t(rows);
-  // Cells: 0 empty, 1 free particles only (a Dirichlet neighbour), 2 holds an unknown.
-  std::vector<std::uint8_t> kind(grid, 0);
+  // Cells holding an unknown; any other cell (empty or surface-only) is a Dirichlet neighbour.
+  std::vector<std::uint8_t> holds(grid, 0);
   cols_ = cols, rows_ = rows, lo_ = box.lo, cell_ = cell;
   auto cell_of = [&](std::uint32_t i) { return cell_index(x[i], y[i]); };
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const std::size_t c = cell_of(i);
-    kind[c] = std::max<std::uint8_t>(kind[c], diag[i] > 0.0f ? 2 : 1);
-  }
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (diag[i] > 0.0f) holds[cell_of(i)] = 1;
   index_.assign(grid, -1);
   for (std::size_t c = 0; c < grid; ++c)
-    if (kind[c] == 2) index_[c] = std::int32_t(unknowns_++);
+    if (holds[c]) index_[c] = std::int32_t(unknowns_++);
   if (unknowns_ < 4) return (unknowns_ = 0, false);
   of_.assign(n, -1);
   for (std::uint32_t i = 0; i < n; ++i)

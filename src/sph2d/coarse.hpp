@@ -31,7 +31,6 @@ class CoarseLevel {
   /// the residual r.
   void apply(const float* r, float* z, std::uint32_t n);
 
-  std::uint32_t cells() const { return unknowns_; }
   static constexpr std::size_t kBytesPerParticle = sizeof(std::int32_t);
 
  private:

@@ -507,7 +507,6 @@ int Solver::iisph_solve(float dt) {
       update_residual(c, i, alpha, s);
     });
     next.dot = precondition();
-    next.source = now.source;
     const float beta = float(next.dot / now.dot);
     now = next;
     for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
