@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <set>
 #include <tuple>
 #include <filesystem>
 
@@ -94,117 +95,189 @@ void play(sph2d::ShapeEngine& e, const std::vector<Command>& commands, double t_
   ASSERT_TRUE(p.warnings().empty()) << p.warnings().front();
 }
 
-std::string heart_path(const char* ext) {
-  return std::string(FLOWSCULPT_SOURCE_DIR) + "/scenes/heart" + ext;
+std::string scene_path(const std::string& file) {
+  return std::string(FLOWSCULPT_SOURCE_DIR) + "/scenes/" + file;
+}
+
+/// The shape demo's scene (scenes/heart.json) played with a stream, sampled every 0.25 s of
+/// simulated time as the heart bench does: the liquid as drawn (the render's pixel and splat
+/// radius, sph2d/shape_metrics.hpp) against the stream's control strokes (even-odd), in the
+/// phases of seed 000 fig. 9.
+struct ShapeRun {
+  sph2d::ShapeMetrics shaped;  ///< (a) just before the first scale command
+  sph2d::ShapeMetrics ball;    ///< (c) where the scaling is narrowest
+  sph2d::ShapeMetrics last;    ///< (d) the last frame
+  float narrowest = 2;         ///< the control interval relative to the drawn one there
+  float area_lo = 1, area_hi = 1;  ///< drawn area over the run relative to the start
+  float worst_void = 0, worst_void_at = 0;  ///< largest void inside the liquid [spacing²]
+  float worst_compression = 0;
+  float iou0 = 0;  ///< the start's IoU with the target
+  bool escaped = false, warned = false;
+};
+
+ShapeRun play_shape(const std::vector<Command>& stream) {
+  ShapeRun r;
+  auto scene = io::load_scene(scene_path("heart.json"));
+  EXPECT_TRUE(scene.ok()) << scene.error().message;
+  if (!scene.ok()) return r;
+  sph2d::ShapeEngine e(scene.value().scene);  // the shipped scene as it is: 20k, DFSPH
+  const auto target_shape = session::strokes(stream, CommandTarget::kControl);
+  double t_shape = -1;
+  for (const Command& c : stream)
+    if (c.kind == CommandKind::kScale && c.on) {
+      t_shape = c.t;
+      break;
+    }
+  const float dx = e.solver().spacing();
+  const float pixel = scene.value().view.width / float(scene.value().view.pixels_w);
+  const float splat = 0.5f * scene.value().view.splat_scale * dx;
+  const sph2d::Raster target =
+      sph2d::outline_raster(target_shape, sph2d::liquid_raster(e.solver(), pixel, splat));
+  auto measure = [&] { return sph2d::shape_metrics(sph2d::liquid_raster(e.solver(), pixel, splat), target); };
+  const sph2d::ShapeMetrics m0 = measure();
+  r.iou0 = m0.iou;
+  session::Player p(e, stream, "stream");
+  for (double t = 0.25; t < scene.value().duration + 0.25; t += 0.25) {
+    p.advance_to(std::min(t, double(scene.value().duration)));
+    const float v = sph2d::largest_void_area(e.solver()) / (dx * dx);
+    if (v > r.worst_void) r.worst_void = v, r.worst_void_at = float(t);
+    r.worst_compression = std::max(r.worst_compression, sph2d::compression(e.solver()).largest);
+    const sph2d::ShapeMetrics m = measure();
+    r.area_lo = std::min(r.area_lo, m.area / m0.area), r.area_hi = std::max(r.area_hi, m.area / m0.area);
+    if (t <= t_shape) r.shaped = m;
+    if (e.scale() < r.narrowest) r.narrowest = e.scale(), r.ball = m;
+  }
+  r.last = measure();
+  r.escaped = sph2d::count_escaped_or_invalid(e.solver()) != 0;
+  r.warned = !p.warnings().empty() || !p.done();
+  return r;
+}
+
+std::vector<Command> load_stream(const std::string& file) {
+  auto cmds = session::load_command_stream(scene_path(file));
+  EXPECT_TRUE(cmds.ok()) << cmds.error().message;
+  return cmds.ok() ? cmds.value() : std::vector<Command>{};
+}
+
+/// `stream` with its first control stroke redrawn as the closed `outline` (the stroke's points,
+/// as many as before, walk it once).
+std::vector<Command> redrawn(std::vector<Command> stream, const std::vector<Vec2>& outline) {
+  std::size_t k = 0, n = 0;
+  bool open = false;
+  for (const Command& c : stream) {
+    if (!open && c.kind == CommandKind::kStrokeBegin && c.target == CommandTarget::kControl) open = true;
+    else if (open && c.kind != CommandKind::kStrokeExtend) break;
+    n += open;
+  }
+  open = false;
+  for (Command& c : stream) {
+    if (!open && c.kind == CommandKind::kStrokeBegin && c.target == CommandTarget::kControl) open = true;
+    else if (open && c.kind != CommandKind::kStrokeExtend) break;
+    if (open) c.point = outline[(k++ * outline.size() / (n - 1)) % outline.size()];
+  }
+  return stream;
 }
 
 }  // namespace
 
-TEST(HeartDemo, FluidBallBecomesTheHeart) {
-  auto scene = io::load_scene(heart_path(".json"));
-  ASSERT_TRUE(scene.ok()) << scene.error().message;
-  auto cmds = session::load_command_stream(heart_path(".jsonl"));
-  ASSERT_TRUE(cmds.ok()) << cmds.error().message;
-  // The shipped scene as it is: 20k particles, DFSPH (≈ 10 s on two cores).
-  sph2d::ShapeEngine e(scene.value().scene);
-  ASSERT_GT(e.solver().count(), 19000u);
-  const std::vector<Vec2> heart = session::first_stroke(cmds.value(), CommandTarget::kControl);
-  ASSERT_GT(heart.size(), 100u);
-  const float h = e.solver().kernel().h, dx = e.solver().spacing();
-  const float iou0 = sph2d::raster_iou(e.solver(), heart, 0.005f);
-  const float inside0 = sph2d::fraction_inside(e.solver(), heart, h);
-
-  // The weightless fluid, pulled by the attraction and the scaling, must stay one filled body
-  // all the way: no void inside it larger than a few particle spacings² at any quarter second.
-  // Nor may any particle be compressed by more than the issue's 1% (the solve bounds it at
-  // 0.3%; with its mean criterion alone one reached 1.26% and the fluid tore there).
-  session::Player p(e, cmds.value(), "heart.jsonl");
-  // The liquid as drawn: the render's pixel and splat radius (sph2d/shape_metrics.hpp).
-  const float pixel = scene.value().view.width / float(scene.value().view.pixels_w);
-  const float splat = 0.5f * scene.value().view.splat_scale * dx;
-  const sph2d::Raster target = sph2d::outline_raster(heart, sph2d::liquid_raster(e.solver(), pixel, splat));
-  const float area0 = sph2d::shape_metrics(sph2d::liquid_raster(e.solver(), pixel, splat), target).area;
-  float worst_void = 0.0f, worst_at = 0.0f, worst_compression = 0.0f, area_lo = 1, area_hi = 1;
-  for (double t = 0.25; t < scene.value().duration + 0.25; t += 0.25) {
-    p.advance_to(std::min(t, double(scene.value().duration)));
-    const float v = sph2d::largest_void_area(e.solver()) / (dx * dx);
-    if (v > worst_void) worst_void = v, worst_at = float(t);
-    worst_compression = std::max(worst_compression, sph2d::compression(e.solver()).largest);
-    const float a = sph2d::shape_metrics(sph2d::liquid_raster(e.solver(), pixel, splat), target).area / area0;
-    area_lo = std::min(area_lo, a), area_hi = std::max(area_hi, a);
-  }
-  // Issue [W2 2/8]: the last frame is the drawn heart, cusp and tip included, and the liquid
-  // keeps its drawn area throughout.
-  const sph2d::ShapeMetrics m = sph2d::shape_metrics(sph2d::liquid_raster(e.solver(), pixel, splat), target);
-  EXPECT_GE(m.inside, 0.97f);
-  EXPECT_GE(m.notch, 0.70f) << "the cusp's depth relative to the drawn heart's";
-  EXPECT_LE(m.tip_error, 0.02f);
-  EXPECT_LE(m.outline_mean, 0.015f);
-  EXPECT_LE(m.outline_p95, 0.04f);
-  EXPECT_GE(area_lo, 0.98f);
-  EXPECT_LE(area_hi, 1.02f);
-  EXPECT_LT(worst_compression, 0.005f) << "largest compression (ρ − ρ0)/ρ0 of any particle";
-  EXPECT_TRUE(p.warnings().empty());
-  EXPECT_TRUE(p.done());
-  const float iou = sph2d::raster_iou(e.solver(), heart, 0.005f);
-  const float inside = sph2d::fraction_inside(e.solver(), heart, h);
-  EXPECT_GE(inside, 0.90f) << "fluid inside the heart dilated by h (initial disc: " << inside0 << ")";
-  EXPECT_GE(iou, 0.75f) << "fluid/heart IoU (initial disc: " << iou0 << ")";
-  EXPECT_GT(iou, iou0 + 0.08f) << "the demo must deform the ball, not start as the heart";
-  EXPECT_LT(worst_void, 4.0f) << "largest void inside the fluid [spacing²], at t = " << worst_at << " s";
-  EXPECT_EQ(sph2d::count_escaped_or_invalid(e.solver()), 0u);
+TEST(HeartDemo, PoolBecomesHeartBallAndHeartAgain) {
+  // Seed 000 fig. 9 as the shipped main job: (a) the drawn heart's control particles shape the
+  // striped pool into the heart; (b) they are specified with a lasso and (c) scaled together
+  // until the liquid is a ball; (d) spread again, the ball deforms back into the heart.
+  const std::vector<Command> stream = load_stream("heart.jsonl");
+  ASSERT_GT(session::first_stroke(stream, CommandTarget::kControl).size(), 100u);
+  const ShapeRun r = play_shape(stream);
+  // (a) the heart, before any scaling.
+  EXPECT_GE(r.shaped.inside, 0.95f);
+  EXPECT_GE(r.shaped.notch, 0.70f);
+  // (c) the ball, at the narrowest interval.
+  EXPECT_LE(r.narrowest, 0.35f);
+  EXPECT_GE(r.ball.disc_iou, 0.92f) << "best-fit disc IoU at the narrowest scaling";
+  // (d) issue [W2 2/8]: the last frame is the drawn heart, cusp and tip included.
+  EXPECT_GE(r.last.inside, 0.97f);
+  EXPECT_GE(r.last.notch, 0.70f) << "the cusp's depth relative to the drawn heart's";
+  EXPECT_LE(r.last.tip_error, 0.02f);
+  EXPECT_LE(r.last.outline_mean, 0.015f);
+  EXPECT_LE(r.last.outline_p95, 0.04f);
+  EXPECT_GT(r.last.iou, r.iou0 + 0.1f) << "the demo must deform the pool, not start as the heart";
+  // The liquid keeps its drawn area throughout, stays one filled body (no void larger than a
+  // few spacings² at any quarter second: the ball's folding lobes must not trap one) and no
+  // particle is compressed by more than the issue's 1% (the solve bounds it at 0.3%).
+  EXPECT_GE(r.area_lo, 0.98f);
+  EXPECT_LE(r.area_hi, 1.02f);
+  EXPECT_LT(r.worst_void, 4.0f) << "largest void inside the fluid [spacing²], at t = " << r.worst_void_at << " s";
+  EXPECT_LT(r.worst_compression, 0.005f) << "largest compression (ρ − ρ0)/ρ0 of any particle";
+  EXPECT_FALSE(r.escaped);
+  EXPECT_FALSE(r.warned);
 }
 
-TEST(HeartDemo, ARedrawnOutlineIsTheShapeTheLiquidTakes) {
-  // The target is whatever the stream's first control stroke draws: the same stream with that
-  // stroke redrawn as a five-pointed star of the heart's area and centre must give the star
-  // (concave notches, sharp tips): nothing in the operators knows the heart.
-  auto scene = io::load_scene(heart_path(".json"));
-  ASSERT_TRUE(scene.ok()) << scene.error().message;
-  auto cmds = session::load_command_stream(heart_path(".jsonl"));
-  ASSERT_TRUE(cmds.ok()) << cmds.error().message;
-  std::vector<Command> stream = cmds.value();
-  const std::vector<Vec2> heart = session::first_stroke(stream, CommandTarget::kControl);
+class ShippedShape : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ShippedShape, SameOperatorsGiveTheDrawnShape) {
+  // scenes/<shape>.jsonl is the heart's stream with the control strokes redrawn (same area and
+  // centre): every other command is the heart's, at the heart's time.
+  const std::vector<Command> heart = load_stream("heart.jsonl");
+  const std::vector<Command> stream = load_stream(std::string(GetParam()) + ".jsonl");
+  auto without_strokes = [](const std::vector<Command>& s) {
+    std::vector<std::string> out;
+    bool open = false;
+    for (const Command& c : s) {
+      if (c.kind == CommandKind::kStrokeBegin) open = c.target == CommandTarget::kControl;
+      const bool stroke = open && (c.kind == CommandKind::kStrokeBegin ||
+                                   c.kind == CommandKind::kStrokeExtend || c.kind == CommandKind::kStrokeEnd);
+      if (c.kind == CommandKind::kStrokeEnd) open = false;
+      if (!stroke) out.push_back(session::to_json_line(c));
+    }
+    return out;
+  };
+  EXPECT_EQ(without_strokes(stream), without_strokes(heart));
+  const ShapeRun r = play_shape(stream);
+  EXPECT_GE(r.shaped.inside, 0.95f) << "(a) before scaling";
+  EXPECT_GE(r.ball.disc_iou, 0.92f) << "(c) the ball";
+  EXPECT_GE(r.last.inside, 0.95f);
+  EXPECT_LE(r.last.outline_p95, 0.05f) << "of the shape's width";
+  if (std::string(GetParam()) == "ring") EXPECT_GE(r.last.hole_empty, 0.80f) << "the ring's hole";
+  else EXPECT_LT(r.last.hole_empty, 0.0f) << "a shape without a hole has none";
+  EXPECT_LT(r.worst_compression, 0.005f);
+  EXPECT_FALSE(r.escaped);
+  EXPECT_FALSE(r.warned);
+}
+
+INSTANTIATE_TEST_SUITE_P(HeartDemo, ShippedShape, ::testing::Values("star", "s", "ring"));
+
+TEST(HeartDemo, AnOutlineNobodyShippedIsTheShapeTheLiquidTakes) {
+  // The target is whatever the stream's control stroke draws: the heart's stream with that
+  // stroke redrawn as a seeded random blob of the heart's area and centre (bumps and dents of
+  // several sizes: concave and convex features nothing in the operators knows) gives the blob.
+  const std::vector<Command> heart_stream = load_stream("heart.jsonl");
+  const std::vector<Vec2> heart = session::first_stroke(heart_stream, CommandTarget::kControl);
+  ASSERT_GT(heart.size(), 100u);
   double cx = 0, cy = 0;
   for (const Vec2 q : heart) cx += q.x, cy += q.y;
   const Vec2 centre{float(cx / heart.size()), float(cy / heart.size())};
   const float area = std::abs(core::signed_area(heart));
-  // A star with outer radius R and inner 0.5 R has area 5 R² sin(36°) · 0.5 · … : scale to fit.
-  auto star = [&](float r_out, std::size_t n) {
-    std::vector<Vec2> pts;
-    for (std::size_t k = 0; k < n; ++k) {
-      const float u = float(k) / float(n) * 10.0f;  // 10 corners, walked evenly
-      const int c0 = int(u) % 10, c1 = (c0 + 1) % 10;
-      auto corner = [&](int c) {
-        const float ang = 1.5707963f + c * 0.62831853f, r = c % 2 ? 0.5f * r_out : r_out;
-        return Vec2{centre.x + r * std::cos(ang), centre.y + r * std::sin(ang)};
-      };
-      const float f = u - std::floor(u);
-      pts.push_back(corner(c0) * (1 - f) + corner(c1) * f);
-    }
-    pts.push_back(pts.front());  // closed, as drawn
-    return pts;
-  };
-  std::vector<Vec2> drawn = star(1.0f, heart.size() - 1);
-  const float r_out = std::sqrt(area / std::abs(core::signed_area(drawn)));
-  drawn = star(r_out, heart.size() - 1);
-  std::size_t k = 0;
-  bool open = false;
-  for (Command& c : stream) {
-    if (!open && c.kind == CommandKind::kStrokeBegin && c.target == CommandTarget::kControl) open = true;
-    else if (open && c.kind != CommandKind::kStrokeExtend) break;
-    if (open) c.point = drawn[std::min(k++, drawn.size() - 1)];
+  // r(θ) = 1 + Σ_k a_k cos(kθ + φ_k), k = 2..6, from a fixed-seed LCG (the same blob every run).
+  std::uint32_t state = 20261217u;
+  auto uniform = [&] { state = state * 1664525u + 1013904223u; return float(state >> 8) / 16777216.0f; };
+  float a[7] = {}, phi[7] = {};
+  for (int k = 2; k <= 6; ++k) a[k] = 0.18f / float(k - 1) * (0.5f + uniform()), phi[k] = 6.2831853f * uniform();
+  std::vector<Vec2> blob;
+  for (int i = 0; i < 240; ++i) {
+    const float th = 6.2831853f * float(i) / 240.0f;
+    float r = 1.0f;
+    for (int k = 2; k <= 6; ++k) r += a[k] * std::cos(float(k) * th + phi[k]);
+    blob.push_back({r * std::cos(th), r * std::sin(th)});
   }
-  ASSERT_EQ(k, heart.size());
-  sph2d::ShapeEngine e(scene.value().scene);
-  session::Player p(e, stream, "star");
-  p.advance_to(scene.value().duration);
-  const float pixel = scene.value().view.width / float(scene.value().view.pixels_w);
-  const float splat = 0.5f * scene.value().view.splat_scale * e.solver().spacing();
-  const sph2d::ShapeMetrics m = sph2d::shape_metrics(e.solver(), drawn, pixel, splat);
-  EXPECT_GE(m.inside, 0.95f);
-  EXPECT_LE(m.outline_p95, 0.05f) << "of the star's width";
-  EXPECT_EQ(sph2d::count_escaped_or_invalid(e.solver()), 0u);
+  const Vec2 c0 = core::area_centroid(blob);
+  const float scale = std::sqrt(area / std::abs(core::signed_area(blob)));
+  for (Vec2& q : blob) q = centre + (q - c0) * scale;
+  const ShapeRun r = play_shape(redrawn(heart_stream, blob));
+  EXPECT_GE(r.shaped.inside, 0.95f) << "(a) before scaling";
+  EXPECT_GE(r.ball.disc_iou, 0.92f) << "(c) the ball";
+  EXPECT_GE(r.last.inside, 0.95f);
+  EXPECT_LE(r.last.outline_p95, 0.05f) << "of the blob's width";
+  EXPECT_FALSE(r.escaped);
+  EXPECT_FALSE(r.warned);
 }
 
 TEST(Replay, StreamFileReproducesTheLiveRunBitForBit) {
@@ -330,6 +403,54 @@ TEST(Scaling, IntervalNarrowsToTheMinimumThenSpreadsAndStops) {
   e.advance_to(t_turn + 1.0);
   EXPECT_NEAR(interval(), spread, 1e-6 * d0) << "stopped on command";
   EXPECT_FALSE(e.scaling());
+}
+
+TEST(ShapeControl, AClosedStrokeInsideAnotherCutsAHoleTheLiquidLeaves) {
+  // Even-odd fill, as drawing programs and fonts do: a square drawn inside a drawn square is a
+  // hole. Its control particles ring it from the liquid's side; the outer square's fill inside
+  // it goes, and liquid in it is pushed out (sph2d/shape.cpp, ShapeEngine::confine).
+  sph2d::ShapeEngine e(canvas({{{0.3f, 0.3f}, {0.7f, 0.7f}}}, 0.008f));
+  std::vector<Command> s;
+  s.push_back(set(0.0, "control_spacing", 0.03f));
+  s.push_back(set(0.0, "control_radius", 0.05f));
+  draw_loop(s, 0.0, rect(0.25f, 0.25f, 0.75f, 0.75f), CommandTarget::kControl);
+  play(e, s, 0.0);
+  const std::size_t filled = e.control_count();
+  const auto hole = rect(0.42f, 0.42f, 0.58f, 0.58f);
+  std::vector<Command> h;
+  draw_loop(h, 0.0, hole, CommandTarget::kControl);
+  h.push_back(flag(0.0, CommandKind::kAttract, true));
+  play(e, h, 0.0);
+  const auto c = e.controls();
+  std::size_t in_hole = 0;
+  for (std::size_t k = 0; k < c.x.size(); ++k) in_hole += core::inside(hole, {c.x[k], c.y[k]});
+  EXPECT_EQ(in_hole, 0u) << "no control particle pulls liquid into the hole";
+  EXPECT_LT(e.control_count(), filled) << "the hole removed more of the outer fill than its rim adds";
+  EXPECT_EQ(std::set<std::uint32_t>(c.set.begin(), c.set.end()).size(), 1u)
+      << "the hole belongs to the shape it cuts (it moves and scales with it)";
+  auto fraction_in_hole = [&] {
+    std::size_t n = 0;
+    for (std::uint32_t i = 0; i < e.solver().count(); ++i)
+      n += core::inside(hole, {e.solver().x()[i], e.solver().y()[i]});
+    return float(n) / float(e.solver().count());
+  };
+  const float before = fraction_in_hole();
+  EXPECT_GT(before, 0.1f);
+  e.advance_to(2.0);
+  EXPECT_LT(fraction_in_hole(), 0.03f) << "the liquid leaves the hole (it held " << before << ")";
+  EXPECT_EQ(sph2d::count_escaped_or_invalid(e.solver()), 0u);
+}
+
+TEST(Polygon, AreaCentroidIsTheCentreOfTheArea) {
+  // An L of two unit squares and one more on top: not the vertex mean.
+  const std::vector<Vec2> l = {{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};
+  const Vec2 c = core::area_centroid(l);
+  EXPECT_NEAR(c.x, 5.0f / 6.0f, 1e-6f);
+  EXPECT_NEAR(c.y, 5.0f / 6.0f, 1e-6f);
+  std::vector<Vec2> cw(l.rbegin(), l.rend());
+  EXPECT_NEAR(core::area_centroid(cw).x, 5.0f / 6.0f, 1e-6f) << "either orientation";
+  const std::vector<Vec2> line = {{0, 0}, {1, 0}, {2, 0}};
+  EXPECT_NEAR(core::area_centroid(line).x, 1.0f, 1e-6f) << "degenerate: the vertex mean";
 }
 
 TEST(Viscosity, HigherViscositySplashesLowerAndCalmsFaster) {

@@ -124,3 +124,24 @@ TEST(ShapeMetrics, NoLiquidGivesZerosNotNaN) {
 }
 
 }  // namespace
+
+TEST(ShapeMetrics, ARingsHoleIsMeasuredEmptyOrFilled) {
+  // Two circles, even-odd: the inner one is the ring's hole.
+  const std::vector<std::vector<Vec2>> ring = {disc({0.5f, 0.5f}, 0.3f), disc({0.5f, 0.5f}, 0.15f)};
+  const Raster target = sph2d::outline_raster(ring, canvas());
+  EXPECT_FALSE(target.at(200, 200)) << "the centre is the hole";
+  EXPECT_TRUE(target.at(200 + 90, 200)) << "between the circles is the ring";
+  const ShapeMetrics m = sph2d::shape_metrics(target, target);
+  EXPECT_FLOAT_EQ(m.hole_empty, 1.0f);
+  EXPECT_FLOAT_EQ(m.iou, 1.0f);
+  // The full disc fills the hole: none of it empty.
+  const Raster full = sph2d::outline_raster(disc({0.5f, 0.5f}, 0.3f), canvas());
+  EXPECT_NEAR(sph2d::shape_metrics(full, target).hole_empty, 0.0f, 1e-6f);
+  // Half the hole's radius filled: a quarter of its area.
+  Raster part = target;
+  const Raster inner = sph2d::outline_raster(disc({0.5f, 0.5f}, 0.075f), canvas());
+  for (std::size_t k = 0; k < part.on.size(); ++k) part.on[k] |= inner.on[k];
+  EXPECT_NEAR(sph2d::shape_metrics(part, target).hole_empty, 0.75f, 0.02f);
+  // A shape without a hole has none (the outside reaches the raster's edge).
+  EXPECT_LT(sph2d::shape_metrics(full, full).hole_empty, 0.0f);
+}

@@ -90,18 +90,28 @@ Run run_dam_break(int particles, sph2d::PressureSolver solver, float t_end_T,
   return r;
 }
 
-/// The heart demo (scenes/heart.json + heart.jsonl, seed 000 fig. 9) at n particles: simulated
-/// seconds per wall second. SI units: 1 m canvas, water density, the scene's solver (DFSPH: mean
-/// density error ≤ 0.2%), gravity as the scene has it (none: the canvas is seen from above).
+void print_shape(const char* phase, const sph2d::ShapeMetrics& m) {
+  std::printf("%9s %-22s inside %5.1f%%  IoU %.3f  outline mean/p95/max %.1f/%.1f/%.1f%%", "", phase,
+              100 * m.inside, m.iou, 100 * m.outline_mean, 100 * m.outline_p95, 100 * m.outline_max);
+  if (m.notch >= 0) std::printf("  notch %3.0f%%", 100 * m.notch);
+  std::printf("  tip %.1f%%  disc IoU %.3f", 100 * m.tip_error, m.disc_iou);
+  if (m.hole_empty >= 0) std::printf("  hole empty %.1f%%", 100 * m.hole_empty);
+  std::printf("\n");
+}
+
+/// The heart demo (scenes/heart.json + a stream, seed 000 fig. 9) at n particles: simulated
+/// seconds per wall second, and the shape as drawn per phase of fig. 9: the drawn shape formed
+/// (just before the first scale command), the ball (where the scaling is narrowest) and the last
+/// frame, against the stream's control strokes (even-odd). SI units: 1 m canvas, water density,
+/// the scene's solver, gravity as the scene has it (none: the canvas is seen from above).
 int run_heart_bench(const std::vector<int>& sizes, const std::string& solver,
-                    const char* scenes_dir, bool reference) {
-  const std::string dir = scenes_dir;
+                    const std::string& dir, const std::string& stream, bool reference) {
   auto scene = io::load_scene(dir + "/heart.json");
   if (!scene) {
     std::fprintf(stderr, "flowsculpt bench: %s\n", scene.error().message.c_str());
     return 1;
   }
-  auto cmds = session::load_command_stream(dir + "/heart.jsonl");
+  auto cmds = session::load_command_stream(stream);
   if (!cmds) {
     std::fprintf(stderr, "flowsculpt bench: %s\n", cmds.error().message.c_str());
     return 1;
@@ -113,33 +123,46 @@ int run_heart_bench(const std::vector<int>& sizes, const std::string& solver,
                  solver.c_str(), sph2d::kSolverNames);
     return 2;
   }
-  std::printf("flowsculpt bench: heart demo (seed 000 fig. 9), %.1f s simulated, %s\n",
+  const std::vector<std::vector<core::Vec2>> target_shape =
+      session::strokes(cmds.value(), core::CommandTarget::kControl);
+  if (target_shape.empty()) {
+    std::fprintf(stderr, "flowsculpt bench: %s: no control stroke drawn (nothing to measure)\n",
+                 stream.c_str());
+    return 1;
+  }
+  double t_shape = -1;  // the drawn shape has formed: just before the first scale command
+  for (const core::Command& c : cmds.value())
+    if (c.kind == core::CommandKind::kScale && c.on) {
+      t_shape = c.t;
+      break;
+    }
+  std::printf("flowsculpt bench: heart scene, stream %s, %.1f s simulated, %s\n", stream.c_str(),
               scene.value().duration, solver_name(scene.value().scene.physics.solver));
   std::printf("threads: %d of %d cores\n\n", core::thread_count(), omp_get_num_procs());
-  std::printf("%9s %7s %9s %14s %12s %9s %7s %17s\n", "particles", "steps", "wall [s]",
-              "sim-s/wall-s", "Mpart-step/s", "inside", "IoU", "compr. max/mean");
+  std::printf("%9s %7s %9s %14s %12s %17s %14s\n", "particles", "steps", "wall [s]",
+              "sim-s/wall-s", "Mpart-step/s", "compr. max/mean", "area over run");
   const float base_n = 20000.0f;  // the shipped scene's particle count
-  const std::vector<core::Vec2> heart =
-      session::first_stroke(cmds.value(), core::CommandTarget::kControl);
   const bool dfsph = scene.value().scene.physics.solver == sph2d::PressureSolver::kDfsph;
-  // One run at n particles; prints its row and returns its wall time [s].
+  // One run at n particles; prints its rows and returns its wall time [s].
   auto run = [&](int n, const sph2d::SolverOptions& options) {
     sph2d::SceneDesc desc = scene.value().scene;
     desc.spacing *= std::sqrt(base_n / float(n));
     sph2d::ShapeEngine e(desc, options);
-    session::Player p(e, cmds.value(), "heart.jsonl");
-    // Compression (ρ − ρ0)/ρ0 sampled every 0.25 s of simulated time (outside the timing):
-    // the largest of any particle and the mean over the particles, the issue's "density
-    // error ≤ 1%".
+    session::Player p(e, cmds.value(), stream);
+    // Compression (ρ − ρ0)/ρ0 and the shape sampled every 0.25 s of simulated time (outside
+    // the timing): the largest compression of any particle and the mean over the particles.
     const sph2d::Solver& s = e.solver();
     // The liquid as drawn (sph2d/shape_metrics.hpp): the render's pixel and splat radius.
     const core::View2D& view = scene.value().view;
     const float pixel = view.width / float(view.pixels_w);
     const float splat = 0.5f * view.splat_scale * s.spacing();
-    const sph2d::Raster target = sph2d::outline_raster(heart, sph2d::liquid_raster(s, pixel, splat));
-    const float area0 = sph2d::shape_metrics(sph2d::liquid_raster(s, pixel, splat), target).area;
+    const sph2d::Raster target =
+        sph2d::outline_raster(target_shape, sph2d::liquid_raster(s, pixel, splat));
+    auto measure = [&] { return sph2d::shape_metrics(sph2d::liquid_raster(s, pixel, splat), target); };
+    const float area0 = measure().area;
     double wall = 0.0, compr_max = 0.0, compr_mean = 0.0;
-    float area_lo = 1, area_hi = 1, disc_best = 0;
+    float area_lo = 1, area_hi = 1, narrowest = 2;
+    sph2d::ShapeMetrics shaped, ball;
     int samples = 0;
     for (double t = 0.25; t < scene.value().duration + 0.25; t += 0.25) {
       const auto t0 = Clock::now();
@@ -148,24 +171,24 @@ int run_heart_bench(const std::vector<int>& sizes, const std::string& solver,
       const sph2d::Compression c = sph2d::compression(s);
       compr_max = std::max(compr_max, double(c.largest));
       compr_mean += c.mean;
-      const sph2d::ShapeMetrics m = sph2d::shape_metrics(sph2d::liquid_raster(s, pixel, splat), target);
+      const sph2d::ShapeMetrics m = measure();
       area_lo = std::min(area_lo, m.area / area0), area_hi = std::max(area_hi, m.area / area0);
-      disc_best = std::max(disc_best, m.disc_iou);
+      if (t <= t_shape) shaped = m;
+      if (e.scale() < narrowest) narrowest = e.scale(), ball = m;
       ++samples;
     }
     compr_mean /= std::max(samples, 1);
-    std::printf("%9u %7llu %9.2f %14.3f %12.2f %8.1f%% %7.3f %8.2f%%/%.3f%%\n", s.count(),
+    std::printf("%9u %7llu %9.2f %14.3f %12.2f %8.2f%%/%.3f%% %6.3f..%.3f\n", s.count(),
                 static_cast<unsigned long long>(s.steps()), wall, s.time() / wall,
-                double(s.steps()) * s.count() / wall / 1e6,
-                100 * sph2d::fraction_inside(s, heart, s.kernel().h),
-                sph2d::raster_iou(s, heart, 0.005f), 100 * compr_max, 100 * compr_mean);
-    const sph2d::ShapeMetrics m = sph2d::shape_metrics(sph2d::liquid_raster(s, pixel, splat), target);
-    std::printf("%9s shape, last frame: inside %.1f%%  IoU %.3f  outline mean/p95/max %.1f/%.1f/%.1f%%"
-                " of the width  notch %.0f%%  tip %.1f%%  disc IoU %.3f (best over the run %.3f)"
-                "  area %.3f..%.3f of the start\n",
-                "", 100 * m.inside, m.iou, 100 * m.outline_mean, 100 * m.outline_p95,
-                100 * m.outline_max, 100 * m.notch, 100 * m.tip_error, m.disc_iou, disc_best,
+                double(s.steps()) * s.count() / wall / 1e6, 100 * compr_max, 100 * compr_mean,
                 area_lo, area_hi);
+    if (t_shape > 0) print_shape("(a) shaped, pre-scale:", shaped);
+    if (narrowest < 1) {
+      char label[32];
+      std::snprintf(label, sizeof label, "(c) ball, scale %.2f:", narrowest);
+      print_shape(label, ball);
+    }
+    print_shape("(d) last frame:", measure());
     const sph2d::PhaseTimes& ph = s.phase_times();
     std::printf("%9s phases [s]: forces+control %.2f  pressure %.2f  density %.2f  sort %.2f"
                 "  integrate %.2f\n",
@@ -250,7 +273,9 @@ int run_bench(const BenchArgs& args) {
   }
   if (args.scenario == "heart") {
     core::set_thread_count(args.threads);
-    return run_heart_bench(sizes, args.solver, FLOWSCULPT_SCENES_DIR, args.reference);
+    const std::string dir = FLOWSCULPT_SCENES_DIR;
+    return run_heart_bench(sizes, args.solver, dir, args.stream.empty() ? dir + "/heart.jsonl" : args.stream,
+                           args.reference);
   }
   std::vector<sph2d::PressureSolver> solvers;
   {

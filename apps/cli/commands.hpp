@@ -29,6 +29,7 @@ struct BenchArgs {
   int threads = 0;
   bool reference = true;  ///< also run the scalar path and 1 thread at the first size
   std::string json;       ///< optional machine-readable output
+  std::string stream;     ///< heart: the command stream (default scenes/heart.jsonl)
 };
 int run_bench(const BenchArgs& args);
 

@@ -40,6 +40,9 @@ int main(int argc, char** argv) {
   bench->add_option("--threads", b.threads, "threads (0: all cores)")->check(CLI::Range(0, 256));
   bench->add_flag("!--no-reference", b.reference, "skip the scalar and 1-thread reference runs");
   bench->add_option("--json", b.json, "also write the results as JSON to this file");
+  bench->add_option("--stream", b.stream,
+                    "heart: another command stream on the heart's scene (scenes/star.jsonl, "
+                    "s.jsonl, ring.jsonl; default heart.jsonl); the target is its control strokes");
 
   BlowArgs w;
   auto* blow = app.add_subcommand(

@@ -1,6 +1,7 @@
 #include "core/polygon.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace flowsculpt::core {
@@ -75,6 +76,21 @@ float signed_area(std::span<const Vec2> poly) {
   float a = 0;
   for (std::size_t i = 0; i < poly.size(); ++i) a += cross(poly[i], poly[(i + 1) % poly.size()]);
   return 0.5f * a;
+}
+
+Vec2 area_centroid(std::span<const Vec2> poly) {
+  double a = 0, cx = 0, cy = 0, mx = 0, my = 0;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Vec2 p = poly[i], q = poly[(i + 1) % poly.size()];
+    const double c = double(p.x) * q.y - double(q.x) * p.y;
+    a += c, cx += (double(p.x) + q.x) * c, cy += (double(p.y) + q.y) * c;
+    mx += p.x, my += p.y;
+  }
+  if (std::abs(a) < 1e-12 * (1.0 + mx * mx + my * my)) {
+    const double n = poly.empty() ? 1.0 : double(poly.size());
+    return {float(mx / n), float(my / n)};
+  }
+  return {float(cx / (3.0 * a)), float(cy / (3.0 * a))};
 }
 
 }  // namespace flowsculpt::core

@@ -31,4 +31,7 @@ Box2 bounds(std::span<const Vec2> poly);
 /// Signed area (positive for counter-clockwise).
 float signed_area(std::span<const Vec2> poly);
 
+/// Centroid of the polygon's area (shoelace); the vertex mean for a degenerate polygon.
+Vec2 area_centroid(std::span<const Vec2> poly);
+
 }  // namespace flowsculpt::core

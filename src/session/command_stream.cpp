@@ -1509,21 +1509,27 @@ core::Status CommandRecorder::save(const std::string& path) const {
   return save_command_stream(path, commands_);
 }
 
-std::vector<core::Vec2> first_stroke(std::span<const core::Command> commands,
-                                     core::CommandTarget target) {
-  std::vector<core::Vec2> points;
+std::vector<std::vector<core::Vec2>> strokes(std::span<const core::Command> commands,
+                                             core::CommandTarget target) {
+  std::vector<std::vector<core::Vec2>> out;
   bool open = false;
   for (const core::Command& c : commands) {
-    if (!open) {
-      open = c.kind == core::CommandKind::kStrokeBegin && c.target == target;
-      if (open) points.push_back(c.point);
-    } else if (c.kind == core::CommandKind::kStrokeExtend) {
-      points.push_back(c.point);
-    } else if (c.kind == core::CommandKind::kStrokeEnd || c.kind == core::CommandKind::kStrokeBegin) {
-      break;  // a new begin ends the open stroke too, as in the engine
+    const bool begins = c.kind == core::CommandKind::kStrokeBegin;
+    if (open && (c.kind == core::CommandKind::kStrokeEnd || begins)) open = false;  // as the engine
+    if (begins && c.target == target) {
+      out.emplace_back(1, c.point);
+      open = true;
+    } else if (open && c.kind == core::CommandKind::kStrokeExtend) {
+      out.back().push_back(c.point);
     }
   }
-  return points;
+  return out;
+}
+
+std::vector<core::Vec2> first_stroke(std::span<const core::Command> commands,
+                                     core::CommandTarget target) {
+  auto all = strokes(commands, target);
+  return all.empty() ? std::vector<core::Vec2>{} : std::move(all.front());
 }
 
 }  // namespace flowsculpt::session

@@ -109,6 +109,9 @@ core::Status save_command_stream(const std::string& path, std::span<const core::
 /// up to its end), e.g. the outline a demo draws; empty when there is none.
 std::vector<core::Vec2> first_stroke(std::span<const core::Command> commands,
                                      core::CommandTarget target);
+/// Every stroke drawn with `target`, in order (a ring's outline is two: even-odd filled).
+std::vector<std::vector<core::Vec2>> strokes(std::span<const core::Command> commands,
+                                             core::CommandTarget target);
 
 /// The recording side of "a recorded session and a replay are the same thing": collects the
 /// Commands applied to an engine, in order, and saves them as a stream file that

@@ -114,6 +114,7 @@ detail::ShapeState::Outline make_outline(const std::vector<Vec2>& line, std::uin
   detail::ShapeState::Outline o;
   o.set = set;
   o.area = std::abs(core::signed_area(line));
+  o.centroid = core::area_centroid(line);
   const Box2 b = core::bounds(line);
   const float margin = 0.5f * std::max(b.width(), b.height());
   o.cell = std::max(spacing, std::max(b.width(), b.height()) / 256.0f);
@@ -522,60 +523,129 @@ void ShapeEngine::add_control_set(const std::vector<Vec2>& raw) {
   float length = 0;
   for (std::size_t k = 1; k < line.size(); ++k) length += core::length(line[k] - line[k - 1]);
   // A trajectory that ends where it began outlines a shape: it is closed and its inside is
-  // filled with control particles too, so the fluid fills the shape rather than its rim.
+  // filled with control particles too, so the fluid fills the shape rather than its rim. One
+  // drawn wholly inside another closed shape cuts a hole in it instead (the even-odd fill of
+  // drawing programs and font outlines: a ring is two circles).
   const bool closed =
       line.size() >= 3 && length > 4 * ds && core::length(line.back() - line.front()) < 2 * ds;
+  update_controls();  // bake any scaling in progress into the existing particles
+  const int parent = closed ? enclosing_outline(line) : -1;
   std::vector<Vec2> pts, tan;
   resample(line, ds, closed, pts, tan);
+  std::uint32_t set = next_set_++;
   if (closed) {
-    // The inside on a lattice of spacing Δc, kept a kernel support 2h inside the outline so
-    // that a filled shape covers every control particle (eq. 3: α → 0, the pull stops) instead
-    // of the rim pulling outward for ever. Each takes the direction of the nearest outline
-    // sample, so flow circulates along the shape.
+    // Kept a kernel support 2h inside the filled side of the outline, so that a filled shape
+    // covers every control particle (eq. 3: α → 0, the pull stops) instead of the rim pulling
+    // outward for ever.
     const float inset = std::max(2.0f * solver_.kernel().h, 0.25f * ds);
-    const std::vector<Vec2> rim = pts, rim_tan = tan;
-    pts.clear(), tan.clear();
-    const Box2 b = core::bounds(line);
-    for (float y = b.lo.y + 0.5f * ds; y < b.hi.y; y += ds)
-      for (float x = b.lo.x + 0.5f * ds; x < b.hi.x; x += ds) {
-        const Vec2 p{x, y};
-        if (!core::inside(line, p)) continue;
-        if (core::length(core::closest_on_boundary(line, p) - p) < inset) continue;
-        std::size_t best = 0;
-        float best_d = 1e30f;
-        for (std::size_t k = 0; k < rim.size(); ++k) {
-          const float d = core::length(rim[k] - p);
-          if (d < best_d) best_d = d, best = k;
-        }
-        pts.push_back(p);
-        tan.push_back(rim_tan[best]);
-      }
-    // Rim samples moved inside by the inset, along the inward normal, fill the border.
-    const float orient = core::signed_area(line) > 0 ? 1.0f : -1.0f;  // CCW: inward is left
-    for (std::size_t k = 0; k < rim.size(); ++k) {
-      const Vec2 inward{-rim_tan[k].y * orient, rim_tan[k].x * orient};
-      const Vec2 p = rim[k] + inward * inset;
-      if (!core::inside(line, p)) continue;
-      pts.push_back(p);
-      tan.push_back(rim_tan[k]);
+    if (parent < 0) {
+      fill_outline(line, ds, inset, pts, tan);
+      outlines_.push_back(make_outline(line, set, solver_.spacing()));
+    } else {
+      set = cut_hole(line, std::size_t(parent), inset, pts, tan);
     }
   }
-  update_controls();  // bake any scaling in progress into the existing particles
-  if (closed) outlines_.push_back(make_outline(line, next_set_, solver_.spacing()));
   for (std::size_t k = 0; k < pts.size(); ++k) {
     cx_.push_back(pts[k].x), cy_.push_back(pts[k].y);
     bx_.push_back(pts[k].x), by_.push_back(pts[k].y);
     tx_.push_back(tan[k].x), ty_.push_back(tan[k].y);
     alpha_.push_back(1.0f);
     csel_.push_back(0);
-    cset_.push_back(next_set_);
+    cset_.push_back(set);
   }
-  ++next_set_;
   if (scale_mode_ != ScaleMode::kOff) {
     // New particles join unscaled: the scaling so far is baked into the old ones.
     scale_hold_ = scale();
     scale_mode_ = ScaleMode::kHold;
   }
+}
+
+void ShapeEngine::fill_outline(const std::vector<Vec2>& line, float ds, float inset,
+                               std::vector<Vec2>& pts, std::vector<Vec2>& tan) const {
+  // The inside on a lattice of spacing Δc, `inset` from the outline. Each takes the direction
+  // of the nearest outline sample, so flow circulates along the shape.
+  const std::vector<Vec2> rim = pts, rim_tan = tan;
+  pts.clear(), tan.clear();
+  const Box2 b = core::bounds(line);
+  for (float y = b.lo.y + 0.5f * ds; y < b.hi.y; y += ds)
+    for (float x = b.lo.x + 0.5f * ds; x < b.hi.x; x += ds) {
+      const Vec2 p{x, y};
+      if (!core::inside(line, p)) continue;
+      if (core::length(core::closest_on_boundary(line, p) - p) < inset) continue;
+      std::size_t best = 0;
+      float best_d = 1e30f;
+      for (std::size_t k = 0; k < rim.size(); ++k) {
+        const float d = core::length(rim[k] - p);
+        if (d < best_d) best_d = d, best = k;
+      }
+      pts.push_back(p);
+      tan.push_back(rim_tan[best]);
+    }
+  // Rim samples moved inside by the inset, along the inward normal, fill the border.
+  const float orient = core::signed_area(line) > 0 ? 1.0f : -1.0f;  // CCW: inward is left
+  for (std::size_t k = 0; k < rim.size(); ++k) {
+    const Vec2 inward{-rim_tan[k].y * orient, rim_tan[k].x * orient};
+    const Vec2 p = rim[k] + inward * inset;
+    if (!core::inside(line, p)) continue;
+    pts.push_back(p);
+    tan.push_back(rim_tan[k]);
+  }
+}
+
+int ShapeEngine::enclosing_outline(const std::vector<Vec2>& line) const {
+  int best = -1;
+  for (std::size_t i = 0; i < outlines_.size(); ++i) {
+    const Outline& o = outlines_[i];
+    if (o.parent >= 0) continue;
+    const bool within = std::all_of(line.begin(), line.end(), [&](Vec2 p) {
+      Vec2 g;
+      return o.distance((p - o.o) * (1.0f / o.k), g) < 0.0f;
+    });
+    if (within && (best < 0 || o.area * o.k * o.k < outlines_[best].area * outlines_[best].k * outlines_[best].k))
+      best = int(i);
+  }
+  return best;
+}
+
+std::uint32_t ShapeEngine::cut_hole(const std::vector<Vec2>& line, std::size_t parent,
+                                    float inset, std::vector<Vec2>& pts, std::vector<Vec2>& tan) {
+  // The hole's rim samples move outward by the inset (into the liquid's side); the enclosing
+  // shape's control particles in the hole or within the inset of it go, so nothing pulls
+  // liquid into the hole. The hole joins the enclosing shape's set and moves with it, its
+  // outline baked in the same drawn coordinates.
+  const Outline& outer = outlines_[parent];
+  const std::uint32_t set = outer.set;
+  const float orient = core::signed_area(line) > 0 ? 1.0f : -1.0f;
+  std::vector<Vec2> rim;
+  std::vector<Vec2> rim_tan;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const Vec2 outward{tan[k].y * orient, -tan[k].x * orient};
+    const Vec2 p = pts[k] + outward * inset;
+    if (core::inside(line, p)) continue;
+    rim.push_back(p), rim_tan.push_back(tan[k]);
+  }
+  pts = std::move(rim), tan = std::move(rim_tan);
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < cx_.size(); ++k) {
+    const Vec2 p{cx_[k], cy_[k]};
+    if (cset_[k] == set &&
+        (core::inside(line, p) || core::length(core::closest_on_boundary(line, p) - p) < inset))
+      continue;
+    cx_[kept] = cx_[k], cy_[kept] = cy_[k], bx_[kept] = bx_[k], by_[kept] = by_[k];
+    tx_[kept] = tx_[k], ty_[kept] = ty_[k], alpha_[kept] = alpha_[k];
+    csel_[kept] = csel_[k], cset_[kept] = cset_[k];
+    ++kept;
+  }
+  for (auto* v : {&cx_, &cy_, &bx_, &by_, &tx_, &ty_, &alpha_}) v->resize(kept);
+  csel_.resize(kept), cset_.resize(kept);
+  std::vector<Vec2> drawn;
+  drawn.reserve(line.size());
+  for (Vec2 p : line) drawn.push_back((p - outer.o) * (1.0f / outer.k));
+  Outline hole = make_outline(drawn, set, solver_.spacing());
+  hole.parent = int(parent);
+  hole.k = outer.k, hole.base_k = outer.base_k, hole.o = outer.o, hole.base_o = outer.base_o;
+  outlines_.push_back(std::move(hole));
+  return set;
 }
 
 bool ShapeEngine::set_selected(std::uint32_t set) const {
@@ -706,34 +776,69 @@ void ShapeEngine::control_forces(const ForceContext& f) {
 // control kernel's reach and only toward uncovered control particles (eq. 3), so liquid that
 // the filling pushed out beyond a concave feature (a heart's cusp, a star's notches) has
 // nothing to bring it back, and the SPH pressure rounds the shape. Each selected fluid particle
-// outside a selected closed outline is therefore pulled toward the outline, at any distance:
-//   a_i = −A · min(1, d_i / 2h) ∇d,
+// outside a closed outline (less its holes) is therefore pulled toward the outline, at any
+// distance:
+//   a_i = −A · clamp((d_i + b) / 2h, 0, 1) ∇d,
 // d the signed distance to the outline (> 0 outside), A the attraction strength, 2h the fluid
 // kernel's support (the pull fades in over the last support so that the surface does not
 // ring). It is the distance-field form of the target-driven force of Fattal & Lischinski
 // (2004, "Target-driven smoke animation", the gradient of the blurred target), sharpened to
-// the outline's distance so that concave corners pull as strongly as convex ones.
+// the outline's distance so that concave corners pull as strongly as convex ones; b = 0.
+//
+// Scaled together (seed 000 §4.4, fig. 9 (b)–(c)) below the liquid's area, the outline can no
+// longer hold the incompressible liquid. The liquid then takes the shape a liquid drawn
+// together takes, the one of least outline for its area: a disc (isoperimetric inequality),
+// centred where the shape's area is. The target blends from the outline's distance to the
+// disc's, d = (1 − s) d_outline + s (|r − c| − R), s rising from 0 to 1 as the outline's room
+// falls from 100% to 90% of the liquid's area, and back as it spreads again (fig. 9 (c)–(d)).
+// The disc's pull reaches a band b = s · 2h inside its rim: a skin under tension, the
+// continuum surface force of Brackbill, Kothe & Zemach (1992) for a circle, whose Laplace
+// pressure ≈ ρ A b inside closes any void the folding lobes trap (a pull on the outside only
+// leaves a void held by liquid that lies a hair outside the disc, where the pull is ~0).
 void ShapeEngine::confine(const ForceContext& f, float strength) {
-  // Only outlines that can hold the liquid pull it: one scaled below the selected liquid's area
-  // (the narrowing of scaling) would squeeze incompressible liquid; the pull fades in between
-  // 90% and 100% of that area. (Pulling toward the disc of the liquid's own area meanwhile
-  // made the ball of fig. 9 but trapped the heart's cusp as a void; a harmonic pull toward the
-  // centre made a clean ball but slowed DFSPH 5–8×: docs/performance.md.)
+  if (outlines_.empty()) return;
   std::size_t selected = 0;
   for (std::uint32_t i = 0; i < f.count; ++i) selected += fluid_selected_[f.id[i]];
   const float liquid = float(selected) * solver_.spacing() * solver_.spacing();
-  std::vector<const Outline*> active;
-  float fade = 0.0f;
-  for (const Outline& o : outlines_) {
-    if (!set_selected(o.set) || liquid <= 0.0f) continue;
-    const float room = o.k * o.k * o.area / liquid;
-    if (room <= 0.9f) continue;
-    active.push_back(&o);
-    fade = std::max(fade, std::min(1.0f, (room - 0.9f) / 0.1f));
+  if (liquid <= 0.0f) return;
+
+  // The shapes: each outline drawn outside all others, less its holes, where scaling has
+  // moved it; the liquid is shared among them by area.
+  struct Shape {
+    const Outline* outer;
+    std::vector<const Outline*> holes;
+    double area, cx, cy;
+    Vec2 centre{};
+    float radius = 0;
+  };
+  std::vector<Shape> shapes;
+  std::vector<int> shape_of(outlines_.size(), -1);
+  for (std::size_t i = 0; i < outlines_.size(); ++i) {
+    const Outline& o = outlines_[i];
+    if (o.parent >= 0) continue;
+    shape_of[i] = int(shapes.size());
+    const double a = double(o.k) * o.k * o.area;
+    const Vec2 c = o.o + o.centroid * o.k;
+    shapes.push_back({&o, {}, a, a * c.x, a * c.y});
   }
-  strength *= fade;
-  if (active.empty() || strength == 0.0f) return;
-  const float ramp = 1.0f / (2.0f * solver_.kernel().h);
+  for (const Outline& o : outlines_) {
+    if (o.parent < 0) continue;
+    Shape& sh = shapes[std::size_t(shape_of[std::size_t(o.parent)])];
+    const double a = double(o.k) * o.k * o.area;
+    const Vec2 c = o.o + o.centroid * o.k;
+    sh.holes.push_back(&o);
+    sh.area -= a, sh.cx -= a * c.x, sh.cy -= a * c.y;
+  }
+  double room = 0;
+  for (const Shape& sh : shapes) room += std::max(0.0, sh.area);
+  if (room <= 0.0) return;
+  for (Shape& sh : shapes) {
+    const double a = std::max(0.0, sh.area);
+    sh.centre = a > 0 ? Vec2{float(sh.cx / sh.area), float(sh.cy / sh.area)} : sh.outer->o + sh.outer->centroid * sh.outer->k;
+    sh.radius = float(std::sqrt(double(liquid) * a / room / 3.14159265358979));
+  }
+  const float s = std::clamp(float((1.0 - room / liquid) / 0.1), 0.0f, 1.0f);  // toward the disc
+  const float ramp = 1.0f / (2.0f * solver_.kernel().h), band = s * 2.0f * solver_.kernel().h;
   const float inv_damp = 1.0f / params_.control_damping;
   const std::int64_t n = f.count;
 #pragma omp parallel for schedule(static)
@@ -742,15 +847,30 @@ void ShapeEngine::confine(const ForceContext& f, float strength) {
     const Vec2 p{f.x[i], f.y[i]};
     float best = 1e30f;
     Vec2 grad{};
-    for (const Outline* o : active) {
-      Vec2 g;
-      const float d = o->k * o->distance((p - o->o) * (1.0f / o->k), g);
+    for (const Shape& sh : shapes) {
+      Vec2 g{}, gh;
+      float d = 0.0f;
+      if (s < 1.0f) {
+        const Outline& o = *sh.outer;
+        d = o.k * o.distance((p - o.o) * (1.0f / o.k), g);
+        for (const Outline* h : sh.holes) {
+          const float dh = -h->k * h->distance((p - h->o) * (1.0f / h->k), gh);
+          if (dh > d) d = dh, g = gh * -1.0f;
+        }
+      }
+      if (s > 0.0f) {
+        const Vec2 r = p - sh.centre;
+        const float len = core::length(r);
+        const Vec2 gd = len > 0.0f ? r * (1.0f / len) : Vec2{};
+        d = (1.0f - s) * d + s * (len - sh.radius);
+        g = g * (1.0f - s) + gd * s;
+      }
       if (d < best) best = d, grad = g;
     }
-    if (best <= 0.0f) continue;  // inside one of the shapes
+    const float w = std::clamp((best + band) * ramp, 0.0f, 1.0f);
+    if (w <= 0.0f) continue;  // inside the shape (and its skin)
     // The pull, and the drag of eq. 2's control particles (control_damping) so that pulled
     // liquid arrives instead of rushing through the shape and out at its far side.
-    const float w = std::min(1.0f, best * ramp);
     f.ax[i] -= strength * w * grad.x + w * inv_damp * f.vx[i];
     f.ay[i] -= strength * w * grad.y + w * inv_damp * f.vy[i];
   }
@@ -843,7 +963,8 @@ std::uint64_t ShapeEngine::state_hash() const {
   h.span(std::span<const float>(cy_));
   h.span(std::span<const std::uint8_t>(csel_));
   h.span(std::span<const std::uint32_t>(cset_));
-  for (const Outline& o : outlines_) h.value(o.set), h.value(o.k), h.value(o.o.x), h.value(o.o.y);
+  for (const Outline& o : outlines_)
+    h.value(o.set), h.value(o.parent), h.value(o.k), h.value(o.o.x), h.value(o.o.y);
   h.span(std::span<const std::uint8_t>(fluid_selected_));
   for (Vec2 p : lasso_) h.value(p.x), h.value(p.y);
   for (Vec2 p : stroke_) h.value(p.x), h.value(p.y);

@@ -148,6 +148,8 @@ struct ShapeState {
     int cols = 0, rows = 0;
     std::vector<float> sdf;
     float area = 0;  // of the drawn polygon [m²]
+    Vec2 centroid{};  // of the drawn polygon's area
+    int parent = -1;  // a hole: the index of the outline it was drawn inside (even-odd fill)
     float k = 1, base_k = 1;
     Vec2 o{}, base_o{};
     float distance(Vec2 drawn, Vec2& gradient) const;  // signed distance and its gradient
@@ -252,6 +254,11 @@ class ShapeEngine : private detail::ShapeState {
   void install_forces();
   void finish_stroke();
   void add_control_set(const std::vector<Vec2>& stroke);
+  void fill_outline(const std::vector<Vec2>& line, float ds, float inset, std::vector<Vec2>& pts,
+                    std::vector<Vec2>& tan) const;
+  int enclosing_outline(const std::vector<Vec2>& line) const;
+  std::uint32_t cut_hole(const std::vector<Vec2>& line, std::size_t parent, float inset,
+                         std::vector<Vec2>& pts, std::vector<Vec2>& tan);
   void update_controls();
   void control_forces(const ForceContext& c);
   void confine(const ForceContext& c, float strength);

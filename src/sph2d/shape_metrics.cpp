@@ -39,7 +39,40 @@ Raster outline_raster(std::span<const Vec2> outline, const Raster& like) {
   return r;
 }
 
+Raster outline_raster(std::span<const std::vector<Vec2>> outlines, const Raster& like) {
+  Raster r = like;
+  for (int y = 0; y < r.h; ++y)
+    for (int x = 0; x < r.w; ++x) {
+      bool on = false;
+      for (const auto& o : outlines) on ^= core::inside(o, r.centre(x, y));
+      r.on[std::size_t(y) * r.w + x] = on;
+    }
+  return r;
+}
+
 namespace {
+
+/// The off pixels of `r` that no 4-connected path of off pixels links to the raster's edge.
+std::vector<std::uint8_t> enclosed(const Raster& r) {
+  std::vector<std::uint8_t> reach(r.on.size(), 0);
+  std::vector<std::pair<int, int>> stack;
+  auto push = [&](int x, int y) {
+    if (x < 0 || y < 0 || x >= r.w || y >= r.h) return;
+    const std::size_t k = std::size_t(y) * r.w + x;
+    if (r.on[k] || reach[k]) return;
+    reach[k] = 1;
+    stack.emplace_back(x, y);
+  };
+  for (int x = 0; x < r.w; ++x) push(x, 0), push(x, r.h - 1);
+  for (int y = 0; y < r.h; ++y) push(0, y), push(r.w - 1, y);
+  while (!stack.empty()) {
+    const auto [x, y] = stack.back();
+    stack.pop_back();
+    push(x - 1, y), push(x + 1, y), push(x, y - 1), push(x, y + 1);
+  }
+  for (std::size_t k = 0; k < reach.size(); ++k) reach[k] = !r.on[k] && !reach[k];
+  return reach;
+}
 
 /// Centres of the pixels that are on with a 4-neighbour off (or at the raster's edge).
 std::vector<Vec2> boundary(const Raster& r) {
@@ -168,10 +201,21 @@ ShapeMetrics shape_metrics(const Raster& liquid, const Raster& target) {
       d_both += l && disc, d_either += l || disc;
     }
   m.disc_iou = d_either ? float(double(d_both) / double(d_either)) : 0.0f;
+
+  const std::vector<std::uint8_t> hole = enclosed(target);
+  std::size_t holes = 0, empty = 0;
+  for (std::size_t k = 0; k < hole.size(); ++k) holes += hole[k], empty += hole[k] && !liquid.on[k];
+  if (holes > 0) m.hole_empty = float(double(empty) / double(holes));
   return m;
 }
 
 ShapeMetrics shape_metrics(const Solver& s, std::span<const Vec2> target, float pixel, float splat) {
+  const Raster liquid = liquid_raster(s, pixel, splat);
+  return shape_metrics(liquid, outline_raster(target, liquid));
+}
+
+ShapeMetrics shape_metrics(const Solver& s, std::span<const std::vector<Vec2>> target, float pixel,
+                           float splat) {
   const Raster liquid = liquid_raster(s, pixel, splat);
   return shape_metrics(liquid, outline_raster(target, liquid));
 }

@@ -26,6 +26,8 @@ struct Raster {
 Raster liquid_raster(const Solver& s, float pixel, float splat);
 /// The inside of `outline` on the same grid as `like`.
 Raster outline_raster(std::span<const Vec2> outline, const Raster& like);
+/// The even-odd fill of several outlines (a ring: a circle inside a circle is its hole).
+Raster outline_raster(std::span<const std::vector<Vec2>> outlines, const Raster& like);
 
 struct ShapeMetrics {
   float inside = 0;         ///< fraction of the liquid's pixels inside the target
@@ -42,11 +44,16 @@ struct ShapeMetrics {
   /// |lowest liquid pixel − lowest target pixel| over the target's height (a heart's tip).
   float tip_error = 0;
   float disc_iou = 0;  ///< IoU of the liquid with the disc of its area about its centroid
+  /// Fraction of the target's holes (pixels off in the target and enclosed by it, not
+  /// reachable from the raster's edge) that the liquid leaves empty; −1 when it has none.
+  float hole_empty = -1;
   float area = 0;      ///< liquid area [m²]
 };
 
 /// The metrics of the liquid against `target` at raster pixel `pixel` and splat radius `splat`.
 ShapeMetrics shape_metrics(const Solver& s, std::span<const Vec2> target, float pixel, float splat);
+ShapeMetrics shape_metrics(const Solver& s, std::span<const std::vector<Vec2>> target, float pixel,
+                           float splat);
 /// The same on two rasters of one grid (the tests draw rasters directly).
 ShapeMetrics shape_metrics(const Raster& liquid, const Raster& target);
 
