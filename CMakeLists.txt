@@ -11,10 +11,16 @@ endif()
 
 option(FLOWSCULPT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FLOWSCULPT_TESTS "Build the tests" ON)
+option(FLOWSCULPT_FUZZ "Build the libFuzzer targets (clang: the libraries instrumented for coverage)" OFF)
 
 # Floating point is settled once, here: no fast-math, no contraction into FMA. Together with
 # fixed-order reductions this makes runs bit-identical across thread counts and ISA clones.
 add_compile_options(-ffp-contract=off -fno-fast-math -fno-math-errno -Wall -Wextra -Wpedantic -Wno-psabi)
+if(FLOWSCULPT_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(FLOWSCULPT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -46,4 +52,7 @@ add_subdirectory(apps/studio)
 if(FLOWSCULPT_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(FLOWSCULPT_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -23,6 +23,9 @@ PACKAGES=(
   blender
   # blow detection (src/input/audio): microphone, sound files, FFT
   portaudio19-dev libasound2-dev libsndfile1-dev libfftw3-dev
+  # fuzzing (the `fuzz` preset, tests/fuzz/run.sh; CI runs each target): clang with libFuzzer
+  # and its OpenMP runtime
+  clang libclang-rt-dev libomp-dev
   # test_blow: real speech (pocketsphinx test data, alsa-utils' spoken channel names), blows
   # synthesized with sox, speech synthesized with espeak-ng
   pocketsphinx-testdata alsa-utils sox espeak-ng

@@ -24,3 +24,7 @@ foreach(src ${FLOWSCULPT_TEST_SOURCES})
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+
+# Every equation of both seeds is cited with its token where it is implemented (issue [W2 3/8]).
+add_test(NAME Citations.EveryEquationOfBothSeedsIsCited
+         COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_citations.sh)

@@ -12,7 +12,9 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -128,7 +130,7 @@ TEST(BlowDetector, SpeechDoesNotBlow) {
   std::size_t total = 0, total_on = 0;
   std::printf("| speech file | blocks | blow blocks | blow-frame rate |\n|---|---|---|---|\n");
   for (const std::string& f : files) {
-    if (f.find("espeak-whisper") != std::string::npos) continue;  // reported below
+    if (f.find("espeak-whisper") != std::string::npos) continue;  // a known limit: docs/blowing.md
     const auto frames = analyze(read(f));
     const std::size_t on = blowing(frames);
     const double rate = frames.empty() ? 0.0 : double(on) / double(frames.size());
@@ -144,19 +146,6 @@ TEST(BlowDetector, SpeechDoesNotBlow) {
               100.0 * double(total_on) / double(std::max<std::size_t>(1, total)));
   EXPECT_GT(total, 3000u);
   EXPECT_LE(double(total_on), 0.01 * double(total)) << "speech detected as blowing";
-}
-
-TEST(BlowDetector, WhisperIsReportedNotAsserted) {
-  // Whispered speech is breath noise shaped by the mouth; it is reported in docs/blowing.md as
-  // a known limit rather than asserted.
-  if (!have("espeak-ng")) GTEST_SKIP() << "espeak-ng absent";
-  const std::string path = (temp_dir() / "espeak-whisper.wav").string();
-  if (!fs::exists(path)) speech_files();
-  if (!fs::exists(path)) GTEST_SKIP() << "espeak-ng could not synthesize";
-  const auto frames = analyze(read(path));
-  std::printf("whisper (espeak-ng en+whisper): %zu of %zu blocks blowing\n", blowing(frames),
-              frames.size());
-  EXPECT_FALSE(frames.empty());
 }
 
 TEST(BlowDetector, RealBreathIsDetectedAndRoomNoiseIsNot) {
@@ -486,6 +475,48 @@ TEST(AudioFile, ErrorsNameTheFile) {
   auto e = read_audio_file(empty.string());
   ASSERT_FALSE(e.ok());
   EXPECT_NE(e.error().message.find("empty.raw"), std::string::npos);
+}
+
+/// A mono IEEE-float WAV (format 3) of `samples` at 8 kHz, byte for byte.
+std::string float_wav(const std::vector<float>& samples) {
+  std::string b;
+  auto u32 = [&](std::uint32_t v) { for (int k = 0; k < 4; ++k) b.push_back(char(v >> (8 * k))); };
+  auto u16 = [&](std::uint16_t v) { b.push_back(char(v)), b.push_back(char(v >> 8)); };
+  const std::uint32_t data = std::uint32_t(samples.size() * 4);
+  b += "RIFF", u32(36 + data), b += "WAVEfmt ", u32(16), u16(3), u16(1), u32(8000), u32(32000);
+  u16(4), u16(32), b += "data", u32(data);
+  for (const float f : samples) {
+    std::uint32_t v;
+    std::memcpy(&v, &f, 4);
+    u32(v);
+  }
+  return b;
+}
+
+TEST(AudioFile, MemoryAndFileReadTheSameAndNonFiniteSamplesAreRefused) {
+  const std::string ok = float_wav({0.5f, -0.25f, 0.125f});
+  auto m = flowsculpt::input::audio::read_audio_memory(ok, "tone.wav");
+  ASSERT_TRUE(m.ok()) << m.error().message;
+  EXPECT_EQ(m.value().rate, 8000);
+  EXPECT_EQ(m.value().samples, (std::vector<float>{0.5f, -0.25f, 0.125f}));
+  const fs::path path = temp_dir() / "tone.wav";
+  {
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    ASSERT_TRUE(f);
+    std::fwrite(ok.data(), 1, ok.size(), f);
+    std::fclose(f);
+  }
+  auto d = read_audio_file(path.string());
+  ASSERT_TRUE(d.ok()) << d.error().message;
+  EXPECT_EQ(d.value().samples, m.value().samples);
+  // A float file can hold NaN (found writing the sound file's fuzz target, tests/fuzz).
+  auto bad = flowsculpt::input::audio::read_audio_memory(
+      float_wav({0.5f, std::numeric_limits<float>::quiet_NaN(), 0.1f}), "nan.wav");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().message, "nan.wav: sample 1 is not a finite number");
+  auto garbage = flowsculpt::input::audio::read_audio_memory("RIFF....WAVE", "garbage.wav");
+  ASSERT_FALSE(garbage.ok());
+  EXPECT_EQ(garbage.error().message.rfind("garbage.wav: cannot open", 0), 0u) << garbage.error().message;
 }
 
 TEST(AudioFile, ChannelsAreMixedToMono) {

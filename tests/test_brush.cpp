@@ -18,6 +18,7 @@ namespace {
 using flowsculpt::core::Rgba8;
 using flowsculpt::core::Vec3;
 using namespace flowsculpt::sketch3d;
+using flowsculpt::core::SplitMix64;
 
 double dist(Vec3 a, Vec3 b) {
   const double dx = double(a.x) - b.x, dy = double(a.y) - b.y, dz = double(a.z) - b.z;

@@ -18,6 +18,7 @@
 namespace fs = std::filesystem;
 using flowsculpt::core::Rgba8;
 using namespace flowsculpt::sketch3d;
+using flowsculpt::core::SplitMix64;
 using flowsculpt::io::load_preset;
 using flowsculpt::io::parse_preset;
 using flowsculpt::io::preset_to_json;

@@ -11,6 +11,7 @@
 
 #include "core/parallel.hpp"
 #include "core/polygon.hpp"
+#include "core/random.hpp"
 #include "io/scene_json.hpp"
 #include "session/command_stream.hpp"
 #include "session/player.hpp"
@@ -256,9 +257,9 @@ TEST(HeartDemo, AnOutlineNobodyShippedIsTheShapeTheLiquidTakes) {
   for (const Vec2 q : heart) cx += q.x, cy += q.y;
   const Vec2 centre{float(cx / heart.size()), float(cy / heart.size())};
   const float area = std::abs(core::signed_area(heart));
-  // r(θ) = 1 + Σ_k a_k cos(kθ + φ_k), k = 2..6, from a fixed-seed LCG (the same blob every run).
-  std::uint32_t state = 20261217u;
-  auto uniform = [&] { state = state * 1664525u + 1013904223u; return float(state >> 8) / 16777216.0f; };
+  // r(θ) = 1 + Σ_k a_k cos(kθ + φ_k), k = 2..6, seeded (the same blob every run).
+  core::SplitMix64 rng(20261217u);
+  auto uniform = [&] { return rng.uniform(); };
   float a[7] = {}, phi[7] = {};
   for (int k = 2; k <= 6; ++k) a[k] = 0.18f / float(k - 1) * (0.5f + uniform()), phi[k] = 6.2831853f * uniform();
   std::vector<Vec2> blob;

@@ -442,15 +442,22 @@ TEST(SketchEngine, PauseStopsMotionWhileAddAndEraseWork) {
   EXPECT_NE(position(engine.particles(), 0), position(before, 0));
 }
 
-TEST(SketchEngine, BenchmarkRunsAndReportsMemory) {
-  for (const bool reference : {false, true}) {
-    const BenchResult r = bench_update(3000, 2, reference);
-    EXPECT_EQ(r.particles, 3000u);
-    EXPECT_GT(r.updates_per_second, 0.0);
-    EXPECT_GE(r.bytes_per_particle, 37.0);  // the particle arrays alone
-    EXPECT_LE(r.bytes_per_particle, 64.0);
-    EXPECT_GT(r.grid_bytes, 0u);
-  }
+TEST(SketchEngine, MemoryPerParticleIsItsArraysAndScratch) {
+  // bytes_per_particle() counts the particle arrays (x, y, z, vx, vy, vz, rgba, k_d, age: 36 B,
+  // flags 1 B) and the per-particle scratch of the update, per slot of capacity; the grid is
+  // counted apart. (docs/performance.md reports it from `flowsculpt bench --scenario sketch`.)
+  EngineParams params;
+  params.capacity = 3000;
+  SketchEngine engine;
+  ASSERT_TRUE(engine.set_params(params).ok());
+  std::vector<ParticleInit> init(3000);
+  for (std::size_t i = 0; i < init.size(); ++i)
+    init[i].position = {-1.0f + 0.0006f * float(i), 1.0f + 0.0002f * float(i), 0.5f};
+  ASSERT_TRUE(engine.add(init).ok());
+  ASSERT_TRUE(engine.step(kDt).ok());
+  EXPECT_GE(engine.bytes_per_particle(), 37.0) << "the particle arrays alone";
+  EXPECT_LE(engine.bytes_per_particle(), 64.0) << "the issue's memory budget";
+  EXPECT_GT(engine.grid_bytes(), 0u);
 }
 
 TEST(SketchEngine, ParametersAreValidatedWithTheFieldNamed) {

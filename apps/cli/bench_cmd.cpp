@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -13,6 +14,7 @@
 
 #include "commands.hpp"
 #include "core/parallel.hpp"
+#include "core/random.hpp"
 #include "io/scene_json.hpp"
 #include "session/command_stream.hpp"
 #include "session/player.hpp"
@@ -219,6 +221,70 @@ int run_heart_bench(const std::vector<int>& sizes, const std::string& solver,
   return 0;
 }
 
+/// What bench_update measured (the 3D sketch's full particle update).
+struct BenchResult {
+  std::size_t particles = 0;
+  int steps = 0;
+  int threads = 0;
+  bool reference = false;
+  double seconds = 0.0;             ///< wall time of the timed steps
+  double updates_per_second = 0.0;  ///< particles × steps / seconds
+  double bytes_per_particle = 0.0;  ///< particle arrays + per-particle scratch
+  std::size_t grid_bytes = 0;       ///< interaction grid (depends on volume and cell size)
+};
+
+
+/// Runs `steps` steps of n particles (uniform in the default volume, one moving hand, one
+/// blow, settling on) and times them: the full update — noise, grid, influences, damping,
+/// integration, periodic reorder. `reference` selects step_reference().
+BenchResult bench_update(std::size_t n, int steps, bool reference) {
+  using namespace sketch3d;
+  EngineParams params;
+  params.settling = true;
+  params.diffusion_time = 1000.0f;  // the path runs, nobody settles during the benchmark
+  params.capacity = std::max<std::size_t>(n, 1);
+  SketchEngine engine;
+  if (!engine.set_params(params).ok()) std::abort();  // the defaults are valid
+  // Particles uniform in the volume (core::SplitMix64: the same population on every machine).
+  std::vector<ParticleInit> init(n);
+  core::SplitMix64 rng(0x9e3779b97f4a7c15ull);
+  const auto uniform = [&rng] { return rng.uniform(); };
+  const core::Box3& v = params.volume;
+  for (ParticleInit& q : init) {
+    q.position = {v.lo.x + (v.hi.x - v.lo.x) * uniform(), v.lo.y + (v.hi.y - v.lo.y) * uniform(),
+                  v.lo.z + (v.hi.z - v.lo.z) * uniform()};
+    q.damping = 0.3f * uniform();
+  }
+  if (!engine.add(init).ok()) std::abort();  // capacity is n
+  init = {};
+  const float dt = 1.0f / 60.0f;
+  const BlowCone blow{{0.0f, 1.6f, 2.0f}, {0.0f, 0.0f, -1.0f}, 1.5f, 0.5f};
+  const auto run = [&](int k) {
+    // A hand sweeping through the middle of the volume at 1 m/s.
+    const float t = float(k) * dt;
+    const HandSphere hand{{-1.0f + t, 1.5f, 0.0f}, {-1.0f + t - dt, 1.5f, 0.0f}, 0.3f, 1.0f};
+    const Influences in{{&hand, 1}, {&blow, 1}};
+    const core::Status s = reference ? engine.step_reference(dt, in) : engine.step(dt, in);
+    if (!s.ok()) std::abort();  // valid parameters, finite influences
+  };
+  constexpr int kWarmup = 2;
+  for (int k = 0; k < kWarmup; ++k) run(k);
+  const auto start = std::chrono::steady_clock::now();
+  for (int k = 0; k < steps; ++k) run(kWarmup + k);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  BenchResult r;
+  r.particles = n;
+  r.steps = steps;
+  r.threads = reference ? 1 : omp_get_max_threads();
+  r.reference = reference;
+  r.seconds = seconds;
+  r.updates_per_second = seconds > 0.0 ? double(n) * double(steps) / seconds : 0.0;
+  r.bytes_per_particle = engine.bytes_per_particle();
+  r.grid_bytes = engine.grid_bytes();
+  return r;
+}
+
 /// The full particle update of seed 001 (noise + grid + influences + damping + integrate) at
 /// each size, beside the plain scalar reference update in the same run: the ratio is the figure.
 int run_sketch_bench(const std::vector<int>& sizes, bool reference) {
@@ -230,12 +296,12 @@ int run_sketch_bench(const std::vector<int>& sizes, bool reference) {
   for (int n : sizes) {
     // About 2 s of stepping per size; the reference gets a tenth of the steps.
     const int steps = std::clamp(int(60e6 / n), 5, 600);
-    const sketch3d::BenchResult fast = sketch3d::bench_update(std::size_t(n), steps, false);
+    const BenchResult fast = bench_update(std::size_t(n), steps, false);
     std::printf("%9zu %6d %10.3f %14.2f %8.1f", fast.particles, fast.steps, fast.seconds,
                 fast.updates_per_second / 1e6, fast.bytes_per_particle);
     if (reference) {
-      const sketch3d::BenchResult ref =
-          sketch3d::bench_update(std::size_t(n), std::max(2, steps / 10), true);
+      const BenchResult ref =
+          bench_update(std::size_t(n), std::max(2, steps / 10), true);
       std::printf(" %14.2f %7.1fx", ref.updates_per_second / 1e6,
                   fast.updates_per_second / ref.updates_per_second);
     }

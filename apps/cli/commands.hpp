@@ -1,6 +1,10 @@
 #pragma once
 /// Subcommands of the flowsculpt command-line program.
+#include <cstddef>
+#include <cstdint>
 #include <string>
+
+#include "sketch3d/sketch.hpp"
 
 namespace flowsculpt::cli {
 
@@ -19,6 +23,20 @@ struct RenderArgs {
 int run_render(const RenderArgs& args);
 /// run_render for a 3D sketch scene; width/height 0: the scene's size.
 int run_render_sketch(const RenderArgs& args, int width, int height);
+/// Loads presets by name: presets/<name>.json next to the scene's folder (a project laid out
+/// like this repository), then the presets shipped with flowsculpt.
+sketch3d::PresetLoader preset_loader(const std::string& scene_path);
+
+struct SoakArgs {
+  double minutes = 1.0;          ///< how long to run [min]
+  std::uint64_t seed = 1;        ///< the Commands' random stream
+  double check_seconds = 5.0;    ///< wall time between checks [s]
+  int particles_2d = 4000;       ///< the 2D liquid's size (the heart scene, rescaled)
+  std::size_t capacity_3d = 200000;  ///< the 3D sketch's particle cap
+  int threads = 0;               ///< 0: all cores
+  std::string log;               ///< CSV of every check (empty: none)
+};
+int run_soak(const SoakArgs& args);
 
 struct BenchArgs {
   /// Particle counts; empty: the scenario's own (dambreak 5k,20k,100k; heart 20k,50k,100k;

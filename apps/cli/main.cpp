@@ -82,6 +82,21 @@ int main(int argc, char** argv) {
   hands->add_option("--scene", h.scene, "map the interaction box onto this scene's container");
   hands->add_option("--record", h.record, "also write the frames to this recording file");
 
+  SoakArgs k;
+  auto* soak = app.add_subcommand(
+      "soak", "a long run of both engines under random, seeded Commands, checked every few "
+              "seconds: no NaN, no escapes, counts within caps, memory flat after warm-up");
+  soak->add_option("--minutes", k.minutes, "how long [min] (default 1)")->check(CLI::Range(0.05, 1440.0));
+  soak->add_option("--seed", k.seed, "seed of the Commands' random stream (default 1)");
+  soak->add_option("--check-seconds", k.check_seconds, "wall seconds between checks (default 5)")
+      ->check(CLI::Range(0.5, 600.0));
+  soak->add_option("--particles-2d", k.particles_2d, "2D liquid particles (default 4000)")
+      ->check(CLI::Range(500, 200000));
+  soak->add_option("--capacity-3d", k.capacity_3d, "3D sketch particle cap (default 200000)")
+      ->check(CLI::Range(1000, 4000000));
+  soak->add_option("--threads", k.threads, "threads (0: all cores)")->check(CLI::Range(0, 256));
+  soak->add_option("--log", k.log, "also write every check as CSV to this file");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -97,5 +112,6 @@ int main(int argc, char** argv) {
   if (*bench) return run_bench(b);
   if (*blow) return run_blow(w);
   if (*hands) return run_hands(h);
+  if (*soak) return run_soak(k);
   return 2;
 }

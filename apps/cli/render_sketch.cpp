@@ -1,5 +1,5 @@
 // `flowsculpt render scenes/sketch-*.json`: a 3D sketch of seed 001 played from its Command
-// stream and drawn as additive billboards (§4.7) around an orbit camera, to PNG and/or MP4.
+// stream and drawn as additive billboards ([seed001 §4.7]) around an orbit camera, to PNG and/or MP4.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -35,9 +35,9 @@ int fail(const std::string& message) {
 
 constexpr float kDeg = std::numbers::pi_v<float> / 180.0f;
 
+}  // namespace
+
 sketch3d::PresetLoader preset_loader(const std::string& scene_path) {
-  // presets/<name>.json next to the scene's folder (a project laid out like this repository),
-  // then the presets shipped with flowsculpt.
   const fs::path near = fs::path(scene_path).parent_path().parent_path() / "presets";
   return [near](const std::string& name) -> core::Result<sketch3d::Preset> {
     for (const fs::path& dir : {near, fs::path(FLOWSCULPT_PRESETS_DIR)}) {
@@ -49,8 +49,6 @@ sketch3d::PresetLoader preset_loader(const std::string& scene_path) {
                        FLOWSCULPT_PRESETS_DIR};
   };
 }
-
-}  // namespace
 
 int run_render_sketch(const RenderArgs& args, int width, int height) {
   auto loaded = io::load_sketch_scene(args.scene);
@@ -129,7 +127,7 @@ int run_render_sketch(const RenderArgs& args, int width, int height) {
     for (; warned < player.warnings().size(); ++warned)
       std::fprintf(stderr, "flowsculpt render: %s\n", player.warnings()[warned].c_str());
     camera.yaw = (view.yaw_deg + view.orbit_deg_per_s * float(t)) * kDeg;
-    // Seed 001 §4.6: pause mode shows a dark gray background.
+    // [seed001 §4.6]: pause mode shows a dark gray background.
     style.background = sketch.engine().paused() ? render::BillboardStyle::kBackgroundPaused
                                                 : view.background;
     ctx.value()->bind();
@@ -162,7 +160,7 @@ int run_render_sketch(const RenderArgs& args, int width, int height) {
   progress.finish();
   if (video)
     if (auto st = video->finish(); !st) return fail(st.error().message);
-  // Export the sketch as it is at the last frame (seed 001 §4.6; docs/export.md).
+  // Export the sketch as it is at the last frame ([seed001 §4.6]; docs/export.md).
   if (!args.obj.empty())
     if (auto st = io::export_obj(args.obj, sketch.engine().particles()); !st)
       return fail(st.error().message);

@@ -1,5 +1,5 @@
 #pragma once
-/// The hand tracker in the studio (seed 000 §3, seed 001 §4.5.1): frames from the Leap /
+/// The hand tracker in the studio ([seed000 §3], [seed001 §4.5.1]): frames from the Leap /
 /// Ultraleap service (input::LeapWsClient) → finger states (input::leap::HandTracker) →
 /// Shape mode: Table 1's commands (input::GestureRecognizer); Sketch mode: brush at the right
 /// index tip, hand sphere at the left palm (input::leap::SketchHands). The mouse keeps working

@@ -3,7 +3,7 @@
 /// pointer, so the studio opens its own connection to the X server and listens to the XInput 2
 /// raw events of every device with an "Abs Pressure" valuator: the pressure of the latest
 /// event, normalized by the valuator's range, is the brush's pen-pressure modulation source
-/// (seed 001 §4.4's sources; "pressure" in presets). Without an X server with XInput 2.2, or
+/// ([seed001 §4.4]'s sources; "pressure" in presets). Without an X server with XInput 2.2, or
 /// without a tablet, pressure() stays 0 and status() says why.
 #include <memory>
 #include <string>

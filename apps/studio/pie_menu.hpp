@@ -1,5 +1,5 @@
 #pragma once
-/// A radial (pie) menu at the pointer, seed 001 §4.1's "Extended Pie Menus": the slices sit
+/// A radial (pie) menu at the pointer, [seed001 §4.1]'s "Extended Pie Menus": the slices sit
 /// around the point where it opened, so every choice is one short flick away. A slice either
 /// acts at once (Pause, Freeze) or opens a small settings window there (Brush…, Fluid…).
 /// Open with M (or the gamepad's X); choose with a click or the gamepad's stick + A; a click in

@@ -133,14 +133,14 @@ void ShapeMode::handle(const FrameInput& in) {
     } else if (e.type == T::kKey && e.code == GLFW_KEY_SPACE && !in.keyboard_taken) {
       space_held_ = e.press;
     } else if (e.type == T::kScroll && !e.over_ui && e.scroll != 0.0) {
-      // The wheel is the thumb–index distance (seed 000 §4.5): the first notch starts the
+      // The wheel is the thumb–index distance ([seed000 §4.5]): the first notch starts the
       // viscosity command with the current maximum, each notch opens or closes the fingers 5%.
       if (!wheel_viscosity_) send({.kind = CommandKind::kViscosityBegin, .value = visc_max_});
       wheel_viscosity_ = true;
       visc_s_ = std::clamp(visc_s_ + 0.05f * float(e.scroll), 0.0f, 1.0f);
       send({.kind = CommandKind::kViscosity, .value = visc_s_});
     }
-    // The left hand's clench (seed 000 §4.1): attract while Space or the right button is held.
+    // The left hand's clench ([seed000 §4.1]): attract while Space or the right button is held.
     const bool clench = space_held_ || right_held_;
     if (clench != attract_sent_) {
       send({.kind = CommandKind::kAttract, .on = clench});
@@ -153,7 +153,7 @@ void ShapeMode::draw(int fb_w, int fb_h) {
   const auto& pub = runner_.front();
   const ShapeFrame& f = pub.frame;
   core::View2D view = fitted_view(fb_w, fb_h);
-  // Pause shows by the background turning dark gray (seed 001 §4.6, used in both modes).
+  // Pause shows by the background turning dark gray ([seed001 §4.6], used in both modes).
   if (paused()) view.background = {56, 56, 56, 255};
   const core::ParticleView2D particles{std::uint32_t(f.x.size()), f.x.data(), f.y.data(),
                                        f.rgba.data(), f.spacing};

@@ -81,9 +81,9 @@ class ShapeMode {
   /// A Command from another input (the hand tracker), applied at the current time.
   void send_external(core::Command c) { send(std::move(c)); }
   /// Dots drawn over the liquid this frame: the tracked hands projected on the canvas
-  /// (seed 000 §3) [m].
+  /// ([seed000 §3]) [m].
   void set_hand_overlay(const std::vector<core::Vec2>& dots) { hand_dots_ = dots; }
-  /// Blowing on the liquid at `level` ≥ 0 (seed 001 §4.5.2 in 2D): the cone's apex at the
+  /// Blowing on the liquid at `level` ≥ 0 ([seed001 §4.5.2] in 2D): the cone's apex at the
   /// pointer (px, py) [framebuffer px], its axis toward the middle of the view. Sends kBlow on a
   /// change (at most 20 times a second), 0 once when it stops.
   void blow(float level, double px, double py, int fb_w, int fb_h, double wall_time);

@@ -277,7 +277,7 @@ void SketchMode::handle(const FrameInput& in) {
 
 void SketchMode::draw(int fb_w, int fb_h) {
   const SketchFrame& f = runner_.front().frame;
-  // Seed 001 §4.6: light gray normally, dark gray in pause mode.
+  // [seed001 §4.6]: light gray normally, dark gray in pause mode.
   style_.background = f.paused ? render::BillboardStyle::kBackgroundPaused : file_.view.background;
   const core::ParticleView3D view{std::uint32_t(f.x.size()), f.x.data(), f.y.data(), f.z.data(),
                                   f.rgba.data(), f.flags.data(), f.active_mask};

@@ -96,7 +96,7 @@ class SketchMode {
   void set_pen_pressure(float p) { pen_pressure_ = p; }
   /// A Command from another input (the hand tracker), applied at the current time.
   void send_external(core::Command c) { send(std::move(c)); }
-  /// Blowing (seed 001 §4.5.2) at `level` ≥ 0 from the viewer along the view direction; sends
+  /// Blowing ([seed001 §4.5.2]) at `level` ≥ 0 from the viewer along the view direction; sends
   /// kBlow when the level or the camera changed (at most 20 times a second), and 0 once when
   /// it stops.
   void blow(float level, double wall_time);

@@ -267,10 +267,10 @@ int run(const Options& options) {
     // A graphics tablet's pen pressure (XInput 2; none without a tablet).
     PenTablet pen;
 
-    // The hand tracker (seed 000 §3): its frames become Commands of the mode on screen.
+    // The hand tracker ([seed000 §3]): its frames become Commands of the mode on screen.
     HandInput hands(o.hands, shape_container, sketch_volume);
 
-    // The microphone (seed 001 §4.5.2): blowing into it pushes the fluid; without one the
+    // The microphone ([seed001 §4.5.2]): blowing into it pushes the fluid; without one the
     // studio goes on (B held blows at full strength).
     std::unique_ptr<input::audio::MicSource> mic;
     std::string mic_line = "mic: off";
@@ -450,7 +450,7 @@ int run(const Options& options) {
           if (ctrl && e.code == GLFW_KEY_Z) (shift ? redo : undo) = true;
           if (ctrl && e.code == GLFW_KEY_Y) redo = true;
         }
-      // The gamepad (seed 001 §4.1's Flystick roles): the first controller GLFW maps.
+      // The gamepad ([seed001 §4.1]'s Flystick roles): the first controller GLFW maps.
       input::GamepadActions pa;
       {
         int id = -1;

@@ -6,7 +6,7 @@
 /// a script, a recording and a replay are the same thing: applying the same Commands at the
 /// same simulated times reproduces a run bit for bit.
 ///
-/// The kinds follow the seven gesture commands of seed 000 (Table 1, §4.1–§4.6) plus the
+/// The kinds follow the seven gesture commands of seed 000 (Table 1, [seed000 §4.1]–[seed000 §4.6]) plus the
 /// parameter changes that any tool may make. Plain data; session/command_stream.hpp reads and
 /// writes them as JSON lines (docs/command-stream.md).
 #include <cstdint>
@@ -20,30 +20,30 @@ namespace flowsculpt::core {
 
 enum class CommandKind : std::uint8_t {
   /// Start a trajectory at `point` [m]. `target` = kControl: draws control particles (seed 000
-  /// §4.1, fluid shape control); kLasso: draws a range outline (§4.3, range specification).
+  /// [seed000 §4.1], fluid shape control); kLasso: draws a range outline ([seed000 §4.3], range specification).
   kStrokeBegin,
   kStrokeExtend,  ///< add `point` [m] to the open trajectory
   kStrokeEnd,     ///< close the open trajectory (control: a new control-particle set; lasso: the pending range)
-  kAttract,       ///< `on`: attraction to the control particles is active (left hand clenched, §4.1)
-  kFlow,          ///< `value` = hand speed [m/s] ≥ 0: flow along the control particles (§4.2); 0 stops it
-  kSelect,        ///< `target` = kFluid | kControl: select what lies inside the pending lasso (§4.3)
-  kScale,         ///< `on` = true: selected control particles narrow toward their centroid; false: stop (§4.4)
-  kViscosityBegin,///< viscosity control starts (§4.5); `value` = ν_max [m²/s], latched now
-  kViscosity,     ///< `value` = normalized thumb–index distance s in [0, 1]: ν = s · ν_max (§4.5)
-  kTouch,         ///< `on`: the hand outline `points` [m] collides with the fluid; repeated to move it (§4.6)
+  kAttract,       ///< `on`: attraction to the control particles is active (left hand clenched, [seed000 §4.1])
+  kFlow,          ///< `value` = hand speed [m/s] ≥ 0: flow along the control particles ([seed000 §4.2]); 0 stops it
+  kSelect,        ///< `target` = kFluid | kControl: select what lies inside the pending lasso ([seed000 §4.3])
+  kScale,         ///< `on` = true: selected control particles narrow toward their centroid; false: stop ([seed000 §4.4])
+  kViscosityBegin,///< viscosity control starts ([seed000 §4.5]); `value` = ν_max [m²/s], latched now
+  kViscosity,     ///< `value` = normalized thumb–index distance s in [0, 1]: ν = s · ν_max ([seed000 §4.5])
+  kTouch,         ///< `on`: the hand outline `points` [m] collides with the fluid; repeated to move it ([seed000 §4.6])
   kReset,         ///< back to the initial condition, bit for bit (Table 1, command 2)
   kSetParam,      ///< parameter `name` = `value` (see docs/command-stream.md for the names)
 
-  // The 3D sketch of seed 001 (§4.2–§4.6). Positions and directions are `position`,
-  // `direction` [m]; the brush's modulation sources (§4.4) are `joystick` and `pressure`.
+  // The 3D sketch of seed 001 ([seed001 §4.2]–[seed001 §4.6]). Positions and directions are `position`,
+  // `direction` [m]; the brush's modulation sources ([seed001 §4.4]) are `joystick` and `pressure`.
   kBrushBegin,   ///< a brush stroke starts with the tip at `position`, pointing along `direction`
   kBrushExtend,  ///< the next tip sample of the open stroke (same fields)
   kBrushEnd,     ///< the open stroke ends
-  kHand,         ///< `on`: the hand sphere at `position` pushes particles (eq. 2); repeated to move it
-  kBlow,         ///< `value` = blow level ≥ 0 (0 stops): the cone from apex `position` along `direction` (eq. 3)
-  kErase,        ///< `on`: the eraser sphere at `position` removes what it touches (§4.5.3); repeated to move it
-  kFreeze,       ///< `on`: every existing particle freezes (§4.6); off: all thaw
-  kPause,        ///< `on`: diffusion and interaction pause; drawing and erasing still work (§4.6)
+  kHand,         ///< `on`: the hand sphere at `position` pushes particles ([seed001 eq.2]); repeated to move it
+  kBlow,         ///< `value` = blow level ≥ 0 (0 stops): the cone from apex `position` along `direction` ([seed001 eq.3])
+  kErase,        ///< `on`: the eraser sphere at `position` removes what it touches ([seed001 §4.5.3]); repeated to move it
+  kFreeze,       ///< `on`: every existing particle freezes ([seed001 §4.6]); off: all thaw
+  kPause,        ///< `on`: diffusion and interaction pause; drawing and erasing still work ([seed001 §4.6])
   kPreset,       ///< load the preset `name` (presets/<name>.json): brush, fluid and tool settings
 
   // The 2D liquid again (kept last so that the values above stay as they were).
@@ -75,8 +75,8 @@ struct Command {
   /// kBrush*: pointing direction; kBlow: cone axis; kEmit: nozzle direction (x, y; z = 0).
   /// Any length > 0.
   Vec3 direction{};
-  Vec2 joystick{};           ///< kBrush*: modulation sources joystick X, Y in [−1, 1] (§4.4)
-  float pressure = 0.0f;     ///< kBrush*: pen pressure in [0, 1] (§4.4)
+  Vec2 joystick{};           ///< kBrush*: modulation sources joystick X, Y in [−1, 1] ([seed001 §4.4])
+  float pressure = 0.0f;     ///< kBrush*: pen pressure in [0, 1] ([seed001 §4.4])
   float width = 0.0f;        ///< kEmit: nozzle width [m], > 0 while on
   std::uint32_t rgba = 0;    ///< kEmit: poured colour (packed Rgba8, alpha > 0); 0: the scene's
 

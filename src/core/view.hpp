@@ -27,7 +27,7 @@ struct View3D {
   int pixels_w = 960;             ///< output width [px], 16..8192
   int pixels_h = 960;             ///< output height [px], 16..8192
   float fps = 30.0f;              ///< output frames per simulated second, 1..240
-  Rgba8 background{192, 192, 192, 255};  ///< seed 001 §4.6: light gray (dark gray when paused)
+  Rgba8 background{192, 192, 192, 255};  ///< [seed001 §4.6]: light gray (dark gray when paused)
   float diameter = 0.01f;         ///< billboard diameter [m], > 0
   float exposure = 0.5f;          ///< tone-mapping exposure of the additive sum, > 0
   bool paint = false;             ///< composite as paint (pigment mean) instead of additive light

@@ -1,7 +1,7 @@
 #pragma once
-/// A game controller in the roles of seed 001's ART Flystick2 (§4.1): the trigger draws, one
+/// A game controller in the roles of seed 001's ART Flystick2 ([seed001 §4.1]): the trigger draws, one
 /// button opens the menu, the others toggle freeze, the eraser and pause, and the analog stick
-/// is the joystick X/Y modulation source (§4.4). GamepadMapper turns raw controller states
+/// is the joystick X/Y modulation source ([seed001 §4.4]). GamepadMapper turns raw controller states
 /// (GLFW's standard gamepad layout, which SDL's controller database maps every common pad onto)
 /// into edge-detected actions; the studio turns those into Commands. No window, no device:
 /// tests drive it with synthetic states.
@@ -55,7 +55,7 @@ struct GamepadActions {
   bool pause = false;   ///< A: toggle pause (outer right)
   bool undo = false;    ///< Back/Select
   /// Left stick, dead zone removed and rescaled so the edge of the dead zone is 0 and full
-  /// deflection 1; +y up. The joystick X/Y modulation source of seed 001 §4.4.
+  /// deflection 1; +y up. The joystick X/Y modulation source of [seed001 §4.4].
   core::Vec2 joystick{};
   /// Right stick, same scaling: orbits the camera.
   core::Vec2 look{};

@@ -1,5 +1,5 @@
 #pragma once
-/// Hand-gesture commands of seed 000 (§3 Table 1, §4.1–§4.6) as an explicit state machine.
+/// Hand-gesture commands of seed 000 ([seed000 §3] Table 1, [seed000 §4.1]–[seed000 §4.6]) as an explicit state machine.
 ///
 /// GestureRecognizer turns a stream of HandFrames into timestamped core::Commands. Each hand's
 /// finger combination is first classified into a HandPose, then debounced (a pose counts only
@@ -45,18 +45,18 @@ namespace flowsculpt::input {
 /// Which hand a HandState belongs to; the left hand has a smaller pose vocabulary.
 enum class Side : std::uint8_t { kLeft, kRight };
 
-/// A classified finger combination of one hand in one frame (seed 000 Table 1 / §3).
+/// A classified finger combination of one hand in one frame (seed 000 Table 1 / [seed000 §3]).
 enum class HandPose : std::uint8_t {
   kAbsent,            ///< hand not tracked
-  kFist,              ///< "....." no finger up (left: clench, §4.1 / §4.3)
-  kIndex,             ///< ".I..." only the index up (right: stroke, §4.1 / §4.3)
-  kIndexMiddle,       ///< ".IM.." index + middle (right: flow, §4.2)
-  kThumbIndex,        ///< "TI..." thumb + index, tips apart (left: fluid range §4.3; right:
-                      ///< viscosity adjustment while active §4.5)
-  kPinch,             ///< "TI..." right only, tips closer than pinch_touch (viscosity §4.5)
-  kThumbIndexMiddle,  ///< "TIM.." (left: control range §4.3; right: scaling §4.4)
-  kFourTogether,      ///< ".IMRP" right only, tips within together_spread (touch §4.6)
-  kAllFive,           ///< "TIMRP" (right: scale off §4.4; both hands held: reset)
+  kFist,              ///< "....." no finger up (left: clench, [seed000 §4.1] / [seed000 §4.3])
+  kIndex,             ///< ".I..." only the index up (right: stroke, [seed000 §4.1] / [seed000 §4.3])
+  kIndexMiddle,       ///< ".IM.." index + middle (right: flow, [seed000 §4.2])
+  kThumbIndex,        ///< "TI..." thumb + index, tips apart (left: fluid range [seed000 §4.3]; right:
+                      ///< viscosity adjustment while active [seed000 §4.5])
+  kPinch,             ///< "TI..." right only, tips closer than pinch_touch (viscosity [seed000 §4.5])
+  kThumbIndexMiddle,  ///< "TIM.." (left: control range [seed000 §4.3]; right: scaling [seed000 §4.4])
+  kFourTogether,      ///< ".IMRP" right only, tips within together_spread (touch [seed000 §4.6])
+  kAllFive,           ///< "TIMRP" (right: scale off [seed000 §4.4]; both hands held: reset)
   kOther,             ///< any other combination: no command of its own
 };
 
@@ -64,12 +64,12 @@ enum class HandPose : std::uint8_t {
 enum class GestureMode : std::uint8_t {
   kIdle,            ///< nothing below applies
   kResetHold,       ///< both hands hold TIMRP; reset fires after reset_hold seconds
-  kDrawingControl,  ///< a control-particle stroke is open (§4.1)
-  kDrawingLasso,    ///< a range (lasso) stroke is open (§4.3)
-  kFlow,            ///< flow is generated from the right hand's speed (§4.2)
-  kViscosity,       ///< viscosity control is active (§4.5)
-  kScaling,         ///< scaling is on (§4.4); it stays on until TIMRP
-  kRange,           ///< a left range pose is held, or a closed lasso awaits the clench (§4.3)
+  kDrawingControl,  ///< a control-particle stroke is open ([seed000 §4.1])
+  kDrawingLasso,    ///< a range (lasso) stroke is open ([seed000 §4.3])
+  kFlow,            ///< flow is generated from the right hand's speed ([seed000 §4.2])
+  kViscosity,       ///< viscosity control is active ([seed000 §4.5])
+  kScaling,         ///< scaling is on ([seed000 §4.4]); it stays on until TIMRP
+  kRange,           ///< a left range pose is held, or a closed lasso awaits the clench ([seed000 §4.3])
 };
 
 /// The stable spelling of a pose / mode in messages and tests ("index", "drawing_control").
@@ -81,12 +81,12 @@ struct GestureOptions {
   /// A pose counts only after it is seen in this many consecutive frames (≥ 1; 1 = no
   /// debounce). A shorter flicker never fires a command and never ends one.
   int debounce_frames = 3;
-  /// Right thumb–index tip distance [m] below which the tips count as together (§4.5), > 0.
+  /// Right thumb–index tip distance [m] below which the tips count as together ([seed000 §4.5]), > 0.
   float pinch_touch = 0.02f;
-  /// Right index..pinky tips count as put together (§4.6) when each is within this distance
+  /// Right index..pinky tips count as put together ([seed000 §4.6]) when each is within this distance
   /// [m] of its neighbour, > 0.
   float together_spread = 0.03f;
-  /// ν_max [m²/s] latched by kViscosityBegin (§4.5), > 0.
+  /// ν_max [m²/s] latched by kViscosityBegin ([seed000 §4.5]), > 0.
   float viscosity_max = 0.05f;
   /// Thumb–index distance [m] that maps to s = 1 (ν = ν_max): s = clamp(pinch / this, 0, 1).
   float viscosity_reference = 0.10f;
@@ -95,7 +95,7 @@ struct GestureOptions {
   float viscosity_step = 0.01f;
   /// Both hands must hold TIMRP this long [s] (after debounce) before kReset, ≥ 0.
   double reset_hold = 1.0;
-  /// kFlow value = flow_gain · speed of the index/middle tip midpoint (§4.2), > 0.
+  /// kFlow value = flow_gain · speed of the index/middle tip midpoint ([seed000 §4.2]), > 0.
   float flow_gain = 1.0f;
   /// The speed is the path length of the midpoint over the last flow_window frame intervals
   /// divided by their duration (≥ 1).
@@ -108,7 +108,7 @@ struct GestureOptions {
   /// emitted stroke point, > 0.
   float stroke_spacing = 0.005f;
   /// The touch outline keeps at least this distance [m] around the palm and every fingertip,
-  /// > 0 (§4.6).
+  /// > 0 ([seed000 §4.6]).
   float touch_margin = 0.015f;
   /// A new touch outline is emitted when the palm or a fingertip moved at least this far [m]
   /// since the last emitted outline, > 0.
@@ -118,12 +118,12 @@ struct GestureOptions {
 /// Checks the ranges documented on GestureOptions; the error names the first bad field.
 core::Status validate(const GestureOptions& options);
 
-/// Classifies one hand's fingers into a pose (seed 000 §3). The left hand knows only kAbsent,
+/// Classifies one hand's fingers into a pose ([seed000 §3]). The left hand knows only kAbsent,
 /// kFist, kThumbIndex, kThumbIndexMiddle, kAllFive and kOther; the right hand also kPinch and
 /// kFourTogether (decided from `pinch` and the tip distances).
 HandPose classify(const HandState& hand, Side side, const GestureOptions& options);
 
-/// The touch outline of a hand (§4.6): the convex hull, counter-clockwise, of octagons
+/// The touch outline of a hand ([seed000 §4.6]): the convex hull, counter-clockwise, of octagons
 /// circumscribing discs of radius `margin` [m] > 0 around the palm and the five fingertips, so
 /// every point within `margin` of them is inside. At least 8 vertices.
 std::vector<core::Vec2> hand_outline(const HandState& hand, float margin);
@@ -149,17 +149,17 @@ class GestureRecognizer {
   HandPose left_pose() const { return left_.stable; }
   HandPose right_pose() const { return right_.stable; }
 
-  /// kAttract on was emitted and not yet turned off (§4.1).
+  /// kAttract on was emitted and not yet turned off ([seed000 §4.1]).
   bool attracting() const { return attracting_; }
-  /// kTouch on was emitted and not yet turned off (§4.6).
+  /// kTouch on was emitted and not yet turned off ([seed000 §4.6]).
   bool touching() const { return touching_; }
-  /// kScale on was emitted and not yet turned off (§4.4).
+  /// kScale on was emitted and not yet turned off ([seed000 §4.4]).
   bool scaling() const { return scaling_; }
   /// At least one control stroke was completed since the start or the last kReset: the
-  /// precondition for flow (§4.2).
+  /// precondition for flow ([seed000 §4.2]).
   bool has_control_particles() const { return control_done_; }
   /// What the left clench would select now: the target of a closed, unconfirmed lasso, else
-  /// the target of the held left range pose (kFluid / kControl), else kNone (§4.3).
+  /// the target of the held left range pose (kFluid / kControl), else kNone ([seed000 §4.3]).
   core::CommandTarget range_target() const;
 
   const GestureOptions& options() const { return opts_; }

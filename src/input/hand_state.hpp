@@ -3,8 +3,8 @@
 ///
 /// A Leap Motion client (a later issue), a recording, or a mouse / gamepad emulation fills one
 /// HandFrame per tracker frame. Positions are already projected onto the 2D canvas, in metres,
-/// in the same frame as the simulation (seed 000 §3: "projecting the 3D hands onto the 2D
-/// plane"). Whether a finger is "up" is the tracker's call (seed 000 §3: the inner products of
+/// in the same frame as the simulation ([seed000 §3]: "projecting the 3D hands onto the 2D
+/// plane"). Whether a finger is "up" is the tracker's call ([seed000 §3]: the inner products of
 /// palm→tip with the pointing and palm-down vectors); the recognizer only reads the flags.
 #include "core/math.hpp"
 
@@ -20,14 +20,14 @@ inline constexpr int kPinky = 4;
 inline constexpr int kCount = 5;
 }  // namespace finger
 
-/// One hand in one frame (seed 000 §3 / Table 1: commands are the up-and-down combinations of
+/// One hand in one frame ([seed000 §3] / Table 1: commands are the up-and-down combinations of
 /// the ten fingers). All fields other than `present` are ignored while `present` is false.
 struct HandState {
   /// The tracker sees this hand in this frame.
   bool present = false;
   /// Finger raised, indexed by finger::kThumb .. finger::kPinky.
   bool up[finger::kCount] = {};
-  /// Thumb-tip to index-tip distance [m], ≥ 0 (seed 000 §4.5: "interval of the index finger
+  /// Thumb-tip to index-tip distance [m], ≥ 0 ([seed000 §4.5]: "interval of the index finger
   /// and thumb").
   float pinch = 0.0f;
   /// Fingertip positions on the canvas [m], indexed like `up`.

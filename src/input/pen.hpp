@@ -1,6 +1,6 @@
 #pragma once
 /// Pen (graphics tablet) input: the pressure reading → the brush's pen-pressure modulation
-/// source (seed 001 §4.4 sources; 0 = no pressure). The device side is the studio's
+/// source ([seed001 §4.4] sources; 0 = no pressure). The device side is the studio's
 /// (apps/studio/pen_tablet.cpp: XInput 2 raw events on X11).
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 #pragma once
-/// Export of a 3D fluid sketch as a point cloud (seed 001 §4.6: "an export option in the OBJ
+/// Export of a 3D fluid sketch as a point cloud ([seed001 §4.6]: "an export option in the OBJ
 /// file format" so sketches can be edited in a 3D modelling application), plus binary PLY.
 /// docs/export.md describes both formats and what Blender 3.4 makes of them.
 ///

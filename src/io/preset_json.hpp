@@ -1,5 +1,5 @@
 #pragma once
-/// Preset files (seed 001 §4.6 "save and restore configurations as presets"): a small,
+/// Preset files ([seed001 §4.6] "save and restore configurations as presets"): a small,
 /// strict, human-editable JSON form of sketch3d::Preset — brush, modulations, fluid and
 /// tool settings. docs/presets.md documents every key, unit, range and default.
 ///

@@ -1,5 +1,5 @@
 #pragma once
-/// The 3D renderer of the sketch engine (seed 001 §4.7: "billboard rendering with additive
+/// The 3D renderer of the sketch engine ([seed001 §4.7]: "billboard rendering with additive
 /// blending"): every active particle is a camera-facing soft disc of a fixed world-space size,
 /// its light summed order-independently into a floating-point buffer and tone-mapped onto the
 /// background, plus optional tool feedback (hand and eraser spheres, the blow cone). Like
@@ -18,7 +18,7 @@ namespace flowsculpt::render {
 
 /// How the particles' summed light meets the background.
 enum class Compositing : std::uint8_t {
-  /// Seed 001 §4.7: particles emit light. The summed linear colour L is tone-mapped to
+  /// [seed001 §4.7]: particles emit light. The summed linear colour L is tone-mapped to
   /// T = 1 − exp(−exposure·L) (see BillboardStyle::whitening for the hue) and screened over
   /// the background: out = bg + (1 − bg)·T. Never brighter than white, never darker than bg.
   kAdditive,
@@ -35,7 +35,7 @@ inline constexpr float kMaxPixelFilterPx = 4.0f;
 
 /// Look of a frame: background, billboard size and the exposure of the tone mapping.
 struct BillboardStyle {
-  /// Seed 001 §4.6: the background is light gray normally and dark gray in pause mode.
+  /// [seed001 §4.6]: the background is light gray normally and dark gray in pause mode.
   static constexpr core::Rgba8 kBackgroundNormal{192, 192, 192, 255};
   static constexpr core::Rgba8 kBackgroundPaused{56, 56, 56, 255};
 
@@ -64,40 +64,40 @@ struct BillboardStyle {
   /// applied per channel and dense strokes of any colour burn out towards white (classic
   /// additive over-saturation). Ignored by kPaint.
   float whitening = 0.3f;
-  /// Light (seed 001 §4.7) or paint.
+  /// Light ([seed001 §4.7]) or paint.
   Compositing compositing = Compositing::kAdditive;
 };
 
-/// A tool sphere overlay: the hand interaction region (seed 001 §4.5.1, white) or the eraser
-/// (§4.5.3, red). Drawn translucent with a stronger rim, so it reads as an outline that does
+/// A tool sphere overlay: the hand interaction region ([seed001 §4.5.1], white) or the eraser
+/// ([seed001 §4.5.3], red). Drawn translucent with a stronger rim, so it reads as an outline that does
 /// not hide the sketch (the study's request).
 struct ToolSphere {
   static constexpr core::Rgba8 kHandColor{255, 255, 255, 70};
   static constexpr core::Rgba8 kEraserColor{230, 40, 40, 90};
 
   core::Vec3 center{};             ///< [m]
-  float radius = 0.1f;             ///< [m], > 0 (r_sphere of seed 001 eq. 2)
+  float radius = 0.1f;             ///< [m], > 0 (r_sphere of [seed001 eq.2])
   core::Rgba8 color = kHandColor;  ///< sRGB, straight alpha: the alpha facing the camera
   /// kOutline: a translucent bubble whose rim is stronger; kSolid: an opaque, lit ball (the
   /// paper's "white solid sphere"). (Hidden is the caller not drawing it.)
   enum class Look : std::uint8_t { kOutline, kSolid } look = Look::kOutline;
 };
 
-/// The blow cone overlay (seed 001 §4.5.2, the cone of eq. 3), drawn as a wireframe: base circle, a
+/// The blow cone overlay ([seed001 §4.5.2], the cone of [seed001 eq.3]), drawn as a wireframe: base circle, a
 /// ring of generator lines from the apex and the axis.
 struct ToolCone {
-  /// Half of the 60° opening angle of seed 001 §4.5.2 (α of eq. 3) [rad].
+  /// Half of the 60° opening angle of [seed001 §4.5.2] (α of [seed001 eq.3]) [rad].
   static constexpr float kSeedHalfAngle = 0.5235988f;
   static constexpr core::Rgba8 kColor{120, 180, 255, 200};
 
   core::Vec3 apex{};                   ///< [m]
   core::Vec3 axis{0.0f, 0.0f, -1.0f};  ///< blowing direction, non-zero (need not be unit)
-  float height = 0.3f;                 ///< h_cone of eq. 3 [m], > 0
-  float half_angle = kSeedHalfAngle;   ///< α of eq. 3 [rad], in (0, π/2)
+  float height = 0.3f;                 ///< h_cone of [seed001 eq.3] [m], > 0
+  float half_angle = kSeedHalfAngle;   ///< α of [seed001 eq.3] [rad], in (0, π/2)
   core::Rgba8 color = kColor;          ///< sRGB, straight alpha
 };
 
-/// Draws the 3D sketch (seed 001 §4.7).
+/// Draws the 3D sketch ([seed001 §4.7]).
 ///
 /// Each active particle becomes a camera-facing point sprite (a square parallel to the image
 /// plane) of BillboardStyle::diameter [m] in perspective, widened by the pixel filter, with

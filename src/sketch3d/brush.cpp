@@ -29,7 +29,7 @@ constexpr int kArcSteps = 16;
 
 }  // namespace
 
-// Seed 001 §4.2: tangents for the cubic Hermite interpolation of the tip samples.
+// [seed001 §4.2]: tangents for the cubic Hermite interpolation of the tip samples.
 Vec3 hermite_tangent(std::span<const TipSample> s, std::size_t i) {
   FS_ASSERT(s.size() >= 2 && i < s.size(), "hermite_tangent needs 2 samples and a valid index");
   const std::size_t lo = i == 0 ? 0 : i - 1;
@@ -95,8 +95,8 @@ std::size_t Brush::begin_stroke(const TipSample& first, std::vector<ParticleInit
     return n;
   }
   // Each stroke draws from its own stream: (seed, stroke number) mixed through SplitMix64.
-  SplitMix64 mix(seed_ ^ (0xD1B54A32D192ED03ull * (strokes_ + 1)));
-  rng_ = SplitMix64(mix.next());
+  core::SplitMix64 mix(seed_ ^ (0xD1B54A32D192ED03ull * (strokes_ + 1)));
+  rng_ = core::SplitMix64(mix.next());
   ++strokes_;
   carry_ = 0.0;
   window_[0] = first;
@@ -145,7 +145,7 @@ SourceValues Brush::sources_at(const HermiteSegment& seg, const TipSample& a, co
   return v;
 }
 
-// Seed 001 §4.2 (count, sphere, jitter, spray, per-particle attributes) with §4.4 modulation.
+// [seed001 §4.2] (count, sphere, jitter, spray, per-particle attributes) with [seed001 §4.4] modulation.
 std::size_t Brush::emit_segment(std::size_t i, std::vector<ParticleInit>& out) {
   const std::span<const TipSample> win(window_.data(), count_);
   const HermiteSegment seg = hermite_segment(win, i);
@@ -154,7 +154,7 @@ std::size_t Brush::emit_segment(std::size_t i, std::vector<ParticleInit>& out) {
   const BrushSettings& st = settings_;
   const std::span<const Modulation> mods(st.modulations);
 
-  // n = f_density³ · ‖p1 − p0‖ (§4.2), f modulated by eq. 5 at the segment's middle; the
+  // n = f_density³ · ‖p1 − p0‖ ([seed001 §4.2]), f modulated by [seed001 eq.5] at the segment's middle; the
   // fractional part carries over so that a stroke's total follows the formula.
   const double t_mid = 0.5 * (seg.t0 + seg.t1);
   const float f =
@@ -214,7 +214,7 @@ std::size_t Brush::emit_segment(std::size_t i, std::vector<ParticleInit>& out) {
     p.color = modulate_color(st.color, mods, src);
     p.damping = damping;
     if (spray > 0.0f) {
-      // Spray along the pointing direction (§4.2, "aerosol spray can"), interpolated.
+      // Spray along the pointing direction ([seed001 §4.2], "aerosol spray can"), interpolated.
       Vec3 d = a.direction * float(1.0 - u) + b.direction * float(u);
       float len = core::length(d);
       if (!(len > 1e-12f)) {

@@ -1,16 +1,16 @@
 #pragma once
-/// The 3D brush of seed 001 §4.2: turns the tracked tip of the input device (a Flystick2 in
+/// The 3D brush of [seed001 §4.2]: turns the tracked tip of the input device (a Flystick2 in
 /// the paper, any pen or controller here) into newly emitted particles.
 ///
 /// A stroke is a sequence of tip samples (time, position, pointing direction, modulation
 /// source values). Between consecutive samples the stroke path is a cubic Hermite curve
-/// whose tangents come from the neighbouring samples (Catmull-Rom style, §4.2 "cubic Hermite
+/// whose tangents come from the neighbouring samples (Catmull-Rom style, [seed001 §4.2] "cubic Hermite
 /// spline interpolation"), so the path passes through every sample and is C¹ there. For each
-/// segment the brush emits n = f_density³ · ‖p₁ − p₀‖ particles (§4.2), each uniformly
+/// segment the brush emits n = f_density³ · ‖p₁ − p₀‖ particles ([seed001 §4.2]), each uniformly
 /// distributed in the volume of a sphere of diameter = brush size whose centre is a uniformly
-/// random point of the segment's curve (§4.2: "shifted randomly between the previous and
-/// current position"). Size, density and colour follow the source–target modulation of §4.4
-/// (modulation.hpp); viscosity k_d (eq. 4), colour and the optional spray velocity are fixed
+/// random point of the segment's curve ([seed001 §4.2]: "shifted randomly between the previous and
+/// current position"). Size, density and colour follow the source–target modulation of [seed001 §4.4]
+/// (modulation.hpp); viscosity k_d ([seed001 eq.4]), colour and the optional spray velocity are fixed
 /// per particle at emission.
 ///
 /// Units: lengths in metres, times in seconds, speeds in m/s. f_density is in
@@ -23,7 +23,7 @@
 /// segment with a one-sided end tangent.
 ///
 /// Deterministic: the output depends only on the settings, the seed, the number of strokes
-/// begun before and the samples, never on the platform's <random> (SplitMix64 below).
+/// begun before and the samples, never on the platform's <random> (core::SplitMix64, core/random.hpp).
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -33,31 +33,12 @@
 
 #include "core/math.hpp"
 #include "sketch3d/modulation.hpp"
+#include "core/random.hpp"
 #include "sketch3d/particles.hpp"
 
 namespace flowsculpt::sketch3d {
 
-/// SplitMix64 (Steele, Lea & Flood 2014; Vigna's reference constants): a tiny, well-mixed
-/// 64-bit generator whose output is the same on every platform and standard library.
-class SplitMix64 {
- public:
-  explicit constexpr SplitMix64(std::uint64_t seed = 0) : state_(seed) {}
-  constexpr std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  /// Uniform in [0, 1) with 24 random bits (every value exactly representable as float).
-  constexpr float uniform() { return float(next() >> 40) * 0x1.0p-24f; }
-  /// Uniform in [0, 1) with 53 random bits.
-  constexpr double uniform_double() { return double(next() >> 11) * 0x1.0p-53; }
-
- private:
-  std::uint64_t state_;
-};
-
-/// One tracked sample of the brush tip (seed 001 §4.1: 60 Hz tracking).
+/// One tracked sample of the brush tip ([seed001 §4.1]: 60 Hz tracking).
 struct TipSample {
   double time = 0.0;                        ///< [s]; strictly increasing within a stroke
   core::Vec3 position{};                    ///< tip position [m]
@@ -67,12 +48,12 @@ struct TipSample {
   float pressure = 0.0f;                    ///< modulation source, [0, 1] (pen pressure; 0 if none)
 };
 
-/// The brush attributes of seed 001 §4.2 plus its modulations (§4.4). Valid ranges are those
+/// The brush attributes of [seed001 §4.2] plus its modulations ([seed001 §4.4]). Valid ranges are those
 /// of the preset format (preset.hpp, docs/presets.md); emission clamps modulated values.
 struct BrushSettings {
   float size = 0.03f;                    ///< sphere diameter [m], (0, 1]
   core::Rgba8 color{60, 120, 216, 255};  ///< base colour C_b (sRGB, straight alpha)
-  float damping = 0.1f;                  ///< viscosity as k_d of eq. 4, [0, 1]
+  float damping = 0.1f;                  ///< viscosity as k_d of [seed001 eq.4], [0, 1]
   float density = 20.0f;                 ///< f_density [(particles/m)^(1/3)], [0, 200]
   float spray_speed = 0.0f;              ///< initial speed along the direction [m/s], ≥ 0
   float max_stroke_speed = 2.0f;         ///< stroke speed [m/s] at which the velocity source is 1
@@ -102,7 +83,7 @@ struct HermiteSegment {
   core::Vec3 position(double t) const;
   /// Velocity dp/dt at time t [m/s].
   core::Vec3 velocity(double t) const;
-  /// The chord length ‖p1 − p0‖ [m] that §4.2's count formula uses.
+  /// The chord length ‖p1 − p0‖ [m] that [seed001 §4.2]'s count formula uses.
   float chord() const;
 };
 
@@ -110,7 +91,7 @@ struct HermiteSegment {
 /// hermite_tangent(samples, i + 1). This is exactly the curve Brush emits along.
 HermiteSegment hermite_segment(std::span<const TipSample> samples, std::size_t i);
 
-/// Turns tip samples into ParticleInits (seed 001 §4.2). Not thread-safe; one per brush tip.
+/// Turns tip samples into ParticleInits ([seed001 §4.2]). Not thread-safe; one per brush tip.
 /// Usage: begin_stroke(first sample) when the trigger is pressed, add_sample() for each later
 /// sample, end_stroke() when it is released. Output is appended to a caller-owned vector, so
 /// reusing it allocates nothing after warm-up.
@@ -155,7 +136,7 @@ class Brush {
 
   BrushSettings settings_;
   std::uint64_t seed_;
-  SplitMix64 rng_;
+  core::SplitMix64 rng_;
   std::array<TipSample, 4> window_{};  ///< the last ≤ 4 samples of the stroke, oldest first
   std::size_t count_ = 0;              ///< samples in window_
   double carry_ = 0.0;                 ///< fractional particle count carried to the next segment

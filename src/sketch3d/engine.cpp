@@ -3,7 +3,6 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -85,11 +84,11 @@ FS_INLINE auto cell_index(Vec3 lo, float inv_cell, const GridDims& d, F x, F y, 
          axis_cell(x, lo.x, inv_cell, d.nx);
 }
 
-/// A hand sphere ready for eq. 2: u = Δp/Δt.
+/// A hand sphere ready for [seed001 eq.2]: u = Δp/Δt.
 struct Hand {
   float cx, cy, cz, ux, uy, uz, radius, strength;
 };
-/// A blow cone ready for eq. 3: unit axis.
+/// A blow cone ready for [seed001 eq.3]: unit axis.
 struct Cone {
   float ax, ay, az, dx, dy, dz, range, strength;
 };
@@ -123,7 +122,7 @@ bool finite(Vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::is
 
 void reference_update(const StepContext& c, Particles& p, std::vector<std::int64_t>& sums) {
   const std::size_t n = p.size();
-  // §3.1 grid: sum the velocities of the moving particles per cell.
+  // [seed001 §3.1] grid: sum the velocities of the moving particles per cell.
   sums.assign(c.dims.cells() * 4, 0);
   for (std::size_t i = 0; i < n; ++i) {
     if ((p.flags[i] & (kActive | kStopped)) != kActive) continue;
@@ -150,7 +149,7 @@ void reference_update(const StepContext& c, Particles& p, std::vector<std::int64
             box[k] += sums[std::size_t(cell + dz * sz + dy * sy + dx) * 4 + k];
     const float gx = mean_of(box[0], box[3]), gy = mean_of(box[1], box[3]),
                 gz = mean_of(box[2], box[3]);
-    // External velocity: hand spheres (eq. 2), then blow cones (eq. 3).
+    // External velocity: hand spheres ([seed001 eq.2]), then blow cones ([seed001 eq.3]).
     float ex = 0.0f, ey = 0.0f, ez = 0.0f;
     for (std::size_t h = 0; h < c.hand_count; ++h) {
       const Hand& s = c.hands[h];
@@ -178,7 +177,7 @@ void reference_update(const StepContext& c, Particles& p, std::vector<std::int64
         }
       }
     }
-    // Waking (§4.3, §4.6): a touch wakes and restarts the age; moving neighbours wake frozen
+    // Waking ([seed001 §4.3], [seed001 §4.6]): a touch wakes and restarts the age; moving neighbours wake frozen
     // (not settled) particles.
     if (ex != 0.0f || ey != 0.0f || ez != 0.0f) {
       f &= std::uint8_t(~kStopped);
@@ -191,7 +190,7 @@ void reference_update(const StepContext& c, Particles& p, std::vector<std::int64
       continue;
     }
     const Vec3 noise = curl(c.noise, {x, y, z}, c.noise_time);
-    // Settling (§4.3): the noise fades as (1 − age/T)², whose zero slope at T lets the
+    // Settling ([seed001 §4.3]): the noise fades as (1 − age/T)², whose zero slope at T lets the
     // smoothed velocity arrive at ~0 when the particle settles.
     float fade = 1.0f;
     if (c.settling) {
@@ -199,7 +198,7 @@ void reference_update(const StepContext& c, Particles& p, std::vector<std::int64
       fade = fade > 0.0f ? fade * fade : 0.0f;
     }
     const float damp = 1.0f - p.kd[i];
-    // v_sum (§3.2) and eq. 4.
+    // v_sum ([seed001 §3.2]) and [seed001 eq.4].
     float vx = damp * (((c.w_prev * p.vx[i] + c.w_grid * gx) + c.w_ext * ex) +
                        c.w_noise * (fade * noise.x));
     float vy = damp * (((c.w_prev * p.vy[i] + c.w_grid * gy) + c.w_ext * ey) +
@@ -297,7 +296,7 @@ __attribute__((target_clones("avx2", "default"))) void update_chunk(const StepCo
   if (!any_awake) return;
   curl_batch(c.noise, c.noise_time, &p.x[begin], &p.y[begin], &p.z[begin], end - begin, s.nx, s.ny,
              s.nz, c.width);
-  // Pass 2: v_sum, eq. 4, Euler step, settling, volume.
+  // Pass 2: v_sum, [seed001 eq.4], Euler step, settling, volume.
   const F t_end = F{} + c.diffusion_time;
   const core::Box3& b = c.volume;
   for (std::size_t i = begin; i < end; i += kWidth) {
@@ -386,7 +385,7 @@ __attribute__((target_clones("avx2", "default"))) void scatter(const StepContext
   flush();
 }
 
-/// §3.1 grid for the fast path: per-thread fixed-point sums of the moving particles'
+/// [seed001 §3.1] grid for the fast path: per-thread fixed-point sums of the moving particles'
 /// velocities, then the 27-cell box sum as three separable passes (x, y, z) and the mean.
 /// Only the cell range the particles touched (plus the filter's reach) is processed; every
 /// buffer is zero outside it between steps.
@@ -640,7 +639,7 @@ core::Status SketchEngine::run_step(float dt, const Influences& in, bool referen
                 {}};
   for (std::size_t k = 0; k < in.hands.size(); ++k) {
     const HandSphere& h = in.hands[k];
-    // Δp/Δt of eq. 2.
+    // Δp/Δt of [seed001 eq.2].
     c.hands[k] = {h.position.x,
                   h.position.y,
                   h.position.z,
@@ -769,56 +768,6 @@ std::size_t SketchEngine::grid_bytes() const {
   return (g.sums.capacity() + g.box.capacity()) * sizeof(std::int64_t) +
          g.mean.capacity() * sizeof(float) + g.ranges.capacity() * sizeof(std::size_t) +
          cell_start_.capacity() * sizeof(std::uint32_t);
-}
-
-BenchResult bench_update(std::size_t n, int steps, bool reference) {
-  EngineParams params;
-  params.settling = true;
-  params.diffusion_time = 1000.0f;  // the path runs, nobody settles during the benchmark
-  params.capacity = std::max<std::size_t>(n, 1);
-  SketchEngine engine;
-  FS_ASSERT(engine.set_params(params).ok(), "benchmark parameters must be valid");
-  // Particles uniform in the volume (a fixed LCG: the same population on every machine).
-  std::vector<ParticleInit> init(n);
-  std::uint64_t state = 0x9e3779b97f4a7c15ull;
-  const auto uniform = [&state] {
-    state = state * 6364136223846793005ull + 1442695040888963407ull;
-    return float(state >> 40) * (1.0f / 16777216.0f);
-  };
-  const core::Box3& v = params.volume;
-  for (ParticleInit& q : init) {
-    q.position = {v.lo.x + (v.hi.x - v.lo.x) * uniform(), v.lo.y + (v.hi.y - v.lo.y) * uniform(),
-                  v.lo.z + (v.hi.z - v.lo.z) * uniform()};
-    q.damping = 0.3f * uniform();
-  }
-  FS_ASSERT(engine.add(init).ok(), "benchmark population must fit");
-  init = {};
-  const float dt = 1.0f / 60.0f;
-  const BlowCone blow{{0.0f, 1.6f, 2.0f}, {0.0f, 0.0f, -1.0f}, 1.5f, 0.5f};
-  const auto run = [&](int k) {
-    // A hand sweeping through the middle of the volume at 1 m/s.
-    const float t = float(k) * dt;
-    const HandSphere hand{{-1.0f + t, 1.5f, 0.0f}, {-1.0f + t - dt, 1.5f, 0.0f}, 0.3f, 1.0f};
-    const Influences in{{&hand, 1}, {&blow, 1}};
-    const core::Status s = reference ? engine.step_reference(dt, in) : engine.step(dt, in);
-    FS_ASSERT(s.ok(), "benchmark step must succeed");
-  };
-  constexpr int kWarmup = 2;
-  for (int k = 0; k < kWarmup; ++k) run(k);
-  const auto start = std::chrono::steady_clock::now();
-  for (int k = 0; k < steps; ++k) run(kWarmup + k);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  BenchResult r;
-  r.particles = n;
-  r.steps = steps;
-  r.threads = reference ? 1 : omp_get_max_threads();
-  r.reference = reference;
-  r.seconds = seconds;
-  r.updates_per_second = seconds > 0.0 ? double(n) * double(steps) / seconds : 0.0;
-  r.bytes_per_particle = engine.bytes_per_particle();
-  r.grid_bytes = engine.grid_bytes();
-  return r;
 }
 
 }  // namespace flowsculpt::sketch3d

@@ -1,15 +1,15 @@
 #pragma once
-/// The particle engine of seed 001 §3.1–§3.2 and §4.3–§4.6: curl-noise advection, grid-based
-/// particle–particle interaction, hand spheres (eq. 2) and blow cones (eq. 3), damping (eq. 4),
+/// The particle engine of [seed001 §3.1]–[seed001 §3.2] and [seed001 §4.3]–[seed001 §4.6]: curl-noise advection, grid-based
+/// particle–particle interaction, hand spheres ([seed001 eq.2]) and blow cones ([seed001 eq.3]), damping ([seed001 eq.4]),
 /// age-based settling, freeze with wake propagation, pause and the eraser.
 ///
 /// One step, for each active particle that is neither frozen nor settled:
 ///   v_sum = w_prev·v_prev + w_grid·v_grid + w_ext·(Σ v_sphere + Σ v_cone) + w_noise·s·v_noise
-///   v     = (1 − k_d)·v_sum                                                      (eq. 4)
+///   v     = (1 − k_d)·v_sum                                                      ([seed001 eq.4])
 ///   x    += v·dt                                                          (first-order Euler)
 /// where v_grid is the mean velocity of the moving particles in the particle's cell and its 26
-/// neighbours (§3.1), s = (1 − age/diffusion_time)² with settling on (§4.3) or 1, and v_noise
-/// is the curl-noise field (eq. 1, sketch3d/noise.hpp). A particle whose age reaches the
+/// neighbours ([seed001 §3.1]), s = (1 − age/diffusion_time)² with settling on ([seed001 §4.3]) or 1, and v_noise
+/// is the curl-noise field ([seed001 eq.1], sketch3d/noise.hpp). A particle whose age reaches the
 /// diffusion time settles: velocity 0, out of the simulation until a hand or blow touches it.
 ///
 /// Deterministic: the same sequence of calls gives a bit-identical state (state_hash()) for
@@ -27,7 +27,7 @@
 
 namespace flowsculpt::sketch3d {
 
-/// A hand's spherical influence (seed 001 eq. 2, §4.5.1) for one step:
+/// A hand's spherical influence ([seed001 eq.2], [seed001 §4.5.1]) for one step:
 ///   v_sphere = (Δp_sphere/Δt)·(1 − ‖p_sphere − p‖/r_sphere)·f_strength  inside the sphere.
 /// Δt is the step's dt, so `previous` is where the hand was one step ago.
 struct HandSphere {
@@ -37,10 +37,10 @@ struct HandSphere {
   float strength = 1.0f;  ///< f_strength, >= 0 (1: particles at the centre follow the hand)
 };
 
-/// A blow's conical influence (seed 001 eq. 3, §4.5.2) for one step:
+/// A blow's conical influence ([seed001 eq.3], [seed001 §4.5.2]) for one step:
 ///   v_cone = d̂·(1 − ‖p_apex − p‖/h_cone)·(1 − θ/α)·f_strength  inside the cone,
 /// d̂ the unit vector from the apex to the particle, θ its angle to the axis, α = 30° (the
-/// 60° opening of §4.5.2).
+/// 60° opening of [seed001 §4.5.2]).
 struct BlowCone {
   core::Vec3 apex;            ///< p_apex, the mouth [m]
   core::Vec3 axis{0, 0, -1};  ///< blowing direction (any length > 0)
@@ -48,7 +48,7 @@ struct BlowCone {
   float strength = 1.0f;      ///< f_strength [m/s], >= 0 (the smoothed microphone level)
 };
 
-/// Half opening angle α of every blow cone [rad] (seed 001 §4.5.2: 60° opening).
+/// Half opening angle α of every blow cone [rad] ([seed001 §4.5.2]: 60° opening).
 inline constexpr float kConeHalfAngle = 0.52359878f;
 
 /// Most hand spheres and most blow cones in one step (two hands, a few mouths).
@@ -69,24 +69,24 @@ struct Influences {
 /// forgets over ~1/(1 − 0.9) = 10 steps (1/6 s). w_ext = w_noise = 1 − w_prev − w_grid = 0.1
 /// makes that bound the target: in a steady field a water particle (k_d = 0) settles at
 /// exactly the noise speed, and a particle held in a steadily moving hand at the hand's
-/// eq. 2 velocity. w_grid = 0.3 of 0.9 pulls a third of the memory toward the neighbourhood
+/// [seed001 eq.2] velocity. w_grid = 0.3 of 0.9 pulls a third of the memory toward the neighbourhood
 /// mean: enough that a stirred region moves as one body and carries its neighbours along,
 /// while the noise's own swirls (scale L >> cell) survive.
 struct EngineParams {
-  /// Curl noise (eq. 1). noise.speed is the diffusion speed of §4.3 [m/s]; the field also
+  /// Curl noise ([seed001 eq.1]). noise.speed is the diffusion speed of [seed001 §4.3] [m/s]; the field also
   /// evolves in proportion to it (noise time advances by dt·speed/scale, one vortex turnover
   /// per unit), so a higher speed is a time-lapse of the same flow.
   CurlParams noise;
-  /// Interaction volume (§3.1): particles outside it are inactive and cost nothing. Default:
-  /// the aixCAVE of §4.1, 5.25 × 3.3 × 5.25 m, floor at y = 0.
+  /// Interaction volume ([seed001 §3.1]): particles outside it are inactive and cost nothing. Default:
+  /// the aixCAVE of [seed001 §4.1], 5.25 × 3.3 × 5.25 m, floor at y = 0.
   core::Box3 volume{{-2.625f, 0.0f, -2.625f}, {2.625f, 3.3f, 2.625f}};
   float cell_size = 0.1f;            ///< edge of the low-resolution interaction grid cells [m], > 0
   float w_prev = 0.6f;               ///< weight of the previous velocity (temporal smoothing), >= 0
-  float w_grid = 0.3f;               ///< weight of the neighbourhood mean velocity (§3.1), >= 0
-  float w_external = 0.1f;           ///< weight of Σ v_sphere + Σ v_cone (eq. 2, 3), >= 0
-  float w_noise = 0.1f;              ///< weight of the curl-noise velocity (eq. 1), >= 0
+  float w_grid = 0.3f;               ///< weight of the neighbourhood mean velocity ([seed001 §3.1]), >= 0
+  float w_external = 0.1f;           ///< weight of Σ v_sphere + Σ v_cone ([seed001 eq.2], 3), >= 0
+  float w_noise = 0.1f;              ///< weight of the curl-noise velocity ([seed001 eq.1]), >= 0
   std::size_t capacity = 4'000'000;  ///< most particles held at once, >= 1
-  bool settling = false;             ///< age-based settling (§4.3)
+  bool settling = false;             ///< age-based settling ([seed001 §4.3])
   float diffusion_time = 10.0f;      ///< settling time [s], > 0: noise fades to 0 over it
   /// A frozen particle wakes when the mean velocity of the moving particles around it (its
   /// cell and the 26 neighbours) exceeds this [m/s], > 0. Keep it above noise.speed so that
@@ -100,18 +100,6 @@ struct EngineParams {
 
 /// Checks every range documented on EngineParams; the error names the field.
 core::Status validate(const EngineParams& params);
-
-/// What bench_update measured.
-struct BenchResult {
-  std::size_t particles = 0;
-  int steps = 0;
-  int threads = 0;
-  bool reference = false;
-  double seconds = 0.0;             ///< wall time of the timed steps
-  double updates_per_second = 0.0;  ///< particles × steps / seconds
-  double bytes_per_particle = 0.0;  ///< particle arrays + per-particle scratch
-  std::size_t grid_bytes = 0;       ///< interaction grid (depends on volume and cell size)
-};
 
 namespace detail {
 /// The interaction grid's storage (engine.cpp): the volume's cells plus one ghost layer on
@@ -143,18 +131,18 @@ class SketchEngine {
   core::Status add(const ParticleInit& particle);
   core::Status add(std::span<const ParticleInit> particles);
 
-  /// Eraser (§4.5.3): deactivates exactly the active particles with ‖p − center‖ <= radius.
+  /// Eraser ([seed001 §4.5.3]): deactivates exactly the active particles with ‖p − center‖ <= radius.
   /// Works while paused. Returns how many it erased.
   std::size_t erase(core::Vec3 center, float radius);
 
-  /// Freeze (§4.6): every existing active particle gets velocity 0 and the frozen flag; it is
+  /// Freeze ([seed001 §4.6]): every existing active particle gets velocity 0 and the frozen flag; it is
   /// left out of the simulation until a hand or blow affects it (v_ext ≠ 0) or the moving
   /// particles around it exceed wake_speed. Particles added later are not frozen.
   void freeze();
   /// Clears the frozen flag of every particle (leaving freeze mode).
   void unfreeze();
 
-  /// Pause (§4.6): step() moves nothing and nothing interacts; add() and erase() still work.
+  /// Pause ([seed001 §4.6]): step() moves nothing and nothing interacts; add() and erase() still work.
   void set_paused(bool paused) { paused_ = paused; }
   bool paused() const { return paused_; }
 
@@ -197,10 +185,5 @@ class SketchEngine {
   std::vector<float> gather_;
   std::vector<std::uint8_t> gather_flags_;
 };
-
-/// Runs `steps` steps of n particles (uniform in the default volume, one moving hand, one
-/// blow, settling on) and times them: the full update — noise, grid, influences, damping,
-/// integration, periodic reorder. `reference` selects step_reference(). For `flowsculpt bench`.
-BenchResult bench_update(std::size_t n, int steps, bool reference);
 
 }  // namespace flowsculpt::sketch3d

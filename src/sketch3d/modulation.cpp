@@ -60,10 +60,10 @@ float source_value(ModSource source, const SourceValues& values) {
   return 0.0f;
 }
 
-// Seed 001 §4.4, eq. 5.
+// [seed001 §4.4], [seed001 eq.5].
 float modulate(float base, ModTarget target, std::span<const Modulation> mods,
                const SourceValues& values) {
-  FS_ASSERT(target != ModTarget::kColor, "colour is modulated by modulate_color (eq. 6-7)");
+  FS_ASSERT(target != ModTarget::kColor, "colour is modulated by modulate_color ([seed001 eq.6]–[seed001 eq.7])");
   float a = base;
   for (const Modulation& m : mods) {
     if (m.target == target) {
@@ -73,7 +73,7 @@ float modulate(float base, ModTarget target, std::span<const Modulation> mods,
   return a;
 }
 
-// Seed 001 §4.4, eq. 6 (weights) and eq. 7 (convex combination).
+// [seed001 §4.4], [seed001 eq.6] (weights) and [seed001 eq.7] (convex combination).
 ColorF modulate_color_f(core::Rgba8 base, std::span<const Modulation> mods,
                         const SourceValues& values) {
   std::size_t n_active = 0;
@@ -93,7 +93,7 @@ ColorF modulate_color_f(core::Rgba8 base, std::span<const Modulation> mods,
     if (m.target != ModTarget::kColor || !(m.weight > 0.0f)) {
       continue;
     }
-    const float alpha_m = std::fabs(source_value(m.source, values)) * m.weight / n;  // eq. 6
+    const float alpha_m = std::fabs(source_value(m.source, values)) * m.weight / n;  // [seed001 eq.6]
     alpha_sum += alpha_m;
     const ColorF cm = {float(m.color.r), float(m.color.g), float(m.color.b), float(m.color.a)};
     for (int k = 0; k < 4; ++k) {
@@ -103,7 +103,7 @@ ColorF modulate_color_f(core::Rgba8 base, std::span<const Modulation> mods,
   const float alpha_b = 1.0f - alpha_sum;
   ColorF c{};
   for (int k = 0; k < 4; ++k) {
-    c[k] = alpha_b * cb[k] + acc[k];  // eq. 7
+    c[k] = alpha_b * cb[k] + acc[k];  // [seed001 eq.7]
   }
   return c;
 }

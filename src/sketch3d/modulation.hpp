@@ -1,9 +1,9 @@
 #pragma once
-/// Source–target modulation of seed 001 §4.4: while a stroke is drawn, input "sources"
+/// Source–target modulation of [seed001 §4.4]: while a stroke is drawn, input "sources"
 /// (joystick X/Y, stroke velocity, pen pressure) change brush "targets" (size, density,
-/// colour) and, as the paper plans in §5.2.1, the blowing strength.
+/// colour) and, as the paper plans in [seed001 §5.2.1], the blowing strength.
 ///
-/// Scalar targets follow eq. 5 (offsets added to the base value); colour follows eq. 6–7 (a
+/// Scalar targets follow [seed001 eq.5] (offsets added to the base value); colour follows [seed001 eq.6]–[seed001 eq.7] (a
 /// convex combination of the base colour and per-modulation target colours). Everything here
 /// is a pure function of its arguments.
 #include <array>
@@ -16,7 +16,7 @@
 
 namespace flowsculpt::sketch3d {
 
-/// Where a modulation reads its value s_m (seed 001 §4.4). Ranges after source_value():
+/// Where a modulation reads its value s_m ([seed001 §4.4]). Ranges after source_value():
 enum class ModSource : std::uint8_t {
   kJoystickX,  ///< analog joystick X, [-1, 1], 0 = centred (left negative)
   kJoystickY,  ///< analog joystick Y, [-1, 1], 0 = centred (down negative)
@@ -24,12 +24,12 @@ enum class ModSource : std::uint8_t {
   kPressure,   ///< pen pressure, [0, 1] (0 = none; not in the paper, a pen/tablet source)
 };
 
-/// What a modulation changes (seed 001 §4.4; blow strength from §5.2.1's planned addition).
+/// What a modulation changes ([seed001 §4.4]; blow strength from [seed001 §5.2.1]'s planned addition).
 enum class ModTarget : std::uint8_t {
-  kSize,          ///< brush diameter [m], offset (eq. 5)
-  kDensity,       ///< f_density [(particles/m)^(1/3)], offset (eq. 5)
-  kColor,         ///< particle colour, target colour (eq. 6–7)
-  kBlowStrength,  ///< blowing strength factor (tools), offset (eq. 5)
+  kSize,          ///< brush diameter [m], offset ([seed001 eq.5])
+  kDensity,       ///< f_density [(particles/m)^(1/3)], offset ([seed001 eq.5])
+  kColor,         ///< particle colour, target colour ([seed001 eq.6]–[seed001 eq.7])
+  kBlowStrength,  ///< blowing strength factor (tools), offset ([seed001 eq.5])
 };
 
 inline constexpr std::array<ModSource, 4> kAllModSources = {
@@ -51,18 +51,18 @@ struct SourceValues {
   float pressure = 0.0f;    ///< [0, 1]
 };
 
-/// s_m of eq. 5/6: the value of `source`, clamped to its range (see ModSource).
+/// s_m of [seed001 eq.5]–[seed001 eq.6]: the value of `source`, clamped to its range (see ModSource).
 float source_value(ModSource source, const SourceValues& values);
 
-/// One binding of a source to a target (seed 001 §4.4).
+/// One binding of a source to a target ([seed001 §4.4]).
 struct Modulation {
   ModSource source = ModSource::kJoystickX;
   ModTarget target = ModTarget::kSize;
   float weight = 1.0f;  ///< w_m in [0, 1]
-  /// A_m of eq. 5 for kSize [m], kDensity [(particles/m)^(1/3)] and kBlowStrength [factor];
+  /// A_m of [seed001 eq.5] for kSize [m], kDensity [(particles/m)^(1/3)] and kBlowStrength [factor];
   /// unused (and 0) for kColor.
   float offset = 0.0f;
-  /// C_m of eq. 7 for kColor (sRGB, straight alpha); unused for the other targets.
+  /// C_m of [seed001 eq.7] for kColor (sRGB, straight alpha); unused for the other targets.
   core::Rgba8 color{255, 255, 255, 255};
   constexpr bool operator==(const Modulation&) const = default;
 };
@@ -70,7 +70,7 @@ struct Modulation {
 /// Largest number of modulations a brush holds (menus and preset files).
 inline constexpr std::size_t kMaxModulations = 16;
 
-/// Eq. 5: A = A_base + Σ_{m : target_m = target} s_m · w_m · A_m, summed in list order.
+/// [seed001 eq.5]: A = A_base + Σ_{m : target_m = target} s_m · w_m · A_m, summed in list order.
 /// `target` must be a scalar target (not kColor). The result is not clamped; the brush clamps
 /// it to the target's valid range.
 float modulate(float base, ModTarget target, std::span<const Modulation> mods,
@@ -79,7 +79,7 @@ float modulate(float base, ModTarget target, std::span<const Modulation> mods,
 /// A colour with float channels on the 0–255 scale of Rgba8 (r, g, b, a).
 using ColorF = std::array<float, 4>;
 
-/// Eq. 6–7 without rounding. Over the N modulations whose target is kColor and whose weight
+/// [seed001 eq.6]–[seed001 eq.7] without rounding. Over the N modulations whose target is kColor and whose weight
 /// is > 0 (the "active" ones; a weight-0 binding does not dilute the others):
 ///   α_m = |s_m| · w_m / N,  α_b = 1 − Σ α_m,  C = α_b · C_b + Σ α_m · C_m,
 /// per channel including alpha, in list order. With N = 0 the result is C_b.

@@ -148,7 +148,7 @@ FS_INLINE F simplex4_impl(F x, F y, F z, F w, F (&grad)[4]) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Curl noise (seed 001 eq. 1).
+// Curl noise ([seed001 eq.1]).
 
 // Lattice offsets (a, b, c, 0) of the three potential components. Moving the point by the
 // constant Δ_c = (a, b, c, 0) − (a + b + c)·G·(1, 1, 1, 1) moves its skewed coordinates by
@@ -197,7 +197,7 @@ CurlSetup make_setup(const CurlParams& p, float t) {
   return s;
 }
 
-/// v = gain · ∇×ψ at (x, y, z), seed 001 eq. 1. Only the six partials the curl needs are
+/// v = gain · ∇×ψ at (x, y, z), [seed001 eq.1]. Only the six partials the curl needs are
 /// summed: ∂y,∂z of ψ₀; ∂x,∂z of ψ₁; ∂x,∂y of ψ₂.
 template <class F>
 FS_INLINE void curl_impl(const CurlSetup& cs, F x, F y, F z, F& vx, F& vy, F& vz) {
@@ -286,8 +286,15 @@ __attribute__((target_clones("avx2", "default"))) void curl_x8(const CurlSetup& 
   curl_blocks<f8>(cs, x, y, z, n, vx, vy, vz);
 }
 
+/// x86-64-v4: AVX-512 F, BW, CD, DQ and VL (spelled out: clang knows no "x86-64-v4" here).
+bool has_x86_64_v4() {
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+         __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512dq") &&
+         __builtin_cpu_supports("avx512vl");
+}
+
 bool use_16_lanes(SimdWidth width) {
-  static const bool kAvx512 = __builtin_cpu_supports("x86-64-v4");
+  static const bool kAvx512 = has_x86_64_v4();
   FS_ASSERT(width != SimdWidth::x16 || kAvx512, "16 lanes need an AVX-512 (x86-64-v4) CPU");
   return width == SimdWidth::x16 || (width == SimdWidth::best && kAvx512);
 }
@@ -295,7 +302,7 @@ bool use_16_lanes(SimdWidth width) {
 }  // namespace
 
 bool simd_width_available(SimdWidth width) {
-  return width != SimdWidth::x16 || __builtin_cpu_supports("x86-64-v4");
+  return width != SimdWidth::x16 || has_x86_64_v4();
 }
 
 float simplex4(float x, float y, float z, float w, float grad[4]) {

@@ -1,6 +1,6 @@
 #pragma once
-/// Curl noise of seed 001 §3: a time-varying, divergence-free velocity field built from the
-/// curl of a vector potential whose three components are fBm sums of 4D simplex noise (eq. 1).
+/// Curl noise of [seed001 §3]: a time-varying, divergence-free velocity field built from the
+/// curl of a vector potential whose three components are fBm sums of 4D simplex noise ([seed001 eq.1]).
 ///
 /// Everything here is deterministic and has no state: the same inputs give the same bits on
 /// every ISA clone and thread count. The batch functions run 8 points at a time
@@ -33,7 +33,7 @@ void simplex4_batch(const float* x, const float* y, const float* z, const float*
                     float* value, float* grad_x, float* grad_y, float* grad_z, float* grad_w,
                     SimdWidth width = SimdWidth::best);
 
-/// Parameters of the curl-noise field (seed 001 eq. 1 and §4.3).
+/// Parameters of the curl-noise field ([seed001 eq.1] and [seed001 §4.3]).
 struct CurlParams {
   int octaves = 3;           ///< O, number of fBm octaves, [1, 8]; seed 001 uses 3
   float lacunarity = 2.0f;   ///< l, frequency factor between octaves, [1, 8]; seed 001 uses 2
@@ -47,7 +47,7 @@ core::Status validate(const CurlParams& params);
 
 /// Velocity of the curl-noise field at position p [m] and noise time t (the fourth noise
 /// coordinate, in lattice units: the field decorrelates over Δt ≈ 1):
-///   v = speed · K · ∇×ψ,  ∇ψ_c = Σ_{i<O} p^i ∇N_c(x·l^i/L + o_i, t + τ_i)   (seed 001 eq. 1)
+///   v = speed · K · ∇×ψ,  ∇ψ_c = Σ_{i<O} p^i ∇N_c(x·l^i/L + o_i, t + τ_i)   ([seed001 eq.1])
 /// where N_c = N(· + Δ_c) are three copies of simplex4 decorrelated by constant offsets Δ_c,
 /// o_i, τ_i are constant per-octave offsets (so the octaves' lattices do not line up) and K
 /// normalizes: the RMS speed over space and time is `speed` (octaves add in quadrature).

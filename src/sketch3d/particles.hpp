@@ -1,9 +1,9 @@
 #pragma once
-/// The particle population of the 3D sketch engine (seed 001 §3.1), as a structure of arrays.
+/// The particle population of the 3D sketch engine ([seed001 §3.1]), as a structure of arrays.
 ///
-/// Each particle carries what seed 001 §3.1 lists — position, the velocity of the previous
-/// step, colour (with alpha), the normalized damping k_d of eq. 4, a freeze state and its age —
-/// plus the active and settled flags (§3.1 inactive outside the interaction volume, §4.3
+/// Each particle carries what [seed001 §3.1] lists — position, the velocity of the previous
+/// step, colour (with alpha), the normalized damping k_d of [seed001 eq.4], a freeze state and its age —
+/// plus the active and settled flags ([seed001 §3.1] inactive outside the interaction volume, [seed001 §4.3]
 /// settling). Arrays are indexed together; an inactive particle keeps its slot until
 /// `compact()` so indices stay stable within one step.
 ///
@@ -20,23 +20,23 @@ namespace flowsculpt::sketch3d {
 /// Bits of Particles::flags.
 enum ParticleFlag : std::uint8_t {
   kActive = 1u << 0,   ///< simulated and rendered; cleared outside the volume or by the eraser
-  kFrozen = 1u << 1,   ///< excluded from simulation until woken by hand or blow (§4.6)
-  kSettled = 1u << 2,  ///< age exceeded the diffusion time; noise no longer moves it (§4.3)
+  kFrozen = 1u << 1,   ///< excluded from simulation until woken by hand or blow ([seed001 §4.6])
+  kSettled = 1u << 2,  ///< age exceeded the diffusion time; noise no longer moves it ([seed001 §4.3])
 };
 
-/// What a new particle starts with (the brush fixes these at emission, seed 001 §4.2).
+/// What a new particle starts with (the brush fixes these at emission, [seed001 §4.2]).
 struct ParticleInit {
   core::Vec3 position{};
   core::Vec3 velocity{};  ///< initial speed along the pointing direction (spray), else zero
   core::Rgba8 color{};
-  float damping = 0.0f;   ///< k_d in [0, 1] (eq. 4): 0 water … 0.9 honey
+  float damping = 0.0f;   ///< k_d in [0, 1] ([seed001 eq.4]): 0 water … 0.9 honey
 };
 
 struct Particles {
   std::vector<float> x, y, z;       ///< position [m]
   std::vector<float> vx, vy, vz;    ///< velocity of the previous step [m/s] (temporal smoothing)
   std::vector<std::uint32_t> rgba;  ///< core::Rgba8::packed(), straight alpha
-  std::vector<float> kd;            ///< normalized damping k_d (eq. 4)
+  std::vector<float> kd;            ///< normalized damping k_d ([seed001 eq.4])
   std::vector<float> age;           ///< simulated seconds since emission
   std::vector<std::uint8_t> flags;  ///< ParticleFlag bits
 

@@ -18,18 +18,18 @@ namespace {
 // clang-format on
 
 const FloatParam kParams[] = {
-    // brush, seed 001 §4.2 (+ the velocity source's scale of §4.4)
+    // brush, [seed001 §4.2] (+ the velocity source's scale of [seed001 §4.4])
     FS_PRESET_PARAM(brush, size, "size", "m", 0.0f, true, 1.0f),
     FS_PRESET_PARAM(brush, damping, "viscosity", "", 0.0f, false, 1.0f),
     FS_PRESET_PARAM(brush, density, "density", "(particles/m)^(1/3)", 0.0f, false, 200.0f),
     FS_PRESET_PARAM(brush, spray_speed, "spray_speed", "m/s", 0.0f, false, 20.0f),
     FS_PRESET_PARAM(brush, max_stroke_speed, "max_stroke_speed", "m/s", 0.0f, true, 20.0f),
-    // fluid, §4.3
+    // fluid, [seed001 §4.3]
     FS_PRESET_PARAM(fluid, turbulence, "turbulence", "", 0.0f, false, 1.0f),
     FS_PRESET_PARAM(fluid, vorticity, "vorticity", "m", 0.0f, true, 10.0f),
     FS_PRESET_PARAM(fluid, diffusion_speed, "diffusion_speed", "", 0.0f, false, 10.0f),
     FS_PRESET_PARAM(fluid, diffusion_time, "diffusion_time", "s", 0.0f, true, 3600.0f),
-    // tools, §4.5
+    // tools, [seed001 §4.5]
     FS_PRESET_PARAM(tools, hand_radius, "hand_radius", "m", 0.0f, true, 2.0f),
     FS_PRESET_PARAM(tools, hand_strength, "hand_strength", "", 0.0f, false, 10.0f),
     FS_PRESET_PARAM(tools, blow_range, "blow_range", "m", 0.0f, true, 5.0f),

@@ -1,7 +1,7 @@
 #pragma once
-/// Presets of seed 001 §4.6: every user-configurable setting of the sketching tool in one
-/// value — brush (§4.2, with its §4.4 modulations), fluid (§4.3) and direct-interaction tools
-/// (§4.5) — so that artists can save and restore their toolset (file format: io/preset_json,
+/// Presets of [seed001 §4.6]: every user-configurable setting of the sketching tool in one
+/// value — brush ([seed001 §4.2], with its [seed001 §4.4] modulations), fluid ([seed001 §4.3]) and direct-interaction tools
+/// ([seed001 §4.5]) — so that artists can save and restore their toolset (file format: io/preset_json,
 /// docs/presets.md).
 ///
 /// The scalar settings are described once, in float_params(): section, key, unit, valid
@@ -17,27 +17,27 @@
 
 namespace flowsculpt::sketch3d {
 
-/// The fluid configuration of seed 001 §4.3 (global: applies to every particle).
+/// The fluid configuration of [seed001 §4.3] (global: applies to every particle).
 struct FluidSettings {
-  float turbulence = 0.5f;       ///< fBm persistence p of eq. 1, [0, 1]
-  float vorticity = 0.5f;        ///< vortex length scale L of eq. 1 [m], (0, 10]
+  float turbulence = 0.5f;       ///< fBm persistence p of [seed001 eq.1], [0, 1]
+  float vorticity = 0.5f;        ///< vortex length scale L of [seed001 eq.1] [m], (0, 10]
   float diffusion_speed = 1.0f;  ///< simulation speed factor (time-lapse > 1), [0, 10]
-  bool settling = false;         ///< age-based settling on/off (§4.3)
+  bool settling = false;         ///< age-based settling on/off ([seed001 §4.3])
   float diffusion_time = 10.0f;  ///< age at which settled particles stop [s], (0, 3600]
   bool operator==(const FluidSettings&) const = default;
 };
 
-/// The direct-interaction tools of seed 001 §4.5.
+/// The direct-interaction tools of [seed001 §4.5].
 struct ToolSettings {
-  float hand_radius = 0.12f;    ///< r_sphere of eq. 2 [m], (0, 2]
-  float hand_strength = 1.0f;   ///< f_strength of eq. 2 for the hand, [0, 10]
+  float hand_radius = 0.12f;    ///< r_sphere of [seed001 eq.2] [m], (0, 2]
+  float hand_strength = 1.0f;   ///< f_strength of [seed001 eq.2] for the hand, [0, 10]
   float blow_range = 0.8f;      ///< h_cone, height of the 60° blowing cone [m], (0, 5]
   float blow_strength = 1.0f;   ///< factor on the microphone's blow strength, [0, 10]
   float eraser_radius = 0.08f;  ///< eraser sphere radius [m], (0, 2]
   bool operator==(const ToolSettings&) const = default;
 };
 
-/// One saved configuration (seed 001 §4.6).
+/// One saved configuration ([seed001 §4.6]).
 struct Preset {
   std::string description;  ///< one line of text shown in the preset menu (no control chars)
   BrushSettings brush;
@@ -46,7 +46,7 @@ struct Preset {
   bool operator==(const Preset&) const = default;
 };
 
-/// The blowing strength after modulation (seed 001 §5.2.1's planned target), eq. 5 with the
+/// The blowing strength after modulation ([seed001 §5.2.1]'s planned target), [seed001 eq.5] with the
 /// brush's kBlowStrength modulations, clamped to [0, 10].
 float modulated_blow_strength(const Preset& preset, const SourceValues& values);
 

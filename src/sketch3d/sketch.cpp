@@ -31,10 +31,10 @@ TipSample tip_of(const Command& c) {
   return s;
 }
 
-/// The engine parameters with the preset's fluid settings (seed 001 §4.3) applied.
+/// The engine parameters with the preset's fluid settings ([seed001 §4.3]) applied.
 EngineParams with_fluid(EngineParams e, const FluidSettings& f) {
-  e.noise.persistence = f.turbulence;   // "turbulence" is p of eq. 1
-  e.noise.scale = f.vorticity;          // "vorticity" is L of eq. 1
+  e.noise.persistence = f.turbulence;   // "turbulence" is p of [seed001 eq.1]
+  e.noise.scale = f.vorticity;          // "vorticity" is L of [seed001 eq.1]
   e.noise.speed = kBaseNoiseSpeed * f.diffusion_speed;
   e.settling = f.settling;
   e.diffusion_time = f.diffusion_time;

@@ -4,8 +4,8 @@
 ///
 /// Time advances in fixed steps of `step` seconds (the engine's velocity weights are per
 /// step; sketch3d/engine.hpp). advance_to(t) runs every step that ends by t; a Command takes
-/// effect between steps. Brush samples, the hand sphere (eq. 2), the blow cone (eq. 3), the
-/// eraser (§4.5.3), freeze and pause (§4.6), presets and parameters all arrive as Commands.
+/// effect between steps. Brush samples, the hand sphere ([seed001 eq.2]), the blow cone ([seed001 eq.3]), the
+/// eraser ([seed001 §4.5.3]), freeze and pause ([seed001 §4.6]), presets and parameters all arrive as Commands.
 #include <cstdint>
 #include <functional>
 #include <string>

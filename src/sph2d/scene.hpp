@@ -1,5 +1,5 @@
 #pragma once
-/// The engine-side description of a 2D liquid scene (seed 000 §4–§5), in SI units. Plain data:
+/// The engine-side description of a 2D liquid scene ([seed000 §4]–[seed000 §5]), in SI units. Plain data:
 /// io/scene_json.hpp parses and validates it from files; tests and benches build it in code.
 #include <algorithm>
 #include <cstdint>
@@ -18,7 +18,7 @@ using core::Vec2;
 
 /// Which pressure solver a scene uses.
 enum class PressureSolver {
-  kWcsph,  ///< weakly compressible SPH with the Tait equation (seed 000 §4, the paper's method)
+  kWcsph,  ///< weakly compressible SPH with the Tait equation ([seed000 §4], the paper's method)
   /// Divergence-free SPH (Bender & Koschier 2015): an iterative pressure solve keeps the density
   /// within 0.1% of ρ0 and the velocity field divergence-free, so the time step follows the flow
   /// speed instead of the speed of sound (about 10x fewer steps).
@@ -54,7 +54,7 @@ struct Obstacle {
   std::vector<Vec2> points;  ///< >= 3 vertices [m]
 };
 
-/// Horizontal colour stripes over the fluid (seed 000 §5: makes mixing visible). When enabled,
+/// Horizontal colour stripes over the fluid ([seed000 §5]: makes mixing visible). When enabled,
 /// overrides block colours: particle colour = colors[floor((y - container.lo.y) / width) % n].
 struct Stripes {
   bool enabled = false;

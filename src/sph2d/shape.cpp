@@ -78,7 +78,7 @@ using core::simd::f8;
 using core::simd::i8;
 namespace simd = core::simd;
 
-/// For fluid particles [begin, end): Σ_c α_c r̂_ic W(r_ic, h_c) (seed 000 eq. 2 without w/ρ_i),
+/// For fluid particles [begin, end): Σ_c α_c r̂_ic W(r_ic, h_c) ([seed000 eq.2] without w/ρ_i),
 /// Σ_c W t_c and Σ_c W over the control particles in the 3 × 3 cells around each. 8 lanes,
 /// partial sums combined in lane order: identical on every ISA clone and thread count.
 __attribute__((target_clones("avx2", "default")))
@@ -153,57 +153,55 @@ float detail::ShapeState::Outline::distance(Vec2 p, Vec2& gradient) const {
   return d + out;
 }
 
+namespace {
+
+// One row per "set" parameter: name, range, and the ShapeParams field (none: a Physics one).
+constexpr ParamRange kParams[] = {
+    {"attraction", -1000.0f, 1000.0f, &ShapeParams::attraction},
+    {"control_spacing", 0.0f, 1000.0f, &ShapeParams::control_spacing},
+    {"control_radius", 0.0f, 1000.0f, &ShapeParams::control_radius},
+    {"scale_rate", 0.01f, 10.0f, &ShapeParams::scale_rate},
+    {"scale_min", 0.05f, 1.0f, &ShapeParams::scale_min},
+    {"scale_max", 1.0f, 4.0f, &ShapeParams::scale_max},
+    {"control_damping", 0.01f, 10.0f, &ShapeParams::control_damping},
+    {"flow_gain", 0.0f, 10.0f, &ShapeParams::flow_gain},
+    {"flow_response", 0.01f, 10.0f, &ShapeParams::flow_response},
+    {"control_refresh", 0.0f, 0.5f, &ShapeParams::control_refresh},
+    {"blow_range", 0.01f, 100.0f, &ShapeParams::blow_range},
+    {"blow_speed", 0.0f, 100.0f, &ShapeParams::blow_speed},
+    {"blow_response", 0.005f, 10.0f, &ShapeParams::blow_response},
+    {"viscosity", 0.0f, 1.0f, nullptr},
+    {"gravity_x", -1000.0f, 1000.0f, nullptr},
+    {"gravity_y", -1000.0f, 1000.0f, nullptr},
+};
+
+}  // namespace
+
+std::span<const ParamRange> param_ranges() { return kParams; }
+
 core::Status validate(const ShapeParams& p) {
-  if (auto s = check_range("attraction", p.attraction, -1000.0f, 1000.0f); !s) return s;
-  if (auto s = check_range("control_spacing", p.control_spacing, 0.0f, 1000.0f); !s) return s;
-  if (auto s = check_range("control_radius", p.control_radius, 0.0f, 1000.0f); !s) return s;
-  if (auto s = check_range("scale_rate", p.scale_rate, 0.01f, 10.0f); !s) return s;
-  if (auto s = check_range("scale_min", p.scale_min, 0.05f, 1.0f); !s) return s;
-  if (auto s = check_range("scale_max", p.scale_max, 1.0f, 4.0f); !s) return s;
-  if (auto s = check_range("control_damping", p.control_damping, 0.01f, 10.0f); !s) return s;
-  if (auto s = check_range("flow_gain", p.flow_gain, 0.0f, 10.0f); !s) return s;
-  if (auto s = check_range("flow_response", p.flow_response, 0.01f, 10.0f); !s) return s;
-  if (auto s = check_range("control_refresh", p.control_refresh, 0.0f, 0.5f); !s) return s;
-  if (auto s = check_range("blow_range", p.blow_range, 0.01f, 100.0f); !s) return s;
-  if (auto s = check_range("blow_speed", p.blow_speed, 0.0f, 100.0f); !s) return s;
-  if (auto s = check_range("blow_response", p.blow_response, 0.005f, 10.0f); !s) return s;
+  for (const ParamRange& r : kParams)
+    if (r.field)
+      if (auto s = check_range(std::string(r.name).c_str(), p.*r.field, r.lo, r.hi); !s) return s;
   return {};
 }
 
 core::Status set_param(ShapeParams& params, Physics& physics, const std::string& name,
                        float value) {
+  const auto it = std::find_if(std::begin(kParams), std::end(kParams),
+                               [&](const ParamRange& r) { return r.name == name; });
+  if (it == std::end(kParams)) {
+    std::string names;
+    for (const ParamRange& r : kParams) names += (names.empty() ? "" : ", ") + std::string(r.name);
+    return core::Error{"unknown parameter \"" + name + "\" (expected " + names + ")"};
+  }
+  if (auto s = check_range(name.c_str(), value, it->lo, it->hi); !s) return s;
+  if (!it->field) {
+    (name == "viscosity" ? physics.viscosity : name == "gravity_x" ? physics.gravity.x : physics.gravity.y) = value;
+    return {};
+  }
   ShapeParams p = params;
-  if (name == "viscosity") {
-    if (auto s = check_range("viscosity", value, 0.0f, 1.0f); !s) return s;
-    physics.viscosity = value;
-    return {};
-  }
-  if (name == "gravity_x" || name == "gravity_y") {
-    if (auto s = check_range(name.c_str(), value, -1000.0f, 1000.0f); !s) return s;
-    (name == "gravity_x" ? physics.gravity.x : physics.gravity.y) = value;
-    return {};
-  }
-  float* field = name == "attraction"        ? &p.attraction
-                 : name == "control_spacing" ? &p.control_spacing
-                 : name == "control_radius"  ? &p.control_radius
-                 : name == "scale_rate"      ? &p.scale_rate
-                 : name == "scale_min"       ? &p.scale_min
-                 : name == "scale_max"       ? &p.scale_max
-                 : name == "control_damping" ? &p.control_damping
-                 : name == "flow_gain"       ? &p.flow_gain
-                 : name == "flow_response"   ? &p.flow_response
-                 : name == "control_refresh" ? &p.control_refresh
-                 : name == "blow_range"      ? &p.blow_range
-                 : name == "blow_speed"      ? &p.blow_speed
-                 : name == "blow_response"   ? &p.blow_response
-                                             : nullptr;
-  if (!field) {
-    return core::Error{"unknown parameter \"" + name +
-                       "\" (expected attraction, control_spacing, control_radius, scale_rate, "
-                       "scale_min, scale_max, control_damping, flow_gain, flow_response, control_refresh, "
-                       "blow_range, blow_speed, blow_response, viscosity, gravity_x, gravity_y)"};
-  }
-  *field = value;
+  p.*it->field = value;
   if (auto s = validate(p); !s) return s;
   params = p;
   return {};
@@ -343,7 +341,7 @@ core::Status ShapeEngine::apply(const Command& c) {
     case CommandKind::kViscosity:
       if (viscosity_max_ < 0) return command_error(c, "no viscosity_begin before it");
       if (!(c.value >= 0.0f && c.value <= 1.0f)) return command_error(c, "s must be in [0, 1]");
-      // §4.5: ν from the normalized thumb–index distance, ν_max latched at the start.
+      // [seed000 §4.5]: ν from the normalized thumb–index distance, ν_max latched at the start.
       solver_.physics().viscosity = c.value * viscosity_max_;
       return {};
     case CommandKind::kTouch: {
@@ -394,7 +392,7 @@ core::Status ShapeEngine::apply(const Command& c) {
     case CommandKind::kSetParam:
       return set_param(params_, solver_.physics(), c.name, c.value);
     case CommandKind::kBlow: {
-      // Seed 001 §4.5.2 on the 2D liquid: apex position.xy, axis direction.xy.
+      // [seed001 §4.5.2] on the 2D liquid: apex position.xy, axis direction.xy.
       if (!(c.value >= 0.0f && std::isfinite(c.value))) return command_error(c, "level must be >= 0");
       if (c.value == 0.0f) {
         blow_level_ = 0.0f;
@@ -535,7 +533,7 @@ void ShapeEngine::add_control_set(const std::vector<Vec2>& raw) {
   std::uint32_t set = next_set_++;
   if (closed) {
     // Kept a kernel support 2h inside the filled side of the outline, so that a filled shape
-    // covers every control particle (eq. 3: α → 0, the pull stops) instead of the rim pulling
+    // covers every control particle ([seed000 eq.3]: α → 0, the pull stops) instead of the rim pulling
     // outward for ever.
     const float inset = std::max(2.0f * solver_.kernel().h, 0.25f * ds);
     if (parent < 0) {
@@ -673,7 +671,7 @@ void ShapeEngine::update_controls() {
 }
 
 void ShapeEngine::blow_forces(const ForceContext& f) {
-  // Seed 001 eq. 3 adapted to the 2D liquid. Eq. 3 gives each particle inside the cone (60°
+  // [seed001 eq.3] adapted to the 2D liquid. [seed001 eq.3] gives each particle inside the cone (60°
   // opening, height h_cone = blow_range) a velocity away from the apex,
   //   v_cone = d̂ (1 − ‖p_apex − p‖/h_cone) (1 − θ/α) f_strength,  f_strength = level × blow_speed,
   // d̂ the unit vector apex → particle, θ its angle to the axis, α = 30°. The sketch of seed 001
@@ -727,9 +725,9 @@ void ShapeEngine::control_forces(const ForceContext& f) {
   if (!field_valid_ || fluid_travel_ + control_travel > params_.control_refresh * control_radius())
     evaluate_control_field(f);
 
-  // Seed 000 eq. 2 on each selected fluid particle, as an acceleration (F / ρ_i):
+  // [seed000 eq.2] on each selected fluid particle, as an acceleration (F / ρ_i):
   //   a_i = (w/ρ_i) Σ_c α_c (r_c − r_i)/|r_c − r_i| W(r_c − r_i, h_c),  w = ρ0 A Δc²,
-  // the sum taken from the field. Flow (§4.2): the W-weighted trajectory direction t̄ near i;
+  // the sum taken from the field. Flow ([seed000 §4.2]): the W-weighted trajectory direction t̄ near i;
   // the velocity along it relaxes to flow_gain × hand speed with the response time flow_response.
   const float ds = control_spacing();
   const float w = attract_ ? solver_.physics().rest_density * params_.attraction * ds * ds : 0.0f;
@@ -772,8 +770,8 @@ void ShapeEngine::control_forces(const ForceContext& f) {
   if (attract_) confine(f, params_.attraction);
 }
 
-// Shapes drawn as closed strokes are filled, not ringed: eq. 2 pulls liquid only within the
-// control kernel's reach and only toward uncovered control particles (eq. 3), so liquid that
+// Shapes drawn as closed strokes are filled, not ringed: [seed000 eq.2] pulls liquid only within the
+// control kernel's reach and only toward uncovered control particles ([seed000 eq.3]), so liquid that
 // the filling pushed out beyond a concave feature (a heart's cusp, a star's notches) has
 // nothing to bring it back, and the SPH pressure rounds the shape. Each selected fluid particle
 // outside a closed outline (less its holes) is therefore pulled toward the outline, at any
@@ -785,7 +783,7 @@ void ShapeEngine::control_forces(const ForceContext& f) {
 // (2004, "Target-driven smoke animation", the gradient of the blurred target), sharpened to
 // the outline's distance so that concave corners pull as strongly as convex ones; b = 0.
 //
-// Scaled together (seed 000 §4.4, fig. 9 (b)–(c)) below the liquid's area, the outline can no
+// Scaled together ([seed000 §4.4], fig. 9 (b)–(c)) below the liquid's area, the outline can no
 // longer hold the incompressible liquid. The liquid then takes the shape a liquid drawn
 // together takes, the one of least outline for its area: a disc (isoperimetric inequality),
 // centred where the shape's area is. The target blends from the outline's distance to the
@@ -869,7 +867,7 @@ void ShapeEngine::confine(const ForceContext& f, float strength) {
     }
     const float w = std::clamp((best + band) * ramp, 0.0f, 1.0f);
     if (w <= 0.0f) continue;  // inside the shape (and its skin)
-    // The pull, and the drag of eq. 2's control particles (control_damping) so that pulled
+    // The pull, and the drag of [seed000 eq.2]'s control particles (control_damping) so that pulled
     // liquid arrives instead of rushing through the shape and out at its far side.
     f.ax[i] -= strength * w * grad.x + w * inv_damp * f.vx[i];
     f.ay[i] -= strength * w * grad.y + w * inv_damp * f.vy[i];
@@ -900,7 +898,7 @@ void ShapeEngine::evaluate_control_field(const ForceContext& f) {
     sx_[k] = cx_[o], sy_[k] = cy_[o], stx_[k] = tx_[o], sty_[k] = ty_[o];
   }
 
-  // Seed 000 eq. 3: α_c = 1 − min(1, Σ_i V_i W(r_c − r_i, h)), V_i = m/ρ_i, over all fluid,
+  // [seed000 eq.3]: α_c = 1 − min(1, Σ_i V_i W(r_c − r_i, h)), V_i = m/ρ_i, over all fluid,
   // with the fluid's own kernel h: α_c is 0 once fluid covers the control particle.
   const core::UniformGrid& g = *f.grid;
   const CubicSpline2D& wf = solver_.kernel();

@@ -1,8 +1,8 @@
 #pragma once
-/// Fluid shape design by direct manipulation (seed 000 §4.1–§4.6): control particles that the
-/// liquid is attracted to (eq. 2) with a density scale (eq. 3), flow along them, range
+/// Fluid shape design by direct manipulation ([seed000 §4.1]–[seed000 §4.6]): control particles that the
+/// liquid is attracted to ([seed000 eq.2]) with a density scale ([seed000 eq.3]), flow along them, range
 /// specification, scaling, viscosity control, touching with a hand outline and reset;
-/// blowing on the liquid (seed 001 §4.5.2, eq. 3 in 2D; a kBlow Command, see blow_forces);
+/// blowing on the liquid ([seed001 §4.5.2], [seed001 eq.3] in 2D; a kBlow Command, see blow_forces);
 /// and an emitter that pours liquid in (a kEmit Command, see Emitter).
 ///
 /// ShapeEngine owns the SPH Solver and takes core::Commands and nothing else (the one door of
@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/command.hpp"
@@ -23,17 +24,17 @@ namespace flowsculpt::sph2d {
 /// The operators' parameters. Each can be changed by a "set" Command of the same name
 /// (docs/command-stream.md lists them with units and ranges).
 struct ShapeParams {
-  /// Attraction strength A [m/s²] (seed 000 eq. 2): the coefficient w = ρ0 A Δc², so a fluid
+  /// Attraction strength A [m/s²] ([seed000 eq.2]): the coefficient w = ρ0 A Δc², so a fluid
   /// particle fully surrounded by uncovered control particles accelerates at about A toward
   /// them. Negative values repel. −1000..1000.
   float attraction = 20.0f;
   /// Spacing Δc [m] at which trajectories are resampled into control particles; 0 chooses
   /// 4 particle spacings. Range 0 or [spacing, container size / 4].
   float control_spacing = 0.0f;
-  /// Smoothing length h_c [m] of W in eq. 2 (support 2 h_c: how far the pull reaches); 0
-  /// chooses Δc. Eq. 3 uses the fluid's own h, so α_c is the fluid cover at the particle.
+  /// Smoothing length h_c [m] of W in [seed000 eq.2] (support 2 h_c: how far the pull reaches); 0
+  /// chooses Δc. [seed000 eq.3] uses the fluid's own h, so α_c is the fluid cover at the particle.
   float control_radius = 0.0f;
-  /// Scaling (§4.4): relative change of the control interval per second, 0.01..10.
+  /// Scaling ([seed000 §4.4]): relative change of the control interval per second, 0.01..10.
   float scale_rate = 0.5f;
   /// Scaling narrows to this fraction of the interval, then spreads again, 0.05..1.
   float scale_min = 0.3f;
@@ -43,32 +44,42 @@ struct ShapeParams {
   /// velocity with this time constant, so attracted fluid settles instead of overshooting and
   /// flying off. 0.01..10.
   float control_damping = 0.05f;
-  /// Flow (§4.2): the fluid's speed along the trajectory follows hand speed × flow_gain …
+  /// Flow ([seed000 §4.2]): the fluid's speed along the trajectory follows hand speed × flow_gain …
   float flow_gain = 1.0f;
   /// … with this response time [s], 0.01..10.
   float flow_response = 0.1f;
-  /// The control field (the sums of eq. 2 and the flow direction at each fluid particle, and α
-  /// of eq. 3) varies over h_c, ten smoothing lengths of the fluid or more. It is re-evaluated
+  /// The control field (the sums of [seed000 eq.2] and the flow direction at each fluid particle, and α
+  /// of [seed000 eq.3]) varies over h_c, ten smoothing lengths of the fluid or more. It is re-evaluated
   /// once fluid or control particles may have moved this fraction of h_c since the last
   /// evaluation (and after every command); in between each step reuses it with the current
   /// density and velocity. 0 evaluates every step. 0..0.5.
   float control_refresh = 0.05f;
-  /// Blowing on the liquid (seed 001 §4.5.2, eq. 3 in 2D): the cone's height h_cone [m], the
+  /// Blowing on the liquid ([seed001 §4.5.2], [seed001 eq.3] in 2D): the cone's height h_cone [m], the
   /// blowing range. 0.01..100.
   float blow_range = 0.5f;
-  /// Speed [m/s] that eq. 3 gives at the apex on the axis for blow level 1 (f_strength =
+  /// Speed [m/s] that [seed001 eq.3] gives at the apex on the axis for blow level 1 (f_strength =
   /// level × blow_speed). 0..100.
   float blow_speed = 1.0f;
-  /// Response time [s] with which the liquid's speed away from the apex rises to eq. 3's
+  /// Response time [s] with which the liquid's speed away from the apex rises to [seed001 eq.3]'s
   /// speed, 0.005..10.
   float blow_response = 0.05f;
 };
 
-/// Half opening angle α of the blowing cone [rad]: the 60° opening of seed 001 §4.5.2.
+/// Half opening angle α of the blowing cone [rad]: the 60° opening of [seed001 §4.5.2].
 inline constexpr float kBlowHalfAngle = 0.52359878f;
 
 /// Checks every field; the error names it ("scale_min: must be in [0.05, 1], got 2").
 core::Status validate(const ShapeParams& p);
+
+/// A parameter a "set" Command may change: its name, its range (inclusive) and its
+/// ShapeParams field (nullptr for the liquid's Physics: viscosity, gravity_x, gravity_y).
+struct ParamRange {
+  std::string_view name;
+  float lo, hi;
+  float ShapeParams::*field;
+};
+/// Every settable parameter, in the order docs/command-stream.md lists them.
+std::span<const ParamRange> param_ranges();
 
 /// Sets the parameter `name` (a ShapeParams field, or "viscosity" [m²/s], "gravity_x",
 /// "gravity_y" [m/s²] of the physics) from a "set" Command; errors name the parameter.
@@ -101,7 +112,7 @@ struct ControlView {
   std::span<const float> x, y;            ///< positions [m]
   std::span<const std::uint8_t> selected;  ///< 1 when selected by range specification
   std::span<const std::uint32_t> set;      ///< the stroke each particle came from (stable id)
-  std::span<const float> alpha;            ///< eq. 3 scale of the last step, 0 (covered) .. 1
+  std::span<const float> alpha;            ///< [seed000 eq.3] scale of the last step, 0 (covered) .. 1
 };
 
 namespace detail {
@@ -130,7 +141,7 @@ struct ShapeState {
   std::vector<float> sx_, sy_, stx_, sty_, salpha_;  // control particles sorted by cell
   std::vector<std::uint32_t> keys_;
   // The control field at each fluid particle (by id), valid while field_valid_: Σ α W r̂
-  // (eq. 2 without w/ρ), Σ W t (flow direction) and Σ W; see ShapeParams::control_refresh.
+  // ([seed000 eq.2] without w/ρ), Σ W t (flow direction) and Σ W; see ShapeParams::control_refresh.
   std::vector<float> field_ax_, field_ay_, field_tx_, field_ty_, field_w_;
   std::vector<float> field_cx_, field_cy_;  // control positions when the field was evaluated
   bool field_valid_ = false;
@@ -222,7 +233,7 @@ class ShapeEngine : private detail::ShapeState {
   const ShapeParams& params() const { return params_; }
   ControlView controls() const;
   std::size_t control_count() const { return cx_.size(); }
-  /// Current control interval relative to the drawn one (scaling, §4.4).
+  /// Current control interval relative to the drawn one (scaling, [seed000 §4.4]).
   float scale() const;
   /// True while the interval narrows or spreads (a scale command on, not yet stopped).
   bool scaling() const {

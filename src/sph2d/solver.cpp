@@ -651,12 +651,14 @@ void Solver::integrate(float dt, bool kick) {
   block_max_.assign(blocks, 0.0f);
   const float keep = damping_tau_ > 0 ? 1.0f / (1.0f + dt / damping_tau_) : 1.0f;
   const float kdt = kick ? dt : 0.0f;
+  const float cap2 = speed_cap() * speed_cap();
   for_blocks(n_, [&](std::uint32_t b, std::uint32_t lo, std::uint32_t hi) {
     float vmax2 = 0.0f;
     for (std::uint32_t i = lo; i < hi; ++i) {
       // Symplectic Euler: v ← v + dt a, x ← x + dt v (DFSPH has applied the kick already).
       float vx = vx_[i], vy = vy_[i];
       if (kick) vx = (vx + kdt * ax_[i]) * keep, vy = (vy + kdt * ay_[i]) * keep;
+      cap_speed(vx, vy, cap2);
       const Vec2 from{x_[i], y_[i]};
       Vec2 p{from.x + dt * vx, from.y + dt * vy};
       // Obstacles: stop at the first crossing of the path, drop the velocity into the surface.
@@ -728,6 +730,9 @@ double Solver::step_wcsph(double max_dt) {
   return dt;
 }
 
+// [seed000 eq.1], ρ Dv/Dt = F_pressure + F_viscosity + ρg + F_externals, is what every step
+// integrates: step 1 below gathers the viscosity, gravity and the hooks' F_externals (the shape
+// operators' forces), the pressure solve adds F_pressure.
 // DFSPH step (Bender & Koschier 2015, Alg. 1). On entry the particles are sorted, ρ holds for
 // the current positions, the velocity is divergence-free and ay holds p/ρ² of the last
 // constant-density solve (reported by pressure()).
@@ -870,12 +875,37 @@ int Solver::pressure_solve(float dt, float density_weight, float tolerance, int 
   return updates;
 }
 
+// No particle moves faster than the liquid's sound speed c (WCSPH's c = 10 v_ref, or twice
+// the free-fall speed across the container under the current gravity when that is more): an
+// incompressible model is meaningless beyond it, and without a bound an implicit solve facing
+// overlapping particles (a hand outline placed inside packed liquid) feeds back on itself —
+// the correction velocity grows as 1/dt while the CFL condition shrinks dt — until the state
+// is not finite (found by `flowsculpt soak`). Ordinary runs never reach it (v ≤ 0.1 c).
+float Solver::speed_cap() const {
+  const Box2 box = scene_.container;
+  const float g = core::length(physics_.gravity);
+  const float fall = 2.0f * std::sqrt(2.0f * g * std::max(box.width(), box.height()));
+  return std::max(c_, fall);
+}
+
+void Solver::cap_speed(float& vx, float& vy, float cap2) {
+  const float v2 = vx * vx + vy * vy;
+  if (v2 > cap2) {
+    const float k = std::sqrt(cap2 / v2);
+    vx *= k, vy *= k;
+  }
+}
+
 void Solver::update_max_speed() {
   const std::uint32_t blocks = (n_ + kBlock - 1) / kBlock;
   block_max_.assign(blocks, 0.0f);
+  const float cap2 = speed_cap() * speed_cap();
   for_blocks(n_, [&](std::uint32_t b, std::uint32_t lo, std::uint32_t hi) {
     float m = 0.0f;
-    for (std::uint32_t i = lo; i < hi; ++i) m = std::max(m, vx_[i] * vx_[i] + vy_[i] * vy_[i]);
+    for (std::uint32_t i = lo; i < hi; ++i) {
+      cap_speed(vx_[i], vy_[i], cap2);
+      m = std::max(m, vx_[i] * vx_[i] + vy_[i] * vy_[i]);
+    }
     block_max_[b] = m;
   });
   float m = 0.0f;

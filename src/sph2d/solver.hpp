@@ -1,5 +1,5 @@
 #pragma once
-/// The 2D weakly compressible SPH liquid of seed 000 §4 (eq. 1):
+/// The 2D weakly compressible SPH liquid of [seed000 §4] ([seed000 eq.1]):
 ///   ρ Dv/Dt = F_pressure + F_viscosity + ρ g + F_externals.
 /// Density by summation, Tait equation of state, symmetric pressure force, laminar viscosity
 /// (live parameter), gravity, and an external-force hook that tools write into. Boundaries are
@@ -147,7 +147,7 @@ struct SolverIterations {
 };
 
 /// What an external-force hook sees: the particles in the solver's current order, and the
-/// acceleration arrays it adds to [m/s²] (force per unit mass: F_externals / ρ of eq. 1).
+/// acceleration arrays it adds to [m/s²] (force per unit mass: F_externals / ρ of [seed000 eq.1]).
 struct ForceContext {
   std::uint32_t count;
   /// The solver's neighbour grid: particle k of a cell c lies in [cell_begin(c), cell_end(c)).
@@ -199,11 +199,11 @@ class Solver {
   /// zeroes velocities and restarts the clock at t = 0. Scenes ask for it with "settle".
   void settle(double seconds, double tau = 0.01);
 
-  /// Adds an external force hook (eq. 1, F_externals); returns its handle for removal.
+  /// Adds an external force hook ([seed000 eq.1], F_externals); returns its handle for removal.
   int add_external_force(ExternalForce f);
   void remove_external_force(int handle);
 
-  /// A moving solid (the hand outline of seed 000 §4.6, touching fluid): from the next step on,
+  /// A moving solid (the hand outline of [seed000 §4.6], touching fluid): from the next step on,
   /// no particle ends a step inside `outline` (≥ 3 vertices [m]); particles it sweeps over are
   /// pushed to its surface and take its velocity [m/s] along the surface normal.
   void set_moving_obstacle(std::vector<Vec2> outline, Vec2 velocity);
@@ -267,6 +267,8 @@ class Solver {
   /// After a force pass: the external-force hooks add to (ax, acc_y); max_accel_ from both.
   void finish_forces(float* acc_y);
   double choose_dt(double max_dt) const;
+  float speed_cap() const;
+  static void cap_speed(float& vx, float& vy, float cap2);
   void integrate(float dt, bool kick);
   double step_wcsph(double max_dt);
   double step_dfsph(double max_dt);

@@ -1,7 +1,8 @@
 #pragma once
-/// Sound files for the blow detector (seed 001 §4.5.2): tests and headless renders read WAV,
+/// Sound files for the blow detector ([seed001 §4.5.2]): tests and headless renders read WAV,
 /// FLAC, OGG (anything libsndfile opens) and headerless 16-bit PCM (.raw, .pcm).
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/error.hpp"
@@ -26,5 +27,9 @@ struct RawFormat {
 /// Reads a whole sound file and mixes its channels down to mono (the mean of the channels).
 /// Errors name the file: "<path>: cannot open: <libsndfile's reason>", "<path>: empty".
 core::Result<AudioClip> read_audio_file(const std::string& path, RawFormat raw = {});
+/// The same from bytes in memory (libsndfile's virtual I/O); `name` stands for the path in
+/// errors and, by its extension, says whether the bytes are headerless.
+core::Result<AudioClip> read_audio_memory(std::string_view bytes, const std::string& name,
+                                          RawFormat raw = {});
 
 }  // namespace flowsculpt::input::audio

@@ -1,8 +1,8 @@
 #pragma once
-/// The blow detector of flowsculpt (seed 001 §4.5.2): blowing, not speaking.
+/// The blow detector of flowsculpt ([seed001 §4.5.2]): blowing, not speaking.
 ///
-/// Seed 001 §4.5.2 feeds "the amplitude of recorded sound" to the cone of eq. 3, "exponentially
-/// smoothed over time" and "multiplied with a user-configurable strength factor"; §5.2.1
+/// [seed001 §4.5.2] feeds "the amplitude of recorded sound" to the cone of [seed001 eq.3], "exponentially
+/// smoothed over time" and "multiplied with a user-configurable strength factor"; [seed001 §5.2.1]
 /// reports that 6 of 10 users triggered it by speaking. flowsculpt decides per block whether
 /// the sound is a blow, from features.hpp, before any strength reaches the cone:
 ///
@@ -38,7 +38,7 @@
 ///   Counts are in blocks; the defaults are for the default 5 ms block.
 ///   strength  raw = clamp((snr − off_snr_db) / (full_snr_db − off_snr_db), 0, 1) while
 ///             blowing, else 0; smoothed s += (1 − e^(−block/smoothing_s))·(raw − s);
-///             reported as s · strength_factor (the user's factor, §4.5.2).
+///             reported as s · strength_factor (the user's factor, [seed001 §4.5.2]).
 ///
 /// Deterministic: the same blocks give the same frames bit for bit. docs/blowing.md has the
 /// feature distributions the thresholds were chosen from and the evaluation.

@@ -1,5 +1,5 @@
 #pragma once
-/// The live microphone (PortAudio) feeding the blow detector (seed 001 §4.5.2).
+/// The live microphone (PortAudio) feeding the blow detector ([seed001 §4.5.2]).
 ///
 /// Threads: PortAudio's callback only copies samples (mixed to mono) into a lock-free SPSC
 /// ring (ring_buffer.hpp) — it never allocates, locks or waits. A worker thread drains the

@@ -33,7 +33,7 @@ HandGeometry measure(const LeapHand& hand, const FingerOptions& o) {
   g.pinch_mm = length(hand.fingers[finger::kThumb].tip - hand.fingers[finger::kIndex].tip);
   g.pinch = g.pinch_mm / h;
 
-  // Thumb (seed 000 §3: palm → tip against the reference vectors).
+  // Thumb ([seed000 §3]: palm → tip against the reference vectors).
   const Vec3 vt = hand.fingers[finger::kThumb].tip - hand.palm;
   g.score[finger::kThumb] =
       (o.thumb[0] * dot(vt, g.side) + o.thumb[1] * dot(vt, g.dir)) / h - o.thumb[2];

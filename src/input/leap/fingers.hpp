@@ -1,7 +1,7 @@
 #pragma once
-/// Finger up / down from joint positions (seed 000 §3, fig. 3), with hysteresis.
+/// Finger up / down from joint positions ([seed000 §3], fig. 3), with hysteresis.
 ///
-/// Seed 000 §3: "The center of the palm and the position of each finger tip are found ...
+/// [seed000 §3]: "The center of the palm and the position of each finger tip are found ...
 /// From these positions, a vector in the direction the hand is pointing from the palm and a
 /// vector vertically downward from the palm are calculated. Vertical movement of each finger is
 /// determined by the inner products of the vector from the center of the palm to each finger
@@ -34,14 +34,14 @@ namespace flowsculpt::input::leap {
 /// How index..pinky are decided (the thumb always uses the palm → tip rule above).
 enum class FingerMethod : std::uint8_t {
   kChord,    ///< pip → tip direction against the hand direction (default, ≥ 98 % agreement)
-  kPalmTip,  ///< seed 000 §3 literally: palm → tip inner products with d and n
+  kPalmTip,  ///< [seed000 §3] literally: palm → tip inner products with d and n
 };
 
 /// The geometry of one hand that the rules read, all in the hand's own frame.
 struct HandGeometry {
   core::Vec3 palm, dir, down, side;  ///< P, d, n, s (unit)
   float size_mm = 0.0f;              ///< H [mm], > 0
-  /// Thumb tip – index tip distance [mm] and the same / H (seed 000 §4.5's interval).
+  /// Thumb tip – index tip distance [mm] and the same / H ([seed000 §4.5]'s interval).
   float pinch_mm = 0.0f;
   float pinch = 0.0f;
   /// Scores per finger (thumb first); > 0 means "up" without hysteresis.

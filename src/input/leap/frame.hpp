@@ -31,7 +31,7 @@ struct InteractionBox {
 struct LeapFinger {
   core::Vec3 mcp, pip, dip, tip;
   /// The tracking service's own "extended" flag. A reference label for tests and the
-  /// `hands` tool only: finger recognition never reads it (seed 000 §3 decides from positions).
+  /// `hands` tool only: finger recognition never reads it ([seed000 §3] decides from positions).
   bool extended = false;
   bool operator==(const LeapFinger&) const = default;
 };
@@ -44,7 +44,7 @@ struct LeapHand {
   std::int64_t id = 0;
   HandType type = HandType::kRight;
   core::Vec3 palm;       ///< palm centre
-  core::Vec3 direction;  ///< palm → fingers (seed 000 §3: "the direction the hand is pointing")
+  core::Vec3 direction;  ///< palm → fingers ([seed000 §3]: "the direction the hand is pointing")
   core::Vec3 normal;     ///< out of the palm, downward for a flat hand ("vertically downward")
   /// Thumb..pinky (finger::kThumb..kPinky).
   std::array<LeapFinger, finger::kCount> fingers{};

@@ -103,7 +103,7 @@ TrackedFrame HandTracker::update(const LeapFrame& frame) {
       s.up[f] = th.up[std::size_t(f)];
       s.tip[f] = map_.map(h->fingers[std::size_t(f)].tip);
     }
-    // Seed 000 §4.5's interval, hand-size normalized, expressed for the reference hand.
+    // [seed000 §4.5]'s interval, hand-size normalized, expressed for the reference hand.
     s.pinch = map_.length(th.geometry.pinch * kReferenceHandMm);
 
     HandDrawing& d = *drawings[side];
@@ -200,7 +200,7 @@ std::vector<Command> SketchHands::update(const TrackedFrame& tracked, const Leap
     drawing_ = false;
   }
 
-  // Left palm: the hand sphere (seed 001 eq. 2).
+  // Left palm: the hand sphere ([seed001 eq.2]).
   const TrackedHand& l = tracked.left;
   left_absent_ = l.present ? 0 : left_absent_ + 1;
   if (l.present && l.source) {

@@ -1,7 +1,7 @@
 #pragma once
 /// From Leap frames to what the rest of flowsculpt consumes: input::HandFrame on the 2D canvas
 /// (for GestureRecognizer, seed 000 Table 1), the hands' projected skeletons for drawing over
-/// the fluid (seed 000 §3: "By projecting the 3D hands onto the 2D plane, they are being
+/// the fluid ([seed000 §3]: "By projecting the 3D hands onto the 2D plane, they are being
 /// displayed over the simulated fluid"), and 3D brush / hand-sphere Commands for Sketch mode
 /// (seed 001).
 #include <array>
