@@ -875,17 +875,18 @@ int Solver::pressure_solve(float dt, float density_weight, float tolerance, int 
   return updates;
 }
 
-// No particle moves faster than the liquid's sound speed c (WCSPH's c = 10 v_ref, or twice
-// the free-fall speed across the container under the current gravity when that is more): an
-// incompressible model is meaningless beyond it, and without a bound an implicit solve facing
-// overlapping particles (a hand outline placed inside packed liquid) feeds back on itself —
-// the correction velocity grows as 1/dt while the CFL condition shrinks dt — until the state
-// is not finite (found by `flowsculpt soak`). Ordinary runs never reach it (v ≤ 0.1 c).
+// No particle moves faster than kSpeedLimit (100 m/s, the fastest an emitter pours), the
+// WCSPH sound speed c or twice the free-fall speed across the container under the current
+// gravity, whichever is most. Without a bound an implicit solve facing overlapping particles
+// (a hand outline placed inside packed liquid) feeds back on itself — the correction velocity
+// grows as 1/dt while the CFL condition shrinks dt — until the state is not finite (found by
+// `flowsculpt soak`); with it, dt stays ≥ 0.5 dx / cap. Ordinary runs never come near it.
 float Solver::speed_cap() const {
+  constexpr float kSpeedLimit = 100.0f;  // [m/s]
   const Box2 box = scene_.container;
   const float g = core::length(physics_.gravity);
   const float fall = 2.0f * std::sqrt(2.0f * g * std::max(box.width(), box.height()));
-  return std::max(c_, fall);
+  return std::max({kSpeedLimit, c_, fall});
 }
 
 void Solver::cap_speed(float& vx, float& vy, float cap2) {
