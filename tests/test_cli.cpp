@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -181,4 +182,16 @@ TEST(Cli, BadSketchStreamIsNamedByFileAndLine) {
   EXPECT_NE(r2.code, 0);
   EXPECT_NE(r2.output.find("bad2.json:1:"), std::string::npos) << r2.output;
   EXPECT_NE(r2.output.find("sketch.cell_size"), std::string::npos) << r2.output;
+}
+
+TEST(Cli, SoakDrivesBothEnginesAndChecksThem) {
+  // A short soak: random seeded Commands into both engines through History, checked every
+  // second (a NaN, an escape or a count over its cap fails it: exit status 1).
+  const Ran r = run("soak --minutes 0.1 --check-seconds 1 --particles-2d 1000 --capacity-3d 20000 --seed 7");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("non-finite checks 0, escapes 0, over cap 0"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("soak: passed"), std::string::npos) << r.output;
+  const std::size_t commands = std::strtoul(r.output.substr(r.output.rfind("\n", r.output.find(" commands (")) + 1).c_str(), nullptr, 10);
+  EXPECT_GT(commands, 10u) << "Commands were applied";
+  EXPECT_EQ(run("soak --minutes 0").code, 105) << "CLI11 refuses a duration out of range";
 }

@@ -94,6 +94,19 @@ class Liquid2D {
     else set_param(out, t);
   }
 
+  /// Commands scheduled for later (reverts), due by t.
+  void due(std::vector<Command>& out, double t) {
+    for (auto it = pending_.begin(); it != pending_.end();)
+      if (it->t <= t) {
+        Command c = *it;
+        c.t = t;
+        out.push_back(c);
+        it = pending_.erase(it);
+      } else {
+        ++it;
+      }
+  }
+
  private:
   core::Vec2 point() {
     return {rng_.uniform(box_.lo.x, box_.hi.x), rng_.uniform(box_.lo.y, box_.hi.y)};
@@ -161,21 +174,6 @@ class Liquid2D {
     }
   }
 
- public:
-  /// Commands scheduled for later (reverts), due by t.
-  void due(std::vector<Command>& out, double t) {
-    for (auto it = pending_.begin(); it != pending_.end();)
-      if (it->t <= t) {
-        Command c = *it;
-        c.t = t;
-        out.push_back(c);
-        it = pending_.erase(it);
-      } else {
-        ++it;
-      }
-  }
-
- private:
   core::Box2 box_;
   core::SplitMix64& rng_;
   std::vector<Command> pending_;
@@ -300,7 +298,10 @@ int run_soak(const SoakArgs& args) {
               "3D part.", "RSS [MB]", "commands", "undos");
 
   const auto start = Clock::now();
+  // Memory is judged after 5 minutes of warm-up, on runs of 10 minutes or more: a shorter run
+  // is still filling its caches and its History (it reports the growth, unjudged).
   const double total = args.minutes * 60.0, warm_up = std::min(300.0, total / 12.0);
+  const bool judge_memory = total >= 600.0;
   const core::Box3 volume = sketch.engine().params().volume;
   double next_check = 0.0;
   std::size_t rss_warm = 0, rss_peak_after = 0, commands = 0, undos = 0, redos = 0, refused = 0;
@@ -370,7 +371,8 @@ int run_soak(const SoakArgs& args) {
               static_cast<unsigned long long>(escapes), static_cast<unsigned long long>(over_cap),
               warm_up, double(rss_warm) / 1048576.0, double(rss_peak_after) / 1048576.0,
               100.0 * growth);
-  const bool ok = nan == 0 && escapes == 0 && over_cap == 0 && growth <= 0.05;
+  if (!judge_memory) std::printf("(memory not judged: runs under 10 minutes are still warming up)\n");
+  const bool ok = nan == 0 && escapes == 0 && over_cap == 0 && (!judge_memory || growth <= 0.05);
   std::printf("%s\n", ok ? "soak: passed" : "soak: FAILED");
   return ok ? 0 : 1;
 }

@@ -777,7 +777,7 @@ double Solver::step_dfsph(double max_dt) {
   compute_density_factor();
   const double t6 = omp_get_wtime();
   iterations_.divergence += pressure_solve(fdt, 0.0f, options_.dfsph_divergence_tolerance, 0);
-  update_max_speed();
+  cap_and_measure_speed();
   const double t7 = omp_get_wtime();
   times_.forces += t1 - t0;
   times_.density += (t2 - t1) + (t6 - t5);
@@ -897,7 +897,7 @@ void Solver::cap_speed(float& vx, float& vy, float cap2) {
   }
 }
 
-void Solver::update_max_speed() {
+void Solver::cap_and_measure_speed() {
   const std::uint32_t blocks = (n_ + kBlock - 1) / kBlock;
   block_max_.assign(blocks, 0.0f);
   const float cap2 = speed_cap() * speed_cap();

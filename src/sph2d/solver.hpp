@@ -275,7 +275,8 @@ class Solver {
   KernelCtx pressure_ctx(float dt, float density_weight);
   void compute_density_factor();
   int pressure_solve(float dt, float density_weight, float tolerance, int min_updates);
-  void update_max_speed();
+  /// Caps every particle's speed at speed_cap() and stores the largest in max_speed_.
+  void cap_and_measure_speed();
   /// v ← (v + dt a) · (the settling damping when `damp`), a = (ax, ay).
   void kick(float dt, const float* ax, const float* ay, bool damp);
   // IISPH (iisph.cpp)
