@@ -20,4 +20,16 @@ void for_blocks(std::uint32_t n, F&& f) {
   }
 }
 
+/// The blocks [first, last) that thread t of `threads` takes in a team region (the same split
+/// as for_blocks' static schedule): per-block results are combined in block order, so they do
+/// not depend on the split.
+struct ThreadBlocks {
+  std::uint32_t first, last;
+};
+inline ThreadBlocks thread_blocks(std::uint32_t n, int t, int threads) {
+  const std::uint64_t blocks = (std::uint64_t(n) + kBlock - 1) / kBlock;
+  return {std::uint32_t(blocks * std::uint64_t(t) / std::uint64_t(threads)),
+          std::uint32_t(blocks * std::uint64_t(t + 1) / std::uint64_t(threads))};
+}
+
 }  // namespace flowsculpt::sph2d

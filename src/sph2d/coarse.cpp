@@ -82,26 +82,28 @@ bool CoarseLevel::build(const float* x, const float* y, const float* diag, std::
   return true;
 }
 
-void CoarseLevel::apply(const float* r, float* z, std::uint32_t n) {
-  if (unknowns_ == 0) return;
+double CoarseLevel::solve(const float* r, std::uint32_t n) {
+  if (unknowns_ == 0) return 0.0;
   std::fill(rhs_.begin(), rhs_.end(), 0.0);
   // P aggregates the unknowns only (of_ ≥ 0), each into its cell's coarse unknown.
   for (std::uint32_t i = 0; i < n; ++i)
     if (of_[i] >= 0) rhs_[std::size_t(of_[i])] += r[i];  // Pᵀ r
   const std::size_t stride = bw_ + 1;
   auto at = [&](std::uint32_t i, std::uint32_t j) { return band_[std::size_t(i) * stride + bw_ - (i - j)]; };
+  x_.resize(unknowns_);
   for (std::uint32_t i = 0; i < unknowns_; ++i) {  // L y = b
     double s = rhs_[i];
-    for (std::uint32_t k = i > bw_ ? i - bw_ : 0; k < i; ++k) s -= at(i, k) * rhs_[k];
-    rhs_[i] = s / at(i, i);
+    for (std::uint32_t k = i > bw_ ? i - bw_ : 0; k < i; ++k) s -= at(i, k) * x_[k];
+    x_[i] = s / at(i, i);
   }
   for (std::uint32_t i = unknowns_; i-- > 0;) {  // Lᵀ x = y
-    double s = rhs_[i];
-    for (std::uint32_t k = i + 1; k < std::min(unknowns_, i + bw_ + 1); ++k) s -= at(k, i) * rhs_[k];
-    rhs_[i] = s / at(i, i);
+    double s = x_[i];
+    for (std::uint32_t k = i + 1; k < std::min(unknowns_, i + bw_ + 1); ++k) s -= at(k, i) * x_[k];
+    x_[i] = s / at(i, i);
   }
-  for (std::uint32_t i = 0; i < n; ++i)
-    if (of_[i] >= 0) z[i] += float(rhs_[std::size_t(of_[i])]);  // P x
+  double dot = 0.0;
+  for (std::uint32_t c = 0; c < unknowns_; ++c) dot += rhs_[c] * x_[c];
+  return dot;
 }
 
 }  // namespace flowsculpt::sph2d

@@ -27,9 +27,12 @@ class CoarseLevel {
   /// (and the level is then unused) when there are too few cells to help or the factor fails.
   bool build(const float* x, const float* y, const float* diag, std::uint32_t n, Box2 box,
              float cell, float spacing, float h, float dt);
-  /// z_i += (P A_c⁻¹ Pᵀ r)_i for the unknowns of the last build(): the coarse correction of
-  /// the residual r.
-  void apply(const float* r, float* z, std::uint32_t n);
+  /// Solves A_c x = Pᵀ r for the residual r (the unknowns of the last build()) and returns
+  /// (Pᵀ r)·x, the coarse share of r·M⁻¹r; correction(i) is then (P x)_i.
+  double solve(const float* r, std::uint32_t n);
+  float correction(std::uint32_t i) const {
+    return unknowns_ != 0 && of_[i] >= 0 ? float(x_[std::size_t(of_[i])]) : 0.0f;
+  }
 
   static constexpr std::size_t kBytesPerParticle = sizeof(std::int32_t);
 
@@ -46,7 +49,7 @@ class CoarseLevel {
   float cell_ = 0;
   std::vector<std::int32_t> index_;   // per grid cell: its coarse unknown, −1 for none
   std::vector<double> band_;          // Cholesky factor L, row i at i·(bw+1), L_ij at bw − (i − j)
-  std::vector<double> rhs_;
+  std::vector<double> rhs_, x_;  // Pᵀ r, and A_c⁻¹ Pᵀ r
   std::uint32_t unknowns_ = 0, bw_ = 0;
 };
 

@@ -18,7 +18,9 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <memory>
 
+#include "core/parallel.hpp"
 #include "core/simd.hpp"
 #include "sph2d/neighbours.hpp"
 #include "sph2d/solver.hpp"
@@ -446,38 +448,30 @@ int Solver::iisph_solve(float dt) {
   const IisphCtx c = iisph_ctx(dt);
   std::vector<SolveSums>& sums = solve_sums_;
   const bool use_simd = options_.path == KernelPath::kSimd;
-  // b, diag, p0; r = b − K p0; d = z.
+  // b, diag, p0; r = b − K p0.
   iisph_pass(c, int(Pass::kSource));
   iisph_pass(c, int(Pass::kGradientP));
   iisph_pass(c, int(Pass::kDivergenceP));
   SolveSums now = sum_blocks(n_, sums, [&](std::uint32_t i, SolveSums& s) {
     if (c.diag[i] > 0.0f) s.source += std::abs(c.res[i]);
     update_residual(c, i, 1.0f, s);
+    if (c.diag[i] > 0.0f) s.dot += double(c.res[i]) * (c.res[i] / c.diag[i]);
   });
-  // z = M⁻¹ r: the diagonal, plus the coarse level's correction when it is on; returns r·z.
-  // z lives in kdir: K d is spent once the residual is updated, until the next K d.
-  float* z = c.kdir;
+  // z = M⁻¹ r = D⁻¹ r + P x with x = A_c⁻¹ Pᵀ r (when the coarse level is on), so
+  // r·z = Σ r²/D + (Pᵀ r)·x: the coarse share comes from the cells.
   const bool two_level =
       options_.iisph_coarse_cell > 0.0f &&
       coarse_.build(c.x, c.y, c.diag, n_, scene_.container,
                     options_.iisph_coarse_cell * scene_.spacing, scene_.spacing, kernel_.h, dt);
-  auto precondition = [&]() {
-    if (!two_level)
-      return sum_blocks(n_, sums, [&](std::uint32_t i, SolveSums& s) {
-               z[i] = c.diag[i] > 0.0f ? c.res[i] / c.diag[i] : 0.0f;
-               s.dot += double(c.res[i]) * z[i];
-             }).dot;
-    for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
-      for (std::uint32_t i = lo; i < hi; ++i) z[i] = c.diag[i] > 0.0f ? c.res[i] / c.diag[i] : 0.0f;
-    });
-    coarse_.apply(c.res, z, n_);
-    return sum_blocks(n_, sums, [&](std::uint32_t i, SolveSums& s) {
-             s.dot += double(c.res[i]) * z[i];
-           }).dot;
+  auto coarse_dot = [&]() { return two_level ? coarse_.solve(c.res, n_) : 0.0; };
+  auto z = [&](std::uint32_t i) {
+    if (c.diag[i] == 0.0f) return 0.0f;
+    const float zi = c.res[i] / c.diag[i];
+    return two_level ? zi + coarse_.correction(i) : zi;
   };
-  now.dot = precondition();
+  now.dot += coarse_dot();
   for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
-    for (std::uint32_t i = lo; i < hi; ++i) c.dir[i] = z[i];
+    for (std::uint32_t i = lo; i < hi; ++i) c.dir[i] = z(i);  // d = z
   });
   // The first solve builds the whole pressure field from zero: tighter, with more iterations.
   const bool cold = last_dt_ == 0.0;
@@ -487,32 +481,81 @@ int Solver::iisph_solve(float dt) {
   const double limit = tighten * options_.iisph_density_tolerance * physics_.rest_density * n_;
   const double peak_limit = tighten * options_.iisph_peak_tolerance * physics_.rest_density;
   const double relative_limit = options_.iisph_relative_tolerance * now.source;
-  int updates = 0, extra = 0;
-  while (updates < max_iterations && now.dot > 0.0) {
-    if (updates >= options_.iisph_min_iterations && now.error <= limit &&
-        now.compression <= peak_limit) {
-      if (now.error <= relative_limit || extra == options_.iisph_relative_iterations) break;
-      ++extra;
+  // The iterations run in one team region, its phases separated by a spin barrier (an OpenMP
+  // region per phase cost a quarter of the step in futex waits under OMP_WAIT_POLICY=passive).
+  // Every thread holds the same copy of the scalars and takes the same decisions; per-block
+  // sums are added in block order by every thread (or by thread 0), so any team size gives the
+  // same result.
+  const std::uint32_t blocks = (n_ + kBlock - 1) / kBlock;
+  sums.assign(2 * std::size_t(blocks), SolveSums{});
+  SolveSums* const dkd_sums = sums.data();
+  SolveSums* const step_sums = sums.data() + blocks;
+  std::unique_ptr<core::SpinBarrier> team_barrier;
+  SolveSums shared{};
+  int updates = 0;
+#pragma omp parallel
+  {
+#pragma omp single
+    team_barrier = std::make_unique<core::SpinBarrier>(omp_get_num_threads());
+    core::SpinBarrier& barrier = *team_barrier;
+    const int t = omp_get_thread_num();
+    const ThreadBlocks mine = thread_blocks(n_, t, omp_get_num_threads());
+    const std::uint32_t lo = mine.first * kBlock, hi = std::min(n_, mine.last * kBlock);
+    auto pass = [&](Pass which, std::uint32_t from, std::uint32_t to) {
+      if (from < to) use_simd ? run_pass_simd(c, which, from, to) : run_pass_scalar(c, which, from, to);
+    };
+    SolveSums mine_now = now;
+    int done = 0, extra = 0;
+    while (done < max_iterations && mine_now.dot > 0.0) {
+      if (done >= options_.iisph_min_iterations && mine_now.error <= limit &&
+          mine_now.compression <= peak_limit) {
+        if (mine_now.error <= relative_limit || extra == options_.iisph_relative_iterations) break;
+        ++extra;
+      }
+      // K d (two passes; d·Kd summed per block as the second pass leaves it), α = (r·z)/(d·Kd).
+      pass(Pass::kGradientD, lo, hi);
+      barrier.wait();
+      for (std::uint32_t b = mine.first; b < mine.last; ++b) {
+        const std::uint32_t bl = b * kBlock, bh = std::min(n_, bl + kBlock);
+        pass(Pass::kDivergenceD, bl, bh);
+        double dot = 0.0;
+        for (std::uint32_t i = bl; i < bh; ++i) dot += double(c.dir[i]) * c.kdir[i];
+        dkd_sums[b].dot = dot;
+      }
+      barrier.wait();
+      double dkd = 0.0;
+      for (std::uint32_t b = 0; b < blocks; ++b) dkd += dkd_sums[b].dot;
+      if (!(dkd > 0.0)) break;  // the direction lies in K's null space: nothing left to do
+      const float alpha = float(mine_now.dot / dkd);
+      for (std::uint32_t b = mine.first; b < mine.last; ++b) {
+        SolveSums s;
+        for (std::uint32_t i = b * kBlock, bh = std::min(n_, i + kBlock); i < bh; ++i) {
+          c.p[i] += alpha * c.dir[i];
+          update_residual(c, i, alpha, s);
+          if (c.diag[i] > 0.0f) s.dot += double(c.res[i]) * (c.res[i] / c.diag[i]);
+        }
+        step_sums[b] = s;
+      }
+      barrier.wait();
+      if (t == 0) {
+        SolveSums next;
+        for (std::uint32_t b = 0; b < blocks; ++b) {
+          const SolveSums& s = step_sums[b];
+          next.dot += s.dot, next.error += s.error;
+          next.compression = std::max(next.compression, s.compression);
+        }
+        next.dot += coarse_dot();
+        shared = next;
+      }
+      barrier.wait();
+      const float beta = float(shared.dot / mine_now.dot);
+      mine_now.dot = shared.dot, mine_now.error = shared.error;
+      mine_now.compression = shared.compression;
+      for (std::uint32_t i = lo; i < hi; ++i) c.dir[i] = z(i) + beta * c.dir[i];
+      barrier.wait();
+      ++done;
     }
-    // K d (two passes; d·Kd summed per block as the second pass leaves it), α = (r·z)/(d·Kd).
-    iisph_pass(c, int(Pass::kGradientD));
-    const SolveSums dkd = sum_blocks_after(n_, sums, [&](std::uint32_t lo, std::uint32_t hi) {
-      use_simd ? run_pass_simd(c, Pass::kDivergenceD, lo, hi)
-               : run_pass_scalar(c, Pass::kDivergenceD, lo, hi);
-    }, [&](std::uint32_t i, SolveSums& s) { s.dot += double(c.dir[i]) * c.kdir[i]; });
-    if (!(dkd.dot > 0.0)) break;  // the direction lies in K's null space: nothing left to do
-    const float alpha = float(now.dot / dkd.dot);
-    SolveSums next = sum_blocks(n_, sums, [&](std::uint32_t i, SolveSums& s) {
-      c.p[i] += alpha * c.dir[i];
-      update_residual(c, i, alpha, s);
-    });
-    next.dot = precondition();
-    const float beta = float(next.dot / now.dot);
-    now = next;
-    for_blocks(n_, [&](std::uint32_t, std::uint32_t lo, std::uint32_t hi) {
-      for (std::uint32_t i = lo; i < hi; ++i) c.dir[i] = z[i] + beta * c.dir[i];
-    });
-    ++updates;
+    if (t == 0) updates = done;
   }
   iisph_pass(c, int(Pass::kGradientP));  // the pressure acceleration a(p)
   return updates;
