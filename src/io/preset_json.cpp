@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "io/atomic_file.hpp"
-#include "io/json_reader.hpp"
+#include "core/json_reader.hpp"
 #include "io/nlohmann_text.hpp"
 
 // nlohmann::json (3.11) checks the syntax and builds the tree; it records no positions for
@@ -27,6 +27,7 @@
 // leaves this file.
 
 namespace flowsculpt::io {
+namespace json = core::json;
 namespace {
 
 using Json = nlohmann::json;
@@ -45,7 +46,7 @@ struct Failure {
 // ------------------------------------------------------------------------------------------
 // Text for messages: whatever echoes input is printable and short, so a message stays one line.
 
-/// io/json_reader's escaping (\n, \r, \t, \xNN), cut after max_len bytes of input.
+/// core/json_reader's escaping (\n, \r, \t, \xNN), cut after max_len bytes of input.
 std::string printable(std::string_view s, std::size_t max_len = 80) {
   return json::printable(s, max_len);
 }

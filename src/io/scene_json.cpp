@@ -8,14 +8,15 @@
 #include <vector>
 
 #include "io/atomic_file.hpp"
-#include "io/json_reader.hpp"
+#include "core/json_reader.hpp"
 
 // The strict JSON parser, the schema helpers (Obj, number_in, color, ...) and the one-line
-// error format are shared with the sketch scene reader: io/json_reader.hpp. Internally a
+// error format are shared with the sketch scene reader: core/json_reader.hpp. Internally a
 // failure is thrown as json::Failure and caught in json::read_document(); no exception leaves
 // this file.
 
 namespace flowsculpt::io {
+namespace json = core::json;
 namespace {
 
 using core::Box2;

@@ -2,13 +2,14 @@
 
 #include <string>
 
-#include "io/json_reader.hpp"
+#include "core/json_reader.hpp"
 #include "io/scene_json.hpp"
 
 // The same strict JSON reader, schema helpers and one-line errors as the 2D scene files
-// (io/json_reader.hpp); the format is documented in docs/scene-format.md, "Sketch scenes".
+// (core/json_reader.hpp); the format is documented in docs/scene-format.md, "Sketch scenes".
 
 namespace flowsculpt::io {
+namespace json = core::json;
 namespace {
 
 using core::Box3;

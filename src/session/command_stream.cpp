@@ -19,7 +19,7 @@
 #include <utility>
 
 #include "io/atomic_file.hpp"
-#include "io/json_reader.hpp"
+#include "core/json_reader.hpp"
 #include "io/nlohmann_text.hpp"
 
 // Each line is parsed by nlohmann::json (3.11: iterative parser, iterative destructor) and the
@@ -1079,7 +1079,7 @@ class LineParser {
       }
       const std::string& text = it->get_ref<const std::string&>();
       core::Rgba8 rgba;
-      if (!io::json::hex_color(text, rgba)) {
+      if (!core::json::hex_color(text, rgba)) {
         fail("color", "invalid colour " + in_quotes(text) + " (expected " + expected + ")");
       }
       if (rgba.a == 0) {
@@ -1463,7 +1463,7 @@ std::string to_json_line(const Command& c) {
     s += ", \"width\": " + json_number(c.width);
   }
   if ((live & kFColor) && c.rgba != 0) {
-    s += ", \"color\": " + io::json::color_text(core::Rgba8::unpack(c.rgba));
+    s += ", \"color\": " + core::json::color_text(core::Rgba8::unpack(c.rgba));
   }
   s += "}";
   return s;

@@ -1,4 +1,4 @@
-#include "io/json_reader.hpp"
+#include "core/json_reader.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -14,7 +14,7 @@
 // The strict JSON reader of the scene files (moved here from scene_json.cpp unchanged, so that
 // the 2D and 3D scene readers share one parser and one spelling of every message).
 
-namespace flowsculpt::io::json {
+namespace flowsculpt::core::json {
 namespace {
 
 using core::Rgba8;
@@ -1148,4 +1148,4 @@ std::string color_text(Rgba8 c) {
   return s + "\"";
 }
 
-}  // namespace flowsculpt::io::json
+}  // namespace flowsculpt::core::json

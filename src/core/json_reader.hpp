@@ -1,6 +1,8 @@
 #pragma once
-/// Internal to src/io: the strict JSON reader and writer shared by the scene file readers
-/// (scene_json.cpp for 2D liquid scenes, sketch_scene.cpp for 3D sketch scenes).
+/// The strict, positioned JSON reader (and the writer's number and colour text) for every file
+/// a person writes: scenes, sketch scenes, presets, command streams, Leap recordings. It lives
+/// in core because readers in several layers use it (io's file formats, session's command
+/// streams, input's recordings); it knows nothing of any one format.
 ///
 /// Why a parser of our own: nlohmann::json 3.11 reports a byte offset only for syntax errors
 /// (json_sax::parse_error); keys and values carry no positions (JSON_DIAGNOSTIC_POSITIONS came
@@ -11,7 +13,6 @@
 /// A reader walks the Node tree with the schema helpers below (Obj, number_in, color, ...);
 /// each of them throws `Failure` on the first problem, and read_document() turns that into
 /// the one-line error "NAME:LINE:COL: FIELD: what". No exception leaves read_document().
-/// Not a public API: nothing outside src/io includes this header.
 #include <cstddef>
 #include <cstdint>
 #include <exception>
@@ -25,7 +26,7 @@
 #include "core/error.hpp"
 #include "core/math.hpp"
 
-namespace flowsculpt::io::json {
+namespace flowsculpt::core::json {
 
 // ------------------------------------------------------------------------------------------
 // Text for error messages: everything that echoes input is made printable and short, so that
@@ -245,4 +246,4 @@ std::string vec(core::Vec3 v);  ///< "[x, y, z]"
 /// "\"#rrggbb\"", or "\"#rrggbbaa\"" when not opaque (with the quotes).
 std::string color_text(core::Rgba8 c);
 
-}  // namespace flowsculpt::io::json
+}  // namespace flowsculpt::core::json
