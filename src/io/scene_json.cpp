@@ -93,6 +93,203 @@ std::string box_text(const Box2& b) { return fmt(b.lo) + ".." + fmt(b.hi); }
 constexpr double kMaxContainerSize = 1000.0;      // [m] per axis
 constexpr double kMaxParticlesPerAxis = 20000.0;  // container size / spacing
 
+/// "container" and "spacing": the box, and a spacing that gives 4 to kMaxParticlesPerAxis
+/// particles along each side.
+void read_container_and_spacing(const Obj& top, sph2d::SceneDesc& sc) {
+  const Node& n = top.require("container", kBoxExpected);
+  sc.container = box(n, "container");
+  const float w = sc.container.width();
+  const float h = sc.container.height();
+  if (double(w) > kMaxContainerSize || double(h) > kMaxContainerSize) {
+    fail(n.pos, "container",
+         "must be at most " + fmt(kMaxContainerSize) + " m on each side, got " + fmt(w) +
+             " m x " + fmt(h) + " m");
+  }
+  const Node& sn = top.require("spacing", "a particle spacing in metres in [0.0001, 1]");
+  const Num spacing = number_value_in(sn, "spacing", 1e-4, 1.0, Lo::kClosed, " m");
+  sc.spacing = spacing.f;
+  // The text's own value, with a little slack for the float rounding of the container.
+  const double side = double(std::max(w, h));
+  const double per_axis = side / spacing.d;
+  if (per_axis > kMaxParticlesPerAxis * (1.0 + 1e-6)) {
+    fail(sn.pos, "spacing",
+         "too small for the container: " + fmt(std::max(w, h)) + " m / " + printable(sn.raw, 32) +
+             " m = " + fmt(std::round(per_axis)) + " particles along an axis (expected at most " +
+             fmt(kMaxParticlesPerAxis) + ")");
+  }
+  if (double(std::min(w, h)) < 4.0 * double(sc.spacing)) {
+    fail(sn.pos, "spacing",
+         "too large for the container: " + fmt(std::min(w, h)) + " m / " + printable(sn.raw, 32) +
+             " m is less than 4 spacings (expected at most " + fmt(std::min(w, h) / 4.0f) +
+             " m)");
+  }
+}
+
+/// "physics": every key optional.
+void read_physics(const Node& node, sph2d::Physics& ph) {
+  const Obj o(node, "physics",
+              {"rest_density", "gravity", "viscosity", "expected_speed", "artificial_viscosity",
+               "wall_friction", "solver"},
+              "an object {\"rest_density\": ..., \"gravity\": [gx, gy], ...}");
+  if (const Node* v = o.get("rest_density")) {
+    ph.rest_density = number_in(*v, o.child("rest_density"), 1.0, 1e5, Lo::kClosed, " kg/m^3");
+  }
+  if (const Node* v = o.get("gravity")) {
+    ph.gravity = vec2(*v, o.child("gravity"), 1000.0, "an acceleration in m/s^2");
+  }
+  if (const Node* v = o.get("viscosity")) {
+    ph.viscosity = number_in(*v, o.child("viscosity"), 0.0, 1.0, Lo::kClosed, " m^2/s");
+  }
+  if (const Node* v = o.get("expected_speed")) {
+    ph.expected_speed =
+        number_in(*v, o.child("expected_speed"), 0.0, 1000.0, Lo::kClosed, " m/s");
+  }
+  if (const Node* v = o.get("artificial_viscosity")) {
+    ph.artificial_viscosity = number_in(*v, o.child("artificial_viscosity"), 0.0, 1.0);
+  }
+  if (const Node* v = o.get("wall_friction")) {
+    ph.wall_friction = number_in(*v, o.child("wall_friction"), 0.0, 1.0);
+  }
+  if (const Node* v = o.get("solver")) {
+    if (v->kind != Kind::kString) {
+      fail_type(*v, o.child("solver"), std::string("one of the strings ") + sph2d::kSolverNames);
+    }
+    if (!sph2d::solver_from_name(v->str, ph.solver)) {
+      fail(v->pos, o.child("solver"),
+           "unknown solver \"" + printable(v->str, 40) + "\" (expected " + sph2d::kSolverNames + ")");
+    }
+  }
+}
+
+/// "fluid": at least one box or polygon, each inside the container.
+void read_fluid(const Obj& top, sph2d::SceneDesc& sc) {
+  const char* expected =
+      "an array of {\"box\": {...}, \"color\": ...} or {\"polygon\": [[x, y], ...], "
+      "\"color\": ...}";
+  const Node& n = top.require("fluid", expected);
+  if (n.kind != Kind::kArray) {
+    fail_type(n, "fluid", expected);
+  }
+  if (n.items.empty()) {
+    fail(n.pos, "fluid",
+         "must hold at least one fluid box or polygon (expected " + std::string(expected) + ")");
+  }
+  for (std::size_t i = 0; i < n.items.size(); ++i) {
+    const std::string path = index_path("fluid", i);
+    const Obj o(n.items[i], path, {"box", "polygon", "color"},
+                "an object {\"box\": {...}} or {\"polygon\": [...]} with an optional "
+                "\"color\"");
+    const Node* bn = o.get("box");
+    const Node* pn = o.get("polygon");
+    if (bn == nullptr && pn == nullptr) {
+      fail(o.node().pos, path,
+           "missing required key \"box\" or \"polygon\" (expected one of them)");
+    }
+    if (bn != nullptr && pn != nullptr) {
+      fail(pn->pos, o.child("polygon"),
+           "a fluid entry has either \"box\" or \"polygon\", not both");
+    }
+    Rgba8 col = sph2d::FluidBlock{}.color;
+    if (const Node* cn = o.get("color")) {
+      col = color(*cn, o.child("color"));
+    }
+    if (bn != nullptr) {
+      const Box2 b = box(*bn, o.child("box"));
+      if (!(sc.container.contains(b.lo) && sc.container.contains(b.hi))) {
+        fail(bn->pos, o.child("box"),
+             "must lie inside the container " + box_text(sc.container) + ", got " + box_text(b));
+      }
+      sc.blocks.push_back(sph2d::FluidBlock{b, col});
+    } else {
+      const std::string pp = o.child("polygon");
+      std::vector<Vec2> pts = polygon(*pn, pp);
+      for (std::size_t k = 0; k < pts.size(); ++k) {
+        if (!sc.container.contains(pts[k])) {
+          fail(
+              pn->items[k].pos, index_path(pp, k),
+              "must lie inside the container " + box_text(sc.container) + ", got " + fmt(pts[k]));
+        }
+      }
+      sc.polygons.push_back(sph2d::FluidPolygon{std::move(pts), col});
+    }
+  }
+}
+
+/// "obstacles": polygons.
+void read_obstacles(const Node& n, sph2d::SceneDesc& sc) {
+  const char* expected = "an array of {\"polygon\": [[x, y], ...]}";
+  if (n.kind != Kind::kArray) {
+    fail_type(n, "obstacles", expected);
+  }
+  for (std::size_t i = 0; i < n.items.size(); ++i) {
+    const std::string path = index_path("obstacles", i);
+    const Obj o(n.items[i], path, {"polygon"}, "an object {\"polygon\": [[x, y], ...]}");
+    const Node& pn = o.require("polygon", kPolygonExpected);
+    sc.obstacles.push_back(sph2d::Obstacle{polygon(pn, o.child("polygon"))});
+  }
+}
+
+/// "stripes": the width and at least one colour.
+void read_stripes(const Node& n, sph2d::SceneDesc& sc) {
+  const Obj o(n, "stripes", {"width", "colors"},
+              "an object {\"width\": metres, \"colors\": [colour, ...]}");
+  sc.stripes.enabled = true;
+  if (const Node* v = o.get("width")) {
+    sc.stripes.width = number_in(*v, o.child("width"), 0.0, kMaxContainerSize, Lo::kOpen, " m");
+  }
+  const char* expected = "an array of at least one colour";
+  const Node& cn = o.require("colors", expected);
+  if (cn.kind != Kind::kArray) {
+    fail_type(cn, o.child("colors"), expected);
+  }
+  if (cn.items.empty()) {
+    fail(cn.pos, o.child("colors"), "must hold at least one colour");
+  }
+  for (std::size_t k = 0; k < cn.items.size(); ++k) {
+    sc.stripes.colors.push_back(color(cn.items[k], index_path(o.child("colors"), k)));
+  }
+}
+
+/// "view": every key optional; the default frames the container with a 5% margin per side.
+void read_view(const Obj& top, const sph2d::SceneDesc& sc, core::View2D& v) {
+  const Node* center = nullptr;
+  const Node* width = nullptr;
+  if (const Node* n = top.get("view")) {
+    const Obj o(*n, "view", {"center", "width", "size", "background", "fps", "splat_scale"},
+                "an object {\"center\": [x, y], \"width\": metres, \"size\": [w, h], ...}");
+    center = o.get("center");
+    width = o.get("width");
+    if (center != nullptr) {
+      v.center = point(*center, o.child("center"));
+    }
+    if (width != nullptr) {
+      v.width = number_in(*width, o.child("width"), 0.0, kMaxCoordinate, Lo::kOpen, " m");
+    }
+    if (const Node* s = o.get("size")) {
+      const json::PixelSize px = json::pixel_size(*s, o.child("size"));
+      v.pixels_w = px.w;
+      v.pixels_h = px.h;
+    }
+    if (const Node* b = o.get("background")) {
+      v.background = color(*b, o.child("background"));
+    }
+    if (const Node* f = o.get("fps")) {
+      v.fps = number_in(*f, o.child("fps"), 1.0, 240.0);
+    }
+    if (const Node* s = o.get("splat_scale")) {
+      v.splat_scale = number_in(*s, o.child("splat_scale"), 0.5, 6.0);
+    }
+  }
+  const Box2& c = sc.container;
+  if (center == nullptr) {
+    v.center = (c.lo + c.hi) * 0.5f;
+  }
+  if (width == nullptr) {
+    const float aspect = float(v.pixels_w) / float(v.pixels_h);
+    v.width = 1.1f * std::max(c.width(), c.height() * aspect);
+  }
+}
+
 SceneFile read_scene(const Node& root) {
   const Obj top(root, "",
                 {"name", "container", "spacing", "physics", "fluid", "obstacles", "stripes", "view",
@@ -109,200 +306,12 @@ SceneFile read_scene(const Node& root) {
     sc.name = n->str;
   }
 
-  // container and spacing
-  {
-    const Node& n = top.require("container", kBoxExpected);
-    sc.container = box(n, "container");
-    const float w = sc.container.width();
-    const float h = sc.container.height();
-    if (double(w) > kMaxContainerSize || double(h) > kMaxContainerSize) {
-      fail(n.pos, "container",
-           "must be at most " + fmt(kMaxContainerSize) + " m on each side, got " + fmt(w) +
-               " m x " + fmt(h) + " m");
-    }
-    const Node& sn = top.require("spacing", "a particle spacing in metres in [0.0001, 1]");
-    const Num spacing = number_value_in(sn, "spacing", 1e-4, 1.0, Lo::kClosed, " m");
-    sc.spacing = spacing.f;
-    // The text's own value, with a little slack for the float rounding of the container.
-    const double side = double(std::max(w, h));
-    const double per_axis = side / spacing.d;
-    if (per_axis > kMaxParticlesPerAxis * (1.0 + 1e-6)) {
-      fail(sn.pos, "spacing",
-           "too small for the container: " + fmt(std::max(w, h)) + " m / " + printable(sn.raw, 32) +
-               " m = " + fmt(std::round(per_axis)) + " particles along an axis (expected at most " +
-               fmt(kMaxParticlesPerAxis) + ")");
-    }
-    if (double(std::min(w, h)) < 4.0 * double(sc.spacing)) {
-      fail(sn.pos, "spacing",
-           "too large for the container: " + fmt(std::min(w, h)) + " m / " + printable(sn.raw, 32) +
-               " m is less than 4 spacings (expected at most " + fmt(std::min(w, h) / 4.0f) +
-               " m)");
-    }
-  }
-
-  if (const Node* n = top.get("physics")) {
-    const Obj o(*n, "physics",
-                {"rest_density", "gravity", "viscosity", "expected_speed", "artificial_viscosity",
-                 "wall_friction", "solver"},
-                "an object {\"rest_density\": ..., \"gravity\": [gx, gy], ...}");
-    sph2d::Physics& ph = sc.physics;
-    if (const Node* v = o.get("rest_density")) {
-      ph.rest_density = number_in(*v, o.child("rest_density"), 1.0, 1e5, Lo::kClosed, " kg/m^3");
-    }
-    if (const Node* v = o.get("gravity")) {
-      ph.gravity = vec2(*v, o.child("gravity"), 1000.0, "an acceleration in m/s^2");
-    }
-    if (const Node* v = o.get("viscosity")) {
-      ph.viscosity = number_in(*v, o.child("viscosity"), 0.0, 1.0, Lo::kClosed, " m^2/s");
-    }
-    if (const Node* v = o.get("expected_speed")) {
-      ph.expected_speed =
-          number_in(*v, o.child("expected_speed"), 0.0, 1000.0, Lo::kClosed, " m/s");
-    }
-    if (const Node* v = o.get("artificial_viscosity")) {
-      ph.artificial_viscosity = number_in(*v, o.child("artificial_viscosity"), 0.0, 1.0);
-    }
-    if (const Node* v = o.get("wall_friction")) {
-      ph.wall_friction = number_in(*v, o.child("wall_friction"), 0.0, 1.0);
-    }
-    if (const Node* v = o.get("solver")) {
-      if (v->kind != Kind::kString) {
-        fail_type(*v, o.child("solver"), std::string("one of the strings ") + sph2d::kSolverNames);
-      }
-      if (!sph2d::solver_from_name(v->str, ph.solver)) {
-        fail(v->pos, o.child("solver"),
-             "unknown solver \"" + printable(v->str, 40) + "\" (expected " + sph2d::kSolverNames + ")");
-      }
-    }
-  }
-
-  // fluid
-  {
-    const char* expected =
-        "an array of {\"box\": {...}, \"color\": ...} or {\"polygon\": [[x, y], ...], "
-        "\"color\": ...}";
-    const Node& n = top.require("fluid", expected);
-    if (n.kind != Kind::kArray) {
-      fail_type(n, "fluid", expected);
-    }
-    if (n.items.empty()) {
-      fail(n.pos, "fluid",
-           "must hold at least one fluid box or polygon (expected " + std::string(expected) + ")");
-    }
-    for (std::size_t i = 0; i < n.items.size(); ++i) {
-      const std::string path = index_path("fluid", i);
-      const Obj o(n.items[i], path, {"box", "polygon", "color"},
-                  "an object {\"box\": {...}} or {\"polygon\": [...]} with an optional "
-                  "\"color\"");
-      const Node* bn = o.get("box");
-      const Node* pn = o.get("polygon");
-      if (bn == nullptr && pn == nullptr) {
-        fail(o.node().pos, path,
-             "missing required key \"box\" or \"polygon\" (expected one of them)");
-      }
-      if (bn != nullptr && pn != nullptr) {
-        fail(pn->pos, o.child("polygon"),
-             "a fluid entry has either \"box\" or \"polygon\", not both");
-      }
-      Rgba8 col = sph2d::FluidBlock{}.color;
-      if (const Node* cn = o.get("color")) {
-        col = color(*cn, o.child("color"));
-      }
-      if (bn != nullptr) {
-        const Box2 b = box(*bn, o.child("box"));
-        if (!(sc.container.contains(b.lo) && sc.container.contains(b.hi))) {
-          fail(bn->pos, o.child("box"),
-               "must lie inside the container " + box_text(sc.container) + ", got " + box_text(b));
-        }
-        sc.blocks.push_back(sph2d::FluidBlock{b, col});
-      } else {
-        const std::string pp = o.child("polygon");
-        std::vector<Vec2> pts = polygon(*pn, pp);
-        for (std::size_t k = 0; k < pts.size(); ++k) {
-          if (!sc.container.contains(pts[k])) {
-            fail(
-                pn->items[k].pos, index_path(pp, k),
-                "must lie inside the container " + box_text(sc.container) + ", got " + fmt(pts[k]));
-          }
-        }
-        sc.polygons.push_back(sph2d::FluidPolygon{std::move(pts), col});
-      }
-    }
-  }
-
-  if (const Node* n = top.get("obstacles")) {
-    const char* expected = "an array of {\"polygon\": [[x, y], ...]}";
-    if (n->kind != Kind::kArray) {
-      fail_type(*n, "obstacles", expected);
-    }
-    for (std::size_t i = 0; i < n->items.size(); ++i) {
-      const std::string path = index_path("obstacles", i);
-      const Obj o(n->items[i], path, {"polygon"}, "an object {\"polygon\": [[x, y], ...]}");
-      const Node& pn = o.require("polygon", kPolygonExpected);
-      sc.obstacles.push_back(sph2d::Obstacle{polygon(pn, o.child("polygon"))});
-    }
-  }
-
-  if (const Node* n = top.get("stripes")) {
-    const Obj o(*n, "stripes", {"width", "colors"},
-                "an object {\"width\": metres, \"colors\": [colour, ...]}");
-    sc.stripes.enabled = true;
-    if (const Node* v = o.get("width")) {
-      sc.stripes.width = number_in(*v, o.child("width"), 0.0, kMaxContainerSize, Lo::kOpen, " m");
-    }
-    const char* expected = "an array of at least one colour";
-    const Node& cn = o.require("colors", expected);
-    if (cn.kind != Kind::kArray) {
-      fail_type(cn, o.child("colors"), expected);
-    }
-    if (cn.items.empty()) {
-      fail(cn.pos, o.child("colors"), "must hold at least one colour");
-    }
-    for (std::size_t k = 0; k < cn.items.size(); ++k) {
-      sc.stripes.colors.push_back(color(cn.items[k], index_path(o.child("colors"), k)));
-    }
-  }
-
-  // view: every key optional; the default frames the container with a 5% margin per side.
-  {
-    core::View2D& v = file.view;
-    const Node* center = nullptr;
-    const Node* width = nullptr;
-    if (const Node* n = top.get("view")) {
-      const Obj o(*n, "view", {"center", "width", "size", "background", "fps", "splat_scale"},
-                  "an object {\"center\": [x, y], \"width\": metres, \"size\": [w, h], ...}");
-      center = o.get("center");
-      width = o.get("width");
-      if (center != nullptr) {
-        v.center = point(*center, o.child("center"));
-      }
-      if (width != nullptr) {
-        v.width = number_in(*width, o.child("width"), 0.0, kMaxCoordinate, Lo::kOpen, " m");
-      }
-      if (const Node* s = o.get("size")) {
-        const json::PixelSize px = json::pixel_size(*s, o.child("size"));
-        v.pixels_w = px.w;
-        v.pixels_h = px.h;
-      }
-      if (const Node* b = o.get("background")) {
-        v.background = color(*b, o.child("background"));
-      }
-      if (const Node* f = o.get("fps")) {
-        v.fps = number_in(*f, o.child("fps"), 1.0, 240.0);
-      }
-      if (const Node* s = o.get("splat_scale")) {
-        v.splat_scale = number_in(*s, o.child("splat_scale"), 0.5, 6.0);
-      }
-    }
-    const Box2& c = sc.container;
-    if (center == nullptr) {
-      v.center = (c.lo + c.hi) * 0.5f;
-    }
-    if (width == nullptr) {
-      const float aspect = float(v.pixels_w) / float(v.pixels_h);
-      v.width = 1.1f * std::max(c.width(), c.height() * aspect);
-    }
-  }
+  read_container_and_spacing(top, sc);
+  if (const Node* n = top.get("physics")) read_physics(*n, sc.physics);
+  read_fluid(top, sc);
+  if (const Node* n = top.get("obstacles")) read_obstacles(*n, sc);
+  if (const Node* n = top.get("stripes")) read_stripes(*n, sc);
+  read_view(top, sc, file.view);
 
   if (const Node* n = top.get("settle")) {
     sc.settle = number_in(*n, "settle", 0.0, 60.0, Lo::kClosed, " s");

@@ -289,51 +289,10 @@ core::Status ShapeEngine::apply(const Command& c) {
       if (!(c.value >= 0.0f)) return command_error(c, "speed must be >= 0");
       flow_speed_ = c.value;
       return {};
-    case CommandKind::kSelect: {
-      if (lasso_.size() < 3) return command_error(c, "no range drawn (draw a lasso first)");
-      if (c.target == CommandTarget::kFluid) {
-        const auto x = solver_.x(), y = solver_.y();
-        const auto id = solver_.id();
-        for (std::uint32_t i = 0; i < solver_.count(); ++i)
-          fluid_selected_[id[i]] = core::inside(lasso_, {x[i], y[i]}) ? 1 : 0;
-        fluid_range_ = true;
-        return {};
-      }
-      if (c.target == CommandTarget::kControl) {
-        if (cx_.empty()) return command_error(c, "no control particles drawn");
-        for (std::size_t k = 0; k < cx_.size(); ++k)
-          csel_[k] = core::inside(lasso_, {cx_[k], cy_[k]}) ? 1 : 0;
-        return {};
-      }
-      return command_error(c, "target must be fluid or control");
-    }
-    case CommandKind::kScale: {
-      if (!c.on) {
-        if (scale_mode_ == ScaleMode::kNarrow || scale_mode_ == ScaleMode::kSpread) {
-          scale_hold_ = scale();
-          scale_mode_ = ScaleMode::kHold;
-        }
-        return {};
-      }
-      if (cx_.empty()) return command_error(c, "no control particles drawn");
-      // Bake the current positions as the new base; scale the selection (all when none is
-      // selected) about its centroid.
-      update_controls();
-      const bool any = std::find(csel_.begin(), csel_.end(), std::uint8_t{1}) != csel_.end();
-      double sx = 0, sy = 0;
-      std::size_t n = 0;
-      for (std::size_t k = 0; k < cx_.size(); ++k) {
-        bx_[k] = cx_[k], by_[k] = cy_[k];
-        if (any && !csel_[k]) continue;
-        sx += cx_[k], sy += cy_[k], ++n;
-      }
-      if (!any) std::fill(csel_.begin(), csel_.end(), std::uint8_t{1});
-      scale_center_ = {float(sx / double(n)), float(sy / double(n))};
-      for (Outline& o : outlines_) o.base_k = o.k, o.base_o = o.o;
-      scale_t0_ = time();
-      scale_mode_ = ScaleMode::kNarrow;
-      return {};
-    }
+    case CommandKind::kSelect:
+      return apply_select(c);
+    case CommandKind::kScale:
+      return apply_scale(c);
     case CommandKind::kViscosityBegin:
       if (!(c.value > 0.0f && c.value <= 1.0f)) return command_error(c, "nu_max must be in (0, 1]");
       viscosity_max_ = c.value;
@@ -344,70 +303,15 @@ core::Status ShapeEngine::apply(const Command& c) {
       // [seed000 §4.5]: ν from the normalized thumb–index distance, ν_max latched at the start.
       solver_.physics().viscosity = c.value * viscosity_max_;
       return {};
-    case CommandKind::kTouch: {
-      if (!c.on) {
-        solver_.clear_moving_obstacle();
-        hand_.clear();
-        return {};
-      }
-      if (c.points.size() < 3) return command_error(c, "the hand outline needs 3 points");
-      // The hand's velocity from the motion of its outline's centroid since the last update.
-      auto centroid = [](const std::vector<Vec2>& p) {
-        double x = 0, y = 0;
-        for (Vec2 q : p) x += q.x, y += q.y;
-        return Vec2{float(x / double(p.size())), float(y / double(p.size()))};
-      };
-      Vec2 velocity{};
-      if (!hand_.empty() && time() > hand_t_) {
-        velocity = (centroid(c.points) - centroid(hand_)) * float(1.0 / (time() - hand_t_));
-      }
-      hand_ = c.points;
-      hand_t_ = time();
-      solver_.set_moving_obstacle(hand_, velocity);
+    case CommandKind::kTouch:
+      return apply_touch(c);
+    case CommandKind::kReset:
+      apply_reset();
       return {};
-    }
-    case CommandKind::kReset: {
-      solver_ = initial_;  // without a hook: install this engine's own
-      install_forces();
-      params_ = initial_params_;
-      cx_.clear(), cy_.clear(), bx_.clear(), by_.clear(), tx_.clear(), ty_.clear();
-      alpha_.clear(), csel_.clear(), cset_.clear();
-      outlines_.clear();
-      next_set_ = 1;
-      stroke_.clear(), lasso_.clear(), hand_.clear();
-      stroke_target_ = CommandTarget::kNone;
-      fluid_selected_.assign(solver_.count(), 1);
-      fluid_range_ = false;
-      emitter_ = {};
-      attract_ = false;
-      flow_speed_ = 0.0f;
-      scale_mode_ = ScaleMode::kOff;
-      scale_hold_ = 1.0f;
-      viscosity_max_ = -1.0f;
-      hand_t_ = 0.0;
-      blow_level_ = 0.0f, blow_apex_ = {}, blow_axis_ = {0, -1};
-      last_call_ = solver_.time(), fluid_travel_ = 0.0f;
-      return {};
-    }
     case CommandKind::kSetParam:
       return set_param(params_, solver_.physics(), c.name, c.value);
-    case CommandKind::kBlow: {
-      // [seed001 §4.5.2] on the 2D liquid: apex position.xy, axis direction.xy.
-      if (!(c.value >= 0.0f && std::isfinite(c.value))) return command_error(c, "level must be >= 0");
-      if (c.value == 0.0f) {
-        blow_level_ = 0.0f;
-        return {};
-      }
-      const float len = std::sqrt(c.direction.x * c.direction.x + c.direction.y * c.direction.y);
-      if (!(len > 1e-6f) || !std::isfinite(len))
-        return command_error(c, "the cone axis (dir) has no x, y component");
-      if (!std::isfinite(c.position.x) || !std::isfinite(c.position.y))
-        return command_error(c, "the apex (pos) must be finite");
-      blow_level_ = c.value;
-      blow_apex_ = {c.position.x, c.position.y};
-      blow_axis_ = {c.direction.x / len, c.direction.y / len};
-      return {};
-    }
+    case CommandKind::kBlow:
+      return apply_blow(c);
     case CommandKind::kEmit:
       return apply_emit(c);
     case CommandKind::kBrushBegin:
@@ -421,6 +325,122 @@ core::Status ShapeEngine::apply(const Command& c) {
       return command_error(c, "a 3D sketch command (seed 001); this is a 2D liquid scene");
   }
   return command_error(c, "unknown command");
+}
+
+// Select: the fluid or control particles inside the lasso become the range.
+core::Status ShapeEngine::apply_select(const Command& c) {
+  if (lasso_.size() < 3) return command_error(c, "no range drawn (draw a lasso first)");
+  if (c.target == CommandTarget::kFluid) {
+    const auto x = solver_.x(), y = solver_.y();
+    const auto id = solver_.id();
+    for (std::uint32_t i = 0; i < solver_.count(); ++i)
+      fluid_selected_[id[i]] = core::inside(lasso_, {x[i], y[i]}) ? 1 : 0;
+    fluid_range_ = true;
+    return {};
+  }
+  if (c.target == CommandTarget::kControl) {
+    if (cx_.empty()) return command_error(c, "no control particles drawn");
+    for (std::size_t k = 0; k < cx_.size(); ++k)
+      csel_[k] = core::inside(lasso_, {cx_[k], cy_[k]}) ? 1 : 0;
+    return {};
+  }
+  return command_error(c, "target must be fluid or control");
+}
+
+// Scaling on (bake the controls, scale the selection about its centroid) or off (hold).
+core::Status ShapeEngine::apply_scale(const Command& c) {
+  if (!c.on) {
+    if (scale_mode_ == ScaleMode::kNarrow || scale_mode_ == ScaleMode::kSpread) {
+      scale_hold_ = scale();
+      scale_mode_ = ScaleMode::kHold;
+    }
+    return {};
+  }
+  if (cx_.empty()) return command_error(c, "no control particles drawn");
+  // Bake the current positions as the new base; scale the selection (all when none is
+  // selected) about its centroid.
+  update_controls();
+  const bool any = std::find(csel_.begin(), csel_.end(), std::uint8_t{1}) != csel_.end();
+  double sx = 0, sy = 0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < cx_.size(); ++k) {
+    bx_[k] = cx_[k], by_[k] = cy_[k];
+    if (any && !csel_[k]) continue;
+    sx += cx_[k], sy += cy_[k], ++n;
+  }
+  if (!any) std::fill(csel_.begin(), csel_.end(), std::uint8_t{1});
+  scale_center_ = {float(sx / double(n)), float(sy / double(n))};
+  for (Outline& o : outlines_) o.base_k = o.k, o.base_o = o.o;
+  scale_t0_ = time();
+  scale_mode_ = ScaleMode::kNarrow;
+  return {};
+}
+
+// Touch: the hand outline becomes a moving obstacle, or is lifted.
+core::Status ShapeEngine::apply_touch(const Command& c) {
+  if (!c.on) {
+    solver_.clear_moving_obstacle();
+    hand_.clear();
+    return {};
+  }
+  if (c.points.size() < 3) return command_error(c, "the hand outline needs 3 points");
+  // The hand's velocity from the motion of its outline's centroid since the last update.
+  auto centroid = [](const std::vector<Vec2>& p) {
+    double x = 0, y = 0;
+    for (Vec2 q : p) x += q.x, y += q.y;
+    return Vec2{float(x / double(p.size())), float(y / double(p.size()))};
+  };
+  Vec2 velocity{};
+  if (!hand_.empty() && time() > hand_t_) {
+    velocity = (centroid(c.points) - centroid(hand_)) * float(1.0 / (time() - hand_t_));
+  }
+  hand_ = c.points;
+  hand_t_ = time();
+  solver_.set_moving_obstacle(hand_, velocity);
+  return {};
+}
+
+// Reset: the scene as loaded, every control and tool cleared.
+void ShapeEngine::apply_reset() {
+  solver_ = initial_;  // without a hook: install this engine's own
+  install_forces();
+  params_ = initial_params_;
+  cx_.clear(), cy_.clear(), bx_.clear(), by_.clear(), tx_.clear(), ty_.clear();
+  alpha_.clear(), csel_.clear(), cset_.clear();
+  outlines_.clear();
+  next_set_ = 1;
+  stroke_.clear(), lasso_.clear(), hand_.clear();
+  stroke_target_ = CommandTarget::kNone;
+  fluid_selected_.assign(solver_.count(), 1);
+  fluid_range_ = false;
+  emitter_ = {};
+  attract_ = false;
+  flow_speed_ = 0.0f;
+  scale_mode_ = ScaleMode::kOff;
+  scale_hold_ = 1.0f;
+  viscosity_max_ = -1.0f;
+  hand_t_ = 0.0;
+  blow_level_ = 0.0f, blow_apex_ = {}, blow_axis_ = {0, -1};
+  last_call_ = solver_.time(), fluid_travel_ = 0.0f;
+}
+
+// Blowing on the liquid: the cone's level, apex and axis.
+core::Status ShapeEngine::apply_blow(const Command& c) {
+  // [seed001 §4.5.2] on the 2D liquid: apex position.xy, axis direction.xy.
+  if (!(c.value >= 0.0f && std::isfinite(c.value))) return command_error(c, "level must be >= 0");
+  if (c.value == 0.0f) {
+    blow_level_ = 0.0f;
+    return {};
+  }
+  const float len = std::sqrt(c.direction.x * c.direction.x + c.direction.y * c.direction.y);
+  if (!(len > 1e-6f) || !std::isfinite(len))
+    return command_error(c, "the cone axis (dir) has no x, y component");
+  if (!std::isfinite(c.position.x) || !std::isfinite(c.position.y))
+    return command_error(c, "the apex (pos) must be finite");
+  blow_level_ = c.value;
+  blow_apex_ = {c.position.x, c.position.y};
+  blow_axis_ = {c.direction.x / len, c.direction.y / len};
+  return {};
 }
 
 core::Status ShapeEngine::apply_emit(const Command& c) {

@@ -275,6 +275,12 @@ class ShapeEngine : private detail::ShapeState {
   void confine(const ForceContext& c, float strength);
   bool set_selected(std::uint32_t set) const;
   void blow_forces(const ForceContext& c);
+  // The Commands of apply() with more to do than a line or two.
+  core::Status apply_select(const core::Command& c);
+  core::Status apply_scale(const core::Command& c);
+  core::Status apply_touch(const core::Command& c);
+  void apply_reset();
+  core::Status apply_blow(const core::Command& c);
   core::Status apply_emit(const core::Command& c);
   void emit_rows();
   void emit_row(Vec2 centre);
