@@ -8,16 +8,16 @@
 #include <string>
 
 #include "core/hash.hpp"
-#include "sketch3d/lanes.hpp"
+#include "core/simd.hpp"
 
 namespace flowsculpt::sketch3d {
 namespace {
 
+namespace simd = core::simd;
+
 using core::Vec3;
-using lanes::any;
-using lanes::f8;
-using lanes::kLanes;
-using lanes::Lanes;
+using simd::any;
+using simd::f8;
 
 // Grid sums are fixed point, 2⁻²⁰ m/s per unit, summed in int64: exact and independent of the
 // order of summation, hence of the thread count. Speeds are clamped to ±1000 m/s for the grid
@@ -31,10 +31,10 @@ constexpr std::size_t kChunk = 256;           // particles per work item of the 
 constexpr std::uint8_t kStopped = kFrozen | kSettled;
 
 template <class F>
-FS_INLINE typename Lanes<F>::I to_fixed(F v) {
+FS_INLINE simd::int_of<F> to_fixed(F v) {
   F c = v < -kMaxGridSpeed ? F{} - kMaxGridSpeed : v;
   c = c > kMaxGridSpeed ? F{} + kMaxGridSpeed : c;
-  return lanes::trunc_int(c * kFixedScaleF);
+  return simd::trunc_int(c * kFixedScaleF);
 }
 
 /// Mean velocity component from a fixed-point sum over `count` particles.
@@ -49,7 +49,7 @@ template <class F>
 FS_INLINE F cone_angle(F cos_theta) {
   F h = (1.0f - cos_theta) * 0.5f;
   h = h > 0.0f ? h : F{};
-  const F s = lanes::sqrt(h), s2 = s * s;
+  const F s = simd::sqrt(h), s2 = s * s;
   return 2.0f * (s * (1.0f + s2 * (1.0f / 6.0f + s2 * (3.0f / 40.0f + s2 * (15.0f / 336.0f)))));
 }
 
@@ -73,7 +73,7 @@ FS_INLINE auto axis_cell(F v, float lo, float inv_cell, int n) {
   F c = (v - lo) * inv_cell;
   c = c > 0.0f ? c : F{};
   c = c < float(n - 1) ? c : F{} + float(n - 1);
-  return lanes::trunc_int(c) + 1;
+  return simd::trunc_int(c) + 1;
 }
 
 /// Linear index (ghost layers included) of the grid cell holding (x, y, z).
@@ -224,8 +224,8 @@ void reference_update(const StepContext& c, Particles& p, std::vector<std::int64
 // GCC 12 compiles these mask-heavy kernels worse for AVX-512, measured), the noise through
 // curl_batch at its best width.
 
-using I = lanes::i8;
-constexpr std::size_t kWidth = kLanes<f8>;
+using I = simd::i8;
+constexpr std::size_t kWidth = std::size_t(simd::kWidth<f8>);
 
 /// The chunk's grid means, external velocities and noise, kept between the two passes.
 struct ChunkScratch {
@@ -245,10 +245,10 @@ __attribute__((target_clones("avx2", "default"))) void update_chunk(const StepCo
   // Pass 1: grid mean, external velocity, waking.
   for (std::size_t i = begin; i < end; i += kWidth) {
     const std::size_t count = std::min(kWidth, end - i), o = i - begin;
-    I flags = lanes::load_bytes<F>(&p.flags[i], count);
+    I flags = simd::load_bytes<F>(&p.flags[i], count);
     if (!any(flags & active)) continue;  // pass 2 skips the block too
-    const F x = lanes::load<F>(&p.x[i], count), y = lanes::load<F>(&p.y[i], count),
-            z = lanes::load<F>(&p.z[i], count);
+    const F x = simd::load_first<F>(&p.x[i], count), y = simd::load_first<F>(&p.y[i], count),
+            z = simd::load_first<F>(&p.z[i], count);
     const I cell = c.cell(x, y, z);
     F gx, gy, gz;
     for (std::size_t k = 0; k < kWidth; ++k) {
@@ -259,7 +259,7 @@ __attribute__((target_clones("avx2", "default"))) void update_chunk(const StepCo
     for (std::size_t h = 0; h < c.hand_count; ++h) {
       const Hand& sph = c.hands[h];
       const F dx = sph.cx - x, dy = sph.cy - y, dz = sph.cz - z;
-      const F dist = lanes::sqrt(dx * dx + dy * dy + dz * dz);
+      const F dist = simd::sqrt(dx * dx + dy * dy + dz * dz);
       const I in = dist < sph.radius;
       if (!any(in)) continue;
       const F w = (1.0f - dist / sph.radius) * sph.strength;
@@ -270,7 +270,7 @@ __attribute__((target_clones("avx2", "default"))) void update_chunk(const StepCo
     for (std::size_t k = 0; k < c.cone_count; ++k) {
       const Cone& cone = c.cones[k];
       const F dx = x - cone.ax, dy = y - cone.ay, dz = z - cone.az;
-      const F dist = lanes::sqrt(dx * dx + dy * dy + dz * dz);
+      const F dist = simd::sqrt(dx * dx + dy * dy + dz * dz);
       const F cos_theta = (dx * cone.dx + dy * cone.dy + dz * cone.dz) / dist;
       const I in = (dist < cone.range) & (dist > 0.0f) & (cos_theta > kCosHalfAngle);
       if (!any(in)) continue;
@@ -287,11 +287,11 @@ __attribute__((target_clones("avx2", "default"))) void update_chunk(const StepCo
     flags = touched ? flags & ~stopped : flags;
     flags = grid_wake ? flags & ~frozen : flags;
     if (any(touched))
-      lanes::store(&p.age[i], touched ? F{} : lanes::load<F>(&p.age[i], count), count);
-    lanes::store_bytes<F>(&p.flags[i], flags, count);
+      simd::store_first(&p.age[i], touched ? F{} : simd::load_first<F>(&p.age[i], count), count);
+    simd::store_bytes<F>(&p.flags[i], flags, count);
     any_awake = any_awake || any((flags & (active | stopped)) == active);
-    lanes::store(s.gx + o, gx), lanes::store(s.gy + o, gy), lanes::store(s.gz + o, gz);
-    lanes::store(s.ex + o, ex), lanes::store(s.ey + o, ey), lanes::store(s.ez + o, ez);
+    simd::store_first(s.gx + o, gx), simd::store_first(s.gy + o, gy), simd::store_first(s.gz + o, gz);
+    simd::store_first(s.ex + o, ex), simd::store_first(s.ey + o, ey), simd::store_first(s.ez + o, ez);
   }
   if (!any_awake) return;
   curl_batch(c.noise, c.noise_time, &p.x[begin], &p.y[begin], &p.z[begin], end - begin, s.nx, s.ny,
@@ -301,29 +301,29 @@ __attribute__((target_clones("avx2", "default"))) void update_chunk(const StepCo
   const core::Box3& b = c.volume;
   for (std::size_t i = begin; i < end; i += kWidth) {
     const std::size_t count = std::min(kWidth, end - i), o = i - begin;
-    I flags = lanes::load_bytes<F>(&p.flags[i], count);
+    I flags = simd::load_bytes<F>(&p.flags[i], count);
     const I awake = (flags & (active | stopped)) == active;
     if (!any(awake)) continue;
-    const F x = lanes::load<F>(&p.x[i], count), y = lanes::load<F>(&p.y[i], count),
-            z = lanes::load<F>(&p.z[i], count);
-    const F age = lanes::load<F>(&p.age[i], count);
-    const F vx0 = lanes::load<F>(&p.vx[i], count), vy0 = lanes::load<F>(&p.vy[i], count),
-            vz0 = lanes::load<F>(&p.vz[i], count);
+    const F x = simd::load_first<F>(&p.x[i], count), y = simd::load_first<F>(&p.y[i], count),
+            z = simd::load_first<F>(&p.z[i], count);
+    const F age = simd::load_first<F>(&p.age[i], count);
+    const F vx0 = simd::load_first<F>(&p.vx[i], count), vy0 = simd::load_first<F>(&p.vy[i], count),
+            vz0 = simd::load_first<F>(&p.vz[i], count);
     F fade = F{} + 1.0f;
     if (c.settling) {
       fade = 1.0f - age / t_end;
       fade = fade > 0.0f ? fade * fade : F{};
     }
-    const F damp = 1.0f - lanes::load<F>(&p.kd[i], count);
-    F vx = damp * (((c.w_prev * vx0 + c.w_grid * lanes::load<F>(s.gx + o)) +
-                    c.w_ext * lanes::load<F>(s.ex + o)) +
-                   c.w_noise * (fade * lanes::load<F>(s.nx + o)));
-    F vy = damp * (((c.w_prev * vy0 + c.w_grid * lanes::load<F>(s.gy + o)) +
-                    c.w_ext * lanes::load<F>(s.ey + o)) +
-                   c.w_noise * (fade * lanes::load<F>(s.ny + o)));
-    F vz = damp * (((c.w_prev * vz0 + c.w_grid * lanes::load<F>(s.gz + o)) +
-                    c.w_ext * lanes::load<F>(s.ez + o)) +
-                   c.w_noise * (fade * lanes::load<F>(s.nz + o)));
+    const F damp = 1.0f - simd::load_first<F>(&p.kd[i], count);
+    F vx = damp * (((c.w_prev * vx0 + c.w_grid * simd::load_first<F>(s.gx + o)) +
+                    c.w_ext * simd::load_first<F>(s.ex + o)) +
+                   c.w_noise * (fade * simd::load_first<F>(s.nx + o)));
+    F vy = damp * (((c.w_prev * vy0 + c.w_grid * simd::load_first<F>(s.gy + o)) +
+                    c.w_ext * simd::load_first<F>(s.ey + o)) +
+                   c.w_noise * (fade * simd::load_first<F>(s.ny + o)));
+    F vz = damp * (((c.w_prev * vz0 + c.w_grid * simd::load_first<F>(s.gz + o)) +
+                    c.w_ext * simd::load_first<F>(s.ez + o)) +
+                   c.w_noise * (fade * simd::load_first<F>(s.nz + o)));
     const F nx = x + vx * c.dt, ny = y + vy * c.dt, nz = z + vz * c.dt;
     const F next_age = age + c.dt;
     if (c.settling) {
@@ -334,14 +334,14 @@ __attribute__((target_clones("avx2", "default"))) void update_chunk(const StepCo
     const I inside = (nx >= b.lo.x) & (nx <= b.hi.x) & (ny >= b.lo.y) & (ny <= b.hi.y) &
                      (nz >= b.lo.z) & (nz <= b.hi.z);
     flags = (awake & ~inside) ? flags & ~active : flags;
-    lanes::store(&p.x[i], awake ? nx : x, count);
-    lanes::store(&p.y[i], awake ? ny : y, count);
-    lanes::store(&p.z[i], awake ? nz : z, count);
-    lanes::store(&p.vx[i], awake ? vx : vx0, count);
-    lanes::store(&p.vy[i], awake ? vy : vy0, count);
-    lanes::store(&p.vz[i], awake ? vz : vz0, count);
-    lanes::store(&p.age[i], awake ? next_age : age, count);
-    lanes::store_bytes<F>(&p.flags[i], flags, count);
+    simd::store_first(&p.x[i], awake ? nx : x, count);
+    simd::store_first(&p.y[i], awake ? ny : y, count);
+    simd::store_first(&p.z[i], awake ? nz : z, count);
+    simd::store_first(&p.vx[i], awake ? vx : vx0, count);
+    simd::store_first(&p.vy[i], awake ? vy : vy0, count);
+    simd::store_first(&p.vz[i], awake ? vz : vz0, count);
+    simd::store_first(&p.age[i], awake ? next_age : age, count);
+    simd::store_bytes<F>(&p.flags[i], flags, count);
   }
 }
 
@@ -363,14 +363,14 @@ __attribute__((target_clones("avx2", "default"))) void scatter(const StepContext
   };
   for (std::size_t i = begin; i < end; i += kWidth) {
     const std::size_t count = std::min(kWidth, end - i);
-    const I flags = lanes::load_bytes<F>(&p.flags[i], count);
+    const I flags = simd::load_bytes<F>(&p.flags[i], count);
     const I take = (flags & mask) == moving;
     if (!any(take)) continue;
-    const I cell = c.cell(lanes::load<F>(&p.x[i], count), lanes::load<F>(&p.y[i], count),
-                          lanes::load<F>(&p.z[i], count));
-    const I qx = to_fixed(lanes::load<F>(&p.vx[i], count)),
-            qy = to_fixed(lanes::load<F>(&p.vy[i], count)),
-            qz = to_fixed(lanes::load<F>(&p.vz[i], count));
+    const I cell = c.cell(simd::load_first<F>(&p.x[i], count), simd::load_first<F>(&p.y[i], count),
+                          simd::load_first<F>(&p.z[i], count));
+    const I qx = to_fixed(simd::load_first<F>(&p.vx[i], count)),
+            qy = to_fixed(simd::load_first<F>(&p.vy[i], count)),
+            qz = to_fixed(simd::load_first<F>(&p.vz[i], count));
     for (std::size_t k = 0; k < kWidth; ++k) {
       if (!take[k]) continue;
       const std::size_t at = std::size_t(cell[k]);

@@ -5,17 +5,17 @@
 #include <cstdint>
 #include <string>
 
-#include "sketch3d/lanes.hpp"
+#include "core/simd.hpp"
 
 namespace flowsculpt::sketch3d {
 namespace {
 
-using lanes::f16;
-using lanes::f8;
-using lanes::floor_int;
-using lanes::kLanes;
-using lanes::Lanes;
-using lanes::to_float;
+namespace simd = core::simd;
+
+using simd::f16;
+using simd::f8;
+using simd::floor_int;
+using simd::to_float;
 
 // Skew and unskew factors of the 4D simplex lattice: F = (√5 − 1)/4, G = (5 − √5)/20.
 constexpr float kSkew = 0.309016994f;
@@ -48,7 +48,7 @@ FS_INLINE U mix(U h) {
 /// The simplex that contains a point, with everything that does not depend on the gradients.
 template <class F>
 struct Simplex {
-  using U = typename Lanes<F>::U;
+  using U = simd::uint_of<F>;
   F d[5][4];  ///< point minus corner c, in unskewed coordinates
   F t4[5];    ///< (0.5 − |d|²)⁴, zero outside the kernel
   F t3x8[5];  ///< 8 (0.5 − |d|²)³, zero outside the kernel
@@ -57,8 +57,8 @@ struct Simplex {
 
 template <class F>
 FS_INLINE void locate(F x, F y, F z, F w, Simplex<F>& s) {
-  using I = typename Lanes<F>::I;
-  using U = typename Lanes<F>::U;
+  using I = simd::int_of<F>;
+  using U = simd::uint_of<F>;
   // Skew to the lattice of hypercubes, whose cells split into 24 simplices.
   const F skew = (((x + y) + z) + w) * kSkew;
   const I i = floor_int(x + skew), j = floor_int(y + skew), k = floor_int(z + skew),
@@ -103,7 +103,7 @@ FS_INLINE void locate(F x, F y, F z, F w, Simplex<F>& s) {
 /// so that g·v is a sign flip and a mask per coordinate.
 template <class F>
 struct Gradient {
-  using U = typename Lanes<F>::U;
+  using U = simd::uint_of<F>;
   U sign[4];
   U keep[4];
   FS_INLINE explicit Gradient(U h) {
@@ -232,30 +232,30 @@ FS_INLINE void curl_impl(const CurlSetup& cs, F x, F y, F z, F& vx, F& vy, F& vz
 template <class F>
 FS_INLINE void simplex4_blocks(const float* x, const float* y, const float* z, const float* w,
                                std::size_t n, float* value, float* const (&grad)[4]) {
-  constexpr std::size_t kWidth = kLanes<F>;
+  constexpr std::size_t kWidth = std::size_t(simd::kWidth<F>);
   for (std::size_t i = 0; i < n; i += kWidth) {
     const std::size_t count = n - i < kWidth ? n - i : kWidth;  // the last block may be partial
     F g[4];
-    const F v = simplex4_impl(lanes::load<F>(x + i, count), lanes::load<F>(y + i, count),
-                              lanes::load<F>(z + i, count), lanes::load<F>(w + i, count), g);
-    lanes::store(value + i, v, count);
+    const F v = simplex4_impl(simd::load_first<F>(x + i, count), simd::load_first<F>(y + i, count),
+                              simd::load_first<F>(z + i, count), simd::load_first<F>(w + i, count), g);
+    simd::store_first(value + i, v, count);
     for (int a = 0; a < 4; ++a)
-      if (grad[a]) lanes::store(grad[a] + i, g[a], count);
+      if (grad[a]) simd::store_first(grad[a] + i, g[a], count);
   }
 }
 
 template <class F>
 FS_INLINE void curl_blocks(const CurlSetup& cs, const float* x, const float* y, const float* z,
                            std::size_t n, float* vx, float* vy, float* vz) {
-  constexpr std::size_t kWidth = kLanes<F>;
+  constexpr std::size_t kWidth = std::size_t(simd::kWidth<F>);
   for (std::size_t i = 0; i < n; i += kWidth) {
     const std::size_t count = n - i < kWidth ? n - i : kWidth;  // the last block may be partial
     F u, v, w;
-    curl_impl(cs, lanes::load<F>(x + i, count), lanes::load<F>(y + i, count),
-              lanes::load<F>(z + i, count), u, v, w);
-    lanes::store(vx + i, u, count);
-    lanes::store(vy + i, v, count);
-    lanes::store(vz + i, w, count);
+    curl_impl(cs, simd::load_first<F>(x + i, count), simd::load_first<F>(y + i, count),
+              simd::load_first<F>(z + i, count), u, v, w);
+    simd::store_first(vx + i, u, count);
+    simd::store_first(vy + i, v, count);
+    simd::store_first(vz + i, w, count);
   }
 }
 
