@@ -9,11 +9,11 @@
 #include <system_error>
 
 #include "commands.hpp"
+#include "frame_sink.hpp"
 #include "core/parallel.hpp"
 #include "io/png.hpp"
 #include "io/scene_json.hpp"
 #include "io/sketch_scene.hpp"
-#include "io/video.hpp"
 #include "progress.hpp"
 #include "render/gl_context_egl.hpp"
 #include "render/splat_renderer.hpp"
@@ -72,31 +72,18 @@ int run_render(const RenderArgs& args) {
   core::View2D view = file.view;
   if (!args.size.empty() && !parse_size(args.size, view.pixels_w, view.pixels_h))
     return fail("--size: expected WxH with each side in 16..8192 pixels, got \"" + args.size + "\"");
-  if (!args.video.empty() && (view.pixels_w % 2 || view.pixels_h % 2))
-    return fail("--size: H.264 video needs an even width and height, got " +
-                std::to_string(view.pixels_w) + "x" + std::to_string(view.pixels_h));
   const int fps = int(std::lround(view.fps));
   const int frames =
       args.frames > 0 ? args.frames : std::max(1, int(std::lround(file.duration * view.fps)));
 
-  if (!args.out_dir.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(args.out_dir, ec);
-    if (ec) return fail(args.out_dir + ": cannot create directory: " + ec.message());
-  }
+  auto sink = FrameSink::open(args.out_dir, args.video, view.pixels_w, view.pixels_h, fps);
+  if (!sink) return fail(sink.error().message);
   core::set_thread_count(args.threads);
 
   auto ctx = render::OffscreenContext::create(view.pixels_w, view.pixels_h);
   if (!ctx) return fail(ctx.error().message);
   render::SplatRenderer2D renderer;
   if (auto st = renderer.init(); !st) return fail(st.error().message);
-
-  std::unique_ptr<io::Mp4Writer> video;
-  if (!args.video.empty()) {
-    auto v = io::Mp4Writer::open(args.video, view.pixels_w, view.pixels_h, fps);
-    if (!v) return fail(v.error().message);
-    video = std::move(v).value();
-  }
 
   sph2d::ShapeEngine engine(file.scene);  // settles the scene when it asks
   session::Player player(engine, std::move(commands),
@@ -127,20 +114,11 @@ int run_render(const RenderArgs& args) {
                             std::max(3.0f, float(view.pixels_w) / 240.0f));
     }
     ctx.value()->read_rgba(rgba);
-    if (!args.out_dir.empty()) {
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%05d.png", f);
-      const std::string path = (std::filesystem::path(args.out_dir) / name).string();
-      if (auto st = io::write_png(path, view.pixels_w, view.pixels_h, rgba); !st)
-        return fail(st.error().message);
-    }
-    if (video)
-      if (auto st = video->add_frame(rgba); !st) return fail(st.error().message);
+    if (auto st = sink.value().add(f, rgba); !st) return fail(st.error().message);
     progress.update(f + 1);
   }
   progress.finish();
-  if (video)
-    if (auto st = video->finish(); !st) return fail(st.error().message);
+  if (auto st = sink.value().finish(); !st) return fail(st.error().message);
   std::printf("rendered %d frames of %s (%u particles, %.3f s simulated, %llu steps) on %s\n",
               frames, args.scene.c_str(), solver.count(), solver.time(),
               static_cast<unsigned long long>(solver.steps()), ctx.value()->renderer_name().c_str());

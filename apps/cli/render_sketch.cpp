@@ -9,12 +9,12 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "frame_sink.hpp"
 #include "core/parallel.hpp"
 #include "io/png.hpp"
 #include "io/point_export.hpp"
 #include "io/preset_json.hpp"
 #include "io/sketch_scene.hpp"
-#include "io/video.hpp"
 #include "progress.hpp"
 #include "render/billboard_renderer.hpp"
 #include "render/gl_context_egl.hpp"
@@ -38,16 +38,9 @@ constexpr float kDeg = std::numbers::pi_v<float> / 180.0f;
 }  // namespace
 
 sketch3d::PresetLoader preset_loader(const std::string& scene_path) {
+  // The scene's project (presets/ beside its scenes/ folder), then the shipped presets.
   const fs::path near = fs::path(scene_path).parent_path().parent_path() / "presets";
-  return [near](const std::string& name) -> core::Result<sketch3d::Preset> {
-    for (const fs::path& dir : {near, fs::path(FLOWSCULPT_PRESETS_DIR)}) {
-      const fs::path p = dir / (name + ".json");
-      std::error_code ec;
-      if (fs::exists(p, ec)) return io::load_preset(p.string());
-    }
-    return core::Error{"no preset \"" + name + "\" in " + near.string() + " or " +
-                       FLOWSCULPT_PRESETS_DIR};
-  };
+  return io::preset_loader({near.string(), FLOWSCULPT_PRESETS_DIR});
 }
 
 int run_render_sketch(const RenderArgs& args, int width, int height) {
@@ -56,9 +49,6 @@ int run_render_sketch(const RenderArgs& args, int width, int height) {
   const io::SketchSceneFile file = std::move(loaded).value();
   const core::View3D& view = file.view;
   if (width <= 0) width = view.pixels_w, height = view.pixels_h;
-  if (!args.video.empty() && (width % 2 || height % 2))
-    return fail("--size: H.264 video needs an even width and height, got " +
-                std::to_string(width) + "x" + std::to_string(height));
 
   // The stream: --commands, else the one the scene names (relative to the scene's folder).
   std::string stream_path = args.commands;
@@ -71,52 +61,24 @@ int run_render_sketch(const RenderArgs& args, int width, int height) {
     commands = std::move(stream).value();
   }
 
-  const sketch3d::PresetLoader loader = preset_loader(args.scene);
-  sketch3d::Preset preset;
-  if (!file.preset.empty()) {
-    auto p = loader(file.preset);
-    if (!p) return fail(args.scene + ": preset: " + p.error().message);
-    preset = std::move(p).value();
-  }
-  sketch3d::EngineParams engine;
-  engine.volume = file.volume;
-  engine.cell_size = file.cell_size;
-  engine.capacity = file.capacity;
-  auto created = sketch3d::Sketch::create(engine, preset, file.seed);
+  auto created = io::create_sketch(file, preset_loader(args.scene));
   if (!created) return fail(args.scene + ": " + created.error().message);
   sketch3d::Sketch sketch = std::move(created).value();
-  sketch.set_preset_loader(loader);
   session::Player player(sketch, std::move(commands), fs::path(stream_path).filename().string());
 
   const int fps = int(std::lround(view.fps));
   const int frames =
       args.frames > 0 ? args.frames : std::max(1, int(std::lround(file.duration * view.fps)));
-  if (!args.out_dir.empty()) {
-    std::error_code ec;
-    fs::create_directories(args.out_dir, ec);
-    if (ec) return fail(args.out_dir + ": cannot create directory: " + ec.message());
-  }
+  auto sink = FrameSink::open(args.out_dir, args.video, width, height, fps);
+  if (!sink) return fail(sink.error().message);
   core::set_thread_count(args.threads);
   auto ctx = render::OffscreenContext::create(width, height);
   if (!ctx) return fail(ctx.error().message);
   render::BillboardRenderer renderer;
   if (auto st = renderer.init(); !st) return fail(st.error().message);
-  std::unique_ptr<io::Mp4Writer> video;
-  if (!args.video.empty()) {
-    auto v = io::Mp4Writer::open(args.video, width, height, fps);
-    if (!v) return fail(v.error().message);
-    video = std::move(v).value();
-  }
 
-  render::OrbitCamera camera;
-  camera.target = view.target;
-  camera.pitch = view.pitch_deg * kDeg;
-  camera.distance = view.distance;
-  camera.fov_y = view.fov_deg * kDeg;
-  render::BillboardStyle style;
-  style.diameter = view.diameter;
-  style.exposure = view.exposure;
-  style.compositing = view.paint ? render::Compositing::kPaint : render::Compositing::kAdditive;
+  render::OrbitCamera camera = render::camera_for(view);
+  render::BillboardStyle style = render::style_for(view);
 
   std::size_t warned = 0;
   std::vector<std::uint8_t> rgba;
@@ -146,20 +108,11 @@ int run_render_sketch(const RenderArgs& args, int width, int height) {
     }
     if (!spheres.empty() || !cones.empty()) renderer.draw_tools(spheres, cones, camera, width, height);
     ctx.value()->read_rgba(rgba);
-    if (!args.out_dir.empty()) {
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%05d.png", f);
-      if (auto st = io::write_png((fs::path(args.out_dir) / name).string(), width, height, rgba);
-          !st)
-        return fail(st.error().message);
-    }
-    if (video)
-      if (auto st = video->add_frame(rgba); !st) return fail(st.error().message);
+    if (auto st = sink.value().add(f, rgba); !st) return fail(st.error().message);
     progress.update(f + 1);
   }
   progress.finish();
-  if (video)
-    if (auto st = video->finish(); !st) return fail(st.error().message);
+  if (auto st = sink.value().finish(); !st) return fail(st.error().message);
   // Export the sketch as it is at the last frame ([seed001 §4.6]; docs/export.md).
   if (!args.obj.empty())
     if (auto st = io::export_obj(args.obj, sketch.engine().particles()); !st)

@@ -114,46 +114,16 @@ void SketchModel::publish(SketchFrame& f) const {
   f.frozen = frozen_;
 }
 
-sketch3d::PresetLoader preset_loader(std::vector<std::string> dirs) {
-  return [dirs](const std::string& name) -> core::Result<sketch3d::Preset> {
-    for (const std::string& dir : dirs) {
-      const fs::path p = fs::path(dir) / (name + ".json");
-      std::error_code ec;
-      if (fs::exists(p, ec)) return io::load_preset(p.string());
-    }
-    return core::Error{"no preset \"" + name + "\" in " + (dirs.empty() ? "" : dirs.front())};
-  };
-}
-
 SketchMode::SketchMode(io::SketchSceneFile file, std::vector<std::string> preset_dirs)
     : file_(std::move(file)),
       preset_dirs_(std::move(preset_dirs)),
       runner_([f = file_, dirs = preset_dirs_, path = file_.path.empty() ? std::string(kDefaultSketchScene) : file_.path]() -> core::Result<std::unique_ptr<SketchModel>> {
-        const sketch3d::PresetLoader loader = preset_loader(dirs);
-        sketch3d::Preset preset;
-        if (!f.preset.empty()) {
-          auto p = loader(f.preset);
-          if (!p) return p.error();
-          preset = std::move(p).value();
-        }
-        sketch3d::EngineParams engine;
-        engine.volume = f.volume;
-        engine.cell_size = f.cell_size;
-        engine.capacity = f.capacity;
-        auto created = sketch3d::Sketch::create(engine, preset, f.seed);
+        auto created = io::create_sketch(f, io::preset_loader(dirs));
         if (!created) return created.error();
-        created.value().set_preset_loader(loader);
         return std::make_unique<SketchModel>(std::move(created).value(), path);
       }) {
-  const core::View3D& v = file_.view;
-  camera_.target = v.target;
-  camera_.yaw = v.yaw_deg * kDeg;
-  camera_.pitch = v.pitch_deg * kDeg;
-  camera_.distance = v.distance;
-  camera_.fov_y = v.fov_deg * kDeg;
-  style_.diameter = v.diameter;
-  style_.exposure = v.exposure;
-  style_.compositing = v.paint ? render::Compositing::kPaint : render::Compositing::kAdditive;
+  camera_ = render::camera_for(file_.view);
+  style_ = render::style_for(file_.view);
   if (!preset_dirs_.empty()) preset_names_ = list_presets(preset_dirs_.front());
 }
 

@@ -66,9 +66,6 @@ class SketchModel {
 /// The scene path a Sketch session names when the studio runs on the default volume.
 inline constexpr const char* kDefaultSketchScene = "sketch:default";
 
-/// Reads presets/<name>.json from `dirs` in order.
-sketch3d::PresetLoader preset_loader(std::vector<std::string> dirs);
-
 class SketchMode {
  public:
   /// `file`: the sketch scene (engine settings, preset, camera); the default is an empty

@@ -1,8 +1,10 @@
 #include "io/sketch_scene.hpp"
 
+#include <filesystem>
 #include <string>
 
 #include "core/json_reader.hpp"
+#include "io/preset_json.hpp"
 #include "io/scene_json.hpp"
 
 // The same strict JSON reader, schema helpers and one-line errors as the 2D scene files
@@ -293,6 +295,37 @@ std::string to_json(const SketchSceneFile& file) {
   s += "\n  },\n  \"duration\": " + num(file.duration);
   s += "\n}\n";
   return s;
+}
+
+sketch3d::PresetLoader preset_loader(std::vector<std::string> dirs) {
+  return [dirs = std::move(dirs)](const std::string& name) -> core::Result<sketch3d::Preset> {
+    std::string searched;
+    for (const std::string& dir : dirs) {
+      const std::filesystem::path p = std::filesystem::path(dir) / (name + ".json");
+      std::error_code ec;
+      if (std::filesystem::exists(p, ec)) return load_preset(p.string());
+      searched += (searched.empty() ? "" : " or ") + dir;
+    }
+    return core::Error{"no preset \"" + json::printable(name, 64) + "\" in " + searched};
+  };
+}
+
+core::Result<sketch3d::Sketch> create_sketch(const SketchSceneFile& file,
+                                             const sketch3d::PresetLoader& loader) {
+  sketch3d::Preset preset;
+  if (!file.preset.empty()) {
+    auto p = loader(file.preset);
+    if (!p) return core::Error{"preset: " + p.error().message};
+    preset = std::move(p).value();
+  }
+  sketch3d::EngineParams engine;
+  engine.volume = file.volume;
+  engine.cell_size = file.cell_size;
+  engine.capacity = file.capacity;
+  auto created = sketch3d::Sketch::create(engine, preset, file.seed);
+  if (!created) return created.error();
+  created.value().set_preset_loader(loader);
+  return created;
 }
 
 }  // namespace flowsculpt::io

@@ -9,10 +9,12 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/math.hpp"
 #include "core/view.hpp"
+#include "sketch3d/sketch.hpp"
 
 namespace flowsculpt::io {
 
@@ -60,5 +62,14 @@ core::Result<SketchSceneFile> parse_sketch_scene(std::string_view text,
 /// their shortest round-trip form): parse_sketch_scene(to_json(f), f.path) == f field by
 /// field. SketchSceneFile::path is not written.
 std::string to_json(const SketchSceneFile& file);
+
+/// Loads preset NAME from the first of `dirs` that holds NAME.json (io::load_preset); the
+/// error names the folders searched.
+sketch3d::PresetLoader preset_loader(std::vector<std::string> dirs);
+
+/// The Sketch a scene file describes: its volume, cell size, capacity and seed, its preset
+/// (by `loader`, which the sketch keeps for preset Commands). Errors name the preset.
+core::Result<sketch3d::Sketch> create_sketch(const SketchSceneFile& file,
+                                             const sketch3d::PresetLoader& loader);
 
 }  // namespace flowsculpt::io

@@ -581,4 +581,24 @@ void BillboardRenderer::draw_tools(std::span<const ToolSphere> spheres,
   glDepthMask(GL_TRUE);
 }
 
+OrbitCamera camera_for(const core::View3D& view) {
+  constexpr float kDeg = 3.14159265358979f / 180.0f;
+  OrbitCamera camera;
+  camera.target = view.target;
+  camera.yaw = view.yaw_deg * kDeg;
+  camera.pitch = view.pitch_deg * kDeg;
+  camera.distance = view.distance;
+  camera.fov_y = view.fov_deg * kDeg;
+  return camera;
+}
+
+BillboardStyle style_for(const core::View3D& view) {
+  BillboardStyle style;
+  style.background = view.background;
+  style.diameter = view.diameter;
+  style.exposure = view.exposure;
+  style.compositing = view.paint ? Compositing::kPaint : Compositing::kAdditive;
+  return style;
+}
+
 }  // namespace flowsculpt::render

@@ -12,6 +12,7 @@
 #include "core/error.hpp"
 #include "core/frame_view.hpp"
 #include "core/math.hpp"
+#include "core/view.hpp"
 #include "render/orbit_camera.hpp"
 
 namespace flowsculpt::render {
@@ -67,6 +68,11 @@ struct BillboardStyle {
   /// Light ([seed001 §4.7]) or paint.
   Compositing compositing = Compositing::kAdditive;
 };
+
+/// The camera and the look a sketch scene's view asks for (its yaw at t = 0; a turntable adds
+/// orbit_deg_per_s per second to it). One place, so the batch render and the studio agree.
+OrbitCamera camera_for(const core::View3D& view);
+BillboardStyle style_for(const core::View3D& view);
 
 /// A tool sphere overlay: the hand interaction region ([seed001 §4.5.1], white) or the eraser
 /// ([seed001 §4.5.3], red). Drawn translucent with a stronger rim, so it reads as an outline that does
