@@ -25,7 +25,7 @@
 #include "input/audio/blow_detector.hpp"
 #include "input/audio/mic_source.hpp"
 #include "input/audio/ring_buffer.hpp"
-#include "session/command_stream.hpp"
+#include "io/command_stream.hpp"
 
 namespace fs = std::filesystem;
 using namespace flowsculpt::input::audio;
@@ -589,7 +589,7 @@ TEST(BlowCli, PrintsStrengthPerBlockAndTheSegmentsAndWritesCommands) {
   const std::string stream = (temp_dir() / "breath.jsonl").string();
   const Ran c = cli("blow " + breath + " --commands " + stream + " --apex 0.5,0.1,0 --axis 0,1,0");
   ASSERT_EQ(c.code, 0) << c.out;
-  auto cmds = flowsculpt::session::load_command_stream(stream);
+  auto cmds = flowsculpt::io::load_command_stream(stream);
   ASSERT_TRUE(cmds.ok()) << cmds.error().message;
   ASSERT_GT(cmds.value().size(), 4u);
   EXPECT_EQ(cmds.value().front().kind, flowsculpt::core::CommandKind::kBlow);

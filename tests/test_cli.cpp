@@ -98,7 +98,7 @@ TEST(Cli, BadCommandStreamGivesOneLineWithFileAndLine) {
   const Ran r = run("render " + scene("heart.json") + " --commands " + bad.string() +
                     " --frames 1 --out " + (dir / "o").string());
   EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.output.find(bad.string() + ":3: value:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(bad.string() + ":3:41: value:"), std::string::npos) << r.output;
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
   EXPECT_FALSE(fs::exists(dir / "o")) << "nothing is written for a stream that does not load";
 }
@@ -171,7 +171,7 @@ TEST(Cli, BadSketchStreamIsNamedByFileAndLine) {
   }
   const Ran r = run("render " + (dir / "bad.json").string() + " --out " + (dir / "f").string());
   EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.output.find("bad.jsonl:2: pos"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("bad.jsonl:2:42: pos: has 2 numbers"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "f" / "frame_00000.png"));
   // A bad value in the scene itself names the scene file, line and column.
   {

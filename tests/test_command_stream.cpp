@@ -1,6 +1,6 @@
-// Command streams (session/command_stream): bit-exact round trips of every kind, atomic saves,
-// comments, and one-line errors that name the right file, line and field — also for a damaged
-// stream and the fuzz corpus.
+// Command streams (io/command_stream, with the checks of session/commands): bit-exact round
+// trips of every kind, atomic saves, comments, and one-line errors that name the right file,
+// line, column and field — also for a damaged stream and the fuzz corpus.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,7 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "session/command_stream.hpp"
+#include "io/command_stream.hpp"
+#include "session/commands.hpp"
 
 namespace fs = std::filesystem;
 using flowsculpt::core::Command;
@@ -25,14 +26,15 @@ using flowsculpt::core::CommandKind;
 using flowsculpt::core::CommandTarget;
 using flowsculpt::core::Vec2;
 using flowsculpt::core::Vec3;
+using flowsculpt::io::kMaxCommandJsonValues;
+using flowsculpt::io::kMaxCommandLineBytes;
+using flowsculpt::io::load_command_stream;
+using flowsculpt::io::parse_command;
+using flowsculpt::io::parse_command_stream;
+using flowsculpt::io::save_command_stream;
+using flowsculpt::io::to_json_line;
 using flowsculpt::session::CommandRecorder;
-using flowsculpt::session::kMaxCommandLineBytes;
-using flowsculpt::session::load_command_stream;
 using flowsculpt::session::normalized;
-using flowsculpt::session::parse_command;
-using flowsculpt::session::parse_command_stream;
-using flowsculpt::session::save_command_stream;
-using flowsculpt::session::to_json_line;
 using flowsculpt::session::validate_command;
 
 namespace {
@@ -773,7 +775,7 @@ TEST(CommandStream, LoadReadsLinesAcrossChunksLikeParse) {
   auto l = load_command_stream(path);
   ASSERT_FALSE(l.ok());
   EXPECT_EQ(l.error().message, path +
-                                   ":2: line: longer than 1 MiB (1048576 bytes; one command "
+                                   ":2:1: line: longer than 1 MiB (1048576 bytes; one command "
                                    "per line)");
   EXPECT_EQ(error_of(big, path), l.error().message);
   fs::remove_all(dir);
@@ -800,7 +802,7 @@ TEST(CommandStream, CommentsBlankLinesAndLineEndings) {
 
   // Comment and blank lines count: an error on the 9th line says 9.
   EXPECT_EQ(error_of(text + "\n{\"t\": 1, \"cmd\": \"flow\"}"),
-            "demo.jsonl:9: value: missing required key for \"flow\" (expected hand speed in "
+            "demo.jsonl:9:1: value: missing required key for \"flow\" (expected hand speed in "
             "m/s, 0..100)");
   // Only comments, or nothing at all, is an empty stream.
   for (const std::string empty : {"", "\n", "# x\n\n# y", "\r\n"}) {
@@ -813,7 +815,8 @@ TEST(CommandStream, CommentsBlankLinesAndLineEndings) {
 TEST(CommandStream, MalformedLinesNameTheLineAndField) {
   struct Case {
     std::string line;
-    std::string expected;  // the whole message after "demo.jsonl:3: "
+    std::string at;        // where the error points: the column of this text ("": column 1)
+    std::string expected;  // the whole message after "demo.jsonl:3:<column>: "
   };
   const std::string kinds =
       "stroke_begin, stroke_extend, stroke_end, attract, flow, select, scale, "
@@ -826,222 +829,237 @@ TEST(CommandStream, MalformedLinesNameTheLineAndField) {
       "(expected a preset name matching [a-z_][a-z0-9_-]*, at most 64 characters: "
       "presets/<name>.json)";
   const std::vector<Case> cases = {
-      {R"({"t": 0.5, "cmd": "viscosity", "value": 1.5})",
+      {R"({"t": 0.5, "cmd": "viscosity", "value": 1.5})", R"(1.5)",
        "value: 1.5 is out of range 0..1 for \"viscosity\""},
-      {R"({"t": 0, "cmd": "flow", "value": 1, "speed": 2})",
-       "speed: unknown key for \"flow\" (expected t, cmd, value)"},
-      {R"({"t": 0, "cmd": "reset", "value": 1})",
-       "value: unknown key for \"reset\" (expected t, cmd)"},
-      {R"({"t": 0, "cmd": "reset", "a b": 1})",
-       "\"a b\": unknown key for \"reset\" (expected t, cmd)"},
-      {R"({"t": 0})", "cmd: missing required key (expected one of " + kinds + ")"},
-      {R"({"t": 0, "cmd": 3})", "cmd: wrong type: got a number (expected one of " + kinds + ")"},
-      {R"({"t": 0, "cmd": "strok"})",
+      {R"({"t": 0, "cmd": "flow", "value": 1, "speed": 2})", R"("speed")",
+       "speed: unknown key (expected one of \"t\", \"cmd\", \"value\")"},
+      {R"({"t": 0, "cmd": "flow", "valeu": 1})", R"("valeu")",
+       "valeu: unknown key (did you mean \"value\"?)"},
+      {R"({"t": 0, "cmd": "flow", "value": 1, "value": 2})", R"("value": 2)",
+       "value: duplicate key (each key may appear only once)"},
+      {R"({"t": 0, "cmd": "reset", "value": 1})", R"("value")",
+       "value: unknown key (expected one of \"t\", \"cmd\")"},
+      {R"({"t": 0, "cmd": "reset", "a b": 1})", R"("a b")",
+       "a b: unknown key (expected one of \"t\", \"cmd\")"},
+      {R"({"t": 0})", "", "cmd: missing required key (expected one of " + kinds + ")"},
+      {R"({"t": 0, "cmd": 3})", R"(3})",
+       "cmd: wrong type: got a number (expected one of " + kinds + ")"},
+      {R"({"t": 0, "cmd": "strok"})", R"("strok")",
        "cmd: unknown command \"strok\" (expected one of " + kinds + ")"},
-      {R"({"cmd": "reset"})", "t: missing required key (expected simulated time in seconds >= 0)"},
-      {R"({"t": -1, "cmd": "reset"})",
+      {R"({"cmd": "reset"})", "",
+       "t: missing required key (expected simulated time in seconds >= 0)"},
+      {R"({"t": -1, "cmd": "reset"})", R"(-1)",
        "t: -1 is negative (expected simulated time in seconds >= 0)"},
-      {R"({"t": "0", "cmd": "reset"})",
+      {R"({"t": "0", "cmd": "reset"})", R"("0")",
        "t: wrong type: got a string (expected simulated time in seconds >= 0)"},
-      {R"({"t": null, "cmd": "reset"})",
+      {R"({"t": null, "cmd": "reset"})", R"(null)",
        "t: wrong type: got null (expected simulated time in seconds >= 0)"},
-      {R"({"t": 0, "cmd": "reset", "t": 1})", "t: duplicate key"},
-      {R"({"t": 0, "cmd": "stroke_begin", "x": 0, "y": 0})",
+      {R"({"t": 0, "cmd": "reset", "t": 1})", R"("t": 1)",
+       "t: duplicate key (each key may appear only once)"},
+      {R"({"t": 0, "cmd": "stroke_begin", "x": 0, "y": 0})", "",
        "target: missing required key for \"stroke_begin\" (expected \"control\" or \"lasso\")"},
-      {R"({"t": 0, "cmd": "stroke_begin", "target": "fluid", "x": 0, "y": 0})",
+      {R"({"t": 0, "cmd": "stroke_begin", "target": "fluid", "x": 0, "y": 0})", R"("fluid")",
        "target: \"fluid\" is not allowed for \"stroke_begin\" (expected \"control\" or "
        "\"lasso\")"},
-      {R"({"t": 0, "cmd": "select", "target": "lasso"})",
+      {R"({"t": 0, "cmd": "select", "target": "lasso"})", R"("lasso")",
        "target: \"lasso\" is not allowed for \"select\" (expected \"fluid\" or \"control\")"},
-      {R"({"t": 0, "cmd": "select", "target": 1})",
+      {R"({"t": 0, "cmd": "select", "target": 1})", R"(1})",
        "target: wrong type: got a number (expected \"fluid\" or \"control\")"},
-      {R"({"t": 0, "cmd": "stroke_extend", "x": 20000, "y": 0})",
+      {R"({"t": 0, "cmd": "stroke_extend", "x": 20000, "y": 0})", R"(20000)",
        "x: 20000 is out of range -10000..10000 for \"stroke_extend\""},
-      {R"({"t": 0, "cmd": "stroke_extend", "x": 1})",
+      {R"({"t": 0, "cmd": "stroke_extend", "x": 1})", "",
        "y: missing required key for \"stroke_extend\" (expected a coordinate in metres, "
        "-10000..10000)"},
-      {R"({"t": 0, "cmd": "stroke_extend", "x": [1], "y": 2})",
+      {R"({"t": 0, "cmd": "stroke_extend", "x": [1], "y": 2})", R"([1])",
        "x: wrong type: got an array (expected a number in metres)"},
-      {R"({"t": 0, "cmd": "stroke_end", "x": 1})",
-       "x: unknown key for \"stroke_end\" (expected t, cmd)"},
-      {R"({"t": 0, "cmd": "attract", "on": 1})",
+      {R"({"t": 0, "cmd": "stroke_end", "x": 1})", R"("x")",
+       "x: unknown key (expected one of \"t\", \"cmd\")"},
+      {R"({"t": 0, "cmd": "attract", "on": 1})", R"(1})",
        "on: wrong type: got a number (expected true or false)"},
-      {R"({"t": 0, "cmd": "scale"})",
+      {R"({"t": 0, "cmd": "scale"})", "",
        "on: missing required key for \"scale\" (expected true or false)"},
-      {R"({"t": 0, "cmd": "flow", "value": -0.5})",
+      {R"({"t": 0, "cmd": "flow", "value": -0.5})", R"(-0.5)",
        "value: -0.5 is out of range 0..100 for \"flow\""},
-      {R"({"t": 0, "cmd": "flow", "value": 101})",
+      {R"({"t": 0, "cmd": "flow", "value": 101})", R"(101)",
        "value: 101 is out of range 0..100 for \"flow\""},
-      {R"({"t": 0, "cmd": "flow", "value": true})",
+      {R"({"t": 0, "cmd": "flow", "value": true})", R"(true)",
        "value: wrong type: got a boolean (expected hand speed in m/s, 0..100)"},
-      {R"({"t": 0, "cmd": "viscosity_begin", "value": 0})",
+      {R"({"t": 0, "cmd": "viscosity_begin", "value": 0})", R"(0})",
        "value: 0 is out of range (0, 1] for \"viscosity_begin\""},
-      {R"({"t": 0, "cmd": "viscosity_begin", "value": 1e-50})",
+      {R"({"t": 0, "cmd": "viscosity_begin", "value": 1e-50})", R"(1e-50)",
        "value: 1e-50 is out of range (0, 1] for \"viscosity_begin\" (it rounds to 0 as a "
        "float)"},
-      {R"({"t": 0, "cmd": "touch", "on": true})",
+      {R"({"t": 0, "cmd": "touch", "on": true})", "",
        "outline: missing required key for \"touch\" when \"on\" is true (expected [[x, y], "
        "...] in metres with 3..4096 vertices)"},
       {R"({"t": 0, "cmd": "touch", "on": true, "outline": [[0, 0], [1, 0]]})",
+       R"([[0, 0], [1, 0]])",
        "outline: 2 vertices are too few (expected 3..4096 when \"on\" is true)"},
       {R"({"t": 0, "cmd": "touch", "on": false, "outline": [[0, 0], [1, 0], [1, 1]]})",
+       R"([[0, 0], [1, 0], [1, 1]])",
        "outline: must be absent or [] when \"on\" is false (got 3 vertices)"},
-      {R"({"t": 0, "cmd": "touch", "on": true, "outline": [[0, 0], [1, 0], [0.5, "a"]]})",
+      {R"({"t": 0, "cmd": "touch", "on": true, "outline": [[0, 0], [1, 0], [0.5, "a"]]})", R"("a")",
        "outline[2][1]: wrong type: got a string (expected a number in metres)"},
       {R"({"t": 0, "cmd": "touch", "on": true, "outline": [[0, 0], [1, 0, 0], [1, 1]]})",
-       "outline[1]: has 3 numbers (expected a vertex [x, y] in metres)"},
-      {R"({"t": 0, "cmd": "touch", "on": true, "outline": [[0, 0], [1, 0], [1, -1e5]]})",
+       R"([1, 0, 0])", "outline[1]: has 3 numbers (expected a vertex [x, y] in metres)"},
+      {R"({"t": 0, "cmd": "touch", "on": true, "outline": [[0, 0], [1, 0], [1, -1e5]]})", R"(-1e5)",
        "outline[2][1]: -100000 is out of range -10000..10000 for \"touch\""},
-      {R"({"t": 0, "cmd": "touch", "on": true, "outline": {"x": 1}})",
+      {R"({"t": 0, "cmd": "touch", "on": true, "outline": {"x": 1}})", R"({"x")",
        "outline: wrong type: got an object (expected [[x, y], ...] in metres with 3..4096 "
        "vertices)"},
-      {R"({"t": 0, "cmd": "set", "name": "Gravity", "value": 1})",
+      {R"({"t": 0, "cmd": "set", "name": "Gravity", "value": 1})", R"("Gravity")",
        "name: \"Gravity\" is not a valid parameter name (expected a parameter name matching "
        "[a-z_][a-z0-9_]*, at most 64 characters)"},
-      {R"({"t": 0, "cmd": "set", "name": "tab\there", "value": 1})",
+      {R"({"t": 0, "cmd": "set", "name": "tab\there", "value": 1})", R"("tab)",
        "name: \"tab\\there\" is not a valid parameter name (expected a parameter name matching "
        "[a-z_][a-z0-9_]*, at most 64 characters)"},
-      {R"({"t": 0, "cmd": "set", "value": 1})",
+      {R"({"t": 0, "cmd": "set", "value": 1})", "",
        "name: missing required key for \"set\" (expected a parameter name matching "
        "[a-z_][a-z0-9_]*, at most 64 characters)"},
-      {R"({"t": 0, "cmd": "set", "name": "g", "value": 1e300})",
+      {R"({"t": 0, "cmd": "set", "name": "g", "value": 1e300})", R"(1e300)",
        "value: 1e+300 is out of range for a float (|value| <= 3.40282347e+38)"},
-      {R"([{"t": 0, "cmd": "reset"}])",
+      {R"([{"t": 0, "cmd": "reset"}])", "",
        "top level: wrong type: got an array (expected an object {\"t\": ..., \"cmd\": ..., "
        "...})"},
-      {R"("reset")",
+      {R"("reset")", "",
        "top level: wrong type: got a string (expected an object {\"t\": ..., \"cmd\": ..., "
        "...})"},
       // The 3D kinds: brush.
-      {R"({"t": 0, "cmd": "brush_begin", "dir": [0, 0, 1]})",
+      {R"({"t": 0, "cmd": "brush_begin", "dir": [0, 0, 1]})", "",
        "pos: missing required key for \"brush_begin\" " + pos_expected},
-      {R"({"t": 0, "cmd": "brush_extend", "pos": [0, 0, 0]})",
+      {R"({"t": 0, "cmd": "brush_extend", "pos": [0, 0, 0]})", "",
        "dir: missing required key for \"brush_extend\" " + dir_expected},
       {R"({"t": 0, "cmd": "brush_begin", "pos": [0, 0, 0], "dir": [0, -0.0, 0]})",
+       R"([0, -0.0, 0])",
        "dir: [0, -0, 0] is the zero vector (expected a direction [x, y, z], not all zero)"},
-      {R"({"t": 0, "cmd": "brush_begin", "pos": [0, 0, 0], "dir": [1e-50, 0, 0]})",
+      {R"({"t": 0, "cmd": "brush_begin", "pos": [0, 0, 0], "dir": [1e-50, 0, 0]})", R"([1e-50)",
        "dir: [1e-50, 0, 0] is the zero vector once rounded to floats (expected a direction "
        "[x, y, z], not all zero)"},
-      {R"({"t": 0, "cmd": "brush_begin", "pos": [0, 0, 0], "dir": [0, 1e5, 0]})",
+      {R"({"t": 0, "cmd": "brush_begin", "pos": [0, 0, 0], "dir": [0, 1e5, 0]})", R"(1e5)",
        "dir[1]: 100000 is out of range -10000..10000 for \"brush_begin\""},
-      {R"({"t": 0, "cmd": "brush_begin", "pos": [0, 0, 0], "dir": "up"})",
+      {R"({"t": 0, "cmd": "brush_begin", "pos": [0, 0, 0], "dir": "up"})", R"("up")",
        "dir: wrong type: got a string " + dir_expected},
-      {R"({"t": 0, "cmd": "brush_begin", "pos": [1, 2], "dir": [0, 0, 1]})",
+      {R"({"t": 0, "cmd": "brush_begin", "pos": [1, 2], "dir": [0, 0, 1]})", R"([1, 2])",
        "pos: has 2 numbers " + pos_expected},
       {R"({"t": 0, "cmd": "brush_begin", "pos": [1, 2, 3, 4], "dir": [0, 0, 1]})",
-       "pos: has 4 numbers " + pos_expected},
-      {R"({"t": 0, "cmd": "brush_begin", "pos": 1, "dir": [0, 0, 1]})",
+       R"([1, 2, 3, 4])", "pos: has 4 numbers " + pos_expected},
+      {R"({"t": 0, "cmd": "brush_begin", "pos": 1, "dir": [0, 0, 1]})", R"(1, )",
        "pos: wrong type: got a number " + pos_expected},
-      {R"({"t": 0, "cmd": "brush_begin", "pos": {"x": 1}, "dir": [0, 0, 1]})",
+      {R"({"t": 0, "cmd": "brush_begin", "pos": {"x": 1}, "dir": [0, 0, 1]})", R"({"x")",
        "pos: wrong type: got an object " + pos_expected},
-      {R"({"t": 0, "cmd": "brush_begin", "pos": [1, 2, "3"], "dir": [0, 0, 1]})",
+      {R"({"t": 0, "cmd": "brush_begin", "pos": [1, 2, "3"], "dir": [0, 0, 1]})", R"("3")",
        "pos[2]: wrong type: got a string (expected a number in metres)"},
-      {R"({"t": 0, "cmd": "brush_extend", "pos": [2e4, 0, 0], "dir": [0, 0, 1]})",
+      {R"({"t": 0, "cmd": "brush_extend", "pos": [2e4, 0, 0], "dir": [0, 0, 1]})", R"(2e4)",
        "pos[0]: 20000 is out of range -10000..10000 for \"brush_extend\""},
       {R"({"t": 0, "cmd": "brush_extend", "pos": [0, 0, 0], "dir": [0, 0, 1], "joy": [0, 1.5]})",
-       "joy[1]: 1.5 is out of range -1..1 for \"brush_extend\""},
+       R"(1.5)", "joy[1]: 1.5 is out of range -1..1 for \"brush_extend\""},
       {R"({"t": 0, "cmd": "brush_extend", "pos": [0, 0, 0], "dir": [0, 0, 1], "joy": [-1.01, 0]})",
-       "joy[0]: -1.01 is out of range -1..1 for \"brush_extend\""},
+       R"(-1.01)", "joy[0]: -1.01 is out of range -1..1 for \"brush_extend\""},
       {R"({"t": 0, "cmd": "brush_extend", "pos": [0, 0, 0], "dir": [0, 0, 1], "joy": [0]})",
-       "joy: has 1 number (expected [jx, jy], each -1..1)"},
+       R"([0]})", "joy: has 1 number (expected [jx, jy], each -1..1)"},
       {R"({"t": 0, "cmd": "brush_extend", "pos": [0, 0, 0], "dir": [0, 0, 1], "joy": "left"})",
-       "joy: wrong type: got a string (expected [jx, jy], each -1..1)"},
+       R"("left")", "joy: wrong type: got a string (expected [jx, jy], each -1..1)"},
       {R"({"t": 0, "cmd": "brush_extend", "pos": [0, 0, 0], "dir": [0, 0, 1], "joy": [null, 0]})",
-       "joy[0]: wrong type: got null (expected a number, -1..1)"},
+       R"(null)", "joy[0]: wrong type: got null (expected a number, -1..1)"},
       {R"({"t": 0, "cmd": "brush_begin", "pos": [0, 0, 0], "dir": [0, 0, 1], "pressure": 1.5})",
-       "pressure: 1.5 is out of range 0..1 for \"brush_begin\""},
+       R"(1.5)", "pressure: 1.5 is out of range 0..1 for \"brush_begin\""},
       {R"({"t": 0, "cmd": "brush_begin", "pos": [0, 0, 0], "dir": [0, 0, 1], "pressure": -0.1})",
-       "pressure: -0.1 is out of range 0..1 for \"brush_begin\""},
+       R"(-0.1)", "pressure: -0.1 is out of range 0..1 for \"brush_begin\""},
       {R"({"t": 0, "cmd": "brush_begin", "pos": [0, 0, 0], "dir": [0, 0, 1], "pressure": true})",
-       "pressure: wrong type: got a boolean (expected pen pressure, 0..1)"},
+       R"(true)", "pressure: wrong type: got a boolean (expected pen pressure, 0..1)"},
       {R"({"t": 0, "cmd": "brush_begin", "pos": [0, 0, 0], "dir": [0, 0, 1], "tilt": 1})",
-       "tilt: unknown key for \"brush_begin\" (expected t, cmd, pos, dir; optional joy, "
-       "pressure)"},
-      {R"({"t": 0, "cmd": "brush_end", "pos": [0, 0, 0]})",
-       "pos: unknown key for \"brush_end\" (expected t, cmd)"},
-      {R"({"t": 0, "cmd": "brush_end", "on": false})",
-       "on: unknown key for \"brush_end\" (expected t, cmd)"},
+       R"("tilt")",
+       "tilt: unknown key (expected one of \"t\", \"cmd\", \"pos\", \"dir\", \"joy\", "
+       "\"pressure\")"},
+      {R"({"t": 0, "cmd": "brush_end", "pos": [0, 0, 0]})", R"("pos")",
+       "pos: unknown key (expected one of \"t\", \"cmd\")"},
+      {R"({"t": 0, "cmd": "brush_end", "on": false})", R"("on")",
+       "on: unknown key (expected one of \"t\", \"cmd\")"},
       // hand, erase
-      {R"({"t": 0, "cmd": "hand", "on": true})",
+      {R"({"t": 0, "cmd": "hand", "on": true})", "",
        "pos: missing required key for \"hand\" when \"on\" is true " + pos_expected},
-      {R"({"t": 0, "cmd": "hand", "on": false, "pos": [0, 0, 0]})",
+      {R"({"t": 0, "cmd": "hand", "on": false, "pos": [0, 0, 0]})", R"([0, 0, 0])",
        "pos: must be absent for \"hand\" when \"on\" is false"},
-      {R"({"t": 0, "cmd": "hand", "pos": [0, 0, 0]})",
+      {R"({"t": 0, "cmd": "hand", "pos": [0, 0, 0]})", "",
        "on: missing required key for \"hand\" (expected true or false)"},
-      {R"({"t": 0, "cmd": "hand", "on": true, "pos": [0, 0, 0], "dir": [0, 0, 1]})",
-       "dir: unknown key for \"hand\" (expected t, cmd, on, pos)"},
-      {R"({"t": 0, "cmd": "erase", "on": "yes", "pos": [0, 0, 0]})",
+      {R"({"t": 0, "cmd": "hand", "on": true, "pos": [0, 0, 0], "dir": [0, 0, 1]})", R"("dir")",
+       "dir: unknown key (expected one of \"t\", \"cmd\", \"on\", \"pos\")"},
+      {R"({"t": 0, "cmd": "erase", "on": "yes", "pos": [0, 0, 0]})", R"("yes")",
        "on: wrong type: got a string (expected true or false)"},
-      {R"({"t": 0, "cmd": "erase", "on": true, "pos": [0, -1e5, 0]})",
+      {R"({"t": 0, "cmd": "erase", "on": true, "pos": [0, -1e5, 0]})", R"(-1e5)",
        "pos[1]: -100000 is out of range -10000..10000 for \"erase\""},
-      {R"({"t": 0, "cmd": "erase", "on": false, "pos": null})",
+      {R"({"t": 0, "cmd": "erase", "on": false, "pos": null})", R"(null)",
        "pos: must be absent for \"erase\" when \"on\" is false"},
       // blow
-      {R"({"t": 0, "cmd": "blow", "value": 101, "pos": [0, 0, 0], "dir": [0, 0, 1]})",
+      {R"({"t": 0, "cmd": "blow", "value": 101, "pos": [0, 0, 0], "dir": [0, 0, 1]})", R"(101)",
        "value: 101 is out of range 0..100 for \"blow\""},
-      {R"({"t": 0, "cmd": "blow", "value": -1, "pos": [0, 0, 0], "dir": [0, 0, 1]})",
+      {R"({"t": 0, "cmd": "blow", "value": -1, "pos": [0, 0, 0], "dir": [0, 0, 1]})", R"(-1)",
        "value: -1 is out of range 0..100 for \"blow\""},
-      {R"({"t": 0, "cmd": "blow", "pos": [0, 0, 0], "dir": [0, 0, 1]})",
+      {R"({"t": 0, "cmd": "blow", "pos": [0, 0, 0], "dir": [0, 0, 1]})", "",
        "value: missing required key for \"blow\" (expected blow level 0..100, 0 stops)"},
       {R"({"t": 0, "cmd": "blow", "value": "loud", "pos": [0, 0, 0], "dir": [0, 0, 1]})",
-       "value: wrong type: got a string (expected blow level 0..100, 0 stops)"},
-      {R"({"t": 0, "cmd": "blow", "value": 0, "dir": [0, 0, 1]})",
+       R"("loud")", "value: wrong type: got a string (expected blow level 0..100, 0 stops)"},
+      {R"({"t": 0, "cmd": "blow", "value": 0, "dir": [0, 0, 1]})", "",
        "pos: missing required key for \"blow\" " + pos_expected},
-      {R"({"t": 0, "cmd": "blow", "value": 0, "pos": [0, 0, 0]})",
+      {R"({"t": 0, "cmd": "blow", "value": 0, "pos": [0, 0, 0]})", "",
        "dir: missing required key for \"blow\" " + dir_expected},
       {R"({"t": 0, "cmd": "blow", "value": 10, "pos": [0, 0, 0], "dir": [0, 0, 0]})",
+       R"([0, 0, 0]})",
        "dir: [0, 0, 0] is the zero vector (expected a direction [x, y, z], not all zero)"},
       {R"({"t": 0, "cmd": "blow", "value": 10, "pos": [0, 0, 0], "dir": [0, 0, 1], "on": true})",
-       "on: unknown key for \"blow\" (expected t, cmd, value, pos, dir)"},
+       R"("on")", "on: unknown key (expected one of \"t\", \"cmd\", \"value\", \"pos\", \"dir\")"},
       // freeze, pause
-      {R"({"t": 0, "cmd": "freeze"})",
+      {R"({"t": 0, "cmd": "freeze"})", "",
        "on: missing required key for \"freeze\" (expected true or false)"},
-      {R"({"t": 0, "cmd": "pause", "on": 0})",
+      {R"({"t": 0, "cmd": "pause", "on": 0})", R"(0})",
        "on: wrong type: got a number (expected true or false)"},
-      {R"({"t": 0, "cmd": "pause", "on": true, "pos": [0, 0, 0]})",
-       "pos: unknown key for \"pause\" (expected t, cmd, on)"},
+      {R"({"t": 0, "cmd": "pause", "on": true, "pos": [0, 0, 0]})", R"("pos")",
+       "pos: unknown key (expected one of \"t\", \"cmd\", \"on\")"},
       // preset
-      {R"({"t": 0, "cmd": "preset", "name": "Ink"})",
+      {R"({"t": 0, "cmd": "preset", "name": "Ink"})", R"("Ink")",
        "name: \"Ink\" is not a valid preset name " + preset_expected},
-      {R"({"t": 0, "cmd": "preset", "name": "../ink"})",
+      {R"({"t": 0, "cmd": "preset", "name": "../ink"})", R"("../ink")",
        "name: \"../ink\" is not a valid preset name " + preset_expected},
-      {R"({"t": 0, "cmd": "preset", "name": "ink.json"})",
+      {R"({"t": 0, "cmd": "preset", "name": "ink.json"})", R"("ink.json")",
        "name: \"ink.json\" is not a valid preset name " + preset_expected},
-      {R"({"t": 0, "cmd": "preset", "name": "presets/ink"})",
+      {R"({"t": 0, "cmd": "preset", "name": "presets/ink"})", R"("presets/ink")",
        "name: \"presets/ink\" is not a valid preset name " + preset_expected},
-      {R"({"t": 0, "cmd": "preset", "name": "-ink"})",
+      {R"({"t": 0, "cmd": "preset", "name": "-ink"})", R"("-ink")",
        "name: \"-ink\" is not a valid preset name " + preset_expected},
-      {R"({"t": 0, "cmd": "preset", "name": ""})",
+      {R"({"t": 0, "cmd": "preset", "name": ""})", R"("")",
        "name: \"\" is not a valid preset name " + preset_expected},
-      {R"({"t": 0, "cmd": "preset", "name": 3})",
+      {R"({"t": 0, "cmd": "preset", "name": 3})", R"(3})",
        "name: wrong type: got a number " + preset_expected},
-      {R"({"t": 0, "cmd": "preset"})",
+      {R"({"t": 0, "cmd": "preset"})", "",
        "name: missing required key for \"preset\" " + preset_expected},
-      {R"({"t": 0, "cmd": "preset", "name": "ink", "value": 1})",
-       "value: unknown key for \"preset\" (expected t, cmd, name)"},
+      {R"({"t": 0, "cmd": "preset", "name": "ink", "value": 1})", R"("value")",
+       "value: unknown key (expected one of \"t\", \"cmd\", \"name\")"},
       // set keeps its own names: no '-'.
-      {R"({"t": 0, "cmd": "set", "name": "a-b", "value": 1})",
+      {R"({"t": 0, "cmd": "set", "name": "a-b", "value": 1})", R"("a-b")",
        "name: \"a-b\" is not a valid parameter name (expected a parameter name matching "
        "[a-z_][a-z0-9_]*, at most 64 characters)"},
   };
   ASSERT_GE(cases.size(), 15u);
   const std::string before = "# two lines before the bad one\n{\"t\": 0, \"cmd\": \"reset\"}\n";
   for (const Case& c : cases) {
-    EXPECT_EQ(error_of(before + c.line + "\n{\"t\": 9, \"cmd\": \"reset\"}\n"),
-              "demo.jsonl:3: " + c.expected);
+    ASSERT_TRUE(c.at.empty() || c.line.find(c.at) == c.line.rfind(c.at))
+        << c.at << " in " << c.line;
+    const std::string where =
+        "demo.jsonl:3:" + std::to_string(c.at.empty() ? 1 : c.line.find(c.at) + 1) + ": ";
+    EXPECT_EQ(error_of(before + c.line + "\n{\"t\": 9, \"cmd\": \"reset\"}\n"), where + c.expected);
     // parse_command() reports the same, at the line it is told.
     auto one = parse_command(c.line, "demo.jsonl", 3);
     ASSERT_FALSE(one.ok()) << c.line;
-    EXPECT_EQ(one.error().message, "demo.jsonl:3: " + c.expected);
+    EXPECT_EQ(one.error().message, where + c.expected);
   }
   // A name of 65 characters is one too many.
-  EXPECT_NE(error_of("{\"t\": 0, \"cmd\": \"set\", \"value\": 0, \"name\": \"" +
+  EXPECT_EQ(error_of("{\"t\": 0, \"cmd\": \"set\", \"value\": 0, \"name\": \"" +
                      std::string(65, 'a') + "\"}")
-                .find("demo.jsonl:1: name: \"aaaa"),
-            std::string::npos);
-  EXPECT_NE(error_of("{\"t\": 0, \"cmd\": \"preset\", \"name\": \"" + std::string(65, 'a') + "\"}")
-                .find("demo.jsonl:1: name: \"aaaa"),
-            std::string::npos);
+                .rfind("demo.jsonl:1:44: name: \"aaaa", 0),
+            0u);
+  EXPECT_EQ(error_of("{\"t\": 0, \"cmd\": \"preset\", \"name\": \"" + std::string(65, 'a') + "\"}")
+                .rfind("demo.jsonl:1:35: name: \"aaaa", 0),
+            0u);
   auto longest =
       parse_command("{\"t\": 0, \"cmd\": \"preset\", \"name\": \"" + std::string(64, 'a') + "\"}");
   ASSERT_TRUE(longest.ok()) << longest.error().message;
@@ -1056,7 +1074,7 @@ TEST(CommandStream, TimeMustNotDecrease) {
       "{\"t\": 0.75, \"cmd\": \"reset\"}\n"  // equal times are fine
       "{\"t\": 0.25, \"cmd\": \"reset\"}\n";
   EXPECT_EQ(error_of(text),
-            "demo.jsonl:5: t: 0.25 is earlier than 0.75 on line 4 (t must not decrease)");
+            "demo.jsonl:5:7: t: 0.25 is earlier than 0.75 on line 4 (t must not decrease)");
 }
 
 TEST(CommandStream, SyntaxErrorsHaveAColumn) {
@@ -1064,36 +1082,55 @@ TEST(CommandStream, SyntaxErrorsHaveAColumn) {
     std::string text;
     std::string expected;
   };
+  // The column is where the offending token starts, counted in code points.
   const std::vector<Case> cases = {
       {"{\"t\": 0, \"cmd\": \"reset\",}",
-       "demo.jsonl:1:25: syntax error: unexpected '}'; expected string literal"},
-      // The column is where the parser stopped: the end of the unexpected token.
+       "demo.jsonl:1:25: syntax error: trailing comma before '}' (expected another key)"},
       {"\n\n{\"t\": 0 \"cmd\": \"reset\"}",
-       "demo.jsonl:3:13: syntax error: unexpected string literal; expected '}'"},
+       "demo.jsonl:3:9: syntax error: unexpected '\"' in an object (expected ',' or '}')"},
       {"{\"t\": NaN, \"cmd\": \"reset\"}",
-       "demo.jsonl:1:7: syntax error: invalid literal; last read: '\"t\": N'"},
-      {"{\"t\": 1e400, \"cmd\": \"reset\"}",
-       "demo.jsonl:1:7: syntax error: number 1e400 is too large (expected a finite number)"},
+       "demo.jsonl:1:7: syntax error: invalid token 'NaN': JSON has no NaN or Infinity "
+       "(expected a finite number)"},
       {"{\"t\": 0, \"cmd\": \"reset\"} {}",
-       "demo.jsonl:1:26: syntax error: unexpected '{'; expected end of input"},
+       "demo.jsonl:1:26: syntax error: unexpected '{' after the end of the JSON document "
+       "(expected end of file)"},
       {"{\"t\": 0, \"cmd\": \"res",
-       "demo.jsonl:1:21: syntax error: invalid string: missing "
-       "closing quote; last read: '\"res'"},
-      // After a byte order mark the column still counts the file's bytes.
+       "demo.jsonl:1:17: syntax error: unterminated string (expected a closing '\"')"},
+      {"{\"t\": 0, \"cmd\": \"r\xC3\xA9set\",}",
+       "demo.jsonl:1:25: syntax error: trailing comma before '}' (expected another key)"},
+      // After a byte order mark the column starts after it (it is invisible in editors).
       {"\xEF\xBB\xBF{\"t\": 0,}",
-       "demo.jsonl:1:12: syntax error: unexpected '}'; expected string "
-       "literal"},
+       "demo.jsonl:1:9: syntax error: trailing comma before '}' (expected another key)"},
+      {"\xEF\xBB\xBF{\"t\": -1, \"cmd\": \"reset\"}",
+       "demo.jsonl:1:7: t: -1 is negative (expected simulated time in seconds >= 0)"},
       // Control characters and invalid UTF-8 are escaped in the message.
       {"{\"t\": 0, \"cmd\": \"a\x01\"}",
-       "demo.jsonl:1:19: syntax error: invalid string: control character U+0001 (SOH) must be "
-       "escaped to \\u0001; last read: '\"a<U+0001>'"},
+       "demo.jsonl:1:19: syntax error: control character \\x01 inside a string (expected it "
+       "escaped as \\u00XX)"},
       {"{\"t\": 0, \"cmd\": \"\xFF\"}",
-       "demo.jsonl:1:18: syntax error: invalid string: ill-formed UTF-8 byte; last read: "
-       "'\"\\xff'"},
+       "demo.jsonl:1:18: syntax error: invalid UTF-8 byte in a string (expected UTF-8 text)"},
+      {"{\"t\": 0, \"cmd\": \"\\ud800\"}",
+       "demo.jsonl:1:18: syntax error: unpaired high surrogate in \\u escape (expected a low "
+       "surrogate \\uDC00..\\uDFFF after it)"},
+      {"{\"t\": 0, \"cmd\": \"reset\", // note\n}",
+       "demo.jsonl:1:26: syntax error: comments are not allowed in JSON"},
+      {"{\"t\": 01, \"cmd\": \"reset\"}",
+       "demo.jsonl:1:7: syntax error: invalid number: leading zeros are not allowed"},
+      // A number too large for a double is an error of its field.
+      {"{\"t\": 1e400, \"cmd\": \"reset\"}",
+       "demo.jsonl:1:7: t: number 1e400 is too large (expected simulated time in seconds >= 0)"},
+      {"{\"t\": 0, \"cmd\": \"flow\", \"value\": -1e999}",
+       "demo.jsonl:1:34: value: number -1e999 is too large (expected hand speed in m/s, "
+       "0..100)"},
   };
   for (const Case& c : cases) {
     EXPECT_EQ(error_of(c.text), c.expected);
   }
+  // A number too small for a double reads as 0.
+  auto tiny = parse_command("{\"t\": 1e-400, \"cmd\": \"flow\", \"value\": 1e-999}");
+  ASSERT_TRUE(tiny.ok()) << tiny.error().message;
+  EXPECT_EQ(tiny.value().t, 0.0);
+  EXPECT_EQ(tiny.value().value, 0.0f);
 }
 
 TEST(CommandStream, LimitsOnLineLengthDepthAndOutline) {
@@ -1103,10 +1140,10 @@ TEST(CommandStream, LimitsOnLineLengthDepthAndOutline) {
   ASSERT_TRUE(ok.ok()) << ok.error().message;
   EXPECT_EQ(ok.value().size(), 1u);
   EXPECT_EQ(error_of("{\"t\": 0, \"cmd\": \"reset\"}\n" + ok_line + "x"),
-            "demo.jsonl:2: line: longer than 1 MiB (1048576 bytes; one command per line)");
+            "demo.jsonl:2:1: line: longer than 1 MiB (1048576 bytes; one command per line)");
   // A 16 MiB line of one character never gets to the JSON parser.
   EXPECT_EQ(error_of(std::string(std::size_t{16} << 20, '[')),
-            "demo.jsonl:1: line: longer than 1 MiB (1048576 bytes; one command per line)");
+            "demo.jsonl:1:1: line: longer than 1 MiB (1048576 bytes; one command per line)");
 
   // Deep nesting is refused at the 65th level.
   const std::string head = "{\"t\": 0, \"cmd\": \"touch\", \"on\": true, \"outline\": ";
@@ -1115,7 +1152,7 @@ TEST(CommandStream, LimitsOnLineLengthDepthAndOutline) {
                 ": syntax error: nesting deeper than 64 levels");
   // Brackets inside strings do not count.
   EXPECT_EQ(error_of("{\"t\": 0, \"cmd\": \"" + std::string(100, '[') + "\"}")
-                .rfind("demo.jsonl:1: cmd: unknown command \"[[[[", 0),
+                .rfind("demo.jsonl:1:17: cmd: unknown command \"[[[[", 0),
             0u);
 
   // 4096 outline vertices are fine, 4097 are not.
@@ -1128,7 +1165,18 @@ TEST(CommandStream, LimitsOnLineLengthDepthAndOutline) {
   EXPECT_EQ(big.value().points.size(), 4096u);
   EXPECT_EQ(big.value().points[4095], (Vec2{95, 1.5f}));
   EXPECT_EQ(error_of(head + "[" + outline + ", [1, 2]]}"),
-            "demo.jsonl:1: outline: 4097 vertices are too many (expected 3..4096)");
+            "demo.jsonl:1:" + std::to_string(head.size() + 1) +
+                ": outline: 4097 vertices are too many (expected 3..4096)");
+  // A line's tree holds at most kMaxCommandJsonValues values (3 per vertex): refused while
+  // parsing, at the value past the limit, before any outline is read.
+  std::string huge = "[0, 0]";
+  for (std::size_t i = 1; i < kMaxCommandJsonValues / 3 + 1; ++i) {
+    huge += ", [0, 0]";
+  }
+  const std::string too_many = error_of(head + "[" + huge + "]}");
+  EXPECT_EQ(too_many.rfind("demo.jsonl:1:", 0), 0u) << too_many;
+  EXPECT_NE(too_many.find(": syntax error: too many values (limit 65536)"), std::string::npos)
+      << too_many;
 }
 
 TEST(CommandStream, ParseCommandTakesExactlyOneLine) {
@@ -1138,16 +1186,16 @@ TEST(CommandStream, ParseCommandTakesExactlyOneLine) {
   auto two = parse_command("{\"t\": 1, \"cmd\": \"reset\"}\n{\"t\": 2, \"cmd\": \"reset\"}");
   ASSERT_FALSE(two.ok());
   EXPECT_EQ(two.error().message,
-            "command:1: line: holds a line break (expected one command on one line)");
+            "command:1:25: line: holds a line break (expected one command on one line)");
   auto blank = parse_command("  # note", "live", 42);
   ASSERT_FALSE(blank.ok());
   EXPECT_EQ(blank.error().message,
-            "live:42: line: is blank or a comment (expected a command {\"t\": ..., \"cmd\": "
+            "live:42:1: line: is blank or a comment (expected a command {\"t\": ..., \"cmd\": "
             "...})");
   // A source name with a line break stays one line in the message.
   auto odd = parse_command("[]", "a\nb", 1);
   ASSERT_FALSE(odd.ok());
-  EXPECT_EQ(odd.error().message.rfind("a\\nb:1: top level:", 0), 0u) << odd.error().message;
+  EXPECT_EQ(odd.error().message.rfind("a\\nb:1:1: top level:", 0), 0u) << odd.error().message;
 }
 
 TEST(CommandStream, MissingFileAndDirectory) {
@@ -1155,10 +1203,10 @@ TEST(CommandStream, MissingFileAndDirectory) {
   const std::string path = (dir / "nope.jsonl").string();
   auto r = load_command_stream(path);
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().message, path + ": cannot open: No such file or directory");
+  EXPECT_EQ(r.error().message, path + ": cannot open file: No such file or directory");
   auto d = load_command_stream(dir.string());
   ASSERT_FALSE(d.ok());
-  EXPECT_EQ(d.error().message, dir.string() + ": cannot read: Is a directory");
+  EXPECT_EQ(d.error().message, dir.string() + ": cannot read file: Is a directory");
   fs::remove_all(dir);
 }
 
@@ -1200,7 +1248,7 @@ TEST(CommandStream, RecorderKeepsNormalizedCommandsAndSavesThem) {
   // What is saved is what is loaded: a recording and a replay are the same thing.
   const fs::path dir = temp_dir("recorder");
   const std::string path = (dir / "rec.jsonl").string();
-  ASSERT_TRUE(rec.save(path).ok());
+  ASSERT_TRUE(save_command_stream(path, rec.commands()).ok());
   auto back = load_command_stream(path);
   ASSERT_TRUE(back.ok()) << back.error().message;
   ASSERT_EQ(back.value().size(), n);

@@ -9,8 +9,9 @@
 #include <vector>
 
 #include "core/parallel.hpp"
+#include "io/command_stream.hpp"
 #include "io/scene_json.hpp"
-#include "session/command_stream.hpp"
+#include "session/commands.hpp"
 #include "session/history.hpp"
 #include "session/player.hpp"
 #include "sketch3d/sketch.hpp"
@@ -231,15 +232,15 @@ TEST(EmitStream, WritesAndReadsBackTheSameCommands) {
       emit(0.5, {-0.0f, 1e4f}, {1e-30f, -1}, 100.0f, 1000.0f, core::Rgba8{1, 2, 3, 4}.packed()),
       emit(0.75, {0.5f, 0.5f}, {0, -1}, 1e-30f, 1e-30f),  // no colour: the scene's
       emit_off(1.0)};
-  EXPECT_EQ(session::to_json_line(s[0]),
+  EXPECT_EQ(io::to_json_line(s[0]),
             "{\"t\": 0.25, \"cmd\": \"emit\", \"x\": 0.175, \"y\": 0.885, \"on\": true, "
             "\"value\": 1.5, \"dir\": [1, -0.2], \"width\": 0.045, \"color\": \"#e76f51\"}");
-  EXPECT_EQ(session::to_json_line(s[2]).find("color"), std::string::npos);
-  EXPECT_EQ(session::to_json_line(s[3]), "{\"t\": 1, \"cmd\": \"emit\", \"on\": false}");
+  EXPECT_EQ(io::to_json_line(s[2]).find("color"), std::string::npos);
+  EXPECT_EQ(io::to_json_line(s[3]), "{\"t\": 1, \"cmd\": \"emit\", \"on\": false}");
   const std::filesystem::path path =
       std::filesystem::path(::testing::TempDir()) / "flowsculpt_emit_stream.jsonl";
-  ASSERT_TRUE(session::save_command_stream(path.string(), s).ok());
-  auto back = session::load_command_stream(path.string());
+  ASSERT_TRUE(io::save_command_stream(path.string(), s).ok());
+  auto back = io::load_command_stream(path.string());
   ASSERT_TRUE(back.ok()) << back.error().message;
   EXPECT_EQ(back.value(), s);
   std::filesystem::remove(path);
@@ -252,42 +253,50 @@ TEST(EmitStream, WritesAndReadsBackTheSameCommands) {
 TEST(EmitStream, BadFieldsGiveOneLineNamingTheLineAndField) {
   const std::string ok = R"({"t": 0, "cmd": "emit", "on": true, "x": 0.5, "y": 0.9, )"
                          R"("dir": [0, -1], "value": 1, "width": 0.04})";
-  ASSERT_TRUE(session::parse_command_stream(ok, "p.jsonl").ok());
+  ASSERT_TRUE(io::parse_command_stream(ok, "p.jsonl").ok());
   struct Case {
-    std::string from, to, expected;  // expected: what follows "p.jsonl:2: "
+    std::string from, to;
+    std::string at;        // where the error points: the column of this text ("": column 1)
+    std::string expected;  // what follows "p.jsonl:2:<column>: "
   };
   const std::string colors = "(expected \"#rrggbb\" or \"#rrggbbaa\" in hex, alpha > 0)";
   const std::vector<Case> cases = {
-      {R"(, "width": 0.04)", "",
+      {R"(, "width": 0.04)", "", "",
        "width: missing required key for \"emit\" when \"on\" is true (expected nozzle width in "
        "metres, (0, 1000])"},
-      {"\"width\": 0.04", "\"width\": 0", "width: 0 is out of range (0, 1000] for \"emit\""},
-      {"\"width\": 0.04", "\"width\": \"4cm\"",
+      {"\"width\": 0.04", "\"width\": 0", "0}", "width: 0 is out of range (0, 1000] for \"emit\""},
+      {"\"width\": 0.04", "\"width\": \"4cm\"", "\"4cm\"",
        "width: wrong type: got a string (expected a number in metres)"},
-      {"\"value\": 1", "\"value\": 0", "value: 0 is out of range (0, 100] for \"emit\""},
-      {"\"value\": 1", "\"value\": 1e-50",
+      {"\"value\": 1", "\"value\": 0", "0, \"width\"",
+       "value: 0 is out of range (0, 100] for \"emit\""},
+      {"\"value\": 1", "\"value\": 1e-50", "1e-50",
        "value: 1e-50 is out of range (0, 100] for \"emit\" (it rounds to 0 as a float)"},
-      {"[0, -1]", "[0, 0]",
+      {"[0, -1]", "[0, 0]", "[0, 0]",
        "dir: [0, 0] is the zero vector (expected a direction [x, y], not both zero)"},
-      {"[0, -1]", "[0, -1, 0]",
+      {"[0, -1]", "[0, -1, 0]", "[0, -1, 0]",
        "dir: has 3 numbers (expected a direction [x, y], not both zero, each -10000..10000)"},
-      {"\"y\": 0.9", "\"y\": 2e4", "y: 20000 is out of range -10000..10000 for \"emit\""},
-      {R"("width": 0.04)", R"("width": 0.04, "color": "red")",
+      {"\"y\": 0.9", "\"y\": 2e4", "2e4", "y: 20000 is out of range -10000..10000 for \"emit\""},
+      {R"("width": 0.04)", R"("width": 0.04, "color": "red")", "\"red\"",
        "color: invalid colour \"red\" " + colors},
-      {R"("width": 0.04)", R"("width": 0.04, "color": "#ff000000")",
+      {R"("width": 0.04)", R"("width": 0.04, "color": "#ff000000")", "\"#ff000000\"",
        "color: \"#ff000000\" has alpha 0, which is invisible " + colors},
-      {"\"on\": true", "\"on\": false", "x: must be absent for \"emit\" when \"on\" is false"},
-      {"\"on\": true", "\"on\": 1", "on: wrong type: got a number (expected true or false)"},
-      {R"("width": 0.04)", R"("width": 0.04, "rate": 2)",
-       "rate: unknown key for \"emit\" (expected t, cmd, x, y, on, value, dir, width; optional "
-       "color)"},
+      {"\"on\": true", "\"on\": false", "0.5",
+       "x: must be absent for \"emit\" when \"on\" is false"},
+      {"\"on\": true", "\"on\": 1", "1, \"x\"",
+       "on: wrong type: got a number (expected true or false)"},
+      {R"("width": 0.04)", R"("width": 0.04, "rate": 2)", "\"rate\"",
+       "rate: unknown key (expected one of \"t\", \"cmd\", \"x\", \"y\", \"on\", \"value\", "
+       "\"dir\", \"width\", \"color\")"},
   };
   for (const Case& c : cases) {
     std::string line = ok;
     line.replace(line.find(c.from), c.from.size(), c.to);
-    auto r = session::parse_command_stream("# pour\n" + line + "\n", "p.jsonl");
+    ASSERT_TRUE(c.at.empty() || line.find(c.at) == line.rfind(c.at)) << c.at << " in " << line;
+    auto r = io::parse_command_stream("# pour\n" + line + "\n", "p.jsonl");
     ASSERT_FALSE(r.ok()) << line;
-    EXPECT_EQ(r.error().message, "p.jsonl:2: " + c.expected);
+    EXPECT_EQ(
+        r.error().message,
+        "p.jsonl:2:" + std::to_string(c.at.empty() ? 1 : line.find(c.at) + 1) + ": " + c.expected);
   }
   // In memory, the same checks (validate_command, save, record).
   Command c = emit(0, {0.5f, 0.5f}, {0, -1}, 1, 0.05f, 0x00ffffffu);
@@ -315,7 +324,7 @@ const std::string kScenes = std::string(FLOWSCULPT_SOURCE_DIR) + "/scenes/";
 TEST(PourScene, LoadsPoursAndLosesNoParticle) {
   auto file = io::load_scene(kScenes + "pour.json");
   ASSERT_TRUE(file.ok()) << file.error().message;
-  auto stream = session::load_command_stream(kScenes + "pour.jsonl");
+  auto stream = io::load_command_stream(kScenes + "pour.jsonl");
   ASSERT_TRUE(stream.ok()) << stream.error().message;
   sph2d::SceneDesc scene = file.value().scene;
   EXPECT_EQ(scene.physics.solver, sph2d::PressureSolver::kIisph) << "the default solver";

@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "core/command.hpp"
+#include "io/autosave.hpp"
+#include "io/command_stream.hpp"
 #include "session/history.hpp"
 #include "sketch3d/sketch.hpp"
 #include "sph2d/shape.hpp"
@@ -310,13 +312,13 @@ TEST(Session, SaveLoadRoundTripReplaysToTheSameState) {
   record_actions(h, 6, 0.2, 0.05, action2d);
   const Session s = h.session("scenes/heart.json");
   const std::string path = dir.path + "/s.jsonl";
-  ASSERT_TRUE(session::save_session(path, s).ok());
+  ASSERT_TRUE(io::save_session(path, s).ok());
   std::ifstream in(path);
   std::string first;
   std::getline(in, first);
   EXPECT_EQ(first, "# scene: scenes/heart.json");
 
-  auto loaded = session::load_session(path);
+  auto loaded = io::load_session(path);
   ASSERT_TRUE(loaded.ok()) << loaded.error().message;
   EXPECT_EQ(loaded.value(), s);
   History<sph2d::ShapeEngine> o(opened);
@@ -355,19 +357,19 @@ TEST(Session, ErrorsNameTheFileAndLine) {
   TempDir dir;
   const std::string p = dir.path + "/bad.jsonl";
   write(p, "{\"t\": 0, \"cmd\": \"reset\"}\n");
-  auto r = session::load_session(p);
+  auto r = io::load_session(p);
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().message.rfind(p + ":1: scene:", 0), 0u) << r.error().message;
+  EXPECT_EQ(r.error().message.rfind(p + ":1:1: scene:", 0), 0u) << r.error().message;
   write(p, "# scene: a.json\n# time: soon\n");
-  r = session::load_session(p);
+  r = io::load_session(p);
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().message.rfind(p + ":2: time:", 0), 0u) << r.error().message;
+  EXPECT_EQ(r.error().message.rfind(p + ":2:1: time:", 0), 0u) << r.error().message;
   write(p, "# scene: a.json\n# time: 1\n# action\n{\"t\": 0, \"cmd\": \"reset\"}\n{\"t\": 0, \"cmd\": \"nope\"}\n");
-  r = session::load_session(p);
+  r = io::load_session(p);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().message.rfind(p + ":5:", 0), 0u) << r.error().message;
   EXPECT_EQ(r.error().message.find('\n'), std::string::npos);
-  r = session::load_session(dir.path + "/missing.jsonl");
+  r = io::load_session(dir.path + "/missing.jsonl");
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("missing.jsonl: cannot open"), std::string::npos);
 }
@@ -378,12 +380,12 @@ TEST(Autosave, EveryMinuteWhenChangedAndCrashRecovery) {
   TempDir dir;
   const std::string state = dir.path + "/state";
   ASSERT_EQ(setenv("XDG_STATE_HOME", state.c_str(), 1), 0);
-  EXPECT_EQ(session::xdg_state_dir(), state + "/flowsculpt");
+  EXPECT_EQ(io::xdg_state_dir(), state + "/flowsculpt");
 
   Session s{"scenes/heart.json", {set(0.5, "attraction", 30)}, {0}, 1.0};
   auto make = [&] { return s; };
   {
-    session::Autosaver a;
+    io::Autosaver a;
     auto none = a.crashed_session();
     ASSERT_TRUE(none.ok());
     EXPECT_FALSE(none.value().has_value()) << "first run: nothing to restore";
@@ -399,7 +401,7 @@ TEST(Autosave, EveryMinuteWhenChangedAndCrashRecovery) {
     // no finish(): the studio crashed
   }
   {
-    session::Autosaver b;
+    io::Autosaver b;
     auto crashed = b.crashed_session();
     ASSERT_TRUE(crashed.ok()) << crashed.error().message;
     ASSERT_TRUE(crashed.value().has_value());
@@ -410,7 +412,7 @@ TEST(Autosave, EveryMinuteWhenChangedAndCrashRecovery) {
     EXPECT_TRUE(std::filesystem::exists(b.autosave_path())) << "the autosave is kept";
   }
   {
-    session::Autosaver c;
+    io::Autosaver c;
     auto clean = c.crashed_session();
     ASSERT_TRUE(clean.ok());
     EXPECT_FALSE(clean.value().has_value()) << "the last run exited cleanly";
@@ -418,7 +420,7 @@ TEST(Autosave, EveryMinuteWhenChangedAndCrashRecovery) {
     // A corrupt autosave after a crash: a one-line error naming it; the file is kept.
     write(c.autosave_path(), "# scene: a.json\n# time: 1\n{\"t\": 0, \"cmd\": \"reset\"\n");
   }
-  session::Autosaver d;
+  io::Autosaver d;
   auto corrupt = d.crashed_session();
   ASSERT_FALSE(corrupt.ok());
   EXPECT_EQ(corrupt.error().message.rfind(d.autosave_path() + ":3:", 0), 0u)
@@ -429,7 +431,7 @@ TEST(Autosave, EveryMinuteWhenChangedAndCrashRecovery) {
   ASSERT_EQ(setenv("XDG_STATE_HOME", "relative/dir", 1), 0);
   const char* home = std::getenv("HOME");
   if (home) {
-    EXPECT_EQ(session::xdg_state_dir(), std::string(home) + "/.local/state/flowsculpt");
+    EXPECT_EQ(io::xdg_state_dir(), std::string(home) + "/.local/state/flowsculpt");
   }
   unsetenv("XDG_STATE_HOME");
 }

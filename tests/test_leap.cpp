@@ -18,12 +18,12 @@
 #include <thread>
 #include <vector>
 
+#include "core/atomic_file.hpp"
 #include "input/leap/fingers.hpp"
 #include "input/leap/frame.hpp"
 #include "input/leap/recording.hpp"
 #include "input/leap/tracker.hpp"
 #include "input/leap_ws/test_ws_server.hpp"
-#include "io/atomic_file.hpp"
 
 namespace fs = std::filesystem;
 namespace leap = flowsculpt::input::leap;
@@ -455,7 +455,7 @@ TEST(LeapRecordingFile, RecorderRoundTripsThroughAnAtomicFile) {
   EXPECT_EQ(rec.drops().count(leap::DropReason::kMalformedJson), 1u);
   const fs::path path = fs::temp_directory_path() / "flowsculpt_test_leap_roundtrip.json";
   const std::string text = rec.to_json();
-  ASSERT_TRUE(flowsculpt::io::write_file_atomic(path.string(), text).ok());
+  ASSERT_TRUE(flowsculpt::core::write_file_atomic(path.string(), text).ok());
   auto back = leap::load_recording(path.string());
   ASSERT_TRUE(back.ok()) << back.error().message;
   EXPECT_EQ(back.value().declared_frames, std::int64_t(gun.frames.size()));

@@ -12,8 +12,9 @@
 #include "core/parallel.hpp"
 #include "core/polygon.hpp"
 #include "core/random.hpp"
+#include "io/command_stream.hpp"
 #include "io/scene_json.hpp"
-#include "session/command_stream.hpp"
+#include "session/commands.hpp"
 #include "session/player.hpp"
 #include "sph2d/analysis.hpp"
 #include "sph2d/shape_metrics.hpp"
@@ -155,7 +156,7 @@ ShapeRun play_shape(const std::vector<Command>& stream) {
 }
 
 std::vector<Command> load_stream(const std::string& file) {
-  auto cmds = session::load_command_stream(scene_path(file));
+  auto cmds = io::load_command_stream(scene_path(file));
   EXPECT_TRUE(cmds.ok()) << cmds.error().message;
   return cmds.ok() ? cmds.value() : std::vector<Command>{};
 }
@@ -227,7 +228,7 @@ TEST_P(ShippedShape, SameOperatorsGiveTheDrawnShape) {
       const bool stroke = open && (c.kind == CommandKind::kStrokeBegin ||
                                    c.kind == CommandKind::kStrokeExtend || c.kind == CommandKind::kStrokeEnd);
       if (c.kind == CommandKind::kStrokeEnd) open = false;
-      if (!stroke) out.push_back(session::to_json_line(c));
+      if (!stroke) out.push_back(io::to_json_line(c));
     }
     return out;
   };
@@ -303,8 +304,8 @@ TEST(Replay, StreamFileReproducesTheLiveRunBitForBit) {
   live.advance_to(0.6);
 
   const auto path = (std::filesystem::temp_directory_path() / "flowsculpt_replay.jsonl").string();
-  ASSERT_TRUE(recorder.save(path).ok());
-  auto loaded = session::load_command_stream(path);
+  ASSERT_TRUE(io::save_command_stream(path, recorder.commands()).ok());
+  auto loaded = io::load_command_stream(path);
   ASSERT_TRUE(loaded.ok()) << loaded.error().message;
   std::filesystem::remove(path);
   sph2d::ShapeEngine replay(scene);

@@ -20,12 +20,12 @@
 
 #include "core/command.hpp"
 #include "core/parallel.hpp"
+#include "io/command_stream.hpp"
 #include "io/png.hpp"
 #include "io/preset_json.hpp"
 #include "input/leap_ws/test_ws_server.hpp"
 #include "io/scene_json.hpp"
 #include "io/sketch_scene.hpp"
-#include "session/command_stream.hpp"
 #include "session/history.hpp"
 #include "sketch3d/sketch.hpp"
 #include "sph2d/shape.hpp"
@@ -173,12 +173,12 @@ class Studio : public ::testing::Test {
     return img.ok() ? img.value() : flowsculpt::io::Image{};
   }
   flowsculpt::session::Session full_session(const std::string& name) const {
-    auto s = flowsculpt::session::load_session((dir_ / name).string());
+    auto s = flowsculpt::io::load_session((dir_ / name).string());
     EXPECT_TRUE(s.ok()) << (s.ok() ? "" : s.error().message);
     return s.ok() ? s.value() : flowsculpt::session::Session{};
   }
   std::vector<Command> session(const std::string& name) const {
-    auto s = flowsculpt::session::load_command_stream((dir_ / name).string());
+    auto s = flowsculpt::io::load_command_stream((dir_ / name).string());
     EXPECT_TRUE(s.ok()) << (s.ok() ? "" : s.error().message);
     return s.ok() ? s.value() : std::vector<Command>{};
   }
@@ -193,7 +193,7 @@ class Studio : public ::testing::Test {
                   {.t = 0.7, .kind = CommandKind::kStrokeEnd}};
     s.action_starts = {0};
     s.time = 2.5;
-    ASSERT_TRUE(flowsculpt::session::save_session((state_dir() / "autosave.jsonl").string(), s).ok());
+    ASSERT_TRUE(flowsculpt::io::save_session((state_dir() / "autosave.jsonl").string(), s).ok());
     std::ofstream(state_dir() / "running") << "";
   }
 
@@ -569,7 +569,7 @@ TEST_F(Studio, CtrlZInTheMiddleOfADragUndoesTheWholeStrokeAndTheRestDrawsNothing
   ASSERT_EQ(quit(pid), 0);
   const flowsculpt::session::Session s = full_session("session.jsonl");
   EXPECT_TRUE(s.commands.empty()) << s.commands.size() << " Commands left; the first: "
-                                  << (s.commands.empty() ? "" : flowsculpt::session::to_json_line(s.commands[0]));
+                                  << (s.commands.empty() ? "" : flowsculpt::io::to_json_line(s.commands[0]));
 }
 
 // The hand tracker in the studio: a Leap v6 service on 127.0.0.1 (TestWsServer) streams a right
@@ -646,7 +646,7 @@ TEST_F(Studio, CtrlSSavesTheSessionAndOpenSessionReopensItExactly) {
   ASSERT_EQ(quit(pid), 0);
   ASSERT_EQ(saved().size(), 1u);
   const fs::path file = saved()[0];
-  auto s = flowsculpt::session::load_session(file.string());
+  auto s = flowsculpt::io::load_session(file.string());
   ASSERT_TRUE(s.ok()) << s.error().message;
   EXPECT_EQ(s.value().scene_path, scene_);
   EXPECT_EQ(stroke_begins(s.value()).size(), 1u);
@@ -760,7 +760,7 @@ TEST_F(Studio, AutosaveOfAKilledRunIsRestoredWithRestore) {
   wait_exit(pid, 5);
   ASSERT_TRUE(fs::exists(state_dir() / "running")) << "the killed run left its marker";
   ASSERT_TRUE(fs::exists(state_dir() / "autosave.jsonl"));
-  auto autosaved = flowsculpt::session::load_session((state_dir() / "autosave.jsonl").string());
+  auto autosaved = flowsculpt::io::load_session((state_dir() / "autosave.jsonl").string());
   ASSERT_TRUE(autosaved.ok()) << autosaved.error().message;
   ASSERT_EQ(stroke_begins(autosaved.value()).size(), 1u) << "the autosave holds the stroke";
 
@@ -797,8 +797,8 @@ TEST_F(Studio, BothModesAreAutosavedAndRestoredAfterAKill) {
   std::this_thread::sleep_for(std::chrono::milliseconds(3000));  // > the 1 s autosave + publish
   kill(pid, SIGKILL);
   wait_exit(pid, 5);
-  auto shape = flowsculpt::session::load_session((state_dir() / "autosave.jsonl").string());
-  auto sketch = flowsculpt::session::load_session((state_dir() / "autosave-sketch.jsonl").string());
+  auto shape = flowsculpt::io::load_session((state_dir() / "autosave.jsonl").string());
+  auto sketch = flowsculpt::io::load_session((state_dir() / "autosave-sketch.jsonl").string());
   ASSERT_TRUE(shape.ok()) << shape.error().message;
   ASSERT_TRUE(sketch.ok()) << sketch.error().message;
   EXPECT_EQ(stroke_begins(shape.value()).size(), 1u) << "the Shape work survives the switch to Sketch";

@@ -15,8 +15,9 @@
 #include "commands.hpp"
 #include "core/parallel.hpp"
 #include "core/random.hpp"
+#include "io/command_stream.hpp"
 #include "io/scene_json.hpp"
-#include "session/command_stream.hpp"
+#include "session/commands.hpp"
 #include "session/player.hpp"
 #include "sketch3d/engine.hpp"
 #include "sph2d/analysis.hpp"
@@ -113,7 +114,7 @@ int run_heart_bench(const std::vector<int>& sizes, const std::string& solver,
     std::fprintf(stderr, "flowsculpt bench: %s\n", scene.error().message.c_str());
     return 1;
   }
-  auto cmds = session::load_command_stream(stream);
+  auto cmds = io::load_command_stream(stream);
   if (!cmds) {
     std::fprintf(stderr, "flowsculpt bench: %s\n", cmds.error().message.c_str());
     return 1;

@@ -10,7 +10,7 @@
 #include "input/audio/audio_file.hpp"
 #include "input/audio/blow_commands.hpp"
 #include "input/audio/blow_detector.hpp"
-#include "session/command_stream.hpp"
+#include "io/command_stream.hpp"
 
 namespace flowsculpt::cli {
 
@@ -127,7 +127,7 @@ int run_blow(const BlowArgs& args) {
     print_text(args, clip.value(), frames, segs, block_s);
   if (!args.commands.empty()) {
     const std::vector<core::Command> cmds = audio::blow_commands(frames, copt);
-    if (auto s = session::save_command_stream(args.commands, cmds); !s) {
+    if (auto s = io::save_command_stream(args.commands, cmds); !s) {
       std::fprintf(stderr, "flowsculpt blow: %s\n", s.error().message.c_str());
       return 1;
     }

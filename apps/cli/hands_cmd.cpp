@@ -13,13 +13,13 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "core/atomic_file.hpp"
 #include "core/command.hpp"
 #include "input/gesture_table.hpp"
 #include "input/leap/frame.hpp"
 #include "input/leap/recording.hpp"
 #include "input/leap/tracker.hpp"
 #include "input/leap_ws/leap_ws_client.hpp"
-#include "io/atomic_file.hpp"
 #include "io/scene_json.hpp"
 
 namespace flowsculpt::cli {
@@ -231,7 +231,7 @@ int run_hands(const HandsArgs& args) {
   }
   if (!args.record.empty()) {
     const std::string text = recorder.to_json();
-    if (auto s = io::write_file_atomic(args.record, text); !s) {
+    if (auto s = core::write_file_atomic(args.record, text); !s) {
       std::fprintf(stderr, "flowsculpt hands: %s\n", s.error().message.c_str());
       return 1;
     }

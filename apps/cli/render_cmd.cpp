@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "core/parallel.hpp"
+#include "io/command_stream.hpp"
 #include "io/png.hpp"
 #include "io/scene_json.hpp"
 #include "io/sketch_scene.hpp"
@@ -17,7 +18,6 @@
 #include "progress.hpp"
 #include "render/gl_context_egl.hpp"
 #include "render/splat_renderer.hpp"
-#include "session/command_stream.hpp"
 #include "session/player.hpp"
 #include "sph2d/shape.hpp"
 
@@ -65,7 +65,7 @@ int run_render(const RenderArgs& args) {
   io::SceneFile file = std::move(loaded).value();
   std::vector<core::Command> commands;
   if (!args.commands.empty()) {
-    auto stream = session::load_command_stream(args.commands);
+    auto stream = io::load_command_stream(args.commands);
     if (!stream) return fail(stream.error().message);
     commands = std::move(stream).value();
   }

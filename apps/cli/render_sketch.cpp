@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "core/parallel.hpp"
+#include "io/command_stream.hpp"
 #include "io/png.hpp"
 #include "io/point_export.hpp"
 #include "io/preset_json.hpp"
@@ -18,7 +19,6 @@
 #include "progress.hpp"
 #include "render/billboard_renderer.hpp"
 #include "render/gl_context_egl.hpp"
-#include "session/command_stream.hpp"
 #include "session/player.hpp"
 #include "sketch3d/sketch.hpp"
 
@@ -66,7 +66,7 @@ int run_render_sketch(const RenderArgs& args, int width, int height) {
     stream_path = (fs::path(args.scene).parent_path() / file.commands).string();
   std::vector<core::Command> commands;
   if (!stream_path.empty()) {
-    auto stream = session::load_command_stream(stream_path);
+    auto stream = io::load_command_stream(stream_path);
     if (!stream) return fail(stream.error().message);
     commands = std::move(stream).value();
   }

@@ -15,8 +15,8 @@
 #include "commands.hpp"
 #include "core/parallel.hpp"
 #include "core/random.hpp"
+#include "io/command_stream.hpp"
 #include "io/scene_json.hpp"
-#include "session/command_stream.hpp"
 #include "session/history.hpp"
 #include "sketch3d/preset.hpp"
 #include "sketch3d/sketch.hpp"
@@ -331,8 +331,8 @@ int run_soak(const SoakArgs& args) {
                     bad2d, outside3d, finite3d ? "finite" : "NOT FINITE");
         if (!failed_once) {  // the first failure's streams
           failed_once = true;
-          const auto s2 = session::save_command_stream("soak-2d.jsonl", liquid_history.commands());
-          const auto s3 = session::save_command_stream("soak-3d.jsonl", sketch_history.commands());
+          const auto s2 = io::save_command_stream("soak-2d.jsonl", liquid_history.commands());
+          const auto s3 = io::save_command_stream("soak-3d.jsonl", sketch_history.commands());
           std::printf("  streams: soak-2d.jsonl %s, soak-3d.jsonl %s\n",
                       s2.ok() ? "written" : s2.error().message.c_str(),
                       s3.ok() ? "written" : s3.error().message.c_str());

@@ -1,4 +1,5 @@
 // Sketch mode: pointer, wheel and keys → seed 001 Commands; camera, panel and 3D drawing.
+#include "session/commands.hpp"
 #include "sketch_mode.hpp"
 
 #include <GLFW/glfw3.h>
@@ -13,7 +14,6 @@
 #include "export.hpp"
 #include "io/point_export.hpp"
 #include "io/preset_json.hpp"
-#include "session/command_stream.hpp"
 
 namespace flowsculpt::studio {
 

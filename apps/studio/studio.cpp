@@ -21,19 +21,20 @@
 #include <thread>
 #include <vector>
 
+#include "core/atomic_file.hpp"
 #include "core/xdg.hpp"
 #include "export.hpp"
 #include "hands.hpp"
 #include "input.hpp"
 #include "input/audio/mic_source.hpp"
 #include "input/gamepad.hpp"
-#include "io/atomic_file.hpp"
+#include "io/autosave.hpp"
+#include "io/command_stream.hpp"
 #include "io/png.hpp"
 #include "io/scene_json.hpp"
 #include "io/sketch_scene.hpp"
 #include "pen_tablet.hpp"
 #include "pie_menu.hpp"
-#include "session/command_stream.hpp"
 #include "session/history.hpp"
 #include "shape_mode.hpp"
 #include "sketch_mode.hpp"
@@ -126,18 +127,18 @@ int run(const Options& options) {
   // cleanly left its marker; its autosave is offered (or restored with --restore).
   // One autosave per mode (autosave.jsonl: Shape, autosave-sketch.jsonl: Sketch), sharing the
   // crash marker, so work in the mode not on screen is never overwritten by the other's.
-  session::Autosaver autosaver(session::xdg_state_dir(), o.autosave_seconds);
-  session::Autosaver autosaver_sketch(session::xdg_state_dir(), o.autosave_seconds, "autosave-sketch");
+  io::Autosaver autosaver(io::xdg_state_dir(), o.autosave_seconds);
+  io::Autosaver autosaver_sketch(io::xdg_state_dir(), o.autosave_seconds, "autosave-sketch");
   std::vector<session::Session> pending;  // the crashed run's sessions, to offer
   if (o.restore || !o.no_restore_prompt) {
-    for (session::Autosaver* a : {&autosaver, &autosaver_sketch}) {
+    for (io::Autosaver* a : {&autosaver, &autosaver_sketch}) {
       auto crashed = a->crashed_session();
       if (!crashed) std::fprintf(stderr, "flowsculpt-studio: autosave not restored: %s\n", crashed.error().message.c_str());
       else if (crashed.value()) pending.push_back(std::move(*crashed.value()));
     }
   }
   if (!o.open_session.empty()) {
-    auto opened = session::load_session(o.open_session);
+    auto opened = io::load_session(o.open_session);
     if (!opened) return fail(opened.error().message);
     pending.assign(1, std::move(opened).value());
     o.restore = true;  // replayed at once, no question
@@ -178,7 +179,7 @@ int run(const Options& options) {
     play_path = (fs::path(sketch_file.path).parent_path() / sketch_file.commands).string();
   std::vector<core::Command> script;
   if (!play_path.empty()) {
-    auto stream = session::load_command_stream(play_path);
+    auto stream = io::load_command_stream(play_path);
     if (!stream) return fail(stream.error().message);
     script = std::move(stream).value();
   }
@@ -321,7 +322,7 @@ int run(const Options& options) {
     auto save_session_of = [&](bool sketch_side, const std::string& what) {
       auto job = [&exporter, sessions_dir, what](session::Session s) {
         exporter.run(what, [s = std::move(s), sessions_dir]() -> core::Result<std::string> {
-          auto path = io::save_new(sessions_dir, "jsonl", [&](const std::string& p) { return session::save_session(p, s); });
+          auto path = io::save_new(sessions_dir, "jsonl", [&](const std::string& p) { return io::save_session(p, s); });
           if (!path) return path.error();
           return path.value().string() + " (" + std::to_string(s.commands.size()) + " Commands)";
         });
@@ -331,7 +332,7 @@ int run(const Options& options) {
       recent_at = -1e9;  // list it
     };
     auto open_session_file = [&](const fs::path& path) {
-      auto loaded = session::load_session(path.string());
+      auto loaded = io::load_session(path.string());
       if (!loaded) {
         session_line = loaded.error().message;
         return;
@@ -668,7 +669,7 @@ int run(const Options& options) {
 
       ++frame;
       if (frame == 10 && !o.ready_file.empty()) {
-        if (auto st = io::write_file_atomic(o.ready_file, std::span<const char>{}); !st)
+        if (auto st = core::write_file_atomic(o.ready_file, std::span<const char>{}); !st)
           std::fprintf(stderr, "flowsculpt-studio: --ready-file: %s\n", st.error().message.c_str());
       }
       quit = glfwWindowShouldClose(window) || g_quit_signal || (o.frames > 0 && frame >= o.frames);
@@ -684,7 +685,7 @@ int run(const Options& options) {
         fps_t0 = now, fps_frames = 0;
         // Once a UI second: autosave each mode's session when due and changed.
         if (autosave && !prompt) {
-          auto save = [&](session::Autosaver& a, auto latest_and_revision) {
+          auto save = [&](io::Autosaver& a, auto latest_and_revision) {
             const auto [latest, revision] = latest_and_revision;
             if (!latest) return;
             auto saved = a.maybe_save(wall(), revision, [&] { return *latest; });
@@ -719,8 +720,8 @@ int run(const Options& options) {
     shape.stop();
     sketch.stop();
     if (!o.save_session.empty()) {
-      if (auto st = session::save_session(o.save_session, shape.session()); !st) code = fail(st.error().message);
-      if (auto st = session::save_session(sketch_session_path(o.save_session), sketch.session()); !st)
+      if (auto st = io::save_session(o.save_session, shape.session()); !st) code = fail(st.error().message);
+      if (auto st = io::save_session(sketch_session_path(o.save_session), sketch.session()); !st)
         code = fail(st.error().message);
     }
     if (!o.state_hash_file.empty()) {
@@ -728,7 +729,7 @@ int run(const Options& options) {
       const int n = std::snprintf(text, sizeof text, "shape %016llx\nsketch %016llx\n",
                                   static_cast<unsigned long long>(shape.state_hash()),
                                   static_cast<unsigned long long>(sketch.state_hash()));
-      if (auto st = io::write_file_atomic(o.state_hash_file, std::span<const char>(text, std::size_t(n))); !st)
+      if (auto st = core::write_file_atomic(o.state_hash_file, std::span<const char>(text, std::size_t(n))); !st)
         code = fail(st.error().message);
     }
     if (autosave) autosaver.finish(), autosaver_sketch.finish();

@@ -7,7 +7,7 @@
 /// same simulated times reproduces a run bit for bit.
 ///
 /// The kinds follow the seven gesture commands of seed 000 (Table 1, [seed000 §4.1]–[seed000 §4.6]) plus the
-/// parameter changes that any tool may make. Plain data; session/command_stream.hpp reads and
+/// parameter changes that any tool may make. Plain data; io/command_stream.hpp reads and
 /// writes them as JSON lines (docs/command-stream.md).
 #include <cstdint>
 #include <string>

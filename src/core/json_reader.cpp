@@ -609,7 +609,14 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 
 Obj::Obj(const Node& n, std::string path, std::initializer_list<const char*> keys,
          const std::string& expected)
-    : node_(n), path_(std::move(path)), keys_(keys), found_(keys_.size(), nullptr) {
+    : Obj(n, std::move(path), std::span<const char* const>(keys.begin(), keys.size()), expected) {}
+
+Obj::Obj(const Node& n, std::string path, std::span<const char* const> keys,
+         const std::string& expected)
+    : node_(n),
+      path_(std::move(path)),
+      keys_(keys.begin(), keys.end()),
+      found_(keys_.size(), nullptr) {
   if (n.kind != Kind::kObject) {
     fail_type(n, display_path(), expected);
   }
@@ -733,23 +740,31 @@ bool overflows(std::string_view raw) {
 
 }  // namespace
 
-Num number(const Node& n, const std::string& field, const std::string& expected) {
+double number_double(const Node& n, const std::string& field, const std::string& expected) {
   if (n.kind != Kind::kNumber) {
     fail_type(n, field, expected);
   }
   const char* b = n.raw.data();
   const char* e = b + n.raw.size();
-  Num v;
-  auto rd = std::from_chars(b, e, v.d);
+  double d = 0.0;
+  auto rd = std::from_chars(b, e, d);
   if (rd.ec == std::errc::result_out_of_range) {
     if (overflows(n.raw)) {
       fail(n.pos, field,
            "number " + printable(n.raw, 32) + " is too large (expected " + expected + ")");
     }
-    v.d = n.raw[0] == '-' ? -0.0 : 0.0;  // underflow: as good as zero
+    d = n.raw[0] == '-' ? -0.0 : 0.0;  // underflow: as good as zero
   } else if (rd.ec != std::errc() || rd.ptr != e) {
     fail(n.pos, field, "invalid number " + printable(n.raw, 32) + " (expected " + expected + ")");
   }
+  return d;
+}
+
+Num number(const Node& n, const std::string& field, const std::string& expected) {
+  const char* b = n.raw.data();
+  const char* e = b + n.raw.size();
+  Num v;
+  v.d = number_double(n, field, expected);
   if (!std::isfinite(v.d) || std::fabs(v.d) > double(std::numeric_limits<float>::max())) {
     fail(n.pos, field,
          "number " + printable(n.raw, 32) + " is too large (expected " + expected + ")");

@@ -1,8 +1,8 @@
 #pragma once
 /// The strict, positioned JSON reader (and the writer's number and colour text) for every file
 /// a person writes: scenes, sketch scenes, presets, command streams, Leap recordings. It lives
-/// in core because readers in several layers use it (io's file formats, session's command
-/// streams, input's recordings); it knows nothing of any one format.
+/// in core because readers in several layers use it (io's file formats, command streams among
+/// them; input's recordings); it knows nothing of any one format.
 ///
 /// Why a parser of our own: nlohmann::json 3.11 reports a byte offset only for syntax errors
 /// (json_sax::parse_error); keys and values carry no positions (JSON_DIAGNOSTIC_POSITIONS came
@@ -18,6 +18,7 @@
 #include <exception>
 #include <initializer_list>
 #include <new>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -118,6 +119,10 @@ class Obj {
   /// `path` is the object's field path ("" for the top level); `keys` the allowed keys.
   Obj(const Node& n, std::string path, std::initializer_list<const char*> keys,
       const std::string& expected);
+  /// The same with keys decided at run time (e.g. by a command's kind); the strings must
+  /// outlive it.
+  Obj(const Node& n, std::string path, std::span<const char* const> keys,
+      const std::string& expected);
 
   /// The value of `key`, or nullptr when absent. `key` must be one of the allowed keys.
   const Node* get(std::string_view key) const;
@@ -148,6 +153,8 @@ struct Num {
 
 /// Any number that fits a float (a number too small to represent reads as 0).
 Num number(const Node& n, const std::string& field, const std::string& expected);
+/// Any number that fits a double (a number too small to represent reads as 0), as read.
+double number_double(const Node& n, const std::string& field, const std::string& expected);
 
 enum class Lo { kClosed, kOpen };
 

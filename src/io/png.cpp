@@ -5,7 +5,7 @@
 #include <cstring>
 #include <memory>
 
-#include "io/atomic_file.hpp"
+#include "core/atomic_file.hpp"
 
 // stb is compiled here, once, with internal linkage and without its own file I/O (errors are
 // reported with the file name below). Its warnings are not ours.
@@ -62,7 +62,7 @@ core::Status write_png(const std::string& path, int w, int h, std::span<const st
   if (stbi_write_png_to_func(append_bytes, &encoded, w, h, 4, rgba.data(), w * 4) == 0) {
     return core::Error{"PNG " + quoted(path) + ": encoding failed (out of memory?)"};
   }
-  const core::Status st = write_file_atomic(
+  const core::Status st = core::write_file_atomic(
       path, std::span<const char>(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
   if (!st.ok()) {
     // "PATH: cannot write file: ..." -> "PNG 'PATH': cannot write file: ...", like our other errors.

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <cstring>
 
-#include "io/atomic_file.hpp"
+#include "core/atomic_file.hpp"
 
 namespace flowsculpt::io {
 
@@ -127,11 +127,11 @@ std::string to_ply(const Particles& p) {
 }
 
 core::Status export_obj(const std::string& path, const Particles& particles, bool colors) {
-  return write_file_atomic(path, to_obj(particles, colors));
+  return core::write_file_atomic(path, to_obj(particles, colors));
 }
 
 core::Status export_ply(const std::string& path, const Particles& particles) {
-  return write_file_atomic(path, to_ply(particles));
+  return core::write_file_atomic(path, to_ply(particles));
 }
 
 }  // namespace flowsculpt::io

@@ -5,7 +5,7 @@
 ///
 /// Only active particles (ParticleFlag::kActive) are written, in index order. Positions are
 /// written as stored (metres, the sketch's own axes; no axis conversion). Files are written
-/// through io::write_file_atomic: a reader never sees a half-written file.
+/// through core::write_file_atomic: a reader never sees a half-written file.
 #include <cstddef>
 #include <string>
 

@@ -14,7 +14,7 @@
 #include <utility>
 #include <vector>
 
-#include "io/atomic_file.hpp"
+#include "core/atomic_file.hpp"
 #include "core/json_reader.hpp"
 #include "io/nlohmann_text.hpp"
 
@@ -754,7 +754,7 @@ core::Status save_preset(const std::string& path, const Preset& preset) {
     return core::Error{printable(path, 4096) + ": cannot save preset: " + st.error().message};
   }
   const std::string text = preset_to_json(preset);
-  return write_file_atomic(path, text);
+  return core::write_file_atomic(path, text);
 }
 
 }  // namespace flowsculpt::io

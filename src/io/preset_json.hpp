@@ -36,7 +36,7 @@ core::Result<sketch3d::Preset> parse_preset(std::string_view text,
 std::string preset_to_json(const sketch3d::Preset& preset);
 
 /// Validates (sketch3d::validate) and writes preset_to_json() to `path` through
-/// io::write_file_atomic: the file is either replaced whole or left as it was. An invalid
+/// core::write_file_atomic: the file is either replaced whole or left as it was. An invalid
 /// preset is refused with `PATH: cannot save preset: FIELD: what`.
 core::Status save_preset(const std::string& path, const sketch3d::Preset& preset);
 

@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "io/atomic_file.hpp"
+#include "core/atomic_file.hpp"
 #include "core/json_reader.hpp"
 
 // The strict JSON parser, the schema helpers (Obj, number_in, color, ...) and the one-line
@@ -437,7 +437,7 @@ std::string to_json(const SceneFile& file) {
 
 core::Status save_scene(const std::string& path, const SceneFile& file) {
   const std::string text = to_json(file);
-  const core::Status st = write_file_atomic(path, text);
+  const core::Status st = core::write_file_atomic(path, text);
   if (!st.ok()) {
     // The message starts with the raw path; name the file printably, like the other errors here.
     const std::string msg = st.error().message;

@@ -1,6 +1,7 @@
 #pragma once
-/// Record, replay, undo: the living simulation's history of user actions, session files and
-/// autosave (docs/command-stream.md, "Sessions, undo and autosave").
+/// Record, replay, undo: the living simulation's history of user actions (docs/command-stream.md,
+/// "Sessions, undo and autosave"; session files and autosave are in io/command_stream.hpp and
+/// io/autosave.hpp).
 ///
 /// History<Engine> (ShapeEngine, seed 000, and Sketch, seed 001; one template, instantiated in
 /// history.cpp) is the one door to an engine while the user works: every Command goes through
@@ -16,7 +17,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <deque>
-#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -167,65 +167,6 @@ class History {
   std::uint64_t revision_ = 0;
   Open open_ = Open::kNone;
   core::CommandKind gesture_ = core::CommandKind::kReset;  // the kind that opened a gesture
-};
-
-// --- Session files -----------------------------------------------------------------------------
-
-/// Writes a session file atomically (io::write_file_atomic): a Command stream whose comment
-/// lines carry the rest —
-///   # scene: scenes/heart.json      (first line)
-///   # time: 12.5                    (second line: the simulated time reached [s])
-///   # action                        (before the first Command of each action)
-/// — so any stream reader (load_command_stream, Player) reads its Commands. Errors name the
-/// path and the bad command ("<path>: command <n>: <field>: <what>") or the write.
-core::Status save_session(const std::string& path, const Session& session);
-
-/// Reads a session file. Errors are one line naming the file and line: "<path>:1: scene:
-/// expected '# scene: <file>' as the first line", "<path>:2: time: …", or the Command stream's
-/// own errors ("<path>:7: value: …"); "<path>: cannot open: <strerror>". A plain Command stream
-/// (no scene line) is refused. Never throws.
-core::Result<Session> load_session(const std::string& path);
-
-// --- Autosave ----------------------------------------------------------------------------------
-
-/// $XDG_STATE_HOME/flowsculpt, or $HOME/.local/state/flowsculpt; empty when neither is set.
-std::string xdg_state_dir();
-
-/// Autosave to `dir`/autosave.jsonl (a session file) and crash detection with the marker
-/// `dir`/running, which exists while a studio runs and is removed by finish() on a clean exit.
-/// The clock is injected (seconds of wall time, any origin): nothing here reads the time.
-class Autosaver {
- public:
-  /// Looks for the marker a previous run left (read it with crashed_session()). Creates
-  /// nothing yet. The autosave is `dir/<name>.jsonl`; Autosavers of one run with different
-  /// names share the marker `dir/running` (one per mode of the studio).
-  explicit Autosaver(std::string dir = xdg_state_dir(), double interval_s = 60.0, const std::string& name = "autosave");
-
-  /// Creates `dir` (and parents) and the marker; the first autosave is due interval_s after
-  /// `now`. Error names the path.
-  core::Status start(double now);
-  /// Writes the session (made by `make` only then) when interval_s passed since the last
-  /// save (or start) and `revision` differs from the saved one. Returns true when it wrote.
-  /// A failed write keeps the previous autosave and is retried on the next call.
-  core::Result<bool> maybe_save(double now, std::uint64_t revision,
-                                const std::function<Session()>& make);
-  /// Clean exit: removes the marker (the autosave file stays).
-  void finish();
-
-  /// When the previous run did not exit cleanly (its marker was there at construction) and
-  /// left an autosave: that session, to offer to restore. nullopt otherwise. A corrupt
-  /// autosave gives load_session()'s error (file and line); the file is kept.
-  core::Result<std::optional<Session>> crashed_session() const;
-
-  const std::string& autosave_path() const { return autosave_; }
-  const std::string& marker_path() const { return marker_; }
-
- private:
-  std::string dir_, autosave_, marker_;
-  double interval_;
-  bool crashed_ = false;
-  double last_ = 0.0;
-  std::optional<std::uint64_t> saved_revision_;
 };
 
 }  // namespace flowsculpt::session

@@ -4,7 +4,7 @@ set(FLOWSCULPT_FUZZERS
   "fuzz_scene_json:flowsculpt_io"
   "fuzz_sketch_scene:flowsculpt_io"
   "fuzz_preset_json:flowsculpt_io"
-  "fuzz_command_stream:flowsculpt_session"
+  "fuzz_command_stream:flowsculpt_io"
   "fuzz_leap_frame:flowsculpt_leap"
   "fuzz_leap_recording:flowsculpt_leap"
   "fuzz_ws_url:flowsculpt_leap_ws"

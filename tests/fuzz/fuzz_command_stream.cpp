@@ -1,4 +1,4 @@
-// libFuzzer entry point for the command stream reader (session/command_stream). Build and run:
+// libFuzzer entry point for the command stream reader (io/command_stream). Build and run:
 // tests/fuzz/README.md. Any input must give either commands or one error line naming the
 // file; commands must also survive a write and a second read, bit for bit.
 #include <bit>
@@ -8,7 +8,8 @@
 #include <string>
 #include <string_view>
 
-#include "session/command_stream.hpp"
+#include "io/command_stream.hpp"
+#include "session/commands.hpp"
 
 namespace {
 
@@ -35,7 +36,8 @@ bool same_bits(const flowsculpt::core::Command& a, const flowsculpt::core::Comma
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using namespace flowsculpt::session;
+  using namespace flowsculpt::io;
+  using flowsculpt::session::validate_command;
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   auto r = parse_command_stream(text, "fuzz.jsonl");
   if (!r.ok()) {

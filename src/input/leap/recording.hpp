@@ -55,7 +55,7 @@ class Recorder {
   std::size_t size() const { return frames_.size(); }
   const DropCounter& drops() const { return drops_; }
   /// The recording text: {"metadata":{"formatVersion":1,"generatedBy":"flowsculpt",
-  /// "protocolVersion":6,"frames":N},"frames":[...]} (write it with io::write_file_atomic).
+  /// "protocolVersion":6,"frames":N},"frames":[...]} (write it with core::write_file_atomic).
   std::string to_json() const;
 
  private:

@@ -1,11 +1,12 @@
 #pragma once
-/// Atomic replacement of a whole file, shared by the writers in io/ (PNG frames, scene JSON).
+/// Atomic replacement of a whole file, shared by every writer (io's file formats, session
+/// files, the CLI and the studio). Knows nothing of any format.
 #include <span>
 #include <string>
 
 #include "core/error.hpp"
 
-namespace flowsculpt::io {
+namespace flowsculpt::core {
 
 /// Writes `bytes` to `path`, replacing any existing file: the bytes go to a new temporary file
 /// next to it (`PATH.tmp.XXXXXX`, same folder, so the rename stays on one file system), which
@@ -16,6 +17,6 @@ namespace flowsculpt::io {
 /// Errors are one line, `PATH: cannot write file: <what> (<strerror>)`, where PATH is `path`
 /// as given and <what> names the failed step (e.g. "cannot create a temporary file next to
 /// it").
-core::Status write_file_atomic(const std::string& path, std::span<const char> bytes);
+Status write_file_atomic(const std::string& path, std::span<const char> bytes);
 
-}  // namespace flowsculpt::io
+}  // namespace flowsculpt::core

@@ -1,4 +1,4 @@
-#include "io/atomic_file.hpp"
+#include "core/atomic_file.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -9,17 +9,17 @@
 #include <cstring>
 #include <filesystem>
 
-namespace flowsculpt::io {
+namespace flowsculpt::core {
 
 namespace {
 
-core::Error write_error(const std::string& path, const char* what, int err) {
-  return core::Error{path + ": cannot write file: " + what + " (" + std::strerror(err) + ")"};
+Error write_error(const std::string& path, const char* what, int err) {
+  return Error{path + ": cannot write file: " + what + " (" + std::strerror(err) + ")"};
 }
 
 }  // namespace
 
-core::Status write_file_atomic(const std::string& path, std::span<const char> bytes) {
+Status write_file_atomic(const std::string& path, std::span<const char> bytes) {
   std::string tmp = path + ".tmp.XXXXXX";
   const int fd = ::mkostemp(tmp.data(), O_CLOEXEC);
   if (fd < 0) {
@@ -69,4 +69,4 @@ core::Status write_file_atomic(const std::string& path, std::span<const char> by
   return {};
 }
 
-}  // namespace flowsculpt::io
+}  // namespace flowsculpt::core
