@@ -319,9 +319,16 @@ TEST(LeapParse, BadMessagesAreRefusedWithTheirReasonAndField) {
   EXPECT_EQ(reason_of(replaced(ok, ",\"timestamp\":1000", "")), R::kMissingField);
   EXPECT_EQ(reason_of(replaced(ok, "\"palmPosition\":[0.0,200.0,0.0]", "\"palmPosition\":[0,200]")),
             R::kWrongType);
+  // A number beyond the float range is as infinite as the float the frame would store.
   EXPECT_EQ(
       reason_of(replaced(ok, "\"palmPosition\":[0.0,200.0,0.0]", "\"palmPosition\":[0,2e400,0]")),
-      R::kMalformedJson);  // nlohmann refuses an overflowing number
+      R::kNotFinite);
+  EXPECT_EQ(reason_of(replaced(ok, "\"pinchStrength\":0.0", "\"pinchStrength\":1e39")),
+            R::kNotFinite);
+  const leap::ParseResult tiny = leap::parse_frame(
+      replaced(ok, "\"palmPosition\":[0.0,200.0,0.0]", "\"palmPosition\":[0,200,1e-400]"));
+  ASSERT_TRUE(tiny.ok()) << tiny.error.message;  // below the double range: 0
+  EXPECT_EQ(tiny.frame.hands[0].palm.z, 0.0f);
   EXPECT_EQ(
       reason_of(replaced(ok, "\"palmPosition\":[0.0,200.0,0.0]", "\"palmPosition\":[0,2e30,0]")),
       R::kOutOfRange);
@@ -334,6 +341,12 @@ TEST(LeapParse, BadMessagesAreRefusedWithTheirReasonAndField) {
   const leap::ParseResult p =
       leap::parse_frame(replaced(ok, "\"tipPosition\":[30.0,200.0,-125.0]", "\"tipPosition\":7"));
   EXPECT_EQ(p.error.message, "pointables[4].tipPosition: not an array of 3 numbers");
+  // Syntax errors say where; a key given twice counts once, the last time.
+  EXPECT_EQ(leap::parse_frame("{\"hands\": [}").error.message,
+            "not valid JSON at 1:12: unexpected '}' (expected a value)");
+  const leap::ParseResult twice = leap::parse_frame(replaced(ok, "{", "{\"timestamp\":5,"));
+  ASSERT_TRUE(twice.ok()) << twice.error.message;
+  EXPECT_EQ(twice.frame.timestamp_us, 1000);
 }
 
 TEST(LeapParse, SizeDepthAndCountLimitsHold) {
@@ -422,23 +435,37 @@ TEST(LeapRecordingFile, MalformedFilesGiveOneErrorNamingTheFileAndFrame) {
     EXPECT_FALSE(r.ok());
     return r.ok() ? std::string() : r.error().message;
   };
+  // One line "NAME:LINE:COL: FIELD: what", at the offending value (or the object that lacks
+  // the key), the frame named by its entry in "frames".
   EXPECT_EQ(err("{\"metadata\":{},\"frames\":[1,{\"hands\":3,\"pointables\":[]}]}"),
-            "x.json: frames[1]: hands: not an array");
-  EXPECT_EQ(err("{\"metadata\":{}}"), "x.json: frames: missing");
+            "x.json:1:37: frames[1].hands: not an array");
+  EXPECT_EQ(err("{\"metadata\":{}}"),
+            "x.json:1:1: frames: missing required key (expected an array of frames)");
   EXPECT_EQ(err("[]"),
-            "x.json: not a LeapJS playback recording (expected an object with "
-            "\"metadata\" and \"frames\")");
-  EXPECT_EQ(err("{\"frames\":[\"meta\"]}"), "x.json: frames: no frame objects");
-  EXPECT_NE(err("{\"frames\":[").find("x.json: not valid JSON at byte"), std::string::npos);
-  EXPECT_NE(err("{\"frames\":[{\"timestamp\":2e400}]}").find("x.json: not valid JSON"),
-            std::string::npos);
-  EXPECT_NE(err(std::string(100, '[') + std::string(100, ']')).find("nested deeper"),
-            std::string::npos);
+            "x.json:1:1: top level: wrong type: got an array (expected a LeapJS playback "
+            "recording {\"metadata\": {...}, \"frames\": [...]})");
+  EXPECT_EQ(err("{\"frames\":[\"meta\"]}"), "x.json:1:11: frames: no frame objects");
+  EXPECT_EQ(err("{\"frames\":["),
+            "x.json:1:12: syntax error: unexpected end of file (expected a value)");
+  EXPECT_EQ(err("{\"frames\":[{\"hands\":[],\"pointables\":[],\n  \"timestamp\":2e400}]}"),
+            "x.json:2:15: frames[0].timestamp: not finite");
+  EXPECT_EQ(err(std::string(100, '[') + std::string(100, ']')),
+            "x.json:1:19: syntax error: nesting deeper than 18 levels");
   EXPECT_EQ(err("{\"metadata\":{\"protocolVersion\":5},\"frames\":[]}"),
-            "x.json: metadata.protocolVersion: not 6 (only v6 frames are read)");
+            "x.json:1:32: metadata.protocolVersion: not 6 (only v6 frames are read)");
+  EXPECT_EQ(err("{\"frames\":[{\"hands\":[],\"pointables\":[]}]}\n,"),
+            "x.json:2:1: syntax error: unexpected ',' after the end of the JSON document (expected "
+            "end of file)");
+  // Deep in a frame on the second line: the column of the bad coordinate.
+  const std::string frame = replaced(valid_frame_text(), "\"palmPosition\":[0.0,200.0,0.0]",
+                                     "\"palmPosition\":[0.0,\"x\",0.0]");
+  EXPECT_EQ(err("{\"frames\": [\"meta\",\n" + frame + "]}"),
+            "x.json:2:" + std::to_string(frame.find("\"x\"") + 1) +
+                ": frames[1].hands[0].palmPosition: not an array of 3 numbers");
   const auto missing = leap::load_recording("/nonexistent/leap.json");
   ASSERT_FALSE(missing.ok());
-  EXPECT_EQ(missing.error().message, "/nonexistent/leap.json: cannot open the file");
+  EXPECT_EQ(missing.error().message,
+            "/nonexistent/leap.json: cannot open file: No such file or directory");
   // Non-object entries (playback metadata) are skipped, not errors.
   auto r = leap::parse_recording("{\"frames\":[\"x\", " + valid_frame_text() + ", 3]}", "y");
   ASSERT_TRUE(r.ok());
@@ -570,7 +597,7 @@ TEST(LeapCli, BadFileGivesOneClearErrorAndNonZeroExit) {
   const Ran r = run_cli("hands " + bad.string());
   EXPECT_EQ(r.code, 1);
   EXPECT_EQ(r.output,
-            "flowsculpt hands: " + bad.string() + ": frames[0]: hands[0].type: missing\n");
+            "flowsculpt hands: " + bad.string() + ":1:55: frames[0].hands[0].type: missing\n");
   fs::remove(bad);
   // A host name is refused before anything connects (no DNS wait): one line naming the URL.
   const Ran ws = run_cli("hands ws://leap.example.com:6437/v6.json");

@@ -1,6 +1,6 @@
 // Presets (seed 001 §4.6; sketch3d/preset, io/preset_json): the shipped presets load and are
 // written canonically, save → load gives back every field, and a bad file gives one line
-// `FILE:LINE: FIELD: what` that points at the right line and field.
+// `FILE:LINE:COL: FIELD: what` that points at the right line, column and field.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -161,6 +161,10 @@ TEST(Preset, MissingKeysTakeTheDefaults) {
   want.brush.color = {1, 2, 3, 255};
   want.fluid.settling = true;
   EXPECT_EQ(r.value(), want);
+  // Colour channels are whole numbers however written, as in scene files (core::json::color).
+  r = parse_preset(R"({"brush": {"color": [255.0, 0, 2e0]}})", "whole.json");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r.value().brush.color, (Rgba8{255, 0, 2, 255}));
   // A UTF-8 byte order mark is accepted; escaped keys are the same keys.
   r = parse_preset("\xEF\xBB\xBF{\"br\\u0075sh\": {\"density\": 33}}", "bom.json");
   ASSERT_TRUE(r.ok()) << r.error().message;
@@ -174,90 +178,109 @@ struct BadCase {
 
 TEST(Preset, BadFilesGiveOneLineNamingFileLineAndField) {
   const BadCase cases[] = {
-      // unknown keys, with a suggestion for a near miss
+      // unknown keys (at the key), with a suggestion for a near miss
       {"{\n  \"brush\": {\n    \"colour\": \"#ffffff\"\n  }\n}",
-       "bad.json:3: brush.colour: unknown key (did you mean \"color\"?; expected one of size, "
-       "color, viscosity, density, spray_speed, max_stroke_speed, modulations)"},
+       "bad.json:3:5: brush.colour: unknown key (did you mean \"color\"?)"},
+      {"{\"brush\": {\"spray\": 1}}",
+       "bad.json:1:12: brush.spray: unknown key (expected one of \"size\", \"color\", "
+       "\"viscosity\", \"density\", \"spray_speed\", \"max_stroke_speed\", \"modulations\")"},
       {"{\"description\": \"x\",\n \"paint\": 1}",
-       "bad.json:2: paint: unknown key (expected one of version, description, brush, fluid, "
-       "tools)"},
-      // wrong types
+       "bad.json:2:2: paint: unknown key (expected one of \"version\", \"description\", "
+       "\"brush\", \"fluid\", \"tools\")"},
+      // columns count code points, not bytes
+      {"{\"description\": \"h\xC3\xA9 \xE2\x80\x94 \xC3\xA9\", \"brush\": {\"size\": 2}}",
+       "bad.json:1:45: brush.size: must be in (0, 1] m, got 2"},
+      {"{\"description\": \"h\\u00e9 \\u2014\", \"brush\": {\"size\": 2}}",
+       "bad.json:1:53: brush.size: must be in (0, 1] m, got 2"},
+      // wrong types (at the value)
       {"{\n  \"brush\": {\"size\": \"big\"}\n}",
-       "bad.json:2: brush.size: wrong type: got a string (expected a number in (0, 1] m)"},
+       "bad.json:2:21: brush.size: wrong type: got a string (expected a number in (0, 1] m)"},
       {"{\"fluid\": {\n\"settling\": 1}}",
-       "bad.json:2: fluid.settling: wrong type: got a number (expected true or false)"},
+       "bad.json:2:13: fluid.settling: wrong type: got a number (expected true or false)"},
       {"{\"tools\": [1, 2]}",
-       "bad.json:1: tools: wrong type: got an array (expected an object {\"hand_radius\": ..., "
+       "bad.json:1:11: tools: wrong type: got an array (expected an object {\"hand_radius\": ..., "
        "...})"},
       {"[1, 2]",
-       "bad.json:1: top level: wrong type: got an array (expected an object {\"description\": "
+       "bad.json:1:1: top level: wrong type: got an array (expected an object {\"description\": "
        "..., \"brush\": {...}, \"fluid\": {...}, \"tools\": {...}})"},
       {"{\"description\": 5}",
-       "bad.json:1: description: wrong type: got a number (expected one line of text)"},
+       "bad.json:1:17: description: wrong type: got a number (expected one line of text)"},
       // ranges
       {"{\n\n  \"brush\": {\n    \"size\": 3\n  }\n}",
-       "bad.json:4: brush.size: must be in (0, 1] m, got 3"},
-      {"{\"brush\": {\"size\": 0}}", "bad.json:1: brush.size: must be in (0, 1] m, got 0"},
+       "bad.json:4:13: brush.size: must be in (0, 1] m, got 3"},
+      {"{\"brush\": {\"size\": 0}}", "bad.json:1:20: brush.size: must be in (0, 1] m, got 0"},
       {"{\"brush\": {\"size\": 1e-50}}",
-       "bad.json:1: brush.size: must be in (0, 1] m, got 1e-50 (0 in single precision)"},
+       "bad.json:1:20: brush.size: must be in (0, 1] m, got 1e-50 (0 in single precision)"},
+      {"{\"brush\": {\"size\": 1e400}}",
+       "bad.json:1:20: brush.size: number 1e400 is too large (expected a number in (0, 1] m)"},
       {"{\"brush\": {\"density\": true}}",
-       "bad.json:1: brush.density: wrong type: got a boolean (expected a number in [0, 200] "
+       "bad.json:1:23: brush.density: wrong type: got a boolean (expected a number in [0, 200] "
        "(particles/m)^(1/3))"},
       {"{\"brush\": {\"modulations\": [{\"source\": \"velocity\", \"target\": \"size\", "
        "\"color\": \"#ffffff\"}]}}",
-       "bad.json:1: brush.modulations[0].color: only the \"color\" target takes a colour "
+       "bad.json:1:78: brush.modulations[0].color: only the \"color\" target takes a colour "
        "(\"size\" takes an \"offset\")"},
       {"{\"fluid\": {\"turbulence\": -0.5}}",
-       "bad.json:1: fluid.turbulence: must be in [0, 1], got -0.5"},
+       "bad.json:1:26: fluid.turbulence: must be in [0, 1], got -0.5"},
       {"{\"tools\": {\"blow_range\": 1e9}}",
-       "bad.json:1: tools.blow_range: must be in (0, 5] m, got 1e+09"},
+       "bad.json:1:26: tools.blow_range: must be in (0, 5] m, got 1e9"},
       // colours
       {"{\"brush\": {\"color\": \"#12345\"}}",
-       "bad.json:1: brush.color: invalid colour \"#12345\" (expected \"#rrggbb\" or "
-       "\"#rrggbbaa\")"},
+       "bad.json:1:21: brush.color: invalid colour \"#12345\" (expected \"#rrggbb\" or "
+       "\"#rrggbbaa\" in hex)"},
       {"{\"brush\": {\"color\": [1, 2, 300]}}",
-       "bad.json:1: brush.color[2]: must be an integer in [0, 255], got 300"},
+       "bad.json:1:28: brush.color[2]: must be in [0, 255], got 300"},
+      {"{\"brush\": {\"color\": [1, 2.5, 3]}}",
+       "bad.json:1:25: brush.color[1]: must be a whole number, got 2.5"},
       {"{\"brush\": {\"color\": [1, 2]}}",
-       "bad.json:1: brush.color: must have 3 or 4 channels, got 2 (expected a colour "
-       "\"#rrggbb\", \"#rrggbbaa\", [r, g, b] or [r, g, b, a] with 0-255 channels)"},
+       "bad.json:1:21: brush.color: must have 3 or 4 numbers, got 2 (expected [r, g, b] or "
+       "[r, g, b, a] in 0..255)"},
       // modulations
       {"{\"brush\": {\"modulations\": [\n  {\"source\": \"velocity\", \"target\": \"size\", "
        "\"offset\": 0.01},\n  {\"source\": \"tilt\", \"target\": \"size\", \"offset\": 0.01}\n]}}",
-       "bad.json:3: brush.modulations[1].source: unknown value \"tilt\" (expected one of "
+       "bad.json:3:14: brush.modulations[1].source: unknown value \"tilt\" (expected one of "
        "joystick_x, joystick_y, velocity, pressure)"},
       {"{\"brush\": {\"modulations\": [\n  {\"source\": \"velocity\",\n   \"target\": "
        "\"size\"}\n]}}",
-       "bad.json:2: brush.modulations[0].offset: missing required key for the \"size\" target "
+       "bad.json:2:3: brush.modulations[0].offset: missing required key for the \"size\" target "
        "(expected the offset A_m of eq. 5)"},
+      {"{\"brush\": {\"modulations\": [{\"source\": \"velocity\", \"target\": \"color\"}]}}",
+       "bad.json:1:28: brush.modulations[0].color: missing required key for the \"color\" "
+       "target (expected \"#rrggbb\", \"#rrggbbaa\" or [r, g, b] / [r, g, b, a] in 0..255)"},
       {"{\"brush\": {\"modulations\": [{\"source\": \"velocity\", \"target\": \"color\", "
        "\"color\": \"#fff000\", \"offset\": 1}]}}",
-       "bad.json:1: brush.modulations[0].offset: not used by the \"color\" target (it takes a "
-       "target \"color\")"},
+       "bad.json:1:100: brush.modulations[0].offset: not used by the \"color\" target (it takes "
+       "a target \"color\")"},
       {"{\"brush\": {\"modulations\": [{\"source\": \"velocity\", \"target\": \"size\", "
        "\"offset\": 0.01,\n \"weight\": 1.5}]}}",
-       "bad.json:2: brush.modulations[0].weight: must be in [0, 1], got 1.5"},
+       "bad.json:2:12: brush.modulations[0].weight: must be in [0, 1], got 1.5"},
       {"{\"brush\": {\"modulations\": [{\"target\": \"size\", \"offset\": 0.01}]}}",
-       "bad.json:1: brush.modulations[0].source: missing required key (expected one of "
+       "bad.json:1:28: brush.modulations[0].source: missing required key (expected one of "
        "joystick_x, joystick_y, velocity, pressure)"},
       {"{\"brush\": {\"modulations\": [{\"source\": \"pressure\", \"target\": \"density\", "
        "\"offset\": 500}]}}",
-       "bad.json:1: brush.modulations[0].offset: must be in [-200, 200] (particles/m)^(1/3), "
+       "bad.json:1:82: brush.modulations[0].offset: must be in [-200, 200] (particles/m)^(1/3), "
        "got 500"},
-      // duplicates, version, description
+      {"{\"brush\": {\"modulations\": [1]}}",
+       "bad.json:1:28: brush.modulations[0]: wrong type: got a number (expected an object "
+       "{\"source\": ..., \"target\": ..., \"weight\": ..., \"offset\" or \"color\": ...})"},
+      // duplicates (at the second key), version, description
       {"{\"brush\": {\"size\": 0.02,\n \"size\": 0.03}}",
-       "bad.json:2: brush.size: duplicate key (each key once)"},
+       "bad.json:2:2: brush.size: duplicate key (each key may appear only once)"},
       {"{\"version\": 2}",
-       "bad.json:1: version: unsupported format version 2 (this program reads 1)"},
+       "bad.json:1:13: version: unsupported format version 2 (this program reads 1)"},
+      {"{\"version\": 1.0}",
+       "bad.json:1:13: version: wrong type: got a number (expected the integer 1)"},
       {"{\"description\": \"two\\nlines\"}",
-       "bad.json:1: description: must be one line of text (no control characters)"},
-      // syntax
+       "bad.json:1:17: description: must be one line of text (no control characters)"},
+      // syntax (at the offending character)
       {"{\n  \"brush\": {\"size\": 0.02,}\n}",
-       "bad.json:2: syntax error: unexpected '}'; expected string literal"},
+       "bad.json:2:26: syntax error: trailing comma before '}' (expected another key)"},
       {"{\n  // a comment\n  \"brush\": {}\n}",
-       "bad.json:2: syntax error: comments are not allowed in JSON"},
-      {"", "bad.json:1: syntax error: unexpected end of input; expected '[', '{', or a literal"},
-      {"{\"brush\": {\"size\": 1e400}}",
-       "bad.json:1: syntax error: number 1e400 is too large (expected a finite number)"},
+       "bad.json:2:3: syntax error: comments are not allowed in JSON"},
+      {"", "bad.json:1:1: syntax error: the file is empty (expected a JSON object)"},
+      {"{\"description\": \"\xFF\"}",
+       "bad.json:1:18: syntax error: invalid UTF-8 byte in a string (expected UTF-8 text)"},
   };
   for (const BadCase& c : cases) {
     const auto r = parse_preset(c.text, "bad.json");
@@ -276,7 +299,7 @@ TEST(Preset, TooManyModulationsAndTooDeepAreRefused) {
   text += "]}}";
   auto r = parse_preset(text, "many.json");
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().message, "many.json:1: brush.modulations: at most 16 modulations, got 17");
+  EXPECT_EQ(r.error().message, "many.json:1:27: brush.modulations: at most 16 modulations, got 17");
 
   std::string deep = "{\"brush\": ";
   for (int k = 0; k < 40; ++k) deep += "[";
@@ -284,7 +307,8 @@ TEST(Preset, TooManyModulationsAndTooDeepAreRefused) {
   deep += "}";
   r = parse_preset(deep, "deep.json");
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().message, "deep.json:1: syntax error: nesting deeper than 32 levels");
+  // The 33rd level: the top-level object and 32 arrays fit.
+  EXPECT_EQ(r.error().message, "deep.json:1:42: syntax error: nesting deeper than 32 levels");
 }
 
 TEST(Preset, MissingFileAndInvalidSave) {

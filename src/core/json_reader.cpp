@@ -609,7 +609,11 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 
 Obj::Obj(const Node& n, std::string path, std::initializer_list<const char*> keys,
          const std::string& expected)
-    : node_(n), path_(std::move(path)), keys_(keys), found_(keys_.size(), nullptr) {
+    : Obj(n, std::move(path), std::vector<std::string_view>(keys.begin(), keys.end()), expected) {}
+
+Obj::Obj(const Node& n, std::string path, std::vector<std::string_view> keys,
+         const std::string& expected)
+    : node_(n), path_(std::move(path)), keys_(std::move(keys)), found_(keys_.size(), nullptr) {
   if (n.kind != Kind::kObject) {
     fail_type(n, display_path(), expected);
   }
@@ -654,10 +658,10 @@ std::string Obj::display_path() const { return path_.empty() ? "top level" : pat
 
 std::string Obj::unknown_key_hint(const std::string& key) const {
   const std::string lk = lower_ascii(key);
-  const char* best = nullptr;
+  std::string_view best;
   std::size_t best_d = std::numeric_limits<std::size_t>::max();
   if (key.size() <= 64) {
-    for (const char* k : keys_) {
+    for (std::string_view k : keys_) {
       const std::size_t d = edit_distance(lk, k);
       if (d < best_d) {
         best_d = d;
@@ -666,11 +670,11 @@ std::string Obj::unknown_key_hint(const std::string& key) const {
     }
   }
   const std::size_t limit = key.size() <= 3 ? 1 : 2;
-  if (best != nullptr && best_d <= limit && best_d < key.size()) {
-    return std::string("unknown key (did you mean \"") + best + "\"?)";
+  if (!best.empty() && best_d <= limit && best_d < key.size()) {
+    return "unknown key (did you mean \"" + std::string(best) + "\"?)";
   }
   std::string list;
-  for (const char* k : keys_) {
+  for (std::string_view k : keys_) {
     list += (list.empty() ? "\"" : ", \"") + std::string(k) + "\"";
   }
   return "unknown key (expected one of " + list + ")";
@@ -759,6 +763,19 @@ Num number(const Node& n, const std::string& field, const std::string& expected)
     v.f = static_cast<float>(v.d);  // float underflow
   }
   return v;
+}
+
+double to_double(const Node& n, const std::string& field) {
+  if (n.kind != Kind::kNumber) {
+    fail_type(n, field, "a number");
+  }
+  double d = 0.0;
+  const auto r = std::from_chars(n.raw.data(), n.raw.data() + n.raw.size(), d);
+  if (r.ec == std::errc::result_out_of_range) {
+    d = overflows(n.raw) ? std::numeric_limits<double>::infinity() : 0.0;
+    return n.raw[0] == '-' ? -d : d;
+  }
+  return d;
 }
 
 /// A number in [lo, hi] (or (lo, hi] with Lo::kOpen).

@@ -118,6 +118,10 @@ class Obj {
   /// `path` is the object's field path ("" for the top level); `keys` the allowed keys.
   Obj(const Node& n, std::string path, std::initializer_list<const char*> keys,
       const std::string& expected);
+  /// The same with keys known only at run time (a preset section's come from its parameter
+  /// table); they must outlive the Obj.
+  Obj(const Node& n, std::string path, std::vector<std::string_view> keys,
+      const std::string& expected);
 
   /// The value of `key`, or nullptr when absent. `key` must be one of the allowed keys.
   const Node* get(std::string_view key) const;
@@ -135,7 +139,7 @@ class Obj {
 
   const Node& node_;
   std::string path_;
-  std::vector<const char*> keys_;
+  std::vector<std::string_view> keys_;
   std::vector<const Node*> found_;
 };
 
@@ -148,6 +152,10 @@ struct Num {
 
 /// Any number that fits a float (a number too small to represent reads as 0).
 Num number(const Node& n, const std::string& field, const std::string& expected);
+
+/// The number as the nearest double however large or small: ±infinity beyond the double range,
+/// ±0 below it (as strtod reads it). For readers that bound values themselves (Leap frames).
+double to_double(const Node& n, const std::string& field);
 
 enum class Lo { kClosed, kOpen };
 

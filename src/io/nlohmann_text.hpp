@@ -1,6 +1,6 @@
 #pragma once
-/// Words for nlohmann::json values in error messages, shared by the readers that use
-/// nlohmann (presets, command streams): "wrong type: got a string (expected a number)".
+/// Words for nlohmann::json values in error messages, for the reader that still uses nlohmann
+/// (command streams): "wrong type: got a string (expected a number)".
 #include <nlohmann/json.hpp>
 #include <string_view>
 

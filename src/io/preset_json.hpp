@@ -3,11 +3,13 @@
 /// strict, human-editable JSON form of sketch3d::Preset — brush, modulations, fluid and
 /// tool settings. docs/presets.md documents every key, unit, range and default.
 ///
-/// Every error is one line, `FILE:LINE: FIELD: what`, e.g.
-///   presets/x.json:7: brush.size: must be in (0, 1] m, got 3
-///   presets/x.json:4: brush.colour: unknown key (did you mean "color"?; expected one of ...)
-/// Lines are 1-based. Unknown keys, keys given twice, wrong types and out-of-range values are
-/// errors; missing keys take the defaults of sketch3d::Preset. Parsing never throws.
+/// Read by the strict positioned reader of every user-written file (core/json_reader.hpp).
+/// Every error is one line, `FILE:LINE:COL: FIELD: what`, e.g.
+///   presets/x.json:7:13: brush.size: must be in (0, 1] m, got 3
+///   presets/x.json:4:5: brush.colour: unknown key (did you mean "color"?)
+/// Lines and columns are 1-based (columns count code points). Unknown keys, keys given twice,
+/// wrong types and out-of-range values are errors; missing keys take the defaults of
+/// sketch3d::Preset. Parsing never throws.
 #include <cstddef>
 #include <string>
 #include <string_view>
@@ -21,6 +23,9 @@ namespace flowsculpt::io {
 inline constexpr std::size_t kMaxPresetFileBytes = std::size_t{1} << 20;
 /// The deepest nesting of arrays and objects accepted.
 inline constexpr int kMaxPresetJsonDepth = 32;
+/// The most JSON values (numbers, strings, arrays, ...) one file may hold; bounds memory (a
+/// preset with every key and 16 modulations holds about 200).
+inline constexpr std::size_t kMaxPresetJsonValues = std::size_t{1} << 16;
 /// The format version written to and accepted from the "version" key.
 inline constexpr int kPresetFormatVersion = 1;
 

@@ -1,10 +1,17 @@
 #include "input/leap/frame.hpp"
 
+#include <array>
 #include <cmath>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "input/leap/frame_json.hpp"
+
+// Frames are read from core/json_reader's tree (frame_json.hpp); nlohmann::json only writes them
+// (to_json_text).
 
 namespace flowsculpt::input::leap {
 
@@ -67,291 +74,236 @@ std::string DropCounter::summary() const {
   return s;
 }
 
-namespace detail {
-
-int json_depth(std::string_view text, int stop_above) {
-  int depth = 0, deepest = 0;
-  bool in_string = false, escaped = false;
-  for (char c : text) {
-    if (in_string) {
-      if (escaped)
-        escaped = false;
-      else if (c == '\\')
-        escaped = true;
-      else if (c == '"')
-        in_string = false;
-      continue;
-    }
-    if (c == '"') {
-      in_string = true;
-    } else if (c == '[' || c == '{') {
-      if (++depth > deepest) deepest = depth;
-      if (deepest > stop_above) return deepest;
-    } else if (c == ']' || c == '}') {
-      --depth;
-    }
-  }
-  return deepest;
-}
-
 namespace {
 
-// One refusal in flight: the first problem found wins.
-struct Fail {
-  DropReason reason;
-  std::string message;
-};
+namespace json = core::json;
+using detail::FrameRefusal;
+using detail::member;
+using json::Kind;
+using json::Node;
 
-class Reader {
- public:
-  explicit Reader(const FrameLimits& limits) : limits_(limits) {}
-  bool failed() const { return failed_; }
-  FrameError error() const { return {reason_, message_}; }
+[[noreturn]] void refuse(DropReason reason, const Node& at, std::string field, std::string what) {
+  throw FrameRefusal{reason, at.pos, std::move(field), std::move(what)};
+}
 
-  bool fail(DropReason r, std::string msg) {
-    if (!failed_) {
-      failed_ = true;
-      reason_ = r;
-      message_ = std::move(msg);
-    }
-    return false;
+/// A finite number (a token beyond the double range, 1e400, is not).
+double number(const Node& v, const std::string& field) {
+  if (v.kind != Kind::kNumber) refuse(DropReason::kWrongType, v, field, "not a number");
+  const double d = json::to_double(v, field);
+  if (!std::isfinite(d)) refuse(DropReason::kNotFinite, v, field, "not finite");
+  return d;
+}
+
+/// A number stored as it is, as a float: one beyond the float range (1e39) would be infinite.
+float float_number(const Node& v, const std::string& field) {
+  const double d = number(v, field);
+  if (std::fabs(d) > double(std::numeric_limits<float>::max())) {
+    refuse(DropReason::kNotFinite, v, field, "not finite as a float");
   }
+  return float(d);
+}
 
-  const Json* field(const Json& obj, const char* key, const std::string& where, bool required) {
-    const auto it = obj.find(key);
-    if (it == obj.end()) {
-      if (required) fail(DropReason::kMissingField, where + key + ": missing");
-      return nullptr;
-    }
-    return &*it;
+/// The keys of one object of a frame, named by the object's field path `where` with a trailing
+/// dot ("hands[0].", "" for the frame itself).
+struct Fields {
+  const Node& obj;
+  std::string where;
+  const FrameLimits& limits;
+
+  std::string field(const char* key) const { return where + key; }
+  const Node* get(const char* key) const { return member(obj, key); }
+  const Node& require(const char* key) const {
+    const Node* v = member(obj, key);
+    if (v == nullptr) refuse(DropReason::kMissingField, obj, field(key), "missing");
+    return *v;
   }
+  double number(const char* key) const { return leap::number(require(key), field(key)); }
 
-  bool number(const Json& obj, const char* key, const std::string& where, double& out,
-              bool required = true) {
-    const Json* v = field(obj, key, where, required);
-    if (!v) return !required;
-    if (!v->is_number()) return fail(DropReason::kWrongType, where + key + ": not a number");
-    out = v->get<double>();
-    if (!std::isfinite(out)) return fail(DropReason::kNotFinite, where + key + ": not finite");
-    return true;
-  }
-
-  bool integer(const Json& obj, const char* key, const std::string& where, std::int64_t& out,
-               bool required = true) {
-    double d = 0.0;
-    const bool had = obj.contains(key);
-    if (!number(obj, key, where, d, required)) return false;
-    if (!had) return true;
-    // ±2^53: every integer there is exact in a double, and it fits an int64.
+  /// A whole number within ±2^53: exact in a double, and it fits an int64.
+  std::int64_t integer(const Node& v, const char* key) const {
+    const double d = leap::number(v, field(key));
     if (d != std::floor(d) || std::fabs(d) > 9007199254740992.0) {
-      return fail(DropReason::kOutOfRange, where + key + ": not an integer in range");
+      refuse(DropReason::kOutOfRange, v, field(key), "not an integer in range");
     }
-    out = std::int64_t(d);
-    return true;
+    return std::int64_t(d);
   }
+  std::int64_t integer(const char* key) const { return integer(require(key), key); }
 
-  bool vec3(const Json& obj, const char* key, const std::string& where, core::Vec3& out,
-            bool required = true) {
-    const Json* v = field(obj, key, where, required);
-    if (!v) return !required;
-    if (!v->is_array() || v->size() != 3) {
-      return fail(DropReason::kWrongType, where + key + ": not an array of 3 numbers");
+  /// [x, y, z] in mm, each within limits.max_abs_mm.
+  core::Vec3 vec3(const char* key) const {
+    const Node& v = require(key);
+    if (v.kind != Kind::kArray || v.items.size() != 3) {
+      refuse(DropReason::kWrongType, v, field(key), "not an array of 3 numbers");
     }
     float c[3];
     for (std::size_t i = 0; i < 3; ++i) {
-      const Json& e = (*v)[i];
-      if (!e.is_number()) {
-        return fail(DropReason::kWrongType, where + key + ": not an array of 3 numbers");
+      const Node& e = v.items[i];
+      if (e.kind != Kind::kNumber) {
+        refuse(DropReason::kWrongType, e, field(key), "not an array of 3 numbers");
       }
-      const double d = e.get<double>();
-      if (!std::isfinite(d)) return fail(DropReason::kNotFinite, where + key + ": not finite");
-      if (std::fabs(d) > double(limits_.max_abs_mm)) {
-        return fail(DropReason::kOutOfRange, where + key + ": coordinate beyond " +
-                                                 std::to_string(int(limits_.max_abs_mm)) + " mm");
+      const double d = leap::number(e, field(key));
+      if (std::fabs(d) > double(limits.max_abs_mm)) {
+        refuse(DropReason::kOutOfRange, e, field(key),
+               "coordinate beyond " + std::to_string(int(limits.max_abs_mm)) + " mm");
       }
       c[i] = float(d);
     }
-    out = {c[0], c[1], c[2]};
-    return true;
+    return {c[0], c[1], c[2]};
   }
 
-  bool direction(const Json& obj, const char* key, const std::string& where, core::Vec3& out) {
-    if (!vec3(obj, key, where, out)) return false;
-    const float n = length(out);
-    if (!(n > 1e-3f)) return fail(DropReason::kOutOfRange, where + key + ": zero direction");
-    return true;  // kept as sent (exact round trips); measure() normalizes
+  /// A non-zero vector, kept as sent (exact round trips); measure() normalizes.
+  core::Vec3 direction(const char* key) const {
+    const core::Vec3 d = vec3(key);
+    if (!(length(d) > 1e-3f)) {
+      refuse(DropReason::kOutOfRange, require(key), field(key), "zero direction");
+    }
+    return d;
   }
-
- private:
-  const FrameLimits& limits_;
-  bool failed_ = false;
-  DropReason reason_ = DropReason::kMalformedJson;
-  std::string message_;
 };
 
-}  // namespace
+InteractionBox interaction_box(const Node& v, const FrameLimits& limits) {
+  if (v.kind != Kind::kObject) refuse(DropReason::kWrongType, v, "interactionBox", "not an object");
+  const Fields in{v, "interactionBox.", limits};
+  InteractionBox box;
+  box.center = in.vec3("center");
+  box.size = in.vec3("size");
+  if (!(box.size.x > 1.0f && box.size.y > 1.0f && box.size.z > 1.0f)) {
+    refuse(DropReason::kOutOfRange, in.require("size"), in.field("size"), "not > 1 mm");
+  }
+  return box;
+}
 
-ParseResult parse_frame_value(const Json& j, const FrameLimits& limits) {
-  ParseResult r;
-  Reader in(limits);
-  auto done = [&]() {
-    r.error = in.error();
-    if (r.error.message.empty()) r.error.message = "invalid frame";
-    r.frame = {};
-    return r;
-  };
-  if (!j.is_object()) {
-    in.fail(DropReason::kNotAFrame, "not a frame object");
-    return done();
+/// hands[i]; `before` holds the hands before it (their ids must differ).
+LeapHand read_hand(const Node& v, const std::string& path, const std::vector<LeapHand>& before,
+                   const FrameLimits& limits) {
+  if (v.kind != Kind::kObject) refuse(DropReason::kWrongType, v, path, "not an object");
+  const Fields in{v, path + ".", limits};
+  LeapHand hand;
+  hand.id = in.integer("id");
+  const Node& type = in.require("type");
+  if (type.kind != Kind::kString || (type.str != "left" && type.str != "right")) {
+    refuse(DropReason::kWrongType, type, in.field("type"), "not \"left\" or \"right\"");
   }
-  // A v6 frame always carries "hands" and "pointables"; anything else is another message.
-  const Json* hands = in.field(j, "hands", "", false);
-  const Json* pointables = in.field(j, "pointables", "", false);
-  if (!hands && !pointables) {
-    in.fail(DropReason::kNotAFrame, "not a frame object (no \"hands\" / \"pointables\")");
-    return done();
+  hand.type = type.str == "left" ? HandType::kLeft : HandType::kRight;
+  hand.palm = in.vec3("palmPosition");
+  hand.direction = in.direction("direction");
+  hand.normal = in.direction("palmNormal");
+  if (const Node* s = in.get("pinchStrength")) {
+    hand.pinch_strength = float_number(*s, in.field("pinchStrength"));
   }
-  if (!hands || !pointables) {
-    in.fail(DropReason::kMissingField, hands ? "pointables: missing" : "hands: missing");
-    return done();
+  if (const Node* s = in.get("grabStrength")) {
+    hand.grab_strength = float_number(*s, in.field("grabStrength"));
   }
-  if (!hands->is_array()) {
-    in.fail(DropReason::kWrongType, "hands: not an array");
-    return done();
-  }
-  if (!pointables->is_array()) {
-    in.fail(DropReason::kWrongType, "pointables: not an array");
-    return done();
-  }
-  if (hands->size() > std::size_t(limits.max_hands)) {
-    in.fail(DropReason::kTooManyHands, "hands: " + std::to_string(hands->size()) +
-                                           " hands (at most " + std::to_string(limits.max_hands) +
-                                           ")");
-    return done();
-  }
-  if (pointables->size() > std::size_t(limits.max_pointables)) {
-    in.fail(DropReason::kTooManyPointables, "pointables: " + std::to_string(pointables->size()) +
-                                                " (at most " +
-                                                std::to_string(limits.max_pointables) + ")");
-    return done();
-  }
-  LeapFrame& f = r.frame;
-  if (!in.integer(j, "id", "", f.id, false)) return done();
-  double ts = 0.0;
-  if (!in.number(j, "timestamp", "", ts)) return done();
-  if (ts < 0.0 || ts > 9.0e18) {
-    in.fail(DropReason::kOutOfRange, "timestamp: negative or beyond int64 µs");
-    return done();
-  }
-  f.timestamp_us = std::int64_t(ts);
-  if (const Json* box = in.field(j, "interactionBox", "", false)) {
-    if (!box->is_object()) {
-      in.fail(DropReason::kWrongType, "interactionBox: not an object");
-      return done();
-    }
-    if (!in.vec3(*box, "center", "interactionBox.", f.box.center) ||
-        !in.vec3(*box, "size", "interactionBox.", f.box.size)) {
-      return done();
-    }
-    if (!(f.box.size.x > 1.0f && f.box.size.y > 1.0f && f.box.size.z > 1.0f)) {
-      in.fail(DropReason::kOutOfRange, "interactionBox.size: not > 1 mm");
-      return done();
+  for (const LeapHand& other : before) {
+    if (other.id == hand.id) {
+      refuse(DropReason::kOutOfRange, in.require("id"), in.field("id"),
+             "two hands with id " + std::to_string(hand.id));
     }
   }
+  return hand;
+}
 
-  f.hands.reserve(hands->size());
-  for (std::size_t h = 0; h < hands->size(); ++h) {
-    const Json& jh = (*hands)[h];
-    const std::string where = "hands[" + std::to_string(h) + "].";
-    if (!jh.is_object()) {
-      in.fail(DropReason::kWrongType, where.substr(0, where.size() - 1) + ": not an object");
-      return done();
-    }
-    LeapHand hand;
-    if (!in.integer(jh, "id", where, hand.id)) return done();
-    const Json* type = in.field(jh, "type", where, true);
-    if (!type) return done();
-    if (!type->is_string() || (*type != "left" && *type != "right")) {
-      in.fail(DropReason::kWrongType, where + "type: not \"left\" or \"right\"");
-      return done();
-    }
-    hand.type = *type == "left" ? HandType::kLeft : HandType::kRight;
-    if (!in.vec3(jh, "palmPosition", where, hand.palm) ||
-        !in.direction(jh, "direction", where, hand.direction) ||
-        !in.direction(jh, "palmNormal", where, hand.normal)) {
-      return done();
-    }
-    double ps = 0.0, gs = 0.0;
-    if (!in.number(jh, "pinchStrength", where, ps, false) ||
-        !in.number(jh, "grabStrength", where, gs, false)) {
-      return done();
-    }
-    hand.pinch_strength = float(ps);
-    hand.grab_strength = float(gs);
-    for (const LeapHand& other : f.hands) {
-      if (other.id == hand.id) {
-        in.fail(DropReason::kOutOfRange,
-                where + "id: two hands with id " + std::to_string(hand.id));
-        return done();
-      }
-    }
-    f.hands.push_back(hand);
-  }
-
+/// The fingers of `f.hands` from the pointables: tools and fingers of hands the frame does not
+/// list are skipped; every hand needs each of its five fingers once.
+void read_fingers(const Node& pointables, const Node& hands, LeapFrame& f,
+                  const FrameLimits& limits) {
   std::vector<std::array<bool, finger::kCount>> seen(f.hands.size());
-  for (std::size_t p = 0; p < pointables->size(); ++p) {
-    const Json& jp = (*pointables)[p];
-    const std::string where = "pointables[" + std::to_string(p) + "].";
-    if (!jp.is_object()) {
-      in.fail(DropReason::kWrongType, where.substr(0, where.size() - 1) + ": not an object");
-      return done();
-    }
-    if (const auto tool = jp.find("tool"); tool != jp.end() && tool->is_boolean() && *tool) {
+  for (std::size_t p = 0; p < pointables.items.size(); ++p) {
+    const Node& v = pointables.items[p];
+    const std::string path = "pointables[" + std::to_string(p) + "]";
+    if (v.kind != Kind::kObject) refuse(DropReason::kWrongType, v, path, "not an object");
+    const Fields in{v, path + ".", limits};
+    if (const Node* tool = in.get("tool"); tool && tool->kind == Kind::kBool && tool->boolean) {
       continue;  // a pencil held in the hand: not a finger
     }
-    std::int64_t hand_id = 0, type = 0;
-    if (!in.integer(jp, "handId", where, hand_id) || !in.integer(jp, "type", where, type)) {
-      return done();
-    }
+    const std::int64_t hand_id = in.integer("handId");
+    const std::int64_t type = in.integer("type");
     if (type < 0 || type >= finger::kCount) {
-      in.fail(DropReason::kOutOfRange, where + "type: not a finger type 0..4");
-      return done();
+      refuse(DropReason::kOutOfRange, in.require("type"), in.field("type"),
+             "not a finger type 0..4");
     }
     std::size_t h = 0;
     while (h < f.hands.size() && f.hands[h].id != hand_id) ++h;
     if (h == f.hands.size()) continue;  // a finger of a hand the frame does not list
-    LeapFinger& fg = f.hands[h].fingers[std::size_t(type)];
     if (seen[h][std::size_t(type)]) {
-      in.fail(DropReason::kIncompleteHand, where + "type: finger " + std::to_string(type) +
-                                               " of hand " + std::to_string(hand_id) + " twice");
-      return done();
+      refuse(DropReason::kIncompleteHand, in.require("type"), in.field("type"),
+             "finger " + std::to_string(type) + " of hand " + std::to_string(hand_id) + " twice");
     }
     seen[h][std::size_t(type)] = true;
-    if (!in.vec3(jp, "mcpPosition", where, fg.mcp) || !in.vec3(jp, "pipPosition", where, fg.pip) ||
-        !in.vec3(jp, "dipPosition", where, fg.dip) || !in.vec3(jp, "tipPosition", where, fg.tip)) {
-      return done();
-    }
-    if (const auto ext = jp.find("extended"); ext != jp.end()) {
-      if (!ext->is_boolean()) {
-        in.fail(DropReason::kWrongType, where + "extended: not a boolean");
-        return done();
+    LeapFinger& fg = f.hands[h].fingers[std::size_t(type)];
+    fg.mcp = in.vec3("mcpPosition");
+    fg.pip = in.vec3("pipPosition");
+    fg.dip = in.vec3("dipPosition");
+    fg.tip = in.vec3("tipPosition");
+    if (const Node* ext = in.get("extended")) {
+      if (ext->kind != Kind::kBool) {
+        refuse(DropReason::kWrongType, *ext, in.field("extended"), "not a boolean");
       }
-      fg.extended = ext->get<bool>();
+      fg.extended = ext->boolean;
     }
   }
   for (std::size_t h = 0; h < f.hands.size(); ++h) {
     for (int k = 0; k < finger::kCount; ++k) {
       if (!seen[h][std::size_t(k)]) {
-        in.fail(DropReason::kIncompleteHand, "hands[" + std::to_string(h) + "]: finger " +
-                                                 std::to_string(k) + " missing from pointables");
-        return done();
+        refuse(DropReason::kIncompleteHand, hands.items[h], "hands[" + std::to_string(h) + "]",
+               "finger " + std::to_string(k) + " missing from pointables");
       }
     }
   }
-  return r;
 }
 
-}  // namespace detail
+}  // namespace
+
+const Node* detail::member(const Node& obj, std::string_view key) {
+  for (auto m = obj.members.rbegin(); m != obj.members.rend(); ++m) {
+    if (m->key == key) return &m->value;
+  }
+  return nullptr;
+}
+
+LeapFrame detail::read_frame(const Node& v, const FrameLimits& limits) {
+  if (v.kind != Kind::kObject) refuse(DropReason::kNotAFrame, v, "", "not a frame object");
+  const Fields in{v, "", limits};
+  // A v6 frame always carries "hands" and "pointables"; anything else is another message.
+  const Node* hands = in.get("hands");
+  const Node* pointables = in.get("pointables");
+  if (!hands && !pointables) {
+    refuse(DropReason::kNotAFrame, v, "", "not a frame object (no \"hands\" / \"pointables\")");
+  }
+  if (!hands || !pointables) {
+    refuse(DropReason::kMissingField, v, hands ? "pointables" : "hands", "missing");
+  }
+  if (hands->kind != Kind::kArray) refuse(DropReason::kWrongType, *hands, "hands", "not an array");
+  if (pointables->kind != Kind::kArray) {
+    refuse(DropReason::kWrongType, *pointables, "pointables", "not an array");
+  }
+  if (hands->items.size() > std::size_t(limits.max_hands)) {
+    refuse(DropReason::kTooManyHands, *hands, "hands",
+           std::to_string(hands->items.size()) + " hands (at most " +
+               std::to_string(limits.max_hands) + ")");
+  }
+  if (pointables->items.size() > std::size_t(limits.max_pointables)) {
+    refuse(DropReason::kTooManyPointables, *pointables, "pointables",
+           std::to_string(pointables->items.size()) + " (at most " +
+               std::to_string(limits.max_pointables) + ")");
+  }
+  LeapFrame f;
+  if (const Node* id = in.get("id")) f.id = in.integer(*id, "id");
+  const double ts = in.number("timestamp");
+  if (ts < 0.0 || ts > 9.0e18) {
+    refuse(DropReason::kOutOfRange, in.require("timestamp"), "timestamp",
+           "negative or beyond int64 µs");
+  }
+  f.timestamp_us = std::int64_t(ts);
+  if (const Node* box = in.get("interactionBox")) f.box = interaction_box(*box, limits);
+  f.hands.reserve(hands->items.size());
+  for (std::size_t h = 0; h < hands->items.size(); ++h) {
+    f.hands.push_back(
+        read_hand(hands->items[h], "hands[" + std::to_string(h) + "]", f.hands, limits));
+  }
+  read_fingers(*pointables, *hands, f, limits);
+  return f;
+}
 
 namespace {
 Json vec_json(core::Vec3 v) { return Json::array({double(v.x), double(v.y), double(v.z)}); }
@@ -388,25 +340,35 @@ std::string to_json_text(const LeapFrame& f) {
   return j.dump();
 }
 
-ParseResult parse_frame(std::string_view json, const FrameLimits& limits) {
+ParseResult parse_frame(std::string_view text, const FrameLimits& limits) {
   ParseResult r;
-  if (json.size() > limits.max_message_bytes) {
-    r.error = {DropReason::kTooLarge, "message of " + std::to_string(json.size()) +
+  if (text.size() > limits.max_message_bytes) {
+    r.error = {DropReason::kTooLarge, "message of " + std::to_string(text.size()) +
                                           " bytes (at most " +
                                           std::to_string(limits.max_message_bytes) + ")"};
     return r;
   }
-  if (detail::json_depth(json, limits.max_depth) > limits.max_depth) {
-    r.error = {DropReason::kTooDeep,
-               "nested deeper than " + std::to_string(limits.max_depth) + " levels"};
-    return r;
+  try {
+    // A text of N bytes holds fewer than N values: the byte bound bounds the tree too.
+    const json::Node root = json::parse_document(
+        text, json::Limits{limits.max_message_bytes, limits.max_depth, limits.max_message_bytes});
+    r.frame = detail::read_frame(root, limits);
+  } catch (const json::Failure& f) {
+    // The parser reports the nesting bound as a syntax error; it is counted apart.
+    std::string_view what = f.text;
+    if (what.starts_with("syntax error: ")) what.remove_prefix(14);
+    if (what.starts_with("nesting deeper than ")) {
+      r.error = {DropReason::kTooDeep,
+                 "nested deeper than " + std::to_string(limits.max_depth) + " levels"};
+    } else {
+      r.error = {DropReason::kMalformedJson, "not valid JSON at " + std::to_string(f.pos.line) +
+                                                 ":" + std::to_string(f.pos.col) + ": " +
+                                                 std::string(what)};
+    }
+  } catch (const detail::FrameRefusal& e) {
+    r.error = {e.reason, e.message()};
   }
-  const Json j = Json::parse(json.begin(), json.end(), nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded()) {
-    r.error = {DropReason::kMalformedJson, "not valid JSON"};
-    return r;
-  }
-  return detail::parse_frame_value(j, limits);
+  return r;
 }
 
 }  // namespace flowsculpt::input::leap

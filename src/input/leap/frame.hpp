@@ -5,9 +5,12 @@
 /// Every frame is untrusted input. parse_frame() never crashes and never allocates more than a
 /// bounded amount: a message over FrameLimits::max_message_bytes, nested deeper than
 /// max_depth, with more than max_hands hands or max_pointables pointables, with a missing or
-/// mistyped field, a NaN / infinite / absurd coordinate or a zero direction is refused with an
+/// mistyped field, a non-finite or absurd coordinate or a zero direction is refused with an
 /// error that names the field, and a DropReason for counting (DropCounter) so a flood of bad
 /// messages gives one summary line per reason instead of one warning per message.
+///
+/// Messages are parsed by core/json_reader (the strict reader of every user-written file) and
+/// read by the one frame reader that recordings use too (frame_json.hpp).
 #include <array>
 #include <cstdint>
 #include <string>
@@ -80,7 +83,7 @@ enum class DropReason : std::uint8_t {
   kNotAFrame,          ///< JSON, but not a frame object (playback metadata, a status message...)
   kMissingField,       ///< a required field is absent
   kWrongType,          ///< a field has the wrong type or length
-  kNotFinite,          ///< NaN or infinite number
+  kNotFinite,          ///< a number beyond the double range (1e400), or the float one for a float
   kOutOfRange,         ///< absurd value: coordinate, zero direction, finger type, negative time
   kTooManyHands,       ///< over max_hands
   kTooManyPointables,  ///< over max_pointables
@@ -105,8 +108,8 @@ struct ParseResult {
   FrameError error;
 };
 
-/// Parses one v6 frame message (one WebSocket text message, or one element of a recording's
-/// "frames" array serialized back to text). Bounded and crash-free on any input.
+/// Parses one v6 frame message (one WebSocket text message). Bounded and crash-free on any
+/// input. Keys it does not read are ignored; a key given twice counts once, the last time.
 ParseResult parse_frame(std::string_view json, const FrameLimits& limits = {});
 
 /// The v6 JSON text of `frame` (the fields LeapFrame holds; pointable ids are hand id × 10 +

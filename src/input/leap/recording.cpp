@@ -1,94 +1,95 @@
 #include "input/leap/recording.hpp"
 
-#include <cstdio>
-#include <fstream>
-#include <sstream>
+#include <charconv>
+#include <string>
 #include <thread>
 
+#include "core/json_reader.hpp"
 #include "input/leap/frame_json.hpp"
 
+// A recording is a file a person keeps and edits: it is read like every such file, by the
+// strict positioned reader of core/json_reader.hpp, with one-line errors
+// "NAME:LINE:COL: FIELD: what". Each frame object goes through the frame reader that live
+// messages use (frame_json.hpp). No exception leaves json::read_document().
+
 namespace flowsculpt::input::leap {
+namespace {
 
-using Json = nlohmann::json;
+namespace json = core::json;
+using detail::member;
+using json::Kind;
+using json::Node;
 
-core::Result<Recording> parse_recording(std::string_view text, std::string_view name,
-                                        const RecordingLimits& limits) {
-  const std::string where = std::string(name) + ": ";
-  if (text.size() > limits.max_file_bytes) {
-    return core::Error{where + "file of " + std::to_string(text.size()) + " bytes (at most " +
-                       std::to_string(limits.max_file_bytes) + ")"};
+Recording read_recording(const Node& root, const RecordingLimits& limits) {
+  // Keys other than these two (and metadata's other keys) are the player's business: kept
+  // out of the way, not refused.
+  if (root.kind != Kind::kObject) {
+    json::fail_type(root, "top level",
+                    "a LeapJS playback recording {\"metadata\": {...}, \"frames\": [...]}");
   }
-  // metadata + frames array + a frame's own depth.
-  const int max_depth = limits.frame.max_depth + 2;
-  if (detail::json_depth(text, max_depth) > max_depth) {
-    return core::Error{where + "JSON nested deeper than " + std::to_string(max_depth) + " levels"};
+  const Node* frames = member(root, "frames");
+  if (frames == nullptr) {
+    json::fail(root.pos, "frames", "missing required key (expected an array of frames)");
   }
-  Json j;
-  try {
-    j = Json::parse(text.begin(), text.end());
-  } catch (const Json::parse_error& e) {
-    // e.byte is the 1-based offset where parsing stopped.
-    return core::Error{where + "not valid JSON at byte " + std::to_string(e.byte) +
-                       " (a LeapJS playback recording is {\"metadata\": ..., \"frames\": [...]})"};
-  } catch (const Json::exception& e) {  // e.g. out_of_range: a number that overflows
-    return core::Error{where + "not valid JSON (" + e.what() + ")"};
-  }
-  if (!j.is_object()) {
-    return core::Error{where +
-                       "not a LeapJS playback recording (expected an object with "
-                       "\"metadata\" and \"frames\")"};
-  }
-  const auto frames = j.find("frames");
-  if (frames == j.end()) return core::Error{where + "frames: missing"};
-  if (!frames->is_array()) return core::Error{where + "frames: not an array"};
-  if (frames->size() > limits.max_frames) {
-    return core::Error{where + "frames: " + std::to_string(frames->size()) + " entries (at most " +
-                       std::to_string(limits.max_frames) + ")"};
+  if (frames->kind != Kind::kArray) json::fail_type(*frames, "frames", "an array of frames");
+  if (frames->items.size() > limits.max_frames) {
+    json::fail(frames->pos, "frames",
+               std::to_string(frames->items.size()) + " entries (at most " +
+                   std::to_string(limits.max_frames) + ")");
   }
   Recording rec;
-  if (const auto meta = j.find("metadata"); meta != j.end()) {
-    if (!meta->is_object()) return core::Error{where + "metadata: not an object"};
-    if (const auto pv = meta->find("protocolVersion"); pv != meta->end()) {
-      if (!pv->is_number() || pv->get<double>() != 6.0) {
-        return core::Error{where + "metadata.protocolVersion: not 6 (only v6 frames are read)"};
+  if (const Node* meta = member(root, "metadata")) {
+    if (meta->kind != Kind::kObject) json::fail_type(*meta, "metadata", "an object");
+    if (const Node* pv = member(*meta, "protocolVersion")) {
+      if (pv->kind != Kind::kNumber ||
+          json::number(*pv, "metadata.protocolVersion", "6").d != 6.0) {
+        json::fail(pv->pos, "metadata.protocolVersion", "not 6 (only v6 frames are read)");
       }
     }
-    if (const auto n = meta->find("frames"); n != meta->end() && n->is_number_integer()) {
-      rec.declared_frames = n->get<std::int64_t>();
+    if (const Node* n = member(*meta, "frames"); n != nullptr && n->kind == Kind::kNumber) {
+      // The count the player declared, when written as an integer; only reported.
+      std::int64_t declared = 0;
+      const auto [end, ec] =
+          std::from_chars(n->raw.data(), n->raw.data() + n->raw.size(), declared);
+      if (ec == std::errc() && end == n->raw.data() + n->raw.size()) rec.declared_frames = declared;
     }
   }
-  rec.frames.reserve(frames->size());
-  for (std::size_t i = 0; i < frames->size(); ++i) {
-    const Json& f = (*frames)[i];
-    if (!f.is_object()) {
-      ++rec.skipped;
+  rec.frames.reserve(frames->items.size());
+  for (std::size_t i = 0; i < frames->items.size(); ++i) {
+    const Node& f = frames->items[i];
+    if (f.kind != Kind::kObject) {
+      ++rec.skipped;  // playback metadata
       continue;
     }
-    ParseResult p = detail::parse_frame_value(f, limits.frame);
-    if (!p.ok()) {
-      return core::Error{where + "frames[" + std::to_string(i) + "]: " + p.error.message};
+    try {
+      rec.frames.push_back(detail::read_frame(f, limits.frame));
+    } catch (const detail::FrameRefusal& e) {
+      const std::string entry = json::index_path("frames", i);
+      json::fail(e.pos, e.field.empty() ? entry : entry + "." + e.field, e.what);
     }
-    rec.frames.push_back(std::move(p.frame));
     rec.file_index.push_back(i);
   }
-  if (rec.frames.empty()) return core::Error{where + "frames: no frame objects"};
+  if (rec.frames.empty()) json::fail(frames->pos, "frames", "no frame objects");
   return rec;
 }
 
+}  // namespace
+
+core::Result<Recording> parse_recording(std::string_view text, std::string_view name,
+                                        const RecordingLimits& limits) {
+  // The top-level object and the frames array hold the frames.
+  const json::Limits bounds{limits.max_file_bytes, limits.frame.max_depth + 2, limits.max_values};
+  return json::read_document<Recording>(
+      text, std::string(name), bounds, "the recording",
+      [&](const Node& root, const std::string&) -> core::Result<Recording> {
+        return read_recording(root, limits);
+      });
+}
+
 core::Result<Recording> load_recording(const std::string& path, const RecordingLimits& limits) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return core::Error{path + ": cannot open the file"};
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) return core::Error{path + ": cannot read the file"};
-  if (std::size_t(size) > limits.max_file_bytes) {
-    return core::Error{path + ": file of " + std::to_string(size) + " bytes (at most " +
-                       std::to_string(limits.max_file_bytes) + ")"};
-  }
-  in.seekg(0, std::ios::beg);
-  std::string text(std::size_t(size), '\0');
-  if (!in.read(text.data(), size)) return core::Error{path + ": cannot read the file"};
-  return parse_recording(text, path, limits);
+  core::Result<std::string> text = json::read_file(path, limits.max_file_bytes);
+  if (!text.ok()) return text.error();
+  return parse_recording(text.value(), path, limits);
 }
 
 bool Recorder::add(std::string_view message, const FrameLimits& limits) {

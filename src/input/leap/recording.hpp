@@ -32,15 +32,22 @@ struct Recording {
 struct RecordingLimits {
   std::size_t max_file_bytes = std::size_t(512) << 20;  ///< 512 MiB
   std::size_t max_frames = 1000000;
+  /// JSON values (numbers, strings, arrays, ...) in the file; bounds the parsed tree (of the
+  /// order of 150 bytes a value). Real recordings hold one value per 11 bytes, so every real
+  /// file up to max_file_bytes fits.
+  std::size_t max_values = std::size_t(64) << 20;
   FrameLimits frame;  ///< each frame (its size limit does not apply: the file's does)
 };
 
-/// Parses recording text. Frame entries that are not objects are skipped (counted); a frame
-/// object that fails validation makes the whole recording an error: "frames[12]:
-/// hands[0].palmPosition: not finite" (`name` is prefixed: "gun.json: frames[12]: ...").
+/// Parses recording text with the strict positioned reader of every user-written file
+/// (core/json_reader.hpp). Frame entries that are not objects are skipped (counted); a frame
+/// object that fails validation makes the whole recording an error. Every error is one line
+/// "NAME:LINE:COL: FIELD: what", e.g. "gun.json:3:1207: frames[12].hands[0].palmPosition: not
+/// finite", at the offending value (or the object that lacks a key).
 core::Result<Recording> parse_recording(std::string_view text, std::string_view name,
                                         const RecordingLimits& limits = {});
-/// Reads and parses the file at `path`; errors name the file.
+/// Reads and parses the file at `path` (at most limits.max_file_bytes); errors name the file
+/// ("PATH: cannot open file: No such file or directory").
 core::Result<Recording> load_recording(const std::string& path, const RecordingLimits& limits = {});
 
 /// Collects live messages and writes them as a recording in the same format (the raw frame
