@@ -84,11 +84,11 @@ CommandKind kind_of(const Node& root) {
 }
 
 /// "t", "cmd" and the keys of the kind's fields.
-std::vector<const char*> keys_of(CommandKind kind) {
-  std::vector<const char*> keys = {"t", "cmd"};
+std::vector<std::string_view> keys_of(CommandKind kind) {
+  std::vector<std::string_view> keys = {"t", "cmd"};
   for (const auto& [f, name] : session::kFieldNames) {
     if (session::fields_of(kind) & f) {
-      keys.push_back(name.data());  // the names are literals: NUL-terminated
+      keys.push_back(name);  // literals: they outlive the Obj
     }
   }
   return keys;
@@ -107,7 +107,7 @@ std::string number_expectation(Field f, CommandKind kind) {
 class LineReader {
  public:
   LineReader(const Node& root, CommandKind kind)
-      : kind_(kind), keys_(keys_of(kind)), obj_(root, "", keys_, kLineExpected) {}
+      : kind_(kind), obj_(root, "", keys_of(kind), kLineExpected) {}
 
   Command read(json::Pos& t_pos) const {
     Command c;
@@ -265,7 +265,6 @@ class LineReader {
   }
 
   CommandKind kind_;
-  std::vector<const char*> keys_;
   json::Obj obj_;
 };
 
