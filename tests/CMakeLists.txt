@@ -1,28 +1,87 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Every tests/test_*.cpp is its own test program, linked against all libraries.
-file(GLOB FLOWSCULPT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-foreach(src ${FLOWSCULPT_TEST_SOURCES})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE $<TARGET_NAME_IF_EXISTS:flowsculpt_audio> $<TARGET_NAME_IF_EXISTS:flowsculpt_input>
-                        $<TARGET_NAME_IF_EXISTS:flowsculpt_leap_ws>
-                        $<TARGET_NAME_IF_EXISTS:flowsculpt_leap>
-                        $<TARGET_NAME_IF_EXISTS:flowsculpt_session>
-                        $<TARGET_NAME_IF_EXISTS:flowsculpt_sketch3d> flowsculpt_io flowsculpt_render flowsculpt_sph2d
-                        flowsculpt_core GTest::gtest GTest::gtest_main)
+add_subdirectory(support)
+
+# flowsculpt_test(NAME LIBS lib... [RUNS app...]): tests/NAME.cpp as its own test program,
+# linked only with the libraries it tests (they bring what they need through their own PUBLIC
+# dependencies, so a library that uses another without declaring it fails to link here) and
+# the test-support libraries it uses. RUNS names the apps the test starts: they are built first.
+set(FLOWSCULPT_DECLARED_TESTS "")
+function(flowsculpt_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "LIBS;RUNS")
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${arg_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     FLOWSCULPT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     FLOWSCULPT_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data"
     FLOWSCULPT_CLI="$<TARGET_FILE:flowsculpt>"
     FLOWSCULPT_STUDIO="$<TARGET_FILE:flowsculpt-studio>"
     FLOWSCULPT_STUDIO_ASAN="$<$<TARGET_EXISTS:flowsculpt-studio-asan>:$<TARGET_FILE:flowsculpt-studio-asan>>")
-  add_dependencies(${name} flowsculpt flowsculpt-studio)
-  if(TARGET flowsculpt-studio-asan)
-    add_dependencies(${name} flowsculpt-studio-asan)
-  endif()
+  foreach(app ${arg_RUNS})
+    if(TARGET ${app})
+      add_dependencies(${name} ${app})
+    endif()
+  endforeach()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  set(FLOWSCULPT_DECLARED_TESTS ${FLOWSCULPT_DECLARED_TESTS} ${name} PARENT_SCOPE)
+endfunction()
+
+# core
+flowsculpt_test(test_triple_buffer LIBS flowsculpt_core)
+# engines
+flowsculpt_test(test_sph2d LIBS flowsculpt_sph2d)
+flowsculpt_test(test_shape_metrics LIBS flowsculpt_sph2d)
+flowsculpt_test(test_noise LIBS flowsculpt_sketch3d)
+flowsculpt_test(test_sketch_engine LIBS flowsculpt_sketch3d)
+flowsculpt_test(test_brush LIBS flowsculpt_sketch3d flowsculpt_test_support_sketch3d)
+# session
+flowsculpt_test(test_command_stream LIBS flowsculpt_session flowsculpt_test_support)
+flowsculpt_test(test_history LIBS flowsculpt_session flowsculpt_sph2d flowsculpt_sketch3d
+                flowsculpt_test_support_sph2d flowsculpt_test_support_sketch3d)
+flowsculpt_test(test_sketch LIBS flowsculpt_session flowsculpt_sketch3d
+                flowsculpt_test_support_sketch3d)
+flowsculpt_test(test_shape LIBS flowsculpt_session flowsculpt_io flowsculpt_sph2d
+                flowsculpt_test_support_session flowsculpt_test_support_sph2d)
+flowsculpt_test(test_emit LIBS flowsculpt_session flowsculpt_io flowsculpt_sph2d flowsculpt_sketch3d
+                flowsculpt_test_support_session flowsculpt_test_support_sph2d)
+# input
+flowsculpt_test(test_gamepad LIBS flowsculpt_input)
+flowsculpt_test(test_gestures LIBS flowsculpt_input flowsculpt_test_support)
+flowsculpt_test(test_blow LIBS flowsculpt_audio flowsculpt_session flowsculpt_test_support
+                RUNS flowsculpt)
+flowsculpt_test(test_leap_ws LIBS flowsculpt_leap_ws)
+flowsculpt_test(test_leap LIBS flowsculpt_leap flowsculpt_leap_ws flowsculpt_io
+                flowsculpt_test_support RUNS flowsculpt)
+flowsculpt_test(test_leap_gestures LIBS flowsculpt_leap flowsculpt_input flowsculpt_session
+                flowsculpt_sph2d flowsculpt_sketch3d flowsculpt_test_support_leap
+                flowsculpt_test_support_session flowsculpt_test_support_sph2d)
+# io
+flowsculpt_test(test_scene_json LIBS flowsculpt_io flowsculpt_test_support)
+flowsculpt_test(test_sketch_scene LIBS flowsculpt_io flowsculpt_test_support)
+flowsculpt_test(test_preset LIBS flowsculpt_io flowsculpt_sketch3d flowsculpt_test_support
+                flowsculpt_test_support_sketch3d)
+flowsculpt_test(test_export LIBS flowsculpt_io flowsculpt_sketch3d flowsculpt_test_support)
+flowsculpt_test(test_user_export LIBS flowsculpt_io flowsculpt_test_support)
+# render (test_render also checks the PNG and MP4 writers of io, and reads ffprobe's JSON)
+flowsculpt_test(test_render LIBS flowsculpt_render flowsculpt_io nlohmann_json::nlohmann_json
+                flowsculpt_test_support)
+flowsculpt_test(test_render3d LIBS flowsculpt_render flowsculpt_test_support)
+# apps
+flowsculpt_test(test_cli LIBS flowsculpt_test_support RUNS flowsculpt)
+flowsculpt_test(test_studio LIBS flowsculpt_io flowsculpt_leap_ws flowsculpt_session
+                flowsculpt_sketch3d flowsculpt_sph2d flowsculpt_test_support
+                flowsculpt_test_support_leap
+                RUNS flowsculpt-studio flowsculpt-studio-asan)
+
+# Every tests/test_*.cpp is declared above, with the libraries it tests.
+file(GLOB FLOWSCULPT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${FLOWSCULPT_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  if(NOT name IN_LIST FLOWSCULPT_DECLARED_TESTS)
+    message(FATAL_ERROR "tests/${name}.cpp is not declared in tests/CMakeLists.txt "
+                        "(flowsculpt_test(${name} LIBS ...))")
+  endif()
 endforeach()
 
 # Every equation of both seeds is cited with its token where it is implemented (issue [W2 3/8]).

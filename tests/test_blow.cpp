@@ -5,11 +5,8 @@
 // ../shared/data/audio, blows are synthesized here with sox. Tests skip with a message when
 // their data or sox is absent. The report table of docs/blowing.md is what these tests print.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -27,8 +24,14 @@
 #include "input/audio/ring_buffer.hpp"
 #include "session/command_stream.hpp"
 
+#include "support/files.hpp"
+#include "support/process.hpp"
+
 namespace fs = std::filesystem;
 using namespace flowsculpt::input::audio;
+using flowsculpt::test::on_path;
+using flowsculpt::test::Ran;
+using flowsculpt::test::run_cli;
 
 namespace {
 
@@ -37,29 +40,12 @@ const std::string kSphinx = "/usr/share/pocketsphinx/test/data";
 const std::string kAlsa = "/usr/share/sounds/alsa";
 
 bool sh(const std::string& cmd) { return std::system((cmd + " >/dev/null 2>&1").c_str()) == 0; }
-bool have(const char* program) { return sh(std::string("command -v ") + program); }
 
+/// This program's folder for synthesized sound files (one for all its tests).
 fs::path temp_dir() {
-  static const fs::path d = [] {
-    fs::path p = fs::temp_directory_path() / ("flowsculpt_test_blow_" + std::to_string(getpid()));
-    fs::remove_all(p);
-    fs::create_directories(p);
-    return p;
-  }();
+  static const fs::path d = flowsculpt::test::fresh_temp_dir("blow");
   return d;
 }
-
-/// Removes the synthesized files when the test program ends.
-class RemoveTempDir : public ::testing::Environment {
- public:
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(fs::temp_directory_path() / ("flowsculpt_test_blow_" + std::to_string(getpid())),
-                   ec);
-  }
-};
-[[maybe_unused]] ::testing::Environment* const kRemoveTempDir =
-    ::testing::AddGlobalTestEnvironment(new RemoveTempDir);
 
 AudioClip read(const std::string& path) {
   auto clip = read_audio_file(path);
@@ -101,7 +87,7 @@ std::vector<std::string> speech_files() {
   };
   add_dir(kSphinx, true);
   add_dir(kAlsa, false);
-  if (have("espeak-ng")) {
+  if (on_path("espeak-ng")) {
     const std::pair<const char*, const char*> lines[] = {
         {"espeak-sentence.wav",
          "-s 150 \"Please hold the brush still while I blow softly into the "
@@ -229,7 +215,7 @@ Score score(const std::vector<BlowFrame>& frames, double block) {
 class SynthBlows : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    if (!have("sox")) return;
+    if (!on_path("sox")) return;
     const fs::path d = temp_dir();
     ok_ = true;
     for (const char* color : {"pink", "brown"}) {
@@ -319,7 +305,7 @@ LatencyStats latency_stats(std::vector<double> l) {
 }
 
 TEST_F(SynthBlows, RecallAndLatencyAloneAndMixed) {
-  if (!have("sox")) GTEST_SKIP() << "sox absent (scripts/install-deps.sh installs it)";
+  if (!on_path("sox")) GTEST_SKIP() << "sox absent (scripts/install-deps.sh installs it)";
   ASSERT_TRUE(ok_) << "sox could not synthesize the noise";
   std::size_t positives = 0, hits = 0, negatives = 0, alarms = 0;
   std::vector<double> all_latencies;
@@ -394,7 +380,7 @@ TEST_F(SynthBlows, RecallAndLatencyAloneAndMixed) {
 // --- the detector's own contract ---------------------------------------------------------
 
 TEST_F(SynthBlows, StrengthIsSmoothedScaledAndDeterministic) {
-  if (!have("sox")) GTEST_SKIP() << "sox absent";
+  if (!on_path("sox")) GTEST_SKIP() << "sox absent";
   ASSERT_TRUE(ok_);
   const AudioClip clip = read(make("pink", -20, ""));
   BlowParams p;
@@ -432,7 +418,7 @@ TEST_F(SynthBlows, StrengthIsSmoothedScaledAndDeterministic) {
 }
 
 TEST_F(SynthBlows, CommandsCarryTheStrengthAndStop) {
-  if (!have("sox")) GTEST_SKIP() << "sox absent";
+  if (!on_path("sox")) GTEST_SKIP() << "sox absent";
   ASSERT_TRUE(ok_);
   const auto frames = analyze(read(make("brown", -20, "")));
   BlowCommandOptions o;
@@ -559,36 +545,25 @@ TEST(MicSource, AMissingDeviceIsAClearErrorNamingIt) {
 
 // --- flowsculpt blow ---------------------------------------------------------------------
 
-struct Ran {
-  int code;
-  std::string out;
-};
-Ran cli(const std::string& args) {
-  FILE* p = popen((std::string(FLOWSCULPT_CLI) + " " + args + " 2>&1").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (p && std::fgets(buf.data(), int(buf.size()), p)) out += buf.data();
-  const int status = p ? pclose(p) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
 TEST(BlowCli, PrintsStrengthPerBlockAndTheSegmentsAndWritesCommands) {
   const std::string breath = kShared + "/breath-near-mic.wav";
   if (!fs::exists(breath)) GTEST_SKIP() << "real recordings absent: " << kShared;
-  const Ran r = cli("blow " + breath);
-  ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("\n0.010 "), std::string::npos) << "a line per block";
-  EXPECT_NE(r.out.find("segment 0.7"), std::string::npos) << r.out.substr(r.out.size() - 300);
-  EXPECT_NE(r.out.find("segment 3."), std::string::npos);
-  const Ran j = cli("blow --json --block-ms 20 " + breath);
+  const Ran r = run_cli("blow " + breath);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("\n0.010 "), std::string::npos) << "a line per block";
+  EXPECT_NE(r.output.find("segment 0.7"), std::string::npos)
+      << r.output.substr(r.output.size() - 300);
+  EXPECT_NE(r.output.find("segment 3."), std::string::npos);
+  const Ran j = run_cli("blow --json --block-ms 20 " + breath);
   ASSERT_EQ(j.code, 0);
-  EXPECT_EQ(j.out.rfind("{\"file\": ", 0), 0u);
-  EXPECT_NE(j.out.find("\"block_ms\": 20"), std::string::npos);
-  EXPECT_NE(j.out.find("\"segments\": [{\"start\": "), std::string::npos);
+  EXPECT_EQ(j.output.rfind("{\"file\": ", 0), 0u);
+  EXPECT_NE(j.output.find("\"block_ms\": 20"), std::string::npos);
+  EXPECT_NE(j.output.find("\"segments\": [{\"start\": "), std::string::npos);
 
   const std::string stream = (temp_dir() / "breath.jsonl").string();
-  const Ran c = cli("blow " + breath + " --commands " + stream + " --apex 0.5,0.1,0 --axis 0,1,0");
-  ASSERT_EQ(c.code, 0) << c.out;
+  const Ran c =
+      run_cli("blow " + breath + " --commands " + stream + " --apex 0.5,0.1,0 --axis 0,1,0");
+  ASSERT_EQ(c.code, 0) << c.output;
   auto cmds = flowsculpt::session::load_command_stream(stream);
   ASSERT_TRUE(cmds.ok()) << cmds.error().message;
   ASSERT_GT(cmds.value().size(), 4u);
@@ -598,13 +573,13 @@ TEST(BlowCli, PrintsStrengthPerBlockAndTheSegmentsAndWritesCommands) {
 }
 
 TEST(BlowCli, BadInputIsAClearError) {
-  const Ran r = cli("blow /nonexistent/x.wav");
+  const Ran r = run_cli("blow /nonexistent/x.wav");
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.out.find("/nonexistent/x.wav: cannot open"), std::string::npos) << r.out;
-  const Ran a = cli("blow /nonexistent/x.wav --axis 0,0,0");
+  EXPECT_NE(r.output.find("/nonexistent/x.wav: cannot open"), std::string::npos) << r.output;
+  const Ran a = run_cli("blow /nonexistent/x.wav --axis 0,0,0");
   EXPECT_EQ(a.code, 2);
-  EXPECT_NE(a.out.find("--axis must not be 0,0,0"), std::string::npos) << a.out;
-  EXPECT_EQ(cli("blow").code, 2);
+  EXPECT_NE(a.output.find("--axis must not be 0,0,0"), std::string::npos) << a.output;
+  EXPECT_EQ(run_cli("blow").code, 2);
 }
 
 }  // namespace

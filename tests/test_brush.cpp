@@ -12,6 +12,7 @@
 #include "core/hash.hpp"
 #include "sketch3d/brush.hpp"
 #include "sketch3d/modulation.hpp"
+#include "support/sketch.hpp"
 
 namespace {
 
@@ -19,6 +20,7 @@ using flowsculpt::core::Rgba8;
 using flowsculpt::core::Vec3;
 using namespace flowsculpt::sketch3d;
 using flowsculpt::core::SplitMix64;
+using flowsculpt::test::straight_stroke;
 
 double dist(Vec3 a, Vec3 b) {
   const double dx = double(a.x) - b.x, dy = double(a.y) - b.y, dz = double(a.z) - b.z;
@@ -250,13 +252,7 @@ TEST(BrushEmission, HugeJumpIsCappedAndCounted) {
   BrushSettings st;
   st.density = 200.0f;  // 8e6 particles per metre
   Brush brush(st, 1);
-  std::vector<ParticleInit> out;
-  TipSample a, b;
-  b.time = 1.0 / 60.0;
-  b.position = {1.0f, 0, 0};
-  (void)brush.begin_stroke(a, out);
-  (void)brush.add_sample(b, out);
-  (void)brush.end_stroke(out);
+  const std::vector<ParticleInit> out = straight_stroke(brush, 1.0 / 60.0, {1.0f, 0, 0});
   EXPECT_EQ(out.size(), kMaxParticlesPerSegment);
   EXPECT_EQ(brush.dropped(), 8000000u - kMaxParticlesPerSegment);
 }
@@ -336,13 +332,7 @@ TEST(BrushEmission, UniformInTheSphereAndAlongTheSegment) {
   st.size = 0.05f;
   st.density = 30.0f;  // 27000 per metre
   Brush brush(st, 2);
-  std::vector<ParticleInit> out;
-  TipSample a, b;
-  b.time = 0.2;
-  b.position = {1.0f, 0, 0};
-  (void)brush.begin_stroke(a, out);
-  (void)brush.add_sample(b, out);
-  (void)brush.end_stroke(out);
+  const std::vector<ParticleInit> out = straight_stroke(brush, 0.2, {1.0f, 0, 0});
   ASSERT_EQ(out.size(), 27000u);
   const double r = 0.025;
   std::size_t inner = 0;

@@ -1,69 +1,39 @@
 // The flowsculpt program as a user runs it: headless renders, and clear errors for bad input.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "support/files.hpp"
+#include "support/process.hpp"
+
 namespace fs = std::filesystem;
 
-namespace {
-
-struct Ran {
-  int code;
-  std::string output;  // stdout + stderr
-};
-
-Ran run(const std::string& args) {
-  const std::string cmd = std::string(FLOWSCULPT_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (p && std::fgets(buf.data(), int(buf.size()), p)) out += buf.data();
-  const int status = p ? pclose(p) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-std::string capture(const std::string& cmd) {
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (p && std::fgets(buf.data(), int(buf.size()), p)) out += buf.data();
-  if (p) pclose(p);
-  return out;
-}
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("flowsculpt_test_cli_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string scene(const std::string& name) {
-  return std::string(FLOWSCULPT_SOURCE_DIR) + "/scenes/" + name;
-}
-
-}  // namespace
+using flowsculpt::test::fresh_temp_dir;
+using flowsculpt::test::Ran;
+using flowsculpt::test::run_cli;
+using flowsculpt::test::scene_path;
 
 TEST(Cli, RendersPngFramesAndPlayableMp4) {
-  const fs::path dir = temp_dir("render");
-  const Ran r = run("render " + scene("violent.json") + " --frames 12 --size 320x240 --out " +
-                    (dir / "frames").string() + " --video " + (dir / "out.mp4").string());
+  const fs::path dir = fresh_temp_dir("cli_render");
+  const Ran r =
+      run_cli("render " + scene_path("violent.json") + " --frames 12 --size 320x240 --out " +
+              (dir / "frames").string() + " --video " + (dir / "out.mp4").string());
   ASSERT_EQ(r.code, 0) << r.output;
   for (int f = 0; f < 12; ++f) {
     char name[32];
     std::snprintf(name, sizeof name, "frame_%05d.png", f);
     EXPECT_TRUE(fs::exists(dir / "frames" / name)) << name;
   }
-  const std::string probe = capture(
-      "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
-      "stream=codec_name,width,height,pix_fmt,nb_read_frames -of default=nw=1 " +
-      (dir / "out.mp4").string());
+  const std::string probe =
+      flowsculpt::test::run_shell(
+          "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+          "stream=codec_name,width,height,pix_fmt,nb_read_frames -of default=nw=1 " +
+          (dir / "out.mp4").string())
+          .output;
   EXPECT_NE(probe.find("codec_name=h264"), std::string::npos) << probe;
   EXPECT_NE(probe.find("width=320"), std::string::npos) << probe;
   EXPECT_NE(probe.find("height=240"), std::string::npos) << probe;
@@ -76,27 +46,29 @@ TEST(Cli, RendersPngFramesAndPlayableMp4) {
 TEST(Cli, ShippedScenesAllLoad) {
   for (const char* name :
        {"heart.json", "dambreak.json", "tank.json", "obstacles.json", "violent.json"}) {
-    const fs::path dir = temp_dir(std::string("ship_") + name);
-    const Ran r = run("render " + scene(name) + " --frames 1 --size 64x48 --out " + dir.string());
+    const fs::path dir = fresh_temp_dir(std::string("cli_ship_") + name);
+    const Ran r =
+        run_cli("render " + scene_path(name) + " --frames 1 --size 64x48 --out " + dir.string());
     EXPECT_EQ(r.code, 0) << name << ": " << r.output;
   }
 }
 
 TEST(Cli, PlaysACommandStreamAndShowsControls) {
-  const fs::path dir = temp_dir("heart");
-  const Ran r = run("render " + scene("heart.json") + " --commands " + scene("heart.jsonl") +
-                    " --show-controls --frames 2 --size 96x96 --out " + dir.string());
+  const fs::path dir = fresh_temp_dir("cli_heart");
+  const Ran r =
+      run_cli("render " + scene_path("heart.json") + " --commands " + scene_path("heart.jsonl") +
+              " --show-controls --frames 2 --size 96x96 --out " + dir.string());
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(fs::exists(dir / "frame_00001.png"));
 }
 
 TEST(Cli, BadCommandStreamGivesOneLineWithFileAndLine) {
-  const fs::path dir = temp_dir("badcmd");
+  const fs::path dir = fresh_temp_dir("cli_badcmd");
   const fs::path bad = dir / "bad.jsonl";
   std::ofstream(bad) << "# a demo\n{\"t\": 0, \"cmd\": \"attract\", \"on\": true}\n"
                         "{\"t\": 0.5, \"cmd\": \"viscosity\", \"value\": 1.5}\n";
-  const Ran r = run("render " + scene("heart.json") + " --commands " + bad.string() +
-                    " --frames 1 --out " + (dir / "o").string());
+  const Ran r = run_cli("render " + scene_path("heart.json") + " --commands " + bad.string() +
+                        " --frames 1 --out " + (dir / "o").string());
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.output.find(bad.string() + ":3: value:"), std::string::npos) << r.output;
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
@@ -104,12 +76,12 @@ TEST(Cli, BadCommandStreamGivesOneLineWithFileAndLine) {
 }
 
 TEST(Cli, BadSceneGivesOneLineWithFileLineAndField) {
-  const fs::path dir = temp_dir("bad");
+  const fs::path dir = fresh_temp_dir("cli_bad");
   const fs::path bad = dir / "bad.json";
   std::ofstream(bad) << "{\n  \"container\": {\"min\": [0, 0], \"max\": [1, 1]},\n"
                         "  \"spacing\": 0.02,\n  \"physics\": {\"viscosity\": 3},\n"
                         "  \"fluid\": [{\"box\": {\"min\": [0, 0], \"max\": [0.4, 0.8]}}]\n}\n";
-  const Ran r = run("render " + bad.string() + " --frames 1 --out " + (dir / "o").string());
+  const Ran r = run_cli("render " + bad.string() + " --frames 1 --out " + (dir / "o").string());
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.output.find(bad.string() + ":4:"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("physics.viscosity"), std::string::npos) << r.output;
@@ -118,18 +90,19 @@ TEST(Cli, BadSceneGivesOneLineWithFileLineAndField) {
 }
 
 TEST(Cli, MissingFileAndBadArgumentsFailCleanly) {
-  Ran r = run("render /nonexistent/scene.json --frames 1 --out /tmp/x");
+  Ran r = run_cli("render /nonexistent/scene.json --frames 1 --out /tmp/x");
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.output.find("/nonexistent/scene.json"), std::string::npos) << r.output;
-  r = run("render " + scene("violent.json") + " --frames 1 --size 12x-3 --out /tmp/x");
+  r = run_cli("render " + scene_path("violent.json") + " --frames 1 --size 12x-3 --out /tmp/x");
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.output.find("--size"), std::string::npos) << r.output;
-  r = run("render " + scene("violent.json") + " --frames 1 --size 321x240 --video /tmp/x.mp4");
+  r = run_cli("render " + scene_path("violent.json") +
+              " --frames 1 --size 321x240 --video /tmp/x.mp4");
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.output.find("even"), std::string::npos) << r.output;
-  r = run("render " + scene("violent.json") + " --frames 0 --out /tmp/x");
+  r = run_cli("render " + scene_path("violent.json") + " --frames 0 --out /tmp/x");
   EXPECT_NE(r.code, 0);
-  r = run("bench --sizes 12,abc");
+  r = run_cli("bench --sizes 12,abc");
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.output.find("--sizes"), std::string::npos) << r.output;
 }
@@ -137,11 +110,12 @@ TEST(Cli, MissingFileAndBadArgumentsFailCleanly) {
 // The 3D sketch scenes (seed 001): rendered headless from their own Command streams, with the
 // last frame exported as OBJ and PLY, and a broken stream named by file and line.
 TEST(Cli, RendersASketchSceneAndExportsItsPoints) {
-  const fs::path dir = temp_dir("sketch");
+  const fs::path dir = fresh_temp_dir("cli_sketch");
   // 75 frames at 30 fps: 2.5 s; the stroke is drawn and the hand has started to push it.
-  const Ran r = run("render " + scene("sketch-push.json") + " --frames 75 --size 160x120 --out " +
-                    (dir / "frames").string() + " --video " + (dir / "out.mp4").string() +
-                    " --obj " + (dir / "s.obj").string() + " --ply " + (dir / "s.ply").string());
+  const Ran r =
+      run_cli("render " + scene_path("sketch-push.json") + " --frames 75 --size 160x120 --out " +
+              (dir / "frames").string() + " --video " + (dir / "out.mp4").string() + " --obj " +
+              (dir / "s.obj").string() + " --ply " + (dir / "s.ply").string());
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(fs::exists(dir / "frames" / "frame_00074.png"));
   EXPECT_GT(fs::file_size(dir / "out.mp4"), 1000u);
@@ -161,7 +135,7 @@ TEST(Cli, RendersASketchSceneAndExportsItsPoints) {
 }
 
 TEST(Cli, BadSketchStreamIsNamedByFileAndLine) {
-  const fs::path dir = temp_dir("sketch_bad");
+  const fs::path dir = fresh_temp_dir("cli_sketch_bad");
   {
     std::ofstream s(dir / "bad.json");
     s << "{\"sketch\": {\"commands\": \"bad.jsonl\"}, \"duration\": 1}\n";
@@ -169,7 +143,7 @@ TEST(Cli, BadSketchStreamIsNamedByFileAndLine) {
     c << "{\"t\": 0, \"cmd\": \"brush_begin\", \"pos\": [0, 1, 0], \"dir\": [0, 0, -1]}\n"
       << "{\"t\": 0.1, \"cmd\": \"brush_extend\", \"pos\": [0, 1], \"dir\": [0, 0, -1]}\n";
   }
-  const Ran r = run("render " + (dir / "bad.json").string() + " --out " + (dir / "f").string());
+  const Ran r = run_cli("render " + (dir / "bad.json").string() + " --out " + (dir / "f").string());
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.output.find("bad.jsonl:2: pos"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "f" / "frame_00000.png"));
@@ -178,7 +152,8 @@ TEST(Cli, BadSketchStreamIsNamedByFileAndLine) {
     std::ofstream s(dir / "bad2.json");
     s << "{\"sketch\": {\"cell_size\": -1}}\n";
   }
-  const Ran r2 = run("render " + (dir / "bad2.json").string() + " --out " + (dir / "f").string());
+  const Ran r2 =
+      run_cli("render " + (dir / "bad2.json").string() + " --out " + (dir / "f").string());
   EXPECT_NE(r2.code, 0);
   EXPECT_NE(r2.output.find("bad2.json:1:"), std::string::npos) << r2.output;
   EXPECT_NE(r2.output.find("sketch.cell_size"), std::string::npos) << r2.output;
@@ -187,11 +162,12 @@ TEST(Cli, BadSketchStreamIsNamedByFileAndLine) {
 TEST(Cli, SoakDrivesBothEnginesAndChecksThem) {
   // A short soak: random seeded Commands into both engines through History, checked every
   // second (a NaN, an escape or a count over its cap fails it: exit status 1).
-  const Ran r = run("soak --minutes 0.1 --check-seconds 1 --particles-2d 1000 --capacity-3d 20000 --seed 7");
+  const Ran r = run_cli(
+      "soak --minutes 0.1 --check-seconds 1 --particles-2d 1000 --capacity-3d 20000 --seed 7");
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("non-finite checks 0, escapes 0, over cap 0"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("soak: passed"), std::string::npos) << r.output;
   const std::size_t commands = std::strtoul(r.output.substr(r.output.rfind("\n", r.output.find(" commands (")) + 1).c_str(), nullptr, 10);
   EXPECT_GT(commands, 10u) << "Commands were applied";
-  EXPECT_EQ(run("soak --minutes 0").code, 105) << "CLI11 refuses a duration out of range";
+  EXPECT_EQ(run_cli("soak --minutes 0").code, 105) << "CLI11 refuses a duration out of range";
 }

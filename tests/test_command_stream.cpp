@@ -9,7 +9,6 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <limits>
 #include <random>
 #include <set>
@@ -18,6 +17,10 @@
 #include <vector>
 
 #include "session/command_stream.hpp"
+
+#include "support/commands.hpp"
+#include "support/files.hpp"
+#include "support/text.hpp"
 
 namespace fs = std::filesystem;
 using flowsculpt::core::Command;
@@ -87,12 +90,8 @@ std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
   return ::testing::AssertionFailure() << why.str();
 }
 
-Command make(double t, CommandKind kind) {
-  Command c;
-  c.t = t;
-  c.kind = kind;
-  return c;
-}
+// The support's command(t, kind), under the short name the tables below use.
+const auto make = flowsculpt::test::command;
 
 // One command of every kind, with values that are awkward to write (no short decimal form,
 // denormals, -0, the range limits).
@@ -246,28 +245,10 @@ std::vector<Command> every_kind() {
 
 // Parses a stream that must fail; returns the message after checking it is one line.
 std::string error_of(const std::string& text, const std::string& name = "demo.jsonl") {
-  auto r = parse_command_stream(text, name);
-  EXPECT_FALSE(r.ok()) << text.substr(0, 200);
-  if (r.ok()) {
-    return "";
-  }
-  const std::string& m = r.error().message;
-  EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  const std::string m =
+      flowsculpt::test::one_line_error(parse_command_stream(text, name), text, name);
   EXPECT_EQ(m.find('\r'), std::string::npos) << m;
-  EXPECT_EQ(m.rfind(name + ":", 0), 0u) << m;
   return m;
-}
-
-fs::path temp_dir(const std::string& leaf) {
-  fs::path dir = fs::path(::testing::TempDir()) / ("flowsculpt_command_stream_" + leaf);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 }  // namespace
@@ -689,7 +670,7 @@ TEST(CommandStream, ValidateNamesTheField) {
 }
 
 TEST(CommandStream, SaveAndLoadAFile) {
-  const fs::path dir = temp_dir("save");
+  const fs::path dir = flowsculpt::test::fresh_temp_dir("command_stream_save");
   const std::string path = (dir / "session.jsonl").string();
   { std::ofstream(path) << "old contents"; }
   const std::vector<Command> commands = every_kind();
@@ -701,7 +682,7 @@ TEST(CommandStream, SaveAndLoadAFile) {
     EXPECT_TRUE(same_bits(r.value()[i], commands[i])) << i;
   }
   // One line per command, and only the file is left in the folder: no temporary file.
-  const std::string text = read_all(path);
+  const std::string text = flowsculpt::test::read_text(path);
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), std::ptrdiff_t(commands.size()));
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(dir)) {
@@ -719,7 +700,7 @@ TEST(CommandStream, SaveAndLoadAFile) {
   std::vector<Command> backwards = {make(2, CommandKind::kReset), make(1, CommandKind::kReset)};
   EXPECT_EQ(save_command_stream(path, backwards).error().message,
             path + ": command 2: t: 1 is earlier than 2 on command 1 (t must not decrease)");
-  EXPECT_EQ(read_all(path), text);
+  EXPECT_EQ(flowsculpt::test::read_text(path), text);
 
   // A folder that does not exist.
   const std::string missing = (dir / "missing" / "s.jsonl").string();
@@ -730,7 +711,7 @@ TEST(CommandStream, SaveAndLoadAFile) {
 
   // An empty stream is an empty file, and reads back empty.
   ASSERT_TRUE(save_command_stream(path, {}).ok());
-  EXPECT_EQ(read_all(path), "");
+  EXPECT_EQ(flowsculpt::test::read_text(path), "");
   auto empty = load_command_stream(path);
   ASSERT_TRUE(empty.ok()) << empty.error().message;
   EXPECT_TRUE(empty.value().empty());
@@ -739,7 +720,7 @@ TEST(CommandStream, SaveAndLoadAFile) {
 
 TEST(CommandStream, LoadReadsLinesAcrossChunksLikeParse) {
   // Lines of every length cross the reader's 64 KiB chunks; load must equal parse.
-  const fs::path dir = temp_dir("chunks");
+  const fs::path dir = flowsculpt::test::fresh_temp_dir("command_stream_chunks");
   const std::string path = (dir / "long.jsonl").string();
   std::string text = "\xEF\xBB\xBF# generated\r\n";
   std::mt19937 rng(3);
@@ -1151,7 +1132,7 @@ TEST(CommandStream, ParseCommandTakesExactlyOneLine) {
 }
 
 TEST(CommandStream, MissingFileAndDirectory) {
-  const fs::path dir = temp_dir("missing");
+  const fs::path dir = flowsculpt::test::fresh_temp_dir("command_stream_missing");
   const std::string path = (dir / "nope.jsonl").string();
   auto r = load_command_stream(path);
   ASSERT_FALSE(r.ok());
@@ -1198,7 +1179,7 @@ TEST(CommandStream, RecorderKeepsNormalizedCommandsAndSavesThem) {
   EXPECT_EQ(rec.commands().size(), n);
 
   // What is saved is what is loaded: a recording and a replay are the same thing.
-  const fs::path dir = temp_dir("recorder");
+  const fs::path dir = flowsculpt::test::fresh_temp_dir("command_stream_recorder");
   const std::string path = (dir / "rec.jsonl").string();
   ASSERT_TRUE(rec.save(path).ok());
   auto back = load_command_stream(path);
@@ -1219,66 +1200,16 @@ TEST(CommandStream, MutatedInputNeverCrashes) {
   for (const Command& c : every_kind()) {
     base += to_json_line(c) + "\n";
   }
-  const std::vector<std::string> tokens = {"{",
-                                           "}",
-                                           "[",
-                                           "]",
-                                           ",",
-                                           ":",
-                                           "\"",
-                                           "\\",
-                                           "\\u",
-                                           "\\ud800",
-                                           "1e999",
-                                           "-",
-                                           "0",
-                                           "NaN",
-                                           "true",
-                                           "null",
-                                           "\xFF",
-                                           "\xC3",
-                                           "\n",
-                                           "\r\n",
-                                           " ",
-                                           "#",
-                                           "[[[[",
-                                           "\"x\":",
-                                           "1.5e+",
-                                           std::string(1, '\0'),
-                                           "\"cmd\": \"set\"",
-                                           "\"on\": true",
-                                           "\"pos\": [0, 0, 0]",
-                                           "\"joy\": [1, -1]",
-                                           "\"pressure\": 0.5",
-                                           "\"cmd\": \"brush_end\"",
-                                           "-0"};
+  std::vector<std::string> tokens = flowsculpt::test::json_damage_tokens();
+  tokens.insert(tokens.end(),
+                {"\n", "\r\n", " ", "#", "[[[[", "\"x\":", "1.5e+", std::string(1, '\0'),
+                 "\"cmd\": \"set\"", "\"on\": true", "\"pos\": [0, 0, 0]", "\"joy\": [1, -1]",
+                 "\"pressure\": 0.5", "\"cmd\": \"brush_end\"", "-0"});
   std::mt19937 rng(99);
   int ok = 0;
   int failed = 0;
   for (int run = 0; run < 6000; ++run) {
-    std::string t = base;
-    const int edits = 1 + int(rng() % 4);
-    for (int e = 0; e < edits; ++e) {
-      const std::size_t at = rng() % (t.size() + 1);
-      switch (rng() % 4) {
-        case 0:
-          if (!t.empty()) {
-            t[at % t.size()] = char(t[at % t.size()] ^ (1 << (rng() % 8)));
-          }
-          break;
-        case 1:
-          if (!t.empty()) {
-            t[at % t.size()] = char(rng() % 256);
-          }
-          break;
-        case 2:
-          t.insert(at, tokens[rng() % tokens.size()]);
-          break;
-        default:
-          t.erase(at, rng() % 8);
-          break;
-      }
-    }
+    const std::string t = flowsculpt::test::damaged(base, rng, tokens);
     auto r = parse_command_stream(t, "fuzz.jsonl");
     if (!r.ok()) {
       ++failed;

@@ -16,6 +16,9 @@
 #include "sketch3d/sketch.hpp"
 #include "sph2d/analysis.hpp"
 #include "sph2d/shape.hpp"
+#include "support/canvas.hpp"
+#include "support/files.hpp"
+#include "support/play.hpp"
 
 namespace {
 
@@ -23,15 +26,11 @@ using namespace flowsculpt;
 using core::Command;
 using core::CommandKind;
 using core::Vec2;
+using test::play;
 
 /// A weightless 1 m box with a small resting block in a corner, far from the nozzles below.
 sph2d::SceneDesc box(float dx = 0.01f) {
-  sph2d::SceneDesc s;
-  s.container = {{0, 0}, {1, 1}};
-  s.spacing = dx;
-  s.physics.gravity = {0, 0};
-  s.blocks.push_back({core::Box2{{0.02f, 0.02f}, {0.12f, 0.12f}}});
-  return s;
+  return test::weightless_box({core::Box2{{0.02f, 0.02f}, {0.12f, 0.12f}}}, dx);
 }
 
 Command emit(double t, Vec2 centre, Vec2 dir, float speed, float width, std::uint32_t rgba = 0) {
@@ -45,12 +44,6 @@ Command emit_off(double t) {
   Command c;
   c.t = t, c.kind = CommandKind::kEmit;
   return c;
-}
-
-void play(sph2d::ShapeEngine& e, const std::vector<Command>& s, double t_end) {
-  session::Player p(e, s, "test");
-  p.advance_to(t_end);
-  ASSERT_TRUE(p.warnings().empty()) << p.warnings().front();
 }
 
 // --- what it pours -----------------------------------------------------------------------------
@@ -310,12 +303,10 @@ TEST(EmitStream, ASketchRefusesTheEmitter) {
 
 // --- the shipped pour scene --------------------------------------------------------------------
 
-const std::string kScenes = std::string(FLOWSCULPT_SOURCE_DIR) + "/scenes/";
-
 TEST(PourScene, LoadsPoursAndLosesNoParticle) {
-  auto file = io::load_scene(kScenes + "pour.json");
+  auto file = io::load_scene(test::scene_path("pour.json"));
   ASSERT_TRUE(file.ok()) << file.error().message;
-  auto stream = session::load_command_stream(kScenes + "pour.jsonl");
+  auto stream = session::load_command_stream(test::scene_path("pour.jsonl"));
   ASSERT_TRUE(stream.ok()) << stream.error().message;
   sph2d::SceneDesc scene = file.value().scene;
   EXPECT_EQ(scene.physics.solver, sph2d::PressureSolver::kIisph) << "the default solver";

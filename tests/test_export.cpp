@@ -2,8 +2,6 @@
 // and binary PLY parsed back here value by value, atomic writes, and — when Blender is on
 // PATH — what Blender 3.4's importers read from both files.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <array>
 #include <charconv>
@@ -13,7 +11,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -23,6 +20,8 @@
 #include "io/point_export.hpp"
 #include "sketch3d/brush.hpp"
 #include "sketch3d/particles.hpp"
+#include "support/files.hpp"
+#include "support/process.hpp"
 
 namespace fs = std::filesystem;
 using flowsculpt::core::Rgba8;
@@ -81,21 +80,6 @@ float parse_float(const std::string& tok) {
   EXPECT_EQ(ec, std::errc()) << tok;
   EXPECT_EQ(p, tok.data() + tok.size()) << tok;
   return v;
-}
-
-std::string read_file(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() /
-                     ("flowsculpt_test_export_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
 }
 
 // ------------------------------------------------------------------------------------------
@@ -222,14 +206,14 @@ TEST(Export, EmptyPopulationGivesValidEmptyFiles) {
 }
 
 TEST(Export, FilesAreWrittenAtomically) {
-  const fs::path dir = temp_dir("atomic");
+  const fs::path dir = flowsculpt::test::fresh_temp_dir("export_atomic");
   const Particles p = sample_particles();
   const std::string obj = (dir / "sketch.obj").string();
   const std::string ply = (dir / "sketch.ply").string();
   ASSERT_TRUE(export_obj(obj, p).ok());
   ASSERT_TRUE(export_ply(ply, p).ok());
-  EXPECT_EQ(read_file(obj), to_obj(p));
-  EXPECT_EQ(read_file(ply), to_ply(p));
+  EXPECT_EQ(flowsculpt::test::read_text(obj), to_obj(p));
+  EXPECT_EQ(flowsculpt::test::read_text(ply), to_ply(p));
   // Replacing leaves exactly the two files (no temporaries).
   ASSERT_TRUE(export_obj(obj, Particles{}).ok());
   std::size_t n = 0;
@@ -246,27 +230,6 @@ TEST(Export, FilesAreWrittenAtomically) {
 
 // ------------------------------------------------------------------------------------------
 // Blender (headless): what a 3D modelling application reads back (§4.6).
-
-bool on_path(const std::string& exe) {
-  const char* path = std::getenv("PATH");
-  if (!path) return false;
-  std::stringstream ss(path);
-  for (std::string dir; std::getline(ss, dir, ':');) {
-    if (!dir.empty() && ::access((fs::path(dir) / exe).c_str(), X_OK) == 0) return true;
-  }
-  return false;
-}
-
-/// Runs `cmd` and returns its stdout+stderr and exit status.
-std::pair<std::string, int> run(const std::string& cmd) {
-  std::string out;
-  FILE* f = ::popen((cmd + " 2>&1").c_str(), "r");
-  if (!f) return {"popen failed", -1};
-  std::array<char, 4096> buf{};
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), f)) out.append(buf.data(), n);
-  const int st = ::pclose(f);
-  return {out, WIFEXITED(st) ? WEXITSTATUS(st) : -1};
-}
 
 // The script prints "FSRESULT key=value" lines. No single quotes: it goes in '...' to the shell.
 constexpr const char* kBlenderScript = R"PY(
@@ -324,11 +287,11 @@ except ImportError:
 )PY";
 
 TEST(ExportBlender, Blender34ImportsPointsAndColours) {
-  if (!on_path("blender")) {
+  if (!flowsculpt::test::on_path("blender")) {
     GTEST_SKIP() << "blender is not on PATH: install it (apt-get install blender, listed in "
                     "scripts/install-deps.sh) to check what Blender imports from OBJ and PLY";
   }
-  const fs::path dir = temp_dir("blender");
+  const fs::path dir = flowsculpt::test::fresh_temp_dir("export_blender");
   std::size_t active = 0;
   Particles p = sample_particles(&active);
   // Make the first exported particle's colour distinctive (straight from the brush it is
@@ -343,10 +306,10 @@ TEST(ExportBlender, Blender34ImportsPointsAndColours) {
   const std::string script =
       "OBJ = \"" + obj + "\"\nPLY = \"" + ply + "\"\n" + std::string(kBlenderScript);
   ASSERT_EQ(script.find('\''), std::string::npos);
-  const auto [text, rc] =
-      run("timeout 90 blender -b --factory-startup --python-exit-code 3 "
-          "--python-expr '" +
-          script + "'");
+  const auto [rc, text] = flowsculpt::test::run_shell(
+      "timeout 90 blender -b --factory-startup --python-exit-code 3 "
+      "--python-expr '" +
+      script + "' 2>&1");
   ASSERT_EQ(rc, 0) << text;
   std::map<std::string, std::string> r;
   std::istringstream in(text);

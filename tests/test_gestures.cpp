@@ -15,6 +15,7 @@
 #include "core/polygon.hpp"
 #include "input/gesture_table.hpp"
 #include "input/hand_state.hpp"
+#include "support/commands.hpp"
 
 // Readable gtest messages for the recognizer's enums.
 namespace flowsculpt::input {
@@ -128,27 +129,15 @@ std::vector<Command> run(const Timeline& tl, GestureOptions o = {}) {
 }
 
 // Expected commands, stamped with the time of frame `f`.
-Command at(int f, CommandKind kind) {
-  Command c;
-  c.t = double(f) * kDt;
-  c.kind = kind;
-  return c;
-}
+Command at(int f, CommandKind kind) { return flowsculpt::test::command(double(f) * kDt, kind); }
 Command stroke(int f, CommandKind kind, CommandTarget target, Vec2 p = {}) {
-  Command c = at(f, kind);
-  c.target = target;
-  c.point = p;
-  return c;
+  return flowsculpt::test::stroke(double(f) * kDt, kind, p, target);
 }
 Command onoff(int f, CommandKind kind, bool on) {
-  Command c = at(f, kind);
-  c.on = on;
-  return c;
+  return flowsculpt::test::on_off(double(f) * kDt, kind, on);
 }
 Command valued(int f, CommandKind kind, float value) {
-  Command c = at(f, kind);
-  c.value = value;
-  return c;
+  return flowsculpt::test::valued(double(f) * kDt, kind, value);
 }
 Command select(int f, CommandTarget target) {
   Command c = at(f, CommandKind::kSelect);

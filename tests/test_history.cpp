@@ -15,6 +15,10 @@
 #include "session/history.hpp"
 #include "sketch3d/sketch.hpp"
 #include "sph2d/shape.hpp"
+#include "support/canvas.hpp"
+#include "support/commands.hpp"
+#include "support/files.hpp"
+#include "support/sketch.hpp"
 
 namespace {
 
@@ -28,33 +32,15 @@ using session::History;
 using session::HistoryOptions;
 using session::Session;
 using session::UndoClock;
+using test::brush;
+using test::make_sketch;
+using test::on_off;
+using test::set_param;
+using test::stroke;
 
+/// The canvas with a square of fluid that fills most of it.
 sph2d::SceneDesc canvas(float dx = 0.02f) {
-  sph2d::SceneDesc s;
-  s.container = {{0, 0}, {1, 1}};
-  s.spacing = dx;
-  s.physics.gravity = {0, 0};
-  s.physics.viscosity = 1e-4f;
-  s.physics.solver = sph2d::PressureSolver::kDfsph;
-  s.blocks.push_back({core::Box2{{0.15f, 0.15f}, {0.85f, 0.85f}}});
-  return s;
-}
-
-Command stroke_cmd(CommandKind k, double t, Vec2 p = {}) {
-  Command c;
-  c.t = t, c.kind = k, c.point = p;
-  if (k == CommandKind::kStrokeBegin) c.target = CommandTarget::kControl;
-  return c;
-}
-Command flag(CommandKind k, double t, bool on) {
-  Command c;
-  c.t = t, c.kind = k, c.on = on;
-  return c;
-}
-Command set(double t, const std::string& name, float value) {
-  Command c;
-  c.t = t, c.kind = CommandKind::kSetParam, c.name = name, c.value = value;
-  return c;
+  return test::weightless_canvas({core::Box2{{0.15f, 0.15f}, {0.85f, 0.85f}}}, dx);
 }
 
 /// Action `i` of a 2D session starting at t0: alternately a control stroke, attract on/off or
@@ -63,15 +49,15 @@ std::vector<Command> action2d(int i, double t0) {
   switch (i % 3) {
     case 0: {
       const float y = 0.3f + 0.05f * float(i % 8);
-      return {stroke_cmd(CommandKind::kStrokeBegin, t0, {0.3f, y}),
-              stroke_cmd(CommandKind::kStrokeExtend, t0 + 0.02, {0.5f, y + 0.05f}),
-              stroke_cmd(CommandKind::kStrokeExtend, t0 + 0.04, {0.7f, y}),
-              stroke_cmd(CommandKind::kStrokeEnd, t0 + 0.05)};
+      return {stroke(t0, CommandKind::kStrokeBegin, {0.3f, y}, CommandTarget::kControl),
+              stroke(t0 + 0.02, CommandKind::kStrokeExtend, {0.5f, y + 0.05f}),
+              stroke(t0 + 0.04, CommandKind::kStrokeExtend, {0.7f, y}),
+              stroke(t0 + 0.05, CommandKind::kStrokeEnd)};
     }
     case 1:
-      return {flag(CommandKind::kAttract, t0, (i / 3) % 2 == 0)};
+      return {on_off(t0, CommandKind::kAttract, (i / 3) % 2 == 0)};
     default:
-      return {set(t0, "attraction", 10.0f + float(i % 7))};
+      return {set_param(t0, "attraction", 10.0f + float(i % 7))};
   }
 }
 
@@ -97,13 +83,13 @@ void record_actions(History<E>& h, int n, double gap, double t0,
 TEST(ShapeSnapshot, RestoreGivesTheSameHashAndTheSameFuture) {
   sph2d::ShapeEngine e(canvas());
   for (const Command& c : action2d(0, 0.0)) ASSERT_TRUE(e.apply(c).ok());
-  ASSERT_TRUE(e.apply(flag(CommandKind::kAttract, 0.0, true)).ok());
+  ASSERT_TRUE(e.apply(on_off(0.0, CommandKind::kAttract, true)).ok());
   e.advance_to(0.2);
   const auto snap = e.snapshot();
   const std::uint64_t at_snap = e.state_hash();
   EXPECT_EQ(snap.time(), e.time());
   e.advance_to(0.4);
-  ASSERT_TRUE(e.apply(set(0.4, "attraction", 50)).ok());
+  ASSERT_TRUE(e.apply(set_param(0.4, "attraction", 50)).ok());
   e.advance_to(0.5);
   const std::uint64_t later = e.state_hash();
   ASSERT_NE(later, at_snap);
@@ -111,7 +97,7 @@ TEST(ShapeSnapshot, RestoreGivesTheSameHashAndTheSameFuture) {
   e.restore(snap);
   EXPECT_EQ(e.state_hash(), at_snap);
   e.advance_to(0.4);
-  ASSERT_TRUE(e.apply(set(0.4, "attraction", 50)).ok());
+  ASSERT_TRUE(e.apply(set_param(0.4, "attraction", 50)).ok());
   e.advance_to(0.5);
   EXPECT_EQ(e.state_hash(), later) << "the restored engine's force hook must act on it";
 
@@ -120,39 +106,26 @@ TEST(ShapeSnapshot, RestoreGivesTheSameHashAndTheSameFuture) {
   for (auto* x : {&e, &f}) {
     ASSERT_TRUE(x->apply(Command{}).ok());  // reset: back to t = 0
     for (Command c : action2d(0, 0.0)) ASSERT_TRUE(x->apply(c).ok());
-    ASSERT_TRUE(x->apply(flag(CommandKind::kAttract, 0.0, true)).ok());
+    ASSERT_TRUE(x->apply(on_off(0.0, CommandKind::kAttract, true)).ok());
     x->advance_to(0.2);
   }
   EXPECT_EQ(e.state_hash(), f.state_hash());
-}
-
-Command brush(CommandKind kind, double t, Vec3 pos) {
-  Command c;
-  c.t = t, c.kind = kind, c.position = pos, c.direction = {0, 0, -1};
-  return c;
-}
-
-sketch3d::Sketch make_sketch() {
-  sketch3d::EngineParams e;
-  e.volume = {{-1, 0, -1}, {1, 2, 1}};
-  auto s = sketch3d::Sketch::create(e);
-  EXPECT_TRUE(s.ok()) << s.error().message;
-  return std::move(s).value();
 }
 
 /// Action `i` of a 3D session: a short brush stroke (begin, 5 extends, end) or a hand push.
 std::vector<Command> action3d(int i, double t0) {
   const float y = 0.6f + 0.1f * float(i % 8);
   if (i % 4 == 3) {
-    Command on = flag(CommandKind::kHand, t0, true), off = flag(CommandKind::kHand, t0 + 0.1, false);
+    Command on = on_off(t0, CommandKind::kHand, true),
+            off = on_off(t0 + 0.1, CommandKind::kHand, false);
     on.position = {0.0f, y, 0.0f};
     return {on, off};
   }
   std::vector<Command> s;
   for (int k = 0; k <= 5; ++k)
-    s.push_back(brush(k == 0 ? CommandKind::kBrushBegin : CommandKind::kBrushExtend,
-                      t0 + k / 60.0, {-0.4f + 0.16f * float(k), y, 0.0f}));
-  s.push_back(brush(CommandKind::kBrushEnd, t0 + 6 / 60.0, {}));
+    s.push_back(brush(t0 + k / 60.0, k == 0 ? CommandKind::kBrushBegin : CommandKind::kBrushExtend,
+                      {-0.4f + 0.16f * float(k), y, 0.0f}));
+  s.push_back(brush(t0 + 6 / 60.0, CommandKind::kBrushEnd, {}));
   return s;
 }
 
@@ -188,20 +161,20 @@ TEST(History, InfersGesturesAndHonoursExplicitActions) {
   sph2d::ShapeEngine e(canvas(0.05f));
   History<sph2d::ShapeEngine> h(e);
   for (const Command& c : action2d(0, 0.1)) ASSERT_TRUE(h.record(c).ok());  // one stroke
-  ASSERT_TRUE(h.record(flag(CommandKind::kAttract, 0.2, true)).ok());
-  ASSERT_TRUE(h.record(set(0.3, "attraction", 30)).ok());
+  ASSERT_TRUE(h.record(on_off(0.2, CommandKind::kAttract, true)).ok());
+  ASSERT_TRUE(h.record(set_param(0.3, "attraction", 30)).ok());
   EXPECT_EQ(h.action_starts(), (std::vector<std::size_t>{0, 4, 5}));
   h.begin_action();
-  ASSERT_TRUE(h.record(set(0.4, "attraction", 31)).ok());
-  ASSERT_TRUE(h.record(set(0.4, "scale_rate", 1)).ok());
+  ASSERT_TRUE(h.record(set_param(0.4, "attraction", 31)).ok());
+  ASSERT_TRUE(h.record(set_param(0.4, "scale_rate", 1)).ok());
   h.end_action();
   EXPECT_EQ(h.action_count(), 4u);
   ASSERT_TRUE(h.undo().ok());
   EXPECT_EQ(h.commands().size(), 6u) << "both commands of the explicit action are gone";
   // A refused Command is recorded (a replay refuses it too); an invalid one is not.
-  EXPECT_FALSE(h.record(stroke_cmd(CommandKind::kStrokeEnd, 0.5)).ok());
+  EXPECT_FALSE(h.record(stroke(0.5, CommandKind::kStrokeEnd)).ok());
   EXPECT_EQ(h.commands().size(), 7u);
-  Command bad = set(0.5, "attraction", std::nanf(""));
+  Command bad = set_param(0.5, "attraction", std::nanf(""));
   EXPECT_FALSE(h.record(bad).ok());
   EXPECT_EQ(h.commands().size(), 7u);
   // A new action cleared the redo stack.
@@ -290,26 +263,17 @@ TEST(History, RedoAfterTheSimulationWentOnReplays) {
 
 // --- sessions ----------------------------------------------------------------------------------
 
-struct TempDir {
-  std::string path;
-  TempDir() {
-    char tmpl[] = "/tmp/flowsculpt_history_XXXXXX";
-    path = mkdtemp(tmpl);
-  }
-  ~TempDir() { std::filesystem::remove_all(path); }
-};
-
 void write(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
 TEST(Session, SaveLoadRoundTripReplaysToTheSameState) {
-  TempDir dir;
+  const test::ScratchDir dir("history");
   sph2d::ShapeEngine live(canvas(0.04f)), opened(canvas(0.04f));
   History<sph2d::ShapeEngine> h(live);
   record_actions(h, 6, 0.2, 0.05, action2d);
   const Session s = h.session("scenes/heart.json");
-  const std::string path = dir.path + "/s.jsonl";
+  const std::string path = dir.path().string() + "/s.jsonl";
   ASSERT_TRUE(session::save_session(path, s).ok());
   std::ifstream in(path);
   std::string first;
@@ -352,8 +316,8 @@ TEST(Session, OpenReplacesTheWorkWithTheSessionExactly) {
 }
 
 TEST(Session, ErrorsNameTheFileAndLine) {
-  TempDir dir;
-  const std::string p = dir.path + "/bad.jsonl";
+  const test::ScratchDir dir("history");
+  const std::string p = dir.path().string() + "/bad.jsonl";
   write(p, "{\"t\": 0, \"cmd\": \"reset\"}\n");
   auto r = session::load_session(p);
   ASSERT_FALSE(r.ok());
@@ -367,7 +331,7 @@ TEST(Session, ErrorsNameTheFileAndLine) {
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().message.rfind(p + ":5:", 0), 0u) << r.error().message;
   EXPECT_EQ(r.error().message.find('\n'), std::string::npos);
-  r = session::load_session(dir.path + "/missing.jsonl");
+  r = session::load_session(dir.path().string() + "/missing.jsonl");
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("missing.jsonl: cannot open"), std::string::npos);
 }
@@ -375,12 +339,12 @@ TEST(Session, ErrorsNameTheFileAndLine) {
 // --- autosave ----------------------------------------------------------------------------------
 
 TEST(Autosave, EveryMinuteWhenChangedAndCrashRecovery) {
-  TempDir dir;
-  const std::string state = dir.path + "/state";
+  const test::ScratchDir dir("history");
+  const std::string state = dir.path().string() + "/state";
   ASSERT_EQ(setenv("XDG_STATE_HOME", state.c_str(), 1), 0);
   EXPECT_EQ(session::xdg_state_dir(), state + "/flowsculpt");
 
-  Session s{"scenes/heart.json", {set(0.5, "attraction", 30)}, {0}, 1.0};
+  Session s{"scenes/heart.json", {set_param(0.5, "attraction", 30)}, {0}, 1.0};
   auto make = [&] { return s; };
   {
     session::Autosaver a;
@@ -392,7 +356,7 @@ TEST(Autosave, EveryMinuteWhenChangedAndCrashRecovery) {
     EXPECT_FALSE(a.maybe_save(1030.0, 1, make).value()) << "not a minute yet";
     EXPECT_TRUE(a.maybe_save(1060.0, 1, make).value());
     EXPECT_FALSE(a.maybe_save(1200.0, 1, make).value()) << "nothing changed";
-    s.commands.push_back(set(0.7, "attraction", 40));
+    s.commands.push_back(set_param(0.7, "attraction", 40));
     s.action_starts.push_back(1);
     EXPECT_FALSE(a.maybe_save(1100.0, 2, make).value()) << "changed, but saved 40 s ago";
     EXPECT_TRUE(a.maybe_save(1121.0, 2, make).value());

@@ -2,7 +2,6 @@
 // ../shared/data/leap against the tracker's own `extended` labels, recording round trips,
 // paced playback and the `flowsculpt hands` tool.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -25,9 +24,13 @@
 #include "input/leap_ws/test_ws_server.hpp"
 #include "io/atomic_file.hpp"
 
+#include "support/process.hpp"
+#include "support/text.hpp"
+
 namespace fs = std::filesystem;
 namespace leap = flowsculpt::input::leap;
 namespace finger = flowsculpt::input::finger;
+using flowsculpt::test::replaced;
 
 namespace {
 
@@ -285,13 +288,6 @@ leap::DropReason reason_of(const std::string& text) {
   return p.error.reason;
 }
 
-std::string replaced(std::string s, const std::string& from, const std::string& to) {
-  const auto at = s.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) s.replace(at, from.size(), to);
-  return s;
-}
-
 }  // namespace
 
 TEST(LeapParse, ValidFrameRoundTripsExactly) {
@@ -518,19 +514,8 @@ TEST(LeapPlayback, OwnTimingFollowsTheTimestampsOnAnInjectedClock) {
 // The CLI.
 
 namespace {
-struct Ran {
-  int code;
-  std::string output;
-};
-Ran run_cli(const std::string& args) {
-  const std::string cmd = std::string(FLOWSCULPT_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (p && std::fgets(buf.data(), int(buf.size()), p)) out += buf.data();
-  const int status = p ? pclose(p) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using flowsculpt::test::Ran;
+using flowsculpt::test::run_cli;
 int count(const std::string& s, const std::string& what) {
   int n = 0;
   for (auto at = s.find(what); at != std::string::npos; at = s.find(what, at + 1)) ++n;

@@ -17,10 +17,12 @@
 #include "input/leap/frame.hpp"
 #include "input/leap/recording.hpp"
 #include "input/leap/tracker.hpp"
-#include "leap_poses.hpp"
 #include "session/player.hpp"
 #include "sketch3d/sketch.hpp"
 #include "sph2d/shape.hpp"
+#include "support/canvas.hpp"
+#include "support/leap_poses.hpp"
+#include "support/play.hpp"
 
 namespace {
 
@@ -33,10 +35,11 @@ using flowsculpt::core::Vec2;
 using flowsculpt::core::Vec3;
 using K = CommandKind;
 
-using flowsculpt::test::Pose;
-using flowsculpt::test::Hands;
-using flowsculpt::test::frame_text;
 using flowsculpt::test::build_hand;
+using flowsculpt::test::frame_text;
+using flowsculpt::test::Hands;
+using flowsculpt::test::play;
+using flowsculpt::test::Pose;
 
 // Frames through parser → HandTracker → GestureRecognizer. Commands keep their frame index.
 class Pipeline {
@@ -100,20 +103,7 @@ Hands with_left(Hands h, const std::string& fingers) {
 
 // A weightless canvas with a square of fluid in the middle, the size the mapping fits.
 flowsculpt::sph2d::SceneDesc canvas_scene() {
-  flowsculpt::sph2d::SceneDesc s;
-  s.container = {{0, 0}, {1, 1}};
-  s.spacing = 0.01f;
-  s.physics.gravity = {0, 0};
-  s.physics.viscosity = 1e-4f;
-  s.physics.solver = flowsculpt::sph2d::PressureSolver::kDfsph;
-  s.blocks.push_back({{{0.35f, 0.35f}, {0.65f, 0.65f}}});
-  return s;
-}
-
-void play(flowsculpt::sph2d::ShapeEngine& e, const std::vector<Command>& cmds, double t_end) {
-  flowsculpt::session::Player p(e, cmds, "leap");
-  p.advance_to(t_end);
-  EXPECT_TRUE(p.warnings().empty()) << p.warnings().front();
+  return flowsculpt::test::weightless_canvas({{{0.35f, 0.35f}, {0.65f, 0.65f}}}, 0.01f);
 }
 
 // The right index tip on the canvas sits 22 mm to the thumb side (−x) of the palm.

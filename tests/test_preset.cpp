@@ -5,15 +5,15 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "io/preset_json.hpp"
 #include "sketch3d/brush.hpp"
 #include "sketch3d/preset.hpp"
+#include "support/files.hpp"
+#include "support/sketch.hpp"
 
 namespace fs = std::filesystem;
 using flowsculpt::core::Rgba8;
@@ -23,23 +23,9 @@ using flowsculpt::io::load_preset;
 using flowsculpt::io::parse_preset;
 using flowsculpt::io::preset_to_json;
 using flowsculpt::io::save_preset;
+using flowsculpt::test::read_text;
 
 namespace {
-
-std::string read_text(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() /
-                     ("flowsculpt_test_preset_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 /// A preset with every field away from its default.
 Preset full_preset() {
@@ -98,7 +84,7 @@ TEST(Preset, ShippedPresetsDiffer) {
 }
 
 TEST(Preset, SaveThenLoadGivesBackEveryField) {
-  const fs::path dir = temp_dir("roundtrip");
+  const fs::path dir = flowsculpt::test::fresh_temp_dir("preset_roundtrip");
   const Preset p = full_preset();
   const std::string path = (dir / "mine.json").string();
   ASSERT_TRUE(save_preset(path, p).ok());
@@ -293,7 +279,7 @@ TEST(Preset, MissingFileAndInvalidSave) {
   EXPECT_EQ(r.error().message,
             "/nonexistent/dir/x.json: cannot open file: No such file or directory");
 
-  const fs::path dir = temp_dir("invalid");
+  const fs::path dir = flowsculpt::test::fresh_temp_dir("preset_invalid");
   const std::string path = (dir / "keep.json").string();
   ASSERT_TRUE(save_preset(path, full_preset()).ok());
   const std::string before = read_text(path);
@@ -325,13 +311,7 @@ TEST(Preset, PresetDrivesTheBrush) {
   const auto r = load_preset(std::string(FLOWSCULPT_SOURCE_DIR) + "/presets/honey.json");
   ASSERT_TRUE(r.ok()) << r.error().message;
   Brush brush(r.value().brush, 1);
-  std::vector<ParticleInit> out;
-  TipSample a, b;
-  b.time = 0.1;
-  b.position = {0.1f, 0, 0};
-  (void)brush.begin_stroke(a, out);
-  (void)brush.add_sample(b, out);
-  (void)brush.end_stroke(out);
+  const std::vector<ParticleInit> out = flowsculpt::test::straight_stroke(brush, 0.1, {0.1f, 0, 0});
   EXPECT_EQ(out.size(), 2700u);  // 30³ · 0.1 m
   for (const ParticleInit& p : out) EXPECT_EQ(p.damping, 0.9f);
 }

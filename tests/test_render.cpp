@@ -7,7 +7,6 @@
 // Without any usable EGL/OpenGL 3.3 the GL tests skip; set FLOWSCULPT_REQUIRE_GL=1 (CI on a
 // machine with Mesa) to make that a failure instead.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -29,6 +28,9 @@
 #include "io/video.hpp"
 #include "render/gl_context_egl.hpp"
 #include "render/splat_renderer.hpp"
+#include "support/files.hpp"
+#include "support/pixels.hpp"
+#include "support/process.hpp"
 
 namespace fs = std::filesystem;
 using flowsculpt::core::Rgba8;
@@ -36,47 +38,10 @@ using flowsculpt::core::Vec2;
 namespace core = flowsculpt::core;
 namespace io = flowsculpt::io;
 namespace render = flowsculpt::render;
+using flowsculpt::test::pixel_at;
+using flowsculpt::test::ScratchDir;
 
 namespace {
-
-bool env_is_1(const char* name) {
-  const char* v = std::getenv(name);
-  return v != nullptr && std::string(v) == "1";
-}
-
-/// A fresh folder per test, removed afterwards.
-class ScratchDir {
- public:
-  ScratchDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("flowsculpt_test_render_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-  /// Names of all entries in the folder, sorted.
-  std::vector<std::string> entries() const {
-    std::vector<std::string> out;
-    for (const auto& e : fs::directory_iterator(path_)) {
-      out.push_back(e.path().filename());
-    }
-    std::sort(out.begin(), out.end());
-    return out;
-  }
-
- private:
-  fs::path path_;
-};
-
-Rgba8 pixel(const std::vector<std::uint8_t>& rgba, int w, int col, int row) {
-  const std::size_t i = (std::size_t(row) * std::size_t(w) + std::size_t(col)) * 4;
-  return {rgba[i], rgba[i + 1], rgba[i + 2], rgba[i + 3]};
-}
 
 int max_channel_diff(Rgba8 a, Rgba8 b) {
   return std::max(
@@ -133,10 +98,7 @@ class RenderTest : public ::testing::Test {
   void SetUp() override {
     auto ctx = render::OffscreenContext::create(BasicScene::kW, BasicScene::kH);
     if (!ctx.ok()) {
-      if (env_is_1("FLOWSCULPT_REQUIRE_GL")) {
-        FAIL() << ctx.error().message;
-      }
-      GTEST_SKIP() << "no offscreen OpenGL 3.3 context: " << ctx.error().message;
+      return flowsculpt::test::fail_or_skip_without_gl(ctx.error().message);
     }
     ctx_ = std::move(ctx).value();
     const core::Status st = renderer_.init();
@@ -181,7 +143,7 @@ TEST_F(RenderTest, BasicSceneMatchesGolden) {
   ASSERT_EQ(got.size(), std::size_t(BasicScene::kW * BasicScene::kH * 4));
 
   const std::string golden = std::string(FLOWSCULPT_SOURCE_DIR) + "/tests/golden/splats_basic.png";
-  if (env_is_1("FLOWSCULPT_UPDATE_GOLDEN")) {
+  if (flowsculpt::test::env_flag("FLOWSCULPT_UPDATE_GOLDEN")) {
     fs::create_directories(fs::path(golden).parent_path());
     const core::Status st = io::write_png(golden, BasicScene::kW, BasicScene::kH, got);
     ASSERT_TRUE(st.ok()) << st.error().message;
@@ -197,8 +159,8 @@ TEST_F(RenderTest, BasicSceneMatchesGolden) {
   int worst = 0, worst_col = 0, worst_row = 0;
   for (int row = 0; row < BasicScene::kH; ++row) {
     for (int col = 0; col < BasicScene::kW; ++col) {
-      const Rgba8 a = pixel(got, BasicScene::kW, col, row);
-      const Rgba8 b = pixel(want.value().rgba, BasicScene::kW, col, row);
+      const Rgba8 a = pixel_at(got, BasicScene::kW, col, row);
+      const Rgba8 b = pixel_at(want.value().rgba, BasicScene::kW, col, row);
       sum += std::abs(a.r - b.r) + std::abs(a.g - b.g) + std::abs(a.b - b.b) + std::abs(a.a - b.a);
       if (const int d = max_channel_diff(a, b); d > worst) {
         worst = d;
@@ -224,7 +186,7 @@ TEST_F(RenderTest, UserVisibleColoursAreWhereTheyBelong) {
   const int w = BasicScene::kW;
   auto at = [&](Vec2 p) {
     const auto [col, row] = BasicScene::to_pixel(p);
-    return pixel(img, w, col, row);
+    return pixel_at(img, w, col, row);
   };
   // Each particle's centre shows its own colour, fully opaque.
   EXPECT_TRUE(near_color(at({0.2f, 0.2f}), BasicScene::kRed, 1));
@@ -272,7 +234,7 @@ TEST_F(RenderTest, EmptySceneIsAllBackground) {
   const auto img = render(core::ParticleView2D{}, core::SolidsView2D{}, view);
   for (int row = 0; row < BasicScene::kH; ++row) {
     for (int col = 0; col < BasicScene::kW; ++col) {
-      ASSERT_TRUE(near_color(pixel(img, BasicScene::kW, col, row), view.background, 0))
+      ASSERT_TRUE(near_color(pixel_at(img, BasicScene::kW, col, row), view.background, 0))
           << "at " << col << "," << row;
     }
   }
@@ -295,7 +257,7 @@ TEST_F(RenderTest, ConcaveObstacleLeavesItsNotchOpen) {
   const auto img = render(core::ParticleView2D{}, solids, view);
   auto at = [&](Vec2 p) {
     const auto [col, row] = BasicScene::to_pixel(p);
-    return pixel(img, BasicScene::kW, col, row);
+    return pixel_at(img, BasicScene::kW, col, row);
   };
   const Rgba8 grey = render::SplatRenderer2D::kObstacleColor;
   EXPECT_TRUE(near_color(at({0.5f, 0.45f}), view.background, 0)) << "notch filled";
@@ -366,20 +328,11 @@ namespace {
 
 /// Runs a command and returns its stdout, or nullopt if it could not run or exited non-zero.
 std::optional<std::string> run_capture(const std::string& cmd) {
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (p == nullptr) {
+  const flowsculpt::test::Ran r = flowsculpt::test::run_shell(cmd);
+  if (r.code != 0) {
     return std::nullopt;
   }
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (const std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) {
-    out.append(buf.data(), n);
-  }
-  const int rc = ::pclose(p);
-  if (rc != 0) {
-    return std::nullopt;
-  }
-  return out;
+  return r.output;
 }
 
 /// A 64x48 frame: dark blue background with a yellow square moving right by 1 px per frame.
@@ -404,7 +357,7 @@ TEST(Mp4Writer, WritesH264Yuv420pThatFfprobeReads) {
   if (!run_capture("ffprobe -version > /dev/null 2>&1")) {
     GTEST_SKIP() << "ffprobe not found";
   }
-  ScratchDir dir;
+  const ScratchDir dir("render");
   const std::string path = (dir.path() / "clip.mp4").string();
   auto writer = io::Mp4Writer::open(path, 64, 48, 30);
   ASSERT_TRUE(writer.ok()) << writer.error().message;
@@ -442,7 +395,7 @@ TEST(Mp4Writer, WritesH264Yuv420pThatFfprobeReads) {
 }
 
 TEST(Mp4Writer, DestructorFinishesTheFile) {
-  ScratchDir dir;
+  const ScratchDir dir("render");
   const std::string path = (dir.path() / "auto.mp4").string();
   {
     auto writer = io::Mp4Writer::open(path, 32, 32, 24);
@@ -454,7 +407,7 @@ TEST(Mp4Writer, DestructorFinishesTheFile) {
 }
 
 TEST(Mp4Writer, RejectsOddSizesAndWrongFramesClearly) {
-  ScratchDir dir;
+  const ScratchDir dir("render");
   const std::string path = (dir.path() / "odd.mp4").string();
   auto odd = io::Mp4Writer::open(path, 65, 48, 30);
   ASSERT_FALSE(odd.ok());
@@ -480,7 +433,7 @@ TEST(Mp4Writer, RejectsOddSizesAndWrongFramesClearly) {
 // PNG
 
 TEST(Png, RoundTripsEveryByte) {
-  ScratchDir dir;
+  const ScratchDir dir("render");
   const int w = 37, h = 11;  // odd sizes catch stride mistakes
   std::vector<std::uint8_t> rgba(std::size_t(w) * h * 4);
   for (std::size_t i = 0; i < rgba.size(); ++i) {
@@ -506,7 +459,7 @@ TEST(Png, RoundTripsEveryByte) {
 }
 
 TEST(Png, ErrorsNameTheFile) {
-  ScratchDir dir;
+  const ScratchDir dir("render");
   const std::string path = (dir.path() / "missing_dir" / "out.png").string();
   const std::vector<std::uint8_t> px(64, 128);  // 4x4 RGBA
   const core::Status st = io::write_png(path, 4, 4, px);

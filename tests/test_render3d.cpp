@@ -22,6 +22,7 @@
 #include "render/billboard_renderer.hpp"
 #include "render/gl_context_egl.hpp"
 #include "render/orbit_camera.hpp"
+#include "support/pixels.hpp"
 
 namespace core = flowsculpt::core;
 namespace render = flowsculpt::render;
@@ -33,11 +34,6 @@ using render::OrbitCamera;
 namespace {
 
 constexpr float kPi = std::numbers::pi_v<float>;
-
-bool env_is_1(const char* name) {
-  const char* v = std::getenv(name);
-  return v != nullptr && std::string(v) == "1";
-}
 
 float srgb_to_linear(float c) {
   return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
@@ -247,10 +243,7 @@ struct Cloud {
 struct Image {
   int w = 0, h = 0;
   std::vector<std::uint8_t> rgba;
-  Rgba8 at(int col, int row) const {
-    const std::size_t i = (std::size_t(row) * std::size_t(w) + std::size_t(col)) * 4;
-    return {rgba[i], rgba[i + 1], rgba[i + 2], rgba[i + 3]};
-  }
+  Rgba8 at(int col, int row) const { return flowsculpt::test::pixel_at(rgba, w, col, row); }
   /// Sum over r, g, b of |pixel − bg|: how much a pixel was changed.
   int excess(int col, int row, Rgba8 bg) const {
     const Rgba8 p = at(col, row);
@@ -306,10 +299,7 @@ class Render3DTest : public ::testing::Test {
   void SetUp() override {
     auto ctx = render::OffscreenContext::create(kW, kH);
     if (!ctx.ok()) {
-      if (env_is_1("FLOWSCULPT_REQUIRE_GL")) {
-        FAIL() << ctx.error().message;
-      }
-      GTEST_SKIP() << "no offscreen OpenGL 3.3 context: " << ctx.error().message;
+      return flowsculpt::test::fail_or_skip_without_gl(ctx.error().message);
     }
     ctx_ = std::move(ctx).value();
     const core::Status st = renderer_.init();

@@ -2,7 +2,6 @@
 // errors that point at the right file, line, column and field — also under random mutation.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -13,6 +12,8 @@
 #include <vector>
 
 #include "io/scene_json.hpp"
+#include "support/files.hpp"
+#include "support/text.hpp"
 
 namespace fs = std::filesystem;
 using flowsculpt::core::Box2;
@@ -23,6 +24,8 @@ using flowsculpt::io::parse_scene;
 using flowsculpt::io::save_scene;
 using flowsculpt::io::SceneFile;
 using flowsculpt::io::to_json;
+using flowsculpt::test::line_col;
+using flowsculpt::test::replaced;
 
 namespace {
 
@@ -68,37 +71,10 @@ constexpr const char* kMinimal = R"({
   "fluid": [{"box": {"min": [0, 0], "max": [1, 0.5]}}]
 })";
 
-std::string replace(std::string text, const std::string& from, const std::string& to) {
-  const std::size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) {
-    text.replace(at, from.size(), to);
-  }
-  return text;
-}
-
-// "LINE:COL" (1-based) of the first occurrence of `needle` in ASCII `text`.
-std::string where(const std::string& text, const std::string& needle) {
-  const std::size_t at = text.find(needle);
-  EXPECT_NE(at, std::string::npos) << needle;
-  const std::size_t line = 1 + std::count(text.begin(), text.begin() + std::ptrdiff_t(at), '\n');
-  const std::size_t nl = text.rfind('\n', at);
-  const std::size_t col = nl == std::string::npos ? at + 1 : at - nl;
-  return std::to_string(line) + ":" + std::to_string(col);
-}
-
 // Parses text that must fail; returns the message after checking it is one non-empty line
 // that starts with the file name.
 std::string error_of(const std::string& text, const std::string& name = "scenes/x.json") {
-  auto r = parse_scene(text, name);
-  EXPECT_FALSE(r.ok()) << text;
-  if (r.ok()) {
-    return "";
-  }
-  const std::string& m = r.error().message;
-  EXPECT_EQ(m.find('\n'), std::string::npos) << m;
-  EXPECT_EQ(m.rfind(name + ":", 0), 0u) << m;
-  return m;
+  return flowsculpt::test::one_line_error(parse_scene(text, name), text, name);
 }
 
 void expect_same(const SceneFile& a, const SceneFile& b) {
@@ -142,13 +118,6 @@ void expect_same(const SceneFile& a, const SceneFile& b) {
   EXPECT_EQ(a.duration, b.duration);
   EXPECT_EQ(x.max_particles, y.max_particles);
   EXPECT_EQ(a.path, b.path);
-}
-
-fs::path temp_dir(const std::string& leaf) {
-  fs::path dir = fs::path(::testing::TempDir()) / ("flowsculpt_scene_json_" + leaf);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
 }
 
 }  // namespace
@@ -220,8 +189,8 @@ TEST(SceneJson, OptionalKeysTakeTheirDefaults) {
   EXPECT_EQ(f.view.splat_scale, flowsculpt::core::View2D{}.splat_scale);
 
   // A tall container with a square image: the height binds.
-  auto tall = parse_scene(replace(replace(kMinimal, "[2, 1]", "[1, 4]"), "\"spacing\"",
-                                  "\"view\": {\"size\": [100, 100]}, \"spacing\""),
+  auto tall = parse_scene(replaced(replaced(kMinimal, "[2, 1]", "[1, 4]"), "\"spacing\"",
+                                   "\"view\": {\"size\": [100, 100]}, \"spacing\""),
                           "tall.json");
   ASSERT_TRUE(tall.ok()) << tall.error().message;
   EXPECT_FLOAT_EQ(tall.value().view.width, 4.4f);
@@ -293,7 +262,7 @@ TEST(SceneJson, RoundTripIsExactForAwkwardValues) {
 }
 
 TEST(SceneJson, SaveIsAtomicAndLoadsBack) {
-  const fs::path dir = temp_dir("save");
+  const fs::path dir = flowsculpt::test::fresh_temp_dir("scene_json_save");
   const std::string path = (dir / "scene.json").string();
   auto a = parse_scene(kFull, path);
   ASSERT_TRUE(a.ok()) << a.error().message;
@@ -319,7 +288,7 @@ TEST(SceneJson, SaveIsAtomicAndLoadsBack) {
 }
 
 TEST(SceneJson, MissingFileAndDirectory) {
-  const fs::path dir = temp_dir("missing");
+  const fs::path dir = flowsculpt::test::fresh_temp_dir("scene_json_missing");
   const std::string path = (dir / "nope.json").string();
   auto r = load_scene(path);
   ASSERT_FALSE(r.ok());
@@ -333,14 +302,14 @@ TEST(SceneJson, MissingFileAndDirectory) {
 
 TEST(SceneJson, SyntaxErrorNamesTheRightLine) {
   // A missing comma after the "spacing" line: reported where the next key starts.
-  const std::string text = replace(kFull, "\"spacing\": 0.01,", "\"spacing\": 0.01");
+  const std::string text = replaced(kFull, "\"spacing\": 0.01,", "\"spacing\": 0.01");
   const std::string m = error_of(text);
-  EXPECT_EQ(m, "scenes/x.json:" + where(text, "\"physics\"") +
+  EXPECT_EQ(m, "scenes/x.json:" + line_col(text, "\"physics\"") +
                    ": syntax error: unexpected '\"' in an object (expected ',' or '}')");
-  EXPECT_EQ(where(text, "\"physics\""), "5:3");
+  EXPECT_EQ(line_col(text, "\"physics\""), "5:3");
 
   // A string left open on its line is reported where the line breaks.
-  const std::string open = replace(kFull, "\"dam break\"", "\"dam break");
+  const std::string open = replaced(kFull, "\"dam break\"", "\"dam break");
   EXPECT_EQ(error_of(open).rfind("scenes/x.json:2:22: syntax error: line break inside a string", 0),
             0u)
       << error_of(open);
@@ -418,8 +387,8 @@ TEST(SceneJson, ColumnsCountCodePointsAndSkipTheByteOrderMark) {
 
 TEST(SceneJson, StringEscapesAreDecoded) {
   const std::string text =
-      replace(kMinimal, "\"spacing\"",
-              R"("name": "a\"b\\c\/d\b\f\n\r\t\u00e9\u6C34\uD83C\uDF0A\u0000z", "spacing")");
+      replaced(kMinimal, "\"spacing\"",
+               R"("name": "a\"b\\c\/d\b\f\n\r\t\u00e9\u6C34\uD83C\uDF0A\u0000z", "spacing")");
   auto r = parse_scene(text, "esc.json");
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_EQ(r.value().scene.name, std::string("a\"b\\c/d\b\f\n\r\t\xC3\xA9\xE6\xB0\xB4"
@@ -428,33 +397,33 @@ TEST(SceneJson, StringEscapesAreDecoded) {
 }
 
 TEST(SceneJson, UnknownKeysAreErrorsWithASuggestion) {
-  const std::string text = replace(kFull, "\"color\": \"#286ec8\"", "\"colr\": \"#286ec8\"");
-  EXPECT_EQ(error_of(text), "scenes/x.json:" + where(text, "\"colr\"") +
+  const std::string text = replaced(kFull, "\"color\": \"#286ec8\"", "\"colr\": \"#286ec8\"");
+  EXPECT_EQ(error_of(text), "scenes/x.json:" + line_col(text, "\"colr\"") +
                                 ": fluid[0].colr: unknown key (did you mean \"color\"?)");
 
-  const std::string top = replace(kMinimal, "\"spacing\"", "\"Spacing\": 1, \"spacing\"");
-  EXPECT_EQ(error_of(top), "scenes/x.json:" + where(top, "\"Spacing\"") +
+  const std::string top = replaced(kMinimal, "\"spacing\"", "\"Spacing\": 1, \"spacing\"");
+  EXPECT_EQ(error_of(top), "scenes/x.json:" + line_col(top, "\"Spacing\"") +
                                ": Spacing: unknown key (did you mean \"spacing\"?)");
 
-  const std::string far = replace(kFull, "\"fps\": 30", "\"framerate_hz\": 30");
+  const std::string far = replaced(kFull, "\"fps\": 30", "\"framerate_hz\": 30");
   EXPECT_EQ(error_of(far),
-            "scenes/x.json:" + where(far, "\"framerate_hz\"") +
+            "scenes/x.json:" + line_col(far, "\"framerate_hz\"") +
                 ": view.framerate_hz: unknown key (expected one of \"center\", \"width\", "
                 "\"size\", \"background\", \"fps\", \"splat_scale\")");
 
   // A key with a line break in it still gives a one-line message.
-  const std::string nl = replace(kMinimal, "\"spacing\"", "\"bad\\nkey\": 1, \"spacing\"");
+  const std::string nl = replaced(kMinimal, "\"spacing\"", "\"bad\\nkey\": 1, \"spacing\"");
   EXPECT_NE(error_of(nl).find(": bad\\nkey: unknown key"), std::string::npos) << error_of(nl);
 
   const std::string dup =
-      replace(kMinimal, "\"spacing\": 0.02", "\"spacing\": 0.02, \"spacing\": 0.03");
-  EXPECT_EQ(error_of(dup), "scenes/x.json:" + where(dup, "\"spacing\": 0.03") +
+      replaced(kMinimal, "\"spacing\": 0.02", "\"spacing\": 0.02, \"spacing\": 0.03");
+  EXPECT_EQ(error_of(dup), "scenes/x.json:" + line_col(dup, "\"spacing\": 0.03") +
                                ": spacing: duplicate key (each key may appear only once)");
 }
 
 TEST(SceneJson, OutOfRangeValuesPointAtTheValue) {
-  const std::string text = replace(kFull, "\"viscosity\": 1e-6", "\"viscosity\": 3");
-  EXPECT_EQ(where(text, "3,\n    \"expected"), "8:18");
+  const std::string text = replaced(kFull, "\"viscosity\": 1e-6", "\"viscosity\": 3");
+  EXPECT_EQ(line_col(text, "3,\n    \"expected"), "8:18");
   EXPECT_EQ(error_of(text),
             "scenes/x.json:8:18: physics.viscosity: must be in [0, 1] m^2/s, got 3");
 
@@ -511,8 +480,8 @@ TEST(SceneJson, OutOfRangeValuesPointAtTheValue) {
        "view.center[0]: must be in [-1000000, 1000000], got 1e30"},
   };
   for (const Case& c : cases) {
-    const std::string t = replace(kFull, c.from, c.to);
-    EXPECT_EQ(error_of(t), "scenes/x.json:" + where(t, c.needle) + ": " + c.expected) << c.to;
+    const std::string t = replaced(kFull, c.from, c.to);
+    EXPECT_EQ(error_of(t), "scenes/x.json:" + line_col(t, c.needle) + ": " + c.expected) << c.to;
   }
 }
 
@@ -542,16 +511,16 @@ TEST(SceneJson, WrongTypes) {
        "stripes.colors: must hold at least one colour"},
   };
   for (const Case& c : cases) {
-    const std::string t = replace(kFull, c.from, c.to);
-    EXPECT_EQ(error_of(t), "scenes/x.json:" + where(t, c.needle) + ": " + c.expected) << c.to;
+    const std::string t = replaced(kFull, c.from, c.to);
+    EXPECT_EQ(error_of(t), "scenes/x.json:" + line_col(t, c.needle) + ": " + c.expected) << c.to;
   }
-  const std::string physics = replace(kMinimal, "\"spacing\"", "\"physics\": [1], \"spacing\"");
+  const std::string physics = replaced(kMinimal, "\"spacing\"", "\"physics\": [1], \"spacing\"");
   EXPECT_EQ(error_of(physics),
-            "scenes/x.json:" + where(physics, "[1]") +
+            "scenes/x.json:" + line_col(physics, "[1]") +
                 ": physics: wrong type: got an array (expected an object {\"rest_density\": ..., "
                 "\"gravity\": [gx, gy], ...})");
-  const std::string fluid = replace(kMinimal, "[{\"box\": {\"min\": [0, 0], \"max\": [1, 0.5]}}]",
-                                    "{\"box\": {\"min\": [0, 0], \"max\": [1, 0.5]}}");
+  const std::string fluid = replaced(kMinimal, "[{\"box\": {\"min\": [0, 0], \"max\": [1, 0.5]}}]",
+                                     "{\"box\": {\"min\": [0, 0], \"max\": [1, 0.5]}}");
   EXPECT_EQ(error_of(fluid),
             "scenes/x.json:4:12: fluid: wrong type: got an object (expected an array of "
             "{\"box\": {...}, \"color\": ...} or {\"polygon\": [[x, y], ...], \"color\": ...})");
@@ -567,18 +536,18 @@ TEST(SceneJson, MissingRequiredKeys) {
   EXPECT_EQ(error_of(no_container),
             "scenes/x.json:1:1: container: missing required key (expected {\"min\": [x, y], "
             "\"max\": [x, y]} in metres)");
-  const std::string no_spacing = replace(kMinimal, "\"spacing\": 0.02,", "");
+  const std::string no_spacing = replaced(kMinimal, "\"spacing\": 0.02,", "");
   EXPECT_EQ(error_of(no_spacing),
             "scenes/x.json:1:1: spacing: missing required key (expected a "
             "particle spacing in metres in [0.0001, 1])");
   const std::string no_fluid =
-      replace(kMinimal, ",\n  \"fluid\": [{\"box\": {\"min\": [0, 0], \"max\": [1, 0.5]}}]", "");
+      replaced(kMinimal, ",\n  \"fluid\": [{\"box\": {\"min\": [0, 0], \"max\": [1, 0.5]}}]", "");
   EXPECT_EQ(error_of(no_fluid).rfind("scenes/x.json:1:1: fluid: missing required key", 0), 0u);
   const std::string empty_fluid =
-      replace(kMinimal, "[{\"box\": {\"min\": [0, 0], \"max\": [1, 0.5]}}]", "[]");
+      replaced(kMinimal, "[{\"box\": {\"min\": [0, 0], \"max\": [1, 0.5]}}]", "[]");
   EXPECT_EQ(error_of(empty_fluid).rfind("scenes/x.json:4:12: fluid: must hold at least one", 0), 0u)
       << error_of(empty_fluid);
-  const std::string no_max = replace(kMinimal, ", \"max\": [2, 1]", "");
+  const std::string no_max = replaced(kMinimal, ", \"max\": [2, 1]", "");
   EXPECT_EQ(error_of(no_max),
             "scenes/x.json:2:16: container.max: missing required key "
             "(expected [x, y] in metres)");
@@ -590,7 +559,7 @@ TEST(SceneJson, LimitsOnDepthSizeAndCount) {
   EXPECT_EQ(error_of(deep, "x.json"), "x.json:1:65: syntax error: nesting deeper than 64 levels");
   const std::string ok64 = std::string(63, '[') + std::string(63, ']');
   const std::string nested =
-      replace(kMinimal, "\"spacing\"", "\"name\": " + ok64 + ", \"spacing\"");
+      replaced(kMinimal, "\"spacing\"", "\"name\": " + ok64 + ", \"spacing\"");
   EXPECT_NE(error_of(nested).find(": name: wrong type: got an array"), std::string::npos);
 
   std::string many = "[0";
@@ -607,7 +576,7 @@ TEST(SceneJson, LimitsOnDepthSizeAndCount) {
 }
 
 TEST(SceneJson, ExactlyTwentyThousandParticlesPerAxisIsAllowed) {
-  const std::string t = replace(kMinimal, "\"spacing\": 0.02", "\"spacing\": 0.0001");
+  const std::string t = replaced(kMinimal, "\"spacing\": 0.02", "\"spacing\": 0.0001");
   auto r = parse_scene(t, "fine.json");
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_EQ(r.value().scene.spacing, 1e-4f);
@@ -615,9 +584,9 @@ TEST(SceneJson, ExactlyTwentyThousandParticlesPerAxisIsAllowed) {
 
 TEST(SceneJson, TinyNumbersAreZeroNotErrors) {
   const std::string t =
-      replace(kMinimal, "\"spacing\": 0.02,",
-              "\"spacing\": 0.02, \"physics\": {\"viscosity\": 1e-400, "
-              "\"expected_speed\": 0.0000000000000000000000000000000000000000000001},");
+      replaced(kMinimal, "\"spacing\": 0.02,",
+               "\"spacing\": 0.02, \"physics\": {\"viscosity\": 1e-400, "
+               "\"expected_speed\": 0.0000000000000000000000000000000000000000000001},");
   auto r = parse_scene(t, "tiny.json");
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_EQ(r.value().scene.physics.viscosity, 0.0f);
@@ -628,34 +597,9 @@ TEST(SceneJson, TinyNumbersAreZeroNotErrors) {
 TEST(SceneJson, MutatedInputNeverCrashes) {
   const std::string base = kFull;
   std::mt19937 rng(12345);
-  const std::vector<std::string> tokens = {"{",
-                                           "}",
-                                           "[",
-                                           "]",
-                                           ",",
-                                           ":",
-                                           "\"",
-                                           "\\",
-                                           "\\u",
-                                           "\\ud800",
-                                           "1e999",
-                                           "-",
-                                           "0",
-                                           "NaN",
-                                           "true",
-                                           "null",
-                                           "\xFF",
-                                           "\xC3",
-                                           "\xF0\x9F",
-                                           "\n",
-                                           " ",
-                                           "#",
-                                           "-1e-999",
-                                           "[[[[",
-                                           "\"x\":",
-                                           "1.5e+",
-                                           "\"\\uDBFF\\uDFFF\"",
-                                           std::string(1, '\0')};
+  std::vector<std::string> tokens = flowsculpt::test::json_damage_tokens();
+  tokens.insert(tokens.end(), {"\xF0\x9F", "\n", " ", "#", "-1e-999", "[[[[", "\"x\":", "1.5e+",
+                               "\"\\uDBFF\\uDFFF\"", std::string(1, '\0')});
   int ok = 0;
   int failed = 0;
   const auto check = [&](const std::string& text) {
@@ -678,32 +622,8 @@ TEST(SceneJson, MutatedInputNeverCrashes) {
   for (std::size_t n = 0; n <= base.size(); ++n, ++runs) {
     check(base.substr(0, n));
   }
-  std::uniform_int_distribution<int> byte(0, 255);
   while (runs < 20000) {
-    std::string t = base;
-    const int edits = 1 + int(rng() % 4);
-    for (int e = 0; e < edits; ++e) {
-      const std::size_t at = rng() % (t.size() + 1);
-      switch (rng() % 4) {
-        case 0:  // flip bits of a byte
-          if (!t.empty()) {
-            t[at % t.size()] = char(t[at % t.size()] ^ (1 << (rng() % 8)));
-          }
-          break;
-        case 1:  // replace a byte
-          if (!t.empty()) {
-            t[at % t.size()] = char(byte(rng));
-          }
-          break;
-        case 2:  // insert a token
-          t.insert(at, tokens[rng() % tokens.size()]);
-          break;
-        default:  // delete a run
-          t.erase(at, rng() % 8);
-          break;
-      }
-    }
-    check(t);
+    check(flowsculpt::test::damaged(base, rng, tokens));
     ++runs;
   }
   EXPECT_GT(failed, 1000);  // the mutations do break things

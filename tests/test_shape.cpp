@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <set>
 #include <tuple>
-#include <filesystem>
 
 #include "core/parallel.hpp"
 #include "core/polygon.hpp"
@@ -16,44 +16,28 @@
 #include "session/command_stream.hpp"
 #include "session/player.hpp"
 #include "sph2d/analysis.hpp"
-#include "sph2d/shape_metrics.hpp"
 #include "sph2d/shape.hpp"
+#include "sph2d/shape_metrics.hpp"
+#include "support/canvas.hpp"
+#include "support/commands.hpp"
+#include "support/files.hpp"
+#include "support/play.hpp"
 
 using namespace flowsculpt;
 using core::Command;
 using core::CommandKind;
 using core::CommandTarget;
 using core::Vec2;
+using test::command;
+using test::on_off;
+using test::play;
+using test::scene_path;
+using test::set_param;
+using test::stroke;
+using test::valued;
+using test::weightless_canvas;
 
 namespace {
-
-Command cmd(double t, CommandKind kind) {
-  Command c;
-  c.t = t;
-  c.kind = kind;
-  return c;
-}
-Command stroke(double t, CommandKind kind, Vec2 p, CommandTarget target = CommandTarget::kNone) {
-  Command c = cmd(t, kind);
-  c.point = p;
-  c.target = target;
-  return c;
-}
-Command flag(double t, CommandKind kind, bool on) {
-  Command c = cmd(t, kind);
-  c.on = on;
-  return c;
-}
-Command value(double t, CommandKind kind, float v) {
-  Command c = cmd(t, kind);
-  c.value = v;
-  return c;
-}
-Command set(double t, const std::string& name, float v) {
-  Command c = value(t, CommandKind::kSetParam, v);
-  c.name = name;
-  return c;
-}
 
 /// A straight control stroke from a to b drawn at time t.
 void draw_line(std::vector<Command>& out, double t, Vec2 a, Vec2 b, CommandTarget target) {
@@ -62,7 +46,7 @@ void draw_line(std::vector<Command>& out, double t, Vec2 a, Vec2 b, CommandTarge
     const float s = float(k) / 20.0f;
     out.push_back(stroke(t, CommandKind::kStrokeExtend, a + (b - a) * s));
   }
-  out.push_back(cmd(t, CommandKind::kStrokeEnd));
+  out.push_back(command(t, CommandKind::kStrokeEnd));
 }
 
 /// A closed polygonal stroke (lasso or outline) at time t.
@@ -71,33 +55,11 @@ void draw_loop(std::vector<Command>& out, double t, const std::vector<Vec2>& pts
   out.push_back(stroke(t, CommandKind::kStrokeBegin, pts[0], target));
   for (std::size_t k = 1; k <= pts.size(); ++k)
     out.push_back(stroke(t, CommandKind::kStrokeExtend, pts[k % pts.size()]));
-  out.push_back(cmd(t, CommandKind::kStrokeEnd));
+  out.push_back(command(t, CommandKind::kStrokeEnd));
 }
 
 std::vector<Vec2> rect(float x0, float y0, float x1, float y1) {
   return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-}
-
-/// A weightless canvas (seen from above) with fluid blocks, DFSPH.
-sph2d::SceneDesc canvas(std::vector<core::Box2> blocks, float dx = 0.005f) {
-  sph2d::SceneDesc s;
-  s.container = {{0, 0}, {1, 1}};
-  s.spacing = dx;
-  s.physics.gravity = {0, 0};
-  s.physics.viscosity = 1e-4f;
-  s.physics.solver = sph2d::PressureSolver::kDfsph;
-  for (const auto& b : blocks) s.blocks.push_back({b});
-  return s;
-}
-
-void play(sph2d::ShapeEngine& e, const std::vector<Command>& commands, double t_end) {
-  session::Player p(e, commands, "test");
-  p.advance_to(t_end);
-  ASSERT_TRUE(p.warnings().empty()) << p.warnings().front();
-}
-
-std::string scene_path(const std::string& file) {
-  return std::string(FLOWSCULPT_SOURCE_DIR) + "/scenes/" + file;
 }
 
 /// The shape demo's scene (scenes/heart.json) played with a stream, sampled every 0.25 s of
@@ -285,13 +247,13 @@ TEST(Replay, StreamFileReproducesTheLiveRunBitForBit) {
   // "Live": commands applied one by one as a person would, recorded; then saved, loaded and
   // replayed in a fresh engine. Both hashes must match at every command time.
   std::vector<Command> script;
-  script.push_back(set(0.0, "control_radius", 0.04f));
+  script.push_back(set_param(0.0, "control_radius", 0.04f));
   draw_line(script, 0.05, {0.3f, 0.5f}, {0.7f, 0.5f}, CommandTarget::kControl);
-  script.push_back(flag(0.1, CommandKind::kAttract, true));
-  script.push_back(value(0.2, CommandKind::kFlow, 0.2f));
-  script.push_back(value(0.3, CommandKind::kViscosityBegin, 0.01f));
-  script.push_back(value(0.35, CommandKind::kViscosity, 0.5f));
-  const auto scene = canvas({{{0.35f, 0.4f}, {0.65f, 0.6f}}}, 0.008f);
+  script.push_back(on_off(0.1, CommandKind::kAttract, true));
+  script.push_back(valued(0.2, CommandKind::kFlow, 0.2f));
+  script.push_back(valued(0.3, CommandKind::kViscosityBegin, 0.01f));
+  script.push_back(valued(0.35, CommandKind::kViscosity, 0.5f));
+  const auto scene = weightless_canvas({{{0.35f, 0.4f}, {0.65f, 0.6f}}}, 0.008f);
 
   sph2d::ShapeEngine live(scene);
   session::CommandRecorder recorder;
@@ -314,17 +276,17 @@ TEST(Replay, StreamFileReproducesTheLiveRunBitForBit) {
 }
 
 TEST(Reset, ReturnsToTheInitialStateBitForBit) {
-  const auto scene = canvas({{{0.35f, 0.4f}, {0.65f, 0.6f}}}, 0.008f);
+  const auto scene = weightless_canvas({{{0.35f, 0.4f}, {0.65f, 0.6f}}}, 0.008f);
   sph2d::ShapeEngine e(scene);
   const std::uint64_t initial = e.state_hash();
   std::vector<Command> s;
   draw_line(s, 0.0, {0.2f, 0.5f}, {0.8f, 0.5f}, CommandTarget::kControl);
-  s.push_back(flag(0.0, CommandKind::kAttract, true));
-  s.push_back(value(0.0, CommandKind::kFlow, 0.3f));
-  s.push_back(set(0.0, "attraction", 50.0f));
+  s.push_back(on_off(0.0, CommandKind::kAttract, true));
+  s.push_back(valued(0.0, CommandKind::kFlow, 0.3f));
+  s.push_back(set_param(0.0, "attraction", 50.0f));
   play(e, s, 0.3);
   ASSERT_NE(e.state_hash(), initial);
-  ASSERT_TRUE(e.apply(cmd(e.time(), CommandKind::kReset)).ok());
+  ASSERT_TRUE(e.apply(command(e.time(), CommandKind::kReset)).ok());
   EXPECT_EQ(e.state_hash(), initial);
   EXPECT_EQ(e.control_count(), 0u);
   EXPECT_EQ(e.params().attraction, sph2d::ShapeParams{}.attraction);
@@ -332,10 +294,10 @@ TEST(Reset, ReturnsToTheInitialStateBitForBit) {
 
 TEST(Flow, SpeedAlongTheTrajectoryGrowsWithHandSpeed) {
   auto mean_along = [](float hand_speed) {
-    sph2d::ShapeEngine e(canvas({{{0.2f, 0.45f}, {0.8f, 0.55f}}}, 0.008f));
+    sph2d::ShapeEngine e(weightless_canvas({{{0.2f, 0.45f}, {0.8f, 0.55f}}}, 0.008f));
     std::vector<Command> s;
     draw_line(s, 0.0, {0.2f, 0.5f}, {0.8f, 0.5f}, CommandTarget::kControl);  // tangent +x
-    s.push_back(value(0.0, CommandKind::kFlow, hand_speed));
+    s.push_back(valued(0.0, CommandKind::kFlow, hand_speed));
     play(e, s, 0.4);
     double vx = 0;
     for (float v : e.solver().vx()) vx += v;
@@ -349,15 +311,16 @@ TEST(Flow, SpeedAlongTheTrajectoryGrowsWithHandSpeed) {
 
 TEST(Range, UnselectedFluidIsNotAttracted) {
   // Two blobs far apart; a control stroke runs past both; only blob A is selected.
-  const auto scene = canvas({{{0.2f, 0.4f}, {0.35f, 0.6f}}, {{0.65f, 0.4f}, {0.8f, 0.6f}}});
+  const auto scene =
+      weightless_canvas({{{0.2f, 0.4f}, {0.35f, 0.6f}}, {{0.65f, 0.4f}, {0.8f, 0.6f}}}, 0.005f);
   auto blob_b_positions = [&](bool attract) {
     sph2d::ShapeEngine e(scene);
     std::vector<Command> s;
-    s.push_back(set(0.0, "control_radius", 0.04f));
+    s.push_back(set_param(0.0, "control_radius", 0.04f));
     draw_loop(s, 0.0, rect(0.1f, 0.3f, 0.45f, 0.7f), CommandTarget::kLasso);
     s.push_back(stroke(0.0, CommandKind::kSelect, {}, CommandTarget::kFluid));
     draw_line(s, 0.0, {0.1f, 0.65f}, {0.9f, 0.65f}, CommandTarget::kControl);
-    s.push_back(flag(0.0, CommandKind::kAttract, attract));
+    s.push_back(on_off(0.0, CommandKind::kAttract, attract));
     play(e, s, 0.5);
     std::vector<float> pos;
     float a_top = 0;
@@ -379,10 +342,10 @@ TEST(Range, UnselectedFluidIsNotAttracted) {
 }
 
 TEST(Scaling, IntervalNarrowsToTheMinimumThenSpreadsAndStops) {
-  sph2d::ShapeEngine e(canvas({{{0.4f, 0.4f}, {0.6f, 0.6f}}}, 0.008f));
+  sph2d::ShapeEngine e(weightless_canvas({{{0.4f, 0.4f}, {0.6f, 0.6f}}}, 0.008f));
   std::vector<Command> s;
   draw_line(s, 0.0, {0.2f, 0.3f}, {0.8f, 0.3f}, CommandTarget::kControl);
-  s.push_back(flag(0.0, CommandKind::kScale, true));
+  s.push_back(on_off(0.0, CommandKind::kScale, true));
   play(e, s, 0.0);
   auto interval = [&] {  // mean distance between neighbouring control particles
     const auto c = e.controls();
@@ -400,7 +363,7 @@ TEST(Scaling, IntervalNarrowsToTheMinimumThenSpreadsAndStops) {
   e.advance_to(t_turn + 0.4);
   const double spread = interval();
   EXPECT_NEAR(spread, d0 * (p.scale_min + p.scale_rate * 0.4), 1e-3 * d0) << "spreading again";
-  ASSERT_TRUE(e.apply(flag(e.time(), CommandKind::kScale, false)).ok());
+  ASSERT_TRUE(e.apply(on_off(e.time(), CommandKind::kScale, false)).ok());
   e.advance_to(t_turn + 1.0);
   EXPECT_NEAR(interval(), spread, 1e-6 * d0) << "stopped on command";
   EXPECT_FALSE(e.scaling());
@@ -410,17 +373,17 @@ TEST(ShapeControl, AClosedStrokeInsideAnotherCutsAHoleTheLiquidLeaves) {
   // Even-odd fill, as drawing programs and fonts do: a square drawn inside a drawn square is a
   // hole. Its control particles ring it from the liquid's side; the outer square's fill inside
   // it goes, and liquid in it is pushed out (sph2d/shape.cpp, ShapeEngine::confine).
-  sph2d::ShapeEngine e(canvas({{{0.3f, 0.3f}, {0.7f, 0.7f}}}, 0.008f));
+  sph2d::ShapeEngine e(weightless_canvas({{{0.3f, 0.3f}, {0.7f, 0.7f}}}, 0.008f));
   std::vector<Command> s;
-  s.push_back(set(0.0, "control_spacing", 0.03f));
-  s.push_back(set(0.0, "control_radius", 0.05f));
+  s.push_back(set_param(0.0, "control_spacing", 0.03f));
+  s.push_back(set_param(0.0, "control_radius", 0.05f));
   draw_loop(s, 0.0, rect(0.25f, 0.25f, 0.75f, 0.75f), CommandTarget::kControl);
   play(e, s, 0.0);
   const std::size_t filled = e.control_count();
   const auto hole = rect(0.42f, 0.42f, 0.58f, 0.58f);
   std::vector<Command> h;
   draw_loop(h, 0.0, hole, CommandTarget::kControl);
-  h.push_back(flag(0.0, CommandKind::kAttract, true));
+  h.push_back(on_off(0.0, CommandKind::kAttract, true));
   play(e, h, 0.0);
   const auto c = e.controls();
   std::size_t in_hole = 0;
@@ -464,8 +427,8 @@ TEST(Viscosity, HigherViscositySplashesLowerAndCalmsFaster) {
     sc.physics.solver = sph2d::PressureSolver::kDfsph;
     sc.blocks.push_back({{{0.0f, 0.0f}, {0.12f, 0.24f}}});
     sph2d::ShapeEngine e(sc);
-    std::vector<Command> cmds{value(0.0, CommandKind::kViscosityBegin, 0.05f),
-                              value(0.0, CommandKind::kViscosity, s)};
+    std::vector<Command> cmds{valued(0.0, CommandKind::kViscosityBegin, 0.05f),
+                              valued(0.0, CommandKind::kViscosity, s)};
     play(e, cmds, 0.0);
     float run_up = 0;
     for (double t = 0.02; t <= 0.8; t += 0.02) {
@@ -483,11 +446,11 @@ TEST(Viscosity, HigherViscositySplashesLowerAndCalmsFaster) {
 }
 
 TEST(Touch, NoFluidInsideTheHandAfterContact) {
-  sph2d::ShapeEngine e(canvas({{{0.3f, 0.3f}, {0.7f, 0.6f}}}, 0.006f));
+  sph2d::ShapeEngine e(weightless_canvas({{{0.3f, 0.3f}, {0.7f, 0.6f}}}, 0.006f));
   // A hand outline pushed down into the fluid over 0.5 s.
   std::vector<Command> s;
   for (int k = 0; k <= 25; ++k) {
-    Command c = flag(0.02 * k, CommandKind::kTouch, true);
+    Command c = on_off(0.02 * k, CommandKind::kTouch, true);
     const float y = 0.75f - 0.012f * k;
     c.points = {{0.45f, y}, {0.55f, y}, {0.57f, y + 0.12f}, {0.43f, y + 0.12f}};
     s.push_back(c);
@@ -504,12 +467,12 @@ TEST(Touch, NoFluidInsideTheHandAfterContact) {
   float min_y = 1;  // the hand really went into the fluid's former place
   for (Vec2 p : hand) min_y = std::min(min_y, p.y);
   EXPECT_LT(min_y, 0.5f);
-  ASSERT_TRUE(e.apply(flag(e.time(), CommandKind::kTouch, false)).ok());
+  ASSERT_TRUE(e.apply(on_off(e.time(), CommandKind::kTouch, false)).ok());
   EXPECT_FALSE(e.solver().has_moving_obstacle());
 }
 
 TEST(Commands, InapplicableCommandsAreRefusedWithAReason) {
-  sph2d::ShapeEngine e(canvas({{{0.4f, 0.4f}, {0.6f, 0.6f}}}, 0.01f));
+  sph2d::ShapeEngine e(weightless_canvas({{{0.4f, 0.4f}, {0.6f, 0.6f}}}, 0.01f));
   const std::uint64_t before = e.state_hash();
   auto err = [&](const Command& c) {
     auto st = e.apply(c);
@@ -517,11 +480,13 @@ TEST(Commands, InapplicableCommandsAreRefusedWithAReason) {
   };
   EXPECT_EQ(err(stroke(0, CommandKind::kSelect, {}, CommandTarget::kFluid)),
             "select: no range drawn (draw a lasso first)");
-  EXPECT_EQ(err(flag(0, CommandKind::kScale, true)), "scale: no control particles drawn");
-  EXPECT_EQ(err(value(0, CommandKind::kViscosity, 0.5f)), "viscosity: no viscosity_begin before it");
-  EXPECT_EQ(err(cmd(0, CommandKind::kStrokeExtend)), "stroke_extend: no stroke begun");
-  EXPECT_EQ(err(set(0, "scale_min", 2.0f)), "scale_min: must be in [0.05, 1], got 2");
-  EXPECT_NE(err(set(0, "gravity", 1.0f)).find("unknown parameter \"gravity\""), std::string::npos);
+  EXPECT_EQ(err(on_off(0, CommandKind::kScale, true)), "scale: no control particles drawn");
+  EXPECT_EQ(err(valued(0, CommandKind::kViscosity, 0.5f)),
+            "viscosity: no viscosity_begin before it");
+  EXPECT_EQ(err(command(0, CommandKind::kStrokeExtend)), "stroke_extend: no stroke begun");
+  EXPECT_EQ(err(set_param(0, "scale_min", 2.0f)), "scale_min: must be in [0.05, 1], got 2");
+  EXPECT_NE(err(set_param(0, "gravity", 1.0f)).find("unknown parameter \"gravity\""),
+            std::string::npos);
   EXPECT_EQ(e.state_hash(), before);  // refused commands change nothing
 }
 
@@ -539,7 +504,7 @@ Polar polar(Vec2 p, Vec2 apex, Vec2 axis) {
 }
 
 Command blow(double t, float level, Vec2 apex, Vec2 axis) {
-  Command c = value(t, CommandKind::kBlow, level);
+  Command c = valued(t, CommandKind::kBlow, level);
   c.position = {apex.x, apex.y, 0.0f};
   c.direction = {axis.x, axis.y, 0.0f};
   return c;
@@ -549,12 +514,12 @@ Command blow(double t, float level, Vec2 apex, Vec2 axis) {
 
 TEST(Blow, ConePushesFluidAwayFromTheApexInsideAndNotOutside) {
   const Vec2 apex{0.5f, 0.3f}, axis{0.0f, 1.0f};
-  sph2d::ShapeEngine e(canvas({{{0.1f, 0.35f}, {0.9f, 0.55f}}}, 0.01f));
+  sph2d::ShapeEngine e(weightless_canvas({{{0.1f, 0.35f}, {0.9f, 0.55f}}}, 0.01f));
   // Where each particle (by id) started.
   std::vector<Vec2> start(e.solver().count());
   for (std::uint32_t i = 0; i < e.solver().count(); ++i)
     start[e.solver().id()[i]] = {e.solver().x()[i], e.solver().y()[i]};
-  std::vector<Command> s{set(0.0, "blow_range", 0.6f), blow(0.0, 1.0f, apex, axis)};
+  std::vector<Command> s{set_param(0.0, "blow_range", 0.6f), blow(0.0, 1.0f, apex, axis)};
   play(e, s, 0.25);
   EXPECT_EQ(e.blow_level(), 1.0f);
   double inside_out = 0, outside_move = 0;
@@ -581,7 +546,7 @@ TEST(Blow, ConePushesFluidAwayFromTheApexInsideAndNotOutside) {
   // Level 0 stops it; without blowing the canvas stays at rest.
   ASSERT_TRUE(e.apply(blow(e.time(), 0.0f, apex, axis)).ok());
   EXPECT_EQ(e.blow_level(), 0.0f);
-  sph2d::ShapeEngine calm(canvas({{{0.1f, 0.35f}, {0.9f, 0.55f}}}, 0.01f));
+  sph2d::ShapeEngine calm(weightless_canvas({{{0.1f, 0.35f}, {0.9f, 0.55f}}}, 0.01f));
   play(calm, {}, 0.25);
   float vmax = 0;
   for (float v : calm.solver().vy()) vmax = std::max(vmax, std::abs(v));
@@ -592,9 +557,9 @@ TEST(Blow, FartherFluidIsPushedLessAndReplayIsBitIdentical) {
   const Vec2 apex{0.5f, 0.1f}, axis{0.0f, 1.0f};
   auto run = [&](float range) {
     // Two small blobs on the axis, 0.1–0.16 m and 0.4–0.46 m from the apex.
-    sph2d::ShapeEngine e(
-        canvas({{{0.47f, 0.2f}, {0.53f, 0.26f}}, {{0.47f, 0.5f}, {0.53f, 0.56f}}}, 0.005f));
-    std::vector<Command> s{set(0.0, "blow_range", range), blow(0.0, 1.0f, apex, axis),
+    sph2d::ShapeEngine e(weightless_canvas(
+        {{{0.47f, 0.2f}, {0.53f, 0.26f}}, {{0.47f, 0.5f}, {0.53f, 0.56f}}}, 0.005f));
+    std::vector<Command> s{set_param(0.0, "blow_range", range), blow(0.0, 1.0f, apex, axis),
                            blow(0.1, 2.0f, apex, {0.1f, 1.0f}), blow(0.2, 0.0f, apex, axis)};
     play(e, s, 0.04);
     double near_vy = 0, far_vy = 0;
@@ -620,12 +585,12 @@ TEST(Blow, FartherFluidIsPushedLessAndReplayIsBitIdentical) {
 }
 
 TEST(Blow, BadBlowCommandsAreRefused) {
-  sph2d::ShapeEngine e(canvas({{{0.4f, 0.4f}, {0.6f, 0.6f}}}, 0.01f));
+  sph2d::ShapeEngine e(weightless_canvas({{{0.4f, 0.4f}, {0.6f, 0.6f}}}, 0.01f));
   const std::uint64_t before = e.state_hash();
   Command c = blow(0, 1.0f, {0.5f, 0.1f}, {0.0f, 0.0f});
   c.direction = {0, 0, -1};  // a 3D axis with no x, y part
   EXPECT_EQ(e.apply(c).error().message, "blow: the cone axis (dir) has no x, y component");
-  EXPECT_EQ(e.apply(set(0, "blow_range", 0.0f)).error().message,
+  EXPECT_EQ(e.apply(set_param(0, "blow_range", 0.0f)).error().message,
             "blow_range: must be in [0.01, 100], got 0");
   EXPECT_EQ(e.state_hash(), before);
 }

@@ -13,6 +13,8 @@
 #include "core/command.hpp"
 #include "session/player.hpp"
 #include "sketch3d/sketch.hpp"
+#include "support/commands.hpp"
+#include "support/sketch.hpp"
 
 namespace {
 
@@ -20,32 +22,15 @@ using flowsculpt::core::Command;
 using flowsculpt::core::CommandKind;
 using flowsculpt::core::Vec3;
 using namespace flowsculpt::sketch3d;
+using flowsculpt::test::brush;
+using flowsculpt::test::make_sketch;
+using flowsculpt::test::set_param;
+using flowsculpt::test::small_volume;
 
-EngineParams small_volume() {
-  EngineParams e;
-  e.volume = {{-1, 0, -1}, {1, 2, 1}};
-  return e;
-}
-
-Sketch make_sketch(const EngineParams& e = small_volume(), const Preset& p = {}) {
-  auto s = Sketch::create(e, p);
-  EXPECT_TRUE(s.ok()) << s.error().message;
-  return std::move(s).value();
-}
-
-Command brush(CommandKind kind, double t, Vec3 pos) {
-  Command c;
-  c.t = t, c.kind = kind, c.position = pos, c.direction = {0, 0, -1};
-  return c;
-}
+/// A hand, eraser or pause switched on or off, at `pos` [m].
 Command tool(CommandKind kind, double t, bool on, Vec3 pos = {}) {
-  Command c;
-  c.t = t, c.kind = kind, c.on = on, c.position = pos;
-  return c;
-}
-Command set(double t, const std::string& name, float value) {
-  Command c;
-  c.t = t, c.kind = CommandKind::kSetParam, c.name = name, c.value = value;
+  Command c = flowsculpt::test::on_off(t, kind, on);
+  c.position = pos;
   return c;
 }
 
@@ -54,10 +39,10 @@ std::vector<Command> stroke(double t0) {
   std::vector<Command> s;
   for (int k = 0; k <= 30; ++k) {
     const double t = t0 + k / 60.0;
-    s.push_back(brush(k == 0 ? CommandKind::kBrushBegin : CommandKind::kBrushExtend, t,
+    s.push_back(brush(t, k == 0 ? CommandKind::kBrushBegin : CommandKind::kBrushExtend,
                       {-0.4f + 0.8f * float(k) / 30.0f, 1.0f, 0.0f}));
   }
-  s.push_back(brush(CommandKind::kBrushEnd, t0 + 0.5, {}));
+  s.push_back(brush(t0 + 0.5, CommandKind::kBrushEnd, {}));
   return s;
 }
 
@@ -149,16 +134,16 @@ TEST(Sketch, EraserCommandRemovesWhatItTouchesAndPauseFreezesTime) {
 
 TEST(Sketch, ParametersAndPresetsChangeTheSettingsOrAreRefusedByName) {
   Sketch s = make_sketch();
-  EXPECT_TRUE(s.apply(set(0, "brush_size", 0.05f)).ok());
+  EXPECT_TRUE(s.apply(set_param(0, "brush_size", 0.05f)).ok());
   EXPECT_FLOAT_EQ(s.settings().brush.size, 0.05f);
-  EXPECT_TRUE(s.apply(set(0, "fluid_turbulence", 0.8f)).ok());
+  EXPECT_TRUE(s.apply(set_param(0, "fluid_turbulence", 0.8f)).ok());
   EXPECT_FLOAT_EQ(s.engine().params().noise.persistence, 0.8f);
-  EXPECT_TRUE(s.apply(set(0, "fluid_settling", 1.0f)).ok());
+  EXPECT_TRUE(s.apply(set_param(0, "fluid_settling", 1.0f)).ok());
   EXPECT_TRUE(s.engine().params().settling);
-  auto bad = s.apply(set(0, "brush_sise", 0.05f));
+  auto bad = s.apply(set_param(0, "brush_sise", 0.05f));
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().message.find("unknown parameter \"brush_sise\""), std::string::npos);
-  auto range = s.apply(set(0, "brush_size", 7.0f));
+  auto range = s.apply(set_param(0, "brush_size", 7.0f));
   ASSERT_FALSE(range.ok());
   EXPECT_NE(range.error().message.find("brush.size"), std::string::npos) << range.error().message;
   EXPECT_FLOAT_EQ(s.settings().brush.size, 0.05f) << "a refused value changes nothing";
@@ -184,7 +169,7 @@ TEST(Sketch, RefusesCommandsThatDoNotApplyAndKeepsTheSketch) {
   Sketch s = make_sketch();
   flowsculpt::session::Player(s, stroke(0.0), "stroke").advance_to(0.6);
   const std::size_t n = s.engine().active_count();
-  auto extend = s.apply(brush(CommandKind::kBrushExtend, 0.7, {0, 1, 0}));
+  auto extend = s.apply(brush(0.7, CommandKind::kBrushExtend, {0, 1, 0}));
   ASSERT_FALSE(extend.ok());
   EXPECT_EQ(extend.error().message, "brush_extend: no brush stroke open (brush_begin first)");
   Command attract;

@@ -7,7 +7,6 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <random>
 #include <sstream>
 #include <string>
@@ -15,6 +14,8 @@
 
 #include "io/scene_json.hpp"
 #include "io/sketch_scene.hpp"
+#include "support/files.hpp"
+#include "support/text.hpp"
 
 namespace fs = std::filesystem;
 using flowsculpt::core::Box3;
@@ -26,6 +27,9 @@ using flowsculpt::io::load_sketch_scene;
 using flowsculpt::io::parse_sketch_scene;
 using flowsculpt::io::SketchSceneFile;
 using flowsculpt::io::to_json;
+using flowsculpt::test::line_col;
+using flowsculpt::test::read_text;
+using flowsculpt::test::replaced;
 
 namespace {
 
@@ -58,37 +62,10 @@ constexpr const char* kFull = R"({
 }
 )";
 
-std::string replace(std::string text, const std::string& from, const std::string& to) {
-  const std::size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) {
-    text.replace(at, from.size(), to);
-  }
-  return text;
-}
-
-// "LINE:COL" (1-based) of the first occurrence of `needle` in ASCII `text`.
-std::string where(const std::string& text, const std::string& needle) {
-  const std::size_t at = text.find(needle);
-  EXPECT_NE(at, std::string::npos) << needle;
-  const std::size_t line = 1 + std::count(text.begin(), text.begin() + std::ptrdiff_t(at), '\n');
-  const std::size_t nl = text.rfind('\n', at);
-  const std::size_t col = nl == std::string::npos ? at + 1 : at - nl;
-  return std::to_string(line) + ":" + std::to_string(col);
-}
-
 // Parses text that must fail; returns the message after checking it is one non-empty line
 // that starts with the file name.
 std::string error_of(const std::string& text, const std::string& name = "scenes/s.json") {
-  auto r = parse_sketch_scene(text, name);
-  EXPECT_FALSE(r.ok()) << text;
-  if (r.ok()) {
-    return "";
-  }
-  const std::string& m = r.error().message;
-  EXPECT_EQ(m.find('\n'), std::string::npos) << m;
-  EXPECT_EQ(m.rfind(name + ":", 0), 0u) << m;
-  return m;
+  return flowsculpt::test::one_line_error(parse_sketch_scene(text, name), text, name);
 }
 
 void expect_same(const SketchSceneFile& a, const SketchSceneFile& b) {
@@ -116,18 +93,6 @@ void expect_same(const SketchSceneFile& a, const SketchSceneFile& b) {
   EXPECT_EQ(x.paint, y.paint);
   EXPECT_EQ(a.duration, b.duration);
   EXPECT_EQ(a.path, b.path);
-}
-
-fs::path temp_dir(const std::string& leaf) {
-  fs::path dir = fs::path(::testing::TempDir()) / ("flowsculpt_sketch_scene_" + leaf);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 }  // namespace
@@ -374,7 +339,7 @@ TEST(SketchScene, RandomFilesRoundTripExactly) {
 }
 
 TEST(SketchScene, LoadsFromFileWithTheSceneFileErrors) {
-  const fs::path dir = temp_dir("load");
+  const fs::path dir = flowsculpt::test::fresh_temp_dir("sketch_scene_load");
   const std::string path = (dir / "sketch.json").string();
   { std::ofstream(path, std::ios::binary) << kFull; }
   auto r = load_sketch_scene(path);
@@ -414,19 +379,19 @@ TEST(SketchScene, LoadsFromFileWithTheSceneFileErrors) {
 
 TEST(SketchScene, SyntaxErrors) {
   // A missing comma: reported where the next key starts, as in the 2D reader.
-  const std::string text = replace(kFull, "\"cell_size\": 0.05,", "\"cell_size\": 0.05");
-  EXPECT_EQ(where(text, "\"capacity\""), "6:5");
+  const std::string text = replaced(kFull, "\"cell_size\": 0.05,", "\"cell_size\": 0.05");
+  EXPECT_EQ(line_col(text, "\"capacity\""), "6:5");
   EXPECT_EQ(error_of(text),
             "scenes/s.json:6:5: syntax error: unexpected '\"' in an object (expected ',' or '}')");
 
   const std::string trailing =
-      replace(kFull, "\"compositing\": \"paint\"", "\"compositing\": \"paint\",");
-  EXPECT_EQ(error_of(trailing), "scenes/s.json:" + where(trailing, "},\n  \"duration\"") +
+      replaced(kFull, "\"compositing\": \"paint\"", "\"compositing\": \"paint\",");
+  EXPECT_EQ(error_of(trailing), "scenes/s.json:" + line_col(trailing, "},\n  \"duration\"") +
                                     ": syntax error: trailing comma before '}' (expected another "
                                     "key)");
 
-  const std::string nan = replace(kFull, "\"yaw\": -30", "\"yaw\": NaN");
-  EXPECT_EQ(error_of(nan), "scenes/s.json:" + where(nan, "NaN") +
+  const std::string nan = replaced(kFull, "\"yaw\": -30", "\"yaw\": NaN");
+  EXPECT_EQ(error_of(nan), "scenes/s.json:" + line_col(nan, "NaN") +
                                ": syntax error: invalid token 'NaN': JSON has no NaN or Infinity "
                                "(expected a finite number)");
   EXPECT_EQ(error_of("", "x.json"),
@@ -441,39 +406,39 @@ TEST(SketchScene, SyntaxErrors) {
 }
 
 TEST(SketchScene, UnknownAndDuplicateKeys) {
-  const std::string typo = replace(kFull, "\"cell_size\"", "\"cell_sise\"");
-  EXPECT_EQ(error_of(typo), "scenes/s.json:" + where(typo, "\"cell_sise\"") +
+  const std::string typo = replaced(kFull, "\"cell_size\"", "\"cell_sise\"");
+  EXPECT_EQ(error_of(typo), "scenes/s.json:" + line_col(typo, "\"cell_sise\"") +
                                 ": sketch.cell_sise: unknown key (did you mean \"cell_size\"?)");
-  EXPECT_EQ(where(typo, "\"cell_sise\""), "5:5");
+  EXPECT_EQ(line_col(typo, "\"cell_sise\""), "5:5");
 
-  const std::string upper = replace(kFull, "\"fov\"", "\"FOV\"");
-  EXPECT_EQ(error_of(upper), "scenes/s.json:" + where(upper, "\"FOV\"") +
+  const std::string upper = replaced(kFull, "\"fov\"", "\"FOV\"");
+  EXPECT_EQ(error_of(upper), "scenes/s.json:" + line_col(upper, "\"FOV\"") +
                                  ": view.FOV: unknown key (did you mean \"fov\"?)");
 
-  const std::string far = replace(kFull, "\"orbit\"", "\"turntable_speed\"");
-  EXPECT_EQ(error_of(far), "scenes/s.json:" + where(far, "\"turntable_speed\"") +
+  const std::string far = replaced(kFull, "\"orbit\"", "\"turntable_speed\"");
+  EXPECT_EQ(error_of(far), "scenes/s.json:" + line_col(far, "\"turntable_speed\"") +
                                ": view.turntable_speed: unknown key (expected one of \"target\", "
                                "\"yaw\", \"pitch\", \"distance\", \"fov\", \"orbit\", \"size\", "
                                "\"fps\", \"background\", \"exposure\", \"diameter\", "
                                "\"compositing\")");
 
-  const std::string top = replace(kFull, "\"duration\"", "\"durations\"");
-  EXPECT_EQ(error_of(top), "scenes/s.json:" + where(top, "\"durations\"") +
+  const std::string top = replaced(kFull, "\"duration\"", "\"durations\"");
+  EXPECT_EQ(error_of(top), "scenes/s.json:" + line_col(top, "\"durations\"") +
                                ": durations: unknown key (did you mean \"duration\"?)");
 
   const std::string vol =
-      replace(kFull, "\"max\": [2, 3, 1.25]", "\"max\": [2, 3, 1.25], \"mid\": 1");
-  EXPECT_EQ(error_of(vol), "scenes/s.json:" + where(vol, "\"mid\"") +
+      replaced(kFull, "\"max\": [2, 3, 1.25]", "\"max\": [2, 3, 1.25], \"mid\": 1");
+  EXPECT_EQ(error_of(vol), "scenes/s.json:" + line_col(vol, "\"mid\"") +
                                ": sketch.volume.mid: unknown key (did you mean \"min\"?)");
 
   const std::string dup =
-      replace(kFull, "\"seed\": 9007199254740992,", "\"seed\": 9007199254740992, \"seed\": 2,");
-  EXPECT_EQ(error_of(dup), "scenes/s.json:" + where(dup, "\"seed\": 2") +
+      replaced(kFull, "\"seed\": 9007199254740992,", "\"seed\": 9007199254740992, \"seed\": 2,");
+  EXPECT_EQ(error_of(dup), "scenes/s.json:" + line_col(dup, "\"seed\": 2") +
                                ": sketch.seed: duplicate key (each key may appear only once)");
 
   const std::string dup_top =
-      replace(kFull, "\"duration\": 12.5", "\"duration\": 12.5, \"name\": \"x\"");
-  EXPECT_EQ(error_of(dup_top), "scenes/s.json:" + where(dup_top, "\"name\": \"x\"") +
+      replaced(kFull, "\"duration\": 12.5", "\"duration\": 12.5, \"name\": \"x\"");
+  EXPECT_EQ(error_of(dup_top), "scenes/s.json:" + line_col(dup_top, "\"name\": \"x\"") +
                                    ": name: duplicate key (each key may appear only once)");
 
   // A 2D scene is not a sketch scene: its first key is unknown here.
@@ -525,8 +490,8 @@ TEST(SketchScene, WrongTypes) {
        "sketch.volume.max: missing required key (expected [x, y, z] in metres)"},
   };
   for (const Case& c : cases) {
-    const std::string t = replace(kFull, c.from, c.to);
-    EXPECT_EQ(error_of(t), "scenes/s.json:" + where(t, c.needle) + ": " + c.expected) << c.to;
+    const std::string t = replaced(kFull, c.from, c.to);
+    EXPECT_EQ(error_of(t), "scenes/s.json:" + line_col(t, c.needle) + ": " + c.expected) << c.to;
   }
   EXPECT_EQ(error_of("{\"sketch\": []}"),
             "scenes/s.json:1:12: sketch: wrong type: got an array (expected an object "
@@ -603,21 +568,21 @@ TEST(SketchScene, OutOfRangeValuesPointAtTheValue) {
        "duration: must be in (0, 3600] s, got 3601"},
   };
   for (const Case& c : cases) {
-    const std::string t = replace(kFull, c.from, c.to);
-    EXPECT_EQ(error_of(t), "scenes/s.json:" + where(t, c.needle) + ": " + c.expected) << c.to;
+    const std::string t = replaced(kFull, c.from, c.to);
+    EXPECT_EQ(error_of(t), "scenes/s.json:" + line_col(t, c.needle) + ": " + c.expected) << c.to;
   }
 }
 
 TEST(SketchScene, VolumeMinMustBeBelowMaxOnEveryAxis) {
   for (const char* max : {"[-2, 3, 1.25]", "[2, -0.5, 1.25]", "[2, 3, -1.5]", "[2, 3, -5]"}) {
-    const std::string t = replace(kFull, "\"max\": [2, 3, 1.25]", std::string("\"max\": ") + max);
-    EXPECT_EQ(error_of(t), "scenes/s.json:" + where(t, max) +
+    const std::string t = replaced(kFull, "\"max\": [2, 3, 1.25]", std::string("\"max\": ") + max);
+    EXPECT_EQ(error_of(t), "scenes/s.json:" + line_col(t, max) +
                                ": sketch.volume.max: must be greater than min in x, y and z, got "
                                "min [-2, -0.5, -1.5], max " +
                                max)
         << max;
   }
-  EXPECT_EQ(where(replace(kFull, "\"max\": [2, 3, 1.25]", "\"max\": [2, 3, -5]"), "[2, 3, -5]"),
+  EXPECT_EQ(line_col(replaced(kFull, "\"max\": [2, 3, 1.25]", "\"max\": [2, 3, -5]"), "[2, 3, -5]"),
             "4:48");
 }
 
@@ -636,57 +601,57 @@ TEST(SketchScene, PresetNames) {
   const std::string expected_tail = "\" (expected [a-z_][a-z0-9_-]*, at most 64 characters)";
   for (const char* bad :
        {"Ink", "1ink", "-ink", "", "ink.json", "ink/dark", "ink dark", "\\u00e9t\\u00e9"}) {
-    const std::string t = replace(kFull, "\"ink-2_b\"", std::string("\"") + bad + "\"");
+    const std::string t = replaced(kFull, "\"ink-2_b\"", std::string("\"") + bad + "\"");
     std::string shown = bad;
     if (shown == "\\u00e9t\\u00e9") {
       shown = "\xC3\xA9t\xC3\xA9";
     }
-    EXPECT_EQ(error_of(t), "scenes/s.json:" + where(t, std::string("\"") + bad + "\"") +
+    EXPECT_EQ(error_of(t), "scenes/s.json:" + line_col(t, std::string("\"") + bad + "\"") +
                                ": sketch.preset: invalid preset name \"" + shown + expected_tail)
         << bad;
   }
   // Too long: 65 characters (the message shortens what it echoes).
-  const std::string t = replace(kFull, "\"ink-2_b\"", "\"" + std::string(65, 'a') + "\"");
+  const std::string t = replaced(kFull, "\"ink-2_b\"", "\"" + std::string(65, 'a') + "\"");
   EXPECT_EQ(error_of(t), "scenes/s.json:8:15: sketch.preset: invalid preset name \"" +
                              std::string(40, 'a') + "..." + expected_tail);
 }
 
 TEST(SketchScene, CommandsPaths) {
   const std::string where_at = "scenes/s.json:9:17: sketch.commands: ";
-  EXPECT_EQ(where(kFull, "\"strokes/"), "9:17");
-  EXPECT_EQ(error_of(replace(kFull, "\"strokes/sketch-swirl.jsonl\"", "\"\"")),
+  EXPECT_EQ(line_col(kFull, "\"strokes/"), "9:17");
+  EXPECT_EQ(error_of(replaced(kFull, "\"strokes/sketch-swirl.jsonl\"", "\"\"")),
             where_at +
                 "must not be empty (expected the path of a command stream (.jsonl), "
                 "relative to the scene file, or null for none)");
-  EXPECT_EQ(error_of(replace(kFull, "\"strokes/sketch-swirl.jsonl\"", "\"a\\u0000b\"")),
+  EXPECT_EQ(error_of(replaced(kFull, "\"strokes/sketch-swirl.jsonl\"", "\"a\\u0000b\"")),
             where_at + "a path must not contain a NUL character (\\u0000)");
-  EXPECT_EQ(error_of(replace(kFull, "\"strokes/sketch-swirl.jsonl\"",
-                             "\"" + std::string(4097, 'x') + "\"")),
+  EXPECT_EQ(error_of(replaced(kFull, "\"strokes/sketch-swirl.jsonl\"",
+                              "\"" + std::string(4097, 'x') + "\"")),
             where_at + "path too long: 4097 bytes (expected at most 4096)");
   auto longest = parse_sketch_scene(
-      replace(kFull, "\"strokes/sketch-swirl.jsonl\"", "\"" + std::string(4096, 'x') + "\""),
+      replaced(kFull, "\"strokes/sketch-swirl.jsonl\"", "\"" + std::string(4096, 'x') + "\""),
       "p.json");
   ASSERT_TRUE(longest.ok()) << longest.error().message;
   EXPECT_EQ(longest.value().commands, std::string(4096, 'x'));
   auto abs = parse_sketch_scene(
-      replace(kFull, "\"strokes/sketch-swirl.jsonl\"", "\"/tmp/../x y/\\u00e9.jsonl\""), "p.json");
+      replaced(kFull, "\"strokes/sketch-swirl.jsonl\"", "\"/tmp/../x y/\\u00e9.jsonl\""), "p.json");
   ASSERT_TRUE(abs.ok()) << abs.error().message;
   EXPECT_EQ(abs.value().commands, "/tmp/../x y/\xC3\xA9.jsonl");
 }
 
 TEST(SketchScene, Compositing) {
   const std::string t =
-      replace(kFull, "\"compositing\": \"paint\"", "\"compositing\": \"multiply\"");
-  EXPECT_EQ(error_of(t), "scenes/s.json:" + where(t, "\"multiply\"") +
+      replaced(kFull, "\"compositing\": \"paint\"", "\"compositing\": \"multiply\"");
+  EXPECT_EQ(error_of(t), "scenes/s.json:" + line_col(t, "\"multiply\"") +
                              ": view.compositing: unknown compositing \"multiply\" (expected "
                              "\"additive\" or \"paint\")");
   const std::string upper =
-      replace(kFull, "\"compositing\": \"paint\"", "\"compositing\": \"Paint\"");
-  EXPECT_EQ(error_of(upper), "scenes/s.json:" + where(upper, "\"Paint\"") +
+      replaced(kFull, "\"compositing\": \"paint\"", "\"compositing\": \"Paint\"");
+  EXPECT_EQ(error_of(upper), "scenes/s.json:" + line_col(upper, "\"Paint\"") +
                                  ": view.compositing: unknown compositing \"Paint\" (expected "
                                  "\"additive\" or \"paint\")");
   auto add = parse_sketch_scene(
-      replace(kFull, "\"compositing\": \"paint\"", "\"compositing\": \"additive\""), "c.json");
+      replaced(kFull, "\"compositing\": \"paint\"", "\"compositing\": \"additive\""), "c.json");
   ASSERT_TRUE(add.ok()) << add.error().message;
   EXPECT_FALSE(add.value().view.paint);
 }
@@ -755,24 +720,8 @@ TEST(SketchScene, MutatedInputNeverCrashes) {
   int ok = 0;
   int failed = 0;
   for (int run = 0; run < 5000; ++run) {
-    std::string t = base;
-    const int edits = 1 + int(rng() % 3);
-    for (int e = 0; e < edits; ++e) {
-      const std::size_t at = rng() % (t.size() + 1);
-      switch (rng() % 3) {
-        case 0:
-          if (!t.empty()) {
-            t[at % t.size()] = char(rng() % 256);
-          }
-          break;
-        case 1:
-          t.insert(at, tokens[rng() % tokens.size()]);
-          break;
-        default:
-          t.erase(at, rng() % 6);
-          break;
-      }
-    }
+    const std::string t = flowsculpt::test::damaged(
+        base, rng, tokens, {.max_edits = 3, .flip_bits = false, .max_erase = 6});
     auto r = parse_sketch_scene(t, "fuzz.json");
     if (r.ok()) {
       ++ok;

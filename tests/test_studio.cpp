@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -29,7 +30,10 @@
 #include "session/history.hpp"
 #include "sketch3d/sketch.hpp"
 #include "sph2d/shape.hpp"
-#include "leap_poses.hpp"
+#include "support/files.hpp"
+#include "support/leap_poses.hpp"
+#include "support/pixels.hpp"
+#include "support/process.hpp"
 
 extern char** environ;
 
@@ -39,10 +43,7 @@ namespace fs = std::filesystem;
 using flowsculpt::core::Command;
 using flowsculpt::core::CommandKind;
 using flowsculpt::core::CommandTarget;
-
-bool on_path(const std::string& tool) {
-  return std::system(("command -v " + tool + " >/dev/null 2>&1").c_str()) == 0;
-}
+using flowsculpt::test::on_path;
 
 pid_t spawn(const std::vector<std::string>& argv, const std::vector<std::string>& extra_env) {
   std::vector<std::string> env_strings(extra_env);
@@ -93,10 +94,8 @@ class Studio : public ::testing::Test {
     if (!on_path("Xvfb") || !on_path("xdotool"))
       GTEST_SKIP() << "Xvfb or xdotool is not on PATH (scripts/install-deps.sh installs both)";
     ASSERT_GT(xvfb_, 0) << "Xvfb did not start";
-    dir_ = fs::temp_directory_path() / ("flowsculpt_studio_" + std::to_string(getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    scratch_.emplace("studio");
+    dir_ = scratch_->path();
     // A small liquid: 20 x 20 particles in a weightless unit box, seen whole.
     scene_ = (dir_ / "small.json").string();
     std::ofstream(scene_) << R"({"name": "studio test", "container": {"min": [0, 0], "max": [1, 1]},
@@ -104,10 +103,6 @@ class Studio : public ::testing::Test {
       "fluid": [{"box": {"min": [0.25, 0.35], "max": [0.45, 0.55]}, "color": "#2a6fb0"}],
       "view": {"center": [0.5, 0.5], "width": 1.0, "size": [960, 600], "fps": 60}, "duration": 5})";
   }
-  void TearDown() override {
-    if (!dir_.empty() && !HasFailure()) fs::remove_all(dir_);
-  }
-
   std::string display() const {
     std::string d(1, ':');  // (":" + to_string trips g++ 12's false -Wrestrict)
     return d += std::to_string(display_);
@@ -202,6 +197,7 @@ class Studio : public ::testing::Test {
   std::string binary_ = FLOWSCULPT_STUDIO;  ///< what launch() starts
   static inline int display_ = 99;
   static inline pid_t xvfb_ = -1;
+  std::optional<flowsculpt::test::ScratchDir> scratch_;  ///< the test's folder, kept if it fails
   fs::path dir_;
   std::string scene_;
 };
@@ -210,8 +206,8 @@ struct Px {
   int r, g, b;
 };
 Px at(const flowsculpt::io::Image& img, int x, int y) {
-  const std::size_t i = (std::size_t(y) * img.w + x) * 4;
-  return {img.rgba[i], img.rgba[i + 1], img.rgba[i + 2]};
+  const flowsculpt::core::Rgba8 p = flowsculpt::test::pixel_at(img.rgba, img.w, x, y);
+  return {p.r, p.g, p.b};
 }
 int distance(Px a, Px b) { return std::abs(a.r - b.r) + std::abs(a.g - b.g) + std::abs(a.b - b.b); }
 

@@ -2,13 +2,13 @@
 // the rolling clip of the last seconds.
 #include <gtest/gtest.h>
 #include <stdlib.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "io/user_export.hpp"
+#include "support/files.hpp"
 
 namespace fs = std::filesystem;
 using namespace flowsculpt;
@@ -17,17 +17,14 @@ namespace {
 class UserExport : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("flowsculpt_user_export_" + std::to_string(getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
     fs::create_directories(dir_ / "config");
     setenv("HOME", dir_.c_str(), 1);
     setenv("XDG_CONFIG_HOME", (dir_ / "config").c_str(), 1);
     unsetenv("XDG_PICTURES_DIR");
     unsetenv("XDG_VIDEOS_DIR");
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  const flowsculpt::test::ScratchDir scratch_{"user_export"};  ///< the test's folder
+  const fs::path dir_ = scratch_.path();
 };
 }  // namespace
 

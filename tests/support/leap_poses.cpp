@@ -1,29 +1,10 @@
-#pragma once
-// Synthetic Leap v6 frames built from hand poses, for tests (test_leap_gestures, test_studio).
-#include <cmath>
-#include <cstdint>
-#include <string>
+#include "support/leap_poses.hpp"
 
-#include "core/math.hpp"
-#include "input/hand_state.hpp"
-#include "input/leap/frame.hpp"
+#include <cmath>
 
 namespace flowsculpt::test {
 
-namespace leap = flowsculpt::input::leap;
-namespace finger = flowsculpt::input::finger;
-using flowsculpt::core::Vec3;
-
-// ---------------------------------------------------------------------------------------------
-// A pose builder: a flat hand over the device, palm down (n = −y), pointing away from the
-// user (d = −z); the thumb side s is −x for the right hand, +x for the left. Millimetres.
-
-struct Pose {
-  std::string fingers = ".....";  // thumb..pinky, a letter = up
-  float pinch_gap = -1.0f;        // ≥ 0: thumb and index meet at the side, tips this far apart
-};
-
-inline leap::LeapHand build_hand(leap::HandType type, Vec3 palm, const Pose& pose, std::int64_t id) {
+leap::LeapHand build_hand(leap::HandType type, Vec3 palm, const Pose& pose, std::int64_t id) {
   const Vec3 d{0, 0, -1}, n{0, -1, 0};
   const Vec3 s = type == leap::HandType::kRight ? Vec3{-1, 0, 0} : Vec3{1, 0, 0};
   leap::LeapHand h;
@@ -69,14 +50,7 @@ inline leap::LeapHand build_hand(leap::HandType type, Vec3 palm, const Pose& pos
   return h;
 }
 
-struct Hands {
-  bool left = false, right = false;
-  Vec3 left_palm{-80, 200, 0}, right_palm{60, 200, 0};
-  Pose left_pose, right_pose;
-};
-
-// A frame in text, as the service would send it; parsed back by the code under test.
-inline std::string frame_text(std::int64_t index, double fps, const Hands& h) {
+std::string frame_text(std::int64_t index, double fps, const Hands& h) {
   leap::LeapFrame f;
   f.id = index;
   f.timestamp_us = 1'000'000 + std::int64_t(std::llround(double(index) * 1e6 / fps));
