@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "core/atomic_file.hpp"
-#include "core/xdg.hpp"
+#include "io/xdg.hpp"
 #include "export.hpp"
 #include "hands.hpp"
 #include "input.hpp"
@@ -189,7 +189,7 @@ int run(const Options& options) {
   preset_dirs.insert(preset_dirs.begin(), FLOWSCULPT_PRESETS_DIR);
   // The user's own presets ("Save preset"), after the shipped ones: a saved session's preset
   // Commands name shipped presets the same on every machine.
-  const std::string user_presets = core::xdg_app_dir("XDG_DATA_HOME", ".local/share");
+  const std::string user_presets = io::xdg_app_dir("XDG_DATA_HOME", ".local/share");
   if (!user_presets.empty()) preset_dirs.push_back(user_presets + "/presets");
 
   if (!glfwInit()) return fail("cannot open a window: GLFW could not initialize (is DISPLAY set?)");

@@ -1,4 +1,4 @@
-add_library(flowsculpt_io STATIC user_export.cpp scene_json.cpp sketch_scene.cpp
+add_library(flowsculpt_io STATIC xdg.cpp user_export.cpp scene_json.cpp sketch_scene.cpp
             png.cpp video.cpp preset_json.cpp point_export.cpp command_stream.cpp autosave.cpp)
 target_link_libraries(flowsculpt_io PUBLIC flowsculpt_sph2d flowsculpt_sketch3d flowsculpt_session
                       PRIVATE PkgConfig::LIBAV)

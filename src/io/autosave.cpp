@@ -6,12 +6,12 @@
 #include <span>
 
 #include "core/atomic_file.hpp"
-#include "core/xdg.hpp"
+#include "io/xdg.hpp"
 #include "io/command_stream.hpp"
 
 namespace flowsculpt::io {
 
-std::string xdg_state_dir() { return core::xdg_app_dir("XDG_STATE_HOME", ".local/state"); }
+std::string xdg_state_dir() { return io::xdg_app_dir("XDG_STATE_HOME", ".local/state"); }
 
 Autosaver::Autosaver(std::string dir, double interval_s, const std::string& name)
     : dir_(std::move(dir)),

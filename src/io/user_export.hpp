@@ -14,13 +14,9 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "io/xdg.hpp"
 
 namespace flowsculpt::io {
-
-/// The XDG user directory `key` ("PICTURES", "VIDEOS", "DOCUMENTS"): $XDG_<key>_DIR if set,
-/// else the entry in $XDG_CONFIG_HOME/user-dirs.dirs (~/.config when unset; "$HOME/..." is
-/// expanded), else $HOME/`fallback`. Relative or empty results fall back too.
-std::filesystem::path xdg_user_dir(std::string_view key, std::string_view fallback);
 
 /// Creates `dir` and claims `dir/stem.ext`, else `dir/stem-2.ext`, `-3`, ... with an exclusive
 /// create, so an existing file is never replaced; returns the claimed (empty) file's path.
