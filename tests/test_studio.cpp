@@ -914,4 +914,35 @@ TEST_F(Studio, BadSceneIsOneClearErrorAndNoWindow) {
   EXPECT_NE(line.find("bad.json"), std::string::npos) << line;
 }
 
+TEST_F(Studio, BadStreamOrSessionIsOneClearErrorAndNoWindow) {
+  std::ofstream(dir_ / "bad.jsonl") << "not a command\n";
+  for (const std::string flag : {"--play", "--open-session"}) {
+    // (timeout: a window that opened anyway would wait for input)
+    const std::string cmd = std::string("DISPLAY=") + display() + " XDG_STATE_HOME=" + (dir_ / "state").string() +
+                            " timeout 30 " + FLOWSCULPT_STUDIO + " --scene " + scene_ + " " + flag + " " +
+                            (dir_ / "bad.jsonl").string() + " 2>" + (dir_ / "err.txt").string();
+    const int status = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(status)) << flag;
+    EXPECT_EQ(WEXITSTATUS(status), 1) << flag;
+    std::ifstream err(dir_ / "err.txt");
+    std::string line;
+    std::getline(err, line);
+    EXPECT_NE(line.find("bad.jsonl"), std::string::npos) << flag << ": " << line;
+  }
+}
+
+TEST_F(Studio, FrameStatsAreReportedAtExitPastTheFirstTenFrames) {
+  const std::string out = (dir_ / "out.txt").string();
+  const std::string cmd = std::string("DISPLAY=") + display() + " LIBGL_ALWAYS_SOFTWARE=1 XDG_STATE_HOME=" +
+                          (dir_ / "state").string() + " timeout 60 " + FLOWSCULPT_STUDIO + " --scene " + scene_ +
+                          " --frames 40 --frame-stats --no-restore-prompt --mic off --hands off >" + out;
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream in(out);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("flowsculpt-studio: all: 30 UI frames, UI+render work per frame: mean "), std::string::npos)
+      << text.str();
+  EXPECT_NE(text.str().find("flowsculpt-studio: at exit: Shape | "), std::string::npos) << text.str();
+}
+
 }  // namespace

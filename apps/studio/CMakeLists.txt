@@ -9,7 +9,9 @@ pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 pkg_check_modules(XI REQUIRED IMPORTED_TARGET xi x11)
 find_path(IMGUI_BACKENDS_DIR imgui_impl_glfw.h PATH_SUFFIXES imgui/backends REQUIRED)
 
-add_executable(flowsculpt-studio main.cpp studio.cpp shape_mode.cpp sketch_mode.cpp pie_menu.cpp export.cpp hands.cpp pen_tablet.cpp)
+set(FLOWSCULPT_STUDIO_SOURCES main.cpp studio.cpp app_modes.cpp app_input.cpp app_ui.cpp window.cpp shape_mode.cpp
+    sketch_mode.cpp pie_menu.cpp export.cpp hands.cpp pen_tablet.cpp)
+add_executable(flowsculpt-studio ${FLOWSCULPT_STUDIO_SOURCES})
 target_include_directories(flowsculpt-studio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${IMGUI_BACKENDS_DIR})
 target_link_libraries(flowsculpt-studio PRIVATE flowsculpt_session flowsculpt_audio flowsculpt_leap flowsculpt_leap_ws flowsculpt_input flowsculpt_sketch3d flowsculpt_io flowsculpt_render
                       flowsculpt_sph2d flowsculpt_core PkgConfig::IMGUI PkgConfig::GLFW PkgConfig::EPOXY PkgConfig::XI
@@ -22,7 +24,7 @@ target_compile_definitions(flowsculpt-studio PRIVATE FLOWSCULPT_VERSION="${PROJE
 # as they are): test_studio runs a scripted session in it and checks a clean, leak-free exit.
 option(FLOWSCULPT_STUDIO_ASAN "also build flowsculpt-studio-asan for the leak test" ON)
 if(FLOWSCULPT_STUDIO_ASAN AND NOT FLOWSCULPT_SANITIZE)
-  add_executable(flowsculpt-studio-asan main.cpp studio.cpp shape_mode.cpp sketch_mode.cpp pie_menu.cpp export.cpp hands.cpp pen_tablet.cpp)
+  add_executable(flowsculpt-studio-asan ${FLOWSCULPT_STUDIO_SOURCES})
   get_target_property(_studio_includes flowsculpt-studio INCLUDE_DIRECTORIES)
   get_target_property(_studio_libs flowsculpt-studio LINK_LIBRARIES)
   get_target_property(_studio_defs flowsculpt-studio COMPILE_DEFINITIONS)
