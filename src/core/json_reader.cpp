@@ -682,6 +682,29 @@ std::string Obj::unknown_key_hint(const std::string& key) const {
 
 namespace {
 
+/// The exponent of a valid JSON number whose text from i on is its exponent part ("e-12",
+/// "E+3") or nothing (0), clamped to ±10⁹.
+long long exponent_at(std::string_view raw, std::size_t i) {
+  long long exp = 0;
+  if (i < raw.size()) {
+    ++i;
+    bool neg = false;
+    if (i < raw.size() && (raw[i] == '+' || raw[i] == '-')) {
+      neg = raw[i++] == '-';
+    }
+    for (; i < raw.size(); ++i) {
+      exp = std::min(exp * 10 + (raw[i] - '0'), 1'000'000'000LL);
+    }
+    if (neg) {
+      exp = -exp;
+    }
+  }
+  return exp;
+}
+}  // namespace
+
+namespace {
+
 /// True when a number token that does not fit a double is too large (false: too small).
 bool overflows(std::string_view raw) {
   std::size_t i = 0;
@@ -718,20 +741,7 @@ bool overflows(std::string_view raw) {
   while (i < raw.size() && raw[i] != 'e' && raw[i] != 'E') {
     ++i;
   }
-  long long exp = 0;
-  if (i < raw.size()) {
-    ++i;
-    bool neg = false;
-    if (i < raw.size() && (raw[i] == '+' || raw[i] == '-')) {
-      neg = raw[i++] == '-';
-    }
-    for (; i < raw.size(); ++i) {
-      exp = std::min(exp * 10 + (raw[i] - '0'), 1'000'000'000LL);
-    }
-    if (neg) {
-      exp = -exp;
-    }
-  }
+  const long long exp = exponent_at(raw, i);
   return mag + exp > 0;
 }
 
@@ -851,20 +861,7 @@ ExactInteger exact_integer(std::string_view raw) {
       digits += raw[i];
     }
   }
-  long long exp = 0;
-  if (i < raw.size()) {
-    ++i;
-    bool neg = false;
-    if (i < raw.size() && (raw[i] == '+' || raw[i] == '-')) {
-      neg = raw[i++] == '-';
-    }
-    for (; i < raw.size(); ++i) {
-      exp = std::min(exp * 10 + (raw[i] - '0'), 1'000'000'000LL);
-    }
-    if (neg) {
-      exp = -exp;
-    }
-  }
+  const long long exp = exponent_at(raw, i);
   if (digits.empty()) {  // zero, however written
     r.whole = true;
     r.fits = true;
