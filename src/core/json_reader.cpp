@@ -1049,13 +1049,16 @@ std::string size_text(std::size_t bytes) {
   return std::to_string(bytes) + " bytes";
 }
 
-core::Result<std::string> read_file(const std::string& path, std::size_t max_bytes) {
-  const std::string name = printable(path);
+core::Status read_chunks(const std::string& path, const std::string& name,
+                         const std::function<core::Status(std::string_view)>& chunk) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
     return core::Error{name + ": cannot open file: " + errno_text(errno)};
   }
-  std::string text;
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
   std::array<char, 1 << 16> buf{};
   for (;;) {
     const ssize_t got = ::read(fd, buf.data(), buf.size());
@@ -1063,20 +1066,30 @@ core::Result<std::string> read_file(const std::string& path, std::size_t max_byt
       if (errno == EINTR) {
         continue;
       }
-      const int err = errno;
-      ::close(fd);
-      return core::Error{name + ": cannot read file: " + errno_text(err)};
+      return core::Error{name + ": cannot read file: " + errno_text(errno)};
     }
     if (got == 0) {
-      break;
+      return {};
     }
-    if (text.size() + std::size_t(got) > max_bytes) {
-      ::close(fd);
+    if (core::Status st = chunk(std::string_view(buf.data(), std::size_t(got))); !st) {
+      return st;
+    }
+  }
+}
+
+core::Result<std::string> read_file(const std::string& path, std::size_t max_bytes) {
+  const std::string name = printable(path);
+  std::string text;
+  core::Status st = read_chunks(path, name, [&](std::string_view bytes) -> core::Status {
+    if (text.size() + bytes.size() > max_bytes) {
       return core::Error{name + ": file too large (expected at most " + size_text(max_bytes) + ")"};
     }
-    text.append(buf.data(), std::size_t(got));
+    text.append(bytes);
+    return {};
+  });
+  if (!st) {
+    return st.error();
   }
-  ::close(fd);
   return text;
 }
 

@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <exception>
+#include <functional>
 #include <initializer_list>
 #include <new>
 #include <span>
@@ -241,6 +242,12 @@ core::Result<T> read_document(std::string_view text, const std::string& name_for
 /// "NAME: cannot open file: ...", "NAME: cannot read file: ...",
 /// "NAME: file too large (expected at most 16 MiB)".
 core::Result<std::string> read_file(const std::string& path, std::size_t max_bytes);
+/// Calls chunk(bytes) for the file at `path` in order, 64 KiB at a time (EINTR retried), until
+/// the end or until chunk returns an error, which is returned. Errors name the file as `name`
+/// ("NAME: cannot open file: …", "NAME: cannot read file: …"). read_file and the command
+/// stream's line reader both read through it.
+core::Status read_chunks(const std::string& path, const std::string& name,
+                         const std::function<core::Status(std::string_view)>& chunk);
 
 // ------------------------------------------------------------------------------------------
 // Writing.

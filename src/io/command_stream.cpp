@@ -1,8 +1,5 @@
 #include "io/command_stream.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -354,28 +351,8 @@ class StreamReader {
 /// is, cut short (feed refuses it). Errors name the file as `name`.
 template <class Feed>
 core::Status for_each_file_line(const std::string& path, const std::string& name, Feed&& feed) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
-    return core::Error{name + ": cannot open file: " + json::errno_text(errno)};
-  }
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
   std::string pending;  // the start of a line whose '\n' has not been read yet
-  std::array<char, 1 << 16> buf{};
-  for (;;) {
-    const ssize_t got = ::read(fd, buf.data(), buf.size());
-    if (got < 0) {
-      if (errno == EINTR) {
-        continue;
-      }
-      return core::Error{name + ": cannot read file: " + json::errno_text(errno)};
-    }
-    if (got == 0) {
-      break;
-    }
-    std::string_view chunk(buf.data(), std::size_t(got));
+  core::Status st = json::read_chunks(path, name, [&](std::string_view chunk) -> core::Status {
     for (std::size_t nl = chunk.find('\n'); nl != std::string_view::npos; nl = chunk.find('\n')) {
       if (pending.empty()) {
         feed(chunk.substr(0, nl));
@@ -390,6 +367,10 @@ core::Status for_each_file_line(const std::string& path, const std::string& name
     if (pending.size() > kMaxCommandLineBytes) {
       feed(std::string_view(pending));
     }
+    return {};
+  });
+  if (!st) {
+    return st;
   }
   if (!pending.empty()) {
     feed(std::string_view(pending));
