@@ -67,6 +67,9 @@ flowsculpt_test(test_user_export LIBS flowsculpt_io flowsculpt_test_support)
 flowsculpt_test(test_render LIBS flowsculpt_render flowsculpt_io nlohmann_json::nlohmann_json
                 flowsculpt_test_support)
 flowsculpt_test(test_render3d LIBS flowsculpt_render flowsculpt_test_support)
+# alpha output and backgrounds: both renderers, io's PNG/image/scene readers, the CLI
+flowsculpt_test(test_alpha LIBS flowsculpt_render flowsculpt_io flowsculpt_test_support
+                RUNS flowsculpt)
 # apps
 flowsculpt_test(test_cli LIBS flowsculpt_test_support RUNS flowsculpt)
 flowsculpt_test(test_studio LIBS flowsculpt_io flowsculpt_leap_ws flowsculpt_session

@@ -19,6 +19,10 @@ struct RenderArgs {
   int threads = 0;           ///< 0: all cores
   std::string obj;           ///< sketch scenes: OBJ point export of the last frame (empty: none)
   std::string ply;           ///< sketch scenes: binary PLY export of the last frame (empty: none)
+  bool alpha = false;        ///< transparent background: RGBA PNGs, ProRes 4444 .mov with alpha
+  /// Overrides the scene's background: "#rrggbb[aa]", a gradient "#top,#bottom" or an image
+  /// file (2D; sketch scenes take a colour). Empty: the scene's.
+  std::string background;
 };
 int run_render(const RenderArgs& args);
 /// run_render for a 3D sketch scene; width/height 0: the scene's size.

@@ -3,13 +3,38 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "io/png.hpp"
+#include "core/json_reader.hpp"
 
 namespace flowsculpt::cli {
 
+core::Result<BackgroundOption> parse_background_option(const std::string& text) {
+  BackgroundOption bg;
+  if (!text.empty() && text[0] == '#') {
+    const auto comma = text.find(',');
+    const std::string top = text.substr(0, comma);
+    if (!core::json::hex_color(top, bg.color) ||
+        (comma != std::string::npos &&
+         !core::json::hex_color(std::string_view(text).substr(comma + 1), bg.backdrop.bottom)))
+      return core::Error{"--background: expected #rrggbb, #rrggbbaa, a gradient #top,#bottom or "
+                         "an image file, got \"" + core::json::printable(text, 80) + "\""};
+    if (comma != std::string::npos) bg.backdrop.kind = core::Backdrop::Kind::kGradient;
+    return bg;
+  }
+  auto image = io::read_image(text);
+  if (!image) return core::Error{"--background: cannot read image: " + image.error().message};
+  bg.color = {0, 0, 0, 255};
+  bg.backdrop = {core::Backdrop::Kind::kImage, {0, 0, 0, 255}, text};
+  bg.image = std::make_shared<const io::Image>(std::move(image).value());
+  return bg;
+}
+
 core::Result<FrameSink> FrameSink::open(const std::string& out_dir, const std::string& video,
-                                        int width, int height, int fps) {
-  if (!video.empty() && (width % 2 || height % 2))
+                                        int width, int height, int fps, bool alpha) {
+  const io::VideoFormat format = io::video_format_for(video);
+  if (!video.empty() && alpha && format != io::VideoFormat::kProRes4444Mov)
+    return core::Error{"--alpha: an MP4 (H.264) video has no alpha channel; give --video "
+                       "FILE.mov (ProRes 4444 with alpha) or PNG frames with --out"};
+  if (!video.empty() && format == io::VideoFormat::kH264Mp4 && (width % 2 || height % 2))
     return core::Error{"--size: H.264 video needs an even width and height, got " +
                        std::to_string(width) + "x" + std::to_string(height)};
   FrameSink sink;
@@ -20,7 +45,7 @@ core::Result<FrameSink> FrameSink::open(const std::string& out_dir, const std::s
     if (ec) return core::Error{out_dir + ": cannot create directory: " + ec.message()};
   }
   if (!video.empty()) {
-    auto v = io::Mp4Writer::open(video, width, height, fps);
+    auto v = io::VideoWriter::open(video, width, height, fps, format);
     if (!v) return v.error();
     sink.video_ = std::move(v).value();
   }
@@ -28,13 +53,15 @@ core::Result<FrameSink> FrameSink::open(const std::string& out_dir, const std::s
 }
 
 core::Status FrameSink::add(int f, const std::vector<std::uint8_t>& rgba) {
+  straight_.assign(rgba.begin(), rgba.end());
+  io::unpremultiply(straight_);
   if (!out_dir_.empty()) {
     char name[32];
     std::snprintf(name, sizeof name, "frame_%05d.png", f);
     const std::string path = (std::filesystem::path(out_dir_) / name).string();
-    if (auto st = io::write_png(path, width_, height_, rgba); !st) return st;
+    if (auto st = io::write_png(path, width_, height_, straight_); !st) return st;
   }
-  if (video_) return video_->add_frame(rgba);
+  if (video_) return video_->add_frame(straight_);
   return {};
 }
 

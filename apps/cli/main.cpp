@@ -11,7 +11,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   RenderArgs r;
-  auto* render = app.add_subcommand("render", "render a scene headless to PNG frames and/or MP4");
+  auto* render = app.add_subcommand("render", "render a scene headless to PNG frames and/or MP4/MOV");
   render->add_option("scene", r.scene, "scene file (JSON, see docs/scene-format.md)")->required();
   render->add_option("--frames", r.frames, "number of frames (default: scene duration x fps)")
       ->check(CLI::Range(1, 1000000));
@@ -19,7 +19,13 @@ int main(int argc, char** argv) {
                      "command stream to play (JSON lines, see docs/command-stream.md)");
   render->add_flag("--show-controls", r.show_controls, "draw the control particles as dots");
   render->add_option("--out", r.out_dir, "directory for PNG frames");
-  render->add_option("--video", r.video, "H.264 MP4 file to write");
+  render->add_option("--video", r.video,
+                     "video file to write: FILE.mp4 (H.264) or FILE.mov (ProRes 4444 with alpha)");
+  render->add_flag("--alpha", r.alpha,
+                   "transparent background: RGBA PNG frames (straight alpha) and/or --video FILE.mov");
+  render->add_option("--background", r.background,
+                     "background instead of the scene's: #rrggbb[aa], a gradient #top,#bottom, or "
+                     "an image file (PNG/JPEG, cover-fit; 2D scenes)");
   render->add_option("--size", r.size, "output size WxH in pixels (default: the scene's)");
   render->add_option("--threads", r.threads, "simulation threads (0: all cores)")
       ->check(CLI::Range(0, 256));
@@ -104,7 +110,9 @@ int main(int argc, char** argv) {
   }
   if (*render) {
     if (r.out_dir.empty() && r.video.empty() && r.obj.empty() && r.ply.empty()) {
-      std::fprintf(stderr, "flowsculpt render: give --out DIR and/or --video FILE.mp4 (or --obj/--ply for a sketch)\n");
+      std::fprintf(stderr,
+                   "flowsculpt render: give --out DIR and/or --video FILE.mp4|FILE.mov (or "
+                   "--obj/--ply for a sketch)\n");
       return 2;
     }
     return run_render(r);

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <memory>
 #include <string>
 #include <system_error>
 
@@ -42,6 +43,26 @@ bool parse_size(const std::string& text, int& w, int& h) {
          w >= 16 && w <= 8192 && h >= 16 && h <= 8192;
 }
 
+/// --alpha and --background on a 2D scene's view: a transparent frame, or the colour,
+/// gradient or image that replaces the scene's background (`image` then holds its pixels).
+core::Status override_background(const RenderArgs& args, core::View2D& view,
+                                 std::shared_ptr<const io::Image>& image) {
+  if (args.alpha && !args.background.empty())
+    return core::Error{"--alpha: the background is transparent; leave out --background"};
+  if (args.alpha) {
+    view.background = {0, 0, 0, 0};  // premultiplied transparent black (docs/rendering.md)
+    view.backdrop = {};
+    image.reset();
+  } else if (!args.background.empty()) {
+    auto bg = parse_background_option(args.background);
+    if (!bg) return bg.error();
+    view.background = bg.value().color;
+    view.backdrop = bg.value().backdrop;
+    image = bg.value().image;
+  }
+  return {};
+}
+
 }  // namespace
 
 int run_render(const RenderArgs& args) {
@@ -72,11 +93,15 @@ int run_render(const RenderArgs& args) {
   core::View2D view = file.view;
   if (!args.size.empty() && !parse_size(args.size, view.pixels_w, view.pixels_h))
     return fail("--size: expected WxH with each side in 16..8192 pixels, got \"" + args.size + "\"");
+  std::shared_ptr<const io::Image> background_image = file.background_image;
+  if (auto st = override_background(args, view, background_image); !st)
+    return fail(st.error().message);
   const int fps = int(std::lround(view.fps));
   const int frames =
       args.frames > 0 ? args.frames : std::max(1, int(std::lround(file.duration * view.fps)));
 
-  auto sink = FrameSink::open(args.out_dir, args.video, view.pixels_w, view.pixels_h, fps);
+  auto sink =
+      FrameSink::open(args.out_dir, args.video, view.pixels_w, view.pixels_h, fps, args.alpha);
   if (!sink) return fail(sink.error().message);
   core::set_thread_count(args.threads);
 
@@ -84,6 +109,11 @@ int run_render(const RenderArgs& args) {
   if (!ctx) return fail(ctx.error().message);
   render::SplatRenderer2D renderer;
   if (auto st = renderer.init(); !st) return fail(st.error().message);
+  if (background_image)
+    if (auto st = renderer.set_background_image(background_image->w, background_image->h,
+                                                background_image->rgba);
+        !st)
+      return fail(st.error().message);
 
   sph2d::ShapeEngine engine(file.scene);  // settles the scene when it asks
   session::Player player(engine, std::move(commands),

@@ -69,7 +69,19 @@ int run_render_sketch(const RenderArgs& args, int width, int height) {
   const int fps = int(std::lround(view.fps));
   const int frames =
       args.frames > 0 ? args.frames : std::max(1, int(std::lround(file.duration * view.fps)));
-  auto sink = FrameSink::open(args.out_dir, args.video, width, height, fps);
+  // --alpha: a transparent background (alpha 0); --background: a colour for the scene's.
+  core::Rgba8 background = view.background;
+  if (args.alpha && !args.background.empty())
+    return fail("--alpha: the background is transparent; leave out --background");
+  if (!args.background.empty()) {
+    auto bg = parse_background_option(args.background);
+    if (!bg) return fail(bg.error().message);
+    if (bg.value().backdrop.kind != core::Backdrop::Kind::kColor)
+      return fail("--background: sketch scenes take a colour (#rrggbb), not a gradient or an image");
+    background = bg.value().color;
+  }
+  if (args.alpha) background = {0, 0, 0, 0};
+  auto sink = FrameSink::open(args.out_dir, args.video, width, height, fps, args.alpha);
   if (!sink) return fail(sink.error().message);
   core::set_thread_count(args.threads);
   auto ctx = render::OffscreenContext::create(width, height);
@@ -89,9 +101,10 @@ int run_render_sketch(const RenderArgs& args, int width, int height) {
     for (; warned < player.warnings().size(); ++warned)
       std::fprintf(stderr, "flowsculpt render: %s\n", player.warnings()[warned].c_str());
     camera.yaw = (view.yaw_deg + view.orbit_deg_per_s * float(t)) * kDeg;
-    // [seed001 §4.6]: pause mode shows a dark gray background.
-    style.background = sketch.engine().paused() ? render::BillboardStyle::kBackgroundPaused
-                                                : view.background;
+    // [seed001 §4.6]: pause mode shows a dark gray background (a transparent one stays so).
+    style.background = sketch.engine().paused() && !args.alpha
+                           ? render::BillboardStyle::kBackgroundPaused
+                           : background;
     ctx.value()->bind();
     if (auto st = renderer.draw(sketch.view(), camera, style, width, height); !st)
       return fail(st.error().message);

@@ -1,8 +1,29 @@
 #pragma once
 /// How a scene is looked at and written out: shared by scene files (io) and the renderers.
+#include <cstdint>
+#include <string>
+
 #include "core/math.hpp"
 
 namespace flowsculpt::core {
+
+/// What a 2D frame shows behind the solids and the liquid besides a plain colour (docs/
+/// scene-format.md, "background"; docs/rendering.md, "Alpha and backgrounds"). The colour
+/// itself stays View2D::background: the gradient's top colour, and the colour under an
+/// image's transparent parts (and what a program that cannot show the image falls back to).
+struct Backdrop {
+  enum class Kind : std::uint8_t {
+    kColor,     ///< View2D::background alone
+    kGradient,  ///< vertical: View2D::background at the top row, `bottom` at the bottom row
+    kImage,     ///< the image file `image`, scaled to cover the frame (centred, cropped)
+  };
+  Kind kind = Kind::kColor;
+  Rgba8 bottom{0, 0, 0, 255};  ///< kGradient: the bottom row's colour (sRGB, straight alpha)
+  /// kImage: the PNG or JPEG file as written in the scene (relative to the scene file's folder,
+  /// or absolute); the renderer is handed its pixels, never the name.
+  std::string image;
+  bool operator==(const Backdrop&) const = default;
+};
 
 /// A 2D camera and output format.
 struct View2D {
@@ -10,7 +31,10 @@ struct View2D {
   float width = 1.0f;       ///< world width shown across the image [m], > 0
   int pixels_w = 1280;      ///< output width [px], 16..8192
   int pixels_h = 720;       ///< output height [px], 16..8192
-  Rgba8 background{246, 244, 240, 255};  ///< clean paper-like background
+  /// Clean paper-like background (sRGB, straight alpha; alpha 0 is a transparent frame, as
+  /// `render --alpha` asks).
+  Rgba8 background{246, 244, 240, 255};
+  Backdrop backdrop;        ///< a gradient or an image instead of the plain colour
   float fps = 60.0f;        ///< output frames per simulated second, 1..240
   float splat_scale = 1.6f; ///< splat diameter as a multiple of the particle spacing, 0.5..6
 };

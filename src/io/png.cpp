@@ -1,11 +1,12 @@
 #include "io/png.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <memory>
 
 #include "core/atomic_file.hpp"
+#include "core/json_reader.hpp"
 
 // stb is compiled here, once, with internal linkage and without its own file I/O (errors are
 // reported with the file name below). Its warnings are not ours.
@@ -24,6 +25,7 @@
 #define STB_IMAGE_STATIC
 #define STBI_NO_STDIO
 #define STBI_ONLY_PNG
+#define STBI_ONLY_JPEG
 #include "stb_image.h"
 #pragma GCC diagnostic pop
 
@@ -32,11 +34,6 @@ namespace flowsculpt::io {
 namespace {
 
 std::string quoted(const std::string& path) { return "'" + path + "'"; }
-
-core::Error os_error(const char* what, const std::string& path, int err) {
-  return core::Error{std::string("PNG ") + quoted(path) + ": " + what + " (" + std::strerror(err) +
-                     ")"};
-}
 
 void append_bytes(void* context, void* data, int size) {
   auto* out = static_cast<std::vector<std::uint8_t>*>(context);
@@ -76,30 +73,39 @@ core::Status write_png(const std::string& path, int w, int h, std::span<const st
   return {};
 }
 
-core::Result<Image> read_png(const std::string& path) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!f) {
-    return os_error("cannot open", path, errno);
+namespace {
+
+/// The largest image file read [bytes].
+constexpr std::size_t kMaxImageFileBytes = std::size_t{256} << 20;
+
+/// Decodes the file at `path` (PNG, or also JPEG when `jpeg`) to RGBA8; errors start with
+/// `name` (the file as messages show it).
+core::Result<Image> decode_file(const std::string& path, const std::string& name, bool jpeg) {
+  core::Result<std::string> bytes = core::json::read_file(path, kMaxImageFileBytes);
+  if (!bytes.ok()) {
+    // "PATH: cannot open file: reason" -> "NAME: cannot open (reason)".
+    std::string why = bytes.error().message;
+    const std::string printed = core::json::printable(path);
+    if (why.compare(0, printed.size() + 2, printed + ": ") == 0) why.erase(0, printed.size() + 2);
+    if (const auto colon = why.find(": "); colon != std::string::npos)
+      why = why.substr(0, colon) + " (" + why.substr(colon + 2) + ")";
+    return core::Error{name + ": " + why};
   }
-  std::vector<std::uint8_t> bytes;
-  std::uint8_t buf[1 << 16];
-  for (;;) {
-    const std::size_t n = std::fread(buf, 1, sizeof(buf), f.get());
-    bytes.insert(bytes.end(), buf, buf + n);
-    if (n < sizeof(buf)) {
-      break;
-    }
-  }
-  if (std::ferror(f.get()) != 0) {
-    return os_error("cannot read", path, errno);
-  }
-  if (bytes.size() > std::size_t(1) << 31) {
-    return core::Error{"PNG " + quoted(path) + ": file too large"};
-  }
+  const std::string& data = bytes.value();
+  const auto* p = reinterpret_cast<const stbi_uc*>(data.data());
   int w = 0, h = 0, channels = 0;
-  stbi_uc* pixels = stbi_load_from_memory(bytes.data(), int(bytes.size()), &w, &h, &channels, 4);
+  if (stbi_info_from_memory(p, int(data.size()), &w, &h, &channels) != 0 &&
+      (w > kMaxImageSide || h > kMaxImageSide)) {
+    return core::Error{name + ": " + std::to_string(w) + "x" + std::to_string(h) +
+                       " px is larger than " + std::to_string(kMaxImageSide) + " per side"};
+  }
+  const bool is_png = data.size() >= 8 && std::memcmp(data.data(), "\x89PNG\r\n\x1a\n", 8) == 0;
+  if (!jpeg && !is_png) {
+    return core::Error{name + ": cannot decode (not a PNG file)"};
+  }
+  stbi_uc* pixels = stbi_load_from_memory(p, int(data.size()), &w, &h, &channels, 4);
   if (pixels == nullptr) {
-    return core::Error{"PNG " + quoted(path) + ": cannot decode (" + stbi_failure_reason() + ")"};
+    return core::Error{name + ": cannot decode (" + stbi_failure_reason() + ")"};
   }
   Image img;
   img.w = w;
@@ -107,6 +113,27 @@ core::Result<Image> read_png(const std::string& path) {
   img.rgba.assign(pixels, pixels + std::size_t(w) * std::size_t(h) * 4);
   stbi_image_free(pixels);
   return img;
+}
+
+}  // namespace
+
+core::Result<Image> read_png(const std::string& path) {
+  return decode_file(path, "PNG " + quoted(path), false);
+}
+
+core::Result<Image> read_image(const std::string& path) {
+  return decode_file(path, quoted(path), true);
+}
+
+void unpremultiply(std::span<std::uint8_t> rgba) {
+  for (std::size_t i = 0; i + 3 < rgba.size(); i += 4) {
+    const unsigned a = rgba[i + 3];
+    if (a == 255) continue;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const unsigned c = rgba[i + k];
+      rgba[i + k] = a == 0 ? 0 : std::uint8_t(std::min(255u, (c * 255u + a / 2) / a));
+    }
+  }
 }
 
 }  // namespace flowsculpt::io

@@ -12,7 +12,10 @@
 #include <string_view>
 
 #include "core/error.hpp"
+#include <memory>
+
 #include "core/view.hpp"
+#include "io/png.hpp"
 #include "sph2d/scene.hpp"
 
 namespace flowsculpt::io {
@@ -25,6 +28,9 @@ struct SceneFile {
   /// Where it came from: the path given to load_scene() or the name given to parse_scene().
   /// Not stored in the file itself.
   std::string path;
+  /// The pixels of view.backdrop's image (Backdrop::Kind::kImage), as load_scene() read them
+  /// (RGBA8, straight alpha); null otherwise and after parse_scene(), which reads no file.
+  std::shared_ptr<const Image> background_image;
 };
 
 /// The largest scene file accepted [bytes] (16 MiB).
@@ -34,11 +40,14 @@ inline constexpr int kMaxSceneJsonDepth = 64;
 /// The most JSON values (numbers, strings, arrays, ...) one file may hold; bounds memory.
 inline constexpr std::size_t kMaxSceneJsonValues = std::size_t{1} << 20;
 
-/// Reads and validates the scene file at `path` (at most kMaxSceneFileBytes). Errors name the
-/// file as given, e.g. "scenes/x.json: cannot open file: No such file or directory".
+/// Reads and validates the scene file at `path` (at most kMaxSceneFileBytes), and the image of
+/// an image background (relative to the scene file's folder). Errors name the file as given,
+/// e.g. "scenes/x.json: cannot open file: No such file or directory", or
+/// "scenes/x.json:9:28: view.background.image: cannot read image "sky.png": 'scenes/sky.png':
+/// cannot open file (No such file or directory)".
 core::Result<SceneFile> load_scene(const std::string& path);
 
-/// Parses and validates scene JSON from memory. `name_for_errors` starts every error message
+/// Parses and validates scene JSON from memory; an image background's file is named, not read. `name_for_errors` starts every error message
 /// and becomes SceneFile::path. Also runs sph2d::validate() on the result; its error is
 /// reported as "NAME: <its message>". Never throws.
 core::Result<SceneFile> parse_scene(std::string_view text, const std::string& name_for_errors);

@@ -5,8 +5,10 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cctype>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <optional>
 
 extern "C" {
@@ -66,12 +68,37 @@ class Dict {
   AVDictionary* d_ = nullptr;
 };
 
+/// What differs between the formats.
+struct FormatSpec {
+  const char* label;    ///< starts every error message ("MP4", "MOV")
+  const char* codec;    ///< libavcodec encoder
+  const char* muxer;    ///< libavformat container
+  AVPixelFormat pix_fmt;
+  bool even_size;       ///< chroma subsampled in both directions
+  const char* missing;  ///< advice when the encoder is missing
+};
+
+FormatSpec spec_of(VideoFormat f) {
+  if (f == VideoFormat::kProRes4444Mov)
+    return {"MOV", "prores_ks", "mov", AV_PIX_FMT_YUVA444P10LE, false,
+            "this libavcodec has no prores_ks ProRes encoder"};
+  return {"MP4", "libx264", "mp4", AV_PIX_FMT_YUV420P, true,
+          "this libavcodec has no libx264 H.264 encoder (install libavcodec59 built with libx264)"};
+}
+
 }  // namespace
 
-struct Mp4Writer::Av {
+VideoFormat video_format_for(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".mov" ? VideoFormat::kProRes4444Mov : VideoFormat::kH264Mp4;
+}
+
+struct VideoWriter::Av {
   std::string path;  ///< final file name
   std::string tmp;   ///< temporary file written until finish()
   int w = 0, h = 0, fps = 0;
+  FormatSpec spec = spec_of(VideoFormat::kH264Mp4);
   std::unique_ptr<AVFormatContext, FormatDeleter> fmt;
   std::unique_ptr<AVCodecContext, CodecDeleter> enc;
   std::unique_ptr<AVFrame, FrameDeleter> frame;
@@ -83,7 +110,7 @@ struct Mp4Writer::Av {
   std::optional<core::Status> finished;
 
   core::Error error(const std::string& what) const {
-    return core::Error{"MP4 '" + path + "': " + what};
+    return core::Error{std::string(spec.label) + " '" + path + "': " + what};
   }
   core::Error fail(const std::string& what) {
     if (!failed) {
@@ -123,43 +150,79 @@ struct Mp4Writer::Av {
   }
 };
 
-Mp4Writer::Mp4Writer(std::unique_ptr<Av> av) : av_(std::move(av)) {}
+VideoWriter::VideoWriter(std::unique_ptr<Av> av) : av_(std::move(av)) {}
 
-Mp4Writer::~Mp4Writer() {
+VideoWriter::~VideoWriter() {
   if (av_ && !av_->finished) {
     (void)finish();
   }
 }
 
-int Mp4Writer::width() const { return av_->w; }
-int Mp4Writer::height() const { return av_->h; }
-std::int64_t Mp4Writer::frames() const { return av_->next_pts; }
+int VideoWriter::width() const { return av_->w; }
+int VideoWriter::height() const { return av_->h; }
+std::int64_t VideoWriter::frames() const { return av_->next_pts; }
 
-core::Result<std::unique_ptr<Mp4Writer>> Mp4Writer::open(const std::string& path, int w, int h,
-                                                         int fps) {
-  // libx264 and the muxer log option dumps at info level; keep the terminal for warnings.
+namespace {
+
+/// Sets the encoder's format, colour tags and codec options, and opens it.
+int open_encoder(AVCodecContext* enc, const AVCodec* codec, VideoFormat format, int w, int h,
+                 int fps, bool global_header) {
+  enc->width = w;
+  enc->height = h;
+  enc->pix_fmt = spec_of(format).pix_fmt;
+  enc->time_base = AVRational{1, fps};
+  enc->framerate = AVRational{fps, 1};
+  enc->sample_aspect_ratio = AVRational{1, 1};
+  enc->thread_count = 0;  // as many as useful; neither encoder's output depends on it
+  enc->color_range = AVCOL_RANGE_MPEG;
+  enc->colorspace = AVCOL_SPC_BT709;
+  enc->color_primaries = AVCOL_PRI_BT709;
+  enc->color_trc = AVCOL_TRC_BT709;
+  if (global_header) {
+    enc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+  }
+  Dict opts;
+  if (format == VideoFormat::kProRes4444Mov) {
+    opts.set("profile", "4444");    // ProRes 4444: full chroma and an alpha plane
+    opts.set("alpha_bits", "16");   // the alpha plane at full precision
+    opts.set("vendor", "apl0");     // the vendor tag Apple's own decoders expect
+  } else {
+    enc->gop_size = 2 * fps;  // a keyframe every 2 s keeps seeking quick
+    opts.set("preset", "medium");
+    opts.set("crf", "18");
+    opts.set("profile", "high");
+    opts.set("x264-params", "log=1");  // x264 warnings and errors only, without global state
+  }
+  return avcodec_open2(enc, codec, opts.ptr());
+}
+
+}  // namespace
+
+core::Result<std::unique_ptr<VideoWriter>> VideoWriter::open(const std::string& path, int w,
+                                                             int h, int fps, VideoFormat format) {
+  // The encoders and the muxer log option dumps at info level; keep the terminal for warnings.
   if (av_log_get_level() > AV_LOG_WARNING) av_log_set_level(AV_LOG_WARNING);
   auto av = std::make_unique<Av>();
   av->path = path;
   av->w = w;
   av->h = h;
   av->fps = fps;
+  av->spec = spec_of(format);
+  const FormatSpec& spec = av->spec;
+  const std::string size = std::to_string(w) + "x" + std::to_string(h);
   if (w < 2 || h < 2 || w > kMaxSize || h > kMaxSize) {
-    return av->error("frame size " + std::to_string(w) + "x" + std::to_string(h) +
-                     " out of range (2.." + std::to_string(kMaxSize) + " per side)");
+    return av->error("frame size " + size + " out of range (2.." + std::to_string(kMaxSize) +
+                     " per side)");
   }
-  if (w % 2 != 0 || h % 2 != 0) {
-    return av->error("frame size " + std::to_string(w) + "x" + std::to_string(h) +
-                     " must be even in both directions for H.264 yuv420p");
+  if (spec.even_size && (w % 2 != 0 || h % 2 != 0)) {
+    return av->error("frame size " + size + " must be even in both directions for H.264 yuv420p");
   }
   if (fps < 1 || fps > 240) {
     return av->error("frame rate " + std::to_string(fps) + " out of range (1..240)");
   }
-  const AVCodec* codec = avcodec_find_encoder_by_name("libx264");
+  const AVCodec* codec = avcodec_find_encoder_by_name(spec.codec);
   if (codec == nullptr) {
-    return av->error(
-        "this libavcodec has no libx264 H.264 encoder (install libavcodec59 "
-        "built with libx264)");
+    return av->error(spec.missing);
   }
 
   // Reserve a unique temporary name in the target folder (so the final rename is atomic).
@@ -180,9 +243,9 @@ core::Result<std::unique_ptr<Mp4Writer>> Mp4Writer::open(const std::string& path
   };
 
   AVFormatContext* fmt_raw = nullptr;
-  int rc = avformat_alloc_output_context2(&fmt_raw, nullptr, "mp4", av->tmp.c_str());
+  int rc = avformat_alloc_output_context2(&fmt_raw, nullptr, spec.muxer, av->tmp.c_str());
   if (rc < 0 || fmt_raw == nullptr) {
-    return bail("no MP4 muxer (" + av_error(rc) + ")");
+    return bail(std::string("no ") + spec.label + " muxer (" + av_error(rc) + ")");
   }
   av->fmt.reset(fmt_raw);
 
@@ -193,31 +256,10 @@ core::Result<std::unique_ptr<Mp4Writer>> Mp4Writer::open(const std::string& path
     return bail("out of memory");
   }
   AVCodecContext* enc = av->enc.get();
-  enc->width = w;
-  enc->height = h;
-  enc->pix_fmt = AV_PIX_FMT_YUV420P;
-  enc->time_base = AVRational{1, fps};
-  enc->framerate = AVRational{fps, 1};
-  enc->sample_aspect_ratio = AVRational{1, 1};
-  enc->thread_count = 0;    // as many as useful; x264's output does not depend on it
-  enc->gop_size = 2 * fps;  // a keyframe every 2 s keeps seeking quick
-  enc->color_range = AVCOL_RANGE_MPEG;
-  enc->colorspace = AVCOL_SPC_BT709;
-  enc->color_primaries = AVCOL_PRI_BT709;
-  enc->color_trc = AVCOL_TRC_BT709;
-  if ((av->fmt->oformat->flags & AVFMT_GLOBALHEADER) != 0) {
-    enc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
-  }
-  {
-    Dict opts;
-    opts.set("preset", "medium");
-    opts.set("crf", "18");
-    opts.set("profile", "high");
-    opts.set("x264-params", "log=1");  // x264 warnings and errors only, without global state
-    rc = avcodec_open2(enc, codec, opts.ptr());
-    if (rc < 0) {
-      return bail("cannot open the libx264 encoder (" + av_error(rc) + ")");
-    }
+  rc = open_encoder(enc, codec, format, w, h, fps,
+                    (av->fmt->oformat->flags & AVFMT_GLOBALHEADER) != 0);
+  if (rc < 0) {
+    return bail(std::string("cannot open the ") + spec.codec + " encoder (" + av_error(rc) + ")");
   }
 
   av->stream = avformat_new_stream(av->fmt.get(), nullptr);
@@ -240,11 +282,11 @@ core::Result<std::unique_ptr<Mp4Writer>> Mp4Writer::open(const std::string& path
     opts.set("movflags", "+faststart");
     rc = avformat_write_header(av->fmt.get(), opts.ptr());
     if (rc < 0) {
-      return bail("cannot write the MP4 header (" + av_error(rc) + ")");
+      return bail(std::string("cannot write the ") + spec.label + " header (" + av_error(rc) + ")");
     }
   }
 
-  av->frame->format = AV_PIX_FMT_YUV420P;
+  av->frame->format = spec.pix_fmt;
   av->frame->width = w;
   av->frame->height = h;
   av->frame->color_range = AVCOL_RANGE_MPEG;
@@ -256,20 +298,21 @@ core::Result<std::unique_ptr<Mp4Writer>> Mp4Writer::open(const std::string& path
     return bail("cannot allocate a frame (" + av_error(rc) + ")");
   }
 
-  av->sws.reset(sws_getContext(w, h, AV_PIX_FMT_RGBA, w, h, AV_PIX_FMT_YUV420P,
+  av->sws.reset(sws_getContext(w, h, AV_PIX_FMT_RGBA, w, h, spec.pix_fmt,
                                SWS_BICUBIC | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INP, nullptr,
                                nullptr, nullptr));
   if (!av->sws) {
     return bail("cannot create the RGBA to YUV converter");
   }
-  // Full-range sRGB in, BT.709 limited range out, matching the stream's colour tags.
+  // Full-range sRGB in, BT.709 limited range out, matching the stream's colour tags (alpha
+  // stays full range).
   const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
   sws_setColorspaceDetails(av->sws.get(), bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16);
 
-  return std::unique_ptr<Mp4Writer>(new Mp4Writer(std::move(av)));
+  return std::unique_ptr<VideoWriter>(new VideoWriter(std::move(av)));
 }
 
-core::Status Mp4Writer::add_frame(std::span<const std::uint8_t> rgba) {
+core::Status VideoWriter::add_frame(std::span<const std::uint8_t> rgba) {
   Av& av = *av_;
   if (av.finished) {
     return av.error("add_frame after finish()");
@@ -299,7 +342,7 @@ core::Status Mp4Writer::add_frame(std::span<const std::uint8_t> rgba) {
   return {};
 }
 
-core::Status Mp4Writer::finish() {
+core::Status VideoWriter::finish() {
   Av& av = *av_;
   if (av.finished) {
     return *av.finished;

@@ -92,11 +92,16 @@ void main() {
 }
 )";
 
-// Tone mapping and compositing (see Compositing); output is sRGB-encoded and opaque.
+// Tone mapping and compositing (see Compositing); output is sRGB-encoded. An opaque background
+// gives an opaque frame. A translucent one (alpha 0 for `render --alpha`) gives premultiplied
+// alpha (docs/rendering.md, "Alpha and backgrounds"): light as its render over black in sRGB
+// values with alpha = its brightest channel ("over" or "screen" it in sRGB values); paint as
+// its pigment with alpha = its coverage (composite it in linear light); either over the
+// background at that opacity.
 constexpr const char* kCompositeFs = R"(#version 330 core
 uniform sampler2D u_hdr;
 uniform int u_guard;        // guard band width of the summed buffer [px]
-uniform vec3 u_background;  // linear
+uniform vec4 u_background;  // linear colour, opacity
 uniform float u_exposure;
 uniform float u_whitening;
 uniform int u_mode;         // 0 additive, 1 paint
@@ -107,19 +112,32 @@ vec3 linear_to_srgb(vec3 c) {
 }
 void main() {
   vec4 acc = max(texelFetch(u_hdr, ivec2(gl_FragCoord.xy) + u_guard, 0), vec4(0.0));
-  vec3 lin;
+  vec3 bg = u_background.rgb;
+  float bg_a = u_background.a;
   if (u_mode == 0) {
     vec3 l = acc.rgb * u_exposure;
     float m = max(max(l.r, l.g), l.b);
     vec3 keep_hue = m > 0.0 ? l * ((1.0 - exp(-m)) / m) : vec3(0.0);
     vec3 per_channel = vec3(1.0) - exp(-l);
     vec3 t = mix(keep_hue, per_channel, u_whitening);
-    lin = u_background + (vec3(1.0) - u_background) * t;
+    if (bg_a >= 1.0) {
+      o_color = vec4(linear_to_srgb(bg + (vec3(1.0) - bg) * t), 1.0);
+    } else {
+      vec3 s = linear_to_srgb(t);
+      float a = max(max(s.r, s.g), s.b);
+      o_color = vec4(s + linear_to_srgb(bg) * (bg_a * (1.0 - a)), a + bg_a * (1.0 - a));
+    }
   } else {
-    vec3 pigment = acc.a > 0.0 ? min(acc.rgb / acc.a, vec3(1.0)) : u_background;
-    lin = mix(u_background, pigment, 1.0 - exp(-u_exposure * acc.a));
+    vec3 pigment = acc.a > 0.0 ? min(acc.rgb / acc.a, vec3(1.0)) : bg;
+    float cover = 1.0 - exp(-u_exposure * acc.a);
+    if (bg_a >= 1.0) {
+      o_color = vec4(linear_to_srgb(mix(bg, pigment, cover)), 1.0);
+    } else {
+      float alpha = cover + bg_a * (1.0 - cover);
+      vec3 lin = alpha > 0.0 ? (pigment * cover + bg * (bg_a * (1.0 - cover))) / alpha : vec3(0.0);
+      o_color = vec4(linear_to_srgb(lin) * alpha, alpha);
+    }
   }
-  o_color = vec4(linear_to_srgb(lin), 1.0);
 }
 )";
 
@@ -475,7 +493,7 @@ core::Status BillboardRenderer::draw(const core::ParticleView3D& particles,
     glBindTexture(GL_TEXTURE_2D, hdr_tex_);
     glUniform1i(c_u_hdr_, 0);
     glUniform1i(c_u_guard_, kGuardPx);
-    glUniform3f(c_u_background_, bg_lin[0], bg_lin[1], bg_lin[2]);
+    glUniform4f(c_u_background_, bg_lin[0], bg_lin[1], bg_lin[2], float(bg.a) / 255.0f);
     glUniform1f(c_u_exposure_, valid ? style.exposure : 1.0f);
     glUniform1f(c_u_whitening_, std::clamp(style.whitening, 0.0f, 1.0f));
     glUniform1i(c_u_mode_, style.compositing == Compositing::kPaint ? 1 : 0);
@@ -483,7 +501,8 @@ core::Status BillboardRenderer::draw(const core::ParticleView3D& particles,
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glBindTexture(GL_TEXTURE_2D, 0);
   } else {
-    glClearColor(float(bg.r) / 255.0f, float(bg.g) / 255.0f, float(bg.b) / 255.0f, 1.0f);
+    const float a = float(bg.a) / 255.0f;  // premultiplied, like the composite
+    glClearColor(float(bg.r) / 255.0f * a, float(bg.g) / 255.0f * a, float(bg.b) / 255.0f * a, a);
     glClear(GL_COLOR_BUFFER_BIT);
   }
   glBindVertexArray(0);

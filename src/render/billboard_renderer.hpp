@@ -40,7 +40,13 @@ struct BillboardStyle {
   static constexpr core::Rgba8 kBackgroundNormal{192, 192, 192, 255};
   static constexpr core::Rgba8 kBackgroundPaused{56, 56, 56, 255};
 
-  /// Opaque sRGB background (its alpha is ignored; frames are always opaque).
+  /// sRGB background. Opaque (alpha 255): the frame is opaque, composited as Compositing
+  /// says. Alpha below 255 (0 for `render --alpha`): the frame keeps alpha, premultiplied —
+  /// the light or paint over the background at that opacity. Light is its render over black
+  /// (in sRGB values) with alpha = its brightest channel, so "over" black or "screen" in sRGB
+  /// values gives back the opaque frame on black; paint is its pigment with alpha = its
+  /// coverage, exact "over" any background in linear light (docs/rendering.md, "Alpha and
+  /// backgrounds").
   core::Rgba8 background = kBackgroundNormal;
   /// Billboard diameter [m], > 0: the footprint of one particle, shrinking with distance.
   float diameter = 0.01f;

@@ -222,6 +222,10 @@ core::Status SplatRenderer2D::init() {
     return splat.error();
   }
   splat_program_ = splat.value();
+  if (auto st = background_.init(); !st.ok()) {
+    release();
+    return st;
+  }
   fill_u_center_ = glGetUniformLocation(fill_program_, "u_center");
   fill_u_scale_ = glGetUniformLocation(fill_program_, "u_scale");
   splat_u_center_ = glGetUniformLocation(splat_program_, "u_center");
@@ -319,6 +323,7 @@ void SplatRenderer2D::draw(const core::ParticleView2D& particles, const core::So
                            const core::View2D& view, int fb_width, int fb_height) {
   FS_ASSERT(ready_, "SplatRenderer2D::draw before a successful init()");
   FS_ASSERT(fb_width > 0 && fb_height > 0, "framebuffer size must be positive");
+  background_.draw(view.background, view.backdrop, fb_width, fb_height);  // the clear step
   glViewport(0, 0, fb_width, fb_height);
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_STENCIL_TEST);
@@ -329,10 +334,6 @@ void SplatRenderer2D::draw(const core::ParticleView2D& particles, const core::So
   glEnable(GL_BLEND);
   glBlendEquation(GL_FUNC_ADD);
   glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);  // premultiplied alpha
-  const float bg_a = float(view.background.a) / 255.0f;
-  glClearColor(float(view.background.r) / 255.0f * bg_a, float(view.background.g) / 255.0f * bg_a,
-               float(view.background.b) / 255.0f * bg_a, bg_a);
-  glClear(GL_COLOR_BUFFER_BIT);
   if (!(view.width > 0.0f) || !std::isfinite(view.width)) {
     return;
   }

@@ -10,6 +10,7 @@
 #include "core/frame_view.hpp"
 #include "core/math.hpp"
 #include "core/view.hpp"
+#include "render/background.hpp"
 
 namespace flowsculpt::render {
 
@@ -20,7 +21,8 @@ namespace flowsculpt::render {
 /// self-intersecting outlines get a best-effort fill and never an endless loop. O(n^2).
 void triangulate_polygon(std::span<const core::Vec2> poly, std::vector<std::uint32_t>& out);
 
-/// Draws one 2D frame: clears to View2D::background, fills the container walls and obstacle
+/// Draws one 2D frame: fills the frame with View2D::background and its backdrop (a colour, a
+/// gradient or the image of set_background_image(); BackgroundPass), fills the container walls and obstacle
 /// polygons in neutral greys, then draws each particle as a round splat of diameter
 /// view.splat_scale * particles.spacing [m] with a ~1.5 px soft edge, in its packed RGBA
 /// colour (straight alpha), blended with premultiplied alpha in particle order. Splats are
@@ -31,7 +33,8 @@ void triangulate_polygon(std::span<const core::Vec2> poly, std::vector<std::uint
 /// Camera: view.center is the world point at the image centre, view.width [m] spans the
 /// framebuffer width, the world height shown follows the framebuffer's aspect, +y is up.
 /// The framebuffer receives premultiplied alpha (equal to straight alpha for the default
-/// opaque background). The result is deterministic for a given GL implementation.
+/// opaque background); a background of alpha 0 leaves a transparent frame whose soft edges
+/// composite exactly (docs/rendering.md, "Alpha and backgrounds"). The result is deterministic for a given GL implementation.
 ///
 /// Needs a current OpenGL 3.3 core context for init(), draw() and destruction; not thread
 /// safe. Reuses its buffers, so steady-state drawing allocates nothing.
@@ -64,6 +67,12 @@ class SplatRenderer2D {
   /// link log on one line. Calling it again recreates everything.
   core::Status init();
 
+  /// The image that a view with Backdrop::Kind::kImage shows (BackgroundPass::set_image: RGBA8,
+  /// straight alpha, top row first; empty forgets it). Needs init() to have succeeded.
+  core::Status set_background_image(int w, int h, std::span<const std::uint8_t> rgba) {
+    return background_.set_image(w, h, rgba);
+  }
+
   /// Draws a frame into the currently bound framebuffer of fb_width x fb_height [px] (> 0),
   /// setting the viewport, blending and clear colour itself. The particle arrays must hold
   /// particles.count entries (count 0 draws only background and solids). An invalid view
@@ -87,6 +96,7 @@ class SplatRenderer2D {
   void build_fills(const core::SolidsView2D& solids, const core::View2D& view);
 
   bool ready_ = false;
+  BackgroundPass background_;
   unsigned fill_program_ = 0;
   unsigned splat_program_ = 0;
   unsigned fill_vao_ = 0;
