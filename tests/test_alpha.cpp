@@ -702,7 +702,7 @@ TEST(AlphaCli, BackgroundOptionOverridesTheScene) {
   EXPECT_GT(pixel_at(g.value().rgba, 64, 0, 0).r, 240);
   EXPECT_LT(pixel_at(g.value().rgba, 64, 0, 47).r, 15);
 
-  const Pixels px(8 * 8 * 4, 200);  // light grey, alpha 200 over the black under an image
+  const Pixels px(8 * 8 * 4, 200);  // light grey, alpha 200, over the default paper colour
   ASSERT_TRUE(io::write_png((dir.path() / "bg.png").string(), 8, 8, px).ok());
   ASSERT_EQ(run_cli("render " + scene + " --frames 1 --size 64x48 --background " +
                     (dir.path() / "bg.png").string() + " --out " + (dir.path() / "i").string())
@@ -711,7 +711,7 @@ TEST(AlphaCli, BackgroundOptionOverridesTheScene) {
   auto i = io::read_png((dir.path() / "i" / "frame_00000.png").string());
   ASSERT_TRUE(i.ok());
   const Rgba8 corner = pixel_at(i.value().rgba, 64, 0, 0);
-  EXPECT_NEAR(corner.r, 157, 2) << str(corner);  // 200 · 200/255
+  EXPECT_NEAR(corner.r, 210, 2) << str(corner);  // 200 · 200/255 + 246 · 55/255
   EXPECT_EQ(corner.a, 255);
 
   const Ran both = run_cli("render " + scene + " --frames 1 --alpha --background '#000000' --out " +

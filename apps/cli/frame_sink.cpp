@@ -22,7 +22,7 @@ core::Result<BackgroundOption> parse_background_option(const std::string& text) 
   }
   auto image = io::read_image(text);
   if (!image) return core::Error{"--background: cannot read image: " + image.error().message};
-  bg.color = {0, 0, 0, 255};
+  bg.color = core::View2D{}.background;  // under the image's transparent parts
   bg.backdrop = {core::Backdrop::Kind::kImage, {0, 0, 0, 255}, text};
   bg.image = std::make_shared<const io::Image>(std::move(image).value());
   return bg;
