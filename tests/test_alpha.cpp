@@ -49,15 +49,7 @@ namespace {
 
 using Pixels = std::vector<std::uint8_t>;
 
-std::string str(Rgba8 c) {
-  std::string s(1, '(');
-  for (const int v : {int(c.r), int(c.g), int(c.b), int(c.a)}) {
-    s += std::to_string(v);
-    s += ',';
-  }
-  s.back() = ')';
-  return s;
-}
+std::string str(Rgba8 c) { return flowsculpt::test::rgba_text(c); }
 
 float srgb_to_linear(float c) {
   return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);

@@ -284,15 +284,7 @@ int max_diff(const Image& a, const Image& b) {
   return worst;
 }
 
-std::string str(Rgba8 c) {
-  std::string s(1, '(');  // built by appending: GCC 12 warns falsely on "(" + std::string
-  for (const int v : {int(c.r), int(c.g), int(c.b), int(c.a)}) {
-    s += std::to_string(v);
-    s += ',';
-  }
-  s.back() = ')';
-  return s;
-}
+std::string str(Rgba8 c) { return flowsculpt::test::rgba_text(c); }
 
 class Render3DTest : public ::testing::Test {
  protected:

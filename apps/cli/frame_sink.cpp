@@ -7,9 +7,17 @@
 
 namespace flowsculpt::cli {
 
-core::Result<BackgroundOption> parse_background_option(const std::string& text) {
+core::Result<std::optional<BackgroundOption>> background_override(bool alpha,
+                                                                  const std::string& text) {
+  if (alpha && !text.empty())
+    return core::Error{"--alpha: the background is transparent; leave out --background"};
   BackgroundOption bg;
-  if (!text.empty() && text[0] == '#') {
+  if (alpha) {
+    bg.color = {0, 0, 0, 0};  // premultiplied transparent black
+    return std::optional(bg);
+  }
+  if (text.empty()) return std::optional<BackgroundOption>();
+  if (text[0] == '#') {
     const auto comma = text.find(',');
     const std::string top = text.substr(0, comma);
     if (!core::json::hex_color(top, bg.color) ||
@@ -18,14 +26,14 @@ core::Result<BackgroundOption> parse_background_option(const std::string& text) 
       return core::Error{"--background: expected #rrggbb, #rrggbbaa, a gradient #top,#bottom or "
                          "an image file, got \"" + core::json::printable(text, 80) + "\""};
     if (comma != std::string::npos) bg.backdrop.kind = core::Backdrop::Kind::kGradient;
-    return bg;
+    return std::optional(bg);
   }
   auto image = io::read_image(text);
   if (!image) return core::Error{"--background: cannot read image: " + image.error().message};
   bg.color = core::View2D{}.background;  // under the image's transparent parts
   bg.backdrop = {core::Backdrop::Kind::kImage, {0, 0, 0, 255}, text};
   bg.image = std::make_shared<const io::Image>(std::move(image).value());
-  return bg;
+  return std::optional(bg);
 }
 
 core::Result<FrameSink> FrameSink::open(const std::string& out_dir, const std::string& video,

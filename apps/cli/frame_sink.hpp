@@ -3,6 +3,7 @@
 /// a video (H.264 MP4, or ProRes 4444 with alpha for a .mov). One place for both renders (2D
 /// scenes and 3D sketches).
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,10 +20,12 @@ struct BackgroundOption {
   core::Backdrop backdrop;                 ///< plain, a gradient or an image
   std::shared_ptr<const io::Image> image;  ///< the image's pixels (Backdrop::Kind::kImage)
 };
-/// Reads `--background TEXT`: "#rrggbb" or "#rrggbbaa" is a colour, "#top,#bottom" a vertical
-/// gradient, anything else an image file (PNG or JPEG, read now). Errors start with
-/// "--background: ".
-core::Result<BackgroundOption> parse_background_option(const std::string& text);
+/// What `render --alpha` and `--background TEXT` ask for, or nullopt when neither is given.
+/// --alpha: transparent black (alpha 0, docs/rendering.md). TEXT: "#rrggbb" or "#rrggbbaa" is
+/// a colour, "#top,#bottom" a vertical gradient, anything else an image file (PNG or JPEG,
+/// read now). Errors name the option: both given, a bad colour, an unreadable image.
+core::Result<std::optional<BackgroundOption>> background_override(bool alpha,
+                                                                  const std::string& text);
 
 class FrameSink {
  public:

@@ -43,26 +43,6 @@ bool parse_size(const std::string& text, int& w, int& h) {
          w >= 16 && w <= 8192 && h >= 16 && h <= 8192;
 }
 
-/// --alpha and --background on a 2D scene's view: a transparent frame, or the colour,
-/// gradient or image that replaces the scene's background (`image` then holds its pixels).
-core::Status override_background(const RenderArgs& args, core::View2D& view,
-                                 std::shared_ptr<const io::Image>& image) {
-  if (args.alpha && !args.background.empty())
-    return core::Error{"--alpha: the background is transparent; leave out --background"};
-  if (args.alpha) {
-    view.background = {0, 0, 0, 0};  // premultiplied transparent black (docs/rendering.md)
-    view.backdrop = {};
-    image.reset();
-  } else if (!args.background.empty()) {
-    auto bg = parse_background_option(args.background);
-    if (!bg) return bg.error();
-    view.background = bg.value().color;
-    view.backdrop = bg.value().backdrop;
-    image = bg.value().image;
-  }
-  return {};
-}
-
 }  // namespace
 
 int run_render(const RenderArgs& args) {
@@ -94,8 +74,13 @@ int run_render(const RenderArgs& args) {
   if (!args.size.empty() && !parse_size(args.size, view.pixels_w, view.pixels_h))
     return fail("--size: expected WxH with each side in 16..8192 pixels, got \"" + args.size + "\"");
   std::shared_ptr<const io::Image> background_image = file.background_image;
-  if (auto st = override_background(args, view, background_image); !st)
-    return fail(st.error().message);
+  auto bg = background_override(args.alpha, args.background);
+  if (!bg) return fail(bg.error().message);
+  if (bg.value()) {
+    view.background = bg.value()->color;
+    view.backdrop = bg.value()->backdrop;
+    background_image = bg.value()->image;
+  }
   const int fps = int(std::lround(view.fps));
   const int frames =
       args.frames > 0 ? args.frames : std::max(1, int(std::lround(file.duration * view.fps)));

@@ -71,16 +71,13 @@ int run_render_sketch(const RenderArgs& args, int width, int height) {
       args.frames > 0 ? args.frames : std::max(1, int(std::lround(file.duration * view.fps)));
   // --alpha: a transparent background (alpha 0); --background: a colour for the scene's.
   core::Rgba8 background = view.background;
-  if (args.alpha && !args.background.empty())
-    return fail("--alpha: the background is transparent; leave out --background");
-  if (!args.background.empty()) {
-    auto bg = parse_background_option(args.background);
-    if (!bg) return fail(bg.error().message);
-    if (bg.value().backdrop.kind != core::Backdrop::Kind::kColor)
+  auto bg = background_override(args.alpha, args.background);
+  if (!bg) return fail(bg.error().message);
+  if (bg.value()) {
+    if (bg.value()->backdrop.kind != core::Backdrop::Kind::kColor)
       return fail("--background: sketch scenes take a colour (#rrggbb), not a gradient or an image");
-    background = bg.value().color;
+    background = bg.value()->color;
   }
-  if (args.alpha) background = {0, 0, 0, 0};
   auto sink = FrameSink::open(args.out_dir, args.video, width, height, fps, args.alpha);
   if (!sink) return fail(sink.error().message);
   core::set_thread_count(args.threads);

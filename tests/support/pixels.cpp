@@ -11,6 +11,16 @@ core::Rgba8 pixel_at(const std::vector<std::uint8_t>& rgba, int width, int col, 
   return {rgba[i], rgba[i + 1], rgba[i + 2], rgba[i + 3]};
 }
 
+std::string rgba_text(core::Rgba8 c) {
+  std::string s(1, '(');  // built by appending: GCC 12 warns falsely on "(" + std::string
+  for (const int v : {int(c.r), int(c.g), int(c.b), int(c.a)}) {
+    s += std::to_string(v);
+    s += ',';
+  }
+  s.back() = ')';
+  return s;
+}
+
 bool env_flag(const char* name) {
   const char* v = std::getenv(name);
   return v != nullptr && std::string(v) == "1";

@@ -12,6 +12,9 @@ namespace flowsculpt::test {
 /// pixels wide.
 core::Rgba8 pixel_at(const std::vector<std::uint8_t>& rgba, int width, int col, int row);
 
+/// "(r,g,b,a)" for test messages.
+std::string rgba_text(core::Rgba8 c);
+
 /// Whether the environment variable `name` is set to "1".
 bool env_flag(const char* name);
 
