@@ -154,7 +154,7 @@ void ShapeMode::draw(int fb_w, int fb_h) {
   const ShapeFrame& f = pub.frame;
   core::View2D view = fitted_view(fb_w, fb_h);
   // Pause shows by the background turning dark gray ([seed001 §4.6], used in both modes).
-  if (paused()) view.background = {56, 56, 56, 255};
+  if (paused()) view.background = {56, 56, 56, 255}, view.backdrop = {};
   const core::ParticleView2D particles{std::uint32_t(f.x.size()), f.x.data(), f.y.data(),
                                        f.rgba.data(), f.spacing};
   const core::SolidsView2D solids{f.container, f.polygons};

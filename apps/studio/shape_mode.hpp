@@ -66,7 +66,14 @@ class ShapeMode {
  public:
   /// `scene_path`: the scene file, written into saved and autosaved sessions.
   ShapeMode(io::SceneFile file, std::string scene_path);
-  core::Status init_gl() { return renderer_.init(); }
+  /// The renderer, and the scene's background image when it has one (docs/rendering.md).
+  core::Status init_gl() {
+    core::Status st = renderer_.init();
+    if (st.ok() && file_.background_image)
+      st = renderer_.set_background_image(file_.background_image->w, file_.background_image->h,
+                                          file_.background_image->rgba);
+    return st;
+  }
   void set_active(bool active) { runner_.set_active(active); }
   void handle(const FrameInput& input);
   void toggle_pause() { runner_.set_clock_paused(!runner_.clock_paused()); }
