@@ -65,8 +65,9 @@ flowsculpt_test(test_export LIBS flowsculpt_io flowsculpt_sketch3d flowsculpt_te
 flowsculpt_test(test_user_export LIBS flowsculpt_io flowsculpt_test_support)
 # render (test_render also checks the PNG and MP4 writers of io, and reads ffprobe's JSON)
 flowsculpt_test(test_render LIBS flowsculpt_render flowsculpt_io nlohmann_json::nlohmann_json
-                flowsculpt_test_support)
-flowsculpt_test(test_render3d LIBS flowsculpt_render flowsculpt_test_support)
+                flowsculpt_test_support flowsculpt_test_support_io)
+flowsculpt_test(test_render3d LIBS flowsculpt_render flowsculpt_test_support
+                flowsculpt_test_support_io)
 # apps
 flowsculpt_test(test_cli LIBS flowsculpt_test_support RUNS flowsculpt)
 flowsculpt_test(test_studio LIBS flowsculpt_io flowsculpt_leap_ws flowsculpt_session

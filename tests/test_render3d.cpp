@@ -1,6 +1,9 @@
 // The 3D sketch renderer (seed 001 §4.7): OrbitCamera maths without GL, then BillboardRenderer
 // offscreen (EGL) checked by measured pixel values — where a particle lands, how light adds up
-// and saturates, what is not drawn, the background and the tool overlays. No golden images.
+// and saturates, what is not drawn, the background and the tool overlays — and the 3D styles
+// (glow, paint, lit), fog and floor: occlusion, depth cues and one golden image per style
+// (support/golden.hpp; regenerate with FLOWSCULPT_UPDATE_GOLDEN=1 ./build/release/tests/
+// test_render3d and look at tests/golden/sketch3d_*.png before committing them).
 //
 // Without any usable EGL/OpenGL 3.3 the GL tests skip; set FLOWSCULPT_REQUIRE_GL=1 (CI on a
 // machine with Mesa) to make that a failure instead.
@@ -19,9 +22,12 @@
 
 #include "core/frame_view.hpp"
 #include "core/math.hpp"
+#include "core/random.hpp"
+#include "core/view.hpp"
 #include "render/billboard_renderer.hpp"
 #include "render/gl_context_egl.hpp"
 #include "render/orbit_camera.hpp"
+#include "support/golden.hpp"
 #include "support/pixels.hpp"
 
 namespace core = flowsculpt::core;
@@ -339,9 +345,10 @@ class Render3DTest : public ::testing::Test {
 TEST_F(Render3DTest, EmptyFrameIsExactlyTheBackground) {
   for (const Rgba8 bg : {BillboardStyle::kBackgroundNormal, BillboardStyle::kBackgroundPaused,
                          Rgba8{30, 90, 200, 255}, Rgba8{0, 0, 0, 255}, Rgba8{255, 255, 255, 255}}) {
-    for (const auto mode : {render::Compositing::kAdditive, render::Compositing::kPaint}) {
+    for (const auto mode :
+         {core::SketchStyle::kGlow, core::SketchStyle::kPaint, core::SketchStyle::kLit}) {
       style_.background = bg;
-      style_.compositing = mode;
+      style_.look = mode;
       const Image img = render(Cloud{});
       for (int r = 0; r < kH; ++r) {
         for (int c = 0; c < kW; ++c) {
@@ -610,7 +617,7 @@ TEST_F(Render3DTest, BillboardsLeaveTheFrameSmoothly) {
 }
 
 TEST_F(Render3DTest, PaintConvergesToThePigmentColour) {
-  style_.compositing = render::Compositing::kPaint;
+  style_.look = core::SketchStyle::kPaint;
   const Rgba8 bg = BillboardStyle::kBackgroundNormal;
   style_.background = bg;
   const Vec3 o = pixel_centre_offset();
@@ -764,6 +771,289 @@ TEST_F(Render3DTest, ToolsDrawOverTheParticles) {
   EXPECT_GT(img.excess(col(0.5f), kH / 2, style_.background), 60);
   const Rgba8 sp = img.at(col(-0.4f), kH / 2);
   EXPECT_GT(sp.r, sp.g + 20) << str(sp);
+}
+
+// ---------------------------------------------------------------------------------------------
+// 3D styles, fog and floor (docs/rendering.md, "3D styles")
+
+using core::SketchStyle;
+
+/// A straight stroke of `n` particles from a to b, slightly jittered (seeded), one colour.
+void add_stroke(Cloud& c, Vec3 a, Vec3 b, Rgba8 color, int n, float jitter, std::uint64_t seed) {
+  core::SplitMix64 rng(seed);
+  for (int i = 0; i < n; ++i) {
+    const float t = float(i) / float(n - 1);
+    const Vec3 j{rng.uniform(-jitter, jitter), rng.uniform(-jitter, jitter),
+                 rng.uniform(-jitter, jitter)};
+    c.add(a + (b - a) * t + j, color);
+  }
+}
+
+/// Channel-wise distance of two colours.
+int dist(Rgba8 a, Rgba8 b) {
+  return std::abs(a.r - b.r) + std::abs(a.g - b.g) + std::abs(a.b - b.b);
+}
+
+// A near red stroke across a far blue one: lit shows the near colour where they overlap (the
+// far stroke is hidden), glow adds both; lit's result does not depend on the drawing order.
+TEST_F(Render3DTest, LitNearStrokeHidesTheFarOneWhereGlowAddsThem) {
+  style_.background = BillboardStyle::kBackgroundPaused;
+  style_.diameter = 0.08f;
+  const Vec3 o = pixel_centre_offset();
+  const Rgba8 red{220, 40, 30, 255}, blue{30, 60, 230, 255};
+  Cloud near, both, reversed;
+  add_stroke(near, o + Vec3{-0.6f, 0, 0.4f}, o + Vec3{0.6f, 0, 0.4f}, red, 120, 0.01f, 1);
+  both = near;
+  add_stroke(both, o + Vec3{0, -0.6f, -0.4f}, o + Vec3{0, 0.6f, -0.4f}, blue, 120, 0.01f, 2);
+  for (std::size_t i = both.x.size(); i-- > 0;) {
+    reversed.add({both.x[i], both.y[i], both.z[i]}, Rgba8::unpack(both.rgba[i]), both.flags[i]);
+  }
+  for (const SketchStyle look : {SketchStyle::kLit, SketchStyle::kGlow}) {
+    style_.look = look;
+    const Rgba8 n = render(near).at(48, 47);
+    const Rgba8 nb = render(both).at(48, 47);
+    const Rgba8 far_only = render(both).at(48, 20);  // the blue stroke above the crossing
+    EXPECT_GT(far_only.b, far_only.r + 40) << str(far_only);
+    if (look == SketchStyle::kLit) {
+      EXPECT_LE(dist(nb, n), 6) << "near only " << str(n) << ", both " << str(nb);
+      EXPECT_GT(nb.r, nb.b + 60) << str(nb);
+      EXPECT_LE(max_diff(render(both), render(reversed)), 1);
+    } else {
+      EXPECT_GT(nb.b, n.b + 25) << "near only " << str(n) << ", both " << str(nb);
+    }
+  }
+}
+
+// The far side of a depth edge is darkened (the depth halo): the far wall is darker just
+// beside the near stroke than where nothing is in front of it.
+TEST_F(Render3DTest, LitDarkensTheFarStrokeBesideTheNearOne) {
+  constexpr int kSize = 640;  // a halo of 6.4 px
+  ASSERT_TRUE(ctx_->resize(kSize, kSize).ok());
+  style_.background = BillboardStyle::kBackgroundPaused;
+  style_.look = SketchStyle::kLit;
+  style_.diameter = 0.03f;
+  Cloud far, both;
+  const Rgba8 gray{200, 200, 200, 255};
+  for (int i = 0; i < 120; ++i) {  // a dense wall of far particles
+    add_stroke(far, {-0.6f, -0.6f + 0.01f * float(i), -0.5f},
+               {0.6f, -0.6f + 0.01f * float(i), -0.5f}, gray, 120, 0.0f, 3);
+  }
+  both = far;
+  add_stroke(both, {0.0f, -0.7f, 0.4f}, {0.0f, 0.7f, 0.4f}, gray, 300, 0.0f, 4);
+  const Image a = render(far), b = render(both);
+  // Just right of the near stroke (centre column kSize / 2, drawn radius 6.6 px, so columns 8
+  // to 11 show only the wall), the wall has a dark band that the wall alone does not have
+  // (the halo reaches 6.4 px past the stroke's core; without it no row is darker).
+  int darker_rows = 0;
+  long away_a = 0, away_b = 0;
+  for (int row = 250; row < 390; ++row) {
+    int min_a = 255, min_b = 255;
+    for (int col = kSize / 2 + 8; col <= kSize / 2 + 11; ++col) {
+      min_a = std::min(min_a, int(a.at(col, row).g));
+      min_b = std::min(min_b, int(b.at(col, row).g));
+    }
+    darker_rows += min_b + 10 < min_a ? 1 : 0;
+    away_a += a.at(kSize / 2 + 100, row).g, away_b += b.at(kSize / 2 + 100, row).g;
+  }
+  EXPECT_GT(darker_rows, 100) << "of 140 rows";
+  EXPECT_EQ(away_a, away_b) << "far from the near stroke the wall is unchanged";
+}
+
+// Fog: the same particle farther away is dimmer (glow) or closer to the fog colour (paint,
+// lit); in front of where the fog starts nothing changes; density 0 is no fog at all.
+TEST_F(Render3DTest, FogMakesTheSameParticleFartherAwayFadeIntoTheFog) {
+  style_.background = BillboardStyle::kBackgroundPaused;
+  const Rgba8 fog_color{60, 90, 200, 255};
+  const Vec3 o = pixel_centre_offset();
+  int stack = 1;  // glow: one particle, in the tone curve's near-linear part
+  const auto at_depth = [&](float dz) {
+    Cloud c;
+    for (int i = 0; i < stack; ++i) c.add(o + cam_.forward() * dz, {230, 120, 40, 255});
+    return c;
+  };
+  for (const SketchStyle look : {SketchStyle::kGlow, SketchStyle::kPaint, SketchStyle::kLit}) {
+    style_.look = look;
+    stack = look == SketchStyle::kGlow ? 1 : 6;
+    style_.fog = {};
+    const Cloud near = at_depth(-0.4f), far = at_depth(0.6f);
+    const Rgba8 near_clear = render(near).at(48, 47), far_clear = render(far).at(48, 47);
+    style_.fog = {.density = 1.5f, .start = -0.2f, .has_color = true, .color = fog_color};
+    const Rgba8 near_fog = render(near).at(48, 47), far_fog = render(far).at(48, 47);
+    EXPECT_EQ(near_fog, near_clear) << "in front of the fog's start, " << style_name(look);
+    if (look == SketchStyle::kGlow) {
+      const Rgba8 bg = style_.background;
+      EXPECT_LT(dist(far_fog, bg) * 10, dist(far_clear, bg) * 6)
+          << str(far_fog) << " vs " << str(far_clear);  // 1 − a = e^−1.2: well under 60 %
+    } else {
+      EXPECT_LT(dist(far_fog, fog_color) + 40, dist(far_clear, fog_color))
+          << style_name(look) << ": " << str(far_fog) << " vs " << str(far_clear);
+    }
+    // Farther still, more fog.
+    const Rgba8 farther = render(at_depth(1.2f)).at(48, 47);
+    if (look == SketchStyle::kGlow) {
+      EXPECT_LT(dist(farther, style_.background), dist(far_fog, style_.background));
+    } else {
+      EXPECT_LT(dist(farther, fog_color), dist(far_fog, fog_color)) << style_name(look);
+    }
+    style_.fog.density = 0.0f;
+    EXPECT_EQ(render(far).rgba, render(far).rgba);
+    EXPECT_EQ(render(far).at(48, 47), far_clear);
+  }
+}
+
+/// The fixture's camera looking down at a floor at y = 0 under a 2 m square.
+void floor_view(OrbitCamera& cam, BillboardStyle& style) {
+  cam.target = {0.0f, 0.3f, 0.0f};
+  cam.pitch = 0.6f;
+  cam.distance = 2.5f;
+  style.background = BillboardStyle::kBackgroundNormal;
+  style.ground = {.on = true, .grid = true, .spacing = 0.25f, .shadow = 0.8f};
+  style.floor_y = 0.0f;
+  style.floor_area = {{-1.0f, -1.0f}, {1.0f, 1.0f}};
+}
+
+TEST_F(Render3DTest, FloorGridIsOnTheFloorAndNotSeenFromBelow) {
+  ASSERT_TRUE(ctx_->resize(160, 160).ok());
+  floor_view(cam_, style_);
+  const Rgba8 bg = style_.background;
+  for (const SketchStyle look : {SketchStyle::kGlow, SketchStyle::kPaint, SketchStyle::kLit}) {
+    style_.look = look;
+    const Image img = render(Cloud{});
+    // Above the horizon: the background exactly. Below: grid lines (darker on the light gray).
+    const auto horizon = cam_.project({0.0f, 0.0f, -1.0f}, 1.0f);  // the floor's far edge
+    ASSERT_TRUE(horizon);
+    const int far_row = int((1.0f - horizon->y) * 0.5f * 160.0f);
+    int lines = 0;
+    for (int r = 0; r < 160; ++r) {
+      for (int c = 0; c < 160; ++c) {
+        const int e = img.excess(c, r, bg);
+        if (r < far_row - 2) {
+          ASSERT_EQ(e, 0) << "above the floor at " << c << "," << r;
+        }
+        lines += e > 12 ? 1 : 0;
+      }
+    }
+    EXPECT_GT(lines, 300) << style_name(look);
+    // The target's foot (0, 0, 0) is mid-floor: a line passes through x = 0 and z = 0.
+    const auto foot = cam_.project({0.0f, 0.0f, 0.0f}, 1.0f);
+    ASSERT_TRUE(foot);
+    const int fc = int((foot->x + 1.0f) * 80.0f), fr = int((1.0f - foot->y) * 80.0f);
+    int best = 0;
+    for (int d = -1; d <= 1; ++d) best = std::max(best, img.excess(fc + d, fr, bg));
+    EXPECT_GT(best, 30) << "the grid line through the floor's centre";
+  }
+  // Grid lines fade with distance: the line x = 0 is stronger near the eye than far away.
+  const Image img = render(Cloud{});
+  const auto line_at = [&](float z) {
+    const auto p = cam_.project({0.0f, 0.0f, z}, 1.0f);
+    const int c = int((p->x + 1.0f) * 80.0f), r = int((1.0f - p->y) * 80.0f);
+    int best = 0;
+    for (int d = -2; d <= 2; ++d) best = std::max(best, img.excess(c + d, r, bg));
+    return best;
+  };
+  EXPECT_GT(line_at(0.6f), 1.3 * line_at(-0.6f)) << line_at(0.6f) << " vs " << line_at(-0.6f);
+  // From below the floor, and with the floor off: the background only.
+  OrbitCamera below = cam_;
+  below.pitch = -0.6f;
+  ASSERT_LT(below.eye().y, 0.0f);
+  EXPECT_EQ(render(Cloud{}.view(), below, style_).changed_pixels(bg), 0);
+  style_.ground.on = false;
+  EXPECT_EQ(render(Cloud{}).changed_pixels(bg), 0);
+}
+
+// The contact shadow lies on the floor under the particles, darkest for particles resting on
+// it and fainter the higher they float; the particles themselves do not hide where it is.
+TEST_F(Render3DTest, ContactShadowDarkensTheFloorUnderTheParticles) {
+  ASSERT_TRUE(ctx_->resize(160, 160).ok());
+  floor_view(cam_, style_);
+  style_.ground.grid = false;
+  style_.diameter = 0.02f;
+  const Rgba8 bg = style_.background;
+  EXPECT_EQ(render(Cloud{}).changed_pixels(bg), 0) << "no particles, no grid: nothing";
+  // A small cluster above the floor point P = (0.5, 0, 0.5), seen from the front and above:
+  // P appears below the cluster on screen.
+  const Vec3 p{0.5f, 0.0f, 0.5f};
+  const auto cluster = [&](float height) {
+    Cloud c;
+    core::SplitMix64 rng(5);
+    for (int i = 0; i < 150; ++i) {
+      c.add(p + Vec3{rng.uniform(-0.06f, 0.06f), height + rng.uniform(0.0f, 0.02f),
+                     rng.uniform(-0.06f, 0.06f)},
+            {250, 250, 250, 255});
+    }
+    return c;
+  };
+  const auto ndc = cam_.project(p, 1.0f);
+  ASSERT_TRUE(ndc);
+  const int pc = int((ndc->x + 1.0f) * 80.0f), pr = int((1.0f - ndc->y) * 80.0f);
+  const auto darkness = [&](const Image& img) { return int(bg.g) - int(img.at(pc, pr).g); };
+  for (const SketchStyle look : {SketchStyle::kGlow, SketchStyle::kLit}) {
+    style_.look = look;
+    const int low = darkness(render(cluster(0.25f)));
+    const int high = darkness(render(cluster(0.6f)));
+    EXPECT_GT(low, 25) << style_name(look) << ": the shadow under a cluster 0.25 m up";
+    EXPECT_GT(low, high + 5) << style_name(look) << ": higher, fainter";
+    EXPECT_GT(high, 3) << style_name(look);
+    style_.ground.shadow = 0.0f;
+    EXPECT_EQ(darkness(render(cluster(0.25f))), 0) << "shadow 0: none";
+    style_.ground.shadow = 0.8f;
+  }
+}
+
+/// A small sketch for the golden images: three arcs of different colours at different depths,
+/// one crossing in front of the others.
+Cloud golden_sketch() {
+  Cloud c;
+  core::SplitMix64 rng(2026);
+  const Rgba8 colors[3] = {{220, 60, 40, 255}, {40, 150, 220, 255}, {240, 190, 60, 255}};
+  for (int s = 0; s < 3; ++s) {
+    for (int i = 0; i < 900; ++i) {
+      const float t = float(i) / 899.0f;
+      const float a = 3.0f * t + 2.1f * float(s);
+      const Vec3 centre{0.55f * std::cos(a), 0.45f * (t - 0.5f) + 0.25f * float(s - 1),
+                        0.55f * std::sin(a)};
+      c.add(centre + Vec3{rng.uniform(-0.02f, 0.02f), rng.uniform(-0.02f, 0.02f),
+                          rng.uniform(-0.02f, 0.02f)},
+            colors[s]);
+    }
+  }
+  return c;
+}
+
+TEST_F(Render3DTest, EachStyleMatchesItsGoldenImage) {
+  constexpr int kSize = 128;
+  ASSERT_TRUE(ctx_->resize(kSize, kSize).ok());
+  const Cloud sketch = golden_sketch();
+  cam_.target = {0.0f, 0.0f, 0.0f};
+  cam_.pitch = 0.35f;
+  cam_.yaw = 0.4f;
+  cam_.distance = 2.4f;
+  style_.diameter = 0.03f;
+  struct Case {
+    const char* name;
+    SketchStyle look;
+    Rgba8 background;
+    bool depth_cues;
+  };
+  const Case cases[] = {
+      {"sketch3d_glow", SketchStyle::kGlow, {30, 32, 38, 255}, false},
+      {"sketch3d_paint", SketchStyle::kPaint, BillboardStyle::kBackgroundNormal, false},
+      {"sketch3d_lit", SketchStyle::kLit, BillboardStyle::kBackgroundNormal, false},
+      {"sketch3d_lit_fog_floor", SketchStyle::kLit, BillboardStyle::kBackgroundNormal, true},
+      {"sketch3d_glow_fog_floor", SketchStyle::kGlow, {30, 32, 38, 255}, true},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    style_.look = c.look;
+    style_.background = c.background;
+    style_.exposure = c.look == SketchStyle::kGlow ? 0.25f : 0.5f;
+    style_.fog = c.depth_cues ? core::Fog3D{.density = 0.8f, .start = -0.6f} : core::Fog3D{};
+    style_.ground = {.on = c.depth_cues};
+    style_.floor_y = -0.55f;
+    style_.floor_area = {{-1.0f, -1.0f}, {1.0f, 1.0f}};
+    const Image img = render(sketch);
+    flowsculpt::test::expect_matches_golden(c.name, kSize, kSize, img.rgba);
+  }
 }
 
 }  // namespace

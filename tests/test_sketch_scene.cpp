@@ -56,7 +56,9 @@ constexpr const char* kFull = R"({
     "background": "#10203040",
     "exposure": 1.75,
     "diameter": 0.02,
-    "compositing": "paint"
+    "style": "lit",
+    "fog": {"density": 0.75, "start": -0.5, "color": "#0a0b0c"},
+    "ground": {"on": true, "grid": false, "spacing": 0.5, "shadow": 0.25}
   },
   "duration": 12.5
 }
@@ -90,7 +92,17 @@ void expect_same(const SketchSceneFile& a, const SketchSceneFile& b) {
   EXPECT_EQ(x.background, y.background);
   EXPECT_EQ(x.diameter, y.diameter);
   EXPECT_EQ(x.exposure, y.exposure);
-  EXPECT_EQ(x.paint, y.paint);
+  EXPECT_EQ(x.style, y.style);
+  EXPECT_EQ(x.fog.density, y.fog.density);
+  EXPECT_EQ(x.fog.start, y.fog.start);
+  EXPECT_EQ(x.fog.has_color, y.fog.has_color);
+  if (x.fog.has_color) {
+    EXPECT_EQ(x.fog.color, y.fog.color);
+  }
+  EXPECT_EQ(x.ground.on, y.ground.on);
+  EXPECT_EQ(x.ground.grid, y.ground.grid);
+  EXPECT_EQ(x.ground.spacing, y.ground.spacing);
+  EXPECT_EQ(x.ground.shadow, y.ground.shadow);
   EXPECT_EQ(a.duration, b.duration);
   EXPECT_EQ(a.path, b.path);
 }
@@ -121,7 +133,15 @@ TEST(SketchScene, FullFileParsesEveryField) {
   EXPECT_EQ(f.view.background, (Rgba8{0x10, 0x20, 0x30, 0x40}));
   EXPECT_EQ(f.view.exposure, 1.75f);
   EXPECT_EQ(f.view.diameter, 0.02f);
-  EXPECT_TRUE(f.view.paint);
+  EXPECT_EQ(f.view.style, flowsculpt::core::SketchStyle::kLit);
+  EXPECT_EQ(f.view.fog.density, 0.75f);
+  EXPECT_EQ(f.view.fog.start, -0.5f);
+  EXPECT_TRUE(f.view.fog.has_color);
+  EXPECT_EQ(f.view.fog.color, (Rgba8{10, 11, 12, 255}));
+  EXPECT_TRUE(f.view.ground.on);
+  EXPECT_FALSE(f.view.ground.grid);
+  EXPECT_EQ(f.view.ground.spacing, 0.5f);
+  EXPECT_EQ(f.view.ground.shadow, 0.25f);
   EXPECT_EQ(f.duration, 12.5f);
 }
 
@@ -160,7 +180,11 @@ TEST(SketchScene, DocumentedExampleParses) {
   EXPECT_EQ(f.view.background, (Rgba8{192, 192, 192, 255}));
   EXPECT_EQ(f.view.exposure, 0.5f);
   EXPECT_EQ(f.view.diameter, 0.01f);
-  EXPECT_FALSE(f.view.paint);
+  EXPECT_EQ(f.view.style, flowsculpt::core::SketchStyle::kLit);
+  EXPECT_EQ(f.view.fog.density, 0.5f);
+  EXPECT_FALSE(f.view.fog.has_color);
+  EXPECT_TRUE(f.view.ground.on);
+  EXPECT_TRUE(f.view.ground.grid);
   EXPECT_EQ(f.duration, 8.0f);
 }
 #endif
@@ -175,7 +199,9 @@ TEST(SketchScene, MissingKeysTakeTheDefaults) {
   EXPECT_EQ(r.value().commands, "");
   EXPECT_EQ(r.value().volume, (Box3{{-1, 0, -1}, {1, 2, 1}}));
   EXPECT_EQ(r.value().view.background, (Rgba8{192, 192, 192, 255}));
-  EXPECT_FALSE(r.value().view.paint);
+  EXPECT_EQ(r.value().view.style, flowsculpt::core::SketchStyle::kGlow);
+  EXPECT_EQ(r.value().view.fog.density, 0.0f);
+  EXPECT_FALSE(r.value().view.ground.on);
 
   // null preset and commands are the same as leaving them out; an empty view is all defaults.
   auto n = parse_sketch_scene("{\"sketch\": {\"preset\": null, \"commands\": null}, \"view\": {}}",
@@ -247,7 +273,10 @@ TEST(SketchScene, RoundTripOfAParsedFile) {
                           "\"background\": \"#c0c0c0\"",
                           "\"exposure\"",
                           "\"diameter\"",
-                          "\"compositing\": \"additive\"",
+                          "\"style\": \"glow\"",
+                          "\"fog\": {\"density\": 0, \"start\": -1, \"color\": null}",
+                          "\"ground\": {\"on\": false, \"grid\": true, \"spacing\": 0.25, "
+                          "\"shadow\": 0.6}",
                           "\"duration\""}) {
     EXPECT_NE(dt.find(key), std::string::npos) << key << "\n" << dt;
   }
@@ -279,7 +308,9 @@ TEST(SketchScene, RoundTripIsExactForAwkwardValues) {
   f.view.background = {0, 0, 0, 0};
   f.view.exposure = 1000.0f;
   f.view.diameter = 1.1754944e-38f;  // the smallest normal float
-  f.view.paint = true;
+  f.view.style = flowsculpt::core::SketchStyle::kLit;
+  f.view.fog = {.density = 100.0f, .start = -10000.0f, .has_color = true, .color = {1, 2, 3, 4}};
+  f.view.ground = {.on = false, .grid = false, .spacing = 1000.0f, .shadow = 0.0f};
   f.duration = 3600.0f;
   const std::string text = to_json(f);
   auto r = parse_sketch_scene(text, "code.json");
@@ -326,7 +357,15 @@ TEST(SketchScene, RandomFilesRoundTripExactly) {
     f.view.background = Rgba8::unpack(std::uint32_t(rng()));
     f.view.exposure = in(1e-3f, 1000.0f);
     f.view.diameter = in(1e-5f, 10.0f);
-    f.view.paint = rng() % 2 == 0;
+    f.view.style = flowsculpt::core::SketchStyle(rng() % 3);
+    f.view.fog.density = rng() % 2 == 0 ? 0.0f : in(0.0f, 100.0f);
+    f.view.fog.start = in(-1e4f, 1e4f);
+    f.view.fog.has_color = rng() % 2 == 0;
+    if (f.view.fog.has_color) f.view.fog.color = Rgba8::unpack(std::uint32_t(rng()));
+    f.view.ground = {.on = rng() % 2 == 0,
+                     .grid = rng() % 2 == 0,
+                     .spacing = in(1e-3f, 1000.0f),
+                     .shadow = in(0.0f, 1.0f)};
     f.duration = in(1e-3f, 3600.0f);
     const std::string text = to_json(f);
     auto back = parse_sketch_scene(text, f.path);
@@ -384,8 +423,7 @@ TEST(SketchScene, SyntaxErrors) {
   EXPECT_EQ(error_of(text),
             "scenes/s.json:6:5: syntax error: unexpected '\"' in an object (expected ',' or '}')");
 
-  const std::string trailing =
-      replaced(kFull, "\"compositing\": \"paint\"", "\"compositing\": \"paint\",");
+  const std::string trailing = replaced(kFull, "\"shadow\": 0.25}", "\"shadow\": 0.25},");
   EXPECT_EQ(error_of(trailing), "scenes/s.json:" + line_col(trailing, "},\n  \"duration\"") +
                                     ": syntax error: trailing comma before '}' (expected another "
                                     "key)");
@@ -420,7 +458,7 @@ TEST(SketchScene, UnknownAndDuplicateKeys) {
                                ": view.turntable_speed: unknown key (expected one of \"target\", "
                                "\"yaw\", \"pitch\", \"distance\", \"fov\", \"orbit\", \"size\", "
                                "\"fps\", \"background\", \"exposure\", \"diameter\", "
-                               "\"compositing\")");
+                               "\"style\", \"compositing\", \"fog\", \"ground\")");
 
   const std::string top = replaced(kFull, "\"duration\"", "\"durations\"");
   EXPECT_EQ(error_of(top), "scenes/s.json:" + line_col(top, "\"durations\"") +
@@ -467,9 +505,20 @@ TEST(SketchScene, WrongTypes) {
       {"\"commands\": \"strokes/sketch-swirl.jsonl\"", "\"commands\": false", "false",
        "sketch.commands: wrong type: got a boolean (expected the path of a command stream "
        "(.jsonl), relative to the scene file, or null for none)"},
-      {"\"compositing\": \"paint\"", "\"compositing\": true", "true",
-       "view.compositing: wrong type: got a boolean (expected the string \"additive\" or "
+      {"\"style\": \"lit\"", "\"style\": true", "true",
+       "view.style: wrong type: got a boolean (expected the string \"glow\", \"paint\" or "
+       "\"lit\")"},
+      {"\"style\": \"lit\"", "\"compositing\": 1", "1,\n    \"fog\"",
+       "view.compositing: wrong type: got a number (expected the string \"additive\" or "
        "\"paint\")"},
+      {"\"density\": 0.75", "\"density\": \"thick\"", "\"thick\"",
+       "view.fog.density: wrong type: got a string (expected a number in [0, 100] per metre)"},
+      {"\"grid\": false", "\"grid\": 1", "1, \"spacing\"",
+       "view.ground.grid: wrong type: got a number (expected true or false)"},
+      {"\"ground\": {\"on\": true, \"grid\": false, \"spacing\": 0.5, \"shadow\": 0.25}",
+       "\"ground\": true", "true\n",
+       "view.ground: wrong type: got a boolean (expected an object {\"grid\": true, "
+       "\"spacing\": metres, \"shadow\": 0..1})"},
       {"\"background\": \"#10203040\"", "\"background\": 5", "5,\n    \"exposure\"",
        "view.background: wrong type: got a number (expected \"#rrggbb\", \"#rrggbbaa\" or [r, "
        "g, b] / [r, g, b, a] in 0..255)"},
@@ -639,21 +688,90 @@ TEST(SketchScene, CommandsPaths) {
   EXPECT_EQ(abs.value().commands, "/tmp/../x y/\xC3\xA9.jsonl");
 }
 
-TEST(SketchScene, Compositing) {
-  const std::string t =
-      replaced(kFull, "\"compositing\": \"paint\"", "\"compositing\": \"multiply\"");
-  EXPECT_EQ(error_of(t), "scenes/s.json:" + line_col(t, "\"multiply\"") +
-                             ": view.compositing: unknown compositing \"multiply\" (expected "
-                             "\"additive\" or \"paint\")");
-  const std::string upper =
-      replaced(kFull, "\"compositing\": \"paint\"", "\"compositing\": \"Paint\"");
-  EXPECT_EQ(error_of(upper), "scenes/s.json:" + line_col(upper, "\"Paint\"") +
-                                 ": view.compositing: unknown compositing \"Paint\" (expected "
-                                 "\"additive\" or \"paint\")");
-  auto add = parse_sketch_scene(
-      replaced(kFull, "\"compositing\": \"paint\"", "\"compositing\": \"additive\""), "c.json");
-  ASSERT_TRUE(add.ok()) << add.error().message;
-  EXPECT_FALSE(add.value().view.paint);
+// "style" names the look; an unknown one is one line naming the file, the place and the field.
+TEST(SketchScene, StylesAndTheOlderCompositingKey) {
+  const std::string t = replaced(kFull, "\"style\": \"lit\"", "\"style\": \"neon\"");
+  EXPECT_EQ(error_of(t), "scenes/s.json:" + line_col(t, "\"neon\"") +
+                             ": view.style: unknown style \"neon\" (expected \"glow\", "
+                             "\"paint\" or \"lit\")");
+  const std::string upper = replaced(kFull, "\"style\": \"lit\"", "\"style\": \"Lit\"");
+  EXPECT_EQ(error_of(upper), "scenes/s.json:" + line_col(upper, "\"Lit\"") +
+                                 ": view.style: unknown style \"Lit\" (expected \"glow\", "
+                                 "\"paint\" or \"lit\")");
+  for (const auto& [name, want] : {std::pair{"glow", flowsculpt::core::SketchStyle::kGlow},
+                                   std::pair{"paint", flowsculpt::core::SketchStyle::kPaint},
+                                   std::pair{"lit", flowsculpt::core::SketchStyle::kLit}}) {
+    auto r = parse_sketch_scene(
+        replaced(kFull, "\"style\": \"lit\"", "\"style\": \"" + std::string(name) + "\""),
+        "c.json");
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_EQ(r.value().view.style, want) << name;
+  }
+  // The older key: "additive" is glow, "paint" is paint; written back as "style".
+  for (const auto& [name, want] : {std::pair{"additive", flowsculpt::core::SketchStyle::kGlow},
+                                   std::pair{"paint", flowsculpt::core::SketchStyle::kPaint}}) {
+    auto r = parse_sketch_scene(
+        replaced(kFull, "\"style\": \"lit\"", "\"compositing\": \"" + std::string(name) + "\""),
+        "c.json");
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_EQ(r.value().view.style, want) << name;
+    EXPECT_NE(to_json(r.value()).find(std::string("\"style\": \"") +
+                                      flowsculpt::core::style_name(want) + "\""),
+              std::string::npos);
+  }
+  const std::string old = replaced(kFull, "\"style\": \"lit\"", "\"compositing\": \"multiply\"");
+  EXPECT_EQ(error_of(old), "scenes/s.json:" + line_col(old, "\"multiply\"") +
+                               ": view.compositing: unknown compositing \"multiply\" (expected "
+                               "\"additive\" or \"paint\"; \"style\" also has \"lit\")");
+  const std::string both =
+      replaced(kFull, "\"style\": \"lit\"", "\"style\": \"lit\", \"compositing\": \"paint\"");
+  EXPECT_EQ(error_of(both), "scenes/s.json:" + line_col(both, "\"paint\"") +
+                                ": view.compositing: give \"style\" or its older name "
+                                "\"compositing\", not both");
+}
+
+TEST(SketchScene, FogAndGround) {
+  // An empty ground object turns the floor on with the defaults; "on": false keeps it off.
+  auto on =
+      parse_sketch_scene("{\"sketch\": {}, \"view\": {\"ground\": {}, \"fog\": {}}}", "g.json");
+  ASSERT_TRUE(on.ok()) << on.error().message;
+  EXPECT_TRUE(on.value().view.ground.on);
+  EXPECT_EQ(on.value().view.ground.spacing, flowsculpt::core::Ground3D{}.spacing);
+  EXPECT_EQ(on.value().view.fog.density, 0.0f);
+  auto off =
+      parse_sketch_scene("{\"sketch\": {}, \"view\": {\"ground\": {\"on\": false}}}", "g.json");
+  ASSERT_TRUE(off.ok()) << off.error().message;
+  EXPECT_FALSE(off.value().view.ground.on);
+  auto null_color = parse_sketch_scene(
+      "{\"sketch\": {}, \"view\": {\"fog\": {\"density\": 2, \"color\": null}}}", "g.json");
+  ASSERT_TRUE(null_color.ok()) << null_color.error().message;
+  EXPECT_FALSE(null_color.value().view.fog.has_color);
+  EXPECT_EQ(null_color.value().view.fog.density, 2.0f);
+  struct Case {
+    std::string from, to, needle, expected;
+  };
+  const std::vector<Case> cases = {
+      {"\"density\": 0.75", "\"density\": -1", "-1, \"start\"",
+       "view.fog.density: must be in [0, 100] per metre, got -1"},
+      {"\"density\": 0.75", "\"density\": 101", "101",
+       "view.fog.density: must be in [0, 100] per metre, got 101"},
+      {"\"start\": -0.5", "\"start\": 2e4", "2e4",
+       "view.fog.start: must be in [-10000, 10000] m, got 2e4"},
+      {"\"color\": \"#0a0b0c\"", "\"color\": \"grey\"", "\"grey\"",
+       "view.fog.color: invalid colour \"grey\" (expected \"#rrggbb\" or \"#rrggbbaa\" in hex)"},
+      {"\"spacing\": 0.5", "\"spacing\": 0", "0, \"shadow\"",
+       "view.ground.spacing: must be in (0, 1000] m, got 0"},
+      {"\"shadow\": 0.25", "\"shadow\": 1.5", "1.5}",
+       "view.ground.shadow: must be in [0, 1], got 1.5"},
+      {"\"shadow\": 0.25", "\"shade\": 0.25", "\"shade\"",
+       "view.ground.shade: unknown key (did you mean \"shadow\"?)"},
+      {"\"start\": -0.5", "\"begin\": -0.5", "\"begin\"",
+       "view.fog.begin: unknown key (expected one of \"density\", \"start\", \"color\")"},
+  };
+  for (const Case& c : cases) {
+    const std::string t = replaced(kFull, c.from, c.to);
+    EXPECT_EQ(error_of(t), "scenes/s.json:" + line_col(t, c.needle) + ": " + c.expected) << c.to;
+  }
 }
 
 TEST(SketchScene, ColumnsCountCodePointsAndSkipTheByteOrderMark) {
@@ -702,8 +820,10 @@ TEST(SketchScene, TellsSketchScenesFromOtherText) {
     const std::string text = read_text(e.path());
     const bool sketch = e.path().filename().string().rfind("sketch-", 0) == 0;
     EXPECT_EQ(is_sketch_scene_text(text), sketch) << e.path();
-    if (sketch) EXPECT_TRUE(parse_sketch_scene(text, e.path().string()).ok()) << e.path();
-    else EXPECT_TRUE(flowsculpt::io::parse_scene(text, e.path().string()).ok()) << e.path();
+    if (sketch)
+      EXPECT_TRUE(parse_sketch_scene(text, e.path().string()).ok()) << e.path();
+    else
+      EXPECT_TRUE(flowsculpt::io::parse_scene(text, e.path().string()).ok()) << e.path();
   }
 #endif
 }

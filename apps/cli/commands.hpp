@@ -19,6 +19,8 @@ struct RenderArgs {
   int threads = 0;           ///< 0: all cores
   std::string obj;           ///< sketch scenes: OBJ point export of the last frame (empty: none)
   std::string ply;           ///< sketch scenes: binary PLY export of the last frame (empty: none)
+  std::string style;         ///< sketch scenes: glow | paint | lit (empty: the scene's)
+  float exposure = 0.0f;     ///< sketch scenes: exposure in (0, 1000] (0: the scene's)
 };
 int run_render(const RenderArgs& args);
 /// run_render for a 3D sketch scene; width/height 0: the scene's size.

@@ -25,6 +25,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 256));
   render->add_option("--obj", r.obj, "3D sketch: export the last frame's points as OBJ (v x y z r g b)");
   render->add_option("--ply", r.ply, "3D sketch: export the last frame's points as binary PLY");
+  render->add_option("--style", r.style,
+                     "3D sketch: glow (additive light, seed 001 §4.7), paint (pigment) or lit "
+                     "(shaded spheres that hide what is behind them); default: the scene's")
+      ->check(CLI::IsMember({"glow", "paint", "lit"}));
+  render->add_option("--exposure", r.exposure,
+                     "3D sketch: glow: brightness of the light; paint: how fast pigment covers; "
+                     "lit: light (0.5 as designed); in (0, 1000], default: the scene's")
+      ->check(CLI::PositiveNumber & CLI::Range(0.0, 1000.0));
 
   BenchArgs b;
   auto* bench = app.add_subcommand("bench", "measure the engines (see --scenario)");

@@ -60,6 +60,8 @@ int run_render(const RenderArgs& args) {
   }
   if (!args.obj.empty() || !args.ply.empty())
     return fail("--obj/--ply: point export is for 3D sketch scenes");
+  if (!args.style.empty()) return fail("--style: a 3D sketch scene option");
+  if (args.exposure > 0.0f) return fail("--exposure: a 3D sketch scene option");
   auto loaded = io::load_scene(args.scene);
   if (!loaded) return fail(loaded.error().message);
   io::SceneFile file = std::move(loaded).value();

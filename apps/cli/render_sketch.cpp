@@ -1,5 +1,6 @@
 // `flowsculpt render scenes/sketch-*.json`: a 3D sketch of seed 001 played from its Command
-// stream and drawn as additive billboards ([seed001 §4.7]) around an orbit camera, to PNG and/or MP4.
+// stream and drawn as billboards ([seed001 §4.7]: additive glow; or paint, or lit) around an
+// orbit camera, to PNG and/or MP4.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -46,7 +47,10 @@ sketch3d::PresetLoader preset_loader(const std::string& scene_path) {
 int run_render_sketch(const RenderArgs& args, int width, int height) {
   auto loaded = io::load_sketch_scene(args.scene);
   if (!loaded) return fail(loaded.error().message);
-  const io::SketchSceneFile file = std::move(loaded).value();
+  io::SketchSceneFile file = std::move(loaded).value();
+  // --style and --exposure (checked by the option parser) override the scene's.
+  if (!args.style.empty()) (void)core::style_from_name(args.style, file.view.style);
+  if (args.exposure > 0.0f) file.view.exposure = args.exposure;
   const core::View3D& view = file.view;
   if (width <= 0) width = view.pixels_w, height = view.pixels_h;
 
@@ -78,7 +82,7 @@ int run_render_sketch(const RenderArgs& args, int width, int height) {
   if (auto st = renderer.init(); !st) return fail(st.error().message);
 
   render::OrbitCamera camera = render::camera_for(view);
-  render::BillboardStyle style = render::style_for(view);
+  render::BillboardStyle style = render::style_for(view, file.volume);
 
   std::size_t warned = 0;
   std::vector<std::uint8_t> rgba;

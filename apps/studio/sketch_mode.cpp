@@ -123,7 +123,7 @@ SketchMode::SketchMode(io::SketchSceneFile file, std::vector<std::string> preset
         return std::make_unique<SketchModel>(std::move(created).value(), path);
       }) {
   camera_ = render::camera_for(file_.view);
-  style_ = render::style_for(file_.view);
+  style_ = render::style_for(file_.view, file_.volume);
   if (!preset_dirs_.empty()) preset_names_ = list_presets(preset_dirs_.front());
 }
 

@@ -913,6 +913,13 @@ std::uint64_t uinteger_in(const Node& n, const std::string& field, std::uint64_t
   return v.value;
 }
 
+bool boolean(const Node& n, const std::string& field) {
+  if (n.kind != Kind::kBool) {
+    fail_type(n, field, "true or false");
+  }
+  return n.boolean;
+}
+
 const std::string& string_value(const Node& n, const std::string& field,
                                 const std::string& expected) {
   if (n.kind != Kind::kString) {

@@ -177,6 +177,9 @@ int integer_in(const Node& n, const std::string& field, int lo, int hi);
 std::uint64_t uinteger_in(const Node& n, const std::string& field, std::uint64_t lo,
                           std::uint64_t hi);
 
+/// true or false.
+bool boolean(const Node& n, const std::string& field);
+
 /// A string (any UTF-8 text).
 const std::string& string_value(const Node& n, const std::string& field,
                                 const std::string& expected);

@@ -1,18 +1,64 @@
 #pragma once
 /// How a scene is looked at and written out: shared by scene files (io) and the renderers.
+#include <cstdint>
+#include <string_view>
+
 #include "core/math.hpp"
 
 namespace flowsculpt::core {
 
 /// A 2D camera and output format.
 struct View2D {
-  Vec2 center{0.5f, 0.5f};  ///< world point at the image centre [m]
-  float width = 1.0f;       ///< world width shown across the image [m], > 0
-  int pixels_w = 1280;      ///< output width [px], 16..8192
-  int pixels_h = 720;       ///< output height [px], 16..8192
+  Vec2 center{0.5f, 0.5f};               ///< world point at the image centre [m]
+  float width = 1.0f;                    ///< world width shown across the image [m], > 0
+  int pixels_w = 1280;                   ///< output width [px], 16..8192
+  int pixels_h = 720;                    ///< output height [px], 16..8192
   Rgba8 background{246, 244, 240, 255};  ///< clean paper-like background
-  float fps = 60.0f;        ///< output frames per simulated second, 1..240
-  float splat_scale = 1.6f; ///< splat diameter as a multiple of the particle spacing, 0.5..6
+  float fps = 60.0f;                     ///< output frames per simulated second, 1..240
+  float splat_scale = 1.6f;  ///< splat diameter as a multiple of the particle spacing, 0.5..6
+};
+
+/// How a 3D sketch's particles are drawn (docs/rendering.md, "3D styles").
+enum class SketchStyle : std::uint8_t {
+  kGlow,   ///< [seed001 §4.7]: additive light, order independent, no occlusion
+  kPaint,  ///< weighted mean pigment covering the background, no occlusion
+  kLit,    ///< shaded sphere impostors with a depth buffer: near strokes hide far ones
+};
+
+/// "glow", "paint" or "lit": a style's name in scene files, on the command line and in the
+/// studio.
+constexpr const char* style_name(SketchStyle s) {
+  return s == SketchStyle::kPaint ? "paint" : s == SketchStyle::kLit ? "lit" : "glow";
+}
+
+/// The style called `name` (one of style_name()'s); false, and `out` unchanged, for any other.
+constexpr bool style_from_name(std::string_view name, SketchStyle& out) {
+  for (const SketchStyle s : {SketchStyle::kGlow, SketchStyle::kPaint, SketchStyle::kLit}) {
+    if (name == style_name(s)) {
+      out = s;
+      return true;
+    }
+  }
+  return false;
+}
+
+/// Depth fog of a 3D view: a particle or floor point at view depth d [m] is
+/// a = 1 − exp(−density·max(0, d − (distance + start))) of the way into the fog (glow: its
+/// light is dimmed by 1 − a; paint and lit: its colour is mixed toward the fog colour).
+struct Fog3D {
+  float density = 0.0f;       ///< [1/m], 0..100; 0: no fog
+  float start = -1.0f;        ///< where it begins, relative to the target's depth [m], −1e4..1e4
+  bool has_color = false;     ///< false: the fog is the background colour (as drawn)
+  Rgba8 color{0, 0, 0, 255};  ///< sRGB fog colour when has_color (alpha ignored)
+};
+
+/// A floor under a 3D sketch, at the bottom of its volume: anti-aliased grid lines fading with
+/// distance and a soft contact shadow of the particles.
+struct Ground3D {
+  bool on = false;        ///< draw the floor at all
+  bool grid = true;       ///< grid lines (else only the shadow)
+  float spacing = 0.25f;  ///< grid cell [m], (0, 1e3]
+  float shadow = 0.6f;    ///< darkness of the contact shadow, 0..1 (0: none)
 };
 
 /// A 3D orbit camera and output format (the sketch scenes of seed 001; render::OrbitCamera
@@ -28,9 +74,13 @@ struct View3D {
   int pixels_h = 960;             ///< output height [px], 16..8192
   float fps = 30.0f;              ///< output frames per simulated second, 1..240
   Rgba8 background{192, 192, 192, 255};  ///< [seed001 §4.6]: light gray (dark gray when paused)
-  float diameter = 0.01f;         ///< billboard diameter [m], > 0
-  float exposure = 0.5f;          ///< tone-mapping exposure of the additive sum, > 0
-  bool paint = false;             ///< composite as paint (pigment mean) instead of additive light
+  float diameter = 0.01f;                ///< billboard diameter [m], > 0
+  /// > 0: glow: k of the tone curve 1 − exp(−k·L); paint: how fast pigment covers the
+  /// background; lit: brightness of the light (0.5 as designed, scaled by exposure/0.5).
+  float exposure = 0.5f;
+  SketchStyle style = SketchStyle::kGlow;  ///< how particles are drawn
+  Fog3D fog{};                             ///< depth fog (off by default)
+  Ground3D ground{};                       ///< floor grid and contact shadow (off by default)
 };
 
 }  // namespace flowsculpt::core

@@ -78,13 +78,6 @@ float param(const Node& n, const std::string& field, const FloatParam& p) {
   return v.f;
 }
 
-bool boolean(const Node& n, const std::string& field) {
-  if (n.kind != Kind::kBool) {
-    fail_type(n, field, "true or false");
-  }
-  return n.boolean;
-}
-
 /// "joystick_x, joystick_y, velocity, pressure".
 template <class E, std::size_t N>
 std::string names(const std::array<E, N>& all) {
@@ -189,7 +182,7 @@ void read_section(const Node& n, std::string_view section, Preset& p) {
     } else if (key == "modulations") {
       p.brush.modulations = modulations(*v, field);
     } else if (key == "settling") {
-      p.fluid.settling = boolean(*v, field);
+      p.fluid.settling = json::boolean(*v, field);
     } else {
       const FloatParam& fp = *param_of(section, key);
       fp.ref(p) = param(*v, field, fp);

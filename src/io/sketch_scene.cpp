@@ -112,18 +112,132 @@ std::string commands(const Node& n, const std::string& field) {
   return s;
 }
 
-bool paint_compositing(const Node& n, const std::string& field) {
+constexpr const char* kStyleExpected = "the string \"glow\", \"paint\" or \"lit\"";
+
+core::SketchStyle style(const Node& n, const std::string& field) {
+  if (n.kind != Kind::kString) {
+    fail_type(n, field, kStyleExpected);
+  }
+  core::SketchStyle s{};
+  if (!core::style_from_name(n.str, s)) {
+    fail(
+        n.pos, field,
+        "unknown style \"" + printable(n.str, 40) + "\" (expected \"glow\", \"paint\" or \"lit\")");
+  }
+  return s;
+}
+
+/// The older spelling of "style": "additive" is "glow", "paint" is "paint".
+core::SketchStyle compositing(const Node& n, const std::string& field) {
   if (n.kind != Kind::kString) {
     fail_type(n, field, "the string \"additive\" or \"paint\"");
   }
   if (n.str == "additive") {
-    return false;
+    return core::SketchStyle::kGlow;
   }
   if (n.str == "paint") {
-    return true;
+    return core::SketchStyle::kPaint;
   }
   fail(n.pos, field,
-       "unknown compositing \"" + printable(n.str, 40) + "\" (expected \"additive\" or \"paint\")");
+       "unknown compositing \"" + printable(n.str, 40) +
+           "\" (expected \"additive\" or \"paint\"; \"style\" also has \"lit\")");
+}
+
+core::Fog3D fog(const Node& n, const std::string& field) {
+  const Obj o(n, field, {"density", "start", "color"},
+              "an object {\"density\": per metre, \"start\": metres, \"color\": ...}");
+  core::Fog3D f;
+  if (const Node* x = o.get("density")) {
+    f.density = number_in(*x, o.child("density"), 0.0, 100.0, Lo::kClosed, " per metre");
+  }
+  if (const Node* x = o.get("start")) {
+    f.start = number_in(*x, o.child("start"), -kMaxSketchCoordinate, kMaxSketchCoordinate,
+                        Lo::kClosed, " m");
+  }
+  if (const Node* x = o.get("color"); x != nullptr && x->kind != Kind::kNull) {
+    f.has_color = true;
+    f.color = json::color(*x, o.child("color"));
+  }
+  return f;
+}
+
+core::Ground3D ground(const Node& n, const std::string& field) {
+  const Obj o(n, field, {"on", "grid", "spacing", "shadow"},
+              "an object {\"grid\": true, \"spacing\": metres, \"shadow\": 0..1}");
+  core::Ground3D g;
+  g.on = true;
+  if (const Node* x = o.get("on")) {
+    g.on = json::boolean(*x, o.child("on"));
+  }
+  if (const Node* x = o.get("grid")) {
+    g.grid = json::boolean(*x, o.child("grid"));
+  }
+  if (const Node* x = o.get("spacing")) {
+    g.spacing = number_in(*x, o.child("spacing"), 0.0, 1000.0, Lo::kOpen, " m");
+  }
+  if (const Node* x = o.get("shadow")) {
+    g.shadow = number_in(*x, o.child("shadow"), 0.0, 1.0);
+  }
+  return g;
+}
+
+void read_view(const Node& n, core::View3D& v) {
+  const Obj o(n, "view",
+              {"target", "yaw", "pitch", "distance", "fov", "orbit", "size", "fps", "background",
+               "exposure", "diameter", "style", "compositing", "fog", "ground"},
+              "an object {\"target\": [x, y, z], \"yaw\": degrees, \"distance\": metres, ...}");
+  if (const Node* x = o.get("target")) {
+    v.target = point3(*x, o.child("target"));
+  }
+  if (const Node* x = o.get("yaw")) {
+    v.yaw_deg = number_in(*x, o.child("yaw"), -360.0, 360.0, Lo::kClosed, " degrees");
+  }
+  if (const Node* x = o.get("pitch")) {
+    v.pitch_deg = number_in(*x, o.child("pitch"), -89.0, 89.0, Lo::kClosed, " degrees");
+  }
+  if (const Node* x = o.get("distance")) {
+    v.distance = number_in(*x, o.child("distance"), 0.0, kMaxSketchCoordinate, Lo::kOpen, " m");
+  }
+  if (const Node* x = o.get("fov")) {
+    v.fov_deg = number_in(*x, o.child("fov"), 5.0, 150.0, Lo::kClosed, " degrees");
+  }
+  if (const Node* x = o.get("orbit")) {
+    v.orbit_deg_per_s = number_in(*x, o.child("orbit"), -360.0, 360.0, Lo::kClosed, " degrees/s");
+  }
+  if (const Node* x = o.get("size")) {
+    const json::PixelSize px = json::pixel_size(*x, o.child("size"));
+    v.pixels_w = px.w;
+    v.pixels_h = px.h;
+  }
+  if (const Node* x = o.get("fps")) {
+    v.fps = number_in(*x, o.child("fps"), 1.0, 240.0);
+  }
+  if (const Node* x = o.get("background")) {
+    v.background = json::color(*x, o.child("background"));
+  }
+  if (const Node* x = o.get("exposure")) {
+    v.exposure = number_in(*x, o.child("exposure"), 0.0, 1000.0, Lo::kOpen);
+  }
+  if (const Node* x = o.get("diameter")) {
+    v.diameter = number_in(*x, o.child("diameter"), 0.0, 10.0, Lo::kOpen, " m");
+  }
+  const Node* st = o.get("style");
+  if (st != nullptr) {
+    v.style = style(*st, o.child("style"));
+  }
+  if (const Node* x = o.get("compositing")) {
+    if (st != nullptr) {
+      fail(x->pos, o.child("compositing"),
+           "give \"style\" or its older name \"compositing\", not both");
+    }
+    v.style = compositing(*x, o.child("compositing"));
+  }
+  if (const Node* x = o.get("fog")) {
+    v.fog = fog(*x, o.child("fog"));
+  }
+  if (const Node* x = o.get("ground")) {
+    v.ground = ground(*x, o.child("ground"));
+  }
 }
 
 SketchSceneFile read_sketch_scene(const Node& root) {
@@ -162,49 +276,7 @@ SketchSceneFile read_sketch_scene(const Node& root) {
   }
 
   if (const Node* n = top.get("view")) {
-    const Obj o(*n, "view",
-                {"target", "yaw", "pitch", "distance", "fov", "orbit", "size", "fps", "background",
-                 "exposure", "diameter", "compositing"},
-                "an object {\"target\": [x, y, z], \"yaw\": degrees, \"distance\": metres, ...}");
-    core::View3D& v = file.view;
-    if (const Node* x = o.get("target")) {
-      v.target = point3(*x, o.child("target"));
-    }
-    if (const Node* x = o.get("yaw")) {
-      v.yaw_deg = number_in(*x, o.child("yaw"), -360.0, 360.0, Lo::kClosed, " degrees");
-    }
-    if (const Node* x = o.get("pitch")) {
-      v.pitch_deg = number_in(*x, o.child("pitch"), -89.0, 89.0, Lo::kClosed, " degrees");
-    }
-    if (const Node* x = o.get("distance")) {
-      v.distance = number_in(*x, o.child("distance"), 0.0, kMaxSketchCoordinate, Lo::kOpen, " m");
-    }
-    if (const Node* x = o.get("fov")) {
-      v.fov_deg = number_in(*x, o.child("fov"), 5.0, 150.0, Lo::kClosed, " degrees");
-    }
-    if (const Node* x = o.get("orbit")) {
-      v.orbit_deg_per_s = number_in(*x, o.child("orbit"), -360.0, 360.0, Lo::kClosed, " degrees/s");
-    }
-    if (const Node* x = o.get("size")) {
-      const json::PixelSize px = json::pixel_size(*x, o.child("size"));
-      v.pixels_w = px.w;
-      v.pixels_h = px.h;
-    }
-    if (const Node* x = o.get("fps")) {
-      v.fps = number_in(*x, o.child("fps"), 1.0, 240.0);
-    }
-    if (const Node* x = o.get("background")) {
-      v.background = json::color(*x, o.child("background"));
-    }
-    if (const Node* x = o.get("exposure")) {
-      v.exposure = number_in(*x, o.child("exposure"), 0.0, 1000.0, Lo::kOpen);
-    }
-    if (const Node* x = o.get("diameter")) {
-      v.diameter = number_in(*x, o.child("diameter"), 0.0, 10.0, Lo::kOpen, " m");
-    }
-    if (const Node* x = o.get("compositing")) {
-      v.paint = paint_compositing(*x, o.child("compositing"));
-    }
+    read_view(*n, file.view);
   }
 
   if (const Node* n = top.get("duration")) {
@@ -291,7 +363,12 @@ std::string to_json(const SketchSceneFile& file) {
   s += ",\n    \"background\": " + json::color_text(v.background);
   s += ",\n    \"exposure\": " + num(v.exposure);
   s += ",\n    \"diameter\": " + num(v.diameter);
-  s += v.paint ? ",\n    \"compositing\": \"paint\"" : ",\n    \"compositing\": \"additive\"";
+  s += ",\n    \"style\": \"" + std::string(core::style_name(v.style)) + "\"";
+  s += ",\n    \"fog\": {\"density\": " + num(v.fog.density) + ", \"start\": " + num(v.fog.start) +
+       ", \"color\": " + (v.fog.has_color ? json::color_text(v.fog.color) : "null") + "}";
+  s += ",\n    \"ground\": {\"on\": " + std::string(v.ground.on ? "true" : "false") +
+       ", \"grid\": " + (v.ground.grid ? "true" : "false") +
+       ", \"spacing\": " + num(v.ground.spacing) + ", \"shadow\": " + num(v.ground.shadow) + "}";
   s += "\n  },\n  \"duration\": " + num(file.duration);
   s += "\n}\n";
   return s;

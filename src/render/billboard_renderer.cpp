@@ -11,6 +11,7 @@
 #include <string>
 #include <string_view>
 
+#include "render/billboard_shaders.hpp"
 #include "render/gl_program.hpp"
 
 namespace flowsculpt::render {
@@ -30,234 +31,133 @@ constexpr int kSphereStacks = 24;
 /// Cone overlay resolution: segments of the base circle, generator lines.
 constexpr int kConeSegments = 64;
 constexpr int kConeGenerators = 12;
-
-// One point sprite per particle, straight from the SoA arrays: its size follows the particle's
-// world-space diameter with perspective, widened by the pixel filter (EWA splatting) with the
-// weight scaled so that the particle's total light is kept. Inactive particles and those
-// behind the eye go to a point outside the clip volume, which is discarded before raster.
-constexpr const char* kParticleVs = R"(#version 330 core
-layout(location = 0) in float a_x;
-layout(location = 1) in float a_y;
-layout(location = 2) in float a_z;
-layout(location = 3) in vec4 a_color;
-layout(location = 4) in uint a_flags;
-uniform mat4 u_view;
-uniform mat4 u_proj;           // includes the guard band's shrink
-uniform float u_radius;        // billboard radius [m]
-uniform float u_px_per_m;      // pixels per metre at unit depth
-uniform float u_filter_px2;    // squared pixel filter radius [px^2]
-uniform float u_max_size_px;   // largest point size the implementation draws
-uniform uint u_active_mask;
-flat out vec4 v_weighted;      // linear colour * weight, weight
-vec3 srgb_to_linear(vec3 c) {
-  return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), step(vec3(0.04045), c));
-}
-void main() {
-  vec4 pv = u_view * vec4(a_x, a_y, a_z, 1.0);
-  float depth = -pv.z;
-  if ((a_flags & u_active_mask) == 0u || a_color.a <= 0.0 || depth <= 0.0) {
-    v_weighted = vec4(0.0);
-    gl_PointSize = 1.0;
-    gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
-    return;
-  }
-  float r_px = u_radius * u_px_per_m / depth;
-  float r2 = r_px * r_px;
-  float eff2 = r2 + u_filter_px2;
-  gl_PointSize = min(2.0 * sqrt(eff2), u_max_size_px);
-  gl_Position = u_proj * pv;
-  float w = a_color.a * (r2 / eff2);
-  v_weighted = vec4(srgb_to_linear(a_color.rgb) * w, w);
-}
-)";
-
-// Soft radial falloff (1 - r^2)^2: 1 at the centre, 0 with zero slope at the rim.
-constexpr const char* kParticleFs = R"(#version 330 core
-flat in vec4 v_weighted;
-out vec4 o_color;
-void main() {
-  vec2 local = 2.0 * gl_PointCoord - 1.0;
-  float r2 = dot(local, local);
-  if (r2 >= 1.0) discard;
-  float f = 1.0 - r2;
-  o_color = v_weighted * (f * f);
-}
-)";
-
-// A triangle covering the viewport, from gl_VertexID alone.
-constexpr const char* kCompositeVs = R"(#version 330 core
-void main() {
-  vec2 p = vec2(float((gl_VertexID & 1) << 2) - 1.0, float((gl_VertexID & 2) << 1) - 1.0);
-  gl_Position = vec4(p, 0.0, 1.0);
-}
-)";
-
-// Tone mapping and compositing (see Compositing); output is sRGB-encoded and opaque.
-constexpr const char* kCompositeFs = R"(#version 330 core
-uniform sampler2D u_hdr;
-uniform int u_guard;        // guard band width of the summed buffer [px]
-uniform vec3 u_background;  // linear
-uniform float u_exposure;
-uniform float u_whitening;
-uniform int u_mode;         // 0 additive, 1 paint
-out vec4 o_color;
-vec3 linear_to_srgb(vec3 c) {
-  c = clamp(c, 0.0, 1.0);
-  return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
-}
-void main() {
-  vec4 acc = max(texelFetch(u_hdr, ivec2(gl_FragCoord.xy) + u_guard, 0), vec4(0.0));
-  vec3 lin;
-  if (u_mode == 0) {
-    vec3 l = acc.rgb * u_exposure;
-    float m = max(max(l.r, l.g), l.b);
-    vec3 keep_hue = m > 0.0 ? l * ((1.0 - exp(-m)) / m) : vec3(0.0);
-    vec3 per_channel = vec3(1.0) - exp(-l);
-    vec3 t = mix(keep_hue, per_channel, u_whitening);
-    lin = u_background + (vec3(1.0) - u_background) * t;
-  } else {
-    vec3 pigment = acc.a > 0.0 ? min(acc.rgb / acc.a, vec3(1.0)) : u_background;
-    lin = mix(u_background, pigment, 1.0 - exp(-u_exposure * acc.a));
-  }
-  o_color = vec4(linear_to_srgb(lin), 1.0);
-}
-)";
-
-// Tool overlays: a unit mesh placed by u_xform (centre xyz, scale w), or world-space lines
-// with u_xform = (0, 0, 0, 1).
-constexpr const char* kOverlayVs = R"(#version 330 core
-layout(location = 0) in vec3 a_pos;
-uniform mat4 u_view_proj;
-uniform vec4 u_xform;
-out vec3 v_world;
-out vec3 v_normal;
-void main() {
-  v_world = u_xform.xyz + u_xform.w * a_pos;
-  v_normal = a_pos;
-  gl_Position = u_view_proj * vec4(v_world, 1.0);
-}
-)";
-
-// Shaded 1: alpha rises towards the silhouette (a translucent bubble with a visible outline);
-// shaded 2: an opaque ball lit from the eye; unshaded: flat colour. Output is premultiplied.
-constexpr const char* kOverlayFs = R"(#version 330 core
-in vec3 v_world;
-in vec3 v_normal;
-uniform vec4 u_color;
-uniform vec3 u_eye;
-uniform int u_shaded;
-out vec4 o_color;
-void main() {
-  vec3 c = u_color.rgb;
-  float a = u_color.a;
-  if (u_shaded == 2) {  // solid: opaque, lit from the eye
-    float facing = abs(dot(normalize(v_normal), normalize(u_eye - v_world)));
-    a = 0.92;
-    c *= 0.45 + 0.55 * facing;
-  } else if (u_shaded != 0) {
-    float facing = abs(dot(normalize(v_normal), normalize(u_eye - v_world)));
-    float rim = (1.0 - facing) * (1.0 - facing);
-    a = clamp(a * (0.6 + 2.4 * rim), 0.0, 1.0);
-    c *= 0.82 + 0.18 * facing;
-  }
-  o_color = vec4(c * a, a);
-}
-)";
-
+/// Texture units of the composite pass: the summed buffer is on 0.
+constexpr int kShadowUnit = 1;
+constexpr int kDepthUnit = 2;
+/// kLit's depth halo: radius [px] per pixel of frame height (9.6 px at 960), its limits [px]
+/// (the upper one inside the guard band), how much it darkens at most.
+constexpr float kHaloRadiusPerPx = 1.0f / 100.0f;
+constexpr float kHaloMinPx = 2.0f, kHaloMaxPx = 24.0f;
+constexpr float kHaloStrength = 0.6f;
 
 /// A byte offset into the bound vertex buffer, in the pointer type GL's API wants.
 const void* gl_offset(std::size_t bytes) {
   return reinterpret_cast<const void*>(bytes);  // NOLINT(performance-no-int-to-ptr)
 }
 
-/// sRGB 8-bit value → linear 0..1 (IEC 61966-2-1), as the shaders decode it.
-float srgb_to_linear(std::uint8_t v) {
-  const float c = float(v) / 255.0f;
-  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-}
-
 bool style_is_valid(const BillboardStyle& s) {
   return std::isfinite(s.diameter) && s.diameter > 0.0f && std::isfinite(s.exposure) &&
-         s.exposure > 0.0f && std::isfinite(s.pixel_filter_px) && std::isfinite(s.whitening);
+         s.exposure > 0.0f && std::isfinite(s.pixel_filter_px) && std::isfinite(s.whitening) &&
+         std::isfinite(s.fog.density) && s.fog.density >= 0.0f && std::isfinite(s.fog.start);
+}
+
+bool floor_is_valid(const BillboardStyle& s) {
+  const core::Box2& a = s.floor_area;
+  return s.ground.on && std::isfinite(s.floor_y) && a.width() > 0.0f && a.height() > 0.0f &&
+         std::isfinite(a.width()) && std::isfinite(a.height()) && std::isfinite(s.ground.shadow) &&
+         (!s.ground.grid || (std::isfinite(s.ground.spacing) && s.ground.spacing > 0.0f));
 }
 
 core::Vec3 normalized(core::Vec3 v) { return v * (1.0f / core::length(v)); }
 
+/// The linear colour of an sRGB one.
+std::array<float, 3> linear(core::Rgba8 c) {
+  return {srgb_to_linear(c.r), srgb_to_linear(c.g), srgb_to_linear(c.b)};
+}
+
 }  // namespace
+
+/// What every particle pass of one frame sets (see PointUniforms).
+struct BillboardRenderer::PointFrame {
+  Mat4 view, proj;  ///< proj includes the guard band's shrink
+  float radius = 0, px_per_m = 0, filter_px2 = 0;
+  unsigned active_mask = 0xff;
+  float fog_density = 0, fog_start_depth = 0;
+  std::array<float, 3> fog_color{};
+  std::size_t count = 0;
+};
 
 BillboardRenderer::~BillboardRenderer() { release(); }
 
 void BillboardRenderer::release() {
-  for (GLuint p : {particle_program_, composite_program_, overlay_program_}) {
-    if (p != 0) {
-      glDeleteProgram(p);
-    }
+  for (GLuint p : {particle_program_, lit_depth_program_, lit_program_, composite_program_,
+                   overlay_program_}) {
+    if (p != 0) glDeleteProgram(p);
   }
   for (GLuint v : {particle_vao_, empty_vao_, sphere_vao_, line_vao_}) {
-    if (v != 0) {
-      glDeleteVertexArrays(1, &v);
-    }
+    if (v != 0) glDeleteVertexArrays(1, &v);
   }
   for (GLuint b : {particle_vbo_, sphere_vbo_, sphere_ibo_, line_vbo_}) {
-    if (b != 0) {
-      glDeleteBuffers(1, &b);
-    }
+    if (b != 0) glDeleteBuffers(1, &b);
   }
-  if (hdr_fbo_ != 0) {
-    glDeleteFramebuffers(1, &hdr_fbo_);
-  }
-  if (hdr_tex_ != 0) {
-    glDeleteTextures(1, &hdr_tex_);
-  }
-  particle_program_ = composite_program_ = overlay_program_ = 0;
+  if (hdr_fbo_ != 0) glDeleteFramebuffers(1, &hdr_fbo_);
+  if (hdr_tex_ != 0) glDeleteTextures(1, &hdr_tex_);
+  if (hdr_depth_ != 0) glDeleteTextures(1, &hdr_depth_);
+  particle_program_ = lit_depth_program_ = lit_program_ = composite_program_ = 0;
+  overlay_program_ = 0;
   particle_vao_ = empty_vao_ = sphere_vao_ = line_vao_ = 0;
   particle_vbo_ = sphere_vbo_ = sphere_ibo_ = line_vbo_ = 0;
-  hdr_fbo_ = hdr_tex_ = 0;
+  hdr_fbo_ = hdr_tex_ = hdr_depth_ = 0;
   hdr_width_ = hdr_height_ = 0;
   capacity_ = 0;
   sphere_index_count_ = 0;
   ready_ = false;
 }
 
+void BillboardRenderer::PointUniforms::locate(unsigned program) {
+  const auto at = [program](const char* name) { return glGetUniformLocation(program, name); };
+  view = at("u_view"), proj = at("u_proj"), radius = at("u_radius"), px_per_m = at("u_px_per_m");
+  filter_px2 = at("u_filter_px2"), max_size_px = at("u_max_size_px");
+  active_mask = at("u_active_mask"), fog = at("u_fog"), fog_color = at("u_fog_color");
+  paint = at("u_paint"), layer = at("u_layer"), light = at("u_light");
+}
+
+core::Status BillboardRenderer::link_programs() {
+  constexpr const char* kOwner = "billboard renderer";
+  struct Spec {
+    unsigned* program;
+    std::string vs, fs;
+    const char* name;
+  };
+  const Spec specs[] = {
+      {&particle_program_, shaders::glow_paint_vs(), shaders::kGlowPaintFs, "particle"},
+      {&lit_depth_program_, shaders::lit_depth_vs(), shaders::kLitDepthFs, "lit depth"},
+      {&lit_program_, shaders::lit_vs(), shaders::kLitFs, "lit"},
+      {&composite_program_, kFullScreenTriangleVs, shaders::composite_fs(), "composite"},
+      {&overlay_program_, shaders::kOverlayVs, shaders::kOverlayFs, "overlay"},
+  };
+  for (const Spec& s : specs) {
+    auto linked = link_program(s.vs.c_str(), s.fs.c_str(), kOwner, s.name);
+    if (!linked.ok()) return linked.error();
+    *s.program = linked.value();
+  }
+  glow_u_.locate(particle_program_);
+  lit_depth_u_.locate(lit_depth_program_);
+  lit_u_.locate(lit_program_);
+  ground_u_.locate(composite_program_);
+  const auto c = [this](const char* name) {
+    return glGetUniformLocation(composite_program_, name);
+  };
+  c_u_hdr_ = c("u_hdr"), c_u_guard_ = c("u_guard"), c_u_background_ = c("u_background");
+  c_u_exposure_ = c("u_exposure"), c_u_whitening_ = c("u_whitening"), c_u_mode_ = c("u_mode");
+  c_u_lit_coverage_ = c("u_lit_coverage"), c_u_fog_ = c("u_fog"), c_u_depth_ = c("u_depth");
+  c_u_clip_ = c("u_clip"), c_u_halo_ = c("u_halo");
+  const auto o = [this](const char* name) { return glGetUniformLocation(overlay_program_, name); };
+  o_u_view_proj_ = o("u_view_proj"), o_u_xform_ = o("u_xform"), o_u_color_ = o("u_color");
+  o_u_eye_ = o("u_eye"), o_u_shaded_ = o("u_shaded");
+  return {};
+}
+
 core::Status BillboardRenderer::init() {
   release();
-  auto particle = link_program(kParticleVs, kParticleFs, "billboard renderer", "particle");
-  if (!particle.ok()) {
-    return particle.error();
-  }
-  particle_program_ = particle.value();
-  auto composite = link_program(kCompositeVs, kCompositeFs, "billboard renderer", "composite");
-  if (!composite.ok()) {
+  if (auto st = link_programs(); !st.ok()) {
     release();
-    return composite.error();
+    return st;
   }
-  composite_program_ = composite.value();
-  auto overlay = link_program(kOverlayVs, kOverlayFs, "billboard renderer", "overlay");
-  if (!overlay.ok()) {
+  if (auto st = shadow_.init(); !st.ok()) {
     release();
-    return overlay.error();
+    return st;
   }
-  overlay_program_ = overlay.value();
-
-  p_u_view_ = glGetUniformLocation(particle_program_, "u_view");
-  p_u_proj_ = glGetUniformLocation(particle_program_, "u_proj");
-  p_u_radius_ = glGetUniformLocation(particle_program_, "u_radius");
-  p_u_px_per_m_ = glGetUniformLocation(particle_program_, "u_px_per_m");
-  p_u_filter_px2_ = glGetUniformLocation(particle_program_, "u_filter_px2");
-  p_u_max_size_px_ = glGetUniformLocation(particle_program_, "u_max_size_px");
-  p_u_active_mask_ = glGetUniformLocation(particle_program_, "u_active_mask");
-  c_u_hdr_ = glGetUniformLocation(composite_program_, "u_hdr");
-  c_u_guard_ = glGetUniformLocation(composite_program_, "u_guard");
-  c_u_background_ = glGetUniformLocation(composite_program_, "u_background");
-  c_u_exposure_ = glGetUniformLocation(composite_program_, "u_exposure");
-  c_u_whitening_ = glGetUniformLocation(composite_program_, "u_whitening");
-  c_u_mode_ = glGetUniformLocation(composite_program_, "u_mode");
-  o_u_view_proj_ = glGetUniformLocation(overlay_program_, "u_view_proj");
-  o_u_xform_ = glGetUniformLocation(overlay_program_, "u_xform");
-  o_u_color_ = glGetUniformLocation(overlay_program_, "u_color");
-  o_u_eye_ = glGetUniformLocation(overlay_program_, "u_eye");
-  o_u_shaded_ = glGetUniformLocation(overlay_program_, "u_shaded");
-
   std::array<GLfloat, 2> point_range{1.0f, 1.0f};
   glGetFloatv(GL_POINT_SIZE_RANGE, point_range.data());
   max_point_size_ = std::max(point_range[1], 1.0f);
@@ -330,28 +230,33 @@ core::Status BillboardRenderer::ensure_hdr_target(int width, int height) {
   }
   while (glGetError() != GL_NO_ERROR) {
   }
-  if (hdr_tex_ == 0) {
-    glGenTextures(1, &hdr_tex_);
-  }
-  if (hdr_fbo_ == 0) {
-    glGenFramebuffers(1, &hdr_fbo_);
-  }
+  if (hdr_tex_ == 0) glGenTextures(1, &hdr_tex_);
+  if (hdr_depth_ == 0) glGenTextures(1, &hdr_depth_);
+  if (hdr_fbo_ == 0) glGenFramebuffers(1, &hdr_fbo_);
   glBindTexture(GL_TEXTURE_2D, hdr_tex_);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA16F, width, height, 0, GL_RGBA, GL_HALF_FLOAT, nullptr);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glBindTexture(GL_TEXTURE_2D, hdr_depth_);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, width, height, 0, GL_DEPTH_COMPONENT,
+               GL_UNSIGNED_INT, nullptr);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_NONE);
   glBindTexture(GL_TEXTURE_2D, 0);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, hdr_fbo_);  // the caller's read binding stays
   glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, hdr_tex_, 0);
+  glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, hdr_depth_, 0);
   const GLenum status = glCheckFramebufferStatus(GL_DRAW_FRAMEBUFFER);
   const GLenum err = glGetError();
   if (status != GL_FRAMEBUFFER_COMPLETE || err != GL_NO_ERROR) {
     hdr_width_ = hdr_height_ = 0;
     glDeleteFramebuffers(1, &hdr_fbo_);
     glDeleteTextures(1, &hdr_tex_);
-    hdr_fbo_ = hdr_tex_ = 0;
+    glDeleteTextures(1, &hdr_depth_);
+    hdr_fbo_ = hdr_tex_ = hdr_depth_ = 0;
     return core::Error{"billboard renderer: cannot allocate a " + std::to_string(width) + "x" +
                        std::to_string(height) + " RGBA16F buffer (status 0x" +
                        std::to_string(status) + ", GL error " + std::to_string(err) + ")"};
@@ -396,6 +301,91 @@ void BillboardRenderer::upload(const core::ParticleView3D& p) {
   }
 }
 
+void BillboardRenderer::set_point_uniforms(const PointUniforms& u, const PointFrame& f) const {
+  glUniformMatrix4fv(u.view, 1, GL_FALSE, f.view.data());
+  glUniformMatrix4fv(u.proj, 1, GL_FALSE, f.proj.data());
+  glUniform1f(u.radius, f.radius);
+  glUniform1f(u.px_per_m, f.px_per_m);
+  glUniform1f(u.filter_px2, f.filter_px2);
+  glUniform1f(u.max_size_px, max_point_size_);
+  glUniform1ui(u.active_mask, f.active_mask);
+  glUniform2f(u.fog, f.fog_density, f.fog_start_depth);
+  glUniform3f(u.fog_color, f.fog_color[0], f.fog_color[1], f.fog_color[2]);
+}
+
+// Into the summed buffer, which is bound and cleared (colour and depth).
+void BillboardRenderer::draw_particles(const PointFrame& f, const BillboardStyle& style) {
+  const std::size_t chunk = software_rasterizer_ ? kSoftwareChunk : 0;
+  glBindVertexArray(particle_vao_);
+  glEnable(GL_PROGRAM_POINT_SIZE);
+  glBlendEquation(GL_FUNC_ADD);
+  glBlendFunc(GL_ONE, GL_ONE);
+  if (style.look != core::SketchStyle::kLit) {
+    glEnable(GL_BLEND);
+    glUseProgram(particle_program_);
+    set_point_uniforms(glow_u_, f);
+    glUniform1i(glow_u_.paint, style.look == core::SketchStyle::kPaint ? 1 : 0);
+    draw_points(f.count, chunk);
+  } else {
+    // 1. The nearest particle core of each pixel, pushed back by the blend layer.
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDepthMask(GL_TRUE);
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    glDisable(GL_BLEND);
+    glUseProgram(lit_depth_program_);
+    set_point_uniforms(lit_depth_u_, f);
+    glUniform1f(lit_depth_u_.layer, kLitDepthLayer * style.diameter);
+    draw_points(f.count, chunk);
+    // 2. The shaded particles in front of that depth, summed.
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glDepthMask(GL_FALSE);
+    glDepthFunc(GL_LEQUAL);
+    glEnable(GL_BLEND);
+    glUseProgram(lit_program_);
+    set_point_uniforms(lit_u_, f);
+    glUniform1f(lit_u_.light, style.exposure / 0.5f);
+    draw_points(f.count, chunk);
+    glDisable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+  }
+  glDisable(GL_PROGRAM_POINT_SIZE);
+  glDisable(GL_BLEND);
+}
+
+void BillboardRenderer::composite(const BillboardStyle& style, const OrbitCamera& camera,
+                                  bool floor_on, int fb_width, int fb_height) {
+  const std::array<float, 3> bg = linear(style.background);
+  glUseProgram(composite_program_);
+  glActiveTexture(GL_TEXTURE0 + kDepthUnit);
+  glBindTexture(GL_TEXTURE_2D, hdr_depth_);
+  glActiveTexture(GL_TEXTURE0 + kShadowUnit);
+  glBindTexture(GL_TEXTURE_2D, shadow_.texture());
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, hdr_tex_);
+  glUniform1i(c_u_hdr_, 0);
+  glUniform1i(c_u_guard_, kGuardPx);
+  glUniform3f(c_u_background_, bg[0], bg[1], bg[2]);
+  const bool valid = style_is_valid(style);
+  glUniform1f(c_u_exposure_, valid ? style.exposure : 1.0f);
+  glUniform1f(c_u_whitening_, std::clamp(style.whitening, 0.0f, 1.0f));
+  glUniform1i(c_u_mode_, int(style.look));
+  glUniform1f(c_u_lit_coverage_, kLitCoverage);
+  glUniform1i(c_u_depth_, kDepthUnit);
+  glUniform2f(c_u_clip_, camera.near_clip, camera.far_clip);
+  const float halo_px = std::clamp(kHaloRadiusPerPx * float(fb_height), kHaloMinPx, kHaloMaxPx);
+  glUniform3f(c_u_halo_, 2.0f * kLitDepthLayer * style.diameter, halo_px, kHaloStrength);
+  glUniform2f(c_u_fog_, valid ? style.fog.density : 0.0f, camera.distance + style.fog.start);
+  const FloorParams floor{style.floor_y, style.floor_area, style.ground, style.diameter};
+  ground_u_.set(floor_on, floor, camera, fb_width, fb_height, style.background, kShadowUnit);
+  glBindVertexArray(empty_vao_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  for (const int unit : {kDepthUnit, kShadowUnit, 0}) {
+    glActiveTexture(GLenum(GL_TEXTURE0 + unit));
+    glBindTexture(GL_TEXTURE_2D, 0);
+  }
+}
+
 core::Status BillboardRenderer::draw(const core::ParticleView3D& particles,
                                      const OrbitCamera& camera, const BillboardStyle& style,
                                      int fb_width, int fb_height) {
@@ -404,92 +394,77 @@ core::Status BillboardRenderer::draw(const core::ParticleView3D& particles,
   GLint target = 0;
   glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
   glDisable(GL_DEPTH_TEST);
-  glDepthMask(GL_FALSE);
   glDisable(GL_STENCIL_TEST);
   glDisable(GL_SCISSOR_TEST);
   glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glDepthMask(GL_TRUE);
 
-  const core::Rgba8 bg = style.background;
-  const std::array<float, 3> bg_lin{srgb_to_linear(bg.r), srgb_to_linear(bg.g),
-                                    srgb_to_linear(bg.b)};
   const bool valid = style_is_valid(style);
   const bool any = valid && particles.count > 0;
+  const bool floor_on = valid && floor_is_valid(style) && floor_visible(camera, style.floor_y);
   const int gw = fb_width + 2 * kGuardPx, gh = fb_height + 2 * kGuardPx;
   core::Status st = ensure_hdr_target(gw, gh);
-
-  // 1. Sum the particles' light into the floating-point buffer, which has a guard band of
-  // kGuardPx around the frame: points are clipped by their centre, so billboards whose centre
-  // lies just outside the frame still reach into it instead of popping out.
-  if (st.ok()) {
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, hdr_fbo_);
-    glViewport(0, 0, gw, gh);
-    glDisable(GL_BLEND);
-    glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
-    glClear(GL_COLOR_BUFFER_BIT);
-  }
-  if (st.ok() && any) {
+  if (any) {
     FS_ASSERT(particles.x != nullptr && particles.y != nullptr && particles.z != nullptr &&
                   particles.rgba != nullptr,
               "ParticleView3D with count > 0 needs x, y, z and rgba");
     upload(particles);
-    const Mat4 view = camera.view();
+  }
+  const unsigned mask = particles.flags != nullptr ? particles.active_mask : 0xffu;
+  if (st.ok() && floor_on) {
+    // The contact shadow, from the particles just uploaded (none: an empty map).
+    glBindVertexArray(particle_vao_);
+    const FloorParams floor{style.floor_y, style.floor_area, style.ground, style.diameter};
+    shadow_.update(any ? particles.count : 0, mask, floor,
+                   software_rasterizer_ ? kSoftwareChunk : 0);
+  }
+
+  // 1. The particles into the floating-point buffer, which has a guard band of kGuardPx
+  // around the frame: points are clipped by their centre, so billboards whose centre lies
+  // just outside the frame still reach into it instead of popping out.
+  if (st.ok()) {
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, hdr_fbo_);
+    glViewport(0, 0, gw, gh);
+    glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+    glClearDepth(1.0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  }
+  if (st.ok() && any) {
+    PointFrame f;
+    f.view = camera.view();
     const Mat4 proj = camera.projection(float(fb_width) / float(fb_height));
     Mat4 guard;  // NDC of the frame → NDC of the larger guarded buffer
     guard.at(0, 0) = float(fb_width) / float(gw);
     guard.at(1, 1) = float(fb_height) / float(gh);
-    const Mat4 guarded_proj = guard * proj;
+    f.proj = guard * proj;
+    f.radius = 0.5f * style.diameter;
+    f.px_per_m = proj.at(1, 1) * 0.5f * float(fb_height);
     const float filter = std::clamp(style.pixel_filter_px, kMinPixelFilterPx, kMaxPixelFilterPx);
-    glEnable(GL_BLEND);
-    glBlendEquation(GL_FUNC_ADD);
-    glBlendFunc(GL_ONE, GL_ONE);
-    glEnable(GL_PROGRAM_POINT_SIZE);
-    glUseProgram(particle_program_);
-    glUniformMatrix4fv(p_u_view_, 1, GL_FALSE, view.data());
-    glUniformMatrix4fv(p_u_proj_, 1, GL_FALSE, guarded_proj.data());
-    glUniform1f(p_u_radius_, 0.5f * style.diameter);
-    glUniform1f(p_u_px_per_m_, proj.at(1, 1) * 0.5f * float(fb_height));
-    glUniform1f(p_u_filter_px2_, filter * filter);
-    glUniform1f(p_u_max_size_px_, max_point_size_);
-    glUniform1ui(p_u_active_mask_, particles.flags != nullptr ? particles.active_mask : 0xffu);
-    // A software rasterizer bins a whole draw before its threads start shading; flushing every
-    // chunk lets them shade one chunk while the next one is binned, and keeps bins in cache.
-    const std::size_t n = particles.count;
-    const std::size_t chunk = software_rasterizer_ ? kSoftwareChunk : n;
-    for (std::size_t first = 0; first < n; first += chunk) {
-      glDrawArrays(GL_POINTS, GLint(first), GLsizei(std::min(chunk, n - first)));
-      if (software_rasterizer_) {
-        glFlush();
-      }
-    }
-    glDisable(GL_PROGRAM_POINT_SIZE);
+    f.filter_px2 = filter * filter;
+    f.active_mask = mask;
+    f.fog_density = style.fog.density;
+    f.fog_start_depth = camera.distance + style.fog.start;
+    f.fog_color = linear(style.fog.has_color ? style.fog.color : style.background);
+    f.count = particles.count;
+    draw_particles(f, style);
   }
 
-  // 2. Tone-map and composite onto the background, into the caller's framebuffer.
+  // 2. Background, floor and the tone-mapped particles, into the caller's framebuffer.
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(target));
   glViewport(0, 0, fb_width, fb_height);
   glDisable(GL_BLEND);
   if (st.ok()) {
-    glUseProgram(composite_program_);
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, hdr_tex_);
-    glUniform1i(c_u_hdr_, 0);
-    glUniform1i(c_u_guard_, kGuardPx);
-    glUniform3f(c_u_background_, bg_lin[0], bg_lin[1], bg_lin[2]);
-    glUniform1f(c_u_exposure_, valid ? style.exposure : 1.0f);
-    glUniform1f(c_u_whitening_, std::clamp(style.whitening, 0.0f, 1.0f));
-    glUniform1i(c_u_mode_, style.compositing == Compositing::kPaint ? 1 : 0);
-    glBindVertexArray(empty_vao_);
-    glDrawArrays(GL_TRIANGLES, 0, 3);
-    glBindTexture(GL_TEXTURE_2D, 0);
+    composite(style, camera, floor_on, fb_width, fb_height);
   } else {
+    const core::Rgba8 bg = style.background;
     glClearColor(float(bg.r) / 255.0f, float(bg.g) / 255.0f, float(bg.b) / 255.0f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
   }
   glBindVertexArray(0);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   glUseProgram(0);
-  glDepthMask(GL_TRUE);
   return st;
 }
 
@@ -592,12 +567,16 @@ OrbitCamera camera_for(const core::View3D& view) {
   return camera;
 }
 
-BillboardStyle style_for(const core::View3D& view) {
+BillboardStyle style_for(const core::View3D& view, const core::Box3& volume) {
   BillboardStyle style;
   style.background = view.background;
   style.diameter = view.diameter;
   style.exposure = view.exposure;
-  style.compositing = view.paint ? Compositing::kPaint : Compositing::kAdditive;
+  style.look = view.style;
+  style.fog = view.fog;
+  style.ground = view.ground;
+  style.floor_y = volume.lo.y;
+  style.floor_area = {{volume.lo.x, volume.lo.z}, {volume.hi.x, volume.hi.z}};
   return style;
 }
 

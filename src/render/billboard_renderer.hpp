@@ -13,22 +13,10 @@
 #include "core/frame_view.hpp"
 #include "core/math.hpp"
 #include "core/view.hpp"
+#include "render/ground.hpp"
 #include "render/orbit_camera.hpp"
 
 namespace flowsculpt::render {
-
-/// How the particles' summed light meets the background.
-enum class Compositing : std::uint8_t {
-  /// [seed001 §4.7]: particles emit light. The summed linear colour L is tone-mapped to
-  /// T = 1 − exp(−exposure·L) (see BillboardStyle::whitening for the hue) and screened over
-  /// the background: out = bg + (1 − bg)·T. Never brighter than white, never darker than bg.
-  kAdditive,
-  /// Particles are paint: each pixel shows the weighted mean linear colour of the particles
-  /// over it, covering the background by 1 − exp(−exposure·Σw) (order-independent weighted
-  /// blending), so a dense stroke converges to exactly its own colour: never burnt out to
-  /// white, readable on the light background. Ignores BillboardStyle::whitening.
-  kPaint,
-};
 
 /// Range of BillboardStyle::pixel_filter_px [px].
 inline constexpr float kMinPixelFilterPx = 0.5f;
@@ -60,23 +48,50 @@ struct BillboardStyle {
   /// k·g·N < ln((1 − bg)/0.0045), bg the linear background (about 5.4 on black, 4.6 on
   /// kBackgroundNormal). Dense sketches want it lower; it is the studio's brightness slider.
   float exposure = 0.5f;
-  /// Hue of dense light in kAdditive, 0..1. 0: the tone curve is applied to the brightest
+  /// Hue of dense light in kGlow, 0..1. 0: the tone curve is applied to the brightest
   /// channel and the colour scaled along, so a dense red stroke stays red; 1: the curve is
   /// applied per channel and dense strokes of any colour burn out towards white (classic
-  /// additive over-saturation). Ignored by kPaint.
+  /// additive over-saturation). Ignored by kPaint and kLit.
   float whitening = 0.3f;
-  /// Light ([seed001 §4.7]) or paint.
-  Compositing compositing = Compositing::kAdditive;
+  /// How the particles meet the background (docs/rendering.md, "3D styles"):
+  /// - kGlow ([seed001 §4.7]): particles emit light. The summed linear colour L is tone-mapped
+  ///   to T = 1 − exp(−exposure·L) (see whitening for the hue) and screened over the
+  ///   background: out = bg + (1 − bg)·T. Never brighter than white, never darker than bg.
+  /// - kPaint: each pixel shows the weighted mean linear colour of the particles over it,
+  ///   covering the background by 1 − exp(−exposure·Σw) (order-independent weighted
+  ///   blending), so a dense stroke converges to exactly its own colour. Ignores whitening.
+  /// - kLit: particles are spheres lit by a key light and an ambient term. A depth pass
+  ///   finds the nearest particle of each pixel; only particles within kLitDepthLayer
+  ///   diameters behind it are blended (surface splatting, Botsch et al. 2005), so a near
+  ///   stroke hides a far one, and the blend's coverage 1 − exp(−kLitCoverage·Σw) gives soft
+  ///   silhouettes. exposure scales the light (0.5: as designed).
+  core::SketchStyle look = core::SketchStyle::kGlow;
+  /// Depth fog for every look (core::Fog3D; density 0: none). Its default colour is
+  /// `background`, so far particles fade into whatever is behind them.
+  core::Fog3D fog{};
+  /// The floor (core::Ground3D; off by default): grid lines and the contact shadow, drawn
+  /// under the particles at height floor_y over floor_area (x → world x, y → world z).
+  /// Not drawn while the eye is at or below the floor.
+  core::Ground3D ground{};
+  float floor_y = 0.0f;                                 ///< [m]
+  core::Box2 floor_area{{-1.0f, -1.0f}, {1.0f, 1.0f}};  ///< grid and shadow footprint [m]
 };
 
+/// Depth of the layer kLit blends behind each pixel's nearest particle, in billboard diameters.
+inline constexpr float kLitDepthLayer = 1.5f;
+/// Coverage rate of kLit: a particle's centre (weight 1) covers 1 − e⁻³ = 95 %.
+inline constexpr float kLitCoverage = 3.0f;
+
 /// The camera and the look a sketch scene's view asks for (its yaw at t = 0; a turntable adds
-/// orbit_deg_per_s per second to it). One place, so the batch render and the studio agree.
+/// orbit_deg_per_s per second to it); the floor lies at the bottom of `volume` (the sketch's
+/// interaction volume) and spans its footprint. One place, so the batch render and the studio
+/// agree.
 OrbitCamera camera_for(const core::View3D& view);
-BillboardStyle style_for(const core::View3D& view);
+BillboardStyle style_for(const core::View3D& view, const core::Box3& volume);
 
 /// A tool sphere overlay: the hand interaction region ([seed001 §4.5.1], white) or the eraser
-/// ([seed001 §4.5.3], red). Drawn translucent with a stronger rim, so it reads as an outline that does
-/// not hide the sketch (the study's request).
+/// ([seed001 §4.5.3], red). Drawn translucent with a stronger rim, so it reads as an outline that
+/// does not hide the sketch (the study's request).
 struct ToolSphere {
   static constexpr core::Rgba8 kHandColor{255, 255, 255, 70};
   static constexpr core::Rgba8 kEraserColor{230, 40, 40, 90};
@@ -89,8 +104,8 @@ struct ToolSphere {
   enum class Look : std::uint8_t { kOutline, kSolid } look = Look::kOutline;
 };
 
-/// The blow cone overlay ([seed001 §4.5.2], the cone of [seed001 eq.3]), drawn as a wireframe: base circle, a
-/// ring of generator lines from the apex and the axis.
+/// The blow cone overlay ([seed001 §4.5.2], the cone of [seed001 eq.3]), drawn as a wireframe: base
+/// circle, a ring of generator lines from the apex and the axis.
 struct ToolCone {
   /// Half of the 60° opening angle of [seed001 §4.5.2] (α of [seed001 eq.3]) [rad].
   static constexpr float kSeedHalfAngle = 0.5235988f;
@@ -103,20 +118,27 @@ struct ToolCone {
   core::Rgba8 color = kColor;          ///< sRGB, straight alpha
 };
 
-/// Draws the 3D sketch ([seed001 §4.7]).
+/// Draws the 3D sketch ([seed001 §4.7]) in one of three looks (BillboardStyle::look), with
+/// optional depth fog and a floor (docs/rendering.md, "3D styles").
 ///
 /// Each active particle becomes a camera-facing point sprite (a square parallel to the image
 /// plane) of BillboardStyle::diameter [m] in perspective, widened by the pixel filter, with
 /// the radial falloff w = (1 − r²)² (r: distance to the centre over the drawn radius, 1 on
-/// the rim), weighted by its alpha. The weights times the linearized sRGB colours add up with
-/// glBlendFunc(GL_ONE, GL_ONE) in an RGBA16F buffer, with no depth test or write, so the
-/// result does not depend on particle order. A full-screen pass tone-maps that buffer (see
-/// Compositing), composites it onto the background and writes sRGB to the bound framebuffer.
+/// the rim), weighted by its alpha. kGlow and kPaint add the weights times the linearized
+/// sRGB colours up with glBlendFunc(GL_ONE, GL_ONE) in an RGBA16F buffer, with no depth test
+/// or write, so the result does not depend on particle order. kLit first draws every
+/// particle's core into a depth buffer, pushed back by kLitDepthLayer diameters, then adds up
+/// the shaded colours of the particles that pass that depth (GL_LEQUAL): the front layer of
+/// each pixel, in any order. With a floor, a contact shadow map is splatted first
+/// (ContactShadow). A full-screen pass draws the background, the floor and the tone-mapped
+/// particle layer (premultiplied "over", back to front) and writes sRGB to the bound
+/// framebuffer.
 ///
 /// Per frame the particle arrays go to the GPU as one orphaned buffer (5 copies, 17 bytes per
-/// particle) and are drawn with one GL_POINTS draw call (chunks of 2048 with a flush between
-/// them on a software rasterizer such as llvmpipe, which then shades while it bins); inactive
-/// particles are dropped in the vertex shader, so the engine's arrays are used as they are.
+/// particle) and are drawn with one GL_POINTS draw call per pass (chunks of 2048 with a flush
+/// between them on a software rasterizer such as llvmpipe, which then shades while it bins);
+/// inactive particles are dropped in the vertex shader, so the engine's arrays are used as
+/// they are. kLit and the floor's shadow each add one more pass over the particles.
 ///
 /// Limits: a billboard is at most GL_POINT_SIZE_RANGE's upper end across (255 px on
 /// llvmpipe; nearer ones are drawn at that size), and one more than 64 px across whose centre
@@ -138,10 +160,10 @@ class BillboardRenderer {
 
   /// Draws a frame of fb_width x fb_height [px] (> 0) into the framebuffer bound as
   /// GL_DRAW_FRAMEBUFFER, which is bound again afterwards, setting viewport and blending
-  /// itself. The particle arrays must hold particles.count entries (count 0 or an invalid
-  /// style draw only the background). The camera's aspect is fb_width / fb_height. Fails only
-  /// when the floating-point buffer cannot be allocated at this size (the target then shows
-  /// the background). Requires init() to have succeeded.
+  /// itself. The particle arrays must hold particles.count entries (count 0 draws the
+  /// background and the floor, an invalid style only the background). The camera's aspect is
+  /// fb_width / fb_height. Fails only when the floating-point buffer cannot be allocated at this
+  /// size (the target then shows the background). Requires init() to have succeeded.
   core::Status draw(const core::ParticleView3D& particles, const OrbitCamera& camera,
                     const BillboardStyle& style, int fb_width, int fb_height);
 
@@ -151,16 +173,32 @@ class BillboardRenderer {
                   const OrbitCamera& camera, int fb_width, int fb_height);
 
  private:
+  /// Uniform locations of one particle program (-1: the program has no such uniform).
+  struct PointUniforms {
+    int view = -1, proj = -1, radius = -1, px_per_m = -1, filter_px2 = -1, max_size_px = -1;
+    int active_mask = -1, fog = -1, fog_color = -1, paint = -1, layer = -1, light = -1;
+    void locate(unsigned program);
+  };
+  /// What every particle pass of one frame sets.
+  struct PointFrame;
+
   void release();
+  core::Status link_programs();
   core::Status ensure_hdr_target(int width, int height);
   void upload(const core::ParticleView3D& particles);
+  void set_point_uniforms(const PointUniforms& u, const PointFrame& f) const;
+  void draw_particles(const PointFrame& f, const BillboardStyle& style);
+  void composite(const BillboardStyle& style, const OrbitCamera& camera, bool floor_on,
+                 int fb_width, int fb_height);
 
   /// Width of the summed buffer's border beyond the frame on each side [px]: billboards up to
   /// 2·kGuardPx across leave the frame smoothly although points are clipped by their centre.
   static constexpr int kGuardPx = 32;
 
   bool ready_ = false;
-  unsigned particle_program_ = 0;
+  unsigned particle_program_ = 0;   // glow and paint
+  unsigned lit_depth_program_ = 0;  // lit, pass 1
+  unsigned lit_program_ = 0;        // lit, pass 2
   unsigned composite_program_ = 0;
   unsigned overlay_program_ = 0;
   unsigned particle_vao_ = 0;
@@ -173,17 +211,19 @@ class BillboardRenderer {
   unsigned line_vbo_ = 0;
   unsigned hdr_fbo_ = 0;
   unsigned hdr_tex_ = 0;
+  unsigned hdr_depth_ = 0;  // depth texture of the summed buffer (kLit)
   int hdr_width_ = 0;
   int hdr_height_ = 0;
   std::size_t capacity_ = 0;  ///< particles the vertex buffer's layout has room for
   int sphere_index_count_ = 0;
   float max_point_size_ = 1.0f;       ///< GL_POINT_SIZE_RANGE's upper end [px]
   bool software_rasterizer_ = false;  ///< llvmpipe and the like: draw in flushed chunks
-  // Uniform locations.
-  int p_u_view_ = -1, p_u_proj_ = -1, p_u_radius_ = -1, p_u_px_per_m_ = -1;
-  int p_u_filter_px2_ = -1, p_u_max_size_px_ = -1, p_u_active_mask_ = -1;
+  ContactShadow shadow_;
+  GroundUniforms ground_u_;
+  PointUniforms glow_u_, lit_depth_u_, lit_u_;
   int c_u_hdr_ = -1, c_u_guard_ = -1, c_u_background_ = -1, c_u_exposure_ = -1, c_u_whitening_ = -1;
-  int c_u_mode_ = -1;
+  int c_u_mode_ = -1, c_u_lit_coverage_ = -1, c_u_fog_ = -1, c_u_depth_ = -1, c_u_clip_ = -1;
+  int c_u_halo_ = -1;
   int o_u_view_proj_ = -1, o_u_xform_ = -1, o_u_color_ = -1, o_u_eye_ = -1, o_u_shaded_ = -1;
   std::vector<float> line_scratch_;
 };

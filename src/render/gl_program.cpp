@@ -3,6 +3,7 @@
 #include <epoxy/gl.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -76,6 +77,28 @@ core::Result<unsigned> link_program(const char* vertex_src, const char* fragment
   glDeleteProgram(prog);
   log.resize(std::strlen(log.c_str()));
   return core::Error{prefix(owner, name) + " program does not link: " + one_line(log)};
+}
+
+const char* const kFullScreenTriangleVs = R"(#version 330 core
+void main() {
+  vec2 p = vec2(float((gl_VertexID & 1) << 2) - 1.0, float((gl_VertexID & 2) << 1) - 1.0);
+  gl_Position = vec4(p, 0.0, 1.0);
+}
+)";
+
+void draw_points(std::size_t count, std::size_t chunk) {
+  const std::size_t step = chunk > 0 ? chunk : count;
+  for (std::size_t first = 0; first < count; first += step) {
+    glDrawArrays(GL_POINTS, GLint(first), GLsizei(std::min(step, count - first)));
+    if (chunk > 0) {
+      glFlush();
+    }
+  }
+}
+
+float srgb_to_linear(std::uint8_t v) {
+  const float c = float(v) / 255.0f;
+  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
 }
 
 }  // namespace flowsculpt::render

@@ -2,6 +2,8 @@
 /// GLSL program building shared by the renderers: compile a vertex and a fragment shader, link
 /// them, and report a failure as one line that names the renderer, the program and the stage,
 /// with the driver's log folded onto that line. Needs a current GL 3.3 core context.
+#include <cstddef>
+#include <cstdint>
 #include <string_view>
 
 #include "core/error.hpp"
@@ -13,5 +15,17 @@ namespace flowsculpt::render {
 ///   "billboard renderer: overlay program does not link: ..."
 core::Result<unsigned> link_program(const char* vertex_src, const char* fragment_src,
                                     std::string_view owner, std::string_view name);
+
+/// Vertex shader of a full-screen pass: one triangle covering the viewport from gl_VertexID
+/// alone (draw 3 vertices with any vertex array bound).
+extern const char* const kFullScreenTriangleVs;
+
+/// glDrawArrays(GL_POINTS, 0, count), in chunks of `chunk` points with a glFlush after each
+/// when chunk > 0: a software rasterizer (llvmpipe) bins a whole draw before its threads start
+/// shading, so flushing lets them shade one chunk while the next one is binned.
+void draw_points(std::size_t count, std::size_t chunk);
+
+/// sRGB 8-bit value → linear 0..1 (IEC 61966-2-1), as the shaders decode it.
+float srgb_to_linear(std::uint8_t v);
 
 }  // namespace flowsculpt::render

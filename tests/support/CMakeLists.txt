@@ -10,6 +10,12 @@ target_compile_definitions(flowsculpt_test_support PRIVATE
   FLOWSCULPT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   FLOWSCULPT_CLI="$<TARGET_FILE:flowsculpt>")
 
+# io: golden images (PNG) of the render tests.
+add_library(flowsculpt_test_support_io STATIC golden.cpp)
+target_link_libraries(flowsculpt_test_support_io PUBLIC flowsculpt_test_support flowsculpt_io)
+target_compile_definitions(flowsculpt_test_support_io PRIVATE
+  FLOWSCULPT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
 # sph2d: the weightless box and canvas scenes.
 add_library(flowsculpt_test_support_sph2d STATIC canvas.cpp)
 target_link_libraries(flowsculpt_test_support_sph2d PUBLIC flowsculpt_test_support flowsculpt_sph2d)
