@@ -1,6 +1,7 @@
 // The flowsculpt program as a user runs it: headless renders, and clear errors for bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -159,15 +160,73 @@ TEST(Cli, BadSketchStreamIsNamedByFileAndLine) {
   EXPECT_NE(r2.output.find("sketch.cell_size"), std::string::npos) << r2.output;
 }
 
+// --style and --exposure choose a sketch's look on the command line (docs/rendering.md); a bad
+// value, in the scene or on the command line, is one line naming it and writes nothing.
+TEST(Cli, SketchStyleAndExposureOptions) {
+  const fs::path dir = fresh_temp_dir("cli_sketch_style");
+  {
+    std::ofstream s(dir / "s.json");
+    s << "{\"sketch\": {\"commands\": \"s.jsonl\", \"capacity\": 100000},\n"
+         " \"view\": {\"size\": [96, 96], \"distance\": 1.5, \"ground\": {}}, \"duration\": 0.2}\n";
+    std::ofstream c(dir / "s.jsonl");
+    c << "{\"t\": 0, \"cmd\": \"brush_begin\", \"pos\": [-0.4, 1, 0], \"dir\": [0, 0, -1]}\n";
+    for (int k = 1; k <= 8; ++k)
+      c << "{\"t\": " << 0.02 * k << ", \"cmd\": \"brush_extend\", \"pos\": [" << -0.4 + 0.1 * k
+        << ", 1, 0], \"dir\": [0, 0, -1]}\n";
+    c << "{\"t\": 0.17, \"cmd\": \"brush_end\"}\n";
+  }
+  const auto render = [&](const std::string& name, const std::string& options) {
+    const Ran r = run_cli("render " + (dir / "s.json").string() + " --frames 6 --out " +
+                          (dir / name).string() + " " + options);
+    EXPECT_EQ(r.code, 0) << options << ": " << r.output;
+    return flowsculpt::test::read_text(dir / name / "frame_00005.png");
+  };
+  const std::string glow = render("glow", "");
+  EXPECT_FALSE(glow.empty());
+  EXPECT_EQ(render("glow2", "--style glow"), glow) << "the scene's style is glow";
+  EXPECT_NE(render("lit", "--style lit"), glow);
+  EXPECT_NE(render("paint", "--style paint"), glow);
+  EXPECT_NE(render("bright", "--exposure 3"), glow);
+
+  Ran r = run_cli("render " + (dir / "s.json").string() + " --style neon --out " +
+                  (dir / "x").string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("--style"), std::string::npos) << r.output;
+  r = run_cli("render " + (dir / "s.json").string() + " --exposure 0 --out " +
+              (dir / "x").string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("--exposure"), std::string::npos) << r.output;
+  r = run_cli("render " + scene_path("violent.json") + " --style lit --frames 1 --out " +
+              (dir / "x").string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("--style: a 3D sketch scene option"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "x"));
+
+  // An unknown style in the scene file: one line with file, line, column and field.
+  std::ofstream(dir / "bad.json") << "{\"sketch\": {},\n \"view\": {\"style\": \"neon\"}}\n";
+  r = run_cli("render " + (dir / "bad.json").string() + " --out " + (dir / "y").string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(
+      r.output.find((dir / "bad.json").string() +
+                    ":2:20: view.style: unknown style \"neon\" (expected \"glow\", \"paint\" or "
+                    "\"lit\")"),
+      std::string::npos)
+      << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "y"));
+}
+
 TEST(Cli, SoakDrivesBothEnginesAndChecksThem) {
   // A short soak: random seeded Commands into both engines through History, checked every
   // second (a NaN, an escape or a count over its cap fails it: exit status 1).
   const Ran r = run_cli(
       "soak --minutes 0.1 --check-seconds 1 --particles-2d 1000 --capacity-3d 20000 --seed 7");
   EXPECT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("non-finite checks 0, escapes 0, over cap 0"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("non-finite checks 0, escapes 0, over cap 0"), std::string::npos)
+      << r.output;
   EXPECT_NE(r.output.find("soak: passed"), std::string::npos) << r.output;
-  const std::size_t commands = std::strtoul(r.output.substr(r.output.rfind("\n", r.output.find(" commands (")) + 1).c_str(), nullptr, 10);
+  const std::size_t commands = std::strtoul(
+      r.output.substr(r.output.rfind("\n", r.output.find(" commands (")) + 1).c_str(), nullptr, 10);
   EXPECT_GT(commands, 10u) << "Commands were applied";
   EXPECT_EQ(run_cli("soak --minutes 0").code, 105) << "CLI11 refuses a duration out of range";
 }

@@ -357,6 +357,41 @@ TEST_F(Studio, PieMenuOpensAtThePointerAndHighlightsTheSliceUnderIt) {
   EXPECT_TRUE(session("session.sketch.jsonl").empty()) << "opening the menu sent nothing";
 }
 
+// V: preview mode shows only the picture (no toolbar, panel, HUD or brush cursor) and the
+// pointer does not draw; Escape leaves it (without quitting) and the menus come back.
+TEST_F(Studio, PreviewShowsOnlyThePictureAndTheMouseDoesNotDraw) {
+  const pid_t pid = launch({"--mode", "sketch"});
+  xdo("mousemove 450 300");
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  xdo("key v");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  drag({{250, 300}, {300, 300}, {350, 300}, {400, 300}, {450, 300}});
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  kill(pid, SIGTERM);  // quits like closing the window, in preview
+  ASSERT_EQ(wait_exit(pid, 20), 0);
+  const auto img = shot();
+  ASSERT_EQ(img.w, 960);
+  const Px gray{192, 192, 192};
+  for (auto [x, y] : {std::pair{20, 12}, std::pair{480, 30}, std::pair{900, 300}, std::pair{800, 560},
+                      std::pair{450, 300}, std::pair{300, 300}}) {  // toolbar, HUD, panel, cursor, stroke
+    EXPECT_LT(distance(at(img, x, y), gray), 6) << "only the empty picture at " << x << "," << y;
+  }
+  for (const Command& c : session("session.sketch.jsonl"))
+    EXPECT_NE(c.kind, CommandKind::kBrushBegin) << "the drag in preview drew nothing";
+
+  // Escape leaves the preview and does not quit; the panel is back.
+  const pid_t again = launch({"--mode", "sketch"});
+  xdo("key v");
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  xdo("key Escape");
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  int status = 0;
+  EXPECT_EQ(waitpid(again, &status, WNOHANG), 0) << "Escape in preview did not quit";
+  kill(again, SIGTERM);
+  ASSERT_EQ(wait_exit(again, 20), 0);
+  EXPECT_GT(distance(at(shot(), 900, 300), gray), 20) << "the settings panel is drawn again";
+}
+
 TEST_F(Studio, PieMenuSliceActsAndTheClickDoesNotReachTheScene) {
   const pid_t pid = launch({"--scene", scene_, "--mode", "sketch"});
   xdo("mousemove 300 300");

@@ -320,6 +320,7 @@ int run_bench(const BenchArgs& args) {
     const std::string list = !args.sizes.empty()          ? args.sizes
                              : args.scenario == "heart"  ? "20000,50000,100000"
                              : args.scenario == "sketch" ? "100000,1000000,4000000"
+                             : args.scenario == "render3d" ? "1000000"
                                                          : "5000,20000,100000";
     std::stringstream ss(list);
     std::string item;
@@ -334,6 +335,7 @@ int run_bench(const BenchArgs& args) {
       sizes.push_back(int(v));
     }
   }
+  if (args.scenario == "render3d") return run_render3d_bench(sizes, args.json);
   if (args.scenario == "sketch") {
     core::set_thread_count(args.threads);
     return run_sketch_bench(sizes, args.reference);

@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "sketch3d/sketch.hpp"
 
@@ -45,13 +46,17 @@ struct BenchArgs {
   /// sketch 100k,1M,4M).
   std::string sizes;
   std::string solver;  ///< dambreak: list of wcsph, dfsph, iisph; heart: one, or "scene"
-  std::string scenario = "dambreak";        ///< dambreak | heart | sketch
+  std::string scenario = "dambreak";        ///< dambreak | heart | sketch | render3d
   int threads = 0;
   bool reference = true;  ///< also run the scalar path and 1 thread at the first size
   std::string json;       ///< optional machine-readable output
   std::string stream;     ///< heart: the command stream (default scenes/heart.jsonl)
 };
 int run_bench(const BenchArgs& args);
+/// `bench --scenario render3d` (bench_render3d.cpp): ms per frame of the 3D sketch renderer at
+/// 960 x 960 for each style and depth cue at each particle count; `json_path` (may be empty)
+/// gets the same as JSON. Returns the exit code.
+int run_render3d_bench(const std::vector<int>& sizes, const std::string& json_path);
 
 struct BlowArgs {
   std::string file;          ///< sound file (WAV, FLAC, OGG, .raw 16-bit mono); empty with --mic

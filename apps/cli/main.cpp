@@ -38,9 +38,10 @@ int main(int argc, char** argv) {
   auto* bench = app.add_subcommand("bench", "measure the engines (see --scenario)");
   bench->add_option("--sizes", b.sizes, "comma-separated particle counts");
   bench->add_option("--scenario", b.scenario,
-                    "dambreak (Martin & Moyce), heart (the heart demo) or sketch (3D particle "
-                    "update; sizes default to 100000,1000000,4000000)")
-      ->check(CLI::IsMember({"dambreak", "heart", "sketch"}));
+                    "dambreak (Martin & Moyce), heart (the heart demo), sketch (3D particle "
+                    "update; sizes default to 100000,1000000,4000000) or render3d (the 3D "
+                    "renderer's styles at 960x960; sizes default to 1000000)")
+      ->check(CLI::IsMember({"dambreak", "heart", "sketch", "render3d"}));
   bench->add_option("--solver", b.solver,
                     "dambreak: comma-separated solvers of wcsph, dfsph, iisph (default iisph,dfsph: "
                     "the new solver beside the old one); heart: one of them, or 'scene' for the "

@@ -166,6 +166,7 @@ struct SessionFiles {
 /// to the mode on screen.
 struct Actions {
   bool switch_mode = false, pause = false, undo = false, redo = false;
+  bool preview = false;  ///< toggle preview mode (V)
 };
 
 /// One run of the studio on an open window: the frame loop (input → Commands, the menus, the
@@ -193,6 +194,7 @@ class App {
   void send_to_mode(const FrameInput& in, const input::GamepadActions& pa, Actions& act, double dt);
   void update_devices(const FrameInput& in, double now_wall);
   void apply(const Actions& act);
+  void toggle_preview();
   // The menus and what they ask for (app_ui.cpp).
   void draw_ui(Actions& act);
   float toolbar(Actions& act, float ui_w);
@@ -220,6 +222,9 @@ class App {
   PieMenu pie_;
   Gamepad gamepad_;
   bool show_file_ = false, want_screenshot_ = false, want_clip_ = false;
+  /// Preview mode (V): the picture only, no menus, panels or HUD; Sketch mode also hides its
+  /// tools and does not draw (SketchMode::set_preview). V or Escape leaves it.
+  bool preview_ = false;
   io::ClipRecorder clip_;
   double last_frame_wall_;
   SessionFiles sessions_;

@@ -9,8 +9,9 @@
 
 namespace flowsculpt::studio {
 
-// App-wide keys: Tab switches the mode, P pauses, Escape quits, Ctrl+Z undoes, Ctrl+Shift+Z
-// and Ctrl+Y redo. While the restore prompt is up the scene gets no input.
+// App-wide keys: Tab switches the mode, P pauses, V toggles the preview, Escape leaves the
+// preview or quits, Ctrl+Z undoes, Ctrl+Shift+Z and Ctrl+Y redo. While the restore prompt is
+// up the scene gets no input.
 void App::handle_keys(const FrameInput& in, Actions& act) {
   const float ui_x = float(in.x / window_.scale_x()), ui_y = float(in.y / window_.scale_y());
   for (const InputEvent& e : in.events)
@@ -24,6 +25,10 @@ void App::handle_keys(const FrameInput& in, Actions& act) {
       }
       if (e.code == GLFW_KEY_ESCAPE && pie_.is_open()) {
         pie_.close();
+        continue;
+      }
+      if ((e.code == GLFW_KEY_V && !ctrl) || (e.code == GLFW_KEY_ESCAPE && preview_)) {
+        act.preview = true;
         continue;
       }
       if (e.code == GLFW_KEY_TAB) act.switch_mode = true;
@@ -95,7 +100,14 @@ void App::update_devices(const FrameInput& in, double now_wall) {
   }
 }
 
+void App::toggle_preview() {
+  preview_ = !preview_;
+  if (preview_) pie_.close();
+  modes_.sketch.set_preview(preview_);
+}
+
 void App::apply(const Actions& act) {
+  if (act.preview) toggle_preview();
   if (act.pause) modes_.toggle_pause();
   // Undo/redo go through the mode's queue, in order with its Commands.
   if (act.undo) modes_.undo();

@@ -16,6 +16,10 @@ namespace fs = std::filesystem;
 
 void App::draw_ui(Actions& act) {
   window_.begin_ui();
+  if (preview_ && !modes_.prompt) {  // the picture only
+    ImGui::Render();
+    return;
+  }
   const float panel_w = 330.0f;
   const float scale_x = float(window_.scale_x());
   const float ui_w = float(window_.fb_w()) / scale_x, ui_h = float(window_.fb_h()) / float(window_.scale_y());
@@ -60,6 +64,9 @@ float App::toolbar(Actions& act, float ui_w) {
   if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
     ImGui::SetTooltip("Redo the last undone action (Ctrl+Shift+Z or Ctrl+Y).");
   ImGui::EndDisabled();
+  ImGui::SameLine();
+  if (ImGui::Button("Preview (V)")) toggle_preview();
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Only the picture: no menus, panels or tools; V or Escape brings them back.");
   ImGui::SameLine();
   if (ImGui::Button("File")) show_file_ = !show_file_;
   if (ImGui::IsItemHovered())

@@ -193,11 +193,23 @@ void SketchMode::pointer_ray(double px, double py, int fb_w, int fb_h, Vec3& dir
 
 void SketchMode::toggle_pause() { send({.kind = CommandKind::kPause, .on = !paused()}); }
 
+void SketchMode::set_preview(bool on) {
+  if (on && !preview_) {  // whatever was held ends: a stroke, the eraser, the hand
+    end_gesture();
+    if (erasing_) send({.kind = CommandKind::kErase, .on = false, .position = tip_});
+    if (hand_) send({.kind = CommandKind::kHand, .on = false, .position = tip_});
+    erasing_ = eraser_toggled_ = hand_ = false;
+  }
+  preview_ = on;
+}
+
 void SketchMode::handle(const FrameInput& in) {
   runner_.acquire();
   using T = InputEvent::Type;
   for (const InputEvent& e : in.events) {
     pointer_ray(e.x, e.y, in.fb_w, in.fb_h, dir_, tip_);
+    if (preview_ && ((e.type == T::kButton && e.code == GLFW_MOUSE_BUTTON_LEFT) || e.type == T::kKey))
+      continue;  // preview: the camera only
     if (e.type == T::kButton) {
       if (e.press && e.over_ui) continue;
       if (e.code == GLFW_MOUSE_BUTTON_LEFT) {
@@ -252,6 +264,7 @@ void SketchMode::draw(int fb_w, int fb_h) {
   const core::ParticleView3D view{std::uint32_t(f.x.size()), f.x.data(), f.y.data(), f.z.data(),
                                   f.rgba.data(), f.flags.data(), f.active_mask};
   (void)renderer_.draw(view, camera_, style_, fb_w, fb_h);  // a failure shows the background
+  if (preview_) return;  // only the picture
   std::vector<render::ToolSphere> spheres;
   const sketch3d::ToolState& t = f.tools;
   using Look = render::ToolSphere::Look;
@@ -331,6 +344,7 @@ void SketchMode::panel() {
     param_sliders(section);
   }
   tool_looks();
+  look_panel();
   if (!runner_.front().info.last_refusal.empty())
     ImGui::TextWrapped("last refused: %s", runner_.front().info.last_refusal.c_str());
   const std::string failure = runner_.failure();
@@ -359,6 +373,22 @@ void SketchMode::tool_looks() {
   tip("How the eraser (red) is shown: a see-through outline, a solid ball, or not at all.");
 }
 
+void SketchMode::look_panel() {
+  ImGui::Separator();
+  ImGui::TextUnformatted("Look (V: preview)");
+  static const char* kStyles[] = {"glow", "paint", "lit"};
+  int style = int(style_.look);
+  if (ImGui::Combo("style", &style, kStyles, 3)) style_.look = core::SketchStyle(style);
+  tip("glow: particles give light (the paper's look); paint: they are pigment; lit: shaded "
+      "balls, near strokes hide far ones.");
+  ImGui::SliderFloat("exposure", &style_.exposure, 0.02f, 5.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+  tip("glow: how bright the light is; paint: how quickly pigment covers; lit: the light (0.5 as designed).");
+  ImGui::SliderFloat("fog", &style_.fog.density, 0.0f, 3.0f, "%.2f");
+  tip("Far particles fade into the background: how quickly, per metre (0: no fog).");
+  ImGui::Checkbox("floor", &style_.ground.on);
+  tip("A grid on the floor of the volume and the sketch's soft shadow on it.");
+}
+
 Command SketchMode::brush(CommandKind kind) const {
   return {.kind = kind, .position = tip_, .direction = dir_, .joystick = joystick_,
           .pressure = std::max(pressure_, pen_pressure_)};
@@ -372,6 +402,7 @@ void SketchMode::toggle_eraser() {
 
 void SketchMode::gamepad(const input::GamepadActions& a, const FrameInput& in, double dt, double& px, double& py) {
   runner_.acquire();
+  if (preview_) return;  // preview: the picture only
   joystick_ = a.joystick;
   if (a.drawing || a.draw_end) pressure_ = a.pressure;
   // The right stick moves the pointer (1.5 screen heights a second at full tilt); the bumpers

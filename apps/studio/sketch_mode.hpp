@@ -88,6 +88,10 @@ class SketchMode {
   /// The slices of the pie menu in this mode.
   std::vector<PieItem> pie_items();
   void toggle_eraser();
+  /// Preview mode (seed 001 §5.2.1's request: inspect without altering): only the picture is
+  /// drawn (no tool spheres, cursor or cone) and the pointer and gamepad neither draw nor use
+  /// tools; orbit, pan and zoom still work.
+  void set_preview(bool on);
   /// The pen's pressure in [0, 1] (0: no pen): the pressure modulation source of brush
   /// Commands, unless the gamepad's trigger gives one.
   void set_pen_pressure(float p) { pen_pressure_ = p; }
@@ -141,6 +145,7 @@ class SketchMode {
   core::Command brush(core::CommandKind kind) const;
   void param_sliders(std::string_view section);
   void tool_looks();
+  void look_panel();  ///< style, exposure, fog and floor of the picture
   void preset_buttons();
   void send_color();
   /// The view ray through pixel (px, py) and where it meets the brush's depth plane.
@@ -164,6 +169,7 @@ class SketchMode {
   core::Vec3 tip_{}, dir_{0, 0, -1};
   bool brushing_ = false, orbiting_ = false, panning_ = false, erasing_ = false, hand_ = false;
   bool eraser_toggled_ = false;  ///< the eraser stays on without E held (pie menu, gamepad B)
+  bool preview_ = false;         ///< only the picture; no drawing (set_preview)
   core::Vec2 joystick_{};        ///< the modulation sources sent with brush Commands
   float blow_sent_ = 0.0f;       ///< the last blow level sent
   double blow_sent_at_ = -1e9;

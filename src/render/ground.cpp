@@ -75,8 +75,8 @@ static_assert(kBlurRadius == 7 && kShadowBlurTexels == 2.5f, "kBlurFs spells bot
 }  // namespace
 
 // The floor seen through pixel `frag`: the view ray meets the plane y = floor at view depth t
-// (the ray's direction has unit depth). Everything is computed on every pixel and masked at
-// the end, so the derivatives of the grid coordinate stay defined.
+// (the ray's direction has unit depth). Everything is computed on every pixel of the floor
+// pass and masked at the end, so the derivatives of the grid coordinate stay defined.
 const char* const kGroundGlsl = R"(
 uniform int u_g_on;
 uniform vec3 u_g_eye;          // world eye [m]
@@ -94,6 +94,7 @@ uniform float u_g_shadow;      // shadow darkness 0..1
 uniform sampler2D u_g_shadow_tex;
 uniform vec4 u_g_shadow_area;  // map lo.x, lo.z, 1/size.x, 1/size.z
 vec4 ground_layer(vec2 frag) {
+  if (u_g_on == 0) return vec4(0.0);  // uniform: the derivatives below stay defined
   vec2 ndc = frag / u_g_viewport * 2.0 - 1.0;
   vec3 dir = u_g_fwd + ndc.x * u_g_right + ndc.y * u_g_up;
   float t = (u_g_floor_y - u_g_eye.y) / min(dir.y, -1e-6);
@@ -117,7 +118,7 @@ vec4 ground_layer(vec2 frag) {
   vec4 g = vec4(u_g_tint.rgb, 1.0) * (u_g_tint.a * area);
   g = vec4(0.0, 0.0, 0.0, shadow) + (1.0 - shadow) * g;
   g = vec4(u_g_grid.rgb * grid_a, grid_a) + (1.0 - grid_a) * g;
-  bool seen = u_g_on != 0 && dir.y < 0.0 && t > 0.0;
+  bool seen = dir.y < 0.0 && t > 0.0;
   return seen ? g * (1.0 - fog_amount(t)) : vec4(0.0);
 }
 )";
