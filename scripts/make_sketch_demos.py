@@ -80,7 +80,7 @@ def swirl():
         t += n / HZ + 0.1
     view = {"target": [0, 1.1, 0], "yaw": 0, "pitch": 18, "distance": 3.0, "fov": 45,
             "orbit": 12, "size": [960, 960], "fps": 30, "background": "#1e2026",
-            "exposure": 0.35, "diameter": 0.012, "compositing": "additive"}
+            "exposure": 0.35, "diameter": 0.012, "style": "glow"}
     return cmds, scene("swirl of coloured strokes settling (seed 001 §4.2, §4.3)",
                        "sketch-swirl.jsonl", "ink", 14.0, view)
 
@@ -109,7 +109,7 @@ def push():
     cmds.append({"t": 6.05, "cmd": "blow", "value": 0, "pos": [0.0, 1.2, 1.2], "dir": [0.0, -0.15, -1.0]})
     view = {"target": [0, 1.0, 0], "yaw": 35, "pitch": 20, "distance": 2.6, "fov": 45,
             "orbit": 0, "size": [960, 960], "fps": 30, "background": "#c0c0c0",
-            "exposure": 0.3, "diameter": 0.012, "compositing": "paint"}
+            "exposure": 0.3, "diameter": 0.012, "style": "paint"}
     return cmds, scene("a stroke pushed by a hand and blown apart (seed 001 eq. 2, eq. 3)",
                        "sketch-push.jsonl", "water", 8.0, view)
 

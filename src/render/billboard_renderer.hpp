@@ -22,7 +22,7 @@ namespace flowsculpt::render {
 inline constexpr float kMinPixelFilterPx = 0.5f;
 inline constexpr float kMaxPixelFilterPx = 4.0f;
 
-/// Look of a frame: background, billboard size and the exposure of the tone mapping.
+/// Look of a frame: background, billboard size, style, exposure and the depth cues.
 struct BillboardStyle {
   /// [seed001 §4.6]: the background is light gray normally and dark gray in pause mode.
   static constexpr core::Rgba8 kBackgroundNormal{192, 192, 192, 255};
@@ -47,6 +47,8 @@ struct BillboardStyle {
   /// N white particles stacked at one point stay below 8-bit white while
   /// k·g·N < ln((1 − bg)/0.0045), bg the linear background (about 5.4 on black, 4.6 on
   /// kBackgroundNormal). Dense sketches want it lower; it is the studio's brightness slider.
+  /// That is kGlow's meaning; kPaint: the coverage rate k of 1 − exp(−k·Σw); kLit: the light's
+  /// brightness, exposure / 0.5 times the designed key and ambient light.
   float exposure = 0.5f;
   /// Hue of dense light in kGlow, 0..1. 0: the tone curve is applied to the brightest
   /// channel and the colour scaled along, so a dense red stroke stays red; 1: the curve is
