@@ -65,8 +65,9 @@ flowsculpt_test(test_export LIBS flowsculpt_io flowsculpt_sketch3d flowsculpt_te
 flowsculpt_test(test_user_export LIBS flowsculpt_io flowsculpt_test_support)
 # render (test_render also checks the PNG and MP4 writers of io, and reads ffprobe's JSON)
 flowsculpt_test(test_render LIBS flowsculpt_render flowsculpt_io nlohmann_json::nlohmann_json
-                flowsculpt_test_support)
-flowsculpt_test(test_render3d LIBS flowsculpt_render flowsculpt_test_support)
+                flowsculpt_test_support flowsculpt_test_support_io)
+flowsculpt_test(test_render3d LIBS flowsculpt_render flowsculpt_test_support
+                flowsculpt_test_support_io)
 # alpha output and backgrounds: both renderers, io's PNG/image/scene readers, the CLI
 flowsculpt_test(test_alpha LIBS flowsculpt_render flowsculpt_io flowsculpt_test_support
                 RUNS flowsculpt)

@@ -385,9 +385,9 @@ class Alpha3DTest : public ::testing::Test {
     x_.push_back(p.x), y_.push_back(p.y), z_.push_back(p.z), rgba_.push_back(c.packed());
     flags_.push_back(1);
   }
-  Pixels render(Rgba8 background, render::Compositing mode) {
+  Pixels render(Rgba8 background, core::SketchStyle mode) {
     style_.background = background;
-    style_.compositing = mode;
+    style_.look = mode;
     ctx_->bind();
     const core::ParticleView3D p{std::uint32_t(x_.size()), x_.data(), y_.data(), z_.data(),
                                  rgba_.data(), flags_.data(), 1};
@@ -408,7 +408,7 @@ class Alpha3DTest : public ::testing::Test {
 }  // namespace
 
 TEST_F(Alpha3DTest, GlowAlphaGivesBackTheRenderOnBlackAndScreensOverAnything) {
-  const Pixels straight = straight_of(render({0, 0, 0, 0}, render::Compositing::kAdditive));
+  const Pixels straight = straight_of(render({0, 0, 0, 0}, core::SketchStyle::kGlow));
   EXPECT_EQ(pixel_at(straight, k3, 1, 1), (Rgba8{0, 0, 0, 0})) << "empty space is transparent";
   int soft = 0, dense = 0;
   for (std::size_t i = 0; i < straight.size(); i += 4) {
@@ -424,10 +424,10 @@ TEST_F(Alpha3DTest, GlowAlphaGivesBackTheRenderOnBlackAndScreensOverAnything) {
   EXPECT_GT(soft, 200) << "glow fades out";
   EXPECT_GT(dense, 10) << "the dense core is (nearly) opaque";
   // "Over" black and "screen" over black or white, in sRGB values: the frame rendered there.
-  const Pixels black = render({0, 0, 0, 255}, render::Compositing::kAdditive);
+  const Pixels black = render({0, 0, 0, 255}, core::SketchStyle::kGlow);
   EXPECT_LE(max_diff_where(over_srgb(straight, {0, 0, 0, 255}), black, straight, 0, 255), 1);
   EXPECT_LE(max_diff_where(screen_srgb(straight, {0, 0, 0, 255}), black, straight, 0, 255), 1);
-  const Pixels white = render({255, 255, 255, 255}, render::Compositing::kAdditive);
+  const Pixels white = render({255, 255, 255, 255}, core::SketchStyle::kGlow);
   EXPECT_LE(max_diff_where(screen_srgb(straight, {255, 255, 255, 255}), white, straight, 0, 255),
             1);
   // On a mid grey, screening in sRGB values only brightens, as the render (which screens in
@@ -438,13 +438,13 @@ TEST_F(Alpha3DTest, GlowAlphaGivesBackTheRenderOnBlackAndScreensOverAnything) {
 }
 
 TEST_F(Alpha3DTest, PaintAlphaIsItsCoverage) {
-  const Pixels straight = straight_of(render({0, 0, 0, 0}, render::Compositing::kPaint));
+  const Pixels straight = straight_of(render({0, 0, 0, 0}, core::SketchStyle::kPaint));
   EXPECT_EQ(pixel_at(straight, k3, 1, 1), (Rgba8{0, 0, 0, 0}));
   // Paint is for light backgrounds; near black, linear compositing magnifies the 8-bit
   // quantization of faint edges (docs/rendering.md), so black is not among these.
   for (const Rgba8 bg : {Rgba8{255, 255, 255, 255}, Rgba8{192, 192, 192, 255},
                          Rgba8{200, 120, 60, 255}}) {
-    const Pixels direct = render(bg, render::Compositing::kPaint);
+    const Pixels direct = render(bg, core::SketchStyle::kPaint);
     int edge = 0;
     EXPECT_LE(max_diff_where(over_linear(straight, bg), direct, straight, 1, 254, &edge),
               3)
@@ -454,7 +454,7 @@ TEST_F(Alpha3DTest, PaintAlphaIsItsCoverage) {
 }
 
 TEST_F(Alpha3DTest, OpaqueBackgroundsStayOpaque) {
-  for (const auto mode : {render::Compositing::kAdditive, render::Compositing::kPaint}) {
+  for (const auto mode : {core::SketchStyle::kGlow, core::SketchStyle::kPaint}) {
     const Pixels img = render({192, 192, 192, 255}, mode);
     for (std::size_t i = 3; i < img.size(); i += 4) ASSERT_EQ(img[i], 255);
   }
