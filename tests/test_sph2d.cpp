@@ -6,6 +6,7 @@
 #include <set>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "core/parallel.hpp"
 #include "core/polygon.hpp"
@@ -370,6 +371,74 @@ TEST_P(BothSolvers, NothingLeaksThroughAThinObstacle) {
       ASSERT_FALSE(core::inside(poly, {sol.x()[i], sol.y()[i]})) << "step " << k;
   }
   EXPECT_EQ(sph2d::count_escaped_or_invalid(sol), 0u);
+}
+
+TEST_P(BothSolvers, HandsPutDownOnLiquidPackedByHundredfoldGravity) {
+  // The soak's 60-minute failure (docs/performance.md, "Soak"), made deterministic: liquid
+  // resting on the floor, gravity turned to its −1000 m/s² limit, then hand outlines (touch:
+  // a moving obstacle) put down over the packed liquid, into corners and onto the walls. Before
+  // the fix, particles pushed out of a hand or through a corner were placed on one spot
+  // (clamped into the corner, projected onto the same surface point), piles of coincident
+  // particles formed that no pressure separates (∇W = 0 at r = 0), the pressure solves hit
+  // their iteration limits in every step at the speed cap, and the piles ended in NaN; WCSPH
+  // kept the sound speed of g = 9.81 and compressed the liquid into piles at once.
+  sph2d::SceneDesc scene;
+  scene.physics.solver = GetParam();
+  scene.container = {{0, 0}, {1, 1}};
+  scene.spacing = 0.01f;
+  scene.blocks.push_back({{{0, 0}, {1, 0.2f}}});
+  scene.physics.viscosity = 1e-4f;
+  scene.physics.expected_speed = 0.5f;
+  scene.physics.gravity = {0, 0};
+  Solver s(scene);
+  s.physics().gravity = {0, -1000.0f};
+  struct Hand {
+    sph2d::Vec2 centre;
+    float radius;
+  };
+  const Hand hands[] = {{{0.97f, 0.02f}, 0.05f}, {{0.3f, 0.05f}, 0.08f}, {{0.0f, 0.0f}, 0.1f},
+                        {{1.0f, 0.1f}, 0.1f},    {{0.6f, 0.0f}, 0.04f}, {{0.5f, 0.1f}, 0.1f},
+                        {{0.03f, 0.03f}, 0.06f}};
+  const double frame = 1.0 / 30;
+  for (int f = 0; f < 18; ++f) {
+    if (f >= 4 && f % 2 == 0) {
+      const Hand& h = hands[(f - 4) / 2];
+      std::vector<sph2d::Vec2> octagon;
+      for (int k = 0; k < 8; ++k)
+        octagon.push_back({h.centre.x + h.radius * std::cos(0.785398f * k),
+                           h.centre.y + h.radius * std::sin(0.785398f * k)});
+      s.set_moving_obstacle(octagon, {0, 0});
+    }
+    const std::uint64_t before = s.steps();
+    s.advance_to((f + 1) * frame);
+    // A frame takes at most ceil(frame / min_dt) substeps: the CFL step at the speed cap
+    // (667 here for DFSPH and IISPH, 3,334 for WCSPH at its sound speed for g = 1000).
+    ASSERT_LE(s.steps() - before, std::uint64_t(std::ceil(frame / s.min_dt())) + 1)
+        << "frame " << f;
+    ASSERT_EQ(sph2d::count_escaped_or_invalid(s), 0u) << "frame " << f;
+    std::vector<std::pair<float, float>> at;
+    for (std::uint32_t i = 0; i < s.count(); ++i) at.emplace_back(s.x()[i], s.y()[i]);
+    std::sort(at.begin(), at.end());
+    ASSERT_EQ(std::adjacent_find(at.begin(), at.end()), at.end())
+        << "frame " << f << ": two particles on one spot";
+  }
+  EXPECT_GT(s.max_speed(), 1.0f);  // the hands really moved the liquid
+}
+
+TEST_P(BothSolvers, HugeAccelerationsTakeBoundedSubsteps) {
+  // A hook pushing every particle at 10⁸ m/s² (each its own way): the force condition alone
+  // would ask for dt = 0.1 √(h/a) = 7 ns, 5 million substeps per frame. The step never goes
+  // below the CFL step at the speed cap (Solver::min_dt: 134 substeps for this tenth of a
+  // frame), and the state stays finite.
+  Solver s(tank(0.1f, 0.05f, 0.005f, GetParam()));
+  s.add_external_force([](const sph2d::ForceContext& c) {
+    for (std::uint32_t i = 0; i < c.count; ++i) c.ax[i] += c.id[i] % 2 ? 1e8f : -1e8f;
+  });
+  const double span = 0.1 / 30;  // a tenth of a frame
+  s.advance_to(span);
+  EXPECT_LE(s.steps(), std::uint64_t(std::ceil(span / s.min_dt())) + 1);
+  EXPECT_LE(s.max_speed(), 1.0001f * s.speed_cap());
+  EXPECT_EQ(sph2d::count_escaped_or_invalid(s), 0u);
 }
 
 TEST_P(BothSolvers, ViscosityIsLiveAndDampsMotion) {

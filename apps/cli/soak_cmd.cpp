@@ -68,8 +68,11 @@ class Liquid2D {
       c.value = rng_.uniform() < 0.3f ? 0.0f : rng_.uniform(0.0f, 2.0f);
       out.push_back(c);
     } else if (u < 0.46f) {
-      // ν_max at the range's end (1 m²/s) now and then, and let go of soon, as a person would:
-      // explicit viscosity takes dt ≤ h²/8ν, so 1 m²/s costs thousands of substeps per frame.
+      // ν_max at the range's end (1 m²/s) now and then, and let go of soon, as a person would.
+      // Where the explicit limit dt ≤ h²/8ν would bind, the solver integrates the viscosity
+      // implicitly (sph2d/viscosity.cpp), so 1 m²/s takes about the substeps of water (the
+      // flow's CFL steps) at some 10-25 conjugate-gradient iterations each, not thousands of
+      // substeps per frame.
       Command c = make(CommandKind::kViscosityBegin, t);
       c.value = rng_.uniform() < 0.1f ? 1.0f : rng_.uniform(1e-4f, 0.05f);
       out.push_back(c);

@@ -4,6 +4,7 @@
 /// result is the same for any thread count.
 #include <algorithm>
 #include <cstdint>
+#include <vector>
 
 namespace flowsculpt::sph2d {
 
@@ -18,6 +19,29 @@ void for_blocks(std::uint32_t n, F&& f) {
     const std::uint32_t lo = std::uint32_t(b) * kBlock;
     f(std::uint32_t(b), lo, std::min(n, lo + kBlock));
   }
+}
+
+/// One parallel pass over the blocks: per_block(lo, hi, sums) for each block [lo, hi), its sums
+/// (a type S with add(const S&), e.g. SolveSums) kept per block in `sums` and added in block
+/// order, so the total is the same for any thread count.
+template <class S, class F>
+S sum_block_ranges(std::uint32_t n, std::vector<S>& sums, F&& per_block) {
+  sums.assign((n + kBlock - 1) / kBlock, S{});
+  for_blocks(n, [&](std::uint32_t b, std::uint32_t lo, std::uint32_t hi) {
+    S s;
+    per_block(lo, hi, s);
+    sums[b] = s;
+  });
+  S t;
+  for (const S& s : sums) t.add(s);
+  return t;
+}
+/// sum_block_ranges with per_particle(i, sums) for each particle of each block.
+template <class S, class F>
+S sum_blocks(std::uint32_t n, std::vector<S>& sums, F&& per_particle) {
+  return sum_block_ranges(n, sums, [&](std::uint32_t lo, std::uint32_t hi, S& s) {
+    for (std::uint32_t i = lo; i < hi; ++i) per_particle(i, s);
+  });
 }
 
 /// The blocks [first, last) that thread t of `threads` takes in a team region (the same split

@@ -9,8 +9,8 @@
 // (docs/performance.md: why, and what was tried).
 //
 // One neighbour table per step, built by the only grid scan (density, the diagonal's terms,
-// the boundary sums), read by the force pass, the source pass and both passes of every
-// iteration. Boundary particles are resting neighbours of fluid mass whose pressure mirrors
+// the boundary sums), read by the force pass, the implicit viscosity solve (viscosity.cpp),
+// the source pass and both passes of every iteration. Boundary particles are resting neighbours of fluid mass whose pressure mirrors
 // the fluid particle's (Akinci et al. 2012 with ψ = m), as in the other solvers.
 #include <omp.h>
 
@@ -335,8 +335,9 @@ IisphCtx Solver::iisph_ctx(float dt) {
   c.support2 = kernel_.support() * kernel_.support();
   c.sigma = kernel_.sigma, c.mass = mass_, c.rho0 = physics_.rest_density, c.den_min = den_min_;
   c.grad = kernel_.grad();
-  // Laminar viscosity with the artificial part from the scene's velocity scale (solver.cpp).
-  const float nu = physics_.viscosity + physics_.artificial_viscosity * kernel_.h * c_ / 8.0f;
+  // Laminar viscosity with the artificial part from the scene's velocity scale (solver.cpp);
+  // 0 when the implicit solve (viscosity.cpp) takes it.
+  const float nu = implicit_viscosity_ ? 0.0f : kinematic_viscosity();
   c.visc_k = 8.0f * nu * mass_;
   c.wall_visc_k = physics_.wall_friction * c.visc_k;
   c.eps2 = 0.01f * kernel_.h * kernel_.h;
@@ -388,29 +389,6 @@ void Solver::iisph_forces() {
 }
 
 namespace {
-
-/// One parallel pass over the blocks: before(lo, hi) on the block, then per_particle(i, sums)
-/// over it while its data is in cache; returns the blocks' sums added in block order.
-template <class B, class F>
-SolveSums sum_blocks_after(std::uint32_t n, std::vector<SolveSums>& sums, B&& before,
-                           F&& per_particle) {
-  sums.assign((n + kBlock - 1) / kBlock, SolveSums{});
-  for_blocks(n, [&](std::uint32_t b, std::uint32_t lo, std::uint32_t hi) {
-    before(lo, hi);
-    SolveSums s;
-    for (std::uint32_t i = lo; i < hi; ++i) per_particle(i, s);
-    sums[b] = s;
-  });
-  SolveSums t;
-  for (const SolveSums& s : sums)
-    t.dot += s.dot, t.error += s.error, t.source += s.source,
-    t.compression = std::max(t.compression, s.compression);
-  return t;
-}
-template <class F>
-SolveSums sum_blocks(std::uint32_t n, std::vector<SolveSums>& sums, F&& per_particle) {
-  return sum_blocks_after(n, sums, [](std::uint32_t, std::uint32_t) {}, per_particle);
-}
 
 /// r_i ← r_i − α (K d)_i for unknowns; the sums of |r| and the largest r.
 FS_INLINE void update_residual(const IisphCtx& c, std::uint32_t i, float alpha, SolveSums& s) {
@@ -566,7 +544,9 @@ int Solver::iisph_solve(float dt) {
 //   1. sort by cell; one grid scan builds the neighbour table, ρ, the boundary sums and the
 //      diagonal's terms
 //   2. non-pressure forces (viscosity, wall friction, gravity, hooks) from the table; dt from
-//      v_max and a_max; v* = v + dt a
+//      v_max and a_max; v* = v + dt a (where the explicit viscosity limit would bind, the
+//      viscosity and wall friction leave the force pass and the implicit solve of
+//      viscosity.cpp corrects v* instead, over the same table)
 //   3. the pressure solve (iisph_solve): conjugate gradients from the warm start until the
 //      mean density error ≤ tolerance and no particle is compressed more than the peak
 //      tolerance; the pressure acceleration a_p comes with it
@@ -577,10 +557,12 @@ double Solver::step_iisph(double max_dt) {
   const double t1 = omp_get_wtime();
   build_neighbours();
   const double t2 = omp_get_wtime();
+  decide_viscosity(max_dt);
   iisph_forces();
   const double dt = choose_dt(max_dt);
   const float fdt = float(dt);
   kick(fdt, ax_.data(), ay_.data(), true);
+  if (implicit_viscosity_) viscosity_solve(fdt);  // on v*, from the table
   const double t3 = omp_get_wtime();
   iterations_.density += std::uint64_t(iisph_solve(fdt));
   kick(fdt, ax_.data(), ay_.data(), false);  // the pressure acceleration

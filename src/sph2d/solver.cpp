@@ -370,15 +370,10 @@ Solver::Solver(const SceneDesc& scene, SolverOptions options)
   build_boundary();
   seed_fluid();
 
-  // Speed of sound from the scene's scale: the fastest expected speed is free fall over the
-  // fluid's height, or what the user's tools impose; c = 10 v keeps density errors near 1%.
   float top = scene_.container.lo.y;
   for (std::uint32_t i = 0; i < n_; ++i) top = std::max(top, y_[i]);
-  const float g = std::sqrt(core::dot(physics_.gravity, physics_.gravity));
-  const float height = std::max(top - scene_.container.lo.y, dx);
-  const float v_ref = std::max({std::sqrt(2.0f * g * height), physics_.expected_speed, 0.1f});
-  c_ = 10.0f * v_ref;
-  tait_b_ = physics_.rest_density * c_ * c_ / 7.0f;
+  fluid_height_ = std::max(top - scene_.container.lo.y, dx);
+  set_sound_speed();
 
   for (std::uint32_t i = 0; i < n_; ++i)
     max_speed_ = std::max(max_speed_, std::sqrt(vx_[i] * vx_[i] + vy_[i] * vy_[i]));
@@ -402,6 +397,17 @@ Solver::Solver(const SceneDesc& scene, SolverOptions options)
     sort_particles();
     compute_density_factor();
   }
+}
+
+// Speed of sound from the scene's scale: the fastest expected speed is free fall over the
+// fluid's height, or what the user's tools impose; c = 10 v keeps density errors near 1%.
+void Solver::set_sound_speed() {
+  const float g = std::sqrt(core::dot(physics_.gravity, physics_.gravity));
+  const float v_ref =
+      std::max({std::sqrt(2.0f * g * fluid_height_), physics_.expected_speed, 0.1f});
+  c_ = 10.0f * v_ref;
+  tait_b_ = physics_.rest_density * c_ * c_ / 7.0f;
+  sound_gravity_ = g;
 }
 
 void Solver::build_boundary() {
@@ -558,6 +564,7 @@ void Solver::sort_particles() {
   gather(x_), gather(y_), gather(vx_), gather(vy_);
   if (physics_.solver == PressureSolver::kDfsph) gather(ay_);  // p/ρ² of the last solve
   if (physics_.solver == PressureSolver::kIisph) gather(pr_);  // p: the next warm start
+  if (!vdx_.empty()) gather(vdx_), gather(vdy_);  // the implicit viscosity's warm start
   auto gather_u32 = [&](std::vector<std::uint32_t>& field) {
 #pragma omp parallel for schedule(static)
     for (std::int64_t k = 0; k < n; ++k) scratch_u32_[k] = field[order[k]];
@@ -579,8 +586,9 @@ void Solver::compute_forces() {
   const bool dfsph = physics_.solver == PressureSolver::kDfsph;
   Ctx c = pressure_ctx(0.0f, 0.0f);
   // Laminar viscosity (Morris 1997 form): a = 2(d+2) ν Σ m/ρ_j (v_ij·x_ij)/(r² + 0.01h²) ∇W,
-  // with ν = user viscosity + artificial viscosity α h c / 8 (Monaghan, 2D equivalence).
-  const float nu = physics_.viscosity + physics_.artificial_viscosity * kernel_.h * c_ / 8.0f;
+  // with ν = user viscosity + artificial viscosity (kinematic_viscosity); 0 here when the
+  // implicit solve (viscosity.cpp) takes it.
+  const float nu = implicit_viscosity_ ? 0.0f : kinematic_viscosity();
   c.visc_k = 8.0f * nu * mass_;
   c.wall_visc_k = physics_.wall_friction * c.visc_k;
   c.eps2 = 0.01f * kernel_.h * kernel_.h;
@@ -616,31 +624,109 @@ void Solver::finish_forces(float* acc_y) {
   max_accel_ = std::sqrt(m);
 }
 
-double Solver::choose_dt(double max_dt) const {
-  const float h = kernel_.h;
-  const float nu = physics_.viscosity + physics_.artificial_viscosity * h * c_ / 8.0f;
-  // CFL: WCSPH resolves sound waves; DFSPH and IISPH only the flow (their pressure is
-  // implicit).
-  const PressureSolver solver = physics_.solver;
-  // The flow speed, or a moving solid's when it is faster: it pushes particles as far.
+float Solver::kinematic_viscosity() const {
+  // The user's ν plus the artificial part α h c / 8 (Monaghan, 2D equivalence).
+  return physics_.viscosity + physics_.artificial_viscosity * kernel_.h * c_ / 8.0f;
+}
+
+// CFL: WCSPH resolves sound waves; DFSPH and IISPH only the flow (their pressure is implicit).
+// The flow speed, or a moving solid's when it is faster (it pushes particles as far), at most
+// the speed cap (no particle is faster after a step: a faster solid only moves the particles
+// it pushes out of itself, at most by the depth they were inside).
+double Solver::flow_dt(float speed) const {
+  const float v = std::min(speed, speed_cap());
+  const double flow = std::max(v, 1e-6f);
+  switch (physics_.solver) {
+    case PressureSolver::kDfsph: return options_.dfsph_cfl * scene_.spacing / flow;
+    case PressureSolver::kIisph: return options_.iisph_cfl * scene_.spacing / flow;
+    case PressureSolver::kWcsph: break;
+  }
+  return options_.cfl * scene_.spacing / (c_ + v);
+}
+
+double Solver::flow_dt() const {
+  if (physics_.solver == PressureSolver::kWcsph) return flow_dt(max_speed_);
   const float solid = has_moving_ ? core::length(moving_velocity_) : 0.0f;
-  const double v = std::max({max_speed_, solid, 1e-6f});
-  double dt = solver == PressureSolver::kDfsph   ? options_.dfsph_cfl * scene_.spacing / v
-              : solver == PressureSolver::kIisph ? options_.iisph_cfl * scene_.spacing / v
-                                                 : options_.cfl * scene_.spacing / (c_ + max_speed_);
+  return flow_dt(std::max(max_speed_, solid));
+}
+
+// The smallest substep: the CFL step of a particle at the speed cap. A particle moves at most
+// speed_cap() dt per step whatever its acceleration, so at this dt none moves more than the
+// CFL fraction of a spacing, what the CFL condition allows ordinary flow; a smaller step
+// could not make a step safer, only a frame longer. The force condition (a dt² ≤ k² h) may
+// ask for less under accelerations of thousands of g (a pressure solve facing overlapping
+// particles, a hand put down onto packed liquid): this floor bounds the substeps of a frame
+// of length T by ceil(T / min_dt()), e.g. 1,418 for 1/30 s of the soak's 4,000-particle heart
+// (dx = 4.7 mm, 100 m/s, CFL 0.5).
+double Solver::min_dt() const { return flow_dt(speed_cap()); }
+
+void Solver::decide_viscosity(double max_dt) {
+  implicit_viscosity_ = viscosity_is_implicit(max_dt);
+  if (!implicit_viscosity_) viscosity_warm_ = false;  // the next solve starts from zero
+}
+
+bool Solver::viscosity_is_implicit(double max_dt) const {
+  const float nu = kinematic_viscosity();
+  switch (options_.viscosity) {
+    case ViscosityMode::kExplicit: return false;
+    case ViscosityMode::kImplicit: return nu > 0.0f;
+    case ViscosityMode::kAuto: break;
+  }
+  // Implicit where the explicit limit dt ≤ h²/8ν would shrink the step below what the other
+  // conditions allow; below that the explicit term is one pass the step makes anyway. The
+  // force condition is the last step's (this step's forces come after the choice), with at
+  // least gravity (a first step starts from rest).
+  return nu > 0.0f && explicit_viscosity_dt(nu) < std::min(max_dt, step_limit(false, true));
+}
+
+double Solver::explicit_viscosity_dt(float nu) const {
+  return 0.125 * double(kernel_.h) * kernel_.h / nu;
+}
+
+double Solver::step_limit(bool explicit_viscosity, bool with_gravity) const {
+  const float h = kernel_.h;
+  const PressureSolver solver = physics_.solver;
+  const double floor = min_dt();
+  double dt = flow_dt();
   // Force condition. The implicit solvers limit the compression a step brings before the
-  // solve (a dt² ≤ h/100) more tightly than WCSPH (a dt² ≤ h/16).
+  // solve (a dt² ≤ h/100) more tightly than WCSPH (a dt² ≤ h/16); never below the floor.
   const double force_k = solver == PressureSolver::kWcsph ? 0.25 : 0.1;
-  if (max_accel_ > 0) dt = std::min(dt, force_k * std::sqrt(h / max_accel_));
-  if (nu > 0) dt = std::min(dt, 0.125 * h * h / nu);                      // viscosity
+  const float accel =
+      with_gravity ? std::max(max_accel_, core::length(physics_.gravity)) : max_accel_;
+  if (accel > 0) dt = std::min(dt, std::max(floor, force_k * std::sqrt(h / accel)));
+  // Explicit viscosity is stable for dt ≤ h²/8ν; the implicit solve (viscosity.cpp) at any dt.
+  const float nu = kinematic_viscosity();
+  if (nu > 0 && explicit_viscosity) dt = std::min(dt, explicit_viscosity_dt(nu));
   // IISPH warm-starts from the last pressure: dt recovers from a slowdown gradually.
   if (solver == PressureSolver::kIisph && last_dt_ > 0)
-    dt = std::min(dt, double(options_.iisph_dt_growth) * last_dt_);
+    dt = std::min(dt, std::max(floor, double(options_.iisph_dt_growth) * last_dt_));
+  return dt;
+}
+
+double Solver::choose_dt(double max_dt) const {
+  const double dt = step_limit(!implicit_viscosity_, false);
   if (dt >= max_dt) return max_dt;
   // Split the remaining interval evenly rather than leaving a sliver at its end.
   const double pieces = std::ceil(max_dt / dt);
   return max_dt / pieces;
 }
+
+namespace {
+
+/// One axis of the container guard: a coordinate p past [lo, hi] is mirrored back in at the
+/// line it crossed (clamped where the overshoot is larger than the box: a solid's push), and
+/// its velocity v keeps only the part away from that wall.
+void wall_guard(float& p, float& v, float lo, float hi) {
+  if (p < lo) {
+    p = std::min(lo + (lo - p), hi);
+    v = std::max(v, 0.0f);
+  } else if (p > hi) {
+    p = std::max(hi - (p - hi), lo);
+    v = std::min(v, 0.0f);
+  }
+}
+
+}  // namespace
 
 void Solver::integrate(float dt, bool kick) {
   nbs_.valid = false;  // positions move
@@ -671,8 +757,15 @@ void Solver::integrate(float dt, bool kick) {
         // Velocities relative to the solid: static obstacles rest; the moving one carries
         // what it pushes along its normal.
         const Vec2 vs = has_moving_ && o + 1 == obstacle_polys_.size() ? moving_velocity_ : Vec2{};
+        // A particle past the surface is mirrored back in it (plus the guard gap), not put on
+        // it: particles reaching one point of a surface, or lying at different depths on one
+        // normal of it, would all land on one spot, and coincident particles feel no pressure
+        // from each other (∇W = 0 at r = 0), so nothing ever parts them again (the soak's
+        // hand put down over packed liquid made such piles, 10-40 ρ0 dense, and the pressure
+        // solves then hit their iteration limits in every step).
         if (auto hit = core::first_crossing(poly, from, p)) {
-          p = from + (p - from) * hit->t + hit->normal * gap;
+          const Vec2 at = from + (p - from) * hit->t;
+          p = p + hit->normal * (2.0f * core::dot(at - p, hit->normal) + gap);
           const float vn = (vx - vs.x) * hit->normal.x + (vy - vs.y) * hit->normal.y;
           if (vn < 0) vx -= vn * hit->normal.x, vy -= vn * hit->normal.y;
         }
@@ -681,16 +774,17 @@ void Solver::integrate(float dt, bool kick) {
           Vec2 out = q - p;
           const float len = core::length(out);
           out = len > 0 ? out * (1.0f / len) : Vec2{0, 1};
-          p = q + out * gap;
+          const Vec2 mirrored = q + out * (len + gap);
+          p = core::inside(poly, mirrored) ? q + out * gap : mirrored;  // another lobe: the surface
           const float vn = (vx - vs.x) * out.x + (vy - vs.y) * out.y;
           if (vn < 0) vx -= vn * out.x, vy -= vn * out.y;
         }
       }
-      // Container: clamp into the box, keep only the velocity away from the wall.
-      if (p.x < inner.lo.x) p.x = inner.lo.x, vx = std::max(vx, 0.0f);
-      if (p.x > inner.hi.x) p.x = inner.hi.x, vx = std::min(vx, 0.0f);
-      if (p.y < inner.lo.y) p.y = inner.lo.y, vy = std::max(vy, 0.0f);
-      if (p.y > inner.hi.y) p.y = inner.hi.y, vy = std::min(vy, 0.0f);
+      // Container: mirror an overshoot back in at the guard line (clamping put every particle
+      // that left through a corner onto the corner point), keep only the velocity away from
+      // the wall.
+      wall_guard(p.x, vx, inner.lo.x, inner.hi.x);
+      wall_guard(p.y, vy, inner.lo.y, inner.hi.y);
       x_[i] = p.x, y_[i] = p.y, vx_[i] = vx, vy_[i] = vy;
       vmax2 = std::max(vmax2, vx * vx + vy * vy);
     }
@@ -711,15 +805,24 @@ double Solver::step(double max_dt) {
 }
 
 double Solver::step_wcsph(double max_dt) {
+  // The Tait stiffness follows live gravity (a fixed c lets gravity turned up compress the
+  // liquid many times over, until particles overlap).
+  if (std::sqrt(core::dot(physics_.gravity, physics_.gravity)) != sound_gravity_)
+    set_sound_speed();
   const double t0 = omp_get_wtime();
   sort_particles();
   const double ts = omp_get_wtime();
   compute_density();
   const double t1 = omp_get_wtime();
+  decide_viscosity(max_dt);
   compute_forces();
   const double t2 = omp_get_wtime();
   const double dt = choose_dt(max_dt);
-  integrate(float(dt), true);
+  if (implicit_viscosity_) {
+    kick(float(dt), ax_.data(), ay_.data(), true);
+    viscosity_solve(float(dt));
+  }
+  integrate(float(dt), !implicit_viscosity_);
   const double t3 = omp_get_wtime();
   times_.sort += ts - t0;
   times_.density += t1 - ts;
@@ -739,7 +842,9 @@ double Solver::step_wcsph(double max_dt) {
 //   1. non-pressure forces (viscosity, wall friction, gravity, hooks) → a (ax, pr); dt from
 //      v_max and a_max
 //   2. v* = v + dt a; ρ and β at the current positions (rho, pr) are those of step 5 of the
-//      last step (same positions: one neighbour pass per step saved)
+//      last step (same positions: one neighbour pass per step saved). Where the explicit
+//      viscosity limit would bind, step 1 leaves viscosity and wall friction out and the
+//      implicit solve (viscosity.cpp) corrects v* over the neighbour lists.
 //   3. constant-density solve: correct v* until the mean predicted density error ≤ tolerance
 //      (no warm start: restarting from the last step's pressure, with clamped or with relaxed
 //      unclamped corrections, destabilised the dam break and the tank; docs/performance.md)
@@ -758,6 +863,7 @@ void Solver::kick(float dt, const float* ax, const float* ay, bool damp) {
 
 double Solver::step_dfsph(double max_dt) {
   const double t0 = omp_get_wtime();
+  decide_viscosity(max_dt);
   compute_forces();
   const double dt = choose_dt(max_dt);
   const float fdt = float(dt);
@@ -767,6 +873,7 @@ double Solver::step_dfsph(double max_dt) {
   // pass writes fy. A copied Solver has no lists yet and rebuilds them (the same ρ and β).
   const double t1 = omp_get_wtime();
   if (options_.dfsph_neighbour_lists && !nbs_.valid) compute_density_factor();
+  if (implicit_viscosity_) viscosity_solve(fdt);  // on v*, from the lists
   const double t2 = omp_get_wtime();
   iterations_.density += pressure_solve(fdt, 1.0f, options_.dfsph_density_tolerance, 1);
   const double t3 = omp_get_wtime();
@@ -958,6 +1065,7 @@ std::uint32_t Solver::add_particles(std::span<const Vec2> positions, Vec2 veloci
     grow(x_, p.x), grow(y_, p.y), grow(vx_, velocity.x), grow(vy_, velocity.y);
     grow(ax_, 0.0f), grow(ay_, 0.0f), grow(rho_, physics_.rest_density), grow(pr_, 0.0f);
     grow(fy_, 0.0f), grow(rgba_, rgba), grow(id_, next_id_++), grow(scratch_u32_, 0u);
+    grow(vdx_, 0.0f), grow(vdy_, 0.0f);
     for (auto* v : {&res_, &dir_, &kdir_, &adx_, &ady_, &diag_, &gbx_, &gby_, &wxx_, &wxy_, &wyy_})
       grow(*v, 0.0f);
     ++n_;
@@ -975,6 +1083,16 @@ std::uint32_t Solver::add_particles(std::span<const Vec2> positions, Vec2 veloci
     }
   }
   return added;
+}
+
+void Solver::set_velocities(const std::function<Vec2(Vec2)>& v) {
+  float m = 0.0f;
+  for (std::uint32_t i = 0; i < n_; ++i) {
+    const Vec2 u = v({x_[i], y_[i]});
+    vx_[i] = u.x, vy_[i] = u.y;
+    m = std::max(m, vx_[i] * vx_[i] + vy_[i] * vy_[i]);
+  }
+  max_speed_ = std::sqrt(m);
 }
 
 void Solver::set_moving_obstacle(std::vector<Vec2> outline, Vec2 velocity) {
@@ -1047,8 +1165,12 @@ std::size_t Solver::bytes_per_particle() const {
   if (solver == PressureSolver::kIisph && n_ > 0)
     lists = (table_.j.size() * 3 * sizeof(float) + table_.begin.size() * 2 * sizeof(std::uint32_t) +
              n_ - 1) / n_ + CoarseLevel::kBytesPerParticle;  // and the coarse level's cell index
+  // The implicit viscosity's arrays once it has run: Δ, r, d, A d (2 each), M⁻¹ (3), and the
+  // wall tensor where IISPH does not hold it already.
+  std::size_t viscosity = 0;
+  if (!vdx_.empty()) viscosity = (11 + (solver == PressureSolver::kIisph ? 0 : 3)) * sizeof(float);
   return floats * sizeof(float) + 3 * sizeof(std::uint32_t) + core::UniformGrid::bytes_per_point() +
-         lists;
+         lists + viscosity;
 }
 
 }  // namespace flowsculpt::sph2d

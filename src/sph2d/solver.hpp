@@ -13,6 +13,7 @@
 /// any thread count.
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -32,8 +33,24 @@ enum class KernelPath {
   kScalar,  ///< 1 lane: the scalar reference the SIMD path is tested against
 };
 
+/// How the laminar viscosity (Morris 1997 form, user ν plus the artificial part) is integrated.
+enum class ViscosityMode {
+  /// Implicit where the explicit limit dt ≤ h²/8ν would shrink the step below what the other
+  /// conditions allow (Solver::viscosity_is_implicit), explicit otherwise (default): below it
+  /// the explicit term costs nothing but the force pass's arithmetic.
+  kAuto,
+  kExplicit,  ///< always explicit, limited to dt ≤ h²/8ν (the reference)
+  kImplicit,  ///< always the implicit solve (viscosity.cpp), at any dt
+};
+
 struct SolverOptions {
   KernelPath path = KernelPath::kSimd;
+  ViscosityMode viscosity = ViscosityMode::kAuto;
+  /// Implicit viscosity (Weiler et al. 2018, viscosity.cpp): conjugate gradients stop when the
+  /// RMS residual of the velocity change is at most this fraction of the explicit change
+  /// dt·a_visc(v*) (or 1e-6 of the fastest speed), or after viscosity_max_iterations.
+  float viscosity_tolerance = 1e-3f;
+  int viscosity_max_iterations = 100;
   float cfl = 0.4f;  ///< Courant number for dt ≤ cfl·dx/(c + v_max), 0.05..0.5
   /// Smoothing length over particle spacing, h/dx, 1..1.5 (support 2h must stay ≤ 3 dx).
   float smoothing_ratio = 1.0f;
@@ -144,6 +161,8 @@ struct NeighbourLists {
 /// Pressure-solver iterations (velocity updates) summed over all steps (DFSPH, IISPH).
 struct SolverIterations {
   std::uint64_t density = 0, divergence = 0;
+  std::uint64_t viscosity = 0;    ///< implicit viscosity CG iterations
+  std::uint64_t viscous_steps = 0;  ///< steps that ran the implicit viscosity solve
 };
 
 /// What an external-force hook sees: the particles in the solver's current order, and the
@@ -172,15 +191,21 @@ struct PhaseTimes {
   double pressure = 0;  ///< implicit pressure solves (0 for WCSPH: its pressure is in `forces`)
 };
 
-/// Per-block partial sums of the IISPH solve (iisph.cpp), combined in block order.
+/// Per-block partial sums of the conjugate-gradient solves (IISPH's pressure, iisph.cpp; the
+/// implicit viscosity, viscosity.cpp), combined in block order (sum_blocks, blocks.hpp).
 struct SolveSums {
   double dot = 0;         ///< d·Kd, or r·z
-  double error = 0;       ///< Σ |r_i| over the unknowns
+  double error = 0;       ///< Σ |r_i| over the unknowns (viscosity: Σ |ρ_i r_i|²)
   double source = 0;      ///< Σ |b_i| over the unknowns (IISPH: the error without pressure)
   float compression = 0;  ///< largest r_i
+  void add(const SolveSums& s) {
+    dot += s.dot, error += s.error, source += s.source;
+    compression = compression < s.compression ? s.compression : compression;  // std::max
+  }
 };
 
 struct KernelCtx;  // solver.cpp: what the neighbour kernels read
+struct ViscosityCtx;  // viscosity.cpp: the same for the implicit viscosity passes
 struct IisphCtx;   // iisph.cpp: the same for the IISPH passes
 
 class Solver {
@@ -218,6 +243,9 @@ class Solver {
   std::uint32_t add_particles(std::span<const Vec2> positions, Vec2 velocity, std::uint32_t rgba,
                               std::uint32_t max_total);
 
+  /// Sets every particle's velocity to v(x) [m/s] of its position (an initial condition).
+  void set_velocities(const std::function<Vec2(Vec2)>& v);
+
   /// Live physical parameters (viscosity may change between steps).
   Physics& physics() { return physics_; }
   const Physics& physics() const { return physics_; }
@@ -243,7 +271,20 @@ class Solver {
   const SceneDesc& scene() const { return scene_; }
   const CubicSpline2D& kernel() const { return kernel_; }
   float particle_mass() const { return mass_; }
+  /// WCSPH's sound speed c = 10 v_ref [m/s], v_ref = max(√(2|g|H), expected speed, 0.1) with H
+  /// the initial fluid height; WCSPH follows live changes of gravity (its density error is
+  /// (v/c)²: at a fixed c, gravity turned up 100× compressed the liquid many times over).
   float sound_speed() const { return c_; }
+  /// ν [m²/s]: the user's viscosity plus the artificial viscosity α h c / 8 (Monaghan).
+  float kinematic_viscosity() const;
+  /// The smallest substep [s] any condition may ask for (see solver.cpp): the CFL step at the
+  /// speed cap. A frame of length T takes at most ceil(T / min_dt()) substeps.
+  double min_dt() const;
+  /// Whether a step of at most max_dt [s] integrates the viscosity implicitly
+  /// (SolverOptions::viscosity).
+  bool viscosity_is_implicit(double max_dt = std::numeric_limits<double>::infinity()) const;
+  /// The fastest any particle may be after a step [m/s] (see solver.cpp).
+  float speed_cap() const;
   /// Largest particle speed after the last step [m/s].
   float max_speed() const { return max_speed_; }
   float spacing() const { return scene_.spacing; }
@@ -267,7 +308,14 @@ class Solver {
   /// After a force pass: the external-force hooks add to (ax, acc_y); max_accel_ from both.
   void finish_forces(float* acc_y);
   double choose_dt(double max_dt) const;
-  float speed_cap() const;
+  double flow_dt() const;
+  double flow_dt(float speed) const;
+  double explicit_viscosity_dt(float nu) const;
+  void decide_viscosity(double max_dt);  // implicit_viscosity_ for this step
+  /// dt from every condition but max_dt, with or without the explicit viscosity limit, the
+  /// force condition for at least gravity when with_gravity.
+  double step_limit(bool explicit_viscosity, bool with_gravity) const;
+  void set_sound_speed();
   static void cap_speed(float& vx, float& vy, float cap2);
   void integrate(float dt, bool kick);
   double step_wcsph(double max_dt);
@@ -287,6 +335,9 @@ class Solver {
   void iisph_pass(const IisphCtx& c, int pass);  // one pass of iisph.cpp's Pass enum
   int iisph_solve(float dt);
   void write_padding();
+  // Implicit viscosity (viscosity.cpp)
+  ViscosityCtx viscosity_ctx(float dt);
+  int viscosity_solve(float dt);
 
   SceneDesc scene_;
   SolverOptions options_;
@@ -298,8 +349,10 @@ class Solver {
   double time_ = 0;
   std::uint64_t steps_ = 0;
   double last_dt_ = 0;
-  float pressure_accel_ = 0;  // the largest pressure acceleration of the last IISPH step  // the implicit solvers' previous step (0 before the first)
   float max_speed_ = 0, max_accel_ = 0;
+  float fluid_height_ = 0;   // the initial fluid height H of the sound speed
+  float sound_gravity_ = 0;  // the |g| the sound speed was set for
+  bool implicit_viscosity_ = false;  // this step's viscosity is the implicit solve
   float damping_tau_ = 0;  // > 0 only while settling
 
   // Fluid particles (hot: x..pr; cold: rgba, id). Each array has kPad extra entries.
@@ -329,6 +382,13 @@ class Solver {
   CoarseLevel coarse_;  // IISPH's coarse level, rebuilt every solve
   std::uint32_t next_id_ = 0;  // the id the next added particle gets
   std::vector<SolveSums> solve_sums_;  // IISPH: per-block sums of the solve
+  // Implicit viscosity: the last solve's velocity change (the next warm start; sorted with the
+  // particles, empty until the first solve), then scratch: residual, search direction, A d,
+  // the block preconditioner (xx, xy, yy) and, for WCSPH and DFSPH, the wall-friction tensor
+  // that IISPH's grid scan stores in wxx_ .. wyy_.
+  std::vector<float> vdx_, vdy_;
+  bool viscosity_warm_ = false;
+  std::vector<float> vrx_, vry_, vpx_, vpy_, vqx_, vqy_, vmxx_, vmxy_, vmyy_;
 
   PhaseTimes times_;
   SolverIterations iterations_;
