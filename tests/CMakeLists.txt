@@ -67,6 +67,10 @@ flowsculpt_test(test_user_export LIBS flowsculpt_io flowsculpt_test_support)
 flowsculpt_test(test_render LIBS flowsculpt_render flowsculpt_io nlohmann_json::nlohmann_json
                 flowsculpt_test_support)
 flowsculpt_test(test_render3d LIBS flowsculpt_render flowsculpt_test_support)
+# the 2D looks (stripes, dye, water): goldens through io's PNG, and `render --look`
+# (and draws a background of its own with GL: epoxy)
+flowsculpt_test(test_render_looks LIBS flowsculpt_render flowsculpt_io flowsculpt_test_support
+                PkgConfig::EPOXY RUNS flowsculpt)
 # apps
 flowsculpt_test(test_cli LIBS flowsculpt_test_support RUNS flowsculpt)
 flowsculpt_test(test_studio LIBS flowsculpt_io flowsculpt_leap_ws flowsculpt_session

@@ -57,7 +57,8 @@ constexpr const char* kFull = R"({
     "size": [640, 480],
     "background": "#F6F4F0",
     "fps": 30,
-    "splat_scale": 2
+    "splat_scale": 2,
+    "look": "water"
   },
   "max_particles": 50000,
   "duration": 4.5
@@ -115,6 +116,7 @@ void expect_same(const SceneFile& a, const SceneFile& b) {
   EXPECT_EQ(a.view.background, b.view.background);
   EXPECT_EQ(a.view.fps, b.view.fps);
   EXPECT_EQ(a.view.splat_scale, b.view.splat_scale);
+  EXPECT_EQ(a.view.look, b.view.look);
   EXPECT_EQ(a.duration, b.duration);
   EXPECT_EQ(x.max_particles, y.max_particles);
   EXPECT_EQ(a.path, b.path);
@@ -158,6 +160,7 @@ TEST(SceneJson, GoodFileParsesEveryField) {
   EXPECT_EQ(f.view.background, (Rgba8{0xf6, 0xf4, 0xf0, 255}));
   EXPECT_EQ(f.view.fps, 30.0f);
   EXPECT_EQ(f.view.splat_scale, 2.0f);
+  EXPECT_EQ(f.view.look, flowsculpt::core::Look2D::kWater);
   EXPECT_EQ(f.duration, 4.5f);
   EXPECT_EQ(s.max_particles, 50000u);
 }
@@ -187,6 +190,7 @@ TEST(SceneJson, OptionalKeysTakeTheirDefaults) {
   EXPECT_FLOAT_EQ(f.view.width, 2.2f);
   EXPECT_EQ(f.view.background, flowsculpt::core::View2D{}.background);
   EXPECT_EQ(f.view.splat_scale, flowsculpt::core::View2D{}.splat_scale);
+  EXPECT_EQ(f.view.look, flowsculpt::core::Look2D::kStripes) << "the look scenes had before";
 
   // A tall container with a square image: the height binds.
   auto tall = parse_scene(replaced(replaced(kMinimal, "[2, 1]", "[1, 4]"), "\"spacing\"",
@@ -409,7 +413,7 @@ TEST(SceneJson, UnknownKeysAreErrorsWithASuggestion) {
   EXPECT_EQ(error_of(far),
             "scenes/x.json:" + line_col(far, "\"framerate_hz\"") +
                 ": view.framerate_hz: unknown key (expected one of \"center\", \"width\", "
-                "\"size\", \"background\", \"fps\", \"splat_scale\")");
+                "\"size\", \"background\", \"fps\", \"splat_scale\", \"look\")");
 
   // A key with a line break in it still gives a one-line message.
   const std::string nl = replaced(kMinimal, "\"spacing\"", "\"bad\\nkey\": 1, \"spacing\"");
@@ -509,6 +513,10 @@ TEST(SceneJson, WrongTypes) {
        "fluid[2]: missing required key \"box\" or \"polygon\" (expected one of them)"},
       {"\"colors\": [\"#ffffff\", \"#10203040\", [1, 2, 3]]", "\"colors\": []", "[]}",
        "stripes.colors: must hold at least one colour"},
+      {"\"look\": \"water\"", "\"look\": 2", "2\n",
+       "view.look: wrong type: got a number (expected one of the strings stripes, dye or water)"},
+      {"\"look\": \"water\"", "\"look\": \"Water \"", "\"Water \"",
+       "view.look: unknown look \"Water \" (expected stripes, dye or water)"},
   };
   for (const Case& c : cases) {
     const std::string t = replaced(kFull, c.from, c.to);

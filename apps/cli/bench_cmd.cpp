@@ -320,6 +320,7 @@ int run_bench(const BenchArgs& args) {
     const std::string list = !args.sizes.empty()          ? args.sizes
                              : args.scenario == "heart"  ? "20000,50000,100000"
                              : args.scenario == "sketch" ? "100000,1000000,4000000"
+                             : args.scenario == "render" ? "20000"
                                                          : "5000,20000,100000";
     std::stringstream ss(list);
     std::string item;
@@ -337,6 +338,10 @@ int run_bench(const BenchArgs& args) {
   if (args.scenario == "sketch") {
     core::set_thread_count(args.threads);
     return run_sketch_bench(sizes, args.reference);
+  }
+  if (args.scenario == "render") {
+    core::set_thread_count(args.threads);
+    return run_render_bench(sizes);
   }
   if (args.scenario == "heart") {
     core::set_thread_count(args.threads);

@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "sketch3d/sketch.hpp"
 
@@ -19,6 +20,7 @@ struct RenderArgs {
   int threads = 0;           ///< 0: all cores
   std::string obj;           ///< sketch scenes: OBJ point export of the last frame (empty: none)
   std::string ply;           ///< sketch scenes: binary PLY export of the last frame (empty: none)
+  std::string look;          ///< 2D scenes: stripes | dye | water (empty: the scene's view.look)
 };
 int run_render(const RenderArgs& args);
 /// run_render for a 3D sketch scene; width/height 0: the scene's size.
@@ -40,16 +42,18 @@ int run_soak(const SoakArgs& args);
 
 struct BenchArgs {
   /// Particle counts; empty: the scenario's own (dambreak 5k,20k,100k; heart 20k,50k,100k;
-  /// sketch 100k,1M,4M).
+  /// sketch 100k,1M,4M; render 20k).
   std::string sizes;
   std::string solver;  ///< dambreak: list of wcsph, dfsph, iisph; heart: one, or "scene"
-  std::string scenario = "dambreak";        ///< dambreak | heart | sketch
+  std::string scenario = "dambreak";        ///< dambreak | heart | sketch | render
   int threads = 0;
   bool reference = true;  ///< also run the scalar path and 1 thread at the first size
   std::string json;       ///< optional machine-readable output
   std::string stream;     ///< heart: the command stream (default scenes/heart.jsonl)
 };
 int run_bench(const BenchArgs& args);
+/// `--scenario render` (bench_render.cpp): ms per frame of the 2D looks at each size.
+int run_render_bench(const std::vector<int>& sizes);
 
 struct BlowArgs {
   std::string file;          ///< sound file (WAV, FLAC, OGG, .raw 16-bit mono); empty with --mic

@@ -21,6 +21,9 @@ int main(int argc, char** argv) {
   render->add_option("--out", r.out_dir, "directory for PNG frames");
   render->add_option("--video", r.video, "H.264 MP4 file to write");
   render->add_option("--size", r.size, "output size WxH in pixels (default: the scene's)");
+  render->add_option("--look", r.look,
+                     "2D scenes: how the liquid is drawn, stripes (splats), dye or water "
+                     "(default: the scene's view.look; docs/rendering.md)");
   render->add_option("--threads", r.threads, "simulation threads (0: all cores)")
       ->check(CLI::Range(0, 256));
   render->add_option("--obj", r.obj, "3D sketch: export the last frame's points as OBJ (v x y z r g b)");
@@ -30,9 +33,10 @@ int main(int argc, char** argv) {
   auto* bench = app.add_subcommand("bench", "measure the engines (see --scenario)");
   bench->add_option("--sizes", b.sizes, "comma-separated particle counts");
   bench->add_option("--scenario", b.scenario,
-                    "dambreak (Martin & Moyce), heart (the heart demo) or sketch (3D particle "
-                    "update; sizes default to 100000,1000000,4000000)")
-      ->check(CLI::IsMember({"dambreak", "heart", "sketch"}));
+                    "dambreak (Martin & Moyce), heart (the heart demo), sketch (3D particle "
+                    "update; sizes default to 100000,1000000,4000000) or render (ms per frame "
+                    "of the 2D looks, 960x960, offscreen; sizes default to 20000)")
+      ->check(CLI::IsMember({"dambreak", "heart", "sketch", "render"}));
   bench->add_option("--solver", b.solver,
                     "dambreak: comma-separated solvers of wcsph, dfsph, iisph (default iisph,dfsph: "
                     "the new solver beside the old one); heart: one of them, or 'scene' for the "

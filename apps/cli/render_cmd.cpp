@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "frame_sink.hpp"
+#include "core/json_reader.hpp"
 #include "core/parallel.hpp"
 #include "io/command_stream.hpp"
 #include "io/png.hpp"
@@ -17,7 +18,7 @@
 #include "io/sketch_scene.hpp"
 #include "progress.hpp"
 #include "render/gl_context_egl.hpp"
-#include "render/splat_renderer.hpp"
+#include "render/look_renderer.hpp"
 #include "session/player.hpp"
 #include "sph2d/shape.hpp"
 
@@ -55,6 +56,7 @@ int run_render(const RenderArgs& args) {
         return fail("--size: expected WxH with each side in 16..8192 pixels, got \"" +
                     args.size + "\"");
       if (args.show_controls) return fail("--show-controls: a 2D shape-design option");
+      if (!args.look.empty()) return fail("--look: a 2D scene option (stripes, dye or water)");
       return run_render_sketch(args, w, h);
     }
   }
@@ -72,6 +74,9 @@ int run_render(const RenderArgs& args) {
   core::View2D view = file.view;
   if (!args.size.empty() && !parse_size(args.size, view.pixels_w, view.pixels_h))
     return fail("--size: expected WxH with each side in 16..8192 pixels, got \"" + args.size + "\"");
+  if (!args.look.empty() && !core::look_from_name(args.look, view.look))
+    return fail("--look: unknown look \"" + core::json::printable(args.look, 40) + "\" (expected " +
+                core::kLook2DList + ")");
   const int fps = int(std::lround(view.fps));
   const int frames =
       args.frames > 0 ? args.frames : std::max(1, int(std::lround(file.duration * view.fps)));
@@ -82,7 +87,7 @@ int run_render(const RenderArgs& args) {
 
   auto ctx = render::OffscreenContext::create(view.pixels_w, view.pixels_h);
   if (!ctx) return fail(ctx.error().message);
-  render::SplatRenderer2D renderer;
+  render::LookRenderer2D renderer;
   if (auto st = renderer.init(); !st) return fail(st.error().message);
 
   sph2d::ShapeEngine engine(file.scene);  // settles the scene when it asks
@@ -90,6 +95,7 @@ int run_render(const RenderArgs& args) {
                          std::filesystem::path(args.commands).filename().string());
   const sph2d::Solver& solver = engine.solver();
   std::size_t warned = 0;
+  bool look_warned = false;
 
   std::vector<std::uint8_t> rgba;
   std::vector<std::uint32_t> overlay_rgba;
@@ -99,7 +105,13 @@ int run_render(const RenderArgs& args) {
     for (; warned < player.warnings().size(); ++warned)
       std::fprintf(stderr, "flowsculpt render: %s\n", player.warnings()[warned].c_str());
     ctx.value()->bind();
-    renderer.draw(solver.view(), solver.solids(), view, view.pixels_w, view.pixels_h);
+    if (auto st = renderer.draw(solver.view(), solver.solids(), view, view.pixels_w,
+                                view.pixels_h);
+        !st && !look_warned) {
+      std::fprintf(stderr, "flowsculpt render: %s (drawing splats instead)\n",
+                   st.error().message.c_str());
+      look_warned = true;
+    }
     if (args.show_controls) {
       // Control particles as small dots: translucent white, brighter where still uncovered.
       const sph2d::ControlView cv = engine.controls();

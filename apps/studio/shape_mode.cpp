@@ -19,6 +19,8 @@ void ShapeModel::publish(ShapeFrame& f) const {
   const core::ParticleView2D v = s.view();
   f.x.assign(v.x, v.x + v.count);
   f.y.assign(v.y, v.y + v.count);
+  f.vx.assign(v.vx, v.vx + v.count);
+  f.vy.assign(v.vy, v.vy + v.count);
   f.rgba.assign(v.rgba, v.rgba + v.count);
   f.spacing = v.spacing;
   const core::SolidsView2D solids = s.solids();
@@ -42,7 +44,8 @@ ShapeMode::ShapeMode(io::SceneFile file, std::string scene_path)
       runner_([scene = file_.scene, path = scene_path_]() -> core::Result<std::unique_ptr<ShapeModel>> {
         // The constructor settles the scene when it asks: on the sim thread, not the UI's.
         return std::make_unique<ShapeModel>(scene, path);
-      }) {}
+      }),
+      look_(file_.view.look) {}
 
 session::Session ShapeMode::session() const {
   if (const ShapeModel* m = runner_.model()) return m->session();
@@ -153,12 +156,14 @@ void ShapeMode::draw(int fb_w, int fb_h) {
   const auto& pub = runner_.front();
   const ShapeFrame& f = pub.frame;
   core::View2D view = fitted_view(fb_w, fb_h);
+  view.look = look_;
   // Pause shows by the background turning dark gray ([seed001 §4.6], used in both modes).
   if (paused()) view.background = {56, 56, 56, 255};
   const core::ParticleView2D particles{std::uint32_t(f.x.size()), f.x.data(), f.y.data(),
-                                       f.rgba.data(), f.spacing};
+                                       f.rgba.data(), f.spacing, f.vx.data(), f.vy.data()};
   const core::SolidsView2D solids{f.container, f.polygons};
-  renderer_.draw(particles, solids, view, fb_w, fb_h);
+  const core::Status drawn = renderer_.draw(particles, solids, view, fb_w, fb_h);
+  look_error_ = drawn.ok() ? std::string() : drawn.error().message;
   // Overlays (premultiplied colours): control particles orange (selected) or brown, the lasso
   // blue, and the stroke being drawn as the pointer left it.
   overlay_x_.clear(), overlay_y_.clear(), overlay_rgba_.clear();
@@ -230,7 +235,23 @@ void ShapeMode::toolbar() {
   tip("Back to the starting fluid, exactly.");
 }
 
+void ShapeMode::look_selector() {
+  // How the liquid is drawn (docs/rendering.md); the scene's view.look is the first choice.
+  ImGui::TextUnformatted("Look");
+  const char* tips[] = {"Particles as splats in their colours (the paper's stripes).",
+                        "The colours carried and smoothly blended, a smooth surface.",
+                        "Water: refraction, highlights, absorption by depth, foam and spray."};
+  for (int k = 0; k < 3; ++k) {
+    if (k > 0) ImGui::SameLine();
+    if (ImGui::RadioButton(core::kLook2DNames[k].data(), look_ == core::Look2D(k)))
+      look_ = core::Look2D(k);
+    tip(tips[k]);
+  }
+  if (!look_error_.empty()) ImGui::TextWrapped("look: %s", look_error_.c_str());
+}
+
 void ShapeMode::panel() {
+  look_selector();
   liquid_sliders();
   if (!runner_.front().info.last_refusal.empty())
     ImGui::TextWrapped("last refused: %s", runner_.front().info.last_refusal.c_str());

@@ -12,7 +12,7 @@
 #include "input.hpp"
 #include "pie_menu.hpp"
 #include "io/scene_json.hpp"
-#include "render/splat_renderer.hpp"
+#include "render/look_renderer.hpp"
 #include "sim_runner.hpp"
 #include "sph2d/shape.hpp"
 
@@ -21,6 +21,7 @@ namespace flowsculpt::studio {
 /// What the renderer and the panel need from the 2D engine, copied on the sim thread.
 struct ShapeFrame {
   std::vector<float> x, y;
+  std::vector<float> vx, vy;  ///< velocities [m/s]: the water look's foam
   std::vector<std::uint32_t> rgba;
   float spacing = 0.01f;
   core::Box2 container{};
@@ -128,11 +129,14 @@ class ShapeMode {
   void send(core::Command c);
   void touch_at(core::Vec2 p);
   void liquid_sliders();
+  void look_selector();
 
   io::SceneFile file_;
   std::string scene_path_;
   SimRunner<ShapeModel> runner_;
-  render::SplatRenderer2D renderer_;
+  render::LookRenderer2D renderer_;
+  core::Look2D look_;        ///< the panel's look (starts as the scene's view.look)
+  std::string look_error_;   ///< why the surface look could not draw (shown in the panel)
   // Pointer gestures.
   bool stroking_ = false;
   core::CommandTarget stroke_target_ = core::CommandTarget::kNone;

@@ -17,6 +17,8 @@ struct ParticleView2D {
   const float* y = nullptr;
   const std::uint32_t* rgba = nullptr;  ///< packed Rgba8 per particle
   float spacing = 0.01f;                ///< particle spacing [m]: sets the splat size
+  const float* vx = nullptr;            ///< velocities [m/s] (the water look's foam and
+  const float* vy = nullptr;            ///< spray); nullptr: at rest
 };
 
 /// 3D particles as structure of arrays (the seed 001 sketch engine; sketch3d::Particles lends

@@ -1,8 +1,35 @@
 #pragma once
 /// How a scene is looked at and written out: shared by scene files (io) and the renderers.
+#include <string_view>
+
 #include "core/math.hpp"
 
 namespace flowsculpt::core {
+
+/// How the 2D liquid is drawn (docs/rendering.md). The scene file's `view.look`, `flowsculpt
+/// render --look` and the studio's Shape panel name them.
+enum class Look2D {
+  kStripes,  ///< the particles as round splats in their own colours (seed 000 §5's stripes)
+  kDye,      ///< the particle colours carried and smoothly blended, a smooth surface, no dots
+  kWater,    ///< a screen-space water surface: refraction, highlights, absorption, foam
+};
+
+/// The names of the looks, in enum order: "stripes", "dye", "water".
+inline constexpr std::string_view kLook2DNames[] = {"stripes", "dye", "water"};
+/// The list for messages: "stripes, dye or water".
+inline constexpr const char* kLook2DList = "stripes, dye or water";
+/// The name of a look.
+constexpr std::string_view look_name(Look2D look) { return kLook2DNames[int(look)]; }
+/// The look named `name` into `out`; false (and `out` unchanged) for an unknown name.
+constexpr bool look_from_name(std::string_view name, Look2D& out) {
+  for (int k = 0; k < 3; ++k) {
+    if (kLook2DNames[k] == name) {
+      out = Look2D(k);
+      return true;
+    }
+  }
+  return false;
+}
 
 /// A 2D camera and output format.
 struct View2D {
@@ -13,6 +40,7 @@ struct View2D {
   Rgba8 background{246, 244, 240, 255};  ///< clean paper-like background
   float fps = 60.0f;        ///< output frames per simulated second, 1..240
   float splat_scale = 1.6f; ///< splat diameter as a multiple of the particle spacing, 0.5..6
+  Look2D look = Look2D::kStripes;  ///< how the liquid is drawn (docs/rendering.md)
 };
 
 /// A 3D orbit camera and output format (the sketch scenes of seed 001; render::OrbitCamera

@@ -255,7 +255,8 @@ void read_view(const Obj& top, const sph2d::SceneDesc& sc, core::View2D& v) {
   const Node* center = nullptr;
   const Node* width = nullptr;
   if (const Node* n = top.get("view")) {
-    const Obj o(*n, "view", {"center", "width", "size", "background", "fps", "splat_scale"},
+    const Obj o(*n, "view",
+                {"center", "width", "size", "background", "fps", "splat_scale", "look"},
                 "an object {\"center\": [x, y], \"width\": metres, \"size\": [w, h], ...}");
     center = o.get("center");
     width = o.get("width");
@@ -278,6 +279,14 @@ void read_view(const Obj& top, const sph2d::SceneDesc& sc, core::View2D& v) {
     }
     if (const Node* s = o.get("splat_scale")) {
       v.splat_scale = number_in(*s, o.child("splat_scale"), 0.5, 6.0);
+    }
+    if (const Node* l = o.get("look")) {
+      const std::string expected = std::string("one of the strings ") + core::kLook2DList;
+      if (l->kind != Kind::kString) fail_type(*l, o.child("look"), expected);
+      if (!core::look_from_name(l->str, v.look)) {
+        fail(l->pos, o.child("look"),
+             "unknown look \"" + printable(l->str, 40) + "\" (expected " + core::kLook2DList + ")");
+      }
     }
   }
   const Box2& c = sc.container;
@@ -435,6 +444,7 @@ std::string to_json(const SceneFile& file) {
   s += ",\n    \"background\": " + color_text(v.background);
   s += ",\n    \"fps\": " + num(v.fps);
   s += ",\n    \"splat_scale\": " + num(v.splat_scale);
+  s += ",\n    \"look\": \"" + std::string(core::look_name(v.look)) + "\"";
   s += "\n  },\n  \"duration\": " + num(file.duration);
   s += ",\n  \"settle\": " + num(sc.settle);
   if (sc.max_particles != 0) {

@@ -165,11 +165,6 @@ void main() {
 )";
 
 
-/// A byte offset into the bound vertex buffer, in the pointer type GL's API wants.
-const void* gl_offset(std::size_t bytes) {
-  return reinterpret_cast<const void*>(bytes);  // NOLINT(performance-no-int-to-ptr)
-}
-
 /// sRGB 8-bit value → linear 0..1 (IEC 61966-2-1), as the shaders decode it.
 float srgb_to_linear(std::uint8_t v) {
   const float c = float(v) / 255.0f;

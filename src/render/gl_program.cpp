@@ -78,4 +78,10 @@ core::Result<unsigned> link_program(const char* vertex_src, const char* fragment
   return core::Error{prefix(owner, name) + " program does not link: " + one_line(log)};
 }
 
+void stream_array_buffer(unsigned vbo, std::size_t bytes, const void* data) {
+  glBindBuffer(GL_ARRAY_BUFFER, vbo);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(bytes), nullptr, GL_STREAM_DRAW);
+  glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(bytes), data);
+}
+
 }  // namespace flowsculpt::render

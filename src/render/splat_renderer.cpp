@@ -86,18 +86,6 @@ bool in_triangle(core::Vec2 a, core::Vec2 b, core::Vec2 c, core::Vec2 p) {
   return cross3(a, b, p) >= 0.0 && cross3(b, c, p) >= 0.0 && cross3(c, a, p) >= 0.0;
 }
 
-/// A byte offset into the bound vertex buffer, in the pointer type GL's API wants.
-const void* gl_offset(std::size_t bytes) {
-  return reinterpret_cast<const void*>(bytes);  // NOLINT(performance-no-int-to-ptr)
-}
-
-/// Streams `bytes` from `data` into `vbo`, orphaning the previous storage.
-void stream(GLuint vbo, std::size_t bytes, const void* data) {
-  glBindBuffer(GL_ARRAY_BUFFER, vbo);
-  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(bytes), nullptr, GL_STREAM_DRAW);
-  glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(bytes), data);
-}
-
 }  // namespace
 
 void triangulate_polygon(std::span<const core::Vec2> poly, std::vector<std::uint32_t>& out) {
@@ -341,24 +329,16 @@ void SplatRenderer2D::draw(const core::ParticleView2D& particles, const core::So
   const float scale_x = 2.0f / view.width;
   const float scale_y = 2.0f / world_h;
 
-  build_fills(solids, view);
-  if (!fills_.empty()) {
-    glUseProgram(fill_program_);
-    glUniform2f(fill_u_center_, view.center.x, view.center.y);
-    glUniform2f(fill_u_scale_, scale_x, scale_y);
-    glBindVertexArray(fill_vao_);
-    stream(fill_vbo_, fills_.size() * sizeof(FillVertex), fills_.data());
-    glDrawArrays(GL_TRIANGLES, 0, GLsizei(fills_.size()));
-  }
+  draw_solids(solids, view, fb_width, fb_height);
 
   if (particles.count > 0) {
     FS_ASSERT(particles.x != nullptr && particles.y != nullptr && particles.rgba != nullptr,
               "ParticleView2D with count > 0 needs x, y and rgba");
     const std::size_t n = particles.count;
     glBindVertexArray(splat_vao_);
-    stream(x_vbo_, n * sizeof(float), particles.x);
-    stream(y_vbo_, n * sizeof(float), particles.y);
-    stream(rgba_vbo_, n * sizeof(std::uint32_t), particles.rgba);
+    stream_array_buffer(x_vbo_, n * sizeof(float), particles.x);
+    stream_array_buffer(y_vbo_, n * sizeof(float), particles.y);
+    stream_array_buffer(rgba_vbo_, n * sizeof(std::uint32_t), particles.rgba);
 
     const float px_per_m = float(fb_width) / view.width;
     const float radius_px = std::max(0.5f * view.splat_scale * particles.spacing * px_per_m, 0.5f);
@@ -383,6 +363,25 @@ void SplatRenderer2D::draw(const core::ParticleView2D& particles, const core::So
   glUseProgram(0);
 }
 
+void SplatRenderer2D::draw_solids(const core::SolidsView2D& solids, const core::View2D& view,
+                                  int fb_width, int fb_height) {
+  FS_ASSERT(ready_, "SplatRenderer2D::draw_solids before a successful init()");
+  if (!(view.width > 0.0f) || !std::isfinite(view.width)) return;
+  build_fills(solids, view);
+  if (fills_.empty()) return;
+  glViewport(0, 0, fb_width, fb_height);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  const float world_h = view.width * float(fb_height) / float(fb_width);
+  glUseProgram(fill_program_);
+  glUniform2f(fill_u_center_, view.center.x, view.center.y);
+  glUniform2f(fill_u_scale_, 2.0f / view.width, 2.0f / world_h);
+  glBindVertexArray(fill_vao_);
+  stream_array_buffer(fill_vbo_, fills_.size() * sizeof(FillVertex), fills_.data());
+  glDrawArrays(GL_TRIANGLES, 0, GLsizei(fills_.size()));
+  glBindVertexArray(0);
+}
+
 void SplatRenderer2D::draw_overlay(const core::ParticleView2D& points, const core::View2D& view,
                                    int fb_width, int fb_height, float diameter_px) {
   FS_ASSERT(ready_, "SplatRenderer2D::draw_overlay before a successful init()");
@@ -395,9 +394,9 @@ void SplatRenderer2D::draw_overlay(const core::ParticleView2D& points, const cor
   const float world_h = view.width * float(fb_height) / float(fb_width);
   const std::size_t n = points.count;
   glBindVertexArray(splat_vao_);
-  stream(x_vbo_, n * sizeof(float), points.x);
-  stream(y_vbo_, n * sizeof(float), points.y);
-  stream(rgba_vbo_, n * sizeof(std::uint32_t), points.rgba);
+  stream_array_buffer(x_vbo_, n * sizeof(float), points.x);
+  stream_array_buffer(y_vbo_, n * sizeof(float), points.y);
+  stream_array_buffer(rgba_vbo_, n * sizeof(std::uint32_t), points.rgba);
   const float radius_px = std::max(0.5f * diameter_px, 0.5f);
   glUseProgram(splat_program_);
   glUniform2f(splat_u_center_, view.center.x, view.center.y);

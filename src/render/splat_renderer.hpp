@@ -77,12 +77,25 @@ class SplatRenderer2D {
   void draw_overlay(const core::ParticleView2D& points, const core::View2D& view, int fb_width,
                     int fb_height, float diameter_px);
 
- private:
+  /// Draws only the solids (walls and obstacles) over the current frame, no clear: the
+  /// surface looks put them back over the liquid's edge where it meets them.
+  void draw_solids(const core::SolidsView2D& solids, const core::View2D& view, int fb_width,
+                   int fb_height);
+
   /// One vertex of the solid fills: world position [m] and packed colour.
   struct FillVertex {
     float x, y;
     std::uint32_t rgba;
   };
+  /// The solids as triangles (3 vertices each) in world metres, as draw() fills them; valid
+  /// until the next call on this renderer. The surface looks splat them into their field.
+  std::span<const FillVertex> solid_triangles(const core::SolidsView2D& solids,
+                                              const core::View2D& view) {
+    build_fills(solids, view);
+    return fills_;
+  }
+
+ private:
   void release();
   void build_fills(const core::SolidsView2D& solids, const core::View2D& view);
 

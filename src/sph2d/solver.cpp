@@ -1015,7 +1015,7 @@ float Solver::pressure(std::uint32_t i) const {
 }
 
 core::ParticleView2D Solver::view() const {
-  return {n_, x_.data(), y_.data(), rgba_.data(), scene_.spacing};
+  return {n_, x_.data(), y_.data(), rgba_.data(), scene_.spacing, vx_.data(), vy_.data()};
 }
 
 core::SolidsView2D Solver::solids() const { return {scene_.container, obstacle_polys_}; }
