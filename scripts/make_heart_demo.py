@@ -193,7 +193,7 @@ def main():
         "stripes": {"width": 0.03, "colors": ["#c0392b", "#f4f1ea", "#e67e22", "#f4f1ea",
                                               "#8e44ad", "#f4f1ea"]},
         "view": {"center": [0.5, 0.5], "width": 1.0, "size": [960, 960], "fps": 30,
-                 "background": "#1b1e24", "splat_scale": 1.6},
+                 "background": "#1b1e24", "splat_scale": 1.6, "look": "stripes"},
         "duration": 11.0,
     }
     with open("scenes/heart.json", "w") as f:

@@ -842,6 +842,9 @@ TEST_F(Studio, PourScenePlaysItsStreamWithAGrowingLiquidFramedWhole) {
   auto pour = flowsculpt::io::load_scene(std::string(FLOWSCULPT_SOURCE_DIR) + "/scenes/pour.json");
   ASSERT_TRUE(pour.ok()) << pour.error().message;
   pour.value().scene.spacing *= 2.0f;
+  // Splats: the framing check below counts the coral of the particles' own colour, and the
+  // software-rendered water look would take CPU from the simulation on a 2-core machine.
+  pour.value().view.look = flowsculpt::core::Look2D::kStripes;
   const std::string scene = (dir_ / "pour.json").string();
   ASSERT_TRUE(flowsculpt::io::save_scene(scene, pour.value()).ok());
   const std::string hashes = (dir_ / "hashes.txt").string();
