@@ -19,6 +19,8 @@ namespace {
 
 namespace glsl = water_glsl;
 constexpr int kMipLevels = 7;  // the coarsest level averages 128 field texels
+constexpr int kMaxTaps = 16;   // the blur's half-width [texels] (kBlurFs's weight array)
+constexpr int kMaxPairs = 13;  // the blur's bilinear fetches per side (kBlurFs's arrays)
 constexpr float kPi = 3.14159265358979f;
 constexpr float kLightDir[3] = {-0.3f, 0.8f, 0.5f};  // from the upper left, toward the viewer
 
@@ -68,7 +70,8 @@ void bind_texture(int unit, GLuint tex) {
 /// Sets the uniforms that kShadeGlsl declares.
 void set_shading(GLuint p, const WaterStyle& s, int fb_w, int fb_h) {
   set1i(p, "u_scene", 0);
-  set1i(p, "u_solid", 3);
+  set1i(p, "u_field", 1);
+  set1i(p, "u_extra", 2);
   set2f(p, "u_screen", float(fb_w), float(fb_h));
   const float len = std::sqrt(kLightDir[0] * kLightDir[0] + kLightDir[1] * kLightDir[1] +
                               kLightDir[2] * kLightDir[2]);
@@ -101,8 +104,7 @@ void WaterRenderer2D::release() {
     if (*b != 0) glDeleteBuffers(1, b);
     *b = 0;
   }
-  for (GLuint* t : {&scene_tex_, &field_tex_, &extra_tex_, &solid_tex_, &tmp_field_tex_,
-                    &tmp_extra_tex_, &tmp_solid_tex_}) {
+  for (GLuint* t : {&scene_tex_, &field_tex_, &extra_tex_, &tmp_field_tex_, &tmp_extra_tex_}) {
     if (*t != 0) glDeleteTextures(1, t);
     *t = 0;
   }
@@ -189,24 +191,19 @@ core::Status WaterRenderer2D::ensure_targets(int fb_w, int fb_h, int field_w, in
   fb_w_ = fb_h_ = field_w_ = field_h_ = 0;
   allocate(scene_tex_, fb_w, fb_h, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, GL_LINEAR, GL_LINEAR);
   // The smoothed field is sampled at coarser levels too (depth, colour blend): mipmapped.
-  for (auto [tex, internal, format] : {std::tuple{&field_tex_, GL_RGBA16F, GL_RGBA},
-                                       std::tuple{&extra_tex_, GL_RGBA16F, GL_RGBA},
-                                       std::tuple{&solid_tex_, GL_R16F, GL_RED}}) {
-    allocate(*tex, field_w, field_h, GLenum(internal), GLenum(format), GL_HALF_FLOAT,
-             GL_LINEAR_MIPMAP_LINEAR, GL_LINEAR);
+  for (GLuint* tex : {&field_tex_, &extra_tex_}) {
+    allocate(*tex, field_w, field_h, GL_RGBA16F, GL_RGBA, GL_HALF_FLOAT, GL_LINEAR_MIPMAP_LINEAR,
+             GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, kMipLevels);
     glGenerateMipmap(GL_TEXTURE_2D);  // allocates the levels once
   }
-  allocate(tmp_field_tex_, field_w, field_h, GL_RGBA16F, GL_RGBA, GL_HALF_FLOAT, GL_NEAREST,
-           GL_NEAREST);
-  allocate(tmp_extra_tex_, field_w, field_h, GL_RGBA16F, GL_RGBA, GL_HALF_FLOAT, GL_NEAREST,
-           GL_NEAREST);
-  allocate(tmp_solid_tex_, field_w, field_h, GL_R16F, GL_RED, GL_HALF_FLOAT, GL_NEAREST,
-           GL_NEAREST);
+  for (GLuint* tex : {&tmp_field_tex_, &tmp_extra_tex_}) {
+    allocate(*tex, field_w, field_h, GL_RGBA16F, GL_RGBA, GL_HALF_FLOAT, GL_LINEAR, GL_LINEAR);
+  }
   glBindTexture(GL_TEXTURE_2D, 0);
   const GLenum s1 = attach(scene_fbo_, {scene_tex_, 0, 0});
-  const GLenum s2 = attach(field_fbo_, {field_tex_, extra_tex_, solid_tex_});
-  const GLenum s3 = attach(tmp_fbo_, {tmp_field_tex_, tmp_extra_tex_, tmp_solid_tex_});
+  const GLenum s2 = attach(field_fbo_, {field_tex_, extra_tex_, 0});
+  const GLenum s3 = attach(tmp_fbo_, {tmp_field_tex_, tmp_extra_tex_, 0});
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(target_fbo_));
   const GLenum err = glGetError();
   if (s1 != GL_FRAMEBUFFER_COMPLETE || s2 != GL_FRAMEBUFFER_COMPLETE ||
@@ -274,9 +271,10 @@ void WaterRenderer2D::splat_field(const core::View2D& view, std::uint32_t count,
 }
 
 void WaterRenderer2D::smooth_field(float spacing_field_px) {
+  // Gaussian weights, cut at 2.5 σ (the rest is under 5% of the centre weight).
   const float sigma = std::clamp(style_.blur_sigma, 0.0f, 3.0f) * spacing_field_px;
-  const int taps = sigma > 0.2f ? std::min(int(std::ceil(3.0f * sigma)), glsl::kMaxTaps) : 0;
-  std::array<float, glsl::kMaxTaps + 1> w{};
+  const int taps = sigma > 0.2f ? std::min(int(std::ceil(2.5f * sigma)), kMaxTaps) : 0;
+  std::array<float, kMaxTaps + 1> w{};
   float sum = 0.0f;
   for (int k = 0; k <= taps; ++k) {
     w[std::size_t(k)] = taps == 0 ? 1.0f : std::exp(-0.5f * float(k * k) / (sigma * sigma));
@@ -287,29 +285,25 @@ void WaterRenderer2D::smooth_field(float spacing_field_px) {
   glUseProgram(p);
   set1i(p, "u_a", 0);
   set1i(p, "u_b", 1);
-  set1i(p, "u_c", 2);
   set1i(p, "u_taps", taps);
   glUniform1fv(glGetUniformLocation(p, "u_w"), GLsizei(w.size()), w.data());
   glBindVertexArray(empty_vao_);
   // Horizontal: field → scratch; vertical: scratch → field.
-  const std::array<std::array<GLuint, 4>, 2> passes{
-      {{tmp_fbo_, field_tex_, extra_tex_, solid_tex_},
-       {field_fbo_, tmp_field_tex_, tmp_extra_tex_, tmp_solid_tex_}}};
+  const std::array<std::array<GLuint, 3>, 2> passes{
+      {{tmp_fbo_, field_tex_, extra_tex_}, {field_fbo_, tmp_field_tex_, tmp_extra_tex_}}};
   for (int pass = 0; pass < 2; ++pass) {
-    const auto& [fbo, a, b, c] = passes[std::size_t(pass)];
+    const auto& [fbo, a, b] = passes[std::size_t(pass)];
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo);
     bind_texture(0, a);
     bind_texture(1, b);
-    bind_texture(2, c);
     glUniform2i(glGetUniformLocation(p, "u_dir"), pass == 0 ? 1 : 0, pass == 0 ? 0 : 1);
     glDrawArrays(GL_TRIANGLES, 0, 3);
   }
-  for (GLuint tex : {field_tex_, extra_tex_, solid_tex_}) {  // the coarse depth and colour
+  for (GLuint tex : {field_tex_, extra_tex_}) {  // the coarse depth
     bind_texture(0, tex);
     glGenerateMipmap(GL_TEXTURE_2D);
   }
   bind_texture(1, 0);
-  bind_texture(2, 0);
 }
 
 void WaterRenderer2D::composite(core::Look2D look, float spacing_px, float spacing_field_px) {
@@ -317,21 +311,24 @@ void WaterRenderer2D::composite(core::Look2D look, float spacing_px, float spaci
   glViewport(0, 0, fb_w_, fb_h_);
   const GLuint p = composite_program_;
   glUseProgram(p);
+  glDisable(GL_BLEND);  // writes the liquid's pixels whole (edges mixed in the shader)
   set_shading(p, style_, fb_w_, fb_h_);
   bind_texture(0, scene_tex_);
   bind_texture(1, field_tex_);
   bind_texture(2, extra_tex_);
-  bind_texture(3, solid_tex_);
-  set1i(p, "u_field", 1);
-  set1i(p, "u_extra", 2);
   set2f(p, "u_field_texel", 1.0f / float(field_w_), 1.0f / float(field_h_));
   set1f(p, "u_field_step", float(fb_w_) / float(field_w_));
   set1f(p, "u_iso", style_.iso);
   set1f(p, "u_bevel_px", std::max(style_.bevel * spacing_px, 1.5f));
   set1f(p, "u_refract_px", style_.refraction * spacing_px);
-  set1f(p, "u_coarse_lod", std::log2(std::max(style_.coarse * spacing_field_px, 1.0f)));
-  set1f(p, "u_tint_lod", std::log2(std::max(style_.tint_blend * spacing_field_px, 1.0f)));
+  // A whole level: one bilinear fetch, not two.
+  set1f(p, "u_coarse_lod",
+        std::min(std::round(std::log2(std::max(style_.coarse * spacing_field_px, 1.0f))),
+                 float(kMipLevels)));
   set2f(p, "u_deep", style_.deep_from, style_.deep_to);
+  set1f(p, "u_tint_lod",
+        std::min(std::round(std::log2(std::max(style_.tint_blend * spacing_field_px, 1.0f))),
+                 float(kMipLevels)));
   set1f(p, "u_dome", style_.dome);
   set2f(p, "u_foam_spread", style_.foam_spread, 2.0f * style_.foam_spread);
   set1i(p, "u_look", look == core::Look2D::kWater ? 2 : 1);
@@ -353,7 +350,7 @@ void WaterRenderer2D::draw_spray(const core::View2D& view, core::Look2D look,
   set2f(p, "u_px_to_ndc", 2.0f / float(fb_w_), 2.0f / float(fb_h_));
   set1f(p, "u_extent_px", radius + 1.0f);
   set2f(p, "u_foam_speed", style_.foam_speed, 2.0f * style_.foam_speed);
-  set1i(p, "u_field", 1);
+  set1i(p, "u_liquid", 2);
   set1f(p, "u_iso", style_.iso);
   set1i(p, "u_cull_inside", 1);
   set1f(p, "u_radius_px", radius);
@@ -379,8 +376,8 @@ core::Status WaterRenderer2D::draw(const core::ParticleView2D& particles,
   GLint read_fbo = 0;
   glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read_fbo);
   const float spacing_px = particles.spacing * float(fb_width) / view.width;
-  const float fraction =
-      std::clamp(style_.texels_per_spacing / std::max(spacing_px, 1e-3f), 0.5f, 1.0f);
+  const float fraction = std::clamp(style_.texels_per_spacing / std::max(spacing_px, 1e-3f), 0.25f,
+                                    std::clamp(style_.max_resolution, 0.25f, 1.0f));
   const int field_w = std::max(1, int(std::lround(float(fb_width) * fraction)));
   const int field_h = std::max(1, int(std::lround(float(fb_height) * fraction)));
   if (auto st = ensure_targets(fb_width, fb_height, field_w, field_h); !st) return st;
@@ -402,7 +399,7 @@ core::Status WaterRenderer2D::draw(const core::ParticleView2D& particles,
   composite(look, spacing_px, spacing_field_px);
   draw_spray(view, look, particles.count, spacing_px);
 
-  for (int unit = 3; unit >= 0; --unit) bind_texture(unit, 0);
+  for (int unit = 2; unit >= 0; --unit) bind_texture(unit, 0);
   glBindVertexArray(0);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   glUseProgram(0);

@@ -20,16 +20,17 @@ struct WaterStyle {
   float kernel_radius = 2.0f;   ///< radius R of each particle's field kernel [spacings], 1..4
   float blur_sigma = 1.0f;      ///< Gaussian σ of the smoothing [spacings], 0..3
   float iso = 0.36f;            ///< surface threshold; the field of liquid at rest is 1
-  float texels_per_spacing = 2.2f;  ///< field resolution: at least this many texels per
-                                    ///< spacing, between half and full framebuffer resolution
+  float texels_per_spacing = 2.2f;  ///< field resolution: this many texels per spacing,
+                                    ///< between 1/4 and max_resolution of the framebuffer's
+  float max_resolution = 0.5f;  ///< the field's largest resolution, × the framebuffer's (≤ 1)
   float bevel = 2.5f;           ///< the rounded rim's width [spacings]
   float refraction = 2.0f;      ///< refraction offset at a steep rim [spacings]
   float coarse = 12.0f;         ///< footprint of the depth average [spacings]
   float deep_from = 0.45f;      ///< depth average where the water starts to deepen (0..1)
   float deep_to = 0.95f;        ///< ... and where it is deep
+  float tint_blend = 3.0f;      ///< water: footprint over which the colours blend [spacings]
   float dome = 0.5f;            ///< water: broad rounding of bodies (slope per unit of the
                                 ///< coarse field's change over its footprint), 0: flat
-  float tint_blend = 3.0f;      ///< water: footprint over which the colours blend [spacings]
   float absorption = 1.3f;      ///< Beer–Lambert: a deep body passes colour^absorption
   float scatter = 0.4f;         ///< light the liquid scatters back in its own colour, 0..1
   float specular = 0.9f;        ///< highlight strength
@@ -96,10 +97,10 @@ class WaterRenderer2D {
   unsigned particle_vao_ = 0, solid_vao_ = 0, empty_vao_ = 0;
   unsigned corner_vbo_ = 0, x_vbo_ = 0, y_vbo_ = 0, rgba_vbo_ = 0, vx_vbo_ = 0, vy_vbo_ = 0,
            solid_vbo_ = 0;
-  // Targets: the copy of the framebuffer, the field (liquid colour and density; velocity
-  // moments and alpha; solids) and the blur's scratch.
-  unsigned scene_tex_ = 0, field_tex_ = 0, extra_tex_ = 0, solid_tex_ = 0;
-  unsigned tmp_field_tex_ = 0, tmp_extra_tex_ = 0, tmp_solid_tex_ = 0;
+  // Targets: the copy of the framebuffer, the field (colour, liquid + solid density; velocity
+  // moments, liquid density) and the blur's scratch.
+  unsigned scene_tex_ = 0, field_tex_ = 0, extra_tex_ = 0;
+  unsigned tmp_field_tex_ = 0, tmp_extra_tex_ = 0;
   unsigned scene_fbo_ = 0, field_fbo_ = 0, tmp_fbo_ = 0;
   int fb_w_ = 0, fb_h_ = 0, field_w_ = 0, field_h_ = 0;
   int target_fbo_ = 0;  // the caller's framebuffer, restored after each pass

@@ -4,9 +4,6 @@
 /// to water_renderer.cpp; kept apart so that the C++ reads in one screen.
 namespace flowsculpt::render::water_glsl {
 
-/// The longest half-width of the smoothing kernel [field texels]; the blur's weight array.
-inline constexpr int kMaxTaps = 24;
-
 // One instanced quad per particle (the splat renderer's layout) plus the velocity, which the
 // foam needs. Positions are world metres; u_center/u_scale map them to clip space.
 inline constexpr const char* kParticleVs = R"(#version 330 core
@@ -21,7 +18,7 @@ uniform vec2 u_scale;
 uniform vec2 u_px_to_ndc;   // of the target being drawn
 uniform float u_extent_px;  // half-size of the quad [px of that target]
 uniform vec2 u_foam_speed;  // spray: speeds where droplets start to whiten and are white [m/s]
-uniform sampler2D u_field;  // spray: the smoothed field, to find isolated particles
+uniform sampler2D u_liquid; // spray: the smoothed field (extra), to find isolated particles
 uniform float u_iso;
 uniform int u_cull_inside;  // 1: spray (skip particles inside the surface)
 out vec2 v_local;
@@ -36,7 +33,7 @@ void main() {
   v_foam = smoothstep(u_foam_speed.x, u_foam_speed.y, length(v_velocity));
   v_fade = 1.0;
   if (u_cull_inside == 1) {
-    float d = textureLod(u_field, c * 0.5 + 0.5, 0.0).a;
+    float d = textureLod(u_liquid, c * 0.5 + 0.5, 0.0).w;
     v_fade = 1.0 - smoothstep(0.7 * u_iso, u_iso, d);
   }
   v_local = a_corner * u_extent_px;
@@ -46,32 +43,32 @@ void main() {
 )";
 
 // The field: each particle adds w(r) = k (1 - r²/R²)³ (normalized so that a rest lattice sums
-// to 1) times its colour, alpha and foam. Additive blending into two float targets.
+// to 1) times its colour and velocity moments. Additive blending into two float targets:
+//   field = (Σ w·rgb, Σ w + solid)   extra = (Σ w·v, Σ w·|v|², Σ w)
+// so that field.a is the liquid and the solids together (one fetch for the surface) and
+// extra.w the liquid alone.
 inline constexpr const char* kFieldFs = R"(#version 330 core
 in vec2 v_local;
 flat in vec4 v_color;
 flat in float v_foam;
 flat in float v_fade;
+flat in vec2 v_velocity;
 uniform float u_radius_px;  // kernel radius R [field texels]
 uniform float u_norm;       // k
-flat in vec2 v_velocity;
-layout(location = 0) out vec4 o_field;  // (Σ w·alpha·rgb, Σ w)
-layout(location = 1) out vec4 o_extra;  // (Σ w·alpha·v, Σ w·alpha·|v|², Σ w·alpha)
-layout(location = 2) out vec4 o_solid;  // solids only
+layout(location = 0) out vec4 o_field;
+layout(location = 1) out vec4 o_extra;
 void main() {
   vec2 p = v_local / u_radius_px;
   float q = 1.0 - dot(p, p);
   if (q <= 0.0) discard;
   float w = q * q * q * u_norm;
-  float wa = w * v_color.a;
-  o_field = vec4(v_color.rgb * wa, w);
-  o_extra = vec4(v_velocity * wa, dot(v_velocity, v_velocity) * wa, wa);
-  o_solid = vec4(0.0);
+  o_field = vec4(v_color.rgb * w, w);
+  o_extra = vec4(v_velocity * w, dot(v_velocity, v_velocity) * w, w);
 }
 )";
 
-// The solids (walls, obstacles) into the field's third target at density 1: the liquid meets
-// them without a free surface (no rim, no shallow band along a wall).
+// The solids (walls, obstacles) into the field at density 1, replacing the liquid's kernel
+// tails there: the liquid meets them without a free surface (no rim, no shallow band).
 inline constexpr const char* kSolidVs = R"(#version 330 core
 layout(location = 0) in vec2 a_pos;
 uniform vec2 u_center;
@@ -82,11 +79,9 @@ void main() { gl_Position = vec4((a_pos - u_center) * u_scale, 0.0, 1.0); }
 inline constexpr const char* kSolidFs = R"(#version 330 core
 layout(location = 0) out vec4 o_field;
 layout(location = 1) out vec4 o_extra;
-layout(location = 2) out vec4 o_solid;
 void main() {
-  o_field = vec4(0.0);
+  o_field = vec4(0.0, 0.0, 0.0, 1.0);
   o_extra = vec4(0.0);
-  o_solid = vec4(1.0, 0.0, 0.0, 0.0);
 }
 )";
 
@@ -98,33 +93,29 @@ void main() {
 }
 )";
 
-// One direction of the separable Gaussian over the three field targets; borders clamp.
+// One direction of the separable Gaussian over both field targets, borders clamped. Plain
+// texel fetches: on a software rasterizer a bilinear fetch costs four of them.
 inline constexpr const char* kBlurFs = R"(#version 330 core
 uniform sampler2D u_a;
 uniform sampler2D u_b;
-uniform sampler2D u_c;
 uniform ivec2 u_dir;
 uniform int u_taps;
-uniform float u_w[25];
+uniform float u_w[17];
 layout(location = 0) out vec4 o_a;
 layout(location = 1) out vec4 o_b;
-layout(location = 2) out vec4 o_c;
 void main() {
   ivec2 size = textureSize(u_a, 0) - 1;
   ivec2 p = ivec2(gl_FragCoord.xy);
   vec4 a = texelFetch(u_a, p, 0) * u_w[0];
   vec4 b = texelFetch(u_b, p, 0) * u_w[0];
-  float c = texelFetch(u_c, p, 0).r * u_w[0];
   for (int k = 1; k <= u_taps; ++k) {
     ivec2 p1 = clamp(p + u_dir * k, ivec2(0), size);
     ivec2 p2 = clamp(p - u_dir * k, ivec2(0), size);
     a += (texelFetch(u_a, p1, 0) + texelFetch(u_a, p2, 0)) * u_w[k];
     b += (texelFetch(u_b, p1, 0) + texelFetch(u_b, p2, 0)) * u_w[k];
-    c += (texelFetch(u_c, p1, 0).r + texelFetch(u_c, p2, 0).r) * u_w[k];
   }
   o_a = a;
   o_b = b;
-  o_c = vec4(c, 0.0, 0.0, 0.0);
 }
 )";
 
@@ -145,7 +136,8 @@ vec4 encode(vec4 p) {
   return p.a > 0.0 ? vec4(linear_to_srgb(p.rgb / p.a) * p.a, p.a) : vec4(0.0);
 }
 uniform sampler2D u_scene;   // the background and solids as drawn, premultiplied sRGB
-uniform sampler2D u_solid;   // smoothed solid density, with mipmaps (field resolution)
+uniform sampler2D u_field;   // smoothed (Σ w·rgb, Σ w + solid), with mipmaps
+uniform sampler2D u_extra;   // smoothed (Σ w·v, Σ w·|v|², Σ w), with mipmaps
 uniform vec2 u_screen;       // framebuffer size [px]
 uniform vec3 u_light;        // unit vector to the light (+x right, +y up, +z to the viewer)
 uniform float u_absorption;
@@ -161,13 +153,11 @@ uniform float u_rim_shade;   // dye: colour at the rim as a multiple of the body
 // liquid's linear colour at unit thickness, refraction offset per unit of n.xy [px].
 // Premultiplied linear RGBA.
 vec4 shade_water(vec3 n, float tau, vec3 tint, float refract_px) {
-  // Refraction: the picture behind, looked up against the normal. A wall or obstacle the
-  // liquid touches lies in its plane, not behind it: where the look-up lands in one, the
-  // direct view is used instead (else every wet wall would tint the liquid grey).
-  vec2 here = gl_FragCoord.xy / u_screen;
-  vec2 look = clamp(here - n.xy * refract_px / u_screen, vec2(0.0), vec2(1.0));
-  float wall = smoothstep(0.25, 0.6, textureLod(u_solid, look, 0.0).r);
-  vec4 behind = decode(texture(u_scene, mix(look, here, wall)));
+  // Refraction: the picture behind, looked up against the normal. refract_px is 0 next to a
+  // wall or obstacle: those lie in the liquid's plane, not behind it (else every wet wall
+  // would tint the liquid grey).
+  vec2 look = clamp((gl_FragCoord.xy - n.xy * refract_px) / u_screen, vec2(0.0), vec2(1.0));
+  vec4 behind = decode(texture(u_scene, look));
   vec3 T = exp(log(clamp(tint, vec3(0.003), vec3(1.0))) * (tau * u_absorption));  // Beer–Lambert
   float cos_v = clamp(n.z, 0.0, 1.0);
   float fresnel = 0.02 + 0.98 * pow(1.0 - cos_v, 5.0);  // Schlick 1994, water F0 = 0.02
@@ -198,11 +188,9 @@ vec4 shade_dye(vec3 n, float x, vec3 tint) {
 // The surface, full screen: threshold the smoothed field into an antialiased silhouette, a
 // normal from its gradient, then the look's shading over the background.
 inline constexpr const char* kCompositeFsHead = R"(#version 330 core
-uniform sampler2D u_field;     // smoothed (Σ w·alpha·rgb, Σ w), with mipmaps
-uniform sampler2D u_extra;     // smoothed (Σ w·alpha·v, Σ w·alpha·|v|², Σ w·alpha)
 uniform vec2 u_foam_spread;    // velocity spread where foam starts and is full [m/s]
-uniform float u_tint_lod;      // water: the colour blended over this mip level
 uniform vec2 u_deep;           // coarse density where the water starts to deepen, is deep
+uniform float u_tint_lod;      // water: the colours blend over this mip level
 uniform float u_dome;          // slope of the broad rounding of bodies (coarse gradient)
 uniform vec2 u_field_texel;    // 1 / field size
 uniform float u_field_step;    // framebuffer px per field texel
@@ -216,65 +204,56 @@ out vec4 o_color;
 
 inline constexpr const char* kCompositeFsMain = R"(
 // The liquid and the solids together: where liquid meets a wall there is no free surface.
-float total(vec2 uv, float lod) {
-  return textureLod(u_field, uv, lod).a + textureLod(u_solid, uv, lod).r;
-}
+float total(vec2 uv, float lod) { return textureLod(u_field, uv, lod).a; }
 
 void main() {
+  // The framebuffer already holds the background and solids: pixels without liquid keep them.
   vec2 uv = gl_FragCoord.xy / u_screen;
-  vec4 here = texture(u_scene, uv);
+  vec4 e = textureLod(u_extra, uv, 0.0);
+  float liquid = e.w;
+  if (liquid < 0.4 * u_iso) discard;
   vec4 f = textureLod(u_field, uv, 0.0);
-  if (f.a < 0.4 * u_iso) {
-    o_color = here;
-    return;
-  }
-  float d = f.a + textureLod(u_solid, uv, 0.0).r;
   vec2 t = u_field_texel;
   float gx = total(uv + vec2(t.x, 0.0), 0.0) - total(uv - vec2(t.x, 0.0), 0.0);
   float gy = total(uv + vec2(0.0, t.y), 0.0) - total(uv - vec2(0.0, t.y), 0.0);
   vec2 g = vec2(gx, gy) / (2.0 * u_field_step);  // per framebuffer px, pointing inward
   float glen = length(g);
-  float sd = (d - u_iso) / max(glen, 1e-6);      // distance inside the surface [px]
+  float sd = (f.a - u_iso) / max(glen, 1e-6);    // distance inside the surface [px]
   // Coverage: one pixel of antialiasing across the iso line; liquid must be there (the
   // solids alone are no liquid; inside them the solids drawn over it hide the overlap).
-  float cov = clamp(sd + 0.5, 0.0, 1.0) * smoothstep(0.4 * u_iso, u_iso, f.a);
-  if (cov <= 0.0) {
-    o_color = here;
-    return;
-  }
+  float cov = clamp(sd + 0.5, 0.0, 1.0) * smoothstep(0.4 * u_iso, u_iso, liquid);
+  if (cov <= 0.0) discard;
   // A rounded bevel of radius u_bevel_px: height sqrt(1 - (1 - x)²), x = distance / bevel.
   float x = clamp(sd / u_bevel_px, 0.0, 1.0);
   float h = sqrt(x * (2.0 - x));
   float slope = min((1.0 - x) / max(h, 1e-3), 7.0);
   vec2 tilt = -slope * g / max(glen, 1e-6);
-  if (u_look == 2 && u_dome > 0.0) {
-    // A broad rounding over each body from the coarse field: wide, soft highlights that move
-    // with the liquid and no grain (the coarse field has none).
-    vec2 tc = t * exp2(u_coarse_lod);
-    vec2 gc = vec2(total(uv + vec2(tc.x, 0.0), u_coarse_lod) - total(uv - vec2(tc.x, 0.0), u_coarse_lod),
-                   total(uv + vec2(0.0, tc.y), u_coarse_lod) - total(uv - vec2(0.0, tc.y), u_coarse_lod));
-    tilt -= u_dome * gc;
-  }
-  vec3 n = normalize(vec3(tilt, 1.0));
-  vec4 e = textureLod(u_extra, uv, 0.0);
-  float wa = max(e.w, 1e-5);
+  vec3 tint = srgb_to_linear(clamp(f.rgb / liquid, 0.0, 1.0));
   vec4 c;
   if (u_look == 2) {
-    vec4 ft = textureLod(u_field, uv, u_tint_lod);
-    float wt = max(textureLod(u_extra, uv, u_tint_lod).w, 1e-5);
-    vec3 tint = srgb_to_linear(clamp(ft.rgb / wt, 0.0, 1.0));
-    float deep = smoothstep(u_deep.x, u_deep.y, total(uv, u_coarse_lod));
-    c = shade_water(n, h * mix(0.3, 1.0, deep), tint, u_refract_px);
+    float coarse = total(uv, u_coarse_lod);
+    // A broad rounding over each body from the coarse field: wide, soft highlights that move
+    // with the liquid and show no grain (the coarse field has none).
+    vec2 tc = t * exp2(u_coarse_lod);
+    tilt -= u_dome * vec2(total(uv + vec2(tc.x, 0.0), u_coarse_lod) - coarse,
+                          total(uv + vec2(0.0, tc.y), u_coarse_lod) - coarse);
+    // The colours blended wider than the surface (a dye diffusing in water).
+    tint = srgb_to_linear(clamp(textureLod(u_field, uv, u_tint_lod).rgb /
+                                max(textureLod(u_extra, uv, u_tint_lod).w, 1e-5), 0.0, 1.0));
+    float solid = f.a - liquid;  // no refraction next to a wall
+    float deep = smoothstep(u_deep.x, u_deep.y, coarse);
+    c = shade_water(normalize(vec3(tilt, 1.0)), h * mix(0.3, 1.0, deep), tint,
+                    u_refract_px * (1.0 - smoothstep(0.02, 0.25, solid)));
     // Foam where neighbouring liquid moves apart (trapped air, after Ihmsen et al. 2012): the
     // spread of the velocities under the kernel, sqrt(E|v|² - |E v|²).
-    vec3 m = e.xyz / wa;
+    vec3 m = e.xyz / liquid;
     float spread = sqrt(max(m.z - dot(m.xy, m.xy), 0.0));
     float foam = smoothstep(u_foam_spread.x, u_foam_spread.y, spread) * (0.5 + 0.5 * (1.0 - x));
     c = mix(c, vec4(u_foam_color, 1.0), 0.85 * foam);
   } else {
-    c = shade_dye(n, x, srgb_to_linear(clamp(f.rgb / wa, 0.0, 1.0)));
+    c = shade_dye(normalize(vec3(tilt, 1.0)), x, tint);
   }
-  o_color = mix(here, encode(c), cov * clamp(wa / f.a, 0.0, 1.0));
+  o_color = cov < 1.0 ? mix(texture(u_scene, uv), encode(c), cov) : encode(c);
 }
 )";
 
