@@ -29,6 +29,7 @@
 #include "render/gl_context_egl.hpp"
 #include "render/splat_renderer.hpp"
 #include "support/files.hpp"
+#include "support/golden.hpp"
 #include "support/pixels.hpp"
 #include "support/process.hpp"
 
@@ -142,42 +143,8 @@ TEST_F(RenderTest, BasicSceneMatchesGolden) {
   const std::vector<std::uint8_t> got = render(scene.particles(), scene.solids(), scene.view);
   ASSERT_EQ(got.size(), std::size_t(BasicScene::kW * BasicScene::kH * 4));
 
-  const std::string golden = std::string(FLOWSCULPT_SOURCE_DIR) + "/tests/golden/splats_basic.png";
-  if (flowsculpt::test::env_flag("FLOWSCULPT_UPDATE_GOLDEN")) {
-    fs::create_directories(fs::path(golden).parent_path());
-    const core::Status st = io::write_png(golden, BasicScene::kW, BasicScene::kH, got);
-    ASSERT_TRUE(st.ok()) << st.error().message;
-    std::printf("updated %s\n", golden.c_str());
-  }
-  auto want = io::read_png(golden);
-  ASSERT_TRUE(want.ok()) << want.error().message
-                         << " (run with FLOWSCULPT_UPDATE_GOLDEN=1 to create it)";
-  ASSERT_EQ(want.value().w, BasicScene::kW);
-  ASSERT_EQ(want.value().h, BasicScene::kH);
-
-  double sum = 0.0;
-  int worst = 0, worst_col = 0, worst_row = 0;
-  for (int row = 0; row < BasicScene::kH; ++row) {
-    for (int col = 0; col < BasicScene::kW; ++col) {
-      const Rgba8 a = pixel_at(got, BasicScene::kW, col, row);
-      const Rgba8 b = pixel_at(want.value().rgba, BasicScene::kW, col, row);
-      sum += std::abs(a.r - b.r) + std::abs(a.g - b.g) + std::abs(a.b - b.b) + std::abs(a.a - b.a);
-      if (const int d = max_channel_diff(a, b); d > worst) {
-        worst = d;
-        worst_col = col;
-        worst_row = row;
-      }
-    }
-  }
-  const double mean = sum / double(got.size());
-  const bool pass = mean <= 1.0 && worst <= 48;
-  if (!pass) {
-    const std::string actual = ::testing::TempDir() + "splats_basic.actual.png";
-    (void)io::write_png(actual, BasicScene::kW, BasicScene::kH, got);
-    ADD_FAILURE() << "differs from " << golden << ": mean abs diff " << mean
-                  << " (limit 1.0), max diff " << worst << " at (" << worst_col << "," << worst_row
-                  << ") (limit 48); this render is in " << actual;
-  }
+  EXPECT_TRUE(flowsculpt::test::matches_golden("splats_basic", BasicScene::kW, BasicScene::kH, got,
+                                               1.0, 48));
 }
 
 TEST_F(RenderTest, UserVisibleColoursAreWhereTheyBelong) {

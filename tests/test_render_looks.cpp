@@ -7,6 +7,7 @@
 // Regenerate the goldens after an intended visual change with
 //   FLOWSCULPT_UPDATE_GOLDEN=1 ./build/release/tests/test_render_looks
 // and look at tests/golden/looks_*.png before committing them.
+#include <epoxy/gl.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,8 +17,6 @@
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <epoxy/gl.h>
 
 #include "core/frame_view.hpp"
 #include "core/math.hpp"
@@ -64,11 +63,13 @@ struct Liquid {
     }
   }
   void disc(Vec2 centre, float r, Rgba8 c, float jitter, std::uint64_t seed, Vec2 v = {}) {
-    fill({centre - Vec2{r, r}, centre + Vec2{r, r}}, c, jitter, seed,
-         [&](Vec2 p) { return core::length(p - centre) <= r; }, v);
+    fill(
+        {centre - Vec2{r, r}, centre + Vec2{r, r}}, c, jitter, seed,
+        [&](Vec2 p) { return core::length(p - centre) <= r; }, v);
   }
   core::ParticleView2D view() const {
-    return {std::uint32_t(x.size()), x.data(), y.data(), rgba.data(), spacing, vx.data(), vy.data()};
+    return {
+        std::uint32_t(x.size()), x.data(), y.data(), rgba.data(), spacing, vx.data(), vy.data()};
   }
 };
 
@@ -81,8 +82,8 @@ constexpr Rgba8 kPaper{246, 244, 240, 255};
 struct GoldenScene {
   static constexpr int kW = 192, kH = 144;
   Liquid liquid;
-  std::vector<std::vector<Vec2>> polygons{{{0.42f, 0.30f}, {0.50f, 0.30f}, {0.50f, 0.70f},
-                                           {0.42f, 0.70f}}};
+  std::vector<std::vector<Vec2>> polygons{
+      {{0.42f, 0.30f}, {0.50f, 0.30f}, {0.50f, 0.70f}, {0.42f, 0.70f}}};
   core::View2D view;
   GoldenScene() {
     liquid.fill({{0.05f, 0.05f}, {0.95f, 0.22f}}, kBlue, 0.2f, 1, [](Vec2) { return true; });
@@ -220,11 +221,11 @@ TEST_F(LooksTest, EachLookMatchesItsGolden) {
     double mean;
     int max;
   };
-  for (const Case& c : {Case{Look2D::kStripes, "looks_stripes", 1.0, 48},
-                        Case{Look2D::kDye, "looks_dye", 1.5, 64},
-                        Case{Look2D::kWater, "looks_water", 1.5, 64}}) {
-    const auto got = render(scene.liquid, scene.solids(), scene.view, c.look, GoldenScene::kW,
-                            GoldenScene::kH);
+  for (const Case& c :
+       {Case{Look2D::kStripes, "looks_stripes", 1.0, 48}, Case{Look2D::kDye, "looks_dye", 1.5, 64},
+        Case{Look2D::kWater, "looks_water", 1.5, 64}}) {
+    const auto got =
+        render(scene.liquid, scene.solids(), scene.view, c.look, GoldenScene::kW, GoldenScene::kH);
     EXPECT_TRUE(flowsculpt::test::matches_golden(c.golden, GoldenScene::kW, GoldenScene::kH, got,
                                                  c.mean, c.max))
         << core::look_name(c.look);
@@ -251,8 +252,8 @@ TEST_F(LooksTest, SurfaceSilhouetteIsSmoothWhereSplatsAreBumpy) {
   const float centre = 0.5f * n, radius = DiscScene::kRadius * n;
   const double splats = silhouette_roughness(
       render(scene.liquid, {}, scene.view, Look2D::kStripes, n, n), n, centre, radius);
-  const double dye = silhouette_roughness(
-      render(scene.liquid, {}, scene.view, Look2D::kDye, n, n), n, centre, radius);
+  const double dye = silhouette_roughness(render(scene.liquid, {}, scene.view, Look2D::kDye, n, n),
+                                          n, centre, radius);
   std::printf("silhouette roughness: splats %.3f px, surface %.3f px\n", splats, dye);
   EXPECT_GT(splats, 0.3) << "the metric must see the splats' bumps";
   EXPECT_LT(dye, 0.15) << "the surface's edge is as smooth as a drawn curve";
@@ -383,7 +384,8 @@ TEST_F(LooksTest, WaterRefractsThePictureBehindItAtItsRim) {
   const double middle = mean_diff(0.0f, 0.5f * edge);
   std::printf("refraction: rim %.2f, middle %.2f levels\n", rim, middle);
   EXPECT_GT(rim, 15.0) << "the stripes are not bent at the rim";
-  EXPECT_LT(middle, 3.0) << "the middle (only gently rounded) must show the stripes nearly straight";
+  EXPECT_LT(middle, 3.0)
+      << "the middle (only gently rounded) must show the stripes nearly straight";
 }
 
 TEST_F(LooksTest, BreakingLiquidFoamsAndACoherentJetStaysClear) {
@@ -391,13 +393,13 @@ TEST_F(LooksTest, BreakingLiquidFoamsAndACoherentJetStaysClear) {
   DiscScene still(kPaper), jet(kPaper), breaking(kPaper);
   core::SplitMix64 rng(3);
   for (std::size_t k = 0; k < jet.liquid.vx.size(); ++k) {
-    jet.liquid.vx[k] = 4.0f;  // fast, all together
+    jet.liquid.vx[k] = 4.0f;                                              // fast, all together
     breaking.liquid.vx[k] = 2.0f * (2.0f * float(rng.uniform()) - 1.0f);  // apart
     breaking.liquid.vy[k] = 2.0f * (2.0f * float(rng.uniform()) - 1.0f);
   }
   auto at = [&](const DiscScene& s) {
-    return luminance(pixel_at(render(s.liquid, {}, s.view, Look2D::kWater, n, n), n, n / 2,
-                              n / 2 - 40));
+    return luminance(
+        pixel_at(render(s.liquid, {}, s.view, Look2D::kWater, n, n), n, n / 2, n / 2 - 40));
   };
   const float l_still = at(still), l_jet = at(jet), l_breaking = at(breaking);
   EXPECT_NEAR(l_jet, l_still, 2.0f) << "fast liquid that moves as one is not foam";

@@ -88,16 +88,16 @@ int run_render_bench(const std::vector<int>& sizes) {
   }
   std::printf("flowsculpt bench: renderers, offscreen on %s, %d simulation threads\n",
               ctx.value()->renderer_name().c_str(), core::thread_count());
-  std::printf("2D: the dam break (scenes/dambreak.json) at t = %.1f s, one frame drawn %d times "
-              "after %d warm-up frames,\nread back each time (glFinish included)\n\n",
-              kSplashTime, kFrames, kWarmup);
+  std::printf(
+      "2D: the dam break (scenes/dambreak.json) at t = %.1f s, one frame drawn %d times "
+      "after %d warm-up frames,\nread back each time (glFinish included)\n\n",
+      kSplashTime, kFrames, kWarmup);
   print_render_header();
   std::vector<std::uint8_t> readback;
   for (int n : sizes) {
     auto desc = splash_scene(file.value(), n);
     if (!desc) {
-      std::fprintf(stderr, "flowsculpt bench: %d particles: %s\n", n,
-                   desc.error().message.c_str());
+      std::fprintf(stderr, "flowsculpt bench: %d particles: %s\n", n, desc.error().message.c_str());
       return 1;
     }
     sph2d::Solver solver(desc.value());
@@ -108,9 +108,10 @@ int run_render_bench(const std::vector<int>& sizes) {
     for (core::Look2D look : {core::Look2D::kStripes, core::Look2D::kWater, core::Look2D::kDye}) {
       view.look = look;
       core::Status drawn;
-      const double ms = time_frames(*ctx.value(), kWarmup, kFrames, [&] {
-        drawn = renderer.draw(solver.view(), solver.solids(), view, kSize, kSize);
-      }, readback);
+      const double ms = time_frames(
+          *ctx.value(), kWarmup, kFrames,
+          [&] { drawn = renderer.draw(solver.view(), solver.solids(), view, kSize, kSize); },
+          readback);
       if (!drawn) {
         std::fprintf(stderr, "flowsculpt bench: %s\n", drawn.error().message.c_str());
         return 1;

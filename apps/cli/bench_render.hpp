@@ -14,12 +14,12 @@ namespace flowsculpt::cli {
 
 /// One measured configuration.
 struct RenderRow {
-  std::string what;          ///< e.g. "2D stripes (splats)", "2D water"
+  std::string what;  ///< e.g. "2D stripes (splats)", "2D water"
   std::size_t particles = 0;
-  int width = 0, height = 0; ///< framebuffer [px]
-  int frames = 0;            ///< timed frames
-  double ms_per_frame = 0;   ///< wall time per frame incl. glFinish + readback [ms]
-  double baseline_ms = 0;    ///< the row this one is compared with (0: none)
+  int width = 0, height = 0;  ///< framebuffer [px]
+  int frames = 0;             ///< timed frames
+  double ms_per_frame = 0;    ///< wall time per frame incl. glFinish + readback [ms]
+  double baseline_ms = 0;     ///< the row this one is compared with (0: none)
 };
 
 /// Draws `warmup` untimed frames, then times `frames` frames of draw() + ctx.read_rgba()

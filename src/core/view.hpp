@@ -9,9 +9,10 @@ namespace flowsculpt::core {
 /// How the 2D liquid is drawn (docs/rendering.md). The scene file's `view.look`, `flowsculpt
 /// render --look` and the studio's Shape panel name them.
 enum class Look2D {
-  kStripes,  ///< the particles as round splats in their own colours (seed 000 §5's stripes)
+  kStripes,  ///< the particles as round splats in their own colours ([seed000 §5]'s stripes)
   kDye,      ///< the particle colours carried and smoothly blended, a smooth surface, no dots
-  kWater,    ///< a screen-space water surface: refraction, highlights, absorption, foam
+  kWater,    ///< a screen-space water surface ([seed000 §6]'s missing realistic appearance):
+             ///< refraction, highlights, absorption, foam
 };
 
 /// The names of the looks, in enum order: "stripes", "dye", "water".

@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <array>
-#include <cstddef>
 #include <cmath>
+#include <cstddef>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -91,8 +91,8 @@ void set_shading(GLuint p, const WaterStyle& s, int fb_w, int fb_h) {
 WaterRenderer2D::~WaterRenderer2D() { release(); }
 
 void WaterRenderer2D::release() {
-  for (GLuint* p : {&field_program_, &solid_program_, &blur_program_, &composite_program_,
-                    &spray_program_}) {
+  for (GLuint* p :
+       {&field_program_, &solid_program_, &blur_program_, &composite_program_, &spray_program_}) {
     if (*p != 0) glDeleteProgram(*p);
     *p = 0;
   }
@@ -209,8 +209,8 @@ core::Status WaterRenderer2D::ensure_targets(int fb_w, int fb_h, int field_w, in
   if (s1 != GL_FRAMEBUFFER_COMPLETE || s2 != GL_FRAMEBUFFER_COMPLETE ||
       s3 != GL_FRAMEBUFFER_COMPLETE || err != GL_NO_ERROR) {
     return core::Error{"water renderer: cannot allocate the " + std::to_string(field_w) + "x" +
-                       std::to_string(field_h) + " float field (GL error " +
-                       std::to_string(err) + ")"};
+                       std::to_string(field_h) + " float field (GL error " + std::to_string(err) +
+                       ")"};
   }
   fb_w_ = fb_w, fb_h_ = fb_h, field_w_ = field_w, field_h_ = field_h;
   return {};
@@ -336,8 +336,8 @@ void WaterRenderer2D::composite(core::Look2D look, float spacing_px, float spaci
   glDrawArrays(GL_TRIANGLES, 0, 3);
 }
 
-void WaterRenderer2D::draw_spray(const core::View2D& view, core::Look2D look,
-                                 std::uint32_t count, float spacing_px) {
+void WaterRenderer2D::draw_spray(const core::View2D& view, core::Look2D look, std::uint32_t count,
+                                 float spacing_px) {
   // The composite replaced every pixel; the droplets go over it, premultiplied.
   glEnable(GL_BLEND);
   glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);

@@ -17,9 +17,9 @@ namespace flowsculpt::render {
 /// The water and dye looks' parameters. Lengths in particle spacings scale with the liquid's
 /// resolution, so a scene looks the same at any particle count and image size.
 struct WaterStyle {
-  float kernel_radius = 2.0f;   ///< radius R of each particle's field kernel [spacings], 1..4
-  float blur_sigma = 1.0f;      ///< Gaussian σ of the smoothing [spacings], 0..3
-  float iso = 0.36f;            ///< surface threshold; the field of liquid at rest is 1
+  float kernel_radius = 2.0f;       ///< radius R of each particle's field kernel [spacings], 1..4
+  float blur_sigma = 1.0f;          ///< Gaussian σ of the smoothing [spacings], 0..3
+  float iso = 0.36f;                ///< surface threshold; the field of liquid at rest is 1
   float texels_per_spacing = 2.2f;  ///< field resolution: this many texels per spacing,
                                     ///< between 1/4 and max_resolution of the framebuffer's
   float max_resolution = 0.5f;  ///< the field's largest resolution, × the framebuffer's (≤ 1)
@@ -45,12 +45,14 @@ struct WaterStyle {
 /// Draws the liquid of a frame as a smooth surface over whatever the bound framebuffer holds
 /// (the background and solids, drawn first): it copies that framebuffer as the picture seen
 /// through the water, then
-///   1. splats each particle's kernel into a float field (colour·w, w, foam·w, alpha·w),
-///   2. smooths it with a separable Gaussian (2 passes),
+///   1. splats each particle's kernel into a float field (Σ w·rgb, Σ w + solids) and
+///      (Σ w·v, Σ w·|v|², Σ w), the solids drawn in as density 1,
+///   2. smooths it with a separable Gaussian (2 passes) and builds its mipmaps,
 ///   3. composites: silhouette = field above `iso`, antialiased over one pixel by the field's
 ///      gradient; a rounded bevel inside it gives the normal; water refracts the copy, absorbs
 ///      by thickness (Beer–Lambert), reflects a sky gradient by Schlick's Fresnel term, adds a
-///      Blinn–Phong highlight and whitens fast liquid as foam; dye shows the blended colours,
+///      Blinn–Phong highlight and whitens liquid breaking apart (velocity spread) as foam;
+///      dye shows the blended colours,
 ///   4. draws the isolated particles (outside the surface) as droplets.
 /// Output is premultiplied alpha and composites over a transparent background. Needs a
 /// current GL 3.3 core context; not thread safe. Textures are reallocated only when the size
