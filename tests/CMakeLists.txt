@@ -72,6 +72,10 @@ flowsculpt_test(test_render3d LIBS flowsculpt_render flowsculpt_test_support
 # alpha output and backgrounds: both renderers, io's PNG/image/scene readers, the CLI
 flowsculpt_test(test_alpha LIBS flowsculpt_render flowsculpt_io flowsculpt_test_support
                 RUNS flowsculpt)
+# the 2D looks (stripes, dye, water): goldens through io's PNG, and `render --look`
+# (and draws a background of its own with GL: epoxy)
+flowsculpt_test(test_render_looks LIBS flowsculpt_render flowsculpt_io flowsculpt_test_support
+                flowsculpt_test_support_io PkgConfig::EPOXY RUNS flowsculpt)
 # apps
 flowsculpt_test(test_cli LIBS flowsculpt_test_support RUNS flowsculpt)
 flowsculpt_test(test_studio LIBS flowsculpt_io flowsculpt_leap_ws flowsculpt_session

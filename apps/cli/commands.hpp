@@ -26,6 +26,7 @@ struct RenderArgs {
   std::string background;
   std::string style;         ///< sketch scenes: glow | paint | lit (empty: the scene's)
   float exposure = 0.0f;     ///< sketch scenes: exposure in (0, 1000] (0: the scene's)
+  std::string look;          ///< 2D scenes: stripes | dye | water (empty: the scene's view.look)
 };
 int run_render(const RenderArgs& args);
 /// run_render for a 3D sketch scene; width/height 0: the scene's size.
@@ -47,10 +48,10 @@ int run_soak(const SoakArgs& args);
 
 struct BenchArgs {
   /// Particle counts; empty: the scenario's own (dambreak 5k,20k,100k; heart 20k,50k,100k;
-  /// sketch 100k,1M,4M).
+  /// sketch 100k,1M,4M; render 20k).
   std::string sizes;
   std::string solver;  ///< dambreak: list of wcsph, dfsph, iisph; heart: one, or "scene"
-  std::string scenario = "dambreak";        ///< dambreak | heart | sketch | render3d
+  std::string scenario = "dambreak";        ///< dambreak | heart | sketch | render | render3d
   int threads = 0;
   bool reference = true;  ///< also run the scalar path and 1 thread at the first size
   std::string json;       ///< optional machine-readable output
@@ -61,6 +62,8 @@ int run_bench(const BenchArgs& args);
 /// 960 x 960 for each style and depth cue at each particle count; `json_path` (may be empty)
 /// gets the same as JSON. Returns the exit code.
 int run_render3d_bench(const std::vector<int>& sizes, const std::string& json_path);
+/// `--scenario render` (bench_render.cpp): ms per frame of the 2D looks at each size.
+int run_render_bench(const std::vector<int>& sizes);
 
 struct BlowArgs {
   std::string file;          ///< sound file (WAV, FLAC, OGG, .raw 16-bit mono); empty with --mic

@@ -40,11 +40,6 @@ constexpr float kHaloRadiusPerPx = 1.0f / 100.0f;
 constexpr float kHaloMinPx = 2.0f, kHaloMaxPx = 24.0f;
 constexpr float kHaloStrength = 0.6f;
 
-/// A byte offset into the bound vertex buffer, in the pointer type GL's API wants.
-const void* gl_offset(std::size_t bytes) {
-  return reinterpret_cast<const void*>(bytes);  // NOLINT(performance-no-int-to-ptr)
-}
-
 bool style_is_valid(const BillboardStyle& s) {
   return std::isfinite(s.diameter) && s.diameter > 0.0f && std::isfinite(s.exposure) &&
          s.exposure > 0.0f && std::isfinite(s.pixel_filter_px) && std::isfinite(s.whitening) &&

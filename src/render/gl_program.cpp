@@ -101,4 +101,10 @@ float srgb_to_linear(std::uint8_t v) {
   return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
 }
 
+void stream_array_buffer(unsigned vbo, std::size_t bytes, const void* data) {
+  glBindBuffer(GL_ARRAY_BUFFER, vbo);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(bytes), nullptr, GL_STREAM_DRAW);
+  glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(bytes), data);
+}
+
 }  // namespace flowsculpt::render

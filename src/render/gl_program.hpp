@@ -27,5 +27,13 @@ void draw_points(std::size_t count, std::size_t chunk);
 
 /// sRGB 8-bit value → linear 0..1 (IEC 61966-2-1), as the shaders decode it.
 float srgb_to_linear(std::uint8_t v);
+/// A byte offset into the bound vertex buffer, in the pointer type GL's API wants.
+inline const void* gl_offset(std::size_t bytes) {
+  return reinterpret_cast<const void*>(bytes);  // NOLINT(performance-no-int-to-ptr)
+}
+
+/// Streams `bytes` from `data` into the array buffer `vbo` (left bound), orphaning the
+/// previous storage so that the driver need not wait for draws still reading it.
+void stream_array_buffer(unsigned vbo, std::size_t bytes, const void* data);
 
 }  // namespace flowsculpt::render
