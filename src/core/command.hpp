@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/math.hpp"
+#include "core/names.hpp"
 
 namespace flowsculpt::core {
 
@@ -83,7 +84,33 @@ struct Command {
   bool operator==(const Command&) const = default;
 };
 
-/// The stable spelling of a kind in files and messages ("stroke_begin", "attract", ...).
+/// The stable spelling of each kind in files and messages ("stroke_begin", "attract", ...).
+inline constexpr Named<CommandKind> kCommandKindNames[] = {
+    {CommandKind::kStrokeBegin, "stroke_begin"},
+    {CommandKind::kStrokeExtend, "stroke_extend"},
+    {CommandKind::kStrokeEnd, "stroke_end"},
+    {CommandKind::kAttract, "attract"},
+    {CommandKind::kFlow, "flow"},
+    {CommandKind::kSelect, "select"},
+    {CommandKind::kScale, "scale"},
+    {CommandKind::kViscosityBegin, "viscosity_begin"},
+    {CommandKind::kViscosity, "viscosity"},
+    {CommandKind::kTouch, "touch"},
+    {CommandKind::kReset, "reset"},
+    {CommandKind::kSetParam, "set"},
+    {CommandKind::kBrushBegin, "brush_begin"},
+    {CommandKind::kBrushExtend, "brush_extend"},
+    {CommandKind::kBrushEnd, "brush_end"},
+    {CommandKind::kHand, "hand"},
+    {CommandKind::kBlow, "blow"},
+    {CommandKind::kErase, "erase"},
+    {CommandKind::kFreeze, "freeze"},
+    {CommandKind::kPause, "pause"},
+    {CommandKind::kPreset, "preset"},
+    {CommandKind::kEmit, "emit"}};
+static_assert(names_every_value(kCommandKindNames, CommandKind::kEmit));
+
+/// The name of a kind in kCommandKindNames.
 std::string_view to_string(CommandKind kind);
 std::string_view to_string(CommandTarget target);
 

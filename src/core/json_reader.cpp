@@ -549,27 +549,20 @@ Node parse_document(std::string_view text, const Limits& limits) {
   throw Failure{pos, true, field + ": " + what};
 }
 
-const char* kind_name(Kind k) {
-  switch (k) {
-    case Kind::kNull:
-      return "null";
-    case Kind::kBool:
-      return "a boolean";
-    case Kind::kNumber:
-      return "a number";
-    case Kind::kString:
-      return "a string";
-    case Kind::kArray:
-      return "an array";
-    case Kind::kObject:
-      return "an object";
-  }
-  return "?";
-}
+namespace {
+
+constexpr Named<Kind> kKindNames[] = {{Kind::kNull, "null"},       {Kind::kBool, "a boolean"},
+                                      {Kind::kNumber, "a number"}, {Kind::kString, "a string"},
+                                      {Kind::kArray, "an array"},  {Kind::kObject, "an object"}};
+static_assert(names_every_value(kKindNames, Kind::kObject));
+
+}  // namespace
+
+std::string_view kind_name(Kind k) { return name_of(kKindNames, k); }
 
 [[noreturn]] void fail_type(const Node& n, const std::string& field, const std::string& expected) {
   fail(n.pos, field,
-       std::string("wrong type: got ") + kind_name(n.kind) + " (expected " + expected + ")");
+       "wrong type: got " + std::string(kind_name(n.kind)) + " (expected " + expected + ")");
 }
 
 std::string index_path(const std::string& path, std::size_t i) {
@@ -919,6 +912,13 @@ const std::string& string_value(const Node& n, const std::string& field,
     fail_type(n, field, expected);
   }
   return n.str;
+}
+
+void fail_unknown(const Node& n, const std::string& field, std::string_view what,
+                  const std::string& expected) {
+  fail(n.pos, field,
+       "unknown " + std::string(what) + " \"" + printable(n.str, 40) + "\" (expected " + expected +
+           ")");
 }
 
 namespace {

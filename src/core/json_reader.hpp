@@ -19,6 +19,7 @@
 #include <functional>
 #include <initializer_list>
 #include <new>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -27,6 +28,7 @@
 
 #include "core/error.hpp"
 #include "core/math.hpp"
+#include "core/names.hpp"
 
 namespace flowsculpt::core::json {
 
@@ -105,7 +107,7 @@ Node parse_document(std::string_view text, const Limits& limits);
 [[noreturn]] void fail(Pos pos, const std::string& field, const std::string& what);
 
 /// "null", "a boolean", "a number", "a string", "an array", "an object".
-const char* kind_name(Kind k);
+std::string_view kind_name(Kind k);
 
 /// "FIELD: wrong type: got KIND (expected EXPECTED)" at the value.
 [[noreturn]] void fail_type(const Node& n, const std::string& field, const std::string& expected);
@@ -181,6 +183,22 @@ std::uint64_t uinteger_in(const Node& n, const std::string& field, std::uint64_t
 const std::string& string_value(const Node& n, const std::string& field,
                                 const std::string& expected);
 
+/// "FIELD: unknown WHAT "S" (expected EXPECTED)" at the string `n`.
+[[noreturn]] void fail_unknown(const Node& n, const std::string& field, std::string_view what,
+                               const std::string& expected);
+
+/// A string that `table` names, as the value it names; any other string fails with
+/// "unknown WHAT "s" (expected one of a, b, c)".
+template <class E, std::size_t N>
+E named(const Node& n, const std::string& field, const Named<E> (&table)[N],
+        std::string_view what = "value") {
+  const std::string expected = "one of " + name_list(table);
+  if (const std::optional<E> v = value_named(table, string_value(n, field, expected))) {
+    return *v;
+  }
+  fail_unknown(n, field, what, expected);
+}
+
 /// An array [x, y] with each component in [-limit, limit]; `what` leads the expected text
 /// ("a point in metres" gives "a point in metres [x, y]").
 core::Vec2 vec2(const Node& n, const std::string& field, double limit, const char* what);
@@ -242,6 +260,17 @@ core::Result<T> read_document(std::string_view text, const std::string& name_for
 /// "NAME: cannot open file: ...", "NAME: cannot read file: ...",
 /// "NAME: file too large (expected at most 16 MiB)".
 core::Result<std::string> read_file(const std::string& path, std::size_t max_bytes);
+/// A reader's load_X: the file at `path` (at most `max_bytes`, read by read_file) handed to
+/// `parse(text, path)`, which returns a core::Result.
+template <class Parse>
+auto load_file(const std::string& path, std::size_t max_bytes, Parse&& parse)
+    -> decltype(parse(std::string_view{}, path)) {
+  core::Result<std::string> text = read_file(path, max_bytes);
+  if (!text.ok()) {
+    return text.error();
+  }
+  return std::forward<Parse>(parse)(text.value(), path);
+}
 /// Calls chunk(bytes) for the file at `path` in order, 64 KiB at a time (EINTR retried), until
 /// the end or until chunk returns an error, which is returned. Errors name the file as `name`
 /// ("NAME: cannot open file: …", "NAME: cannot read file: …"). read_file and the command

@@ -5,6 +5,8 @@
 #include <string>
 #include <utility>
 
+#include "core/names.hpp"
+
 namespace flowsculpt::input {
 
 using core::Command;
@@ -33,53 +35,37 @@ void hand_points(const HandState& hand, Vec2 (&pts)[finger::kCount + 1]) {
 
 }  // namespace
 
-std::string_view to_string(HandPose pose) {
-  switch (pose) {
-    case HandPose::kAbsent:
-      return "absent";
-    case HandPose::kFist:
-      return "fist";
-    case HandPose::kIndex:
-      return "index";
-    case HandPose::kIndexMiddle:
-      return "index_middle";
-    case HandPose::kThumbIndex:
-      return "thumb_index";
-    case HandPose::kPinch:
-      return "pinch";
-    case HandPose::kThumbIndexMiddle:
-      return "thumb_index_middle";
-    case HandPose::kFourTogether:
-      return "four_together";
-    case HandPose::kAllFive:
-      return "all_five";
-    case HandPose::kOther:
-      return "other";
-  }
-  return "?";
-}
+namespace {
 
-std::string_view to_string(GestureMode mode) {
-  switch (mode) {
-    case GestureMode::kIdle:
-      return "idle";
-    case GestureMode::kResetHold:
-      return "reset_hold";
-    case GestureMode::kDrawingControl:
-      return "drawing_control";
-    case GestureMode::kDrawingLasso:
-      return "drawing_lasso";
-    case GestureMode::kFlow:
-      return "flow";
-    case GestureMode::kViscosity:
-      return "viscosity";
-    case GestureMode::kScaling:
-      return "scaling";
-    case GestureMode::kRange:
-      return "range";
-  }
-  return "?";
-}
+constexpr core::Named<HandPose> kHandPoseNames[] = {
+    {HandPose::kAbsent, "absent"},
+    {HandPose::kFist, "fist"},
+    {HandPose::kIndex, "index"},
+    {HandPose::kIndexMiddle, "index_middle"},
+    {HandPose::kThumbIndex, "thumb_index"},
+    {HandPose::kPinch, "pinch"},
+    {HandPose::kThumbIndexMiddle, "thumb_index_middle"},
+    {HandPose::kFourTogether, "four_together"},
+    {HandPose::kAllFive, "all_five"},
+    {HandPose::kOther, "other"}};
+static_assert(core::names_every_value(kHandPoseNames, HandPose::kOther));
+
+constexpr core::Named<GestureMode> kGestureModeNames[] = {
+    {GestureMode::kIdle, "idle"},
+    {GestureMode::kResetHold, "reset_hold"},
+    {GestureMode::kDrawingControl, "drawing_control"},
+    {GestureMode::kDrawingLasso, "drawing_lasso"},
+    {GestureMode::kFlow, "flow"},
+    {GestureMode::kViscosity, "viscosity"},
+    {GestureMode::kScaling, "scaling"},
+    {GestureMode::kRange, "range"}};
+static_assert(core::names_every_value(kGestureModeNames, GestureMode::kRange));
+
+}  // namespace
+
+std::string_view to_string(HandPose pose) { return core::name_of(kHandPoseNames, pose); }
+
+std::string_view to_string(GestureMode mode) { return core::name_of(kGestureModeNames, mode); }
 
 core::Status validate(const GestureOptions& o) {
   auto bad = [](const char* field, const char* rule) {

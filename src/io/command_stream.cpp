@@ -65,19 +65,12 @@ std::string name_of(Field f) {
 
 /// The line's "cmd".
 CommandKind kind_of(const Node& root) {
-  const std::string expected = "one of " + session::kind_list();
   for (const json::Member& m : root.members) {
     if (m.key == "cmd") {
-      const std::string& s = json::string_value(m.value, "cmd", expected);
-      for (CommandKind k : session::kAllKinds) {
-        if (core::to_string(k) == s) {
-          return k;
-        }
-      }
-      fail(m.value.pos, "cmd", "unknown command " + quoted(s) + " (expected " + expected + ")");
+      return json::named(m.value, "cmd", core::kCommandKindNames, "command");
     }
   }
-  fail(root.pos, "cmd", "missing required key (expected " + expected + ")");
+  fail(root.pos, "cmd", "missing required key (expected one of " + session::kind_list() + ")");
 }
 
 /// "t", "cmd" and the keys of the kind's fields.

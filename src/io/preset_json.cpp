@@ -85,38 +85,16 @@ bool boolean(const Node& n, const std::string& field) {
   return n.boolean;
 }
 
-/// "joystick_x, joystick_y, velocity, pressure".
-template <class E, std::size_t N>
-std::string names(const std::array<E, N>& all) {
-  std::string list;
-  for (E e : all) {
-    list += (list.empty() ? "" : ", ") + std::string(sketch3d::to_string(e));
-  }
-  return list;
-}
-
-/// One of the names of `all` (a modulation's source or target).
-template <class E, std::size_t N>
-E name(const Node& n, const std::string& field, const std::array<E, N>& all) {
-  const std::string list = names(all);
-  const std::string& s = json::string_value(n, field, "one of " + list);
-  for (E e : all) {
-    if (sketch3d::to_string(e) == s) {
-      return e;
-    }
-  }
-  fail(n.pos, field, "unknown value \"" + printable(s, 40) + "\" (expected one of " + list + ")");
-}
-
 Modulation modulation(const Node& n, const std::string& path) {
   const Obj o(n, path, {"source", "target", "weight", "offset", "color"},
               "an object {\"source\": ..., \"target\": ..., \"weight\": ..., \"offset\" or "
               "\"color\": ...}");
   Modulation mod;
-  mod.source = name(o.require("source", "one of " + names(sketch3d::kAllModSources)),
-                    o.child("source"), sketch3d::kAllModSources);
-  mod.target = name(o.require("target", "one of " + names(sketch3d::kAllModTargets)),
-                    o.child("target"), sketch3d::kAllModTargets);
+  const auto named = [&](const char* key, const auto& table) {
+    return json::named(o.require(key, "one of " + core::name_list(table)), o.child(key), table);
+  };
+  mod.source = named("source", sketch3d::kModSourceNames);
+  mod.target = named("target", sketch3d::kModTargetNames);
   const std::string target(sketch3d::to_string(mod.target));
   if (const Node* w = o.get("weight")) {
     mod.weight = json::number_in(*w, o.child("weight"), 0.0, 1.0);
@@ -269,9 +247,7 @@ core::Result<Preset> parse_preset(std::string_view text, const std::string& name
 }
 
 core::Result<Preset> load_preset(const std::string& path) {
-  auto text = json::read_file(path, kMaxPresetFileBytes);
-  if (!text) return text.error();
-  return parse_preset(text.value(), path);
+  return json::load_file(path, kMaxPresetFileBytes, parse_preset);
 }
 
 std::string preset_to_json(const Preset& p) {

@@ -373,11 +373,7 @@ core::Result<SceneFile> parse_scene(std::string_view text, const std::string& na
 }
 
 core::Result<SceneFile> load_scene(const std::string& path) {
-  core::Result<std::string> text = json::read_file(path, kMaxSceneFileBytes);
-  if (!text.ok()) {
-    return text.error();
-  }
-  return parse_scene(text.value(), path);
+  return json::load_file(path, kMaxSceneFileBytes, parse_scene);
 }
 
 std::string to_json(const SceneFile& file) {

@@ -258,11 +258,7 @@ core::Result<SketchSceneFile> parse_sketch_scene(std::string_view text,
 }
 
 core::Result<SketchSceneFile> load_sketch_scene(const std::string& path) {
-  core::Result<std::string> text = json::read_file(path, kMaxSceneFileBytes);
-  if (!text.ok()) {
-    return text.error();
-  }
-  return parse_sketch_scene(text.value(), path);
+  return json::load_file(path, kMaxSceneFileBytes, parse_sketch_scene);
 }
 
 std::string to_json(const SketchSceneFile& file) {

@@ -103,11 +103,7 @@ bool valid_name(CommandKind kind, std::string_view s) {
 }
 
 std::string command_problem(const Command& c) {
-  bool known = false;
-  for (CommandKind k : kAllKinds) {
-    known = known || k == c.kind;
-  }
-  if (!known) {
+  if (!core::in_table(core::kCommandKindNames, c.kind)) {
     return "cmd: unknown kind " + std::to_string(unsigned(c.kind)) + " (expected one of " +
            kind_list() + ")";
   }
@@ -220,14 +216,7 @@ unsigned live_fields(const Command& c) {
 
 std::size_t dir_size(CommandKind kind) { return kind == CommandKind::kEmit ? 2 : 3; }
 
-std::string kind_list() {
-  std::string s;
-  for (CommandKind k : kAllKinds) {
-    s += s.empty() ? "" : ", ";
-    s += core::to_string(k);
-  }
-  return s;
-}
+std::string kind_list() { return core::name_list(core::kCommandKindNames); }
 
 std::string field_expectation(Field f, CommandKind kind) {
   switch (f) {

@@ -80,21 +80,6 @@ inline constexpr std::array<std::pair<Field, std::string_view>, 13> kFieldNames 
 /// out when they equal it in bits.
 inline constexpr unsigned kOptionalFields = kFJoy | kFPressure | kFColor;
 
-/// Every CommandKind.
-inline constexpr std::array<core::CommandKind, 22> kAllKinds = {
-    core::CommandKind::kStrokeBegin, core::CommandKind::kStrokeExtend,
-    core::CommandKind::kStrokeEnd,   core::CommandKind::kAttract,
-    core::CommandKind::kFlow,        core::CommandKind::kSelect,
-    core::CommandKind::kScale,       core::CommandKind::kViscosityBegin,
-    core::CommandKind::kViscosity,   core::CommandKind::kTouch,
-    core::CommandKind::kReset,       core::CommandKind::kSetParam,
-    core::CommandKind::kBrushBegin,  core::CommandKind::kBrushExtend,
-    core::CommandKind::kBrushEnd,    core::CommandKind::kHand,
-    core::CommandKind::kBlow,        core::CommandKind::kErase,
-    core::CommandKind::kFreeze,      core::CommandKind::kPause,
-    core::CommandKind::kPreset,      core::CommandKind::kEmit,
-};
-
 /// The fields of a kind (docs/command-stream.md, "Kinds and fields"); 0 for an unknown kind.
 unsigned fields_of(core::CommandKind kind);
 

@@ -7,33 +7,9 @@
 
 namespace flowsculpt::sketch3d {
 
-std::string_view to_string(ModSource s) {
-  switch (s) {
-    case ModSource::kJoystickX:
-      return "joystick_x";
-    case ModSource::kJoystickY:
-      return "joystick_y";
-    case ModSource::kVelocity:
-      return "velocity";
-    case ModSource::kPressure:
-      return "pressure";
-  }
-  return "?";
-}
+std::string_view to_string(ModSource s) { return core::name_of(kModSourceNames, s); }
 
-std::string_view to_string(ModTarget t) {
-  switch (t) {
-    case ModTarget::kSize:
-      return "size";
-    case ModTarget::kDensity:
-      return "density";
-    case ModTarget::kColor:
-      return "color";
-    case ModTarget::kBlowStrength:
-      return "blow_strength";
-  }
-  return "?";
-}
+std::string_view to_string(ModTarget t) { return core::name_of(kModTargetNames, t); }
 
 namespace {
 

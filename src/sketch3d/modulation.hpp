@@ -13,6 +13,7 @@
 #include <string_view>
 
 #include "core/math.hpp"
+#include "core/names.hpp"
 
 namespace flowsculpt::sketch3d {
 
@@ -37,9 +38,22 @@ inline constexpr std::array<ModSource, 4> kAllModSources = {
 inline constexpr std::array<ModTarget, 4> kAllModTargets = {
     ModTarget::kSize, ModTarget::kDensity, ModTarget::kColor, ModTarget::kBlowStrength};
 
-/// The names used in preset files: "joystick_x", "joystick_y", "velocity", "pressure".
+/// The names used in preset files.
+inline constexpr core::Named<ModSource> kModSourceNames[] = {{ModSource::kJoystickX, "joystick_x"},
+                                                             {ModSource::kJoystickY, "joystick_y"},
+                                                             {ModSource::kVelocity, "velocity"},
+                                                             {ModSource::kPressure, "pressure"}};
+static_assert(core::names_every_value(kModSourceNames, ModSource::kPressure));
+inline constexpr core::Named<ModTarget> kModTargetNames[] = {
+    {ModTarget::kSize, "size"},
+    {ModTarget::kDensity, "density"},
+    {ModTarget::kColor, "color"},
+    {ModTarget::kBlowStrength, "blow_strength"}};
+static_assert(core::names_every_value(kModTargetNames, ModTarget::kBlowStrength));
+
+/// The name in preset files: "joystick_x", "joystick_y", "velocity", "pressure".
 std::string_view to_string(ModSource s);
-/// The names used in preset files: "size", "density", "color", "blow_strength".
+/// The name in preset files: "size", "density", "color", "blow_strength".
 std::string_view to_string(ModTarget t);
 
 /// The raw source values at one instant. Values outside the ranges of ModSource are clamped

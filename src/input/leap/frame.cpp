@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/names.hpp"
 #include "input/leap/frame_json.hpp"
 
 // Frames are read from core/json_reader's tree (frame_json.hpp); nlohmann::json only writes them
@@ -17,35 +18,25 @@ namespace flowsculpt::input::leap {
 
 using Json = nlohmann::json;
 
-std::string_view to_string(DropReason reason) {
-  switch (reason) {
-    case DropReason::kTooLarge:
-      return "too_large";
-    case DropReason::kTooDeep:
-      return "too_deep";
-    case DropReason::kMalformedJson:
-      return "malformed_json";
-    case DropReason::kNotAFrame:
-      return "not_a_frame";
-    case DropReason::kMissingField:
-      return "missing_field";
-    case DropReason::kWrongType:
-      return "wrong_type";
-    case DropReason::kNotFinite:
-      return "not_finite";
-    case DropReason::kOutOfRange:
-      return "out_of_range";
-    case DropReason::kTooManyHands:
-      return "too_many_hands";
-    case DropReason::kTooManyPointables:
-      return "too_many_pointables";
-    case DropReason::kIncompleteHand:
-      return "incomplete_hand";
-    case DropReason::kCount_:
-      break;
-  }
-  return "?";
-}
+namespace {
+
+constexpr core::Named<DropReason> kDropReasonNames[] = {
+    {DropReason::kTooLarge, "too_large"},
+    {DropReason::kTooDeep, "too_deep"},
+    {DropReason::kMalformedJson, "malformed_json"},
+    {DropReason::kNotAFrame, "not_a_frame"},
+    {DropReason::kMissingField, "missing_field"},
+    {DropReason::kWrongType, "wrong_type"},
+    {DropReason::kNotFinite, "not_finite"},
+    {DropReason::kOutOfRange, "out_of_range"},
+    {DropReason::kTooManyHands, "too_many_hands"},
+    {DropReason::kTooManyPointables, "too_many_pointables"},
+    {DropReason::kIncompleteHand, "incomplete_hand"}};
+static_assert(core::names_every_value(kDropReasonNames, DropReason::kIncompleteHand));
+
+}  // namespace
+
+std::string_view to_string(DropReason reason) { return core::name_of(kDropReasonNames, reason); }
 
 void DropCounter::add(const FrameError& error) {
   const auto i = std::size_t(error.reason);

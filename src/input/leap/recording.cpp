@@ -87,9 +87,10 @@ core::Result<Recording> parse_recording(std::string_view text, std::string_view 
 }
 
 core::Result<Recording> load_recording(const std::string& path, const RecordingLimits& limits) {
-  core::Result<std::string> text = json::read_file(path, limits.max_file_bytes);
-  if (!text.ok()) return text.error();
-  return parse_recording(text.value(), path, limits);
+  return json::load_file(path, limits.max_file_bytes,
+                         [&](std::string_view text, const std::string& name) {
+                           return parse_recording(text, name, limits);
+                         });
 }
 
 bool Recorder::add(std::string_view message, const FrameLimits& limits) {

@@ -18,6 +18,7 @@
 #include <system_error>
 #include <thread>
 
+#include "core/names.hpp"
 #include "input/leap_ws/message_text.hpp"
 
 namespace flowsculpt::input {
@@ -502,18 +503,17 @@ void LeapWsClient::set_focused(bool value) {
   });
 }
 
-const char* to_string(LeapWsState state) {
-  switch (state) {
-    case LeapWsState::kConnecting:
-      return "connecting";
-    case LeapWsState::kConnected:
-      return "connected";
-    case LeapWsState::kNotFound:
-      return "not found";
-    case LeapWsState::kUnsupported:
-      return "unsupported protocol";
-  }
-  return "?";
-}
+namespace {
+
+constexpr core::Named<LeapWsState> kLeapWsStateNames[] = {
+    {LeapWsState::kConnecting, "connecting"},
+    {LeapWsState::kConnected, "connected"},
+    {LeapWsState::kNotFound, "not found"},
+    {LeapWsState::kUnsupported, "unsupported protocol"}};
+static_assert(core::names_every_value(kLeapWsStateNames, LeapWsState::kUnsupported));
+
+}  // namespace
+
+std::string_view to_string(LeapWsState state) { return core::name_of(kLeapWsStateNames, state); }
 
 }  // namespace flowsculpt::input

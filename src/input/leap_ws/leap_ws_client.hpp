@@ -24,6 +24,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/error.hpp"
@@ -148,6 +149,6 @@ class LeapWsClient {
 
 /// The app's words for a state without details: "connecting", "connected", "not found",
 /// "unsupported protocol".
-const char* to_string(LeapWsState state);
+std::string_view to_string(LeapWsState state);
 
 }  // namespace flowsculpt::input
