@@ -27,6 +27,7 @@ namespace fs = std::filesystem;
 using flowsculpt::core::Command;
 using flowsculpt::core::CommandKind;
 using flowsculpt::core::CommandTarget;
+using flowsculpt::core::Rgba8;
 using flowsculpt::core::Vec2;
 using flowsculpt::core::Vec3;
 using flowsculpt::io::kMaxCommandJsonValues;
@@ -98,151 +99,96 @@ const auto make = flowsculpt::test::command;
 // One command of every kind, with values that are awkward to write (no short decimal form,
 // denormals, -0, the range limits).
 std::vector<Command> every_kind() {
-  std::vector<Command> v;
-  Command c = make(0.0, CommandKind::kReset);
-  v.push_back(c);
-  c = make(0.1, CommandKind::kStrokeBegin);
-  c.target = CommandTarget::kControl;
-  c.point = {1.0f / 3.0f, -0.0f};
-  v.push_back(c);
-  c = make(0.1 + 0.2, CommandKind::kStrokeExtend);
-  c.point = {1e4f, -1e4f};
-  v.push_back(c);
-  c = make(1.0 / 3.0, CommandKind::kStrokeExtend);
-  c.point = {std::numeric_limits<float>::denorm_min(), 2.7182817f};
-  v.push_back(c);
-  c = make(1.0 / 3.0, CommandKind::kStrokeEnd);
-  v.push_back(c);
-  c = make(0.5, CommandKind::kStrokeBegin);
-  c.target = CommandTarget::kLasso;
-  c.point = {0.123456789f, 9999.999f};
-  v.push_back(c);
-  c = make(0.5, CommandKind::kSelect);
-  c.target = CommandTarget::kFluid;
-  v.push_back(c);
-  c = make(0.5, CommandKind::kSelect);
-  c.target = CommandTarget::kControl;
-  v.push_back(c);
-  c = make(0.75, CommandKind::kAttract);
-  c.on = true;
-  v.push_back(c);
-  c = make(0.75, CommandKind::kFlow);
-  c.value = 100.0f;
-  v.push_back(c);
-  c = make(0.8, CommandKind::kFlow);
-  c.value = 1.17549435e-38f;  // the smallest normal float
-  v.push_back(c);
-  c = make(1.0, CommandKind::kScale);
-  c.on = true;
-  v.push_back(c);
-  c = make(1.0, CommandKind::kScale);
-  v.push_back(c);
-  c = make(1.25, CommandKind::kViscosityBegin);
-  c.value = 1e-6f;
-  v.push_back(c);
-  c = make(1.25, CommandKind::kViscosity);
-  c.value = 0.99999994f;  // the float just below 1
-  v.push_back(c);
-  c = make(1.5, CommandKind::kTouch);
-  c.on = true;
-  c.points = {{0.1f, 0.2f}, {0.30000001f, 0.2f}, {0.2f, 0.7f}, {-0.0f, 1e-30f}};
-  v.push_back(c);
-  c = make(1.5, CommandKind::kTouch);
-  v.push_back(c);
-  c = make(2.0, CommandKind::kAttract);
-  v.push_back(c);
-  c = make(2.0, CommandKind::kSetParam);
-  c.name = "gravity_y";
-  c.value = -9.80665f;
-  v.push_back(c);
-  // The 3D sketch (seed 001).
-  c = make(2.0, CommandKind::kPreset);
-  c.name = "ink";
-  v.push_back(c);
-  c = make(2.0, CommandKind::kBrushBegin);
-  c.position = {1.0f / 3.0f, -0.0f, 1e4f};
-  c.direction = {0.0f, 0.0f, -1.0f};
-  c.joystick = {-1.0f, 1.0f};
-  c.pressure = 1.0f;
-  v.push_back(c);
-  c = make(2.0 + 1.0 / 60.0, CommandKind::kBrushExtend);  // joy and pressure at their default
-  c.position = {std::numeric_limits<float>::denorm_min(), -1e4f, 2.7182817f};
-  c.direction = {1e-30f, -0.0f, 0.0f};
-  v.push_back(c);
-  c = make(2.0 + 2.0 / 60.0, CommandKind::kBrushExtend);  // -0.0 differs from the default
-  c.position = {0.1f, 0.2f, 0.3f};
-  c.direction = {-1e4f, std::numeric_limits<float>::denorm_min(), 0.5f};
-  c.joystick = {-0.0f, 0.99999994f};
-  c.pressure = -0.0f;
-  v.push_back(c);
-  c = make(2.0 + 3.0 / 60.0, CommandKind::kBrushExtend);  // only the pen
-  c.position = {0.1f, 0.25f, 0.3f};
-  c.direction = {0.0f, 1.0f, 0.0f};
-  c.pressure = std::numeric_limits<float>::denorm_min();
-  v.push_back(c);
-  c = make(2.1, CommandKind::kBrushEnd);
-  v.push_back(c);
-  c = make(2.1, CommandKind::kHand);
-  c.on = true;
-  c.position = {0.30000001f, -9999.999f, 1e-30f};
-  v.push_back(c);
-  c = make(2.2, CommandKind::kHand);
-  v.push_back(c);
-  c = make(2.2, CommandKind::kBlow);
-  c.value = 100.0f;
-  c.position = {0.0f, 1.5f, 2.0f};
-  c.direction = {0.0f, -0.70710677f, -0.70710677f};
-  v.push_back(c);
-  c = make(2.3, CommandKind::kBlow);  // stops
-  c.position = {0.0f, 1.5f, 2.0f};
-  c.direction = {0.0f, 0.0f, 7.0f};
-  v.push_back(c);
-  c = make(2.3, CommandKind::kErase);
-  c.on = true;
-  c.position = {-0.0f, 0.0f, 1.17549435e-38f};
-  v.push_back(c);
-  c = make(2.4, CommandKind::kErase);
-  v.push_back(c);
-  c = make(2.4, CommandKind::kFreeze);
-  c.on = true;
-  v.push_back(c);
-  c = make(2.5, CommandKind::kFreeze);
-  v.push_back(c);
-  c = make(2.5, CommandKind::kPause);
-  c.on = true;
-  v.push_back(c);
-  c = make(2.6, CommandKind::kPause);
-  v.push_back(c);
-  c = make(2.6, CommandKind::kPreset);
-  c.name = "_" + std::string(62, '-') + "9";  // 64 characters
-  v.push_back(c);
-  // The 2D emitter: on with and without a colour, off.
-  c = make(2.7, CommandKind::kEmit);
-  c.on = true;
-  c.point = {0.175f, -9999.999f};
-  c.direction = {1.0f, -0.2f, 0.0f};
-  c.value = 1.5f;
-  c.width = 1000.0f;
-  c.rgba = flowsculpt::core::Rgba8{231, 111, 81, 128}.packed();
-  v.push_back(c);
-  c = make(2.8, CommandKind::kEmit);
-  c.on = true;
-  c.point = {-0.0f, 1e4f};
-  c.direction = {std::numeric_limits<float>::denorm_min(), 0.0f, 0.0f};
-  c.value = 100.0f;
-  c.width = std::numeric_limits<float>::denorm_min();
-  v.push_back(c);
-  c = make(2.9, CommandKind::kEmit);
-  v.push_back(c);
-  c = make(3600.0, CommandKind::kSetParam);
-  c.name = "_a0";
-  c.value = std::numeric_limits<float>::max();
-  v.push_back(c);
-  c = make(1e300, CommandKind::kSetParam);
-  c.name = std::string(64, 'z');
-  c.value = -std::numeric_limits<float>::denorm_min();
-  v.push_back(c);
-  return v;
+  using flowsculpt::test::on_off;
+  using flowsculpt::test::set_param;
+  using flowsculpt::test::stroke;
+  using flowsculpt::test::valued;
+  using K = CommandKind;
+  using T = CommandTarget;
+  constexpr float kTiny = std::numeric_limits<float>::denorm_min();
+  const auto select = [](double t, T target) { return stroke(t, K::kSelect, {}, target); };
+  const auto touch = [](double t, std::vector<Vec2> outline) {
+    Command c = on_off(t, K::kTouch, true);
+    c.points = std::move(outline);
+    return c;
+  };
+  const auto preset = [](double t, const std::string& name) {
+    Command c = make(t, K::kPreset);
+    c.name = name;
+    return c;
+  };
+  // `c` placed in the volume: at `pos`, pointing along `dir`.
+  const auto posed = [](Command c, Vec3 pos, Vec3 dir = {}) {
+    c.position = pos;
+    c.direction = dir;
+    return c;
+  };
+  // A brush command with the pen's joystick and pressure.
+  const auto pen = [&](double t, K kind, Vec3 pos, Vec3 dir, Vec2 joy, float pressure) {
+    Command c = posed(make(t, kind), pos, dir);
+    c.joystick = joy;
+    c.pressure = pressure;
+    return c;
+  };
+  const auto emit = [](double t, Vec2 at, Vec3 dir, float speed, float width, Rgba8 rgba) {
+    Command c = on_off(t, K::kEmit, true);
+    c.point = at;
+    c.direction = dir;
+    c.value = speed;
+    c.width = width;
+    c.rgba = rgba.packed();
+    return c;
+  };
+  return {
+      make(0.0, K::kReset),
+      stroke(0.1, K::kStrokeBegin, {1.0f / 3.0f, -0.0f}, T::kControl),
+      stroke(0.1 + 0.2, K::kStrokeExtend, {1e4f, -1e4f}),
+      stroke(1.0 / 3.0, K::kStrokeExtend, {kTiny, 2.7182817f}),
+      make(1.0 / 3.0, K::kStrokeEnd),
+      stroke(0.5, K::kStrokeBegin, {0.123456789f, 9999.999f}, T::kLasso),
+      select(0.5, T::kFluid),
+      select(0.5, T::kControl),
+      on_off(0.75, K::kAttract, true),
+      valued(0.75, K::kFlow, 100.0f),
+      valued(0.8, K::kFlow, 1.17549435e-38f),  // the smallest normal float
+      on_off(1.0, K::kScale, true),
+      make(1.0, K::kScale),
+      valued(1.25, K::kViscosityBegin, 1e-6f),
+      valued(1.25, K::kViscosity, 0.99999994f),  // the float just below 1
+      touch(1.5, {{0.1f, 0.2f}, {0.30000001f, 0.2f}, {0.2f, 0.7f}, {-0.0f, 1e-30f}}),
+      make(1.5, K::kTouch),
+      make(2.0, K::kAttract),
+      set_param(2.0, "gravity_y", -9.80665f),
+      // The 3D sketch (seed 001).
+      preset(2.0, "ink"),
+      pen(2.0, K::kBrushBegin, {1.0f / 3.0f, -0.0f, 1e4f}, {0.0f, 0.0f, -1.0f}, {-1.0f, 1.0f},
+          1.0f),
+      // Joystick and pressure at their default; then -0.0, which differs from it; then only
+      // the pen.
+      posed(make(2.0 + 1.0 / 60.0, K::kBrushExtend), {kTiny, -1e4f, 2.7182817f},
+            {1e-30f, -0.0f, 0.0f}),
+      pen(2.0 + 2.0 / 60.0, K::kBrushExtend, {0.1f, 0.2f, 0.3f}, {-1e4f, kTiny, 0.5f},
+          {-0.0f, 0.99999994f}, -0.0f),
+      pen(2.0 + 3.0 / 60.0, K::kBrushExtend, {0.1f, 0.25f, 0.3f}, {0.0f, 1.0f, 0.0f}, {}, kTiny),
+      make(2.1, K::kBrushEnd),
+      posed(on_off(2.1, K::kHand, true), {0.30000001f, -9999.999f, 1e-30f}),
+      make(2.2, K::kHand),
+      posed(valued(2.2, K::kBlow, 100.0f), {0.0f, 1.5f, 2.0f}, {0.0f, -0.70710677f, -0.70710677f}),
+      posed(make(2.3, K::kBlow), {0.0f, 1.5f, 2.0f}, {0.0f, 0.0f, 7.0f}),  // stops
+      posed(on_off(2.3, K::kErase, true), {-0.0f, 0.0f, 1.17549435e-38f}),
+      make(2.4, K::kErase),
+      on_off(2.4, K::kFreeze, true),
+      make(2.5, K::kFreeze),
+      on_off(2.5, K::kPause, true),
+      make(2.6, K::kPause),
+      preset(2.6, "_" + std::string(62, '-') + "9"),  // 64 characters
+      // The 2D emitter: on with and without a colour, off.
+      emit(2.7, {0.175f, -9999.999f}, {1.0f, -0.2f, 0.0f}, 1.5f, 1000.0f, {231, 111, 81, 128}),
+      emit(2.8, {-0.0f, 1e4f}, {kTiny, 0.0f, 0.0f}, 100.0f, kTiny, {0, 0, 0, 0}),
+      make(2.9, K::kEmit),
+      set_param(3600.0, "_a0", std::numeric_limits<float>::max()),
+      set_param(1e300, std::string(64, 'z'), -kTiny),
+  };
 }
 
 // Parses a stream that must fail; returns the message after checking it is one line.
@@ -1180,15 +1126,8 @@ TEST(CommandStream, ParseCommandTakesExactlyOneLine) {
 }
 
 TEST(CommandStream, MissingFileAndDirectory) {
-  const fs::path dir = flowsculpt::test::fresh_temp_dir("command_stream_missing");
-  const std::string path = (dir / "nope.jsonl").string();
-  auto r = load_command_stream(path);
-  ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().message, path + ": cannot open file: No such file or directory");
-  auto d = load_command_stream(dir.string());
-  ASSERT_FALSE(d.ok());
-  EXPECT_EQ(d.error().message, dir.string() + ": cannot read file: Is a directory");
-  fs::remove_all(dir);
+  flowsculpt::test::expect_missing_file_and_folder_refused(load_command_stream,
+                                                           "command_stream_missing");
 }
 
 TEST(CommandStream, RecorderKeepsNormalizedCommandsAndSavesThem) {

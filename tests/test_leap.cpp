@@ -458,10 +458,8 @@ TEST(LeapRecordingFile, MalformedFilesGiveOneErrorNamingTheFileAndFrame) {
   EXPECT_EQ(err("{\"frames\": [\"meta\",\n" + frame + "]}"),
             "x.json:2:" + std::to_string(frame.find("\"x\"") + 1) +
                 ": frames[1].hands[0].palmPosition: not an array of 3 numbers");
-  const auto missing = leap::load_recording("/nonexistent/leap.json");
-  ASSERT_FALSE(missing.ok());
-  EXPECT_EQ(missing.error().message,
-            "/nonexistent/leap.json: cannot open file: No such file or directory");
+  flowsculpt::test::expect_missing_file_and_folder_refused(
+      [](const std::string& path) { return leap::load_recording(path); }, "leap_missing");
   // Non-object entries (playback metadata) are skipped, not errors.
   auto r = leap::parse_recording("{\"frames\":[\"x\", " + valid_frame_text() + ", 3]}", "y");
   ASSERT_TRUE(r.ok());

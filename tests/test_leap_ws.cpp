@@ -30,16 +30,7 @@ void PrintTo(LeapWsState s, std::ostream* os) { *os << to_string(s); }
 
 namespace {
 
-using flowsculpt::input::classify_message;
-using flowsculpt::input::LeapWsClient;
-using flowsculpt::input::LeapWsOptions;
-using flowsculpt::input::LeapWsState;
-using flowsculpt::input::LeapWsStatus;
-using flowsculpt::input::MessageClass;
-using flowsculpt::input::parse_ws_url;
-using flowsculpt::input::ServedMessage;
-using flowsculpt::input::TestWsServer;
-using flowsculpt::input::TestWsServerOptions;
+using namespace flowsculpt::input;
 
 /// Polls `cond` until it holds or 10 s have passed (a deadline for a stuck test, not a timing).
 template <class F>
@@ -71,6 +62,13 @@ struct Inbox {
   void drain(LeapWsClient& c) {
     c.poll(scratch);
     for (auto& m : scratch) all.push_back(std::move(m));
+  }
+  /// Drains `c` until at least `n` messages have come; false if they do not within 10 s.
+  bool until(LeapWsClient& c, std::size_t n) {
+    return eventually([&] {
+      drain(c);
+      return all.size() >= n;
+    });
   }
 };
 
@@ -196,11 +194,8 @@ TEST(LeapWsClient, ReceivesSyntheticFramesInOrderAfterSendingBackground) {
   ASSERT_TRUE(client);
 
   Inbox in;
-  ASSERT_TRUE(eventually([&] {
-    in.drain(*client);
-    return in.all.size() >= frames.size();
-  })) << "received "
-      << in.all.size() << " of " << frames.size();
+  ASSERT_TRUE(in.until(*client, frames.size()))
+      << "received " << in.all.size() << " of " << frames.size();
   EXPECT_EQ(in.all, payloads(frames));
 
   const LeapWsStatus st = client->status();
@@ -237,11 +232,7 @@ TEST(LeapWsClient, ReceivesTheGunRecordingInOrder) {
   ASSERT_TRUE(client);
 
   Inbox in;
-  ASSERT_TRUE(eventually([&] {
-    in.drain(*client);
-    return in.all.size() >= frames.value().size();
-  })) << "received "
-      << in.all.size();
+  ASSERT_TRUE(in.until(*client, frames.value().size())) << "received " << in.all.size();
   EXPECT_EQ(in.all, payloads(frames.value()));
   EXPECT_NE(in.all.front().find("\"id\":76910"), std::string::npos);  // the first frame's id
   EXPECT_EQ(client->status().counters.dropped(), 0u);
@@ -286,11 +277,8 @@ TEST(LeapWsClient, DropsAndCountsMalformedBinaryAndOversizedMessagesAndStaysConn
   ASSERT_TRUE(client);
 
   Inbox in;
-  ASSERT_TRUE(eventually([&] {
-    in.drain(*client);
-    return in.all.size() >= 3;
-  })) << "received "
-      << in.all.size() << "; status: " << client->status().text;
+  ASSERT_TRUE(in.until(*client, 3))
+      << "received " << in.all.size() << "; status: " << client->status().text;
   ASSERT_EQ(in.all.size(), 3u);
   EXPECT_EQ(in.all[0], script[0].payload);
   EXPECT_EQ(in.all[1], script[7].payload);
@@ -361,10 +349,7 @@ TEST(LeapWsClient, ReconnectsAfterTheServerStopsAndRestartsOnTheSamePort) {
   auto client = connect({.url = server->url(), .backoff_initial_s = 0.02, .backoff_max_s = 0.2});
   ASSERT_TRUE(client);
   Inbox in;
-  ASSERT_TRUE(eventually([&] {
-    in.drain(*client);
-    return in.all.size() >= 10;
-  }));
+  ASSERT_TRUE(in.until(*client, 10));
   EXPECT_EQ(client->status().state, LeapWsState::kConnected);
 
   server->stop();
@@ -381,10 +366,7 @@ TEST(LeapWsClient, ReconnectsAfterTheServerStopsAndRestartsOnTheSamePort) {
   const auto restarted = server->restart();
   ASSERT_TRUE(restarted.ok()) << restarted.error().message;
   EXPECT_EQ(server->port(), port);
-  ASSERT_TRUE(eventually([&] {
-    in.drain(*client);
-    return in.all.size() >= 20;
-  })) << client->status().text;
+  ASSERT_TRUE(in.until(*client, 20)) << client->status().text;
   st = client->status();
   EXPECT_EQ(st.state, LeapWsState::kConnected);
   EXPECT_EQ(st.counters.connections, 2u);

@@ -14,6 +14,7 @@
 #include "sketch3d/preset.hpp"
 #include "support/files.hpp"
 #include "support/sketch.hpp"
+#include "support/text.hpp"
 
 namespace fs = std::filesystem;
 using flowsculpt::core::Rgba8;
@@ -298,10 +299,7 @@ TEST(Preset, TooManyModulationsAndTooDeepAreRefused) {
 }
 
 TEST(Preset, MissingFileAndInvalidSave) {
-  const auto r = load_preset("/nonexistent/dir/x.json");
-  ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().message,
-            "/nonexistent/dir/x.json: cannot open file: No such file or directory");
+  flowsculpt::test::expect_missing_file_and_folder_refused(load_preset, "preset_missing");
 
   const fs::path dir = flowsculpt::test::fresh_temp_dir("preset_invalid");
   const std::string path = (dir / "keep.json").string();

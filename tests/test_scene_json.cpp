@@ -288,16 +288,7 @@ TEST(SceneJson, SaveIsAtomicAndLoadsBack) {
 }
 
 TEST(SceneJson, MissingFileAndDirectory) {
-  const fs::path dir = flowsculpt::test::fresh_temp_dir("scene_json_missing");
-  const std::string path = (dir / "nope.json").string();
-  auto r = load_scene(path);
-  ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().message, path + ": cannot open file: No such file or directory");
-
-  auto d = load_scene(dir.string());
-  ASSERT_FALSE(d.ok());
-  EXPECT_EQ(d.error().message, dir.string() + ": cannot read file: Is a directory");
-  fs::remove_all(dir);
+  flowsculpt::test::expect_missing_file_and_folder_refused(load_scene, "scene_json_missing");
 }
 
 TEST(SceneJson, SyntaxErrorNamesTheRightLine) {
@@ -427,10 +418,7 @@ TEST(SceneJson, OutOfRangeValuesPointAtTheValue) {
   EXPECT_EQ(error_of(text),
             "scenes/x.json:8:18: physics.viscosity: must be in [0, 1] m^2/s, got 3");
 
-  struct Case {
-    std::string from, to, needle, expected;  // expected: what follows "LINE:COL: "
-  };
-  const std::vector<Case> cases = {
+  const std::vector<flowsculpt::test::Edit> cases = {
       {"\"spacing\": 0.01", "\"spacing\": 0", "0,\n", "spacing: must be in [0.0001, 1] m, got 0"},
       {"\"max\": [2, 1]", "\"max\": [1000, 1]", "0.01",
        "spacing: too small for the container: 1000 m / 0.01 m = 100000 particles along an "
@@ -479,17 +467,11 @@ TEST(SceneJson, OutOfRangeValuesPointAtTheValue) {
       {"\"center\": [1, 0.5]", "\"center\": [1e30, 0.5]", "1e30",
        "view.center[0]: must be in [-1000000, 1000000], got 1e30"},
   };
-  for (const Case& c : cases) {
-    const std::string t = replaced(kFull, c.from, c.to);
-    EXPECT_EQ(error_of(t), "scenes/x.json:" + line_col(t, c.needle) + ": " + c.expected) << c.to;
-  }
+  flowsculpt::test::expect_edit_errors(kFull, cases, "scenes/x.json", error_of);
 }
 
 TEST(SceneJson, WrongTypes) {
-  struct Case {
-    std::string from, to, needle, expected;
-  };
-  const std::vector<Case> cases = {
+  const std::vector<flowsculpt::test::Edit> cases = {
       {"\"spacing\": 0.01", "\"spacing\": \"0.01\"", "\"0.01\"",
        "spacing: wrong type: got a string (expected a number in [0.0001, 1] m)"},
       {"\"name\": \"dam break\"", "\"name\": 7", "7",
@@ -510,10 +492,7 @@ TEST(SceneJson, WrongTypes) {
       {"\"colors\": [\"#ffffff\", \"#10203040\", [1, 2, 3]]", "\"colors\": []", "[]}",
        "stripes.colors: must hold at least one colour"},
   };
-  for (const Case& c : cases) {
-    const std::string t = replaced(kFull, c.from, c.to);
-    EXPECT_EQ(error_of(t), "scenes/x.json:" + line_col(t, c.needle) + ": " + c.expected) << c.to;
-  }
+  flowsculpt::test::expect_edit_errors(kFull, cases, "scenes/x.json", error_of);
   const std::string physics = replaced(kMinimal, "\"spacing\"", "\"physics\": [1], \"spacing\"");
   EXPECT_EQ(error_of(physics),
             "scenes/x.json:" + line_col(physics, "[1]") +

@@ -100,29 +100,29 @@ void expect_same(const SketchSceneFile& a, const SketchSceneFile& b) {
 TEST(SketchScene, FullFileParsesEveryField) {
   auto r = parse_sketch_scene(kFull, "scenes/full.json");
   ASSERT_TRUE(r.ok()) << r.error().message;
-  const SketchSceneFile& f = r.value();
-  EXPECT_EQ(f.path, "scenes/full.json");
-  EXPECT_EQ(f.name, "swirl of coloured strokes settling");
-  EXPECT_EQ(f.volume, (Box3{{-2.0f, -0.5f, -1.5f}, {2.0f, 3.0f, 1.25f}}));
-  EXPECT_EQ(f.cell_size, 0.05f);
-  EXPECT_EQ(f.capacity, 123456u);
-  EXPECT_EQ(f.seed, std::uint64_t{1} << 53);
-  EXPECT_EQ(f.preset, "ink-2_b");
-  EXPECT_EQ(f.commands, "strokes/sketch-swirl.jsonl");
-  EXPECT_EQ(f.view.target, (Vec3{0.25f, 1.5f, -0.5f}));
-  EXPECT_EQ(f.view.yaw_deg, -30.0f);
-  EXPECT_EQ(f.view.pitch_deg, 45.5f);
-  EXPECT_EQ(f.view.distance, 3.25f);
-  EXPECT_EQ(f.view.fov_deg, 60.0f);
-  EXPECT_EQ(f.view.orbit_deg_per_s, -12.5f);
-  EXPECT_EQ(f.view.pixels_w, 640);
-  EXPECT_EQ(f.view.pixels_h, 480);
-  EXPECT_EQ(f.view.fps, 24.0f);
-  EXPECT_EQ(f.view.background, (Rgba8{0x10, 0x20, 0x30, 0x40}));
-  EXPECT_EQ(f.view.exposure, 1.75f);
-  EXPECT_EQ(f.view.diameter, 0.02f);
-  EXPECT_TRUE(f.view.paint);
-  EXPECT_EQ(f.duration, 12.5f);
+  const SketchSceneFile want = {.name = "swirl of coloured strokes settling",
+                                .volume = {{-2.0f, -0.5f, -1.5f}, {2.0f, 3.0f, 1.25f}},
+                                .cell_size = 0.05f,
+                                .capacity = 123456,
+                                .seed = std::uint64_t{1} << 53,
+                                .preset = "ink-2_b",
+                                .commands = "strokes/sketch-swirl.jsonl",
+                                .view = {.target = {0.25f, 1.5f, -0.5f},
+                                         .yaw_deg = -30.0f,
+                                         .pitch_deg = 45.5f,
+                                         .distance = 3.25f,
+                                         .fov_deg = 60.0f,
+                                         .orbit_deg_per_s = -12.5f,
+                                         .pixels_w = 640,
+                                         .pixels_h = 480,
+                                         .fps = 24.0f,
+                                         .background = {0x10, 0x20, 0x30, 0x40},
+                                         .diameter = 0.02f,
+                                         .exposure = 1.75f,
+                                         .paint = true},
+                                .duration = 12.5f,
+                                .path = "scenes/full.json"};
+  expect_same(want, r.value());
 }
 
 #ifdef FLOWSCULPT_SOURCE_DIR
@@ -140,28 +140,29 @@ TEST(SketchScene, DocumentedExampleParses) {
   EXPECT_TRUE(is_sketch_scene_text(example));
   auto r = parse_sketch_scene(example, "doc.json");
   ASSERT_TRUE(r.ok()) << r.error().message << "\n" << example;
-  const SketchSceneFile& f = r.value();
-  EXPECT_EQ(f.name, "swirl of coloured strokes settling");
-  EXPECT_EQ(f.volume, (Box3{{-1, 0, -1}, {1, 2, 1}}));
-  EXPECT_EQ(f.cell_size, 0.1f);
-  EXPECT_EQ(f.capacity, 2'000'000u);
-  EXPECT_EQ(f.seed, 1u);
-  EXPECT_EQ(f.preset, "ink");
-  EXPECT_EQ(f.commands, "sketch-swirl.jsonl");
-  EXPECT_EQ(f.view.target, (Vec3{0, 1, 0}));
-  EXPECT_EQ(f.view.yaw_deg, 20.0f);
-  EXPECT_EQ(f.view.pitch_deg, 15.0f);
-  EXPECT_EQ(f.view.distance, 2.5f);
-  EXPECT_EQ(f.view.fov_deg, 50.0f);
-  EXPECT_EQ(f.view.orbit_deg_per_s, 10.0f);
-  EXPECT_EQ(f.view.pixels_w, 960);
-  EXPECT_EQ(f.view.pixels_h, 960);
-  EXPECT_EQ(f.view.fps, 30.0f);
-  EXPECT_EQ(f.view.background, (Rgba8{192, 192, 192, 255}));
-  EXPECT_EQ(f.view.exposure, 0.5f);
-  EXPECT_EQ(f.view.diameter, 0.01f);
-  EXPECT_FALSE(f.view.paint);
-  EXPECT_EQ(f.duration, 8.0f);
+  const SketchSceneFile want = {.name = "swirl of coloured strokes settling",
+                                .volume = {{-1, 0, -1}, {1, 2, 1}},
+                                .cell_size = 0.1f,
+                                .capacity = 2'000'000,
+                                .seed = 1,
+                                .preset = "ink",
+                                .commands = "sketch-swirl.jsonl",
+                                .view = {.target = {0, 1, 0},
+                                         .yaw_deg = 20.0f,
+                                         .pitch_deg = 15.0f,
+                                         .distance = 2.5f,
+                                         .fov_deg = 50.0f,
+                                         .orbit_deg_per_s = 10.0f,
+                                         .pixels_w = 960,
+                                         .pixels_h = 960,
+                                         .fps = 30.0f,
+                                         .background = {192, 192, 192, 255},
+                                         .diameter = 0.01f,
+                                         .exposure = 0.5f,
+                                         .paint = false},
+                                .duration = 8.0f,
+                                .path = "doc.json"};
+  expect_same(want, r.value());
 }
 #endif
 
@@ -349,15 +350,8 @@ TEST(SketchScene, LoadsFromFileWithTheSceneFileErrors) {
   expect_same(p.value(), r.value());
 
   // Errors name the file as given, and read like load_scene's.
-  const std::string missing = (dir / "nope.json").string();
-  auto m = load_sketch_scene(missing);
-  ASSERT_FALSE(m.ok());
-  EXPECT_EQ(m.error().message, missing + ": cannot open file: No such file or directory");
-  EXPECT_EQ(m.error().message, flowsculpt::io::load_scene(missing).error().message);
-
-  auto d = load_sketch_scene(dir.string());
-  ASSERT_FALSE(d.ok());
-  EXPECT_EQ(d.error().message, dir.string() + ": cannot read file: Is a directory");
+  flowsculpt::test::expect_missing_file_and_folder_refused(load_sketch_scene,
+                                                           "sketch_scene_missing");
 
   const std::string big = (dir / "big.json").string();
   {
@@ -448,10 +442,7 @@ TEST(SketchScene, UnknownAndDuplicateKeys) {
 }
 
 TEST(SketchScene, WrongTypes) {
-  struct Case {
-    std::string from, to, needle, expected;  // expected: what follows "LINE:COL: "
-  };
-  const std::vector<Case> cases = {
+  const std::vector<flowsculpt::test::Edit> cases = {
       {"\"cell_size\": 0.05", "\"cell_size\": \"0.05\"", "\"0.05\"",
        "sketch.cell_size: wrong type: got a string (expected a number in (0, 10] m)"},
       {"\"name\": \"swirl of coloured strokes settling\"", "\"name\": 7", "7",
@@ -489,10 +480,7 @@ TEST(SketchScene, WrongTypes) {
        "\"volume\": {\"min\": [-2, -0.5, -1.5]}", "{\"min\"",
        "sketch.volume.max: missing required key (expected [x, y, z] in metres)"},
   };
-  for (const Case& c : cases) {
-    const std::string t = replaced(kFull, c.from, c.to);
-    EXPECT_EQ(error_of(t), "scenes/s.json:" + line_col(t, c.needle) + ": " + c.expected) << c.to;
-  }
+  flowsculpt::test::expect_edit_errors(kFull, cases, "scenes/s.json", error_of);
   EXPECT_EQ(error_of("{\"sketch\": []}"),
             "scenes/s.json:1:12: sketch: wrong type: got an array (expected an object "
             "{\"volume\": ..., \"cell_size\": ..., \"preset\": ..., ...})");
@@ -508,10 +496,7 @@ TEST(SketchScene, WrongTypes) {
 }
 
 TEST(SketchScene, OutOfRangeValuesPointAtTheValue) {
-  struct Case {
-    std::string from, to, needle, expected;
-  };
-  const std::vector<Case> cases = {
+  const std::vector<flowsculpt::test::Edit> cases = {
       {"\"cell_size\": 0.05", "\"cell_size\": 0", "0,\n    \"capacity\"",
        "sketch.cell_size: must be in (0, 10] m, got 0"},
       {"\"cell_size\": 0.05", "\"cell_size\": 10.5", "10.5",
@@ -567,10 +552,7 @@ TEST(SketchScene, OutOfRangeValuesPointAtTheValue) {
       {"\"duration\": 12.5", "\"duration\": 3601", "3601",
        "duration: must be in (0, 3600] s, got 3601"},
   };
-  for (const Case& c : cases) {
-    const std::string t = replaced(kFull, c.from, c.to);
-    EXPECT_EQ(error_of(t), "scenes/s.json:" + line_col(t, c.needle) + ": " + c.expected) << c.to;
-  }
+  flowsculpt::test::expect_edit_errors(kFull, cases, "scenes/s.json", error_of);
 }
 
 TEST(SketchScene, VolumeMinMustBeBelowMaxOnEveryAxis) {

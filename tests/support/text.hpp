@@ -1,6 +1,7 @@
 #pragma once
 /// Text for the readers' tests: edits of a valid file, positions as the errors spell them, the
-/// one-line error of a read that must fail, and random damage for the mutation tests.
+/// one-line error of a read that must fail (and of a missing file), and random damage for the
+/// mutation tests.
 #include <gtest/gtest.h>
 
 #include <cstddef>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "support/files.hpp"
 
 namespace flowsculpt::test {
 
@@ -29,6 +31,38 @@ std::string one_line_error(const core::Result<T>& r, const std::string& text,
   EXPECT_EQ(m.find('\n'), std::string::npos) << m;
   EXPECT_EQ(m.rfind(name + ":", 0), 0u) << m;
   return m;
+}
+
+/// An edit of a valid file and the error it must give: the first `from` replaced by `to`; the
+/// error points at the first `needle` of the edited text and says `expected` after "LINE:COL: ".
+struct Edit {
+  std::string from, to, needle, expected;
+};
+
+/// Checks each of `edits` on `base`: `error_of(edited, name)` (the one-line error of the reader
+/// under test) must be "NAME:LINE:COL: EXPECTED".
+template <class ErrorOf>
+void expect_edit_errors(const std::string& base, const std::vector<Edit>& edits,
+                        const std::string& name, ErrorOf&& error_of) {
+  for (const Edit& e : edits) {
+    const std::string t = replaced(base, e.from, e.to);
+    EXPECT_EQ(error_of(t, name), name + ":" + line_col(t, e.needle) + ": " + e.expected) << e.to;
+  }
+}
+
+/// Checks that `load` (a reader's load_X: a path → a core::Result) refuses a file that is not
+/// there and a folder, each with read_file's one-line error naming the path as given. The
+/// paths lie in fresh_temp_dir(`dir_name`).
+template <class Load>
+void expect_missing_file_and_folder_refused(Load&& load, const std::string& dir_name) {
+  const std::string dir = fresh_temp_dir(dir_name).string();
+  const std::string missing = dir + "/nope.json";
+  const auto m = load(missing);
+  ASSERT_FALSE(m.ok());
+  EXPECT_EQ(m.error().message, missing + ": cannot open file: No such file or directory");
+  const auto d = load(dir);
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(d.error().message, dir + ": cannot read file: Is a directory");
 }
 
 /// The JSON punctuation, escapes, odd numbers and bad UTF-8 that the mutation tests insert;
