@@ -32,8 +32,8 @@ flowsculpt_test(test_triple_buffer LIBS flowsculpt_core)
 # engines
 flowsculpt_test(test_sph2d LIBS flowsculpt_sph2d)
 flowsculpt_test(test_shape_metrics LIBS flowsculpt_sph2d)
-flowsculpt_test(test_noise LIBS flowsculpt_sketch3d)
-flowsculpt_test(test_sketch_engine LIBS flowsculpt_sketch3d)
+flowsculpt_test(test_noise LIBS flowsculpt_sketch3d flowsculpt_test_support)
+flowsculpt_test(test_sketch_engine LIBS flowsculpt_sketch3d flowsculpt_test_support)
 flowsculpt_test(test_brush LIBS flowsculpt_sketch3d flowsculpt_test_support_sketch3d)
 # session
 flowsculpt_test(test_command_stream LIBS flowsculpt_io flowsculpt_session flowsculpt_test_support)

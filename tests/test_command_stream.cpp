@@ -24,22 +24,9 @@
 #include "support/text.hpp"
 
 namespace fs = std::filesystem;
-using flowsculpt::core::Command;
-using flowsculpt::core::CommandKind;
-using flowsculpt::core::CommandTarget;
-using flowsculpt::core::Rgba8;
-using flowsculpt::core::Vec2;
-using flowsculpt::core::Vec3;
-using flowsculpt::io::kMaxCommandJsonValues;
-using flowsculpt::io::kMaxCommandLineBytes;
-using flowsculpt::io::load_command_stream;
-using flowsculpt::io::parse_command;
-using flowsculpt::io::parse_command_stream;
-using flowsculpt::io::save_command_stream;
-using flowsculpt::io::to_json_line;
-using flowsculpt::session::CommandRecorder;
-using flowsculpt::session::normalized;
-using flowsculpt::session::validate_command;
+using namespace flowsculpt::core;
+using namespace flowsculpt::io;
+using namespace flowsculpt::session;
 
 namespace {
 

@@ -27,11 +27,7 @@ namespace fs = std::filesystem;
 using flowsculpt::core::Rgba8;
 using flowsculpt::core::Vec3;
 using namespace flowsculpt::sketch3d;
-using flowsculpt::io::count_active;
-using flowsculpt::io::export_obj;
-using flowsculpt::io::export_ply;
-using flowsculpt::io::to_obj;
-using flowsculpt::io::to_ply;
+using namespace flowsculpt::io;
 
 namespace {
 

@@ -16,6 +16,7 @@
 #include "input/gesture_table.hpp"
 #include "input/hand_state.hpp"
 #include "support/commands.hpp"
+#include "support/text.hpp"
 
 // Readable gtest messages for the recognizer's enums.
 namespace flowsculpt::input {
@@ -674,17 +675,11 @@ TEST(Gestures, CommandTimesNeverGoBackwards) {
 }
 
 TEST(Gestures, ValidateNamesTheBadOption) {
+  using flowsculpt::test::fails_naming;
   EXPECT_TRUE(validate(GestureOptions{}).ok());
-  GestureOptions o;
-  o.debounce_frames = 0;
-  auto s = validate(o);
-  ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.error().message.find("debounce_frames"), std::string::npos);
-  o = {};
-  o.touch_margin = std::nanf("");
-  s = validate(o);
-  ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.error().message.find("touch_margin"), std::string::npos);
+  EXPECT_TRUE(fails_naming(validate(GestureOptions{.debounce_frames = 0}), "debounce_frames"));
+  EXPECT_TRUE(
+      fails_naming(validate(GestureOptions{.touch_margin = std::nanf("")}), "touch_margin"));
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include "core/hash.hpp"
 #include "sketch3d/noise.hpp"
+#include "support/text.hpp"
 
 namespace {
 
@@ -218,18 +219,11 @@ TEST(CurlNoise, SameInputsGiveTheRecordedField) {
 }
 
 TEST(CurlNoise, ValidateNamesTheField) {
-  CurlParams params;
-  EXPECT_TRUE(validate(params).ok());
-  params.octaves = 0;
-  const auto status = validate(params);
-  ASSERT_FALSE(status.ok());
-  EXPECT_NE(status.error().message.find("octaves"), std::string::npos);
-  params = {};
-  params.scale = 0.0f;
-  EXPECT_NE(validate(params).error().message.find("scale"), std::string::npos);
-  params = {};
-  params.persistence = std::nanf("");
-  EXPECT_FALSE(validate(params).ok());
+  using flowsculpt::test::fails_naming;
+  EXPECT_TRUE(validate(CurlParams{}).ok());
+  EXPECT_TRUE(fails_naming(validate(CurlParams{.octaves = 0}), "octaves"));
+  EXPECT_TRUE(fails_naming(validate(CurlParams{.scale = 0.0f}), "scale"));
+  EXPECT_TRUE(fails_naming(validate(CurlParams{.persistence = std::nanf("")}), "persistence"));
 }
 
 }  // namespace

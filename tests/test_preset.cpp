@@ -20,10 +20,7 @@ namespace fs = std::filesystem;
 using flowsculpt::core::Rgba8;
 using namespace flowsculpt::sketch3d;
 using flowsculpt::core::SplitMix64;
-using flowsculpt::io::load_preset;
-using flowsculpt::io::parse_preset;
-using flowsculpt::io::preset_to_json;
-using flowsculpt::io::save_preset;
+using namespace flowsculpt::io;
 using flowsculpt::test::read_text;
 
 namespace {

@@ -19,11 +19,7 @@ namespace fs = std::filesystem;
 using flowsculpt::core::Box2;
 using flowsculpt::core::Rgba8;
 using flowsculpt::core::Vec2;
-using flowsculpt::io::load_scene;
-using flowsculpt::io::parse_scene;
-using flowsculpt::io::save_scene;
-using flowsculpt::io::SceneFile;
-using flowsculpt::io::to_json;
+using namespace flowsculpt::io;
 using flowsculpt::test::line_col;
 using flowsculpt::test::replaced;
 

@@ -22,10 +22,7 @@ using flowsculpt::core::Command;
 using flowsculpt::core::CommandKind;
 using flowsculpt::core::Vec3;
 using namespace flowsculpt::sketch3d;
-using flowsculpt::test::brush;
-using flowsculpt::test::make_sketch;
-using flowsculpt::test::set_param;
-using flowsculpt::test::small_volume;
+using namespace flowsculpt::test;
 
 /// A hand, eraser or pause switched on or off, at `pos` [m].
 Command tool(CommandKind kind, double t, bool on, Vec3 pos = {}) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "sketch3d/engine.hpp"
+#include "support/text.hpp"
 
 namespace {
 
@@ -461,17 +462,16 @@ TEST(SketchEngine, MemoryPerParticleIsItsArraysAndScratch) {
 }
 
 TEST(SketchEngine, ParametersAreValidatedWithTheFieldNamed) {
+  using flowsculpt::test::fails_naming;
   EngineParams params;
   params.cell_size = 0.001f;
-  auto status = validate(params);
-  ASSERT_FALSE(status.ok());
-  EXPECT_NE(status.error().message.find("cell_size"), std::string::npos);
+  EXPECT_TRUE(fails_naming(validate(params), "cell_size"));
   params = {};
   params.diffusion_time = 0.0f;
-  EXPECT_NE(validate(params).error().message.find("diffusion_time"), std::string::npos);
+  EXPECT_TRUE(fails_naming(validate(params), "diffusion_time"));
   params = {};
   params.noise.octaves = 12;
-  EXPECT_NE(validate(params).error().message.find("octaves"), std::string::npos);
+  EXPECT_TRUE(fails_naming(validate(params), "octaves"));
   SketchEngine engine;
   EXPECT_FALSE(engine.step(0.0f).ok());
   const HandSphere bad_hand{{0, 1, 0}, {0, 1, 0}, -1.0f, 1.0f};

@@ -18,18 +18,9 @@
 #include "support/text.hpp"
 
 namespace fs = std::filesystem;
-using flowsculpt::core::Box3;
-using flowsculpt::core::Rgba8;
-using flowsculpt::core::Vec3;
-using flowsculpt::core::View3D;
-using flowsculpt::io::is_sketch_scene_text;
-using flowsculpt::io::load_sketch_scene;
-using flowsculpt::io::parse_sketch_scene;
-using flowsculpt::io::SketchSceneFile;
-using flowsculpt::io::to_json;
-using flowsculpt::test::line_col;
-using flowsculpt::test::read_text;
-using flowsculpt::test::replaced;
+using namespace flowsculpt::core;
+using namespace flowsculpt::io;
+using namespace flowsculpt::test;
 
 namespace {
 

@@ -4,10 +4,10 @@
 #include <bit>
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <string>
 #include <string_view>
 
+#include "fuzz_check.hpp"
 #include "io/command_stream.hpp"
 #include "session/commands.hpp"
 
@@ -36,34 +36,23 @@ bool same_bits(const flowsculpt::core::Command& a, const flowsculpt::core::Comma
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  namespace fuzz = flowsculpt::fuzz;
   using namespace flowsculpt::io;
-  using flowsculpt::session::validate_command;
-  const std::string_view text(reinterpret_cast<const char*>(data), size);
-  auto r = parse_command_stream(text, "fuzz.jsonl");
-  if (!r.ok()) {
-    const std::string& m = r.error().message;
-    if (m.find('\n') != std::string::npos || m.find('\r') != std::string::npos ||
-        m.rfind("fuzz.jsonl:", 0) != 0) {
-      std::abort();
-    }
+  auto r = parse_command_stream(fuzz::as_text(data, size), "fuzz.jsonl");
+  if (fuzz::failed_in_one_line(r, "fuzz.jsonl:")) {
     return 0;
   }
   std::string again;
   for (const auto& c : r.value()) {
-    if (!validate_command(c).ok()) {
-      std::abort();  // the reader accepted what the writer's check refuses
-    }
+    // The reader must accept only what the writer's check accepts.
+    fuzz::require(flowsculpt::session::validate_command(c).ok());
     again += to_json_line(c);
     again += '\n';
   }
   auto back = parse_command_stream(again, "again.jsonl");
-  if (!back.ok() || back.value().size() != r.value().size()) {
-    std::abort();
-  }
+  fuzz::require(back.ok() && back.value().size() == r.value().size());
   for (std::size_t i = 0; i < back.value().size(); ++i) {
-    if (!same_bits(back.value()[i], r.value()[i])) {
-      std::abort();
-    }
+    fuzz::require(same_bits(back.value()[i], r.value()[i]));
   }
   return 0;
 }

@@ -4,20 +4,21 @@
 // second parse, and come back equal.
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <string>
 #include <string_view>
 
+#include "fuzz_check.hpp"
 #include "input/leap/frame.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string_view text(reinterpret_cast<const char*>(data), size);
-  const auto r = flowsculpt::input::leap::parse_frame(text);
+  namespace fuzz = flowsculpt::fuzz;
+  namespace leap = flowsculpt::input::leap;
+  const auto r = leap::parse_frame(fuzz::as_text(data, size));
   if (!r.ok()) {
-    if (r.error.message.find('\n') != std::string::npos) std::abort();
+    fuzz::require_one_line(r.error.message, "");
     return 0;
   }
-  const auto again = flowsculpt::input::leap::parse_frame(flowsculpt::input::leap::to_json_text(r.frame));
-  if (!again.ok() || !(again.frame == r.frame)) std::abort();
+  const auto again = leap::parse_frame(leap::to_json_text(r.frame));
+  fuzz::require(again.ok() && again.frame == r.frame);
   return 0;
 }

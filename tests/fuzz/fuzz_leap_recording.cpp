@@ -4,25 +4,24 @@
 // and a second frame parse.
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <string>
 #include <string_view>
 
+#include "fuzz_check.hpp"
 #include "input/leap/frame.hpp"
 #include "input/leap/recording.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string_view text(reinterpret_cast<const char*>(data), size);
-  auto r = flowsculpt::input::leap::parse_recording(text, "fuzz.json");
-  if (!r.ok()) {
-    const std::string& m = r.error().message;
-    if (m.find('\n') != std::string::npos || m.rfind("fuzz.json", 0) != 0) std::abort();
+  namespace fuzz = flowsculpt::fuzz;
+  namespace leap = flowsculpt::input::leap;
+  auto r = leap::parse_recording(fuzz::as_text(data, size), "fuzz.json");
+  if (fuzz::failed_in_one_line(r, "fuzz.json")) {
     return 0;
   }
-  if (r.value().frames.size() != r.value().file_index.size()) std::abort();
+  fuzz::require(r.value().frames.size() == r.value().file_index.size());
   for (const auto& f : r.value().frames) {
-    const auto again = flowsculpt::input::leap::parse_frame(flowsculpt::input::leap::to_json_text(f));
-    if (!again.ok() || !(again.frame == f)) std::abort();
+    const auto again = leap::parse_frame(leap::to_json_text(f));
+    fuzz::require(again.ok() && again.frame == f);
   }
   return 0;
 }

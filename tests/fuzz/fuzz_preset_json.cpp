@@ -3,28 +3,21 @@
 // preset must also validate, survive a write and a second read, and come back equal.
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <string>
 #include <string_view>
 
+#include "fuzz_check.hpp"
 #include "io/preset_json.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string_view text(reinterpret_cast<const char*>(data), size);
-  auto r = flowsculpt::io::parse_preset(text, "fuzz.json");
-  if (!r.ok()) {
-    const std::string& m = r.error().message;
-    if (m.find('\n') != std::string::npos || m.rfind("fuzz.json:", 0) != 0) {
-      std::abort();
-    }
+  namespace fuzz = flowsculpt::fuzz;
+  using flowsculpt::io::parse_preset;
+  auto r = parse_preset(fuzz::as_text(data, size), "fuzz.json");
+  if (fuzz::failed_in_one_line(r, "fuzz.json:")) {
     return 0;
   }
-  if (!flowsculpt::sketch3d::validate(r.value()).ok()) {
-    std::abort();
-  }
-  auto again = flowsculpt::io::parse_preset(flowsculpt::io::preset_to_json(r.value()), "fuzz.json");
-  if (!again.ok() || !(again.value() == r.value())) {
-    std::abort();
-  }
+  fuzz::require(flowsculpt::sketch3d::validate(r.value()).ok());
+  auto again = parse_preset(flowsculpt::io::preset_to_json(r.value()), "fuzz.json");
+  fuzz::require(again.ok() && again.value() == r.value());
   return 0;
 }

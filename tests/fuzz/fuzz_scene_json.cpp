@@ -3,25 +3,18 @@
 // survive a write and a second read.
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <string>
 #include <string_view>
 
+#include "fuzz_check.hpp"
 #include "io/scene_json.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string_view text(reinterpret_cast<const char*>(data), size);
-  auto r = flowsculpt::io::parse_scene(text, "fuzz.json");
-  if (!r.ok()) {
-    const std::string& m = r.error().message;
-    if (m.find('\n') != std::string::npos || m.rfind("fuzz.json:", 0) != 0) {
-      std::abort();
-    }
+  namespace fuzz = flowsculpt::fuzz;
+  auto r = flowsculpt::io::parse_scene(fuzz::as_text(data, size), "fuzz.json");
+  if (fuzz::failed_in_one_line(r, "fuzz.json:")) {
     return 0;
   }
-  auto again = flowsculpt::io::parse_scene(flowsculpt::io::to_json(r.value()), "fuzz.json");
-  if (!again.ok()) {
-    std::abort();
-  }
+  fuzz::require(flowsculpt::io::parse_scene(flowsculpt::io::to_json(r.value()), "fuzz.json").ok());
   return 0;
 }

@@ -3,21 +3,19 @@
 // a scene must also survive a write and a second read, and come back equal.
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <string>
 #include <string_view>
 
+#include "fuzz_check.hpp"
 #include "io/sketch_scene.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string_view text(reinterpret_cast<const char*>(data), size);
-  auto r = flowsculpt::io::parse_sketch_scene(text, "fuzz.json");
-  if (!r.ok()) {
-    const std::string& m = r.error().message;
-    if (m.find('\n') != std::string::npos || m.rfind("fuzz.json:", 0) != 0) std::abort();
+  namespace fuzz = flowsculpt::fuzz;
+  using flowsculpt::io::parse_sketch_scene;
+  auto r = parse_sketch_scene(fuzz::as_text(data, size), "fuzz.json");
+  if (fuzz::failed_in_one_line(r, "fuzz.json:")) {
     return 0;
   }
-  auto again = flowsculpt::io::parse_sketch_scene(flowsculpt::io::to_json(r.value()), "fuzz.json");
-  if (!again.ok()) std::abort();
+  fuzz::require(parse_sketch_scene(flowsculpt::io::to_json(r.value()), "fuzz.json").ok());
   return 0;
 }

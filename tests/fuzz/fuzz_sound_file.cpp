@@ -5,22 +5,21 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <string>
 #include <string_view>
 
+#include "fuzz_check.hpp"
 #include "input/audio/audio_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string_view bytes(reinterpret_cast<const char*>(data), size);
-  auto r = flowsculpt::input::audio::read_audio_memory(bytes, "fuzz.wav");
-  if (!r.ok()) {
-    const std::string& m = r.error().message;
-    if (m.find('\n') != std::string::npos || m.rfind("fuzz.wav:", 0) != 0) std::abort();
+  namespace fuzz = flowsculpt::fuzz;
+  auto r = flowsculpt::input::audio::read_audio_memory(fuzz::as_text(data, size), "fuzz.wav");
+  if (fuzz::failed_in_one_line(r, "fuzz.wav:")) {
     return 0;
   }
-  if (r.value().rate <= 0 || r.value().samples.empty()) std::abort();
-  for (const float s : r.value().samples)
-    if (!std::isfinite(s)) std::abort();
+  fuzz::require(r.value().rate > 0 && !r.value().samples.empty());
+  for (const float s : r.value().samples) {
+    fuzz::require(std::isfinite(s));
+  }
   return 0;
 }

@@ -11,6 +11,17 @@ std::string replaced(std::string text, const std::string& from, const std::strin
   return text;
 }
 
+::testing::AssertionResult fails_naming(const core::Status& s, const std::string& field) {
+  if (s.ok()) {
+    return ::testing::AssertionFailure() << "accepted; expected an error naming " << field;
+  }
+  if (s.error().message.find(field) == std::string::npos) {
+    return ::testing::AssertionFailure()
+           << "\"" << s.error().message << "\" does not name " << field;
+  }
+  return ::testing::AssertionSuccess();
+}
+
 std::string line_col(const std::string& text, const std::string& needle) {
   const std::size_t at = text.find(needle);
   EXPECT_NE(at, std::string::npos) << needle;

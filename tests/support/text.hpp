@@ -33,6 +33,10 @@ std::string one_line_error(const core::Result<T>& r, const std::string& text,
   return m;
 }
 
+/// Whether `s` is an error whose message names `field`: a validate() that refuses the right
+/// setting.
+::testing::AssertionResult fails_naming(const core::Status& s, const std::string& field);
+
 /// An edit of a valid file and the error it must give: the first `from` replaced by `to`; the
 /// error points at the first `needle` of the edited text and says `expected` after "LINE:COL: ".
 struct Edit {
