@@ -1,8 +1,18 @@
 // flowsculpt: batch renders, benchmarks and tools. Thin: every piece of work lives in the libraries.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <string>
 
 #include "commands.hpp"
+
+namespace {
+
+/// --threads N: how many threads `what` may use, 0 for all cores (the same option everywhere).
+void add_threads_option(CLI::App* command, int& threads, const std::string& what) {
+  command->add_option("--threads", threads, what + " (0: all cores)")->check(CLI::Range(0, 256));
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace flowsculpt::cli;
@@ -21,8 +31,7 @@ int main(int argc, char** argv) {
   render->add_option("--out", r.out_dir, "directory for PNG frames");
   render->add_option("--video", r.video, "H.264 MP4 file to write");
   render->add_option("--size", r.size, "output size WxH in pixels (default: the scene's)");
-  render->add_option("--threads", r.threads, "simulation threads (0: all cores)")
-      ->check(CLI::Range(0, 256));
+  add_threads_option(render, r.threads, "simulation threads");
   render->add_option("--obj", r.obj, "3D sketch: export the last frame's points as OBJ (v x y z r g b)");
   render->add_option("--ply", r.ply, "3D sketch: export the last frame's points as binary PLY");
 
@@ -37,7 +46,7 @@ int main(int argc, char** argv) {
                     "dambreak: comma-separated solvers of wcsph, dfsph, iisph (default iisph,dfsph: "
                     "the new solver beside the old one); heart: one of them, or 'scene' for the "
                     "scene's own");
-  bench->add_option("--threads", b.threads, "threads (0: all cores)")->check(CLI::Range(0, 256));
+  add_threads_option(bench, b.threads, "threads");
   bench->add_flag("!--no-reference", b.reference, "skip the scalar and 1-thread reference runs");
   bench->add_option("--json", b.json, "also write the results as JSON to this file");
   bench->add_option("--stream", b.stream,
@@ -94,7 +103,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(500, 200000));
   soak->add_option("--capacity-3d", k.capacity_3d, "3D sketch particle cap (default 200000)")
       ->check(CLI::Range(1000, 4000000));
-  soak->add_option("--threads", k.threads, "threads (0: all cores)")->check(CLI::Range(0, 256));
+  add_threads_option(soak, k.threads, "threads");
   soak->add_option("--log", k.log, "also write every check as CSV to this file");
 
   try {

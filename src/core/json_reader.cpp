@@ -276,17 +276,9 @@ class JsonParser {
       skip_ws();
       m.value = parse_value(depth);
       n.members.push_back(std::move(m));
-      skip_ws();
-      if (at(',')) {
-        ++i_;
-        skip_ws();
-        continue;
-      }
-      if (at('}')) {
-        ++i_;
+      if (!another_element('}', "an object")) {
         return;
       }
-      fail_at(i_, "unexpected " + describe(i_) + " in an object (expected ',' or '}')");
     }
   }
 
@@ -303,18 +295,27 @@ class JsonParser {
         fail_at(i_, "trailing comma before ']' (expected another value)");
       }
       n.items.push_back(parse_value(depth));
-      skip_ws();
-      if (at(',')) {
-        ++i_;
-        skip_ws();
-        continue;
-      }
-      if (at(']')) {
-        ++i_;
+      if (!another_element(']', "an array")) {
         return;
       }
-      fail_at(i_, "unexpected " + describe(i_) + " in an array (expected ',' or ']')");
     }
+  }
+
+  /// After a member or an item: true past a ',' (another follows), false past `close` (the
+  /// object or array ends); anything else fails, naming `what` ("an object").
+  bool another_element(char close, const char* what) {
+    skip_ws();
+    if (at(',')) {
+      ++i_;
+      skip_ws();
+      return true;
+    }
+    if (at(close)) {
+      ++i_;
+      return false;
+    }
+    fail_at(i_,
+            "unexpected " + describe(i_) + " in " + what + " (expected ',' or '" + close + "')");
   }
 
   /// Length of the valid UTF-8 sequence at `off` (RFC 3629: no overlongs, no surrogates,

@@ -29,6 +29,18 @@ std::string prefix(std::string_view owner, std::string_view name) {
   return std::string(owner) + ": " + std::string(name);
 }
 
+/// The info log of shader or program `id` on one line: `get_iv` and `get_log` are
+/// glGetShaderiv and glGetShaderInfoLog, or glGetProgramiv and glGetProgramInfoLog.
+template <class GetIv, class GetLog>
+std::string info_log(GLuint id, GetIv get_iv, GetLog get_log) {
+  GLint len = 0;
+  get_iv(id, GL_INFO_LOG_LENGTH, &len);
+  std::string log(std::size_t(std::max(len, 1)), '\0');
+  get_log(id, len, nullptr, log.data());
+  log.resize(std::strlen(log.c_str()));
+  return one_line(log);
+}
+
 core::Result<GLuint> compile(GLenum type, const char* src, std::string_view owner,
                              std::string_view name) {
   GLuint sh = glCreateShader(type);
@@ -37,14 +49,10 @@ core::Result<GLuint> compile(GLenum type, const char* src, std::string_view owne
   GLint ok = 0;
   glGetShaderiv(sh, GL_COMPILE_STATUS, &ok);
   if (ok == GL_TRUE) return sh;
-  GLint len = 0;
-  glGetShaderiv(sh, GL_INFO_LOG_LENGTH, &len);
-  std::string log(std::size_t(std::max(len, 1)), '\0');
-  glGetShaderInfoLog(sh, len, nullptr, log.data());
+  const std::string log = info_log(sh, glGetShaderiv, glGetShaderInfoLog);
   glDeleteShader(sh);
-  log.resize(std::strlen(log.c_str()));
   return core::Error{prefix(owner, name) + (type == GL_VERTEX_SHADER ? " vertex" : " fragment") +
-                     " shader does not compile: " + one_line(log)};
+                     " shader does not compile: " + log};
 }
 
 }  // namespace
@@ -69,13 +77,9 @@ core::Result<unsigned> link_program(const char* vertex_src, const char* fragment
   GLint ok = 0;
   glGetProgramiv(prog, GL_LINK_STATUS, &ok);
   if (ok == GL_TRUE) return prog;
-  GLint len = 0;
-  glGetProgramiv(prog, GL_INFO_LOG_LENGTH, &len);
-  std::string log(std::size_t(std::max(len, 1)), '\0');
-  glGetProgramInfoLog(prog, len, nullptr, log.data());
+  const std::string log = info_log(prog, glGetProgramiv, glGetProgramInfoLog);
   glDeleteProgram(prog);
-  log.resize(std::strlen(log.c_str()));
-  return core::Error{prefix(owner, name) + " program does not link: " + one_line(log)};
+  return core::Error{prefix(owner, name) + " program does not link: " + log};
 }
 
 }  // namespace flowsculpt::render

@@ -5,20 +5,6 @@
 
 namespace flowsculpt::session {
 
-Player::Player(sph2d::ShapeEngine& engine, std::vector<core::Command> commands, std::string source)
-    : apply_([&engine](const core::Command& c) { return engine.apply(c); }),
-      advance_([&engine](double t) { engine.advance_to(t); }),
-      time_([&engine] { return engine.time(); }),
-      commands_(std::move(commands)),
-      source_(std::move(source)) {}
-
-Player::Player(sketch3d::Sketch& sketch, std::vector<core::Command> commands, std::string source)
-    : apply_([&sketch](const core::Command& c) { return sketch.apply(c); }),
-      advance_([&sketch](double t) { sketch.advance_to(t); }),
-      time_([&sketch] { return sketch.time(); }),
-      commands_(std::move(commands)),
-      source_(std::move(source)) {}
-
 void Player::advance_to(double t_end) {
   while (next_ < commands_.size() && commands_[next_].t <= t_end) {
     const core::Command& c = commands_[next_];

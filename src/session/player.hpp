@@ -4,9 +4,11 @@
 /// to that time first. A scripted demo, a recorded
 /// session and a replay all go through here, so replaying a stream reproduces the run bit for
 /// bit (the engine's state_hash() is equal).
+#include <concepts>
 #include <cstddef>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/command.hpp"
@@ -18,9 +20,16 @@ namespace flowsculpt::session {
 
 class Player {
  public:
-  /// `source` names the stream in messages (its file name).
-  Player(sph2d::ShapeEngine& engine, std::vector<core::Command> commands, std::string source);
-  Player(sketch3d::Sketch& sketch, std::vector<core::Command> commands, std::string source);
+  /// Plays into `engine`, which must outlive the player; `source` names the stream in messages
+  /// (its file name).
+  template <class Engine>
+  requires std::same_as<Engine, sph2d::ShapeEngine> || std::same_as<Engine, sketch3d::Sketch>
+  Player(Engine& engine, std::vector<core::Command> commands, std::string source)
+      : apply_([&engine](const core::Command& c) { return engine.apply(c); }),
+        advance_([&engine](double t) { engine.advance_to(t); }),
+        time_([&engine] { return engine.time(); }),
+        commands_(std::move(commands)),
+        source_(std::move(source)) {}
 
   /// Advances the engine to t_end [s], applying every command with t ≤ t_end at its time.
   /// A command that does not apply in the engine's state (e.g. select before any lasso) is

@@ -152,10 +152,13 @@ std::vector<Command> SketchHands::update(const TrackedFrame& tracked, const Leap
   }
   std::vector<Command> out;
   const double t = tracked.hands.t;
-  auto make = [&](CommandKind kind) {
+  // A Command of `kind` at `position` (the 3D kinds' field), `on` for the kinds that switch.
+  auto make = [&](CommandKind kind, Vec3 position = {}, bool on = false) {
     Command c;
     c.t = t;
     c.kind = kind;
+    c.position = position;
+    c.on = on;
     return c;
   };
 
@@ -181,18 +184,11 @@ std::vector<Command> SketchHands::update(const TrackedFrame& tracked, const Leap
     const Vec3 tip = map_.map(index.tip);
     Vec3 dir = index.tip - index.dip;
     if (!(length(dir) > 1e-3f)) dir = r.geometry.dir;
-    if (!drawing_) {
-      Command c = make(CommandKind::kBrushBegin);
-      c.position = tip;
+    if (!drawing_ || length(tip - last_tip_) >= opts_.brush_spacing) {
+      Command c = make(drawing_ ? CommandKind::kBrushExtend : CommandKind::kBrushBegin, tip);
       c.direction = dir;
       out.push_back(std::move(c));
       drawing_ = true;
-      last_tip_ = tip;
-    } else if (length(tip - last_tip_) >= opts_.brush_spacing) {
-      Command c = make(CommandKind::kBrushExtend);
-      c.position = tip;
-      c.direction = dir;
-      out.push_back(std::move(c));
       last_tip_ = tip;
     }
   } else if (!pinched_ && drawing_) {
@@ -206,18 +202,12 @@ std::vector<Command> SketchHands::update(const TrackedFrame& tracked, const Leap
   if (l.present && l.source) {
     const Vec3 palm = map_.map(l.source->palm);
     if (!hand_on_ || length(palm - last_palm_) >= opts_.hand_min_move) {
-      Command c = make(CommandKind::kHand);
-      c.on = true;
-      c.position = palm;
-      out.push_back(std::move(c));
+      out.push_back(make(CommandKind::kHand, palm, true));
       hand_on_ = true;
       last_palm_ = palm;
     }
   } else if (hand_on_ && left_absent_ >= opts_.debounce_frames) {
-    Command c = make(CommandKind::kHand);
-    c.on = false;
-    c.position = last_palm_;
-    out.push_back(std::move(c));
+    out.push_back(make(CommandKind::kHand, last_palm_, false));
     hand_on_ = false;
   }
   return out;

@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "core/names.hpp"
+#include "input/leap_ws/io_thread.hpp"
 #include "input/leap_ws/message_text.hpp"
 
 namespace flowsculpt::input {
@@ -459,10 +460,10 @@ core::Result<std::unique_ptr<LeapWsClient>> LeapWsClient::start(LeapWsOptions op
   auto impl = std::make_unique<Impl>(std::move(options), std::move(url).value());
   Impl* p = impl.get();
   net::post(p->ioc, [p] { p->connect(); });
-  try {
-    p->thread = std::thread([p] { p->run(); });
-  } catch (const std::system_error& e) {
-    return core::Error{std::string("hand tracker: cannot start the I/O thread: ") + e.what()};
+  if (auto st = start_io_thread(
+          p->thread, [p] { p->run(); }, "hand tracker");
+      !st) {
+    return st.error();
   }
   return std::unique_ptr<LeapWsClient>(new LeapWsClient(std::move(impl)));
 }

@@ -20,6 +20,8 @@
 #include <system_error>
 #include <thread>
 
+#include "input/leap_ws/io_thread.hpp"
+
 namespace flowsculpt::input {
 namespace {
 
@@ -185,10 +187,10 @@ core::Result<std::unique_ptr<TestWsServer>> TestWsServer::start(TestWsServerOpti
   impl->port = impl->opt.port;
   if (auto ok = impl->listen(); !ok) return ok.error();
   Impl* p = impl.get();
-  try {
-    p->thread = std::thread([p] { p->ioc.run(); });
-  } catch (const std::system_error& e) {
-    return core::Error{std::string("test server: cannot start the I/O thread: ") + e.what()};
+  if (auto st = start_io_thread(
+          p->thread, [p] { p->ioc.run(); }, "test server");
+      !st) {
+    return st.error();
   }
   return std::unique_ptr<TestWsServer>(new TestWsServer(std::move(impl)));
 }
