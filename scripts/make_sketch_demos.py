@@ -57,6 +57,13 @@ def scene(name, commands, preset, duration, view):
     }
 
 
+def demo_view(target, yaw, pitch, distance, orbit, background, exposure, compositing):
+    """Both demos' view: 960x960 at 30 fps, fov 45, billboards 12 mm; the camera and look given."""
+    return {"target": target, "yaw": yaw, "pitch": pitch, "distance": distance, "fov": 45,
+            "orbit": orbit, "size": [960, 960], "fps": 30, "background": background,
+            "exposure": exposure, "diameter": 0.012, "compositing": compositing}
+
+
 def swirl():
     colors = [(0.85, 0.18, 0.16), (0.95, 0.55, 0.10), (0.95, 0.85, 0.20),
               (0.15, 0.65, 0.35), (0.15, 0.45, 0.85), (0.55, 0.25, 0.75)]
@@ -78,9 +85,8 @@ def swirl():
             press.append(0.5 + 0.5 * math.sin(math.pi * u))  # swell in the middle
         cmds += brush_stroke(t, pts, dirs, pressure=press)
         t += n / HZ + 0.1
-    view = {"target": [0, 1.1, 0], "yaw": 0, "pitch": 18, "distance": 3.0, "fov": 45,
-            "orbit": 12, "size": [960, 960], "fps": 30, "background": "#1e2026",
-            "exposure": 0.35, "diameter": 0.012, "compositing": "additive"}
+    view = demo_view(target=[0, 1.1, 0], yaw=0, pitch=18, distance=3.0, orbit=12,
+                     background="#1e2026", exposure=0.35, compositing="additive")
     return cmds, scene("swirl of coloured strokes settling (seed 001 §4.2, §4.3)",
                        "sketch-swirl.jsonl", "ink", 14.0, view)
 
@@ -107,9 +113,8 @@ def push():
         cmds.append({"t": round(4.0 + k / HZ, 6), "cmd": "blow", "value": round(level, 6),
                      "pos": [0.0, 1.2, 1.2], "dir": [0.0, -0.15, -1.0]})
     cmds.append({"t": 6.05, "cmd": "blow", "value": 0, "pos": [0.0, 1.2, 1.2], "dir": [0.0, -0.15, -1.0]})
-    view = {"target": [0, 1.0, 0], "yaw": 35, "pitch": 20, "distance": 2.6, "fov": 45,
-            "orbit": 0, "size": [960, 960], "fps": 30, "background": "#c0c0c0",
-            "exposure": 0.3, "diameter": 0.012, "compositing": "paint"}
+    view = demo_view(target=[0, 1.0, 0], yaw=35, pitch=20, distance=2.6, orbit=0,
+                     background="#c0c0c0", exposure=0.3, compositing="paint")
     return cmds, scene("a stroke pushed by a hand and blown apart (seed 001 eq. 2, eq. 3)",
                        "sketch-push.jsonl", "water", 8.0, view)
 

@@ -178,6 +178,37 @@ std::vector<Command> every_kind() {
   };
 }
 
+// Random bit patterns for the round-trip tests: each finite value is as likely as its bits.
+struct RandomBits {
+  std::mt19937_64 rng;
+  // A finite float with |f| <= limit.
+  float real(float limit) {
+    for (;;) {
+      const float f = std::bit_cast<float>(static_cast<std::uint32_t>(rng()));
+      if (std::isfinite(f) && std::fabs(f) <= limit) {
+        return f;
+      }
+    }
+  }
+  Vec3 vec3(float limit) { return {real(limit), real(limit), real(limit)}; }
+  // A vec3 that is not all zero.
+  Vec3 direction(float limit) {
+    Vec3 d;
+    do {
+      d = vec3(limit);
+    } while (d == Vec3{});
+    return d;
+  }
+  // A finite time >= 0 (the sign bit clear).
+  double time() {
+    double t;
+    do {
+      t = std::bit_cast<double>(rng() >> 1);
+    } while (!std::isfinite(t));
+    return t;
+  }
+};
+
 // Parses a stream that must fail; returns the message after checking it is one line.
 std::string error_of(const std::string& text, const std::string& name = "demo.jsonl") {
   const std::string m =
@@ -204,26 +235,16 @@ TEST(CommandStream, RoundTripOfEveryKindIsBitExact) {
 }
 
 TEST(CommandStream, RoundTripOfRandomBitsIsExact) {
-  std::mt19937_64 rng(2024);
-  const auto random_float = [&](float limit) {
-    for (;;) {
-      const float f = std::bit_cast<float>(static_cast<std::uint32_t>(rng()));
-      if (std::isfinite(f) && std::fabs(f) <= limit) {
-        return f;
-      }
-    }
-  };
+  RandomBits bits{std::mt19937_64(2024)};
   std::uniform_real_distribution<float> coord(-1e4f, 1e4f);
   for (int i = 0; i < 20000; ++i) {
     Command c = make(0.0, i % 2 == 0 ? CommandKind::kSetParam : CommandKind::kStrokeExtend);
-    do {
-      c.t = std::bit_cast<double>(rng() >> 1);  // sign bit clear
-    } while (!std::isfinite(c.t));
+    c.t = bits.time();
     if (c.kind == CommandKind::kSetParam) {
       c.name = std::string(1, 'p');  // not = "p": g++ 12 warns wrongly (-Wrestrict)
-      c.value = random_float(std::numeric_limits<float>::max());
+      c.value = bits.real(std::numeric_limits<float>::max());
     } else {
-      c.point = {i % 4 == 1 ? random_float(1e4f) : coord(rng), coord(rng)};
+      c.point = {i % 4 == 1 ? bits.real(1e4f) : coord(bits.rng), coord(bits.rng)};
     }
     const std::string line = to_json_line(c);
     auto r = parse_command(line);
@@ -233,47 +254,31 @@ TEST(CommandStream, RoundTripOfRandomBitsIsExact) {
 }
 
 TEST(CommandStream, RoundTripOfRandom3DBitsIsExact) {
-  std::mt19937_64 rng(2025);
-  const auto random_float = [&](float limit) {
-    for (;;) {
-      const float f = std::bit_cast<float>(static_cast<std::uint32_t>(rng()));
-      if (std::isfinite(f) && std::fabs(f) <= limit) {
-        return f;
-      }
-    }
-  };
-  const auto random_vec3 = [&](float limit) {
-    return Vec3{random_float(limit), random_float(limit), random_float(limit)};
-  };
+  RandomBits bits{std::mt19937_64(2025)};
   const CommandKind kinds[] = {CommandKind::kBrushBegin, CommandKind::kBrushExtend,
                                CommandKind::kBlow, CommandKind::kHand, CommandKind::kErase};
   std::uniform_real_distribution<float> coord(-1e4f, 1e4f);
   for (int i = 0; i < 20000; ++i) {
     Command c = make(0.0, kinds[i % 5]);
-    do {
-      c.t = std::bit_cast<double>(rng() >> 1);  // sign bit clear
-    } while (!std::isfinite(c.t));
-    c.position = i % 3 == 0 ? random_vec3(1e4f) : Vec3{coord(rng), coord(rng), coord(rng)};
+    c.t = bits.time();
+    c.position =
+        i % 3 == 0 ? bits.vec3(1e4f) : Vec3{coord(bits.rng), coord(bits.rng), coord(bits.rng)};
     switch (c.kind) {
       case CommandKind::kBrushBegin:
       case CommandKind::kBrushExtend:
-        do {
-          c.direction = random_vec3(1e4f);
-        } while (c.direction == Vec3{});
+        c.direction = bits.direction(1e4f);
         // Now and then the defaults (left out by the writer) or one of them.
         if (i % 7 != 0) {
-          c.joystick = {random_float(1.0f), i % 11 == 0 ? 0.0f : random_float(1.0f)};
+          c.joystick = {bits.real(1.0f), i % 11 == 0 ? 0.0f : bits.real(1.0f)};
         }
         if (i % 13 != 0) {
           // Negative pressures are invalid, -0.0 is not (and is written: it is not the default).
-          c.pressure = i % 17 == 0 ? -0.0f : std::fabs(random_float(1.0f));
+          c.pressure = i % 17 == 0 ? -0.0f : std::fabs(bits.real(1.0f));
         }
         break;
       case CommandKind::kBlow:
-        c.value = std::fabs(random_float(100.0f));
-        do {
-          c.direction = random_vec3(1e4f);
-        } while (c.direction == Vec3{});
+        c.value = std::fabs(bits.real(100.0f));
+        c.direction = bits.direction(1e4f);
         break;
       default:
         c.on = true;
@@ -1212,24 +1217,6 @@ TEST(CommandStream, MutatedInputNeverCrashes) {
 #ifdef FLOWSCULPT_SOURCE_DIR
 // The fuzz corpus doubles as a test: ok_*.jsonl load, every other seed fails in one line.
 TEST(CommandStream, FuzzCorpus) {
-  const fs::path dir = fs::path(FLOWSCULPT_SOURCE_DIR) / "tests" / "fuzz" / "corpus_commands";
-  ASSERT_TRUE(fs::is_directory(dir)) << dir;
-  int seen = 0;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    if (!e.is_regular_file()) {
-      continue;
-    }
-    ++seen;
-    const std::string path = e.path().string();
-    auto r = load_command_stream(path);
-    if (e.path().filename().string().rfind("ok_", 0) == 0) {
-      EXPECT_TRUE(r.ok()) << r.error().message;
-    } else {
-      ASSERT_FALSE(r.ok()) << path;
-      EXPECT_EQ(r.error().message.find('\n'), std::string::npos) << r.error().message;
-      EXPECT_EQ(r.error().message.rfind(path + ":", 0), 0u) << r.error().message;
-    }
-  }
-  EXPECT_GE(seen, 10);
+  EXPECT_GE(flowsculpt::test::expect_corpus_verdicts("corpus_commands", load_command_stream), 10);
 }
 #endif

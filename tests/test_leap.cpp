@@ -513,26 +513,21 @@ TEST(LeapPlayback, OwnTimingFollowsTheTimestampsOnAnInjectedClock) {
     f.timestamp_us = ts;
     rec.frames.push_back(f);
   }
-  {
+  // Plays every frame of `rec` with `pacing`; the sleeps it asked the clock for.
+  const auto sleeps = [&](leap::Pacing pacing) {
     leap::RecordingSource src(rec);
     FakeClock clock;
-    leap::Playback p(src, leap::Pacing::kOwnTiming, clock);
+    leap::Playback p(src, pacing, clock);
     int n = 0;
     while (p.next()) ++n;
     EXPECT_EQ(n, 6);
-    // 10000 and 19000 wait 9 and 18 ms after the start; 15000 goes back: restart, 17000
-    // waits 2 ms from it; 9 s ahead is a gap: released at once.
-    EXPECT_EQ(clock.sleeps, (std::vector<std::int64_t>{5'009'000, 5'018'000, 5'020'000}));
-  }
-  {
-    leap::RecordingSource src(rec);
-    FakeClock clock;
-    leap::Playback p(src, leap::Pacing::kAsFastAsPossible, clock);
-    int n = 0;
-    while (p.next()) ++n;
-    EXPECT_EQ(n, 6);
-    EXPECT_TRUE(clock.sleeps.empty());
-  }
+    return clock.sleeps;
+  };
+  // 10000 and 19000 wait 9 and 18 ms after the start; 15000 goes back: restart, 17000 waits
+  // 2 ms from it; 9 s ahead is a gap: released at once.
+  EXPECT_EQ(sleeps(leap::Pacing::kOwnTiming),
+            (std::vector<std::int64_t>{5'009'000, 5'018'000, 5'020'000}));
+  EXPECT_TRUE(sleeps(leap::Pacing::kAsFastAsPossible).empty());
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -341,21 +341,7 @@ namespace {
 
 // The fuzz corpus doubles as a test: ok_*.json load, every other seed fails in one line.
 TEST(Preset, FuzzCorpus) {
-  const fs::path dir = fs::path(FLOWSCULPT_SOURCE_DIR) / "tests" / "fuzz" / "corpus_presets";
-  std::size_t n = 0;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string name = e.path().filename().string();
-    const auto r = load_preset(e.path().string());
-    if (name.rfind("ok_", 0) == 0) {
-      EXPECT_TRUE(r.ok()) << name << ": " << r.error().message;
-    } else {
-      ASSERT_FALSE(r.ok()) << name;
-      EXPECT_EQ(r.error().message.rfind(e.path().string() + ":", 0), 0u) << r.error().message;
-      EXPECT_EQ(r.error().message.find('\n'), std::string::npos) << r.error().message;
-    }
-    ++n;
-  }
-  EXPECT_GE(n, 8u);
+  EXPECT_GE(flowsculpt::test::expect_corpus_verdicts("corpus_presets", load_preset), 8);
 }
 
 }  // namespace

@@ -608,23 +608,6 @@ TEST(SceneJson, MutatedInputNeverCrashes) {
 #ifdef FLOWSCULPT_SOURCE_DIR
 // The fuzz corpus doubles as a test: ok_*.json load, every other seed fails in one line.
 TEST(SceneJson, FuzzCorpus) {
-  const fs::path dir = fs::path(FLOWSCULPT_SOURCE_DIR) / "tests" / "fuzz" / "corpus";
-  ASSERT_TRUE(fs::is_directory(dir)) << dir;
-  int seen = 0;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    if (e.path().extension() != ".json") {
-      continue;
-    }
-    ++seen;
-    auto r = load_scene(e.path().string());
-    if (e.path().filename().string().rfind("ok_", 0) == 0) {
-      EXPECT_TRUE(r.ok()) << r.error().message;
-    } else {
-      ASSERT_FALSE(r.ok()) << e.path();
-      EXPECT_EQ(r.error().message.find('\n'), std::string::npos);
-      EXPECT_EQ(r.error().message.rfind(e.path().string() + ":", 0), 0u) << r.error().message;
-    }
-  }
-  EXPECT_GE(seen, 3);
+  EXPECT_GE(flowsculpt::test::expect_corpus_verdicts("corpus", load_scene, ".json"), 3);
 }
 #endif

@@ -40,7 +40,20 @@ sph2d::SceneDesc tank(float width, float depth, float dx,
 
 /// The physics tests run for every pressure solver: WCSPH (the paper's), DFSPH and IISPH (the
 /// default).
-class BothSolvers : public ::testing::TestWithParam<PressureSolver> {};
+class BothSolvers : public ::testing::TestWithParam<PressureSolver> {
+ protected:
+  /// The solver under test in a square box `size` m wide with one fluid `block` falling under
+  /// gravity `g` [m/s²], at `spacing` [m].
+  sph2d::SceneDesc falling_block(float size, float spacing, core::Box2 block, float g) const {
+    sph2d::SceneDesc s;
+    s.physics.solver = GetParam();
+    s.container = {{0, 0}, {size, size}};
+    s.spacing = spacing;
+    s.blocks.push_back({block});
+    s.physics.gravity = {0, -g};
+    return s;
+  }
+};
 
 std::string solver_name(const ::testing::TestParamInfo<PressureSolver>& info) {
   return sph2d::solver_name(info.param);
@@ -337,12 +350,7 @@ TEST_P(BothSolvers, ACopyContinuesBitIdentically) {
 
 TEST_P(BothSolvers, ViolentSceneStaysFiniteAndContained) {
   // A tall column dropped into a small box: 10,000 steps, no NaN, nothing escapes.
-  sph2d::SceneDesc s;
-  s.physics.solver = GetParam();
-  s.container = {{0, 0}, {0.3f, 0.3f}};
-  s.spacing = 0.006f;
-  s.blocks.push_back({{{0.0f, 0.15f}, {0.12f, 0.3f}}});
-  s.physics.gravity = {0, -30.0f};
+  const sph2d::SceneDesc s = falling_block(0.3f, 0.006f, {{0.0f, 0.15f}, {0.12f, 0.3f}}, 30.0f);
   Solver sol(s);
   for (int k = 0; k < 10000; ++k) {
     (void)sol.step(1.0);
@@ -355,13 +363,8 @@ TEST_P(BothSolvers, ViolentSceneStaysFiniteAndContained) {
 
 TEST_P(BothSolvers, NothingLeaksThroughAThinObstacle) {
   // Fast fluid (strong gravity) falls onto a sliver of a wedge; no particle may ever be inside.
-  sph2d::SceneDesc s;
-  s.physics.solver = GetParam();
-  s.container = {{0, 0}, {0.4f, 0.4f}};
-  s.spacing = 0.005f;
-  s.blocks.push_back({{{0.1f, 0.25f}, {0.3f, 0.4f}}});
+  sph2d::SceneDesc s = falling_block(0.4f, 0.005f, {{0.1f, 0.25f}, {0.3f, 0.4f}}, 50.0f);
   s.obstacles.push_back({{{0.05f, 0.12f}, {0.35f, 0.10f}, {0.35f, 0.102f}}});
-  s.physics.gravity = {0, -50.0f};
   Solver sol(s);
   const auto& poly = s.obstacles[0].points;
   for (int k = 0; k < 3000; ++k) {

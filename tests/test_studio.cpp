@@ -142,6 +142,16 @@ class Studio : public ::testing::Test {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     return pid;
   }
+  /// Starts the studio in Sketch mode and opens the pie menu (key m) with the pointer at
+  /// 300, 300.
+  pid_t launch_with_the_pie_open() {
+    const pid_t pid = launch({"--scene", scene_, "--mode", "sketch"});
+    xdo("mousemove 300 300");
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    xdo("key m");
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    return pid;
+  }
   /// A left-button drag through `points` (window pixels; the window sits at the screen origin).
   void drag(const std::vector<std::pair<int, int>>& points, const std::string& modifier = "") {
     xdo("mousemove " + std::to_string(points[0].first) + " " + std::to_string(points[0].second));
@@ -332,11 +342,7 @@ std::vector<float> stroke_begins(const flowsculpt::session::Session& s);
 // Sketch mode's pie: Brush..., Fluid..., Tools..., Presets..., Pause, Freeze, Eraser, Export...
 // clockwise from the top, 45° each, the ring 34..120 px around where it opened.
 TEST_F(Studio, PieMenuOpensAtThePointerAndHighlightsTheSliceUnderIt) {
-  const pid_t pid = launch({"--scene", scene_, "--mode", "sketch"});
-  xdo("mousemove 300 300");
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));
-  xdo("key m");
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const pid_t pid = launch_with_the_pie_open();
   xdo("mousemove 317 202");  // in the top slice, off its label
   std::this_thread::sleep_for(std::chrono::milliseconds(600));
   kill(pid, SIGTERM);  // quits like closing the window: the screenshot shows the open menu
@@ -358,11 +364,7 @@ TEST_F(Studio, PieMenuOpensAtThePointerAndHighlightsTheSliceUnderIt) {
 }
 
 TEST_F(Studio, PieMenuSliceActsAndTheClickDoesNotReachTheScene) {
-  const pid_t pid = launch({"--scene", scene_, "--mode", "sketch"});
-  xdo("mousemove 300 300");
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));
-  xdo("key m");
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const pid_t pid = launch_with_the_pie_open();
   xdo("mousemove 317 398");  // the bottom slice: Pause
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   xdo("click 1");

@@ -246,10 +246,7 @@ class JsonParser {
 
   void parse_object(Node& n, int depth) {
     n.kind = Kind::kObject;
-    ++i_;  // '{'
-    skip_ws();
-    if (at('}')) {
-      ++i_;
+    if (opens_empty('}')) {
       return;
     }
     for (;;) {
@@ -284,10 +281,7 @@ class JsonParser {
 
   void parse_array(Node& n, int depth) {
     n.kind = Kind::kArray;
-    ++i_;  // '['
-    skip_ws();
-    if (at(']')) {
-      ++i_;
+    if (opens_empty(']')) {
       return;
     }
     for (;;) {
@@ -299,6 +293,18 @@ class JsonParser {
         return;
       }
     }
+  }
+
+  /// Steps past the opening '{' or '['; true (and past `close` too) when the object or array is
+  /// empty.
+  bool opens_empty(char close) {
+    ++i_;
+    skip_ws();
+    if (!at(close)) {
+      return false;
+    }
+    ++i_;
+    return true;
   }
 
   /// After a member or an item: true past a ',' (another follows), false past `close` (the

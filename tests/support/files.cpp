@@ -77,4 +77,8 @@ std::string scene_path(const std::string& file) {
   return std::string(FLOWSCULPT_SOURCE_DIR) + "/scenes/" + file;
 }
 
+std::filesystem::path fuzz_corpus_dir(const std::string& corpus) {
+  return std::filesystem::path(FLOWSCULPT_SOURCE_DIR) / "tests" / "fuzz" / corpus;
+}
+
 }  // namespace flowsculpt::test

@@ -33,4 +33,7 @@ std::string read_text(const std::filesystem::path& path);
 /// The path of `file` in the shipped scenes/ folder of the source tree.
 std::string scene_path(const std::string& file);
 
+/// The folder of the fuzz corpus `corpus` in the source tree (tests/fuzz/corpus...).
+std::filesystem::path fuzz_corpus_dir(const std::string& corpus);
+
 }  // namespace flowsculpt::test

@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cstddef>
+#include <filesystem>
 #include <random>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "core/error.hpp"
@@ -36,6 +38,34 @@ std::string one_line_error(const core::Result<T>& r, const std::string& text,
 /// Whether `s` is an error whose message names `field`: a validate() that refuses the right
 /// setting.
 ::testing::AssertionResult fails_naming(const core::Status& s, const std::string& field);
+
+/// A fuzz corpus as a test: each file of tests/fuzz/`corpus` (those ending in `ext` when it is
+/// not "") named ok_* must load with `load` (a path → a core::Result); every other one must fail
+/// in one line that starts with its path. Returns how many files it checked.
+template <class Load>
+int expect_corpus_verdicts(const std::string& corpus, Load&& load, const std::string& ext = "") {
+  const std::filesystem::path dir = fuzz_corpus_dir(corpus);
+  EXPECT_TRUE(std::filesystem::is_directory(dir)) << dir;
+  std::error_code ec;
+  int seen = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    if (!e.is_regular_file() || (!ext.empty() && e.path().extension() != ext)) {
+      continue;
+    }
+    ++seen;
+    const std::string path = e.path().string();
+    const auto r = load(path);
+    if (e.path().filename().string().rfind("ok_", 0) == 0) {
+      EXPECT_TRUE(r.ok()) << path << ": " << r.error().message;
+    } else if (r.ok()) {
+      ADD_FAILURE() << path << " loaded; a bad_ seed must fail";
+    } else {
+      EXPECT_EQ(r.error().message.find('\n'), std::string::npos) << r.error().message;
+      EXPECT_EQ(r.error().message.rfind(path + ":", 0), 0u) << r.error().message;
+    }
+  }
+  return seen;
+}
 
 /// An edit of a valid file and the error it must give: the first `from` replaced by `to`; the
 /// error points at the first `needle` of the edited text and says `expected` after "LINE:COL: ".
