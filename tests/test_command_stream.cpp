@@ -83,6 +83,13 @@ std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
 // The support's command(t, kind), under the short name the tables below use.
 const auto make = flowsculpt::test::command;
 
+// `c` placed in the volume: at `pos`, pointing along `dir`.
+Command posed(Command c, Vec3 pos, Vec3 dir = {}) {
+  c.position = pos;
+  c.direction = dir;
+  return c;
+}
+
 // One command of every kind, with values that are awkward to write (no short decimal form,
 // denormals, -0, the range limits).
 std::vector<Command> every_kind() {
@@ -102,12 +109,6 @@ std::vector<Command> every_kind() {
   const auto preset = [](double t, const std::string& name) {
     Command c = make(t, K::kPreset);
     c.name = name;
-    return c;
-  };
-  // `c` placed in the volume: at `pos`, pointing along `dir`.
-  const auto posed = [](Command c, Vec3 pos, Vec3 dir = {}) {
-    c.position = pos;
-    c.direction = dir;
     return c;
   };
   // A brush command with the pen's joystick and pressure.
@@ -363,9 +364,7 @@ TEST(CommandStream, WritesOnlyTheFieldsOfTheKind) {
 }
 
 TEST(CommandStream, Writes3DKindsWithTheirFieldsOnly) {
-  Command b = make(2, CommandKind::kBrushBegin);
-  b.position = {0.1f, 0.2f, 0.3f};
-  b.direction = {0, 0, -1};
+  Command b = posed(make(2, CommandKind::kBrushBegin), {0.1f, 0.2f, 0.3f}, {0, 0, -1});
   b.value = 5;  // not fields of brush_begin: not written
   b.on = true;
   b.point = {1, 2};
@@ -377,9 +376,7 @@ TEST(CommandStream, Writes3DKindsWithTheirFieldsOnly) {
   EXPECT_EQ(to_json_line(b), R"({"t": 2, "cmd": "brush_begin", "pos": [0.1, 0.2, 0.3], )"
                              R"("dir": [0, 0, -1], "joy": [0.5, -1], "pressure": 0.75})");
   // Each optional field is written on its own, when it is not the default (in bits).
-  Command e = make(2.5, CommandKind::kBrushExtend);
-  e.position = {1, 2, 3};
-  e.direction = {1, 0, 0};
+  Command e = posed(make(2.5, CommandKind::kBrushExtend), {1, 2, 3}, {1, 0, 0});
   e.joystick = {0, 0.25f};
   EXPECT_EQ(to_json_line(e), R"({"t": 2.5, "cmd": "brush_extend", "pos": [1, 2, 3], )"
                              R"("dir": [1, 0, 0], "joy": [0, 0.25]})");
@@ -392,18 +389,15 @@ TEST(CommandStream, Writes3DKindsWithTheirFieldsOnly) {
   EXPECT_EQ(to_json_line(e), R"({"t": 2.5, "cmd": "brush_extend", "pos": [1, 2, 3], )"
                              R"("dir": [1, 0, 0], "joy": [-0.0, 0], "pressure": -0.0})");
 
-  Command end = make(3, CommandKind::kBrushEnd);
-  end.position = {1, 2, 3};
-  end.direction = {1, 0, 0};
+  Command end = posed(make(3, CommandKind::kBrushEnd), {1, 2, 3}, {1, 0, 0});
   end.joystick = {1, 1};
   end.pressure = 1;
   end.on = true;
   EXPECT_EQ(to_json_line(end), R"({"t": 3, "cmd": "brush_end"})");
 
-  Command hand = make(4, CommandKind::kHand);
+  // The direction is not a field of hand.
+  Command hand = posed(make(4, CommandKind::kHand), {-0.5f, 1, 1e-7f}, {1, 0, 0});
   hand.on = true;
-  hand.position = {-0.5f, 1, 1e-7f};
-  hand.direction = {1, 0, 0};  // not a field of hand
   EXPECT_EQ(to_json_line(hand), R"({"t": 4, "cmd": "hand", "on": true, "pos": [-0.5, 1, 1e-07]})");
   Command hand_off = hand;
   hand_off.on = false;
@@ -416,10 +410,8 @@ TEST(CommandStream, Writes3DKindsWithTheirFieldsOnly) {
   erase_off.on = false;
   EXPECT_EQ(to_json_line(erase_off), R"({"t": 4, "cmd": "erase", "on": false})");
 
-  Command blow = make(5, CommandKind::kBlow);
+  Command blow = posed(make(5, CommandKind::kBlow), {0, 1, 2}, {0, 0, 1});
   blow.value = 50;
-  blow.position = {0, 1, 2};
-  blow.direction = {0, 0, 1};
   blow.joystick = {1, 1};  // not fields of blow
   blow.pressure = 1;
   EXPECT_EQ(to_json_line(blow),

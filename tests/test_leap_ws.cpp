@@ -55,6 +55,11 @@ std::unique_ptr<LeapWsClient> connect(LeapWsOptions o) {
   return c ? std::move(c).value() : nullptr;
 }
 
+/// Options for a client of `url` that retries every 10..20 ms (the tests of failing services).
+LeapWsOptions retrying_fast(const std::string& url) {
+  return {.url = url, .backoff_initial_s = 0.01, .backoff_max_s = 0.02};
+}
+
 /// Collects what the client delivers across polls.
 struct Inbox {
   std::vector<std::string> all;
@@ -408,7 +413,7 @@ TEST(LeapWsClient, AnotherProtocolVersionIsReportedAndRetried) {
   auto server = serve({.version_message = R"({"serviceVersion":"1.2.0","version":4})",
                        .script = synthetic_frames(3)});
   ASSERT_TRUE(server);
-  auto client = connect({.url = server->url(), .backoff_initial_s = 0.01, .backoff_max_s = 0.02});
+  auto client = connect(retrying_fast(server->url()));
   ASSERT_TRUE(client);
   ASSERT_TRUE(eventually([&] { return server->connections() >= 2; }));
   ASSERT_TRUE(eventually([&] { return client->status().state == LeapWsState::kUnsupported; }));
@@ -426,10 +431,9 @@ TEST(LeapWsClient, AMissingOrGarbledVersionMessageIsAProtocolErrorAndRetried) {
        {std::string(), std::string("hello"), std::string("{\"v\":6}")}) {
     auto server = serve({.version_message = version, .script = {}});
     ASSERT_TRUE(server);
-    auto client = connect({.url = server->url(),
-                           .backoff_initial_s = 0.01,
-                           .backoff_max_s = 0.02,
-                           .connect_timeout_s = 0.1});
+    LeapWsOptions options = retrying_fast(server->url());
+    options.connect_timeout_s = 0.1;
+    auto client = connect(options);
     ASSERT_TRUE(client);
     ASSERT_TRUE(eventually([&] {
       const auto st = client->status();
@@ -445,10 +449,9 @@ TEST(LeapWsClient, AHungServiceIsDetectedByTheIdleTimeoutAndRetried) {
   // client's keep-alive ping goes unanswered and the idle timeout ends the connection.
   auto server = serve({.script = synthetic_frames(1), .read_client = false});
   ASSERT_TRUE(server);
-  auto client = connect({.url = server->url(),
-                         .backoff_initial_s = 0.01,
-                         .backoff_max_s = 0.02,
-                         .idle_timeout_s = 0.3});
+  LeapWsOptions options = retrying_fast(server->url());
+  options.idle_timeout_s = 0.3;
+  auto client = connect(options);
   ASSERT_TRUE(client);
   ASSERT_TRUE(eventually([&] { return client->status().counters.disconnects >= 2; }))
       << client->status().reason;

@@ -104,13 +104,7 @@ void expect_same(const SceneFile& a, const SceneFile& b) {
     EXPECT_EQ(x.stripes.width, y.stripes.width);
     EXPECT_EQ(x.stripes.colors, y.stripes.colors);
   }
-  EXPECT_EQ(a.view.center, b.view.center);
-  EXPECT_EQ(a.view.width, b.view.width);
-  EXPECT_EQ(a.view.pixels_w, b.view.pixels_w);
-  EXPECT_EQ(a.view.pixels_h, b.view.pixels_h);
-  EXPECT_EQ(a.view.background, b.view.background);
-  EXPECT_EQ(a.view.fps, b.view.fps);
-  EXPECT_EQ(a.view.splat_scale, b.view.splat_scale);
+  EXPECT_TRUE(a.view == b.view);
   EXPECT_EQ(a.duration, b.duration);
   EXPECT_EQ(x.max_particles, y.max_particles);
   EXPECT_EQ(a.path, b.path);

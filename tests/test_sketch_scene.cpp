@@ -59,31 +59,10 @@ std::string error_of(const std::string& text, const std::string& name = "scenes/
   return flowsculpt::test::one_line_error(parse_sketch_scene(text, name), text, name);
 }
 
+// Every field alike; a failure shows both files as the writer spells them.
 void expect_same(const SketchSceneFile& a, const SketchSceneFile& b) {
-  EXPECT_EQ(a.name, b.name);
-  EXPECT_EQ(a.volume, b.volume);
-  EXPECT_EQ(a.cell_size, b.cell_size);
-  EXPECT_EQ(a.capacity, b.capacity);
-  EXPECT_EQ(a.seed, b.seed);
-  EXPECT_EQ(a.preset, b.preset);
-  EXPECT_EQ(a.commands, b.commands);
-  const View3D& x = a.view;
-  const View3D& y = b.view;
-  EXPECT_EQ(x.target, y.target);
-  EXPECT_EQ(x.yaw_deg, y.yaw_deg);
-  EXPECT_EQ(x.pitch_deg, y.pitch_deg);
-  EXPECT_EQ(x.distance, y.distance);
-  EXPECT_EQ(x.fov_deg, y.fov_deg);
-  EXPECT_EQ(x.orbit_deg_per_s, y.orbit_deg_per_s);
-  EXPECT_EQ(x.pixels_w, y.pixels_w);
-  EXPECT_EQ(x.pixels_h, y.pixels_h);
-  EXPECT_EQ(x.fps, y.fps);
-  EXPECT_EQ(x.background, y.background);
-  EXPECT_EQ(x.diameter, y.diameter);
-  EXPECT_EQ(x.exposure, y.exposure);
-  EXPECT_EQ(x.paint, y.paint);
-  EXPECT_EQ(a.duration, b.duration);
-  EXPECT_EQ(a.path, b.path);
+  EXPECT_TRUE(a == b) << to_json(a) << "path " << a.path << "\n--- vs ---\n"
+                      << to_json(b) << "path " << b.path;
 }
 
 }  // namespace

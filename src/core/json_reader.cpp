@@ -556,16 +556,14 @@ Node parse_document(std::string_view text, const Limits& limits) {
   throw Failure{pos, true, field + ": " + what};
 }
 
-namespace {
-
-constexpr Named<Kind> kKindNames[] = {{Kind::kNull, "null"},       {Kind::kBool, "a boolean"},
-                                      {Kind::kNumber, "a number"}, {Kind::kString, "a string"},
-                                      {Kind::kArray, "an array"},  {Kind::kObject, "an object"}};
-static_assert(names_every_value(kKindNames, Kind::kObject));
-
-}  // namespace
-
-std::string_view kind_name(Kind k) { return name_of(kKindNames, k); }
+std::string_view kind_name(Kind k) {
+  using enum Kind;
+  static constexpr Named<Kind> kNames[] = {{kNull, "null"},       {kBool, "a boolean"},
+                                           {kNumber, "a number"}, {kString, "a string"},
+                                           {kArray, "an array"},  {kObject, "an object"}};
+  static_assert(names_every_value(kNames, kObject));
+  return name_of(kNames, k);
+}
 
 [[noreturn]] void fail_type(const Node& n, const std::string& field, const std::string& expected) {
   fail(n.pos, field,

@@ -13,6 +13,8 @@ struct View2D {
   Rgba8 background{246, 244, 240, 255};  ///< clean paper-like background
   float fps = 60.0f;        ///< output frames per simulated second, 1..240
   float splat_scale = 1.6f; ///< splat diameter as a multiple of the particle spacing, 0.5..6
+
+  bool operator==(const View2D&) const = default;
 };
 
 /// A 3D orbit camera and output format (the sketch scenes of seed 001; render::OrbitCamera
@@ -31,6 +33,8 @@ struct View3D {
   float diameter = 0.01f;         ///< billboard diameter [m], > 0
   float exposure = 0.5f;          ///< tone-mapping exposure of the additive sum, > 0
   bool paint = false;             ///< composite as paint (pigment mean) instead of additive light
+
+  bool operator==(const View3D&) const = default;
 };
 
 }  // namespace flowsculpt::core

@@ -18,10 +18,12 @@ namespace {
 
 bool in_pinch_family(HandPose p) { return p == HandPose::kPinch || p == HandPose::kThumbIndex; }
 
-Command make(double t, CommandKind kind) {
+// A Command of `kind` at `t`; `on` for the kinds that switch something.
+Command make(double t, CommandKind kind, bool on = false) {
   Command c;
   c.t = t;
   c.kind = kind;
+  c.on = on;
   return c;
 }
 
@@ -35,37 +37,35 @@ void hand_points(const HandState& hand, Vec2 (&pts)[finger::kCount + 1]) {
 
 }  // namespace
 
-namespace {
+std::string_view to_string(HandPose pose) {
+  using enum HandPose;
+  static constexpr core::Named<HandPose> kNames[] = {{kAbsent, "absent"},
+                                                     {kFist, "fist"},
+                                                     {kIndex, "index"},
+                                                     {kIndexMiddle, "index_middle"},
+                                                     {kThumbIndex, "thumb_index"},
+                                                     {kPinch, "pinch"},
+                                                     {kThumbIndexMiddle, "thumb_index_middle"},
+                                                     {kFourTogether, "four_together"},
+                                                     {kAllFive, "all_five"},
+                                                     {kOther, "other"}};
+  static_assert(core::names_every_value(kNames, kOther));
+  return core::name_of(kNames, pose);
+}
 
-constexpr core::Named<HandPose> kHandPoseNames[] = {
-    {HandPose::kAbsent, "absent"},
-    {HandPose::kFist, "fist"},
-    {HandPose::kIndex, "index"},
-    {HandPose::kIndexMiddle, "index_middle"},
-    {HandPose::kThumbIndex, "thumb_index"},
-    {HandPose::kPinch, "pinch"},
-    {HandPose::kThumbIndexMiddle, "thumb_index_middle"},
-    {HandPose::kFourTogether, "four_together"},
-    {HandPose::kAllFive, "all_five"},
-    {HandPose::kOther, "other"}};
-static_assert(core::names_every_value(kHandPoseNames, HandPose::kOther));
-
-constexpr core::Named<GestureMode> kGestureModeNames[] = {
-    {GestureMode::kIdle, "idle"},
-    {GestureMode::kResetHold, "reset_hold"},
-    {GestureMode::kDrawingControl, "drawing_control"},
-    {GestureMode::kDrawingLasso, "drawing_lasso"},
-    {GestureMode::kFlow, "flow"},
-    {GestureMode::kViscosity, "viscosity"},
-    {GestureMode::kScaling, "scaling"},
-    {GestureMode::kRange, "range"}};
-static_assert(core::names_every_value(kGestureModeNames, GestureMode::kRange));
-
-}  // namespace
-
-std::string_view to_string(HandPose pose) { return core::name_of(kHandPoseNames, pose); }
-
-std::string_view to_string(GestureMode mode) { return core::name_of(kGestureModeNames, mode); }
+std::string_view to_string(GestureMode mode) {
+  using enum GestureMode;
+  static constexpr core::Named<GestureMode> kNames[] = {{kIdle, "idle"},
+                                                        {kResetHold, "reset_hold"},
+                                                        {kDrawingControl, "drawing_control"},
+                                                        {kDrawingLasso, "drawing_lasso"},
+                                                        {kFlow, "flow"},
+                                                        {kViscosity, "viscosity"},
+                                                        {kScaling, "scaling"},
+                                                        {kRange, "range"}};
+  static_assert(core::names_every_value(kNames, kRange));
+  return core::name_of(kNames, mode);
+}
 
 core::Status validate(const GestureOptions& o) {
   auto bad = [](const char* field, const char* rule) {
@@ -267,9 +267,7 @@ void GestureRecognizer::right_leave(HandPose next, double t, std::vector<Command
 void GestureRecognizer::left_change(HandPose prev, HandPose next, double t,
                                     std::vector<Command>& out) {
   if (prev == HandPose::kFist && attracting_) {
-    Command c = make(t, CommandKind::kAttract);
-    c.on = false;
-    out.push_back(std::move(c));
+    out.push_back(make(t, CommandKind::kAttract, false));
     attracting_ = false;
   }
   if (next != HandPose::kFist) return;
@@ -282,15 +280,12 @@ void GestureRecognizer::left_change(HandPose prev, HandPose next, double t,
     pending_select_ = CommandTarget::kNone;
     return;
   }
-  Command c = make(t, CommandKind::kAttract);
-  c.on = true;
-  out.push_back(std::move(c));
+  out.push_back(make(t, CommandKind::kAttract, true));
   attracting_ = true;
 }
 
 void GestureRecognizer::emit_touch(const HandState& hand, double t, std::vector<Command>& out) {
-  Command c = make(t, CommandKind::kTouch);
-  c.on = true;
+  Command c = make(t, CommandKind::kTouch, true);
   c.points = hand_outline(hand, opts_.touch_margin);
   out.push_back(std::move(c));
   hand_points(hand, touch_ref_);
@@ -325,9 +320,7 @@ void GestureRecognizer::right_enter(HandPose prev, HandPose next, const HandStat
       break;
     case HandPose::kThumbIndexMiddle:
       if (prev == HandPose::kIndexMiddle && !scaling_) {
-        Command c = make(t, CommandKind::kScale);
-        c.on = true;
-        out.push_back(std::move(c));
+        out.push_back(make(t, CommandKind::kScale, true));
         scaling_ = true;
       }
       break;
@@ -345,24 +338,18 @@ void GestureRecognizer::right_enter(HandPose prev, HandPose next, const HandStat
         touching_ = true;
         emit_touch(hand, t, out);
       } else {
-        Command c = make(t, CommandKind::kTouch);
-        c.on = false;
-        out.push_back(std::move(c));
+        out.push_back(make(t, CommandKind::kTouch, false));
         touching_ = false;
       }
       break;
     case HandPose::kAllFive:
     case HandPose::kAbsent:
       if (scaling_) {
-        Command c = make(t, CommandKind::kScale);
-        c.on = false;
-        out.push_back(std::move(c));
+        out.push_back(make(t, CommandKind::kScale, false));
         scaling_ = false;
       }
       if (next == HandPose::kAbsent && touching_) {
-        Command c = make(t, CommandKind::kTouch);
-        c.on = false;
-        out.push_back(std::move(c));
+        out.push_back(make(t, CommandKind::kTouch, false));
         touching_ = false;
       }
       break;

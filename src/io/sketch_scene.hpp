@@ -33,6 +33,8 @@ struct SketchSceneFile {
   float duration = 8.0f;  ///< seconds of simulated time for a default render, (0, 3600]
   /// Where it came from (not stored in the file).
   std::string path;
+
+  bool operator==(const SketchSceneFile&) const = default;
 };
 
 /// Bounds of the format (docs/scene-format.md, "Sketch scenes"). The file size, nesting and

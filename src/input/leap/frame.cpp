@@ -18,25 +18,22 @@ namespace flowsculpt::input::leap {
 
 using Json = nlohmann::json;
 
-namespace {
-
-constexpr core::Named<DropReason> kDropReasonNames[] = {
-    {DropReason::kTooLarge, "too_large"},
-    {DropReason::kTooDeep, "too_deep"},
-    {DropReason::kMalformedJson, "malformed_json"},
-    {DropReason::kNotAFrame, "not_a_frame"},
-    {DropReason::kMissingField, "missing_field"},
-    {DropReason::kWrongType, "wrong_type"},
-    {DropReason::kNotFinite, "not_finite"},
-    {DropReason::kOutOfRange, "out_of_range"},
-    {DropReason::kTooManyHands, "too_many_hands"},
-    {DropReason::kTooManyPointables, "too_many_pointables"},
-    {DropReason::kIncompleteHand, "incomplete_hand"}};
-static_assert(core::names_every_value(kDropReasonNames, DropReason::kIncompleteHand));
-
-}  // namespace
-
-std::string_view to_string(DropReason reason) { return core::name_of(kDropReasonNames, reason); }
+std::string_view to_string(DropReason reason) {
+  using enum DropReason;
+  static constexpr core::Named<DropReason> kNames[] = {{kTooLarge, "too_large"},
+                                                       {kTooDeep, "too_deep"},
+                                                       {kMalformedJson, "malformed_json"},
+                                                       {kNotAFrame, "not_a_frame"},
+                                                       {kMissingField, "missing_field"},
+                                                       {kWrongType, "wrong_type"},
+                                                       {kNotFinite, "not_finite"},
+                                                       {kOutOfRange, "out_of_range"},
+                                                       {kTooManyHands, "too_many_hands"},
+                                                       {kTooManyPointables, "too_many_pointables"},
+                                                       {kIncompleteHand, "incomplete_hand"}};
+  static_assert(core::names_every_value(kNames, kIncompleteHand));
+  return core::name_of(kNames, reason);
+}
 
 void DropCounter::add(const FrameError& error) {
   const auto i = std::size_t(error.reason);

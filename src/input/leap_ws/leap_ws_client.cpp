@@ -504,17 +504,14 @@ void LeapWsClient::set_focused(bool value) {
   });
 }
 
-namespace {
-
-constexpr core::Named<LeapWsState> kLeapWsStateNames[] = {
-    {LeapWsState::kConnecting, "connecting"},
-    {LeapWsState::kConnected, "connected"},
-    {LeapWsState::kNotFound, "not found"},
-    {LeapWsState::kUnsupported, "unsupported protocol"}};
-static_assert(core::names_every_value(kLeapWsStateNames, LeapWsState::kUnsupported));
-
-}  // namespace
-
-std::string_view to_string(LeapWsState state) { return core::name_of(kLeapWsStateNames, state); }
+std::string_view to_string(LeapWsState state) {
+  using enum LeapWsState;
+  static constexpr core::Named<LeapWsState> kNames[] = {{kConnecting, "connecting"},
+                                                        {kConnected, "connected"},
+                                                        {kNotFound, "not found"},
+                                                        {kUnsupported, "unsupported protocol"}};
+  static_assert(core::names_every_value(kNames, kUnsupported));
+  return core::name_of(kNames, state);
+}
 
 }  // namespace flowsculpt::input
