@@ -38,4 +38,20 @@ bool failed_in_one_line(const core::Result<T>& r, std::string_view prefix) {
   return !r.ok();
 }
 
+/// The check of a text reader that has a writer: `parse(text, "fuzz.json")` gives a value or
+/// one error line naming fuzz.json; a value written by `write` must read again (and, with
+/// `compare`, come back equal). Returns the first read for the target's own checks.
+template <class Parse, class Write>
+auto round_trip(std::string_view text, Parse parse, Write write, bool compare = false) {
+  auto r = parse(text, "fuzz.json");
+  if (!failed_in_one_line(r, "fuzz.json:")) {
+    auto again = parse(write(r.value()), "fuzz.json");
+    require(again.ok());
+    if constexpr (requires { again.value() == r.value(); }) {
+      require(!compare || again.value() == r.value());
+    }
+  }
+  return r;
+}
+
 }  // namespace flowsculpt::fuzz

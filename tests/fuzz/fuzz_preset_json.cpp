@@ -11,13 +11,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace fuzz = flowsculpt::fuzz;
-  using flowsculpt::io::parse_preset;
-  auto r = parse_preset(fuzz::as_text(data, size), "fuzz.json");
-  if (fuzz::failed_in_one_line(r, "fuzz.json:")) {
-    return 0;
-  }
-  fuzz::require(flowsculpt::sketch3d::validate(r.value()).ok());
-  auto again = parse_preset(flowsculpt::io::preset_to_json(r.value()), "fuzz.json");
-  fuzz::require(again.ok() && again.value() == r.value());
+  const auto r = fuzz::round_trip(fuzz::as_text(data, size), flowsculpt::io::parse_preset,
+                                  flowsculpt::io::preset_to_json, /*compare=*/true);
+  fuzz::require(!r.ok() || flowsculpt::sketch3d::validate(r.value()).ok());
   return 0;
 }

@@ -10,11 +10,8 @@
 #include "io/scene_json.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  namespace fuzz = flowsculpt::fuzz;
-  auto r = flowsculpt::io::parse_scene(fuzz::as_text(data, size), "fuzz.json");
-  if (fuzz::failed_in_one_line(r, "fuzz.json:")) {
-    return 0;
-  }
-  fuzz::require(flowsculpt::io::parse_scene(flowsculpt::io::to_json(r.value()), "fuzz.json").ok());
+  namespace io = flowsculpt::io;
+  (void)flowsculpt::fuzz::round_trip(flowsculpt::fuzz::as_text(data, size), io::parse_scene,
+                                     [](const io::SceneFile& f) { return io::to_json(f); });
   return 0;
 }

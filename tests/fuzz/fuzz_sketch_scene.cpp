@@ -10,12 +10,8 @@
 #include "io/sketch_scene.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  namespace fuzz = flowsculpt::fuzz;
-  using flowsculpt::io::parse_sketch_scene;
-  auto r = parse_sketch_scene(fuzz::as_text(data, size), "fuzz.json");
-  if (fuzz::failed_in_one_line(r, "fuzz.json:")) {
-    return 0;
-  }
-  fuzz::require(parse_sketch_scene(flowsculpt::io::to_json(r.value()), "fuzz.json").ok());
+  namespace io = flowsculpt::io;
+  (void)flowsculpt::fuzz::round_trip(flowsculpt::fuzz::as_text(data, size), io::parse_sketch_scene,
+                                     [](const io::SketchSceneFile& f) { return io::to_json(f); });
   return 0;
 }
