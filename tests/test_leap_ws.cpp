@@ -30,16 +30,7 @@ void PrintTo(LeapWsState s, std::ostream* os) { *os << to_string(s); }
 
 namespace {
 
-using flowsculpt::input::classify_message;
-using flowsculpt::input::LeapWsClient;
-using flowsculpt::input::LeapWsOptions;
-using flowsculpt::input::LeapWsState;
-using flowsculpt::input::LeapWsStatus;
-using flowsculpt::input::MessageClass;
-using flowsculpt::input::parse_ws_url;
-using flowsculpt::input::ServedMessage;
-using flowsculpt::input::TestWsServer;
-using flowsculpt::input::TestWsServerOptions;
+using namespace flowsculpt::input;
 
 /// Polls `cond` until it holds or 10 s have passed (a deadline for a stuck test, not a timing).
 template <class F>
@@ -64,6 +55,11 @@ std::unique_ptr<LeapWsClient> connect(LeapWsOptions o) {
   return c ? std::move(c).value() : nullptr;
 }
 
+/// Options for a client of `url` that retries every 10..20 ms (the tests of failing services).
+LeapWsOptions retrying_fast(const std::string& url) {
+  return {.url = url, .backoff_initial_s = 0.01, .backoff_max_s = 0.02};
+}
+
 /// Collects what the client delivers across polls.
 struct Inbox {
   std::vector<std::string> all;
@@ -71,6 +67,13 @@ struct Inbox {
   void drain(LeapWsClient& c) {
     c.poll(scratch);
     for (auto& m : scratch) all.push_back(std::move(m));
+  }
+  /// Drains `c` until at least `n` messages have come; false if they do not within 10 s.
+  bool until(LeapWsClient& c, std::size_t n) {
+    return eventually([&] {
+      drain(c);
+      return all.size() >= n;
+    });
   }
 };
 
@@ -196,11 +199,8 @@ TEST(LeapWsClient, ReceivesSyntheticFramesInOrderAfterSendingBackground) {
   ASSERT_TRUE(client);
 
   Inbox in;
-  ASSERT_TRUE(eventually([&] {
-    in.drain(*client);
-    return in.all.size() >= frames.size();
-  })) << "received "
-      << in.all.size() << " of " << frames.size();
+  ASSERT_TRUE(in.until(*client, frames.size()))
+      << "received " << in.all.size() << " of " << frames.size();
   EXPECT_EQ(in.all, payloads(frames));
 
   const LeapWsStatus st = client->status();
@@ -237,11 +237,7 @@ TEST(LeapWsClient, ReceivesTheGunRecordingInOrder) {
   ASSERT_TRUE(client);
 
   Inbox in;
-  ASSERT_TRUE(eventually([&] {
-    in.drain(*client);
-    return in.all.size() >= frames.value().size();
-  })) << "received "
-      << in.all.size();
+  ASSERT_TRUE(in.until(*client, frames.value().size())) << "received " << in.all.size();
   EXPECT_EQ(in.all, payloads(frames.value()));
   EXPECT_NE(in.all.front().find("\"id\":76910"), std::string::npos);  // the first frame's id
   EXPECT_EQ(client->status().counters.dropped(), 0u);
@@ -286,11 +282,8 @@ TEST(LeapWsClient, DropsAndCountsMalformedBinaryAndOversizedMessagesAndStaysConn
   ASSERT_TRUE(client);
 
   Inbox in;
-  ASSERT_TRUE(eventually([&] {
-    in.drain(*client);
-    return in.all.size() >= 3;
-  })) << "received "
-      << in.all.size() << "; status: " << client->status().text;
+  ASSERT_TRUE(in.until(*client, 3))
+      << "received " << in.all.size() << "; status: " << client->status().text;
   ASSERT_EQ(in.all.size(), 3u);
   EXPECT_EQ(in.all[0], script[0].payload);
   EXPECT_EQ(in.all[1], script[7].payload);
@@ -361,10 +354,7 @@ TEST(LeapWsClient, ReconnectsAfterTheServerStopsAndRestartsOnTheSamePort) {
   auto client = connect({.url = server->url(), .backoff_initial_s = 0.02, .backoff_max_s = 0.2});
   ASSERT_TRUE(client);
   Inbox in;
-  ASSERT_TRUE(eventually([&] {
-    in.drain(*client);
-    return in.all.size() >= 10;
-  }));
+  ASSERT_TRUE(in.until(*client, 10));
   EXPECT_EQ(client->status().state, LeapWsState::kConnected);
 
   server->stop();
@@ -381,10 +371,7 @@ TEST(LeapWsClient, ReconnectsAfterTheServerStopsAndRestartsOnTheSamePort) {
   const auto restarted = server->restart();
   ASSERT_TRUE(restarted.ok()) << restarted.error().message;
   EXPECT_EQ(server->port(), port);
-  ASSERT_TRUE(eventually([&] {
-    in.drain(*client);
-    return in.all.size() >= 20;
-  })) << client->status().text;
+  ASSERT_TRUE(in.until(*client, 20)) << client->status().text;
   st = client->status();
   EXPECT_EQ(st.state, LeapWsState::kConnected);
   EXPECT_EQ(st.counters.connections, 2u);
@@ -426,7 +413,7 @@ TEST(LeapWsClient, AnotherProtocolVersionIsReportedAndRetried) {
   auto server = serve({.version_message = R"({"serviceVersion":"1.2.0","version":4})",
                        .script = synthetic_frames(3)});
   ASSERT_TRUE(server);
-  auto client = connect({.url = server->url(), .backoff_initial_s = 0.01, .backoff_max_s = 0.02});
+  auto client = connect(retrying_fast(server->url()));
   ASSERT_TRUE(client);
   ASSERT_TRUE(eventually([&] { return server->connections() >= 2; }));
   ASSERT_TRUE(eventually([&] { return client->status().state == LeapWsState::kUnsupported; }));
@@ -444,10 +431,9 @@ TEST(LeapWsClient, AMissingOrGarbledVersionMessageIsAProtocolErrorAndRetried) {
        {std::string(), std::string("hello"), std::string("{\"v\":6}")}) {
     auto server = serve({.version_message = version, .script = {}});
     ASSERT_TRUE(server);
-    auto client = connect({.url = server->url(),
-                           .backoff_initial_s = 0.01,
-                           .backoff_max_s = 0.02,
-                           .connect_timeout_s = 0.1});
+    LeapWsOptions options = retrying_fast(server->url());
+    options.connect_timeout_s = 0.1;
+    auto client = connect(options);
     ASSERT_TRUE(client);
     ASSERT_TRUE(eventually([&] {
       const auto st = client->status();
@@ -463,10 +449,9 @@ TEST(LeapWsClient, AHungServiceIsDetectedByTheIdleTimeoutAndRetried) {
   // client's keep-alive ping goes unanswered and the idle timeout ends the connection.
   auto server = serve({.script = synthetic_frames(1), .read_client = false});
   ASSERT_TRUE(server);
-  auto client = connect({.url = server->url(),
-                         .backoff_initial_s = 0.01,
-                         .backoff_max_s = 0.02,
-                         .idle_timeout_s = 0.3});
+  LeapWsOptions options = retrying_fast(server->url());
+  options.idle_timeout_s = 0.3;
+  auto client = connect(options);
   ASSERT_TRUE(client);
   ASSERT_TRUE(eventually([&] { return client->status().counters.disconnects >= 2; }))
       << client->status().reason;

@@ -14,15 +14,13 @@
 #include "sketch3d/preset.hpp"
 #include "support/files.hpp"
 #include "support/sketch.hpp"
+#include "support/text.hpp"
 
 namespace fs = std::filesystem;
 using flowsculpt::core::Rgba8;
 using namespace flowsculpt::sketch3d;
 using flowsculpt::core::SplitMix64;
-using flowsculpt::io::load_preset;
-using flowsculpt::io::parse_preset;
-using flowsculpt::io::preset_to_json;
-using flowsculpt::io::save_preset;
+using namespace flowsculpt::io;
 using flowsculpt::test::read_text;
 
 namespace {
@@ -298,10 +296,7 @@ TEST(Preset, TooManyModulationsAndTooDeepAreRefused) {
 }
 
 TEST(Preset, MissingFileAndInvalidSave) {
-  const auto r = load_preset("/nonexistent/dir/x.json");
-  ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().message,
-            "/nonexistent/dir/x.json: cannot open file: No such file or directory");
+  flowsculpt::test::expect_missing_file_and_folder_refused(load_preset, "preset_missing");
 
   const fs::path dir = flowsculpt::test::fresh_temp_dir("preset_invalid");
   const std::string path = (dir / "keep.json").string();
@@ -346,21 +341,7 @@ namespace {
 
 // The fuzz corpus doubles as a test: ok_*.json load, every other seed fails in one line.
 TEST(Preset, FuzzCorpus) {
-  const fs::path dir = fs::path(FLOWSCULPT_SOURCE_DIR) / "tests" / "fuzz" / "corpus_presets";
-  std::size_t n = 0;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string name = e.path().filename().string();
-    const auto r = load_preset(e.path().string());
-    if (name.rfind("ok_", 0) == 0) {
-      EXPECT_TRUE(r.ok()) << name << ": " << r.error().message;
-    } else {
-      ASSERT_FALSE(r.ok()) << name;
-      EXPECT_EQ(r.error().message.rfind(e.path().string() + ":", 0), 0u) << r.error().message;
-      EXPECT_EQ(r.error().message.find('\n'), std::string::npos) << r.error().message;
-    }
-    ++n;
-  }
-  EXPECT_GE(n, 8u);
+  EXPECT_GE(flowsculpt::test::expect_corpus_verdicts("corpus_presets", load_preset), 8);
 }
 
 }  // namespace

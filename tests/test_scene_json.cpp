@@ -19,11 +19,7 @@ namespace fs = std::filesystem;
 using flowsculpt::core::Box2;
 using flowsculpt::core::Rgba8;
 using flowsculpt::core::Vec2;
-using flowsculpt::io::load_scene;
-using flowsculpt::io::parse_scene;
-using flowsculpt::io::save_scene;
-using flowsculpt::io::SceneFile;
-using flowsculpt::io::to_json;
+using namespace flowsculpt::io;
 using flowsculpt::test::line_col;
 using flowsculpt::test::replaced;
 
@@ -109,14 +105,7 @@ void expect_same(const SceneFile& a, const SceneFile& b) {
     EXPECT_EQ(x.stripes.width, y.stripes.width);
     EXPECT_EQ(x.stripes.colors, y.stripes.colors);
   }
-  EXPECT_EQ(a.view.center, b.view.center);
-  EXPECT_EQ(a.view.width, b.view.width);
-  EXPECT_EQ(a.view.pixels_w, b.view.pixels_w);
-  EXPECT_EQ(a.view.pixels_h, b.view.pixels_h);
-  EXPECT_EQ(a.view.background, b.view.background);
-  EXPECT_EQ(a.view.fps, b.view.fps);
-  EXPECT_EQ(a.view.splat_scale, b.view.splat_scale);
-  EXPECT_EQ(a.view.look, b.view.look);
+  EXPECT_TRUE(a.view == b.view);
   EXPECT_EQ(a.duration, b.duration);
   EXPECT_EQ(x.max_particles, y.max_particles);
   EXPECT_EQ(a.path, b.path);
@@ -292,16 +281,7 @@ TEST(SceneJson, SaveIsAtomicAndLoadsBack) {
 }
 
 TEST(SceneJson, MissingFileAndDirectory) {
-  const fs::path dir = flowsculpt::test::fresh_temp_dir("scene_json_missing");
-  const std::string path = (dir / "nope.json").string();
-  auto r = load_scene(path);
-  ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().message, path + ": cannot open file: No such file or directory");
-
-  auto d = load_scene(dir.string());
-  ASSERT_FALSE(d.ok());
-  EXPECT_EQ(d.error().message, dir.string() + ": cannot read file: Is a directory");
-  fs::remove_all(dir);
+  flowsculpt::test::expect_missing_file_and_folder_refused(load_scene, "scene_json_missing");
 }
 
 TEST(SceneJson, SyntaxErrorNamesTheRightLine) {
@@ -431,10 +411,7 @@ TEST(SceneJson, OutOfRangeValuesPointAtTheValue) {
   EXPECT_EQ(error_of(text),
             "scenes/x.json:8:18: physics.viscosity: must be in [0, 1] m^2/s, got 3");
 
-  struct Case {
-    std::string from, to, needle, expected;  // expected: what follows "LINE:COL: "
-  };
-  const std::vector<Case> cases = {
+  const std::vector<flowsculpt::test::Edit> cases = {
       {"\"spacing\": 0.01", "\"spacing\": 0", "0,\n", "spacing: must be in [0.0001, 1] m, got 0"},
       {"\"max\": [2, 1]", "\"max\": [1000, 1]", "0.01",
        "spacing: too small for the container: 1000 m / 0.01 m = 100000 particles along an "
@@ -483,17 +460,11 @@ TEST(SceneJson, OutOfRangeValuesPointAtTheValue) {
       {"\"center\": [1, 0.5]", "\"center\": [1e30, 0.5]", "1e30",
        "view.center[0]: must be in [-1000000, 1000000], got 1e30"},
   };
-  for (const Case& c : cases) {
-    const std::string t = replaced(kFull, c.from, c.to);
-    EXPECT_EQ(error_of(t), "scenes/x.json:" + line_col(t, c.needle) + ": " + c.expected) << c.to;
-  }
+  flowsculpt::test::expect_edit_errors(kFull, cases, "scenes/x.json", error_of);
 }
 
 TEST(SceneJson, WrongTypes) {
-  struct Case {
-    std::string from, to, needle, expected;
-  };
-  const std::vector<Case> cases = {
+  const std::vector<flowsculpt::test::Edit> cases = {
       {"\"spacing\": 0.01", "\"spacing\": \"0.01\"", "\"0.01\"",
        "spacing: wrong type: got a string (expected a number in [0.0001, 1] m)"},
       {"\"name\": \"dam break\"", "\"name\": 7", "7",
@@ -518,10 +489,7 @@ TEST(SceneJson, WrongTypes) {
       {"\"look\": \"water\"", "\"look\": \"Water \"", "\"Water \"",
        "view.look: unknown look \"Water \" (expected stripes, dye or water)"},
   };
-  for (const Case& c : cases) {
-    const std::string t = replaced(kFull, c.from, c.to);
-    EXPECT_EQ(error_of(t), "scenes/x.json:" + line_col(t, c.needle) + ": " + c.expected) << c.to;
-  }
+  flowsculpt::test::expect_edit_errors(kFull, cases, "scenes/x.json", error_of);
   const std::string physics = replaced(kMinimal, "\"spacing\"", "\"physics\": [1], \"spacing\"");
   EXPECT_EQ(error_of(physics),
             "scenes/x.json:" + line_col(physics, "[1]") +
@@ -641,23 +609,6 @@ TEST(SceneJson, MutatedInputNeverCrashes) {
 #ifdef FLOWSCULPT_SOURCE_DIR
 // The fuzz corpus doubles as a test: ok_*.json load, every other seed fails in one line.
 TEST(SceneJson, FuzzCorpus) {
-  const fs::path dir = fs::path(FLOWSCULPT_SOURCE_DIR) / "tests" / "fuzz" / "corpus";
-  ASSERT_TRUE(fs::is_directory(dir)) << dir;
-  int seen = 0;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    if (e.path().extension() != ".json") {
-      continue;
-    }
-    ++seen;
-    auto r = load_scene(e.path().string());
-    if (e.path().filename().string().rfind("ok_", 0) == 0) {
-      EXPECT_TRUE(r.ok()) << r.error().message;
-    } else {
-      ASSERT_FALSE(r.ok()) << e.path();
-      EXPECT_EQ(r.error().message.find('\n'), std::string::npos);
-      EXPECT_EQ(r.error().message.rfind(e.path().string() + ":", 0), 0u) << r.error().message;
-    }
-  }
-  EXPECT_GE(seen, 3);
+  EXPECT_GE(flowsculpt::test::expect_corpus_verdicts("corpus", load_scene, ".json"), 3);
 }
 #endif

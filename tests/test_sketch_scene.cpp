@@ -18,18 +18,9 @@
 #include "support/text.hpp"
 
 namespace fs = std::filesystem;
-using flowsculpt::core::Box3;
-using flowsculpt::core::Rgba8;
-using flowsculpt::core::Vec3;
-using flowsculpt::core::View3D;
-using flowsculpt::io::is_sketch_scene_text;
-using flowsculpt::io::load_sketch_scene;
-using flowsculpt::io::parse_sketch_scene;
-using flowsculpt::io::SketchSceneFile;
-using flowsculpt::io::to_json;
-using flowsculpt::test::line_col;
-using flowsculpt::test::read_text;
-using flowsculpt::test::replaced;
+using namespace flowsculpt::core;
+using namespace flowsculpt::io;
+using namespace flowsculpt::test;
 
 namespace {
 
@@ -70,41 +61,10 @@ std::string error_of(const std::string& text, const std::string& name = "scenes/
   return flowsculpt::test::one_line_error(parse_sketch_scene(text, name), text, name);
 }
 
+// Every field alike; a failure shows both files as the writer spells them.
 void expect_same(const SketchSceneFile& a, const SketchSceneFile& b) {
-  EXPECT_EQ(a.name, b.name);
-  EXPECT_EQ(a.volume, b.volume);
-  EXPECT_EQ(a.cell_size, b.cell_size);
-  EXPECT_EQ(a.capacity, b.capacity);
-  EXPECT_EQ(a.seed, b.seed);
-  EXPECT_EQ(a.preset, b.preset);
-  EXPECT_EQ(a.commands, b.commands);
-  const View3D& x = a.view;
-  const View3D& y = b.view;
-  EXPECT_EQ(x.target, y.target);
-  EXPECT_EQ(x.yaw_deg, y.yaw_deg);
-  EXPECT_EQ(x.pitch_deg, y.pitch_deg);
-  EXPECT_EQ(x.distance, y.distance);
-  EXPECT_EQ(x.fov_deg, y.fov_deg);
-  EXPECT_EQ(x.orbit_deg_per_s, y.orbit_deg_per_s);
-  EXPECT_EQ(x.pixels_w, y.pixels_w);
-  EXPECT_EQ(x.pixels_h, y.pixels_h);
-  EXPECT_EQ(x.fps, y.fps);
-  EXPECT_EQ(x.background, y.background);
-  EXPECT_EQ(x.diameter, y.diameter);
-  EXPECT_EQ(x.exposure, y.exposure);
-  EXPECT_EQ(x.style, y.style);
-  EXPECT_EQ(x.fog.density, y.fog.density);
-  EXPECT_EQ(x.fog.start, y.fog.start);
-  EXPECT_EQ(x.fog.has_color, y.fog.has_color);
-  if (x.fog.has_color) {
-    EXPECT_EQ(x.fog.color, y.fog.color);
-  }
-  EXPECT_EQ(x.ground.on, y.ground.on);
-  EXPECT_EQ(x.ground.grid, y.ground.grid);
-  EXPECT_EQ(x.ground.spacing, y.ground.spacing);
-  EXPECT_EQ(x.ground.shadow, y.ground.shadow);
-  EXPECT_EQ(a.duration, b.duration);
-  EXPECT_EQ(a.path, b.path);
+  EXPECT_TRUE(a == b) << to_json(a) << "path " << a.path << "\n--- vs ---\n"
+                      << to_json(b) << "path " << b.path;
 }
 
 }  // namespace
@@ -388,15 +348,8 @@ TEST(SketchScene, LoadsFromFileWithTheSceneFileErrors) {
   expect_same(p.value(), r.value());
 
   // Errors name the file as given, and read like load_scene's.
-  const std::string missing = (dir / "nope.json").string();
-  auto m = load_sketch_scene(missing);
-  ASSERT_FALSE(m.ok());
-  EXPECT_EQ(m.error().message, missing + ": cannot open file: No such file or directory");
-  EXPECT_EQ(m.error().message, flowsculpt::io::load_scene(missing).error().message);
-
-  auto d = load_sketch_scene(dir.string());
-  ASSERT_FALSE(d.ok());
-  EXPECT_EQ(d.error().message, dir.string() + ": cannot read file: Is a directory");
+  flowsculpt::test::expect_missing_file_and_folder_refused(load_sketch_scene,
+                                                           "sketch_scene_missing");
 
   const std::string big = (dir / "big.json").string();
   {
@@ -486,10 +439,7 @@ TEST(SketchScene, UnknownAndDuplicateKeys) {
 }
 
 TEST(SketchScene, WrongTypes) {
-  struct Case {
-    std::string from, to, needle, expected;  // expected: what follows "LINE:COL: "
-  };
-  const std::vector<Case> cases = {
+  const std::vector<flowsculpt::test::Edit> cases = {
       {"\"cell_size\": 0.05", "\"cell_size\": \"0.05\"", "\"0.05\"",
        "sketch.cell_size: wrong type: got a string (expected a number in (0, 10] m)"},
       {"\"name\": \"swirl of coloured strokes settling\"", "\"name\": 7", "7",
@@ -538,10 +488,7 @@ TEST(SketchScene, WrongTypes) {
        "\"volume\": {\"min\": [-2, -0.5, -1.5]}", "{\"min\"",
        "sketch.volume.max: missing required key (expected [x, y, z] in metres)"},
   };
-  for (const Case& c : cases) {
-    const std::string t = replaced(kFull, c.from, c.to);
-    EXPECT_EQ(error_of(t), "scenes/s.json:" + line_col(t, c.needle) + ": " + c.expected) << c.to;
-  }
+  flowsculpt::test::expect_edit_errors(kFull, cases, "scenes/s.json", error_of);
   EXPECT_EQ(error_of("{\"sketch\": []}"),
             "scenes/s.json:1:12: sketch: wrong type: got an array (expected an object "
             "{\"volume\": ..., \"cell_size\": ..., \"preset\": ..., ...})");
@@ -557,10 +504,7 @@ TEST(SketchScene, WrongTypes) {
 }
 
 TEST(SketchScene, OutOfRangeValuesPointAtTheValue) {
-  struct Case {
-    std::string from, to, needle, expected;
-  };
-  const std::vector<Case> cases = {
+  const std::vector<flowsculpt::test::Edit> cases = {
       {"\"cell_size\": 0.05", "\"cell_size\": 0", "0,\n    \"capacity\"",
        "sketch.cell_size: must be in (0, 10] m, got 0"},
       {"\"cell_size\": 0.05", "\"cell_size\": 10.5", "10.5",
@@ -616,10 +560,7 @@ TEST(SketchScene, OutOfRangeValuesPointAtTheValue) {
       {"\"duration\": 12.5", "\"duration\": 3601", "3601",
        "duration: must be in (0, 3600] s, got 3601"},
   };
-  for (const Case& c : cases) {
-    const std::string t = replaced(kFull, c.from, c.to);
-    EXPECT_EQ(error_of(t), "scenes/s.json:" + line_col(t, c.needle) + ": " + c.expected) << c.to;
-  }
+  flowsculpt::test::expect_edit_errors(kFull, cases, "scenes/s.json", error_of);
 }
 
 TEST(SketchScene, VolumeMinMustBeBelowMaxOnEveryAxis) {

@@ -246,10 +246,7 @@ class JsonParser {
 
   void parse_object(Node& n, int depth) {
     n.kind = Kind::kObject;
-    ++i_;  // '{'
-    skip_ws();
-    if (at('}')) {
-      ++i_;
+    if (opens_empty('}')) {
       return;
     }
     for (;;) {
@@ -276,26 +273,15 @@ class JsonParser {
       skip_ws();
       m.value = parse_value(depth);
       n.members.push_back(std::move(m));
-      skip_ws();
-      if (at(',')) {
-        ++i_;
-        skip_ws();
-        continue;
-      }
-      if (at('}')) {
-        ++i_;
+      if (!another_element('}', "an object")) {
         return;
       }
-      fail_at(i_, "unexpected " + describe(i_) + " in an object (expected ',' or '}')");
     }
   }
 
   void parse_array(Node& n, int depth) {
     n.kind = Kind::kArray;
-    ++i_;  // '['
-    skip_ws();
-    if (at(']')) {
-      ++i_;
+    if (opens_empty(']')) {
       return;
     }
     for (;;) {
@@ -303,18 +289,39 @@ class JsonParser {
         fail_at(i_, "trailing comma before ']' (expected another value)");
       }
       n.items.push_back(parse_value(depth));
-      skip_ws();
-      if (at(',')) {
-        ++i_;
-        skip_ws();
-        continue;
-      }
-      if (at(']')) {
-        ++i_;
+      if (!another_element(']', "an array")) {
         return;
       }
-      fail_at(i_, "unexpected " + describe(i_) + " in an array (expected ',' or ']')");
     }
+  }
+
+  /// Steps past the opening '{' or '['; true (and past `close` too) when the object or array is
+  /// empty.
+  bool opens_empty(char close) {
+    ++i_;
+    skip_ws();
+    if (!at(close)) {
+      return false;
+    }
+    ++i_;
+    return true;
+  }
+
+  /// After a member or an item: true past a ',' (another follows), false past `close` (the
+  /// object or array ends); anything else fails, naming `what` ("an object").
+  bool another_element(char close, const char* what) {
+    skip_ws();
+    if (at(',')) {
+      ++i_;
+      skip_ws();
+      return true;
+    }
+    if (at(close)) {
+      ++i_;
+      return false;
+    }
+    fail_at(i_,
+            "unexpected " + describe(i_) + " in " + what + " (expected ',' or '" + close + "')");
   }
 
   /// Length of the valid UTF-8 sequence at `off` (RFC 3629: no overlongs, no surrogates,
@@ -549,27 +556,18 @@ Node parse_document(std::string_view text, const Limits& limits) {
   throw Failure{pos, true, field + ": " + what};
 }
 
-const char* kind_name(Kind k) {
-  switch (k) {
-    case Kind::kNull:
-      return "null";
-    case Kind::kBool:
-      return "a boolean";
-    case Kind::kNumber:
-      return "a number";
-    case Kind::kString:
-      return "a string";
-    case Kind::kArray:
-      return "an array";
-    case Kind::kObject:
-      return "an object";
-  }
-  return "?";
+std::string_view kind_name(Kind k) {
+  using enum Kind;
+  static constexpr Named<Kind> kNames[] = {{kNull, "null"},       {kBool, "a boolean"},
+                                           {kNumber, "a number"}, {kString, "a string"},
+                                           {kArray, "an array"},  {kObject, "an object"}};
+  static_assert(names_every_value(kNames, kObject));
+  return name_of(kNames, k);
 }
 
 [[noreturn]] void fail_type(const Node& n, const std::string& field, const std::string& expected) {
   fail(n.pos, field,
-       std::string("wrong type: got ") + kind_name(n.kind) + " (expected " + expected + ")");
+       "wrong type: got " + std::string(kind_name(n.kind)) + " (expected " + expected + ")");
 }
 
 std::string index_path(const std::string& path, std::size_t i) {
@@ -926,6 +924,13 @@ const std::string& string_value(const Node& n, const std::string& field,
     fail_type(n, field, expected);
   }
   return n.str;
+}
+
+void fail_unknown(const Node& n, const std::string& field, std::string_view what,
+                  const std::string& expected) {
+  fail(n.pos, field,
+       "unknown " + std::string(what) + " \"" + printable(n.str, 40) + "\" (expected " + expected +
+           ")");
 }
 
 namespace {

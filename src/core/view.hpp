@@ -65,6 +65,8 @@ struct View2D {
   float fps = 60.0f;        ///< output frames per simulated second, 1..240
   float splat_scale = 1.6f; ///< splat diameter as a multiple of the particle spacing, 0.5..6
   Look2D look = Look2D::kStripes;  ///< how the liquid is drawn (docs/rendering.md)
+
+  bool operator==(const View2D&) const = default;
 };
 
 /// How a 3D sketch's particles are drawn (docs/rendering.md, "3D styles").
@@ -99,6 +101,8 @@ struct Fog3D {
   float start = -1.0f;        ///< where it begins, relative to the target's depth [m], −1e4..1e4
   bool has_color = false;     ///< false: the fog is the background colour (as drawn)
   Rgba8 color{0, 0, 0, 255};  ///< sRGB fog colour when has_color (alpha ignored)
+
+  bool operator==(const Fog3D&) const = default;
 };
 
 /// A floor under a 3D sketch, at the bottom of its volume: anti-aliased grid lines fading with
@@ -108,6 +112,8 @@ struct Ground3D {
   bool grid = true;       ///< grid lines (else only the shadow)
   float spacing = 0.25f;  ///< grid cell [m], (0, 1e3]
   float shadow = 0.6f;    ///< darkness of the contact shadow, 0..1 (0: none)
+
+  bool operator==(const Ground3D&) const = default;
 };
 
 /// A 3D orbit camera and output format (the sketch scenes of seed 001; render::OrbitCamera
@@ -130,6 +136,8 @@ struct View3D {
   SketchStyle style = SketchStyle::kGlow;  ///< how particles are drawn
   Fog3D fog{};                             ///< depth fog (off by default)
   Ground3D ground{};                       ///< floor grid and contact shadow (off by default)
+
+  bool operator==(const View3D&) const = default;
 };
 
 }  // namespace flowsculpt::core

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/names.hpp"
 #include "input/leap/frame_json.hpp"
 
 // Frames are read from core/json_reader's tree (frame_json.hpp); nlohmann::json only writes them
@@ -18,33 +19,20 @@ namespace flowsculpt::input::leap {
 using Json = nlohmann::json;
 
 std::string_view to_string(DropReason reason) {
-  switch (reason) {
-    case DropReason::kTooLarge:
-      return "too_large";
-    case DropReason::kTooDeep:
-      return "too_deep";
-    case DropReason::kMalformedJson:
-      return "malformed_json";
-    case DropReason::kNotAFrame:
-      return "not_a_frame";
-    case DropReason::kMissingField:
-      return "missing_field";
-    case DropReason::kWrongType:
-      return "wrong_type";
-    case DropReason::kNotFinite:
-      return "not_finite";
-    case DropReason::kOutOfRange:
-      return "out_of_range";
-    case DropReason::kTooManyHands:
-      return "too_many_hands";
-    case DropReason::kTooManyPointables:
-      return "too_many_pointables";
-    case DropReason::kIncompleteHand:
-      return "incomplete_hand";
-    case DropReason::kCount_:
-      break;
-  }
-  return "?";
+  using enum DropReason;
+  static constexpr core::Named<DropReason> kNames[] = {{kTooLarge, "too_large"},
+                                                       {kTooDeep, "too_deep"},
+                                                       {kMalformedJson, "malformed_json"},
+                                                       {kNotAFrame, "not_a_frame"},
+                                                       {kMissingField, "missing_field"},
+                                                       {kWrongType, "wrong_type"},
+                                                       {kNotFinite, "not_finite"},
+                                                       {kOutOfRange, "out_of_range"},
+                                                       {kTooManyHands, "too_many_hands"},
+                                                       {kTooManyPointables, "too_many_pointables"},
+                                                       {kIncompleteHand, "incomplete_hand"}};
+  static_assert(core::names_every_value(kNames, kIncompleteHand));
+  return core::name_of(kNames, reason);
 }
 
 void DropCounter::add(const FrameError& error) {

@@ -18,6 +18,8 @@
 #include <system_error>
 #include <thread>
 
+#include "core/names.hpp"
+#include "input/leap_ws/io_thread.hpp"
 #include "input/leap_ws/message_text.hpp"
 
 namespace flowsculpt::input {
@@ -458,10 +460,10 @@ core::Result<std::unique_ptr<LeapWsClient>> LeapWsClient::start(LeapWsOptions op
   auto impl = std::make_unique<Impl>(std::move(options), std::move(url).value());
   Impl* p = impl.get();
   net::post(p->ioc, [p] { p->connect(); });
-  try {
-    p->thread = std::thread([p] { p->run(); });
-  } catch (const std::system_error& e) {
-    return core::Error{std::string("hand tracker: cannot start the I/O thread: ") + e.what()};
+  if (auto st = start_io_thread(
+          p->thread, [p] { p->run(); }, "hand tracker");
+      !st) {
+    return st.error();
   }
   return std::unique_ptr<LeapWsClient>(new LeapWsClient(std::move(impl)));
 }
@@ -502,18 +504,14 @@ void LeapWsClient::set_focused(bool value) {
   });
 }
 
-const char* to_string(LeapWsState state) {
-  switch (state) {
-    case LeapWsState::kConnecting:
-      return "connecting";
-    case LeapWsState::kConnected:
-      return "connected";
-    case LeapWsState::kNotFound:
-      return "not found";
-    case LeapWsState::kUnsupported:
-      return "unsupported protocol";
-  }
-  return "?";
+std::string_view to_string(LeapWsState state) {
+  using enum LeapWsState;
+  static constexpr core::Named<LeapWsState> kNames[] = {{kConnecting, "connecting"},
+                                                        {kConnected, "connected"},
+                                                        {kNotFound, "not found"},
+                                                        {kUnsupported, "unsupported protocol"}};
+  static_assert(core::names_every_value(kNames, kUnsupported));
+  return core::name_of(kNames, state);
 }
 
 }  // namespace flowsculpt::input
