@@ -724,8 +724,15 @@ TEST_F(Studio, SavePresetWritesTheUsersPresetAndRefusesAShippedName) {
     xdo("mousemove 700 151");
     std::this_thread::sleep_for(std::chrono::milliseconds(150));
     xdo("click --repeat 2 1");
-    xdo("key ctrl+a BackSpace");
-    xdo("type --delay 30 " + name);
+    // Held for a few frames: ImGui 1.86 reads key state once per frame, so a press and
+    // release within one slow (loaded llvmpipe) frame would be missed.
+    for (const char* key : {"ctrl+a", "BackSpace"}) {
+      xdo(std::string("keydown ") + key);
+      std::this_thread::sleep_for(std::chrono::milliseconds(150));
+      xdo(std::string("keyup ") + key);
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    xdo("type --delay 60 " + name);
     xdo("mousemove 680 197");
     std::this_thread::sleep_for(std::chrono::milliseconds(150));
     xdo("click 1");
@@ -733,8 +740,11 @@ TEST_F(Studio, SavePresetWritesTheUsersPresetAndRefusesAShippedName) {
   };
   save_as("ink");     // shipped: refused
   save_as("my-ink");  // the user's
-  ASSERT_EQ(quit(pid), 0);
   const fs::path dir = dir_ / "share" / "flowsculpt" / "presets";
+  // The save happens on the frame that sees the click: wait for it rather than for a fixed time.
+  for (int k = 0; k < 100 && !fs::exists(dir / "my-ink.json"); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_EQ(quit(pid), 0);
   EXPECT_FALSE(fs::exists(dir / "ink.json")) << "a shipped name is not saved over";
   ASSERT_TRUE(fs::exists(dir / "my-ink.json"));
   auto preset = flowsculpt::io::load_preset((dir / "my-ink.json").string());
