@@ -397,40 +397,25 @@ TEST(SketchScene, SyntaxErrors) {
 }
 
 TEST(SketchScene, UnknownAndDuplicateKeys) {
-  const std::string typo = replaced(kFull, "\"cell_size\"", "\"cell_sise\"");
-  EXPECT_EQ(error_of(typo), "scenes/s.json:" + line_col(typo, "\"cell_sise\"") +
-                                ": sketch.cell_sise: unknown key (did you mean \"cell_size\"?)");
-  EXPECT_EQ(line_col(typo, "\"cell_sise\""), "5:5");
-
-  const std::string upper = replaced(kFull, "\"fov\"", "\"FOV\"");
-  EXPECT_EQ(error_of(upper), "scenes/s.json:" + line_col(upper, "\"FOV\"") +
-                                 ": view.FOV: unknown key (did you mean \"fov\"?)");
-
-  const std::string far = replaced(kFull, "\"orbit\"", "\"turntable_speed\"");
-  EXPECT_EQ(error_of(far), "scenes/s.json:" + line_col(far, "\"turntable_speed\"") +
-                               ": view.turntable_speed: unknown key (expected one of \"target\", "
-                               "\"yaw\", \"pitch\", \"distance\", \"fov\", \"orbit\", \"size\", "
-                               "\"fps\", \"background\", \"exposure\", \"diameter\", "
-                               "\"style\", \"compositing\", \"fog\", \"ground\")");
-
-  const std::string top = replaced(kFull, "\"duration\"", "\"durations\"");
-  EXPECT_EQ(error_of(top), "scenes/s.json:" + line_col(top, "\"durations\"") +
-                               ": durations: unknown key (did you mean \"duration\"?)");
-
-  const std::string vol =
-      replaced(kFull, "\"max\": [2, 3, 1.25]", "\"max\": [2, 3, 1.25], \"mid\": 1");
-  EXPECT_EQ(error_of(vol), "scenes/s.json:" + line_col(vol, "\"mid\"") +
-                               ": sketch.volume.mid: unknown key (did you mean \"min\"?)");
-
-  const std::string dup =
-      replaced(kFull, "\"seed\": 9007199254740992,", "\"seed\": 9007199254740992, \"seed\": 2,");
-  EXPECT_EQ(error_of(dup), "scenes/s.json:" + line_col(dup, "\"seed\": 2") +
-                               ": sketch.seed: duplicate key (each key may appear only once)");
-
-  const std::string dup_top =
-      replaced(kFull, "\"duration\": 12.5", "\"duration\": 12.5, \"name\": \"x\"");
-  EXPECT_EQ(error_of(dup_top), "scenes/s.json:" + line_col(dup_top, "\"name\": \"x\"") +
-                                   ": name: duplicate key (each key may appear only once)");
+  EXPECT_EQ(line_col(replaced(kFull, "\"cell_size\"", "\"cell_sise\""), "\"cell_sise\""), "5:5");
+  flowsculpt::test::expect_edit_errors(
+      kFull,
+      {{"\"cell_size\"", "\"cell_sise\"", "\"cell_sise\"",
+        "sketch.cell_sise: unknown key (did you mean \"cell_size\"?)"},
+       {"\"fov\"", "\"FOV\"", "\"FOV\"", "view.FOV: unknown key (did you mean \"fov\"?)"},
+       {"\"orbit\"", "\"turntable_speed\"", "\"turntable_speed\"",
+        "view.turntable_speed: unknown key (expected one of \"target\", \"yaw\", \"pitch\", "
+        "\"distance\", \"fov\", \"orbit\", \"size\", \"fps\", \"background\", \"exposure\", "
+        "\"diameter\", \"style\", \"compositing\", \"fog\", \"ground\")"},
+       {"\"duration\"", "\"durations\"", "\"durations\"",
+        "durations: unknown key (did you mean \"duration\"?)"},
+       {"\"max\": [2, 3, 1.25]", "\"max\": [2, 3, 1.25], \"mid\": 1", "\"mid\"",
+        "sketch.volume.mid: unknown key (did you mean \"min\"?)"},
+       {"\"seed\": 9007199254740992,", "\"seed\": 9007199254740992, \"seed\": 2,", "\"seed\": 2",
+        "sketch.seed: duplicate key (each key may appear only once)"},
+       {"\"duration\": 12.5", "\"duration\": 12.5, \"name\": \"x\"", "\"name\": \"x\"",
+        "name: duplicate key (each key may appear only once)"}},
+      "scenes/s.json", error_of);
 
   // A 2D scene is not a sketch scene: its first key is unknown here.
   EXPECT_EQ(error_of("{\n  \"container\": {\"min\": [0, 0], \"max\": [1, 1]}\n}"),
@@ -631,14 +616,18 @@ TEST(SketchScene, CommandsPaths) {
 
 // "style" names the look; an unknown one is one line naming the file, the place and the field.
 TEST(SketchScene, StylesAndTheOlderCompositingKey) {
-  const std::string t = replaced(kFull, "\"style\": \"lit\"", "\"style\": \"neon\"");
-  EXPECT_EQ(error_of(t), "scenes/s.json:" + line_col(t, "\"neon\"") +
-                             ": view.style: unknown style \"neon\" (expected \"glow\", "
-                             "\"paint\" or \"lit\")");
-  const std::string upper = replaced(kFull, "\"style\": \"lit\"", "\"style\": \"Lit\"");
-  EXPECT_EQ(error_of(upper), "scenes/s.json:" + line_col(upper, "\"Lit\"") +
-                                 ": view.style: unknown style \"Lit\" (expected \"glow\", "
-                                 "\"paint\" or \"lit\")");
+  flowsculpt::test::expect_edit_errors(
+      kFull,
+      {{"\"style\": \"lit\"", "\"style\": \"neon\"", "\"neon\"",
+        "view.style: unknown style \"neon\" (expected \"glow\", \"paint\" or \"lit\")"},
+       {"\"style\": \"lit\"", "\"style\": \"Lit\"", "\"Lit\"",
+        "view.style: unknown style \"Lit\" (expected \"glow\", \"paint\" or \"lit\")"},
+       {"\"style\": \"lit\"", "\"compositing\": \"multiply\"", "\"multiply\"",
+        "view.compositing: unknown compositing \"multiply\" (expected \"additive\" or \"paint\"; "
+        "\"style\" also has \"lit\")"},
+       {"\"style\": \"lit\"", "\"style\": \"lit\", \"compositing\": \"paint\"", "\"paint\"",
+        "view.compositing: give \"style\" or its older name \"compositing\", not both"}},
+      "scenes/s.json", error_of);
   for (const auto& [name, want] : {std::pair{"glow", flowsculpt::core::SketchStyle::kGlow},
                                    std::pair{"paint", flowsculpt::core::SketchStyle::kPaint},
                                    std::pair{"lit", flowsculpt::core::SketchStyle::kLit}}) {
@@ -660,15 +649,6 @@ TEST(SketchScene, StylesAndTheOlderCompositingKey) {
                                       flowsculpt::core::style_name(want) + "\""),
               std::string::npos);
   }
-  const std::string old = replaced(kFull, "\"style\": \"lit\"", "\"compositing\": \"multiply\"");
-  EXPECT_EQ(error_of(old), "scenes/s.json:" + line_col(old, "\"multiply\"") +
-                               ": view.compositing: unknown compositing \"multiply\" (expected "
-                               "\"additive\" or \"paint\"; \"style\" also has \"lit\")");
-  const std::string both =
-      replaced(kFull, "\"style\": \"lit\"", "\"style\": \"lit\", \"compositing\": \"paint\"");
-  EXPECT_EQ(error_of(both), "scenes/s.json:" + line_col(both, "\"paint\"") +
-                                ": view.compositing: give \"style\" or its older name "
-                                "\"compositing\", not both");
 }
 
 TEST(SketchScene, FogAndGround) {

@@ -6,6 +6,7 @@
 /// Where each part lives: studio.cpp the start-up files, the loop and the exit; app_modes.cpp
 /// Modes and Autosave; app_input.cpp the keys, the gamepad and the other devices; app_ui.cpp
 /// the menus and what they ask for (exports, sessions, the restore question).
+#include "core/noncopyable.hpp"
 #include <chrono>
 #include <filesystem>
 #include <memory>
@@ -172,11 +173,9 @@ struct Actions {
 /// One run of the studio on an open window: the frame loop (input → Commands, the menus, the
 /// picture, the outputs) and what it keeps between frames. The window and the exporter
 /// outlive it.
-class App {
+class App : core::NonCopyable {
  public:
   App(Startup start, Window& window, Exporter& exporter);
-  App(const App&) = delete;
-  App& operator=(const App&) = delete;
   /// Frames until the window closes (Escape), SIGTERM/SIGINT or --frames; then the outputs
   /// at exit. Returns the exit code.
   int run();

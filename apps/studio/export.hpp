@@ -1,6 +1,7 @@
 #pragma once
 /// The studio's export queue: screenshots, clips and point clouds are written on a worker
 /// thread (io/user_export.hpp names and places them); the UI shows the result line.
+#include "core/noncopyable.hpp"
 #include <condition_variable>
 #include <deque>
 #include <functional>
@@ -15,11 +16,9 @@ namespace flowsculpt::studio {
 
 /// Runs export jobs one after another on a worker thread and keeps the result line of the
 /// last one ("saved /home/ana/Pictures/flowsculpt/flowsculpt-....png", or the error).
-class Exporter {
+class Exporter : core::NonCopyable {
  public:
   Exporter() = default;
-  Exporter(const Exporter&) = delete;
-  Exporter& operator=(const Exporter&) = delete;
   ~Exporter();
   /// Queues `job`; it returns the saved path or an error.
   void run(std::string what, std::function<core::Result<std::string>()> job);

@@ -5,18 +5,17 @@
 /// event, normalized by the valuator's range, is the brush's pen-pressure modulation source
 /// ([seed001 §4.4]'s sources; "pressure" in presets). Without an X server with XInput 2.2, or
 /// without a tablet, pressure() stays 0 and status() says why.
+#include "core/noncopyable.hpp"
 #include <memory>
 #include <string>
 
 namespace flowsculpt::studio {
 
-class PenTablet {
+class PenTablet : core::NonCopyable {
  public:
   /// Opens the connection (DISPLAY) and finds the pens; never fails hard.
   PenTablet();
   ~PenTablet();
-  PenTablet(const PenTablet&) = delete;
-  PenTablet& operator=(const PenTablet&) = delete;
   /// Reads the events that arrived (never blocks). Call once per UI frame.
   void poll();
   /// The pen's pressure in [0, 1]: the latest reading while the pen touches, 0 after it lifts.

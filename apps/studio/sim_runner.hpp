@@ -4,6 +4,7 @@
 /// request), advances at a fixed step paced by the wall clock and publishes a copy of what the renderer needs through a triple buffer. The UI
 /// thread only pushes Commands and reads the newest published frame: it never waits on the
 /// simulation (the queue's lock is held for a push or a swap, never during a step).
+#include "core/noncopyable.hpp"
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -53,7 +54,7 @@ struct Request {
 /// `can_redo()`, `revision()`, `replay(const session::Session&)`, `open(const
 /// session::Session&)` and `session::Session session() const`.
 template <class Model>
-class SimRunner {
+class SimRunner : core::NonCopyable {
  public:
   using Frame = typename Model::Frame;
   struct Published {
@@ -65,8 +66,6 @@ class SimRunner {
   /// Starts the thread; the engine is built there by `factory` (a slow settle never blocks
   /// the window). The runner starts inactive: set_active(true) lets it run.
   explicit SimRunner(Factory factory) : thread_([this, f = std::move(factory)] { run(f); }) {}
-  SimRunner(const SimRunner&) = delete;
-  SimRunner& operator=(const SimRunner&) = delete;
   ~SimRunner() { stop(); }
 
   /// UI thread: queues a Command. Its t is the simulated time the UI saw; the sim thread

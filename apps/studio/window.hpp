@@ -1,6 +1,7 @@
 #pragma once
 /// The studio's one window: GLFW with an OpenGL 3.3 core context (libepoxy) and Dear ImGui on
 /// it. Its input arrives as a list of events per UI frame (input.hpp).
+#include "core/noncopyable.hpp"
 #include <cstdint>
 #include <vector>
 
@@ -19,11 +20,9 @@ struct EventSink {
   InputEvent make(InputEvent::Type type) const;
 };
 
-class Window {
+class Window : core::NonCopyable {
  public:
   Window() = default;
-  Window(const Window&) = delete;
-  Window& operator=(const Window&) = delete;
   /// Closes ImGui and the window: after everything that holds GL objects is gone.
   ~Window();
 

@@ -1,3 +1,4 @@
+#include "core/noncopyable.hpp"
 #include "io/video.hpp"
 
 #include <fcntl.h>
@@ -55,11 +56,9 @@ struct SwsDeleter {
 };
 
 /// Owns an AVDictionary that libav calls may replace (they take AVDictionary**).
-class Dict {
+class Dict : core::NonCopyable {
  public:
   Dict() = default;
-  Dict(const Dict&) = delete;
-  Dict& operator=(const Dict&) = delete;
   ~Dict() { av_dict_free(&d_); }
   void set(const char* k, const char* v) { av_dict_set(&d_, k, v, 0); }
   AVDictionary** ptr() { return &d_; }

@@ -3,6 +3,7 @@
 /// kind of file every player, browser and editor opens, or Apple ProRes 4444 with its alpha
 /// channel (FFmpeg's prores_ks, yuva444p10le) in a QuickTime .mov, the file motion designers
 /// composite.
+#include "core/noncopyable.hpp"
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -35,7 +36,7 @@ VideoFormat video_format_for(const std::string& path);
 ///
 /// Not thread safe; one writer per file. libav may print progress lines at AV_LOG_INFO; the
 /// app chooses the process-wide log level.
-class VideoWriter {
+class VideoWriter : core::NonCopyable {
  public:
   /// Opens an encoder for w x h [px] frames at `fps` frames per second. w and h in 2..16384
   /// (and even for H.264: yuv420p halves chroma); fps in 1..240. Errors name the file: odd or
@@ -43,8 +44,6 @@ class VideoWriter {
   static core::Result<std::unique_ptr<VideoWriter>> open(
       const std::string& path, int w, int h, int fps, VideoFormat format = VideoFormat::kH264Mp4);
 
-  VideoWriter(const VideoWriter&) = delete;
-  VideoWriter& operator=(const VideoWriter&) = delete;
   /// Calls finish() if it has not been called; its error, if any, is dropped.
   ~VideoWriter();
 

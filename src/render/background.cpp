@@ -84,9 +84,9 @@ core::Status BackgroundPass::init() {
   u_image_ = glGetUniformLocation(program_, "u_image");
   glGenVertexArrays(1, &vao_);
   glGenTextures(1, &texture_);
-  if (GLenum err = glGetError(); err != GL_NO_ERROR) {
+  if (auto st = gl_status("background", "creating it"); !st.ok()) {
     release();
-    return core::Error{"background: GL error " + std::to_string(err) + " while creating it"};
+    return st;
   }
   return {};
 }

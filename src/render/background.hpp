@@ -4,6 +4,7 @@
 /// to cover the frame (core::Backdrop). Output is premultiplied alpha, like every pass after
 /// it, so a transparent background composites correctly (docs/rendering.md, "Alpha and
 /// backgrounds"). Draws into whatever framebuffer is bound in the current GL 3.3 core context.
+#include "core/noncopyable.hpp"
 #include <array>
 #include <cstdint>
 #include <span>
@@ -22,11 +23,9 @@ std::array<float, 4> cover_fit(int image_w, int image_h, int frame_w, int frame_
 
 /// Fills the bound framebuffer with a background. Needs a current OpenGL 3.3 core context for
 /// init(), set_image(), draw() and destruction; not thread safe.
-class BackgroundPass {
+class BackgroundPass : core::NonCopyable {
  public:
   BackgroundPass() = default;
-  BackgroundPass(const BackgroundPass&) = delete;
-  BackgroundPass& operator=(const BackgroundPass&) = delete;
   /// Deletes the GL objects; the context that init() ran in must be current.
   ~BackgroundPass();
 

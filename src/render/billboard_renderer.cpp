@@ -210,10 +210,9 @@ core::Status BillboardRenderer::init() {
   glBindVertexArray(0);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
 
-  if (GLenum err = glGetError(); err != GL_NO_ERROR) {
+  if (auto st = gl_status("billboard renderer", "creating buffers"); !st.ok()) {
     release();
-    return core::Error{"billboard renderer: GL error " + std::to_string(err) +
-                       " while creating buffers (is an OpenGL 3.3 core context current?)"};
+    return st;
   }
   ready_ = true;
   return {};

@@ -5,6 +5,7 @@
 /// background, plus optional tool feedback (hand and eraser spheres, the blow cone). Like
 /// SplatRenderer2D it draws into whatever framebuffer is bound in the current GL 3.3 core
 /// context (an OffscreenContext or a window) and knows nothing of EGL, windows or the engine.
+#include "core/noncopyable.hpp"
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -154,11 +155,9 @@ struct ToolCone {
 ///
 /// Needs a current OpenGL 3.3 core context for init(), draw(), draw_tools() and destruction;
 /// not thread safe. Reuses its buffers, so steady-state drawing allocates nothing.
-class BillboardRenderer {
+class BillboardRenderer : core::NonCopyable {
  public:
   BillboardRenderer() = default;
-  BillboardRenderer(const BillboardRenderer&) = delete;
-  BillboardRenderer& operator=(const BillboardRenderer&) = delete;
   /// Deletes the GL objects; the context that init() ran in must be current.
   ~BillboardRenderer();
 

@@ -1,5 +1,6 @@
 #include "render/billboard_shaders.hpp"
 
+#include "render/gl_program.hpp"
 #include "render/ground.hpp"
 
 namespace flowsculpt::render::shaders {
@@ -11,12 +12,7 @@ namespace {
 // filter (EWA splatting, Zwicker et al. 2001) with the weight scaled so that the particle's
 // total light is kept. Inactive particles and those behind the eye go to a point outside the
 // clip volume, which is discarded before raster.
-constexpr const char* kPointCommon = R"(#version 330 core
-layout(location = 0) in float a_x;
-layout(location = 1) in float a_y;
-layout(location = 2) in float a_z;
-layout(location = 3) in vec4 a_color;
-layout(location = 4) in uint a_flags;
+constexpr const char* kPointCommon = R"(
 uniform mat4 u_view;
 uniform mat4 u_proj;           // includes the guard band's shrink
 uniform float u_radius;        // billboard radius [m]
@@ -103,11 +99,13 @@ void main() {
 }
 )";
 
+std::string point_vs(const char* main) { return std::string(kParticleInputs3D) + kPointCommon + main; }
+
 }  // namespace
 
-std::string glow_paint_vs() { return std::string(kPointCommon) + kGlowPaintMain; }
-std::string lit_depth_vs() { return std::string(kPointCommon) + kLitDepthMain; }
-std::string lit_vs() { return std::string(kPointCommon) + kLitMain; }
+std::string glow_paint_vs() { return point_vs(kGlowPaintMain); }
+std::string lit_depth_vs() { return point_vs(kLitDepthMain); }
+std::string lit_vs() { return point_vs(kLitMain); }
 
 // Soft radial falloff (1 - r^2)^2: 1 at the centre, 0 with zero slope at the rim.
 const char* const kGlowPaintFs = R"(#version 330 core

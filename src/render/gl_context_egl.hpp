@@ -3,6 +3,7 @@
 /// framebuffer, for batch renders and golden-image tests. The renderers never depend on this
 /// class: they draw into whatever framebuffer is bound, so a windowed context (GLFW in the
 /// studio app) works the same way.
+#include "core/noncopyable.hpp"
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -22,7 +23,7 @@ namespace flowsculpt::render {
 /// current again when needed. Destroy GL objects made by others in this context (e.g. a
 /// SplatRenderer2D) before the context. Displays are left initialized unless EGL offers
 /// EGL_KHR_display_reference, because terminating a shared display would break other contexts.
-class OffscreenContext {
+class OffscreenContext : core::NonCopyable {
  public:
   /// Samples per pixel of the multisampled colour buffer (clamped to GL_MAX_SAMPLES).
   static constexpr int kSamples = 4;
@@ -32,8 +33,6 @@ class OffscreenContext {
   /// OpenGL 3.3 core profile is available.
   static core::Result<std::unique_ptr<OffscreenContext>> create(int width, int height);
 
-  OffscreenContext(const OffscreenContext&) = delete;
-  OffscreenContext& operator=(const OffscreenContext&) = delete;
   /// Deletes the framebuffers and the context; the context is released from this thread.
   ~OffscreenContext();
 

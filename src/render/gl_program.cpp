@@ -3,6 +3,7 @@
 #include <epoxy/gl.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -109,6 +110,57 @@ void stream_array_buffer(unsigned vbo, std::size_t bytes, const void* data) {
   glBindBuffer(GL_ARRAY_BUFFER, vbo);
   glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(bytes), nullptr, GL_STREAM_DRAW);
   glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(bytes), data);
+}
+
+const char* const kParticleInputs3D = R"(#version 330 core
+layout(location = 0) in float a_x;
+layout(location = 1) in float a_y;
+layout(location = 2) in float a_z;
+layout(location = 3) in vec4 a_color;
+layout(location = 4) in uint a_flags;
+)";
+
+const char* const kSplatInputs2D = R"(#version 330 core
+layout(location = 0) in vec2 a_corner;
+layout(location = 1) in float a_x;
+layout(location = 2) in float a_y;
+layout(location = 3) in vec4 a_color;
+uniform vec2 u_center;
+uniform vec2 u_scale;
+uniform vec2 u_px_to_ndc;
+)";
+
+void instance_attribute(unsigned location, unsigned vbo, int components, unsigned type) {
+  glBindBuffer(GL_ARRAY_BUFFER, vbo);
+  glEnableVertexAttribArray(location);
+  glVertexAttribPointer(location, components, type, type == GL_FLOAT ? GL_FALSE : GL_TRUE, 0,
+                        nullptr);
+  glVertexAttribDivisor(location, 1);
+}
+
+void quad_corners_attribute(unsigned vbo) {
+  constexpr std::array<float, 8> corners{-1.0f, -1.0f, 1.0f, -1.0f, -1.0f, 1.0f, 1.0f, 1.0f};
+  glBindBuffer(GL_ARRAY_BUFFER, vbo);
+  glBufferData(GL_ARRAY_BUFFER, sizeof(corners), corners.data(), GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
+}
+
+core::Status gl_status(std::string_view owner, std::string_view what) {
+  const GLenum err = glGetError();
+  if (err == GL_NO_ERROR) return {};
+  return core::Error{std::string(owner) + ": GL error " + std::to_string(err) + " while " +
+                     std::string(what) + " (is an OpenGL 3.3 core context current?)"};
+}
+
+void begin_additive_pass(unsigned fbo, int w, int h) {
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo);
+  glViewport(0, 0, w, h);
+  glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+  glClear(GL_COLOR_BUFFER_BIT);
+  glEnable(GL_BLEND);
+  glBlendEquation(GL_FUNC_ADD);
+  glBlendFunc(GL_ONE, GL_ONE);
 }
 
 }  // namespace flowsculpt::render

@@ -20,6 +20,14 @@ core::Result<unsigned> link_program(const char* vertex_src, const char* fragment
 /// alone (draw 3 vertices with any vertex array bound).
 extern const char* const kFullScreenTriangleVs;
 
+/// "#version 330 core" and the inputs of a vertex shader over the 3D sketch's SoA arrays
+/// (attributes 0–4: a_x, a_y, a_z, a_color, a_flags); the shader's own code follows.
+extern const char* const kParticleInputs3D;
+/// "#version 330 core" and the inputs of an instanced 2D splat (attributes 0–3: a_corner, the
+/// quad corner of quad_corners_attribute(), then per instance a_x, a_y, a_color) with the
+/// uniforms that place it: u_center, u_scale (world → clip), u_px_to_ndc.
+extern const char* const kSplatInputs2D;
+
 /// glDrawArrays(GL_POINTS, 0, count), in chunks of `chunk` points with a glFlush after each
 /// when chunk > 0: a software rasterizer (llvmpipe) bins a whole draw before its threads start
 /// shading, so flushing lets them shade one chunk while the next one is binned.
@@ -35,5 +43,21 @@ inline const void* gl_offset(std::size_t bytes) {
 /// Streams `bytes` from `data` into the array buffer `vbo` (left bound), orphaning the
 /// previous storage so that the driver need not wait for draws still reading it.
 void stream_array_buffer(unsigned vbo, std::size_t bytes, const void* data);
+
+/// Makes the buffer `vbo` vertex attribute `location` of the bound vertex array, one value of
+/// `components` × `type` per instance (divisor 1); integer types are normalized to 0..1.
+void instance_attribute(unsigned location, unsigned vbo, int components, unsigned type);
+
+/// Fills `vbo` with the four corners (±1, ±1) of a triangle-strip quad and makes it attribute 0
+/// (two floats per vertex) of the bound vertex array: the shape every instanced splat draws.
+void quad_corners_attribute(unsigned vbo);
+
+/// OK, or "<owner>: GL error N while <what> (is an OpenGL 3.3 core context current?)" for the
+/// oldest pending GL error.
+core::Status gl_status(std::string_view owner, std::string_view what);
+
+/// Binds `fbo` for drawing over a `w` × `h` viewport, clears it to transparent black and
+/// blends additively (ONE, ONE): how the renderers splat a field into a texture.
+void begin_additive_pass(unsigned fbo, int w, int h);
 
 }  // namespace flowsculpt::render

@@ -20,12 +20,7 @@ constexpr float kShadowMargin = 0.08f;
 constexpr int kBlurRadius = 7;
 
 // Top-down orthographic splat: one texel per particle, its optical depth on the floor.
-constexpr const char* kSplatVs = R"(#version 330 core
-layout(location = 0) in float a_x;
-layout(location = 1) in float a_y;
-layout(location = 2) in float a_z;
-layout(location = 3) in vec4 a_color;
-layout(location = 4) in uint a_flags;
+constexpr const char* kSplatVsMain = R"(
 uniform vec4 u_area;   // map's lo.x, lo.z, 2/size.x, 2/size.z
 uniform vec2 u_floor;  // floor y [m], 1/h0 [1/m]
 uniform float u_tau;   // optical depth of one opaque particle lying on the floor
@@ -147,7 +142,7 @@ void ContactShadow::release() {
 
 core::Status ContactShadow::init() {
   release();
-  auto splat = link_program(kSplatVs, kSplatFs, "billboard renderer", "shadow splat");
+  auto splat = link_program((std::string(kParticleInputs3D) + kSplatVsMain).c_str(), kSplatFs, "billboard renderer", "shadow splat");
   if (!splat.ok()) return splat.error();
   splat_program_ = splat.value();
   auto blur = link_program(kFullScreenTriangleVs, kBlurFs, "billboard renderer", "shadow blur");
@@ -196,13 +191,7 @@ void ContactShadow::update(std::size_t count, unsigned active_mask, const FloorP
       (a.width() / float(kShadowMapTexels)) * (a.height() / float(kShadowMapTexels));
   const float r = 0.5f * floor.particle_diameter;
   const float h0 = kShadowFalloff * std::max(floor.area.width(), floor.area.height());
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_[0]);
-  glViewport(0, 0, kShadowMapTexels, kShadowMapTexels);
-  glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
-  glClear(GL_COLOR_BUFFER_BIT);
-  glEnable(GL_BLEND);
-  glBlendEquation(GL_FUNC_ADD);
-  glBlendFunc(GL_ONE, GL_ONE);
+  begin_additive_pass(fbo_[0], kShadowMapTexels, kShadowMapTexels);
   glUseProgram(splat_program_);
   glUniform4f(s_u_area_, a.lo.x, a.lo.y, 2.0f / a.width(), 2.0f / a.height());
   glUniform2f(s_u_floor_, floor.y, 1.0f / std::max(h0, 1e-6f));

@@ -3,6 +3,7 @@
 /// sketch volume with anti-aliased grid lines that fade with distance, and a soft contact
 /// shadow of the particles. BillboardRenderer draws it in its composite pass, under the
 /// particles; this file holds the shadow map and the floor's GLSL.
+#include "core/noncopyable.hpp"
 #include <cstddef>
 
 #include "core/error.hpp"
@@ -39,11 +40,9 @@ core::Box2 shadow_area(const core::Box2& floor_area);
 /// that discs of the particles' size would block. Order independent.
 ///
 /// Needs the GL 3.3 core context that init() ran in for every call and for destruction.
-class ContactShadow {
+class ContactShadow : core::NonCopyable {
  public:
   ContactShadow() = default;
-  ContactShadow(const ContactShadow&) = delete;
-  ContactShadow& operator=(const ContactShadow&) = delete;
   ~ContactShadow();
 
   /// Compiles the splat and blur programs and creates the map. Errors name the program.

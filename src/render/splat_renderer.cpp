@@ -38,14 +38,7 @@ void main() { o_color = v_color; }
 )";
 
 // One instanced quad per particle; positions come straight from the SoA arrays.
-constexpr const char* kSplatVs = R"(#version 330 core
-layout(location = 0) in vec2 a_corner;
-layout(location = 1) in float a_x;
-layout(location = 2) in float a_y;
-layout(location = 3) in vec4 a_color;
-uniform vec2 u_center;
-uniform vec2 u_scale;
-uniform vec2 u_px_to_ndc;
+constexpr const char* kSplatVsMain = R"(
 uniform float u_extent;
 out vec2 v_local;
 flat out vec4 v_color;
@@ -204,7 +197,7 @@ core::Status SplatRenderer2D::init() {
     return fill.error();
   }
   fill_program_ = fill.value();
-  auto splat = link_program(kSplatVs, kSplatFs, "splat renderer", "splat");
+  auto splat = link_program((std::string(kSplatInputs2D) + kSplatVsMain).c_str(), kSplatFs, "splat renderer", "splat");
   if (!splat.ok()) {
     release();
     return splat.error();
@@ -241,30 +234,16 @@ core::Status SplatRenderer2D::init() {
   glGenBuffers(1, &y_vbo_);
   glGenBuffers(1, &rgba_vbo_);
   glBindVertexArray(splat_vao_);
-  constexpr std::array<float, 8> corners{-1.0f, -1.0f, 1.0f, -1.0f, -1.0f, 1.0f, 1.0f, 1.0f};
-  glBindBuffer(GL_ARRAY_BUFFER, corner_vbo_);
-  glBufferData(GL_ARRAY_BUFFER, sizeof(corners), corners.data(), GL_STATIC_DRAW);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
-  glBindBuffer(GL_ARRAY_BUFFER, x_vbo_);
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, 0, nullptr);
-  glVertexAttribDivisor(1, 1);
-  glBindBuffer(GL_ARRAY_BUFFER, y_vbo_);
-  glEnableVertexAttribArray(2);
-  glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, 0, nullptr);
-  glVertexAttribDivisor(2, 1);
-  glBindBuffer(GL_ARRAY_BUFFER, rgba_vbo_);
-  glEnableVertexAttribArray(3);
-  glVertexAttribPointer(3, 4, GL_UNSIGNED_BYTE, GL_TRUE, 0, nullptr);
-  glVertexAttribDivisor(3, 1);
+  quad_corners_attribute(corner_vbo_);
+  instance_attribute(1, x_vbo_, 1, GL_FLOAT);
+  instance_attribute(2, y_vbo_, 1, GL_FLOAT);
+  instance_attribute(3, rgba_vbo_, 4, GL_UNSIGNED_BYTE);
   glBindVertexArray(0);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
 
-  if (GLenum err = glGetError(); err != GL_NO_ERROR) {
+  if (auto st = gl_status("splat renderer", "creating buffers"); !st.ok()) {
     release();
-    return core::Error{"splat renderer: GL error " + std::to_string(err) +
-                       " while creating buffers (is an OpenGL 3.3 core context current?)"};
+    return st;
   }
   ready_ = true;
   return {};
@@ -326,38 +305,18 @@ void SplatRenderer2D::draw(const core::ParticleView2D& particles, const core::So
     return;
   }
 
-  const float world_h = view.width * float(fb_height) / float(fb_width);
-  const float scale_x = 2.0f / view.width;
-  const float scale_y = 2.0f / world_h;
-
   draw_solids(solids, view, fb_width, fb_height);
 
   if (particles.count > 0) {
     FS_ASSERT(particles.x != nullptr && particles.y != nullptr && particles.rgba != nullptr,
               "ParticleView2D with count > 0 needs x, y and rgba");
-    const std::size_t n = particles.count;
-    glBindVertexArray(splat_vao_);
-    stream_array_buffer(x_vbo_, n * sizeof(float), particles.x);
-    stream_array_buffer(y_vbo_, n * sizeof(float), particles.y);
-    stream_array_buffer(rgba_vbo_, n * sizeof(std::uint32_t), particles.rgba);
-
     const float px_per_m = float(fb_width) / view.width;
     const float radius_px = std::max(0.5f * view.splat_scale * particles.spacing * px_per_m, 0.5f);
     const float rim_px = std::clamp(kRimFraction * radius_px, kRimMinPx, kRimMaxPx);
-    const float extent = radius_px + rim_px + kEdgeHalfWidthPx + 1.0f;
-    glUseProgram(splat_program_);
-    glUniform2f(splat_u_center_, view.center.x, view.center.y);
-    glUniform2f(splat_u_scale_, scale_x, scale_y);
-    glUniform2f(splat_u_px_to_ndc_, 2.0f / float(fb_width), 2.0f / float(fb_height));
-    glUniform1f(splat_u_extent_, extent);
-    glUniform1f(splat_u_edge_, kEdgeHalfWidthPx);
+    begin_splats(particles, view, fb_width, fb_height, radius_px + rim_px + kEdgeHalfWidthPx + 1.0f);
     // Pass 1: every rim; pass 2: every body on top, so rims survive only at the free surface.
-    glUniform1f(splat_u_radius_, radius_px + rim_px);
-    glUniform1f(splat_u_shade_, kRimShade);
-    glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(n));
-    glUniform1f(splat_u_radius_, radius_px);
-    glUniform1f(splat_u_shade_, 1.0f);
-    glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(n));
+    draw_splats(particles.count, radius_px + rim_px, kRimShade);
+    draw_splats(particles.count, radius_px, 1.0f);
   }
   glBindVertexArray(0);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
@@ -392,25 +351,34 @@ void SplatRenderer2D::draw_overlay(const core::ParticleView2D& points, const cor
   glViewport(0, 0, fb_width, fb_height);
   glEnable(GL_BLEND);
   glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-  const float world_h = view.width * float(fb_height) / float(fb_width);
+  const float radius_px = std::max(0.5f * diameter_px, 0.5f);
+  begin_splats(points, view, fb_width, fb_height, radius_px + kEdgeHalfWidthPx + 1.0f);
+  draw_splats(points.count, radius_px, 1.0f);
+  glBindVertexArray(0);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  glUseProgram(0);
+}
+
+void SplatRenderer2D::begin_splats(const core::ParticleView2D& points, const core::View2D& view,
+                                   int fb_width, int fb_height, float extent_px) {
   const std::size_t n = points.count;
+  const float world_h = view.width * float(fb_height) / float(fb_width);
   glBindVertexArray(splat_vao_);
   stream_array_buffer(x_vbo_, n * sizeof(float), points.x);
   stream_array_buffer(y_vbo_, n * sizeof(float), points.y);
   stream_array_buffer(rgba_vbo_, n * sizeof(std::uint32_t), points.rgba);
-  const float radius_px = std::max(0.5f * diameter_px, 0.5f);
   glUseProgram(splat_program_);
   glUniform2f(splat_u_center_, view.center.x, view.center.y);
   glUniform2f(splat_u_scale_, 2.0f / view.width, 2.0f / world_h);
   glUniform2f(splat_u_px_to_ndc_, 2.0f / float(fb_width), 2.0f / float(fb_height));
-  glUniform1f(splat_u_extent_, radius_px + kEdgeHalfWidthPx + 1.0f);
+  glUniform1f(splat_u_extent_, extent_px);
   glUniform1f(splat_u_edge_, kEdgeHalfWidthPx);
+}
+
+void SplatRenderer2D::draw_splats(std::size_t n, float radius_px, float shade) {
   glUniform1f(splat_u_radius_, radius_px);
-  glUniform1f(splat_u_shade_, 1.0f);
+  glUniform1f(splat_u_shade_, shade);
   glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(n));
-  glBindVertexArray(0);
-  glBindBuffer(GL_ARRAY_BUFFER, 0);
-  glUseProgram(0);
 }
 
 }  // namespace flowsculpt::render

@@ -2,6 +2,7 @@
 /// The 2D renderer: background, grey solids (container walls, obstacles) and the liquid as
 /// antialiased round splats. It draws into whatever framebuffer is bound in the current GL
 /// 3.3 core context (an OffscreenContext or a window), so it knows nothing of EGL or windows.
+#include "core/noncopyable.hpp"
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -38,7 +39,7 @@ void triangulate_polygon(std::span<const core::Vec2> poly, std::vector<std::uint
 ///
 /// Needs a current OpenGL 3.3 core context for init(), draw() and destruction; not thread
 /// safe. Reuses its buffers, so steady-state drawing allocates nothing.
-class SplatRenderer2D {
+class SplatRenderer2D : core::NonCopyable {
  public:
   /// Neutral grey of the container walls (opaque).
   static constexpr core::Rgba8 kWallColor{132, 132, 132, 255};
@@ -58,8 +59,6 @@ class SplatRenderer2D {
   static constexpr float kRimShade = 0.78f;
 
   SplatRenderer2D() = default;
-  SplatRenderer2D(const SplatRenderer2D&) = delete;
-  SplatRenderer2D& operator=(const SplatRenderer2D&) = delete;
   /// Deletes the GL objects; the context that init() ran in must be current.
   ~SplatRenderer2D();
 
@@ -107,6 +106,12 @@ class SplatRenderer2D {
  private:
   void release();
   void build_fills(const core::SolidsView2D& solids, const core::View2D& view);
+  /// Streams `points` into the splat buffers, binds them with the splat program and sets the
+  /// uniforms that place a splat of quad half-size `extent_px` (the edge, the view).
+  void begin_splats(const core::ParticleView2D& points, const core::View2D& view, int fb_width,
+                    int fb_height, float extent_px);
+  /// One instanced draw of the streamed splats with disc radius `radius_px` and `shade`.
+  void draw_splats(std::size_t n, float radius_px, float shade);
 
   bool ready_ = false;
   BackgroundPass background_;

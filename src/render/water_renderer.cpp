@@ -120,6 +120,7 @@ core::Status WaterRenderer2D::init() {
   release();
   const std::string composite_fs =
       std::string(glsl::kCompositeFsHead) + glsl::kShadeGlsl + glsl::kCompositeFsMain;
+  const std::string particle_vs = std::string(kSplatInputs2D) + glsl::kParticleVsMain;
   const std::string spray_fs =
       std::string(glsl::kSprayFsHead) + glsl::kShadeGlsl + glsl::kSprayFsMain;
   struct Build {
@@ -129,11 +130,11 @@ core::Status WaterRenderer2D::init() {
     const char* name;
   };
   const std::array<Build, 5> builds{{
-      {&field_program_, glsl::kParticleVs, glsl::kFieldFs, "field"},
+      {&field_program_, particle_vs.c_str(), glsl::kFieldFs, "field"},
       {&solid_program_, glsl::kSolidVs, glsl::kSolidFs, "solids"},
-      {&blur_program_, glsl::kFullscreenVs, glsl::kBlurFs, "smoothing"},
-      {&composite_program_, glsl::kFullscreenVs, composite_fs.c_str(), "surface"},
-      {&spray_program_, glsl::kParticleVs, spray_fs.c_str(), "spray"},
+      {&blur_program_, kFullScreenTriangleVs, glsl::kBlurFs, "smoothing"},
+      {&composite_program_, kFullScreenTriangleVs, composite_fs.c_str(), "surface"},
+      {&spray_program_, particle_vs.c_str(), spray_fs.c_str(), "spray"},
   }};
   for (const Build& b : builds) {
     auto prog = link_program(b.vs, b.fs, "water renderer", b.name);
@@ -156,29 +157,16 @@ core::Status WaterRenderer2D::init() {
   glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(SplatRenderer2D::FillVertex),
                         gl_offset(offsetof(SplatRenderer2D::FillVertex, x)));
   glBindVertexArray(particle_vao_);
-  constexpr std::array<float, 8> corners{-1.0f, -1.0f, 1.0f, -1.0f, -1.0f, 1.0f, 1.0f, 1.0f};
-  glBindBuffer(GL_ARRAY_BUFFER, corner_vbo_);
-  glBufferData(GL_ARRAY_BUFFER, sizeof(corners), corners.data(), GL_STATIC_DRAW);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
-  const std::array<std::pair<GLuint, GLuint>, 4> floats{
-      {{1, x_vbo_}, {2, y_vbo_}, {4, vx_vbo_}, {5, vy_vbo_}}};
-  for (auto [loc, vbo] : floats) {
-    glBindBuffer(GL_ARRAY_BUFFER, vbo);
-    glVertexAttribPointer(loc, 1, GL_FLOAT, GL_FALSE, 0, nullptr);
-    glVertexAttribDivisor(loc, 1);
-    glEnableVertexAttribArray(loc);
+  quad_corners_attribute(corner_vbo_);
+  for (auto [loc, vbo] : {std::pair{1u, x_vbo_}, {2u, y_vbo_}, {4u, vx_vbo_}, {5u, vy_vbo_}}) {
+    instance_attribute(loc, vbo, 1, GL_FLOAT);
   }
-  glBindBuffer(GL_ARRAY_BUFFER, rgba_vbo_);
-  glEnableVertexAttribArray(3);
-  glVertexAttribPointer(3, 4, GL_UNSIGNED_BYTE, GL_TRUE, 0, nullptr);
-  glVertexAttribDivisor(3, 1);
+  instance_attribute(3, rgba_vbo_, 4, GL_UNSIGNED_BYTE);
   glBindVertexArray(0);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
-  if (GLenum err = glGetError(); err != GL_NO_ERROR) {
+  if (auto st = gl_status("water renderer", "creating buffers"); !st.ok()) {
     release();
-    return core::Error{"water renderer: GL error " + std::to_string(err) +
-                       " while creating buffers (is an OpenGL 3.3 core context current?)"};
+    return st;
   }
   ready_ = true;
   return {};
@@ -237,13 +225,7 @@ void WaterRenderer2D::upload(const core::ParticleView2D& p) {
 void WaterRenderer2D::splat_field(const core::View2D& view, std::uint32_t count,
                                   std::span<const SplatRenderer2D::FillVertex> solids,
                                   float spacing_field_px) {
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, field_fbo_);
-  glViewport(0, 0, field_w_, field_h_);
-  glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
-  glClear(GL_COLOR_BUFFER_BIT);
-  glEnable(GL_BLEND);
-  glBlendEquation(GL_FUNC_ADD);
-  glBlendFunc(GL_ONE, GL_ONE);
+  begin_additive_pass(field_fbo_, field_w_, field_h_);
   const GLuint p = field_program_;
   const float kr = std::clamp(style_.kernel_radius, 1.0f, 4.0f);
   const float radius = kr * spacing_field_px;

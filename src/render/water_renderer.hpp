@@ -4,6 +4,7 @@
 /// in 2D: the particles are splatted into a density field at (a fraction of) the framebuffer's
 /// resolution, the field is smoothed, thresholded into an antialiased free surface, and shaded
 /// with a normal from its gradient. Everything runs on the GPU (GLSL 330 core).
+#include "core/noncopyable.hpp"
 #include <cstdint>
 #include <span>
 
@@ -57,11 +58,9 @@ struct WaterStyle {
 /// Output is premultiplied alpha and composites over a transparent background. Needs a
 /// current GL 3.3 core context; not thread safe. Textures are reallocated only when the size
 /// changes, so steady-state drawing allocates nothing.
-class WaterRenderer2D {
+class WaterRenderer2D : core::NonCopyable {
  public:
   WaterRenderer2D() = default;
-  WaterRenderer2D(const WaterRenderer2D&) = delete;
-  WaterRenderer2D& operator=(const WaterRenderer2D&) = delete;
   /// Deletes the GL objects; the context that init() ran in must be current.
   ~WaterRenderer2D();
 

@@ -6,16 +6,10 @@ namespace flowsculpt::render::water_glsl {
 
 // One instanced quad per particle (the splat renderer's layout) plus the velocity, which the
 // foam needs. Positions are world metres; u_center/u_scale map them to clip space.
-inline constexpr const char* kParticleVs = R"(#version 330 core
-layout(location = 0) in vec2 a_corner;
-layout(location = 1) in float a_x;
-layout(location = 2) in float a_y;
-layout(location = 3) in vec4 a_color;
+// After kSplatInputs2D (u_px_to_ndc is of the target being drawn).
+inline constexpr const char* kParticleVsMain = R"(
 layout(location = 4) in float a_vx;
 layout(location = 5) in float a_vy;
-uniform vec2 u_center;
-uniform vec2 u_scale;
-uniform vec2 u_px_to_ndc;   // of the target being drawn
 uniform float u_extent_px;  // half-size of the quad [px of that target]
 uniform vec2 u_foam_speed;  // spray: speeds where droplets start to whiten and are white [m/s]
 uniform sampler2D u_liquid; // spray: the smoothed field (extra), to find isolated particles
@@ -82,14 +76,6 @@ layout(location = 1) out vec4 o_extra;
 void main() {
   o_field = vec4(0.0, 0.0, 0.0, 1.0);
   o_extra = vec4(0.0);
-}
-)";
-
-// A full-screen triangle from gl_VertexID (no vertex buffer).
-inline constexpr const char* kFullscreenVs = R"(#version 330 core
-void main() {
-  vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
-  gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
 }
 )";
 

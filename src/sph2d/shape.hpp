@@ -8,6 +8,7 @@
 /// ShapeEngine owns the SPH Solver and takes core::Commands and nothing else (the one door of
 /// STYLE.md). Applying the same Commands at the same simulated times reproduces a run bit for
 /// bit: every operator is a function of the state and the simulated time, never of wall time.
+#include "core/noncopyable.hpp"
 #include <cstdint>
 #include <span>
 #include <string>
@@ -191,15 +192,13 @@ struct ShapeState {
 
 }  // namespace detail
 
-class ShapeEngine : private detail::ShapeState {
+class ShapeEngine : private detail::ShapeState, core::NonCopyable {
  public:
   /// Builds the liquid of a validated scene (settled when the scene asks) and remembers that
   /// initial condition for Reset.
   explicit ShapeEngine(const SceneDesc& scene, SolverOptions options = {},
                        ShapeParams params = {});
   // The solver's force hook points at this engine: not copyable or movable (Snapshot copies).
-  ShapeEngine(const ShapeEngine&) = delete;
-  ShapeEngine& operator=(const ShapeEngine&) = delete;
 
   /// The whole changeable state at one moment (detail::ShapeState: solver, control particles,
   /// selections, operator states, parameters, caches), for undo (session/history.hpp). Its Solver copy holds no force hook, so a Snapshot never points

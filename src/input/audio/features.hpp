@@ -30,6 +30,7 @@
 ///                  below the loudest) minus their mean. A blow's shape is steady while it
 ///                  swells; speech changes shape from phone to phone.
 ///  pitch_hz        the lag of that peak as a frequency [Hz] (0 when harmonicity is 0).
+#include "core/noncopyable.hpp"
 #include <cstddef>
 #include <memory>
 #include <span>
@@ -59,15 +60,13 @@ struct BlockFeatures {
 /// Turns fixed blocks of mono samples into BlockFeatures. Allocates only when constructed;
 /// process() is deterministic (same blocks → same bits). Not thread-safe per instance;
 /// separate instances may run on separate threads (FFTW plans are made under a lock).
-class FeatureExtractor {
+class FeatureExtractor : core::NonCopyable {
  public:
   /// rate [Hz] ≥ 8000; params as documented (FS_ASSERT on a bad value: validate first).
   FeatureExtractor(int rate, FeatureParams params);
   ~FeatureExtractor();
   FeatureExtractor(FeatureExtractor&&) noexcept;
   FeatureExtractor& operator=(FeatureExtractor&&) noexcept;
-  FeatureExtractor(const FeatureExtractor&) = delete;
-  FeatureExtractor& operator=(const FeatureExtractor&) = delete;
 
   int rate() const;
   /// Samples per block: round(block_ms · rate / 1000).

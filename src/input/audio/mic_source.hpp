@@ -13,6 +13,7 @@
 ///   if (!mic) show(mic.error().message);                   // "audio: no input device ..."
 ///   ... each frame: float s = mic.value()->strength();     // [0, strength_factor]
 ///       if (mic.value()->status().state == MicState::kFailed) show(status().message) once
+#include "core/noncopyable.hpp"
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -59,14 +60,12 @@ struct MicStatus {
   std::uint64_t blocks = 0;   ///< blocks analysed
 };
 
-class MicSource {
+class MicSource : core::NonCopyable {
  public:
   /// Opens and starts the device. Errors name the device: "audio: no input device matches
   /// \"USB\" (3 devices: ...)", "audio: <device>: 96000 Hz is not supported: ...".
   static core::Result<std::unique_ptr<MicSource>> open(const MicOptions& options);
   ~MicSource();  // stops the stream and the worker
-  MicSource(const MicSource&) = delete;
-  MicSource& operator=(const MicSource&) = delete;
 
   /// Latest smoothed strength × strength factor; 0 unless running. Any thread.
   float strength() const { return strength_.load(std::memory_order_relaxed); }

@@ -25,10 +25,7 @@
 namespace flowsculpt::input {
 namespace {
 
-namespace beast = boost::beast;
-namespace websocket = beast::websocket;
-namespace net = boost::asio;
-using tcp = net::ip::tcp;
+using namespace asio_names;  // NOLINT(google-build-using-namespace): beast, websocket, net, tcp
 
 /// Payload bytes asked for per read; a larger message arrives in several reads.
 constexpr std::size_t kReadChunk = std::size_t{64} << 10;
@@ -460,9 +457,7 @@ core::Result<std::unique_ptr<LeapWsClient>> LeapWsClient::start(LeapWsOptions op
   auto impl = std::make_unique<Impl>(std::move(options), std::move(url).value());
   Impl* p = impl.get();
   net::post(p->ioc, [p] { p->connect(); });
-  if (auto st = start_io_thread(
-          p->thread, [p] { p->run(); }, "hand tracker");
-      !st) {
+  if (auto st = start_io_thread_of(*impl, [](Impl& i) { i.run(); }, "hand tracker"); !st) {
     return st.error();
   }
   return std::unique_ptr<LeapWsClient>(new LeapWsClient(std::move(impl)));
@@ -471,9 +466,7 @@ core::Result<std::unique_ptr<LeapWsClient>> LeapWsClient::start(LeapWsOptions op
 LeapWsClient::LeapWsClient(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
 LeapWsClient::~LeapWsClient() {
-  Impl* p = impl_.get();
-  net::post(p->ioc, [p] { p->shutdown(); });
-  p->thread.join();
+  stop_owner(*impl_, [](Impl& i) { i.shutdown(); });
 }
 
 std::size_t LeapWsClient::poll(std::vector<std::string>& out) {

@@ -19,6 +19,7 @@
 /// counted, the queue drops its oldest message when full (a flood costs bounded memory), and a
 /// protocol failure (invalid UTF-8, a bad version message) ends the connection, which is then
 /// retried. No input ends the thread or throws across this interface.
+#include "core/noncopyable.hpp"
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -114,7 +115,7 @@ struct LeapWsStatus {
 };
 
 /// The client. Thread-safe: poll(), status(), set_focused() may be called from any thread.
-class LeapWsClient {
+class LeapWsClient : core::NonCopyable {
  public:
   /// Validates `options` (the URL first) and starts the I/O thread, which begins connecting at
   /// once. An Error names the bad URL or option; it is never a connection problem (those show
@@ -124,8 +125,6 @@ class LeapWsClient {
   /// Stops the I/O thread and closes the connection; returns promptly whether the service is
   /// talking, silent or gone.
   ~LeapWsClient();
-  LeapWsClient(const LeapWsClient&) = delete;
-  LeapWsClient& operator=(const LeapWsClient&) = delete;
 
   /// Moves every queued message, oldest first, into `out` (its previous contents are
   /// discarded; its capacity is reused) and returns how many. Never blocks on the network.

@@ -25,10 +25,7 @@
 namespace flowsculpt::input {
 namespace {
 
-namespace beast = boost::beast;
-namespace websocket = beast::websocket;
-namespace net = boost::asio;
-using tcp = net::ip::tcp;
+using namespace asio_names;  // NOLINT(google-build-using-namespace): beast, websocket, net, tcp
 
 struct Session {
   Session(tcp::socket socket, net::io_context& ioc) : ws(std::move(socket)), timer(ioc) {}
@@ -186,10 +183,7 @@ core::Result<std::unique_ptr<TestWsServer>> TestWsServer::start(TestWsServerOpti
   auto impl = std::make_unique<Impl>(std::move(options));
   impl->port = impl->opt.port;
   if (auto ok = impl->listen(); !ok) return ok.error();
-  Impl* p = impl.get();
-  if (auto st = start_io_thread(
-          p->thread, [p] { p->ioc.run(); }, "test server");
-      !st) {
+  if (auto st = start_io_thread_of(*impl, [](Impl& i) { i.ioc.run(); }, "test server"); !st) {
     return st.error();
   }
   return std::unique_ptr<TestWsServer>(new TestWsServer(std::move(impl)));
@@ -198,15 +192,13 @@ core::Result<std::unique_ptr<TestWsServer>> TestWsServer::start(TestWsServerOpti
 TestWsServer::TestWsServer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
 TestWsServer::~TestWsServer() {
-  Impl* p = impl_.get();
-  net::post(p->ioc, [p] {
+  stop_owner(*impl_, [](Impl& i) {
     beast::error_code ignored;
-    p->acceptor.close(ignored);
-    p->close_all();
-    p->work.reset();
-    p->ioc.stop();
+    i.acceptor.close(ignored);
+    i.close_all();
+    i.work.reset();
+    i.ioc.stop();
   });
-  p->thread.join();
 }
 
 std::uint16_t TestWsServer::port() const { return impl_->port; }

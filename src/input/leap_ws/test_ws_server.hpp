@@ -8,6 +8,7 @@
 ///   auto server = TestWsServer::start({.script = std::move(frames).value(), .interval_s =
 ///   1/110.}); LeapWsClient::start({.url = "ws://127.0.0.1:" +
 ///   std::to_string(server.value()->port()) + "/v6.json"});
+#include "core/noncopyable.hpp"
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -47,15 +48,13 @@ struct TestWsServerOptions {
 };
 
 /// The server; runs its own I/O thread. Thread-safe.
-class TestWsServer {
+class TestWsServer : core::NonCopyable {
  public:
   /// Binds 127.0.0.1:options.port and starts accepting. An Error names the port when it is
   /// taken or the options are invalid.
   static core::Result<std::unique_ptr<TestWsServer>> start(TestWsServerOptions options);
   /// Stops and joins the I/O thread; clients see the connection close.
   ~TestWsServer();
-  TestWsServer(const TestWsServer&) = delete;
-  TestWsServer& operator=(const TestWsServer&) = delete;
 
   /// The bound port (stays the same across stop() / restart()).
   std::uint16_t port() const;
