@@ -97,6 +97,20 @@ class Liquid2D {
     else set_param(out, t);
   }
 
+  /// While the liquid is below its cap: a wide nozzle at the top pouring down, re-opened if a
+  /// random "emit" closed it, so the liquid (and with it every undo snapshot) reaches the size
+  /// it keeps for the rest of the run early in the warm-up.
+  void fill(std::vector<Command>& out, double t, const sph2d::ShapeEngine& e) {
+    if (e.emitter().on || e.solver().count() >= e.max_particles()) return;
+    Command c = make(CommandKind::kEmit, t);
+    c.on = true;
+    c.point = {0.5f * (box_.lo.x + box_.hi.x), box_.hi.y - 0.1f * (box_.hi.y - box_.lo.y)};
+    c.direction = {0.0f, -1.0f, 0.0f};
+    c.value = 2.0f;
+    c.width = 0.1f;  // the generator's widest nozzle
+    out.push_back(c);
+  }
+
   /// Commands scheduled for later (reverts), due by t.
   void due(std::vector<Command>& out, double t) {
     for (auto it = pending_.begin(); it != pending_.end();)
@@ -301,9 +315,14 @@ int run_soak(const SoakArgs& args) {
               "3D part.", "RSS [MB]", "commands", "undos");
 
   const auto start = Clock::now();
-  // Memory is judged after 5 minutes of warm-up, on runs of 10 minutes or more: a shorter run
-  // is still filling its caches and its History (it reports the growth, unjudged).
-  const double total = args.minutes * 60.0, warm_up = std::min(300.0, total / 12.0);
+  // Memory is judged after the warm-up, on runs of 10 minutes or more (a shorter run is still
+  // filling its caches and its History: it reports the growth, unjudged). The History keeps up
+  // to 73 copies of each engine (HistoryOptions), so memory follows the content: the warm-up
+  // lasts 5 minutes and until the liquid, filled from the start, has reached its cap (at most
+  // half the run), the most either engine holds from then on (the sketch reaches its cap within
+  // the first minutes).
+  const double total = args.minutes * 60.0, min_warm_up = std::min(300.0, total / 12.0);
+  double warm_up = total / 2.0;
   const bool judge_memory = total >= 600.0;
   const core::Box3 volume = sketch.engine().params().volume;
   double next_check = 0.0;
@@ -324,6 +343,7 @@ int run_soak(const SoakArgs& args) {
       escapes += bad2d + outside3d;
       over_cap += (s.count() > liquid.max_particles()) + (n3d > args.capacity_3d);
       const std::size_t rss = resident_bytes();
+      if (wall >= min_warm_up && rss_warm == 0 && s.count() >= liquid.max_particles()) warm_up = wall;
       if (wall >= warm_up && rss_warm == 0) rss_warm = rss;
       if (rss_warm) rss_peak_after = std::max(rss_peak_after, rss);
       std::printf("%8.0f %9.1f %9.1f %9u %9zu %9.1f %9zu %7zu\n", wall, liquid.time(),
@@ -352,6 +372,7 @@ int run_soak(const SoakArgs& args) {
     const double t2 = liquid_history.time(), t3 = sketch_history.time();
     batch.clear();
     liquid_cmds.due(batch, t2);
+    if (rss_warm == 0) liquid_cmds.fill(batch, t2, liquid);
     if (rng.uniform() < 0.3f) liquid_cmds.next(batch, t2);
     for (const Command& c : batch) refused += !liquid_history.record(c).ok(), ++commands;
     batch.clear();
