@@ -29,6 +29,7 @@
 #include "render/billboard_renderer.hpp"
 #include "render/gl_context_egl.hpp"
 #include "render/splat_renderer.hpp"
+#include "support/gl_fixture.hpp"
 #include "support/files.hpp"
 #include "support/pixels.hpp"
 #include "support/process.hpp"
@@ -208,25 +209,14 @@ struct Blob {
   }
 };
 
-class Alpha2DTest : public ::testing::Test {
+class Alpha2DTest : public flowsculpt::test::GlFixture<render::SplatRenderer2D, kW, kH> {
  protected:
-  void SetUp() override {
-    auto ctx = render::OffscreenContext::create(kW, kH);
-    if (!ctx.ok()) return flowsculpt::test::fail_or_skip_without_gl(ctx.error().message);
-    ctx_ = std::move(ctx).value();
-    const core::Status st = renderer_.init();
-    ASSERT_TRUE(st.ok()) << st.error().message;
-  }
   Pixels render(const core::ParticleView2D& p, const core::View2D& v,
                 const core::SolidsView2D& s = {}) {
     ctx_->bind();
     renderer_.draw(p, s, v, ctx_->width(), ctx_->height());
-    Pixels out;
-    ctx_->read_rgba(out);
-    return out;
+    return read();
   }
-  std::unique_ptr<render::OffscreenContext> ctx_;
-  render::SplatRenderer2D renderer_;
 };
 
 }  // namespace
@@ -366,14 +356,11 @@ namespace {
 
 constexpr int k3 = 96;
 
-class Alpha3DTest : public ::testing::Test {
+class Alpha3DTest : public flowsculpt::test::GlFixture<render::BillboardRenderer, k3, k3> {
  protected:
   void SetUp() override {
-    auto ctx = render::OffscreenContext::create(k3, k3);
-    if (!ctx.ok()) return flowsculpt::test::fail_or_skip_without_gl(ctx.error().message);
-    ctx_ = std::move(ctx).value();
-    const core::Status st = renderer_.init();
-    ASSERT_TRUE(st.ok()) << st.error().message;
+    GlFixture::SetUp();
+    if (IsSkipped() || HasFatalFailure()) return;
     style_.diameter = 0.3f;
     // A soft cloud: a dense white core, a red and a blue stroke, faint stray particles.
     for (int i = 0; i < 40; ++i) add({0.02f * (i % 5), 1.0f + 0.02f * (i / 5), 0.0f}, {255, 255, 255, 255});
@@ -392,12 +379,8 @@ class Alpha3DTest : public ::testing::Test {
     const core::ParticleView3D p{std::uint32_t(x_.size()), x_.data(), y_.data(), z_.data(),
                                  rgba_.data(), flags_.data(), 1};
     EXPECT_TRUE(renderer_.draw(p, cam_, style_, k3, k3).ok());
-    Pixels out;
-    ctx_->read_rgba(out);
-    return out;
+    return read();
   }
-  std::unique_ptr<render::OffscreenContext> ctx_;
-  render::BillboardRenderer renderer_;
   render::OrbitCamera cam_;
   render::BillboardStyle style_;
   std::vector<float> x_, y_, z_;

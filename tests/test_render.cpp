@@ -28,6 +28,7 @@
 #include "io/video.hpp"
 #include "render/gl_context_egl.hpp"
 #include "render/splat_renderer.hpp"
+#include "support/gl_fixture.hpp"
 #include "support/files.hpp"
 #include "support/golden.hpp"
 #include "support/pixels.hpp"
@@ -94,30 +95,16 @@ struct BasicScene {
   }
 };
 
-class RenderTest : public ::testing::Test {
+class RenderTest
+    : public flowsculpt::test::GlFixture<render::SplatRenderer2D, BasicScene::kW, BasicScene::kH> {
  protected:
-  void SetUp() override {
-    auto ctx = render::OffscreenContext::create(BasicScene::kW, BasicScene::kH);
-    if (!ctx.ok()) {
-      return flowsculpt::test::fail_or_skip_without_gl(ctx.error().message);
-    }
-    ctx_ = std::move(ctx).value();
-    const core::Status st = renderer_.init();
-    ASSERT_TRUE(st.ok()) << st.error().message;
-  }
 
   std::vector<std::uint8_t> render(const core::ParticleView2D& p, const core::SolidsView2D& s,
                                    const core::View2D& v) {
     ctx_->bind();
     renderer_.draw(p, s, v, ctx_->width(), ctx_->height());
-    std::vector<std::uint8_t> out;
-    ctx_->read_rgba(out);
-    return out;
+    return read();
   }
-
-  // Declared in this order so that the renderer's GL objects go before the context.
-  std::unique_ptr<render::OffscreenContext> ctx_;
-  render::SplatRenderer2D renderer_;
 };
 
 }  // namespace

@@ -27,6 +27,7 @@
 #include "render/billboard_renderer.hpp"
 #include "render/gl_context_egl.hpp"
 #include "render/orbit_camera.hpp"
+#include "support/gl_fixture.hpp"
 #include "support/golden.hpp"
 #include "support/pixels.hpp"
 
@@ -292,16 +293,11 @@ int max_diff(const Image& a, const Image& b) {
 
 std::string str(Rgba8 c) { return flowsculpt::test::rgba_text(c); }
 
-class Render3DTest : public ::testing::Test {
+class Render3DTest : public flowsculpt::test::GlFixture<render::BillboardRenderer, kW, kH> {
  protected:
   void SetUp() override {
-    auto ctx = render::OffscreenContext::create(kW, kH);
-    if (!ctx.ok()) {
-      return flowsculpt::test::fail_or_skip_without_gl(ctx.error().message);
-    }
-    ctx_ = std::move(ctx).value();
-    const core::Status st = renderer_.init();
-    ASSERT_TRUE(st.ok()) << st.error().message;
+    GlFixture::SetUp();
+    if (IsSkipped() || HasFatalFailure()) return;
     style_.diameter = 0.2f;  // ~10 px across at the default camera's target
   }
 
@@ -327,9 +323,6 @@ class Render3DTest : public ::testing::Test {
     return {0.5f * mpp, 0.5f * mpp, 0.0f};
   }
 
-  // Declared in this order so that the renderer's GL objects go before the context.
-  std::unique_ptr<render::OffscreenContext> ctx_;
-  render::BillboardRenderer renderer_;
   OrbitCamera cam_;
   BillboardStyle style_;
 };

@@ -25,6 +25,7 @@
 #include "io/png.hpp"
 #include "render/gl_context_egl.hpp"
 #include "render/look_renderer.hpp"
+#include "support/gl_fixture.hpp"
 #include "support/files.hpp"
 #include "support/golden.hpp"
 #include "support/pixels.hpp"
@@ -104,15 +105,9 @@ struct GoldenScene {
   core::SolidsView2D solids() const { return {{{0.02f, 0.02f}, {0.98f, 0.73f}}, polygons}; }
 };
 
-class LooksTest : public ::testing::Test {
+class LooksTest
+    : public flowsculpt::test::GlFixture<render::LookRenderer2D, GoldenScene::kW, GoldenScene::kH> {
  protected:
-  void SetUp() override {
-    auto ctx = render::OffscreenContext::create(GoldenScene::kW, GoldenScene::kH);
-    if (!ctx.ok()) return flowsculpt::test::fail_or_skip_without_gl(ctx.error().message);
-    ctx_ = std::move(ctx).value();
-    const core::Status st = renderer_.init();
-    ASSERT_TRUE(st.ok()) << st.error().message;
-  }
   std::vector<std::uint8_t> render(const Liquid& l, const core::SolidsView2D& solids,
                                    core::View2D view, Look2D look, int w, int h) {
     if (ctx_->width() != w || ctx_->height() != h) {
@@ -122,12 +117,8 @@ class LooksTest : public ::testing::Test {
     view.look = look;
     const core::Status st = renderer_.draw(l.view(), solids, view, w, h);
     EXPECT_TRUE(st.ok()) << st.error().message;
-    std::vector<std::uint8_t> out;
-    ctx_->read_rgba(out);
-    return out;
+    return read();
   }
-  std::unique_ptr<render::OffscreenContext> ctx_;  // before the renderer: destroyed after it
-  render::LookRenderer2D renderer_;
 };
 
 float luminance(Rgba8 c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
