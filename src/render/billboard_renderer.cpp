@@ -207,10 +207,7 @@ core::Status BillboardRenderer::init() {
   glBindBuffer(GL_ARRAY_BUFFER, line_vbo_);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-  glBindVertexArray(0);
-  glBindBuffer(GL_ARRAY_BUFFER, 0);
-
-  if (auto st = gl_status("billboard renderer", "creating buffers"); !st.ok()) {
+  if (auto st = end_buffer_setup("billboard renderer"); !st.ok()) {
     release();
     return st;
   }

@@ -153,6 +153,12 @@ core::Status gl_status(std::string_view owner, std::string_view what) {
                      std::string(what) + " (is an OpenGL 3.3 core context current?)"};
 }
 
+core::Status end_buffer_setup(std::string_view owner) {
+  glBindVertexArray(0);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  return gl_status(owner, "creating buffers");
+}
+
 void begin_additive_pass(unsigned fbo, int w, int h) {
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo);
   glViewport(0, 0, w, h);

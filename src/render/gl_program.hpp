@@ -56,6 +56,10 @@ void quad_corners_attribute(unsigned vbo);
 /// oldest pending GL error.
 core::Status gl_status(std::string_view owner, std::string_view what);
 
+/// The end of a renderer's buffer set-up: unbinds the vertex array and the array buffer, then
+/// gl_status(owner, "creating buffers").
+core::Status end_buffer_setup(std::string_view owner);
+
 /// Binds `fbo` for drawing over a `w` × `h` viewport, clears it to transparent black and
 /// blends additively (ONE, ONE): how the renderers splat a field into a texture.
 void begin_additive_pass(unsigned fbo, int w, int h);

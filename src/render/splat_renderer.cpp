@@ -238,10 +238,7 @@ core::Status SplatRenderer2D::init() {
   instance_attribute(1, x_vbo_, 1, GL_FLOAT);
   instance_attribute(2, y_vbo_, 1, GL_FLOAT);
   instance_attribute(3, rgba_vbo_, 4, GL_UNSIGNED_BYTE);
-  glBindVertexArray(0);
-  glBindBuffer(GL_ARRAY_BUFFER, 0);
-
-  if (auto st = gl_status("splat renderer", "creating buffers"); !st.ok()) {
+  if (auto st = end_buffer_setup("splat renderer"); !st.ok()) {
     release();
     return st;
   }

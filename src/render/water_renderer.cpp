@@ -162,9 +162,7 @@ core::Status WaterRenderer2D::init() {
     instance_attribute(loc, vbo, 1, GL_FLOAT);
   }
   instance_attribute(3, rgba_vbo_, 4, GL_UNSIGNED_BYTE);
-  glBindVertexArray(0);
-  glBindBuffer(GL_ARRAY_BUFFER, 0);
-  if (auto st = gl_status("water renderer", "creating buffers"); !st.ok()) {
+  if (auto st = end_buffer_setup("water renderer"); !st.ok()) {
     release();
     return st;
   }

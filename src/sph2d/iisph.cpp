@@ -85,12 +85,17 @@ FS_INLINE std::uint32_t scan_particle(const IisphCtx& c, RowCache& fluid_rows,
   V w_sum{}, gx{}, gy{}, g2{}, bgx{}, bgy{}, txx{}, txy{}, tyy{};
   std::uint32_t listed = 0;
   const std::uint32_t room = kLocalSlots - 8;
+  // Adds the kernel of the lanes in range to w_sum; their ∇W/r (0 at r = 0) and which lanes
+  // count (in range, not the particle itself).
+  auto kernel = [&](const Candidates<W>& k, M& used) {
+    w_sum += simd::keep(k.in, spline_shape(simd::sqrt(k.r2) * c.grad.inv_h));
+    used = k.in & (k.r2 > 0.0f);
+    return simd::keep(used, c.grad.over_r(k.r2));
+  };
   for_each_candidate<W>(fluid_rows.get(xi, yi), c.x, c.y, xi, yi, c.support2,
                         [&](const Candidates<W>& k) {
-                          const V q = simd::sqrt(k.r2) * c.grad.inv_h;
-                          w_sum += simd::keep(k.in, spline_shape(q));
-                          const M used = k.in & (k.r2 > 0.0f);
-                          const V gw = simd::keep(used, c.grad.over_r(k.r2));
+                          M used;
+                          const V gw = kernel(k, used);
                           const V gwx = gw * k.dx, gwy = gw * k.dy;
                           gx += gwx, gy += gwy, g2 += gw * gw * k.r2;
                           const std::uint32_t at = std::min(listed, room);
@@ -99,10 +104,8 @@ FS_INLINE std::uint32_t scan_particle(const IisphCtx& c, RowCache& fluid_rows,
                         });
   for_each_candidate<W>(wall_rows.get(xi, yi), c.bx, c.by, xi, yi, c.support2,
                         [&](const Candidates<W>& k) {
-                          const V q = simd::sqrt(k.r2) * c.grad.inv_h;
-                          w_sum += simd::keep(k.in, spline_shape(q));
-                          const M used = k.in & (k.r2 > 0.0f);
-                          const V gw = simd::keep(used, c.grad.over_r(k.r2));
+                          M used;
+                          const V gw = kernel(k, used);
                           bgx += gw * k.dx, bgy += gw * k.dy;
                           const V t = gw / (k.r2 + c.eps2);
                           txx += t * k.dx * k.dx, txy += t * k.dx * k.dy, tyy += t * k.dy * k.dy;
