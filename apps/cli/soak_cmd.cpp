@@ -316,11 +316,12 @@ int run_soak(const SoakArgs& args) {
 
   const auto start = Clock::now();
   // Memory is judged after the warm-up, on runs of 10 minutes or more (a shorter run is still
-  // filling its caches and its History: it reports the growth, unjudged). The History keeps up
-  // to 73 copies of each engine (HistoryOptions), so memory follows the content: the warm-up
-  // lasts 5 minutes and until the liquid, filled from the start, has reached its cap (at most
-  // half the run), the most either engine holds from then on (the sketch reaches its cap within
-  // the first minutes).
+  // filling its caches and its History: it reports the growth, unjudged). Each History keeps up
+  // to 73 copies of its engine (HistoryOptions), so memory follows the content: the warm-up
+  // lasts 5 minutes and until both snapshot rings are full and the liquid, filled from the
+  // start, has reached its cap (at most half the run): the most either engine holds from then
+  // on (the sketch reaches its cap within the first minutes).
+  const std::size_t kRing = session::HistoryOptions{}.max_snapshots;
   const double total = args.minutes * 60.0, min_warm_up = std::min(300.0, total / 12.0);
   double warm_up = total / 2.0;
   const bool judge_memory = total >= 600.0;
@@ -343,7 +344,9 @@ int run_soak(const SoakArgs& args) {
       escapes += bad2d + outside3d;
       over_cap += (s.count() > liquid.max_particles()) + (n3d > args.capacity_3d);
       const std::size_t rss = resident_bytes();
-      if (wall >= min_warm_up && rss_warm == 0 && s.count() >= liquid.max_particles()) warm_up = wall;
+      const bool full = s.count() >= liquid.max_particles() &&
+                        liquid_history.snapshot_count() >= kRing && sketch_history.snapshot_count() >= kRing;
+      if (wall >= min_warm_up && rss_warm == 0 && full) warm_up = wall;
       if (wall >= warm_up && rss_warm == 0) rss_warm = rss;
       if (rss_warm) rss_peak_after = std::max(rss_peak_after, rss);
       std::printf("%8.0f %9.1f %9.1f %9u %9zu %9.1f %9zu %7zu\n", wall, liquid.time(),
