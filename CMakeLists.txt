@@ -34,8 +34,6 @@ pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
 find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
 
-set(FLOWSCULPT_SCENES_DIR "${CMAKE_SOURCE_DIR}/scenes")
-
 add_subdirectory(src/core)
 add_subdirectory(src/sph2d)
 add_subdirectory(src/io)
@@ -48,6 +46,9 @@ endforeach()
 add_subdirectory(src/render)
 add_subdirectory(apps/cli)
 add_subdirectory(apps/studio)
+
+# cmake --install and the .deb (CPack): programs, data, desktop entry, icon.
+include(cmake/install.cmake)
 
 if(FLOWSCULPT_TESTS)
   enable_testing()

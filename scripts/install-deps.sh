@@ -17,6 +17,8 @@ PACKAGES=(
   # the desktop studio (apps/studio): window, GUI, pen pressure (XInput 2); its tests run it
   # under Xvfb driven by xdotool
   libglfw3-dev libimgui-dev libxi-dev libx11-dev xvfb xdotool
+  # packaging (cpack .deb: dpkg-shlibdeps; the desktop entry checked by desktop-file-validate)
+  dpkg-dev desktop-file-utils
   # tests (the benchmark is the `flowsculpt bench` subcommand)
   libgtest-dev libgmock-dev
   # test_export imports the OBJ/PLY point exports in Blender 3.4 headless (skipped without it)

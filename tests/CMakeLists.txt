@@ -29,6 +29,7 @@ endfunction()
 
 # core
 flowsculpt_test(test_triple_buffer LIBS flowsculpt_core)
+flowsculpt_test(test_view_frame LIBS flowsculpt_core)
 # engines
 flowsculpt_test(test_sph2d LIBS flowsculpt_sph2d)
 flowsculpt_test(test_shape_metrics LIBS flowsculpt_sph2d)
@@ -77,6 +78,9 @@ flowsculpt_test(test_alpha LIBS flowsculpt_render flowsculpt_io flowsculpt_test_
 flowsculpt_test(test_render_looks LIBS flowsculpt_render flowsculpt_io flowsculpt_test_support
                 flowsculpt_test_support_io PkgConfig::EPOXY RUNS flowsculpt)
 # apps
+# install: cmake --install and the CPack .deb of the build tree (io: where the data is found)
+flowsculpt_test(test_install LIBS flowsculpt_io flowsculpt_test_support RUNS flowsculpt flowsculpt-studio)
+target_compile_definitions(test_install PRIVATE FLOWSCULPT_BUILD_DIR="${CMAKE_BINARY_DIR}")
 flowsculpt_test(test_cli LIBS flowsculpt_test_support RUNS flowsculpt)
 flowsculpt_test(test_studio LIBS flowsculpt_io flowsculpt_leap_ws flowsculpt_session
                 flowsculpt_sketch3d flowsculpt_sph2d flowsculpt_test_support

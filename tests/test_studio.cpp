@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -71,6 +73,13 @@ int wait_exit(pid_t pid, double seconds) {
   return -1;
 }
 
+/// The Shape view of the last launch, as its --ready-file says ("shape-view S X0 Y0": S pixels
+/// per metre, (X0, Y0) the pixel of the world origin): the container framed left of the panel.
+struct ShapeView {
+  double scale = 960, x0 = 0, y0 = 780;
+};
+ShapeView g_view;
+
 class Studio : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -126,8 +135,11 @@ class Studio : public ::testing::Test {
     args[args.size() - 5] = (dir_ / "shot.png").string();
     args[args.size() - 3] = (dir_ / "session.jsonl").string();
     args[args.size() - 1] = ready.string();
+    if (!sized_) args.erase(args.end() - 8, args.end() - 6);  // the remembered size
+    // Its own XDG_CONFIG_HOME too: the remembered settings (studio.json) are the test's.
     std::vector<std::string> env = {"DISPLAY=" + display(), "LIBGL_ALWAYS_SOFTWARE=1",
-                                    "XDG_STATE_HOME=" + (dir_ / "state").string()};
+                                    "XDG_STATE_HOME=" + (dir_ / "state").string(),
+                                    "XDG_CONFIG_HOME=" + (dir_ / "config").string()};
     env.insert(env.end(), extra_env_.begin(), extra_env_.end());
     const pid_t pid = spawn(args, env);
     EXPECT_GT(pid, 0);
@@ -139,6 +151,9 @@ class Studio : public ::testing::Test {
     for (int k = 0; k < 300 && !fs::exists(ready); ++k)
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     EXPECT_TRUE(fs::exists(ready)) << "the studio did not get ready within 30 s";
+    std::string tag;
+    std::istringstream(flowsculpt::test::read_text(ready)) >> tag >> g_view.scale >> g_view.x0 >> g_view.y0;
+    EXPECT_EQ(tag, "shape-view") << "the ready file names the Shape view";
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     return pid;
   }
@@ -203,6 +218,7 @@ class Studio : public ::testing::Test {
   }
 
   bool prompt_ = false;  ///< launch() lets the studio offer a crashed run's autosave
+  bool sized_ = true;    ///< launch() gives --size 960x600 (else the remembered size)
   std::vector<std::string> extra_env_;  ///< more NAME=value for the studio (before the test's own)
   std::string binary_ = FLOWSCULPT_STUDIO;  ///< what launch() starts
   static inline int display_ = 99;
@@ -221,8 +237,10 @@ Px at(const flowsculpt::io::Image& img, int x, int y) {
 }
 int distance(Px a, Px b) { return std::abs(a.r - b.r) + std::abs(a.g - b.g) + std::abs(a.b - b.b); }
 
-// World (x, y) [m] of the small scene to window pixels (view centre 0.5, 0.5; 1 m = 960 px).
-std::pair<int, int> px(float x, float y) { return {int(std::lround((x - 0.5f) * 960 + 480)), int(std::lround(300 - (y - 0.5f) * 960))}; }
+// World (x, y) [m] to window pixels by the last launch's Shape view.
+std::pair<int, int> px(float x, float y) {
+  return {int(std::lround(g_view.x0 + x * g_view.scale)), int(std::lround(g_view.y0 - y * g_view.scale))};
+}
 
 TEST_F(Studio, ShapeStrokeIsRecordedAndDrawnWithTheFluidInPlace) {
   const pid_t pid = launch({"--scene", scene_});
@@ -650,8 +668,8 @@ TEST_F(Studio, LeapHandDrawsAControlStrokeAndIsDrawnOverTheLiquid) {
   const auto img = shot();
   ASSERT_EQ(img.w, 960);
   int gray = 0;
-  for (int y = 240; y < 360; ++y)
-    for (int x = 100; x < 330; ++x) {
+  for (int y = px(0, 0.5625f).second; y < px(0, 0.4375f).second; ++y)
+    for (int x = px(0.1f, 0).first; x < px(0.34f, 0).first; ++x) {
       const Px p = at(img, x, y);
       gray += p.r < 140 && p.g < 140 && p.b < 150 && std::abs(p.r - p.b) < 30;
     }
@@ -992,3 +1010,239 @@ TEST_F(Studio, FrameStatsAreReportedAtExitPastTheFirstTenFrames) {
 }
 
 }  // namespace
+
+// ------------------------------------------------------------------------------------------
+// The Shape view's framing, zoom and pan; the F1 help; the remembered settings.
+
+namespace {
+
+/// The stroke_begin points of a session, in order, and each stroke's last extend.
+struct Strokes {
+  std::vector<Command> begins, lasts;
+};
+Strokes strokes_of(const std::vector<Command>& cmds) {
+  Strokes s;
+  for (const Command& c : cmds) {
+    if (c.kind == CommandKind::kStrokeBegin) s.begins.push_back(c), s.lasts.push_back(c);
+    if (c.kind == CommandKind::kStrokeExtend && !s.lasts.empty()) s.lasts.back() = c;
+  }
+  return s;
+}
+
+/// What --list-controls prints: one row per control, its tab-separated cells.
+std::vector<std::vector<std::string>> listed_controls() {
+  const auto r = flowsculpt::test::run_shell(std::string(FLOWSCULPT_STUDIO) + " --list-controls");
+  EXPECT_EQ(r.code, 0);
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream lines(r.output);
+  for (std::string line; std::getline(lines, line);) {
+    std::vector<std::string> cells;
+    std::istringstream cs(line);
+    for (std::string cell; std::getline(cs, cell, '\t');) cells.push_back(cell);
+    while (cells.size() < 5) cells.emplace_back();
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+std::set<std::string> tokens(const std::string& text, const std::regex& re, int group = 0) {
+  std::set<std::string> out;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator(); ++it)
+    out.insert((*it)[group].str());
+  return out;
+}
+
+}  // namespace
+
+TEST_F(Studio, TheDamBreakIsFramedLeftOfThePanelAndUnderTheToolbar) {
+  const std::string scene = std::string(FLOWSCULPT_SOURCE_DIR) + "/scenes/dambreak.json";
+  auto file = flowsculpt::io::load_scene(scene);
+  ASSERT_TRUE(file.ok());
+  const flowsculpt::core::Box2 box = file.value().scene.container;
+  const pid_t pid = launch({"--scene", scene});
+  ASSERT_EQ(quit(pid), 0);
+  const auto [left, top] = px(box.lo.x, box.hi.y);
+  const auto [right, bottom] = px(box.hi.x, box.lo.y);
+  EXPECT_GE(left, 0);
+  EXPECT_LE(right, 960 - 330) << "the right wall is left of the settings panel";
+  EXPECT_GE(top, 30) << "the top is under the toolbar";
+  EXPECT_LE(bottom, 600);
+  EXPECT_TRUE(right - left > 0.93 * (960 - 330) || bottom - top > 0.93 * (600 - top))
+      << "as large as the free area allows: " << left << ".." << right << " x " << top << ".." << bottom;
+  // (The picture follows the same mapping: ShapeStrokeIsRecordedAndDrawnWithTheFluidInPlace
+  // finds the small scene's liquid at px(); the dam break is still settling here.)
+}
+
+TEST_F(Studio, ZoomAndPanKeepDrawingUnderThePointerAndHomeFramesAgain) {
+  const pid_t pid = launch({"--scene", scene_});
+  const ShapeView v0 = g_view;
+  const auto [x, y] = px(0.3f, 0.3f);
+  auto stroke = [&](int sx, int sy) {
+    std::vector<std::pair<int, int>> path;
+    for (int k = 0; k <= 5; ++k) path.push_back({sx + 20 * k, sy});
+    drag(path);
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  };
+  xdo("mousemove " + std::to_string(x) + " " + std::to_string(y));
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  for (int k = 0; k < 3; ++k) {  // three notches in, about the pointer
+    xdo("click 4");
+    std::this_thread::sleep_for(std::chrono::milliseconds(60));
+  }
+  stroke(x, y);  // 1: starts where the pointer was before the zoom
+  xdo("mousemove 400 200");
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  xdo("mousedown 2");  // middle-drag: 60 px right, 40 px down
+  for (int k = 1; k <= 4; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(40));
+    xdo("mousemove " + std::to_string(400 + 15 * k) + " " + std::to_string(200 + 10 * k));
+  }
+  xdo("mouseup 2");
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  stroke(x, y);  // 2: the world moved with the pan
+  xdo("keydown space");  // Space + left-drag pans too (30 px left); the clench it began ends
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  drag({{200, 300}, {190, 300}, {180, 300}, {170, 300}});
+  xdo("keyup space");
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  stroke(x, y);  // 3
+  xdo("key Home");
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  stroke(x, y - 50);  // 4: framed again
+  xdo("keydown ctrl");  // Ctrl + wheel is still the viscosity
+  xdo("click 4");
+  xdo("keyup ctrl");
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_EQ(quit(pid), 0);
+
+  const std::vector<Command> cmds = session("session.jsonl");
+  const Strokes s = strokes_of(cmds);
+  ASSERT_EQ(s.begins.size(), 4u) << "the pans drew nothing";
+  const double z = 1.2 * 1.2 * 1.2, s1 = v0.scale * z, tol = 2.0 / v0.scale;
+  EXPECT_NEAR(s.begins[0].point.x, 0.3f, tol) << "after the zoom the touch lands at the cursor's world position";
+  EXPECT_NEAR(s.begins[0].point.y, 0.3f, tol);
+  EXPECT_NEAR(s.lasts[0].point.x - s.begins[0].point.x, 100.0 / s1, tol) << "100 px are 1/1.728 of what they were";
+  EXPECT_NEAR(s.begins[1].point.x, 0.3 - 60.0 / s1, tol);
+  EXPECT_NEAR(s.begins[1].point.y, 0.3 + 40.0 / s1, tol);
+  EXPECT_NEAR(s.begins[2].point.x, 0.3 - 60.0 / s1 + 30.0 / s1, tol) << "Space + drag panned";
+  EXPECT_NEAR(s.begins[3].point.x, 0.3f, tol) << "Home: framed as at the start";
+  EXPECT_NEAR(s.begins[3].point.y, 0.3 + 50.0 / v0.scale, tol) << "50 px higher";
+  int attract_on = 0, attract_off = 0, viscosity = 0;
+  for (const Command& c : cmds) {
+    if (c.kind == CommandKind::kAttract) ++(c.on ? attract_on : attract_off);
+    viscosity += c.kind == CommandKind::kViscosity;
+  }
+  EXPECT_EQ(attract_on, attract_off) << "the clench Space began ended when it panned";
+  EXPECT_GE(viscosity, 1) << "Ctrl + wheel";
+}
+
+TEST_F(Studio, F1ShowsTheControlsAndEscapeClosesThemWithoutQuitting) {
+  // Dark text pixels over the picture, where the small scene has only paper and blue liquid.
+  auto dark = [](const flowsculpt::io::Image& img) {
+    int n = 0;
+    for (int y = 80; y < 590; ++y)
+      for (int x = 20; x < 600; ++x) {
+        const Px p = at(img, x, y);
+        n += p.r < 90 && p.g < 90 && p.b < 90;
+      }
+    return n;
+  };
+  pid_t pid = launch({"--scene", scene_});
+  xdo("key F1");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(pid, SIGTERM);
+  ASSERT_EQ(wait_exit(pid, 20), 0);
+  EXPECT_GT(dark(shot()), 2000) << "the table of controls is drawn";
+
+  pid = launch({"--scene", scene_});
+  xdo("key F1");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  xdo("key Escape");  // closes the help only
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  int status = 0;
+  EXPECT_EQ(waitpid(pid, &status, WNOHANG), 0) << "Escape closed the help, not the studio";
+  kill(pid, SIGTERM);
+  ASSERT_EQ(wait_exit(pid, 20), 0);
+  EXPECT_LT(dark(shot()), 100) << "the help is gone";
+}
+
+TEST(StudioControls, TheHelpNamesEveryKeyButtonAndGamepadActionTheStudioHandles) {
+  const auto rows = listed_controls();
+  ASSERT_GT(rows.size(), 20u);
+  std::set<std::string> listed;
+  for (const auto& r : rows) {
+    EXPECT_TRUE(r[0] == "keys" || r[0] == "mouse" || r[0] == "gamepad") << r[0];
+    EXPECT_FALSE(r[1].empty());
+    EXPECT_FALSE(r[2].empty() && r[3].empty()) << r[1] << " does something in some mode";
+    std::istringstream codes(r[4]);
+    for (std::string c; codes >> c;) listed.insert(c);
+  }
+  // Every GLFW key, button and modifier the studio's sources test is named by some row.
+  const fs::path dir = fs::path(FLOWSCULPT_SOURCE_DIR) / "apps" / "studio";
+  std::string sources;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().extension() == ".cpp" && e.path().filename() != "controls.cpp")
+      sources += flowsculpt::test::read_text(e.path());
+  const std::set<std::string> handled = tokens(sources, std::regex("GLFW_(KEY|MOUSE_BUTTON|MOD)_[A-Z0-9_]+"));
+  ASSERT_GT(handled.size(), 15u);
+  for (const std::string& t : handled) EXPECT_TRUE(listed.count(t)) << t << " is handled but not in the help";
+  // Every action of the gamepad mapper.
+  const std::string pad = flowsculpt::test::read_text(fs::path(FLOWSCULPT_SOURCE_DIR) / "src/input/gamepad.hpp");
+  const std::size_t from = pad.find('{', pad.find("struct GamepadActions {")) + 1, to = pad.find("\n};", from);
+  ASSERT_NE(to, std::string::npos);
+  std::string fields = std::regex_replace(pad.substr(from, to - from), std::regex("//[^\n]*"), "");
+  const std::set<std::string> actions = tokens(fields, std::regex("([a-z_]+)\\s*(=[^,;]*)?[,;{]"), 1);
+  ASSERT_GT(actions.size(), 10u);
+  for (const std::string& a : actions) EXPECT_TRUE(listed.count(a)) << "gamepad " << a << " is not in the help";
+  // And no row names something the studio no longer handles.
+  for (const std::string& c : listed) EXPECT_TRUE(handled.count(c) || actions.count(c)) << c << " is stale";
+}
+
+TEST_F(Studio, WindowModePanelAndLooksAreRememberedInXdgConfigHome) {
+  const fs::path config = dir_ / "config" / "flowsculpt" / "studio.json";
+  pid_t pid = launch({"--scene", scene_});
+  xdo("search --sync --onlyvisible --name flowsculpt-studio windowmove 30 40");
+  xdo("key Tab");  // Sketch
+  xdo("key n");    // the panel hidden
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(quit(pid), 0);
+  std::string saved = flowsculpt::test::read_text(config);
+  EXPECT_NE(saved.find("\"position\": [30, 40], \"size\": [960, 600]"), std::string::npos) << saved;
+  EXPECT_NE(saved.find("\"mode\": \"sketch\""), std::string::npos) << saved;
+  EXPECT_NE(saved.find("\"panel\": false"), std::string::npos) << saved;
+
+  // Another size and looks in the file: the next run without --size, --mode or --scene opens
+  // so, in Sketch without the panel, and writes back what it showed.
+  std::ofstream(config) << R"({"window": {"position": [30, 40], "size": [800, 500]}, "mode": "sketch",
+    "panel": false, "shape": {"look": "water"}, "sketch": {"style": "lit", "exposure": 0.7, "fog": 0.5, "floor": true}})";
+  sized_ = false;
+  pid = launch({});
+  const auto geometry = flowsculpt::test::run_shell("DISPLAY=" + display() +
+                                                    " xdotool search --onlyvisible --name flowsculpt-studio getwindowgeometry");
+  EXPECT_NE(geometry.output.find("Position: 30,40"), std::string::npos) << geometry.output;
+  ASSERT_EQ(quit(pid), 0);
+  const auto img = shot();
+  EXPECT_EQ(img.w, 800);
+  EXPECT_EQ(img.h, 500);
+  EXPECT_GT(distance(at(img, 700, 120), Px{230, 230, 230}), 30) << "the sketch's picture where the panel was";
+  saved = flowsculpt::test::read_text(config);
+  for (const char* s : {"\"size\": [800, 500]", "\"mode\": \"sketch\"", "\"look\": \"water\"", "\"style\": \"lit\"",
+                        "\"exposure\": 0.7", "\"fog\": 0.5", "\"floor\": true"})
+    EXPECT_NE(saved.find(s), std::string::npos) << s << " in " << saved;
+
+  // A damaged file: one warning line naming where, then the defaults (here: no display, so
+  // the window is the next and last complaint); under Xvfb it starts and writes a good file.
+  std::ofstream(config) << "{\"window\": {\"size\": [100, 600]}}";
+  const auto r = flowsculpt::test::run_shell("env -u DISPLAY XDG_CONFIG_HOME=" + (dir_ / "config").string() +
+                                             " XDG_STATE_HOME=" + (dir_ / "state").string() + " " +
+                                             FLOWSCULPT_STUDIO + " --no-restore-prompt --mic off --hands off 2>&1");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("studio.json:1:22: window.size[0]:"), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 2) << r.output;
+  sized_ = true;
+  pid = launch({"--scene", scene_});
+  ASSERT_EQ(quit(pid), 0);
+  saved = flowsculpt::test::read_text(config);
+  EXPECT_NE(saved.find("\"size\": [960, 600]"), std::string::npos) << saved;
+  EXPECT_NE(saved.find("\"mode\": \"shape\""), std::string::npos) << saved;
+}

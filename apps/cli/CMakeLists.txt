@@ -5,5 +5,3 @@ target_link_libraries(flowsculpt PRIVATE flowsculpt_audio flowsculpt_leap flowsc
                       flowsculpt_render flowsculpt_sph2d
                       flowsculpt_core CLI11::CLI11)
 target_compile_definitions(flowsculpt PRIVATE FLOWSCULPT_VERSION="${PROJECT_VERSION}")
-target_compile_definitions(flowsculpt PRIVATE FLOWSCULPT_SCENES_DIR="${FLOWSCULPT_SCENES_DIR}"
-                           FLOWSCULPT_PRESETS_DIR="${CMAKE_SOURCE_DIR}/presets")

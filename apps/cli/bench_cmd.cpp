@@ -16,6 +16,7 @@
 #include "core/parallel.hpp"
 #include "core/random.hpp"
 #include "io/command_stream.hpp"
+#include "io/data_dir.hpp"
 #include "io/scene_json.hpp"
 #include "session/commands.hpp"
 #include "session/player.hpp"
@@ -108,8 +109,10 @@ void print_shape(const char* phase, const sph2d::ShapeMetrics& m) {
 /// frame, against the stream's control strokes (even-odd). SI units: 1 m canvas, water density,
 /// the scene's solver, gravity as the scene has it (none: the canvas is seen from above).
 int run_heart_bench(const std::vector<int>& sizes, const std::string& solver,
-                    const std::string& dir, const std::string& stream, bool reference) {
-  auto scene = io::load_scene(dir + "/heart.json");
+                    const std::string& stream_arg, bool reference) {
+  auto dir = io::shipped("scenes");  // the shipped heart
+  auto scene = dir ? io::load_scene(dir.value() + "/heart.json") : core::Result<io::SceneFile>(dir.error());
+  const std::string stream = stream_arg.empty() && dir ? dir.value() + "/heart.jsonl" : stream_arg;
   if (!scene) {
     std::fprintf(stderr, "flowsculpt bench: %s\n", scene.error().message.c_str());
     return 1;
@@ -347,9 +350,7 @@ int run_bench(const BenchArgs& args) {
   }
   if (args.scenario == "heart") {
     core::set_thread_count(args.threads);
-    const std::string dir = FLOWSCULPT_SCENES_DIR;
-    return run_heart_bench(sizes, args.solver, dir, args.stream.empty() ? dir + "/heart.jsonl" : args.stream,
-                           args.reference);
+    return run_heart_bench(sizes, args.solver, args.stream, args.reference);
   }
   std::vector<sph2d::PressureSolver> solvers;
   {

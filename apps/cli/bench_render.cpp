@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "core/parallel.hpp"
+#include "io/data_dir.hpp"
 #include "io/scene_json.hpp"
 #include "render/look_renderer.hpp"
 #include "sph2d/solver.hpp"
@@ -70,8 +71,8 @@ core::Result<sph2d::SceneDesc> splash_scene(const io::SceneFile& file, int n) {
 }  // namespace
 
 int run_render_bench(const std::vector<int>& sizes) {
-  const std::string scene_path = std::string(FLOWSCULPT_SCENES_DIR) + "/dambreak.json";
-  auto file = io::load_scene(scene_path);
+  auto scene_path = io::shipped("scenes/dambreak.json");
+  auto file = scene_path ? io::load_scene(scene_path.value()) : core::Result<io::SceneFile>(scene_path.error());
   if (!file) {
     std::fprintf(stderr, "flowsculpt bench: %s\n", file.error().message.c_str());
     return 1;

@@ -22,11 +22,11 @@ int main(int argc, char** argv) {
 
   RenderArgs r;
   auto* render = app.add_subcommand("render", "render a scene headless to PNG frames and/or MP4/MOV");
-  render->add_option("scene", r.scene, "scene file (JSON, see docs/scene-format.md)")->required();
+  render->add_option("scene", r.scene, "scene file (JSON, docs/scene-format.md), or a shipped one's name")->required();
   render->add_option("--frames", r.frames, "number of frames (default: scene duration x fps)")
       ->check(CLI::Range(1, 1000000));
   render->add_option("--commands", r.commands,
-                     "command stream to play (JSON lines, see docs/command-stream.md)");
+                     "command stream to play (JSON lines, docs/command-stream.md), or a shipped one's name");
   render->add_flag("--show-controls", r.show_controls, "draw the control particles as dots");
   render->add_option("--out", r.out_dir, "directory for PNG frames");
   render->add_option("--video", r.video,

@@ -14,6 +14,7 @@
 #include "core/json_reader.hpp"
 #include "core/parallel.hpp"
 #include "io/command_stream.hpp"
+#include "io/data_dir.hpp"
 #include "io/png.hpp"
 #include "io/scene_json.hpp"
 #include "io/sketch_scene.hpp"
@@ -46,7 +47,11 @@ bool parse_size(const std::string& text, int& w, int& h) {
 
 }  // namespace
 
-int run_render(const RenderArgs& args) {
+int run_render(const RenderArgs& given) {
+  // A bare name that is not here is a shipped scene / stream: `render heart.json` anywhere.
+  RenderArgs args = given;
+  args.scene = io::find_shipped(args.scene, "scenes");
+  args.commands = io::find_shipped(args.commands, "scenes");
   {
     // A file whose top level has a "sketch" object is a 3D sketch scene (io/sketch_scene.hpp).
     std::ifstream in(args.scene, std::ios::binary);

@@ -13,6 +13,7 @@
 #include "frame_sink.hpp"
 #include "core/parallel.hpp"
 #include "io/command_stream.hpp"
+#include "io/data_dir.hpp"
 #include "io/png.hpp"
 #include "io/point_export.hpp"
 #include "io/preset_json.hpp"
@@ -41,7 +42,9 @@ constexpr float kDeg = std::numbers::pi_v<float> / 180.0f;
 sketch3d::PresetLoader preset_loader(const std::string& scene_path) {
   // The scene's project (presets/ beside its scenes/ folder), then the shipped presets.
   const fs::path near = fs::path(scene_path).parent_path().parent_path() / "presets";
-  return io::preset_loader({near.string(), FLOWSCULPT_PRESETS_DIR});
+  std::vector<std::string> dirs{near.string()};
+  if (auto presets = io::shipped("presets")) dirs.push_back(presets.value());
+  return io::preset_loader(dirs);
 }
 
 int run_render_sketch(const RenderArgs& args, int width, int height) {

@@ -16,6 +16,7 @@
 #include "core/parallel.hpp"
 #include "core/random.hpp"
 #include "io/command_stream.hpp"
+#include "io/data_dir.hpp"
 #include "io/scene_json.hpp"
 #include "session/history.hpp"
 #include "sketch3d/preset.hpp"
@@ -273,7 +274,9 @@ int run_soak(const SoakArgs& args) {
   core::set_thread_count(args.threads);
   // The 2D liquid: the heart scene at a few thousand particles (the operators, not the
   // resolution, are what a soak exercises).
-  auto scene = io::load_scene(std::string(FLOWSCULPT_SCENES_DIR) + "/heart.json");
+  auto scenes = io::shipped("scenes");
+  if (!scenes) return fail(scenes.error().message);
+  auto scene = io::load_scene(scenes.value() + "/heart.json");
   if (!scene) return fail(scene.error().message);
   sph2d::SceneDesc desc = scene.value().scene;
   desc.spacing *= std::sqrt(20000.0f / float(args.particles_2d));
@@ -285,7 +288,7 @@ int run_soak(const SoakArgs& args) {
   auto created = sketch3d::Sketch::create(engine, {}, args.seed);
   if (!created) return fail(created.error().message);
   sketch3d::Sketch sketch = std::move(created).value();
-  sketch.set_preset_loader(preset_loader(std::string(FLOWSCULPT_SCENES_DIR) + "/sketch-swirl.json"));
+  sketch.set_preset_loader(preset_loader(scenes.value() + "/sketch-swirl.json"));
   session::History<sketch3d::Sketch> sketch_history(sketch);
 
   core::SplitMix64 rng(args.seed);

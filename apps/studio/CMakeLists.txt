@@ -10,15 +10,13 @@ pkg_check_modules(XI REQUIRED IMPORTED_TARGET xi x11)
 find_path(IMGUI_BACKENDS_DIR imgui_impl_glfw.h PATH_SUFFIXES imgui/backends REQUIRED)
 
 set(FLOWSCULPT_STUDIO_SOURCES main.cpp studio.cpp app_modes.cpp app_input.cpp app_ui.cpp window.cpp shape_mode.cpp
-    sketch_mode.cpp pie_menu.cpp export.cpp hands.cpp pen_tablet.cpp)
+    sketch_mode.cpp pie_menu.cpp export.cpp hands.cpp pen_tablet.cpp controls.cpp settings.cpp app_settings.cpp)
 add_executable(flowsculpt-studio ${FLOWSCULPT_STUDIO_SOURCES})
 target_include_directories(flowsculpt-studio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${IMGUI_BACKENDS_DIR})
 target_link_libraries(flowsculpt-studio PRIVATE flowsculpt_session flowsculpt_audio flowsculpt_leap flowsculpt_leap_ws flowsculpt_input flowsculpt_sketch3d flowsculpt_io flowsculpt_render
                       flowsculpt_sph2d flowsculpt_core PkgConfig::IMGUI PkgConfig::GLFW PkgConfig::EPOXY PkgConfig::XI
                       CLI11::CLI11 Threads::Threads ${CMAKE_DL_LIBS})
-target_compile_definitions(flowsculpt-studio PRIVATE FLOWSCULPT_VERSION="${PROJECT_VERSION}"
-                           FLOWSCULPT_SCENES_DIR="${FLOWSCULPT_SCENES_DIR}"
-                           FLOWSCULPT_PRESETS_DIR="${CMAKE_SOURCE_DIR}/presets")
+target_compile_definitions(flowsculpt-studio PRIVATE FLOWSCULPT_VERSION="${PROJECT_VERSION}")
 
 # The same studio built with AddressSanitizer + UBSan (its own code instrumented, the libraries
 # as they are): test_studio runs a scripted session in it and checks a clean, leak-free exit.

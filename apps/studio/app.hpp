@@ -26,6 +26,7 @@
 #include "pen_tablet.hpp"
 #include "pie_menu.hpp"
 #include "session/history.hpp"
+#include "settings.hpp"
 #include "shape_mode.hpp"
 #include "sketch_mode.hpp"
 #include "studio.hpp"
@@ -59,7 +60,11 @@ struct Startup {
   std::vector<core::Command> script{};      ///< played into the first mode from the start
   std::vector<std::string> preset_dirs{};   ///< where Sketch presets are looked for, in order
   std::string user_preset_dir{};            ///< the user's own presets ("": none)
+  Settings settings{};                      ///< remembered from the last run (settings.hpp)
 };
+
+/// The remembered size and mode into `o` where --size and --mode do not say (app_settings.cpp).
+void apply_remembered(Options& o, const Settings& s);
 
 /// Which mode a session belongs to, by its scene.
 enum class SessionOf { kShape, kSketch, kOtherScene };
@@ -206,6 +211,9 @@ class App {
   void save_session_of(bool sketch_side, const std::string& what);
   void open_session_file(const std::filesystem::path& path);
   void export_requests(double now_wall);
+  // Remembered between runs (app_settings.cpp).
+  void restore_settings(const Settings& s);
+  Settings current_settings() const;
 
   // Built in this order, the start-up order (the devices open once the work is restored and
   // autosaved), and gone in the reverse: the modes last, their GL objects before the window.
@@ -222,6 +230,13 @@ class App {
   PieMenu pie_;
   Gamepad gamepad_;
   bool show_file_ = false, want_screenshot_ = false, want_clip_ = false;
+  bool show_help_ = false;  ///< the F1 overlay of every control
+  bool show_panel_ = true;  ///< the settings panel (N); hidden, the picture takes its strip
+  /// What the last run left, and the looks the scenes came with: a look is remembered when
+  /// the person chose another than the scene's (app_settings.cpp).
+  Settings remembered_;
+  core::Look2D scene_look_{};
+  Settings::SketchLook scene_sketch_look_{};
   /// Preview mode (V): the picture only, no menus, panels or HUD; Sketch mode also hides its
   /// tools and does not draw (SketchMode::set_preview). V or Escape leaves it.
   bool preview_ = false;

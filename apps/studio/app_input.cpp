@@ -9,7 +9,8 @@
 
 namespace flowsculpt::studio {
 
-// App-wide keys: Tab switches the mode, P pauses, V toggles the preview, Escape leaves the
+// App-wide keys (controls.cpp lists them all for F1): Tab switches the mode, P pauses, V
+// toggles the preview, F1 the help, N the panel, Escape closes the help or the pie, leaves the
 // preview or quits, Ctrl+Z undoes, Ctrl+Shift+Z and Ctrl+Y redo. While the restore prompt is
 // up the scene gets no input.
 void App::handle_keys(const FrameInput& in, Actions& act) {
@@ -27,6 +28,11 @@ void App::handle_keys(const FrameInput& in, Actions& act) {
         pie_.close();
         continue;
       }
+      if (e.code == GLFW_KEY_F1 || (e.code == GLFW_KEY_ESCAPE && show_help_)) {
+        show_help_ = !show_help_;
+        continue;
+      }
+      if (e.code == GLFW_KEY_N && !ctrl) show_panel_ = !show_panel_;
       if ((e.code == GLFW_KEY_V && !ctrl) || (e.code == GLFW_KEY_ESCAPE && preview_)) {
         act.preview = true;
         continue;
@@ -144,7 +150,7 @@ FrameInput Gamepad::shape_input(const input::GamepadActions& a, const FrameInput
   g.fb_w = in.fb_w, g.fb_h = in.fb_h;
   auto ev = [&](InputEvent::Type type, int code, bool press) {
     InputEvent e;
-    e.type = type, e.code = code, e.press = press, e.x = x, e.y = y;
+    e.type = type, e.code = code, e.press = press, e.x = x, e.y = y, e.synthetic = true;
     g.events.push_back(e);
   };
   if (a.look.x != 0.0f || a.look.y != 0.0f) {

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "app.hpp"
+#include "controls.hpp"
 #include "io/command_stream.hpp"
 #include "io/png.hpp"
 
@@ -16,28 +17,35 @@ namespace fs = std::filesystem;
 
 void App::draw_ui(Actions& act) {
   window_.begin_ui();
+  const double fb_w = window_.fb_w(), fb_h = window_.fb_h();
   if (preview_ && !modes_.prompt) {  // the picture only
+    modes_.shape.set_canvas({0, 0, fb_w, fb_h});
     ImGui::Render();
     return;
   }
-  const float panel_w = 330.0f;
-  const float scale_x = float(window_.scale_x());
-  const float ui_w = float(window_.fb_w()) / scale_x, ui_h = float(window_.fb_h()) / float(window_.scale_y());
+  const float panel_w = show_panel_ ? 330.0f : 0.0f;
+  const float scale_x = float(window_.scale_x()), scale_y = float(window_.scale_y());
+  const float ui_w = float(fb_w) / scale_x, ui_h = float(fb_h) / scale_y;
   const float bar_h = toolbar(act, ui_w);
-  ImGui::SetNextWindowPos(ImVec2(ui_w - panel_w, bar_h));
-  ImGui::SetNextWindowSize(ImVec2(panel_w, ui_h - bar_h));
-  ImGui::Begin(modes_.sketch_mode ? "Sketch settings" : "Shape settings", nullptr,
-               ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoCollapse |
-                   ImGuiWindowFlags_NoSavedSettings);
-  modes_.panel();
-  blowing_panel();
-  ImGui::End();
+  // The 2D picture is framed in what the toolbar and the panel leave free.
+  modes_.shape.set_canvas({0, bar_h * scale_y, fb_w - panel_w * scale_x, fb_h - bar_h * scale_y});
+  if (show_panel_) {
+    ImGui::SetNextWindowPos(ImVec2(ui_w - panel_w, bar_h));
+    ImGui::SetNextWindowSize(ImVec2(panel_w, ui_h - bar_h));
+    ImGui::Begin(modes_.sketch_mode ? "Sketch settings" : "Shape settings", nullptr,
+                 ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoCollapse |
+                     ImGuiWindowFlags_NoSavedSettings);
+    modes_.panel();
+    blowing_panel();
+    ImGui::End();
+  }
   if (show_file_) {
     ImGui::SetNextWindowPos(ImVec2(ui_w * 0.5f, bar_h + 10.0f), ImGuiCond_Appearing, ImVec2(0.5f, 0.0f));
     if (ImGui::Begin("File", &show_file_, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoSavedSettings))
       file_panel();
     ImGui::End();
   }
+  if (show_help_) help_overlay(show_help_, ui_w, ui_h);
   pie_.draw();
   if (modes_.prompt) restore_prompt(ui_w, ui_h);
   ImGui::Render();
@@ -73,6 +81,13 @@ float App::toolbar(Actions& act, float ui_w) {
     ImGui::SetTooltip("Screenshot, video of the last seconds, 3D points; save and open sessions. M opens the pie menu.");
   ImGui::SameLine();
   modes_.toolbar();
+  // The status line, after the help and the panel's switches.
+  if (ImGui::SmallButton("Help (F1)")) show_help_ = !show_help_;
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Every key, mouse and gamepad control.");
+  ImGui::SameLine();
+  if (ImGui::SmallButton(show_panel_ ? "Hide panel (N)" : "Show panel (N)")) show_panel_ = !show_panel_;
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Show or hide the settings panel; hidden, the picture takes its place.");
+  ImGui::SameLine();
   ImGui::Text("%s | UI %.0f fps | gamepad: %s | %s", modes_.hud().c_str(), fps_,
               gamepad_.present ? gamepad_.name.c_str() : "none", hands_.status().c_str());
   if (const std::string st = exporter_.status(); !st.empty()) {

@@ -13,6 +13,7 @@ struct InputEvent {
   double x = 0, y = 0;   ///< pointer in framebuffer pixels (y down) at the event
   double scroll = 0;     ///< wheel notches (positive: away from the user)
   bool over_ui = false;  ///< the pointer was over an ImGui window (the scene ignores presses)
+  bool synthetic = false;  ///< made from the gamepad (its left trigger is Space, which never pans)
 };
 
 /// What a mode gets each UI frame.

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstdlib>
 
+#include "controls.hpp"
 #include "studio.hpp"
 
 namespace {
@@ -55,7 +56,15 @@ int main(int argc, char** argv) {
                  "(default ws://127.0.0.1:6437/v6.json)");
   app.add_option("--mic-rate", o.mic_rate, "microphone sample rate [Hz] (default: the device's)")
       ->check(CLI::Range(0, 384000));
+  bool list_controls = false;
+  app.add_flag("--list-controls", list_controls, "print every key, mouse and gamepad control (the F1 help) and exit");
   CLI11_PARSE(app, argc, argv);
+  if (list_controls) {
+    std::fputs(flowsculpt::studio::controls_text().c_str(), stdout);
+    return 0;
+  }
+  o.size_given = !size.empty();
+  o.mode_given = app.count("--mode") > 0;
   if (!size.empty() && std::sscanf(size.c_str(), "%dx%d", &o.width, &o.height) != 2) {
     std::fprintf(stderr, "flowsculpt-studio: --size: expected WxH, got \"%s\"\n", size.c_str());
     return 1;

@@ -45,7 +45,9 @@ ShapeMode::ShapeMode(io::SceneFile file, std::string scene_path)
         // The constructor settles the scene when it asks: on the sim thread, not the UI's.
         return std::make_unique<ShapeModel>(scene, path);
       }),
-      look_(file_.view.look) {}
+      look_(file_.view.look) {
+  framing_.frame(file_.scene.container);
+}
 
 session::Session ShapeMode::session() const {
   if (const ShapeModel* m = runner_.model()) return m->session();
@@ -54,21 +56,37 @@ session::Session ShapeMode::session() const {
   return s;
 }
 
-core::View2D ShapeMode::fitted_view(int fb_w, int fb_h) const {
-  // The scene frames view.width × view.width · h/w (its `size`); a window of another shape
-  // shows all of that frame, widening the view where the window is narrower than the frame.
-  core::View2D v = file_.view;
-  const double frame_h = double(v.width) * v.pixels_h / std::max(1, v.pixels_w);
-  const double fit_w = frame_h * fb_w / std::max(1, fb_h);
-  if (fit_w > v.width) v.width = float(fit_w);
-  return v;
-}
-
-core::Vec2 ShapeMode::to_world(double px, double py, int fb_w, int fb_h) const {
-  const core::View2D v = fitted_view(fb_w, fb_h);
-  const double height = double(v.width) * fb_h / fb_w;
-  return {float(v.center.x + (px / fb_w - 0.5) * v.width),
-          float(v.center.y - (py / fb_h - 0.5) * height)};
+bool ShapeMode::handle_view(const InputEvent& e, bool keyboard_taken) {
+  using T = InputEvent::Type;
+  const bool left = e.type == T::kButton && e.code == GLFW_MOUSE_BUTTON_LEFT;
+  const bool middle = e.type == T::kButton && e.code == GLFW_MOUSE_BUTTON_MIDDLE;
+  if (e.type == T::kScroll && !e.over_ui && e.scroll != 0.0 && !(e.mods & GLFW_MOD_CONTROL)) {
+    framing_.zoom_about(e.x, e.y, std::pow(kZoomPerNotch, e.scroll));
+    return true;
+  }
+  if (e.type == T::kKey && e.press && e.code == GLFW_KEY_HOME && !keyboard_taken) {
+    framing_.frame(file_.scene.container);
+    return true;
+  }
+  // A pan starts with the middle button, or the left one while Space (the keyboard's) is held.
+  const bool starts = e.press && !e.over_ui && !stroking_ && !touching_ &&
+                      (middle || (left && space_key_));
+  if (starts) {
+    panning_ = true, space_panned_ = left;
+    pan_x_ = e.x, pan_y_ = e.y;
+    return true;
+  }
+  if (!panning_) return false;
+  if (e.type == T::kMove) {
+    framing_.pan(e.x - pan_x_, e.y - pan_y_);
+    pan_x_ = e.x, pan_y_ = e.y;
+    return true;
+  }
+  if ((left || middle) && !e.press) {
+    panning_ = false;
+    return true;
+  }
+  return false;
 }
 
 void ShapeMode::send(Command c) {
@@ -99,7 +117,11 @@ void ShapeMode::handle(const FrameInput& in) {
   runner_.acquire();
   using T = InputEvent::Type;
   for (const InputEvent& e : in.events) {
-    const core::Vec2 w = to_world(e.x, e.y, in.fb_w, in.fb_h);
+    if (handle_view(e, in.keyboard_taken)) {
+      update_clench();
+      continue;
+    }
+    const core::Vec2 w = to_world(e.x, e.y);
     if (e.type == T::kButton && e.code == GLFW_MOUSE_BUTTON_LEFT) {
       if (e.press && !e.over_ui) {
         if (touch_mode_) {
@@ -135,20 +157,27 @@ void ShapeMode::handle(const FrameInput& in) {
       if (!e.press || !e.over_ui) right_held_ = e.press;
     } else if (e.type == T::kKey && e.code == GLFW_KEY_SPACE && !in.keyboard_taken) {
       space_held_ = e.press;
+      if (!e.synthetic) space_key_ = e.press;
+      if (!e.press) space_panned_ = false;
     } else if (e.type == T::kScroll && !e.over_ui && e.scroll != 0.0) {
-      // The wheel is the thumb–index distance ([seed000 §4.5]): the first notch starts the
+      // Ctrl + wheel is the thumb–index distance ([seed000 §4.5]): the first notch starts the
       // viscosity command with the current maximum, each notch opens or closes the fingers 5%.
       if (!wheel_viscosity_) send({.kind = CommandKind::kViscosityBegin, .value = visc_max_});
       wheel_viscosity_ = true;
       visc_s_ = std::clamp(visc_s_ + 0.05f * float(e.scroll), 0.0f, 1.0f);
       send({.kind = CommandKind::kViscosity, .value = visc_s_});
     }
-    // The left hand's clench ([seed000 §4.1]): attract while Space or the right button is held.
-    const bool clench = space_held_ || right_held_;
-    if (clench != attract_sent_) {
-      send({.kind = CommandKind::kAttract, .on = clench});
-      attract_sent_ = clench;
-    }
+    update_clench();
+  }
+}
+
+void ShapeMode::update_clench() {
+  // The left hand's clench ([seed000 §4.1]): attract while Space or the right button is held
+  // (not while Space pans the view).
+  const bool clench = (space_held_ && !space_panned_) || right_held_;
+  if (clench != attract_sent_) {
+    send({.kind = CommandKind::kAttract, .on = clench});
+    attract_sent_ = clench;
   }
 }
 
@@ -259,8 +288,8 @@ void ShapeMode::panel() {
   if (!failure.empty()) ImGui::TextWrapped("engine: %s", failure.c_str());
 }
 
-void ShapeMode::blow(float level, double px, double py, int fb_w, int fb_h, double wall_time) {
-  const core::Vec2 apex = to_world(px, py, fb_w, fb_h), centre = file_.view.center;
+void ShapeMode::blow(float level, double px, double py, int, int, double wall_time) {
+  const core::Vec2 apex = to_world(px, py), centre = framing_.centre();
   core::Vec2 axis{centre.x - apex.x, centre.y - apex.y};
   const float len = std::sqrt(axis.x * axis.x + axis.y * axis.y);
   axis = len > 1e-3f ? core::Vec2{axis.x / len, axis.y / len} : core::Vec2{0.0f, -1.0f};

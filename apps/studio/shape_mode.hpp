@@ -9,6 +9,7 @@
 
 #include "core/command.hpp"
 #include "core/view.hpp"
+#include "core/view_frame.hpp"
 #include "input.hpp"
 #include "pie_menu.hpp"
 #include "io/scene_json.hpp"
@@ -76,6 +77,14 @@ class ShapeMode {
     return st;
   }
   void set_active(bool active) { runner_.set_active(active); }
+  /// The part of the framebuffer the picture is framed in (what the toolbar and the panel do
+  /// not cover) [framebuffer px]; the zoom and pan stay.
+  void set_canvas(core::PixelRect area) { framing_.set_area(area); }
+  /// The view's framing: the container fitted into the canvas, zoomed and panned.
+  const core::FramedView2D& framing() const { return framing_; }
+  /// How the liquid is drawn (the panel's Look; the picture only).
+  core::Look2D look() const { return look_; }
+  void set_look(core::Look2D look) { look_ = look; }
   void handle(const FrameInput& input);
   void toggle_pause() { runner_.set_clock_paused(!runner_.clock_paused()); }
   bool paused() const { return runner_.clock_paused(); }
@@ -129,10 +138,15 @@ class ShapeMode {
   std::uint64_t state_hash() const { return runner_.model() ? runner_.model()->state_hash() : 0; }
 
  private:
-  /// The scene's view widened so that its whole frame (view.width across, view.width ·
-  /// size h/w high) fits a framebuffer of fb_w × fb_h.
-  core::View2D fitted_view(int fb_w, int fb_h) const;
-  core::Vec2 to_world(double px, double py, int fb_w, int fb_h) const;
+  /// The scene's view (look, colours) placed as the framing says, over fb_w × fb_h.
+  core::View2D fitted_view(int fb_w, int fb_h) const { return framing_.apply(file_.view, fb_w, fb_h); }
+  core::Vec2 to_world(double px, double py) const { return framing_.to_world(px, py); }
+  /// The wheel (zoom about the pointer; Ctrl: viscosity), the middle button or Space + left
+  /// drag (pan) and Home (frame the container again). True when `e` was one of them.
+  bool handle_view(const InputEvent& e, bool keyboard_taken);
+  /// Sends attract on or off when the clench (Space or the right button held) changed.
+  void update_clench();
+  static constexpr double kZoomPerNotch = 1.2;
   void send(core::Command c);
   void touch_at(core::Vec2 p);
   void liquid_sliders();
@@ -140,6 +154,7 @@ class ShapeMode {
 
   io::SceneFile file_;
   std::string scene_path_;
+  core::FramedView2D framing_;
   SimRunner<ShapeModel> runner_;
   render::LookRenderer2D renderer_;
   core::Look2D look_;        ///< the panel's look (starts as the scene's view.look)
@@ -150,6 +165,10 @@ class ShapeMode {
   std::vector<core::Vec2> stroke_;  // drawn so far (shown at once, before the engine has it)
   double last_px_ = 0, last_py_ = 0;
   bool space_held_ = false, right_held_ = false, attract_sent_ = false;
+  bool panning_ = false;       ///< a middle or Space + left drag moves the view
+  bool space_panned_ = false;  ///< Space started a pan: no clench until it is released
+  bool space_key_ = false;     ///< the keyboard's Space is held (not the gamepad's trigger)
+  double pan_x_ = 0, pan_y_ = 0;
   bool touch_mode_ = false, touching_ = false;
   // Toolbar/panel state.
   bool flow_on_ = false;

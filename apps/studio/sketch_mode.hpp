@@ -92,6 +92,9 @@ class SketchMode {
   /// drawn (no tool spheres, cursor or cone) and the pointer and gamepad neither draw nor use
   /// tools; orbit, pan and zoom still work.
   void set_preview(bool on);
+  /// The picture's style (the panel's Look: style, exposure, fog, floor; the picture only).
+  const render::BillboardStyle& style() const { return style_; }
+  render::BillboardStyle& style() { return style_; }
   /// The pen's pressure in [0, 1] (0: no pen): the pressure modulation source of brush
   /// Commands, unless the gamepad's trigger gives one.
   void set_pen_pressure(float p) { pen_pressure_ = p; }

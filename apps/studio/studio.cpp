@@ -26,6 +26,7 @@
 #include "input/audio/mic_source.hpp"
 #include "input/gamepad.hpp"
 #include "io/autosave.hpp"
+#include "io/data_dir.hpp"
 #include "io/command_stream.hpp"
 #include "io/png.hpp"
 #include "io/scene_json.hpp"
@@ -90,8 +91,11 @@ core::Status read_sessions(Startup& s) {
 /// The scenes: --scene is a 2D scene or a sketch scene (then Sketch comes first on the
 /// default 2D scene); without it the defaults.
 core::Status read_scenes(Startup& s) {
-  const Options& o = s.options;
-  const std::string default_shape = std::string(FLOWSCULPT_SCENES_DIR) + "/heart.json";
+  Options& o = s.options;
+  auto shipped_heart = io::shipped("scenes/heart.json");
+  if (!shipped_heart) return shipped_heart.error();
+  const std::string& default_shape = shipped_heart.value();
+  o.scene = io::find_shipped(o.scene, "scenes");  // a bare name: a shipped scene
   s.shape_path = o.scene.empty() ? default_shape : o.scene;
   s.first_mode = o.mode;
   if (!o.scene.empty()) {
@@ -128,7 +132,7 @@ core::Status read_script_and_presets(Startup& s) {
   }
   if (!sketch.path.empty())
     s.preset_dirs.push_back((fs::path(sketch.path).parent_path().parent_path() / "presets").string());
-  s.preset_dirs.insert(s.preset_dirs.begin(), FLOWSCULPT_PRESETS_DIR);
+  if (auto presets = io::shipped("presets")) s.preset_dirs.insert(s.preset_dirs.begin(), presets.value());
   // The user's own presets ("Save preset"), after the shipped ones: a saved session's preset
   // Commands name shipped presets the same on every machine.
   const std::string user_presets = io::xdg_app_dir("XDG_DATA_HOME", ".local/share");
@@ -154,9 +158,19 @@ core::Result<Startup> read_startup(const Options& options) {
 
 }  // namespace
 
-int run(const Options& options) {
+int run(const Options& given) {
+  // What the last run left ($XDG_CONFIG_HOME/flowsculpt/studio.json): a damaged file is one
+  // warning line and the defaults.
+  Options options = given;
+  auto remembered = load_settings(settings_path());
+  if (!remembered)
+    std::fprintf(stderr, "flowsculpt-studio: warning: %s (settings not restored: the defaults)\n",
+                 remembered.error().message.c_str());
+  const Settings settings = remembered ? remembered.value() : Settings{};
+  apply_remembered(options, settings);
   auto start = read_startup(options);
   if (!start) return fail(start.error().message);
+  start.value().settings = settings;
   // Before the window, so it goes last: it outlives the modes (their export tasks hand it
   // work) and writes what was asked for before the exit.
   Exporter exporter;
@@ -182,7 +196,9 @@ App::App(Startup start, Window& window, Exporter& exporter)
       sessions_{.dir = io::xdg_user_dir("DOCUMENTS", "Documents") / "flowsculpt"},
       fps_t0_(Clock::now()),
       code_(modes_.gl_failed ? 1 : 0),
-      quit_(code_ != 0) {}
+      quit_(code_ != 0) {
+  restore_settings(start.settings);
+}
 
 int App::run() {
   while (!quit_) frame();
@@ -222,7 +238,14 @@ void App::end_frame(Clock::time_point frame_start) {
   const int fb_w = window_.fb_w(), fb_h = window_.fb_h();
   ++frame_;
   if (frame_ == 10 && !o_.ready_file.empty()) {
-    if (auto st = core::write_file_atomic(o_.ready_file, std::span<const char>{}); !st)
+    // "shape-view S X0 Y0": the Shape view's pixels per metre and the pixel of the world
+    // origin (scripts map world points to the pointer with it).
+    const core::FramedView2D& v = modes_.shape.framing();
+    double x0, y0;
+    v.to_pixels({0.0f, 0.0f}, x0, y0);
+    char text[96];
+    const int n = std::snprintf(text, sizeof text, "shape-view %.6f %.3f %.3f\n", v.scale(), x0, y0);
+    if (auto st = core::write_file_atomic(o_.ready_file, std::span<const char>(text, std::size_t(n))); !st)
       std::fprintf(stderr, "flowsculpt-studio: --ready-file: %s\n", st.error().message.c_str());
   }
   quit_ = window_.close_requested() || g_quit_signal || (o_.frames > 0 && frame_ >= o_.frames);
@@ -282,6 +305,10 @@ int App::finish() {
     if (auto st = core::write_file_atomic(o_.state_hash_file, std::span<const char>(text, std::size_t(n))); !st)
       code_ = fail(st.error().message);
   }
+  // Remembered for the next run; a failure to write it is a warning, not a failed exit.
+  if (const std::string path = settings_path(); !path.empty())
+    if (auto st = save_settings(path, current_settings()); !st)
+      std::fprintf(stderr, "flowsculpt-studio: warning: settings not saved: %s\n", st.error().message.c_str());
   autosave_.finish();
   return code_;
 }

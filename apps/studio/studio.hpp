@@ -9,14 +9,17 @@ struct Options {
   std::string scene;          ///< a 2D scene or a sketch scene ("": the defaults)
   std::string mode = "shape"; ///< the mode shown first: "shape" or "sketch"
   int width = 1280, height = 720;
+  /// --size / --mode were given: they win over the remembered window size and mode.
+  bool size_given = false, mode_given = false;
   std::string screenshot;     ///< PNG of the window: after `frames` frames, else at exit
   int frames = 0;             ///< > 0: exit after this many UI frames
   std::string save_session;   ///< FILE.jsonl: the Shape session; FILE.sketch.jsonl: the Sketch one
   bool no_restore_prompt = false; ///< a crashed run's autosave is not offered (tests)
   bool restore = false;       ///< a crashed run's autosave is restored without asking
   double autosave_seconds = 60.0; ///< wall time between autosaves (> 0)
-  /// Written (empty) once 10 UI frames are on screen: scripts and tests wait for it before
-  /// they send input ("": none).
+  /// Written once 10 UI frames are on screen: scripts and tests wait for it before they send
+  /// input ("": none). It holds one line, "shape-view S X0 Y0": the Shape view's pixels per
+  /// metre and the framebuffer pixel of the world origin.
   std::string ready_file;
   /// At exit, print the UI + render thread's work per frame (mean, median, p95, max).
   bool frame_stats = false;

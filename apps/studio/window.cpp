@@ -102,6 +102,12 @@ FrameInput& Window::poll() {
   return in;
 }
 
+void Window::set_position(int x, int y) { glfwSetWindowPos(window_, x, y); }
+void Window::geometry(int& x, int& y, int& w, int& h) const {
+  glfwGetWindowPos(window_, &x, &y);
+  glfwGetWindowSize(window_, &w, &h);
+}
+
 bool Window::focused() const { return glfwGetWindowAttrib(window_, GLFW_FOCUSED) == GLFW_TRUE; }
 void Window::request_close() { glfwSetWindowShouldClose(window_, GLFW_TRUE); }
 bool Window::close_requested() const { return glfwWindowShouldClose(window_); }

@@ -30,6 +30,10 @@ class Window {
   /// Opens a `w` × `h` window titled "flowsculpt-studio" with ImGui on it; its context stays
   /// current. Error: one line (no display, no OpenGL 3.3 core).
   core::Status open(int w, int h);
+  /// Moves the window's top-left corner to (x, y) [screen px] (a window manager may differ).
+  void set_position(int x, int y);
+  /// The window's position and size now [screen px].
+  void geometry(int& x, int& y, int& w, int& h) const;
   /// Takes the events that arrived since the last call: this frame's input, with the pointer
   /// and the framebuffer size (at least 1 × 1) now.
   FrameInput& poll();
