@@ -938,7 +938,7 @@ TEST_F(Studio, PourScenePlaysItsStreamWithAGrowingLiquidFramedWhole) {
   EXPECT_EQ(hex, want) << "replayed to t " << played.time;
 
   // The square scene in the 960 x 600 window is framed whole: the coral jet shows, and so
-  // does the container's floor (below the window with the view's own width).
+  // does the container's floor (just below its min y, across its middle).
   const auto img = shot();
   ASSERT_EQ(img.w, 960);
   int coral = 0, floor = 0;
@@ -947,13 +947,15 @@ TEST_F(Studio, PourScenePlaysItsStreamWithAGrowingLiquidFramedWhole) {
       const Px p = at(img, x, y);
       coral += p.r > 180 && p.g > 80 && p.g < 150 && p.b < 120;
     }
-  const int floor_y = int(std::lround(300 + (0.5 + 0.011) / (1.08 * 960.0 / 600.0) * 960));
-  for (int x = 300; x < 600; ++x) {
+  const flowsculpt::core::Box2 box = pour.value().scene.container;
+  const int floor_y = px(0, box.lo.y - 0.011f).second;
+  const int x0 = px(box.lo.x + 0.3f * box.width(), 0).first, x1 = px(box.lo.x + 0.7f * box.width(), 0).first;
+  for (int x = x0; x < x1; ++x) {
     const Px p = at(img, x, floor_y);
     floor += std::abs(p.r - p.b) < 10 && p.r > 80 && p.r < 200;
   }
   EXPECT_GT(coral, 400) << "the poured liquid";
-  EXPECT_GT(floor, 270) << "the container's floor, gray, at y " << floor_y;
+  EXPECT_GT(floor, 0.9 * (x1 - x0)) << "the container's floor, gray, at y " << floor_y;
 }
 
 TEST_F(Studio, FramesFlagScreenshotsAndExitsCleanly) {

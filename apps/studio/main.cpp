@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
   app.add_option("--frames", o.frames, "exit after N UI frames")->check(CLI::PositiveNumber);
   app.add_flag("--frame-stats", o.frame_stats, "at exit, print the UI+render work per frame");
   app.add_option("--ready-file", o.ready_file,
-                 "write this (empty) file once the window takes input (for scripts and tests)");
+                 "write this file once the window takes input (for scripts and tests): the Shape view");
   app.add_option("--save-session", o.save_session,
                  "on exit write the sessions: FILE (Shape) and FILE.sketch.jsonl (Sketch)");
   app.add_flag("--no-restore-prompt", o.no_restore_prompt,
