@@ -77,6 +77,9 @@ flowsculpt_test(test_alpha LIBS flowsculpt_render flowsculpt_io flowsculpt_test_
 flowsculpt_test(test_render_looks LIBS flowsculpt_render flowsculpt_io flowsculpt_test_support
                 flowsculpt_test_support_io PkgConfig::EPOXY RUNS flowsculpt)
 # apps
+# The parameter tables and every consumer of them (files, "set", --set, the studio's sliders).
+flowsculpt_test(test_params LIBS flowsculpt_io flowsculpt_session flowsculpt_sph2d flowsculpt_sketch3d
+                flowsculpt_studio_params)
 flowsculpt_test(test_cli LIBS flowsculpt_test_support RUNS flowsculpt)
 flowsculpt_test(test_studio LIBS flowsculpt_io flowsculpt_leap_ws flowsculpt_session
                 flowsculpt_sketch3d flowsculpt_sph2d flowsculpt_test_support

@@ -230,3 +230,52 @@ TEST(Cli, SoakDrivesBothEnginesAndChecksThem) {
   EXPECT_GT(commands, 10u) << "Commands were applied";
   EXPECT_EQ(run_cli("soak --minutes 0").code, 105) << "CLI11 refuses a duration out of range";
 }
+
+TEST(Cli, SetChangesWhatIsRenderedIn2DAnd3D) {
+  const fs::path dir = fresh_temp_dir("cli_set");
+  // 2D: the liquid falls upward instead of down.
+  const std::string flat = "render " + scene_path("violent.json") + " --frames 6 --size 64x48 --out ";
+  ASSERT_EQ(run_cli(flat + (dir / "a").string()).code, 0);
+  const Ran up = run_cli(flat + (dir / "b").string() + " --set gravity_y=40 --set viscosity=0.001");
+  ASSERT_EQ(up.code, 0) << up.output;
+  const std::string a = flowsculpt::test::read_text(dir / "a" / "frame_00005.png");
+  ASSERT_FALSE(a.empty());
+  EXPECT_NE(a, flowsculpt::test::read_text(dir / "b" / "frame_00005.png"));
+  // 3D: the noise drifts ten times faster.
+  const std::string sketch = "render " + scene_path("sketch-swirl.json") + " --frames 20 --size 64x48 --out ";
+  ASSERT_EQ(run_cli(sketch + (dir / "c").string()).code, 0);
+  const Ran fast = run_cli(sketch + (dir / "d").string() + " --set fluid_diffusion_speed=10");
+  ASSERT_EQ(fast.code, 0) << fast.output;
+  const std::string c = flowsculpt::test::read_text(dir / "c" / "frame_00019.png");
+  ASSERT_FALSE(c.empty());
+  EXPECT_NE(c, flowsculpt::test::read_text(dir / "d" / "frame_00019.png"));
+}
+
+TEST(Cli, BadSetIsOneLineNamingTheOptionAndWritesNothing) {
+  const fs::path dir = fresh_temp_dir("cli_set_bad");
+  struct Case {
+    std::string scene, set, says;
+  };
+  const Case cases[] = {
+      {"heart.json", "atraction=5", "flowsculpt render: --set atraction=5: unknown parameter \"atraction\""},
+      {"heart.json", "attraction=5000",
+       "flowsculpt render: --set attraction=5000: attraction: must be in [-1000, 1000] m/s^2, got 5000"},
+      {"heart.json", "attraction", "flowsculpt render: --set attraction: expected NAME=VALUE"},
+      {"heart.json", "brush_size=0.1",
+       "flowsculpt render: --set brush_size: a 3D sketch parameter; this is a 2D scene"},
+      {"sketch-swirl.json", "fluid_settling=0.5",
+       "flowsculpt render: --set fluid_settling=0.5: fluid_settling: must be 0 or 1, got 0.5"},
+      {"sketch-swirl.json", "attraction=5",
+       "flowsculpt render: --set attraction: a 2D liquid parameter; this is a 3D sketch scene"},
+  };
+  for (const Case& k : cases) {
+    const fs::path out = dir / "o";
+    const Ran r = run_cli("render " + scene_path(k.scene) + " --frames 1 --set " + k.set +
+                          " --out " + out.string() + " --video " + (dir / "v.mp4").string());
+    EXPECT_NE(r.code, 0) << k.set;
+    EXPECT_EQ(r.output.rfind(k.says, 0), 0u) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_FALSE(fs::exists(out)) << k.set << ": nothing is written";
+    EXPECT_FALSE(fs::exists(dir / "v.mp4")) << k.set << ": nothing is written";
+  }
+}

@@ -105,9 +105,9 @@ TEST(Preset, RandomPresetsRoundTripExactly) {
     Preset p;
     p.description = "trial " + std::to_string(trial);
     for (const FloatParam& fp : float_params()) {
-      float v = in(fp.lo, fp.hi);
+      float v = fp.kind == core::ParamKind::kToggle ? float(rng.next() & 1) : in(fp.lo, fp.hi);
       if (fp.lo_open && v == fp.lo) v = fp.hi;
-      fp.ref(p) = v;
+      fp.set(p, v);
     }
     p.brush.color = {std::uint8_t(rng.next()), std::uint8_t(rng.next()), std::uint8_t(rng.next()),
                      std::uint8_t(rng.next())};

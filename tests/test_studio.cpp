@@ -992,3 +992,54 @@ TEST_F(Studio, FrameStatsAreReportedAtExitPastTheFirstTenFrames) {
 }
 
 }  // namespace
+
+namespace {
+/// The values of every "set NAME" Command in `commands`, in order.
+std::vector<float> set_values(const std::vector<Command>& commands, const std::string& name) {
+  std::vector<float> v;
+  for (const Command& c : commands)
+    if (c.kind == CommandKind::kSetParam && c.name == name) v.push_back(c.value);
+  return v;
+}
+
+TEST_F(Studio, PanelSliderReachesTheParameterTablesRangeEnds) {
+  // "Pull strength" (attraction), the first row of the Shape panel, at y = 151 in any window
+  // (toolbar, HUD, Look, the Shaping header above it); its slider spans x 782..937 in a 960 px
+  // window (the panel's 330 px at the right, the label column as wide as the longest label).
+  // The old panel stopped at ±200; the table, and so the panel, at ±1000.
+  const pid_t pid = launch({"--scene", scene_});
+  drag({{860, 151}, {900, 151}, {950, 151}, {959, 151}});
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  drag({{860, 151}, {800, 151}, {700, 151}, {640, 151}});
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(quit(pid), 0);
+  const std::vector<float> v = set_values(session("session.jsonl"), "attraction");
+  ASSERT_FALSE(v.empty()) << "the slider sent no set Command";
+  const auto* row = flowsculpt::core::find(flowsculpt::sph2d::shape_params(), "attraction");
+  EXPECT_EQ(*std::max_element(v.begin(), v.end()), row->hi);
+  EXPECT_EQ(v.back(), row->lo);
+  for (const Command& c : session("session.jsonl"))
+    EXPECT_NE(c.kind, CommandKind::kStrokeBegin) << "a drag on the panel drew a stroke";
+}
+
+TEST_F(Studio, SetOptionIsRecordedAsSetCommandsOfEachMode) {
+  const pid_t pid = launch({"--scene", scene_, "--set", "attraction=55", "--set", "fluid_settling=1"});
+  ASSERT_EQ(quit(pid), 0);
+  EXPECT_EQ(set_values(session("session.jsonl"), "attraction"), std::vector<float>{55.0f});
+  EXPECT_EQ(set_values(session("session.sketch.jsonl"), "fluid_settling"), std::vector<float>{1.0f});
+}
+
+TEST_F(Studio, BadSetIsOneClearErrorAndNoWindow) {
+  for (const std::string set : {"attraction=5000", "atraction=5", "attraction"}) {
+    const std::string cmd = std::string("DISPLAY=") + display() + " XDG_STATE_HOME=" + (dir_ / "state").string() +
+                            " timeout 30 " + FLOWSCULPT_STUDIO + " --scene " + scene_ + " --set " + set + " 2>" +
+                            (dir_ / "err.txt").string();
+    const int status = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(status)) << set;
+    EXPECT_EQ(WEXITSTATUS(status), 1) << set;
+    const std::string err = flowsculpt::test::read_text(dir_ / "err.txt");
+    EXPECT_EQ(err.rfind("flowsculpt-studio: --set " + set + ": ", 0), 0u) << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  }
+}
+}  // namespace

@@ -27,6 +27,9 @@ struct RenderArgs {
   std::string style;         ///< sketch scenes: glow | paint | lit (empty: the scene's)
   float exposure = 0.0f;     ///< sketch scenes: exposure in (0, 1000] (0: the scene's)
   std::string look;          ///< 2D scenes: stripes | dye | water (empty: the scene's view.look)
+  /// --set NAME=VALUE, in order: parameters of the scene's engine, applied as "set" Commands
+  /// at t = 0 (session/param_set.hpp).
+  std::vector<std::string> sets;
 };
 int run_render(const RenderArgs& args);
 /// run_render for a 3D sketch scene; width/height 0: the scene's size.

@@ -41,6 +41,10 @@ int main(int argc, char** argv) {
                      "2D scenes: how the liquid is drawn, stripes (splats), dye or water "
                      "(default: the scene's view.look; docs/rendering.md)");
   add_threads_option(render, r.threads, "simulation threads");
+  render->add_option("--set", r.sets,
+                     "set an engine parameter before the first frame, NAME=VALUE (repeatable; "
+                     "names and ranges: docs/parameters.md), e.g. --set attraction=50")
+      ->allow_extra_args(false);
   render->add_option("--obj", r.obj, "3D sketch: export the last frame's points as OBJ (v x y z r g b)");
   render->add_option("--ply", r.ply, "3D sketch: export the last frame's points as binary PLY");
   render->add_option("--style", r.style,

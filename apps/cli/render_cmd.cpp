@@ -20,6 +20,7 @@
 #include "progress.hpp"
 #include "render/gl_context_egl.hpp"
 #include "render/look_renderer.hpp"
+#include "session/param_set.hpp"
 #include "session/player.hpp"
 #include "sph2d/shape.hpp"
 
@@ -63,6 +64,11 @@ int run_render(const RenderArgs& args) {
   }
   if (!args.obj.empty() || !args.ply.empty())
     return fail("--obj/--ply: point export is for 3D sketch scenes");
+  // --set: checked before anything is written (session/param_set.hpp).
+  auto sets = session::parse_param_sets(args.sets);
+  if (!sets) return fail(sets.error().message);
+  auto set_commands = session::param_commands(sets.value(), session::Engine::kShape);
+  if (!set_commands) return fail(set_commands.error().message);
   if (!args.style.empty()) return fail("--style: a 3D sketch scene option");
   if (args.exposure > 0.0f) return fail("--exposure: a 3D sketch scene option");
   auto loaded = io::load_scene(args.scene);
@@ -107,7 +113,9 @@ int run_render(const RenderArgs& args) {
         !st)
       return fail(st.error().message);
 
-  sph2d::ShapeEngine engine(file.scene);  // settles the scene when it asks
+  sph2d::ShapeEngine engine(file.scene, {}, file.shape);  // settles the scene when it asks
+  for (const core::Command& c : set_commands.value())
+    if (auto st = engine.apply(c); !st) return fail("--set " + c.name + ": " + st.error().message);
   session::Player player(engine, std::move(commands),
                          std::filesystem::path(args.commands).filename().string());
   const sph2d::Solver& solver = engine.solver();

@@ -20,6 +20,7 @@
 #include "progress.hpp"
 #include "render/billboard_renderer.hpp"
 #include "render/gl_context_egl.hpp"
+#include "session/param_set.hpp"
 #include "session/player.hpp"
 #include "sketch3d/sketch.hpp"
 
@@ -47,6 +48,11 @@ sketch3d::PresetLoader preset_loader(const std::string& scene_path) {
 int run_render_sketch(const RenderArgs& args, int width, int height) {
   auto loaded = io::load_sketch_scene(args.scene);
   if (!loaded) return fail(loaded.error().message);
+  // --set: checked before anything is written (session/param_set.hpp).
+  auto sets = session::parse_param_sets(args.sets);
+  if (!sets) return fail(sets.error().message);
+  auto set_commands = session::param_commands(sets.value(), session::Engine::kSketch);
+  if (!set_commands) return fail(set_commands.error().message);
   io::SketchSceneFile file = std::move(loaded).value();
   // --style and --exposure (checked by the option parser) override the scene's.
   if (!args.style.empty()) (void)core::style_from_name(args.style, file.view.style);
@@ -68,6 +74,8 @@ int run_render_sketch(const RenderArgs& args, int width, int height) {
   auto created = io::create_sketch(file, preset_loader(args.scene));
   if (!created) return fail(args.scene + ": " + created.error().message);
   sketch3d::Sketch sketch = std::move(created).value();
+  for (const core::Command& c : set_commands.value())
+    if (auto st = sketch.apply(c); !st) return fail(st.error().message);
   session::Player player(sketch, std::move(commands), fs::path(stream_path).filename().string());
 
   const int fps = int(std::lround(view.fps));

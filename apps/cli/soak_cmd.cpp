@@ -158,9 +158,9 @@ class Liquid2D {
     out.push_back(c);
   }
   void set_param(std::vector<Command>& out, double t) {
-    // Each parameter at the ends of its range (sph2d::param_ranges) or between.
-    const auto ranges = sph2d::param_ranges();
-    const sph2d::ParamRange& r = ranges[rng_.below(std::uint32_t(ranges.size()))];
+    // Each parameter at the ends of its range (sph2d::shape_params) or between.
+    const auto ranges = sph2d::shape_params();
+    const sph2d::ShapeParam& r = ranges[rng_.below(std::uint32_t(ranges.size()))];
     Command c = make(CommandKind::kSetParam, t);
     c.name = std::string(r.name);
     const float pick = rng_.uniform();
@@ -212,11 +212,11 @@ class Sketch3D {
       const auto params = sketch3d::float_params();
       const sketch3d::FloatParam& p = params[rng_.below(std::uint32_t(params.size()))];
       Command c = make(CommandKind::kSetParam, t);
-      c.name = std::string(p.section) + "_" + std::string(p.key);
+      c.name = std::string(p.name);
       const float pick = rng_.uniform();
-      // The ends of the range (an open end just inside it) or between.
+      // The ends of the range (an open end just inside it) or between; a toggle on or off.
       const float lo = p.lo_open ? p.lo + 1e-3f * (p.hi - p.lo) : p.lo;
-      c.value = pick < 0.3f ? lo : pick < 0.6f ? p.hi : rng_.uniform(lo, p.hi);
+      c.value = pick < 0.3f ? lo : pick < 0.6f || p.kind == core::ParamKind::kToggle ? p.hi : rng_.uniform(lo, p.hi);
       out.push_back(c);
     }
   }

@@ -9,11 +9,16 @@ pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 pkg_check_modules(XI REQUIRED IMPORTED_TARGET xi x11)
 find_path(IMGUI_BACKENDS_DIR imgui_impl_glfw.h PATH_SUFFIXES imgui/backends REQUIRED)
 
-set(FLOWSCULPT_STUDIO_SOURCES main.cpp studio.cpp app_modes.cpp app_input.cpp app_ui.cpp window.cpp shape_mode.cpp
+# The panel's view of the parameter tables without ImGui (param_panel.hpp), for test_params.
+add_library(flowsculpt_studio_params STATIC param_spec.cpp)
+target_include_directories(flowsculpt_studio_params PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(flowsculpt_studio_params PUBLIC flowsculpt_core)
+
+set(FLOWSCULPT_STUDIO_SOURCES main.cpp studio.cpp app_modes.cpp app_input.cpp app_ui.cpp window.cpp param_panel.cpp shape_mode.cpp
     sketch_mode.cpp pie_menu.cpp export.cpp hands.cpp pen_tablet.cpp)
 add_executable(flowsculpt-studio ${FLOWSCULPT_STUDIO_SOURCES})
 target_include_directories(flowsculpt-studio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${IMGUI_BACKENDS_DIR})
-target_link_libraries(flowsculpt-studio PRIVATE flowsculpt_session flowsculpt_audio flowsculpt_leap flowsculpt_leap_ws flowsculpt_input flowsculpt_sketch3d flowsculpt_io flowsculpt_render
+target_link_libraries(flowsculpt-studio PRIVATE flowsculpt_studio_params flowsculpt_session flowsculpt_audio flowsculpt_leap flowsculpt_leap_ws flowsculpt_input flowsculpt_sketch3d flowsculpt_io flowsculpt_render
                       flowsculpt_sph2d flowsculpt_core PkgConfig::IMGUI PkgConfig::GLFW PkgConfig::EPOXY PkgConfig::XI
                       CLI11::CLI11 Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(flowsculpt-studio PRIVATE FLOWSCULPT_VERSION="${PROJECT_VERSION}"

@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "app.hpp"
+#include "session/param_set.hpp"
 
 namespace flowsculpt::studio {
 
@@ -25,6 +26,9 @@ Modes::Modes(Startup& start)
   }
   if (!pending.empty() && start.options.restore) restore_pending();
   if (!start.script.empty()) sketch_mode ? sketch.play(std::move(start.script)) : shape.play(std::move(start.script));
+  if (auto sets = session::parse_param_sets(start.options.sets))  // checked in main()
+    for (const session::ParamSet& p : sets.value())
+      p.engine == session::Engine::kSketch ? sketch.send_external(p.command) : shape.send_external(p.command);
   prompt = !pending.empty();
   activate();
 }

@@ -20,7 +20,7 @@ void App::draw_ui(Actions& act) {
     ImGui::Render();
     return;
   }
-  const float panel_w = 330.0f;
+  const float panel_w = 330.0f * window_.ui_scale();  // HiDPI: as wide in the eye
   const float scale_x = float(window_.scale_x());
   const float ui_w = float(window_.fb_w()) / scale_x, ui_h = float(window_.fb_h()) / float(window_.scale_y());
   const float bar_h = toolbar(act, ui_w);

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstdlib>
 
+#include "session/param_set.hpp"
 #include "studio.hpp"
 
 namespace {
@@ -32,6 +33,9 @@ int main(int argc, char** argv) {
   app.add_option("--size", size, "window size WxH (default 1280x720)");
   app.add_option("--screenshot", o.screenshot, "save the window as PNG (after --frames, else at exit)");
   app.add_option("--frames", o.frames, "exit after N UI frames")->check(CLI::PositiveNumber);
+  app.add_option("--set", o.sets, "set an engine parameter at the start, NAME=VALUE (repeatable; a 2D "
+                 "or a 3D sketch parameter, docs/parameters.md), e.g. --set attraction=50")
+      ->allow_extra_args(false);
   app.add_flag("--frame-stats", o.frame_stats, "at exit, print the UI+render work per frame");
   app.add_option("--ready-file", o.ready_file,
                  "write this (empty) file once the window takes input (for scripts and tests)");
@@ -62,6 +66,11 @@ int main(int argc, char** argv) {
   }
   if (o.width < 320 || o.height < 240 || o.width > 8192 || o.height > 8192) {
     std::fprintf(stderr, "flowsculpt-studio: --size: must be 320x240 .. 8192x8192, got %s\n", size.c_str());
+    return 1;
+  }
+  // --set: one clear line before any window opens (session/param_set.hpp).
+  if (auto sets = flowsculpt::session::parse_param_sets(o.sets); !sets) {
+    std::fprintf(stderr, "flowsculpt-studio: %s\n", sets.error().message.c_str());
     return 1;
   }
   // The leak test's positive control (tests/test_studio.cpp): a block nobody frees, so the

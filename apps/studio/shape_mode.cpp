@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "param_panel.hpp"
+
 namespace flowsculpt::studio {
 
 using core::Command;
@@ -32,7 +34,7 @@ void ShapeModel::publish(ShapeFrame& f) const {
   f.csel.assign(c.selected.begin(), c.selected.end());
   f.lasso.assign(engine_.lasso().begin(), engine_.lasso().end());
   f.params = engine_.params();
-  f.viscosity = s.physics().viscosity;
+  f.physics = s.physics();
   f.attracting = engine_.attracting();
   f.scaling = engine_.scaling();
   f.flow = engine_.flow_speed();
@@ -41,9 +43,9 @@ void ShapeModel::publish(ShapeFrame& f) const {
 ShapeMode::ShapeMode(io::SceneFile file, std::string scene_path)
     : file_(std::move(file)),
       scene_path_(std::move(scene_path)),
-      runner_([scene = file_.scene, path = scene_path_]() -> core::Result<std::unique_ptr<ShapeModel>> {
+      runner_([scene = file_.scene, params = file_.shape, path = scene_path_]() -> core::Result<std::unique_ptr<ShapeModel>> {
         // The constructor settles the scene when it asks: on the sim thread, not the UI's.
-        return std::make_unique<ShapeModel>(scene, path);
+        return std::make_unique<ShapeModel>(scene, params, path);
       }),
       look_(file_.view.look) {}
 
@@ -300,33 +302,24 @@ std::vector<PieItem> ShapeMode::pie_items() {
 }
 
 void ShapeMode::liquid_sliders() {
+  // Every row of the 2D engine's table (sph2d::shape_params()), grouped; a change is a "set".
   const ShapeFrame& f = runner_.front().frame;
-  if (!ImGui::IsAnyItemActive()) ui_params_ = f.params, ui_viscosity_ = f.viscosity;
-  auto slider = [&](const char* name, float* v, float lo, float hi, const char* fmt, const char* text,
-                    ImGuiSliderFlags flags = 0) {
-    if (ImGui::SliderFloat(name, v, lo, hi, fmt, flags))
-      send({.kind = CommandKind::kSetParam, .value = *v, .name = name});
-    tip(text);
-  };
-  ImGui::TextUnformatted("Liquid");
-  slider("attraction", &ui_params_.attraction, -200.0f, 200.0f, "%.0f m/s2",
-         "How hard the fluid is pulled to the control particles (negative pushes away).");
-  slider("control_damping", &ui_params_.control_damping, 0.01f, 10.0f, "%.2f s",
-         "How quickly attracted fluid calms down instead of overshooting.", ImGuiSliderFlags_Logarithmic);
-  slider("scale_rate", &ui_params_.scale_rate, 0.01f, 10.0f, "%.2f /s",
-         "How fast scaling narrows or spreads the control particles.", ImGuiSliderFlags_Logarithmic);
-  slider("scale_min", &ui_params_.scale_min, 0.05f, 1.0f, "%.2f",
-         "How far scaling narrows before it spreads again (fraction of the drawn size).");
-  slider("scale_max", &ui_params_.scale_max, 1.0f, 4.0f, "%.2f",
-         "How far spreading goes (multiple of the size scaling started from).");
-  slider("flow_gain", &ui_params_.flow_gain, 0.0f, 10.0f, "%.2f",
-         "Fluid speed along the trajectory per unit of hand speed.");
-  slider("flow_response", &ui_params_.flow_response, 0.01f, 10.0f, "%.2f s",
-         "How quickly the flow follows the hand.", ImGuiSliderFlags_Logarithmic);
-  slider("viscosity", &ui_viscosity_, 0.0f, 1.0f, "%.6f m2/s",
-         "How thick the liquid is now: water is 0.000001.", ImGuiSliderFlags_Logarithmic);
-  ImGui::SliderFloat("visc max", &visc_max_, 1e-5f, 1.0f, "%.5f m2/s", ImGuiSliderFlags_Logarithmic);
-  tip("The thickness the viscosity slider s (or the wheel) reaches at 1 (taken when you grab s).");
+  if (!ImGui::IsAnyItemActive()) ui_params_ = f.params, ui_physics_ = f.physics;
+  const auto table = sph2d::shape_params();
+  std::vector<PanelRow> rows;
+  for (const sph2d::ShapeParam& p : table) rows.push_back({&p, sph2d::param_value(p, ui_params_, ui_physics_)});
+  if (const int k = param_panel(rows); k >= 0) {
+    const sph2d::ShapeParam& p = table[std::size_t(k)];
+    p.ref(ui_params_, ui_physics_) = rows[std::size_t(k)].value;
+    send({.kind = CommandKind::kSetParam, .value = rows[std::size_t(k)].value, .name = std::string(p.name)});
+  }
+  ImGui::AlignTextToFramePadding();
+  ImGui::TextUnformatted("Gesture thickness");
+  tip("The thickness the toolbar's thickness slider s (or the wheel) reaches at 1, taken when you grab s.");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(-1.0f);
+  ImGui::SliderFloat("##viscmax", &visc_max_, 1e-5f, 1.0f, "%.5f m^2/s", ImGuiSliderFlags_Logarithmic);
+  tip("The thickness the toolbar's thickness slider s (or the wheel) reaches at 1, taken when you grab s.");
 }
 
 std::string ShapeMode::hud() const {

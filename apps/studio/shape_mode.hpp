@@ -30,7 +30,7 @@ struct ShapeFrame {
   std::vector<std::uint8_t> csel;
   std::vector<core::Vec2> lasso;
   sph2d::ShapeParams params;
-  float viscosity = 0.0f;
+  sph2d::Physics physics;  ///< the live viscosity and gravity
   bool attracting = false, scaling = false;
   float flow = 0.0f;
 };
@@ -40,8 +40,8 @@ struct ShapeFrame {
 class ShapeModel {
  public:
   using Frame = ShapeFrame;
-  ShapeModel(const sph2d::SceneDesc& scene, std::string scene_path)
-      : engine_(scene), history_(engine_), scene_path_(std::move(scene_path)) {}
+  ShapeModel(const sph2d::SceneDesc& scene, const sph2d::ShapeParams& params, std::string scene_path)
+      : engine_(scene, {}, params), history_(engine_), scene_path_(std::move(scene_path)) {}
   core::Status apply(const core::Command& c) { return history_.record(c); }
   void tick() { history_.advance_to(history_.time() + kTick); }
   double time() const { return history_.time(); }
@@ -161,7 +161,7 @@ class ShapeMode {
   double blow_sent_at_ = -1e9;
   core::Vec2 blow_apex_{};  ///< viscosity_begin sent (by the wheel or the s slider)
   sph2d::ShapeParams ui_params_;
-  float ui_viscosity_ = 0.0f;
+  sph2d::Physics ui_physics_;
   std::vector<std::uint32_t> overlay_rgba_;
   std::vector<float> overlay_x_, overlay_y_;
 };

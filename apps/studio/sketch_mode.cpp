@@ -12,6 +12,7 @@
 #include <numbers>
 
 #include "export.hpp"
+#include "param_panel.hpp"
 #include "io/point_export.hpp"
 #include "io/preset_json.hpp"
 
@@ -31,28 +32,6 @@ void tip(const char* text) {
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", text);
 }
 
-/// One line in plain words per preset setting (section_key), for the panel's tooltips.
-const char* describe(std::string_view name) {
-  static const std::pair<std::string_view, const char*> kTips[] = {
-      {"brush_size", "How wide the brush paints."},
-      {"brush_viscosity", "How quickly new paint slows down: 0 flows freely, 1 stops at once."},
-      {"brush_density", "How many particles the brush lays down (more: denser, slower)."},
-      {"brush_spray_speed", "How fast particles shoot out of the brush tip."},
-      {"brush_max_stroke_speed", "The stroke speed at which speed-driven effects are full."},
-      {"fluid_turbulence", "How much fine detail the swirls have."},
-      {"fluid_vorticity", "How big the swirls are."},
-      {"fluid_diffusion_speed", "How fast the paint drifts and curls (0 stands still)."},
-      {"fluid_diffusion_time", "How long paint keeps moving before it settles (with settling on)."},
-      {"tools_hand_radius", "How big the hand sphere is (hold H)."},
-      {"tools_hand_strength", "How hard the hand sphere pushes paint."},
-      {"tools_blow_range", "How far blowing reaches."},
-      {"tools_blow_strength", "How hard blowing pushes."},
-      {"tools_eraser_radius", "How big the eraser sphere is (hold E)."},
-  };
-  for (const auto& [k, v] : kTips)
-    if (k == name) return v;
-  return "A sketch setting.";
-}
 }  // namespace
 
 core::Status SketchModel::apply(const Command& c) {
@@ -334,17 +313,16 @@ void SketchMode::panel() {
     const core::Rgba8 c = f.settings.brush.color;
     ui_color_[0] = c.r / 255.0f, ui_color_[1] = c.g / 255.0f, ui_color_[2] = c.b / 255.0f;
   }
+  // Widgets with their label on the right keep room for it (none is cut off at 1280x720).
+  ImGui::PushItemWidth(ImGui::GetContentRegionAvail().x * 0.55f);
   ImGui::TextUnformatted("Presets");
   preset_buttons();
   if (ImGui::ColorEdit3("brush colour", ui_color_)) send_color();
   tip("The colour new strokes are painted in.");
-  for (std::string_view section : {"brush", "fluid", "tools"}) {
-    ImGui::Separator();
-    ImGui::TextUnformatted(std::string(section).c_str());
-    param_sliders(section);
-  }
+  param_sliders({});
   tool_looks();
   look_panel();
+  ImGui::PopItemWidth();
   if (!runner_.front().info.last_refusal.empty())
     ImGui::TextWrapped("last refused: %s", runner_.front().info.last_refusal.c_str());
   const std::string failure = runner_.failure();
@@ -352,16 +330,19 @@ void SketchMode::panel() {
 }
 
 void SketchMode::param_sliders(std::string_view section) {
+  // The rows of the sketch's table (sketch3d::float_params()) in `section`, grouped; a change
+  // is a "set" Command.
+  std::vector<PanelRow> rows;
+  std::vector<const sketch3d::FloatParam*> of_row;
   for (const sketch3d::FloatParam& p : sketch3d::float_params()) {
-    if (p.section != section) continue;
-    const std::string name = std::string(p.section) + "_" + std::string(p.key);
-    float& v = p.ref(ui_settings_);
-    // Long ranges (diffusion time to an hour) are easier on a logarithmic slider.
-    const float lo = p.lo_open ? std::max(p.lo, p.hi * 1e-4f) : p.lo;
-    const ImGuiSliderFlags flags = p.hi / std::max(lo, 1e-6f) > 500.0f && lo > 0 ? ImGuiSliderFlags_Logarithmic : 0;
-    if (ImGui::SliderFloat(std::string(p.key).append("##").append(section).c_str(), &v, lo, p.hi, "%.3g", flags))
-      send({.kind = CommandKind::kSetParam, .value = v, .name = name});
-    tip(describe(name));
+    if (!section.empty() && p.section != section) continue;
+    rows.push_back({&p, p.get(ui_settings_)});
+    of_row.push_back(&p);
+  }
+  if (const int k = param_panel(rows); k >= 0) {
+    const sketch3d::FloatParam& p = *of_row[std::size_t(k)];
+    p.set(ui_settings_, rows[std::size_t(k)].value);
+    send({.kind = CommandKind::kSetParam, .value = rows[std::size_t(k)].value, .name = std::string(p.name)});
   }
 }
 

@@ -143,7 +143,7 @@ class SketchMode {
   void send(core::Command c);
   /// A brush Command at the tip with the current modulation sources (joystick, pressure).
   core::Command brush(core::CommandKind kind) const;
-  void param_sliders(std::string_view section);
+  void param_sliders(std::string_view section);  ///< "": every section
   void tool_looks();
   void look_panel();  ///< style, exposure, fog and floor of the picture
   void preset_buttons();

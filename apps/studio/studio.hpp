@@ -2,6 +2,7 @@
 /// The studio window: GLFW + OpenGL 3.3 core + Dear ImGui, the two modes, the HUD, and the
 /// screenshot and session outputs that tests check.
 #include <string>
+#include <vector>
 
 namespace flowsculpt::studio {
 
@@ -36,6 +37,9 @@ struct Options {
   int mic_rate = 0;
   /// The hand tracker's WebSocket (Leap / Ultraleap service, protocol v6), or "off".
   std::string hands = "ws://127.0.0.1:6437/v6.json";
+  /// --set NAME=VALUE: engine parameters sent as "set" Commands at the start (recorded in the
+  /// sessions); main() has checked them (session/param_set.hpp).
+  std::vector<std::string> sets;
   /// Seconds of the window kept for "Export MP4 of the last seconds" (0: off).
   double clip_seconds = 10.0;
 };

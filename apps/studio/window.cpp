@@ -8,6 +8,7 @@
 #include <imgui_impl_opengl3.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace flowsculpt::studio {
 
@@ -74,6 +75,21 @@ core::Status Window::open(int w, int h) {
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini beside the user's files
   ImGui::StyleColorsLight();
+  // HiDPI: ImGui works in window pixels, so its font and sizes grow by the monitor's content
+  // scale less what the window → framebuffer ratio already gives (macOS-style scaling).
+  float cs_x = 1.0f, cs_y = 1.0f;
+  glfwGetWindowContentScale(window, &cs_x, &cs_y);
+  int win_w = 1, win_h = 1, buf_w = 1, buf_h = 1;
+  glfwGetWindowSize(window, &win_w, &win_h);
+  glfwGetFramebufferSize(window, &buf_w, &buf_h);
+  const float ratio = win_w > 0 ? float(buf_w) / float(win_w) : 1.0f;
+  ui_scale_ = std::clamp(std::max(cs_x, cs_y) / std::max(ratio, 1.0f), 1.0f, 4.0f);
+  if (ui_scale_ > 1.0f) {
+    ImFontConfig font;
+    font.SizePixels = std::round(13.0f * ui_scale_);  // the default font, rasterized at the size
+    ImGui::GetIO().Fonts->AddFontDefault(&font);
+    ImGui::GetStyle().ScaleAllSizes(ui_scale_);
+  }
   ImGui_ImplGlfw_InitForOpenGL(window, true);
   ImGui_ImplOpenGL3_Init("#version 330 core");
   return {};

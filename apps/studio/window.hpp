@@ -39,6 +39,9 @@ class Window {
   /// Window → framebuffer pixels at the last poll() (ImGui works in window pixels).
   double scale_x() const { return events_.scale_x; }
   double scale_y() const { return events_.scale_y; }
+  /// The menus' scale: the monitor's content scale (glfwGetWindowContentScale, e.g. 2 on a
+  /// HiDPI screen) over window → framebuffer pixels, at least 1; fonts and sizes follow it.
+  float ui_scale() const { return ui_scale_; }
   bool focused() const;
   /// Escape (or the window's close button): the loop ends after this frame.
   void request_close();
@@ -53,6 +56,7 @@ class Window {
   GLFWwindow* window_ = nullptr;  // open, with ImGui on it
   EventSink events_;
   int fb_w_ = 0, fb_h_ = 0;
+  float ui_scale_ = 1.0f;
 };
 
 /// The window's back buffer as RGBA8, top row first, opaque.

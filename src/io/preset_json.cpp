@@ -7,6 +7,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/json_reader.hpp"
+#include "core/param_json.hpp"
 
 // The strict positioned reader of every file a person writes (core/json_reader.hpp): the text
 // is parsed once into a tree that knows the line and column of every key and value, and the
@@ -36,14 +37,12 @@ std::vector<std::string_view> section_keys(std::string_view section) {
   std::vector<std::string_view> keys;
   for (const FloatParam& fp : sketch3d::float_params()) {
     if (fp.section == section) {
-      keys.push_back(fp.key);
+      keys.push_back(fp.key());
     }
   }
   if (section == "brush") {
     keys.insert(keys.begin() + 1, "color");
     keys.push_back("modulations");
-  } else if (section == "fluid") {
-    keys.insert(keys.begin() + 3, "settling");
   }
   return keys;
 }
@@ -51,7 +50,7 @@ std::vector<std::string_view> section_keys(std::string_view section) {
 /// The scalar parameter `key` of `section`, or nullptr for the section's other keys.
 const FloatParam* param_of(std::string_view section, std::string_view key) {
   for (const FloatParam& fp : sketch3d::float_params()) {
-    if (fp.section == section && fp.key == key) {
+    if (fp.section == section && fp.key() == key) {
       return &fp;
     }
   }
@@ -60,23 +59,6 @@ const FloatParam* param_of(std::string_view section, std::string_view key) {
 
 // ------------------------------------------------------------------------------------------
 // Reading.
-
-/// A scalar parameter in its range (from the parameter table); the float nearest to the text
-/// must be in it too (1e-50 is > 0 but 0 in single precision).
-float param(const Node& n, const std::string& field, const FloatParam& p) {
-  const std::string range = sketch3d::range_text(p);
-  const json::Num v = json::number(n, field, "a number in " + range);
-  const auto in = [&](double x) { return (p.lo_open ? x > p.lo : x >= p.lo) && x <= p.hi; };
-  const std::string got = ", got " + printable(n.raw, 32);
-  if (!in(v.d)) {
-    fail(n.pos, field, "must be in " + range + got);
-  }
-  if (!in(v.f)) {
-    fail(n.pos, field,
-         "must be in " + range + got + " (" + json::fmt(v.f) + " in single precision)");
-  }
-  return v.f;
-}
 
 Modulation modulation(const Node& n, const std::string& path) {
   const Obj o(n, path, {"source", "target", "weight", "offset", "color"},
@@ -159,11 +141,9 @@ void read_section(const Node& n, std::string_view section, Preset& p) {
       p.brush.color = json::color(*v, field);
     } else if (key == "modulations") {
       p.brush.modulations = modulations(*v, field);
-    } else if (key == "settling") {
-      p.fluid.settling = json::boolean(*v, field);
     } else {
       const FloatParam& fp = *param_of(section, key);
-      fp.ref(p) = param(*v, field, fp);
+      fp.set(p, json::param_value(*v, field, fp));
     }
   }
 }
@@ -258,10 +238,10 @@ std::string preset_to_json(const Preset& p) {
         s += json::color_text(p.brush.color);
       } else if (key == "modulations") {
         s += modulations_text(p.brush.modulations);
-      } else if (key == "settling") {
-        s += p.fluid.settling ? "true" : "false";
       } else {
-        s += json::num(param_of(section, key)->get(p));
+        const FloatParam& fp = *param_of(section, key);
+        s += fp.kind == core::ParamKind::kToggle ? (fp.get(p) != 0.0f ? "true" : "false")
+                                                 : json::num(fp.get(p));
       }
     }
     s += "\n  }";

@@ -11,6 +11,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/json_reader.hpp"
+#include "core/param_json.hpp"
 
 // The strict JSON parser, the schema helpers (Obj, number_in, color, ...) and the one-line
 // error format are shared with the sketch scene reader: core/json_reader.hpp. Internally a
@@ -136,11 +137,19 @@ void read_physics(const Node& node, sph2d::Physics& ph) {
   if (const Node* v = o.get("rest_density")) {
     ph.rest_density = number_in(*v, o.child("rest_density"), 1.0, 1e5, Lo::kClosed, " kg/m^3");
   }
-  if (const Node* v = o.get("gravity")) {
-    ph.gravity = vec2(*v, o.child("gravity"), 1000.0, "an acceleration in m/s^2");
-  }
-  if (const Node* v = o.get("viscosity")) {
-    ph.viscosity = number_in(*v, o.child("viscosity"), 0.0, 1.0, Lo::kClosed, " m^2/s");
+  // Gravity and viscosity are live parameters: rows of sph2d::shape_params() (with their
+  // file_field "physics.gravity[0]", "physics.viscosity").
+  sph2d::ShapeParams unused;
+  for (const sph2d::ShapeParam& r : sph2d::shape_params()) {
+    if (r.name == "viscosity") {
+      if (const Node* v = o.get("viscosity")) r.ref(unused, ph) = json::param_value(*v, std::string(r.file_field), r);
+    } else if (r.physics) {
+      const Node* g = o.get("gravity");
+      if (g == nullptr) continue;
+      if (g->kind != Kind::kArray || g->items.size() != 2) fail_type(*g, o.child("gravity"), "[gx, gy] in m/s^2");
+      const Node& item = g->items[r.name == "gravity_x" ? 0 : 1];
+      r.ref(unused, ph) = json::param_value(item, std::string(r.file_field), r);
+    }
   }
   if (const Node* v = o.get("expected_speed")) {
     ph.expected_speed =
@@ -161,6 +170,30 @@ void read_physics(const Node& node, sph2d::Physics& ph) {
            "unknown solver \"" + printable(v->str, 40) + "\" (expected " + sph2d::kSolverNames + ")");
     }
   }
+}
+
+/// "shape": the shape-design operators' parameters, every key optional: the ShapeParams rows of
+/// sph2d::shape_params(), each in its row's range.
+void read_shape(const Node& node, sph2d::ShapeParams& params) {
+  std::vector<std::string_view> keys;
+  for (const sph2d::ShapeParam& r : sph2d::shape_params())
+    if (!r.physics) keys.push_back(r.name);
+  const Obj o(node, "shape", keys, "an object {\"attraction\": ..., \"scale_rate\": ..., ...}");
+  sph2d::Physics unused;
+  for (const sph2d::ShapeParam& r : sph2d::shape_params())
+    if (!r.physics)
+      if (const Node* v = o.get(r.name)) r.ref(params, unused) = json::param_value(*v, o.child(r.name), r);
+}
+
+std::string shape_json(const sph2d::ShapeParams& params) {
+  // Only what differs from the defaults, so that scenes without a "shape" write none.
+  std::string s;
+  const sph2d::Physics unused;
+  for (const sph2d::ShapeParam& r : sph2d::shape_params()) {
+    if (r.physics || sph2d::param_value(r, params, unused) == r.def) continue;
+    s += (s.empty() ? "\n    \"" : ",\n    \"") + std::string(r.name) + "\": " + num(sph2d::param_value(r, params, unused));
+  }
+  return s.empty() ? s : ",\n  \"shape\": {" + s + "\n  }";
 }
 
 /// "fluid": at least one box or polygon, each inside the container.
@@ -355,8 +388,8 @@ void read_view(const Obj& top, const sph2d::SceneDesc& sc, core::View2D& v,
 
 SceneFile read_scene(const Node& root, const FileContext* ctx) {
   const Obj top(root, "",
-                {"name", "container", "spacing", "physics", "fluid", "obstacles", "stripes", "view",
-                 "duration", "settle", "max_particles"},
+                {"name", "container", "spacing", "physics", "shape", "fluid", "obstacles", "stripes",
+                 "view", "duration", "settle", "max_particles"},
                 "an object with the scene: {\"container\": ..., \"spacing\": ..., \"fluid\": "
                 "[...], ...}");
   SceneFile file;
@@ -371,6 +404,7 @@ SceneFile read_scene(const Node& root, const FileContext* ctx) {
 
   read_container_and_spacing(top, sc);
   if (const Node* n = top.get("physics")) read_physics(*n, sc.physics);
+  if (const Node* n = top.get("shape")) read_shape(*n, file.shape);
   read_fluid(top, sc);
   if (const Node* n = top.get("obstacles")) read_obstacles(*n, sc);
   if (const Node* n = top.get("stripes")) read_stripes(*n, sc);
@@ -488,7 +522,7 @@ std::string to_json(const SceneFile& file) {
   s += ",\n    \"artificial_viscosity\": " + num(ph.artificial_viscosity);
   s += ",\n    \"wall_friction\": " + num(ph.wall_friction);
   s += std::string(",\n    \"solver\": \"") + sph2d::solver_name(ph.solver) + "\"";
-  s += "\n  },\n  \"fluid\": [";
+  s += "\n  }" + shape_json(file.shape) + ",\n  \"fluid\": [";
   bool first = true;
   for (const sph2d::FluidBlock& b : sc.blocks) {
     s += first ? "\n    " : ",\n    ";

@@ -17,6 +17,7 @@
 #include "core/view.hpp"
 #include "io/png.hpp"
 #include "sph2d/scene.hpp"
+#include "sph2d/shape.hpp"
 
 namespace flowsculpt::io {
 
@@ -24,6 +25,8 @@ namespace flowsculpt::io {
 struct SceneFile {
   sph2d::SceneDesc scene;  ///< what is simulated
   core::View2D view;       ///< how it is looked at and written out
+  /// The shape-design operators' parameters ("shape"; rows of sph2d::shape_params()).
+  sph2d::ShapeParams shape;
   float duration = 3.0f;   ///< seconds of simulated time for a default render, (0, 3600]
   /// Where it came from: the path given to load_scene() or the name given to parse_scene().
   /// Not stored in the file itself.

@@ -9,34 +9,61 @@ namespace flowsculpt::sketch3d {
 
 namespace {
 
-// One row per scalar setting: section, key, unit, lo, lo_open, hi, and the field.
+using core::ParamInfo;
+using core::ParamKind;
+
+// One row per scalar setting: section, field, key, then label, unit, lo, lo_open, hi,
+// default, step, log, tooltip, group (core::ParamInfo). In the paper: the brush of
+// [seed001 §4.2] (viscosity is k_d of [seed001 eq.4]; max_stroke_speed scales the velocity
+// source of [seed001 §4.4]); the fluid of [seed001 §4.3] (turbulence is the persistence p and
+// vorticity the scale L of [seed001 eq.1]; settling and its diffusion time); the tools of
+// [seed001 §4.5] (hand: r_sphere and f_strength of [seed001 eq.2]; blow: h_cone of
+// [seed001 eq.3]).
 // clang-format off
-#define FS_PRESET_PARAM(sec, member, key, unit, lo, lo_open, hi)        \
-  FloatParam{#sec, key, unit, lo, lo_open, hi,                           \
-             [](Preset& p) -> float& { return p.sec.member; },           \
-             [](const Preset& p) { return p.sec.member; }}
-// clang-format on
+#define FS_PRESET_PARAM(sec, member, key, ...)                                         \
+  FloatParam{ParamInfo{#sec "_" key, __VA_ARGS__}, #sec,                              \
+             [](const Preset& p) { return float(p.sec.member); },                     \
+             [](Preset& p, float v) { p.sec.member = decltype(p.sec.member)(v); }}
 
 const FloatParam kParams[] = {
-    // brush, [seed001 §4.2] (+ the velocity source's scale of [seed001 §4.4])
-    FS_PRESET_PARAM(brush, size, "size", "m", 0.0f, true, 1.0f),
-    FS_PRESET_PARAM(brush, damping, "viscosity", "", 0.0f, false, 1.0f),
-    FS_PRESET_PARAM(brush, density, "density", "(particles/m)^(1/3)", 0.0f, false, 200.0f),
-    FS_PRESET_PARAM(brush, spray_speed, "spray_speed", "m/s", 0.0f, false, 20.0f),
-    FS_PRESET_PARAM(brush, max_stroke_speed, "max_stroke_speed", "m/s", 0.0f, true, 20.0f),
-    // fluid, [seed001 §4.3]
-    FS_PRESET_PARAM(fluid, turbulence, "turbulence", "", 0.0f, false, 1.0f),
-    FS_PRESET_PARAM(fluid, vorticity, "vorticity", "m", 0.0f, true, 10.0f),
-    FS_PRESET_PARAM(fluid, diffusion_speed, "diffusion_speed", "", 0.0f, false, 10.0f),
-    FS_PRESET_PARAM(fluid, diffusion_time, "diffusion_time", "s", 0.0f, true, 3600.0f),
-    // tools, [seed001 §4.5]
-    FS_PRESET_PARAM(tools, hand_radius, "hand_radius", "m", 0.0f, true, 2.0f),
-    FS_PRESET_PARAM(tools, hand_strength, "hand_strength", "", 0.0f, false, 10.0f),
-    FS_PRESET_PARAM(tools, blow_range, "blow_range", "m", 0.0f, true, 5.0f),
-    FS_PRESET_PARAM(tools, blow_strength, "blow_strength", "", 0.0f, false, 10.0f),
-    FS_PRESET_PARAM(tools, eraser_radius, "eraser_radius", "m", 0.0f, true, 2.0f),
+    FS_PRESET_PARAM(brush, size, "size", "Brush size", "m", 0.0f, true, 1.0f, 0.03f, 0.001f, true,
+                    "How wide the brush paints: the width of the trail one stroke leaves.", "Brush"),
+    FS_PRESET_PARAM(brush, damping, "viscosity", "Paint thickness", "", 0.0f, false, 1.0f, 0.1f, 0.01f, false,
+                    "How quickly new paint slows down: 0 flows on freely, 1 stops where it is laid.", "Brush"),
+    FS_PRESET_PARAM(brush, density, "density", "Paint density", "(particles/m)^(1/3)", 0.0f, false, 200.0f, 20.0f, 1.0f, false,
+                    "How many particles the brush lays down: more is a denser, brighter trail (and slower).", "Brush"),
+    FS_PRESET_PARAM(brush, spray_speed, "spray_speed", "Spray speed", "m/s", 0.0f, false, 20.0f, 0.0f, 0.01f, false,
+                    "How fast paint shoots out of the brush tip along the pen (0: it stays where it is laid).", "Brush"),
+    FS_PRESET_PARAM(brush, max_stroke_speed, "max_stroke_speed", "Fastest stroke", "m/s", 0.0f, true, 20.0f, 2.0f, 0.01f, false,
+                    "The stroke speed at which effects bound to stroke speed (modulations) are at full strength.", "Brush"),
+    FS_PRESET_PARAM(fluid, turbulence, "turbulence", "Turbulence", "", 0.0f, false, 1.0f, 0.5f, 0.01f, false,
+                    "How much fine detail the swirls have: 0 smooth broad currents, 1 small ragged eddies on top.", "Fluid flow"),
+    FS_PRESET_PARAM(fluid, vorticity, "vorticity", "Swirl size", "m", 0.0f, true, 10.0f, 0.5f, 0.01f, true,
+                    "How big the swirls are: small curls tightly, large sweeps the paint in wide arcs.", "Fluid flow"),
+    FS_PRESET_PARAM(fluid, diffusion_speed, "diffusion_speed", "Noise drift speed", "", 0.0f, false, 10.0f, 1.0f, 0.01f, false,
+                    "How fast the swirling currents carry the paint and change their pattern (1: 0.1 m/s; "
+                    "0 stops the drift). Only the drift: settling time, spray and the hand keep real time.", "Fluid flow"),
+    FloatParam{ParamInfo{"fluid_settling", "Settling", "", 0.0f, false, 1.0f, 0.0f, 1.0f, false,
+                         "On: each bit of paint drifts more and more slowly and comes to rest once it is "
+                         "the settling time old; a hand or a blow wakes it. Off: paint drifts on.",
+                         "Settling", ParamKind::kToggle}, "fluid",
+               [](const Preset& p) { return p.fluid.settling ? 1.0f : 0.0f; },
+               [](Preset& p, float v) { p.fluid.settling = v != 0.0f; }},
+    FS_PRESET_PARAM(fluid, diffusion_time, "diffusion_time", "Settling time", "s", 0.0f, true, 3600.0f, 10.0f, 0.1f, true,
+                    "How long paint keeps moving before it comes to rest (with Settling on).", "Settling"),
+    FS_PRESET_PARAM(tools, hand_radius, "hand_radius", "Hand size", "m", 0.0f, true, 2.0f, 0.12f, 0.01f, false,
+                    "How big the hand sphere is (hold H): paint inside it is pushed along.", "Hand"),
+    FS_PRESET_PARAM(tools, hand_strength, "hand_strength", "Hand strength", "", 0.0f, false, 10.0f, 1.0f, 0.01f, false,
+                    "How hard the hand pushes: 1 carries paint at the centre with the hand.", "Hand"),
+    FS_PRESET_PARAM(tools, blow_range, "blow_range", "Blow reach", "m", 0.0f, true, 5.0f, 0.8f, 0.01f, false,
+                    "How far blowing reaches (the length of the blowing cone).", "Blowing"),
+    FS_PRESET_PARAM(tools, blow_strength, "blow_strength", "Blow strength", "", 0.0f, false, 10.0f, 1.0f, 0.01f, false,
+                    "How hard a breath pushes the paint (a factor on the microphone's level).", "Blowing"),
+    FS_PRESET_PARAM(tools, eraser_radius, "eraser_radius", "Eraser size", "m", 0.0f, true, 2.0f, 0.08f, 0.01f, false,
+                    "How big the eraser sphere is (hold E).", "Eraser"),
 };
 #undef FS_PRESET_PARAM
+// clang-format on
 
 std::string fmt(float v) {
   std::array<char, 32> buf{};
@@ -60,10 +87,6 @@ core::Error field_error(const std::string& field, const std::string& what) {
 
 std::span<const FloatParam> float_params() { return kParams; }
 
-std::string range_text(const FloatParam& p) {
-  return with_unit(std::string(p.lo_open ? "(" : "[") + fmt(p.lo) + ", " + fmt(p.hi) + "]", p.unit);
-}
-
 float modulated_blow_strength(const Preset& preset, const SourceValues& values) {
   const float s = modulate(preset.tools.blow_strength, ModTarget::kBlowStrength,
                            preset.brush.modulations, values);
@@ -81,11 +104,8 @@ core::Status validate(const Preset& preset) {
     }
   }
   for (const FloatParam& p : float_params()) {
-    const float v = p.get(preset);
-    if (!in_range(v, p.lo, p.lo_open, p.hi)) {
-      return field_error(std::string(p.section) + "." + std::string(p.key),
-                         "must be in " + range_text(p) + ", got " + fmt(v));
-    }
+    const std::string field = std::string(p.section) + "." + std::string(p.key());
+    if (auto st = core::check(p, p.get(preset), field); !st) return st;
   }
   const auto& mods = preset.brush.modulations;
   if (mods.size() > kMaxModulations) {

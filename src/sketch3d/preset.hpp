@@ -4,15 +4,16 @@
 /// ([seed001 §4.5]) — so that artists can save and restore their toolset (file format: io/preset_json,
 /// docs/presets.md).
 ///
-/// The scalar settings are described once, in float_params(): section, key, unit, valid
-/// range and default. The preset file reader/writer and validate() iterate that table, and a
-/// GUI panel or CLI flag can do the same.
+/// The scalar settings are described once, in float_params(): section, key, label, unit,
+/// valid range, default, step, tooltip and group. The preset file reader/writer, validate(),
+/// Sketch::set_param (the "set" Command, --set) and the studio panel iterate that table.
 #include <cstddef>
 #include <span>
 #include <string>
 #include <string_view>
 
 #include "core/error.hpp"
+#include "core/param_table.hpp"
 #include "sketch3d/brush.hpp"
 
 namespace flowsculpt::sketch3d {
@@ -21,7 +22,10 @@ namespace flowsculpt::sketch3d {
 struct FluidSettings {
   float turbulence = 0.5f;       ///< fBm persistence p of [seed001 eq.1], [0, 1]
   float vorticity = 0.5f;        ///< vortex length scale L of [seed001 eq.1] [m], (0, 10]
-  float diffusion_speed = 1.0f;  ///< simulation speed factor (time-lapse > 1), [0, 10]
+  /// Factor on the curl-noise drift, [0, 10]: the noise velocity and the rate at which the
+  /// noise pattern evolves (a time-lapse of the noise flow); the settling clock, the brush's
+  /// spray and the tools run in real time (docs/presets.md).
+  float diffusion_speed = 1.0f;
   bool settling = false;         ///< age-based settling on/off ([seed001 §4.3])
   float diffusion_time = 10.0f;  ///< age at which settled particles stop [s], (0, 3600]
   bool operator==(const FluidSettings&) const = default;
@@ -50,19 +54,20 @@ struct Preset {
 /// brush's kBlowStrength modulations, clamped to [0, 10].
 float modulated_blow_strength(const Preset& preset, const SourceValues& values);
 
-/// A scalar setting: where it lives in the file and in Preset, its unit and valid range.
-struct FloatParam {
-  std::string_view section;               ///< "brush", "fluid" or "tools"
-  std::string_view key;                   ///< key in that section of the preset file
-  std::string_view unit;                  ///< for messages and docs ("m", "m/s", "" for factors)
-  float lo = 0.0f;                        ///< lower bound
-  bool lo_open = false;                   ///< lower bound excluded ("(lo, hi]")
-  float hi = 1.0f;                        ///< upper bound (always included)
-  float& (*ref)(Preset&) = nullptr;       ///< the field in a Preset
-  float (*get)(const Preset&) = nullptr;  ///< its value
+/// A scalar setting (core/param_table.hpp: name, label, unit, range, default, step, tooltip,
+/// group) and where it lives: the preset file's `section` and key, and its field in Preset.
+/// Its name, the "set" Command's and --set's, is "section_key" ("brush_size").
+struct FloatParam : core::ParamInfo {
+  std::string_view section;                    ///< "brush", "fluid" or "tools"
+  float (*get)(const Preset&) = nullptr;       ///< its value (a toggle: 0 or 1)
+  void (*set)(Preset&, float) = nullptr;       ///< sets it (a toggle: v != 0)
+  /// The key in its section of the preset file ("size").
+  std::string_view key() const { return name.substr(section.size() + 1); }
 };
 
-/// Every scalar setting of a Preset, in file order within each section.
+/// Every scalar setting of a Preset (settling included, as a toggle), in file order within
+/// each section: the one description the panel, the preset reader and writer, validate(),
+/// the "set" Command and --set read.
 std::span<const FloatParam> float_params();
 
 /// Ranges of modulation offsets A_m, per target [unit of the target].
@@ -71,9 +76,6 @@ inline constexpr float kMaxDensityOffset = 200.0f;  ///< |A_m| for density
 inline constexpr float kMaxBlowOffset = 10.0f;      ///< |A_m| for blow strength
 /// Longest description [bytes].
 inline constexpr std::size_t kMaxDescriptionBytes = 200;
-
-/// "must be in (0, 1] m"-style text of p's range, for messages and docs.
-std::string range_text(const FloatParam& p);
 
 /// Checks every value against its range (NaN fails), the modulation count, weights and
 /// offsets, and that the description is one line. The error names the field as the preset

@@ -66,11 +66,6 @@ core::Status Sketch::use_settings(const Preset& preset) {
 
 core::Status Sketch::set_param(const std::string& name, float value) {
   Preset p = settings_;
-  if (name == "fluid_settling") {
-    if (!(value == 0.0f || value == 1.0f)) return core::Error{"fluid_settling: must be 0 or 1"};
-    p.fluid.settling = value == 1.0f;
-    return use_settings(p);
-  }
   if (name.size() == 13 && name.compare(0, 12, "brush_color_") == 0 &&
       std::string_view("rgba").find(name[12]) != std::string_view::npos) {
     if (!(value >= 0.0f && value <= 1.0f)) return core::Error{name + ": must be in [0, 1]"};
@@ -79,19 +74,12 @@ core::Status Sketch::set_param(const std::string& name, float value) {
     (name[12] == 'r' ? c.r : name[12] == 'g' ? c.g : name[12] == 'b' ? c.b : c.a) = v;
     return use_settings(p);
   }
-  for (const FloatParam& fp : float_params()) {
-    std::string key = std::string(fp.section) + "_" + std::string(fp.key);
-    if (key != name) continue;
-    fp.ref(p) = value;
-    if (auto s = validate(p); !s) return s;
-    return use_settings(p);
-  }
-  std::string names;
-  for (const FloatParam& fp : float_params())
-    names += std::string(names.empty() ? "" : ", ") + std::string(fp.section) + "_" +
-             std::string(fp.key);
-  return core::Error{"unknown parameter \"" + name + "\" (expected " + names +
-                     ", fluid_settling, brush_color_r/g/b/a)"};
+  const FloatParam* row = core::find(float_params(), name);
+  if (!row)
+    return core::unknown_param(name, core::name_list(float_params()) + ", brush_color_r/g/b/a");
+  if (auto s = core::check(*row, value); !s) return s;
+  row->set(p, value);
+  return use_settings(p);
 }
 
 core::Status Sketch::add_emitted() {

@@ -1,5 +1,7 @@
 #include "sph2d/scene.hpp"
 
+#include "sph2d/params.hpp"
+
 #include <cmath>
 #include <string>
 
@@ -48,9 +50,8 @@ core::Status validate(const SceneDesc& s) {
   const Physics& p = s.physics;
   if (!(p.rest_density > 0.0f) || !std::isfinite(p.rest_density))
     return err("physics.rest_density", "must be positive");
-  if (!finite(p.gravity)) return err("physics.gravity", "must be finite");
-  if (!(p.viscosity >= 0.0f) || !std::isfinite(p.viscosity))
-    return err("physics.viscosity", "must be >= 0");
+  // Viscosity and gravity are live parameters: their ranges are rows of shape_params().
+  if (auto st = validate_live_physics(p); !st) return st;
   if (!(p.expected_speed >= 0.0f) || !std::isfinite(p.expected_speed))
     return err("physics.expected_speed", "must be >= 0");
   if (!(p.artificial_viscosity >= 0.0f) || !std::isfinite(p.artificial_viscosity))

@@ -22,16 +22,6 @@ core::Error command_error(const Command& c, const std::string& what) {
   return core::Error{std::string(core::to_string(c.kind)) + ": " + what};
 }
 
-core::Status check_range(const char* name, float v, float lo, float hi) {
-  if (!(v >= lo && v <= hi)) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "%s: must be in [%g, %g], got %g", name, double(lo),
-                  double(hi), double(v));
-    return core::Error{buf};
-  }
-  return {};
-}
-
 /// Resamples a polyline at arc-length spacing `ds`; returns points and unit tangents.
 void resample(const std::vector<Vec2>& line, float ds, bool closed, std::vector<Vec2>& pts,
               std::vector<Vec2>& tangents) {
@@ -151,60 +141,6 @@ float detail::ShapeState::Outline::distance(Vec2 p, Vec2& gradient) const {
   const float gl = core::length(g);
   gradient = gl > 0.0f ? g * (1.0f / gl) : Vec2{};
   return d + out;
-}
-
-namespace {
-
-// One row per "set" parameter: name, range, and the ShapeParams field (none: a Physics one).
-constexpr ParamRange kParams[] = {
-    {"attraction", -1000.0f, 1000.0f, &ShapeParams::attraction},
-    {"control_spacing", 0.0f, 1000.0f, &ShapeParams::control_spacing},
-    {"control_radius", 0.0f, 1000.0f, &ShapeParams::control_radius},
-    {"scale_rate", 0.01f, 10.0f, &ShapeParams::scale_rate},
-    {"scale_min", 0.05f, 1.0f, &ShapeParams::scale_min},
-    {"scale_max", 1.0f, 4.0f, &ShapeParams::scale_max},
-    {"control_damping", 0.01f, 10.0f, &ShapeParams::control_damping},
-    {"flow_gain", 0.0f, 10.0f, &ShapeParams::flow_gain},
-    {"flow_response", 0.01f, 10.0f, &ShapeParams::flow_response},
-    {"control_refresh", 0.0f, 0.5f, &ShapeParams::control_refresh},
-    {"blow_range", 0.01f, 100.0f, &ShapeParams::blow_range},
-    {"blow_speed", 0.0f, 100.0f, &ShapeParams::blow_speed},
-    {"blow_response", 0.005f, 10.0f, &ShapeParams::blow_response},
-    {"viscosity", 0.0f, 1.0f, nullptr},
-    {"gravity_x", -1000.0f, 1000.0f, nullptr},
-    {"gravity_y", -1000.0f, 1000.0f, nullptr},
-};
-
-}  // namespace
-
-std::span<const ParamRange> param_ranges() { return kParams; }
-
-core::Status validate(const ShapeParams& p) {
-  for (const ParamRange& r : kParams)
-    if (r.field)
-      if (auto s = check_range(std::string(r.name).c_str(), p.*r.field, r.lo, r.hi); !s) return s;
-  return {};
-}
-
-core::Status set_param(ShapeParams& params, Physics& physics, const std::string& name,
-                       float value) {
-  const auto it = std::find_if(std::begin(kParams), std::end(kParams),
-                               [&](const ParamRange& r) { return r.name == name; });
-  if (it == std::end(kParams)) {
-    std::string names;
-    for (const ParamRange& r : kParams) names += (names.empty() ? "" : ", ") + std::string(r.name);
-    return core::Error{"unknown parameter \"" + name + "\" (expected " + names + ")"};
-  }
-  if (auto s = check_range(name.c_str(), value, it->lo, it->hi); !s) return s;
-  if (!it->field) {
-    (name == "viscosity" ? physics.viscosity : name == "gravity_x" ? physics.gravity.x : physics.gravity.y) = value;
-    return {};
-  }
-  ShapeParams p = params;
-  p.*it->field = value;
-  if (auto s = validate(p); !s) return s;
-  params = p;
-  return {};
 }
 
 // ---------------------------------------------------------------------------------------------

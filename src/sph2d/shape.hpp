@@ -17,12 +17,14 @@
 #include "core/command.hpp"
 #include "core/error.hpp"
 #include "core/grid.hpp"
+#include "sph2d/params.hpp"
 #include "sph2d/solver.hpp"
 
 namespace flowsculpt::sph2d {
 
-/// The operators' parameters. Each can be changed by a "set" Command of the same name
-/// (docs/command-stream.md lists them with units and ranges).
+/// The operators' parameters. Each can be changed by a "set" Command of the same name; their
+/// labels, units, ranges and defaults are rows of shape_params() (sph2d/params.hpp), which a
+/// test holds these initializers to.
 struct ShapeParams {
   /// Attraction strength A [m/s²] ([seed000 eq.2]): the coefficient w = ρ0 A Δc², so a fluid
   /// particle fully surrounded by uncovered control particles accelerates at about A toward
@@ -68,23 +70,7 @@ struct ShapeParams {
 /// Half opening angle α of the blowing cone [rad]: the 60° opening of [seed001 §4.5.2].
 inline constexpr float kBlowHalfAngle = 0.52359878f;
 
-/// Checks every field; the error names it ("scale_min: must be in [0.05, 1], got 2").
-core::Status validate(const ShapeParams& p);
-
-/// A parameter a "set" Command may change: its name, its range (inclusive) and its
-/// ShapeParams field (nullptr for the liquid's Physics: viscosity, gravity_x, gravity_y).
-struct ParamRange {
-  std::string_view name;
-  float lo, hi;
-  float ShapeParams::*field;
-};
-/// Every settable parameter, in the order docs/command-stream.md lists them.
-std::span<const ParamRange> param_ranges();
-
-/// Sets the parameter `name` (a ShapeParams field, or "viscosity" [m²/s], "gravity_x",
-/// "gravity_y" [m/s²] of the physics) from a "set" Command; errors name the parameter.
-core::Status set_param(ShapeParams& params, Physics& physics, const std::string& name,
-                       float value);
+// validate(const ShapeParams&), set_param() and the parameter table: sph2d/params.hpp.
 
 /// An emitter (a nozzle pouring liquid, the "emit" Command): while on, a row of particles
 /// across the nozzle leaves it each time the liquid has advanced one particle spacing.
