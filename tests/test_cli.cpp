@@ -240,15 +240,15 @@ TEST(Cli, SetChangesWhatIsRenderedIn2DAnd3D) {
   ASSERT_EQ(up.code, 0) << up.output;
   const std::string a = flowsculpt::test::read_text(dir / "a" / "frame_00005.png");
   ASSERT_FALSE(a.empty());
-  EXPECT_NE(a, flowsculpt::test::read_text(dir / "b" / "frame_00005.png"));
-  // 3D: the noise drifts ten times faster.
-  const std::string sketch = "render " + scene_path("sketch-swirl.json") + " --frames 20 --size 64x48 --out ";
+  EXPECT_TRUE(a != flowsculpt::test::read_text(dir / "b" / "frame_00005.png")) << "--set changed nothing";
+  // 3D: ragged small eddies instead of broad currents (the scene's stream does not set it).
+  const std::string sketch = "render " + scene_path("sketch-swirl.json") + " --frames 40 --size 64x48 --out ";
   ASSERT_EQ(run_cli(sketch + (dir / "c").string()).code, 0);
-  const Ran fast = run_cli(sketch + (dir / "d").string() + " --set fluid_diffusion_speed=10");
+  const Ran fast = run_cli(sketch + (dir / "d").string() + " --set fluid_turbulence=1");
   ASSERT_EQ(fast.code, 0) << fast.output;
-  const std::string c = flowsculpt::test::read_text(dir / "c" / "frame_00019.png");
+  const std::string c = flowsculpt::test::read_text(dir / "c" / "frame_00039.png");
   ASSERT_FALSE(c.empty());
-  EXPECT_NE(c, flowsculpt::test::read_text(dir / "d" / "frame_00019.png"));
+  EXPECT_TRUE(c != flowsculpt::test::read_text(dir / "d" / "frame_00039.png")) << "--set changed nothing";
 }
 
 TEST(Cli, BadSetIsOneLineNamingTheOptionAndWritesNothing) {
