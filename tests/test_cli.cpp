@@ -231,24 +231,26 @@ TEST(Cli, SoakDrivesBothEnginesAndChecksThem) {
   EXPECT_EQ(run_cli("soak --minutes 0").code, 105) << "CLI11 refuses a duration out of range";
 }
 
+/// Whether the last frame of `render SCENE --frames N` changes with `sets` (--set ...).
+void expect_set_changes_the_last_frame(const std::string& scene, int frames, const std::string& sets) {
+  const fs::path dir = fresh_temp_dir("cli_set_" + scene);
+  const std::string render = "render " + scene_path(scene) + " --frames " + std::to_string(frames) +
+                             " --size 64x48 --out ";
+  ASSERT_EQ(run_cli(render + (dir / "plain").string()).code, 0);
+  const Ran set = run_cli(render + (dir / "set").string() + " " + sets);
+  ASSERT_EQ(set.code, 0) << set.output;
+  char last[32];
+  std::snprintf(last, sizeof last, "frame_%05d.png", frames - 1);
+  const std::string plain = flowsculpt::test::read_text(dir / "plain" / last);
+  ASSERT_FALSE(plain.empty());
+  EXPECT_TRUE(plain != flowsculpt::test::read_text(dir / "set" / last)) << scene << ": " << sets << " changed nothing";
+}
+
 TEST(Cli, SetChangesWhatIsRenderedIn2DAnd3D) {
-  const fs::path dir = fresh_temp_dir("cli_set");
   // 2D: the liquid falls upward instead of down.
-  const std::string flat = "render " + scene_path("violent.json") + " --frames 6 --size 64x48 --out ";
-  ASSERT_EQ(run_cli(flat + (dir / "a").string()).code, 0);
-  const Ran up = run_cli(flat + (dir / "b").string() + " --set gravity_y=40 --set viscosity=0.001");
-  ASSERT_EQ(up.code, 0) << up.output;
-  const std::string a = flowsculpt::test::read_text(dir / "a" / "frame_00005.png");
-  ASSERT_FALSE(a.empty());
-  EXPECT_TRUE(a != flowsculpt::test::read_text(dir / "b" / "frame_00005.png")) << "--set changed nothing";
+  expect_set_changes_the_last_frame("violent.json", 6, "--set gravity_y=40 --set viscosity=0.001");
   // 3D: ragged small eddies instead of broad currents (the scene's stream does not set it).
-  const std::string sketch = "render " + scene_path("sketch-swirl.json") + " --frames 40 --size 64x48 --out ";
-  ASSERT_EQ(run_cli(sketch + (dir / "c").string()).code, 0);
-  const Ran fast = run_cli(sketch + (dir / "d").string() + " --set fluid_turbulence=1");
-  ASSERT_EQ(fast.code, 0) << fast.output;
-  const std::string c = flowsculpt::test::read_text(dir / "c" / "frame_00039.png");
-  ASSERT_FALSE(c.empty());
-  EXPECT_TRUE(c != flowsculpt::test::read_text(dir / "d" / "frame_00039.png")) << "--set changed nothing";
+  expect_set_changes_the_last_frame("sketch-swirl.json", 40, "--set fluid_turbulence=1");
 }
 
 TEST(Cli, BadSetIsOneLineNamingTheOptionAndWritesNothing) {

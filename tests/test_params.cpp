@@ -145,13 +145,21 @@ TEST(ShapeTable, PanelSlidersSpanTheTableRange) {
   }
 }
 
+/// --set NAME=DEFAULT of row `r`, which must parse as a set for `engine`.
+std::vector<session::ParamSet> set_default(const ParamInfo& r, session::Engine engine) {
+  const std::vector<std::string> text{std::string(r.name) + "=" + fmt(r.def)};
+  auto sets = session::parse_param_sets(text);
+  EXPECT_TRUE(sets.ok()) << sets.error().message;
+  if (!sets.ok()) return {};
+  EXPECT_EQ(sets.value()[0].engine, engine) << r.name;
+  EXPECT_EQ(sets.value()[0].command.value, r.def) << r.name;
+  EXPECT_EQ(sets.value()[0].command.name, r.name);
+  return sets.value();
+}
+
 TEST(ShapeTable, CommandLineSetTakesEveryRowAndNamesTheOptionOtherwise) {
   for (const sph2d::ShapeParam& r : sph2d::shape_params()) {
-    const std::vector<std::string> ok{std::string(r.name) + "=" + fmt(r.def)};
-    auto sets = session::parse_param_sets(ok);
-    ASSERT_TRUE(sets.ok()) << sets.error().message;
-    EXPECT_EQ(sets.value()[0].engine, session::Engine::kShape);
-    EXPECT_EQ(sets.value()[0].command.value, r.def);
+    set_default(r, session::Engine::kShape);
     const std::vector<std::string> bad{std::string(r.name) + "=" + fmt(outside(r))};
     auto refused = session::parse_param_sets(bad);
     ASSERT_FALSE(refused.ok()) << r.name;
@@ -250,15 +258,13 @@ TEST(SketchTable, PanelSlidersSpanTheTableRangeAndSettlingIsACheckbox) {
 
 TEST(SketchTable, CommandLineSetTakesEveryRowForTheSketch) {
   for (const sketch3d::FloatParam& p : sketch3d::float_params()) {
-    const std::vector<std::string> ok{std::string(p.name) + "=" + fmt(p.def)};
-    auto sets = session::parse_param_sets(ok);
-    ASSERT_TRUE(sets.ok()) << sets.error().message;
-    EXPECT_EQ(sets.value()[0].engine, session::Engine::kSketch);
-    auto for_2d = session::param_commands(sets.value(), session::Engine::kShape);
+    const std::vector<session::ParamSet> sets = set_default(p, session::Engine::kSketch);
+    ASSERT_EQ(sets.size(), 1u);
+    auto for_2d = session::param_commands(sets, session::Engine::kShape);
     ASSERT_FALSE(for_2d.ok());
     EXPECT_EQ(for_2d.error().message,
               "--set " + std::string(p.name) + ": a 3D sketch parameter; this is a 2D scene");
-    EXPECT_TRUE(session::param_commands(sets.value(), session::Engine::kSketch).ok());
+    EXPECT_TRUE(session::param_commands(sets, session::Engine::kSketch).ok());
   }
 }
 

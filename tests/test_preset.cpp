@@ -105,7 +105,7 @@ TEST(Preset, RandomPresetsRoundTripExactly) {
     Preset p;
     p.description = "trial " + std::to_string(trial);
     for (const FloatParam& fp : float_params()) {
-      float v = fp.kind == core::ParamKind::kToggle ? float(rng.next() & 1) : in(fp.lo, fp.hi);
+      float v = fp.kind == flowsculpt::core::ParamKind::kToggle ? float(rng.next() & 1) : in(fp.lo, fp.hi);
       if (fp.lo_open && v == fp.lo) v = fp.hi;
       fp.set(p, v);
     }

@@ -419,7 +419,7 @@ TEST(SceneJson, OutOfRangeValuesPointAtTheValue) {
       {"\"rest_density\": 998.5", "\"rest_density\": 1e6", "1e6",
        "physics.rest_density: must be in [1, 100000] kg/m^3, got 1e6"},
       {"[0.5, -9.81]", "[0.5, -1e4]", "-1e4",
-       "physics.gravity[1]: must be in [-1000, 1000], got -1e4"},
+       "physics.gravity[1]: must be in [-1000, 1000] m/s^2, got -1e4"},
       {"\"expected_speed\": 2.5", "\"expected_speed\": -1", "-1",
        "physics.expected_speed: must be in [0, 1000] m/s, got -1"},
       {"\"artificial_viscosity\": 0.05", "\"artificial_viscosity\": 1.5", "1.5",

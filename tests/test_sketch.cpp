@@ -142,7 +142,8 @@ TEST(Sketch, ParametersAndPresetsChangeTheSettingsOrAreRefusedByName) {
   EXPECT_NE(bad.error().message.find("unknown parameter \"brush_sise\""), std::string::npos);
   auto range = s.apply(set_param(0, "brush_size", 7.0f));
   ASSERT_FALSE(range.ok());
-  EXPECT_NE(range.error().message.find("brush.size"), std::string::npos) << range.error().message;
+  // Named as the Command names it (the parameter table's row, docs/parameters.md).
+  EXPECT_NE(range.error().message.find("brush_size: must be in (0, 1] m, got 7"), std::string::npos) << range.error().message;
   EXPECT_FLOAT_EQ(s.settings().brush.size, 0.05f) << "a refused value changes nothing";
 
   Command preset;

@@ -57,9 +57,9 @@ const ShapeParam kParams[] = {
     FS_PHYSICS("viscosity", ph.viscosity, "physics.viscosity", "Thickness", "m^2/s", 0.0f, false, 1.0f, 1.0e-6f, 1e-6f, true,
                "How thick the liquid is: 0.000001 flows like water, 0.001 like oil, 0.1 like "
                "honey; thick liquid holds a shape longer.", "Liquid"),
-    FS_PHYSICS("gravity_x", ph.gravity.x, "physics.gravity[0]", "Gravity sideways", "m/s^2", -1000.0f, false, 1000.0f, 0.0f, 0.1f, false,
+    FS_PHYSICS("gravity_x", ph.gravity.x, "physics.gravity[0]", "Gravity sideways", "m/s^2", -1000.0f, false, 1000.0f, 0.0f, 0.1f, true,
                "Tilts the tank: the liquid runs to the right (positive) or left.", "Liquid"),
-    FS_PHYSICS("gravity_y", ph.gravity.y, "physics.gravity[1]", "Gravity vertical", "m/s^2", -1000.0f, false, 1000.0f, -9.81f, 0.1f, false,
+    FS_PHYSICS("gravity_y", ph.gravity.y, "physics.gravity[1]", "Gravity vertical", "m/s^2", -1000.0f, false, 1000.0f, -9.81f, 0.1f, true,
                "How hard the liquid falls (-9.81: the Earth's pull; 0: it floats; positive: up).",
                "Liquid"),
 };
