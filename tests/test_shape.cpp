@@ -592,6 +592,6 @@ TEST(Blow, BadBlowCommandsAreRefused) {
   c.direction = {0, 0, -1};  // a 3D axis with no x, y part
   EXPECT_EQ(e.apply(c).error().message, "blow: the cone axis (dir) has no x, y component");
   EXPECT_EQ(e.apply(set_param(0, "blow_range", 0.0f)).error().message,
-            "blow_range: must be in [0.01, 100], got 0");
+            "blow_range: must be in [0.01, 100] m, got 0");
   EXPECT_EQ(e.state_hash(), before);
 }
