@@ -230,3 +230,54 @@ TEST(Cli, SoakDrivesBothEnginesAndChecksThem) {
   EXPECT_GT(commands, 10u) << "Commands were applied";
   EXPECT_EQ(run_cli("soak --minutes 0").code, 105) << "CLI11 refuses a duration out of range";
 }
+
+/// Whether the last frame of `render SCENE --frames N` changes with `sets` (--set ...).
+void expect_set_changes_the_last_frame(const std::string& scene, int frames, const std::string& sets) {
+  const fs::path dir = fresh_temp_dir("cli_set_" + scene);
+  const std::string render = "render " + scene_path(scene) + " --frames " + std::to_string(frames) +
+                             " --size 64x48 --out ";
+  ASSERT_EQ(run_cli(render + (dir / "plain").string()).code, 0);
+  const Ran set = run_cli(render + (dir / "set").string() + " " + sets);
+  ASSERT_EQ(set.code, 0) << set.output;
+  char last[32];
+  std::snprintf(last, sizeof last, "frame_%05d.png", frames - 1);
+  const std::string plain = flowsculpt::test::read_text(dir / "plain" / last);
+  ASSERT_FALSE(plain.empty());
+  EXPECT_TRUE(plain != flowsculpt::test::read_text(dir / "set" / last)) << scene << ": " << sets << " changed nothing";
+}
+
+TEST(Cli, SetChangesWhatIsRenderedIn2DAnd3D) {
+  // 2D: the liquid falls upward instead of down.
+  expect_set_changes_the_last_frame("violent.json", 6, "--set gravity_y=40 --set viscosity=0.001");
+  // 3D: ragged small eddies instead of broad currents (the scene's stream does not set it).
+  expect_set_changes_the_last_frame("sketch-swirl.json", 40, "--set fluid_turbulence=1");
+}
+
+TEST(Cli, BadSetIsOneLineNamingTheOptionAndWritesNothing) {
+  const fs::path dir = fresh_temp_dir("cli_set_bad");
+  struct Case {
+    std::string scene, set, says;
+  };
+  const Case cases[] = {
+      {"heart.json", "atraction=5", "flowsculpt render: --set atraction=5: unknown parameter \"atraction\""},
+      {"heart.json", "attraction=5000",
+       "flowsculpt render: --set attraction=5000: attraction: must be in [-1000, 1000] m/s^2, got 5000"},
+      {"heart.json", "attraction", "flowsculpt render: --set attraction: expected NAME=VALUE"},
+      {"heart.json", "brush_size=0.1",
+       "flowsculpt render: --set brush_size: a 3D sketch parameter; this is a 2D scene"},
+      {"sketch-swirl.json", "fluid_settling=0.5",
+       "flowsculpt render: --set fluid_settling=0.5: fluid_settling: must be 0 or 1, got 0.5"},
+      {"sketch-swirl.json", "attraction=5",
+       "flowsculpt render: --set attraction: a 2D liquid parameter; this is a 3D sketch scene"},
+  };
+  for (const Case& k : cases) {
+    const fs::path out = dir / "o";
+    const Ran r = run_cli("render " + scene_path(k.scene) + " --frames 1 --set " + k.set +
+                          " --out " + out.string() + " --video " + (dir / "v.mp4").string());
+    EXPECT_NE(r.code, 0) << k.set;
+    EXPECT_EQ(r.output.rfind(k.says, 0), 0u) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_FALSE(fs::exists(out)) << k.set << ": nothing is written";
+    EXPECT_FALSE(fs::exists(dir / "v.mp4")) << k.set << ": nothing is written";
+  }
+}

@@ -23,7 +23,7 @@ void App::draw_ui(Actions& act) {
     ImGui::Render();
     return;
   }
-  const float panel_w = show_panel_ ? 330.0f : 0.0f;
+  const float panel_w = show_panel_ ? 330.0f * window_.ui_scale() : 0.0f;  // HiDPI: as wide in the eye
   const float scale_x = float(window_.scale_x()), scale_y = float(window_.scale_y());
   const float ui_w = float(fb_w) / scale_x, ui_h = float(fb_h) / scale_y;
   const float bar_h = toolbar(act, ui_w);
