@@ -28,6 +28,7 @@
 #include "io/scene_json.hpp"
 #include "io/sketch_scene.hpp"
 #include "session/history.hpp"
+#include "session/player.hpp"
 #include "sketch3d/sketch.hpp"
 #include "sph2d/shape.hpp"
 #include "support/files.hpp"
@@ -992,3 +993,97 @@ TEST_F(Studio, FrameStatsAreReportedAtExitPastTheFirstTenFrames) {
 }
 
 }  // namespace
+
+// --- Both hands and symmetry (issue 17, items 5 and 7) -----------------------------------------
+
+/// The default sketch the studio opens without a sketch scene, with `cmds` played to `t`.
+flowsculpt::sketch3d::Sketch default_sketch_after(const std::vector<Command>& cmds, double t) {
+  const flowsculpt::io::SketchSceneFile f;
+  flowsculpt::sketch3d::EngineParams params;
+  params.volume = f.volume, params.cell_size = f.cell_size, params.capacity = f.capacity;
+  auto sketch = flowsculpt::sketch3d::Sketch::create(params, {}, f.seed);
+  EXPECT_TRUE(sketch.ok());
+  flowsculpt::session::Player(sketch.value(), cmds, "session").advance_to(t);
+  return std::move(sketch).value();
+}
+
+/// Mean height [m] of the active particles left (or right) of x = `mid`.
+float mean_height(const flowsculpt::sketch3d::Sketch& s, float mid, bool right) {
+  const auto& p = s.engine().particles();
+  double y = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if ((p.flags[i] & flowsculpt::sketch3d::kActive) && (p.x[i] > mid) == right) y += p.y[i], ++n;
+  return n ? float(y / n) : 0.0f;
+}
+
+TEST_F(Studio, ShiftHPushesWithBothHandSpheresAtOnce) {
+  const pid_t pid = launch({"--mode", "sketch"});
+  std::vector<std::pair<int, int>> path;
+  for (int x = 250; x <= 610; x += 30) path.push_back({x, 300});
+  drag(path);
+  xdo("mousemove 380 230");
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  xdo("keydown shift");
+  xdo("keydown h");
+  for (int y = 240; y <= 380; y += 10) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(40));
+    xdo("mousemove 380 " + std::to_string(y));
+  }
+  xdo("keyup h");
+  xdo("keyup shift");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(quit(pid), 0);
+
+  const flowsculpt::session::Session s = full_session("session.sketch.jsonl");
+  std::vector<Command> without_hands;
+  int on[2] = {0, 0};
+  float x[2] = {0, 0};
+  for (const Command& c : s.commands) {
+    if (c.kind != CommandKind::kHand) {
+      without_hands.push_back(c);
+      continue;
+    }
+    if (c.on) ++on[c.hand], x[c.hand] = c.position.x;
+  }
+  ASSERT_GE(on[0], 5) << "hand 0 followed the pointer";
+  ASSERT_EQ(on[1], on[0]) << "hand 1 moved with it, in the same frames";
+  EXPECT_GT(std::fabs(x[1] - x[0]), 0.2f) << "the two spheres are in two places";
+  // Played headless: the hands pushed the stroke down near both of them.
+  const float mid = 0.5f * (x[0] + x[1]);
+  const auto with = default_sketch_after(s.commands, s.time);
+  const auto none = default_sketch_after(without_hands, s.time);
+  for (bool right : {false, true})
+    EXPECT_LT(mean_height(with, mid, right) - mean_height(none, mid, right), -0.002f)
+        << (right ? "right" : "left") << " half: the hand there pushed the paint down";
+}
+
+TEST_F(Studio, KSetsRadialSymmetryAndAStrokeIsDrawnTwice) {
+  const pid_t pid = launch({"--mode", "sketch"});
+  xdo("mousemove 300 300");
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  xdo("key k");  // radial 1 → 2
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  std::vector<std::pair<int, int>> path;
+  for (int x = 250; x <= 400; x += 30) path.push_back({x, 250});
+  drag(path);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(quit(pid), 0);
+  const flowsculpt::session::Session s = full_session("session.sketch.jsonl");
+  std::vector<Command> plain;
+  int symmetry = 0;
+  for (const Command& c : s.commands) {
+    if (c.kind == CommandKind::kSymmetry) {
+      ++symmetry;
+      EXPECT_EQ(c.value, 2.0f);
+      EXPECT_EQ(c.mirror, 0);
+    } else {
+      plain.push_back(c);
+    }
+  }
+  ASSERT_EQ(symmetry, 1) << "one symmetry Command, recorded";
+  const std::size_t twice = default_sketch_after(s.commands, s.commands.back().t).engine().active_count();
+  const std::size_t once = default_sketch_after(plain, s.commands.back().t).engine().active_count();
+  EXPECT_GT(once, 50u);
+  EXPECT_EQ(twice, 2 * once);
+}

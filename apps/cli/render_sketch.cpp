@@ -112,7 +112,9 @@ int run_render_sketch(const RenderArgs& args, int width, int height) {
     const sketch3d::ToolState tools = sketch.tools();
     std::vector<render::ToolSphere> spheres;
     std::vector<render::ToolCone> cones;
-    if (tools.hand) spheres.push_back({tools.hand_at, tools.hand_radius, render::ToolSphere::kHandColor});
+    for (std::size_t i = 0; i < tools.hand.size(); ++i)
+      if (tools.hand[i])
+        spheres.push_back({tools.hand_at[i], tools.hand_radius, render::ToolSphere::kHandColor});
     if (tools.eraser)
       spheres.push_back({tools.eraser_at, tools.eraser_radius, render::ToolSphere::kEraserColor});
     if (tools.blow > 0.0f) {

@@ -77,20 +77,32 @@ void ShapeMode::send(Command c) {
 }
 
 void ShapeMode::touch_at(core::Vec2 p) {
-  // The hand outline: a 16-gon around the pointer, 4 % of the view wide.
-  Command c{.kind = CommandKind::kTouch, .on = true};
-  const float r = 0.04f * file_.view.width;
-  for (int k = 0; k < 16; ++k) {
-    const float a = float(k) * 6.2831853f / 16.0f;
-    c.points.push_back({p.x + r * std::cos(a), p.y + r * std::sin(a)});
+  // The hand outline: a 16-gon around the pointer, 4 % of the view wide; with both hands
+  // (Shift held at the press) hand 1's around the pointer mirrored across the container's
+  // vertical centre line.
+  const core::Box2 box = file_.scene.container;
+  for (std::uint8_t hand = 0; hand < (both_hands_ ? 2 : 1); ++hand) {
+    const core::Vec2 at = hand == 0 ? p : core::Vec2{box.lo.x + box.hi.x - p.x, p.y};
+    Command c{.kind = CommandKind::kTouch, .on = true, .hand = hand};
+    const float r = 0.04f * file_.view.width;
+    for (int k = 0; k < 16; ++k) {
+      const float a = float(k) * 6.2831853f / 16.0f;
+      c.points.push_back({at.x + r * std::cos(a), at.y + r * std::sin(a)});
+    }
+    send(std::move(c));
   }
-  send(std::move(c));
   touching_ = true;
+}
+
+void ShapeMode::lift_touch() {
+  for (std::uint8_t hand = 0; hand < (both_hands_ ? 2 : 1); ++hand)
+    send({.kind = CommandKind::kTouch, .on = false, .hand = hand});
+  touching_ = both_hands_ = false;
 }
 
 void ShapeMode::end_gesture() {
   if (stroking_) send({.kind = CommandKind::kStrokeEnd});
-  if (touching_) send({.kind = CommandKind::kTouch, .on = false});
+  if (touching_) lift_touch();
   stroking_ = touching_ = false;
   stroke_.clear();
 }
@@ -103,6 +115,7 @@ void ShapeMode::handle(const FrameInput& in) {
     if (e.type == T::kButton && e.code == GLFW_MOUSE_BUTTON_LEFT) {
       if (e.press && !e.over_ui) {
         if (touch_mode_) {
+          both_hands_ = e.mods & GLFW_MOD_SHIFT;
           touch_at(w);
           continue;
         }
@@ -119,10 +132,7 @@ void ShapeMode::handle(const FrameInput& in) {
           stroking_ = false;
           stroke_.clear();
         }
-        if (touching_) {
-          send({.kind = CommandKind::kTouch, .on = false});
-          touching_ = false;
-        }
+        if (touching_) lift_touch();
       }
     } else if (e.type == T::kMove) {
       if (stroking_ && std::hypot(e.x - last_px_, e.y - last_py_) >= 3.0) {
@@ -135,6 +145,8 @@ void ShapeMode::handle(const FrameInput& in) {
       if (!e.press || !e.over_ui) right_held_ = e.press;
     } else if (e.type == T::kKey && e.code == GLFW_KEY_SPACE && !in.keyboard_taken) {
       space_held_ = e.press;
+    } else if (e.type == T::kKey && !in.keyboard_taken && symmetry_.key(e)) {
+      send(symmetry_.command());
     } else if (e.type == T::kScroll && !e.over_ui && e.scroll != 0.0) {
       // The wheel is the thumb–index distance ([seed000 §4.5]): the first notch starts the
       // viscosity command with the current maximum, each notch opens or closes the fingers 5%.
@@ -177,6 +189,12 @@ void ShapeMode::draw(int fb_w, int fb_h) {
                                                                     : core::Rgba8{240, 120, 0, 255};
   for (core::Vec2 p : stroke_) dot(p, live);
   for (core::Vec2 p : hand_dots_) dot(p, {90, 90, 96, 200});  // the hands, in pencil gray
+  // The symmetry guides (mirror lines, radial spokes) in a faint blue, when on (not in preview).
+  for (core::Vec2 p : symmetry_.guide_points(f.container, 0.01f * view.width)) dot(p, {50, 110, 190, 150});
+  // The stroke being drawn, as each copy will be.
+  const std::vector<core::SymmetryMap> copies = core::symmetry_maps_2d(symmetry_.symmetry());
+  for (std::size_t k = 1; k < copies.size() && stroke_target_ == CommandTarget::kControl; ++k)
+    for (core::Vec2 p : stroke_) dot(copies[k].point(p), live);
   const core::ParticleView2D pts{std::uint32_t(overlay_x_.size()), overlay_x_.data(),
                                  overlay_y_.data(), overlay_rgba_.data(), 0.0f};
   renderer_.draw_overlay(pts, view, fb_w, fb_h, std::max(4.0f, float(fb_w) / 200.0f));
@@ -229,7 +247,7 @@ void ShapeMode::toolbar() {
   if (moved) send({.kind = CommandKind::kViscosity, .value = visc_s_});
   tip("Thumb-index distance: 0 = thin as water, 1 = as thick as the panel's maximum.");
   ImGui::SameLine();
-  if (toggle("Touch", touch_mode_, "Left-drag moves a hand outline that pushes the fluid.")) touch_mode_ = !touch_mode_;
+  if (toggle("Touch", touch_mode_, "Left-drag moves a hand outline that pushes the fluid; Shift+drag: both hands, mirrored.")) touch_mode_ = !touch_mode_;
   ImGui::SameLine();
   if (ImGui::Button("Reset")) send({.kind = CommandKind::kReset});
   tip("Back to the starting fluid, exactly.");
@@ -253,6 +271,7 @@ void ShapeMode::look_selector() {
 void ShapeMode::panel() {
   look_selector();
   liquid_sliders();
+  if (symmetry_.panel()) send(symmetry_.command());
   if (!runner_.front().info.last_refusal.empty())
     ImGui::TextWrapped("last refused: %s", runner_.front().info.last_refusal.c_str());
   const std::string failure = runner_.failure();
@@ -293,7 +312,7 @@ std::vector<PieItem> ShapeMode::pie_items() {
                      flow_on_ = !flow_on_;
                      send({.kind = CommandKind::kFlow, .value = flow_on_ ? flow_speed_ : 0.0f});
                    }, {}});
-  items.push_back({"Touch", "Left-drag moves a hand outline that pushes the fluid.", [this] { touch_mode_ = !touch_mode_; }, {}});
+  items.push_back({"Touch", "Left-drag moves a hand outline that pushes the fluid (Shift: both hands).", [this] { touch_mode_ = !touch_mode_; }, {}});
   items.push_back({"Reset", "Back to the starting fluid, exactly.", [this] { send({.kind = CommandKind::kReset}); }, {}});
   items.push_back({"Liquid...", "Attraction, scaling, flow and thickness settings.", {}, [this] { liquid_sliders(); }});
   return items;

@@ -14,6 +14,7 @@
 #include "io/scene_json.hpp"
 #include "render/look_renderer.hpp"
 #include "sim_runner.hpp"
+#include "symmetry_ui.hpp"
 #include "sph2d/shape.hpp"
 
 namespace flowsculpt::studio {
@@ -135,6 +136,7 @@ class ShapeMode {
   core::Vec2 to_world(double px, double py, int fb_w, int fb_h) const;
   void send(core::Command c);
   void touch_at(core::Vec2 p);
+  void lift_touch();
   void liquid_sliders();
   void look_selector();
 
@@ -151,6 +153,9 @@ class ShapeMode {
   double last_px_ = 0, last_py_ = 0;
   bool space_held_ = false, right_held_ = false, attract_sent_ = false;
   bool touch_mode_ = false, touching_ = false;
+  bool both_hands_ = false;  ///< Shift at the touch press: hand 1 mirrors hand 0
+  SymmetryControls symmetry_{false, {0.5f * (file_.scene.container.lo.x + file_.scene.container.hi.x),
+                                     0.5f * (file_.scene.container.lo.y + file_.scene.container.hi.y), 0.0f}};
   // Toolbar/panel state.
   bool flow_on_ = false;
   float flow_speed_ = 0.3f;

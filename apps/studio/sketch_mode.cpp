@@ -197,8 +197,8 @@ void SketchMode::set_preview(bool on) {
   if (on && !preview_) {  // whatever was held ends: a stroke, the eraser, the hand
     end_gesture();
     if (erasing_) send({.kind = CommandKind::kErase, .on = false, .position = tip_});
-    if (hand_) send({.kind = CommandKind::kHand, .on = false, .position = tip_});
-    erasing_ = eraser_toggled_ = hand_ = false;
+    if (hand_) send_hands(false);
+    erasing_ = eraser_toggled_ = hand_ = both_hands_ = false;
   }
   preview_ = on;
 }
@@ -245,14 +245,18 @@ void SketchMode::handle(const FrameInput& in) {
         erasing_ = e.press;
         send({.kind = CommandKind::kErase, .on = e.press, .position = tip_});
       } else if (e.code == GLFW_KEY_H) {
+        if (e.press) both_hands_ = e.mods & GLFW_MOD_SHIFT;  // Shift+H: both hands
         hand_ = e.press;
-        send({.kind = CommandKind::kHand, .on = e.press, .position = tip_});
+        send_hands(e.press);
+        if (!e.press) both_hands_ = false;
+      } else if (symmetry_.key(e)) {
+        send(symmetry_.command());
       }
     }
     // The eraser and the hand sphere follow the cursor while their key is held.
     if (e.type == T::kMove || e.type == T::kScroll) {
       if (erasing_) send({.kind = CommandKind::kErase, .on = true, .position = tip_});
-      if (hand_) send({.kind = CommandKind::kHand, .on = true, .position = tip_});
+      if (hand_) send_hands(true);
     }
   }
 }
@@ -268,8 +272,10 @@ void SketchMode::draw(int fb_w, int fb_h) {
   std::vector<render::ToolSphere> spheres;
   const sketch3d::ToolState& t = f.tools;
   using Look = render::ToolSphere::Look;
-  if (t.hand && hand_look_ != kHidden)
-    spheres.push_back({t.hand_at, t.hand_radius, render::ToolSphere::kHandColor, hand_look_ == kSolid ? Look::kSolid : Look::kOutline});
+  for (std::size_t i = 0; i < core::kMaxHands; ++i)
+    if (t.hand[i] && hand_look_ != kHidden)
+      spheres.push_back({t.hand_at[i], t.hand_radius, render::ToolSphere::kHandColor,
+                         hand_look_ == kSolid ? Look::kSolid : Look::kOutline});
   if (t.eraser && eraser_look_ != kHidden)
     spheres.push_back({t.eraser_at, t.eraser_radius, render::ToolSphere::kEraserColor,
                        eraser_look_ == kSolid ? Look::kSolid : Look::kOutline});
@@ -301,7 +307,33 @@ void SketchMode::toolbar() {
   if (button("Pause (P)", f.paused, "Stop the motion; you can still draw and erase."))
     toggle_pause();
   ImGui::SameLine();
-  ImGui::TextDisabled("E: eraser  H: hand  right-drag: orbit  middle-drag: pan  wheel: zoom  ctrl+wheel: depth");
+  ImGui::TextDisabled("E: eraser  H: hand  Shift+H: both hands  X/K: symmetry  right-drag: orbit  middle-drag: pan  wheel: zoom  ctrl+wheel: depth");
+  symmetry_guides();
+}
+
+Vec3 SketchMode::mirrored(Vec3 p) const {
+  // Across the vertical plane through the view's centre: the second hand moves as the first's
+  // mirror image on the screen.
+  const Vec3 r = camera_.right();
+  return p - r * (2.0f * core::dot(p - camera_.target, r));
+}
+
+void SketchMode::send_hands(bool on) {
+  send({.kind = CommandKind::kHand, .on = on, .position = tip_});
+  if (both_hands_) send({.kind = CommandKind::kHand, .on = on, .position = mirrored(tip_), .hand = 1});
+}
+
+void SketchMode::symmetry_guides() const {
+  // Over the scene, under the panels: the mirror planes' outlines, the axis and the spokes.
+  const ImVec2 size = ImGui::GetIO().DisplaySize;
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  for (const auto& [a, b] : symmetry_.guide_segments(file_.volume)) {
+    const auto pa = camera_.project(a, size.x / size.y), pb = camera_.project(b, size.x / size.y);
+    if (!pa || !pb) continue;
+    dl->AddLine(ImVec2((pa->x + 1) * 0.5f * size.x, (1 - pa->y) * 0.5f * size.y),
+                ImVec2((pb->x + 1) * 0.5f * size.x, (1 - pb->y) * 0.5f * size.y),
+                IM_COL32(80, 160, 255, 170), 1.5f);
+  }
 }
 
 void SketchMode::send_color() {
@@ -344,6 +376,7 @@ void SketchMode::panel() {
     param_sliders(section);
   }
   tool_looks();
+  if (symmetry_.panel()) send(symmetry_.command());
   look_panel();
   if (!runner_.front().info.last_refusal.empty())
     ImGui::TextWrapped("last refused: %s", runner_.front().info.last_refusal.c_str());
@@ -490,13 +523,13 @@ std::vector<PieItem> SketchMode::pie_items() {
 std::string SketchMode::hud() const {
   const auto& p = runner_.front();
   char buf[256];
-  const char* tool = brushing_ ? "brush (drawing)" : erasing_ ? "eraser" : hand_ ? "hand" : "brush";
+  const char* tool = brushing_ ? "brush (drawing)" : erasing_ ? "eraser" : hand_ ? (both_hands_ ? "both hands" : "hand") : "brush";
   if (!p.info.ready)
     std::snprintf(buf, sizeof buf, "Sketch | preparing the volume...");
   else
-    std::snprintf(buf, sizeof buf, "Sketch | particles %zu | sim %.0f steps/s | t %.2f s | %s%s | tool: %s | depth %+.2f m",
+    std::snprintf(buf, sizeof buf, "Sketch | particles %zu | sim %.0f steps/s | t %.2f s | %s%s | tool: %s | depth %+.2f m | symmetry: %s",
                   p.frame.active, p.info.ticks_per_s, p.info.time, p.frame.paused ? "PAUSED" : "running",
-                  p.frame.frozen ? " | FROZEN" : "", tool, depth_);
+                  p.frame.frozen ? " | FROZEN" : "", tool, depth_, symmetry_.text().c_str());
   return buf;
 }
 

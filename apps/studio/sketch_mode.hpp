@@ -15,6 +15,7 @@
 #include "render/orbit_camera.hpp"
 #include "sim_runner.hpp"
 #include "sketch3d/sketch.hpp"
+#include "symmetry_ui.hpp"
 
 namespace flowsculpt::studio {
 
@@ -148,6 +149,10 @@ class SketchMode {
   void look_panel();  ///< style, exposure, fog and floor of the picture
   void preset_buttons();
   void send_color();
+  /// The hand sphere(s) at the tip: hand 0, and with both_hands_ hand 1 at mirrored(tip).
+  void send_hands(bool on);
+  core::Vec3 mirrored(core::Vec3 p) const;
+  void symmetry_guides() const;
   /// The view ray through pixel (px, py) and where it meets the brush's depth plane.
   void pointer_ray(double px, double py, int fb_w, int fb_h, core::Vec3& dir, core::Vec3& tip) const;
 
@@ -168,6 +173,10 @@ class SketchMode {
   float depth_ = 0.0f;  ///< brush plane offset from the target's depth along the view [m]
   core::Vec3 tip_{}, dir_{0, 0, -1};
   bool brushing_ = false, orbiting_ = false, panning_ = false, erasing_ = false, hand_ = false;
+  bool both_hands_ = false;      ///< Shift+H: hand 1 mirrors hand 0 across the view's centre
+  SymmetryControls symmetry_{true, {0.5f * (file_.volume.lo.x + file_.volume.hi.x),
+                                    0.5f * (file_.volume.lo.y + file_.volume.hi.y),
+                                    0.5f * (file_.volume.lo.z + file_.volume.hi.z)}};
   bool eraser_toggled_ = false;  ///< the eraser stays on without E held (pie menu, gamepad B)
   bool preview_ = false;         ///< only the picture; no drawing (set_preview)
   core::Vec2 joystick_{};        ///< the modulation sources sent with brush Commands

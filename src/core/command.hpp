@@ -9,6 +9,7 @@
 /// The kinds follow the seven gesture commands of seed 000 (Table 1, [seed000 §4.1]–[seed000 §4.6]) plus the
 /// parameter changes that any tool may make. Plain data; io/command_stream.hpp reads and
 /// writes them as JSON lines (docs/command-stream.md).
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -53,7 +54,16 @@ enum class CommandKind : std::uint8_t {
   /// across `width` [m] in the colour `rgba` (0: the scene's fluid colour); repeated to move
   /// or change it. Off: it stops (docs/command-stream.md, "emit").
   kEmit,
+  /// Symmetric drawing (core/symmetry.hpp): every later brush stroke (3D) or control stroke
+  /// (2D) is drawn again once per copy: `mirror` planes through the centre `position` [m] and
+  /// radial `value`-fold rotation (1 … 24; 1: none) about the axis `direction` through it (a
+  /// 2D scene rotates about z and uses position x, y). Mirror 0 and value 1: symmetry off.
+  kSymmetry,
 };
+
+/// The most hands the engines track at once (hand ids 0 … kMaxHands − 1 in "hand" and
+/// "touch"): a person's two.
+inline constexpr std::size_t kMaxHands = 2;
 
 /// What a stroke draws or a selection picks.
 enum class CommandTarget : std::uint8_t {
@@ -80,6 +90,10 @@ struct Command {
   float pressure = 0.0f;     ///< kBrush*: pen pressure in [0, 1] ([seed001 §4.4])
   float width = 0.0f;        ///< kEmit: nozzle width [m], > 0 while on
   std::uint32_t rgba = 0;    ///< kEmit: poured colour (packed Rgba8, alpha > 0); 0: the scene's
+  /// kHand, kTouch: which hand, 0 … kMaxHands − 1 (optional in a stream, default 0: streams
+  /// from before two hands hold only hand 0). Hands are independent: one off leaves the other.
+  std::uint8_t hand = 0;
+  std::uint8_t mirror = 0;   ///< kSymmetry: the mirror planes, core::kMirrorX | kMirrorY | kMirrorZ bits
 
   bool operator==(const Command&) const = default;
 };
@@ -107,8 +121,9 @@ inline constexpr Named<CommandKind> kCommandKindNames[] = {
     {CommandKind::kFreeze, "freeze"},
     {CommandKind::kPause, "pause"},
     {CommandKind::kPreset, "preset"},
-    {CommandKind::kEmit, "emit"}};
-static_assert(names_every_value(kCommandKindNames, CommandKind::kEmit));
+    {CommandKind::kEmit, "emit"},
+    {CommandKind::kSymmetry, "symmetry"}};
+static_assert(names_every_value(kCommandKindNames, CommandKind::kSymmetry));
 
 /// The name of a kind in kCommandKindNames.
 std::string_view to_string(CommandKind kind);

@@ -105,7 +105,7 @@ HandPose classify(const HandState& hand, Side side, const GestureOptions& o) {
     return right && hand.pinch < o.pinch_touch ? HandPose::kPinch : HandPose::kThumbIndex;
   }
   if (t && i && m && !r && !p) return HandPose::kThumbIndexMiddle;
-  if (right && !t && i && m && r && p) {
+  if (!t && i && m && r && p) {  // either hand: the right hand's touch is hand 0, the left's 1
     bool together = true;
     for (int f = finger::kIndex; f < finger::kPinky; ++f) {
       together = together && length(hand.tip[f + 1] - hand.tip[f]) <= o.together_spread;
@@ -192,7 +192,7 @@ void GestureRecognizer::clear_modes() {
   flow_samples_.clear();
   viscosity_active_ = false;
   scaling_ = false;
-  touching_ = false;
+  touching_[0] = touching_[1] = false;
 }
 
 GestureMode GestureRecognizer::state() const {
@@ -230,9 +230,10 @@ std::vector<Command> GestureRecognizer::update(const HandFrame& frame) {
   // Fixed order within a frame: the right hand leaves its pose, the left hand acts, the right
   // hand enters its new pose, positions are followed, then the reset hold is checked.
   if (right_changed) right_leave(right_.stable, t, out);
-  if (left_changed) left_change(prev_left, left_.stable, t, out);
+  if (left_changed) left_change(prev_left, left_.stable, frame.left, t, out);
   if (right_changed) right_enter(prev_right, right_.stable, frame.right, t, out);
   if (raw_right != HandPose::kAbsent) follow(frame.right, raw_right, t, out);
+  if (raw_left != HandPose::kAbsent) follow_touch(frame.left, t, out, 1);
   check_reset(t, out);
   return out;
 }
@@ -264,8 +265,15 @@ void GestureRecognizer::right_leave(HandPose next, double t, std::vector<Command
   if (viscosity_active_ && !in_pinch_family(next)) viscosity_active_ = false;
 }
 
-void GestureRecognizer::left_change(HandPose prev, HandPose next, double t,
+void GestureRecognizer::left_change(HandPose prev, HandPose next, const HandState& hand, double t,
                                     std::vector<Command>& out) {
+  // The left hand's touch ([seed000 §4.6] with either hand): .IMRP together puts its outline
+  // down (hand 1) or, again, lifts it; gone, it lifts.
+  if (next == HandPose::kFourTogether) {
+    if (touching_[1]) lift_touch(t, out, 1);
+    else touching_[1] = true, emit_touch(hand, t, out, 1);
+  }
+  if (next == HandPose::kAbsent && touching_[1]) lift_touch(t, out, 1);
   if (prev == HandPose::kFist && attracting_) {
     out.push_back(make(t, CommandKind::kAttract, false));
     attracting_ = false;
@@ -284,11 +292,32 @@ void GestureRecognizer::left_change(HandPose prev, HandPose next, double t,
   attracting_ = true;
 }
 
-void GestureRecognizer::emit_touch(const HandState& hand, double t, std::vector<Command>& out) {
+void GestureRecognizer::emit_touch(const HandState& hand, double t, std::vector<Command>& out,
+                                   std::uint8_t id) {
   Command c = make(t, CommandKind::kTouch, true);
   c.points = hand_outline(hand, opts_.touch_margin);
+  c.hand = id;
   out.push_back(std::move(c));
-  hand_points(hand, touch_ref_);
+  hand_points(hand, touch_ref_[id]);
+}
+
+void GestureRecognizer::lift_touch(double t, std::vector<Command>& out, std::uint8_t id) {
+  Command c = make(t, CommandKind::kTouch, false);
+  c.hand = id;
+  out.push_back(std::move(c));
+  touching_[id] = false;
+}
+
+void GestureRecognizer::follow_touch(const HandState& hand, double t, std::vector<Command>& out,
+                                     std::uint8_t id) {
+  if (!touching_[id]) return;
+  Vec2 pts[finger::kCount + 1];
+  hand_points(hand, pts);
+  bool moved = false;
+  for (std::size_t i = 0; i < std::size(pts); ++i) {
+    moved = moved || length(pts[i] - touch_ref_[id][i]) >= opts_.touch_min_move;
+  }
+  if (moved) emit_touch(hand, t, out, id);
 }
 
 void GestureRecognizer::right_enter(HandPose prev, HandPose next, const HandState& hand, double t,
@@ -334,12 +363,11 @@ void GestureRecognizer::right_enter(HandPose prev, HandPose next, const HandStat
       }
       break;
     case HandPose::kFourTogether:
-      if (!touching_) {
-        touching_ = true;
-        emit_touch(hand, t, out);
+      if (!touching_[0]) {
+        touching_[0] = true;
+        emit_touch(hand, t, out, 0);
       } else {
-        out.push_back(make(t, CommandKind::kTouch, false));
-        touching_ = false;
+        lift_touch(t, out, 0);
       }
       break;
     case HandPose::kAllFive:
@@ -348,10 +376,7 @@ void GestureRecognizer::right_enter(HandPose prev, HandPose next, const HandStat
         out.push_back(make(t, CommandKind::kScale, false));
         scaling_ = false;
       }
-      if (next == HandPose::kAbsent && touching_) {
-        out.push_back(make(t, CommandKind::kTouch, false));
-        touching_ = false;
-      }
+      if (next == HandPose::kAbsent && touching_[0]) lift_touch(t, out, 0);
       break;
     case HandPose::kFist:
     case HandPose::kThumbIndex:
@@ -404,15 +429,7 @@ void GestureRecognizer::follow(const HandState& hand, HandPose raw, double t,
       viscosity_last_ = s;
     }
   }
-  if (touching_) {
-    Vec2 pts[finger::kCount + 1];
-    hand_points(hand, pts);
-    bool moved = false;
-    for (std::size_t i = 0; i < std::size(pts); ++i) {
-      moved = moved || length(pts[i] - touch_ref_[i]) >= opts_.touch_min_move;
-    }
-    if (moved) emit_touch(hand, t, out);
-  }
+  follow_touch(hand, t, out, 0);
 }
 
 void GestureRecognizer::check_reset(double t, std::vector<Command>& out) {

@@ -23,8 +23,8 @@
 ///                       -                         TIMRP                   scale off
 ///  7  viscosity     4.5 -                         TI... tips < 2 cm       viscosity_begin nu_max
 ///                       -                         TI... held, tips apart  viscosity s in [0, 1]
-///  1  touch         4.6 -                         .IMRP tips together     touch on (outline) /
-///                                                 (again after release)   touch off
+///  1  touch         4.6 .IMRP tips together       .IMRP tips together     touch on (outline) /
+///                       (hand 1; again: lift)     (again after release)   touch off (hand 0)
 ///  2  reset             TIMRP for 1 s             TIMRP for 1 s           reset (once)
 ///  -  hands absent      absent: attract off       absent: stroke_end, flow 0, scale off,
 ///                                                 touch off
@@ -55,7 +55,7 @@ enum class HandPose : std::uint8_t {
                       ///< viscosity adjustment while active [seed000 §4.5])
   kPinch,             ///< "TI..." right only, tips closer than pinch_touch (viscosity [seed000 §4.5])
   kThumbIndexMiddle,  ///< "TIM.." (left: control range [seed000 §4.3]; right: scaling [seed000 §4.4])
-  kFourTogether,      ///< ".IMRP" right only, tips within together_spread (touch [seed000 §4.6])
+  kFourTogether,      ///< ".IMRP" tips within together_spread (touch [seed000 §4.6]; either hand)
   kAllFive,           ///< "TIMRP" (right: scale off [seed000 §4.4]; both hands held: reset)
   kOther,             ///< any other combination: no command of its own
 };
@@ -119,8 +119,8 @@ struct GestureOptions {
 core::Status validate(const GestureOptions& options);
 
 /// Classifies one hand's fingers into a pose ([seed000 §3]). The left hand knows only kAbsent,
-/// kFist, kThumbIndex, kThumbIndexMiddle, kAllFive and kOther; the right hand also kPinch and
-/// kFourTogether (decided from `pinch` and the tip distances).
+/// kFist, kThumbIndex, kThumbIndexMiddle, kFourTogether (its touch), kAllFive and kOther; the
+/// right hand also kIndex, kIndexMiddle and kPinch (decided from `pinch` and the tip distances).
 HandPose classify(const HandState& hand, Side side, const GestureOptions& options);
 
 /// The touch outline of a hand ([seed000 §4.6]): the convex hull, counter-clockwise, of octagons
@@ -151,8 +151,9 @@ class GestureRecognizer {
 
   /// kAttract on was emitted and not yet turned off ([seed000 §4.1]).
   bool attracting() const { return attracting_; }
-  /// kTouch on was emitted and not yet turned off ([seed000 §4.6]).
-  bool touching() const { return touching_; }
+  /// kTouch on was emitted for hand `id` (0: the right hand, 1: the left) and not yet turned
+  /// off ([seed000 §4.6]).
+  bool touching(std::uint8_t id = 0) const { return touching_[id]; }
   /// kScale on was emitted and not yet turned off ([seed000 §4.4]).
   bool scaling() const { return scaling_; }
   /// At least one control stroke was completed since the start or the last kReset: the
@@ -177,13 +178,18 @@ class GestureRecognizer {
   };
 
   void right_leave(HandPose next, double t, std::vector<core::Command>& out);
-  void left_change(HandPose prev, HandPose next, double t, std::vector<core::Command>& out);
+  void left_change(HandPose prev, HandPose next, const HandState& hand, double t,
+                   std::vector<core::Command>& out);
   void right_enter(HandPose prev, HandPose next, const HandState& hand, double t,
                    std::vector<core::Command>& out);
   void follow(const HandState& hand, HandPose raw, double t, std::vector<core::Command>& out);
   void check_reset(double t, std::vector<core::Command>& out);
   void end_stroke(double t, std::vector<core::Command>& out);
-  void emit_touch(const HandState& hand, double t, std::vector<core::Command>& out);
+  // Touch by hand id (0: the right hand, 1: the left).
+  void emit_touch(const HandState& hand, double t, std::vector<core::Command>& out, std::uint8_t id);
+  void lift_touch(double t, std::vector<core::Command>& out, std::uint8_t id);
+  void follow_touch(const HandState& hand, double t, std::vector<core::Command>& out,
+                    std::uint8_t id);
   void clear_modes();
 
   GestureOptions opts_;
@@ -208,8 +214,8 @@ class GestureRecognizer {
 
   bool scaling_ = false;
 
-  bool touching_ = false;
-  core::Vec2 touch_ref_[finger::kCount + 1] = {};
+  bool touching_[2] = {};  // per touch hand id
+  core::Vec2 touch_ref_[2][finger::kCount + 1] = {};
 
   bool reset_holding_ = false;
   bool reset_fired_ = false;

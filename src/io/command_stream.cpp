@@ -89,6 +89,7 @@ std::string number_expectation(Field f, CommandKind kind) {
   if (f & (kFX | kFY | kFOutline | kFPos | kFDir | kFWidth)) {
     return "a number in metres";
   }
+  if (f == kFHand) return "a hand id, 0 or 1";
   return f == kFJoy ? "a number, -1..1" : session::field_expectation(f, kind);
 }
 
@@ -180,6 +181,16 @@ class LineReader {
              quoted(s) + " has alpha 0, which is invisible (expected " + expected + ")");
       }
       c.rgba = rgba.packed();
+    }
+    if (const Node* n = (live & kFHand) ? get(kFHand) : nullptr) {
+      c.hand = std::uint8_t(number(*n, "hand", kFHand));  // absent: hand 0 (older streams)
+    }
+    if (const Node* n = (live & kFMirror) ? get(kFMirror) : nullptr) {
+      const std::string& s = json::string_value(*n, "mirror", expectation(kFMirror));
+      if (!session::mirror_from_text(s, c.mirror)) {
+        fail(n->pos, "mirror",
+             "invalid planes " + quoted(s) + " (expected " + expectation(kFMirror) + ")");
+      }
     }
     return c;
   }
@@ -553,7 +564,8 @@ std::string to_json_line(const Command& c) {
   const bool joy_default = is_default(c.joystick.x) && is_default(c.joystick.y);
   for (const auto& [f, name] : session::kFieldNames) {
     if (!(live & f) || (f == kFJoy && joy_default) || (f == kFPressure && is_default(c.pressure)) ||
-        (f == kFColor && c.rgba == 0)) {
+        (f == kFColor && c.rgba == 0) || (f == kFHand && c.hand == 0) ||
+        (f == kFMirror && c.mirror == 0)) {
       continue;
     }
     s += ", ";
@@ -602,6 +614,12 @@ std::string to_json_line(const Command& c) {
         break;
       case kFColor:
         s += json::color_text(core::Rgba8::unpack(c.rgba));
+        break;
+      case kFHand:
+        s += std::to_string(unsigned(c.hand));
+        break;
+      case kFMirror:
+        json::put_string(s, session::mirror_text(c.mirror));
         break;
     }
   }

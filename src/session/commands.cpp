@@ -5,6 +5,7 @@
 #include <type_traits>
 
 #include "core/json_reader.hpp"
+#include "core/symmetry.hpp"
 
 namespace flowsculpt::session {
 namespace {
@@ -63,6 +64,13 @@ std::string range_problem(CommandKind kind, double v, double lo, double hi,
                             : shown(v) + " is out of range " + std::string(range) + for_kind(kind);
 }
 
+/// Why `v` (finite) is not a whole number in [lo, hi] (`range` spells it), or "".
+std::string integer_problem(CommandKind kind, double v, int hi, std::string_view range,
+                            int lo = 1) {
+  if (std::string p = range_problem(kind, v, lo, hi, range); !p.empty()) return p;
+  return v == std::floor(v) ? "" : shown(v) + " is not a whole number" + for_kind(kind);
+}
+
 std::string value_problem(CommandKind kind, double v) {
   switch (kind) {
     case CommandKind::kFlow:
@@ -75,6 +83,8 @@ std::string value_problem(CommandKind kind, double v) {
       return positive_problem(kind, v, kMaxViscosity, "(0, 1]");
     case CommandKind::kEmit:
       return positive_problem(kind, v, kMaxEmitSpeed, "(0, 100]");
+    case CommandKind::kSymmetry:
+      return integer_problem(kind, v, core::kMaxRadialOrder, "1..24");
     default:
       // Below (2 - 2^-24) * 2^127 a double rounds to a finite float (at most FLT_MAX).
       return std::fabs(v) < 0x1.ffffffp+127
@@ -158,6 +168,8 @@ std::string command_problem(const Command& c) {
            number(kFPressure, "pressure", c.pressure),
            number(kFWidth, "width", c.width),
            (live & kFColor) ? named("color", color_problem(c.rgba)) : "",
+           number(kFHand, "hand", c.hand),
+           (live & kFMirror) ? named("mirror", mirror_problem(c.mirror)) : "",
        }) {
     if (!p.empty()) {
       return p;
@@ -186,13 +198,14 @@ unsigned fields_of(CommandKind kind) {
     case CommandKind::kViscosity:
       return kFValue;
     case CommandKind::kTouch:
-      return kFOn | kFOutline;
+      return kFOn | kFOutline | kFHand;
     case CommandKind::kSetParam:
       return kFName | kFValue;
     case CommandKind::kBrushBegin:
     case CommandKind::kBrushExtend:
       return kFPos | kFDir | kFJoy | kFPressure;
     case CommandKind::kHand:
+      return kFOn | kFPos | kFHand;
     case CommandKind::kErase:
       return kFOn | kFPos;
     case CommandKind::kBlow:
@@ -201,6 +214,8 @@ unsigned fields_of(CommandKind kind) {
       return kFName;
     case CommandKind::kEmit:
       return kFX | kFY | kFOn | kFValue | kFDir | kFWidth | kFColor;
+    case CommandKind::kSymmetry:
+      return kFValue | kFPos | kFDir | kFMirror;
     case CommandKind::kStrokeEnd:
     case CommandKind::kReset:
     case CommandKind::kBrushEnd:
@@ -211,7 +226,7 @@ unsigned fields_of(CommandKind kind) {
 
 unsigned live_fields(const Command& c) {
   const unsigned f = fields_of(c.kind);
-  return (f & kFOn) && !c.on ? kFOn : f;
+  return (f & kFOn) && !c.on ? (kFOn | (f & kFHand)) : f;
 }
 
 std::size_t dir_size(CommandKind kind) { return kind == CommandKind::kEmit ? 2 : 3; }
@@ -244,6 +259,8 @@ std::string field_expectation(Field f, CommandKind kind) {
           return "blow level 0..100, 0 stops";
         case CommandKind::kEmit:
           return "speed in m/s along dir, (0, 100]";
+        case CommandKind::kSymmetry:
+          return "radial order, a whole number 1..24 (1: no rotation)";
         default:
           return "a finite number";
       }
@@ -262,6 +279,10 @@ std::string field_expectation(Field f, CommandKind kind) {
       return "nozzle width in metres, (0, 1000]";
     case kFColor:
       return "\"#rrggbb\" or \"#rrggbbaa\" in hex, alpha > 0";
+    case kFHand:
+      return "hand id, 0 or 1 (0: the first hand)";
+    case kFMirror:
+      return "mirror planes, each of \"x\", \"y\", \"z\" at most once, e.g. \"xz\"";
   }
   return "?";
 }
@@ -298,6 +319,8 @@ std::string number_problem(CommandKind kind, Field f, double v) {
       return range_problem(kind, v, 0.0, 1.0, "0..1");
     case kFWidth:
       return positive_problem(kind, v, kMaxEmitWidth, "(0, 1000]");
+    case kFHand:
+      return integer_problem(kind, v, int(core::kMaxHands) - 1, "0..1", 0);
     default:  // x, y and the components of outline, pos and dir
       return range_problem(kind, v, -kMaxCoordinate, kMaxCoordinate, "-10000..10000");
   }
@@ -358,6 +381,29 @@ std::string color_problem(std::uint32_t rgba) {
   return "";
 }
 
+std::string mirror_problem(unsigned mirror) {
+  if ((mirror & ~unsigned(core::kMirrorAll)) == 0) return "";
+  return "bits " + std::to_string(mirror) + " are not mirror planes (expected " +
+         field_expectation(kFMirror, CommandKind::kSymmetry) + ")";
+}
+
+std::string mirror_text(std::uint8_t mirror) {
+  std::string s;
+  for (int i = 0; i < 3; ++i)
+    if (mirror & (1u << i)) s += "xyz"[i];
+  return s;
+}
+
+bool mirror_from_text(std::string_view text, std::uint8_t& mirror) {
+  mirror = 0;
+  for (char ch : text) {
+    const std::size_t i = std::string_view("xyz").find(ch);
+    if (i == std::string_view::npos || (mirror & (1u << i))) return false;
+    mirror = std::uint8_t(mirror | (1u << i));
+  }
+  return true;
+}
+
 std::string order_problem(double t, double previous_t, const std::string& previous) {
   if (!(t < previous_t)) {
     return "";
@@ -397,6 +443,8 @@ Command normalized(const Command& command) {
   n.pressure = keep(kFPressure, command.pressure);
   n.width = keep(kFWidth, command.width);
   n.rgba = keep(kFColor, command.rgba);
+  n.hand = keep(kFHand, command.hand);
+  n.mirror = keep(kFMirror, command.mirror);
   return n;
 }
 

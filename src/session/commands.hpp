@@ -56,11 +56,13 @@ enum Field : unsigned {
   kFPressure = 1u << 10,  ///< Command::pressure (optional, default 0)
   kFWidth = 1u << 11,     ///< Command::width
   kFColor = 1u << 12,     ///< Command::rgba (optional, default 0: the scene's colour)
+  kFHand = 1u << 13,      ///< Command::hand (optional, default 0; kept while "on" is false)
+  kFMirror = 1u << 14,    ///< Command::mirror (optional, default 0: no plane), "xz" in a stream
 };
 
 /// Every field with its name (a stream line's key, the field in messages), in the order
 /// fields are written and checked.
-inline constexpr std::array<std::pair<Field, std::string_view>, 13> kFieldNames = {{
+inline constexpr std::array<std::pair<Field, std::string_view>, 15> kFieldNames = {{
     {kFTarget, "target"},
     {kFName, "name"},
     {kFX, "x"},
@@ -74,17 +76,20 @@ inline constexpr std::array<std::pair<Field, std::string_view>, 13> kFieldNames 
     {kFPressure, "pressure"},
     {kFWidth, "width"},
     {kFColor, "color"},
+    {kFHand, "hand"},
+    {kFMirror, "mirror"},
 }};
 
 /// The fields that may be left out: they then hold their default, and a writer leaves them
 /// out when they equal it in bits.
-inline constexpr unsigned kOptionalFields = kFJoy | kFPressure | kFColor;
+inline constexpr unsigned kOptionalFields = kFJoy | kFPressure | kFColor | kFHand | kFMirror;
 
 /// The fields of a kind (docs/command-stream.md, "Kinds and fields"); 0 for an unknown kind.
 unsigned fields_of(core::CommandKind kind);
 
 /// The fields `c` carries: a kind with "on" has its other fields (touch: outline; hand,
-/// erase: pos; emit: x, y, value, dir, width, color) only while "on" is true.
+/// erase: pos; emit: x, y, value, dir, width, color) only while "on" is true, except the
+/// hand id of touch and hand, which says which hand lets go.
 unsigned live_fields(const core::Command& c);
 
 /// How many components "dir" has: 2 ([x, y]) for emit, else 3 ([x, y, z]).
@@ -123,6 +128,12 @@ std::string name_problem(core::CommandKind kind, std::string_view name);
 std::string outline_size_problem(std::size_t n);
 /// A packed colour: 0 (none: the scene's) or alpha > 0.
 std::string color_problem(std::uint32_t rgba);
+/// Mirror planes: bits of core::kMirrorAll only.
+std::string mirror_problem(unsigned mirror);
+/// "xz" for kMirrorX | kMirrorZ ("" for none): the spelling in a stream.
+std::string mirror_text(std::uint8_t mirror);
+/// The bits of a spelling: each of x, y, z at most once, in any order; false when it is not one.
+bool mirror_from_text(std::string_view text, std::uint8_t& mirror);
 /// A t earlier than the one before it (`previous` names where that is: "line 4"), or "".
 std::string order_problem(double t, double previous_t, const std::string& previous);
 

@@ -96,6 +96,17 @@ core::Status Sketch::set_param(const std::string& name, float value) {
 
 core::Status Sketch::add_emitted() {
   if (emitted_.empty()) return {};
+  // Symmetric drawing: every map but the identity adds a copy of what the brush emitted.
+  const std::size_t drawn = emitted_.size();
+  for (std::size_t m = 1; m < symmetry_maps_.size(); ++m) {
+    const core::SymmetryMap& map = symmetry_maps_[m];
+    for (std::size_t i = 0; i < drawn; ++i) {
+      ParticleInit p = emitted_[i];
+      p.position = map.point(p.position);
+      p.velocity = map.vector(p.velocity);
+      emitted_.push_back(p);
+    }
+  }
   auto s = engine_.add(emitted_);
   emitted_.clear();
   return s;
@@ -123,11 +134,16 @@ core::Status Sketch::apply(const Command& c) {
       brush_.end_stroke(emitted_);
       if (auto s = add_emitted(); !s) return refused(c, s.error().message);
       return {};
-    case CommandKind::kHand:
-      if (c.on && !hand_on_) hand_prev_ = c.position;  // appearing is not a push
-      hand_on_ = c.on;
-      hand_at_ = c.position;
+    case CommandKind::kHand: {
+      if (c.hand >= core::kMaxHands) return refused(c, "hand id must be 0 or 1");
+      Hand& h = hands_[c.hand];  // the other hand is left as it is
+      if (c.on && !h.on) h.prev = c.position;  // appearing is not a push
+      h.on = c.on;
+      h.at = c.position;
       return {};
+    }
+    case CommandKind::kSymmetry:
+      return apply_symmetry(c);
     case CommandKind::kErase:
       eraser_on_ = c.on;
       eraser_at_ = c.position;
@@ -176,9 +192,23 @@ core::Status Sketch::apply(const Command& c) {
   return refused(c, "unknown command");
 }
 
+core::Status Sketch::apply_symmetry(const Command& c) {
+  const core::Symmetry y = core::symmetry_of(c);
+  if (!(y.radial >= 1 && y.radial <= core::kMaxRadialOrder))
+    return refused(c, "the radial order must be 1..24");
+  if ((y.mirror & ~core::kMirrorAll) != 0) return refused(c, "mirror planes are x, y and z");
+  if (y.radial > 1 && !(core::length(y.axis) > 0.0f))
+    return refused(c, "the rotation axis (dir) must not be zero");
+  symmetry_ = y;
+  symmetry_maps_ = core::symmetry_maps(y);
+  return {};
+}
+
 ToolState Sketch::tools() const {
   ToolState t;
-  t.hand = hand_on_, t.hand_at = hand_at_, t.hand_radius = settings_.tools.hand_radius;
+  for (std::size_t i = 0; i < core::kMaxHands; ++i) t.hand[i] = hands_[i].on, t.hand_at[i] = hands_[i].at;
+  t.hand_radius = settings_.tools.hand_radius;
+  t.symmetry = symmetry_;
   t.eraser = eraser_on_, t.eraser_at = eraser_at_;
   t.eraser_radius = settings_.tools.eraser_radius;
   t.blow = blow_level_ * modulated_blow_strength(settings_, last_sources_);
@@ -190,20 +220,20 @@ void Sketch::advance_to(double t) {
   // Steps end at k·step; a step runs when it ends by t (with a little slack for rounding).
   while (double(steps_ + 1) * double(step_) <= t + 1e-9) {
     const ToolState tools = this->tools();
-    HandSphere hands[1];
+    std::array<HandSphere, core::kMaxHands> spheres;
+    std::size_t n_spheres = 0;
     BlowCone blows[1];
     Influences inf;
-    if (hand_on_) {
-      hands[0] = {hand_at_, hand_prev_, tools.hand_radius, settings_.tools.hand_strength};
-      inf.hands = hands;
-    }
+    for (const Hand& h : hands_)  // in hand-id order: the same sums every run
+      if (h.on) spheres[n_spheres++] = {h.at, h.prev, tools.hand_radius, settings_.tools.hand_strength};
+    inf.hands = std::span<const HandSphere>(spheres.data(), n_spheres);
     if (tools.blow > 0.0f) {
       blows[0] = {blow_apex_, blow_axis_, tools.blow_range, tools.blow};
       inf.blows = blows;
     }
     const core::Status s = engine_.step(step_, inf);
     FS_ASSERT(s.ok(), "Sketch keeps its influences valid");
-    hand_prev_ = hand_at_;
+    for (Hand& h : hands_) h.prev = h.at;
     // The eraser erases what moves into it too, not only where it was placed.
     if (eraser_on_) engine_.erase(eraser_at_, settings_.tools.eraser_radius);
     ++steps_;
@@ -220,12 +250,23 @@ std::uint64_t Sketch::state_hash() const {
   core::Hasher h;
   h.value(engine_.state_hash());
   h.value(steps_);
-  h.value(std::uint8_t(hand_on_));
+  h.value(std::uint8_t(hands_[0].on));
   h.value(std::uint8_t(eraser_on_));
-  const float f[13] = {hand_at_.x,   hand_at_.y,   hand_at_.z,   eraser_at_.x, eraser_at_.y,
+  const core::Vec3 hand0 = hands_[0].at;
+  const float f[13] = {hand0.x,       hand0.y,      hand0.z,      eraser_at_.x, eraser_at_.y,
                        eraser_at_.z, blow_level_,  blow_apex_.x, blow_apex_.y, blow_apex_.z,
                        blow_axis_.x, blow_axis_.y, blow_axis_.z};
   h.span(std::span<const float>(f));
+  // Hand 1 and symmetry only once used, so the hashes of one-hand runs stay what they were.
+  for (std::size_t i = 1; i < core::kMaxHands; ++i)
+    if (hands_[i].on || !(hands_[i].at == core::Vec3{}))
+      h.value(std::uint8_t(i)), h.value(std::uint8_t(hands_[i].on)), h.value(hands_[i].at.x),
+          h.value(hands_[i].at.y), h.value(hands_[i].at.z);
+  if (symmetry_.active()) {
+    const core::Symmetry& y = symmetry_;
+    h.value(y.mirror), h.value(y.radial), h.value(y.centre.x), h.value(y.centre.y);
+    h.value(y.centre.z), h.value(y.axis.x), h.value(y.axis.y), h.value(y.axis.z);
+  }
   return h.digest();
 }
 

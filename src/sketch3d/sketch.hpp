@@ -6,6 +6,7 @@
 /// step; sketch3d/engine.hpp). advance_to(t) runs every step that ends by t; a Command takes
 /// effect between steps. Brush samples, the hand sphere ([seed001 eq.2]), the blow cone ([seed001 eq.3]), the
 /// eraser ([seed001 §4.5.3]), freeze and pause ([seed001 §4.6]), presets and parameters all arrive as Commands.
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -14,6 +15,7 @@
 #include "core/command.hpp"
 #include "core/error.hpp"
 #include "core/frame_view.hpp"
+#include "core/symmetry.hpp"
 #include "sketch3d/brush.hpp"
 #include "sketch3d/engine.hpp"
 #include "sketch3d/preset.hpp"
@@ -26,15 +28,17 @@ using PresetLoader = std::function<core::Result<Preset>(const std::string& name)
 
 /// What the tools are doing now, for overlays and the studio's feedback.
 struct ToolState {
-  bool hand = false;      ///< the hand sphere is on
-  core::Vec3 hand_at{};   ///< its centre [m]
-  float hand_radius = 0;  ///< r_sphere [m]
+  /// Per hand id (Command::hand): that hand's sphere is on, and its centre [m].
+  std::array<bool, core::kMaxHands> hand{};
+  std::array<core::Vec3, core::kMaxHands> hand_at{};
+  float hand_radius = 0;  ///< r_sphere [m], both hands
   bool eraser = false;    ///< the eraser is on
   core::Vec3 eraser_at{};
   float eraser_radius = 0;
   float blow = 0;         ///< current cone strength f_strength [m/s] (0: not blowing)
   core::Vec3 blow_apex{}, blow_axis{0, 0, -1};
   float blow_range = 0;   ///< h_cone [m]
+  core::Symmetry symmetry{};  ///< the last "symmetry" Command's (guides)
 };
 
 class Sketch {
@@ -83,6 +87,7 @@ class Sketch {
   Sketch(SketchEngine engine, Preset preset, std::uint64_t seed, float step);
   core::Status use_settings(const Preset& preset);
   core::Status add_emitted();
+  core::Status apply_symmetry(const core::Command& c);
 
   SketchEngine engine_;
   Preset settings_;
@@ -93,8 +98,13 @@ class Sketch {
   std::vector<ParticleInit> emitted_;  // scratch: the brush's output before it joins the engine
   SourceValues last_sources_;          // of the latest brush sample (blow-strength modulation)
 
-  bool hand_on_ = false;
-  core::Vec3 hand_at_{}, hand_prev_{};
+  struct Hand {
+    bool on = false;
+    core::Vec3 at{}, prev{};  // now, and at the last step (Δp/Δt of [seed001 eq.2])
+  };
+  std::array<Hand, core::kMaxHands> hands_{};
+  core::Symmetry symmetry_{};
+  std::vector<core::SymmetryMap> symmetry_maps_{};  // of symmetry_, the identity first
   bool eraser_on_ = false;
   core::Vec3 eraser_at_{};
   float blow_level_ = 0.0f;

@@ -314,6 +314,8 @@ core::Status ShapeEngine::apply(const Command& c) {
       return apply_blow(c);
     case CommandKind::kEmit:
       return apply_emit(c);
+    case CommandKind::kSymmetry:
+      return apply_symmetry(c);
     case CommandKind::kBrushBegin:
     case CommandKind::kBrushExtend:
     case CommandKind::kBrushEnd:
@@ -376,11 +378,15 @@ core::Status ShapeEngine::apply_scale(const Command& c) {
   return {};
 }
 
-// Touch: the hand outline becomes a moving obstacle, or is lifted.
+// Touch: a hand's outline becomes a moving obstacle (one per hand id), or is lifted; the
+// other hand's stays as it is.
 core::Status ShapeEngine::apply_touch(const Command& c) {
+  if (c.hand >= core::kMaxHands) return command_error(c, "hand id must be 0 or 1");
+  std::vector<Vec2>& outline = c.hand == 0 ? hand_ : hands_more_[c.hand - 1];
+  double& since = c.hand == 0 ? hand_t_ : hands_more_t_[c.hand - 1];
   if (!c.on) {
-    solver_.clear_moving_obstacle();
-    hand_.clear();
+    solver_.clear_moving_obstacle(c.hand);
+    outline.clear();
     return {};
   }
   if (c.points.size() < 3) return command_error(c, "the hand outline needs 3 points");
@@ -391,16 +397,28 @@ core::Status ShapeEngine::apply_touch(const Command& c) {
     return Vec2{float(x / double(p.size())), float(y / double(p.size()))};
   };
   Vec2 velocity{};
-  if (!hand_.empty() && time() > hand_t_) {
-    velocity = (centroid(c.points) - centroid(hand_)) * float(1.0 / (time() - hand_t_));
+  if (!outline.empty() && time() > since) {
+    velocity = (centroid(c.points) - centroid(outline)) * float(1.0 / (time() - since));
   }
-  hand_ = c.points;
-  hand_t_ = time();
-  solver_.set_moving_obstacle(hand_, velocity);
+  outline = c.points;
+  since = time();
+  solver_.set_moving_obstacle(outline, velocity, c.hand);
   return {};
 }
 
-// Reset: the scene as loaded, every control and tool cleared.
+// Symmetry: later control strokes are drawn again once per copy (core/symmetry.hpp).
+core::Status ShapeEngine::apply_symmetry(const Command& c) {
+  const core::Symmetry y = core::symmetry_of(c);
+  if (!(y.radial >= 1 && y.radial <= core::kMaxRadialOrder))
+    return command_error(c, "the radial order must be 1..24");
+  if ((y.mirror & ~(core::kMirrorX | core::kMirrorY)) != 0)
+    return command_error(c, "a 2D scene mirrors across x and y only (no z plane)");
+  symmetry_ = y;
+  return {};
+}
+
+// Reset: the scene as loaded, every control and tool cleared (symmetry, a drawing setting,
+// stays).
 void ShapeEngine::apply_reset() {
   solver_ = initial_;  // without a hook: install this engine's own
   install_forces();
@@ -410,6 +428,8 @@ void ShapeEngine::apply_reset() {
   outlines_.clear();
   next_set_ = 1;
   stroke_.clear(), lasso_.clear(), hand_.clear();
+  for (auto& h : hands_more_) h.clear();
+  hands_more_t_ = {};  // symmetry stays: a drawing setting, not part of the scene
   stroke_target_ = CommandTarget::kNone;
   fluid_selected_.assign(solver_.count(), 1);
   fluid_range_ = false;
@@ -525,7 +545,12 @@ void ShapeEngine::finish_stroke() {
   if (stroke_target_ == CommandTarget::kLasso) {
     lasso_ = stroke_;
   } else if (stroke_target_ == CommandTarget::kControl) {
-    add_control_set(stroke_);
+    // Each copy is a stroke of its own, as if drawn after the one before (one set each).
+    for (const core::SymmetryMap& m : core::symmetry_maps_2d(symmetry_)) {
+      std::vector<Vec2> copy = stroke_;
+      for (Vec2& p : copy) p = m.point(p);
+      add_control_set(copy);
+    }
   }
   stroke_.clear();
   stroke_target_ = CommandTarget::kNone;
@@ -987,6 +1012,16 @@ std::uint64_t ShapeEngine::state_hash() const {
   for (Vec2 p : lasso_) h.value(p.x), h.value(p.y);
   for (Vec2 p : stroke_) h.value(p.x), h.value(p.y);
   for (Vec2 p : hand_) h.value(p.x), h.value(p.y);
+  // The other hands and symmetry only when used, so one-hand runs hash as they did.
+  for (std::size_t k = 0; k < hands_more_.size(); ++k)
+    if (!hands_more_[k].empty()) {
+      h.value(std::uint32_t(k + 1));
+      for (Vec2 p : hands_more_[k]) h.value(p.x), h.value(p.y);
+    }
+  if (symmetry_.active()) {
+    h.value(symmetry_.mirror), h.value(symmetry_.radial);
+    h.value(symmetry_.centre.x), h.value(symmetry_.centre.y);
+  }
   h.value(std::uint8_t(attract_));
   h.value(flow_speed_);
   h.value(std::uint8_t(scale_mode_));

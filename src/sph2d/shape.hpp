@@ -8,6 +8,7 @@
 /// ShapeEngine owns the SPH Solver and takes core::Commands and nothing else (the one door of
 /// STYLE.md). Applying the same Commands at the same simulated times reproduces a run bit for
 /// bit: every operator is a function of the state and the simulated time, never of wall time.
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -17,6 +18,7 @@
 #include "core/command.hpp"
 #include "core/error.hpp"
 #include "core/grid.hpp"
+#include "core/symmetry.hpp"
 #include "sph2d/solver.hpp"
 
 namespace flowsculpt::sph2d {
@@ -179,8 +181,12 @@ struct ShapeState {
   float scale_hold_ = 1.0f; // the relative interval while holding
   Vec2 scale_center_{};
   float viscosity_max_ = -1.0f;  // < 0: no viscosity command started
-  std::vector<Vec2> hand_;
-  double hand_t_ = 0.0;
+  std::vector<Vec2> hand_;  // hand 0's touch outline (empty: not touching)
+  double hand_t_ = 0.0;     // when it was last set
+  // The other hands' (ids 1 …), the same way.
+  std::array<std::vector<Vec2>, core::kMaxHands - 1> hands_more_{};
+  std::array<double, core::kMaxHands - 1> hands_more_t_{};
+  core::Symmetry symmetry_{};  // control strokes are drawn once per map of it
   float blow_level_ = 0.0f;          // 0: not blowing
   Vec2 blow_apex_{}, blow_axis_{0, -1};  // axis unit length
   Emitter emitter_;
@@ -256,6 +262,12 @@ class ShapeEngine : private detail::ShapeState {
   std::span<const Vec2> lasso() const { return lasso_; }
   /// The latest trajectory while it is being drawn [m].
   std::span<const Vec2> open_stroke() const { return stroke_; }
+  /// Hand `hand`'s touch outline [m] (empty when that hand does not touch).
+  std::span<const Vec2> touch_outline(std::size_t hand) const {
+    return hand == 0 ? std::span<const Vec2>(hand_) : std::span<const Vec2>(hands_more_[hand - 1]);
+  }
+  /// The symmetry control strokes are drawn with (the last "symmetry" Command).
+  const core::Symmetry& symmetry() const { return symmetry_; }
 
   /// Hash of everything a Command can change: the solver state, control particles,
   /// selections and operator states. Equal hashes mean equal runs.
@@ -279,6 +291,7 @@ class ShapeEngine : private detail::ShapeState {
   core::Status apply_select(const core::Command& c);
   core::Status apply_scale(const core::Command& c);
   core::Status apply_touch(const core::Command& c);
+  core::Status apply_symmetry(const core::Command& c);
   void apply_reset();
   core::Status apply_blow(const core::Command& c);
   core::Status apply_emit(const core::Command& c);

@@ -359,6 +359,7 @@ Solver::Solver(const SceneDesc& scene, SolverOptions options)
   for (const Obstacle& o : scene_.obstacles) {
     obstacle_polys_.push_back(o.points);
     obstacle_bounds_.push_back(core::bounds(o.points));
+    obstacle_velocity_.push_back({});
   }
 
   const float band = (kBoundaryLayers + 1) * dx;
@@ -646,7 +647,8 @@ double Solver::flow_dt(float speed) const {
 
 double Solver::flow_dt() const {
   if (physics_.solver == PressureSolver::kWcsph) return flow_dt(max_speed_);
-  const float solid = has_moving_ ? core::length(moving_velocity_) : 0.0f;
+  float solid = 0.0f;
+  for (Vec2 v : obstacle_velocity_) solid = std::max(solid, core::length(v));
   return flow_dt(std::max(max_speed_, solid));
 }
 
@@ -756,7 +758,7 @@ void Solver::integrate(float dt, bool kick) {
         const auto& poly = obstacle_polys_[o];
         // Velocities relative to the solid: static obstacles rest; the moving one carries
         // what it pushes along its normal.
-        const Vec2 vs = has_moving_ && o + 1 == obstacle_polys_.size() ? moving_velocity_ : Vec2{};
+        const Vec2 vs = obstacle_velocity_[o];
         // A particle past the surface is mirrored back in it (plus the guard gap), not put on
         // it: particles reaching one point of a surface, or lying at different depths on one
         // normal of it, would all land on one spot, and coincident particles feel no pressure
@@ -1095,24 +1097,34 @@ void Solver::set_velocities(const std::function<Vec2(Vec2)>& v) {
   max_speed_ = std::sqrt(m);
 }
 
-void Solver::set_moving_obstacle(std::vector<Vec2> outline, Vec2 velocity) {
+void Solver::set_moving_obstacle(std::vector<Vec2> outline, Vec2 velocity, std::size_t slot) {
   FS_ASSERT(outline.size() >= 3, "a moving obstacle needs 3 vertices");
-  if (!has_moving_) {
-    obstacle_polys_.emplace_back();
-    obstacle_bounds_.emplace_back();
+  const std::size_t first = obstacle_polys_.size() - moving_slots_.size();
+  std::size_t k = 0;
+  while (k < moving_slots_.size() && moving_slots_[k] < slot) ++k;
+  const auto at = std::ptrdiff_t(first + k);
+  if (k == moving_slots_.size() || moving_slots_[k] != slot) {  // a new slot, in slot order
+    moving_slots_.insert(moving_slots_.begin() + std::ptrdiff_t(k), slot);
+    obstacle_polys_.insert(obstacle_polys_.begin() + at, std::vector<Vec2>{});
+    obstacle_bounds_.insert(obstacle_bounds_.begin() + at, Box2{});
+    obstacle_velocity_.insert(obstacle_velocity_.begin() + at, Vec2{});
   }
-  has_moving_ = true;
-  obstacle_bounds_.back() = core::bounds(outline);
-  obstacle_polys_.back() = std::move(outline);
-  moving_velocity_ = velocity;
+  obstacle_bounds_[std::size_t(at)] = core::bounds(outline);
+  obstacle_polys_[std::size_t(at)] = std::move(outline);
+  obstacle_velocity_[std::size_t(at)] = velocity;
 }
 
-void Solver::clear_moving_obstacle() {
-  if (!has_moving_) return;
-  obstacle_polys_.pop_back();
-  obstacle_bounds_.pop_back();
-  has_moving_ = false;
-  moving_velocity_ = {};
+void Solver::clear_moving_obstacle(std::size_t slot) {
+  const std::size_t first = obstacle_polys_.size() - moving_slots_.size();
+  for (std::size_t k = 0; k < moving_slots_.size(); ++k) {
+    if (moving_slots_[k] != slot) continue;
+    const auto at = std::ptrdiff_t(first + k);
+    moving_slots_.erase(moving_slots_.begin() + std::ptrdiff_t(k));
+    obstacle_polys_.erase(obstacle_polys_.begin() + at);
+    obstacle_bounds_.erase(obstacle_bounds_.begin() + at);
+    obstacle_velocity_.erase(obstacle_velocity_.begin() + at);
+    return;
+  }
 }
 
 int Solver::add_external_force(ExternalForce f) {

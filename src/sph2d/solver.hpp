@@ -231,9 +231,11 @@ class Solver {
   /// A moving solid (the hand outline of [seed000 §4.6], touching fluid): from the next step on,
   /// no particle ends a step inside `outline` (≥ 3 vertices [m]); particles it sweeps over are
   /// pushed to its surface and take its velocity [m/s] along the surface normal.
-  void set_moving_obstacle(std::vector<Vec2> outline, Vec2 velocity);
-  void clear_moving_obstacle();
-  bool has_moving_obstacle() const { return has_moving_; }
+  /// There is one per `slot` (a hand id: each hand its
+  /// own outline), kept in slot order; setting a slot replaces only that slot's outline.
+  void set_moving_obstacle(std::vector<Vec2> outline, Vec2 velocity, std::size_t slot = 0);
+  void clear_moving_obstacle(std::size_t slot = 0);
+  bool has_moving_obstacle() const { return !moving_slots_.empty(); }
 
   /// Adds fluid particles at `positions` [m] with velocity `velocity` [m/s] and colour `rgba`
   /// (packed Rgba8), e.g. from an emitter. Positions outside the container or inside an
@@ -365,11 +367,12 @@ class Solver {
   std::vector<float> bx_, by_;
   core::UniformGrid grid_, bgrid_;
 
-  // Static obstacles, then (when has_moving_) the moving obstacle as the last entry.
+  // Static obstacles, then the moving obstacles (hand outlines) in slot order: the last
+  // moving_slots_.size() entries, entry static + k being slot moving_slots_[k].
   std::vector<std::vector<Vec2>> obstacle_polys_;
   std::vector<Box2> obstacle_bounds_;
-  bool has_moving_ = false;
-  Vec2 moving_velocity_{};
+  std::vector<Vec2> obstacle_velocity_;  // per entry; 0 for the static ones
+  std::vector<std::size_t> moving_slots_;
   std::vector<float> block_max_;  // per-block reductions, combined in block order
   std::vector<float> block_peak_;
   NeighbourLists nbs_;  // DFSPH, valid from a density/factor pass to the next position update

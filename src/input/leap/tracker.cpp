@@ -196,21 +196,35 @@ std::vector<Command> SketchHands::update(const TrackedFrame& tracked, const Leap
     drawing_ = false;
   }
 
-  // Left palm: the hand sphere ([seed001 eq.2]).
+  // The palms: the hand spheres ([seed001 eq.2]); the right one only while it does not draw.
   const TrackedHand& l = tracked.left;
-  left_absent_ = l.present ? 0 : left_absent_ + 1;
-  if (l.present && l.source) {
-    const Vec3 palm = map_.map(l.source->palm);
-    if (!hand_on_ || length(palm - last_palm_) >= opts_.hand_min_move) {
-      out.push_back(make(CommandKind::kHand, palm, true));
-      hand_on_ = true;
-      last_palm_ = palm;
-    }
-  } else if (hand_on_ && left_absent_ >= opts_.debounce_frames) {
-    out.push_back(make(CommandKind::kHand, last_palm_, false));
-    hand_on_ = false;
-  }
+  // The right palm pushes only when held open and flat (all five up), so a hand that aims the
+  // brush does not push what it is about to draw on.
+  const HandState& rs = tracked.hands.right;
+  const bool open = rs.up[0] && rs.up[1] && rs.up[2] && rs.up[3] && rs.up[4];
+  const bool left = l.present && l.source;
+  const bool right = r.present && r.source && open && !pinched_ && !drawing_;
+  palm_commands(palms_[0], 0, left, left ? map_.map(l.source->palm) : Vec3{}, t, out);
+  if (pinched_ || drawing_) palms_[1].absent = opts_.debounce_frames;  // drawing: lift it now
+  palm_commands(palms_[1], 1, right, right ? map_.map(r.source->palm) : Vec3{}, t, out);
   return out;
+}
+
+void SketchHands::palm_commands(Palm& p, std::uint8_t id, bool present, Vec3 palm, double t,
+                                std::vector<Command>& out) const {
+  p.absent = present ? 0 : p.absent + 1;
+  Command c{.t = t, .kind = CommandKind::kHand, .on = true, .position = palm, .hand = id};
+  if (present) {
+    if (!p.on || length(palm - p.last) >= opts_.hand_min_move) {
+      out.push_back(c);
+      p.on = true;
+      p.last = palm;
+    }
+  } else if (p.on && p.absent >= opts_.debounce_frames) {
+    c.on = false, c.position = p.last;
+    out.push_back(c);
+    p.on = false;
+  }
 }
 
 }  // namespace flowsculpt::input::leap

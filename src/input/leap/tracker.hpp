@@ -124,8 +124,10 @@ struct SketchHandOptions {
 
 /// Sketch mode (seed 001 with hands): the right index tip is the brush tip and a right
 /// thumb–index pinch draws (kBrushBegin / kBrushExtend / kBrushEnd, direction = the index's
-/// dip → tip); the left palm is the hand sphere (kHand on at the palm, repeated as it moves;
-/// off once the hand is gone for debounce_frames). Both hands shape at once.
+/// dip → tip); the left palm is hand sphere 0 (kHand on at the palm, repeated as it moves;
+/// off once the hand is gone for debounce_frames) and the right palm, while it is held open
+/// (all five fingers up) and does not pinch, hand sphere 1 (kHand with hand 1; off at once
+/// when it draws, after debounce_frames when it closes or is gone). Both hands shape at once.
 class SketchHands {
  public:
   explicit SketchHands(core::Box3 volume = {{-1.5f, 0.0f, -1.5f}, {1.5f, 2.5f, 1.5f}},
@@ -144,9 +146,16 @@ class SketchHands {
   int flip_count_ = 0;    // consecutive frames disagreeing with pinched_
   bool drawing_ = false;
   core::Vec3 last_tip_{};
-  bool hand_on_ = false;
-  int left_absent_ = 0;  // consecutive frames without the left hand
-  core::Vec3 last_palm_{};
+  /// One palm's hand sphere: on, frames without it, where it was last sent.
+  struct Palm {
+    bool on = false;
+    int absent = 0;
+    core::Vec3 last{};
+  };
+  /// kHand Commands for palm `id` (0 left, 1 right) seen at `palm` (present) or not.
+  void palm_commands(Palm& p, std::uint8_t id, bool present, core::Vec3 palm, double t,
+                     std::vector<core::Command>& out) const;
+  Palm palms_[2];
 };
 
 }  // namespace flowsculpt::input::leap
