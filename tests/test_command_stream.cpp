@@ -732,7 +732,7 @@ TEST(CommandStream, MalformedLinesNameTheLineAndField) {
   const std::string kinds =
       "stroke_begin, stroke_extend, stroke_end, attract, flow, select, scale, "
       "viscosity_begin, viscosity, touch, reset, set, brush_begin, brush_extend, brush_end, "
-      "hand, blow, erase, freeze, pause, preset, emit";
+      "hand, blow, erase, freeze, pause, preset, emit, symmetry";
   const std::string pos_expected = "(expected [x, y, z] in metres, each -10000..10000)";
   const std::string dir_expected =
       "(expected a direction [x, y, z], not all zero, each -10000..10000)";
@@ -894,7 +894,7 @@ TEST(CommandStream, MalformedLinesNameTheLineAndField) {
       {R"({"t": 0, "cmd": "hand", "pos": [0, 0, 0]})", "",
        "on: missing required key for \"hand\" (expected true or false)"},
       {R"({"t": 0, "cmd": "hand", "on": true, "pos": [0, 0, 0], "dir": [0, 0, 1]})", R"("dir")",
-       "dir: unknown key (expected one of \"t\", \"cmd\", \"on\", \"pos\")"},
+       "dir: unknown key (expected one of \"t\", \"cmd\", \"on\", \"pos\", \"hand\")"},
       {R"({"t": 0, "cmd": "erase", "on": "yes", "pos": [0, 0, 0]})", R"("yes")",
        "on: wrong type: got a string (expected true or false)"},
       {R"({"t": 0, "cmd": "erase", "on": true, "pos": [0, -1e5, 0]})", R"(-1e5)",

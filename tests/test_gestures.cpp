@@ -204,7 +204,7 @@ TEST(Gestures, ClassifiesTheFingerCombinations) {
       {pinch(0.03f), HandPose::kThumbIndex, HandPose::kThumbIndex},
       {R("TIM.."), HandPose::kThumbIndexMiddle, HandPose::kThumbIndexMiddle},
       {R(".IMRP"), HandPose::kOther, HandPose::kOther},
-      {together(), HandPose::kOther, HandPose::kFourTogether},
+      {together(), HandPose::kFourTogether, HandPose::kFourTogether},  // either hand touches
       {R("TIMRP"), HandPose::kAllFive, HandPose::kAllFive},
       {R("T...."), HandPose::kOther, HandPose::kOther},
   };

@@ -1007,27 +1007,37 @@ flowsculpt::sketch3d::Sketch default_sketch_after(const std::vector<Command>& cm
   return std::move(sketch).value();
 }
 
-/// Mean height [m] of the active particles left (or right) of x = `mid`.
-float mean_height(const flowsculpt::sketch3d::Sketch& s, float mid, bool right) {
+/// How many active particles within 0.15 m of x = `at` (across) lie below y = `below` [m].
+int count_below(const flowsculpt::sketch3d::Sketch& s, float at, float below) {
   const auto& p = s.engine().particles();
-  double y = 0;
   int n = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
-    if ((p.flags[i] & flowsculpt::sketch3d::kActive) && (p.x[i] > mid) == right) y += p.y[i], ++n;
-  return n ? float(y / n) : 0.0f;
+    n += (p.flags[i] & flowsculpt::sketch3d::kActive) && std::fabs(p.x[i] - at) < 0.15f && p.y[i] < below;
+  return n;
 }
 
 TEST_F(Studio, ShiftHPushesWithBothHandSpheresAtOnce) {
-  const pid_t pid = launch({"--mode", "sketch"});
-  std::vector<std::pair<int, int>> path;
-  for (int x = 250; x <= 610; x += 30) path.push_back({x, 300});
-  drag(path);
+  // The paint comes from a script (a drag can miss its first frames on a loaded machine): a
+  // stroke across the view at the target's height, y = 1 m, on the depth plane through it.
+  const std::string script = (dir_ / "stroke.jsonl").string();
+  {
+    std::ofstream out(script);  // no curl noise: only the hands move the paint
+    out << flowsculpt::io::to_json_line({.kind = CommandKind::kSetParam, .value = 0.0f, .name = "fluid_diffusion_speed"})
+        << "\n";
+    for (int k = 0; k <= 36; ++k)
+      out << flowsculpt::io::to_json_line({.t = k / 60.0, .kind = k ? CommandKind::kBrushExtend : CommandKind::kBrushBegin,
+                                           .position = {-0.9f + 0.05f * float(k), 1.0f, 0.0f}, .direction = {0, 0, -1}})
+          << "\n";
+    out << flowsculpt::io::to_json_line({.t = 0.62, .kind = CommandKind::kBrushEnd}) << "\n";
+  }
+  const pid_t pid = launch({"--mode", "sketch", "--play", script});
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the script has played
   xdo("mousemove 380 230");
   std::this_thread::sleep_for(std::chrono::milliseconds(150));
   xdo("keydown shift");
   xdo("keydown h");
-  for (int y = 240; y <= 380; y += 10) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(40));
+  for (int y = 240; y <= 380; y += 7) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
     xdo("mousemove 380 " + std::to_string(y));
   }
   xdo("keyup h");
@@ -1046,16 +1056,20 @@ TEST_F(Studio, ShiftHPushesWithBothHandSpheresAtOnce) {
     }
     if (c.on) ++on[c.hand], x[c.hand] = c.position.x;
   }
+  ASSERT_FALSE(without_hands.empty());
+  ASSERT_EQ(without_hands.back().kind, CommandKind::kBrushEnd) << "the stroke is there before the hands";
   ASSERT_GE(on[0], 5) << "hand 0 followed the pointer";
   ASSERT_EQ(on[1], on[0]) << "hand 1 moved with it, in the same frames";
   EXPECT_GT(std::fabs(x[1] - x[0]), 0.2f) << "the two spheres are in two places";
-  // Played headless: the hands pushed the stroke down near both of them.
-  const float mid = 0.5f * (x[0] + x[1]);
+  // Played headless: the hands pushed the stroke down where each of them went through it.
   const auto with = default_sketch_after(s.commands, s.time);
   const auto none = default_sketch_after(without_hands, s.time);
-  for (bool right : {false, true})
-    EXPECT_LT(mean_height(with, mid, right) - mean_height(none, mid, right), -0.002f)
-        << (right ? "right" : "left") << " half: the hand there pushed the paint down";
+  // The stroke is 3 cm thick about y = 1 m: paint 2 cm below it was pushed there.
+  for (int h : {0, 1}) {
+    const int pushed = count_below(with, x[h], 0.965f), alone = count_below(none, x[h], 0.965f);
+    EXPECT_GT(pushed, alone + 20) << "hand " << h << " at x = " << x[h] << " pushed paint down ("
+                                  << pushed << " against " << alone << " without the hands)";
+  }
 }
 
 TEST_F(Studio, KSetsRadialSymmetryAndAStrokeIsDrawnTwice) {
@@ -1064,9 +1078,7 @@ TEST_F(Studio, KSetsRadialSymmetryAndAStrokeIsDrawnTwice) {
   std::this_thread::sleep_for(std::chrono::milliseconds(150));
   xdo("key k");  // radial 1 → 2
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  std::vector<std::pair<int, int>> path;
-  for (int x = 250; x <= 400; x += 30) path.push_back({x, 250});
-  drag(path);
+  drag({{250, 250}, {280, 250}, {310, 250}, {340, 250}, {370, 250}, {400, 250}});
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_EQ(quit(pid), 0);
   const flowsculpt::session::Session s = full_session("session.sketch.jsonl");
@@ -1082,6 +1094,7 @@ TEST_F(Studio, KSetsRadialSymmetryAndAStrokeIsDrawnTwice) {
     }
   }
   ASSERT_EQ(symmetry, 1) << "one symmetry Command, recorded";
+  ASSERT_FALSE(plain.empty()) << "the drag drew a stroke";
   const std::size_t twice = default_sketch_after(s.commands, s.commands.back().t).engine().active_count();
   const std::size_t once = default_sketch_after(plain, s.commands.back().t).engine().active_count();
   EXPECT_GT(once, 50u);

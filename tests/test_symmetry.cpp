@@ -24,10 +24,7 @@
 namespace {
 
 namespace fs = flowsculpt;
-using fs::core::Command;
-using fs::core::CommandKind;
-using fs::core::Vec2;
-using fs::core::Vec3;
+using fs::core::Command, fs::core::CommandKind, fs::core::Vec3;
 
 Command symmetry(double t, int radial, std::uint8_t mirror, Vec3 centre, Vec3 axis = {0, 1, 0}) {
   Command c = fs::test::command(t, CommandKind::kSymmetry);
@@ -43,7 +40,8 @@ TEST(SymmetryStream, TheCommandIsReadAndWrittenExactly) {
   EXPECT_EQ(c.value().mirror, fs::core::kMirrorX | fs::core::kMirrorZ);
   EXPECT_EQ(c.value().value, 4.0f);
   EXPECT_EQ(fs::io::to_json_line(c.value()), line);
-  auto plain = fs::io::parse_command(R"({"t": 0, "cmd": "symmetry", "value": 1, "pos": [0, 0, 0], "dir": [0, 0, 1]})");
+  auto plain = fs::io::parse_command(
+      R"({"t": 0, "cmd": "symmetry", "value": 1, "pos": [0, 0, 0], "dir": [0, 0, 1]})");
   ASSERT_TRUE(plain.ok()) << "mirror is optional: " << plain.error().message;
   EXPECT_EQ(plain.value().mirror, 0);
 }
@@ -69,7 +67,8 @@ TEST(SymmetryMaps, RadialAndMirrorCopiesAreListedOnceIdentityFirst) {
   EXPECT_EQ(symmetry_maps({.radial = 4}).size(), 4u);
   EXPECT_EQ(symmetry_maps({.mirror = fs::core::kMirrorAll}).size(), 8u);
   // 2-fold about y is mirror x then mirror z: D2 has 4 elements, not 2 x 4.
-  EXPECT_EQ(symmetry_maps({.mirror = fs::core::kMirrorX | fs::core::kMirrorZ, .radial = 2}).size(), 4u);
+  EXPECT_EQ(symmetry_maps({.mirror = fs::core::kMirrorX | fs::core::kMirrorZ, .radial = 2}).size(),
+            4u);
   const auto m = symmetry_maps({.radial = 4, .centre = {1, 2, 3}});
   const Vec3 p = m[1].point({2, 2, 3});  // a quarter turn about y through (1, 2, 3)
   EXPECT_EQ(p, (Vec3{1, 2, 2})) << p.x << " " << p.y << " " << p.z;
@@ -87,7 +86,8 @@ std::vector<Vec3> positions(const fs::sketch3d::Sketch& s) {
 std::vector<Command> brush_stroke(double t0) {
   std::vector<Command> s;
   for (int k = 0; k <= 12; ++k)
-    s.push_back(fs::test::brush(t0 + k / 60.0, k == 0 ? CommandKind::kBrushBegin : CommandKind::kBrushExtend,
+    s.push_back(fs::test::brush(t0 + k / 60.0,
+                                k == 0 ? CommandKind::kBrushBegin : CommandKind::kBrushExtend,
                                 {0.2f + 0.02f * float(k), 1.2f, 0.1f + 0.01f * float(k)}));
   s.push_back(fs::test::brush(t0 + 0.25, CommandKind::kBrushEnd, {}));
   return s;
@@ -114,7 +114,9 @@ TEST(SymmetrySketch, AFourFoldStrokeIsFourRotatedCopies) {
     const Vec3 turned[4] = {p, {p.z, p.y, -p.x}, {-p.x, p.y, -p.z}, {-p.z, p.y, p.x}};
     for (const Vec3& q : turned) {
       bool found = false;
-      for (const Vec3& r : four) found = found || (std::fabs(r.x - q.x) < 1e-6f && r.y == q.y && std::fabs(r.z - q.z) < 1e-6f);
+      for (const Vec3& r : four)
+        found =
+            found || (std::fabs(r.x - q.x) < 1e-6f && r.y == q.y && std::fabs(r.z - q.z) < 1e-6f);
       ASSERT_TRUE(found) << "no copy at " << q.x << " " << q.y << " " << q.z;
       ++checked;
     }
@@ -131,7 +133,8 @@ TEST(SymmetrySketch, MirrorXGivesMirroredPositions) {
   for (const Vec3& p : one) {
     const Vec3 q{0.2f - p.x, p.y, p.z};  // across the plane x = 0.1
     bool found = false;
-    for (const Vec3& r : two) found = found || (std::fabs(r.x - q.x) < 1e-6f && r.y == q.y && r.z == q.z);
+    for (const Vec3& r : two)
+      found = found || (std::fabs(r.x - q.x) < 1e-6f && r.y == q.y && r.z == q.z);
     ASSERT_TRUE(found) << "no mirror image of " << p.x << " " << p.y << " " << p.z;
   }
   // Off again: one copy per stroke.

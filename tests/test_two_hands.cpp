@@ -42,11 +42,13 @@ TEST(TwoHandsStream, AnOldLineWithoutAHandIdIsHandZero) {
   ASSERT_TRUE(t.ok()) << t.error().message;
   EXPECT_EQ(t.value().hand, 0);
   // ... and hand 0 is written as before: without the field.
-  EXPECT_EQ(fs::io::to_json_line(c.value()), R"({"t": 0.5, "cmd": "hand", "on": true, "pos": [0, 1.2, 0.4]})");
+  EXPECT_EQ(fs::io::to_json_line(c.value()),
+            R"({"t": 0.5, "cmd": "hand", "on": true, "pos": [0, 1.2, 0.4]})");
 }
 
 TEST(TwoHandsStream, HandOneIsReadWrittenAndKeptWhenOff) {
-  const std::string on = R"({"t": 0.5, "cmd": "hand", "on": true, "pos": [0, 1.2, 0.4], "hand": 1})";
+  const std::string on =
+      R"({"t": 0.5, "cmd": "hand", "on": true, "pos": [0, 1.2, 0.4], "hand": 1})";
   const std::string off = R"({"t": 0.7, "cmd": "hand", "on": false, "hand": 1})";
   for (const std::string& line : {on, off}) {
     auto c = fs::io::parse_command(line);
@@ -64,15 +66,19 @@ TEST(TwoHandsStream, HandOneIsReadWrittenAndKeptWhenOff) {
 }
 
 TEST(TwoHandsStream, ABadHandIdIsOneLineNamingTheField) {
-  auto two = fs::io::parse_command(R"({"t": 0, "cmd": "hand", "on": false, "hand": 2})", "a.jsonl", 3);
+  auto two =
+      fs::io::parse_command(R"({"t": 0, "cmd": "hand", "on": false, "hand": 2})", "a.jsonl", 3);
   ASSERT_FALSE(two.ok());
   EXPECT_EQ(two.error().message, "a.jsonl:3:46: hand: 2 is out of range 0..1 for \"hand\"");
-  auto half = fs::io::parse_command(R"({"t": 0, "cmd": "hand", "on": false, "hand": 0.5})", "a.jsonl", 3);
+  auto half =
+      fs::io::parse_command(R"({"t": 0, "cmd": "hand", "on": false, "hand": 0.5})", "a.jsonl", 3);
   ASSERT_FALSE(half.ok());
   EXPECT_EQ(half.error().message, "a.jsonl:3:46: hand: 0.5 is not a whole number for \"hand\"");
-  auto erase = fs::io::parse_command(R"({"t": 0, "cmd": "erase", "on": false, "hand": 1})", "a.jsonl", 3);
+  auto erase =
+      fs::io::parse_command(R"({"t": 0, "cmd": "erase", "on": false, "hand": 1})", "a.jsonl", 3);
   ASSERT_FALSE(erase.ok()) << "only hand and touch have hands";
-  EXPECT_NE(erase.error().message.find("a.jsonl:3:39: hand"), std::string::npos) << erase.error().message;
+  EXPECT_NE(erase.error().message.find("a.jsonl:3:39: hand"), std::string::npos)
+      << erase.error().message;
 }
 
 // --- 3D: two hand spheres ----------------------------------------------------------------------
@@ -88,7 +94,8 @@ Command hand(double t, bool on, Vec3 pos, std::uint8_t id) {
 std::vector<Command> stroke(double t0, float x0, float x1, float y) {
   std::vector<Command> s;
   for (int k = 0; k <= 18; ++k)
-    s.push_back(fs::test::brush(t0 + k / 60.0, k == 0 ? CommandKind::kBrushBegin : CommandKind::kBrushExtend,
+    s.push_back(fs::test::brush(t0 + k / 60.0,
+                                k == 0 ? CommandKind::kBrushBegin : CommandKind::kBrushExtend,
                                 {x0 + (x1 - x0) * float(k) / 18.0f, y, 0.0f}));
   s.push_back(fs::test::brush(t0 + 0.3, CommandKind::kBrushEnd, {}));
   return s;
@@ -142,7 +149,8 @@ TEST(TwoHandsSketch, ReleasingHandOneLeavesHandZeroPushing) {
   EXPECT_FALSE(s.tools().hand[1]);
   const float left0 = mean_y(s, false), right0 = mean_y(s, true);
   std::vector<Command> push;
-  for (int k = 1; k <= 30; ++k) push.push_back(hand(0.76 + k / 60.0, true, {-0.5f, 0.85f + 0.01f * k, 0}, 0));
+  for (int k = 1; k <= 30; ++k)
+    push.push_back(hand(0.76 + k / 60.0, true, {-0.5f, 0.85f + 0.01f * k, 0}, 0));
   fs::session::Player(s, push, "push").advance_to(1.3);
   EXPECT_GT(mean_y(s, false) - left0, 0.005f) << "hand 0 goes on pushing";
   EXPECT_LT(std::fabs(mean_y(s, true) - right0), 1e-4f) << "nothing pushes the right stroke";
@@ -181,10 +189,11 @@ TEST(TwoHandsShape, TwoTouchOutlinesPushTwoPlacesAtOnce) {
   EXPECT_EQ(e.solver().solids().polygons.size(), 2u);
   // Released one by one: hand 1 first leaves hand 0's outline in the liquid.
   ASSERT_TRUE(e.apply([&] {
-    Command off = fs::test::on_off(e.time(), CommandKind::kTouch, false);
-    off.hand = 1;
-    return off;
-  }()).ok());
+                 Command off = fs::test::on_off(e.time(), CommandKind::kTouch, false);
+                 off.hand = 1;
+                 return off;
+               }())
+                  .ok());
   EXPECT_TRUE(e.solver().has_moving_obstacle());
   EXPECT_EQ(e.touch_outline(0).size(), 4u);
   EXPECT_TRUE(e.touch_outline(1).empty());

@@ -15,7 +15,8 @@ constexpr int kOrders[] = {1, 2, 3, 4, 6, 8, 12};
 /// A unit vector at right angles to `axis`: the direction of the first spoke.
 core::Vec3 spoke(core::Vec3 axis) {
   const core::Vec3 a = axis * (1.0f / core::length(axis));
-  const core::Vec3 u = core::cross(std::fabs(a.x) < 0.9f ? core::Vec3{1, 0, 0} : core::Vec3{0, 1, 0}, a);
+  const core::Vec3 u =
+      core::cross(std::fabs(a.x) < 0.9f ? core::Vec3{1, 0, 0} : core::Vec3{0, 1, 0}, a);
   return u * (1.0f / core::length(u));
 }
 
@@ -52,21 +53,26 @@ bool SymmetryControls::panel() {
     ImGui::SetTooltip("New strokes are drawn again, mirrored across the line or plane shown.");
   changed |= ImGui::SliderInt("radial copies", &s_.radial, 1, core::kMaxRadialOrder);
   if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("New strokes are drawn this many times, turned evenly about the centre "
-                      "(1: once).");
+    ImGui::SetTooltip(
+        "New strokes are drawn this many times, turned evenly about the centre "
+        "(1: once).");
   return changed;
 }
 
 core::Command SymmetryControls::command() const {
-  return {.kind = core::CommandKind::kSymmetry, .value = float(s_.radial), .position = s_.centre,
-          .direction = s_.axis, .mirror = s_.mirror};
+  return {.kind = core::CommandKind::kSymmetry,
+          .value = float(s_.radial),
+          .position = s_.centre,
+          .direction = s_.axis,
+          .mirror = s_.mirror};
 }
 
 std::string SymmetryControls::text() const {
   if (!s_.active()) return "off";
   std::string t;
-  if (s_.mirror) t = "mirror " + std::string(s_.mirror & core::kMirrorX ? "x" : "") +
-                     (s_.mirror & core::kMirrorY ? "y" : "") + (s_.mirror & core::kMirrorZ ? "z" : "");
+  if (s_.mirror)
+    t = "mirror " + std::string(s_.mirror & core::kMirrorX ? "x" : "") +
+        (s_.mirror & core::kMirrorY ? "y" : "") + (s_.mirror & core::kMirrorZ ? "z" : "");
   if (s_.radial > 1) t += (t.empty() ? "" : ", ") + std::to_string(s_.radial) + "-fold";
   return t;
 }
@@ -82,7 +88,8 @@ std::vector<core::Vec2> SymmetryControls::guide_points(core::Box2 box, float ste
   if (s_.mirror & core::kMirrorY) line({box.lo.x, c.y}, {box.hi.x, c.y});
   if (s_.radial > 1) {
     const float r = 0.5f * std::min(box.hi.x - box.lo.x, box.hi.y - box.lo.y);
-    for (const core::SymmetryMap& m : core::symmetry_maps_2d({.radial = s_.radial, .centre = s_.centre}))
+    for (const core::SymmetryMap& m :
+         core::symmetry_maps_2d({.radial = s_.radial, .centre = s_.centre}))
       line(c, m.point(core::Vec2{c.x, c.y + r}));
   }
   return out;
@@ -113,7 +120,8 @@ std::vector<std::pair<core::Vec3, core::Vec3>> SymmetryControls::guide_segments(
     out.push_back({c - a, c + a});
     const core::Vec3 u = spoke(s_.axis);
     const core::Symmetry turns{.radial = s_.radial, .centre = c, .axis = s_.axis};
-    for (const core::SymmetryMap& m : core::symmetry_maps(turns)) out.push_back({c, m.point(c + u * r)});
+    for (const core::SymmetryMap& m : core::symmetry_maps(turns))
+      out.push_back({c, m.point(c + u * r)});
   }
   return out;
 }

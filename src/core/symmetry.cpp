@@ -33,15 +33,17 @@ void turn(int k, int n, double& c, double& s) {
 
 /// Rotation by 2πk/N about the unit axis u (Rodrigues: R = cI + s[u]× + (1 − c)uuᵀ).
 Mat rotation(Vec3 axis, int k, int n) {
-  const double len = std::sqrt(double(axis.x) * axis.x + double(axis.y) * axis.y +
-                               double(axis.z) * axis.z);
+  const double len =
+      std::sqrt(double(axis.x) * axis.x + double(axis.y) * axis.y + double(axis.z) * axis.z);
   const double x = axis.x / len, y = axis.y / len, z = axis.z / len;
   double c = 1, s = 0;
   turn(k, n, c, s);
   const double t = 1 - c;
+  // clang-format off
   return {c + t * x * x,     t * x * y - s * z, t * x * z + s * y,
           t * x * y + s * z, c + t * y * y,     t * y * z - s * x,
           t * x * z - s * y, t * y * z + s * x, c + t * z * z};
+  // clang-format on
 }
 
 std::vector<SymmetryMap> maps(const Symmetry& s, Vec3 axis) {
@@ -51,8 +53,9 @@ std::vector<SymmetryMap> maps(const Symmetry& s, Vec3 axis) {
     const Mat r = rotation(axis, k, n);
     for (std::uint8_t planes = 0; planes <= kMirrorAll; ++planes) {
       if ((planes & s.mirror) != planes) continue;
-      const Mat m = {planes & kMirrorX ? -1.0 : 1.0, 0, 0, 0, planes & kMirrorY ? -1.0 : 1.0, 0,
-                     0, 0, planes & kMirrorZ ? -1.0 : 1.0};
+      const Mat m = {planes & kMirrorX ? -1.0 : 1.0, 0, 0, 0,
+                     planes & kMirrorY ? -1.0 : 1.0, 0, 0, 0,
+                     planes & kMirrorZ ? -1.0 : 1.0};
       const Mat rm = mul(r, m);
       SymmetryMap map;
       map.centre = s.centre;
