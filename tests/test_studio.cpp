@@ -30,6 +30,7 @@
 #include "io/scene_json.hpp"
 #include "io/sketch_scene.hpp"
 #include "session/history.hpp"
+#include "session/player.hpp"
 #include "sketch3d/sketch.hpp"
 #include "sph2d/shape.hpp"
 #include "support/files.hpp"
@@ -1298,3 +1299,109 @@ TEST_F(Studio, BadSetIsOneClearErrorAndNoWindow) {
   }
 }
 }  // namespace
+// --- Both hands and symmetry (issue 17, items 5 and 7) -----------------------------------------
+
+/// The default sketch the studio opens without a sketch scene, with `cmds` played to `t`.
+flowsculpt::sketch3d::Sketch default_sketch_after(const std::vector<Command>& cmds, double t) {
+  const flowsculpt::io::SketchSceneFile f;
+  flowsculpt::sketch3d::EngineParams params;
+  params.volume = f.volume, params.cell_size = f.cell_size, params.capacity = f.capacity;
+  auto sketch = flowsculpt::sketch3d::Sketch::create(params, {}, f.seed);
+  EXPECT_TRUE(sketch.ok());
+  flowsculpt::session::Player(sketch.value(), cmds, "session").advance_to(t);
+  return std::move(sketch).value();
+}
+
+/// How many active particles within 0.15 m of x = `at` (across) lie below y = `below` [m].
+int count_below(const flowsculpt::sketch3d::Sketch& s, float at, float below) {
+  const auto& p = s.engine().particles();
+  int n = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    n += (p.flags[i] & flowsculpt::sketch3d::kActive) && std::fabs(p.x[i] - at) < 0.15f && p.y[i] < below;
+  return n;
+}
+
+TEST_F(Studio, ShiftHPushesWithBothHandSpheresAtOnce) {
+  // The paint comes from a script (a drag can miss its first frames on a loaded machine): a
+  // stroke across the view at the target's height, y = 1 m, on the depth plane through it.
+  const std::string script = (dir_ / "stroke.jsonl").string();
+  {
+    std::ofstream out(script);  // no curl noise: only the hands move the paint
+    out << flowsculpt::io::to_json_line({.kind = CommandKind::kSetParam, .value = 0.0f, .name = "fluid_diffusion_speed"})
+        << "\n";
+    for (int k = 0; k <= 36; ++k)
+      out << flowsculpt::io::to_json_line({.t = k / 60.0, .kind = k ? CommandKind::kBrushExtend : CommandKind::kBrushBegin,
+                                           .position = {-0.9f + 0.05f * float(k), 1.0f, 0.0f}, .direction = {0, 0, -1}})
+          << "\n";
+    out << flowsculpt::io::to_json_line({.t = 0.62, .kind = CommandKind::kBrushEnd}) << "\n";
+  }
+  const pid_t pid = launch({"--mode", "sketch", "--play", script});
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the script has played
+  xdo("mousemove 380 230");
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  xdo("keydown shift");
+  xdo("keydown h");
+  for (int y = 240; y <= 380; y += 7) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    xdo("mousemove 380 " + std::to_string(y));
+  }
+  xdo("keyup h");
+  xdo("keyup shift");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(quit(pid), 0);
+
+  const flowsculpt::session::Session s = full_session("session.sketch.jsonl");
+  std::vector<Command> without_hands;
+  int on[2] = {0, 0};
+  float x[2] = {0, 0};
+  for (const Command& c : s.commands) {
+    if (c.kind != CommandKind::kHand) {
+      without_hands.push_back(c);
+      continue;
+    }
+    if (c.on) ++on[c.hand], x[c.hand] = c.position.x;
+  }
+  ASSERT_FALSE(without_hands.empty());
+  ASSERT_EQ(without_hands.back().kind, CommandKind::kBrushEnd) << "the stroke is there before the hands";
+  ASSERT_GE(on[0], 5) << "hand 0 followed the pointer";
+  ASSERT_EQ(on[1], on[0]) << "hand 1 moved with it, in the same frames";
+  EXPECT_GT(std::fabs(x[1] - x[0]), 0.2f) << "the two spheres are in two places";
+  // Played headless: the hands pushed the stroke down where each of them went through it.
+  const auto with = default_sketch_after(s.commands, s.time);
+  const auto none = default_sketch_after(without_hands, s.time);
+  // The stroke is 3 cm thick about y = 1 m: paint 2 cm below it was pushed there.
+  for (int h : {0, 1}) {
+    const int pushed = count_below(with, x[h], 0.965f), alone = count_below(none, x[h], 0.965f);
+    EXPECT_GT(pushed, alone + 20) << "hand " << h << " at x = " << x[h] << " pushed paint down ("
+                                  << pushed << " against " << alone << " without the hands)";
+  }
+}
+
+TEST_F(Studio, KSetsRadialSymmetryAndAStrokeIsDrawnTwice) {
+  const pid_t pid = launch({"--mode", "sketch"});
+  xdo("mousemove 300 300");
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  xdo("key k");  // radial 1 → 2
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  drag({{250, 250}, {280, 250}, {310, 250}, {340, 250}, {370, 250}, {400, 250}});
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(quit(pid), 0);
+  const flowsculpt::session::Session s = full_session("session.sketch.jsonl");
+  std::vector<Command> plain;
+  int symmetry = 0;
+  for (const Command& c : s.commands) {
+    if (c.kind == CommandKind::kSymmetry) {
+      ++symmetry;
+      EXPECT_EQ(c.value, 2.0f);
+      EXPECT_EQ(c.mirror, 0);
+    } else {
+      plain.push_back(c);
+    }
+  }
+  ASSERT_EQ(symmetry, 1) << "one symmetry Command, recorded";
+  ASSERT_FALSE(plain.empty()) << "the drag drew a stroke";
+  const std::size_t twice = default_sketch_after(s.commands, s.commands.back().t).engine().active_count();
+  const std::size_t once = default_sketch_after(plain, s.commands.back().t).engine().active_count();
+  EXPECT_GT(once, 50u);
+  EXPECT_EQ(twice, 2 * once);
+}

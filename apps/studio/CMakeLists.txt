@@ -15,7 +15,8 @@ target_include_directories(flowsculpt_studio_params PUBLIC ${CMAKE_CURRENT_SOURC
 target_link_libraries(flowsculpt_studio_params PUBLIC flowsculpt_core)
 
 set(FLOWSCULPT_STUDIO_SOURCES main.cpp studio.cpp app_modes.cpp app_input.cpp app_ui.cpp window.cpp param_panel.cpp shape_mode.cpp
-    sketch_mode.cpp pie_menu.cpp export.cpp hands.cpp pen_tablet.cpp controls.cpp settings.cpp app_settings.cpp)
+    sketch_mode.cpp pie_menu.cpp export.cpp hands.cpp pen_tablet.cpp controls.cpp settings.cpp app_settings.cpp
+    symmetry_ui.cpp)
 add_executable(flowsculpt-studio ${FLOWSCULPT_STUDIO_SOURCES})
 target_include_directories(flowsculpt-studio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${IMGUI_BACKENDS_DIR})
 target_link_libraries(flowsculpt-studio PRIVATE flowsculpt_studio_params flowsculpt_session flowsculpt_audio flowsculpt_leap flowsculpt_leap_ws flowsculpt_input flowsculpt_sketch3d flowsculpt_io flowsculpt_render

@@ -15,6 +15,7 @@
 #include "io/scene_json.hpp"
 #include "render/look_renderer.hpp"
 #include "sim_runner.hpp"
+#include "symmetry_ui.hpp"
 #include "sph2d/shape.hpp"
 
 namespace flowsculpt::studio {
@@ -149,6 +150,7 @@ class ShapeMode {
   static constexpr double kZoomPerNotch = 1.2;
   void send(core::Command c);
   void touch_at(core::Vec2 p);
+  void lift_touch();
   void liquid_sliders();
   void look_selector();
 
@@ -170,6 +172,9 @@ class ShapeMode {
   bool space_key_ = false;     ///< the keyboard's Space is held (not the gamepad's trigger)
   double pan_x_ = 0, pan_y_ = 0;
   bool touch_mode_ = false, touching_ = false;
+  bool both_hands_ = false;  ///< Shift at the touch press: hand 1 mirrors hand 0
+  SymmetryControls symmetry_{false, {0.5f * (file_.scene.container.lo.x + file_.scene.container.hi.x),
+                                     0.5f * (file_.scene.container.lo.y + file_.scene.container.hi.y), 0.0f}};
   // Toolbar/panel state.
   bool flow_on_ = false;
   float flow_speed_ = 0.3f;
