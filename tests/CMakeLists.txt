@@ -42,6 +42,8 @@ flowsculpt_test(test_history LIBS flowsculpt_io flowsculpt_session flowsculpt_sp
                 flowsculpt_test_support_sph2d flowsculpt_test_support_sketch3d)
 flowsculpt_test(test_sketch LIBS flowsculpt_session flowsculpt_sketch3d
                 flowsculpt_test_support_sketch3d)
+flowsculpt_test(test_sketch_colour LIBS flowsculpt_session flowsculpt_sketch3d
+                flowsculpt_test_support_sketch3d)
 flowsculpt_test(test_shape LIBS flowsculpt_session flowsculpt_io flowsculpt_sph2d
                 flowsculpt_test_support_session flowsculpt_test_support_sph2d)
 flowsculpt_test(test_emit LIBS flowsculpt_session flowsculpt_io flowsculpt_sph2d flowsculpt_sketch3d

@@ -21,6 +21,7 @@
 #include "input/audio/blow_commands.hpp"
 #include "input/audio/blow_detector.hpp"
 #include "input/audio/mic_source.hpp"
+#include "input/audio/music_levels.hpp"
 #include "input/audio/ring_buffer.hpp"
 #include "io/command_stream.hpp"
 
@@ -106,6 +107,28 @@ std::vector<std::string> speech_files() {
 std::string short_name(const std::string& path) {
   const fs::path p(path);
   return p.parent_path().filename().string() + "/" + p.filename().string();
+}
+
+// The microphone as a music source of the modulation matrix: level and bands in [0, 1].
+TEST(MusicLevels, LevelAndBandsComeFromTheFeaturesAndTheMeterRisesFastFallsSlowly) {
+  BlockFeatures f;
+  f.level_db = -30.0f, f.low_ratio = 0.5f, f.high_ratio = 0.1f;
+  const MusicLevels m = music_levels(f);
+  EXPECT_FLOAT_EQ(m[0], 0.5f);
+  EXPECT_NEAR(m[1], (-30.0f + 10.0f * std::log10(0.5f) + 60.0f) / 60.0f, 1e-6f);
+  EXPECT_NEAR(m[2], (-30.0f + 10.0f * std::log10(0.4f) + 60.0f) / 60.0f, 1e-6f);
+  EXPECT_NEAR(m[3], (-30.0f + 10.0f * std::log10(0.1f) + 60.0f) / 60.0f, 1e-6f);
+  EXPECT_EQ(music_levels(BlockFeatures{}), (MusicLevels{0, 0, 0, 0})) << "silence (-120 dBFS)";
+  f.level_db = 10.0f, f.low_ratio = 1.0f, f.high_ratio = 0.0f;
+  EXPECT_EQ(music_levels(f), (MusicLevels{1, 1, 0, 0})) << "clamped; an empty band reads 0";
+
+  MusicMeter meter(0.01f, 0.15f);
+  f.level_db = 0.0f;
+  for (int k = 0; k < 6; ++k) meter.update(f, 0.005f);  // 30 ms of full level
+  EXPECT_GT(meter.levels()[0], 0.9f) << "rises within a few attack times";
+  for (int k = 0; k < 6; ++k) meter.update(BlockFeatures{}, 0.005f);  // 30 ms of silence
+  EXPECT_GT(meter.levels()[0], 0.7f) << "falls with the slower release";
+  EXPECT_LT(meter.levels()[0], 0.9f);
 }
 
 TEST(BlowDetector, SpeechDoesNotBlow) {

@@ -118,6 +118,26 @@ std::vector<Command> every_kind() {
     c.pressure = pressure;
     return c;
   };
+  const auto modulate = [](double t, const std::string& name, float value, std::uint32_t rgba) {
+    Command c = valued(t, K::kModulate, value);
+    c.name = name;
+    c.rgba = rgba;
+    return c;
+  };
+  const auto music = [](Command c, std::array<float, 4> audio) {
+    c.audio = audio;
+    return c;
+  };
+  const auto recolor = [](double t, Vec3 at, float strength) {
+    Command c = posed(on_off(t, K::kRecolor, true), at);
+    c.value = strength;
+    return c;
+  };
+  const auto adjust = [](double t, Vec3 hsb) {
+    Command c = make(t, K::kAdjustColor);
+    c.hsb = hsb;
+    return c;
+  };
   const auto emit = [](double t, Vec2 at, Vec3 dir, float speed, float width, Rgba8 rgba) {
     Command c = on_off(t, K::kEmit, true);
     c.point = at;
@@ -174,6 +194,14 @@ std::vector<Command> every_kind() {
       emit(2.7, {0.175f, -9999.999f}, {1.0f, -0.2f, 0.0f}, 1.5f, 1000.0f, {231, 111, 81, 128}),
       emit(2.8, {-0.0f, 1e4f}, {kTiny, 0.0f, 0.0f}, 100.0f, kTiny, {0, 0, 0, 0}),
       make(2.9, K::kEmit),
+      // The modulation matrix and the colour tools; the music sources on brush and blow.
+      modulate(2.9, "velocity_to_size", -0.25f, 0),
+      modulate(2.9, "mic_low_to_color", 0.99999994f, 0xff0000ffu),
+      recolor(2.95, {0.1f, 1.0f, -0.0f}, 1.0f),
+      make(2.95, K::kRecolor),
+      adjust(2.95, {-180.0f, kTiny, 1.0f}),
+      music(pen(2.96, K::kBrushBegin, {0, 1, 0}, {0, 0, -1}, {}, 0.0f), {1.0f, -0.0f, kTiny, 0.5f}),
+      music(posed(valued(2.97, K::kBlow, 1.0f), {0, 1, 1}, {0, 0, -1}), {0.25f, 0.0f, 0.0f, 0.0f}),
       set_param(3600.0, "_a0", std::numeric_limits<float>::max()),
       set_param(1e300, std::string(64, 'z'), -kTiny),
   };
@@ -232,7 +260,7 @@ TEST(CommandStream, RoundTripOfEveryKindIsBitExact) {
     EXPECT_TRUE(same_bits(r.value(), c)) << line;
     EXPECT_EQ(to_json_line(r.value()), line);  // writing is a fixed point
   }
-  EXPECT_EQ(kinds.size(), 22u);  // every CommandKind
+  EXPECT_EQ(kinds.size(), 25u);  // every CommandKind
 }
 
 TEST(CommandStream, RoundTripOfRandomBitsIsExact) {
@@ -412,10 +440,11 @@ TEST(CommandStream, Writes3DKindsWithTheirFieldsOnly) {
 
   Command blow = posed(make(5, CommandKind::kBlow), {0, 1, 2}, {0, 0, 1});
   blow.value = 50;
-  blow.joystick = {1, 1};  // not fields of blow
+  blow.joystick = {1, 1};  // the modulation sources now (a modulated blow strength follows them)
   blow.pressure = 1;
-  EXPECT_EQ(to_json_line(blow),
-            R"({"t": 5, "cmd": "blow", "value": 50, "pos": [0, 1, 2], "dir": [0, 0, 1]})");
+  blow.width = 2;  // not a field of blow
+  EXPECT_EQ(to_json_line(blow), R"({"t": 5, "cmd": "blow", "value": 50, "pos": [0, 1, 2], "dir": [0, 0, 1], )"
+                                R"("joy": [1, 1], "pressure": 1})");
 
   Command freeze = make(6, CommandKind::kFreeze);
   freeze.on = true;
@@ -449,8 +478,9 @@ TEST(CommandStream, Writes3DKindsWithTheirFieldsOnly) {
   EXPECT_EQ(normalized(hand).direction, Vec3{});
   EXPECT_EQ(normalized(erase_off), make(4, CommandKind::kErase));
   const Command nb = normalized(blow);
-  EXPECT_EQ(nb.joystick, Vec2{});
-  EXPECT_EQ(nb.pressure, 0.0f);
+  EXPECT_EQ(nb.joystick, (Vec2{1, 1}));
+  EXPECT_EQ(nb.pressure, 1.0f);
+  EXPECT_EQ(nb.width, 0.0f);
   EXPECT_EQ(nb.direction, (Vec3{0, 0, 1}));
   const Command nbr = normalized(b);
   EXPECT_EQ(nbr.value, 0.0f);
@@ -732,7 +762,7 @@ TEST(CommandStream, MalformedLinesNameTheLineAndField) {
   const std::string kinds =
       "stroke_begin, stroke_extend, stroke_end, attract, flow, select, scale, "
       "viscosity_begin, viscosity, touch, reset, set, brush_begin, brush_extend, brush_end, "
-      "hand, blow, erase, freeze, pause, preset, emit";
+      "hand, blow, erase, freeze, pause, preset, emit, modulate, recolor, adjust_color";
   const std::string pos_expected = "(expected [x, y, z] in metres, each -10000..10000)";
   const std::string dir_expected =
       "(expected a direction [x, y, z], not all zero, each -10000..10000)";
@@ -742,6 +772,17 @@ TEST(CommandStream, MalformedLinesNameTheLineAndField) {
   const std::vector<Case> cases = {
       {R"({"t": 0.5, "cmd": "viscosity", "value": 1.5})", R"(1.5)",
        "value: 1.5 is out of range 0..1 for \"viscosity\""},
+      {R"({"t": 0, "cmd": "adjust_color", "hsb": [10, 2, 0]})", R"(2, 0])",
+       "hsb[1]: 2 is out of range -1..1 for \"adjust_color\" (saturation)"},
+      {R"({"t": 0, "cmd": "adjust_color", "hsb": [190, 0, 0]})", R"(190)",
+       "hsb[0]: 190 is out of range -180..180 for \"adjust_color\""},
+      {R"({"t": 0, "cmd": "adjust_color"})", "",
+       "hsb: missing required key for \"adjust_color\" (expected [hue degrees -180..180, "
+       "saturation -1..1, brightness -1..1])"},
+      {R"({"t": 0, "cmd": "brush_begin", "pos": [0, 0, 0], "dir": [0, 0, -1], "audio": [0, 1.5, 0, 0]})",
+       R"(1.5)", "audio[1]: 1.5 is out of range 0..1 for \"brush_begin\""},
+      {R"({"t": 0, "cmd": "recolor", "on": true, "pos": [0, 0, 0], "value": 2})", R"(2})",
+       "value: 2 is out of range 0..1 for \"recolor\""},
       {R"({"t": 0, "cmd": "flow", "value": 1, "speed": 2})", R"("speed")",
        "speed: unknown key (expected one of \"t\", \"cmd\", \"value\")"},
       {R"({"t": 0, "cmd": "flow", "valeu": 1})", R"("valeu")",
@@ -881,7 +922,7 @@ TEST(CommandStream, MalformedLinesNameTheLineAndField) {
       {R"({"t": 0, "cmd": "brush_begin", "pos": [0, 0, 0], "dir": [0, 0, 1], "tilt": 1})",
        R"("tilt")",
        "tilt: unknown key (expected one of \"t\", \"cmd\", \"pos\", \"dir\", \"joy\", "
-       "\"pressure\")"},
+       "\"pressure\", \"audio\")"},
       {R"({"t": 0, "cmd": "brush_end", "pos": [0, 0, 0]})", R"("pos")",
        "pos: unknown key (expected one of \"t\", \"cmd\")"},
       {R"({"t": 0, "cmd": "brush_end", "on": false})", R"("on")",
@@ -918,7 +959,8 @@ TEST(CommandStream, MalformedLinesNameTheLineAndField) {
        R"([0, 0, 0]})",
        "dir: [0, 0, 0] is the zero vector (expected a direction [x, y, z], not all zero)"},
       {R"({"t": 0, "cmd": "blow", "value": 10, "pos": [0, 0, 0], "dir": [0, 0, 1], "on": true})",
-       R"("on")", "on: unknown key (expected one of \"t\", \"cmd\", \"value\", \"pos\", \"dir\")"},
+       R"("on")", "on: unknown key (expected one of \"t\", \"cmd\", \"value\", \"pos\", \"dir\", \"joy\", "
+       "\"pressure\", \"audio\")"},
       // freeze, pause
       {R"({"t": 0, "cmd": "freeze"})", "",
        "on: missing required key for \"freeze\" (expected true or false)"},

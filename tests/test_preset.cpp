@@ -115,8 +115,8 @@ TEST(Preset, RandomPresetsRoundTripExactly) {
     const int n = int(rng.next() % (kMaxModulations + 1));
     for (int k = 0; k < n; ++k) {
       Modulation m;
-      m.source = kAllModSources[rng.next() % 4];
-      m.target = kAllModTargets[rng.next() % 4];
+      m.source = kAllModSources[rng.next() % kAllModSources.size()];
+      m.target = kAllModTargets[rng.next() % kAllModTargets.size()];
       m.weight = rng.uniform();
       if (m.target == ModTarget::kColor) {
         m.color = {std::uint8_t(rng.next()), std::uint8_t(rng.next()), std::uint8_t(rng.next()),
@@ -223,7 +223,7 @@ TEST(Preset, BadFilesGiveOneLineNamingFileLineAndField) {
       {"{\"brush\": {\"modulations\": [\n  {\"source\": \"velocity\", \"target\": \"size\", "
        "\"offset\": 0.01},\n  {\"source\": \"tilt\", \"target\": \"size\", \"offset\": 0.01}\n]}}",
        "bad.json:3:14: brush.modulations[1].source: unknown value \"tilt\" (expected one of "
-       "joystick_x, joystick_y, velocity, pressure)"},
+       "joystick_x, joystick_y, velocity, pressure, blow, mic_level, mic_low, mic_mid, mic_high)"},
       {"{\"brush\": {\"modulations\": [\n  {\"source\": \"velocity\",\n   \"target\": "
        "\"size\"}\n]}}",
        "bad.json:2:3: brush.modulations[0].offset: missing required key for the \"size\" target "
@@ -240,7 +240,7 @@ TEST(Preset, BadFilesGiveOneLineNamingFileLineAndField) {
        "bad.json:2:12: brush.modulations[0].weight: must be in [0, 1], got 1.5"},
       {"{\"brush\": {\"modulations\": [{\"target\": \"size\", \"offset\": 0.01}]}}",
        "bad.json:1:28: brush.modulations[0].source: missing required key (expected one of "
-       "joystick_x, joystick_y, velocity, pressure)"},
+       "joystick_x, joystick_y, velocity, pressure, blow, mic_level, mic_low, mic_mid, mic_high)"},
       {"{\"brush\": {\"modulations\": [{\"source\": \"pressure\", \"target\": \"density\", "
        "\"offset\": 500}]}}",
        "bad.json:1:82: brush.modulations[0].offset: must be in [-200, 200] (particles/m)^(1/3), "

@@ -459,6 +459,21 @@ TEST_F(Studio, ScreenshotsAndClipGoToTheXdgFoldersWithoutOverwriting) {
   EXPECT_GE(std::stoi(line.substr(line.rfind(',') + 1)), 20) << "at least 2/3 s at 30 fps: " << line;
 }
 
+/// A Sketch on the default volume the studio opens without a sketch scene, with `s` replayed
+/// into it through a History (as the studio records it); an error when one is refused.
+flowsculpt::core::Result<flowsculpt::sketch3d::Sketch> replayed_default_sketch(const flowsculpt::session::Session& s) {
+  const flowsculpt::io::SketchSceneFile f;
+  flowsculpt::sketch3d::EngineParams params;
+  params.volume = f.volume, params.cell_size = f.cell_size, params.capacity = f.capacity;
+  auto sketch = flowsculpt::sketch3d::Sketch::create(params, {}, f.seed);
+  if (!sketch) return sketch.error();
+  flowsculpt::session::History<flowsculpt::sketch3d::Sketch> history(sketch.value(),
+                                                                    {.tick = double(sketch.value().step_seconds())});
+  if (const std::size_t refused = history.replay(s); refused > 0)
+    return flowsculpt::core::Error{std::to_string(refused) + " Commands refused"};
+  return sketch;
+}
+
 TEST_F(Studio, SavedSessionsReplayHeadlessToTheAppsStateHash) {
   const std::string hashes = (dir_ / "hashes.txt").string();
   const pid_t pid = launch({"--scene", scene_, "--state-hash-file", hashes});
@@ -495,14 +510,8 @@ TEST_F(Studio, SavedSessionsReplayHeadlessToTheAppsStateHash) {
   // Sketch: the default volume the studio opens without a sketch scene.
   const flowsculpt::session::Session sketch_session = full_session("session.sketch.jsonl");
   ASSERT_GE(sketch_session.commands.size(), 3u);
-  const flowsculpt::io::SketchSceneFile f;
-  flowsculpt::sketch3d::EngineParams params;
-  params.volume = f.volume, params.cell_size = f.cell_size, params.capacity = f.capacity;
-  auto sketch = flowsculpt::sketch3d::Sketch::create(params, {}, f.seed);
+  auto sketch = replayed_default_sketch(sketch_session);
   ASSERT_TRUE(sketch.ok());
-  flowsculpt::session::History<flowsculpt::sketch3d::Sketch> sketch_history(
-      sketch.value(), {.tick = double(sketch.value().step_seconds())});
-  EXPECT_EQ(sketch_history.replay(sketch_session), 0u);
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(sketch.value().state_hash()));
   EXPECT_EQ(hex, sketch_hex) << "Sketch session replayed to t " << sketch_session.time;
 }
@@ -989,6 +998,106 @@ TEST_F(Studio, FrameStatsAreReportedAtExitPastTheFirstTenFrames) {
   EXPECT_NE(text.str().find("flowsculpt-studio: all: 30 UI frames, UI+render work per frame: mean "), std::string::npos)
       << text.str();
   EXPECT_NE(text.str().find("flowsculpt-studio: at exit: Shape | "), std::string::npos) << text.str();
+}
+
+/// The brush colours a session's "set brush_color_*" Commands gave, one per completed r, g, b.
+std::vector<flowsculpt::core::Rgba8> brush_colours(const std::vector<Command>& cmds) {
+  std::vector<flowsculpt::core::Rgba8> out;
+  std::uint8_t rgb[3] = {0, 0, 0};
+  for (const Command& c : cmds) {
+    if (c.kind != CommandKind::kSetParam || c.name.rfind("brush_color_", 0) != 0) continue;
+    const char ch = c.name.back();
+    const auto v = std::uint8_t(std::lround(c.value * 255.0f));
+    rgb[ch == 'r' ? 0 : ch == 'g' ? 1 : 2] = v;
+    if (ch == 'b') out.push_back({rgb[0], rgb[1], rgb[2], 255});
+  }
+  return out;
+}
+
+TEST_F(Studio, PaletteKeysPickPinAndRecallColours) {
+  const pid_t pid = launch({"--mode", "sketch"});
+  xdo("mousemove 480 450");
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  const auto key = [&](const std::string& k) {
+    xdo("key " + k);
+    std::this_thread::sleep_for(std::chrono::milliseconds(250));
+  };
+  key("3");  // the third favourite: ochre
+  drag({{300, 450}, {360, 450}, {420, 450}, {480, 450}});
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  key("shift+7");  // pins the brush colour (ochre) on 7
+  key("1");        // ink blue
+  key("7");        // ochre again
+  ASSERT_EQ(quit(pid), 0);
+  const std::vector<Command> cmds = session("session.sketch.jsonl");
+  const std::vector<flowsculpt::core::Rgba8> colours = brush_colours(cmds);
+  const flowsculpt::core::Rgba8 ochre{204, 153, 51, 255}, ink{60, 120, 216, 255};
+  ASSERT_EQ(colours.size(), 3u) << "3, 1 and 7 each set the brush colour; Shift+7 sets nothing";
+  EXPECT_EQ(colours[0], ochre);
+  EXPECT_EQ(colours[1], ink);
+  EXPECT_EQ(colours[2], ochre) << "7 recalls the colour pinned there";
+  const auto begin = std::find_if(cmds.begin(), cmds.end(), [](const Command& c) { return c.kind == CommandKind::kBrushBegin; });
+  ASSERT_NE(begin, cmds.end());
+  auto replayed = replayed_default_sketch(full_session("session.sketch.jsonl"));
+  ASSERT_TRUE(replayed.ok()) << replayed.error().message;
+  const auto& particles = replayed.value().engine().particles();
+  ASSERT_GT(particles.size(), 50u);
+  for (std::uint32_t c : particles.rgba) ASSERT_EQ(flowsculpt::core::Rgba8::unpack(c), ochre) << "painted in the picked colour";
+}
+
+/// Where the modulation matrix (K) shows the cell stroke speed → colour at 960x600 with ImGui's
+/// default font [window px] (modulation_panel.cpp: the window at 20, 60, cells 64 px wide).
+constexpr std::pair<int, int> kSpeedToColourCell{367, 179};
+
+TEST_F(Studio, AModulationCellBindsAndTheNextStrokeEmitsTheModulatedColour) {
+  const pid_t pid = launch({"--mode", "sketch"});
+  // The pointer starts wherever the last test left it (over the panel, say): let a slow frame
+  // see it over the scene before the button goes down.
+  xdo("mousemove 250 470");
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  drag({{250, 470}, {300, 470}, {350, 470}, {400, 470}, {450, 470}});  // before: the brush colour
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Slow frames under load: each step waits for a few of them (ImGui 1.86 reads the button's
+  // state once per frame, so the button is held down over several).
+  const auto frames = [](int ms) { std::this_thread::sleep_for(std::chrono::milliseconds(ms)); };
+  xdo("key k");  // the modulation matrix
+  frames(1500);
+  xdo("mousemove " + std::to_string(kSpeedToColourCell.first) + " " + std::to_string(kSpeedToColourCell.second));
+  frames(800);
+  xdo("mousedown 1");  // "+" in the cell stroke speed → colour
+  frames(600);
+  xdo("mouseup 1");
+  frames(800);
+  xdo("key k");
+  frames(1000);
+  xdo("mousemove 250 530");
+  frames(600);
+  drag({{250, 530}, {300, 530}, {350, 530}, {400, 530}, {450, 530}});  // after: speed tints it
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(quit(pid), 0);
+
+  flowsculpt::session::Session s = full_session("session.sketch.jsonl");
+  const auto bind = std::find_if(s.commands.begin(), s.commands.end(), [](const Command& c) { return c.kind == CommandKind::kModulate; });
+  ASSERT_NE(bind, s.commands.end()) << "the click sent a modulate Command";
+  EXPECT_EQ(bind->name, "velocity_to_color");
+  EXPECT_EQ(bind->value, 1.0f);
+  const std::size_t begins_before = std::size_t(std::count_if(s.commands.begin(), bind, [](const Command& c) { return c.kind == CommandKind::kBrushBegin; }));
+  ASSERT_EQ(begins_before, 1u) << "one stroke before the binding, one after";
+  const flowsculpt::core::Rgba8 base = flowsculpt::sketch3d::Preset{}.brush.color;
+  const auto tinted = [&](const flowsculpt::session::Session& session) {
+    auto sketch = replayed_default_sketch(session);
+    EXPECT_TRUE(sketch.ok()) << sketch.error().message;
+    std::size_t n = 0;
+    if (sketch.ok())
+      for (std::uint32_t c : sketch.value().engine().particles().rgba) n += flowsculpt::core::Rgba8::unpack(c) != base;
+    return n;
+  };
+  EXPECT_GT(tinted(s), 100u) << "the stroke after the binding is tinted by its speed";
+  const auto at = std::size_t(bind - s.commands.begin());
+  std::erase(s.action_starts, at);  // the binding was an action of its own
+  for (std::size_t& a : s.action_starts) a -= a > at;
+  s.commands.erase(bind);
+  EXPECT_EQ(tinted(s), 0u) << "without the binding nothing is";
 }
 
 }  // namespace

@@ -10,7 +10,8 @@ pkg_check_modules(XI REQUIRED IMPORTED_TARGET xi x11)
 find_path(IMGUI_BACKENDS_DIR imgui_impl_glfw.h PATH_SUFFIXES imgui/backends REQUIRED)
 
 set(FLOWSCULPT_STUDIO_SOURCES main.cpp studio.cpp app_modes.cpp app_input.cpp app_ui.cpp window.cpp shape_mode.cpp
-    sketch_mode.cpp pie_menu.cpp export.cpp hands.cpp pen_tablet.cpp)
+    sketch_mode.cpp pie_menu.cpp export.cpp hands.cpp pen_tablet.cpp
+    modulation_panel.cpp colour_panel.cpp palette.cpp)
 add_executable(flowsculpt-studio ${FLOWSCULPT_STUDIO_SOURCES})
 target_include_directories(flowsculpt-studio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${IMGUI_BACKENDS_DIR})
 target_link_libraries(flowsculpt-studio PRIVATE flowsculpt_session flowsculpt_audio flowsculpt_leap flowsculpt_leap_ws flowsculpt_input flowsculpt_sketch3d flowsculpt_io flowsculpt_render

@@ -83,6 +83,7 @@ void App::send_to_mode(const FrameInput& in, const input::GamepadActions& pa, Ac
 void App::update_devices(const FrameInput& in, double now_wall) {
   pen_.poll();
   modes_.sketch.set_pen_pressure(pen_.pressure());
+  modes_.sketch.set_music(blowing_.mic ? blowing_.mic->music() : input::audio::MusicLevels{});
   {
     std::vector<core::Command> from_hands;
     hands_.set_focused(window_.focused());

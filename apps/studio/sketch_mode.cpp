@@ -109,6 +109,7 @@ void SketchModel::publish(SketchFrame& f) const {
   f.active_mask = v.active_mask;
   f.active = sketch_.engine().active_count();
   f.tools = sketch_.tools();
+  f.sources = sketch_.sources();
   f.settings = sketch_.settings();
   f.paused = sketch_.engine().paused();
   f.frozen = frozen_;
@@ -175,6 +176,7 @@ void SketchMode::save_preset_ui() {
 }
 
 void SketchMode::send(Command c) {
+  if (c.kind == CommandKind::kBrushBegin) palette_.used(runner_.front().frame.settings.brush.color);
   c.t = runner_.front().info.time;
   runner_.push(std::move(c));
 }
@@ -198,7 +200,8 @@ void SketchMode::set_preview(bool on) {
     end_gesture();
     if (erasing_) send({.kind = CommandKind::kErase, .on = false, .position = tip_});
     if (hand_) send({.kind = CommandKind::kHand, .on = false, .position = tip_});
-    erasing_ = eraser_toggled_ = hand_ = false;
+    if (recoloring_) recolor_at_tip(false);
+    erasing_ = eraser_toggled_ = hand_ = recolor_toggled_ = false;
   }
   preview_ = on;
 }
@@ -238,7 +241,7 @@ void SketchMode::handle(const FrameInput& in) {
       if (e.mods & GLFW_MOD_CONTROL) depth_ -= float(e.scroll) * 0.05f;  // away from the viewer
       else camera_.zoom_wheel(float(e.scroll));
       pointer_ray(e.x, e.y, in.fb_w, in.fb_h, dir_, tip_);
-    } else if (e.type == T::kKey && !in.keyboard_taken) {
+    } else if (e.type == T::kKey && !in.keyboard_taken && !colour_key(e)) {
       if (e.code == GLFW_KEY_F && e.press)
         send({.kind = CommandKind::kFreeze, .on = !runner_.front().frame.frozen});
       else if (e.code == GLFW_KEY_E) {
@@ -253,6 +256,7 @@ void SketchMode::handle(const FrameInput& in) {
     if (e.type == T::kMove || e.type == T::kScroll) {
       if (erasing_) send({.kind = CommandKind::kErase, .on = true, .position = tip_});
       if (hand_) send({.kind = CommandKind::kHand, .on = true, .position = tip_});
+      if (recoloring_) recolor_at_tip(true);
     }
   }
 }
@@ -273,6 +277,7 @@ void SketchMode::draw(int fb_w, int fb_h) {
   if (t.eraser && eraser_look_ != kHidden)
     spheres.push_back({t.eraser_at, t.eraser_radius, render::ToolSphere::kEraserColor,
                        eraser_look_ == kSolid ? Look::kSolid : Look::kOutline});
+  if (t.recolor) spheres.push_back({t.recolor_at, t.recolor_radius, f.settings.brush.color, Look::kOutline});
   // The 3D cursor at the brush tip, in the brush colour; brighter while emitting.
   core::Rgba8 c = f.settings.brush.color;
   c.a = brushing_ ? 230 : 120;
@@ -338,6 +343,11 @@ void SketchMode::panel() {
   preset_buttons();
   if (ImGui::ColorEdit3("brush colour", ui_color_)) send_color();
   tip("The colour new strokes are painted in.");
+  colour_panel();
+  if (ImGui::Button("Modulation matrix (K)")) show_modulation_ = !show_modulation_;
+  tip("Bind the joystick, stroke speed, pen pressure, blowing or music to brush size, density, "
+      "colour, spray and blow strength.");
+  modulation_window();
   for (std::string_view section : {"brush", "fluid", "tools"}) {
     ImGui::Separator();
     ImGui::TextUnformatted(std::string(section).c_str());
@@ -391,7 +401,7 @@ void SketchMode::look_panel() {
 
 Command SketchMode::brush(CommandKind kind) const {
   return {.kind = kind, .position = tip_, .direction = dir_, .joystick = joystick_,
-          .pressure = std::max(pressure_, pen_pressure_)};
+          .pressure = std::max(pressure_, pen_pressure_), .audio = audio_};
 }
 
 void SketchMode::toggle_eraser() {
@@ -462,8 +472,14 @@ void SketchMode::blow(float level, double wall_time) {
     return;
   }
   const bool moved = !(apex == blow_apex_) || !(axis == blow_axis_);
-  if (wall_time - blow_sent_at_ < 0.05 || (std::abs(level - blow_sent_) < 0.02f && !moved)) return;
-  send({.kind = CommandKind::kBlow, .value = level, .position = apex, .direction = axis});
+  // The modulation sources go with it, so a blow strength bound to them follows them live.
+  const Command sources = brush(CommandKind::kBlow);
+  const bool sources_moved = !(sources.joystick == blow_sources_.joystick) ||
+                             sources.pressure != blow_sources_.pressure || sources.audio != blow_sources_.audio;
+  if (wall_time - blow_sent_at_ < 0.05 || (std::abs(level - blow_sent_) < 0.02f && !moved && !sources_moved)) return;
+  send({.kind = CommandKind::kBlow, .value = level, .position = apex, .direction = axis, .joystick = sources.joystick,
+        .pressure = sources.pressure, .audio = sources.audio});
+  blow_sources_ = sources;
   blow_sent_ = level, blow_sent_at_ = wall_time, blow_apex_ = apex, blow_axis_ = axis;
 }
 
@@ -479,6 +495,10 @@ std::vector<PieItem> SketchMode::pie_items() {
                      param_sliders("tools");
                      tool_looks();
                    }});
+  items.push_back({"Colours...", "The palette (keys 1-9), the recolour strength, the hue of everything drawn.", {},
+                   [this] { colour_panel(); }});
+  items.push_back({"Recolour", "Repaint what the brush sphere touches in the brush colour (again: stop).",
+                   [this] { toggle_recolor(); }, {}});
   items.push_back({"Presets...", "Water, honey, smoke, ink, marbling: a whole look at once.", {}, [this] { preset_buttons(); }});
   items.push_back({"Pause", "Stop the motion; you can still draw and erase.", [this] { toggle_pause(); }, {}});
   items.push_back({"Freeze", "Stop everything drawn so far; hand and blowing wake it.",
@@ -490,7 +510,7 @@ std::vector<PieItem> SketchMode::pie_items() {
 std::string SketchMode::hud() const {
   const auto& p = runner_.front();
   char buf[256];
-  const char* tool = brushing_ ? "brush (drawing)" : erasing_ ? "eraser" : hand_ ? "hand" : "brush";
+  const char* tool = brushing_ ? "brush (drawing)" : erasing_ ? "eraser" : hand_ ? "hand" : recoloring_ ? "recolour" : "brush";
   if (!p.info.ready)
     std::snprintf(buf, sizeof buf, "Sketch | preparing the volume...");
   else

@@ -1,6 +1,7 @@
 #pragma once
 /// Sketch mode (seed 001): 3D curl-noise particles drawn with a brush on a depth plane under
 /// the pointer, an orbit camera, and the hand, eraser, freeze and pause tools on keys.
+#include <array>
 #include <functional>
 #include <memory>
 #include <string>
@@ -11,6 +12,7 @@
 #include "input/gamepad.hpp"
 #include "pie_menu.hpp"
 #include "io/sketch_scene.hpp"
+#include "palette.hpp"
 #include "render/billboard_renderer.hpp"
 #include "render/orbit_camera.hpp"
 #include "sim_runner.hpp"
@@ -26,6 +28,7 @@ struct SketchFrame {
   std::uint8_t active_mask = 1;
   std::size_t active = 0;
   sketch3d::ToolState tools;
+  sketch3d::SourceValues sources;  ///< the modulation sources now (the matrix's meters)
   sketch3d::Preset settings;
   bool paused = false, frozen = false;
 };
@@ -95,6 +98,9 @@ class SketchMode {
   /// The pen's pressure in [0, 1] (0: no pen): the pressure modulation source of brush
   /// Commands, unless the gamepad's trigger gives one.
   void set_pen_pressure(float p) { pen_pressure_ = p; }
+  /// The microphone's music levels (level, low, mid, high in [0, 1]): the music sources of
+  /// the modulation matrix, sent with brush and blow Commands.
+  void set_music(const std::array<float, 4>& levels) { audio_ = levels; }
   /// A Command from another input (the hand tracker), applied at the current time.
   void send_external(core::Command c) { send(std::move(c)); }
   /// Blowing ([seed001 §4.5.2]) at `level` ≥ 0 from the viewer along the view direction; sends
@@ -141,6 +147,16 @@ class SketchMode {
 
  private:
   void send(core::Command c);
+  // The modulation matrix (modulation_panel.cpp): a window of source → target cells (K).
+  void modulation_window();
+  void modulation_cell(sketch3d::ModSource s, sketch3d::ModTarget t, const sketch3d::Preset& settings);
+  // Colour (colour_panel.cpp): palette on keys 1–9, recolour brush (C), hue/saturation/brightness.
+  void colour_panel();
+  void palette_row();
+  void pick_colour(core::Rgba8 c);
+  bool colour_key(const InputEvent& e);  ///< 1–9, Shift+1–9, C, K; true when it took the event
+  void recolor_at_tip(bool on);
+  void toggle_recolor();
   /// A brush Command at the tip with the current modulation sources (joystick, pressure).
   core::Command brush(core::CommandKind kind) const;
   void param_sliders(std::string_view section);
@@ -175,6 +191,13 @@ class SketchMode {
   double blow_sent_at_ = -1e9;
   core::Vec3 blow_apex_{}, blow_axis_{};
   float pressure_ = 0.0f, pen_pressure_ = 0.0f;
+  std::array<float, 4> audio_{};  ///< the microphone's music levels (set_music)
+  core::Command blow_sources_{};  ///< joystick, pressure and audio of the last blow sent
+  bool show_modulation_ = false;  ///< the modulation matrix window (K)
+  Palette palette_;
+  bool recoloring_ = false, recolor_toggled_ = false;
+  float recolor_strength_ = 0.5f;
+  float hsb_[3] = {0, 0, 0};      ///< the pending hue / saturation / brightness adjustment
   static constexpr int kOutline = 0, kSolid = 1, kHidden = 2;
   int hand_look_ = kOutline, eraser_look_ = kOutline;
   double drag_x_ = 0, drag_y_ = 0;

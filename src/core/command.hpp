@@ -9,6 +9,7 @@
 /// The kinds follow the seven gesture commands of seed 000 (Table 1, [seed000 §4.1]–[seed000 §4.6]) plus the
 /// parameter changes that any tool may make. Plain data; io/command_stream.hpp reads and
 /// writes them as JSON lines (docs/command-stream.md).
+#include <array>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -41,7 +42,10 @@ enum class CommandKind : std::uint8_t {
   kBrushExtend,  ///< the next tip sample of the open stroke (same fields)
   kBrushEnd,     ///< the open stroke ends
   kHand,         ///< `on`: the hand sphere at `position` pushes particles ([seed001 eq.2]); repeated to move it
-  kBlow,         ///< `value` = blow level ≥ 0 (0 stops): the cone from apex `position` along `direction` ([seed001 eq.3])
+  /// `value` = blow level ≥ 0 (0 stops): the cone from apex `position` along `direction`
+  /// ([seed001 eq.3]); `joystick`, `pressure` and `audio` are the modulation sources now (the
+  /// blow strength target follows them while blowing).
+  kBlow,
   kErase,        ///< `on`: the eraser sphere at `position` removes what it touches ([seed001 §4.5.3]); repeated to move it
   kFreeze,       ///< `on`: every existing particle freezes ([seed001 §4.6]); off: all thaw
   kPause,        ///< `on`: diffusion and interaction pause; drawing and erasing still work ([seed001 §4.6])
@@ -53,6 +57,20 @@ enum class CommandKind : std::uint8_t {
   /// across `width` [m] in the colour `rgba` (0: the scene's fluid colour); repeated to move
   /// or change it. Off: it stops (docs/command-stream.md, "emit").
   kEmit,
+
+  // The 3D sketch's modulation matrix and colour tools (issue 17; after kEmit, so that the
+  // values above stay as they were).
+  /// Sets one cell of the brush's source → target matrix ([seed001 §4.4]): `name` is
+  /// "<source>_to_<target>" (sketch3d::binding_name), `value` its amount (the offset A_m of
+  /// [seed001 eq.5] for a scalar target; the weight w_m in [0, 1] for "color", whose target
+  /// colour is `rgba`); an amount of 0 removes the binding.
+  kModulate,
+  /// `on`: the recolour brush at `position` repaints what lies inside the brush sphere towards
+  /// the brush colour by `value` (strength in [0, 1]); repeated to move it.
+  kRecolor,
+  /// The whole sketch's colours turn by `hsb` (hue degrees, saturation and brightness scale;
+  /// sketch3d/colour.hpp).
+  kAdjustColor,
 };
 
 /// What a stroke draws or a selection picks.
@@ -76,10 +94,15 @@ struct Command {
   /// kBrush*: pointing direction; kBlow: cone axis; kEmit: nozzle direction (x, y; z = 0).
   /// Any length > 0.
   Vec3 direction{};
-  Vec2 joystick{};           ///< kBrush*: modulation sources joystick X, Y in [−1, 1] ([seed001 §4.4])
-  float pressure = 0.0f;     ///< kBrush*: pen pressure in [0, 1] ([seed001 §4.4])
+  Vec2 joystick{};           ///< kBrush*, kBlow: modulation sources joystick X, Y in [−1, 1] ([seed001 §4.4])
+  float pressure = 0.0f;     ///< kBrush*, kBlow: pen pressure in [0, 1] ([seed001 §4.4])
   float width = 0.0f;        ///< kEmit: nozzle width [m], > 0 while on
-  std::uint32_t rgba = 0;    ///< kEmit: poured colour (packed Rgba8, alpha > 0); 0: the scene's
+  std::uint32_t rgba = 0;    ///< kEmit: poured colour (packed Rgba8, alpha > 0); 0: the scene's; kModulate: C_m
+  /// kBrush*, kBlow: the microphone's level and low, mid, high bands, each in [0, 1] (the
+  /// music sources of the modulation matrix; input/audio/music_levels.hpp).
+  std::array<float, 4> audio{};
+  /// kAdjustColor: hue turn [degrees, -180..180], saturation and brightness scale − 1 [-1..1].
+  Vec3 hsb{};
 
   bool operator==(const Command&) const = default;
 };
@@ -107,8 +130,11 @@ inline constexpr Named<CommandKind> kCommandKindNames[] = {
     {CommandKind::kFreeze, "freeze"},
     {CommandKind::kPause, "pause"},
     {CommandKind::kPreset, "preset"},
-    {CommandKind::kEmit, "emit"}};
-static_assert(names_every_value(kCommandKindNames, CommandKind::kEmit));
+    {CommandKind::kEmit, "emit"},
+    {CommandKind::kModulate, "modulate"},
+    {CommandKind::kRecolor, "recolor"},
+    {CommandKind::kAdjustColor, "adjust_color"}};
+static_assert(names_every_value(kCommandKindNames, CommandKind::kAdjustColor));
 
 /// The name of a kind in kCommandKindNames.
 std::string_view to_string(CommandKind kind);

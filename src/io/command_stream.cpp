@@ -89,6 +89,9 @@ std::string number_expectation(Field f, CommandKind kind) {
   if (f & (kFX | kFY | kFOutline | kFPos | kFDir | kFWidth)) {
     return "a number in metres";
   }
+  if (f == kFAudio) {
+    return "a number, 0..1";
+  }
   return f == kFJoy ? "a number, -1..1" : session::field_expectation(f, kind);
 }
 
@@ -180,6 +183,22 @@ class LineReader {
              quoted(s) + " has alpha 0, which is invisible (expected " + expected + ")");
       }
       c.rgba = rgba.packed();
+    }
+    if (const Node* n = (live & kFAudio) ? get(kFAudio) : nullptr) {
+      std::array<double, 4> a{};
+      numbers(*n, "audio", kFAudio, expectation(kFAudio), a);
+      c.audio = {float(a[0]), float(a[1]), float(a[2]), float(a[3])};
+    }
+    if (live & kFHsb) {
+      const Node& n = require(kFHsb);
+      std::array<double, 3> h{};
+      numbers(n, "hsb", kFHsb, expectation(kFHsb), h);
+      for (std::size_t i = 0; i < h.size(); ++i) {
+        if (std::string p = session::hsb_problem(i, h[i]); !p.empty()) {
+          fail(n.items[i].pos, json::index_path("hsb", i), p);
+        }
+      }
+      c.hsb = {float(h[0]), float(h[1]), float(h[2])};
     }
     return c;
   }
@@ -551,9 +570,10 @@ std::string to_json_line(const Command& c) {
   // The optional fields only when not the default in bits (-0.0 is written).
   const auto is_default = [](float v) { return std::bit_cast<std::uint32_t>(v) == 0u; };
   const bool joy_default = is_default(c.joystick.x) && is_default(c.joystick.y);
+  const bool audio_default = std::all_of(c.audio.begin(), c.audio.end(), is_default);
   for (const auto& [f, name] : session::kFieldNames) {
     if (!(live & f) || (f == kFJoy && joy_default) || (f == kFPressure && is_default(c.pressure)) ||
-        (f == kFColor && c.rgba == 0)) {
+        (f == kFColor && c.rgba == 0) || (f == kFAudio && audio_default)) {
       continue;
     }
     s += ", ";
@@ -602,6 +622,12 @@ std::string to_json_line(const Command& c) {
         break;
       case kFColor:
         s += json::color_text(core::Rgba8::unpack(c.rgba));
+        break;
+      case kFAudio:
+        s += vec(c.audio);
+        break;
+      case kFHsb:
+        s += vec(std::array<float, 3>{c.hsb.x, c.hsb.y, c.hsb.z});
         break;
     }
   }

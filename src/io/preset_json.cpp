@@ -116,16 +116,11 @@ Modulation modulation(const Node& n, const std::string& path) {
          "missing required key for the \"" + target +
              "\" target (expected the offset A_m of eq. 5)");
   }
-  double lim = sketch3d::kMaxBlowOffset;
-  const char* unit = "";
-  if (mod.target == ModTarget::kSize) {
-    lim = sketch3d::kMaxSizeOffset;
-    unit = " m";
-  } else if (mod.target == ModTarget::kDensity) {
-    lim = sketch3d::kMaxDensityOffset;
-    unit = " (particles/m)^(1/3)";
-  }
-  mod.offset = json::number_in(*off, o.child("offset"), -lim, lim, json::Lo::kClosed, unit);
+  const double lim = sketch3d::max_offset(mod.target);
+  const std::string_view u = sketch3d::offset_unit(mod.target);
+  std::string unit;  // appended, not " " + ...: g++ 12 warns wrongly (-Wrestrict)
+  if (!u.empty()) unit.append(" ").append(u);
+  mod.offset = json::number_in(*off, o.child("offset"), -lim, lim, json::Lo::kClosed, unit.c_str());
   return mod;
 }
 

@@ -71,6 +71,8 @@ std::string value_problem(CommandKind kind, double v) {
       return range_problem(kind, v, 0.0, 1.0, "0..1");
     case CommandKind::kBlow:
       return range_problem(kind, v, 0.0, kMaxBlowLevel, "0..100");
+    case CommandKind::kRecolor:
+      return range_problem(kind, v, 0.0, 1.0, "0..1");
     case CommandKind::kViscosityBegin:
       return positive_problem(kind, v, kMaxViscosity, "(0, 1]");
     case CommandKind::kEmit:
@@ -143,6 +145,17 @@ std::string command_problem(const Command& c) {
   const std::array<double, 3> pos = {c.position.x, c.position.y, c.position.z};
   const std::array<double, 3> dir = {c.direction.x, c.direction.y, c.direction.z};
   const std::array<double, 2> joy = {c.joystick.x, c.joystick.y};
+  const std::array<double, 4> audio = {c.audio[0], c.audio[1], c.audio[2], c.audio[3]};
+  const std::array<double, 3> hsb = {c.hsb.x, c.hsb.y, c.hsb.z};
+  const auto hsb_numbers = [&]() -> std::string {
+    if (std::string p = numbers(kFHsb, "hsb", hsb); !p.empty()) return p;
+    for (std::size_t i = 0; (live & kFHsb) && i < hsb.size(); ++i) {
+      if (std::string p = hsb_problem(i, hsb[i]); !p.empty()) {
+        return core::json::index_path("hsb", i) + ": " + p;
+      }
+    }
+    return "";
+  };
   // In the order of kFieldNames.
   for (const std::string& p : {
            (live & kFTarget) ? named("target", target_problem(c.kind, core::to_string(c.target)))
@@ -158,6 +171,8 @@ std::string command_problem(const Command& c) {
            number(kFPressure, "pressure", c.pressure),
            number(kFWidth, "width", c.width),
            (live & kFColor) ? named("color", color_problem(c.rgba)) : "",
+           numbers(kFAudio, "audio", audio),
+           hsb_numbers(),
        }) {
     if (!p.empty()) {
       return p;
@@ -191,12 +206,18 @@ unsigned fields_of(CommandKind kind) {
       return kFName | kFValue;
     case CommandKind::kBrushBegin:
     case CommandKind::kBrushExtend:
-      return kFPos | kFDir | kFJoy | kFPressure;
+      return kFPos | kFDir | kFJoy | kFPressure | kFAudio;
     case CommandKind::kHand:
     case CommandKind::kErase:
       return kFOn | kFPos;
     case CommandKind::kBlow:
-      return kFValue | kFPos | kFDir;
+      return kFValue | kFPos | kFDir | kFJoy | kFPressure | kFAudio;
+    case CommandKind::kModulate:
+      return kFName | kFValue | kFColor;
+    case CommandKind::kRecolor:
+      return kFOn | kFPos | kFValue;
+    case CommandKind::kAdjustColor:
+      return kFHsb;
     case CommandKind::kPreset:
       return kFName;
     case CommandKind::kEmit:
@@ -244,6 +265,10 @@ std::string field_expectation(Field f, CommandKind kind) {
           return "blow level 0..100, 0 stops";
         case CommandKind::kEmit:
           return "speed in m/s along dir, (0, 100]";
+        case CommandKind::kRecolor:
+          return "strength 0..1";
+        case CommandKind::kModulate:
+          return "the binding's amount: offset A_m, or the weight 0..1 for color (0 removes it)";
         default:
           return "a finite number";
       }
@@ -262,6 +287,10 @@ std::string field_expectation(Field f, CommandKind kind) {
       return "nozzle width in metres, (0, 1000]";
     case kFColor:
       return "\"#rrggbb\" or \"#rrggbbaa\" in hex, alpha > 0";
+    case kFAudio:
+      return "[level, low, mid, high], each 0..1";
+    case kFHsb:
+      return "[hue degrees -180..180, saturation -1..1, brightness -1..1]";
   }
   return "?";
 }
@@ -298,6 +327,10 @@ std::string number_problem(CommandKind kind, Field f, double v) {
       return range_problem(kind, v, 0.0, 1.0, "0..1");
     case kFWidth:
       return positive_problem(kind, v, kMaxEmitWidth, "(0, 1000]");
+    case kFAudio:
+      return range_problem(kind, v, 0.0, 1.0, "0..1");
+    case kFHsb:
+      return range_problem(kind, v, -180.0, 180.0, "-180..180");
     default:  // x, y and the components of outline, pos and dir
       return range_problem(kind, v, -kMaxCoordinate, kMaxCoordinate, "-10000..10000");
   }
@@ -321,6 +354,14 @@ std::string direction_problem(std::span<const double> d) {
     return text + " is the zero vector once rounded to floats" + expected;
   }
   return "";
+}
+
+std::string hsb_problem(std::size_t i, double v) {
+  if (i == 0 || (v >= -1.0 && v <= 1.0)) {
+    return "";
+  }
+  return shown(v) + " is out of range -1..1" + for_kind(CommandKind::kAdjustColor) + " (" +
+         (i == 1 ? "saturation" : "brightness") + ")";
 }
 
 std::string target_problem(CommandKind kind, std::string_view name) {
@@ -397,6 +438,8 @@ Command normalized(const Command& command) {
   n.pressure = keep(kFPressure, command.pressure);
   n.width = keep(kFWidth, command.width);
   n.rgba = keep(kFColor, command.rgba);
+  n.audio = keep(kFAudio, command.audio);
+  n.hsb = keep(kFHsb, command.hsb);
   return n;
 }
 

@@ -56,11 +56,13 @@ enum Field : unsigned {
   kFPressure = 1u << 10,  ///< Command::pressure (optional, default 0)
   kFWidth = 1u << 11,     ///< Command::width
   kFColor = 1u << 12,     ///< Command::rgba (optional, default 0: the scene's colour)
+  kFAudio = 1u << 13,     ///< Command::audio (optional, default [0, 0, 0, 0])
+  kFHsb = 1u << 14,       ///< Command::hsb
 };
 
 /// Every field with its name (a stream line's key, the field in messages), in the order
 /// fields are written and checked.
-inline constexpr std::array<std::pair<Field, std::string_view>, 13> kFieldNames = {{
+inline constexpr std::array<std::pair<Field, std::string_view>, 15> kFieldNames = {{
     {kFTarget, "target"},
     {kFName, "name"},
     {kFX, "x"},
@@ -74,11 +76,13 @@ inline constexpr std::array<std::pair<Field, std::string_view>, 13> kFieldNames 
     {kFPressure, "pressure"},
     {kFWidth, "width"},
     {kFColor, "color"},
+    {kFAudio, "audio"},
+    {kFHsb, "hsb"},
 }};
 
 /// The fields that may be left out: they then hold their default, and a writer leaves them
 /// out when they equal it in bits.
-inline constexpr unsigned kOptionalFields = kFJoy | kFPressure | kFColor;
+inline constexpr unsigned kOptionalFields = kFJoy | kFPressure | kFColor | kFAudio;
 
 /// The fields of a kind (docs/command-stream.md, "Kinds and fields"); 0 for an unknown kind.
 unsigned fields_of(core::CommandKind kind);
@@ -114,6 +118,9 @@ std::string number_problem(core::CommandKind kind, Field f, double v);
 /// A direction ([x, y] or [x, y, z]) whose components passed number_problem(): not all zero,
 /// also once rounded to floats.
 std::string direction_problem(std::span<const double> d);
+/// Component i of an "hsb" that passed number_problem() (which holds the hue, i = 0, to
+/// -180..180): saturation (1) and brightness (2) in -1..1.
+std::string hsb_problem(std::size_t i, double v);
 /// A target name for `kind` (see target_named()).
 std::string target_problem(core::CommandKind kind, std::string_view name);
 /// A parameter name ("set": [a-z_][a-z0-9_]*) or preset name ("preset": [a-z_][a-z0-9_-]*),

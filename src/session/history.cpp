@@ -30,9 +30,12 @@ bool continues(const Command& opener, const Command& c, bool& end) {
     case CommandKind::kHand:
     case CommandKind::kErase:
     case CommandKind::kEmit:
+    case CommandKind::kRecolor:
       if (c.kind != opener.kind) return false;
       end = !c.on;
       return true;
+    case CommandKind::kModulate:  // one slider drag on one cell of the matrix
+      return c.kind == opener.kind && c.name == opener.name;
     case CommandKind::kBlow:
     case CommandKind::kFlow:
       if (c.kind != opener.kind) return false;
@@ -54,7 +57,10 @@ bool opens_gesture(const Command& c) {
     case CommandKind::kHand:
     case CommandKind::kErase:
     case CommandKind::kEmit:
+    case CommandKind::kRecolor:
       return c.on;
+    case CommandKind::kModulate:
+      return true;
     case CommandKind::kBlow:
     case CommandKind::kFlow:
       return c.value > 0.0f;

@@ -84,10 +84,11 @@ class History {
   /// Advances the engine to the Command's time (on the tick grid, then exactly to t) and
   /// applies it, appending it to the open action. A Command earlier than time() is applied now
   /// (its t becomes time()). Without an explicit action open, a gesture is inferred: it opens
-  /// with stroke_begin, brush_begin, viscosity_begin, touch/hand/erase/emit on, blow or flow > 0,
-  /// takes the Commands that continue it (stroke_extend, brush_extend, viscosity, the same
-  /// tool still on / still > 0) and closes with its end (stroke_end, brush_end, off, 0) or
-  /// before any other Command; every other Command is an action of its own. A new action
+  /// with stroke_begin, brush_begin, viscosity_begin, touch/hand/erase/emit/recolor on, blow or
+  /// flow > 0, or modulate, takes the Commands that continue it (stroke_extend, brush_extend,
+  /// viscosity, the same tool still on / still > 0, modulate of the same cell: one slider drag)
+  /// and closes with its end (stroke_end, brush_end, off, 0) or before any other Command;
+  /// every other Command is an action of its own. A new action
   /// clears the redo stack. A Command that validate_command() refuses is not applied or
   /// recorded ("command: <field>: <what>"); one the engine refuses is recorded all the same (so
   /// a replay refuses it the same way) and its error returned.

@@ -24,6 +24,8 @@ bool finite(Vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::is
 constexpr float kMaxDensity = 200.0f;
 /// Largest brush diameter after modulation [m] (preset range).
 constexpr float kMaxSize = 1.0f;
+/// Largest spray speed after modulation [m/s] (preset range).
+constexpr float kMaxSpray = 20.0f;
 /// Chords of the arc-length table used to place sphere centres uniformly along a segment.
 constexpr int kArcSteps = 16;
 
@@ -132,6 +134,12 @@ std::size_t Brush::end_stroke(std::vector<ParticleInit>& out) {
   return n;
 }
 
+float Brush::tip_velocity() const {
+  if (count_ < 2 || !(settings_.max_stroke_speed > 0.0f)) return 0.0f;
+  const std::span<const TipSample> win(window_.data(), count_);
+  return core::length(hermite_tangent(win, count_ - 1)) / settings_.max_stroke_speed;
+}
+
 SourceValues Brush::sources_at(const HermiteSegment& seg, const TipSample& a, const TipSample& b,
                                double t) const {
   const double u = std::clamp((t - seg.t0) / (seg.t1 - seg.t0), 0.0, 1.0);
@@ -140,6 +148,8 @@ SourceValues Brush::sources_at(const HermiteSegment& seg, const TipSample& a, co
   v.joystick_x = lerp(a.joystick_x, b.joystick_x);
   v.joystick_y = lerp(a.joystick_y, b.joystick_y);
   v.pressure = lerp(a.pressure, b.pressure);
+  v.blow = lerp(a.blow, b.blow);
+  for (std::size_t k = 0; k < v.audio.size(); ++k) v.audio[k] = lerp(a.audio[k], b.audio[k]);
   const float speed = core::length(seg.velocity(t));
   v.velocity = settings_.max_stroke_speed > 0.0f ? speed / settings_.max_stroke_speed : 0.0f;
   return v;
@@ -184,7 +194,6 @@ std::size_t Brush::emit_segment(std::size_t i, std::vector<ParticleInit>& out) {
   const double arc = cum[kArcSteps];
 
   const float damping = std::clamp(st.damping, 0.0f, 1.0f);
-  const float spray = std::max(st.spray_speed, 0.0f);
   out.reserve(out.size() + n);
   for (std::size_t k = 0; k < n; ++k) {
     double u = rng_.uniform_double();
@@ -213,6 +222,7 @@ std::size_t Brush::emit_segment(std::size_t i, std::vector<ParticleInit>& out) {
     p.position = centre + q * r;
     p.color = modulate_color(st.color, mods, src);
     p.damping = damping;
+    const float spray = std::clamp(modulate(st.spray_speed, ModTarget::kSpray, mods, src), 0.0f, kMaxSpray);
     if (spray > 0.0f) {
       // Spray along the pointing direction ([seed001 §4.2], "aerosol spray can"), interpolated.
       Vec3 d = a.direction * float(1.0 - u) + b.direction * float(u);

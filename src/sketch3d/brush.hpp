@@ -10,8 +10,8 @@
 /// distributed in the volume of a sphere of diameter = brush size whose centre is a uniformly
 /// random point of the segment's curve ([seed001 §4.2]: "shifted randomly between the previous and
 /// current position"). Size, density and colour follow the source–target modulation of [seed001 §4.4]
-/// (modulation.hpp); viscosity k_d ([seed001 eq.4]), colour and the optional spray velocity are fixed
-/// per particle at emission.
+/// (modulation.hpp), and so does the spray speed; viscosity k_d ([seed001 eq.4]), colour and the
+/// optional spray velocity are fixed per particle at emission.
 ///
 /// Units: lengths in metres, times in seconds, speeds in m/s. f_density is in
 /// (particles/m)^(1/3): f³ is the number of particles per metre of stroke. Density 10 gives
@@ -46,6 +46,8 @@ struct TipSample {
   float joystick_x = 0.0f;                  ///< modulation source, [-1, 1]
   float joystick_y = 0.0f;                  ///< modulation source, [-1, 1]
   float pressure = 0.0f;                    ///< modulation source, [0, 1] (pen pressure; 0 if none)
+  float blow = 0.0f;                        ///< modulation source: the blow level, [0, 1]
+  std::array<float, 4> audio{};             ///< modulation sources: microphone level, low, mid, high
 };
 
 /// The brush attributes of [seed001 §4.2] plus its modulations ([seed001 §4.4]). Valid ranges are those
@@ -119,6 +121,9 @@ class Brush {
   std::size_t end_stroke(std::vector<ParticleInit>& out);
 
   bool in_stroke() const { return count_ > 0; }
+  /// The velocity source now: the tip's speed at the newest sample (the one-sided tangent of
+  /// hermite_tangent()) / max_stroke_speed; 0 outside a stroke or at its first sample.
+  float tip_velocity() const;
   /// Particles emitted since construction.
   std::uint64_t emitted() const { return emitted_; }
   /// Particles not emitted because a segment exceeded kMaxParticlesPerSegment.
@@ -126,8 +131,9 @@ class Brush {
   /// Samples refused by add_sample() (time not increasing or non-finite values).
   std::uint64_t ignored_samples() const { return ignored_; }
 
-  /// The modulation sources at time t on `seg`: joystick and pressure interpolated linearly
-  /// between the samples a and b that bound it, velocity = ‖p'(t)‖ / max_stroke_speed.
+  /// The modulation sources at time t on `seg`: joystick, pressure, blow and audio
+  /// interpolated linearly between the samples a and b that bound it, velocity =
+  /// ‖p'(t)‖ / max_stroke_speed.
   SourceValues sources_at(const HermiteSegment& seg, const TipSample& a, const TipSample& b,
                           double t) const;
 

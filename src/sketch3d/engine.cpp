@@ -572,6 +572,13 @@ std::size_t SketchEngine::erase(core::Vec3 center, float radius) {
   return erased;
 }
 
+std::size_t SketchEngine::recolor(core::Vec3 center, float radius, core::Rgba8 color,
+                                  float strength) {
+  return sketch3d::recolor(particles_, center, radius, color, strength);
+}
+
+void SketchEngine::adjust_colors(const HsbAdjust& a) { sketch3d::adjust_colors(particles_, a); }
+
 void SketchEngine::freeze() {
   Particles& p = particles_;
   for (std::size_t i = 0; i < p.size(); ++i) {

@@ -22,6 +22,7 @@
 
 #include "core/error.hpp"
 #include "core/math.hpp"
+#include "sketch3d/colour.hpp"
 #include "sketch3d/noise.hpp"
 #include "sketch3d/particles.hpp"
 
@@ -134,6 +135,12 @@ class SketchEngine {
   /// Eraser ([seed001 §4.5.3]): deactivates exactly the active particles with ‖p − center‖ <= radius.
   /// Works while paused. Returns how many it erased.
   std::size_t erase(core::Vec3 center, float radius);
+
+  /// Recolour brush (colour.hpp, sketch3d::recolor): the active particles inside the sphere
+  /// move towards `color` by `strength`. Works while paused. Returns how many were inside.
+  std::size_t recolor(core::Vec3 center, float radius, core::Rgba8 color, float strength);
+  /// The global hue / saturation / brightness adjustment (colour.hpp) of every particle.
+  void adjust_colors(const HsbAdjust& a);
 
   /// Freeze ([seed001 §4.6]): every existing active particle gets velocity 0 and the frozen flag; it is
   /// left out of the simulation until a hand or blow affects it (v_ext ≠ 0) or the moving

@@ -32,8 +32,46 @@ float source_value(ModSource source, const SourceValues& values) {
       return clamp_or_zero(values.velocity, 0.0f, 1.0f);
     case ModSource::kPressure:
       return clamp_or_zero(values.pressure, 0.0f, 1.0f);
+    case ModSource::kBlow:
+      return clamp_or_zero(values.blow, 0.0f, 1.0f);
+    case ModSource::kMicLevel:
+    case ModSource::kMicLow:
+    case ModSource::kMicMid:
+    case ModSource::kMicHigh:
+      return clamp_or_zero(values.audio[std::size_t(source) - std::size_t(ModSource::kMicLevel)],
+                           0.0f, 1.0f);
   }
   return 0.0f;
+}
+
+std::string binding_name(ModSource source, ModTarget target) {
+  return std::string(to_string(source)) + "_to_" + std::string(to_string(target));
+}
+
+bool parse_binding_name(std::string_view name, ModSource& source, ModTarget& target) {
+  const std::size_t at = name.find("_to_");
+  if (at == std::string_view::npos) return false;
+  const auto s = core::value_named(kModSourceNames, name.substr(0, at));
+  const auto t = core::value_named(kModTargetNames, name.substr(at + 4));
+  if (!s || !t) return false;
+  source = *s, target = *t;
+  return true;
+}
+
+void set_binding(std::vector<Modulation>& mods, const Modulation& m) {
+  const bool idle = !(m.weight > 0.0f) || (m.target != ModTarget::kColor && m.offset == 0.0f);
+  bool placed = false;
+  std::size_t w = 0;
+  for (std::size_t i = 0; i < mods.size(); ++i) {
+    if (mods[i].source == m.source && mods[i].target == m.target) {
+      if (placed || idle) continue;
+      mods[i] = m;
+      placed = true;
+    }
+    mods[w++] = mods[i];
+  }
+  mods.resize(w);
+  if (!placed && !idle) mods.push_back(m);
 }
 
 // [seed001 §4.4], [seed001 eq.5].

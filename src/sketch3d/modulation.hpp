@@ -1,7 +1,10 @@
 #pragma once
-/// Source–target modulation of [seed001 §4.4]: while a stroke is drawn, input "sources"
-/// (joystick X/Y, stroke velocity, pen pressure) change brush "targets" (size, density,
-/// colour) and, as the paper plans in [seed001 §5.2.1], the blowing strength.
+/// Source–target modulation of [seed001 §4.4]: input "sources" (joystick X/Y, stroke velocity,
+/// pen pressure, and — beyond the paper — the blow level and the microphone's level and
+/// low/mid/high bands, for drawing to music) change brush "targets" (size, density, colour,
+/// spray speed) and, as the paper plans in [seed001 §5.2.1], the blowing strength. Targets
+/// follow their sources continuously: the brush at every particle it emits, the blow strength
+/// at every step (sketch.hpp).
 ///
 /// Scalar targets follow [seed001 eq.5] (offsets added to the base value); colour follows [seed001 eq.6]–[seed001 eq.7] (a
 /// convex combination of the base colour and per-modulation target colours). Everything here
@@ -10,7 +13,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/math.hpp"
 #include "core/names.hpp"
@@ -23,6 +28,12 @@ enum class ModSource : std::uint8_t {
   kJoystickY,  ///< analog joystick Y, [-1, 1], 0 = centred (down negative)
   kVelocity,   ///< stroke speed / BrushSettings::max_stroke_speed, [0, 1]
   kPressure,   ///< pen pressure, [0, 1] (0 = none; not in the paper, a pen/tablet source)
+  // Not in the paper: sound (the blow detector and the microphone's spectrum, input/audio).
+  kBlow,       ///< the current blow level (kBlow Command), [0, 1]
+  kMicLevel,   ///< microphone level, [0, 1] (input/audio/music_levels.hpp: -60..0 dBFS)
+  kMicLow,     ///< microphone band below 200 Hz, [0, 1]
+  kMicMid,     ///< microphone band 200 Hz..3 kHz, [0, 1]
+  kMicHigh,    ///< microphone band above 3 kHz, [0, 1]
 };
 
 /// What a modulation changes ([seed001 §4.4]; blow strength from [seed001 §5.2.1]'s planned addition).
@@ -31,29 +42,35 @@ enum class ModTarget : std::uint8_t {
   kDensity,       ///< f_density [(particles/m)^(1/3)], offset ([seed001 eq.5])
   kColor,         ///< particle colour, target colour ([seed001 eq.6]–[seed001 eq.7])
   kBlowStrength,  ///< blowing strength factor (tools), offset ([seed001 eq.5])
+  kSpray,         ///< brush spray speed [m/s], offset ([seed001 eq.5]; not in the paper's list)
 };
 
-inline constexpr std::array<ModSource, 4> kAllModSources = {
-    ModSource::kJoystickX, ModSource::kJoystickY, ModSource::kVelocity, ModSource::kPressure};
-inline constexpr std::array<ModTarget, 4> kAllModTargets = {
-    ModTarget::kSize, ModTarget::kDensity, ModTarget::kColor, ModTarget::kBlowStrength};
+inline constexpr std::array<ModSource, 9> kAllModSources = {
+    ModSource::kJoystickX, ModSource::kJoystickY, ModSource::kVelocity,
+    ModSource::kPressure,  ModSource::kBlow,      ModSource::kMicLevel,
+    ModSource::kMicLow,    ModSource::kMicMid,    ModSource::kMicHigh};
+inline constexpr std::array<ModTarget, 5> kAllModTargets = {
+    ModTarget::kSize, ModTarget::kDensity, ModTarget::kColor, ModTarget::kBlowStrength,
+    ModTarget::kSpray};
 
 /// The names used in preset files.
-inline constexpr core::Named<ModSource> kModSourceNames[] = {{ModSource::kJoystickX, "joystick_x"},
-                                                             {ModSource::kJoystickY, "joystick_y"},
-                                                             {ModSource::kVelocity, "velocity"},
-                                                             {ModSource::kPressure, "pressure"}};
-static_assert(core::names_every_value(kModSourceNames, ModSource::kPressure));
+inline constexpr core::Named<ModSource> kModSourceNames[] = {
+    {ModSource::kJoystickX, "joystick_x"}, {ModSource::kJoystickY, "joystick_y"},
+    {ModSource::kVelocity, "velocity"},    {ModSource::kPressure, "pressure"},
+    {ModSource::kBlow, "blow"},            {ModSource::kMicLevel, "mic_level"},
+    {ModSource::kMicLow, "mic_low"},       {ModSource::kMicMid, "mic_mid"},
+    {ModSource::kMicHigh, "mic_high"}};
+static_assert(core::names_every_value(kModSourceNames, ModSource::kMicHigh));
 inline constexpr core::Named<ModTarget> kModTargetNames[] = {
-    {ModTarget::kSize, "size"},
-    {ModTarget::kDensity, "density"},
-    {ModTarget::kColor, "color"},
-    {ModTarget::kBlowStrength, "blow_strength"}};
-static_assert(core::names_every_value(kModTargetNames, ModTarget::kBlowStrength));
+    {ModTarget::kSize, "size"},   {ModTarget::kDensity, "density"},
+    {ModTarget::kColor, "color"}, {ModTarget::kBlowStrength, "blow_strength"},
+    {ModTarget::kSpray, "spray"}};
+static_assert(core::names_every_value(kModTargetNames, ModTarget::kSpray));
 
-/// The name in preset files: "joystick_x", "joystick_y", "velocity", "pressure".
+/// The name in preset files: "joystick_x", "joystick_y", "velocity", "pressure", "blow",
+/// "mic_level", "mic_low", "mic_mid", "mic_high".
 std::string_view to_string(ModSource s);
-/// The name in preset files: "size", "density", "color", "blow_strength".
+/// The name in preset files: "size", "density", "color", "blow_strength", "spray".
 std::string_view to_string(ModTarget t);
 
 /// The raw source values at one instant. Values outside the ranges of ModSource are clamped
@@ -63,6 +80,9 @@ struct SourceValues {
   float joystick_y = 0.0f;  ///< [-1, 1]
   float velocity = 0.0f;    ///< [0, 1], normalized stroke speed
   float pressure = 0.0f;    ///< [0, 1]
+  float blow = 0.0f;        ///< [0, 1], the blow level
+  /// The microphone's level, low, mid and high bands, each [0, 1].
+  std::array<float, 4> audio{};
 };
 
 /// s_m of [seed001 eq.5]–[seed001 eq.6]: the value of `source`, clamped to its range (see ModSource).
@@ -83,6 +103,17 @@ struct Modulation {
 
 /// Largest number of modulations a brush holds (menus and preset files).
 inline constexpr std::size_t kMaxModulations = 16;
+
+/// The name of one cell of the source → target matrix, as the "modulate" Command's name:
+/// "<source>_to_<target>", e.g. "joystick_x_to_size", "mic_low_to_color".
+std::string binding_name(ModSource source, ModTarget target);
+/// The cell a binding_name() names; false for any other text.
+bool parse_binding_name(std::string_view name, ModSource& source, ModTarget& target);
+
+/// Sets the matrix cell (m.source, m.target) in `mods`: the first modulation of that cell
+/// becomes `m` and any later one of it goes; a new cell is appended. A binding that does
+/// nothing (weight 0, or offset 0 for a scalar target) removes the cell instead.
+void set_binding(std::vector<Modulation>& mods, const Modulation& m);
 
 /// [seed001 eq.5]: A = A_base + Σ_{m : target_m = target} s_m · w_m · A_m, summed in list order.
 /// `target` must be a scalar target (not kColor). The result is not clamped; the brush clamps

@@ -64,6 +64,28 @@ std::string range_text(const FloatParam& p) {
   return with_unit(std::string(p.lo_open ? "(" : "[") + fmt(p.lo) + ", " + fmt(p.hi) + "]", p.unit);
 }
 
+namespace {
+/// |A_m| and unit per scalar target, in the order of ModTarget (colour takes a colour: 0).
+struct OffsetRange {
+  float max;
+  std::string_view unit;
+};
+constexpr OffsetRange kOffsetRanges[] = {{kMaxSizeOffset, "m"},
+                                         {kMaxDensityOffset, "(particles/m)^(1/3)"},
+                                         {0.0f, ""},
+                                         {kMaxBlowOffset, ""},
+                                         {kMaxSprayOffset, "m/s"}};
+static_assert(std::size(kOffsetRanges) == kAllModTargets.size());
+}  // namespace
+
+float max_offset(ModTarget target) {
+  return std::size_t(target) < std::size(kOffsetRanges) ? kOffsetRanges[std::size_t(target)].max : 0.0f;
+}
+
+std::string_view offset_unit(ModTarget target) {
+  return std::size_t(target) < std::size(kOffsetRanges) ? kOffsetRanges[std::size_t(target)].unit : "";
+}
+
 float modulated_blow_strength(const Preset& preset, const SourceValues& values) {
   const float s = modulate(preset.tools.blow_strength, ModTarget::kBlowStrength,
                            preset.brush.modulations, values);
@@ -98,31 +120,16 @@ core::Status validate(const Preset& preset) {
     if (!in_range(m.weight, 0.0f, false, 1.0f)) {
       return field_error(f + ".weight", "must be in [0, 1], got " + fmt(m.weight));
     }
-    float max_offset = 0.0f;
-    std::string_view unit;
-    switch (m.target) {
-      case ModTarget::kSize:
-        max_offset = kMaxSizeOffset;
-        unit = "m";
-        break;
-      case ModTarget::kDensity:
-        max_offset = kMaxDensityOffset;
-        unit = "(particles/m)^(1/3)";
-        break;
-      case ModTarget::kBlowStrength:
-        max_offset = kMaxBlowOffset;
-        break;
-      case ModTarget::kColor:
-        break;
-    }
+    const float max = max_offset(m.target);
+    const std::string_view unit = offset_unit(m.target);
     if (m.target == ModTarget::kColor) {
       if (m.offset != 0.0f) {
         return field_error(f + ".offset", "must be 0 for the colour target (it uses \"color\")");
       }
-    } else if (!in_range(m.offset, -max_offset, false, max_offset)) {
+    } else if (!in_range(m.offset, -max, false, max)) {
       return field_error(
           f + ".offset",
-          "must be in " + with_unit("[" + fmt(-max_offset) + ", " + fmt(max_offset) + "]", unit) +
+          "must be in " + with_unit("[" + fmt(-max) + ", " + fmt(max) + "]", unit) +
               ", got " + fmt(m.offset));
     }
   }

@@ -69,6 +69,12 @@ std::span<const FloatParam> float_params();
 inline constexpr float kMaxSizeOffset = 1.0f;       ///< |A_m| for size [m]
 inline constexpr float kMaxDensityOffset = 200.0f;  ///< |A_m| for density
 inline constexpr float kMaxBlowOffset = 10.0f;      ///< |A_m| for blow strength
+inline constexpr float kMaxSprayOffset = 20.0f;     ///< |A_m| for spray speed [m/s]
+
+/// The largest |A_m| of a scalar target (0 for kColor, which takes a colour) and its unit
+/// ("m", "(particles/m)^(1/3)", "m/s" or "" for a factor).
+float max_offset(ModTarget target);
+std::string_view offset_unit(ModTarget target);
 /// Longest description [bytes].
 inline constexpr std::size_t kMaxDescriptionBytes = 200;
 

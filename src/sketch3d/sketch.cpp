@@ -20,7 +20,8 @@ core::Error refused(const Command& c, const std::string& why) {
   return core::Error{std::string(core::to_string(c.kind)) + ": " + why};
 }
 
-TipSample tip_of(const Command& c) {
+/// The brush sample of a brush Command; `blow` is the blow level now (a modulation source).
+TipSample tip_of(const Command& c, float blow) {
   TipSample s;
   s.time = c.t;
   s.position = c.position;
@@ -28,6 +29,8 @@ TipSample tip_of(const Command& c) {
   s.joystick_x = c.joystick.x;
   s.joystick_y = c.joystick.y;
   s.pressure = c.pressure;
+  s.blow = blow;
+  s.audio = c.audio;
   return s;
 }
 
@@ -94,6 +97,38 @@ core::Status Sketch::set_param(const std::string& name, float value) {
                      ", fluid_settling, brush_color_r/g/b/a)"};
 }
 
+void Sketch::take_sources(const Command& c) {
+  live_.joystick_x = c.joystick.x;
+  live_.joystick_y = c.joystick.y;
+  live_.pressure = c.pressure;
+  live_.audio = c.audio;
+}
+
+SourceValues Sketch::sources() const {
+  SourceValues v = live_;
+  v.velocity = brush_.tip_velocity();
+  v.blow = blow_level_;
+  return v;
+}
+
+core::Status Sketch::set_binding(const Command& c) {
+  Modulation m;
+  if (!parse_binding_name(c.name, m.source, m.target))
+    return core::Error{"\"" + c.name + "\" is not a binding (expected <source>_to_<target>, sources " +
+                       core::name_list(kModSourceNames) + "; targets " + core::name_list(kModTargetNames) + ")"};
+  if (m.target == ModTarget::kColor) {
+    if (c.value != 0.0f && c.rgba == 0) return core::Error{"color: the colour target needs a colour"};
+    m.weight = c.value;
+    m.color = core::Rgba8::unpack(c.rgba);
+  } else {
+    if (c.rgba != 0) return core::Error{"color: only the colour target takes a colour"};
+    m.offset = c.value;
+  }
+  Preset p = settings_;
+  sketch3d::set_binding(p.brush.modulations, m);
+  return use_settings(p);
+}
+
 core::Status Sketch::add_emitted() {
   if (emitted_.empty()) return {};
   auto s = engine_.add(emitted_);
@@ -103,18 +138,14 @@ core::Status Sketch::add_emitted() {
 
 core::Status Sketch::apply(const Command& c) {
   switch (c.kind) {
-    case CommandKind::kBrushBegin: {
-      const TipSample tip = tip_of(c);
-      last_sources_ = {tip.joystick_x, tip.joystick_y, 0.0f, tip.pressure};
-      brush_.begin_stroke(tip, emitted_);
-      if (auto s = add_emitted(); !s) return refused(c, s.error().message);
-      return {};
-    }
+    case CommandKind::kBrushBegin:
     case CommandKind::kBrushExtend: {
-      if (!brush_.in_stroke()) return refused(c, "no brush stroke open (brush_begin first)");
-      const TipSample tip = tip_of(c);
-      last_sources_ = {tip.joystick_x, tip.joystick_y, 0.0f, tip.pressure};
-      brush_.add_sample(tip, emitted_);
+      const bool begin = c.kind == CommandKind::kBrushBegin;
+      if (!begin && !brush_.in_stroke()) return refused(c, "no brush stroke open (brush_begin first)");
+      const TipSample tip = tip_of(c, blow_level_);
+      take_sources(c);
+      if (begin) brush_.begin_stroke(tip, emitted_);
+      else brush_.add_sample(tip, emitted_);
       if (auto s = add_emitted(); !s) return refused(c, s.error().message);
       return {};
     }
@@ -138,6 +169,7 @@ core::Status Sketch::apply(const Command& c) {
       if (c.value > 0.0f && !(core::length(c.direction) > 0.0f))
         return refused(c, "the cone axis (dir) must not be zero");
       blow_level_ = c.value;
+      take_sources(c);
       blow_apex_ = c.position;
       if (c.value > 0.0f) blow_axis_ = c.direction;
       return {};
@@ -157,6 +189,18 @@ core::Status Sketch::apply(const Command& c) {
     }
     case CommandKind::kSetParam:
       if (auto s = set_param(c.name, c.value); !s) return refused(c, s.error().message);
+      return {};
+    case CommandKind::kModulate:
+      if (auto s = set_binding(c); !s) return refused(c, s.error().message);
+      return {};
+    case CommandKind::kRecolor:
+      if (c.on && !(c.value >= 0.0f && c.value <= 1.0f)) return refused(c, "strength must be in [0, 1]");
+      recolor_on_ = c.on;
+      recolor_at_ = c.position;
+      if (c.on) engine_.recolor(recolor_at_, 0.5f * settings_.brush.size, settings_.brush.color, c.value);
+      return {};
+    case CommandKind::kAdjustColor:
+      engine_.adjust_colors({c.hsb.x, c.hsb.y, c.hsb.z});
       return {};
     case CommandKind::kStrokeBegin:
     case CommandKind::kStrokeExtend:
@@ -181,7 +225,10 @@ ToolState Sketch::tools() const {
   t.hand = hand_on_, t.hand_at = hand_at_, t.hand_radius = settings_.tools.hand_radius;
   t.eraser = eraser_on_, t.eraser_at = eraser_at_;
   t.eraser_radius = settings_.tools.eraser_radius;
-  t.blow = blow_level_ * modulated_blow_strength(settings_, last_sources_);
+  t.recolor = recolor_on_, t.recolor_at = recolor_at_;
+  t.recolor_radius = 0.5f * settings_.brush.size;
+  // The modulated blow strength follows its sources now, not the last brush sample's.
+  t.blow = blow_level_ * modulated_blow_strength(settings_, sources());
   t.blow_apex = blow_apex_, t.blow_axis = blow_axis_, t.blow_range = settings_.tools.blow_range;
   return t;
 }
@@ -226,6 +273,10 @@ std::uint64_t Sketch::state_hash() const {
                        eraser_at_.z, blow_level_,  blow_apex_.x, blow_apex_.y, blow_apex_.z,
                        blow_axis_.x, blow_axis_.y, blow_axis_.z};
   h.span(std::span<const float>(f));
+  // The modulation sources now: a modulated blow strength reads them at every step.
+  const float src[7] = {live_.joystick_x, live_.joystick_y, live_.pressure, live_.audio[0],
+                        live_.audio[1],   live_.audio[2],   live_.audio[3]};
+  h.span(std::span<const float>(src));
   return h.digest();
 }
 

@@ -5,7 +5,8 @@
 /// Time advances in fixed steps of `step` seconds (the engine's velocity weights are per
 /// step; sketch3d/engine.hpp). advance_to(t) runs every step that ends by t; a Command takes
 /// effect between steps. Brush samples, the hand sphere ([seed001 eq.2]), the blow cone ([seed001 eq.3]), the
-/// eraser ([seed001 §4.5.3]), freeze and pause ([seed001 §4.6]), presets and parameters all arrive as Commands.
+/// eraser ([seed001 §4.5.3]), freeze and pause ([seed001 §4.6]), presets, parameters, the modulation
+/// matrix and the colour tools (colour.hpp) all arrive as Commands.
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -35,6 +36,9 @@ struct ToolState {
   float blow = 0;         ///< current cone strength f_strength [m/s] (0: not blowing)
   core::Vec3 blow_apex{}, blow_axis{0, 0, -1};
   float blow_range = 0;   ///< h_cone [m]
+  bool recolor = false;   ///< the recolour brush is on
+  core::Vec3 recolor_at{};
+  float recolor_radius = 0;  ///< half the brush size [m]
 };
 
 class Sketch {
@@ -62,7 +66,7 @@ class Sketch {
   ToolState tools() const;
   /// The active particles for the renderers.
   core::ParticleView3D view() const;
-  /// Engine state, tool state and time: equal hashes mean equal runs.
+  /// Engine state, tool state, modulation sources and time: equal hashes mean equal runs.
   std::uint64_t state_hash() const;
 
   /// The whole state at one moment, for undo (session/history.hpp). A Sketch holds values only
@@ -79,10 +83,17 @@ class Sketch {
   /// "brush_color_r", "_g", "_b", "_a" (0..1, the sRGB channel of the brush colour).
   core::Status set_param(const std::string& name, float value);
 
+  /// The modulation sources now ([seed001 §4.4]): joystick, pressure and audio of the latest
+  /// brush or blow Command, the brush tip's speed (0 outside a stroke) and the blow level.
+  /// The blow strength target reads these at every step.
+  SourceValues sources() const;
+
  private:
   Sketch(SketchEngine engine, Preset preset, std::uint64_t seed, float step);
   core::Status use_settings(const Preset& preset);
   core::Status add_emitted();
+  void take_sources(const core::Command& c);
+  core::Status set_binding(const core::Command& c);
 
   SketchEngine engine_;
   Preset settings_;
@@ -91,12 +102,14 @@ class Sketch {
   std::uint64_t steps_ = 0;
   PresetLoader loader_;
   std::vector<ParticleInit> emitted_;  // scratch: the brush's output before it joins the engine
-  SourceValues last_sources_;          // of the latest brush sample (blow-strength modulation)
+  SourceValues live_;                  // joystick, pressure, audio of the latest brush or blow Command
 
   bool hand_on_ = false;
   core::Vec3 hand_at_{}, hand_prev_{};
   bool eraser_on_ = false;
   core::Vec3 eraser_at_{};
+  bool recolor_on_ = false;
+  core::Vec3 recolor_at_{};
   float blow_level_ = 0.0f;
   core::Vec3 blow_apex_{}, blow_axis_{0, 0, -1};
 };

@@ -322,6 +322,9 @@ core::Status ShapeEngine::apply(const Command& c) {
     case CommandKind::kFreeze:
     case CommandKind::kPause:
     case CommandKind::kPreset:
+    case CommandKind::kModulate:
+    case CommandKind::kRecolor:
+    case CommandKind::kAdjustColor:
       return command_error(c, "a 3D sketch command (seed 001); this is a 2D liquid scene");
   }
   return command_error(c, "unknown command");

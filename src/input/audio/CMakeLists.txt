@@ -8,7 +8,7 @@ pkg_check_modules(ALSA REQUIRED IMPORTED_TARGET alsa)
 find_package(Threads REQUIRED)
 
 add_library(flowsculpt_audio STATIC audio_file.cpp features.cpp blow_detector.cpp
-            mic_source.cpp blow_commands.cpp)
+            mic_source.cpp blow_commands.cpp music_levels.cpp)
 target_link_libraries(flowsculpt_audio PUBLIC flowsculpt_core
                       PRIVATE PkgConfig::SNDFILE PkgConfig::PORTAUDIO PkgConfig::FFTW3F PkgConfig::ALSA
                       Threads::Threads)

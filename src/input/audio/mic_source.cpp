@@ -200,6 +200,7 @@ MicSource::~MicSource() {
 
 void MicSource::fail(const std::string& why) {
   strength_.store(0.0f);
+  for (auto& m : music_) m.store(0.0f);
   blowing_.store(false);
   std::lock_guard lock(status_mutex_);
   state_ = MicState::kFailed;
@@ -213,6 +214,7 @@ MicStatus MicSource::status() const {
 
 void MicSource::run_worker() {
   BlowDetector detector(rate_, options_.params);
+  MusicMeter meter;
   const std::size_t b = detector.block_size();
   std::vector<float> block(b);
   std::size_t filled = 0;
@@ -226,6 +228,8 @@ void MicSource::run_worker() {
       filled = 0;
       strength_.store(f.strength, std::memory_order_relaxed);
       blowing_.store(f.blowing, std::memory_order_relaxed);
+      const MusicLevels& m = meter.update(f.features, float(detector.block_seconds()));
+      for (std::size_t k = 0; k < m.size(); ++k) music_[k].store(m[k], std::memory_order_relaxed);
       blocks_.fetch_add(1, std::memory_order_relaxed);
       if (options_.on_frame) options_.on_frame(f);
       last_audio = std::chrono::steady_clock::now();

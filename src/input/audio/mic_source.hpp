@@ -13,6 +13,7 @@
 ///   if (!mic) show(mic.error().message);                   // "audio: no input device ..."
 ///   ... each frame: float s = mic.value()->strength();     // [0, strength_factor]
 ///       if (mic.value()->status().state == MicState::kFailed) show(status().message) once
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -24,6 +25,7 @@
 
 #include "core/error.hpp"
 #include "input/audio/blow_detector.hpp"
+#include "input/audio/music_levels.hpp"
 #include "input/audio/ring_buffer.hpp"
 
 namespace flowsculpt::input::audio {
@@ -70,6 +72,13 @@ class MicSource {
 
   /// Latest smoothed strength × strength factor; 0 unless running. Any thread.
   float strength() const { return strength_.load(std::memory_order_relaxed); }
+  /// The latest smoothed music levels (level, low, mid, high in [0, 1]; music_levels.hpp),
+  /// zeros unless running. Any thread.
+  MusicLevels music() const {
+    MusicLevels m;
+    for (std::size_t k = 0; k < m.size(); ++k) m[k] = music_[k].load(std::memory_order_relaxed);
+    return m;
+  }
   /// Whether the last block was a blow. Any thread.
   bool blowing() const { return blowing_.load(std::memory_order_relaxed); }
   /// Changes the user strength factor (0..10) from the next block on. Any thread.
@@ -92,6 +101,7 @@ class MicSource {
   MicOptions options_;
   std::unique_ptr<SpscRing> ring_;
   std::atomic<float> strength_{0.0f}, factor_{1.0f};
+  std::array<std::atomic<float>, 4> music_{};
   std::atomic<bool> blowing_{false}, stop_{false};
   std::atomic<std::uint64_t> blocks_{0};
   mutable std::mutex status_mutex_;
