@@ -497,13 +497,14 @@ std::vector<PieItem> SketchMode::pie_items() {
                    }});
   items.push_back({"Colours...", "The palette (keys 1-9), the recolour strength, the hue of everything drawn.", {},
                    [this] { colour_panel(); }});
-  items.push_back({"Recolour", "Repaint what the brush sphere touches in the brush colour (again: stop).",
-                   [this] { toggle_recolor(); }, {}});
   items.push_back({"Presets...", "Water, honey, smoke, ink, marbling: a whole look at once.", {}, [this] { preset_buttons(); }});
   items.push_back({"Pause", "Stop the motion; you can still draw and erase.", [this] { toggle_pause(); }, {}});
   items.push_back({"Freeze", "Stop everything drawn so far; hand and blowing wake it.",
                    [this] { send({.kind = CommandKind::kFreeze, .on = !runner_.front().frame.frozen}); }, {}});
   items.push_back({"Eraser", "Erase what the red sphere touches (again: stop erasing).", [this] { toggle_eraser(); }, {}});
+  // Pause stays the bottom slice (index 5 of 10 with the app's File...).
+  items.push_back({"Recolour", "Repaint what the brush sphere touches in the brush colour (again: stop).",
+                   [this] { toggle_recolor(); }, {}});
   return items;
 }
 
