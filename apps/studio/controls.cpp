@@ -28,9 +28,15 @@ keys | Home | frame the container again |  | GLFW_KEY_HOME
 keys | F |  | freeze on/off | GLFW_KEY_F
 keys | E held |  | eraser sphere at the cursor | GLFW_KEY_E
 keys | H held |  | hand sphere follows the cursor | GLFW_KEY_H
+keys | Shift+H held |  | both hand spheres (the second mirrored across the view's centre) |
+keys | C held |  | recolour brush: repaints what it touches with the brush colour | GLFW_KEY_C
+keys | 1 … 9 / Shift+1 … 9 |  | pick a palette colour / pin the brush colour there | GLFW_KEY_1 GLFW_KEY_9
+keys | G |  | the modulation matrix (source → target) | GLFW_KEY_G
+keys | X | symmetry: mirror on/off | same (the x plane) | GLFW_KEY_X
+keys | K | symmetry: radial copies 1, 2, 3, 4, 6, 8, 12 | same | GLFW_KEY_K
 keys | Escape | close help or pie; leave preview; else quit | same | GLFW_KEY_ESCAPE
 mouse | left-drag | draw a control trajectory (Touch: move the hand outline) | brush stroke on the depth plane | GLFW_MOUSE_BUTTON_LEFT
-mouse | Shift + left-drag | draw a lasso (the range) |  | GLFW_MOD_SHIFT
+mouse | Shift + left-drag | draw a lasso (the range; in Touch: both hands' outlines) |  | GLFW_MOD_SHIFT
 mouse | right button | held: the clench (attract) | drag: orbit | GLFW_MOUSE_BUTTON_RIGHT
 mouse | middle-drag | pan | pan | GLFW_MOUSE_BUTTON_MIDDLE
 mouse | Space + left-drag | pan (the clench ends) |  |

@@ -5,7 +5,8 @@
 /// Time advances in fixed steps of `step` seconds (the engine's velocity weights are per
 /// step; sketch3d/engine.hpp). advance_to(t) runs every step that ends by t; a Command takes
 /// effect between steps. Brush samples, the hand sphere ([seed001 eq.2]), the blow cone ([seed001 eq.3]), the
-/// eraser ([seed001 §4.5.3]), freeze and pause ([seed001 §4.6]), presets and parameters all arrive as Commands.
+/// eraser ([seed001 §4.5.3]), freeze and pause ([seed001 §4.6]), presets, parameters, the modulation
+/// matrix and the colour tools (colour.hpp) all arrive as Commands.
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -39,6 +40,9 @@ struct ToolState {
   core::Vec3 blow_apex{}, blow_axis{0, 0, -1};
   float blow_range = 0;   ///< h_cone [m]
   core::Symmetry symmetry{};  ///< the last "symmetry" Command's (guides)
+  bool recolor = false;   ///< the recolour brush is on
+  core::Vec3 recolor_at{};
+  float recolor_radius = 0;  ///< half the brush size [m]
 };
 
 class Sketch {
@@ -66,7 +70,7 @@ class Sketch {
   ToolState tools() const;
   /// The active particles for the renderers.
   core::ParticleView3D view() const;
-  /// Engine state, tool state and time: equal hashes mean equal runs.
+  /// Engine state, tool state, modulation sources and time: equal hashes mean equal runs.
   std::uint64_t state_hash() const;
 
   /// The whole state at one moment, for undo (session/history.hpp). A Sketch holds values only
@@ -83,11 +87,18 @@ class Sketch {
   /// "brush_color_r", "_g", "_b", "_a" (0..1, the sRGB channel of the brush colour).
   core::Status set_param(const std::string& name, float value);
 
+  /// The modulation sources now ([seed001 §4.4]): joystick, pressure and audio of the latest
+  /// brush or blow Command, the brush tip's speed (0 outside a stroke) and the blow level.
+  /// The blow strength target reads these at every step.
+  SourceValues sources() const;
+
  private:
   Sketch(SketchEngine engine, Preset preset, std::uint64_t seed, float step);
   core::Status use_settings(const Preset& preset);
   core::Status add_emitted();
   core::Status apply_symmetry(const core::Command& c);
+  void take_sources(const core::Command& c);
+  core::Status set_binding(const core::Command& c);
 
   SketchEngine engine_;
   Preset settings_;
@@ -96,7 +107,7 @@ class Sketch {
   std::uint64_t steps_ = 0;
   PresetLoader loader_;
   std::vector<ParticleInit> emitted_;  // scratch: the brush's output before it joins the engine
-  SourceValues last_sources_;          // of the latest brush sample (blow-strength modulation)
+  SourceValues live_;                  // joystick, pressure, audio of the latest brush or blow Command
 
   struct Hand {
     bool on = false;
@@ -107,6 +118,8 @@ class Sketch {
   std::vector<core::SymmetryMap> symmetry_maps_{};  // of symmetry_, the identity first
   bool eraser_on_ = false;
   core::Vec3 eraser_at_{};
+  bool recolor_on_ = false;
+  core::Vec3 recolor_at_{};
   float blow_level_ = 0.0f;
   core::Vec3 blow_apex_{}, blow_axis_{0, 0, -1};
 };
