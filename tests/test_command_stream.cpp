@@ -762,11 +762,7 @@ TEST(CommandStream, MalformedLinesNameTheLineAndField) {
   const std::string kinds =
       "stroke_begin, stroke_extend, stroke_end, attract, flow, select, scale, "
       "viscosity_begin, viscosity, touch, reset, set, brush_begin, brush_extend, brush_end, "
-<<<<<<< HEAD
-      "hand, blow, erase, freeze, pause, preset, emit, symmetry";
-=======
-      "hand, blow, erase, freeze, pause, preset, emit, modulate, recolor, adjust_color";
->>>>>>> s3
+      "hand, blow, erase, freeze, pause, preset, emit, symmetry, modulate, recolor, adjust_color";
   const std::string pos_expected = "(expected [x, y, z] in metres, each -10000..10000)";
   const std::string dir_expected =
       "(expected a direction [x, y, z], not all zero, each -10000..10000)";

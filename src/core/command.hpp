@@ -107,7 +107,6 @@ struct Command {
   Vec2 joystick{};           ///< kBrush*, kBlow: modulation sources joystick X, Y in [−1, 1] ([seed001 §4.4])
   float pressure = 0.0f;     ///< kBrush*, kBlow: pen pressure in [0, 1] ([seed001 §4.4])
   float width = 0.0f;        ///< kEmit: nozzle width [m], > 0 while on
-  std::uint32_t rgba = 0;    ///< kEmit: poured colour (packed Rgba8, alpha > 0); 0: the scene's
   /// kHand, kTouch: which hand, 0 … kMaxHands − 1 (optional in a stream, default 0: streams
   /// from before two hands hold only hand 0). Hands are independent: one off leaves the other.
   std::uint8_t hand = 0;

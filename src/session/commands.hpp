@@ -64,7 +64,7 @@ enum Field : unsigned {
 
 /// Every field with its name (a stream line's key, the field in messages), in the order
 /// fields are written and checked.
-inline constexpr std::array<std::pair<Field, std::string_view>, 15> kFieldNames = {{
+inline constexpr std::array<std::pair<Field, std::string_view>, 17> kFieldNames = {{
     {kFTarget, "target"},
     {kFName, "name"},
     {kFX, "x"},
