@@ -315,6 +315,12 @@ TEST(SketchScene, RandomFilesRoundTripExactly) {
     f.view.pixels_h = 16 + int(rng() % (8192 - 15));
     f.view.fps = in(1.0f, 240.0f);
     f.view.background = Rgba8::unpack(std::uint32_t(rng()));
+    if (const auto b = rng() % 3; b == 1) {
+      f.view.backdrop = {Backdrop::Kind::kGradient, Rgba8::unpack(std::uint32_t(rng())), {}};
+    } else if (b == 2) {
+      f.view.backdrop = {Backdrop::Kind::kImage, {0, 0, 0, 255},
+                         "img " + std::to_string(rng() % 100) + "/sky\xC3\xA9.jpg"};
+    }
     f.view.exposure = in(1e-3f, 1000.0f);
     f.view.diameter = in(1e-5f, 10.0f);
     f.view.style = flowsculpt::core::SketchStyle(rng() % 3);
@@ -455,8 +461,8 @@ TEST(SketchScene, WrongTypes) {
        "view.ground: wrong type: got a boolean (expected an object {\"grid\": true, "
        "\"spacing\": metres, \"shadow\": 0..1})"},
       {"\"background\": \"#10203040\"", "\"background\": 5", "5,\n    \"exposure\"",
-       "view.background: wrong type: got a number (expected \"#rrggbb\", \"#rrggbbaa\" or [r, "
-       "g, b] / [r, g, b, a] in 0..255)"},
+       "view.background: wrong type: got a number (expected a colour, {\"top\": colour, "
+       "\"bottom\": colour} or {\"image\": \"file.png\"})"},
       {"\"target\": [0.25, 1.5, -0.5]", "\"target\": [0.25, 1.5]", "[0.25, 1.5]",
        "view.target: must have 3 numbers, got 2 (expected a point in metres [x, y, z])"},
       {"\"target\": [0.25, 1.5, -0.5]", "\"target\": {\"x\": 1}", "{\"x\": 1}",
@@ -779,4 +785,125 @@ TEST(SketchScene, MutatedInputNeverCrashes) {
   }
   EXPECT_GT(failed, 500);
   EXPECT_GT(ok, 10);
+}
+
+// ---------------------------------------------------------------------------------------------
+// "view.background": a colour, a gradient or an image, as in the 2D scene files and by the same
+// reader and writer (io/background_json); an image is read relative to the scene file.
+
+namespace {
+
+/// kFull with another "background".
+std::string with_background(const std::string& background) {
+  return replaced(kFull, "\"background\": \"#10203040\"", "\"background\": " + background);
+}
+
+/// A 2D scene with that "background", for comparing the two readers.
+std::string scene2d_with(const std::string& background) {
+  return R"({"container": {"min": [0, 0], "max": [1, 1]}, "spacing": 0.05,
+  "fluid": [{"box": {"min": [0.1, 0.1], "max": [0.4, 0.4]}}],
+  "view": {"background": )" +
+         background + "}}";
+}
+
+/// The message after "NAME:LINE:COL: ".
+std::string after_position(const std::string& m) {
+  std::size_t at = 0;
+  for (int colons = 0; colons < 3 && at != std::string::npos; ++colons) at = m.find(':', at + 1);
+  return at == std::string::npos ? m : m.substr(at + 2);
+}
+
+}  // namespace
+
+TEST(SketchScene, BackgroundTakesEveryFormOfTheSceneFilesAndRoundTrips) {
+  struct Case {
+    const char* background;
+    Backdrop::Kind kind;
+    Rgba8 color;
+  };
+  for (const Case& c : {Case{R"("#102030")", Backdrop::Kind::kColor, {0x10, 0x20, 0x30, 255}},
+                        Case{R"({"top": "#ff0000", "bottom": [0, 0, 255, 128]})",
+                             Backdrop::Kind::kGradient, {255, 0, 0, 255}},
+                        Case{R"({"image": "img/sky.jpg", "color": "#000000"})",
+                             Backdrop::Kind::kImage, {0, 0, 0, 255}},
+                        Case{R"({"image": "/abs/sky.png"})", Backdrop::Kind::kImage,
+                             {192, 192, 192, 255}}}) {
+    SCOPED_TRACE(c.background);
+    auto r = parse_sketch_scene(with_background(c.background), "s.json");
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    const SketchSceneFile& f = r.value();
+    EXPECT_EQ(f.view.backdrop.kind, c.kind);
+    EXPECT_EQ(f.view.background, c.color);
+    EXPECT_EQ(f.background_image, nullptr) << "parse_sketch_scene reads no file";
+    auto again = parse_sketch_scene(to_json(f), f.path);
+    ASSERT_TRUE(again.ok()) << again.error().message << "\n" << to_json(f);
+    expect_same(again.value(), f);
+    // The 2D reader reads the same value alike (its colour default differs: paper, not grey).
+    if (c.color != Rgba8{192, 192, 192, 255}) {
+      auto flat = parse_scene(scene2d_with(c.background), "flat.json");
+      ASSERT_TRUE(flat.ok()) << flat.error().message;
+      EXPECT_EQ(flat.value().view.backdrop, f.view.backdrop);
+      EXPECT_EQ(flat.value().view.background, f.view.background);
+    }
+  }
+  EXPECT_EQ(parse_sketch_scene(with_background(R"({"top": "#ff0000", "bottom": "#0000ff"})"),
+                               "g.json")
+                .value()
+                .view.backdrop.bottom,
+            (Rgba8{0, 0, 255, 255}));
+}
+
+TEST(SketchScene, BadBackgroundsAreOneLineNamingTheFieldAsIn2DScenes) {
+  for (const char* bad : {R"({"top": "#ff0000"})", R"({"top": "#ff0000", "bottom": "blue"})",
+                          R"({"image": 3})", R"({"image": "a.png", "top": "#000000"})",
+                          R"({"color": "#000000"})", R"({"imgae": "a.png"})", R"({"image": ""})",
+                          "true"}) {
+    SCOPED_TRACE(bad);
+    const std::string text = with_background(bad);
+    const std::string m = error_of(text, "b.json");
+    EXPECT_NE(m.find("view.background"), std::string::npos) << m;
+    const auto flat = parse_scene(scene2d_with(bad), "flat.json");
+    ASSERT_FALSE(flat.ok());
+    EXPECT_EQ(after_position(m), after_position(flat.error().message)) << "one reader for both";
+  }
+  const std::string text = with_background(R"({"top": "#ff0000"})");
+  EXPECT_EQ(error_of(text, "b.json"),
+            "b.json:" + line_col(text, "{\"top\"") +
+                ": view.background.bottom: missing required key (expected a colour)");
+}
+
+TEST(SketchScene, LoadReadsTheBackgroundImageBesideTheSceneOrNamesIt) {
+  const ScratchDir dir("sketch_scene_image");
+  fs::create_directories(dir.path() / "img");
+  const std::vector<std::uint8_t> px{10, 20, 30, 255, 40, 50, 60, 128};
+  ASSERT_TRUE(write_png((dir.path() / "img" / "bg.png").string(), 2, 1, px).ok());
+  const fs::path scene = dir.path() / "s.json";
+  std::ofstream(scene) << with_background(R"({"image": "img/bg.png", "color": "#ffffff"})");
+  auto ok = load_sketch_scene(scene.string());
+  ASSERT_TRUE(ok.ok()) << ok.error().message;
+  ASSERT_NE(ok.value().background_image, nullptr);
+  EXPECT_EQ(ok.value().background_image->w, 2);
+  EXPECT_EQ(ok.value().background_image->h, 1);
+  EXPECT_EQ(ok.value().background_image->rgba, px);
+  EXPECT_EQ(ok.value().view.backdrop.image, "img/bg.png") << "written as it was given";
+
+  std::ofstream(dir.path() / "p.json")
+      << with_background(R"({"top": "#000000", "bottom": "#ffffff"})");
+  auto plain = load_sketch_scene((dir.path() / "p.json").string());
+  ASSERT_TRUE(plain.ok()) << plain.error().message;
+  EXPECT_EQ(plain.value().background_image, nullptr) << "a gradient reads no file";
+
+  const fs::path missing = dir.path() / "m.json";
+  const std::string text = with_background(R"({"image": "img/nope.png"})");
+  std::ofstream(missing) << text;
+  const auto before = dir.entries();
+  auto no = load_sketch_scene(missing.string());
+  const std::string m = one_line_error(no, text, missing.string());
+  EXPECT_EQ(m.rfind(missing.string() + ":" + line_col(text, "\"img/nope.png\"") +
+                        ": view.background.image: cannot read image \"img/nope.png\": ",
+                    0),
+            0u)
+      << m;
+  EXPECT_NE(m.find("No such file"), std::string::npos) << m;
+  EXPECT_EQ(dir.entries(), before) << "nothing written";
 }

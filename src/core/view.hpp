@@ -8,14 +8,15 @@
 
 namespace flowsculpt::core {
 
-/// What a 2D frame shows behind the solids and the liquid besides a plain colour (docs/
-/// scene-format.md, "background"; docs/rendering.md, "Alpha and backgrounds"). The colour
-/// itself stays View2D::background: the gradient's top colour, and the colour under an
-/// image's transparent parts (and what a program that cannot show the image falls back to).
+/// What a frame shows behind everything besides a plain colour: behind a 2D scene's solids and
+/// liquid (View2D) and behind a 3D sketch's floor and particles (View3D) (docs/scene-format.md,
+/// "background"; docs/rendering.md, "Alpha and backgrounds"). The colour itself stays the
+/// view's `background`: the gradient's top colour, and the colour under an image's transparent
+/// parts (and what a program that cannot show the image falls back to).
 struct Backdrop {
   enum class Kind : std::uint8_t {
-    kColor,     ///< View2D::background alone
-    kGradient,  ///< vertical: View2D::background at the top row, `bottom` at the bottom row
+    kColor,     ///< the view's `background` alone
+    kGradient,  ///< vertical: the view's `background` at the top row, `bottom` at the bottom row
     kImage,     ///< the image file `image`, scaled to cover the frame (centred, cropped)
   };
   Kind kind = Kind::kColor;
@@ -129,6 +130,7 @@ struct View3D {
   int pixels_h = 960;             ///< output height [px], 16..8192
   float fps = 30.0f;              ///< output frames per simulated second, 1..240
   Rgba8 background{192, 192, 192, 255};  ///< [seed001 §4.6]: light gray (dark gray when paused)
+  Backdrop backdrop;                     ///< a gradient or an image instead of the plain colour
   float diameter = 0.01f;                ///< billboard diameter [m], > 0
   /// > 0: glow: k of the tone curve 1 − exp(−k·L); paint: how fast pigment covers the
   /// background; lit: brightness of the light (0.5 as designed, scaled by exposure/0.5).

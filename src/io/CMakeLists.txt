@@ -1,5 +1,5 @@
-add_library(flowsculpt_io STATIC xdg.cpp user_export.cpp scene_json.cpp sketch_scene.cpp
-            png.cpp video.cpp preset_json.cpp point_export.cpp command_stream.cpp autosave.cpp)
+add_library(flowsculpt_io STATIC xdg.cpp user_export.cpp background_json.cpp scene_json.cpp
+            sketch_scene.cpp png.cpp video.cpp preset_json.cpp point_export.cpp command_stream.cpp autosave.cpp)
 target_link_libraries(flowsculpt_io PUBLIC flowsculpt_sph2d flowsculpt_sketch3d flowsculpt_session
                       PRIVATE PkgConfig::LIBAV)
 target_include_directories(flowsculpt_io PRIVATE ${STB_INCLUDE_DIR})

@@ -11,6 +11,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/json_reader.hpp"
+#include "io/background_json.hpp"
 
 // The strict JSON parser, the schema helpers (Obj, number_in, color, ...) and the one-line
 // error format are shared with the sketch scene reader: core/json_reader.hpp. Internally a
@@ -252,60 +253,9 @@ void read_stripes(const Node& n, sph2d::SceneDesc& sc) {
   }
 }
 
-/// What load_scene() adds to reading: the folder that relative paths in the scene start from
-/// and where the decoded background image goes. Null when parsing from memory: no file is
-/// read then.
-struct FileContext {
-  std::filesystem::path dir;
-  std::shared_ptr<const Image>* image;
-};
-
-constexpr const char* kBackgroundExpected =
-    "a colour, {\"top\": colour, \"bottom\": colour} or {\"image\": \"file.png\"}";
-
-/// "background": a colour, a vertical gradient {"top", "bottom"} or an image {"image",
-/// "color"} (core::Backdrop). The image's file is read by load_scene(), not here.
-void read_background(const Node& n, const std::string& field, core::View2D& v,
-                     const FileContext* ctx) {
-  if (n.kind != Kind::kObject) {
-    if (n.kind != Kind::kString && n.kind != Kind::kArray) fail_type(n, field, kBackgroundExpected);
-    v.background = color(n, field);
-    v.backdrop = {};
-    return;
-  }
-  const Obj o(n, field, {"top", "bottom", "image", "color"}, kBackgroundExpected);
-  if (const Node* image = o.get("image")) {
-    if (o.get("top") != nullptr || o.get("bottom") != nullptr)
-      fail(image->pos, o.child("image"), "an image background takes no \"top\" or \"bottom\"");
-    if (image->kind != Kind::kString) fail_type(*image, o.child("image"), "a file name");
-    if (image->str.empty() || image->str.size() > 4096 ||
-        image->str.find('\0') != std::string::npos)
-      fail(image->pos, o.child("image"), "must be a file name of 1..4096 bytes without NUL");
-    v.backdrop = {core::Backdrop::Kind::kImage, {0, 0, 0, 255}, image->str};
-    if (ctx != nullptr) {
-      std::filesystem::path p(image->str);
-      if (p.is_relative()) p = ctx->dir / p;
-      core::Result<Image> img = read_image(p.string());
-      if (!img.ok())
-        fail(image->pos, o.child("image"),
-             "cannot read image \"" + printable(image->str, 200) + "\": " + img.error().message);
-      *ctx->image = std::make_shared<const Image>(std::move(img).value());
-    }
-    if (const Node* c = o.get("color")) v.background = color(*c, o.child("color"));
-    return;
-  }
-  if (o.get("color") != nullptr)
-    fail(o.get("color")->pos, o.child("color"), "\"color\" goes with \"image\"; a plain colour is "
-                                                "\"background\": \"#rrggbb\"");
-  const Node& top = o.require("top", "a colour");
-  const Node& bottom = o.require("bottom", "a colour");
-  v.background = color(top, o.child("top"));
-  v.backdrop = {core::Backdrop::Kind::kGradient, color(bottom, o.child("bottom")), {}};
-}
-
 /// "view": every key optional; the default frames the container with a 5% margin per side.
 void read_view(const Obj& top, const sph2d::SceneDesc& sc, core::View2D& v,
-               const FileContext* ctx) {
+               const BackgroundFiles* ctx) {
   const Node* center = nullptr;
   const Node* width = nullptr;
   if (const Node* n = top.get("view")) {
@@ -326,7 +276,7 @@ void read_view(const Obj& top, const sph2d::SceneDesc& sc, core::View2D& v,
       v.pixels_h = px.h;
     }
     if (const Node* b = o.get("background")) {
-      read_background(*b, o.child("background"), v, ctx);
+      read_background(*b, o.child("background"), v.background, v.backdrop, ctx);
     }
     if (const Node* f = o.get("fps")) {
       v.fps = number_in(*f, o.child("fps"), 1.0, 240.0);
@@ -353,7 +303,7 @@ void read_view(const Obj& top, const sph2d::SceneDesc& sc, core::View2D& v,
   }
 }
 
-SceneFile read_scene(const Node& root, const FileContext* ctx) {
+SceneFile read_scene(const Node& root, const BackgroundFiles* ctx) {
   const Obj top(root, "",
                 {"name", "container", "spacing", "physics", "fluid", "obstacles", "stripes", "view",
                  "duration", "settle", "max_particles"},
@@ -397,23 +347,6 @@ std::string box_json(const Box2& b) {
   return "{\"min\": " + vec(b.lo) + ", \"max\": " + vec(b.hi) + "}";
 }
 
-/// The view's "background" as read_background() reads it back.
-std::string background_json(const core::View2D& v) {
-  switch (v.backdrop.kind) {
-    case core::Backdrop::Kind::kGradient:
-      return "{\"top\": " + color_text(v.background) + ", \"bottom\": " +
-             color_text(v.backdrop.bottom) + "}";
-    case core::Backdrop::Kind::kImage: {
-      std::string s = "{\"image\": ";
-      put_string(s, v.backdrop.image);
-      return s + ", \"color\": " + color_text(v.background) + "}";
-    }
-    case core::Backdrop::Kind::kColor:
-      break;
-  }
-  return color_text(v.background);
-}
-
 /// Short polygons on one line, long ones one point per line.
 std::string polygon_json(const std::vector<Vec2>& pts, const std::string& indent) {
   std::string s = "[";
@@ -442,7 +375,7 @@ std::string polygon_json(const std::vector<Vec2>& pts, const std::string& indent
 namespace {
 
 core::Result<SceneFile> parse_scene_in(std::string_view text, const std::string& name_for_errors,
-                                       const FileContext* ctx) {
+                                       const BackgroundFiles* ctx) {
   return json::read_document<SceneFile>(
       text, name_for_errors, kLimits, "the scene",
       [&](const Node& root, const std::string& name) -> core::Result<SceneFile> {
@@ -468,7 +401,7 @@ core::Result<SceneFile> load_scene(const std::string& path) {
     return text.error();
   }
   std::shared_ptr<const Image> image;
-  const FileContext ctx{std::filesystem::path(path).parent_path(), &image};
+  const BackgroundFiles ctx{std::filesystem::path(path).parent_path(), &image};
   return parse_scene_in(text.value(), path, &ctx);
 }
 
@@ -524,7 +457,7 @@ std::string to_json(const SceneFile& file) {
   s += "\n    \"center\": " + vec(v.center);
   s += ",\n    \"width\": " + num(v.width);
   s += ",\n    \"size\": [" + std::to_string(v.pixels_w) + ", " + std::to_string(v.pixels_h) + "]";
-  s += ",\n    \"background\": " + background_json(v);
+  s += ",\n    \"background\": " + background_json(v.background, v.backdrop);
   s += ",\n    \"fps\": " + num(v.fps);
   s += ",\n    \"splat_scale\": " + num(v.splat_scale);
   s += ",\n    \"look\": \"" + std::string(core::look_name(v.look)) + "\"";

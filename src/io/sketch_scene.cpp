@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/json_reader.hpp"
+#include "io/background_json.hpp"
 #include "io/preset_json.hpp"
 #include "io/scene_json.hpp"
 
@@ -181,7 +182,7 @@ core::Ground3D ground(const Node& n, const std::string& field) {
   return g;
 }
 
-void read_view(const Node& n, core::View3D& v) {
+void read_view(const Node& n, core::View3D& v, const BackgroundFiles* files) {
   const Obj o(n, "view",
               {"target", "yaw", "pitch", "distance", "fov", "orbit", "size", "fps", "background",
                "exposure", "diameter", "style", "compositing", "fog", "ground"},
@@ -213,7 +214,7 @@ void read_view(const Node& n, core::View3D& v) {
     v.fps = number_in(*x, o.child("fps"), 1.0, 240.0);
   }
   if (const Node* x = o.get("background")) {
-    v.background = json::color(*x, o.child("background"));
+    read_background(*x, o.child("background"), v.background, v.backdrop, files);
   }
   if (const Node* x = o.get("exposure")) {
     v.exposure = number_in(*x, o.child("exposure"), 0.0, 1000.0, Lo::kOpen);
@@ -240,7 +241,7 @@ void read_view(const Node& n, core::View3D& v) {
   }
 }
 
-SketchSceneFile read_sketch_scene(const Node& root) {
+SketchSceneFile read_sketch_scene(const Node& root, const BackgroundFiles* files) {
   const Obj top(root, "", {"name", "sketch", "view", "duration"},
                 "an object with the sketch scene: {\"sketch\": {...}, \"view\": {...}, ...}");
   SketchSceneFile file;
@@ -276,7 +277,8 @@ SketchSceneFile read_sketch_scene(const Node& root) {
   }
 
   if (const Node* n = top.get("view")) {
-    read_view(*n, file.view);
+    read_view(*n, file.view, files);
+    if (files != nullptr) file.background_image = *files->image;
   }
 
   if (const Node* n = top.get("duration")) {
@@ -318,19 +320,34 @@ bool is_sketch_scene_text(std::string_view text) {
   }
 }
 
-core::Result<SketchSceneFile> parse_sketch_scene(std::string_view text,
-                                                 const std::string& name_for_errors) {
+namespace {
+
+core::Result<SketchSceneFile> parse_sketch_scene_in(std::string_view text,
+                                                    const std::string& name_for_errors,
+                                                    const BackgroundFiles* files) {
   return json::read_document<SketchSceneFile>(
       text, name_for_errors, kLimits, "the sketch scene",
       [&](const Node& root, const std::string&) -> core::Result<SketchSceneFile> {
-        SketchSceneFile file = read_sketch_scene(root);
+        SketchSceneFile file = read_sketch_scene(root, files);
         file.path = name_for_errors;
         return file;
       });
 }
 
+}  // namespace
+
+core::Result<SketchSceneFile> parse_sketch_scene(std::string_view text,
+                                                 const std::string& name_for_errors) {
+  return parse_sketch_scene_in(text, name_for_errors, nullptr);
+}
+
 core::Result<SketchSceneFile> load_sketch_scene(const std::string& path) {
-  return json::load_file(path, kMaxSceneFileBytes, parse_sketch_scene);
+  std::shared_ptr<const Image> image;
+  const BackgroundFiles files{std::filesystem::path(path).parent_path(), &image};
+  return json::load_file(path, kMaxSceneFileBytes,
+                         [&](std::string_view text, const std::string& p) {
+                           return parse_sketch_scene_in(text, p, &files);
+                         });
 }
 
 std::string to_json(const SketchSceneFile& file) {
@@ -356,7 +373,7 @@ std::string to_json(const SketchSceneFile& file) {
   s += ",\n    \"orbit\": " + num(v.orbit_deg_per_s);
   s += ",\n    \"size\": [" + std::to_string(v.pixels_w) + ", " + std::to_string(v.pixels_h) + "]";
   s += ",\n    \"fps\": " + num(v.fps);
-  s += ",\n    \"background\": " + json::color_text(v.background);
+  s += ",\n    \"background\": " + background_json(v.background, v.backdrop);
   s += ",\n    \"exposure\": " + num(v.exposure);
   s += ",\n    \"diameter\": " + num(v.diameter);
   s += ",\n    \"style\": \"" + std::string(core::style_name(v.style)) + "\"";

@@ -7,6 +7,7 @@
 /// 2D liquid scene (scene_json.hpp).
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "core/error.hpp"
 #include "core/math.hpp"
 #include "core/view.hpp"
+#include "io/png.hpp"
 #include "sketch3d/sketch.hpp"
 
 namespace flowsculpt::io {
@@ -33,6 +35,10 @@ struct SketchSceneFile {
   float duration = 8.0f;  ///< seconds of simulated time for a default render, (0, 3600]
   /// Where it came from (not stored in the file).
   std::string path;
+  /// The pixels of view.backdrop's image (Backdrop::Kind::kImage), as load_sketch_scene()
+  /// read them (RGBA8, straight alpha), like SceneFile::background_image; null otherwise and
+  /// after parse_sketch_scene(), which reads no file. == compares it by pointer.
+  std::shared_ptr<const Image> background_image;
 
   bool operator==(const SketchSceneFile&) const = default;
 };
@@ -51,18 +57,20 @@ inline constexpr std::size_t kMaxSketchCommandsPath = 4096;  ///< bytes of sketc
 /// pick the reader; malformed text gives false and the 2D reader reports the error).
 bool is_sketch_scene_text(std::string_view text);
 
-/// Reads and validates a sketch scene (at most kMaxSceneFileBytes). Errors name the file,
-/// line, column and field, and read like load_scene()'s
-/// ("x.json: cannot open file: No such file or directory"). Never throws.
+/// Reads and validates a sketch scene (at most kMaxSceneFileBytes), and the image of an image
+/// background (relative to the scene file's folder), as load_scene() does. Errors name the
+/// file, line, column and field, and read like load_scene()'s
+/// ("x.json: cannot open file: No such file or directory", "x.json:14:29:
+/// view.background.image: cannot read image \"sky.png\": ..."). Never throws.
 core::Result<SketchSceneFile> load_sketch_scene(const std::string& path);
-/// The same from memory; `name_for_errors` starts every message and becomes
-/// SketchSceneFile::path. The top level must hold "sketch"; every other key is optional.
+/// The same from memory; an image background's file is named, not read. `name_for_errors`
+/// starts every message and becomes SketchSceneFile::path. The top level must hold "sketch"; every other key is optional.
 core::Result<SketchSceneFile> parse_sketch_scene(std::string_view text,
                                                  const std::string& name_for_errors);
 
 /// Pretty-printed JSON with every field explicit (preset and commands "" as null, floats in
 /// their shortest round-trip form): parse_sketch_scene(to_json(f), f.path) == f field by
-/// field. SketchSceneFile::path is not written.
+/// field. SketchSceneFile::path and background_image are not written (the image's file name is).
 std::string to_json(const SketchSceneFile& file);
 
 /// Loads preset NAME from the first of `dirs` that holds NAME.json (io::load_preset); the
