@@ -3,7 +3,8 @@
 // (a transparent frame composited over white and over black equals the frame rendered on white
 // and on black), the 3D light's and paint's alpha, gradient and image backgrounds (cover-fit),
 // the scene's "background" forms, and the CLI: --alpha PNGs, ProRes 4444 .mov through ffprobe,
-// --background, and bad input (a missing image, --alpha with .mp4) as one line, nothing written.
+// --background, sketch scenes' gradients and images (and the pause grey over them), and bad
+// input (a missing image, --alpha with .mp4) as one line, nothing written.
 //
 // Without any usable EGL/OpenGL 3.3 the GL tests skip; FLOWSCULPT_REQUIRE_GL=1 makes that a
 // failure. Without ffprobe on PATH the .mov test skips with a message.
@@ -17,6 +18,7 @@
 #include <fstream>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/frame_view.hpp"
@@ -632,19 +634,44 @@ TEST(AlphaCli, AlphaWithMp4IsOneLineNamingTheOptionAndWritesNothing) {
   EXPECT_TRUE(dir.entries().empty()) << "nothing written";
 }
 
+namespace {
+
+/// A sketch scene without preset, with the "background" given and the stream `commands`
+/// (beside it, or null).
+std::string sketch_with(const std::string& background, const std::string& commands = "null") {
+  return R"({"sketch": {"volume": {"min": [-1, 0, -1], "max": [1, 2, 1]}, "commands": )" +
+         commands + R"(},
+  "view": {"size": [64, 48],
+    "background": )" +
+         background + "}}";
+}
+
+Pixels frame_png(const fs::path& path) {
+  auto png = io::read_png(path.string());
+  EXPECT_TRUE(png.ok()) << png.error().message;
+  return png.ok() ? png.value().rgba : Pixels(64 * 64 * 4);
+}
+
+}  // namespace
+
 TEST(AlphaCli, MissingBackgroundImageIsOneLineWithSceneFieldAndPath) {
   const ScratchDir dir("alpha_missing");
   const fs::path scene = dir.path() / "scene.json";
-  std::ofstream(scene) << scene_with(R"({"image": "backdrops/gone.jpg"})");
-  const Ran r = run_cli("render " + scene.string() + " --frames 1 --out " +
-                        (dir.path() / "f").string() + " --video " +
-                        (dir.path() / "v.mp4").string());
-  EXPECT_EQ(r.code, 1) << r.output;
-  EXPECT_NE(r.output.find(scene.string() + ":4:"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("view.background.image"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("backdrops/gone.jpg"), std::string::npos) << r.output;
-  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
-  EXPECT_EQ(dir.entries(), std::vector<std::string>{"scene.json"}) << "nothing written";
+  // A 2D scene (the background on line 4) and a sketch scene (line 3).
+  for (const auto& [text, line] :
+       {std::pair{scene_with(R"({"image": "backdrops/gone.jpg"})"), ":4:"},
+        std::pair{sketch_with(R"({"image": "backdrops/gone.jpg"})"), ":3:"}}) {
+    std::ofstream(scene) << text;
+    const Ran r = run_cli("render " + scene.string() + " --frames 1 --out " +
+                          (dir.path() / "f").string() + " --video " +
+                          (dir.path() / "v.mp4").string());
+    EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find(scene.string() + line), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("view.background.image"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("backdrops/gone.jpg"), std::string::npos) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_EQ(dir.entries(), std::vector<std::string>{"scene.json"}) << "nothing written";
+  }
 
   const Ran opt = run_cli("render " + flowsculpt::test::scene_path("violent.json") +
                           " --frames 1 --background " + (dir.path() / "no.png").string() +
@@ -711,10 +738,78 @@ TEST(AlphaCli, SketchSceneRendersWithAlpha) {
   for (std::size_t i = 3; i < png.value().rgba.size(); i += 4) lit += png.value().rgba[i] > 0;
   EXPECT_GT(lit, 0) << "the sketch shows (its stream draws within 20 frames)";
 
+  // --background takes a gradient (or an image, below) for a sketch scene too.
   const Ran grad = run_cli("render " + flowsculpt::test::scene_path("sketch-swirl.json") +
-                           " --frames 1 --background '#000000,#ffffff' --out " +
+                           " --frames 1 --size 64x64 --background '#000000,#ffffff' --out " +
                            (dir.path() / "g").string());
-  EXPECT_EQ(grad.code, 1);
-  EXPECT_NE(grad.output.find("--background: sketch scenes take a colour"), std::string::npos)
-      << grad.output;
+  ASSERT_EQ(grad.code, 0) << grad.output;
+  const Pixels g = frame_png(dir.path() / "g" / "frame_00000.png");
+  EXPECT_LT(pixel_at(g, 64, 0, 0).r, 6) << str(pixel_at(g, 64, 0, 0));
+  EXPECT_GT(pixel_at(g, 64, 0, 63).r, 249) << str(pixel_at(g, 64, 0, 63));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Sketch scenes' own gradient and image backgrounds through the CLI
+
+
+TEST(AlphaCli, SketchSceneGradientAndImageShowAndAlphaStaysTransparent) {
+  const ScratchDir dir("alpha_sketch_bg");
+  const fs::path scene = dir.path() / "grad.json";
+  std::ofstream(scene) << sketch_with(R"({"top": "#ff0000", "bottom": "#0000ff"})");
+  const Ran r = run_cli("render " + scene.string() + " --frames 1 --out " +
+                        (dir.path() / "g").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Pixels g = frame_png(dir.path() / "g" / "frame_00000.png");
+  EXPECT_GT(pixel_at(g, 64, 5, 0).r, 250) << str(pixel_at(g, 64, 5, 0));
+  EXPECT_GT(pixel_at(g, 64, 5, 47).b, 250) << str(pixel_at(g, 64, 5, 47));
+  EXPECT_LT(pixel_at(g, 64, 5, 47).r, 5) << str(pixel_at(g, 64, 5, 47));
+
+  const Ran a = run_cli("render " + scene.string() + " --frames 1 --alpha --out " +
+                        (dir.path() / "a").string());
+  ASSERT_EQ(a.code, 0) << a.output;
+  const Pixels t = frame_png(dir.path() / "a" / "frame_00000.png");
+  for (const int row : {0, 24, 47})
+    EXPECT_EQ(pixel_at(t, 64, 5, row), (Rgba8{0, 0, 0, 0})) << "--alpha: transparent, row " << row;
+
+  fs::create_directories(dir.path() / "img");
+  Pixels px(4 * 2 * 4, 0);  // 4 x 2: the top row green, the bottom row yellow
+  for (std::size_t i = 0; i < px.size(); i += 4) {
+    const bool top = i < 16;
+    px[i] = top ? 0 : 250, px[i + 1] = 200, px[i + 2] = 0, px[i + 3] = 255;
+  }
+  ASSERT_TRUE(io::write_png((dir.path() / "img" / "bg.png").string(), 4, 2, px).ok());
+  std::ofstream(dir.path() / "image.json") << sketch_with(R"({"image": "img/bg.png"})");
+  const Ran i = run_cli("render " + (dir.path() / "image.json").string() + " --frames 1 --out " +
+                        (dir.path() / "i").string());
+  ASSERT_EQ(i.code, 0) << i.output;
+  const auto near = [](Rgba8 got, Rgba8 want) {  // the linear-light round trip may round
+    return std::abs(got.r - want.r) <= 1 && std::abs(got.g - want.g) <= 1 &&
+           std::abs(got.b - want.b) <= 1 && got.a == want.a;
+  };
+  const Pixels im = frame_png(dir.path() / "i" / "frame_00000.png");
+  EXPECT_TRUE(near(pixel_at(im, 64, 32, 2), {0, 200, 0, 255})) << str(pixel_at(im, 64, 32, 2));
+  EXPECT_TRUE(near(pixel_at(im, 64, 32, 45), {250, 200, 0, 255})) << str(pixel_at(im, 64, 32, 45));
+
+  // --background IMAGE over the scene's gradient.
+  const Ran o = run_cli("render " + scene.string() + " --frames 1 --background " +
+                        (dir.path() / "img" / "bg.png").string() + " --out " +
+                        (dir.path() / "o").string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  const Rgba8 over = pixel_at(frame_png(dir.path() / "o" / "frame_00000.png"), 64, 32, 2);
+  EXPECT_TRUE(near(over, {0, 200, 0, 255})) << str(over);
+}
+
+TEST(AlphaCli, SketchScenePausedIsGreyOverAGradient) {
+  const ScratchDir dir("alpha_sketch_pause");
+  std::ofstream(dir.path() / "pause.jsonl") << R"({"t": 0, "cmd": "pause", "on": true})" << "\n";
+  const fs::path scene = dir.path() / "paused.json";
+  std::ofstream(scene) << sketch_with(R"({"top": "#ff0000", "bottom": "#0000ff"})",
+                                      R"("pause.jsonl")");
+  const Ran r = run_cli("render " + scene.string() + " --frames 1 --out " +
+                        (dir.path() / "f").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Pixels f = frame_png(dir.path() / "f" / "frame_00000.png");
+  // [seed001 §4.6]: the pause grey is a colour, not the gradient.
+  for (const int row : {0, 47})
+    EXPECT_EQ(pixel_at(f, 64, 5, row), render::BillboardStyle::kBackgroundPaused) << row;
 }

@@ -24,6 +24,7 @@
 #include "core/math.hpp"
 #include "core/random.hpp"
 #include "core/view.hpp"
+#include "render/background.hpp"
 #include "render/billboard_renderer.hpp"
 #include "render/gl_context_egl.hpp"
 #include "render/orbit_camera.hpp"
@@ -1019,6 +1020,7 @@ TEST_F(Render3DTest, EachStyleMatchesItsGoldenImage) {
     SketchStyle look;
     Rgba8 background;
     bool depth_cues;
+    core::Backdrop backdrop{};
   };
   const Case cases[] = {
       {"sketch3d_glow", SketchStyle::kGlow, {30, 32, 38, 255}, false},
@@ -1026,11 +1028,14 @@ TEST_F(Render3DTest, EachStyleMatchesItsGoldenImage) {
       {"sketch3d_lit", SketchStyle::kLit, BillboardStyle::kBackgroundNormal, false},
       {"sketch3d_lit_fog_floor", SketchStyle::kLit, BillboardStyle::kBackgroundNormal, true},
       {"sketch3d_glow_fog_floor", SketchStyle::kGlow, {30, 32, 38, 255}, true},
+      {"sketch3d_glow_gradient", SketchStyle::kGlow, {30, 32, 38, 255}, false,
+       {core::Backdrop::Kind::kGradient, {70, 40, 96, 255}, {}}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
     style_.look = c.look;
     style_.background = c.background;
+    style_.backdrop = c.backdrop;
     style_.exposure = c.look == SketchStyle::kGlow ? 0.25f : 0.5f;
     style_.fog = c.depth_cues ? core::Fog3D{.density = 0.8f, .start = -0.6f} : core::Fog3D{};
     style_.ground = {.on = c.depth_cues};
@@ -1039,6 +1044,125 @@ TEST_F(Render3DTest, EachStyleMatchesItsGoldenImage) {
     const Image img = render(sketch);
     flowsculpt::test::expect_matches_golden(c.name, kSize, kSize, img.rgba);
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Gradient and image backgrounds (core::Backdrop, as in 2D scenes; docs/rendering.md, "Alpha
+// and backgrounds"): drawn by BackgroundPass under every look, the floor and the fog.
+
+/// 200 x 100: red left half, green right half, the bottom quarter of rows blue. On a square
+/// frame, cover-fit shows its middle half: red left, green right, blue at the bottom.
+std::vector<std::uint8_t> test_image() {
+  std::vector<std::uint8_t> rgba(200 * 100 * 4);
+  for (int r = 0; r < 100; ++r) {
+    for (int c = 0; c < 200; ++c) {
+      Rgba8 col = c < 100 ? Rgba8{220, 30, 30, 255} : Rgba8{30, 200, 60, 255};
+      if (r >= 75) col = {20, 40, 220, 255};
+      std::copy_n(&col.r, 4, &rgba[(std::size_t(r) * 200 + std::size_t(c)) * 4]);
+    }
+  }
+  return rgba;
+}
+
+TEST_F(Render3DTest, EmptyFrameIsExactlyTheBackdropThatBackgroundPassDraws) {
+  const std::vector<std::uint8_t> image = test_image();
+  ASSERT_TRUE(renderer_.set_background_image(200, 100, image).ok());
+  render::BackgroundPass pass;  // the 2D renderers' background, drawn straight into the frame
+  ASSERT_TRUE(pass.init().ok());
+  ASSERT_TRUE(pass.set_image(200, 100, image).ok());
+  style_.background = {240, 200, 120, 255};
+  for (const core::Backdrop& b :
+       {core::Backdrop{core::Backdrop::Kind::kGradient, {20, 60, 160, 255}, {}},
+        core::Backdrop{core::Backdrop::Kind::kImage, {0, 0, 0, 255}, "test.png"}}) {
+    ctx_->bind();
+    pass.draw(style_.background, b, kW, kH);
+    Image want{kW, kH, {}};
+    ctx_->read_rgba(want.rgba);
+    style_.backdrop = b;
+    for (const auto look : {SketchStyle::kGlow, SketchStyle::kPaint, SketchStyle::kLit}) {
+      style_.look = look;
+      EXPECT_LE(max_diff(render(Cloud{}), want), 1) << style_name(look);
+    }
+  }
+}
+
+TEST_F(Render3DTest, GradientShowsTopAndBottomColourWhereNoParticleIsUnderEveryLook) {
+  constexpr int kSize = 160;
+  ASSERT_TRUE(ctx_->resize(kSize, kSize).ok());
+  floor_view(cam_, style_);
+  const Rgba8 top{250, 220, 170, 255}, bottom{170, 200, 250, 255};  // light: no floor tint
+  style_.background = top;
+  style_.backdrop = {core::Backdrop::Kind::kGradient, bottom, {}};
+  Cloud c;
+  add_stroke(c, {-0.2f, 0.8f, 0.0f}, {0.2f, 0.8f, 0.0f}, {200, 30, 30, 255}, 200, 0.02f, 7);
+  const auto centre = cam_.project({0.0f, 0.8f, 0.0f}, 1.0f);
+  ASSERT_TRUE(centre);
+  const int cc = int((centre->x + 1.0f) * 0.5f * kSize);
+  const int cr = int((1.0f - centre->y) * 0.5f * kSize);
+  for (const auto look : {SketchStyle::kGlow, SketchStyle::kPaint, SketchStyle::kLit}) {
+    for (const bool cues : {false, true}) {
+      SCOPED_TRACE(std::string(style_name(look)) + (cues ? " with fog and floor" : ""));
+      style_.look = look;
+      style_.ground.on = cues;
+      style_.fog = cues ? core::Fog3D{.density = 0.8f, .start = -0.6f} : core::Fog3D{};
+      const Image img = render(c);
+      int at_bottom = 0;
+      for (int col = 0; col < kSize; ++col) {
+        ASSERT_LE(dist(img.at(col, 0), top), 3) << "top row, column " << col << " "
+                                                << str(img.at(col, 0));
+        at_bottom += dist(img.at(col, kSize - 1), bottom) <= 3 ? 1 : 0;
+      }
+      // Without a floor all of the bottom row is the bottom colour; a floor's grid lines cross
+      // it, the gradient shows between them.
+      EXPECT_GE(at_bottom, cues ? kSize / 2 : kSize);
+      const Rgba8 mid_row = img.at(2, cr);  // beside the stroke, at its height
+      EXPECT_GT(dist(img.at(cc, cr), mid_row), 30) << "the stroke shows: " << str(img.at(cc, cr));
+    }
+  }
+}
+
+TEST_F(Render3DTest, ImageBackgroundShowsTheImageUnderTheParticles) {
+  style_.background = {0, 0, 255, 255};
+  style_.backdrop = {core::Backdrop::Kind::kImage, {0, 0, 0, 255}, "test.png"};
+  const Image none = render(Cloud{});
+  EXPECT_EQ(none.changed_pixels(style_.background), 0) << "no image yet: the colour";
+  ASSERT_TRUE(renderer_.set_background_image(200, 100, test_image()).ok());
+  for (const auto look : {SketchStyle::kGlow, SketchStyle::kPaint, SketchStyle::kLit}) {
+    SCOPED_TRACE(style_name(look));
+    style_.look = look;
+    const Image img = render(Cloud{});
+    EXPECT_LE(dist(img.at(10, 10), {220, 30, 30, 255}), 2) << str(img.at(10, 10));
+    EXPECT_LE(dist(img.at(kW - 10, 10), {30, 200, 60, 255}), 2) << str(img.at(kW - 10, 10));
+    EXPECT_LE(dist(img.at(kW / 2, kH - 3), {20, 40, 220, 255}), 2) << "upright? "
+                                                                   << str(img.at(kW / 2, kH - 3));
+  }
+  // A glowing particle only brightens the image under it (a screen in linear light).
+  style_.look = SketchStyle::kGlow;
+  Cloud c;
+  c.add(cam_.target + pixel_centre_offset());
+  const Image under = render(Cloud{}), lit = render(c);
+  const Rgba8 a = under.at(kW / 2, kH / 2 - 1), b = lit.at(kW / 2, kH / 2 - 1);
+  EXPECT_TRUE(b.r >= a.r && b.g >= a.g && b.b >= a.b) << str(a) << " -> " << str(b);
+  EXPECT_GT(dist(a, b), 60) << str(a) << " -> " << str(b);
+  EXPECT_EQ(lit.at(10, 10), under.at(10, 10)) << "away from it the image is unchanged";
+  // Forgetting the image shows the colour again.
+  ASSERT_TRUE(renderer_.set_background_image(0, 0, {}).ok());
+  EXPECT_EQ(render(Cloud{}).changed_pixels(style_.background), 0);
+}
+
+TEST_F(Render3DTest, BackdropMeanStandsForTheBackgroundInFogAndFloor) {
+  style_.background = {200, 100, 0, 255};
+  EXPECT_EQ(renderer_.backdrop_mean(style_), style_.background) << "a colour is itself";
+  style_.backdrop = {core::Backdrop::Kind::kGradient, {0, 100, 200, 255}, {}};
+  EXPECT_EQ(renderer_.backdrop_mean(style_), (Rgba8{100, 100, 100, 255})) << "the middle row";
+  style_.backdrop = {core::Backdrop::Kind::kImage, {0, 0, 0, 255}, "half.png"};
+  EXPECT_EQ(renderer_.backdrop_mean(style_), style_.background) << "no image: the colour";
+  // Two pixels: opaque white and transparent; over the colour that is half white, half colour.
+  const std::vector<std::uint8_t> half{255, 255, 255, 255, 0, 0, 0, 0};
+  ASSERT_TRUE(renderer_.set_background_image(2, 1, half).ok());
+  const Rgba8 m = renderer_.backdrop_mean(style_);
+  EXPECT_LE(dist(m, {228, 178, 128, 255}), 3) << str(m);
+  EXPECT_EQ(m.a, 255);
 }
 
 }  // namespace

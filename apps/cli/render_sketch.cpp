@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -73,14 +74,17 @@ int run_render_sketch(const RenderArgs& args, int width, int height) {
   const int fps = int(std::lround(view.fps));
   const int frames =
       args.frames > 0 ? args.frames : std::max(1, int(std::lround(file.duration * view.fps)));
-  // --alpha: a transparent background (alpha 0); --background: a colour for the scene's.
+  // --alpha: a transparent background (alpha 0); --background: a colour, a gradient or an
+  // image for the scene's (as for 2D scenes).
   core::Rgba8 background = view.background;
+  core::Backdrop backdrop = view.backdrop;
+  std::shared_ptr<const io::Image> background_image = file.background_image;
   auto bg = background_override(args.alpha, args.background);
   if (!bg) return fail(bg.error().message);
   if (bg.value()) {
-    if (bg.value()->backdrop.kind != core::Backdrop::Kind::kColor)
-      return fail("--background: sketch scenes take a colour (#rrggbb), not a gradient or an image");
     background = bg.value()->color;
+    backdrop = bg.value()->backdrop;
+    background_image = bg.value()->image;
   }
   auto sink = FrameSink::open(args.out_dir, args.video, width, height, fps, args.alpha);
   if (!sink) return fail(sink.error().message);
@@ -89,6 +93,11 @@ int run_render_sketch(const RenderArgs& args, int width, int height) {
   if (!ctx) return fail(ctx.error().message);
   render::BillboardRenderer renderer;
   if (auto st = renderer.init(); !st) return fail(st.error().message);
+  if (background_image)
+    if (auto st = renderer.set_background_image(background_image->w, background_image->h,
+                                                background_image->rgba);
+        !st)
+      return fail(st.error().message);
 
   render::OrbitCamera camera = render::camera_for(view);
   render::BillboardStyle style = render::style_for(view, file.volume);
@@ -102,10 +111,11 @@ int run_render_sketch(const RenderArgs& args, int width, int height) {
     for (; warned < player.warnings().size(); ++warned)
       std::fprintf(stderr, "flowsculpt render: %s\n", player.warnings()[warned].c_str());
     camera.yaw = (view.yaw_deg + view.orbit_deg_per_s * float(t)) * kDeg;
-    // [seed001 §4.6]: pause mode shows a dark gray background (a transparent one stays so).
-    style.background = sketch.engine().paused() && !args.alpha
-                           ? render::BillboardStyle::kBackgroundPaused
-                           : background;
+    // [seed001 §4.6]: pause mode shows a dark gray background, a colour even over a gradient
+    // or an image (a transparent one stays so).
+    const bool paused_grey = sketch.engine().paused() && !args.alpha;
+    style.background = paused_grey ? render::BillboardStyle::kBackgroundPaused : background;
+    style.backdrop = paused_grey ? core::Backdrop{} : backdrop;
     ctx.value()->bind();
     if (auto st = renderer.draw(sketch.view(), camera, style, width, height); !st)
       return fail(st.error().message);

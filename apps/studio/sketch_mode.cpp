@@ -259,8 +259,9 @@ void SketchMode::handle(const FrameInput& in) {
 
 void SketchMode::draw(int fb_w, int fb_h) {
   const SketchFrame& f = runner_.front().frame;
-  // [seed001 §4.6]: light gray normally, dark gray in pause mode.
+  // [seed001 §4.6]: light gray (or the scene's gradient or image), dark gray in pause mode.
   style_.background = f.paused ? render::BillboardStyle::kBackgroundPaused : file_.view.background;
+  style_.backdrop = f.paused ? core::Backdrop{} : file_.view.backdrop;
   const core::ParticleView3D view{std::uint32_t(f.x.size()), f.x.data(), f.y.data(), f.z.data(),
                                   f.rgba.data(), f.flags.data(), f.active_mask};
   (void)renderer_.draw(view, camera_, style_, fb_w, fb_h);  // a failure shows the background

@@ -73,7 +73,13 @@ class SketchMode {
   SketchMode(io::SketchSceneFile file, std::vector<std::string> preset_dirs);
   /// The user's own presets: saved to and listed from `dir` (also one of preset_dirs).
   void set_user_preset_dir(std::string dir);
-  core::Status init_gl() { return renderer_.init(); }
+  /// The renderer, and the scene's background image when it has one (docs/rendering.md).
+  core::Status init_gl() {
+    core::Status st = renderer_.init();
+    if (const auto& im = file_.background_image; st.ok() && im)
+      st = renderer_.set_background_image(im->w, im->h, im->rgba);
+    return st;
+  }
   void set_active(bool active) { runner_.set_active(active); }
   void handle(const FrameInput& input);
   void toggle_pause();

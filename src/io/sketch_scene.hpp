@@ -64,7 +64,8 @@ bool is_sketch_scene_text(std::string_view text);
 /// view.background.image: cannot read image \"sky.png\": ..."). Never throws.
 core::Result<SketchSceneFile> load_sketch_scene(const std::string& path);
 /// The same from memory; an image background's file is named, not read. `name_for_errors`
-/// starts every message and becomes SketchSceneFile::path. The top level must hold "sketch"; every other key is optional.
+/// starts every message and becomes SketchSceneFile::path. The top level must hold "sketch";
+/// every other key is optional.
 core::Result<SketchSceneFile> parse_sketch_scene(std::string_view text,
                                                  const std::string& name_for_errors);
 

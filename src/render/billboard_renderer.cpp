@@ -6,6 +6,7 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <numbers>
 #include <string>
@@ -34,6 +35,7 @@ constexpr int kConeGenerators = 12;
 /// Texture units of the composite pass: the summed buffer is on 0.
 constexpr int kShadowUnit = 1;
 constexpr int kDepthUnit = 2;
+constexpr int kBackdropUnit = 3;
 /// kLit's depth halo: radius [px] per pixel of frame height (9.6 px at 960), its limits [px]
 /// (the upper one inside the guard band), how much it darkens at most.
 constexpr float kHaloRadiusPerPx = 1.0f / 100.0f;
@@ -88,6 +90,11 @@ void BillboardRenderer::release() {
   if (hdr_fbo_ != 0) glDeleteFramebuffers(1, &hdr_fbo_);
   if (hdr_tex_ != 0) glDeleteTextures(1, &hdr_tex_);
   if (hdr_depth_ != 0) glDeleteTextures(1, &hdr_depth_);
+  if (backdrop_fbo_ != 0) glDeleteFramebuffers(1, &backdrop_fbo_);
+  if (backdrop_tex_ != 0) glDeleteTextures(1, &backdrop_tex_);
+  backdrop_fbo_ = backdrop_tex_ = 0;
+  backdrop_width_ = backdrop_height_ = 0;
+  image_mean_ = {};
   particle_program_ = lit_depth_program_ = lit_program_ = composite_program_ = 0;
   overlay_program_ = 0;
   particle_vao_ = empty_vao_ = sphere_vao_ = line_vao_ = 0;
@@ -137,6 +144,7 @@ core::Status BillboardRenderer::link_programs() {
   c_u_exposure_ = c("u_exposure"), c_u_whitening_ = c("u_whitening"), c_u_mode_ = c("u_mode");
   c_u_lit_coverage_ = c("u_lit_coverage"), c_u_fog_ = c("u_fog"), c_u_depth_ = c("u_depth");
   c_u_clip_ = c("u_clip"), c_u_halo_ = c("u_halo");
+  c_u_backdrop_on_ = c("u_backdrop_on"), c_u_backdrop_ = c("u_backdrop");
   const auto o = [this](const char* name) { return glGetUniformLocation(overlay_program_, name); };
   o_u_view_proj_ = o("u_view_proj"), o_u_xform_ = o("u_xform"), o_u_color_ = o("u_color");
   o_u_eye_ = o("u_eye"), o_u_shaded_ = o("u_shaded");
@@ -150,6 +158,10 @@ core::Status BillboardRenderer::init() {
     return st;
   }
   if (auto st = shadow_.init(); !st.ok()) {
+    release();
+    return st;
+  }
+  if (auto st = background_.init(); !st.ok()) {
     release();
     return st;
   }
@@ -260,6 +272,81 @@ core::Status BillboardRenderer::ensure_hdr_target(int width, int height) {
   return {};
 }
 
+core::Status BillboardRenderer::set_background_image(int w, int h,
+                                                     std::span<const std::uint8_t> rgba) {
+  FS_ASSERT(ready_, "BillboardRenderer::set_background_image before a successful init()");
+  image_mean_ = {};
+  core::Status st = background_.set_image(w, h, rgba);
+  if (!st.ok() || !background_.has_image()) return st;
+  // Fixed-order integer sums: the same mean on every run.
+  std::array<std::uint64_t, 4> sum{};
+  for (std::size_t i = 0; i < rgba.size(); i += 4) {
+    const std::uint64_t a = rgba[i + 3];
+    for (std::size_t k = 0; k < 3; ++k) sum[k] += rgba[i + k] * a;
+    sum[3] += a;
+  }
+  const double n = double(rgba.size() / 4);
+  for (std::size_t k = 0; k < 3; ++k) image_mean_[k] = float(double(sum[k]) / (n * 255.0 * 255.0));
+  image_mean_[3] = float(double(sum[3]) / (n * 255.0));
+  return st;
+}
+
+core::Rgba8 BillboardRenderer::backdrop_mean(const BillboardStyle& style) const {
+  const core::Rgba8 c = style.background;
+  const auto byte = [](float v) { return std::uint8_t(std::lround(std::clamp(v, 0.0f, 255.0f))); };
+  switch (style.backdrop.kind) {
+    case core::Backdrop::Kind::kGradient: {
+      const core::Rgba8 b = style.backdrop.bottom;
+      return {byte(0.5f * float(c.r + b.r)), byte(0.5f * float(c.g + b.g)),
+              byte(0.5f * float(c.b + b.b)), byte(0.5f * float(c.a + b.a))};
+    }
+    case core::Backdrop::Kind::kImage: {
+      if (!background_.has_image()) break;
+      const float under = (1.0f - image_mean_[3]) * float(c.a) / 255.0f;  // colour's share
+      const float a = image_mean_[3] + under;
+      if (!(a > 0.0f)) return {0, 0, 0, 0};
+      const auto mix = [&](int k, std::uint8_t v) {
+        return byte(255.0f * (image_mean_[std::size_t(k)] + under * float(v) / 255.0f) / a);
+      };
+      return {mix(0, c.r), mix(1, c.g), mix(2, c.b), byte(255.0f * a)};
+    }
+    case core::Backdrop::Kind::kColor:
+      break;
+  }
+  return c;
+}
+
+// A gradient or image background into the frame-sized RGBA8 texture (premultiplied sRGB
+// values, as BackgroundPass draws), which the composite reads as its background.
+core::Status BillboardRenderer::draw_backdrop(const BillboardStyle& style, int width, int height) {
+  if (backdrop_fbo_ == 0 || width != backdrop_width_ || height != backdrop_height_) {
+    while (glGetError() != GL_NO_ERROR) {
+    }
+    if (backdrop_tex_ == 0) glGenTextures(1, &backdrop_tex_);
+    if (backdrop_fbo_ == 0) glGenFramebuffers(1, &backdrop_fbo_);
+    glBindTexture(GL_TEXTURE_2D, backdrop_tex_);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                 nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, backdrop_fbo_);
+    glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D,
+                           backdrop_tex_, 0);
+    const GLenum status = glCheckFramebufferStatus(GL_DRAW_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE || glGetError() != GL_NO_ERROR) {
+      backdrop_width_ = backdrop_height_ = 0;
+      return core::Error{"billboard renderer: cannot allocate a " + std::to_string(width) + "x" +
+                         std::to_string(height) + " background buffer (the colour is shown)"};
+    }
+    backdrop_width_ = width, backdrop_height_ = height;
+  }
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, backdrop_fbo_);
+  background_.draw(style.background, style.backdrop, width, height);
+  glDisable(GL_BLEND);
+  return {};
+}
+
 void BillboardRenderer::upload(const core::ParticleView3D& p) {
   const std::size_t n = p.count;
   glBindVertexArray(particle_vao_);
@@ -348,9 +435,11 @@ void BillboardRenderer::draw_particles(const PointFrame& f, const BillboardStyle
 }
 
 void BillboardRenderer::composite(const BillboardStyle& style, const OrbitCamera& camera,
-                                  bool floor_on, int fb_width, int fb_height) {
+                                  bool floor_on, bool backdrop_on, int fb_width, int fb_height) {
   const std::array<float, 3> bg = linear(style.background);
   glUseProgram(composite_program_);
+  glActiveTexture(GL_TEXTURE0 + kBackdropUnit);
+  glBindTexture(GL_TEXTURE_2D, backdrop_on ? backdrop_tex_ : 0);
   glActiveTexture(GL_TEXTURE0 + kDepthUnit);
   glBindTexture(GL_TEXTURE_2D, hdr_depth_);
   glActiveTexture(GL_TEXTURE0 + kShadowUnit);
@@ -360,6 +449,8 @@ void BillboardRenderer::composite(const BillboardStyle& style, const OrbitCamera
   glUniform1i(c_u_hdr_, 0);
   glUniform1i(c_u_guard_, kGuardPx);
   glUniform4f(c_u_background_, bg[0], bg[1], bg[2], float(style.background.a) / 255.0f);
+  glUniform1i(c_u_backdrop_on_, backdrop_on ? 1 : 0);
+  glUniform1i(c_u_backdrop_, kBackdropUnit);
   const bool valid = style_is_valid(style);
   glUniform1f(c_u_exposure_, valid ? style.exposure : 1.0f);
   glUniform1f(c_u_whitening_, std::clamp(style.whitening, 0.0f, 1.0f));
@@ -371,10 +462,10 @@ void BillboardRenderer::composite(const BillboardStyle& style, const OrbitCamera
   glUniform3f(c_u_halo_, 2.0f * kLitDepthLayer * style.diameter, halo_px, kHaloStrength);
   glUniform2f(c_u_fog_, valid ? style.fog.density : 0.0f, camera.distance + style.fog.start);
   const FloorParams floor{style.floor_y, style.floor_area, style.ground, style.diameter};
-  ground_u_.set(floor_on, floor, camera, fb_width, fb_height, style.background, kShadowUnit);
+  ground_u_.set(floor_on, floor, camera, fb_width, fb_height, backdrop_mean(style), kShadowUnit);
   glBindVertexArray(empty_vao_);
   glDrawArrays(GL_TRIANGLES, 0, 3);
-  for (const int unit : {kDepthUnit, kShadowUnit, 0}) {
+  for (const int unit : {kBackdropUnit, kDepthUnit, kShadowUnit, 0}) {
     glActiveTexture(GLenum(GL_TEXTURE0 + unit));
     glBindTexture(GL_TEXTURE_2D, 0);
   }
@@ -440,27 +531,31 @@ core::Status BillboardRenderer::draw(const core::ParticleView3D& particles,
     f.active_mask = mask;
     f.fog_density = style.fog.density;
     f.fog_start_depth = camera.distance + style.fog.start;
-    f.fog_color = linear(style.fog.has_color ? style.fog.color : style.background);
+    f.fog_color = linear(style.fog.has_color ? style.fog.color : backdrop_mean(style));
     f.count = particles.count;
     draw_particles(f, style);
   }
 
-  // 2. Background, floor and the tone-mapped particles, into the caller's framebuffer.
+  // 2. Background, floor and the tone-mapped particles, into the caller's framebuffer; a
+  // gradient or an image first into its own texture.
+  const bool backdrop_wanted =
+      style.backdrop.kind == core::Backdrop::Kind::kGradient ||
+      (style.backdrop.kind == core::Backdrop::Kind::kImage && background_.has_image());
+  core::Status backdrop_st;
+  if (st.ok() && backdrop_wanted) backdrop_st = draw_backdrop(style, fb_width, fb_height);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(target));
   glViewport(0, 0, fb_width, fb_height);
   glDisable(GL_BLEND);
   if (st.ok()) {
-    composite(style, camera, floor_on, fb_width, fb_height);
+    composite(style, camera, floor_on, backdrop_wanted && backdrop_st.ok(), fb_width, fb_height);
   } else {
-    const core::Rgba8 bg = style.background;
-    const float a = float(bg.a) / 255.0f;  // premultiplied, like the composite
-    glClearColor(float(bg.r) / 255.0f * a, float(bg.g) / 255.0f * a, float(bg.b) / 255.0f * a, a);
-    glClear(GL_COLOR_BUFFER_BIT);
+    background_.draw(style.background, style.backdrop, fb_width, fb_height);
+    glDisable(GL_BLEND);
   }
   glBindVertexArray(0);
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   glUseProgram(0);
-  return st;
+  return st.ok() ? backdrop_st : st;
 }
 
 void BillboardRenderer::draw_tools(std::span<const ToolSphere> spheres,
@@ -565,6 +660,7 @@ OrbitCamera camera_for(const core::View3D& view) {
 BillboardStyle style_for(const core::View3D& view, const core::Box3& volume) {
   BillboardStyle style;
   style.background = view.background;
+  style.backdrop = view.backdrop;
   style.diameter = view.diameter;
   style.exposure = view.exposure;
   style.look = view.style;

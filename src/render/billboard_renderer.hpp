@@ -6,6 +6,7 @@
 /// SplatRenderer2D it draws into whatever framebuffer is bound in the current GL 3.3 core
 /// context (an OffscreenContext or a window) and knows nothing of EGL, windows or the engine.
 #include "core/noncopyable.hpp"
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "core/frame_view.hpp"
 #include "core/math.hpp"
 #include "core/view.hpp"
+#include "render/background.hpp"
 #include "render/ground.hpp"
 #include "render/orbit_camera.hpp"
 
@@ -37,6 +39,14 @@ struct BillboardStyle {
   /// coverage, exact "over" any background in linear light (docs/rendering.md, "Alpha and
   /// backgrounds").
   core::Rgba8 background = kBackgroundNormal;
+  /// What lies behind besides the plain colour (core::Backdrop, as in 2D scenes): kGradient
+  /// from `background` at the top row to backdrop.bottom at the bottom, kImage the image of
+  /// BillboardRenderer::set_background_image() cover-fit over `background` (without one the
+  /// colour alone); drawn by BackgroundPass, under the floor and every look, composited like
+  /// the colour (in linear light, premultiplied where it is translucent). Where a colour of
+  /// the background is needed as one — the default fog colour, the floor's line contrast —
+  /// it is the backdrop's mean (BillboardRenderer::backdrop_mean()).
+  core::Backdrop backdrop{};
   /// Billboard diameter [m], > 0: the footprint of one particle, shrinking with distance.
   float diameter = 0.01f;
   /// Radius [px] of the pixel filter that every billboard is widened by, as in EWA splatting
@@ -76,7 +86,8 @@ struct BillboardStyle {
   ///   silhouettes. exposure scales the light (0.5: as designed).
   core::SketchStyle look = core::SketchStyle::kGlow;
   /// Depth fog for every look (core::Fog3D; density 0: none). Its default colour is
-  /// `background`, so far particles fade into whatever is behind them.
+  /// `background` (a gradient's or image's mean colour), so far particles fade into whatever
+  /// is behind them.
   core::Fog3D fog{};
   /// The floor (core::Ground3D; off by default): grid lines and the contact shadow, drawn
   /// under the particles at height floor_y over floor_area (x → world x, y → world z).
@@ -139,8 +150,10 @@ struct ToolCone {
 /// particle's core into a depth buffer, pushed back by kLitDepthLayer diameters, then adds up
 /// the shaded colours of the particles that pass that depth (GL_LEQUAL): the front layer of
 /// each pixel, in any order. With a floor, a contact shadow map is splatted first
-/// (ContactShadow). A full-screen pass draws the background, the floor and the tone-mapped
-/// particle layer (premultiplied "over", back to front) and writes sRGB to the bound
+/// (ContactShadow). A gradient or image background is drawn by BackgroundPass into a
+/// frame-sized RGBA8 texture (one more full-screen pass; a plain colour needs none). A
+/// full-screen pass draws the background, the floor and the tone-mapped particle layer
+/// (premultiplied "over", back to front, in linear light) and writes sRGB to the bound
 /// framebuffer.
 ///
 /// Per frame the particle arrays go to the GPU as one orphaned buffer (5 copies, 17 bytes per
@@ -170,9 +183,21 @@ class BillboardRenderer : core::NonCopyable {
   /// itself. The particle arrays must hold particles.count entries (count 0 draws the
   /// background and the floor, an invalid style only the background). The camera's aspect is
   /// fb_width / fb_height. Fails only when the floating-point buffer cannot be allocated at this
-  /// size (the target then shows the background). Requires init() to have succeeded.
+  /// size (the target then shows the background) or the texture of a gradient or image
+  /// background (the frame is then drawn over the plain colour). Requires init() to have
+  /// succeeded.
   core::Status draw(const core::ParticleView3D& particles, const OrbitCamera& camera,
                     const BillboardStyle& style, int fb_width, int fb_height);
+
+  /// The image that a style with Backdrop::Kind::kImage shows (BackgroundPass::set_image:
+  /// RGBA8, straight alpha, top row first; empty forgets it). Needs init() first.
+  core::Status set_background_image(int w, int h, std::span<const std::uint8_t> rgba);
+
+  /// The one colour that stands for `style`'s background where one is needed (fog, floor
+  /// lines): the colour itself; a gradient's middle row (the mean of top and bottom in sRGB
+  /// values); the image's mean colour over the colour (sRGB values; the colour alone without
+  /// an image).
+  core::Rgba8 backdrop_mean(const BillboardStyle& style) const;
 
   /// Draws tool feedback over the current frame (no clear, no depth test), blended with
   /// premultiplied alpha: spheres first, then cones. Same camera and state rules as draw().
@@ -192,11 +217,12 @@ class BillboardRenderer : core::NonCopyable {
   void release();
   core::Status link_programs();
   core::Status ensure_hdr_target(int width, int height);
+  core::Status draw_backdrop(const BillboardStyle& style, int width, int height);
   void upload(const core::ParticleView3D& particles);
   void set_point_uniforms(const PointUniforms& u, const PointFrame& f) const;
   void draw_particles(const PointFrame& f, const BillboardStyle& style);
   void composite(const BillboardStyle& style, const OrbitCamera& camera, bool floor_on,
-                 int fb_width, int fb_height);
+                 bool backdrop_on, int fb_width, int fb_height);
 
   /// Width of the summed buffer's border beyond the frame on each side [px]: billboards up to
   /// 2·kGuardPx across leave the frame smoothly although points are clipped by their centre.
@@ -226,11 +252,17 @@ class BillboardRenderer : core::NonCopyable {
   float max_point_size_ = 1.0f;       ///< GL_POINT_SIZE_RANGE's upper end [px]
   bool software_rasterizer_ = false;  ///< llvmpipe and the like: draw in flushed chunks
   ContactShadow shadow_;
+  BackgroundPass background_;
+  unsigned backdrop_fbo_ = 0;  // a gradient or image background, drawn once per frame
+  unsigned backdrop_tex_ = 0;  // RGBA8, the frame's size
+  int backdrop_width_ = 0;
+  int backdrop_height_ = 0;
+  std::array<float, 4> image_mean_{};  ///< set_background_image()'s mean, premultiplied 0..1
   GroundUniforms ground_u_;
   PointUniforms glow_u_, lit_depth_u_, lit_u_;
   int c_u_hdr_ = -1, c_u_guard_ = -1, c_u_background_ = -1, c_u_exposure_ = -1, c_u_whitening_ = -1;
   int c_u_mode_ = -1, c_u_lit_coverage_ = -1, c_u_fog_ = -1, c_u_depth_ = -1, c_u_clip_ = -1;
-  int c_u_halo_ = -1;
+  int c_u_halo_ = -1, c_u_backdrop_on_ = -1, c_u_backdrop_ = -1;
   int o_u_view_proj_ = -1, o_u_xform_ = -1, o_u_color_ = -1, o_u_eye_ = -1, o_u_shaded_ = -1;
   std::vector<float> line_scratch_;
 };

@@ -21,9 +21,6 @@ uniform float u_filter_px2;    // squared pixel filter radius [px^2]
 uniform float u_max_size_px;   // largest point size the implementation draws
 uniform uint u_active_mask;
 uniform vec2 u_fog;            // density [1/m] (0: none), view depth where it starts [m]
-vec3 srgb_to_linear(vec3 c) {
-  return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), step(vec3(0.04045), c));
-}
 float fog_amount(float depth) {
   return u_fog.x > 0.0 ? 1.0 - exp(-u_fog.x * max(depth - u_fog.y, 0.0)) : 0.0;
 }
@@ -46,6 +43,17 @@ bool place(out vec4 pv, out float weight) {
   return true;
 }
 )";
+
+// sRGB values → linear light (IEC 61966-2-1), for the particle passes and the composite.
+constexpr const char* kSrgbToLinearGlsl = R"(
+vec3 srgb_to_linear(vec3 c) {
+  return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), step(vec3(0.04045), c));
+}
+)";
+
+std::string point_vs(const char* main) {
+  return std::string(kPointCommon) + kSrgbToLinearGlsl + main;
+}
 
 // Glow: the fog dims the light; paint: it mixes the pigment toward the fog colour.
 constexpr const char* kGlowPaintMain = R"(
@@ -157,9 +165,11 @@ void main() {
 }
 )";
 
-// Tone mapping and compositing (BillboardStyle::look), back to front: the background, the
-// floor, the particles' layer, each premultiplied "over" what is under it (per channel for
-// the glow, whose screen blend is an over with alpha T); sRGB-encoded. An opaque background
+// Tone mapping and compositing (BillboardStyle::look), back to front: the background (the
+// colour u_background, or with u_backdrop_on the gradient or image that BackgroundPass drew
+// into u_backdrop: premultiplied sRGB values, one texel per pixel), the floor, the particles'
+// layer, each premultiplied "over" what is under it (per channel for the glow, whose screen
+// blend is an over with alpha T); sRGB-encoded. An opaque background
 // gives an opaque frame; a translucent one (alpha 0 for `render --alpha`) gives premultiplied
 // alpha (docs/rendering.md, "Alpha and backgrounds"): the glow as its render over black in
 // sRGB values with alpha = its brightest channel ("over" or "screen" it in sRGB values), paint
@@ -170,6 +180,8 @@ std::string composite_fs() {
 uniform sampler2D u_hdr;
 uniform int u_guard;        // guard band width of the summed buffer [px]
 uniform vec4 u_background;  // linear colour, opacity
+uniform int u_backdrop_on;  // 1: the background is u_backdrop's texel instead
+uniform sampler2D u_backdrop;
 uniform float u_exposure;
 uniform float u_whitening;
 uniform int u_mode;         // 0 glow, 1 paint, 2 lit
@@ -207,15 +219,23 @@ vec3 linear_to_srgb(vec3 c) {
   c = clamp(c, 0.0, 1.0);
   return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
 }
-)") + kGroundGlsl +
+)") + kSrgbToLinearGlsl + R"(
+// This pixel's background: linear colour (straight), opacity.
+vec4 background_at(ivec2 p) {
+  if (u_backdrop_on == 0) return u_background;
+  vec4 b = texelFetch(u_backdrop, p, 0);
+  return b.a > 0.0 ? vec4(srgb_to_linear(min(b.rgb / b.a, vec3(1.0))), b.a) : vec4(0.0);
+}
+)" + kGroundGlsl +
          R"(
 void main() {
   vec4 acc = max(texelFetch(u_hdr, ivec2(gl_FragCoord.xy) + u_guard, 0), vec4(0.0));
   vec4 floor_px = ground_layer(gl_FragCoord.xy);
-  vec3 under = floor_px.rgb + (1.0 - floor_px.a) * u_background.rgb;
+  vec4 bg = background_at(ivec2(gl_FragCoord.xy));
+  vec3 under = floor_px.rgb + (1.0 - floor_px.a) * bg.rgb;
   // The same, premultiplied by the background's opacity (for a translucent frame).
-  vec3 under_c = floor_px.rgb + (1.0 - floor_px.a) * u_background.rgb * u_background.a;
-  float under_a = floor_px.a + (1.0 - floor_px.a) * u_background.a;
+  vec3 under_c = floor_px.rgb + (1.0 - floor_px.a) * bg.rgb * bg.a;
+  float under_a = floor_px.a + (1.0 - floor_px.a) * bg.a;
   vec3 layer, alpha;  // premultiplied colour and its alpha
   if (u_mode == 0) {
     vec3 l = acc.rgb * u_exposure;
@@ -232,7 +252,7 @@ void main() {
     layer = c * a;
     alpha = vec3(a);
   }
-  if (u_background.a >= 1.0) {
+  if (bg.a >= 1.0) {
     o_color = vec4(linear_to_srgb(layer + (vec3(1.0) - alpha) * under), 1.0);
   } else if (u_mode == 0) {
     vec3 s = linear_to_srgb(layer);
