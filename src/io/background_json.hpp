@@ -26,7 +26,7 @@ struct BackgroundFiles {
 /// and `backdrop`. With `files`, an image's file is read (relative to files->dir) into
 /// *files->image; null reads no file. Throws core::json::Failure (caught by the reader's
 /// json::read_document()) naming the field, e.g. "view.background.image: cannot read image
-/// \"sky.png\": 'scenes/sky.png': cannot open (No such file or directory)".
+/// \"sky.png\": 'scenes/sky.png': cannot open file (No such file or directory)".
 void read_background(const core::json::Node& n, const std::string& field, core::Rgba8& color,
                      core::Backdrop& backdrop, const BackgroundFiles* files);
 

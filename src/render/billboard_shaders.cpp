@@ -51,10 +51,6 @@ vec3 srgb_to_linear(vec3 c) {
 }
 )";
 
-std::string point_vs(const char* main) {
-  return std::string(kPointCommon) + kSrgbToLinearGlsl + main;
-}
-
 // Glow: the fog dims the light; paint: it mixes the pigment toward the fog colour.
 constexpr const char* kGlowPaintMain = R"(
 uniform int u_paint;
@@ -107,7 +103,9 @@ void main() {
 }
 )";
 
-std::string point_vs(const char* main) { return std::string(kParticleInputs3D) + kPointCommon + main; }
+std::string point_vs(const char* main) {
+  return std::string(kParticleInputs3D) + kPointCommon + kSrgbToLinearGlsl + main;
+}
 
 }  // namespace
 
