@@ -32,12 +32,8 @@
 #include "support/process.hpp"
 
 namespace fs = std::filesystem;
-namespace core = flowsculpt::core;
-namespace render = flowsculpt::render;
-using core::Look2D;
-using core::Rgba8;
-using core::Vec2;
-using flowsculpt::test::pixel_at;
+using namespace flowsculpt;  // NOLINT(google-build-using-namespace): core::, render::, test::
+using core::Look2D, core::Rgba8, core::Vec2, test::pixel_at;
 
 namespace {
 

@@ -27,6 +27,15 @@ struct BackgroundOption {
 core::Result<std::optional<BackgroundOption>> background_override(bool alpha,
                                                                   const std::string& text);
 
+/// Sets up `renderer` (LookRenderer2D, BillboardRenderer) in the current context and hands it
+/// the background image, when there is one; the first error.
+template <class Renderer>
+core::Status init_renderer(Renderer& renderer, const std::shared_ptr<const io::Image>& image) {
+  if (auto st = renderer.init(); !st) return st;
+  if (image) return renderer.set_background_image(image->w, image->h, image->rgba);
+  return {};
+}
+
 class FrameSink {
  public:
   /// Creates `out_dir` (when not empty) and opens `video` (when not empty): a name ending in

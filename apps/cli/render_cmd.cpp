@@ -111,12 +111,7 @@ int run_render(const RenderArgs& given) {
   auto ctx = render::OffscreenContext::create(view.pixels_w, view.pixels_h);
   if (!ctx) return fail(ctx.error().message);
   render::LookRenderer2D renderer;
-  if (auto st = renderer.init(); !st) return fail(st.error().message);
-  if (background_image)
-    if (auto st = renderer.set_background_image(background_image->w, background_image->h,
-                                                background_image->rgba);
-        !st)
-      return fail(st.error().message);
+  if (auto st = init_renderer(renderer, background_image); !st) return fail(st.error().message);
 
   sph2d::ShapeEngine engine(file.scene, {}, file.shape);  // settles the scene when it asks
   for (const core::Command& c : set_commands.value())

@@ -103,12 +103,7 @@ int run_render_sketch(const RenderArgs& args, int width, int height) {
   auto ctx = render::OffscreenContext::create(width, height);
   if (!ctx) return fail(ctx.error().message);
   render::BillboardRenderer renderer;
-  if (auto st = renderer.init(); !st) return fail(st.error().message);
-  if (background_image)
-    if (auto st = renderer.set_background_image(background_image->w, background_image->h,
-                                                background_image->rgba);
-        !st)
-      return fail(st.error().message);
+  if (auto st = init_renderer(renderer, background_image); !st) return fail(st.error().message);
 
   render::OrbitCamera camera = render::camera_for(view);
   render::BillboardStyle style = render::style_for(view, file.volume);
