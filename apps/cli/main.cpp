@@ -12,15 +12,10 @@ void add_threads_option(CLI::App* command, int& threads, const std::string& what
   command->add_option("--threads", threads, what + " (0: all cores)")->check(CLI::Range(0, 256));
 }
 
-}  // namespace
+using namespace flowsculpt::cli;  // NOLINT(google-build-using-namespace): the Args types
 
-int main(int argc, char** argv) {
-  using namespace flowsculpt::cli;
-  CLI::App app{"flowsculpt — a fluid-art studio (2D SPH shape design and 3D fluid sketching)"};
-  app.set_version_flag("--version", std::string("flowsculpt ") + FLOWSCULPT_VERSION);
-  app.require_subcommand(1);
-
-  RenderArgs r;
+/// The `render` subcommand and its options, filling `r`.
+CLI::App* add_render(CLI::App& app, RenderArgs& r) {
   auto* render = app.add_subcommand("render", "render a scene headless to PNG frames and/or MP4/MOV");
   render->add_option("scene", r.scene, "scene file (JSON, docs/scene-format.md), or a shipped one's name")->required();
   render->add_option("--frames", r.frames, "number of frames (default: scene duration x fps)")
@@ -55,8 +50,11 @@ int main(int argc, char** argv) {
                      "3D sketch: glow: brightness of the light; paint: how fast pigment covers; "
                      "lit: light (0.5 as designed); in (0, 1000], default: the scene's")
       ->check(CLI::PositiveNumber & CLI::Range(0.0, 1000.0));
+  return render;
+}
 
-  BenchArgs b;
+/// The `bench` subcommand and its options, filling `b`.
+CLI::App* add_bench(CLI::App& app, BenchArgs& b) {
   auto* bench = app.add_subcommand("bench", "measure the engines (see --scenario)");
   bench->add_option("--sizes", b.sizes, "comma-separated particle counts");
   bench->add_option("--scenario", b.scenario,
@@ -75,8 +73,11 @@ int main(int argc, char** argv) {
   bench->add_option("--stream", b.stream,
                     "heart: another command stream on the heart's scene (scenes/star.jsonl, "
                     "s.jsonl, ring.jsonl; default heart.jsonl); the target is its control strokes");
+  return bench;
+}
 
-  BlowArgs w;
+/// The `blow` subcommand and its options, filling `w`.
+CLI::App* add_blow(CLI::App& app, BlowArgs& w) {
   auto* blow = app.add_subcommand(
       "blow", "blow detection (docs/blowing.md): per-block strength and segments of a sound file "
               "or the live microphone");
@@ -102,7 +103,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 384000));
   blow->add_option("--seconds", w.seconds, "--mic: stop after this many seconds")
       ->check(CLI::Range(0.0, 86400.0));
-  HandsArgs h;
+  return blow;
+}
+
+/// The `hands` subcommand and its options, filling `h`.
+CLI::App* add_hands(CLI::App& app, HandsArgs& h) {
   auto* hands = app.add_subcommand(
       "hands", "print per-frame finger states and gesture commands from Leap Motion frames");
   hands->add_option("source", h.source, "LeapJS playback recording (.json) or ws://host:port/v6.json")
@@ -113,8 +118,11 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"chord", "palm"}));
   hands->add_option("--scene", h.scene, "map the interaction box onto this scene's container");
   hands->add_option("--record", h.record, "also write the frames to this recording file");
+  return hands;
+}
 
-  SoakArgs k;
+/// The `soak` subcommand and its options, filling `k`.
+CLI::App* add_soak(CLI::App& app, SoakArgs& k) {
   auto* soak = app.add_subcommand(
       "soak", "a long run of both engines under random, seeded Commands, checked every few "
               "seconds: no NaN, no escapes, counts within caps, memory flat after warm-up");
@@ -128,7 +136,26 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1000, 4000000));
   add_threads_option(soak, k.threads, "threads");
   soak->add_option("--log", k.log, "also write every check as CSV to this file");
+  return soak;
+}
 
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"flowsculpt — a fluid-art studio (2D SPH shape design and 3D fluid sketching)"};
+  app.set_version_flag("--version", std::string("flowsculpt ") + FLOWSCULPT_VERSION);
+  app.require_subcommand(1);
+
+  RenderArgs r;
+  BenchArgs b;
+  BlowArgs w;
+  HandsArgs h;
+  SoakArgs k;
+  CLI::App* render = add_render(app, r);
+  CLI::App* bench = add_bench(app, b);
+  CLI::App* blow = add_blow(app, w);
+  CLI::App* hands = add_hands(app, h);
+  CLI::App* soak = add_soak(app, k);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
