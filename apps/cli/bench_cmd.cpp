@@ -317,28 +317,33 @@ int run_sketch_bench(const std::vector<int>& sizes, bool reference) {
 
 }  // namespace
 
+/// --sizes, or the scenario's default sizes: particle counts in 100..16000000; false (with
+/// the message said) for a bad one.
+static bool bench_sizes(const BenchArgs& args, std::vector<int>& sizes) {
+  const std::string list = !args.sizes.empty()          ? args.sizes
+                           : args.scenario == "heart"  ? "20000,50000,100000"
+                           : args.scenario == "sketch" ? "100000,1000000,4000000"
+                           : args.scenario == "render3d" ? "1000000"
+                           : args.scenario == "render" ? "20000"
+                                                       : "5000,20000,100000";
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    char* end = nullptr;
+    const long v = std::strtol(item.c_str(), &end, 10);
+    if (end == item.c_str() || *end != '\0' || v < 100 || v > 16000000) {
+      std::fprintf(stderr, "flowsculpt bench: --sizes: \"%s\" is not a particle count in 100..16000000\n",
+                   item.c_str());
+      return false;
+    }
+    sizes.push_back(int(v));
+  }
+  return true;
+}
+
 int run_bench(const BenchArgs& args) {
   std::vector<int> sizes;
-  {
-    const std::string list = !args.sizes.empty()          ? args.sizes
-                             : args.scenario == "heart"  ? "20000,50000,100000"
-                             : args.scenario == "sketch" ? "100000,1000000,4000000"
-                             : args.scenario == "render3d" ? "1000000"
-                             : args.scenario == "render" ? "20000"
-                                                         : "5000,20000,100000";
-    std::stringstream ss(list);
-    std::string item;
-    while (std::getline(ss, item, ',')) {
-      char* end = nullptr;
-      const long v = std::strtol(item.c_str(), &end, 10);
-      if (end == item.c_str() || *end != '\0' || v < 100 || v > 16000000) {
-        std::fprintf(stderr, "flowsculpt bench: --sizes: \"%s\" is not a particle count in 100..16000000\n",
-                     item.c_str());
-        return 2;
-      }
-      sizes.push_back(int(v));
-    }
-  }
+  if (!bench_sizes(args, sizes)) return 2;
   if (args.scenario == "render3d") return run_render3d_bench(sizes, args.json);
   if (args.scenario == "sketch") {
     core::set_thread_count(args.threads);

@@ -278,6 +278,30 @@ bool finite_sketch(const sketch3d::Sketch& s, const core::Box3& volume, std::siz
   return finite;
 }
 
+/// What a soak counted.
+struct Tally {
+  std::size_t commands = 0, undos = 0, redos = 0, refused = 0;
+  std::uint64_t nan = 0, escapes = 0, over_cap = 0;
+};
+
+/// Prints the summary and the verdict: passed with no NaN, escape or count over its cap and,
+/// where memory is judged (growth ≥ 0), RSS within 5% of its value at the warm-up's end.
+bool report(const Tally& n, double warm_up, std::size_t rss_warm, std::size_t rss_peak,
+            double growth) {
+  std::printf("\n%zu commands (%zu refused with a reason), %zu undos, %zu redos; non-finite checks %llu, "
+              "escapes %llu, over cap %llu; RSS after warm-up (%.0f s) %.1f MB, peak %.1f MB "
+              "(%+.1f%%)\n",
+              n.commands, n.refused, n.undos, n.redos, static_cast<unsigned long long>(n.nan),
+              static_cast<unsigned long long>(n.escapes), static_cast<unsigned long long>(n.over_cap),
+              warm_up, double(rss_warm) / 1048576.0, double(rss_peak) / 1048576.0,
+              rss_warm ? 100.0 * (double(rss_peak) / double(rss_warm) - 1.0) : 0.0);
+  const bool judged = growth >= 0.0;
+  if (!judged) std::printf("(memory not judged: runs under 10 minutes are still warming up)\n");
+  const bool ok = n.nan == 0 && n.escapes == 0 && n.over_cap == 0 && (!judged || growth <= 0.05);
+  std::printf("%s\n", ok ? "soak: passed" : "soak: FAILED");
+  return ok;
+}
+
 }  // namespace
 
 int run_soak(const SoakArgs& args) {
@@ -330,8 +354,8 @@ int run_soak(const SoakArgs& args) {
   const bool judge_memory = total >= 600.0;
   const core::Box3 volume = sketch.engine().params().volume;
   double next_check = 0.0;
-  std::size_t rss_warm = 0, rss_peak_after = 0, commands = 0, undos = 0, redos = 0, refused = 0;
-  std::uint64_t nan = 0, escapes = 0, over_cap = 0;
+  std::size_t rss_warm = 0, rss_peak_after = 0;
+  Tally n;
   bool failed_once = false;
   std::vector<Command> batch;
   constexpr double kFrame = 1.0 / 30.0;  // one studio frame of simulated time per round
@@ -343,9 +367,9 @@ int run_soak(const SoakArgs& args) {
       std::size_t outside3d = 0;
       const bool finite3d = finite_sketch(sketch, volume, outside3d);
       const std::size_t n3d = sketch.engine().active_count();
-      nan += !finite3d;
-      escapes += bad2d + outside3d;
-      over_cap += (s.count() > liquid.max_particles()) + (n3d > args.capacity_3d);
+      n.nan += !finite3d;
+      n.escapes += bad2d + outside3d;
+      n.over_cap += (s.count() > liquid.max_particles()) + (n3d > args.capacity_3d);
       const std::size_t rss = resident_bytes();
       const bool full = s.count() >= liquid.max_particles() &&
                         liquid_history.snapshot_count() >= kRing && sketch_history.snapshot_count() >= kRing;
@@ -353,7 +377,7 @@ int run_soak(const SoakArgs& args) {
       if (wall >= warm_up && rss_warm == 0) rss_warm = rss;
       if (rss_warm) rss_peak_after = std::max(rss_peak_after, rss);
       std::printf("%8.0f %9.1f %9.1f %9u %9zu %9.1f %9zu %7zu\n", wall, liquid.time(),
-                  sketch.time(), s.count(), n3d, double(rss) / 1048576.0, commands, undos);
+                  sketch.time(), s.count(), n3d, double(rss) / 1048576.0, n.commands, n.undos);
       if (bad2d || outside3d || !finite3d) {
         // Keep what led here: both live streams, replayable with `flowsculpt render`.
         std::printf("  FAILED: 2D escaped or non-finite %u, 3D outside the volume %zu, 3D %s\n",
@@ -370,7 +394,7 @@ int run_soak(const SoakArgs& args) {
       std::fflush(stdout);
       if (log)
         std::fprintf(log, "%.1f,%.3f,%.3f,%u,%zu,%.2f,%zu,%zu\n", wall, liquid.time(), sketch.time(),
-                     s.count(), n3d, double(rss) / 1048576.0, commands, undos), std::fflush(log);
+                     s.count(), n3d, double(rss) / 1048576.0, n.commands, n.undos), std::fflush(log);
       next_check += args.check_seconds;
       if (wall >= total) break;
     }
@@ -380,31 +404,21 @@ int run_soak(const SoakArgs& args) {
     liquid_cmds.due(batch, t2);
     if (rss_warm == 0) liquid_cmds.fill(batch, t2, liquid);
     if (rng.uniform() < 0.3f) liquid_cmds.next(batch, t2);
-    for (const Command& c : batch) refused += !liquid_history.record(c).ok(), ++commands;
+    for (const Command& c : batch) n.refused += !liquid_history.record(c).ok(), ++n.commands;
     batch.clear();
     if (rng.uniform() < 0.4f) sketch_cmds.next(batch, t3, kFrame);
-    for (const Command& c : batch) refused += !sketch_history.record(c).ok(), ++commands;
+    for (const Command& c : batch) n.refused += !sketch_history.record(c).ok(), ++n.commands;
     const float u = rng.uniform();
-    if (u < 0.01f) undos += liquid_history.undo().ok();
-    else if (u < 0.02f) undos += sketch_history.undo().ok();
-    else if (u < 0.025f) redos += liquid_history.redo().ok();  // nothing to redo: an error, fine
-    else if (u < 0.03f) redos += sketch_history.redo().ok();
+    if (u < 0.01f) n.undos += liquid_history.undo().ok();
+    else if (u < 0.02f) n.undos += sketch_history.undo().ok();
+    else if (u < 0.025f) n.redos += liquid_history.redo().ok();  // nothing to redo: an error, fine
+    else if (u < 0.03f) n.redos += sketch_history.redo().ok();
     liquid_history.advance_to(liquid_history.time() + kFrame);
     sketch_history.advance_to(sketch_history.time() + kFrame);
   }
   if (log) std::fclose(log);
   const double growth = rss_warm ? double(rss_peak_after) / double(rss_warm) - 1.0 : 0.0;
-  std::printf("\n%zu commands (%zu refused with a reason), %zu undos, %zu redos; non-finite checks %llu, "
-              "escapes %llu, over cap %llu; RSS after warm-up (%.0f s) %.1f MB, peak %.1f MB "
-              "(%+.1f%%)\n",
-              commands, refused, undos, redos, static_cast<unsigned long long>(nan),
-              static_cast<unsigned long long>(escapes), static_cast<unsigned long long>(over_cap),
-              warm_up, double(rss_warm) / 1048576.0, double(rss_peak_after) / 1048576.0,
-              100.0 * growth);
-  if (!judge_memory) std::printf("(memory not judged: runs under 10 minutes are still warming up)\n");
-  const bool ok = nan == 0 && escapes == 0 && over_cap == 0 && (!judge_memory || growth <= 0.05);
-  std::printf("%s\n", ok ? "soak: passed" : "soak: FAILED");
-  return ok ? 0 : 1;
+  return report(n, warm_up, rss_warm, rss_peak_after, judge_memory ? growth : -1.0) ? 0 : 1;
 }
 
 }  // namespace flowsculpt::cli
