@@ -88,8 +88,10 @@ float App::toolbar(Actions& act, float ui_w) {
   if (ImGui::SmallButton(show_panel_ ? "Hide panel (N)" : "Show panel (N)")) show_panel_ = !show_panel_;
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Show or hide the settings panel; hidden, the picture takes its place.");
   ImGui::SameLine();
-  ImGui::Text("%s | UI %.0f fps | gamepad: %s | %s", modes_.hud().c_str(), fps_,
-              gamepad_.present ? gamepad_.name.c_str() : "none", hands_.status().c_str());
+  // The gamepad only when one is there: the line must fit 1280 px.
+  ImGui::Text("%s | UI %.0f fps%s%s | %s", modes_.hud().c_str(), fps_,
+              gamepad_.present ? " | gamepad: " : "", gamepad_.present ? gamepad_.name.c_str() : "",
+              hands_.status().c_str());
   if (const std::string st = exporter_.status(); !st.empty()) {
     ImGui::SameLine();
     ImGui::TextDisabled("| %s", st.c_str());

@@ -378,9 +378,10 @@ std::string ShapeMode::hud() const {
   if (!p.info.ready)
     std::snprintf(buf, sizeof buf, "Shape | preparing the liquid...");
   else
-    std::snprintf(buf, sizeof buf, "Shape | particles %zu | sim %.0f ticks/s | t %.2f s | %s%s | tool: %s | symmetry: %s",
+    std::snprintf(buf, sizeof buf, "Shape | particles %zu | sim %.0f ticks/s | t %.2f s | %s%s | tool: %s%s%s",
                   p.frame.x.size(), p.info.ticks_per_s, p.info.time, paused() ? "PAUSED" : "running",
-                  p.frame.attracting ? " | attracting" : "", tool, symmetry_.text().c_str());
+                  p.frame.attracting ? " | attracting" : "", tool, symmetry_.symmetry().active() ? " | symmetry: " : "",
+                  symmetry_.text().c_str());
   return buf;
 }
 

@@ -292,7 +292,7 @@ void SketchMode::toolbar() {
   if (button("Pause (P)", f.paused, "Stop the motion; you can still draw and erase."))
     toggle_pause();
   ImGui::SameLine();
-  ImGui::TextDisabled("E: eraser  H: hand  Shift+H: both hands  X/K: symmetry  right-drag: orbit  middle-drag: pan  wheel: zoom  ctrl+wheel: depth");
+  ImGui::TextDisabled("E: eraser  H: hand (Shift: both)  X/K: symmetry  right-drag: orbit  wheel: zoom  F1: all");
   symmetry_guides();
 }
 
@@ -530,9 +530,10 @@ std::string SketchMode::hud() const {
   if (!p.info.ready)
     std::snprintf(buf, sizeof buf, "Sketch | preparing the volume...");
   else
-    std::snprintf(buf, sizeof buf, "Sketch | particles %zu | sim %.0f steps/s | t %.2f s | %s%s | tool: %s | depth %+.2f m | symmetry: %s",
+    std::snprintf(buf, sizeof buf, "Sketch | particles %zu | sim %.0f steps/s | t %.2f s | %s%s | tool: %s | depth %+.2f m%s%s",
                   p.frame.active, p.info.ticks_per_s, p.info.time, p.frame.paused ? "PAUSED" : "running",
-                  p.frame.frozen ? " | FROZEN" : "", tool, depth_, symmetry_.text().c_str());
+                  p.frame.frozen ? " | FROZEN" : "", tool, depth_, symmetry_.symmetry().active() ? " | symmetry: " : "",
+                  symmetry_.text().c_str());
   return buf;
 }
 

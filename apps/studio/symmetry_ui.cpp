@@ -51,6 +51,7 @@ bool SymmetryControls::panel() {
   }
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip("New strokes are drawn again, mirrored across the line or plane shown.");
+  ImGui::SetNextItemWidth(-ImGui::CalcTextSize("radial copies").x - ImGui::GetStyle().ItemInnerSpacing.x);
   changed |= ImGui::SliderInt("radial copies", &s_.radial, 1, core::kMaxRadialOrder);
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip(
@@ -68,7 +69,7 @@ core::Command SymmetryControls::command() const {
 }
 
 std::string SymmetryControls::text() const {
-  if (!s_.active()) return "off";
+  if (!s_.active()) return "";
   std::string t;
   if (s_.mirror)
     t = "mirror " + std::string(s_.mirror & core::kMirrorX ? "x" : "") +

@@ -28,7 +28,7 @@ class SymmetryControls {
   /// The Command that sets the current setting (t is the sender's).
   core::Command command() const;
   const core::Symmetry& symmetry() const { return s_; }
-  /// A short state for the HUD ("mirror x, 4-fold" or "off").
+  /// A short state for the HUD ("mirror x, 4-fold"; "" when off, and the HUD leaves it out).
   std::string text() const;
   /// 2D guides: points every `step` [m] along the mirror lines and radial spokes in `box`.
   std::vector<core::Vec2> guide_points(core::Box2 box, float step) const;
