@@ -1,4 +1,3 @@
-#include "core/noncopyable.hpp"
 #include "io/video.hpp"
 
 #include <fcntl.h>
