@@ -1514,3 +1514,166 @@ TEST_F(Studio, KSetsRadialSymmetryAndAStrokeIsDrawnTwice) {
   EXPECT_GT(once, 50u);
   EXPECT_EQ(twice, 2 * once);
 }
+
+// --- Colour: the pie menu's palette, the recolour brush, the hue shift (issue 17, item 4) ------
+
+namespace {
+
+/// A script for the default sketch: pause (nothing moves), then one stroke across the view at
+/// the height y = 1 m on the depth plane z = 0, in the brush colour.
+std::string paused_stroke_script(const fs::path& dir) {
+  const std::string script = (dir / "stroke.jsonl").string();
+  std::ofstream out(script);
+  out << flowsculpt::io::to_json_line({.kind = CommandKind::kPause, .on = true}) << "\n";
+  for (int k = 0; k <= 36; ++k)
+    out << flowsculpt::io::to_json_line({.t = k / 60.0, .kind = k ? CommandKind::kBrushExtend : CommandKind::kBrushBegin,
+                                         .position = {-0.9f + 0.05f * float(k), 1.0f, 0.0f}, .direction = {0, 0, -1}})
+        << "\n";
+  out << flowsculpt::io::to_json_line({.t = 0.62, .kind = CommandKind::kBrushEnd}) << "\n";
+  return script;
+}
+
+/// The PNGs in `dir`, oldest name first (the studio names them by time, never overwriting).
+std::vector<fs::path> pngs_in(const fs::path& dir) {
+  std::vector<fs::path> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().extension() == ".png" && fs::file_size(e.path(), ec) > 0) out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+TEST_F(Studio, APieSwatchPicksThePaletteColourAndTheClickDrawsNothing) {
+  const pid_t pid = launch_with_the_pie_open();  // the pie at 300, 300; favourites on 1-5
+  // Five swatches from the top, clockwise: the third (key 3, ochre) at -90 + 2·72 degrees.
+  const float a = (-90.0f + 144.0f) * 3.14159265f / 180.0f;
+  const int x = int(std::lround(300 + 142 * std::cos(a))), y = int(std::lround(300 + 142 * std::sin(a)));
+  xdo("mousemove " + std::to_string(x) + " " + std::to_string(y));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  xdo("click 1");
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  ASSERT_EQ(quit(pid), 0);  // the menu closed with the click: Escape quits
+  const std::vector<Command> cmds = session("session.sketch.jsonl");
+  const std::vector<flowsculpt::core::Rgba8> colours = brush_colours(cmds);
+  ASSERT_EQ(colours.size(), 1u) << "the click picked one colour";
+  EXPECT_EQ(colours[0], (flowsculpt::core::Rgba8{204, 153, 51, 255})) << "ochre, the colour on key 3";
+  for (const Command& c : cmds) EXPECT_NE(c.kind, CommandKind::kBrushBegin) << "and drew no stroke";
+}
+
+TEST_F(Studio, TheRecolourBrushRepaintsInsideItsSphereOnly) {
+  const pid_t pid = launch({"--mode", "sketch", "--play", paused_stroke_script(dir_)});
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the script has played
+  xdo("mousemove 600 150");
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  xdo("key 3");  // ochre
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  xdo("keydown c");
+  for (int y = 150; y <= 450; y += 10) {  // down across the stroke
+    std::this_thread::sleep_for(std::chrono::milliseconds(40));
+    xdo("mousemove 600 " + std::to_string(y));
+  }
+  xdo("keyup c");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(quit(pid), 0);
+
+  const flowsculpt::session::Session s = full_session("session.sketch.jsonl");
+  std::vector<flowsculpt::core::Vec3> centres;
+  for (const Command& c : s.commands)
+    if (c.kind == CommandKind::kRecolor && c.on) centres.push_back(c.position);
+  ASSERT_GE(centres.size(), 5u) << "the recolour brush followed the pointer";
+  auto sketch = replayed_default_sketch(s);
+  ASSERT_TRUE(sketch.ok()) << sketch.error().message;
+  const float r = 0.5f * flowsculpt::sketch3d::Preset{}.brush.size;
+  const flowsculpt::core::Rgba8 painted = flowsculpt::sketch3d::Preset{}.brush.color, ochre{204, 153, 51, 255};
+  const auto& p = sketch.value().engine().particles();
+  int inside = 0, outside = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!(p.flags[i] & flowsculpt::sketch3d::kActive)) continue;
+    float d = 1e9f;
+    for (const auto& c : centres) d = std::min(d, length(flowsculpt::core::Vec3{p.x[i], p.y[i], p.z[i]} - c));
+    const flowsculpt::core::Rgba8 now = flowsculpt::core::Rgba8::unpack(p.rgba[i]);
+    if (d < 0.999f * r) {
+      ++inside;
+      ASSERT_NE(now, painted) << "particle " << i << " inside the sphere (" << d << " m from its centre) was repainted";
+      EXPECT_GT(now.r, painted.r) << "towards ochre";
+    } else if (d > 1.001f * r) {
+      ++outside;
+      ASSERT_EQ(now, painted) << "particle " << i << " outside the sphere (" << d << " m) kept its colour";
+    }
+  }
+  EXPECT_GE(inside, 20) << "the sweep crossed the stroke";
+  EXPECT_GE(outside, 100) << "most of the stroke lay outside it";
+  EXPECT_NE(painted, ochre);
+}
+
+/// Where Sketch mode's settings panel shows the hue slider and "Apply to the sketch" at 960x600
+/// with ImGui's default font [window px] (colour_panel.cpp, under the palette).
+constexpr std::pair<int, int> kHueSlider{707, 326}, kApplyHsb{707, 395};
+
+TEST_F(Studio, TheHueShiftChangesThePictureAndCtrlZGivesItBackBitForBit) {
+  const fs::path pictures = dir_ / "pictures" / "flowsculpt";
+  extra_env_ = {"XDG_PICTURES_DIR=" + (dir_ / "pictures").string()};
+  const std::string hashes = (dir_ / "hashes.txt").string();
+  const pid_t pid = launch({"--mode", "sketch", "--play", paused_stroke_script(dir_), "--state-hash-file", hashes});
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the script has played
+  const auto frames = [](int ms) { std::this_thread::sleep_for(std::chrono::milliseconds(ms)); };
+  const auto click = [&](std::pair<int, int> at) {  // held over a few (slow) frames
+    xdo("mousemove " + std::to_string(at.first) + " " + std::to_string(at.second));
+    frames(500);
+    xdo("mousedown 1");
+    frames(400);
+    xdo("mouseup 1");
+    frames(400);
+  };
+  // F12 with the pointer in the same place each time (the brush cursor is part of the picture).
+  const auto screenshot = [&](std::size_t nth) {
+    xdo("mousemove 100 500");
+    frames(500);
+    xdo("key F12");
+    for (int k = 0; k < 100 && pngs_in(pictures).size() < nth; ++k) frames(100);
+  };
+  screenshot(1);
+  xdo("mousemove " + std::to_string(kHueSlider.first) + " " + std::to_string(kHueSlider.second));
+  frames(500);
+  xdo("keydown ctrl");  // Ctrl+click: type the value
+  click(kHueSlider);
+  xdo("keyup ctrl");
+  xdo("key ctrl+a");
+  xdo("type 120");
+  xdo("key Return");
+  frames(400);
+  click(kApplyHsb);
+  screenshot(2);
+  xdo("key ctrl+z");
+  frames(600);
+  screenshot(3);
+  ASSERT_EQ(quit(pid), 0);
+
+  const std::vector<fs::path> shots = pngs_in(pictures);
+  ASSERT_EQ(shots.size(), 3u) << "before, shifted, undone";
+  std::vector<flowsculpt::io::Image> img;
+  for (const fs::path& p : shots) {
+    auto i = flowsculpt::io::read_png(p.string());
+    ASSERT_TRUE(i.ok()) << p;
+    img.push_back(i.value());
+  }
+  ASSERT_EQ(img[0].rgba.size(), img[1].rgba.size());
+  std::size_t shifted = 0;
+  for (int y = 0; y < img[0].h; ++y)
+    for (int x = 0; x < img[0].w; ++x) shifted += distance(at(img[0], x, y), at(img[1], x, y)) > 30;
+  EXPECT_GT(shifted, 200u) << "a hue shift of 120 degrees changes the stroke's colour on screen";
+  EXPECT_TRUE(img[2].rgba == img[0].rgba) << "Ctrl+Z gives the picture back bit for bit";
+
+  const flowsculpt::session::Session s = full_session("session.sketch.jsonl");
+  for (const Command& c : s.commands) EXPECT_NE(c.kind, CommandKind::kAdjustColor) << "the shift was undone";
+  std::ifstream in(hashes);
+  std::string shape_name, shape_hex, sketch_name, sketch_hex;
+  in >> shape_name >> shape_hex >> sketch_name >> sketch_hex;
+  auto sketch = replayed_default_sketch(s);
+  ASSERT_TRUE(sketch.ok()) << sketch.error().message;
+  char hex[32];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(sketch.value().state_hash()));
+  EXPECT_EQ(hex, sketch_hex) << "the undone state is the stroke's own, bit for bit";
+}

@@ -284,6 +284,25 @@ struct Tally {
   std::uint64_t nan = 0, escapes = 0, over_cap = 0;
 };
 
+/// The first failure's streams, replayable with `flowsculpt render`.
+void keep_streams(const session::History<sph2d::ShapeEngine>& liquid,
+                  const session::History<sketch3d::Sketch>& sketch) {
+  const auto s2 = io::save_command_stream("soak-2d.jsonl", liquid.commands());
+  const auto s3 = io::save_command_stream("soak-3d.jsonl", sketch.commands());
+  std::printf("  streams: soak-2d.jsonl %s, soak-3d.jsonl %s\n",
+              s2.ok() ? "written" : s2.error().message.c_str(),
+              s3.ok() ? "written" : s3.error().message.c_str());
+}
+
+/// Undoes one more action than the redo ring keeps, then redoes them all: the ring has held
+/// its most (the warm-up waits for this once).
+template <class Model>
+void fill_redo_ring(session::History<Model>& h, Tally& n) {
+  const std::size_t ring = session::HistoryOptions{}.max_redo_snapshots;
+  for (std::size_t u = 0; u <= ring; ++u) n.undos += h.undo().ok();
+  for (std::size_t u = 0; u <= ring; ++u) n.redos += h.redo().ok();
+}
+
 /// Prints the summary and the verdict: passed with no NaN, escape or count over its cap and,
 /// where memory is judged (growth ≥ 0), RSS within 5% of its value at the warm-up's end.
 bool report(const Tally& n, double warm_up, std::size_t rss_warm, std::size_t rss_peak,
@@ -345,10 +364,12 @@ int run_soak(const SoakArgs& args) {
   // Memory is judged after the warm-up, on runs of 10 minutes or more (a shorter run is still
   // filling its caches and its History: it reports the growth, unjudged). Each History keeps up
   // to 73 copies of its engine (HistoryOptions), so memory follows the content: the warm-up
-  // lasts 5 minutes and until both snapshot rings are full and the liquid, filled from the
-  // start, has reached its cap (at most half the run): the most either engine holds from then
-  // on (the sketch reaches its cap within the first minutes).
+  // lasts 5 minutes and until both snapshot rings are full, the liquid, filled from the start
+  // (no resets while it fills), has reached its cap, and both redo rings have been full once
+  // (one burst of undos then redos, below): the most either History holds from then on (the
+  // sketch reaches its cap within the first minutes). At most half the run.
   const std::size_t kRing = session::HistoryOptions{}.max_snapshots;
+  bool redo_burst_done = false;
   const double total = args.minutes * 60.0, min_warm_up = std::min(300.0, total / 12.0);
   double warm_up = total / 2.0;
   const bool judge_memory = total >= 600.0;
@@ -373,7 +394,12 @@ int run_soak(const SoakArgs& args) {
       const std::size_t rss = resident_bytes();
       const bool full = s.count() >= liquid.max_particles() &&
                         liquid_history.snapshot_count() >= kRing && sketch_history.snapshot_count() >= kRing;
-      if (wall >= min_warm_up && rss_warm == 0 && full) warm_up = wall;
+      if (full && !redo_burst_done) {
+        redo_burst_done = true;
+        fill_redo_ring(liquid_history, n);
+        fill_redo_ring(sketch_history, n);
+      }
+      if (wall >= min_warm_up && rss_warm == 0 && full && redo_burst_done) warm_up = wall;
       if (wall >= warm_up && rss_warm == 0) rss_warm = rss;
       if (rss_warm) rss_peak_after = std::max(rss_peak_after, rss);
       std::printf("%8.0f %9.1f %9.1f %9u %9zu %9.1f %9zu %7zu\n", wall, liquid.time(),
@@ -382,14 +408,7 @@ int run_soak(const SoakArgs& args) {
         // Keep what led here: both live streams, replayable with `flowsculpt render`.
         std::printf("  FAILED: 2D escaped or non-finite %u, 3D outside the volume %zu, 3D %s\n",
                     bad2d, outside3d, finite3d ? "finite" : "NOT FINITE");
-        if (!failed_once) {  // the first failure's streams
-          failed_once = true;
-          const auto s2 = io::save_command_stream("soak-2d.jsonl", liquid_history.commands());
-          const auto s3 = io::save_command_stream("soak-3d.jsonl", sketch_history.commands());
-          std::printf("  streams: soak-2d.jsonl %s, soak-3d.jsonl %s\n",
-                      s2.ok() ? "written" : s2.error().message.c_str(),
-                      s3.ok() ? "written" : s3.error().message.c_str());
-        }
+        if (!failed_once) failed_once = true, keep_streams(liquid_history, sketch_history);
       }
       std::fflush(stdout);
       if (log)
@@ -404,6 +423,8 @@ int run_soak(const SoakArgs& args) {
     liquid_cmds.due(batch, t2);
     if (rss_warm == 0) liquid_cmds.fill(batch, t2, liquid);
     if (rng.uniform() < 0.3f) liquid_cmds.next(batch, t2);
+    if (liquid.solver().count() < liquid.max_particles() && rss_warm == 0)  // filling: keep it
+      std::erase_if(batch, [](const Command& c) { return c.kind == CommandKind::kReset; });
     for (const Command& c : batch) n.refused += !liquid_history.record(c).ok(), ++n.commands;
     batch.clear();
     if (rng.uniform() < 0.4f) sketch_cmds.next(batch, t3, kFrame);

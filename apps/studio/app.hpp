@@ -97,6 +97,7 @@ struct Modes {
   void send_external(core::Command c) { sketch_mode ? sketch.send_external(std::move(c)) : shape.send_external(std::move(c)); }
   std::string hud() const { return sketch_mode ? sketch.hud() : shape.hud(); }
   std::vector<PieItem> pie_items() { return sketch_mode ? sketch.pie_items() : shape.pie_items(); }
+  std::vector<PieSwatch> pie_swatches() { return sketch_mode ? sketch.pie_swatches() : std::vector<PieSwatch>{}; }
   void toolbar() { sketch_mode ? sketch.toolbar() : shape.toolbar(); }
   void panel() { sketch_mode ? sketch.panel() : shape.panel(); }
   void draw(int fb_w, int fb_h) { sketch_mode ? sketch.draw(fb_w, fb_h) : shape.draw(fb_w, fb_h); }

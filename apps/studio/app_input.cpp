@@ -55,7 +55,7 @@ void App::toggle_pie(float ui_x, float ui_y) {
     pie_.close();
   } else {
     modes_.end_gesture();  // the menu takes the input
-    pie_.open(ui_x, ui_y, pie_items());
+    pie_.open(ui_x, ui_y, pie_items(), modes_.pie_swatches());
   }
 }
 

@@ -5,6 +5,7 @@
 #include <imgui.h>
 
 #include <cstdio>
+#include <string>
 
 #include "sketch_mode.hpp"
 #include "ui_tip.hpp"
@@ -69,6 +70,18 @@ void SketchMode::palette_row() {
                         palette_.pinned(k) && c == brush ? "unpin it" : "pin the brush colour here");
     }
   }
+}
+
+std::vector<PieSwatch> SketchMode::pie_swatches() {
+  std::vector<PieSwatch> out;
+  for (std::size_t k = 0; k < Palette::kSlots; ++k) {
+    const auto c = palette_.slot(k);
+    if (!c) continue;
+    char tip[64];
+    std::snprintf(tip, sizeof tip, "Paint in this colour (key %zu).", k + 1);
+    out.push_back({*c, std::to_string(k + 1), tip, [this, c = *c] { pick_colour(c); }});
+  }
+  return out;
 }
 
 void SketchMode::colour_panel() {

@@ -31,6 +31,7 @@ keys | H held |  | hand sphere follows the cursor | GLFW_KEY_H
 keys | Shift+H held |  | both hand spheres (the second mirrored across the view's centre) |
 keys | C held |  | recolour brush: repaints what it touches with the brush colour | GLFW_KEY_C
 keys | 1 … 9 / Shift+1 … 9 |  | pick a palette colour / pin the brush colour there | GLFW_KEY_1 GLFW_KEY_9
+mouse | click a swatch around the pie menu |  | pick that palette colour |
 keys | G |  | the modulation matrix (source → target) | GLFW_KEY_G
 keys | X | symmetry: mirror on/off | same (the x plane) | GLFW_KEY_X
 keys | K | symmetry: radial copies 1, 2, 3, 4, 6, 8, 12 | same | GLFW_KEY_K

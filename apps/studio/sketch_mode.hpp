@@ -97,6 +97,8 @@ class SketchMode {
   void gamepad(const input::GamepadActions& a, const FrameInput& in, double dt, double& px, double& py);
   /// The slices of the pie menu in this mode.
   std::vector<PieItem> pie_items();
+  /// The palette's colours as the pie menu's swatches (a click picks one; colour_panel.cpp).
+  std::vector<PieSwatch> pie_swatches();
   void toggle_eraser();
   /// Preview mode (seed 001 §5.2.1's request: inspect without altering): only the picture is
   /// drawn (no tool spheres, cursor or cone) and the pointer and gamepad neither draw nor use
