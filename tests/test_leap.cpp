@@ -24,6 +24,7 @@
 #include "input/leap/tracker.hpp"
 #include "input/leap_ws/test_ws_server.hpp"
 
+#include "support/leap_agreement.hpp"
 #include "support/process.hpp"
 #include "support/text.hpp"
 
@@ -35,21 +36,14 @@ using flowsculpt::test::replaced;
 namespace {
 
 const std::string kLeapDir = std::string(FLOWSCULPT_SHARED_DATA_DIR) + "/leap";
-const char* const kRecordings[] = {
-    "grab", "pinch", "gun", "HandSplay-110fps", "confidence2-49fps", "waiting-short"};
+const auto& kRecordings = flowsculpt::test::kLeapRecordings;
+using flowsculpt::test::agreement;
+using flowsculpt::test::Agreement;
 
-#define REQUIRE_LEAP_DATA()                                                          \
-  do {                                                                               \
-    if (!fs::exists(kLeapDir + "/gun.json")) {                                       \
-      GTEST_SKIP() << "../shared/data/leap not found: " << kLeapDir                  \
-                   << " (the shared Leap recordings; see ../shared/data/README.md)"; \
-    }                                                                                \
-  } while (0)
+#define REQUIRE_LEAP_DATA() FLOWSCULPT_REQUIRE_LEAP_DATA(kLeapDir)
 
 leap::Recording load(const std::string& name) {
-  auto r = leap::load_recording(kLeapDir + "/" + name + ".json");
-  EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
-  return r.ok() ? std::move(r.value()) : leap::Recording{};
+  return flowsculpt::test::load_leap(kLeapDir, name);
 }
 
 std::string letters(const std::array<bool, 5>& up) {
@@ -58,38 +52,6 @@ std::string letters(const std::array<bool, 5>& up) {
     if (up[std::size_t(f)]) s[std::size_t(f)] = "TIMRP"[f];
   }
   return s;
-}
-
-// Per-finger agreement of the recognizer with the `extended` labels over all hands of all
-// frames of one recording.
-struct Agreement {
-  std::array<int, 5> agree{};
-  int hands = 0;
-  double finger(int f) const { return hands ? double(agree[std::size_t(f)]) / hands : 0.0; }
-  double all() const {
-    int a = 0;
-    for (int x : agree) a += x;
-    return hands ? double(a) / (5.0 * hands) : 0.0;
-  }
-  double worst() const {
-    double w = 1.0;
-    for (int f = 0; f < 5; ++f) w = std::min(w, finger(f));
-    return w;
-  }
-};
-
-Agreement agreement(const leap::Recording& rec, leap::FingerOptions opts) {
-  Agreement a;
-  leap::HandTracker tracker({{0, 0}, {1, 1}}, opts);
-  for (const leap::LeapFrame& f : rec.frames) {
-    const leap::TrackedFrame t = tracker.update(f);
-    for (const leap::TrackedHand* h : {&t.left, &t.right}) {
-      if (!h->present) continue;
-      ++a.hands;
-      for (std::size_t k = 0; k < 5; ++k) a.agree[k] += h->up[k] == h->source->fingers[k].extended;
-    }
-  }
-  return a;
 }
 
 }  // namespace

@@ -30,6 +30,6 @@ add_library(flowsculpt_test_support_session STATIC play.cpp)
 target_link_libraries(flowsculpt_test_support_session PUBLIC flowsculpt_test_support
                       flowsculpt_session flowsculpt_sph2d)
 
-# input/leap: synthetic Leap frames from hand poses.
-add_library(flowsculpt_test_support_leap STATIC leap_poses.cpp)
+# input/leap: synthetic Leap frames from hand poses; agreement with the recordings' labels.
+add_library(flowsculpt_test_support_leap STATIC leap_poses.cpp leap_agreement.cpp)
 target_link_libraries(flowsculpt_test_support_leap PUBLIC flowsculpt_test_support flowsculpt_leap)

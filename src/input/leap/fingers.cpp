@@ -1,5 +1,6 @@
 #include "input/leap/fingers.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace flowsculpt::input::leap {
@@ -13,7 +14,23 @@ Vec3 unit(Vec3 v) {
   return n > 0.0f ? v * (1.0f / n) : Vec3{};
 }
 
+/// The sum of a finger's bone chords mcp → pip → dip → tip [mm].
+float chord_length(const LeapFinger& f) {
+  return length(f.pip - f.mcp) + length(f.dip - f.pip) + length(f.tip - f.dip);
+}
+
 }  // namespace
+
+float ThumbBand::half_band(float confidence) const {
+  return base + per_doubt * (1.0f - std::clamp(confidence, 0.0f, 1.0f));
+}
+
+FingerOptions FingerOptions::palm_thumb() {
+  FingerOptions o;
+  o.thumb_method = ThumbMethod::kPalmTip;
+  o.thumb_band = {o.hysteresis, 0.0f, 0.0f};
+  return o;
+}
 
 HandGeometry measure(const LeapHand& hand, const FingerOptions& o) {
   HandGeometry g;
@@ -26,17 +43,28 @@ HandGeometry measure(const LeapHand& hand, const FingerOptions& o) {
   if (hand.type == HandType::kLeft) g.side = g.side * -1.0f;
 
   const LeapFinger& mid = hand.fingers[finger::kMiddle];
-  float h = length(mid.mcp - hand.palm) + length(mid.pip - mid.mcp) + length(mid.dip - mid.pip) +
-            length(mid.tip - mid.dip);
+  float h = length(mid.mcp - hand.palm) + chord_length(mid);
   if (!(h >= 1.0f)) h = 1.0f;  // also NaN: never divide by ~0
   g.size_mm = h;
-  g.pinch_mm = length(hand.fingers[finger::kThumb].tip - hand.fingers[finger::kIndex].tip);
+  const LeapFinger& thumb = hand.fingers[finger::kThumb];
+  float lt = chord_length(thumb);
+  if (!(lt >= 1.0f)) lt = 1.0f;
+  g.thumb_mm = lt;
+  g.confidence = std::isfinite(hand.confidence) ? std::clamp(hand.confidence, 0.0f, 1.0f) : 0.0f;
+  g.pinch_mm = length(thumb.tip - hand.fingers[finger::kIndex].tip);
   g.pinch = g.pinch_mm / h;
 
-  // Thumb ([seed000 §3]: palm → tip against the reference vectors).
-  const Vec3 vt = hand.fingers[finger::kThumb].tip - hand.palm;
-  g.score[finger::kThumb] =
-      (o.thumb[0] * dot(vt, g.side) + o.thumb[1] * dot(vt, g.dir)) / h - o.thumb[2];
+  if (o.thumb_method == ThumbMethod::kJoints) {
+    // The tip's reach past the index knuckle, in thumb lengths.
+    const Vec3 vt = thumb.tip - hand.fingers[finger::kIndex].mcp;
+    const auto& c = o.thumb_joints;
+    g.score[finger::kThumb] = (c[0] * dot(vt, g.side) + c[1] * dot(vt, g.dir)) / lt - c[2];
+  } else {
+    // [seed000 §3]: palm → tip against the reference vectors.
+    const Vec3 vt = thumb.tip - hand.palm;
+    g.score[finger::kThumb] =
+        (o.thumb[0] * dot(vt, g.side) + o.thumb[1] * dot(vt, g.dir)) / h - o.thumb[2];
+  }
   for (int f = finger::kIndex; f < finger::kCount; ++f) {
     const LeapFinger& fg = hand.fingers[std::size_t(f)];
     if (o.method == FingerMethod::kChord) {
@@ -54,12 +82,18 @@ HandGeometry measure(const LeapHand& hand, const FingerOptions& o) {
 std::array<bool, finger::kCount> FingerTracker::update(const HandGeometry& g) {
   for (std::size_t f = 0; f < up_.size(); ++f) {
     const float s = g.score[f];
+    float band = opts_.hysteresis;
+    if (f == finger::kThumb) {
+      // A hand the tracker barely sees keeps its thumb; otherwise the band widens with doubt.
+      if (has_ && g.confidence < opts_.thumb_band.hold_below) continue;
+      band = opts_.thumb_band.half_band(g.confidence);
+    }
     if (!has_) {
       up_[f] = s > 0.0f;
     } else if (up_[f]) {
-      up_[f] = !(s < -opts_.hysteresis);
+      up_[f] = !(s < -band);
     } else {
-      up_[f] = s > opts_.hysteresis;
+      up_[f] = s > band;
     }
   }
   has_ = true;

@@ -12,17 +12,24 @@
 /// s = d × n (right hand; −d × n for the left), all from the frame. Hand size H = |P → middle
 /// mcp| + the middle finger's bone chords (mcp → pip → dip → tip), about 115 mm for an adult.
 ///
-///  - Thumb: score = (0.906 (tip − P)·s − 0.423 (tip − P)·d) / H − 0.262 — the palm → tip
-///    vector's reach away from the hand, measured along an axis in the palm plane turned 25°
-///    from the thumb side towards the wrist. Up when it stands out; down when it lies along
-///    the index or crosses the palm.
+///  - Thumb, ThumbMethod::kJoints (default): the thumb's own geometry. With I the index MCP
+///    and L_t the thumb's own length (mcp → pip → dip → tip chords), score =
+///    ((tip − I)·a) / L_t − 0.125, a = 0.906 s − 0.423 d: how far the thumb tip stands out
+///    past the index knuckle, along the palm-plane axis turned 25° from the thumb side towards
+///    the wrist, in thumb lengths. Up when the tip clears the knuckle by more than 1/8 of the
+///    thumb (≈ 12 mm, about half a finger's width plus a few mm); down when it lies along the
+///    index or crosses the palm. Free of the palm centre's position and of the hand's size.
+///    ThumbMethod::kPalmTip (the rule before issue 18): score = (0.906 (tip − P)·s − 0.423
+///    (tip − P)·d) / H − 0.262.
 ///  - Index..pinky, kChord (default): score = û·d − c_f with û the unit vector pip → tip (the
 ///    two distal bones), c_f = 0.25, 0.28, 0.29, 0.24: the finger's outer half points within
 ///    about 75° of the hand direction. kPalmTip (the paper's literal rule): score =
 ///    (a_f (tip − P)·d + b_f (tip − P)·n) / H − c_f.
 ///
 /// A finger goes up when its score exceeds +hysteresis and down when it falls below
-/// −hysteresis (in the score's units: a cosine, or hand sizes for the thumb).
+/// −hysteresis (in the score's units: a cosine, or hand / thumb sizes for the thumb). The
+/// thumb's band follows the hand's confidence (ThumbBand): ±(0.005 + 0.05 (1 − confidence))
+/// thumb lengths, and below confidence 0.2 the thumb keeps its last state.
 #include <array>
 #include <cstdint>
 
@@ -31,16 +38,35 @@
 
 namespace flowsculpt::input::leap {
 
-/// How index..pinky are decided (the thumb always uses the palm → tip rule above).
+/// How index..pinky are decided (the thumb: ThumbMethod).
 enum class FingerMethod : std::uint8_t {
   kChord,    ///< pip → tip direction against the hand direction (default, ≥ 98 % agreement)
   kPalmTip,  ///< [seed000 §3] literally: palm → tip inner products with d and n
+};
+
+/// How the thumb is decided.
+enum class ThumbMethod : std::uint8_t {
+  kJoints,   ///< the tip against the index MCP, in thumb lengths (default, issue 18)
+  kPalmTip,  ///< [seed000 §3]: the palm → tip vector against s and d, in hand sizes (before)
+};
+
+/// The thumb's hysteresis from the hand's confidence c (clamped to [0, 1]): half-band
+/// base + per_doubt (1 − c) in the thumb score's units; below hold_below the state is kept
+/// (a hand the tracker barely sees does not flip its thumb). {0.01, 0, 0} is the fixed band
+/// of the other fingers.
+struct ThumbBand {
+  float base = 0.005f;      ///< ≥ 0, at full confidence (≈ 0.5 mm on a 96 mm thumb)
+  float per_doubt = 0.05f;  ///< ≥ 0: at confidence 0.5 the half-band is 0.03 (≈ 3 mm)
+  float hold_below = 0.2f;  ///< confidence below which the thumb holds its state
+  float half_band(float confidence) const;
 };
 
 /// The geometry of one hand that the rules read, all in the hand's own frame.
 struct HandGeometry {
   core::Vec3 palm, dir, down, side;  ///< P, d, n, s (unit)
   float size_mm = 0.0f;              ///< H [mm], > 0
+  float thumb_mm = 0.0f;             ///< L_t, the thumb's mcp → tip chords [mm], > 0
+  float confidence = 1.0f;           ///< the hand's confidence, clamped to [0, 1]
   /// Thumb tip – index tip distance [mm] and the same / H ([seed000 §4.5]'s interval).
   float pinch_mm = 0.0f;
   float pinch = 0.0f;
@@ -59,8 +85,15 @@ struct FingerOptions {
                                                              {0.94f, 0.342f, 0.794f},
                                                              {0.94f, 0.342f, 0.711f},
                                                              {0.985f, 0.174f, 0.394f}}};
-  /// Thumb: (along s, along d, threshold) of the palm → tip vector / H.
+  ThumbMethod thumb_method = ThumbMethod::kJoints;
+  /// kJoints: (along s, along d, threshold) of the index MCP → tip vector / L_t.
+  std::array<float, 3> thumb_joints{0.906f, -0.423f, 0.125f};
+  /// kPalmTip: (along s, along d, threshold) of the palm → tip vector / H.
   std::array<float, 3> thumb{0.906f, -0.423f, 0.262f};
+  ThumbBand thumb_band{};
+  /// The rules before issue 18 (palm → tip thumb, the fixed ±0.01 band for it too): the
+  /// "before" column of docs/hand-tracking.md.
+  static FingerOptions palm_thumb();
 };
 
 /// The geometry and raw scores of one hand (no hysteresis). Needs the hand's mcp/pip/dip/tip

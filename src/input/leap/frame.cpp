@@ -182,6 +182,9 @@ LeapHand read_hand(const Node& v, const std::string& path, const std::vector<Lea
   if (const Node* s = in.get("grabStrength")) {
     hand.grab_strength = float_number(*s, in.field("grabStrength"));
   }
+  if (const Node* s = in.get("confidence")) {
+    hand.confidence = float_number(*s, in.field("confidence"));
+  }
   for (const LeapHand& other : before) {
     if (other.id == hand.id) {
       refuse(DropReason::kOutOfRange, in.require("id"), in.field("id"),
@@ -311,7 +314,8 @@ std::string to_json_text(const LeapFrame& f) {
                           {"direction", vec_json(h.direction)},
                           {"palmNormal", vec_json(h.normal)},
                           {"pinchStrength", double(h.pinch_strength)},
-                          {"grabStrength", double(h.grab_strength)}});
+                          {"grabStrength", double(h.grab_strength)},
+                          {"confidence", double(h.confidence)}});
     for (std::size_t k = 0; k < h.fingers.size(); ++k) {
       const LeapFinger& fg = h.fingers[k];
       j["pointables"].push_back({{"id", h.id * 10 + std::int64_t(k)},

@@ -54,6 +54,9 @@ struct LeapHand {
   /// The service's pinch/grab strengths in [0, 1]: reference labels only, never input.
   float pinch_strength = 0.0f;
   float grab_strength = 0.0f;
+  /// The service's confidence in this hand's pose, as sent (about [0, 1]; 1 when the frame has
+  /// none). Not a label: the thumb's hysteresis widens as it falls (fingers.hpp).
+  float confidence = 1.0f;
   bool operator==(const LeapHand&) const = default;
 };
 
