@@ -175,6 +175,50 @@ TEST(LeapThumb, RealHandsRotatedSteeplyOrScaledKeepEveryFingerState) {
   }
 }
 
+// The palm centre is a fitted point that tracking versions place differently: moved 10 mm
+// along d or s, the thumb from the index MCP reads the same, the palm → tip rule does not. A
+// direction yawed by 8° about the palm normal moves both (printed: docs/hand-tracking.md).
+TEST(LeapThumb, APalmCentrePlacedElsewhereLeavesTheThumbAsItWas) {
+  FLOWSCULPT_REQUIRE_LEAP_DATA(kLeapDir);
+  struct Edit {
+    const char* what;
+    HandEdit edit;
+    bool asserted;
+  };
+  auto moved = [](float along_d, float along_s) {
+    return [=](leap::LeapHand& h) {
+      const leap::HandGeometry g = leap::measure(h);
+      h.palm = h.palm + g.dir * along_d + g.side * along_s;
+    };
+  };
+  auto yawed = [](float deg) {
+    return [=](leap::LeapHand& h) {
+      h.direction = rotate(h.direction, h.normal * (1.0f / length(h.normal)), deg);
+    };
+  };
+  const Edit edits[] = {
+      {"palm +10 mm along d", moved(10, 0), true}, {"palm -10 mm along d", moved(-10, 0), true},
+      {"palm +10 mm along s", moved(0, 10), true}, {"palm -10 mm along s", moved(0, -10), true},
+      {"direction yawed +8 deg", yawed(8), false}, {"direction yawed -8 deg", yawed(-8), false}};
+  std::printf(
+      "\nthumb agreement [%%] per recording (grab pinch gun HandSplay confidence2 waiting)\n");
+  for (const Edit& e : edits) {
+    std::printf("%-24s", e.what);
+    for (const auto& opts : {leap::FingerOptions::palm_thumb(), leap::FingerOptions{}}) {
+      std::printf(opts.thumb_method == leap::ThumbMethod::kJoints ? " | after " : " before");
+      for (const char* name : kLeapRecordings) {
+        const leap::Recording rec = flowsculpt::test::load_leap(kLeapDir, name);
+        const Agreement a = agreement(rec, opts, e.edit);
+        std::printf(" %5.1f", 100.0 * a.finger(finger::kThumb));
+        if (e.asserted && opts.thumb_method == leap::ThumbMethod::kJoints) {
+          EXPECT_EQ(a.agree[0], agreement(rec, opts).agree[0]) << name << ": " << e.what;
+        }
+      }
+    }
+    std::printf("\n");
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Without the shared data.
 
