@@ -19,13 +19,8 @@
 
 namespace {
 
-namespace leap = flowsculpt::input::leap;
-namespace finger = flowsculpt::input::finger;
-using flowsculpt::core::Vec3;
-using flowsculpt::test::agreement;
-using flowsculpt::test::Agreement;
-using flowsculpt::test::HandEdit;
-using flowsculpt::test::kLeapRecordings;
+// leap, finger, Vec3 (support/leap_poses.hpp); Agreement, agreement, HandEdit, kLeapRecordings.
+using namespace flowsculpt::test;
 
 const std::string kLeapDir = std::string(FLOWSCULPT_SHARED_DATA_DIR) + "/leap";
 
@@ -96,8 +91,6 @@ int differing(const std::vector<std::array<bool, 5>>& a,
 // Frames of one right hand whose thumb sweeps from folded across the palm (k = 0) to standing
 // out (k = n), then back; the other fingers up. The same hand, with the joints in between.
 std::vector<leap::LeapFrame> thumb_sweep(int n) {
-  using flowsculpt::test::build_hand;
-  using flowsculpt::test::Pose;
   const Vec3 palm{20, 180, -10};
   const leap::LeapHand folded = build_hand(leap::HandType::kRight, palm, Pose{".IMRP"}, 1);
   const leap::LeapHand out = build_hand(leap::HandType::kRight, palm, Pose{"TIMRP"}, 1);
@@ -135,7 +128,7 @@ TEST(LeapThumb, AgreesWithExtendedOnEveryRecordingAndTheOtherFingersAreNotWorse)
               "index", "middle", "ring", "pinky", "all");
   int r = 0;
   for (const char* name : kLeapRecordings) {
-    const leap::Recording rec = flowsculpt::test::load_leap(kLeapDir, name);
+    const leap::Recording rec = load_leap(kLeapDir, name);
     const Agreement before = agreement(rec, leap::FingerOptions::palm_thumb());
     const Agreement after = agreement(rec, leap::FingerOptions{});
     for (const auto* a : {&before, &after}) {
@@ -156,7 +149,7 @@ TEST(LeapThumb, AgreesWithExtendedOnEveryRecordingAndTheOtherFingersAreNotWorse)
   off.thumb_joints[2] += 0.1f;
   double worst = 1.0;
   for (const char* name : kLeapRecordings) {
-    worst = std::min(worst, agreement(flowsculpt::test::load_leap(kLeapDir, name), off).finger(0));
+    worst = std::min(worst, agreement(load_leap(kLeapDir, name), off).finger(0));
   }
   EXPECT_LT(worst, 0.95);
 }
@@ -164,7 +157,7 @@ TEST(LeapThumb, AgreesWithExtendedOnEveryRecordingAndTheOtherFingersAreNotWorse)
 TEST(LeapThumb, RealHandsRotatedSteeplyOrScaledKeepEveryFingerState) {
   FLOWSCULPT_REQUIRE_LEAP_DATA(kLeapDir);
   for (const char* name : kLeapRecordings) {
-    const leap::Recording rec = flowsculpt::test::load_leap(kLeapDir, name);
+    const leap::Recording rec = load_leap(kLeapDir, name);
     const auto base = states(rec.frames);
     ASSERT_FALSE(base.empty()) << name;
     for (const Transform& x : kTransforms) {
@@ -200,14 +193,17 @@ TEST(LeapThumb, APalmCentrePlacedElsewhereLeavesTheThumbAsItWas) {
       {"palm +10 mm along d", moved(10, 0), true}, {"palm -10 mm along d", moved(-10, 0), true},
       {"palm +10 mm along s", moved(0, 10), true}, {"palm -10 mm along s", moved(0, -10), true},
       {"direction yawed +8 deg", yawed(8), false}, {"direction yawed -8 deg", yawed(-8), false}};
+  std::vector<leap::Recording> recs;
+  for (const char* name : kLeapRecordings) recs.push_back(load_leap(kLeapDir, name));
   std::printf(
       "\nthumb agreement [%%] per recording (grab pinch gun HandSplay confidence2 waiting)\n");
   for (const Edit& e : edits) {
     std::printf("%-24s", e.what);
     for (const auto& opts : {leap::FingerOptions::palm_thumb(), leap::FingerOptions{}}) {
       std::printf(opts.thumb_method == leap::ThumbMethod::kJoints ? " | after " : " before");
-      for (const char* name : kLeapRecordings) {
-        const leap::Recording rec = flowsculpt::test::load_leap(kLeapDir, name);
+      for (std::size_t r = 0; r < recs.size(); ++r) {
+        const char* name = kLeapRecordings[r];
+        const leap::Recording& rec = recs[r];
         const Agreement a = agreement(rec, opts, e.edit);
         std::printf(" %5.1f", 100.0 * a.finger(finger::kThumb));
         if (e.asserted && opts.thumb_method == leap::ThumbMethod::kJoints) {
@@ -276,7 +272,7 @@ TEST(LeapThumb, ConfidenceWidensTheBandAndALostHandHoldsItsThumb) {
 TEST(LeapThumb, TheFrameKeepsTheHandConfidence) {
   leap::LeapFrame f;
   f.timestamp_us = 5;
-  leap::LeapHand h = flowsculpt::test::build_hand(leap::HandType::kLeft, {0, 200, 0}, {"TIMRP"}, 4);
+  leap::LeapHand h = build_hand(leap::HandType::kLeft, {0, 200, 0}, {"TIMRP"}, 4);
   h.confidence = 0.375f;
   f.hands.push_back(h);
   const std::string text = leap::to_json_text(f);
