@@ -58,7 +58,7 @@ flowsculpt_test(test_leap_ws LIBS flowsculpt_leap_ws)
 flowsculpt_test(test_leap LIBS flowsculpt_leap flowsculpt_leap_ws flowsculpt_io
                 flowsculpt_test_support flowsculpt_test_support_leap RUNS flowsculpt)
 # the thumb rule (issue 18): agreement before / after, rotation, scale and confidence
-flowsculpt_test(test_leap_thumb LIBS flowsculpt_leap flowsculpt_test_support_leap)
+flowsculpt_test(test_leap_thumb LIBS flowsculpt_leap flowsculpt_test_support_leap RUNS flowsculpt)
 flowsculpt_test(test_two_hands LIBS flowsculpt_leap flowsculpt_input flowsculpt_session flowsculpt_io
                 flowsculpt_sph2d flowsculpt_sketch3d flowsculpt_test_support_leap
                 flowsculpt_test_support_session flowsculpt_test_support_sph2d

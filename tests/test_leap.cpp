@@ -85,7 +85,7 @@ TEST(LeapRecordings, PerFingerAgreementWithExtendedIsAtLeast97PercentOnEveryReco
       leap::FingerOptions o;
       o.method = method;
       const Agreement a = agreement(r, o);
-      std::printf("%-20s %5d  %-6s", name, a.hands,
+      std::printf("%-20s %5d  %-6s", name, int(a.hands),
                   method == leap::FingerMethod::kChord ? "chord" : "palm");
       for (int f = 0; f < 5; ++f) std::printf(" %5.1f%%", 100.0 * a.finger(f));
       std::printf(" %5.1f%%\n", 100.0 * a.all());

@@ -16,6 +16,7 @@
 #include "input/leap/tracker.hpp"
 #include "support/leap_agreement.hpp"
 #include "support/leap_poses.hpp"
+#include "support/process.hpp"
 
 namespace {
 
@@ -132,7 +133,7 @@ TEST(LeapThumb, AgreesWithExtendedOnEveryRecordingAndTheOtherFingersAreNotWorse)
     const Agreement before = agreement(rec, leap::FingerOptions::palm_thumb());
     const Agreement after = agreement(rec, leap::FingerOptions{});
     for (const auto* a : {&before, &after}) {
-      std::printf("%-18s %5d %-7s", name, a->hands, a == &before ? "before" : "after");
+      std::printf("%-18s %5d %-7s", name, int(a->hands), a == &before ? "before" : "after");
       for (int f = 0; f < 5; ++f) std::printf(" %5.1f%%", 100.0 * a->finger(f));
       std::printf(" %5.1f%%\n", 100.0 * a->all());
     }
@@ -213,6 +214,27 @@ TEST(LeapThumb, APalmCentrePlacedElsewhereLeavesTheThumbAsItWas) {
     }
     std::printf("\n");
   }
+}
+
+// `flowsculpt hands --agreement` prints the same measure, for either thumb rule.
+TEST(LeapThumb, HandsAgreementPrintsTheTableLineForEitherThumbRule) {
+  FLOWSCULPT_REQUIRE_LEAP_DATA(kLeapDir);
+  const Ran after = run_cli("hands " + kLeapDir + "/pinch.json --agreement");
+  ASSERT_EQ(after.code, 0) << after.output.substr(0, 2000);
+  EXPECT_NE(after.output.find("# agreement with `extended`, 307 hands: thumb 99.7 %, index 99.7 %, "
+                              "middle 98.7 %, ring 100.0 %, pinky 100.0 %, all 99.6 %\n"),
+            std::string::npos)
+      << after.output.substr(after.output.size() - std::min<std::size_t>(after.output.size(), 400));
+  const Ran before = run_cli("hands " + kLeapDir + "/pinch.json --thumb palm --agreement");
+  ASSERT_EQ(before.code, 0);
+  EXPECT_NE(before.output.find("307 hands: thumb 98.4 %, "), std::string::npos);
+  // Without the flag, the output is as it was.
+  EXPECT_EQ(run_cli("hands " + kLeapDir + "/pinch.json").output.find("# agreement"),
+            std::string::npos);
+  const Ran bad = run_cli("hands " + kLeapDir + "/pinch.json --thumb elbow");
+  EXPECT_EQ(bad.code, 105) << "CLI11 refuses a rule it does not know";
+  EXPECT_NE(bad.output.find("--thumb: elbow not in {joints,palm}"), std::string::npos)
+      << bad.output;
 }
 
 // ---------------------------------------------------------------------------------------------

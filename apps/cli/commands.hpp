@@ -95,6 +95,8 @@ struct HandsArgs {
   bool realtime = false;   ///< files: replay at the recording's own timing (default: at once)
   bool sketch = false;     ///< print Sketch-mode commands (brush, hand sphere) instead
   std::string method = "chord";  ///< chord | palm (finger rule, docs/hand-tracking.md)
+  std::string thumb = "joints";  ///< joints | palm (thumb rule; palm: the rule before issue 18)
+  bool agreement = false;  ///< end with the agreement of the states with the `extended` labels
   std::string scene;       ///< map the interaction box onto this scene's container
   std::string record;      ///< also write the frames to this recording file (atomically)
 };

@@ -16,6 +16,7 @@
 #include "core/atomic_file.hpp"
 #include "core/command.hpp"
 #include "input/gesture_table.hpp"
+#include "input/leap/agreement.hpp"
 #include "input/leap/frame.hpp"
 #include "input/leap/recording.hpp"
 #include "input/leap/tracker.hpp"
@@ -158,7 +159,8 @@ int run_hands(const HandsArgs& args) {
     }
     canvas = scene.value().scene.container;
   }
-  leap::FingerOptions fopts;
+  leap::FingerOptions fopts =
+      args.thumb == "palm" ? leap::FingerOptions::palm_thumb() : leap::FingerOptions{};
   if (args.method == "palm") fopts.method = leap::FingerMethod::kPalmTip;
 
   std::optional<leap::Recording> recording;
@@ -200,10 +202,12 @@ int run_hands(const HandsArgs& args) {
 
   std::printf("# frame  t[s]     left  right  pinch/H  pose(L,R)  commands\n");
   std::size_t n = 0, n_commands = 0;
+  leap::LabelAgreement agreement;
   while (std::optional<leap::LeapFrame> f = playback.next()) {
     if (!gestures) gestures.emplace(leap::leap_gesture_options(tracker.mapping()));
     if (!is_ws && !args.record.empty()) recorder.add(leap::to_json_text(*f));
     const leap::TrackedFrame tf = tracker.update(*f);
+    agreement.add(tf);
     // The recognizer always runs, so the pose column means the same in both modes.
     std::vector<core::Command> cmds = gestures->update(tf.hands);
     if (args.sketch) cmds = sketch.update(tf, *f);
@@ -223,6 +227,9 @@ int run_hands(const HandsArgs& args) {
     ++n;
   }
   std::printf("# %zu frames, %zu commands\n", n, n_commands);
+  if (args.agreement) {
+    std::printf("# agreement with `extended`, %s\n", agreement.summary().c_str());
+  }
   if (recording && recording->skipped > 0) {
     std::printf("# skipped %zu non-frame entries\n", recording->skipped);
   }

@@ -116,6 +116,10 @@ CLI::App* add_hands(CLI::App& app, HandsArgs& h) {
   hands->add_flag("--sketch", h.sketch, "Sketch mode: brush (right pinch) and hand sphere (left palm)");
   hands->add_option("--method", h.method, "finger rule: chord (default) or palm (seed 000 literal)")
       ->check(CLI::IsMember({"chord", "palm"}));
+  hands->add_option("--thumb", h.thumb, "thumb rule: joints (default) or palm (before issue 18)")
+      ->check(CLI::IsMember({"joints", "palm"}));
+  hands->add_flag("--agreement", h.agreement,
+                  "end with each finger's agreement with the tracker's own `extended` labels");
   hands->add_option("--scene", h.scene, "map the interaction box onto this scene's container");
   hands->add_option("--record", h.record, "also write the frames to this recording file");
   return hands;

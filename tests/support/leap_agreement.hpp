@@ -1,11 +1,11 @@
 #pragma once
 /// The shared Leap recordings (../shared/data/leap) against the tracker's own `extended` labels:
 /// per-finger agreement of the finger rules, for test_leap and test_leap_thumb.
-#include <array>
 #include <filesystem>
 #include <functional>
 #include <string>
 
+#include "input/leap/agreement.hpp"
 #include "input/leap/fingers.hpp"
 #include "input/leap/recording.hpp"
 
@@ -30,13 +30,7 @@ inline constexpr const char* kLeapRecordings[] = {
 leap::Recording load_leap(const std::string& dir, const std::string& name);
 
 /// Per-finger agreement with the `extended` labels over all hands of all frames.
-struct Agreement {
-  std::array<int, 5> agree{};
-  int hands = 0;
-  double finger(int f) const { return hands ? double(agree[std::size_t(f)]) / hands : 0.0; }
-  double all() const;
-  double worst() const;
-};
+using Agreement = leap::LabelAgreement;
 
 /// Changes a hand before it is tracked (a rotation, a scaling), or nothing.
 using HandEdit = std::function<void(leap::LeapHand&)>;
