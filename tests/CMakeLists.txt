@@ -54,6 +54,7 @@ flowsculpt_test(test_gamepad LIBS flowsculpt_input)
 flowsculpt_test(test_gestures LIBS flowsculpt_input flowsculpt_test_support)
 flowsculpt_test(test_blow LIBS flowsculpt_audio flowsculpt_io flowsculpt_session flowsculpt_test_support
                 RUNS flowsculpt)
+flowsculpt_test(test_blow_corpus LIBS flowsculpt_audio flowsculpt_test_support RUNS flowsculpt)
 flowsculpt_test(test_leap_ws LIBS flowsculpt_leap_ws)
 flowsculpt_test(test_leap LIBS flowsculpt_leap flowsculpt_leap_ws flowsculpt_io
                 flowsculpt_test_support RUNS flowsculpt)

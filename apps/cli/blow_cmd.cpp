@@ -80,12 +80,14 @@ void print_json(const BlowArgs& args, const audio::AudioClip& clip,
 }  // namespace
 
 int run_blow(const BlowArgs& args) {
+  if (args.calibrate) return run_blow_calibrate(args);
   if (args.list_devices || args.mic) return run_blow_live(args);
   if (args.file.empty()) {
     std::fprintf(stderr, "flowsculpt blow: give a sound FILE, --mic or --list-devices\n");
     return 2;
   }
   audio::BlowParams params;
+  apply_blow_calibration(args, params);
   params.features.block_ms = args.block_ms;
   if (args.window_ms > 0.0f) params.features.window_ms = args.window_ms;
   params.features.window_ms = std::max(params.features.window_ms, args.block_ms);

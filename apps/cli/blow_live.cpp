@@ -33,6 +33,7 @@ int run_blow_live(const BlowArgs& args) {
   audio::MicOptions o;
   o.device = args.device;
   o.rate = args.rate;
+  apply_blow_calibration(args, o.params);
   o.params.features.block_ms = args.block_ms;
   o.params.strength_factor = args.strength;
   o.params.smoothing_s = args.smoothing;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "input/audio/blow_detector.hpp"
 #include "sketch3d/sketch.hpp"
 
 namespace flowsculpt::cli {
@@ -84,9 +85,16 @@ struct BlowArgs {
   std::string device;        ///< live: device index or part of its name (empty: default)
   int rate = 0;              ///< live: sample rate [Hz] (0: the device's default)
   double seconds = 0.0;      ///< live: stop after this long (0: until Ctrl+C)
+  bool calibrate = false;    ///< calibrate from FILE or --mic, save blow.json (blow_calibrate.cpp)
+  std::string quiet, blow, speech;  ///< --calibrate: the spans "A-B" [s] (empty: 0-3, 3-6, 6-11)
+  bool no_calibration = false;      ///< ignore a saved blow.json
 };
 /// `flowsculpt blow FILE`: per-block strength lines and the detected segments.
 int run_blow(const BlowArgs& args);
+/// `flowsculpt blow --calibrate` (blow_calibrate.cpp).
+int run_blow_calibrate(const BlowArgs& args);
+/// The saved calibration applied to `p` unless --no-calibration; says so on stderr.
+void apply_blow_calibration(const BlowArgs& args, input::audio::BlowParams& p);
 /// --list-devices and --mic (blow_live.cpp).
 int run_blow_live(const BlowArgs& args);
 /// flowsculpt hands: Leap frames → finger states → gesture commands, printed per frame.

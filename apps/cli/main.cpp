@@ -103,6 +103,13 @@ CLI::App* add_blow(CLI::App& app, BlowArgs& w) {
       ->check(CLI::Range(0, 384000));
   blow->add_option("--seconds", w.seconds, "--mic: stop after this many seconds")
       ->check(CLI::Range(0.0, 86400.0));
+  blow->add_flag("--calibrate", w.calibrate,
+                 "calibrate to this microphone and room from FILE or --mic (quiet, a blow, a "
+                 "sentence) and save $XDG_CONFIG_HOME/flowsculpt/blow.json");
+  blow->add_option("--quiet", w.quiet, "--calibrate: the quiet span A-B [s] (default 0-3)");
+  blow->add_option("--blow", w.blow, "--calibrate: the blow span A-B [s] (default 3-6)");
+  blow->add_option("--speech", w.speech, "--calibrate: the sentence span A-B [s] (default 6-11)");
+  blow->add_flag("--no-calibration", w.no_calibration, "ignore a saved blow.json");
   return blow;
 }
 

@@ -6,6 +6,8 @@
 #include <cstdio>
 
 #include "app.hpp"
+#include "input/audio/blow_calibration.hpp"
+#include "io/xdg.hpp"
 
 namespace flowsculpt::studio {
 
@@ -173,6 +175,10 @@ Blowing::Blowing(const std::string& device, int rate) {
   input::audio::MicOptions mic_options;
   mic_options.device = device;
   mic_options.rate = rate;
+  // $XDG_CONFIG_HOME/flowsculpt/blow.json from `flowsculpt blow --calibrate`, when present.
+  const std::string calibration = input::audio::apply_saved_calibration(
+      io::xdg_app_dir("XDG_CONFIG_HOME", ".config"), mic_options.params);
+  if (!calibration.empty()) std::fprintf(stderr, "flowsculpt-studio: %s\n", calibration.c_str());
   auto opened = input::audio::MicSource::open(mic_options);
   if (opened) {
     mic = std::move(opened).value();

@@ -7,7 +7,7 @@ pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
 pkg_check_modules(ALSA REQUIRED IMPORTED_TARGET alsa)
 find_package(Threads REQUIRED)
 
-add_library(flowsculpt_audio STATIC audio_file.cpp features.cpp blow_detector.cpp
+add_library(flowsculpt_audio STATIC audio_file.cpp features.cpp noise_floor.cpp blow_detector.cpp blow_calibration.cpp
             mic_source.cpp blow_commands.cpp music_levels.cpp)
 target_link_libraries(flowsculpt_audio PUBLIC flowsculpt_core
                       PRIVATE PkgConfig::SNDFILE PkgConfig::PORTAUDIO PkgConfig::FFTW3F PkgConfig::ALSA

@@ -26,8 +26,18 @@ core::Status validate(const BlowParams& p) {
       {p.features.block_ms, 2.0f, 20.0f},
       {p.features.window_ms, p.features.block_ms, 100.0f},
       {p.calibration_s, 0.1f, 10.0f},
-      {p.floor_rise_db_per_s, 0.0f, 20.0f},
+      {p.floor_window_s, 0.2f, 10.0f},
+      {float(p.floor_subwindows), 1.0f, 20.0f},
+      {p.floor_smoothing_s, 0.0f, 1.0f},
+      {p.floor_gate_db, 1.0f, 40.0f},
+      {p.floor_mean_s, 0.0f, 5.0f},
       {p.floor_min_db, -120.0f, 0.0f},
+      {p.rise_db, 0.0f, 40.0f},
+      {p.rise_s, 0.01f, 0.3f},
+      {p.onset_window_s, 0.0f, 2.0f},
+      {p.max_blow_s, 1.0f, 60.0f},
+      {p.max_hiss_centroid_hz, 0.0f, 8000.0f},
+      {p.band_cap_db, 10.0f, 60.0f},
       {p.on_snr_db, 0.0f, 60.0f},
       {p.off_snr_db, 0.0f, p.on_snr_db},
       {p.full_snr_db, p.off_snr_db + 1e-3f, 100.0f},
@@ -52,8 +62,11 @@ core::Status validate(const BlowParams& p) {
       {p.strength_factor, 0.0f, 10.0f},
   };
   const char* names[] = {
-      "block_ms",         "window_ms",          "calibration_s",       "floor_rise_db_per_s",
-      "floor_min_db",     "on_snr_db",          "off_snr_db",          "full_snr_db",
+      "block_ms",         "window_ms",          "calibration_s",       "floor_window_s",
+      "floor_subwindows", "floor_smoothing_s",  "floor_gate_db",       "floor_mean_s",
+      "floor_min_db",        "rise_db",
+      "rise_s",           "onset_window_s",     "max_blow_s",          "max_hiss_centroid_hz",
+      "band_cap_db",     "on_snr_db",          "off_snr_db",          "full_snr_db",
       "max_harmonicity",  "voiced_harmonicity", "voiced_flatness",     "min_local_flatness",
       "max_high_ratio",   "onset_blocks",       "voiced_onset_blocks", "voiced_hold_s",
       "voiced_margin_db", "max_change_db",      "speech_window",       "speech_votes",
@@ -64,13 +77,25 @@ core::Status validate(const BlowParams& p) {
   return {};
 }
 
+namespace {
+constexpr float kLowTopHz = 2000.0f;  // snr_low: the bands below (voicing)
+}  // namespace
+
 BlowDetector::BlowDetector(int rate, const BlowParams& params)
-    : params_(params), features_(rate, params.features) {
+    : params_(params),
+      features_(rate, params.features),
+      floor_(params.features.block_ms / 1000.0, params.floor_window_s, params.floor_subwindows,
+             params.floor_smoothing_s,
+             std::pow(10.0f, params.floor_min_db / 10.0f) / float(kBands), params.floor_gate_db,
+             params.floor_mean_s) {
   FS_ASSERT(validate(params).ok(), "BlowDetector needs valid BlowParams");
   calibration_blocks_ =
       std::max<std::size_t>(1, std::size_t(std::lround(params.calibration_s / block_seconds())));
-  calibration_.reserve(calibration_blocks_);
-  sorted_.reserve(calibration_blocks_);
+  // The first window is partly the silence before the signal: the floor does not learn it.
+  skip_blocks_ = std::size_t(std::ceil(params.features.window_ms / params.features.block_ms));
+  while (low_bands_ < kBands && band_edge_hz(low_bands_ + 1, rate) <= kLowTopHz * 1.01f) ++low_bands_;
+  low_bands_ = std::max(low_bands_, 1);
+  rise_blocks_ = std::clamp(int(std::lround(params.rise_s / block_seconds())), 1, 63);
   set_smoothing(params.smoothing_s);
   reset();
 }
@@ -88,19 +113,150 @@ void BlowDetector::set_smoothing(float seconds) {
 
 void BlowDetector::reset() {
   features_.reset();
-  calibration_.clear();
+  floor_.reset();
+  features_.set_noise(NoiseFloor::Bands{});
   blocks_ = 0;
-  floor_db_ = params_.floor_min_db;
   run_ = misses_ = 0;
   blow_blocks_ = young_rough_ = 0;
   last_voiced_ = -1e9;
+  rise_t_ = young_ends_[0] = young_ends_[1] = -1e9;
   voiced_bits_ = 0;
   for (float& l : levels_) l = 0.0f;  // loud: the first blocks never skip the change test
+  for (float& s : snr_hist_) s = 0.0f;
   level_pos_ = 0;
   fail_bits_ = 0;
   voiced_level_ = -200.0f;
   blowing_ = false;
+  steady_ = true;
   smooth_ = 0.0f;
+}
+
+void BlowDetector::judge(BlowFrame& f) {
+  const BlowParams& p = params_;
+  const BlockFeatures& x = f.features;
+  const float level = x.level_db;
+  // The block is judged against the floor from before it; the floor learns from it after.
+  const NoiseFloor::Bands& floor = floor_.floor();
+  double floor_sum = 0.0;
+  for (float b : floor) floor_sum += double(b);
+  f.floor_db = float(10.0 * std::log10(floor_sum));
+  f.snr_db = band_snr_db(x.band_power, floor, p.band_cap_db);
+  f.snr_low_db = band_snr_db(x.band_power, floor, p.band_cap_db, 0, low_bands_);
+  double power_sum = 0.0;
+  for (float b : x.band_power) power_sum += double(b);
+  level_snr_ = float(10.0 * std::log10(std::max(power_sum, 1e-30))) - f.floor_db;
+
+  const bool loud = f.snr_db >= p.on_snr_db;
+  const bool low_new = f.snr_low_db >= p.on_snr_db;  // the sound below 2 kHz is new
+  // Voiced: a new sound below 2 kHz (sustain level is enough: a voice under a fan is often
+  // less than on_snr_db above it) that is harmonic or has its energy in peaks.
+  f.voiced = f.snr_low_db >= p.off_snr_db &&
+             (x.harmonicity >= p.voiced_harmonicity || x.local_flatness < p.voiced_flatness);
+  // Spectral change compares with 3 blocks back: meaningless when a new, louder sound has
+  // come in since (that block was ≥ 6 dB quieter).
+  const bool comparable = level <= levels_[(level_pos_ + 1) % 4] + 6.0f;
+  levels_[level_pos_] = level;
+  level_pos_ = (level_pos_ + 1) % 4;
+  steady_ = !comparable || x.spectral_change_db <= p.max_change_db;
+  const bool not_sibilant =
+      x.high_ratio <= p.max_high_ratio || x.centroid_hz <= p.max_hiss_centroid_hz;
+  f.candidate = loud && (!low_new || x.harmonicity <= p.max_harmonicity) &&
+                x.local_flatness >= p.min_local_flatness && not_sibilant && steady_;
+  // Rise: the snr now against the lowest of the last rise_s.
+  const std::size_t pos = blocks_ % 64;
+  float lowest = f.snr_db;
+  for (int k = 1; k <= rise_blocks_; ++k) lowest = std::min(lowest, snr_hist_[(pos + 64 - std::size_t(k)) % 64]);
+  snr_hist_[pos] = f.snr_db;
+  if (loud && f.snr_db - lowest >= p.rise_db) rise_t_ = f.t;
+
+  voiced_bits_ = (voiced_bits_ << 1) | std::uint64_t(f.voiced);
+  if (f.voiced) {
+    voiced_level_ =
+        f.t - last_voiced_ <= double(p.voiced_hold_s) ? std::max(voiced_level_, level) : level;
+    last_voiced_ = f.t;
+  }
+}
+
+void BlowDetector::step_idle(const BlowFrame& f) {
+  const BlowParams& p = params_;
+  const BlockFeatures& x = f.features;
+  const bool loud = f.snr_db >= p.on_snr_db;
+  // Recent voicing at a level like this block's: the speaker may be talking.
+  const bool after_voice = f.t - last_voiced_ <= double(p.voiced_hold_s) &&
+                           x.level_db < voiced_level_ + p.voiced_margin_db;
+  // Away from speech, a block that is noise-like and steady but misses a candidate
+  // threshold (the local flatness of low-pass noise scatters around 0.45) pauses the run
+  // instead of restarting it. Near speech every miss restarts it.
+  const bool pause = f.t - last_voiced_ > double(p.voiced_hold_s) && loud && !f.voiced &&
+                     steady_ && x.local_flatness >= p.sustain_flatness &&
+                     (x.high_ratio <= p.max_high_ratio || x.centroid_hz <= p.max_hiss_centroid_hz);
+  run_ = f.candidate ? run_ + 1 : pause ? run_ : 0;
+  const bool calibrated = 2 * blocks_ >= calibration_blocks_;
+  const bool rose = f.t - rise_t_ <= double(p.onset_window_s) + 1e-9;
+  if (calibrated && rose && run_ >= (after_voice ? p.voiced_onset_blocks : p.onset_blocks)) {
+    blowing_ = true;
+    blow_blocks_ = 0;
+    young_rough_ = 0;
+    misses_ = 0;
+    fail_bits_ = 0;
+    floor_.hold(true);
+  }
+}
+
+void BlowDetector::stop() {
+  blowing_ = false, run_ = 0;
+  floor_.hold(false);
+}
+
+void BlowDetector::step_blowing(const BlowFrame& f) {
+  const BlowParams& p = params_;
+  const BlockFeatures& x = f.features;
+  // Voiced blocks among the last speech_window blocks (≤ 64); only blocks since the blow
+  // began vote: voicing that the blow has drowned out (someone stopped talking as the blow
+  // started) is no evidence against it.
+  const std::uint64_t mask =
+      p.speech_window >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << p.speech_window) - 1;
+  ++blow_blocks_;
+  const std::uint64_t since =
+      blow_blocks_ >= 63 ? ~std::uint64_t{0} : (std::uint64_t{1} << (blow_blocks_ + 1)) - 1;
+  const int recent_voiced = std::popcount(voiced_bits_ & mask & since);
+  const bool young = blow_blocks_ < p.young_blocks;
+  if (young && x.local_flatness < p.min_local_flatness) ++young_rough_;
+  const bool vetoed = recent_voiced >= (young ? 1 : p.speech_votes);
+  // Speech veto: voicing keeps coming back (in a young blow, once: the noise was the consonant
+  // before a vowel). A young blow that changes its spectral shape at once (a plosive burst
+  // turning into aspiration) or whose flatness keeps dropping under the candidate threshold
+  // (a fricative or breathy onset turning into a vowel) was not a blow either.
+  const bool not_a_blow = (blow_blocks_ < p.steady_blocks && !steady_) ||
+                          (young && young_rough_ >= p.young_rough_blocks);
+  if (vetoed || not_a_blow) {
+    stop();
+    if (young && f.t - young_ends_[1] <= double(p.voiced_hold_s)) {
+      // The third young blow within voiced_hold_s that was not one: it is speech (a blow
+      // fading in can trip twice). Hold off as after voicing (a voice under a fan or water
+      // often reads unvoiced for a whole first word, whose noisy onsets would otherwise start
+      // again and again).
+      voiced_level_ = f.t - last_voiced_ <= double(p.voiced_hold_s)
+                          ? std::max(voiced_level_, x.level_db)
+                          : x.level_db;
+      last_voiced_ = f.t;
+    }
+    if (young) young_ends_[1] = young_ends_[0], young_ends_[0] = f.t;
+  } else if (double(blow_blocks_) * block_seconds() >= double(p.max_blow_s)) {
+    // Nobody blows this long: it is a noise that came in with an onset. It becomes floor
+    // (what the search tracked under the hold) and a new blow needs a new rise.
+    stop();
+    rise_t_ = -1e9;
+  } else {
+    const bool sustain =
+        f.snr_db >= p.off_snr_db && !f.voiced && x.local_flatness >= p.sustain_flatness;
+    fail_bits_ = (fail_bits_ << 1) | std::uint32_t(!sustain);
+    misses_ = sustain ? 0 : misses_ + 1;
+    const int window = 2 * p.release_blocks;
+    const std::uint32_t wmask = window >= 32 ? ~0u : (1u << window) - 1;
+    if (misses_ >= p.release_blocks || std::popcount(fail_bits_ & wmask) > p.release_blocks)
+      stop();
+  }
 }
 
 BlowFrame BlowDetector::process(std::span<const float> block) {
@@ -108,106 +264,19 @@ BlowFrame BlowDetector::process(std::span<const float> block) {
   BlowFrame f;
   f.features = features_.process(block);
   ++blocks_;
-  const double dt = block_seconds();
-  f.t = double(blocks_) * dt;
-  const float level = f.features.level_db;
-
-  // Noise floor: calibration percentile, then tracking (the block is judged against the
-  // floor from before it; the floor then learns from it).
-  if (calibration_.size() < calibration_blocks_) {
-    calibration_.push_back(level);
-    sorted_.assign(calibration_.begin(), calibration_.end());
-    const std::size_t k = sorted_.size() / 5;
-    std::nth_element(sorted_.begin(), sorted_.begin() + std::ptrdiff_t(k), sorted_.end());
-    floor_db_ = std::max(p.floor_min_db, sorted_[k]);
-  }
-  f.floor_db = floor_db_;
-  f.snr_db = level - floor_db_;
-
-  const BlockFeatures& x = f.features;
-  const bool loud = f.snr_db >= p.on_snr_db;
-  f.voiced =
-      loud && (x.harmonicity >= p.voiced_harmonicity || x.local_flatness < p.voiced_flatness);
-  // Spectral change compares with 3 blocks back: meaningless when a new, louder sound has
-  // come in since (that block was ≥ 6 dB quieter).
-  const bool comparable = level <= levels_[(level_pos_ + 1) % 4] + 6.0f;
-  levels_[level_pos_] = level;
-  level_pos_ = (level_pos_ + 1) % 4;
-  const bool steady = !comparable || x.spectral_change_db <= p.max_change_db;
-  f.candidate = loud && x.harmonicity <= p.max_harmonicity &&
-                x.local_flatness >= p.min_local_flatness && x.high_ratio <= p.max_high_ratio &&
-                steady;
-  voiced_bits_ = (voiced_bits_ << 1) | std::uint64_t(f.voiced);
-  if (f.voiced) {
-    voiced_level_ =
-        f.t - last_voiced_ <= double(p.voiced_hold_s) ? std::max(voiced_level_, level) : level;
-    last_voiced_ = f.t;
-  }
-  // Voiced blocks among the last speech_window blocks (≤ 64).
-  const std::uint64_t mask =
-      p.speech_window >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << p.speech_window) - 1;
-  // Only blocks since the blow began vote: voicing that the blow has drowned out (someone
-  // stopped talking as the blow started) is no evidence against it.
-  const std::uint64_t since =
-      blow_blocks_ >= 63 ? ~std::uint64_t{0} : (std::uint64_t{1} << (blow_blocks_ + 1)) - 1;
-  const int recent_voiced = std::popcount(voiced_bits_ & mask & since);
-
-  if (!blowing_) {
-    // Recent voicing at a level like this block's: the speaker may be talking.
-    const bool after_voice =
-        f.t - last_voiced_ <= double(p.voiced_hold_s) && level < voiced_level_ + p.voiced_margin_db;
-    // Away from speech, a block that is noise-like and steady but misses a candidate
-    // threshold (the local flatness of low-pass noise scatters around 0.45) pauses the run
-    // instead of restarting it. Near speech every miss restarts it.
-    const bool pause = f.t - last_voiced_ > double(p.voiced_hold_s) && loud && !f.voiced &&
-                       steady && x.local_flatness >= p.sustain_flatness &&
-                       x.high_ratio <= p.max_high_ratio;
-    run_ = f.candidate ? run_ + 1 : pause ? run_ : 0;
-    const bool calibrated = 2 * calibration_.size() >= calibration_blocks_;
-    if (calibrated && run_ >= (after_voice ? p.voiced_onset_blocks : p.onset_blocks)) {
-      blowing_ = true;
-      blow_blocks_ = 0;
-      young_rough_ = 0;
-      misses_ = 0;
-      fail_bits_ = 0;
-    }
-  } else {
-    ++blow_blocks_;
-    const bool young = blow_blocks_ < p.young_blocks;
-    if (young && x.local_flatness < p.min_local_flatness) ++young_rough_;
-    if (recent_voiced >= (young ? 1 : p.speech_votes)) {
-      // Speech veto: voicing keeps coming back (in a young blow, once: the noise was the
-      // consonant before a vowel).
-      blowing_ = false, run_ = 0;
-    } else if ((blow_blocks_ < p.steady_blocks && !steady) ||
-               (young && young_rough_ >= p.young_rough_blocks)) {
-      // A young blow that changes its spectral shape at once (a plosive burst turning into
-      // aspiration) or whose flatness keeps dropping under the candidate threshold (a
-      // fricative or breathy onset turning into a vowel) was not a blow.
-      blowing_ = false, run_ = 0;
-    } else {
-      const bool sustain =
-          f.snr_db >= p.off_snr_db && !f.voiced && x.local_flatness >= p.sustain_flatness;
-      fail_bits_ = (fail_bits_ << 1) | std::uint32_t(!sustain);
-      misses_ = sustain ? 0 : misses_ + 1;
-      const int window = 2 * p.release_blocks;
-      const std::uint32_t wmask = window >= 32 ? ~0u : (1u << window) - 1;
-      if (misses_ >= p.release_blocks || std::popcount(fail_bits_ & wmask) > p.release_blocks)
-        blowing_ = false, run_ = 0;
-    }
-  }
+  f.t = double(blocks_) * block_seconds();
+  judge(f);
+  if (!blowing_)
+    step_idle(f);
+  else
+    step_blowing(f);
   f.blowing = blowing_;
+  if (blocks_ > skip_blocks_) floor_.update(f.features.band_power);
+  features_.set_noise(floor_.floor());
 
-  if (calibration_.size() >= calibration_blocks_ && blocks_ > calibration_blocks_) {
-    if (level < floor_db_) {
-      floor_db_ = std::max(p.floor_min_db, level);
-    } else if (!blowing_) {
-      floor_db_ = std::min(level, floor_db_ + float(p.floor_rise_db_per_s * dt));
-    }
-  }
-
+  // Strength from the level over the floor, all bands together (the decision's snr is capped).
   const float raw =
-      blowing_ ? std::clamp((f.snr_db - p.off_snr_db) / (p.full_snr_db - p.off_snr_db), 0.0f, 1.0f)
+      blowing_ ? std::clamp((level_snr_ - p.off_snr_db) / (p.full_snr_db - p.off_snr_db), 0.0f, 1.0f)
                : 0.0f;
   smooth_ += alpha_ * (raw - smooth_);
   f.strength = smooth_ * p.strength_factor;

@@ -6,16 +6,24 @@
 /// reports that 6 of 10 users triggered it by speaking. flowsculpt decides per block whether
 /// the sound is a blow, from features.hpp, before any strength reaches the cone:
 ///
-///   floor     noise floor [dBFS]: the 20th percentile of the block levels during the first
-///             calibration_s, then tracked — it follows a quieter level down at once and
-///             rises at most floor_rise_db_per_s while no blow is on (a slow fan noise
-///             becomes the new floor instead of a blow).
-///   snr       level_db − floor [dB]. Onsets wait for half the calibration.
-///   candidate snr ≥ on_snr_db, harmonicity ≤ max_harmonicity, local_flatness ≥
-///             min_local_flatness (noise-like in every sub-band), high_ratio ≤
-///             max_high_ratio (not a sibilant) and steady: spectral_change_db ≤
+///   floor     a noise floor per band (noise_floor.hpp: minimum statistics, Martin 2001) over
+///             the kBands bands of features.hpp: the smallest smoothed power of the last
+///             floor_window_s, so stationary and slowly varying noise (a fan, a running tap,
+///             traffic, a hum) is floor within floor_window_s·(1 + 1/floor_subwindows). It is
+///             held while a blow is on (a blow is not its own floor) and follows underneath.
+///   snr       band_snr_db: the mean over bands of power / floor [dB] (a hiss in bands that
+///             are otherwise quiet counts, though quieter than the bed elsewhere); snr_low
+///             the same below 2 kHz (where voicing is: harmonicity describes the new sound
+///             only when that part rose). Onsets wait for half of calibration_s.
+///   rise      a blow is an onset: the snr rose by rise_db within rise_s (a noise that swells
+///             slowly never does), and the onset completes within onset_window_s of that rise.
+///   candidate snr ≥ on_snr_db, harmonicity ≤ max_harmonicity (when snr_low ≥ on_snr_db),
+///             local_flatness ≥ min_local_flatness (noise-like in every sub-band), not a
+///             sibilant: high_ratio ≤ max_high_ratio (turbulence on the membrane) or a hiss
+///             whose centroid_hz ≤ max_hiss_centroid_hz (a soft or distant blow; an /s/ is
+///             higher), and steady: spectral_change_db ≤
 ///             max_change_db (not tested when the level rose ≥ 6 dB within 3 blocks).
-///   voiced    snr ≥ on_snr_db and (harmonicity ≥ voiced_harmonicity or local_flatness <
+///   voiced    snr and snr_low ≥ on_snr_db and (harmonicity ≥ voiced_harmonicity or local_flatness <
 ///             voiced_flatness): speech or singing.
 ///   onset     (hysteresis) onset_blocks candidates in a row (15 ms at the default 5 ms
 ///             block); away from speech (no voiced block within voiced_hold_s) a block that
@@ -34,9 +42,12 @@
 ///             non-sustaining blocks in a row, or more than release_blocks of the last
 ///             2·release_blocks, or at once when speech_votes of the last speech_window
 ///             blocks since the onset are voiced (the speech veto; voicing before the onset,
-///             drowned by the blow, does not vote).
+///             drowned by the blow, does not vote). No blow lasts longer than max_blow_s
+///             (a person runs out of breath): then the floor takes what it tracked meanwhile
+///             and a new blow needs a new rise.
 ///   Counts are in blocks; the defaults are for the default 5 ms block.
-///   strength  raw = clamp((snr − off_snr_db) / (full_snr_db − off_snr_db), 0, 1) while
+///   strength  from the level over the floor (all bands together, not capped: level_snr)
+///             raw = clamp((level_snr − off_snr_db) / (full_snr_db − off_snr_db), 0, 1) while
 ///             blowing, else 0; smoothed s += (1 − e^(−block/smoothing_s))·(raw − s);
 ///             reported as s · strength_factor (the user's factor, [seed001 §4.5.2]).
 ///
@@ -50,15 +61,26 @@
 #include "core/error.hpp"
 #include "input/audio/audio_file.hpp"
 #include "input/audio/features.hpp"
+#include "input/audio/noise_floor.hpp"
 
 namespace flowsculpt::input::audio {
 
 /// Detector parameters (units in the names; ranges checked by validate()).
 struct BlowParams {
   FeatureParams features;
-  float calibration_s = 1.0f;        ///< initial noise-floor calibration [s], 0.1..10
-  float floor_rise_db_per_s = 2.0f;  ///< fastest upward floor tracking [dB/s], 0..20
-  float floor_min_db = -80.0f;       ///< the floor never goes below this [dBFS], −120..0
+  float calibration_s = 1.0f;        ///< no onset before half of this [s], 0.1..10
+  float floor_window_s = 1.25f;      ///< minimum-statistics search window [s], 0.2..10
+  int floor_subwindows = 5;          ///< its sub-windows, 1..20
+  float floor_smoothing_s = 0.03f;   ///< band power smoothing before the search [s], 0..1
+  float floor_gate_db = 10.0f;       ///< the floor averages the blocks within this of the minimum [dB], 1..40
+  float floor_mean_s = 0.15f;        ///< ... with this time constant [s], 0..5
+  float floor_min_db = -80.0f;       ///< the floor (all bands) never goes below this [dBFS], −120..0
+  float rise_db = 6.0f;              ///< an onset rises this much [dB] ..., 0..40
+  float rise_s = 0.15f;              ///< ... within this [s], 0.01..0.3
+  float onset_window_s = 0.4f;       ///< the onset completes within this of the rise [s], 0..2
+  float max_blow_s = 8.0f;           ///< no blow lasts longer [s], 1..60
+  float max_hiss_centroid_hz = 4000.0f;  ///< a hiss (high_ratio over max) up to this centroid [Hz], 0..8000
+  float band_cap_db = 20.0f;         ///< each band's power / floor counts up to this in snr [dB], 10..60
   float on_snr_db = 10.0f;           ///< candidate level above the floor [dB], 0..60
   float off_snr_db = 6.0f;           ///< sustain level above the floor [dB], 0..on_snr_db
   float full_snr_db = 40.0f;         ///< level for strength 1 [dB], > off_snr_db, ≤ 100
@@ -74,7 +96,7 @@ struct BlowParams {
   float max_high_ratio = 0.2f;   ///< candidate: at most this high-band ratio [0, 1]
   int onset_blocks = 3;          ///< candidates in a row to start, 1..20
   int voiced_onset_blocks = 40;  ///< ... within voiced_hold_s of voicing, onset_blocks..100
-  float voiced_hold_s = 1.0f;    ///< [s], 0..5
+  float voiced_hold_s = 2.0f;    ///< [s], 0..5
   float voiced_margin_db =
       3.0f;  ///< ... unless the block is this much louder than the voicing [dB], 0..60
   int release_blocks = 12;  ///< stop after this many non-sustaining blocks in a row, or more than
@@ -94,7 +116,8 @@ struct BlowFrame {
   double t = 0.0;  ///< end of the block [s] since the first block
   BlockFeatures features;
   float floor_db = 0.0f;   ///< noise floor used for this block [dBFS]
-  float snr_db = 0.0f;     ///< level above the floor [dB]
+  float snr_db = 0.0f;     ///< level above the floor [dB] (band_snr_db, all bands)
+  float snr_low_db = 0.0f; ///< the same below 2 kHz
   bool candidate = false;  ///< the block alone looks like a blow
   bool voiced = false;     ///< the block is voiced sound (speech, singing)
   bool blowing = false;    ///< the decision after hysteresis
@@ -122,13 +145,21 @@ class BlowDetector {
   void reset();
 
  private:
+  void judge(BlowFrame& f);           // floor, snr, candidate, voiced, rise
+  void step_idle(const BlowFrame& f);   // hysteresis towards an onset
+  void step_blowing(const BlowFrame& f);  // young-blow checks, sustain, release, limit
+  void stop();
+
   BlowParams params_;
   FeatureExtractor features_;
-  std::vector<float> calibration_;  // levels of the calibration blocks (capacity reserved)
-  std::size_t calibration_blocks_ = 0;
-  std::vector<float> sorted_;  // scratch for the percentile
-  std::size_t blocks_ = 0;
-  float floor_db_ = 0.0f;
+  NoiseFloor floor_;
+  std::size_t blocks_ = 0, skip_blocks_ = 0, calibration_blocks_ = 0;
+  int low_bands_ = 0, rise_blocks_ = 1;
+  float snr_hist_[64] = {};  // the last 64 snr values [dB], ring
+  double rise_t_ = -1e9;     // last block that rose
+  double young_ends_[2] = {-1e9, -1e9};  // the last two young blows that were not one
+  bool steady_ = true;
+  float level_snr_ = 0.0f;  // all bands' power over all bands' floor [dB]: the strength
   int run_ = 0;          // consecutive candidates
   int misses_ = 0;       // consecutive non-sustaining blocks while blowing
   int blow_blocks_ = 0;  // blocks since the blow began (0: the onset block)

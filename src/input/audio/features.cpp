@@ -25,7 +25,7 @@ constexpr float kHighSplit = 3000.0f, kLowSplit = 200.0f;
 constexpr float kSubBandHz = 400.0f, kSubBandTop = 4000.0f;  // local flatness
 constexpr float kPitchLo = 70.0f, kPitchHi = 400.0f;         // harmonicity lags
 constexpr float kCepstrumTop = 2000.0f;  // harmonics of voice are strongest below [Hz]
-constexpr int kChangeBands = 12;         // log-spaced bands for spectral change
+constexpr int kChangeBands = kBands;     // log-spaced bands for spectral change
 constexpr int kChangeLag = 3;            // blocks back for spectral change
 constexpr float kEps = 1e-20f;
 
@@ -34,6 +34,11 @@ struct FftwFree {
 };
 
 }  // namespace
+
+float band_edge_hz(int b, int rate) {
+  const float top = std::min(kBandHi, 0.45f * float(rate));
+  return kBandLo * std::pow(top / kBandLo, float(b) / kChangeBands);
+}
 
 struct FeatureExtractor::Impl {
   int rate = 0;
@@ -44,7 +49,7 @@ struct FeatureExtractor::Impl {
   std::unique_ptr<float, FftwFree> time_buf;
   std::unique_ptr<fftwf_complex, FftwFree> spec_buf;
   fftwf_plan forward = nullptr, inverse = nullptr;
-  std::vector<float> power, white;
+  std::vector<float> power, white, noise;  // noise: per bin, from set_noise()
   std::size_t band_lo = 0, band_hi = 0, high_lo = 0, low_hi = 0, sub_top = 0, sub_width = 0;
   std::size_t lag_lo = 0, lag_hi = 0, cep_top = 0;
   std::size_t change_edges[kChangeBands + 1] = {};
@@ -95,6 +100,7 @@ FeatureExtractor::FeatureExtractor(int rate, FeatureParams params)
   FS_ASSERT(m.forward && m.inverse, "FFTW could not make a plan");
   m.power.assign(m.bins, 0.0f);
   m.white.assign(m.bins, 0.0f);
+  m.noise.assign(m.bins, 0.0f);
   const float nyq = 0.45f * float(rate);
   m.band_lo = m.bin_of(kBandLo);
   m.band_hi = m.bin_of(std::min(kBandHi, nyq));
@@ -103,10 +109,7 @@ FeatureExtractor::FeatureExtractor(int rate, FeatureParams params)
   m.sub_top = m.bin_of(std::min(kSubBandTop, nyq));
   m.sub_width = std::max<std::size_t>(4, m.bin_of(kSubBandHz));
   m.cep_top = m.bin_of(std::min(kCepstrumTop, nyq));
-  for (int b = 0; b <= kChangeBands; ++b) {
-    const float hz = kBandLo * std::pow(std::min(kBandHi, nyq) / kBandLo, float(b) / kChangeBands);
-    m.change_edges[b] = m.bin_of(hz);
-  }
+  for (int b = 0; b <= kChangeBands; ++b) m.change_edges[b] = m.bin_of(band_edge_hz(b, rate));
   m.lag_lo = std::size_t(std::floor(float(rate) / kPitchHi));
   m.lag_hi = std::size_t(std::ceil(float(rate) / kPitchLo));
 }
@@ -128,6 +131,15 @@ FeatureExtractor& FeatureExtractor::operator=(FeatureExtractor&& other) noexcept
 }
 
 int FeatureExtractor::rate() const { return impl_->rate; }
+
+void FeatureExtractor::set_noise(const std::array<float, kBands>& band_noise) {
+  Impl& m = *impl_;
+  for (int b = 0; b < kChangeBands; ++b) {
+    const std::size_t lo = m.change_edges[b], hi = std::max(m.change_edges[b + 1], lo + 1);
+    const float per_bin = band_noise[std::size_t(b)] / float(hi - lo);
+    for (std::size_t k = lo; k < hi; ++k) m.noise[k] = per_bin;
+  }
+}
 std::size_t FeatureExtractor::block_size() const { return impl_->block; }
 
 void FeatureExtractor::reset() {
@@ -172,10 +184,12 @@ BlockFeatures FeatureExtractor::process(std::span<const float> block) {
     m.power[k] = (X[k][0] * X[k][0] + X[k][1] * X[k][1]) * scale;
 
   // Level, flatness and band ratios over [band_lo, band_hi].
-  double total = 0.0, high = 0.0, low = 0.0, logsum = 0.0;
+  double total = 0.0, high = 0.0, low = 0.0, logsum = 0.0, moment = 0.0;
+  const double hz_per_bin = double(m.rate) / double(m.nfft);
   for (std::size_t k = m.band_lo; k <= m.band_hi; ++k) {
     const double p = m.power[k];
     total += p;
+    moment += p * double(k) * hz_per_bin;
     if (k >= m.high_lo) high += p;
     if (k < m.low_hi) low += p;
     logsum += std::log(p + double(kEps));
@@ -193,6 +207,7 @@ BlockFeatures FeatureExtractor::process(std::span<const float> block) {
       for (std::size_t k = m.change_edges[b];
            k < std::max(m.change_edges[b + 1], m.change_edges[b] + 1); ++k)
         e += m.power[k];
+      out.band_power[std::size_t(b)] = float(e);
       now[b] = float(10.0 * std::log10(e + 1e-12));
       top = std::max(top, now[b]);
     }
@@ -217,6 +232,7 @@ BlockFeatures FeatureExtractor::process(std::span<const float> block) {
   out.flatness = float(std::exp(logsum / nband) / (total / nband));
   out.high_ratio = float(high / total);
   out.low_ratio = float(low / total);
+  out.centroid_hz = float(moment / total);
 
   // Local flatness: energy-weighted mean over sub-bands of GM/AM, each sub-band's linear
   // trend of log power removed first (a steep but smooth slope is not "tonal").
@@ -246,7 +262,9 @@ BlockFeatures FeatureExtractor::process(std::span<const float> block) {
     const std::size_t a = m.band_lo, b = m.cep_top, n = b - a + 1;
     double sx = 0, sy = 0, sxx = 0, sxy = 0;
     for (std::size_t k = a; k <= b; ++k) {
-      const double x = double(k - a), y = std::log(double(m.power[k]) + 1e-14);
+      // Spectral subtraction (Boll 1979): 1.5 × the noise off, at least 5% of the power left.
+      const double pk = std::max(double(m.power[k]) - 1.5 * double(m.noise[k]), 0.05 * double(m.power[k]));
+      const double x = double(k - a), y = std::log(pk + 1e-14);
       m.white[k] = float(y);
       sx += x, sy += y, sxx += x * x, sxy += x * y;
     }

@@ -24,13 +24,19 @@
 ///                  removed, normalized so that a pure harmonic ripple reads 1 and a noise
 ///                  periodogram ~0.1–0.25. The log takes the spectral envelope out and the
 ///                  detrend the tilt, so low-pass noise (breath near 100 Hz, brown noise)
-///                  reads as low as white noise; voiced speech and singing read high.
+///                  reads as low as white noise; voiced speech and singing read high. The
+///                  noise set by set_noise() is subtracted from the spectrum first.
 ///  spectral_change_db  RMS difference [dB] of the spectral shape against the window 3 blocks
 ///                  (15 ms at the default block) earlier: 12 log-spaced band levels (60 Hz..7 kHz, each floored 30 dB
 ///                  below the loudest) minus their mean. A blow's shape is steady while it
 ///                  swells; speech changes shape from phone to phone.
 ///  pitch_hz        the lag of that peak as a frequency [Hz] (0 when harmonicity is 0).
+///  centroid_hz     spectral centroid over the band [Hz]: a soft blow's hiss reads 2–3.5 kHz,
+///                  an /s/ 5 kHz and more (at 16 kHz and up).
+///  band_power      mean square power of each of the kBands log-spaced bands that spectral
+///                  change uses (unfloored): what the detector's per-band noise floor tracks.
 #include "core/noncopyable.hpp"
+#include <array>
 #include <cstddef>
 #include <memory>
 #include <span>
@@ -44,6 +50,11 @@ struct FeatureParams {
   float window_ms = 64.0f;  ///< analysis window ending at the block's end [ms], ≥ block_ms, ≤ 100
 };
 
+/// Log-spaced bands (60 Hz .. min(7 kHz, 0.45·rate)) of spectral change and band_power.
+inline constexpr int kBands = 12;
+/// Lower edge of band b (b = kBands: the top edge) at `rate` [Hz].
+float band_edge_hz(int b, int rate);
+
 /// One block's features (see the file comment for each one's definition).
 struct BlockFeatures {
   float level_db = -120.0f;
@@ -55,6 +66,8 @@ struct BlockFeatures {
   float harmonicity = 0.0f;
   float pitch_hz = 0.0f;
   float spectral_change_db = 0.0f;
+  float centroid_hz = 0.0f;
+  std::array<float, kBands> band_power{};
 };
 
 /// Turns fixed blocks of mono samples into BlockFeatures. Allocates only when constructed;
@@ -75,6 +88,11 @@ class FeatureExtractor : core::NonCopyable {
   BlockFeatures process(std::span<const float> block);
   /// Forgets the signal history (the next window starts from silence).
   void reset();
+  /// The noise power per band (the detector's floor, mean square as band_power): from the
+  /// next block on, harmonicity is measured on the spectrum with 1.5 × that noise subtracted
+  /// (spectral subtraction, Boll 1979), so that a voice over a fan or running water still reads
+  /// voiced. All zeros (the default): nothing is subtracted.
+  void set_noise(const std::array<float, kBands>& band_noise);
 
  private:
   struct Impl;

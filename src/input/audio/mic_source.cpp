@@ -224,6 +224,7 @@ void MicSource::run_worker() {
     filled += got;
     if (filled == b) {
       detector.set_strength_factor(factor_.load(std::memory_order_relaxed));
+      if (options_.on_samples) options_.on_samples(block);
       const BlowFrame f = detector.process(block);
       filled = 0;
       strength_.store(f.strength, std::memory_order_relaxed);

@@ -20,6 +20,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
@@ -51,6 +52,9 @@ struct MicOptions {
   BlowParams params;  ///< detector parameters (validate() must pass)
   /// Called on the worker thread after every block (may be empty). Must not block long.
   std::function<void(const BlowFrame&)> on_frame;
+  /// Called on the worker thread with every block's samples before it is analysed (may be
+  /// empty; `flowsculpt blow --calibrate --mic` records with it). Must not block long.
+  std::function<void(std::span<const float>)> on_samples;
 };
 
 enum class MicState : std::uint8_t { kRunning, kFailed, kStopped };
