@@ -94,24 +94,33 @@ core::Result<BlowCalibration> calibrate(const AudioClip& clip, const Calibration
                        json::fmt(spans.blow[0]) + "-" + json::fmt(spans.blow[1]) +
                        " s (blow for a second or more, closer to the microphone)"};
   c.blow_snr_db = percentile(loud, 0.5);
-  // Onset 6 dB under the blow's median, but 3 dB over the room's loudest quiet blocks; never
-  // more sensitive than 6 dB nor less than 20 dB; sustain 4 dB lower; strength 1 at the
-  // blow's 90th percentile.
-  c.on_snr_db = std::clamp(std::min(base.on_snr_db, c.blow_snr_db - 6.0f), c.quiet_snr_db + 3.0f, 20.0f);
-  c.on_snr_db = std::max(c.on_snr_db, 6.0f);
+  // Candidate onset thresholds from 6 dB under the blow's median (at least 3 dB over the
+  // room's loudest quiet blocks, 6 dB at least) up to the default + 6 dB, each with sustain 4
+  // dB lower and strength 1 at the blow's 90th percentile. The one that detects most of the
+  // blow while the sentence reads ≤ 1% blowing wins (each point of sentence over 1% costs ten
+  // of the blow's); at a tie, the more sensitive one.
+  const float lowest = std::max({6.0f, c.quiet_snr_db + 3.0f, std::min(base.on_snr_db, c.blow_snr_db - 6.0f)});
   BlowParams p = base;
-  for (;;) {
-    c.off_snr_db = std::clamp(c.on_snr_db - 4.0f, std::min(c.quiet_snr_db + 1.0f, c.on_snr_db), c.on_snr_db);
-    c.full_snr_db = std::clamp(percentile(loud, 0.9), c.off_snr_db + 6.0f, 100.0f);
-    apply(c, p);
+  BlowCalibration best;
+  float best_score = 0.0f;
+  bool have = false;
+  for (float on = lowest; on <= base.on_snr_db + 6.0f + 1e-3f; on += 1.0f) {
+    BlowCalibration t = c;
+    t.on_snr_db = on;
+    t.off_snr_db = std::clamp(on - 4.0f, std::min(c.quiet_snr_db + 1.0f, on), on);
+    t.full_snr_db = std::clamp(percentile(loud, 0.9), t.off_snr_db + 6.0f, 100.0f);
+    apply(t, p);
     const std::vector<BlowFrame> check = analyze(clip, p);
-    c.speech_blowing = blowing_share(check, spans.speech, 0.0);
-    c.blow_recall = blowing_share(check, spans.blow, 0.0);
-    // The sentence must not blow: raise the onset threshold up to the defaults' + 6 dB.
-    if (c.speech_blowing <= 0.01f || c.on_snr_db >= base.on_snr_db + 6.0f) break;
-    c.on_snr_db += 1.0f;
+    t.speech_blowing = blowing_share(check, spans.speech, 0.0);
+    std::size_t n = 0, on_blocks = 0;  // the blow's loud blocks, detected
+    for (std::size_t i = 0; i < check.size(); ++i)
+      if (inside(check[i].t, spans.blow) && frames[i].snr_db >= c.quiet_snr_db + 3.0f)
+        ++n, on_blocks += check[i].blowing;
+    t.blow_recall = n ? float(on_blocks) / float(n) : 0.0f;
+    const float score = t.blow_recall - 10.0f * std::max(0.0f, t.speech_blowing - 0.01f);
+    if (!have || score > best_score) best = t, best_score = score, have = true;
   }
-  return c;
+  return best;
 }
 
 void apply(const BlowCalibration& c, BlowParams& p) {
