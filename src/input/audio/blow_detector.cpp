@@ -119,7 +119,7 @@ void BlowDetector::reset() {
   run_ = misses_ = 0;
   blow_blocks_ = young_rough_ = 0;
   last_voiced_ = -1e9;
-  rise_t_ = young_ends_[0] = young_ends_[1] = -1e9;
+  rise_t_ = young_ends_[0] = young_ends_[1] = plosive_until_ = -1e9;
   voiced_bits_ = 0;
   for (float& l : levels_) l = 0.0f;  // loud: the first blocks never skip the change test
   for (float& s : snr_hist_) s = 0.0f;
@@ -182,8 +182,9 @@ void BlowDetector::step_idle(const BlowFrame& f) {
   const BlockFeatures& x = f.features;
   const bool loud = f.snr_db >= p.on_snr_db;
   // Recent voicing at a level like this block's: the speaker may be talking.
-  const bool after_voice = f.t - last_voiced_ <= double(p.voiced_hold_s) &&
-                           x.level_db < voiced_level_ + p.voiced_margin_db;
+  const bool after_voice = (f.t - last_voiced_ <= double(p.voiced_hold_s) &&
+                            x.level_db < voiced_level_ + p.voiced_margin_db) ||
+                           f.t < plosive_until_;
   // Away from speech, a block that is noise-like and steady but misses a candidate
   // threshold (the local flatness of low-pass noise scatters around 0.45) pauses the run
   // instead of restarting it. Near speech every miss restarts it.
@@ -227,18 +228,22 @@ void BlowDetector::step_blowing(const BlowFrame& f) {
   // before a vowel). A young blow that changes its spectral shape at once (a plosive burst
   // turning into aspiration) or whose flatness keeps dropping under the candidate threshold
   // (a fricative or breathy onset turning into a vowel) was not a blow either.
-  const bool not_a_blow = (blow_blocks_ < p.steady_blocks && !steady_) ||
-                          (young && young_rough_ >= p.young_rough_blocks);
+  const bool plosive = blow_blocks_ < p.steady_blocks && !steady_;
+  const bool not_a_blow = plosive || (young && young_rough_ >= p.young_rough_blocks);
   if (vetoed || not_a_blow) {
     stop();
+    // A plosive (a blow does not change its shape at once): the next young_blocks need the
+    // onset of voicing nearby (the vowel comes within them).
+    if (plosive) plosive_until_ = f.t + double(p.young_blocks) * block_seconds();
     if (young && f.t - young_ends_[1] <= double(p.voiced_hold_s)) {
       // The third young blow within voiced_hold_s that was not one: it is speech (a blow
       // fading in can trip twice). Hold off as after voicing (a voice under a fan or water
       // often reads unvoiced for a whole first word, whose noisy onsets would otherwise start
-      // again and again).
+      // again and again). The vowels to come are louder: 10 dB are taken for them.
+      const float speech_level = x.level_db + 10.0f;
       voiced_level_ = f.t - last_voiced_ <= double(p.voiced_hold_s)
-                          ? std::max(voiced_level_, x.level_db)
-                          : x.level_db;
+                          ? std::max(voiced_level_, speech_level)
+                          : speech_level;
       last_voiced_ = f.t;
     }
     if (young) young_ends_[1] = young_ends_[0], young_ends_[0] = f.t;

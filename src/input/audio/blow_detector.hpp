@@ -158,6 +158,7 @@ class BlowDetector {
   float snr_hist_[64] = {};  // the last 64 snr values [dB], ring
   double rise_t_ = -1e9;     // last block that rose
   double young_ends_[2] = {-1e9, -1e9};  // the last two young blows that were not one
+  double plosive_until_ = -1e9;          // onsets as after voicing until then
   bool steady_ = true;
   float level_snr_ = 0.0f;  // all bands' power over all bands' floor [dB]: the strength
   int run_ = 0;          // consecutive candidates
