@@ -385,8 +385,11 @@ void check_blows(const BlowCase& c, std::uint64_t seed, double min_recall) {
   EXPECT_LE(double(between), 0.01 * double(n)) << c.name << " " << c.blow_dbfs << ": blowing between blows";
 }
 
-TEST(BlowCorpus, SoftHissBlowsWithoutRumble) {
-  const BlowCase cases[] = {
+// Soft hiss blows without rumble (recall ≥ 90% of their blocks after the first 30 ms), loud
+// blows with rumble (≥ 98%), and the onset latency over all of them (p90 ≤ 50 ms): one test,
+// since ctest runs each test in its own process.
+TEST(BlowCorpus, SoftAndLoudBlowsRecallAndLatency) {
+  const BlowCase soft[] = {
       {"hiss", Bed::kPink, -65, -50, true},  {"hiss", Bed::kPink, -65, -45, true},
       {"hiss", Bed::kPink, -65, -40, true},  {"hiss", Bed::kPink, -65, -35, true},
       {"hiss", Bed::kFan, -50, -45, true},   {"hiss", Bed::kFan, -45, -40, true},
@@ -396,26 +399,19 @@ TEST(BlowCorpus, SoftHissBlowsWithoutRumble) {
       {"hiss", Bed::kWater, -50, -40, true, false},
       {"hiss", Bed::kBrown, -45, -40, true},
   };
-  std::printf("| blow | bed | blows | recall after 30 ms | missed | latency p90 [ms] |\n|---|---|---|---|---|---|\n");
-  std::uint64_t seed = 100;
-  for (const BlowCase& c : cases) check_blows(c, seed++, 0.90);
-}
-
-TEST(BlowCorpus, LoudBlowsWithRumble) {
-  const BlowCase cases[] = {
+  const BlowCase loud[] = {
       {"blow", Bed::kPink, -50, -30, false},  {"blow", Bed::kPink, -40, -20, false},
       {"blow", Bed::kFan, -35, -20, false},   {"blow", Bed::kWater, -35, -20, false},
       {"blow", Bed::kHum, -30, -15, false},   {"blow", Bed::kBrown, -35, -20, false},
   };
+  g_latencies.clear();
   std::printf("| blow | bed | blows | recall after 30 ms | missed | latency p90 [ms] |\n|---|---|---|---|---|---|\n");
-  std::uint64_t seed = 200;
-  for (const BlowCase& c : cases) check_blows(c, seed++, 0.98);
-}
-
-TEST(BlowCorpus, OnsetLatencyP90) {
-  if (g_latencies.empty()) GTEST_SKIP() << "run with the blow conditions (BlowCorpus.*)";
+  std::uint64_t seed = 100;
+  for (const BlowCase& c : soft) check_blows(c, seed++, 0.90);
+  seed = 200;
+  for (const BlowCase& c : loud) check_blows(c, seed++, 0.98);
   const double l = p90(g_latencies);
-  std::printf("onset latency over %zu blows: p90 %.0f ms\n", g_latencies.size(), 1000.0 * l);
+  std::printf("onset latency over %zu asserted blows: p90 %.0f ms\n", g_latencies.size(), 1000.0 * l);
   EXPECT_LE(l, 0.050 + 1e-9);
 }
 
