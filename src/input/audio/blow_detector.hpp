@@ -9,9 +9,12 @@
 ///   floor     a noise floor per band (noise_floor.hpp: minimum statistics, Martin 2001) over
 ///             the kBands bands of features.hpp: the smallest smoothed power of the last
 ///             floor_window_s, so stationary and slowly varying noise (a fan, a running tap,
-///             traffic, a hum) is floor within floor_window_s·(1 + 1/floor_subwindows). It is
-///             held while a blow is on (a blow is not its own floor) and follows underneath.
-///   snr       band_snr_db: the mean over bands of power / floor [dB] (a hiss in bands that
+///             traffic, a hum) is floor within floor_window_s·(1 + 1/floor_subwindows); the
+///             floor used is the mean over the blocks within floor_gate_db of that minimum
+///             (Cohen & Berdugo 2002). It is held while a blow is on (a blow is not its own
+///             floor) and follows underneath.
+///   snr       band_snr_db: the mean over bands of power / floor, each capped at band_cap_db
+///             [dB] (a hiss in bands that
 ///             are otherwise quiet counts, though quieter than the bed elsewhere); snr_low
 ///             the same below 2 kHz (where voicing is: harmonicity describes the new sound
 ///             only when that part rose). Onsets wait for half of calibration_s.
@@ -23,12 +26,13 @@
 ///             whose centroid_hz ≤ max_hiss_centroid_hz (a soft or distant blow; an /s/ is
 ///             higher), and steady: spectral_change_db ≤
 ///             max_change_db (not tested when the level rose ≥ 6 dB within 3 blocks).
-///   voiced    snr and snr_low ≥ on_snr_db and (harmonicity ≥ voiced_harmonicity or local_flatness <
-///             voiced_flatness): speech or singing.
+///   voiced    snr_low ≥ off_snr_db and (harmonicity ≥ voiced_harmonicity or local_flatness <
+///             voiced_flatness): speech or singing (harmonicity on the spectrum with the
+///             floor subtracted, FeatureExtractor::set_noise).
 ///   onset     (hysteresis) onset_blocks candidates in a row (15 ms at the default 5 ms
 ///             block); away from speech (no voiced block within voiced_hold_s) a block that
-///             is loud, unvoiced, steady, local_flatness ≥ sustain_flatness and high_ratio ≤
-///             max_high_ratio pauses the run instead of restarting it. Within voiced_hold_s
+///             is loud, unvoiced, steady, local_flatness ≥ sustain_flatness and not a sibilant
+///             pauses the run instead of restarting it. Within voiced_hold_s
 ///             of a voiced block no more than voiced_margin_db quieter than this one (the
 ///             speaker may be talking: fricatives and breaths between syllables are
 ///             noise-like but short), voiced_onset_blocks in a row instead, no pauses.
@@ -36,7 +40,8 @@
 ///             the consonant before a vowel), when young_rough_blocks of its blocks had
 ///             local_flatness < min_local_flatness (a fricative or breathy onset turning into
 ///             a vowel), or, younger than steady_blocks, at an unsteady block (a plosive
-///             burst changing shape).
+///             burst changing shape: the next young_blocks then need voiced_onset_blocks).
+///             The third such young blow within voiced_hold_s counts as voicing.
 ///   sustain   while blowing, a block sustains when snr ≥ off_snr_db, it is not voiced and
 ///             local_flatness ≥ sustain_flatness. The blow ends after release_blocks
 ///             non-sustaining blocks in a row, or more than release_blocks of the last
