@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -571,6 +572,8 @@ TEST(MicSource, AMissingDeviceIsAClearErrorNamingIt) {
 TEST(BlowCli, PrintsStrengthPerBlockAndTheSegmentsAndWritesCommands) {
   const std::string breath = kShared + "/breath-near-mic.wav";
   if (!fs::exists(breath)) GTEST_SKIP() << "real recordings absent: " << kShared;
+  // Not this user's calibration (~/.config/flowsculpt/blow.json): the defaults.
+  ::setenv("XDG_CONFIG_HOME", (temp_dir() / "config").c_str(), 1);
   const Ran r = run_cli("blow " + breath);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("\n0.010 "), std::string::npos) << "a line per block";
