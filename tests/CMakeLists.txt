@@ -94,6 +94,8 @@ target_compile_definitions(test_install PRIVATE FLOWSCULPT_BUILD_DIR="${CMAKE_BI
 flowsculpt_test(test_params LIBS flowsculpt_io flowsculpt_session flowsculpt_sph2d flowsculpt_sketch3d
                 flowsculpt_studio_params)
 flowsculpt_test(test_cli LIBS flowsculpt_test_support RUNS flowsculpt)
+# The studio tooltips' tiny runs (apps/studio/tip_runs.hpp), headless.
+flowsculpt_test(test_tip_runs LIBS flowsculpt_studio_tips)
 flowsculpt_test(test_studio LIBS flowsculpt_io flowsculpt_leap_ws flowsculpt_session
                 flowsculpt_sketch3d flowsculpt_sph2d flowsculpt_test_support
                 flowsculpt_test_support_leap

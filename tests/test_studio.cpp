@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -1385,6 +1386,87 @@ TEST_F(Studio, PanelSliderReachesTheParameterTablesRangeEnds) {
   EXPECT_EQ(v.back(), row->lo);
   for (const Command& c : session("session.jsonl"))
     EXPECT_NE(c.kind, CommandKind::kStrokeBegin) << "a drag on the panel drew a stroke";
+}
+
+/// What the last tooltip with pictures showed (FLOWSCULPT_STUDIO_TIP_REPORT, tip_preview.hpp):
+/// the row or preset, each picture's rectangle and the tooltip window's [px].
+struct TipReport {
+  std::string name;
+  std::vector<std::array<int, 4>> pictures;
+  std::array<int, 4> tip{};
+};
+TipReport tip_report(const fs::path& file) {
+  TipReport r;
+  std::istringstream in(flowsculpt::test::read_text(file));
+  int n = 0;
+  in >> r.name >> n;
+  r.pictures.resize(std::size_t(std::max(0, std::min(n, 2))));
+  for (auto& rect : r.pictures) in >> rect[0] >> rect[1] >> rect[2] >> rect[3];
+  std::string tag;
+  in >> tag >> r.tip[0] >> r.tip[1] >> r.tip[2] >> r.tip[3];
+  EXPECT_EQ(tag, "tip") << "the report ends with the tooltip's rectangle";
+  return r;
+}
+
+/// Pixels of `rect` in `img` that `keep` accepts.
+template <class Keep>
+int count_in(const flowsculpt::io::Image& img, const std::array<int, 4>& rect, Keep keep) {
+  int n = 0;
+  for (int y = std::max(0, rect[1]); y < std::min(img.h, rect[3]); ++y)
+    for (int x = std::max(0, rect[0]); x < std::min(img.w, rect[2]); ++x) n += keep(x, y) ? 1 : 0;
+  return n;
+}
+
+TEST_F(Studio, HoveringASettingOrAPresetShowsItsLivePictureAboveTheText) {
+  const fs::path report = dir_ / "tips.txt";
+  extra_env_.push_back("FLOWSCULPT_STUDIO_TIP_REPORT=" + report.string());
+  // Shape: the label "Pull strength" (attraction, y = 151; see the test above). Its tooltip
+  // plays the tiny liquid at 2 and 200 m/s^2 side by side: a layer on the floor pulled up
+  // into a stroke above it, weakly and hard.
+  pid_t pid = launch({"--scene", scene_});
+  xdo("mousemove 700 151");
+  std::this_thread::sleep_for(std::chrono::milliseconds(3000));
+  kill(pid, SIGTERM);  // quits like closing the window: the screenshot has the tooltip open
+  ASSERT_EQ(wait_exit(pid, 20), 0);
+  ASSERT_TRUE(fs::exists(report)) << "no tooltip showed a picture";
+  TipReport r = tip_report(report);
+  EXPECT_EQ(r.name, "attraction");
+  ASSERT_EQ(r.pictures.size(), 2u) << "low and high side by side";
+  auto img = shot();
+  for (const auto& rect : r.pictures) {
+    EXPECT_EQ(rect[2] - rect[0], 160);
+    EXPECT_EQ(rect[3] - rect[1], 120);
+    EXPECT_GT(count_in(img, rect, [&](int x, int y) { const Px p = at(img, x, y); return p.b > p.r + 60; }), 150)
+        << "blue liquid in the picture";
+  }
+  const auto& [a, b] = std::pair(r.pictures[0], r.pictures[1]);
+  const int differ = count_in(img, a, [&](int x, int y) {
+    return distance(at(img, x, y), at(img, b[0] + x - a[0], b[1] + y - a[1])) > 90;
+  });
+  EXPECT_GT(differ, 200) << "the weak and the hard pull look different";
+  // The text stays, under the pictures: dark glyphs in the tooltip below them.
+  const std::array<int, 4> below{r.tip[0], std::max(a[3], b[3]) + 20, r.tip[2], r.tip[3]};
+  EXPECT_GT(count_in(img, below, [&](int x, int y) { const Px p = at(img, x, y); return p.r + p.g + p.b < 200; }), 100)
+      << "the tooltip's text under the pictures";
+
+  // Sketch: the first preset button ("honey", at the top of the panel). One picture: the
+  // preset's stroke on the mode's light gray.
+  fs::remove(report);
+  pid = launch({"--scene", scene_, "--mode", "sketch"});
+  xdo("mousemove 660 105");
+  std::this_thread::sleep_for(std::chrono::milliseconds(3000));
+  kill(pid, SIGTERM);
+  ASSERT_EQ(wait_exit(pid, 20), 0);
+  ASSERT_TRUE(fs::exists(report)) << "the preset's tooltip showed no picture";
+  r = tip_report(report);
+  EXPECT_EQ(r.name, "preset:honey");
+  ASSERT_EQ(r.pictures.size(), 1u);
+  img = shot();
+  const auto& p = r.pictures[0];
+  const Px ground = at(img, p[0] + 2, p[1] + 2);
+  EXPECT_LT(distance(ground, {192, 192, 192}), 12) << "the mode's background behind the preview";
+  EXPECT_GT(count_in(img, p, [&](int x, int y) { return distance(at(img, x, y), ground) > 40; }), 300)
+      << "the preset's paint in the picture";
 }
 
 TEST_F(Studio, SetOptionIsRecordedAsSetCommandsOfEachMode) {

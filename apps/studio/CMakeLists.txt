@@ -14,12 +14,17 @@ add_library(flowsculpt_studio_params STATIC param_spec.cpp)
 target_include_directories(flowsculpt_studio_params PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flowsculpt_studio_params PUBLIC flowsculpt_core)
 
+# The tiny runs behind the visual tooltips (tip_runs.hpp), without GL or ImGui, for test_tip_runs.
+add_library(flowsculpt_studio_tips STATIC tip_runs.cpp)
+target_include_directories(flowsculpt_studio_tips PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(flowsculpt_studio_tips PUBLIC flowsculpt_session flowsculpt_sketch3d flowsculpt_sph2d flowsculpt_core)
+
 set(FLOWSCULPT_STUDIO_SOURCES main.cpp studio.cpp app_modes.cpp app_input.cpp app_ui.cpp window.cpp param_panel.cpp shape_mode.cpp
     sketch_mode.cpp pie_menu.cpp export.cpp hands.cpp pen_tablet.cpp controls.cpp settings.cpp app_settings.cpp
-    symmetry_ui.cpp modulation_panel.cpp colour_panel.cpp palette.cpp)
+    symmetry_ui.cpp modulation_panel.cpp colour_panel.cpp palette.cpp tip_preview.cpp)
 add_executable(flowsculpt-studio ${FLOWSCULPT_STUDIO_SOURCES})
 target_include_directories(flowsculpt-studio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${IMGUI_BACKENDS_DIR})
-target_link_libraries(flowsculpt-studio PRIVATE flowsculpt_studio_params flowsculpt_session flowsculpt_audio flowsculpt_leap flowsculpt_leap_ws flowsculpt_input flowsculpt_sketch3d flowsculpt_io flowsculpt_render
+target_link_libraries(flowsculpt-studio PRIVATE flowsculpt_studio_params flowsculpt_studio_tips flowsculpt_session flowsculpt_audio flowsculpt_leap flowsculpt_leap_ws flowsculpt_input flowsculpt_sketch3d flowsculpt_io flowsculpt_render
                       flowsculpt_sph2d flowsculpt_core PkgConfig::IMGUI PkgConfig::GLFW PkgConfig::EPOXY PkgConfig::XI
                       CLI11::CLI11 Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(flowsculpt-studio PRIVATE FLOWSCULPT_VERSION="${PROJECT_VERSION}")

@@ -6,23 +6,16 @@
 #include <algorithm>
 #include <vector>
 
+#include "ui_tip.hpp"
+
 namespace flowsculpt::studio {
 
 namespace {
 /// Below this slider width the labels go above the sliders [UI px at the 13 px font].
 constexpr float kMinSliderWidth = 120.0f;
-
-void show_tip(const std::string& text) {
-  if (!ImGui::IsItemHovered()) return;
-  ImGui::BeginTooltip();
-  ImGui::PushTextWrapPos(ImGui::GetFontSize() * 32.0f);
-  ImGui::TextUnformatted(text.c_str());
-  ImGui::PopTextWrapPos();
-  ImGui::EndTooltip();
-}
 }  // namespace
 
-int param_panel(std::span<PanelRow> rows) {
+int param_panel(std::span<PanelRow> rows, const RowPicture& picture) {
   // The groups in the order they first appear, and the widest label.
   std::vector<std::string_view> groups;
   float label_w = 0.0f;
@@ -45,11 +38,12 @@ int param_panel(std::span<PanelRow> rows) {
       const core::ParamInfo& p = *r.info;
       if (p.group != group) continue;
       const std::string tip = tooltip_text(p);
+      const std::function<void()> row_picture = picture ? std::function<void()>([&] { picture(i); }) : nullptr;
       const std::string id = "##" + std::string(p.name);
       ImGui::PushID(int(i));
       ImGui::AlignTextToFramePadding();
       ImGui::TextUnformatted(p.label.data(), p.label.data() + p.label.size());
-      show_tip(tip);
+      item_tip(tip, row_picture);
       if (!above) ImGui::SameLine(label_w + style.WindowPadding.x);
       ImGui::SetNextItemWidth(-1.0f);
       bool edited = false;
@@ -64,7 +58,7 @@ int param_panel(std::span<PanelRow> rows) {
                                     ImGuiSliderFlags_AlwaysClamp |
                                         (s.log ? ImGuiSliderFlags_Logarithmic : 0));
       }
-      show_tip(tip);
+      item_tip(tip, row_picture);
       if (edited) changed = int(i);
       ImGui::PopID();
     }

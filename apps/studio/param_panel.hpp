@@ -4,6 +4,8 @@
 /// the sliders when the panel is too narrow for both), the unit in the slider, the table's
 /// tooltip with the range and default, a checkbox for a toggle row. The ranges are the
 /// table's, so the panel cannot disagree with the files, the "set" Command or --set.
+#include <cstddef>
+#include <functional>
 #include <span>
 #include <string>
 
@@ -29,8 +31,12 @@ struct PanelRow {
   float value = 0.0f;
 };
 
+/// Draws the picture of row i into its open tooltip, above the text (tip_preview.hpp).
+using RowPicture = std::function<void(std::size_t row)>;
+
 /// Draws `rows` (grouped by info->group in the order groups first appear); returns the index
-/// of the row the person changed this frame (its new value in rows[i].value), or -1.
-int param_panel(std::span<PanelRow> rows);
+/// of the row the person changed this frame (its new value in rows[i].value), or -1. With
+/// `picture`, a row's tooltip shows it above the text.
+int param_panel(std::span<PanelRow> rows, const RowPicture& picture = {});
 
 }  // namespace flowsculpt::studio

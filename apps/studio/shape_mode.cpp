@@ -356,7 +356,8 @@ void ShapeMode::liquid_sliders() {
   const auto table = sph2d::shape_params();
   std::vector<PanelRow> rows;
   for (const sph2d::ShapeParam& p : table) rows.push_back({&p, sph2d::param_value(p, ui_params_, ui_physics_)});
-  if (const int k = param_panel(rows); k >= 0) {
+  const RowPicture picture = [&](std::size_t k) { tip_preview_.setting(table[k], ui_params_, ui_physics_); };
+  if (const int k = param_panel(rows, picture); k >= 0) {
     const sph2d::ShapeParam& p = table[std::size_t(k)];
     p.ref(ui_params_, ui_physics_) = rows[std::size_t(k)].value;
     send({.kind = CommandKind::kSetParam, .value = rows[std::size_t(k)].value, .name = std::string(p.name)});

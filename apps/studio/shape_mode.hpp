@@ -16,6 +16,7 @@
 #include "render/look_renderer.hpp"
 #include "sim_runner.hpp"
 #include "symmetry_ui.hpp"
+#include "tip_preview.hpp"
 #include "sph2d/shape.hpp"
 
 namespace flowsculpt::studio {
@@ -186,6 +187,7 @@ class ShapeMode {
   core::Vec2 blow_apex_{};  ///< viscosity_begin sent (by the wheel or the s slider)
   sph2d::ShapeParams ui_params_;
   sph2d::Physics ui_physics_;
+  LiquidTipPreview tip_preview_;  ///< the panel tooltips' live pictures
   std::vector<std::uint32_t> overlay_rgba_;
   std::vector<float> overlay_x_, overlay_y_;
 };

@@ -13,6 +13,7 @@
 
 #include "export.hpp"
 #include "param_panel.hpp"
+#include "ui_tip.hpp"
 #include "io/point_export.hpp"
 #include "io/preset_json.hpp"
 
@@ -105,6 +106,7 @@ SketchMode::SketchMode(io::SketchSceneFile file, std::vector<std::string> preset
   camera_ = render::camera_for(file_.view);
   style_ = render::style_for(file_.view, file_.volume);
   if (!preset_dirs_.empty()) preset_names_ = list_presets(preset_dirs_.front());
+  preset_loader_ = io::preset_loader(preset_dirs_);
 }
 
 std::vector<std::string> SketchMode::list_presets(const std::string& dir) {
@@ -331,7 +333,7 @@ void SketchMode::preset_buttons() {
   for (const std::string& name : preset_names_) {
     if (n++ % 3) ImGui::SameLine();
     if (ImGui::Button(name.c_str())) send({.kind = CommandKind::kPreset, .name = name});
-    tip("Load this preset's brush, fluid and tool settings.");
+    preset_tip(name, "Load this preset's brush, fluid and tool settings.");
   }
   if (!user_preset_names_.empty()) ImGui::TextDisabled("yours");
   n = 0;
@@ -339,9 +341,18 @@ void SketchMode::preset_buttons() {
     if (std::find(preset_names_.begin(), preset_names_.end(), name) != preset_names_.end()) continue;
     if (n++ % 3) ImGui::SameLine();
     if (ImGui::Button((name + "##user").c_str())) send({.kind = CommandKind::kPreset, .name = name});
-    tip("One of your presets: load its settings.");
+    preset_tip(name, "One of your presets: load its settings.");
   }
   save_preset_ui();
+}
+
+void SketchMode::preset_tip(const std::string& name, const char* what) {
+  item_tip(what, [&] {
+    const std::string description = tip_preview_.preset(name, preset_loader_, style_);
+    ImGui::PushTextWrapPos(ImGui::GetFontSize() * 32.0f);
+    if (!description.empty()) ImGui::TextUnformatted(description.c_str());
+    ImGui::PopTextWrapPos();
+  });
 }
 
 void SketchMode::panel() {
@@ -383,7 +394,8 @@ void SketchMode::param_sliders(std::string_view section) {
     rows.push_back({&p, p.get(ui_settings_)});
     of_row.push_back(&p);
   }
-  if (const int k = param_panel(rows); k >= 0) {
+  const RowPicture picture = [&](std::size_t k) { tip_preview_.setting(*of_row[k], ui_settings_, style_); };
+  if (const int k = param_panel(rows, picture); k >= 0) {
     const sketch3d::FloatParam& p = *of_row[std::size_t(k)];
     p.set(ui_settings_, rows[std::size_t(k)].value);
     send({.kind = CommandKind::kSetParam, .value = rows[std::size_t(k)].value, .name = std::string(p.name)});

@@ -18,6 +18,7 @@
 #include "sim_runner.hpp"
 #include "sketch3d/sketch.hpp"
 #include "symmetry_ui.hpp"
+#include "tip_preview.hpp"
 
 namespace flowsculpt::studio {
 
@@ -173,6 +174,8 @@ class SketchMode {
   void tool_looks();
   void look_panel();  ///< style, exposure, fog and floor of the picture
   void preset_buttons();
+  /// The hovered preset button's tooltip: its live picture and description, then `what`.
+  void preset_tip(const std::string& name, const char* what);
   void send_color();
   /// The hand sphere(s) at the tip: hand 0, and with both_hands_ hand 1 at mirrored(tip).
   void send_hands(bool on);
@@ -222,6 +225,8 @@ class SketchMode {
   core::Vec3 last_sent_{};
   sketch3d::Preset ui_settings_;
   float ui_color_[3] = {1, 1, 1};
+  sketch3d::PresetLoader preset_loader_;  ///< the presets the tooltips show (preset_dirs_)
+  SketchTipPreview tip_preview_;          ///< the tooltips' live pictures
 };
 
 }  // namespace flowsculpt::studio
