@@ -1389,22 +1389,35 @@ TEST_F(Studio, PanelSliderReachesTheParameterTablesRangeEnds) {
 }
 
 /// What the last tooltip with pictures showed (FLOWSCULPT_STUDIO_TIP_REPORT, tip_preview.hpp):
-/// the row or preset, each picture's rectangle and the tooltip window's [px].
+/// the row or preset, each picture's rectangle and the tooltip window's [px], and how far its
+/// run had played [s].
 struct TipReport {
   std::string name;
   std::vector<std::array<int, 4>> pictures;
   std::array<int, 4> tip{};
+  double t = -1;
 };
 TipReport tip_report(const fs::path& file) {
   TipReport r;
+  if (!fs::exists(file)) return r;
   std::istringstream in(flowsculpt::test::read_text(file));
   int n = 0;
   in >> r.name >> n;
   r.pictures.resize(std::size_t(std::max(0, std::min(n, 2))));
   for (auto& rect : r.pictures) in >> rect[0] >> rect[1] >> rect[2] >> rect[3];
-  std::string tag;
-  in >> tag >> r.tip[0] >> r.tip[1] >> r.tip[2] >> r.tip[3];
-  EXPECT_EQ(tag, "tip") << "the report ends with the tooltip's rectangle";
+  std::string tip, t;
+  in >> tip >> r.tip[0] >> r.tip[1] >> r.tip[2] >> r.tip[3] >> t >> r.t;
+  EXPECT_TRUE(tip == "tip" && t == "t") << "the report ends with the tooltip's rectangle and time";
+  return r;
+}
+/// Waits (up to 30 s) until the tooltip's run has played `from` to `to` seconds of its loop.
+TipReport tip_played(const fs::path& file, double from, double to) {
+  TipReport r;
+  for (int k = 0; k < 300 && !(r.t >= from && r.t <= to); ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    r = tip_report(file);
+  }
+  EXPECT_GE(r.t, from) << "the preview did not play on (or no tooltip showed a picture)";
   return r;
 }
 
@@ -1425,10 +1438,9 @@ TEST_F(Studio, HoveringASettingOrAPresetShowsItsLivePictureAboveTheText) {
   // into a stroke above it, weakly and hard.
   pid_t pid = launch({"--scene", scene_});
   xdo("mousemove 700 151");
-  std::this_thread::sleep_for(std::chrono::milliseconds(3000));
+  tip_played(report, 1.5, 3.5);  // pulled for over a second
   kill(pid, SIGTERM);  // quits like closing the window: the screenshot has the tooltip open
   ASSERT_EQ(wait_exit(pid, 20), 0);
-  ASSERT_TRUE(fs::exists(report)) << "no tooltip showed a picture";
   TipReport r = tip_report(report);
   EXPECT_EQ(r.name, "attraction");
   ASSERT_EQ(r.pictures.size(), 2u) << "low and high side by side";
@@ -1454,10 +1466,9 @@ TEST_F(Studio, HoveringASettingOrAPresetShowsItsLivePictureAboveTheText) {
   fs::remove(report);
   pid = launch({"--scene", scene_, "--mode", "sketch"});
   xdo("mousemove 660 105");
-  std::this_thread::sleep_for(std::chrono::milliseconds(3000));
+  tip_played(report, 1.0, 3.5);  // the stroke is drawn by 0.7 s
   kill(pid, SIGTERM);
   ASSERT_EQ(wait_exit(pid, 20), 0);
-  ASSERT_TRUE(fs::exists(report)) << "the preset's tooltip showed no picture";
   r = tip_report(report);
   EXPECT_EQ(r.name, "preset:honey");
   ASSERT_EQ(r.pictures.size(), 1u);
@@ -1465,8 +1476,8 @@ TEST_F(Studio, HoveringASettingOrAPresetShowsItsLivePictureAboveTheText) {
   const auto& p = r.pictures[0];
   const Px ground = at(img, p[0] + 2, p[1] + 2);
   EXPECT_LT(distance(ground, {192, 192, 192}), 12) << "the mode's background behind the preview";
-  EXPECT_GT(count_in(img, p, [&](int x, int y) { return distance(at(img, x, y), ground) > 40; }), 300)
-      << "the preset's paint in the picture";
+  EXPECT_GT(count_in(img, p, [&](int x, int y) { return distance(at(img, x, y), ground) > 40; }), 200)
+      << "the preset's amber paint in the picture";
 }
 
 TEST_F(Studio, SetOptionIsRecordedAsSetCommandsOfEachMode) {

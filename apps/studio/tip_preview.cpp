@@ -101,7 +101,8 @@ void TipPictures::render(int k, const std::function<void(int w, int h)>& draw) {
   glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
 }
 
-void TipPictures::show(int n, const std::array<std::string, 2>& captions, const std::string& name) {
+void TipPictures::show(int n, const std::array<std::string, 2>& captions, const std::string& name,
+                       double seconds) {
   // As big on screen as the menus are (their content scale: the 13 px font's multiple).
   const float s = ImGui::GetFontSize() / 13.0f;
   const ImVec2 size(float(kTipW) * s, float(kTipH) * s);
@@ -118,10 +119,10 @@ void TipPictures::show(int n, const std::array<std::string, 2>& captions, const 
     ImGui::EndGroup();
   }
   ImGui::EndGroup();
-  if (!report_path_.empty()) report(n, name);
+  if (!report_path_.empty()) report(n, name, seconds);
 }
 
-void TipPictures::report(int n, const std::string& name) {
+void TipPictures::report(int n, const std::string& name, double seconds) {
   const ImVec2 f = ImGui::GetIO().DisplayFramebufferScale;
   const ImVec2 wlo = ImGui::GetWindowPos(), wsize = ImGui::GetWindowSize();
   std::string line = name + ' ' + std::to_string(n);
@@ -133,9 +134,8 @@ void TipPictures::report(int n, const std::string& name) {
   for (int k = 0; k < 4 * n; ++k) add(rects_[std::size_t(k)], k % 2 ? f.y : f.x);
   line += " tip";
   add(wlo.x, f.x), add(wlo.y, f.y), add(wlo.x + wsize.x, f.x), add(wlo.y + wsize.y, f.y);
-  line += '\n';
-  if (line == reported_) return;
-  reported_ = line;
+  std::snprintf(num, sizeof num, " t %.3f\n", seconds);
+  line += num;
   if (auto st = core::write_file_atomic(report_path_, std::span<const char>(line.data(), line.size())); !st)
     std::fprintf(stderr, "flowsculpt-studio: FLOWSCULPT_STUDIO_TIP_REPORT: %s\n", st.error().message.c_str());
 }
@@ -196,7 +196,7 @@ void SketchTipPreview::draw(int n, const render::BillboardStyle& style, const st
       (void)renderer_.draw(v, camera, look, w, h);
     });
   }
-  pictures_.show(n, captions_, name);
+  pictures_.show(n, captions_, name, runs_[0] ? runs_[0]->elapsed() : 0.0);
 }
 
 // ---- Shape ----------------------------------------------------------------------------------
@@ -233,7 +233,7 @@ void LiquidTipPreview::setting(const sph2d::ShapeParam& p, const sph2d::ShapePar
       renderer_.draw_overlay({std::uint32_t(cx_.size()), cx_.data(), cy_.data(), crgba_.data()}, view, w, h, 3.0f);
     });
   }
-  pictures_.show(2, captions_, std::string(p.name));
+  pictures_.show(2, captions_, std::string(p.name), runs_[0] ? runs_[0]->elapsed() : 0.0);
 }
 
 }  // namespace flowsculpt::studio

@@ -7,10 +7,11 @@
 /// picture, advanced a fixed step per UI frame only while the tooltip is open, rebuilt when
 /// the hovered item changes or the tooltip opens again, and nothing when none is open.
 ///
-/// Test hook: with FLOWSCULPT_STUDIO_TIP_REPORT=FILE in the environment, each change of what a
-/// tooltip shows writes one line to FILE (atomically): "NAME n X0 Y0 X1 Y1 ... tip X0 Y0 X1 Y1",
-/// the hovered row's name (or "preset:NAME"), the number of pictures, each picture's
-/// rectangle and the tooltip window's, in framebuffer pixels.
+/// Test hook: with FLOWSCULPT_STUDIO_TIP_REPORT=FILE in the environment, every UI frame that a
+/// tooltip shows pictures writes one line to FILE (atomically): "NAME n X0 Y0 X1 Y1 ... tip X0
+/// Y0 X1 Y1 t SECONDS", the hovered row's name (or "preset:NAME"), the number of pictures,
+/// each picture's rectangle and the tooltip window's in framebuffer pixels, and how far the
+/// run has played since its loop started (simulated seconds).
 #include <array>
 #include <functional>
 #include <memory>
@@ -45,18 +46,19 @@ class TipPictures : core::NonCopyable {
   /// Draws picture k (0 or 1): `draw(w, h)` into its framebuffer, then the framebuffer and
   /// viewport that were bound before.
   void render(int k, const std::function<void(int w, int h)>& draw);
-  /// In the open tooltip: the first `n` pictures side by side, each with its caption under it.
-  void show(int n, const std::array<std::string, 2>& captions, const std::string& name);
+  /// In the open tooltip: the first `n` pictures side by side, each with its caption under it
+  /// (`name` and `seconds` played: the test hook's).
+  void show(int n, const std::array<std::string, 2>& captions, const std::string& name, double seconds);
 
  private:
-  void report(int n, const std::string& name);
+  void report(int n, const std::string& name, double seconds);
 
   std::array<unsigned, 2> fbo_{}, tex_{};
   bool tried_ = false;
   std::string error_;
   std::string key_;
   int last_frame_ = -2;  ///< ImGui's frame count when the tooltip last showed a picture
-  std::string report_path_, reported_;
+  std::string report_path_;
   std::array<float, 8> rects_{};  ///< the pictures' rectangles on screen this frame [UI px]
 };
 

@@ -149,7 +149,7 @@ core::View3D SketchTipRun::camera() {
   core::View3D v;
   v.target = {0.0f, 0.5f, 0.0f};
   v.pitch_deg = 10.0f;
-  v.distance = 1.25f;
+  v.distance = 1.0f;
   v.fov_deg = 45.0f;
   v.pixels_w = 160, v.pixels_h = 120;
   return v;

@@ -57,6 +57,8 @@ class SketchTipRun : core::NonCopyable {
   /// kTipLoopSeconds are played it starts again from the same state.
   void advance(double seconds);
   const sketch3d::Sketch& sketch() const { return live_; }
+  /// Simulated seconds since the loop last started.
+  double elapsed() const { return elapsed_; }
   core::ParticleView3D view() const { return live_.view(); }
   /// Where the preview is looked at from (target, distance, field of view; 160 × 120 px).
   static core::View3D camera();
@@ -83,6 +85,7 @@ class LiquidTipRun : core::NonCopyable {
   /// The same for the liquid (exactly: the 2D engine advances to any time).
   void advance(double seconds);
   const sph2d::ShapeEngine& engine() const { return engine_; }
+  double elapsed() const { return elapsed_; }
   /// The tank, seen whole (splats as the stripes look draws them).
   static core::View2D view();
 
