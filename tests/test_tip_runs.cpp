@@ -136,7 +136,7 @@ TEST(TipRuns, EveryLiquidSettingsTwoValuesMoveTheLiquidDifferently) {
       sph2d::ShapeParams at = params;
       sph2d::Physics ph = physics;
       ASSERT_TRUE(sph2d::set_param(at, ph, std::string(p.name), k ? v.high : v.low).ok()) << p.name;
-      auto run = LiquidTipRun::create(at, ph, p.group);
+      auto run = LiquidTipRun::create(at, ph, p.name);
       play(*run, kFrames);
       pictures[k] = picture(*run);
       EXPECT_GT(run->engine().solver().view().count, 200u) << "a few hundred particles";
@@ -146,10 +146,26 @@ TEST(TipRuns, EveryLiquidSettingsTwoValuesMoveTheLiquidDifferently) {
   }
 }
 
+TEST(TipRuns, AWeightlessLiquidsThicknessIsShownFallingAndItsOtherSettingsAsTheyAre) {
+  sph2d::Physics weightless;
+  weightless.gravity = {0.0f, 0.0f};
+  std::uint64_t pictures[2] = {};
+  for (int k = 0; k < 2; ++k) {
+    weightless.viscosity = k ? 0.1f : 1e-6f;
+    auto run = LiquidTipRun::create({}, weightless, "viscosity");
+    play(*run, kFrames);
+    pictures[k] = picture(*run);
+    EXPECT_FLOAT_EQ(run->engine().solver().physics().gravity.y, -9.81f);
+  }
+  EXPECT_NE(pictures[0], pictures[1]) << "water and honey fall differently";
+  auto pulled = LiquidTipRun::create({}, weightless, "attraction");
+  EXPECT_EQ(pulled->engine().solver().physics().gravity.y, 0.0f) << "weightless as the scene";
+}
+
 TEST(TipRuns, ARunStartsAgainExactlyAfterItsLoop) {
   auto sketch = SketchTipRun::create({}, "tools_hand_radius");
   ASSERT_TRUE(sketch.ok());
-  auto liquid = LiquidTipRun::create({}, {}, "Shaping");
+  auto liquid = LiquidTipRun::create({}, {}, "attraction");
   const int loop = int(studio::kTipLoopSeconds / kFrame + 0.5);
   play(*sketch.value(), 80), play(*liquid, 80);
   const std::uint64_t first[2] = {picture(*sketch.value()), picture(*liquid)};

@@ -213,7 +213,7 @@ void LiquidTipPreview::setting(const sph2d::ShapeParam& p, const sph2d::ShapePar
       sph2d::ShapeParams at = params;
       sph2d::Physics ph = physics;
       const core::Status set = sph2d::set_param(at, ph, std::string(p.name), values[k]);
-      runs_[std::size_t(k)] = set ? LiquidTipRun::create(at, ph, p.group) : nullptr;
+      runs_[std::size_t(k)] = set ? LiquidTipRun::create(at, ph, p.name) : nullptr;
       captions_[std::size_t(k)] = set ? caption(p, values[k]) : set.error().message;
     }
   }

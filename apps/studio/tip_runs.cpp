@@ -158,7 +158,11 @@ core::View3D SketchTipRun::camera() {
 // ---- 2D -------------------------------------------------------------------------------------
 
 std::unique_ptr<LiquidTipRun> LiquidTipRun::create(const sph2d::ShapeParams& params,
-                                                   sph2d::Physics physics, std::string_view group) {
+                                                   sph2d::Physics physics, std::string_view focus) {
+  const sph2d::ShapeParam* row = core::find(sph2d::shape_params(), focus);
+  const std::string_view group = row ? row->group : std::string_view();
+  if (focus == "viscosity" && physics.gravity.x == 0.0f && physics.gravity.y == 0.0f)
+    physics.gravity.y = -9.81f;
   sph2d::SceneDesc scene;
   scene.name = "tooltip preview";
   scene.container = {{0.0f, 0.0f}, {1.0f, 0.75f}};

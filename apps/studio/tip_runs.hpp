@@ -39,9 +39,9 @@ PreviewPair preview_values(const core::ParamInfo& p, float current);
 inline constexpr double kTipLoopSeconds = 4.0;
 /// The most particles one 3D preview holds (its engine's capacity): the brush lays no more.
 inline constexpr std::size_t kTipSketchParticles = 5000;
-/// The 3D preview's stroke is about this long [m]; its density is capped so that the stroke
+/// The 3D preview's stroke is about this long [m] (its Hermite curve); its density is capped so that it
 /// fits kTipSketchParticles (n = f³·length, [seed001 §4.2]).
-inline constexpr float kTipStrokeLength = 0.6f;
+inline constexpr float kTipStrokeLength = 0.85f;
 
 /// A tiny 3D sketch ([seed001 §4.2]–[seed001 §4.5]) in a 1 m cube: one S-shaped stroke across
 /// the view in the first second, then what the focused setting acts through — the hand sphere
@@ -76,12 +76,14 @@ class SketchTipRun : core::NonCopyable {
 /// A tiny 2D liquid ([seed000 §4]) of about 250 particles in a 1 × 0.75 m tank: a layer on the
 /// floor under a control stroke that attracts it ([seed000 eq.2]), and by the hovered row's
 /// group also scales it (Scaling), streams along it (Flow), or instead a blow from the left
-/// (Blowing) or a dam break (Liquid: viscosity and gravity).
+/// (Blowing) or a dam break (Liquid: viscosity and gravity; a weightless liquid's thickness
+/// falls under the Earth's gravity, or nothing would move).
 class LiquidTipRun : core::NonCopyable {
  public:
-  /// `params`, `physics`: the mode's; `group`: the hovered row's ShapeParam group.
+  /// `params`, `physics`: the mode's (with the hovered value set); `focus`: the hovered row's
+  /// name (sph2d::shape_params()).
   static std::unique_ptr<LiquidTipRun> create(const sph2d::ShapeParams& params,
-                                              sph2d::Physics physics, std::string_view group);
+                                              sph2d::Physics physics, std::string_view focus);
   /// The same for the liquid (exactly: the 2D engine advances to any time).
   void advance(double seconds);
   const sph2d::ShapeEngine& engine() const { return engine_; }
