@@ -11,6 +11,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/json_reader.hpp"
+#include "render/gl_program.hpp"
 #include "render/orbit_camera.hpp"
 
 namespace flowsculpt::studio {
@@ -69,18 +70,9 @@ bool TipPictures::ready(const std::function<core::Status()>& init_renderer) {
   glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &read);
   glGenTextures(2, tex_.data());
   glGenFramebuffers(2, fbo_.data());
-  for (int k = 0; k < 2; ++k) {
-    glBindTexture(GL_TEXTURE_2D, tex_[k]);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, kTipW, kTipH, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo_[k]);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, tex_[k], 0);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+  for (std::size_t k = 0; k < 2; ++k)
+    if (!render::attach_color_texture(fbo_[k], tex_[k], kTipW, kTipH, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE))
       error_ = "the preview's framebuffer is incomplete";
-  }
   glBindTexture(GL_TEXTURE_2D, GLuint(texture));
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(draw));
   glBindFramebuffer(GL_READ_FRAMEBUFFER, GLuint(read));

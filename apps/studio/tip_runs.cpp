@@ -107,6 +107,20 @@ PreviewPair preview_values(const core::ParamInfo& p, float current) {
   return {clamp(current / 10.0f), clamp(current * 10.0f)};
 }
 
+void TipLoop::begin() {
+  player_.emplace(rewind());
+  elapsed_ = 0.0;
+}
+
+void TipLoop::advance(double seconds) {
+  const OneThread one;
+  if (elapsed_ >= kTipLoopSeconds - 1e-9) begin();
+  elapsed_ += seconds;
+  // With fixed steps, the end of a whole step computed as the engine's time is (steps × step),
+  // so that the step runs.
+  player_->advance_to(step_ > 0.0 ? double(std::llround(elapsed_ / step_)) * step_ : elapsed_);
+}
+
 // ---- 3D -------------------------------------------------------------------------------------
 
 core::Result<std::unique_ptr<SketchTipRun>> SketchTipRun::create(sketch3d::Preset settings,
@@ -126,23 +140,13 @@ core::Result<std::unique_ptr<SketchTipRun>> SketchTipRun::create(sketch3d::Prese
 }
 
 SketchTipRun::SketchTipRun(sketch3d::Sketch start, std::vector<Command> script)
-    : start_(start), live_(std::move(start)), script_(std::move(script)) {
-  restart();
+    : TipLoop(std::move(script), double(start.step_seconds())), start_(start), live_(std::move(start)) {
+  begin();
 }
 
-void SketchTipRun::restart() {
+session::Player SketchTipRun::rewind() {
   live_ = start_;
-  player_.emplace(live_, script_, "tooltip preview");
-  elapsed_ = 0.0;
-}
-
-void SketchTipRun::advance(double seconds) {
-  const OneThread one;
-  if (elapsed_ >= kTipLoopSeconds - 1e-9) restart();
-  elapsed_ += seconds;
-  // The end of a whole step, computed as Sketch::time() is (steps × step), so that it runs.
-  const double step = double(live_.step_seconds());
-  player_->advance_to(double(std::llround(elapsed_ / step)) * step);
+  return session::Player(live_, script(), "tooltip preview");
 }
 
 core::View3D SketchTipRun::camera() {
@@ -180,21 +184,13 @@ std::unique_ptr<LiquidTipRun> LiquidTipRun::create(const sph2d::ShapeParams& par
 
 LiquidTipRun::LiquidTipRun(const sph2d::SceneDesc& scene, const sph2d::ShapeParams& params,
                            std::vector<Command> script)
-    : engine_(scene, {}, params), start_(engine_.snapshot()), script_(std::move(script)) {
-  restart();
+    : TipLoop(std::move(script), 0.0), engine_(scene, {}, params), start_(engine_.snapshot()) {
+  begin();
 }
 
-void LiquidTipRun::restart() {
+session::Player LiquidTipRun::rewind() {
   engine_.restore(start_);
-  player_.emplace(engine_, script_, "tooltip preview");
-  elapsed_ = 0.0;
-}
-
-void LiquidTipRun::advance(double seconds) {
-  const OneThread one;
-  if (elapsed_ >= kTipLoopSeconds - 1e-9) restart();
-  elapsed_ += seconds;
-  player_->advance_to(elapsed_);
+  return session::Player(engine_, script(), "tooltip preview");
 }
 
 core::View2D LiquidTipRun::view() {

@@ -43,34 +43,54 @@ inline constexpr std::size_t kTipSketchParticles = 5000;
 /// fits kTipSketchParticles (n = f³·length, [seed001 §4.2]).
 inline constexpr float kTipStrokeLength = 0.85f;
 
+/// What both runs share: a script played into an engine from its start state by a
+/// session::Player, in the calling thread with one OpenMP thread, and from the start again
+/// once kTipLoopSeconds are played.
+class TipLoop : core::NonCopyable {
+ public:
+  virtual ~TipLoop() = default;
+  /// Advances by `seconds` of simulated time (to the nearest whole step of an engine with
+  /// fixed steps); once kTipLoopSeconds are played it starts again from the same state.
+  void advance(double seconds);
+  /// Simulated seconds since the loop last started.
+  double elapsed() const { return elapsed_; }
+
+ protected:
+  /// `step`: the engine's fixed step [s] (0: it advances to any time).
+  TipLoop(std::vector<core::Command> script, double step) : script_(std::move(script)), step_(step) {}
+  /// Puts the engine back to its start state; a Player of script() into it.
+  virtual session::Player rewind() = 0;
+  /// Starts the loop (the derived constructor, once its engine is built).
+  void begin();
+  const std::vector<core::Command>& script() const { return script_; }
+
+ private:
+  std::vector<core::Command> script_;
+  double step_;
+  std::optional<session::Player> player_;
+  double elapsed_ = 0.0;
+};
+
 /// A tiny 3D sketch ([seed001 §4.2]–[seed001 §4.5]) in a 1 m cube: one S-shaped stroke across
-/// the view in the first second, then what the focused setting acts through — the hand sphere
+/// the view in the first 0.7 s, then what the focused setting acts through — the hand sphere
 /// sweeping through the paint (tools_hand_*), a blow from the left (tools_blow_*), the eraser
 /// along the stroke (tools_eraser_radius); settling is switched on for the settling time.
-class SketchTipRun : core::NonCopyable {
+class SketchTipRun : public TipLoop {
  public:
   /// `settings`: the mode's or a preset's; `focus`: the hovered row's name ("" for a preset).
   /// Fails when the settings are invalid (the message of Sketch::create).
   static core::Result<std::unique_ptr<SketchTipRun>> create(sketch3d::Preset settings,
                                                             std::string_view focus);
-  /// Advances by `seconds` of simulated time (to the nearest whole sketch step); once
-  /// kTipLoopSeconds are played it starts again from the same state.
-  void advance(double seconds);
   const sketch3d::Sketch& sketch() const { return live_; }
-  /// Simulated seconds since the loop last started.
-  double elapsed() const { return elapsed_; }
   core::ParticleView3D view() const { return live_.view(); }
   /// Where the preview is looked at from (target, distance, field of view; 160 × 120 px).
   static core::View3D camera();
 
  private:
   SketchTipRun(sketch3d::Sketch start, std::vector<core::Command> script);
-  void restart();
+  session::Player rewind() override;
 
   sketch3d::Sketch start_, live_;
-  std::vector<core::Command> script_;
-  std::optional<session::Player> player_;  // plays script_ into live_
-  double elapsed_ = 0.0;                   // since the start [s]
 };
 
 /// A tiny 2D liquid ([seed000 §4]) of about 250 particles in a 1 × 0.75 m tank: a layer on the
@@ -78,29 +98,23 @@ class SketchTipRun : core::NonCopyable {
 /// group also scales it (Scaling), streams along it (Flow), or instead a blow from the left
 /// (Blowing) or a dam break (Liquid: viscosity and gravity; a weightless liquid's thickness
 /// falls under the Earth's gravity, or nothing would move).
-class LiquidTipRun : core::NonCopyable {
+class LiquidTipRun : public TipLoop {
  public:
   /// `params`, `physics`: the mode's (with the hovered value set); `focus`: the hovered row's
   /// name (sph2d::shape_params()).
   static std::unique_ptr<LiquidTipRun> create(const sph2d::ShapeParams& params,
                                               sph2d::Physics physics, std::string_view focus);
-  /// The same for the liquid (exactly: the 2D engine advances to any time).
-  void advance(double seconds);
   const sph2d::ShapeEngine& engine() const { return engine_; }
-  double elapsed() const { return elapsed_; }
   /// The tank, seen whole (splats as the stripes look draws them).
   static core::View2D view();
 
  private:
   LiquidTipRun(const sph2d::SceneDesc& scene, const sph2d::ShapeParams& params,
                std::vector<core::Command> script);
-  void restart();
+  session::Player rewind() override;
 
   sph2d::ShapeEngine engine_;
   sph2d::ShapeEngine::Snapshot start_;
-  std::vector<core::Command> script_;
-  std::optional<session::Player> player_;  // plays script_ into engine_
-  double elapsed_ = 0.0;                   // since the start [s]
 };
 
 }  // namespace flowsculpt::studio

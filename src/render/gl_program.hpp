@@ -64,4 +64,10 @@ core::Status end_buffer_setup(std::string_view owner);
 /// blends additively (ONE, ONE): how the renderers splat a field into a texture.
 void begin_additive_pass(unsigned fbo, int w, int h);
 
+/// Gives `texture` storage of `w` × `h` texels (`internal_format`, from `format` and `type`;
+/// no data), linear filtering and clamped edges, and attaches it as colour 0 of `fbo`. Leaves
+/// the texture bound and `fbo` bound for drawing; false when the driver cannot render into it.
+bool attach_color_texture(unsigned fbo, unsigned texture, int w, int h, int internal_format,
+                          unsigned format, unsigned type);
+
 }  // namespace flowsculpt::render

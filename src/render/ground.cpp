@@ -163,16 +163,8 @@ core::Status ContactShadow::init() {
   GLint old_fbo = 0;
   glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &old_fbo);
   for (int k = 0; k < 2; ++k) {
-    glBindTexture(GL_TEXTURE_2D, tex_[k]);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_R16F, kShadowMapTexels, kShadowMapTexels, 0, GL_RED,
-                 GL_HALF_FLOAT, nullptr);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_[k]);
-    glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, tex_[k], 0);
-    if (glCheckFramebufferStatus(GL_DRAW_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    if (!attach_color_texture(fbo_[k], tex_[k], kShadowMapTexels, kShadowMapTexels, GL_R16F,
+                              GL_RED, GL_HALF_FLOAT)) {
       glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(old_fbo));
       release();
       return core::Error{"billboard renderer: the R16F shadow map is not renderable here"};
