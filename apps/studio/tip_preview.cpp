@@ -71,7 +71,8 @@ bool TipPictures::ready(const std::function<core::Status()>& init_renderer) {
   glGenTextures(2, tex_.data());
   glGenFramebuffers(2, fbo_.data());
   for (std::size_t k = 0; k < 2; ++k)
-    if (!render::attach_color_texture(fbo_[k], tex_[k], kTipW, kTipH, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE))
+    if (!render::attach_color_texture(fbo_[k], tex_[k], kTipW, kTipH, GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE,
+                                      GL_LINEAR))
       error_ = "the preview's framebuffer is incomplete";
   glBindTexture(GL_TEXTURE_2D, GLuint(texture));
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(draw));

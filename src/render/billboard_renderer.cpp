@@ -236,12 +236,10 @@ core::Status BillboardRenderer::ensure_hdr_target(int width, int height) {
   if (hdr_tex_ == 0) glGenTextures(1, &hdr_tex_);
   if (hdr_depth_ == 0) glGenTextures(1, &hdr_depth_);
   if (hdr_fbo_ == 0) glGenFramebuffers(1, &hdr_fbo_);
-  glBindTexture(GL_TEXTURE_2D, hdr_tex_);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA16F, width, height, 0, GL_RGBA, GL_HALF_FLOAT, nullptr);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  // The summed light (its completeness is checked with the depth attached); the caller's read
+  // binding stays.
+  (void)attach_color_texture(hdr_fbo_, hdr_tex_, width, height, GL_RGBA16F, GL_RGBA, GL_HALF_FLOAT,
+                             GL_NEAREST);
   glBindTexture(GL_TEXTURE_2D, hdr_depth_);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, width, height, 0, GL_DEPTH_COMPONENT,
                GL_UNSIGNED_INT, nullptr);
@@ -249,8 +247,6 @@ core::Status BillboardRenderer::ensure_hdr_target(int width, int height) {
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_NONE);
   glBindTexture(GL_TEXTURE_2D, 0);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, hdr_fbo_);  // the caller's read binding stays
-  glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, hdr_tex_, 0);
   glFramebufferTexture2D(GL_DRAW_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, hdr_depth_, 0);
   const GLenum status = glCheckFramebufferStatus(GL_DRAW_FRAMEBUFFER);
   const GLenum err = glGetError();

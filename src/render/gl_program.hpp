@@ -65,9 +65,10 @@ core::Status end_buffer_setup(std::string_view owner);
 void begin_additive_pass(unsigned fbo, int w, int h);
 
 /// Gives `texture` storage of `w` × `h` texels (`internal_format`, from `format` and `type`;
-/// no data), linear filtering and clamped edges, and attaches it as colour 0 of `fbo`. Leaves
-/// the texture bound and `fbo` bound for drawing; false when the driver cannot render into it.
+/// no data), `filter` (GL_LINEAR or GL_NEAREST) and clamped edges, and attaches it as colour 0
+/// of `fbo`. Leaves the texture bound and `fbo` bound for drawing (the read binding as it was);
+/// false when the driver cannot render into it (so far: more attachments may follow).
 bool attach_color_texture(unsigned fbo, unsigned texture, int w, int h, int internal_format,
-                          unsigned format, unsigned type);
+                          unsigned format, unsigned type, int filter);
 
 }  // namespace flowsculpt::render

@@ -164,7 +164,7 @@ core::Status ContactShadow::init() {
   glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &old_fbo);
   for (int k = 0; k < 2; ++k) {
     if (!attach_color_texture(fbo_[k], tex_[k], kShadowMapTexels, kShadowMapTexels, GL_R16F,
-                              GL_RED, GL_HALF_FLOAT)) {
+                              GL_RED, GL_HALF_FLOAT, GL_LINEAR)) {
       glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(old_fbo));
       release();
       return core::Error{"billboard renderer: the R16F shadow map is not renderable here"};
