@@ -323,6 +323,60 @@ TEST(BlowCorpus, StationaryBedsBecomeFloor) {
   }
 }
 
+/// A rhythmic machine (an exercise bike's flywheel, a washing machine's drum, footsteps): a
+/// steady bed of pink noise under whooshes of low-passed noise (rumble up to 800 Hz) that
+/// swell by `depth_db` for `duty` of each period at `hz` (the period jittering ±3%), each
+/// whoosh rising and falling over a quarter of its length (raised cosine).
+struct Rhythm {
+  double hz, depth_db, duty, dbfs;
+};
+std::vector<float> make_rhythm(const Rhythm& c, double seconds, std::uint64_t seed) {
+  const std::size_t n = std::size_t(seconds * kRate);
+  std::vector<float> x(n);
+  SplitMix64 r(seed * 131 + 7);
+  Pink bed(seed), whoosh(seed + 1);
+  Biquad lp = Biquad::make(Biquad::kLow, 800.0, 0.7);
+  const double lift = std::pow(10.0, c.depth_db / 20.0) - 1.0;
+  double start = 0.3 * r.uniform_double(), period = 1.0 / c.hz;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = double(i) / kRate;
+    if (t >= start + period) start += period, period = (1.0 + 0.06 * (r.uniform_double() - 0.5)) / c.hz;
+    const double len = c.duty * period, u = (t - start) / len, edge = 0.25;
+    double e = 0.0;
+    if (u < edge) e = 0.5 - 0.5 * std::cos(kPi * u / edge);
+    else if (u < 1.0 - edge) e = 1.0;
+    else if (u < 1.0) e = 0.5 + 0.5 * std::cos(kPi * (u - 1.0 + edge) / edge);
+    x[i] = bed() * 0.5f + float(lift * e) * lp(whoosh()) * 0.5f;
+  }
+  scale_to(x, c.dbfs);
+  return x;
+}
+
+// Rhythmic beds, level swinging at 0.5–3 Hz with several depths and duty cycles: ≤ 1% blow
+// blocks after the first 1.5 s (the first whooshes, before the swing is learnt, included).
+// Whooshes as long as a blow (0.5 Hz at duty 0.5: 1 s each) are reported only.
+TEST(BlowCorpus, RhythmicBedsBecomeFloor) {
+  struct Case { Rhythm r; bool asserted; };
+  const Case cases[] = {
+      {{0.5, 12, 0.15, -35}, true}, {{1.0, 10, 0.2, -30}, true},  {{1.0, 15, 0.1, -40}, true},
+      {{1.5, 12, 0.5, -35}, true},  {{2.0, 12, 0.3, -25}, true},  {{2.0, 20, 0.2, -50}, true},
+      {{3.0, 8, 0.5, -50}, true},   {{3.0, 20, 0.3, -45}, true},  {{1.0, 6, 0.5, -30}, true},
+      {{0.5, 10, 0.5, -30}, false},
+  };
+  std::printf("| rhythm [Hz] | depth [dB] | duty | level [dBFS] | blow blocks after 1.5 s | longest [s] |\n"
+              "|---|---|---|---|---|---|\n");
+  std::uint64_t seed = 500;
+  for (const Case& c : cases) {
+    const Result r = false_blows(run(make_rhythm(c.r, 30.0, seed++)), 1.5);
+    std::printf("| %.1f | %.0f | %.2f | %.0f | %zu of %zu (%.2f%%)%s | %.3f |\n", c.r.hz, c.r.depth_db,
+                c.r.duty, c.r.dbfs, r.on, r.blocks, pct(r.on, r.blocks), c.asserted ? "" : " (reported)",
+                r.longest_s);
+    if (c.asserted) {
+      EXPECT_LE(double(r.on), 0.01 * double(r.blocks)) << c.r.hz << " Hz " << c.r.dbfs;
+    }
+  }
+}
+
 /// The real beds: the running tap and the room become floor (≤ 1%, no segment over 1.5 s).
 /// The exercise bike's flywheel whooshes are rumble bursts of 30–250 ms rising 10–13 dB out of
 /// the bed, shaped like a near-mic blow: 3.4% of its blocks read as blowing, over the issue's

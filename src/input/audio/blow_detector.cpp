@@ -36,6 +36,10 @@ core::Status validate(const BlowParams& p) {
       {p.rise_s, 0.01f, 0.3f},
       {p.onset_window_s, 0.0f, 2.0f},
       {p.max_blow_s, 1.0f, 60.0f},
+      {p.burst_s, 0.0f, 1.0f},
+      {p.swing_hold_s, 0.0f, 10.0f},
+      {p.swing_decay_db_s, 0.0f, 100.0f},
+      {p.swing_margin_db, 0.0f, 20.0f},
       {p.max_hiss_centroid_hz, 0.0f, 8000.0f},
       {p.band_cap_db, 10.0f, 60.0f},
       {p.on_snr_db, 0.0f, 60.0f},
@@ -65,7 +69,8 @@ core::Status validate(const BlowParams& p) {
       "block_ms",         "window_ms",          "calibration_s",       "floor_window_s",
       "floor_subwindows", "floor_smoothing_s",  "floor_gate_db",       "floor_mean_s",
       "floor_min_db",        "rise_db",
-      "rise_s",           "onset_window_s",     "max_blow_s",          "max_hiss_centroid_hz",
+      "rise_s",           "onset_window_s",     "max_blow_s",          "burst_s",
+      "swing_hold_s",     "swing_decay_db_s",   "swing_margin_db",     "max_hiss_centroid_hz",
       "band_cap_db",     "on_snr_db",          "off_snr_db",          "full_snr_db",
       "max_harmonicity",  "voiced_harmonicity", "voiced_flatness",     "min_local_flatness",
       "max_high_ratio",   "onset_blocks",       "voiced_onset_blocks", "voiced_hold_s",
@@ -79,6 +84,7 @@ core::Status validate(const BlowParams& p) {
 
 namespace {
 constexpr float kLowTopHz = 2000.0f;  // snr_low: the bands below (voicing)
+constexpr double kChunkS = 0.2;       // the swing learns the bed this late (and twice that)
 }  // namespace
 
 BlowDetector::BlowDetector(int rate, const BlowParams& params)
@@ -95,6 +101,7 @@ BlowDetector::BlowDetector(int rate, const BlowParams& params)
   skip_blocks_ = std::size_t(std::ceil(params.features.window_ms / params.features.block_ms));
   while (low_bands_ < kBands && band_edge_hz(low_bands_ + 1, rate) <= kLowTopHz * 1.01f) ++low_bands_;
   low_bands_ = std::max(low_bands_, 1);
+  chunk_blocks_ = std::max<std::size_t>(1, std::size_t(std::lround(kChunkS / block_seconds())));
   rise_blocks_ = std::clamp(int(std::lround(params.rise_s / block_seconds())), 1, 63);
   set_smoothing(params.smoothing_s);
   reset();
@@ -129,6 +136,18 @@ void BlowDetector::reset() {
   blowing_ = false;
   steady_ = true;
   smooth_ = 0.0f;
+  swing_db_ = run_peak_ = -100.0f;
+  swing_t_ = swing_after_ = -1e9;
+  chunk_[0] = chunk_[1] = -100.0f;
+}
+
+float BlowDetector::swing(double t) const {
+  const double late = t - swing_t_ - double(params_.swing_hold_s);
+  return late <= 0.0 ? swing_db_ : swing_db_ - float(double(params_.swing_decay_db_s) * late);
+}
+
+void BlowDetector::feed_swing(float snr_db, double t) {
+  if (snr_db >= swing(t)) swing_db_ = snr_db, swing_t_ = t;
 }
 
 void BlowDetector::judge(BlowFrame& f) {
@@ -160,7 +179,8 @@ void BlowDetector::judge(BlowFrame& f) {
   steady_ = !comparable || x.spectral_change_db <= p.max_change_db;
   const bool not_sibilant =
       x.high_ratio <= p.max_high_ratio || x.centroid_hz <= p.max_hiss_centroid_hz;
-  f.candidate = loud && (!low_new || x.harmonicity <= p.max_harmonicity) &&
+  const bool above_swing = f.snr_db >= swing(f.t) + p.swing_margin_db;
+  f.candidate = loud && above_swing && (!low_new || x.harmonicity <= p.max_harmonicity) &&
                 x.local_flatness >= p.min_local_flatness && not_sibilant && steady_;
   // Rise: the snr now against the lowest of the last rise_s.
   const std::size_t pos = blocks_ % 64;
@@ -206,6 +226,7 @@ void BlowDetector::step_idle(const BlowFrame& f) {
 
 void BlowDetector::stop() {
   blowing_ = false, run_ = 0;
+  run_peak_ = -100.0f;  // judged by the caller
   floor_.hold(false);
 }
 
@@ -252,6 +273,7 @@ void BlowDetector::step_blowing(const BlowFrame& f) {
     // (what the search tracked under the hold) and a new blow needs a new rise.
     stop();
     rise_t_ = -1e9;
+    swing_after_ = f.t + 0.1;
   } else {
     const bool sustain =
         f.snr_db >= p.off_snr_db && !f.voiced && x.local_flatness >= p.sustain_flatness;
@@ -259,8 +281,33 @@ void BlowDetector::step_blowing(const BlowFrame& f) {
     misses_ = sustain ? 0 : misses_ + 1;
     const int window = 2 * p.release_blocks;
     const std::uint32_t wmask = window >= 32 ? ~0u : (1u << window) - 1;
-    if (misses_ >= p.release_blocks || std::popcount(fail_bits_ & wmask) > p.release_blocks)
+    if (misses_ >= p.release_blocks || std::popcount(fail_bits_ & wmask) > p.release_blocks) {
+      // A burst that faded within burst_s was the bed swinging (a rhythmic machine); after a
+      // real blow, its fall is not the bed.
+      if (double(blow_blocks_) * block_seconds() < double(p.burst_s))
+        feed_swing(run_peak_, f.t);
+      else
+        swing_after_ = f.t + 0.1;
       stop();
+    }
+  }
+}
+
+void BlowDetector::track_swing(const BlowFrame& f, bool began) {
+  const BlowParams& p = params_;
+  if (began) chunk_[0] = chunk_[1] = -100.0f;  // the blow's own rise is not the bed
+  if (blowing_) {
+    run_peak_ = std::max(run_peak_, f.snr_db);
+    return;
+  }
+  // What the bed did, fed kChunkS..2·kChunkS late, so that a blow starting meanwhile can take
+  // its own rise back (above); speech and a real blow's fall are not the bed.
+  const bool calibrated = 2 * blocks_ >= calibration_blocks_;
+  if (calibrated && !f.voiced && f.t >= swing_after_ && f.t - last_voiced_ > double(p.voiced_hold_s))
+    chunk_[0] = std::max(chunk_[0], f.snr_db);
+  if (blocks_ % chunk_blocks_ == 0) {
+    feed_swing(chunk_[1], f.t);
+    chunk_[1] = chunk_[0], chunk_[0] = -100.0f;
   }
 }
 
@@ -271,11 +318,13 @@ BlowFrame BlowDetector::process(std::span<const float> block) {
   ++blocks_;
   f.t = double(blocks_) * block_seconds();
   judge(f);
+  const bool was_blowing = blowing_;
   if (!blowing_)
     step_idle(f);
   else
     step_blowing(f);
   f.blowing = blowing_;
+  track_swing(f, blowing_ && !was_blowing);
   if (blocks_ > skip_blocks_) floor_.update(f.features.band_power);
   features_.set_noise(floor_.floor());
 

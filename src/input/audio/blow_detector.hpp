@@ -50,6 +50,18 @@
 ///             drowned by the blow, does not vote). No blow lasts longer than max_blow_s
 ///             (a person runs out of breath): then the floor takes what it tracked meanwhile
 ///             and a new blow needs a new rise.
+///   swing     a rhythmic machine (an exercise bike's flywheel, a washing machine, footsteps)
+///             swings its level at a steady 0.5–3 Hz: its bursts rise like a blow but fade
+///             within burst_s, and come again within a period. The bed's swing is the peak
+///             snr of what was not a blow — blocks idle, away from voicing, and blows shorter
+///             than burst_s that faded (released, not vetoed) — held swing_hold_s (a period
+///             of 0.4 Hz and faster), then falling at swing_decay_db_s. A candidate needs snr ≥
+///             swing + swing_margin_db as well as on_snr_db: in a rhythmic room a blow rises
+///             above the machine's peaks, not only above its troughs. A real blow (longer than
+///             burst_s) never raises the swing, and the 100 ms after it do not either (its
+///             fall); a burst counts only when the level is back within 3 dB of the floor
+///             within 150 ms after it (a machine's whoosh falls back to the bed; the pieces
+///             of a soft blow that broke up do not).
 ///   Counts are in blocks; the defaults are for the default 5 ms block.
 ///   strength  from the level over the floor (all bands together, not capped: level_snr)
 ///             raw = clamp((level_snr − off_snr_db) / (full_snr_db − off_snr_db), 0, 1) while
@@ -84,6 +96,10 @@ struct BlowParams {
   float rise_s = 0.15f;              ///< ... within this [s], 0.01..0.3
   float onset_window_s = 0.4f;       ///< the onset completes within this of the rise [s], 0..2
   float max_blow_s = 8.0f;           ///< no blow lasts longer [s], 1..60
+  float burst_s = 0.25f;             ///< a blow shorter than this that fades was a burst of the bed [s], 0..1
+  float swing_hold_s = 2.5f;         ///< the bed's swing (its recent peak snr) is held this long [s], 0..10
+  float swing_decay_db_s = 2.0f;     ///< ... then falls at this rate [dB/s], 0..100
+  float swing_margin_db = 2.0f;      ///< an onset is this much above the swing [dB], 0..20
   float max_hiss_centroid_hz = 4000.0f;  ///< a hiss (high_ratio over max) up to this centroid [Hz], 0..8000
   float band_cap_db = 20.0f;         ///< each band's power / floor counts up to this in snr [dB], 10..60
   float on_snr_db = 10.0f;           ///< candidate level above the floor [dB], 0..60
@@ -154,6 +170,9 @@ class BlowDetector {
   void step_idle(const BlowFrame& f);   // hysteresis towards an onset
   void step_blowing(const BlowFrame& f);  // young-blow checks, sustain, release, limit
   void stop();
+  float swing(double t) const;        // the bed's swing at t [dB]
+  void feed_swing(float snr_db, double t);
+  void track_swing(const BlowFrame& f, bool began);  // what was not a blow raises the swing
 
   BlowParams params_;
   FeatureExtractor features_;
@@ -176,6 +195,12 @@ class BlowDetector {
   float voiced_level_ = -200.0f;   // loudest voiced level [dBFS] within voiced_hold_s
   float levels_[4] = {};           // the last 4 block levels [dBFS], ring
   int level_pos_ = 0;
+  float swing_db_ = -100.0f;  // the bed's swing: peak snr [dB] ...
+  double swing_t_ = -1e9;     // ... heard then
+  float run_peak_ = -100.0f;  // peak snr of the current loud idle run, then of the blow
+  double swing_after_ = -1e9; // no feeding before then (a real blow's fall)
+  float chunk_[2] = {-100.0f, -100.0f};  // peak snr of the bed now and in the chunk before
+  std::size_t chunk_blocks_ = 1;
   bool blowing_ = false;
   float smooth_ = 0.0f, alpha_ = 1.0f;
 };
