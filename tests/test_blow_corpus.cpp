@@ -377,10 +377,10 @@ TEST(BlowCorpus, RhythmicBedsBecomeFloor) {
   }
 }
 
-/// The real beds: the running tap and the room become floor (≤ 1%, no segment over 1.5 s).
-/// The exercise bike's flywheel whooshes are rumble bursts of 30–250 ms rising 10–13 dB out of
-/// the bed, shaped like a near-mic blow: 3.4% of its blocks read as blowing, over the issue's
-/// 1% (docs/blowing.md); asserted here: ≤ 4% and no segment longer than 0.3 s.
+/// The real beds: the running tap, the room and the exercise bike become floor (≤ 1%, no
+/// segment over 1.5 s). The bike's flywheel whooshes are rumble bursts of 30–250 ms rising
+/// 10–13 dB out of the bed, shaped like a near-mic blow; the swing (blow_detector.hpp) holds
+/// all but the first ones of a run off (0.92%, with little margin: docs/blowing.md).
 TEST(BlowCorpus, RealTapAndBikeBecomeFloor) {
   int found = 0;
   for (const char* name : {"running-tap.wav", "exercise-bike.wav", "room-noise.wav"}) {
@@ -390,9 +390,8 @@ TEST(BlowCorpus, RealTapAndBikeBecomeFloor) {
     ASSERT_TRUE(clip.ok()) << clip.error().message;
     const Result r = false_blows(analyze(clip.value()), 1.5);
     std::printf("| %s (real) | %zu of %zu (%.2f%%) | %.3f |\n", name, r.on, r.blocks, pct(r.on, r.blocks), r.longest_s);
-    const bool bike = std::string(name) == "exercise-bike.wav";
-    EXPECT_LE(double(r.on), (bike ? 0.04 : 0.01) * double(r.blocks)) << name;
-    EXPECT_LE(r.longest_s, bike ? 0.3 : 1.5) << name;
+    EXPECT_LE(double(r.on), 0.01 * double(r.blocks)) << name;
+    EXPECT_LE(r.longest_s, 1.5) << name;
     ++found;
   }
   if (!found) GTEST_SKIP() << "real recordings absent: " << kShared << " (see ../shared/data/README.md)";

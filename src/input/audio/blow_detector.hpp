@@ -51,17 +51,16 @@
 ///             (a person runs out of breath): then the floor takes what it tracked meanwhile
 ///             and a new blow needs a new rise.
 ///   swing     a rhythmic machine (an exercise bike's flywheel, a washing machine, footsteps)
-///             swings its level at a steady 0.5–3 Hz: its bursts rise like a blow but fade
-///             within burst_s, and come again within a period. The bed's swing is the peak
-///             snr of what was not a blow — blocks idle, away from voicing, and blows shorter
-///             than burst_s that faded (released, not vetoed) — held swing_hold_s (a period
-///             of 0.4 Hz and faster), then falling at swing_decay_db_s. A candidate needs snr ≥
-///             swing + swing_margin_db as well as on_snr_db: in a rhythmic room a blow rises
-///             above the machine's peaks, not only above its troughs. A real blow (longer than
-///             burst_s) never raises the swing, and the 100 ms after it do not either (its
-///             fall); a burst counts only when the level is back within 3 dB of the floor
-///             within 150 ms after it (a machine's whoosh falls back to the bed; the pieces
-///             of a soft blow that broke up do not).
+///             swings its level at a steady 0.5–3 Hz: its bursts rise like a blow but fall
+///             back to the bed, and come again within a period. The bed's swing is the peak
+///             snr of what was not a blow, held swing_hold_s (a period at 0.4 Hz and faster),
+///             then falling at swing_decay_db_s. It learns from idle blocks away from voicing,
+///             0.2–0.4 s late (in 0.2 s chunks: a blow that starts meanwhile takes its own
+///             rise back), from blows shorter than burst_s that faded (released, not vetoed:
+///             a whoosh), never from a longer blow nor the 100 ms after one (its fall). A
+///             candidate needs snr ≥ swing + swing_margin_db as well as on_snr_db: in a
+///             rhythmic room a blow rises above the machine's peaks, not only above its
+///             troughs (the floor). In a stationary bed the swing stays under on_snr_db.
 ///   Counts are in blocks; the defaults are for the default 5 ms block.
 ///   strength  from the level over the floor (all bands together, not capped: level_snr)
 ///             raw = clamp((level_snr − off_snr_db) / (full_snr_db − off_snr_db), 0, 1) while
