@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -303,6 +304,41 @@ void fill_redo_ring(session::History<Model>& h, Tally& n) {
   for (std::size_t u = 0; u <= ring; ++u) n.redos += h.redo().ok();
 }
 
+/// When the soak's memory is judged from. Each History keeps up to 73 copies of its engine
+/// (HistoryOptions: the snapshot ring, the base, the redo ring), so memory follows the content.
+/// The warm-up lasts 5 minutes (at most half the run) and until both engines are at their caps
+/// (the liquid is poured to its cap and not reset during the warm-up; the sketch within 5% of
+/// its capacity), then a whole ring of actions more in each History (every snapshot it holds
+/// was taken at full content), then one burst of undos and redos has filled both redo rings:
+/// the most either History holds from then on.
+class WarmUp {
+ public:
+  explicit WarmUp(std::size_t capacity_3d) : capacity_3d_(capacity_3d) {}
+
+  /// Whether the content is at its most; the first time it is, the redo burst.
+  bool full(session::History<sph2d::ShapeEngine>& liquid, session::History<sketch3d::Sketch>& sketch,
+            Tally& n) {
+    const std::size_t ring = session::HistoryOptions{}.max_snapshots;
+    if (!liquid_from_ && liquid.engine().solver().count() >= liquid.engine().max_particles())
+      liquid_from_ = liquid.action_count();
+    if (!sketch_from_ && sketch.engine().engine().active_count() * 20 >= capacity_3d_ * 19)
+      sketch_from_ = sketch.action_count();
+    const bool rings = liquid_from_ && sketch_from_ && liquid.action_count() >= *liquid_from_ + ring &&
+                       sketch.action_count() >= *sketch_from_ + ring;
+    if (rings && !redo_filled_) {
+      redo_filled_ = true;
+      fill_redo_ring(liquid, n);
+      fill_redo_ring(sketch, n);
+    }
+    return rings;
+  }
+
+ private:
+  std::size_t capacity_3d_;
+  std::optional<std::size_t> liquid_from_, sketch_from_;  // action counts when each was full
+  bool redo_filled_ = false;
+};
+
 /// Prints the summary and the verdict: passed with no NaN, escape or count over its cap and,
 /// where memory is judged (growth ≥ 0), RSS within 5% of its value at the warm-up's end.
 bool report(const Tally& n, double warm_up, std::size_t rss_warm, std::size_t rss_peak,
@@ -361,15 +397,9 @@ int run_soak(const SoakArgs& args) {
               "3D part.", "RSS [MB]", "commands", "undos");
 
   const auto start = Clock::now();
-  // Memory is judged after the warm-up, on runs of 10 minutes or more (a shorter run is still
-  // filling its caches and its History: it reports the growth, unjudged). Each History keeps up
-  // to 73 copies of its engine (HistoryOptions), so memory follows the content: the warm-up
-  // lasts 5 minutes and until both snapshot rings are full, the liquid, filled from the start
-  // (no resets while it fills), has reached its cap, and both redo rings have been full once
-  // (one burst of undos then redos, below): the most either History holds from then on (the
-  // sketch reaches its cap within the first minutes). At most half the run.
-  const std::size_t kRing = session::HistoryOptions{}.max_snapshots;
-  bool redo_burst_done = false;
+  // Memory is judged after the warm-up (WarmUp), on runs of 10 minutes or more (a shorter run
+  // is still filling its caches and its History: it reports the growth, unjudged).
+  WarmUp warm(args.capacity_3d);
   const double total = args.minutes * 60.0, min_warm_up = std::min(300.0, total / 12.0);
   double warm_up = total / 2.0;
   const bool judge_memory = total >= 600.0;
@@ -392,14 +422,8 @@ int run_soak(const SoakArgs& args) {
       n.escapes += bad2d + outside3d;
       n.over_cap += (s.count() > liquid.max_particles()) + (n3d > args.capacity_3d);
       const std::size_t rss = resident_bytes();
-      const bool full = s.count() >= liquid.max_particles() &&
-                        liquid_history.snapshot_count() >= kRing && sketch_history.snapshot_count() >= kRing;
-      if (full && !redo_burst_done) {
-        redo_burst_done = true;
-        fill_redo_ring(liquid_history, n);
-        fill_redo_ring(sketch_history, n);
-      }
-      if (wall >= min_warm_up && rss_warm == 0 && full && redo_burst_done) warm_up = wall;
+      const bool full = rss_warm == 0 && warm.full(liquid_history, sketch_history, n);
+      if (wall >= min_warm_up && rss_warm == 0 && full) warm_up = wall;
       if (wall >= warm_up && rss_warm == 0) rss_warm = rss;
       if (rss_warm) rss_peak_after = std::max(rss_peak_after, rss);
       std::printf("%8.0f %9.1f %9.1f %9u %9zu %9.1f %9zu %7zu\n", wall, liquid.time(),
@@ -423,7 +447,7 @@ int run_soak(const SoakArgs& args) {
     liquid_cmds.due(batch, t2);
     if (rss_warm == 0) liquid_cmds.fill(batch, t2, liquid);
     if (rng.uniform() < 0.3f) liquid_cmds.next(batch, t2);
-    if (liquid.solver().count() < liquid.max_particles() && rss_warm == 0)  // filling: keep it
+    if (rss_warm == 0)  // warming up: the liquid stays at its cap once there
       std::erase_if(batch, [](const Command& c) { return c.kind == CommandKind::kReset; });
     for (const Command& c : batch) n.refused += !liquid_history.record(c).ok(), ++n.commands;
     batch.clear();
